@@ -1,0 +1,32 @@
+# shuttle: a networked motion service for reciprocating linear stages.
+cmake_minimum_required(VERSION 3.25)
+project(shuttle VERSION 0.1.0 DESCRIPTION "Reciprocating motion planning and execution" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(SHUTTLE_BUILD_TESTS "Build the tests (GoogleTest) and register them with CTest" ON)
+option(SHUTTLE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SHUTTLE_WITH_SFOUNDATION "Build the ClearPath adapter against Teknic's sFoundation SDK" OFF)
+set(SHUTTLE_SANITIZE "" CACHE STRING "Sanitizers for every target: '', 'address,undefined' or 'thread'")
+
+if(SHUTTLE_SANITIZE)
+  add_compile_options(-fsanitize=${SHUTTLE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SHUTTLE_SANITIZE})
+endif()
+
+find_package(absl CONFIG REQUIRED)
+find_package(Eigen3 3.4 CONFIG REQUIRED NO_MODULE)
+
+add_subdirectory(planner)
+
+if(SHUTTLE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest CONFIG REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package shuttle needs to build, test and run.
+# The one list: the README commands, .ci/run and the container build call it.
+# Idempotent: packages already present are left alone; apt runs only when
+# something is missing.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git ca-certificates
+  # RPC and messages
+  libgrpc++-dev libgrpc-dev protobuf-compiler protobuf-compiler-grpc libprotobuf-dev
+  # numerics and base library
+  libeigen3-dev libabsl-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # run records
+  libsqlite3-dev sqlite3
+  # CLI parsing, config files, logging
+  libcli11-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
+  # Python client and plots
+  python3 python3-grpcio python3-protobuf python3-matplotlib python3-numpy
+  # tests: certificates for TLS tests
+  openssl
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,56 @@
+// Motor model: torque-speed curves (peak and rated) and the motor facts the
+// planner needs (rotor inertia, speed limit, encoder resolution).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+
+namespace shuttle::planner {
+
+// Which of the manufacturer's curves bounds the torque.
+enum class TorqueLevel {
+  kPeak,   // short bursts (intermittent region)
+  kRated,  // continuous operation
+};
+
+// One manufacturer data point.
+struct CurvePoint {
+  double speed_rpm = 0.0;   // [rpm], >= 0
+  double torque_n_m = 0.0;  // [N m], >= 0
+};
+
+// A torque-speed curve: points at strictly increasing speeds starting at
+// 0 rpm, linearly interpolated, zero beyond the last point.
+struct TorqueSpeedCurve {
+  std::vector<CurvePoint> points;
+
+  // Returns the torque [N m] at |speed_rad_s| [rad/s].
+  double TorqueAt(double speed_rad_s) const;
+  // Returns the speed of the last point [rad/s]; 0 for an empty curve.
+  double LastSpeedRadPerS() const;
+  bool empty() const { return points.empty(); }
+
+  // Checks the curve; `field` names it in messages ("motor.peak").
+  absl::Status Validate(const std::string& field) const;
+};
+
+struct MotorModel {
+  std::string name;                      // catalogue name, e.g. "teknic-clearpath-schp-3426"
+  std::string notes;                     // provenance and caveats, kept with the data
+  TorqueSpeedCurve peak;                 // required
+  TorqueSpeedCurve rated;                // optional: empty when the maker gives none
+  double rotor_inertia_kg_m2 = 0.0;      // [kg m^2], >= 0
+  double max_speed_rpm = 3000.0;         // [rpm], the speed cap used by the planner, > 0
+  double encoder_counts_per_rev = 6400;  // [counts/rev], > 0
+
+  // Returns the curve for `level`.
+  const TorqueSpeedCurve& Curve(TorqueLevel level) const;
+  // Checks every field; messages name the field and the value.
+  absl::Status Validate() const;
+};
+
+const char* TorqueLevelName(TorqueLevel level);
+
+}  // namespace shuttle::planner

@@ -1,0 +1,52 @@
+// The integrated-servo planner (METHOD.md §4): "keep the stroke, find the
+// rate". The max cycle rate for a stroke, the stroke for a rate, the vendor
+// settings to program and the rate the motor will really achieve with them.
+#pragma once
+
+#include "absl/status/statusor.h"
+#include "shuttle/planner/binding.h"
+#include "shuttle/planner/planner_options.h"
+#include "shuttle/planner/stage.h"
+#include "shuttle/planner/vendor.h"
+
+namespace shuttle::planner {
+
+struct ServoOptions {
+  PlannerOptions planner;
+  double dwell_ms = kDefaultDwellMs;                    // [ms] programmed after each move
+  double move_done_delay_ms = kDefaultMoveDoneDelayMs;  // [ms] the vendor's per-move delay
+
+  absl::Status Validate() const;
+};
+
+struct ServoPlan {
+  double cycle_hz = 0.0;          // [Hz] the max-trajectory rate for the stroke
+  double stroke_m = 0.0;          // [m] one way
+  double peak_speed_rpm = 0.0;    // [rpm] at the end of the accelerating quarter
+  bool reaches_speed_cap = false;
+  bool leans_on_torque_floor = false;  // part of the motion ran on the model's torque floor
+  BindingConstraint binding;
+  VendorSettings vendor_settings;  // what to program: counts, limits, dwell, delay
+  VendorPrediction prediction;     // what the motor will do with those settings
+};
+
+// The highest cycle rate [Hz] at which the max trajectory covers `stroke_m`:
+// the root of D_max(f) = D, bracketed (paper mode) or inverted in closed form
+// (physical mode).
+absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, double stroke_m,
+                                      const ServoOptions& options);
+
+// The max-trajectory stroke D_max(f) [m] at `cycle_hz`.
+absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, double cycle_hz,
+                                            const ServoOptions& options);
+
+// Bounds on request values the planners accept.
+inline constexpr double kMaxCycleHz = 1000.0;  // [Hz]
+inline constexpr double kMaxStrokeM = 100.0;   // [m]
+
+// Checks a stroke [m] against its bounds and the stage travel (OUT_OF_RANGE past it).
+absl::Status ValidateStroke(const StageModel& stage, double stroke_m, const char* field);
+// Checks a cycle rate [Hz].
+absl::Status ValidateCycleRate(double cycle_hz, const char* field);
+
+}  // namespace shuttle::planner

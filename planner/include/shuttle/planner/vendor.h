@@ -1,0 +1,66 @@
+// Vendor settings of an integrated servo (Teknic ClearPath-SC and the like)
+// and the prediction of the cycle rate the motor really achieves with them
+// (METHOD.md §4, "Predicting what the motor really does").
+//
+// The vendor's move generator runs a trapezoid at the commanded limits. Where
+// the torque envelope cannot supply the commanded acceleration the axis lags
+// and the move ends later; the prediction integrates min(a_cmd, drive
+// envelope) up to the velocity limit and min(a_cmd, braking envelope) down to
+// rest at the stroke, in closed form, plus the per-move overheads.
+#pragma once
+
+#include <cstdint>
+
+#include "absl/status/statusor.h"
+#include "shuttle/planner/binding.h"
+#include "shuttle/planner/envelope.h"
+#include "shuttle/planner/stage.h"
+
+namespace shuttle::planner {
+
+// Default delay [ms] the vendor adds before reporting a move done (its
+// jerk-limit smoothing, sFoundation's Motion.JrkLimitDelay). 0 = smoothing
+// off; set it to the motor's configured value when comparing with hardware.
+inline constexpr double kDefaultMoveDoneDelayMs = 0.0;
+// Default dwell [ms] after each move: the reference hardware runs used 1 ms.
+inline constexpr double kDefaultDwellMs = 1.0;
+
+struct VendorSettings {
+  int64_t distance_counts = 0;  // [counts] one-way move, > 0
+  double vel_limit_rpm = 0.0;   // [rpm] > 0, <= the motor's speed limit
+  double acc_limit_rpm_s = 0.0; // [rpm/s] > 0
+  double dwell_ms = kDefaultDwellMs;                    // [ms] >= 0, after each move
+  double move_done_delay_ms = kDefaultMoveDoneDelayMs;  // [ms] >= 0, per move
+
+  absl::Status Validate(const MotorModel& motor) const;
+};
+
+// Converts a stroke [m] to encoder counts (rounded to the nearest count).
+int64_t StrokeToCounts(const StageModel& stage, double stroke_m);
+// Converts encoder counts to a stroke [m].
+double CountsToStroke(const StageModel& stage, int64_t counts);
+
+struct VendorPrediction {
+  double predicted_cycle_hz = 0.0;   // [Hz] out and back, with dwell and move-done delays
+  double move_time_s = 0.0;          // [s] one move, rest to rest, as the axis really runs it
+  double commanded_move_time_s = 0.0;// [s] one move of the commanded trapezoid
+  double peak_speed_rpm = 0.0;       // [rpm] the highest speed reached
+  double cruise_time_s = 0.0;        // [s] at the velocity limit, per move
+  bool envelope_limits_acceleration = false;  // the drive envelope fell below a_cmd on the way up
+  bool envelope_limits_braking = false;       // the braking envelope fell below a_cmd
+  BindingConstraint binding;
+};
+
+// Predicts the real cycle rate of the motor running `settings` on `stage`.
+absl::StatusOr<VendorPrediction> PredictVendorCycle(const StageModel& stage,
+                                                    const EnvelopeOptions& envelope_options,
+                                                    const VendorSettings& settings);
+// The same on a prebuilt envelope of that stage.
+VendorPrediction PredictVendorCycle(const TorqueEnvelope& envelope, double stroke_rad,
+                                    const VendorSettings& settings);
+
+// Returns `acceleration` [rad/s^2] capped at `limit` [rad/s^2]: each piece
+// split where it crosses the limit.
+AffineSegments CapAcceleration(const AffineSegments& acceleration, double limit);
+
+}  // namespace shuttle::planner

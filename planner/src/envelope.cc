@@ -1,0 +1,127 @@
+// Builds the piecewise-affine torque envelope from the motor curve, friction
+// and the torque floor.
+#include "shuttle/planner/envelope.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "shuttle/planner/units.h"
+
+namespace shuttle::planner {
+namespace {
+
+// Appends `segment` unless it is empty.
+void Append(AffineSegments& out, const AffineSegment& segment) {
+  if (segment.speed_hi > segment.speed_lo) out.push_back(segment);
+}
+
+}  // namespace
+
+absl::StatusOr<TorqueEnvelope> TorqueEnvelope::Create(const StageModel& stage,
+                                                      const EnvelopeOptions& options) {
+  const TorqueSpeedCurve& curve = stage.motor.Curve(options.level);
+  if (curve.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "torque_level = ", TorqueLevelName(options.level), ": motor '", stage.motor.name,
+        "' has no ", TorqueLevelName(options.level), " curve"));
+  }
+  TorqueEnvelope env;
+  env.inertia_kg_m2_ = stage.EffectiveInertia();
+  env.speed_cap_rad_s_ = RpmToRadPerS(stage.motor.max_speed_rpm);
+  env.coulomb_n_m_ = options.friction ? stage.CoulombTorque() : 0.0;
+  env.viscous_ = options.friction ? stage.viscous_damping_n_m_s_per_rad : 0.0;
+  env.floor_n_m_ = stage.torque_floor_n_m;
+  const double cap = env.speed_cap_rad_s_;
+
+  // The manufacturer's curve as affine pieces on [0, cap], zero past its end.
+  const auto& pts = curve.points;
+  for (size_t i = 0; i + 1 < pts.size(); ++i) {
+    const double w0 = RpmToRadPerS(pts[i].speed_rpm);
+    const double w1 = RpmToRadPerS(pts[i + 1].speed_rpm);
+    if (w0 >= cap) break;
+    const double slope = (pts[i + 1].torque_n_m - pts[i].torque_n_m) / (w1 - w0);
+    Append(env.motor_, {w0, std::min(w1, cap), pts[i].torque_n_m - slope * w0, slope});
+  }
+  const double last = curve.LastSpeedRadPerS();
+  if (pts.size() == 1) {
+    // A single point: its torque at standstill only; zero at any speed.
+    Append(env.motor_, {0.0, cap, 0.0, 0.0});
+  } else if (last < cap) {
+    Append(env.motor_, {last, cap, 0.0, 0.0});
+  }
+
+  // Drive: max(T_m - tau_c - b w, floor); split each piece where it meets the floor.
+  const double inv_i = 1.0 / env.inertia_kg_m2_;
+  const double tc = env.coulomb_n_m_;
+  const double b = env.viscous_;
+  const double floor = env.floor_n_m_;
+  for (const AffineSegment& m : env.motor_) {
+    const AffineSegment raw{m.speed_lo, m.speed_hi, m.c0 - tc, m.c1 - b};
+    const AffineSegment floor_piece{m.speed_lo, m.speed_hi, floor, 0.0};
+    const bool lo_above = raw.At(m.speed_lo) >= floor;
+    const bool hi_above = raw.At(m.speed_hi) >= floor;
+    if (lo_above == hi_above) {
+      env.drive_.push_back(lo_above ? raw : floor_piece);
+      continue;
+    }
+    const double cross = std::clamp((floor - raw.c0) / raw.c1, m.speed_lo, m.speed_hi);
+    AffineSegment first = lo_above ? raw : floor_piece;
+    AffineSegment second = lo_above ? floor_piece : raw;
+    first.speed_hi = cross;
+    second.speed_lo = cross;
+    Append(env.drive_, first);
+    Append(env.drive_, second);
+  }
+  for (AffineSegment& d : env.drive_) {
+    // Brake = T_m' + tau_c + b w = drive + 2 (tau_c + b w).
+    env.brake_.push_back({d.speed_lo, d.speed_hi, (d.c0 + 2.0 * tc) * inv_i,
+                          (d.c1 + 2.0 * b) * inv_i});
+    d.c0 *= inv_i;
+    d.c1 *= inv_i;
+  }
+
+  if (!(env.DriveTorque(0.0) > 0.0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "motor.", TorqueLevelName(options.level), ".points[0].torque_n_m = ",
+        curve.points.front().torque_n_m, ": does not overcome the Coulomb friction of ", tc,
+        " N m at standstill, so no stroke can be reached at any rate"));
+  }
+  return env;
+}
+
+const AffineSegment& TorqueEnvelope::SegmentAt(const AffineSegments& segments,
+                                               double speed_rad_s) {
+  const double w = std::fabs(speed_rad_s);
+  for (const AffineSegment& s : segments) {
+    if (w <= s.speed_hi) return s;
+  }
+  return segments.back();
+}
+
+double TorqueEnvelope::FrictionTorque(double speed_rad_s) const {
+  if (speed_rad_s == 0.0) return 0.0;
+  return std::copysign(coulomb_n_m_, speed_rad_s) + viscous_ * speed_rad_s;
+}
+
+double TorqueEnvelope::MotorTorque(double speed_rad_s) const {
+  const double w = std::fabs(speed_rad_s);
+  return DriveTorque(w) + coulomb_n_m_ + viscous_ * w;
+}
+
+double TorqueEnvelope::DriveTorque(double speed_rad_s) const {
+  const double w = std::fabs(speed_rad_s);
+  return std::max(SegmentAt(motor_, w).At(w) - coulomb_n_m_ - viscous_ * w, floor_n_m_);
+}
+
+double TorqueEnvelope::BrakeTorque(double speed_rad_s) const {
+  const double w = std::fabs(speed_rad_s);
+  return DriveTorque(w) + 2.0 * (coulomb_n_m_ + viscous_ * w);
+}
+
+bool TorqueEnvelope::FloorActive(double speed_rad_s) const {
+  const double w = std::fabs(speed_rad_s);
+  return SegmentAt(motor_, w).At(w) - coulomb_n_m_ - viscous_ * w < floor_n_m_;
+}
+
+}  // namespace shuttle::planner

@@ -1,0 +1,97 @@
+// Torque-speed curve interpolation and motor validation.
+#include "shuttle/planner/motor.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "shuttle/planner/units.h"
+
+namespace shuttle::planner {
+namespace {
+
+bool IsFiniteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
+
+}  // namespace
+
+double TorqueSpeedCurve::TorqueAt(double speed_rad_s) const {
+  const double rpm = RadPerSToRpm(std::fabs(speed_rad_s));
+  if (points.empty() || rpm > points.back().speed_rpm) return 0.0;
+  for (size_t i = 1; i < points.size(); ++i) {
+    const CurvePoint& hi = points[i];
+    if (rpm <= hi.speed_rpm) {
+      const CurvePoint& lo = points[i - 1];
+      const double s = (rpm - lo.speed_rpm) / (hi.speed_rpm - lo.speed_rpm);
+      return lo.torque_n_m + s * (hi.torque_n_m - lo.torque_n_m);
+    }
+  }
+  return points.front().torque_n_m;  // single point at 0 rpm, speed 0
+}
+
+double TorqueSpeedCurve::LastSpeedRadPerS() const {
+  return points.empty() ? 0.0 : RpmToRadPerS(points.back().speed_rpm);
+}
+
+absl::Status TorqueSpeedCurve::Validate(const std::string& field) const {
+  if (points.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": the curve has no points"));
+  }
+  if (points.front().speed_rpm != 0.0) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ".points[0].speed_rpm = ",
+                                                   points.front().speed_rpm,
+                                                   ": the curve must start at 0 rpm"));
+  }
+  for (size_t i = 0; i < points.size(); ++i) {
+    const CurvePoint& p = points[i];
+    const std::string at = absl::StrCat(field, ".points[", i, "]");
+    if (!IsFiniteNonNegative(p.speed_rpm)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(at, ".speed_rpm = ", p.speed_rpm, ": must be finite and >= 0"));
+    }
+    if (!IsFiniteNonNegative(p.torque_n_m)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(at, ".torque_n_m = ", p.torque_n_m, ": must be finite and >= 0"));
+    }
+    if (i > 0 && !(p.speed_rpm > points[i - 1].speed_rpm)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(at, ".speed_rpm = ", p.speed_rpm,
+                       ": speeds must increase strictly (previous ", points[i - 1].speed_rpm,
+                       ")"));
+    }
+  }
+  if (!(points.front().torque_n_m > 0.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ".points[0].torque_n_m = ", points.front().torque_n_m,
+                     ": the motor must give torque at standstill"));
+  }
+  return absl::OkStatus();
+}
+
+const TorqueSpeedCurve& MotorModel::Curve(TorqueLevel level) const {
+  return level == TorqueLevel::kRated ? rated : peak;
+}
+
+absl::Status MotorModel::Validate() const {
+  if (absl::Status s = peak.Validate("motor.peak"); !s.ok()) return s;
+  if (!rated.empty()) {
+    if (absl::Status s = rated.Validate("motor.rated"); !s.ok()) return s;
+  }
+  if (!IsFiniteNonNegative(rotor_inertia_kg_m2)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "motor.rotor_inertia_kg_m2 = ", rotor_inertia_kg_m2, ": must be finite and >= 0"));
+  }
+  if (!(std::isfinite(max_speed_rpm) && max_speed_rpm > 0.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("motor.max_speed_rpm = ", max_speed_rpm, ": must be finite and > 0"));
+  }
+  if (!(std::isfinite(encoder_counts_per_rev) && encoder_counts_per_rev >= 1.0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "motor.encoder_counts_per_rev = ", encoder_counts_per_rev, ": must be finite and >= 1"));
+  }
+  return absl::OkStatus();
+}
+
+const char* TorqueLevelName(TorqueLevel level) {
+  return level == TorqueLevel::kRated ? "rated" : "peak";
+}
+
+}  // namespace shuttle::planner

@@ -1,0 +1,113 @@
+// Classical RK4 on dw/dt = a(w), dtheta/dt = w, with a speed cap.
+#include "shuttle/planner/reference_integrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "absl/functional/function_ref.h"
+#include "shuttle/planner/units.h"
+
+namespace shuttle::planner {
+namespace {
+
+// One RK4 step of (theta, w) under a(w), with w capped at `cap`.
+ReferenceState Rk4Step(absl::FunctionRef<double(double)> accel, double cap, ReferenceState s,
+                       double dt) {
+  const auto a = [&](double w) { return w >= cap ? 0.0 : accel(std::min(w, cap)); };
+  const double k1w = a(s.speed_rad_s), k1t = s.speed_rad_s;
+  const double k2w = a(s.speed_rad_s + 0.5 * dt * k1w), k2t = s.speed_rad_s + 0.5 * dt * k1w;
+  const double k3w = a(s.speed_rad_s + 0.5 * dt * k2w), k3t = s.speed_rad_s + 0.5 * dt * k2w;
+  const double k4w = a(s.speed_rad_s + dt * k3w), k4t = s.speed_rad_s + dt * k3w;
+  s.angle_rad += dt / 6.0 * (k1t + 2.0 * k2t + 2.0 * k3t + k4t);
+  s.speed_rad_s = std::min(s.speed_rad_s + dt / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w), cap);
+  return s;
+}
+
+}  // namespace
+
+ReferenceState ReferenceFromRest(const TorqueEnvelope& envelope, double duration_s, int steps) {
+  const auto drive = [&](double w) { return envelope.DriveTorque(w) / envelope.inertia_kg_m2(); };
+  const double dt = duration_s / steps;
+  ReferenceState s;
+  for (int i = 0; i < steps; ++i) s = Rk4Step(drive, envelope.speed_cap_rad_s(), s, dt);
+  return s;
+}
+
+double ReferenceMaxRate(const TorqueEnvelope& envelope, double stroke_rad, double dt_s) {
+  const auto drive = [&](double w) { return envelope.DriveTorque(w) / envelope.inertia_kg_m2(); };
+  const double half = 0.5 * stroke_rad;
+  ReferenceState s;
+  double t = 0.0;
+  while (true) {
+    const ReferenceState next = Rk4Step(drive, envelope.speed_cap_rad_s(), s, dt_s);
+    if (next.angle_rad >= half) {
+      // Cubic Hermite on the step for the crossing time.
+      double lo = 0.0, hi = 1.0;
+      for (int i = 0; i < 60; ++i) {
+        const double u = 0.5 * (lo + hi);
+        const double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u;
+        const double h01 = -2 * u * u * u + 3 * u * u, h11 = u * u * u - u * u;
+        const double angle = h00 * s.angle_rad + h10 * dt_s * s.speed_rad_s +
+                             h01 * next.angle_rad + h11 * dt_s * next.speed_rad_s;
+        (angle < half ? lo : hi) = u;
+      }
+      return 0.25 / (t + 0.5 * (lo + hi) * dt_s);
+    }
+    s = next;
+    t += dt_s;
+  }
+}
+
+double ReferenceVendorMoveTime(const TorqueEnvelope& envelope, double stroke_rad,
+                               const VendorSettings& settings, double dt_s) {
+  const double a_cmd = RpmPerSToRadPerS2(settings.acc_limit_rpm_s);
+  const double v_cmd = std::min(RpmToRadPerS(settings.vel_limit_rpm), envelope.speed_cap_rad_s());
+  const double inertia = envelope.inertia_kg_m2();
+  const auto up = [&](double w) { return std::min(a_cmd, envelope.DriveTorque(w) / inertia); };
+  const auto down = [&](double w) { return std::min(a_cmd, envelope.BrakeTorque(w) / inertia); };
+
+  // Braking, time-reversed: from rest up to v_cmd; (speed, angle) per step.
+  std::vector<ReferenceState> braking{{0.0, 0.0}};
+  while (braking.back().speed_rad_s < v_cmd && braking.size() < 50'000'000) {
+    braking.push_back(Rk4Step(down, v_cmd, braking.back(), dt_s));
+  }
+  // Stopping distance [rad] and time [s] from speed w, linear between steps.
+  const auto stop_at = [&](double w, double* time_s) {
+    auto it = std::lower_bound(braking.begin(), braking.end(), w,
+                               [](const ReferenceState& s, double v) { return s.speed_rad_s < v; });
+    if (it == braking.begin()) {
+      *time_s = 0.0;
+      return 0.0;
+    }
+    if (it == braking.end()) it = std::prev(braking.end());
+    const auto prev = std::prev(it);
+    const double u = (w - prev->speed_rad_s) / (it->speed_rad_s - prev->speed_rad_s);
+    const double index = static_cast<double>(prev - braking.begin()) + u;
+    *time_s = index * dt_s;
+    return prev->angle_rad + u * (it->angle_rad - prev->angle_rad);
+  };
+
+  ReferenceState s;
+  double t = 0.0;
+  double stop_time = 0.0;
+  while (true) {
+    const ReferenceState next = Rk4Step(up, v_cmd, s, dt_s);
+    double next_stop_time = 0.0;
+    const double next_gap = stroke_rad - next.angle_rad - stop_at(next.speed_rad_s, &next_stop_time);
+    if (next_gap <= 0.0) {
+      // Interpolate the switch within the step.
+      const double gap = stroke_rad - s.angle_rad - stop_at(s.speed_rad_s, &stop_time);
+      const double u = gap / (gap - next_gap);
+      return t + u * dt_s + (1.0 - u) * stop_time + u * next_stop_time;
+    }
+    if (next.speed_rad_s >= v_cmd) {  // cruise, then brake from the cap
+      const double cruise = next_gap / v_cmd;
+      return t + dt_s + cruise + next_stop_time;
+    }
+    s = next;
+    t += dt_s;
+  }
+}
+
+}  // namespace shuttle::planner

@@ -1,0 +1,86 @@
+// Effective inertia, friction torques and validation of the stage model.
+#include "shuttle/planner/stage.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "shuttle/planner/units.h"
+
+namespace shuttle::planner {
+namespace {
+
+absl::Status RequirePositive(const char* field, double value) {
+  if (std::isfinite(value) && value > 0.0) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrCat(field, " = ", value, ": must be finite and > 0"));
+}
+
+absl::Status RequireNonNegative(const char* field, double value) {
+  if (std::isfinite(value) && value >= 0.0) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrCat(field, " = ", value, ": must be finite and >= 0"));
+}
+
+}  // namespace
+
+double BallScrew::Inertia() const {
+  if (inertia_kg_m2.has_value()) return *inertia_kg_m2;
+  const double d2 = diameter_m * diameter_m;
+  return kPi * density_kg_m3 * length_m * d2 * d2 / 32.0;
+}
+
+double StageModel::MetresPerRadian() const { return screw.lead_m / kTwoPi; }
+
+double StageModel::PlatformInertia() const {
+  const double r = MetresPerRadian();
+  return (platform_mass_kg + load_mass_kg) * r * r;
+}
+
+double StageModel::EffectiveInertia() const {
+  return screw.Inertia() + coupling_inertia_kg_m2 + PlatformInertia() +
+         motor.rotor_inertia_kg_m2;
+}
+
+double StageModel::CoulombTorque() const {
+  return rail_friction_coefficient * (platform_mass_kg + load_mass_kg) * gravity_m_s2 *
+         screw.lead_m / (kTwoPi * screw.efficiency);
+}
+
+absl::Status StageModel::Validate() const {
+  if (absl::Status s = motor.Validate(); !s.ok()) return s;
+  if (screw.inertia_kg_m2.has_value()) {
+    if (absl::Status s = RequireNonNegative("screw.inertia_kg_m2", *screw.inertia_kg_m2);
+        !s.ok()) {
+      return s;
+    }
+  } else {
+    for (auto [field, value] : {std::pair{"screw.diameter_m", screw.diameter_m},
+                                std::pair{"screw.length_m", screw.length_m},
+                                std::pair{"screw.density_kg_m3", screw.density_kg_m3}}) {
+      if (absl::Status s = RequirePositive(field, value); !s.ok()) return s;
+    }
+  }
+  if (absl::Status s = RequirePositive("screw.lead_m", screw.lead_m); !s.ok()) return s;
+  if (!(std::isfinite(screw.efficiency) && screw.efficiency > 0.0 && screw.efficiency <= 1.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("screw.efficiency = ", screw.efficiency, ": must be in (0, 1]"));
+  }
+  for (auto [field, value] :
+       {std::pair{"coupling_inertia_kg_m2", coupling_inertia_kg_m2},
+        std::pair{"platform_mass_kg", platform_mass_kg}, std::pair{"load_mass_kg", load_mass_kg},
+        std::pair{"rail_friction_coefficient", rail_friction_coefficient},
+        std::pair{"viscous_damping_n_m_s_per_rad", viscous_damping_n_m_s_per_rad},
+        std::pair{"gravity_m_s2", gravity_m_s2}, std::pair{"torque_floor_n_m", torque_floor_n_m},
+        std::pair{"travel_m", travel_m}}) {
+    if (absl::Status s = RequireNonNegative(field, value); !s.ok()) return s;
+  }
+  const double inertia = EffectiveInertia();
+  if (!(std::isfinite(inertia) && inertia > 0.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("effective inertia = ", inertia,
+                     " kg m^2: the parts must add up to a finite, positive inertia"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace shuttle::planner

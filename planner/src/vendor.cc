@@ -1,0 +1,157 @@
+// Vendor settings, counts conversion and the closed-form prediction of the
+// cycle rate an integrated servo achieves with given settings.
+#include "shuttle/planner/vendor.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "shuttle/base/status_macros.h"
+#include "shuttle/planner/closed_form.h"
+#include "shuttle/planner/root_finding.h"
+#include "shuttle/planner/units.h"
+
+namespace shuttle::planner {
+namespace {
+
+// The lowest value of `segments` over [0, speed] (affine pieces: check the ends).
+double MinOver(const AffineSegments& segments, double speed) {
+  double lowest = segments.front().At(0.0);
+  for (const AffineSegment& s : segments) {
+    if (s.speed_lo > speed) break;
+    lowest = std::min({lowest, s.At(s.speed_lo), s.At(std::min(s.speed_hi, speed))});
+  }
+  return lowest;
+}
+
+// Duration [s] of a rest-to-rest trapezoid over `angle` [rad] at the given limits.
+double TrapezoidMoveTime(double angle, double v_max, double a_max) {
+  if (angle * a_max >= v_max * v_max) return angle / v_max + v_max / a_max;
+  return 2.0 * std::sqrt(angle / a_max);
+}
+
+}  // namespace
+
+absl::Status VendorSettings::Validate(const MotorModel& motor) const {
+  if (distance_counts <= 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("vendor_settings.distance_counts = ", distance_counts, ": must be > 0"));
+  }
+  if (!(std::isfinite(vel_limit_rpm) && vel_limit_rpm > 0.0 &&
+        vel_limit_rpm <= motor.max_speed_rpm)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("vendor_settings.vel_limit_rpm = ", vel_limit_rpm,
+                     ": must be > 0 and <= the motor's speed limit of ", motor.max_speed_rpm,
+                     " rpm"));
+  }
+  if (!(std::isfinite(acc_limit_rpm_s) && acc_limit_rpm_s > 0.0)) {
+    return absl::InvalidArgumentError(absl::StrCat("vendor_settings.acc_limit_rpm_s = ",
+                                                   acc_limit_rpm_s, ": must be finite and > 0"));
+  }
+  if (!(std::isfinite(dwell_ms) && dwell_ms >= 0.0 && dwell_ms <= 60000.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("vendor_settings.dwell_ms = ", dwell_ms, ": must be in [0, 60000]"));
+  }
+  if (!(std::isfinite(move_done_delay_ms) && move_done_delay_ms >= 0.0 &&
+        move_done_delay_ms <= 60000.0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "vendor_settings.move_done_delay_ms = ", move_done_delay_ms, ": must be in [0, 60000]"));
+  }
+  return absl::OkStatus();
+}
+
+int64_t StrokeToCounts(const StageModel& stage, double stroke_m) {
+  return static_cast<int64_t>(
+      std::llround(stage.motor.encoder_counts_per_rev * stroke_m / stage.screw.lead_m));
+}
+
+double CountsToStroke(const StageModel& stage, int64_t counts) {
+  return static_cast<double>(counts) * stage.screw.lead_m / stage.motor.encoder_counts_per_rev;
+}
+
+AffineSegments CapAcceleration(const AffineSegments& acceleration, double limit) {
+  AffineSegments out;
+  const auto push = [&out](const AffineSegment& s) {
+    if (s.speed_hi > s.speed_lo) out.push_back(s);
+  };
+  for (const AffineSegment& s : acceleration) {
+    const AffineSegment capped{s.speed_lo, s.speed_hi, limit, 0.0};
+    const bool lo_over = s.At(s.speed_lo) > limit;
+    const bool hi_over = s.At(s.speed_hi) > limit;
+    if (lo_over == hi_over) {
+      push(lo_over ? capped : s);
+      continue;
+    }
+    const double cross = std::clamp((limit - s.c0) / s.c1, s.speed_lo, s.speed_hi);
+    AffineSegment first = lo_over ? capped : s;
+    AffineSegment second = lo_over ? s : capped;
+    first.speed_hi = cross;
+    second.speed_lo = cross;
+    push(first);
+    push(second);
+  }
+  return out;
+}
+
+VendorPrediction PredictVendorCycle(const TorqueEnvelope& envelope, double stroke_rad,
+                                    const VendorSettings& settings) {
+  const double a_cmd = RpmPerSToRadPerS2(settings.acc_limit_rpm_s);
+  const double v_cmd = std::min(RpmToRadPerS(settings.vel_limit_rpm), envelope.speed_cap_rad_s());
+  const AccelerationProfile up(CapAcceleration(envelope.drive_acceleration(), a_cmd), v_cmd);
+  const AccelerationProfile down(CapAcceleration(envelope.brake_acceleration(), a_cmd), v_cmd);
+
+  // Rest-to-rest: accelerate to w*, brake from w* to rest, covering the stroke.
+  const auto excess = [&](double w) {
+    return up.AtSpeed(w).angle_rad + down.AtSpeed(w).angle_rad - stroke_rad;
+  };
+  VendorPrediction p;
+  double switch_speed = up.top_speed();
+  if (!up.reaches_top()) switch_speed *= 1.0 - 1e-12;  // approached, never reached
+  if (excess(switch_speed) <= 0.0) {
+    p.cruise_time_s = -excess(switch_speed) / switch_speed;
+  } else {
+    // excess(0) = -stroke < 0 and excess rises with speed: a unique root.
+    switch_speed = SolveBracketed(excess, 0.0, switch_speed, 1e-14).value_or(switch_speed);
+  }
+  p.move_time_s = up.AtSpeed(switch_speed).time_s + down.AtSpeed(switch_speed).time_s +
+                  p.cruise_time_s;
+  p.commanded_move_time_s = TrapezoidMoveTime(stroke_rad, v_cmd, a_cmd);
+  p.peak_speed_rpm = RadPerSToRpm(switch_speed);
+  p.envelope_limits_acceleration = MinOver(envelope.drive_acceleration(), switch_speed) < a_cmd;
+  p.envelope_limits_braking = MinOver(envelope.brake_acceleration(), switch_speed) < a_cmd;
+  const double per_move_overhead_s = 1e-3 * (settings.dwell_ms + settings.move_done_delay_ms);
+  p.predicted_cycle_hz = 1.0 / (2.0 * (p.move_time_s + per_move_overhead_s));
+
+  if (p.cruise_time_s > 0.0) {
+    p.binding = {Limit::kVelocityLimit, p.peak_speed_rpm,
+                 absl::StrCat("cruises at the velocity limit of ", settings.vel_limit_rpm,
+                              " rpm for ", p.cruise_time_s * 1e3, " ms per move")};
+  } else if (p.envelope_limits_acceleration) {
+    p.binding = {Limit::kTorqueEnvelope, p.peak_speed_rpm,
+                 "the drive envelope falls below the commanded acceleration; the axis lags the "
+                 "command and the move ends late"};
+  } else {
+    p.binding = {Limit::kAccelerationLimit, p.peak_speed_rpm,
+                 "the commanded acceleration limit sets the move time"};
+  }
+  return p;
+}
+
+absl::StatusOr<VendorPrediction> PredictVendorCycle(const StageModel& stage,
+                                                    const EnvelopeOptions& envelope_options,
+                                                    const VendorSettings& settings) {
+  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
+  SHUTTLE_RETURN_IF_ERROR(settings.Validate(stage.motor));
+  const double stroke_m = CountsToStroke(stage, settings.distance_counts);
+  if (stage.travel_m > 0.0 && stroke_m > stage.travel_m) {
+    return absl::OutOfRangeError(absl::StrCat("vendor_settings.distance_counts = ",
+                                              settings.distance_counts, ": a stroke of ", stroke_m,
+                                              " m is past the stage travel of ", stage.travel_m,
+                                              " m"));
+  }
+  SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope envelope,
+                           TorqueEnvelope::Create(stage, envelope_options));
+  return PredictVendorCycle(envelope, stroke_m / stage.MetresPerRadian(), settings);
+}
+
+}  // namespace shuttle::planner

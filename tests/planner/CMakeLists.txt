@@ -1,0 +1,18 @@
+# Planner unit and property tests.
+add_library(shuttle_planner_test_support STATIC test_support.cc)
+target_include_directories(shuttle_planner_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shuttle_planner_test_support PUBLIC shuttle::planner GTest::gtest absl::strings
+  absl::str_format)
+target_compile_definitions(shuttle_planner_test_support PUBLIC
+  SHUTTLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+foreach(test_name
+    motor_test stage_test envelope_test closed_form_test profile_test full_planner_test
+    servo_planner_test vendor_test reproduction_test validation_test)
+  shuttle_add_gtest(planner_${test_name} unit SOURCES ${test_name}.cc
+    LIBS shuttle_planner_test_support GTest::gtest_main)
+endforeach()
+
+# Seeded randomized properties: cases and seed from argv (--cases=N --seed=S).
+shuttle_add_gtest(planner_property_test unit SOURCES property_test.cc property_main.cc
+  LIBS shuttle_planner_test_support)
