@@ -24,6 +24,7 @@ find_package(absl CONFIG REQUIRED)
 find_package(Eigen3 3.4 CONFIG REQUIRED NO_MODULE)
 
 add_subdirectory(planner)
+add_subdirectory(hal)
 
 if(SHUTTLE_BUILD_TESTS)
   enable_testing()

@@ -10,6 +10,7 @@ function(shuttle_add_gtest name label)
 endfunction()
 
 add_subdirectory(planner)
+add_subdirectory(hal)
 if(SHUTTLE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -1,0 +1,1 @@
+# ClearPath backend tests
