@@ -56,20 +56,21 @@ AccelerationProfile::AccelerationProfile(const AffineSegments& acceleration, dou
     piece.speed_hi = std::min(seg.speed_hi, cap_rad_s);
     const double a0 = piece.At(piece.speed_lo);
     const double a1 = piece.At(piece.speed_hi);
-    if (a0 <= 0.0) {  // a(w) fell to zero exactly at a knot
-      top_speed_ = piece.speed_lo;
-      reaches_top_ = false;
+    if (a0 <= 0.0) {
+      // a(w) drops to zero at a knot (a curve that ends with torque left,
+      // no floor): the speed reaches the knot in finite time and holds there.
       break;
     }
-    if (a1 <= 0.0) {  // asymptote inside this piece
-      piece.speed_hi = -piece.c0 / piece.c1;
+    const double dt = a1 > 0.0 ? TimeForSpeedGain(a0, piece.c1, piece.speed_hi - piece.speed_lo)
+                               : kInf;
+    if (!std::isfinite(dt)) {  // a(w) falls to zero at or inside this piece: an asymptote
+      if (a1 < 0.0) piece.speed_hi = -piece.c0 / piece.c1;
       pieces_.push_back(piece);
       top_speed_ = piece.speed_hi;
       reaches_top_ = false;
       knots_.push_back({kInf, kInf, top_speed_});
       return;
     }
-    const double dt = TimeForSpeedGain(a0, piece.c1, piece.speed_hi - piece.speed_lo);
     state.angle_rad += AngleGain(piece.speed_lo, a0, piece.c1, dt);
     state.time_s += dt;
     state.speed_rad_s = piece.speed_hi;
@@ -81,6 +82,7 @@ AccelerationProfile::AccelerationProfile(const AffineSegments& acceleration, dou
 }
 
 double AccelerationProfile::AccelerationAt(double speed) const {
+  if (reaches_top_ && speed >= top_speed_) return 0.0;  // cruising, or holding at a cliff
   for (const AffineSegment& p : pieces_) {
     if (speed <= p.speed_hi) return std::max(p.At(speed), 0.0);
   }

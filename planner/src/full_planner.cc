@@ -26,17 +26,21 @@ void FillTorques(const TorqueEnvelope& env, double metres_per_rad, SampledTrajec
   }
 }
 
-// Net torque bounds [N m] at motor speed w [rad/s] for a wanted net torque:
-// paper mode caps symmetrically at +-T_eff(w); physical mode caps the motor
-// torque at +-T_m'(w), so friction helps braking.
-double CapNetTorque(const TorqueEnvelope& env, PlannerMode mode, double w, double wanted) {
+// Caps a wanted net torque [N m] at motor speed w [rad/s]: paper mode caps
+// symmetrically at +-T_eff(w); physical mode caps the motor torque at
+// +-T_m'(w), so friction helps braking. Sets *capped when the cap binds.
+double CapNetTorque(const TorqueEnvelope& env, PlannerMode mode, double w, double wanted,
+                    bool* capped) {
   if (mode == PlannerMode::kPaper) {
     const double bound = env.DriveTorque(w);
+    *capped = std::fabs(wanted) > bound;
     return std::clamp(wanted, -bound, bound);
   }
   const double friction = env.FrictionTorque(w);
   const double motor_bound = env.MotorTorque(w);
-  return std::clamp(wanted + friction, -motor_bound, motor_bound) - friction;
+  const double motor = wanted + friction;
+  *capped = std::fabs(motor) > motor_bound;
+  return *capped ? std::copysign(motor_bound, motor) - friction : wanted;
 }
 
 // Integrates the real trajectory from the real net torque, on the desired grid.
@@ -122,12 +126,12 @@ absl::StatusOr<FixedRatePlan> PlanFixedRate(const StageModel& stage,
     for (Eigen::Index k = 0; k < plan.real.size(); ++k) {
       const double w = plan.desired.velocity_m_s[k] / r;  // the paper: speed from the profile
       const double wanted = plan.desired.net_torque_n_m[k];
-      const double capped = CapNetTorque(env, opt.mode, w, wanted);
-      if (capped != wanted) {
+      bool capped = false;
+      plan.real.net_torque_n_m[k] = CapNetTorque(env, opt.mode, w, wanted, &capped);
+      if (capped) {
         ++plan.capped_nodes;
         if (env.FloorActive(w)) plan.leans_on_torque_floor = true;
       }
-      plan.real.net_torque_n_m[k] = capped;
     }
     IntegrateReal(env, r, opt.mode, plan.real);
   }

@@ -129,9 +129,7 @@ QuarterResult SampleMaxTrajectory(const TorqueEnvelope& envelope, double metres_
     const bool first_quarter = t_out <= quarter;
     const double t_acc = first_quarter ? t_out : 0.5 * period - t_out;
     const AccelerationProfile::State s = profile.AtTime(t_acc);
-    const double accel = s.speed_rad_s >= envelope.speed_cap_rad_s()
-                             ? 0.0
-                             : profile.AccelerationAt(s.speed_rad_s);
+    const double accel = profile.AccelerationAt(s.speed_rad_s);
     WriteMirrored(envelope, metres_per_rad, result.angle_rad, k, nodes, period,
                   {s.angle_rad, s.speed_rad_s, accel}, first_quarter, outward, out);
   }

@@ -32,8 +32,10 @@ double TorqueSpeedCurve::LastSpeedRadPerS() const {
 }
 
 absl::Status TorqueSpeedCurve::Validate(const std::string& field) const {
-  if (points.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ": the curve has no points"));
+  if (points.size() < 2) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        field, ": the curve has ", points.size(),
+        " point(s); it needs at least two (0 rpm and the speed where it ends)"));
   }
   if (points.front().speed_rpm != 0.0) {
     return absl::InvalidArgumentError(absl::StrCat(field, ".points[0].speed_rpm = ",

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "absl/functional/function_ref.h"
@@ -24,13 +25,47 @@ ReferenceState Rk4Step(absl::FunctionRef<double(double)> accel, double cap, Refe
   return s;
 }
 
+// Advances `s` by `duration` [s] under the piecewise-affine acceleration
+// `pieces` capped at `cap`: each piece's own affine law is integrated by RK4
+// and, where a step would cross the piece's end (where the acceleration may
+// jump: a curve's end, the floor, a commanded limit), the crossing is located
+// by bisection and the step goes on with the next piece, so RK4 keeps its
+// order across the jump. `piece` carries the current piece between calls.
+ReferenceState AdvancePiecewise(const AffineSegments& pieces, double cap, ReferenceState s,
+                                double duration, size_t& piece) {
+  double left = duration;
+  while (left > 0.0) {
+    while (piece + 1 < pieces.size() && s.speed_rad_s >= pieces[piece].speed_hi) ++piece;
+    const AffineSegment& p = pieces[piece];
+    const auto accel = [&p](double w) { return std::max(p.At(w), 0.0); };
+    const double end = std::min(p.speed_hi, cap);
+    const ReferenceState next = Rk4Step(accel, cap, s, left);
+    if (next.speed_rad_s < end || (end < cap && piece + 1 == pieces.size())) return next;
+    double lo = 0.0, hi = left;
+    for (int it = 0; it < 80; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (Rk4Step(accel, cap, s, mid).speed_rad_s < end ? lo : hi) = mid;
+    }
+    s = Rk4Step(accel, cap, s, hi);
+    s.speed_rad_s = end;
+    left -= hi;
+    if (end >= cap) {  // at the cap: cruise out the rest of the step
+      s.angle_rad += cap * left;
+      return s;
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 ReferenceState ReferenceFromRest(const TorqueEnvelope& envelope, double duration_s, int steps) {
-  const auto drive = [&](double w) { return envelope.DriveTorque(w) / envelope.inertia_kg_m2(); };
   const double dt = duration_s / steps;
   ReferenceState s;
-  for (int i = 0; i < steps; ++i) s = Rk4Step(drive, envelope.speed_cap_rad_s(), s, dt);
+  size_t piece = 0;
+  for (int i = 0; i < steps; ++i) {
+    s = AdvancePiecewise(envelope.drive_acceleration(), envelope.speed_cap_rad_s(), s, dt, piece);
+  }
   return s;
 }
 
@@ -63,14 +98,14 @@ double ReferenceVendorMoveTime(const TorqueEnvelope& envelope, double stroke_rad
                                const VendorSettings& settings, double dt_s) {
   const double a_cmd = RpmPerSToRadPerS2(settings.acc_limit_rpm_s);
   const double v_cmd = std::min(RpmToRadPerS(settings.vel_limit_rpm), envelope.speed_cap_rad_s());
-  const double inertia = envelope.inertia_kg_m2();
-  const auto up = [&](double w) { return std::min(a_cmd, envelope.DriveTorque(w) / inertia); };
-  const auto down = [&](double w) { return std::min(a_cmd, envelope.BrakeTorque(w) / inertia); };
+  const AffineSegments up = CapAcceleration(envelope.drive_acceleration(), a_cmd);
+  const AffineSegments down = CapAcceleration(envelope.brake_acceleration(), a_cmd);
 
-  // Braking, time-reversed: from rest up to v_cmd; (speed, angle) per step.
+  // Braking, time-reversed: from rest up to v_cmd; (angle, speed) per step.
   std::vector<ReferenceState> braking{{0.0, 0.0}};
-  while (braking.back().speed_rad_s < v_cmd && braking.size() < 50'000'000) {
-    braking.push_back(Rk4Step(down, v_cmd, braking.back(), dt_s));
+  size_t piece = 0;
+  while (braking.back().speed_rad_s < v_cmd && braking.size() < 20'000'000) {
+    braking.push_back(AdvancePiecewise(down, v_cmd, braking.back(), dt_s, piece));
   }
   // Stopping distance [rad] and time [s] from speed w, linear between steps.
   const auto stop_at = [&](double w, double* time_s) {
@@ -83,31 +118,30 @@ double ReferenceVendorMoveTime(const TorqueEnvelope& envelope, double stroke_rad
     if (it == braking.end()) it = std::prev(braking.end());
     const auto prev = std::prev(it);
     const double u = (w - prev->speed_rad_s) / (it->speed_rad_s - prev->speed_rad_s);
-    const double index = static_cast<double>(prev - braking.begin()) + u;
-    *time_s = index * dt_s;
+    *time_s = (static_cast<double>(prev - braking.begin()) + u) * dt_s;
     return prev->angle_rad + u * (it->angle_rad - prev->angle_rad);
   };
 
   ReferenceState s;
   double t = 0.0;
   double stop_time = 0.0;
-  while (true) {
-    const ReferenceState next = Rk4Step(up, v_cmd, s, dt_s);
+  piece = 0;
+  for (int64_t step = 0; step < 100'000'000; ++step) {
+    const ReferenceState next = AdvancePiecewise(up, v_cmd, s, dt_s, piece);
     double next_stop_time = 0.0;
     const double next_gap = stroke_rad - next.angle_rad - stop_at(next.speed_rad_s, &next_stop_time);
-    if (next_gap <= 0.0) {
-      // Interpolate the switch within the step.
+    if (next_gap <= 0.0) {  // switch to braking within this step: interpolate
       const double gap = stroke_rad - s.angle_rad - stop_at(s.speed_rad_s, &stop_time);
       const double u = gap / (gap - next_gap);
       return t + u * dt_s + (1.0 - u) * stop_time + u * next_stop_time;
     }
-    if (next.speed_rad_s >= v_cmd) {  // cruise, then brake from the cap
-      const double cruise = next_gap / v_cmd;
-      return t + dt_s + cruise + next_stop_time;
+    if (next.speed_rad_s >= v_cmd) {  // cruise, then brake from the limit
+      return t + dt_s + next_gap / v_cmd + next_stop_time;
     }
     s = next;
     t += dt_s;
   }
+  return std::numeric_limits<double>::infinity();
 }
 
 }  // namespace shuttle::planner

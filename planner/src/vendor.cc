@@ -100,21 +100,26 @@ VendorPrediction PredictVendorCycle(const TorqueEnvelope& envelope, double strok
   const AccelerationProfile up(CapAcceleration(envelope.drive_acceleration(), a_cmd), v_cmd);
   const AccelerationProfile down(CapAcceleration(envelope.brake_acceleration(), a_cmd), v_cmd);
 
-  // Rest-to-rest: accelerate to w*, brake from w* to rest, covering the stroke.
-  const auto excess = [&](double w) {
-    return up.AtSpeed(w).angle_rad + down.AtSpeed(w).angle_rad - stroke_rad;
+  // Rest-to-rest: accelerate for t*, then brake to rest, covering the
+  // stroke. Parametrised by the accelerating time, which stays well
+  // conditioned where the speed creeps up to an asymptote.
+  const auto excess = [&](double t) {
+    const AccelerationProfile::State s = up.AtTime(t);
+    return s.angle_rad + down.AtSpeed(s.speed_rad_s).angle_rad - stroke_rad;
   };
   VendorPrediction p;
-  double switch_speed = up.top_speed();
-  if (!up.reaches_top()) switch_speed *= 1.0 - 1e-12;  // approached, never reached
-  if (excess(switch_speed) <= 0.0) {
-    p.cruise_time_s = -excess(switch_speed) / switch_speed;
+  double t_switch = 0.0;
+  if (up.reaches_top() && excess(up.top().time_s) <= 0.0) {
+    t_switch = up.top().time_s;  // reaches the velocity limit: cruise, then brake
+    p.cruise_time_s = -excess(t_switch) / up.top_speed();
   } else {
-    // excess(0) = -stroke < 0 and excess rises with speed: a unique root.
-    switch_speed = SolveBracketed(excess, 0.0, switch_speed, 1e-14).value_or(switch_speed);
+    // excess(0) = -stroke < 0, and at the time the stroke alone is covered it is >= 0.
+    const double t_hi = std::min(up.TimeToAngle(stroke_rad),
+                                 up.reaches_top() ? up.top().time_s : INFINITY);
+    t_switch = SolveBracketed(excess, 0.0, t_hi, 1e-14).value_or(t_hi);
   }
-  p.move_time_s = up.AtSpeed(switch_speed).time_s + down.AtSpeed(switch_speed).time_s +
-                  p.cruise_time_s;
+  const double switch_speed = up.AtTime(t_switch).speed_rad_s;
+  p.move_time_s = t_switch + down.AtSpeed(switch_speed).time_s + p.cruise_time_s;
   p.commanded_move_time_s = TrapezoidMoveTime(stroke_rad, v_cmd, a_cmd);
   p.peak_speed_rpm = RadPerSToRpm(switch_speed);
   p.envelope_limits_acceleration = MinOver(envelope.drive_acceleration(), switch_speed) < a_cmd;

@@ -1,1 +1,177 @@
+// Seeded randomized properties over valid stages and curves. Each case's
+// stage is printed as C++ on failure (a reproducer); --cases and --seed come
+// from argv (property_main.cc).
+#include <cmath>
+#include <random>
+
 #include "gtest/gtest.h"
+#include "shuttle/planner/closed_form.h"
+#include "shuttle/planner/full_planner.h"
+#include "shuttle/planner/max_trajectory.h"
+#include "shuttle/planner/reference_integrator.h"
+#include "shuttle/planner/servo_planner.h"
+#include "shuttle/planner/units.h"
+#include "shuttle/planner/vendor.h"
+#include "test_support.h"
+
+namespace shuttle::planner {
+namespace {
+
+using testing::NearRelative;
+using testing::Properties;
+using testing::RandomStage;
+using testing::StageToCode;
+
+// Runs `body` on Properties().cases random stages, with a reproducer trace.
+template <typename Body>
+void ForRandomStages(uint64_t salt, Body body) {
+  std::mt19937_64 rng(Properties().seed ^ salt);
+  for (int i = 0; i < Properties().cases; ++i) {
+    const StageModel stage = RandomStage(rng);
+    ASSERT_TRUE(stage.Validate().ok()) << stage.Validate() << "\n" << StageToCode(stage);
+    SCOPED_TRACE(::testing::Message() << "case " << i << " of seed " << Properties().seed
+                                      << "; reproducer:\n"
+                                      << StageToCode(stage));
+    body(stage, rng);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+}
+
+// True where the peak curve ends in a cliff: torque left at its last point,
+// below the speed cap (the torque then drops to the floor).
+bool HasCliff(const StageModel& stage) {
+  const CurvePoint& last = stage.motor.peak.points.back();
+  return last.torque_n_m > 0.0 && last.speed_rpm < stage.motor.max_speed_rpm;
+}
+
+// A stroke that fits in a few hundred motor revolutions [m].
+double RandomStroke(const StageModel& stage, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(std::log(0.05), std::log(50.0));
+  return std::exp(u(rng)) * stage.screw.lead_m;
+}
+
+TEST(Property, TorqueNeverLeavesTheEnvelope) {
+  ForRandomStages(1, [](const StageModel& stage, std::mt19937_64& rng) {
+    std::uniform_int_distribution<int> shape(0, 4);
+    FixedRateRequest request;
+    request.profile.shape = static_cast<ProfileShape>(shape(rng));
+    request.stroke_m = RandomStroke(stage, rng);
+    request.options.mode = rng() % 2 ? PlannerMode::kPaper : PlannerMode::kPhysical;
+    ServoOptions servo;
+    servo.planner = request.options;
+    const auto rate = PlanMaxRate(stage, request.stroke_m, servo);
+    ASSERT_TRUE(rate.ok()) << rate.status();
+    std::uniform_real_distribution<double> factor(0.3, 3.0);
+    request.cycle_hz = std::min(rate->cycle_hz * factor(rng), kMaxCycleHz);
+    const auto plan = PlanFixedRate(stage, request);
+    ASSERT_TRUE(plan.ok()) << plan.status();
+    const auto env = TorqueEnvelope::Create(stage, request.options.envelope());
+    ASSERT_TRUE(env.ok());
+    const double r = stage.MetresPerRadian();
+    for (Eigen::Index k = 0; k < plan->real.size(); ++k) {
+      ASSERT_TRUE(std::isfinite(plan->real.position_m[k]) &&
+                  std::isfinite(plan->real.motor_torque_n_m[k]))
+          << "node " << k;
+      // The real-torque branch bounds at the desired speed; the max trajectory at its own.
+      const double w = (plan->branch == Branch::kRealTorque ? plan->desired.velocity_m_s[k]
+                                                            : plan->real.velocity_m_s[k]) /
+                       r;
+      const double net = plan->real.net_torque_n_m[k];
+      const double tol = 1e-9 * (1.0 + env->MotorTorque(w));
+      if (request.options.mode == PlannerMode::kPaper) {
+        ASSERT_LE(std::fabs(net), env->DriveTorque(w) + tol) << "node " << k;
+      } else {
+        ASSERT_LE(std::fabs(net + env->FrictionTorque(w)), env->MotorTorque(w) + tol)
+            << "node " << k;
+      }
+      ASSERT_LE(std::fabs(plan->real.speed_rpm[k]), stage.motor.max_speed_rpm * (1 + 1e-9));
+    }
+  });
+}
+
+TEST(Property, MaxRateFallsAsStrokeGrowsAndAsLoadGrows) {
+  ForRandomStages(2, [](const StageModel& stage, std::mt19937_64& rng) {
+    ServoOptions options;
+    options.planner.mode = rng() % 2 ? PlannerMode::kPaper : PlannerMode::kPhysical;
+    const double stroke = RandomStroke(stage, rng);
+    const auto a = PlanMaxRate(stage, stroke, options);
+    const auto b = PlanMaxRate(stage, stroke * 1.1, options);
+    StageModel heavier = stage;
+    heavier.load_mass_kg += 5.0 + stage.load_mass_kg;
+    const auto c = PlanMaxRate(heavier, stroke, options);
+    ASSERT_TRUE(a.ok() && b.ok() && c.ok()) << a.status() << b.status() << c.status();
+    if (options.planner.mode == PlannerMode::kPhysical) {
+      EXPECT_LT(b->cycle_hz, a->cycle_hz);
+      EXPECT_LT(c->cycle_hz, a->cycle_hz);
+    } else {
+      EXPECT_LT(b->cycle_hz, a->cycle_hz);
+      // The paper's explicit steps can reach the speed cap in the first
+      // step, whatever the inertia: then load does not change the rate, so
+      // the check is non-strict. Where the curve ends in a cliff (torque left
+      // at its last point, below the cap) a step overshoots the cliff by an
+      // amount that depends on the inertia, and the scheme is not monotone
+      // in load at all: no check there (physical mode is checked above).
+      if (!HasCliff(stage)) EXPECT_LE(c->cycle_hz, a->cycle_hz * (1 + 1e-10));
+    }
+    // Strokes shrink as rates grow (not in paper mode over a cliff, as above).
+    const auto s1 = PlanStrokeForRate(stage, a->cycle_hz * 1.2, options);
+    ASSERT_TRUE(s1.ok());
+    if (options.planner.mode == PlannerMode::kPhysical || !HasCliff(stage)) {
+      EXPECT_LT(s1->stroke_m, stroke);
+    }
+  });
+}
+
+TEST(Property, ClosedFormAgreesWithTheReferenceIntegrator) {
+  // Tolerance 1e-9 relative: the reference locates every knot (where the
+  // acceleration may jump) and steps RK4 20k times, ~1e-12 accurate here.
+  ForRandomStages(3, [](const StageModel& stage, std::mt19937_64& rng) {
+    const auto env = TorqueEnvelope::Create(stage, {});
+    ASSERT_TRUE(env.ok()) << env.status();
+    const AccelerationProfile profile(env->drive_acceleration(), env->speed_cap_rad_s());
+    std::uniform_real_distribution<double> u(0.05, 3.0);
+    const double t = u(rng) * env->speed_cap_rad_s() * env->inertia_kg_m2() /
+                     env->DriveTorque(0.0);  // around the time to reach the cap
+    const AccelerationProfile::State exact = profile.AtTime(t);
+    const ReferenceState ref = ReferenceFromRest(*env, t, 20000);
+    EXPECT_TRUE(NearRelative(exact.angle_rad, ref.angle_rad, 1e-9)) << "t = " << t;
+    EXPECT_TRUE(NearRelative(exact.speed_rad_s, ref.speed_rad_s, 1e-9)) << "t = " << t;
+  });
+}
+
+TEST(Property, VendorPredictionAgreesWithFixedStepping) {
+  ForRandomStages(4, [](const StageModel& stage, std::mt19937_64& rng) {
+    const auto env = TorqueEnvelope::Create(stage, {});
+    ASSERT_TRUE(env.ok());
+    std::uniform_real_distribution<double> u(0.1, 2.0);
+    VendorSettings vs;
+    vs.distance_counts = std::max<int64_t>(1, StrokeToCounts(stage, RandomStroke(stage, rng)));
+    vs.vel_limit_rpm = stage.motor.max_speed_rpm * std::min(1.0, u(rng));
+    vs.acc_limit_rpm_s = u(rng) * RadPerS2ToRpmPerS(env->DriveTorque(0) / env->inertia_kg_m2());
+    const auto p = PredictVendorCycle(stage, {}, vs);
+    ASSERT_TRUE(p.ok()) << p.status();
+    ASSERT_TRUE(std::isfinite(p->predicted_cycle_hz) && p->predicted_cycle_hz > 0);
+    EXPECT_GE(p->move_time_s, p->commanded_move_time_s * (1 - 1e-12));
+    const double stroke_rad = CountsToStroke(stage, vs.distance_counts) / stage.MetresPerRadian();
+    const double dt = p->move_time_s / 20000;
+    const double ref = ReferenceVendorMoveTime(*env, stroke_rad, vs, dt);
+    // The reference interpolates its braking table and the switch linearly
+    // within a step of T/20000: errors up to ~1.5e-6 seen over 2000 cases.
+    EXPECT_TRUE(NearRelative(p->move_time_s, ref, 1e-5)) << "counts " << vs.distance_counts;
+  });
+}
+
+TEST(Property, CountsRoundTrip) {
+  ForRandomStages(5, [](const StageModel& stage, std::mt19937_64& rng) {
+    std::uniform_int_distribution<int64_t> counts(1, 10'000'000);
+    const int64_t n = counts(rng);
+    EXPECT_EQ(StrokeToCounts(stage, CountsToStroke(stage, n)), n);
+    const double stroke = RandomStroke(stage, rng);
+    const double per_count = stage.screw.lead_m / stage.motor.encoder_counts_per_rev;
+    EXPECT_LE(std::fabs(CountsToStroke(stage, StrokeToCounts(stage, stroke)) - stroke),
+              0.5 * per_count * (1 + 1e-9));
+  });
+}
+
+}  // namespace
+}  // namespace shuttle::planner

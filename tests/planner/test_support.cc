@@ -34,7 +34,7 @@ StageModel RandomStage(std::mt19937_64& rng) {
   s.motor.max_speed_rpm = log_uniform(500.0, 6000.0);
   s.motor.rotor_inertia_kg_m2 = log_uniform(1e-6, 1e-3);
   s.motor.encoder_counts_per_rev = std::pow(2.0, std::floor(8.0 + 8.0 * u(rng)));
-  const int points = 1 + static_cast<int>(u(rng) * 6.0);
+  const int points = 2 + static_cast<int>(u(rng) * 5.0);
   double torque = log_uniform(0.2, 20.0);
   double rpm = 0.0;
   for (int i = 0; i < points; ++i) {

@@ -40,7 +40,7 @@ class AccelerationProfile {
   double TimeToAngle(double angle) const;
   // Time [s] and angle [rad] to reach `speed` [rad/s] <= top_speed().
   State AtSpeed(double speed) const;
-  // Acceleration [rad/s^2] at `speed`.
+  // Acceleration [rad/s^2] at `speed`: 0 once the top speed is reached.
   double AccelerationAt(double speed) const;
 
   // The highest speed [rad/s]: the cap, or the asymptote where a(w) = 0.
