@@ -63,6 +63,7 @@ absl::StatusOr<TorqueEnvelope> TorqueEnvelope::Create(const StageModel& stage,
     const bool hi_above = raw.At(m.speed_hi) >= floor;
     if (lo_above == hi_above) {
       env.drive_.push_back(lo_above ? raw : floor_piece);
+      if (!lo_above) env.floor_from_rad_s_ = std::min(env.floor_from_rad_s_, m.speed_lo);
       continue;
     }
     const double cross = std::clamp((floor - raw.c0) / raw.c1, m.speed_lo, m.speed_hi);
@@ -72,6 +73,7 @@ absl::StatusOr<TorqueEnvelope> TorqueEnvelope::Create(const StageModel& stage,
     second.speed_lo = cross;
     Append(env.drive_, first);
     Append(env.drive_, second);
+    env.floor_from_rad_s_ = std::min(env.floor_from_rad_s_, lo_above ? cross : m.speed_lo);
   }
   for (AffineSegment& d : env.drive_) {
     // Brake = T_m' + tau_c + b w = drive + 2 (tau_c + b w).

@@ -164,6 +164,12 @@ absl::StatusOr<FixedRatePlan> PlanFixedRate(const StageModel& stage,
         "the result leans on the model's torque floor: the motor curve minus friction is below "
         "it at some speeds used");
   }
+  if (plan.peak_rpm > stage.motor.max_speed_rpm * (1 + 1e-9)) {
+    plan.warnings.push_back(absl::StrFormat(
+        "the result reaches %.1f rpm, past the motor's speed limit of %.1f rpm: the capped "
+        "torque is integrated open loop and the method does not bound the speed",
+        plan.peak_rpm, stage.motor.max_speed_rpm));
+  }
   const double drift_tolerance_m = 1e-6 * request.stroke_m;
   if (std::fabs(plan.end_position_drift_m) > drift_tolerance_m ||
       std::fabs(plan.end_velocity_drift_m_s) * (1.0 / request.cycle_hz) > drift_tolerance_m) {

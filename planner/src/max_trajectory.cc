@@ -83,15 +83,7 @@ QuarterResult ExactQuarter(const TorqueEnvelope& envelope, const AccelerationPro
   r.angle_rad = s.angle_rad;
   r.peak_speed_rad_s = s.speed_rad_s;
   r.reaches_speed_cap = profile.reaches_top() && quarter_period_s >= profile.top().time_s;
-  // The floor binds on a speed interval starting where T_m - friction first
-  // drops below it; checking the knots passed and the end speed finds it.
-  for (const AccelerationProfile::State& k : profile.knots()) {
-    if (k.speed_rad_s >= s.speed_rad_s) break;
-    if (envelope.FloorActive(k.speed_rad_s)) r.leans_on_floor = true;
-  }
-  if (s.speed_rad_s < envelope.speed_cap_rad_s() && envelope.FloorActive(s.speed_rad_s)) {
-    r.leans_on_floor = true;
-  }
+  r.leans_on_floor = s.speed_rad_s > envelope.floor_from_rad_s();
   return r;
 }
 

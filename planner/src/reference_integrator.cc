@@ -39,14 +39,17 @@ ReferenceState AdvancePiecewise(const AffineSegments& pieces, double cap, Refere
     const AffineSegment& p = pieces[piece];
     const auto accel = [&p](double w) { return std::max(p.At(w), 0.0); };
     const double end = std::min(p.speed_hi, cap);
-    const ReferenceState next = Rk4Step(accel, cap, s, left);
+    // The piece's own law, continued past its end (no cap inside the step):
+    // the crossing of `end`, the cap included, is located below.
+    constexpr double kNoCap = std::numeric_limits<double>::infinity();
+    const ReferenceState next = Rk4Step(accel, kNoCap, s, left);
     if (next.speed_rad_s < end || (end < cap && piece + 1 == pieces.size())) return next;
     double lo = 0.0, hi = left;
     for (int it = 0; it < 80; ++it) {
       const double mid = 0.5 * (lo + hi);
-      (Rk4Step(accel, cap, s, mid).speed_rad_s < end ? lo : hi) = mid;
+      (Rk4Step(accel, kNoCap, s, mid).speed_rad_s < end ? lo : hi) = mid;
     }
-    s = Rk4Step(accel, cap, s, hi);
+    s = Rk4Step(accel, kNoCap, s, hi);
     s.speed_rad_s = end;
     left -= hi;
     if (end >= cap) {  // at the cap: cruise out the rest of the step
@@ -107,7 +110,8 @@ double ReferenceVendorMoveTime(const TorqueEnvelope& envelope, double stroke_rad
   while (braking.back().speed_rad_s < v_cmd && braking.size() < 20'000'000) {
     braking.push_back(AdvancePiecewise(down, v_cmd, braking.back(), dt_s, piece));
   }
-  // Stopping distance [rad] and time [s] from speed w, linear between steps.
+  // Stopping distance [rad] and time [s] from speed w: the table's step
+  // below w, then a partial step located by bisection.
   const auto stop_at = [&](double w, double* time_s) {
     auto it = std::lower_bound(braking.begin(), braking.end(), w,
                                [](const ReferenceState& s, double v) { return s.speed_rad_s < v; });
@@ -115,33 +119,66 @@ double ReferenceVendorMoveTime(const TorqueEnvelope& envelope, double stroke_rad
       *time_s = 0.0;
       return 0.0;
     }
-    if (it == braking.end()) it = std::prev(braking.end());
     const auto prev = std::prev(it);
-    const double u = (w - prev->speed_rad_s) / (it->speed_rad_s - prev->speed_rad_s);
-    *time_s = (static_cast<double>(prev - braking.begin()) + u) * dt_s;
-    return prev->angle_rad + u * (it->angle_rad - prev->angle_rad);
+    double lo = 0.0, hi = dt_s;
+    ReferenceState at = *prev;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      size_t p = 0;
+      at = AdvancePiecewise(down, v_cmd, *prev, mid, p);
+      (at.speed_rad_s < w ? lo : hi) = mid;
+    }
+    *time_s = static_cast<double>(prev - braking.begin()) * dt_s + 0.5 * (lo + hi);
+    return at.angle_rad;
+  };
+  // Distance [rad] still to go once braking from state s would stop.
+  const auto gap_of = [&](const ReferenceState& st, double* stop_time) {
+    return stroke_rad - st.angle_rad - stop_at(st.speed_rad_s, stop_time);
   };
 
-  ReferenceState s;
-  double t = 0.0;
-  double stop_time = 0.0;
+  // Step forward, scanning with a cheap bound (the stopping distance of the
+  // table entry below the speed, never more than the true one) until the
+  // switch to braking has surely passed or the velocity limit is reached.
+  std::vector<ReferenceState> forward{{0.0, 0.0}};
+  std::vector<size_t> forward_piece{0};
+  const auto cheap_gap = [&](const ReferenceState& st) {
+    auto it = std::lower_bound(braking.begin(), braking.end(), st.speed_rad_s,
+                               [](const ReferenceState& b, double v) { return b.speed_rad_s < v; });
+    const double lower = it == braking.begin() ? 0.0 : std::prev(it)->angle_rad;
+    return stroke_rad - st.angle_rad - lower;
+  };
   piece = 0;
-  for (int64_t step = 0; step < 100'000'000; ++step) {
-    const ReferenceState next = AdvancePiecewise(up, v_cmd, s, dt_s, piece);
-    double next_stop_time = 0.0;
-    const double next_gap = stroke_rad - next.angle_rad - stop_at(next.speed_rad_s, &next_stop_time);
-    if (next_gap <= 0.0) {  // switch to braking within this step: interpolate
-      const double gap = stroke_rad - s.angle_rad - stop_at(s.speed_rad_s, &stop_time);
-      const double u = gap / (gap - next_gap);
-      return t + u * dt_s + (1.0 - u) * stop_time + u * next_stop_time;
+  while (forward.size() < 100'000'000) {
+    const ReferenceState next = AdvancePiecewise(up, v_cmd, forward.back(), dt_s, piece);
+    forward.push_back(next);
+    forward_piece.push_back(piece);
+    if (cheap_gap(next) <= 0.0) break;
+    if (next.speed_rad_s >= v_cmd) {
+      double stop_time = 0.0;
+      const double gap = gap_of(next, &stop_time);
+      if (gap > 0.0) {  // cruise, then brake from the limit
+        return static_cast<double>(forward.size() - 1) * dt_s + gap / v_cmd + stop_time;
+      }
+      break;
     }
-    if (next.speed_rad_s >= v_cmd) {  // cruise, then brake from the limit
-      return t + dt_s + next_gap / v_cmd + next_stop_time;
-    }
-    s = next;
-    t += dt_s;
   }
-  return std::numeric_limits<double>::infinity();
+  // The first step whose precise gap is <= 0 (the gap falls monotonically).
+  size_t lo_k = 0, hi_k = forward.size() - 1;
+  double stop_time = 0.0;
+  while (hi_k - lo_k > 1) {
+    const size_t mid = (lo_k + hi_k) / 2;
+    (gap_of(forward[mid], &stop_time) > 0.0 ? lo_k : hi_k) = mid;
+  }
+  // Locate the switch within step lo_k -> hi_k by bisection.
+  double lo = 0.0, hi = dt_s;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    size_t p = forward_piece[lo_k];
+    (gap_of(AdvancePiecewise(up, v_cmd, forward[lo_k], mid, p), &stop_time) > 0.0 ? lo : hi) =
+        mid;
+  }
+  return static_cast<double>(lo_k) * dt_s + 0.5 * (lo + hi) + stop_time;
 }
+
 
 }  // namespace shuttle::planner

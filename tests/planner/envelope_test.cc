@@ -67,3 +67,25 @@ TEST(Envelope, WithoutFrictionTheDriveIsTheCurve) {
 
 }  // namespace
 }  // namespace shuttle::planner
+
+namespace shuttle::planner {
+namespace {
+
+TEST(Envelope, KnowsWhereTheFloorStarts) {
+  const StageModel stage = ReferenceStage();
+  const auto env = TorqueEnvelope::Create(stage, {});
+  ASSERT_TRUE(env.ok());
+  const double w = env->floor_from_rad_s();
+  EXPECT_GT(RadPerSToRpm(w), 2400);
+  EXPECT_LT(RadPerSToRpm(w), 2800);
+  EXPECT_FALSE(env->FloorActive(w * (1 - 1e-9)));
+  EXPECT_TRUE(env->FloorActive(w * (1 + 1e-9)));
+  StageModel no_floor = stage;
+  no_floor.viscous_damping_n_m_s_per_rad = 0.0;
+  const auto env2 = TorqueEnvelope::Create(no_floor, {});
+  ASSERT_TRUE(env2.ok());
+  EXPECT_TRUE(std::isinf(env2->floor_from_rad_s()));
+}
+
+}  // namespace
+}  // namespace shuttle::planner

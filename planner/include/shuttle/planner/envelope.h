@@ -3,6 +3,8 @@
 // forms of §6.
 #pragma once
 
+#include <limits>
+
 #include "absl/container/inlined_vector.h"
 #include "absl/status/statusor.h"
 #include "shuttle/planner/motor.h"
@@ -51,6 +53,9 @@ class TorqueEnvelope {
   double BrakeTorque(double speed_rad_s) const;
   // True where the torque floor, not the motor curve, sets DriveTorque.
   bool FloorActive(double speed_rad_s) const;
+  // The lowest speed [rad/s] from which the floor sets DriveTorque; +inf if
+  // it never does below the cap. A motion faster than this leans on the floor.
+  double floor_from_rad_s() const { return floor_from_rad_s_; }
 
   // DriveTorque / I_eff and BrakeTorque / I_eff [rad/s^2] as affine pieces
   // covering [0, speed_cap] contiguously.
@@ -69,6 +74,7 @@ class TorqueEnvelope {
   double coulomb_n_m_ = 0.0;
   double viscous_ = 0.0;
   double floor_n_m_ = 0.0;
+  double floor_from_rad_s_ = std::numeric_limits<double>::infinity();
   AffineSegments drive_;
   AffineSegments brake_;
 };

@@ -23,7 +23,7 @@ double ReferenceMaxRate(const TorqueEnvelope& envelope, double stroke_rad, doubl
 // The vendor-move time [s] (rest to rest over `stroke_rad`) under the same
 // model as PredictVendorCycle, by fixed steps of `dt_s`: a braking table is
 // stepped from rest, then the move steps forward until the stopping distance
-// meets the remaining distance.
+// meets the remaining distance; partial steps are located by bisection.
 double ReferenceVendorMoveTime(const TorqueEnvelope& envelope, double stroke_rad,
                                const VendorSettings& settings, double dt_s);
 
