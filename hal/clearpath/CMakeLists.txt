@@ -1,1 +1,57 @@
-# filled by the clearpath backend
+# The ClearPath-SC backend (shuttle::hal_clearpath): all logic behind the
+# narrow ClearPathNode interface, plus the thin adapter to Teknic's
+# sFoundation SDK, built for real only with SHUTTLE_WITH_SFOUNDATION.
+# Without the SDK, OpenClearPathAxis returns UNIMPLEMENTED and the adapter is
+# compile-checked against the declared-API double in sdk_double/.
+set(SFOUNDATION_ROOT "" CACHE PATH
+  "Teknic sFoundation tree built from Teknic's source (holds inc/inc-pub/pubSysCls.h and libsFoundation20.so); used with SHUTTLE_WITH_SFOUNDATION")
+
+find_package(Threads REQUIRED)
+
+add_library(shuttle_hal_clearpath STATIC
+  src/clearpath_axis.cc
+  src/clearpath_config.cc
+  src/fault_mapping.cc
+  src/move_sequence.cc
+  src/telemetry_buffer.cc
+  src/units.cc)
+add_library(shuttle::hal_clearpath ALIAS shuttle_hal_clearpath)
+target_include_directories(shuttle_hal_clearpath PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(shuttle_hal_clearpath PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(shuttle_hal_clearpath
+  PUBLIC shuttle::hal shuttle::base Threads::Threads absl::status absl::statusor absl::time
+         absl::strings
+  PRIVATE absl::str_format)
+
+if(SHUTTLE_WITH_SFOUNDATION)
+  find_path(SFOUNDATION_INCLUDE_DIR pubSysCls.h
+    HINTS ${SFOUNDATION_ROOT}
+    PATH_SUFFIXES inc/inc-pub sFoundation/inc/inc-pub
+    DOC "Directory of Teknic's pubSysCls.h")
+  find_library(SFOUNDATION_LIBRARY NAMES sFoundation20
+    HINTS ${SFOUNDATION_ROOT}
+    PATH_SUFFIXES sFoundation sFoundation/sFoundation lib
+    DOC "Teknic's libsFoundation20")
+  if(NOT SFOUNDATION_INCLUDE_DIR OR NOT SFOUNDATION_LIBRARY)
+    message(FATAL_ERROR
+      "SHUTTLE_WITH_SFOUNDATION=ON but sFoundation was not found under SFOUNDATION_ROOT='${SFOUNDATION_ROOT}' "
+      "(pubSysCls.h: ${SFOUNDATION_INCLUDE_DIR}, libsFoundation20: ${SFOUNDATION_LIBRARY}). "
+      "Build it from Teknic's source first: see hal/clearpath/README.md.")
+  endif()
+  message(STATUS "ClearPath backend: sFoundation ${SFOUNDATION_LIBRARY} (headers ${SFOUNDATION_INCLUDE_DIR})")
+  add_library(shuttle_sfoundation UNKNOWN IMPORTED)
+  set_target_properties(shuttle_sfoundation PROPERTIES
+    IMPORTED_LOCATION ${SFOUNDATION_LIBRARY}
+    INTERFACE_INCLUDE_DIRECTORIES ${SFOUNDATION_INCLUDE_DIR})
+  target_sources(shuttle_hal_clearpath PRIVATE src/sfoundation_node.cc)
+  target_link_libraries(shuttle_hal_clearpath PRIVATE shuttle_sfoundation Threads::Threads)
+else()
+  target_sources(shuttle_hal_clearpath PRIVATE src/no_sfoundation.cc)
+endif()
+
+# Compile check of the adapter against the declared-API double (never linked:
+# an OBJECT library whose objects nothing consumes). Part of `all`.
+add_library(shuttle_hal_clearpath_sdk_check OBJECT src/sfoundation_node.cc)
+target_include_directories(shuttle_hal_clearpath_sdk_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sdk_double)
+target_compile_options(shuttle_hal_clearpath_sdk_check PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(shuttle_hal_clearpath_sdk_check PRIVATE shuttle_hal_clearpath absl::str_format)

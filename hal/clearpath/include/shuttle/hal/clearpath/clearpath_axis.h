@@ -1,0 +1,155 @@
+// The ClearPath-SC backend of the Axis interface: a Teknic ClearPath-SC
+// integrated servo driven through a ClearPathNode (the sFoundation adapter
+// on hardware, a fake in tests).
+//
+// A vendor move of N cycles runs on a worker thread owned by the axis as 2N
+// relative moves (+distance, -distance, each with the drive's dwell); each
+// must report done within a timeout derived from MovePosnDurationMsec. While
+// moving, the worker polls move-done at `move_done_poll_hz` and samples
+// position, velocity, torque and alerts at `telemetry_rate_hz` into a bounded
+// buffer that ReadTelemetry drains. While idle (ready or disabled),
+// ReadStatus refreshes the reading at most once per telemetry period, so an
+// e-stop input, a shutdown or a lost link shows up without motion.
+//
+// States and faults (see axis.h for the machine):
+//  - tracking-error shutdown, travel limit, any other drive alert, a move
+//    that never reports done, a lost link, an error while moving: kFaulted;
+//  - Stop(kEStop), an e-stop latched at the drive: kEStopped.
+// Both refuse motion (FAILED_PRECONDITION) until Clear(), which drops the
+// enable request and clears the drive's node stops and alerts; the axis then
+// is kDisabled (or stays faulted, with the reason, if the alerts persist).
+// Stop() interrupts a running sequence promptly (it wakes the worker, issues
+// the node stop and joins the worker before returning). The destructor ramps
+// a running motion to a stop and joins the worker; it does not disable.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "shuttle/hal/axis.h"
+#include "shuttle/hal/clearpath/clearpath_config.h"
+#include "shuttle/hal/clearpath/clearpath_node.h"
+#include "shuttle/hal/clearpath/fault_mapping.h"
+#include "shuttle/hal/clearpath/move_sequence.h"
+#include "shuttle/hal/clearpath/telemetry_buffer.h"
+#include "shuttle/hal/clearpath/units.h"
+
+namespace shuttle::hal::clearpath {
+
+inline constexpr char kClearPathBackendName[] = "clearpath";
+
+class ClearPathAxis final : public Axis {
+ public:
+  // Validates `config`, reads the drive's resolution through `node` (and
+  // checks it against config.encoder_counts_per_rev when that is set) and
+  // returns the axis, kDisabled. Errors: INVALID_ARGUMENT for a bad config,
+  // FAILED_PRECONDITION for a resolution mismatch, the mapped drive error
+  // (e.g. UNAVAILABLE) when the node cannot be read.
+  static absl::StatusOr<std::unique_ptr<ClearPathAxis>> Create(const ClearPathAxisConfig& config,
+                                                               std::unique_ptr<ClearPathNode> node);
+
+  ~ClearPathAxis() override;
+
+  const ClearPathAxisConfig& config() const { return config_; }
+  // Returns the jerk-limit delay [ms] the move-done timeouts use: the one read
+  // back at the last Enable, or config().move_done_delay_ms.
+  double move_done_delay_ms() const;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  // What the worker runs.
+  struct MotionPlan {
+    VendorMove move;
+    absl::Duration move_timeout;  // per move
+  };
+  // How waiting for one move ended.
+  enum class MoveEnd { kDone, kStopped, kFaulted };
+
+  ClearPathAxis(const ClearPathAxisConfig& config, std::unique_ptr<ClearPathNode> node,
+                double counts_per_rev);
+
+  AxisDescription DoDescribe() const override;
+  absl::Status DoEnable() override;
+  absl::Status DoDisable() override;
+  absl::Status DoStartMove(const VendorMove& move) override;
+  absl::Status DoStop(StopKind kind) override;
+  absl::Status DoClear() override;
+  AxisStatus DoReadStatus() const override;
+  size_t DoReadTelemetry(std::vector<AxisSample>& out, size_t max_samples,
+                         absl::Duration wait) override;
+
+  // Runs `plan` on the worker thread until done, stopped or faulted.
+  void RunMotion(const MotionPlan& plan);
+  // Starts `move` on the node unless a stop was requested; false when the
+  // sequence must end (stopped or faulted).
+  bool StartPlannedMove(const PlannedMove& move);
+  // Polls the node until `move` reports done, a stop is requested, a fault
+  // shows, or `timeout` passes (a fault).
+  MoveEnd WaitForMoveDone(const PlannedMove& move, int64_t total_moves, absl::Duration timeout,
+                          Clock::time_point& next_sample);
+  // Reads the node's state and alerts; pushes the sample to the telemetry
+  // buffer when `to_telemetry`. Returns the fault the alerts show, if any.
+  // Requires node_mutex_.
+  std::optional<AxisFault> SampleLocked(bool to_telemetry) const;
+  // Refreshes the reading and alerts when idle and one telemetry period has
+  // passed since the last refresh; enters the fault they show.
+  void RefreshIfIdle() const;
+  // Ends the motion: kMoving becomes kReady, telemetry readers wake.
+  void FinishMotion();
+  // Enters `fault` from the worker: flushes the drive's moves (except on a
+  // lost link or an e-stop) and ends the motion.
+  void FaultMotion(const AxisFault& fault);
+  // Enters `fault` (e-stop wins over a plain fault). Requires state_mutex_.
+  void EnterFaultLocked(const AxisFault& fault) const;
+  // Applies a failed call's outcome and returns its status.
+  absl::Status Fail(const ErrorOutcome& outcome);
+  // Waits for the worker thread to end.
+  void JoinWorker();
+  // Returns whether a stop was requested.
+  bool StopRequested() const;
+  // Converts a reading to a telemetry sample taken at `at`. Requires
+  // state_mutex_.
+  AxisSample ToSample(const ClearPathReading& reading, uint32_t alerts, Clock::time_point at) const;
+
+  const ClearPathAxisConfig config_;
+  const ClearPathUnits units_;
+  const Clock::duration sample_period_;  // 1 / telemetry_rate_hz
+  const Clock::duration poll_period_;    // 1 / move_done_poll_hz
+
+  // Serialises every node call; taken before state_mutex_ when both are held.
+  mutable std::mutex node_mutex_;
+  const std::unique_ptr<ClearPathNode> node_;
+
+  mutable std::mutex state_mutex_;
+  std::condition_variable wake_worker_;           // a stop was requested
+  mutable std::condition_variable telemetry_cv_;  // samples arrived or the motion ended
+  // Guarded by state_mutex_ (mutable: ReadStatus refreshes them when idle).
+  mutable AxisState state_ = AxisState::kDisabled;
+  mutable uint32_t alerts_ = 0;
+  mutable std::string fault_;
+  mutable AxisSample last_;
+  mutable Clock::time_point last_refresh_;
+  mutable TelemetryBuffer telemetry_;
+  int completed_cycles_ = 0;
+  bool motion_active_ = false;
+  bool stop_requested_ = false;
+  Clock::time_point motion_start_;
+  double home_counts_ = 0.0;         // [counts] drive position of home
+  double move_done_delay_ms_ = 0.0;  // [ms]
+
+  // Started and joined only under the Axis command mutex or in the destructor.
+  std::thread worker_;
+};
+
+}  // namespace shuttle::hal::clearpath

@@ -1,0 +1,91 @@
+// Typed configuration of one ClearPath-SC axis: which node, the stage it
+// drives, the limits it accepts and how the backend polls it. Parsed once
+// (by the server, from its config file) and validated here.
+//
+// Defaults describe the reference stage (planner::ReferenceStage: 5 mm lead,
+// 0.30 m travel, SCHP 3426 motor); set every physical field from the real
+// machine.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "absl/status/status.h"
+
+namespace shuttle::hal::clearpath {
+
+struct ClearPathAxisConfig {
+  // --- identity ---
+  /// Axis name the server exposes, e.g. "axis0"; non-empty.
+  std::string axis_name = "axis0";
+  /// Stage-model name the axis drives (planner catalogue), e.g. "reference".
+  std::string stage_name = "reference";
+
+  // --- where the node is (used by OpenClearPathAxis only) ---
+  /// Serial device of the SC4-HUB, e.g. "/dev/ttyXRUSB0"; empty = take the
+  /// `port_index`-th hub that sFoundation finds (SysManager::FindComHubPorts).
+  std::string port_path;
+  /// [index] Hub port among the ones found, >= 0 (ignored when port_path is set).
+  int port_index = 0;
+  /// [index] Node on that port, 0 = the node closest to the hub, in [0, 15].
+  int node_index = 0;
+
+  // --- the stage ---
+  /// [m/rev] Platform travel per motor revolution (screw lead), > 0.
+  double lead_m = 0.005;
+  /// [m] Usable travel from home (positions 0..travel_m), > 0.
+  double travel_m = 0.30;
+  /// [counts/rev] Encoder resolution; 0 = read it from the drive
+  /// (Info.PositioningResolution). When > 0 it must match the drive's.
+  double encoder_counts_per_rev = 0.0;
+  /// [rpm] Highest velocity limit a move may ask for, > 0.
+  double max_vel_limit_rpm = 3000.0;
+  /// [rpm/s] Highest acceleration limit a move may ask for, > 0 (the
+  /// reference stage's motor was run at 299,880 rpm/s).
+  double max_acc_limit_rpm_s = 299880.0;
+  /// [N m] Motor torque at 100 % of the drive's maximum, the scale of
+  /// Motion.TrqMeasured, > 0. The default is the reference motor's estimated
+  /// standstill peak (planner/motors): set it from the motor's data sheet.
+  double peak_torque_n_m = 5.65;
+  /// [Hz] The drive's servo loop rate, where known; 0 = unknown, >= 0.
+  double servo_rate_hz = 0.0;
+
+  // --- polling and telemetry ---
+  /// [Hz] Telemetry sampling rate while moving, in (0, 1000]. Each sample
+  /// costs about six node transactions on the serial link.
+  double telemetry_rate_hz = 50.0;
+  /// [Hz] Rate of the move-done poll while moving, in (0, 10000].
+  double move_done_poll_hz = 500.0;
+  /// [samples] Telemetry kept for ReadTelemetry; the oldest are dropped (and
+  /// counted in AxisStatus::telemetry_dropped) when the reader falls behind,
+  /// in [1, 10000000].
+  size_t telemetry_buffer_samples = 100000;
+
+  // --- move-done timeouts ---
+  /// [-] Factor on the expected move time (MovePosnDurationMsec + dwell +
+  /// jerk-limit delay) before a move counts as never done, >= 1.
+  double move_done_timeout_factor = 1.5;
+  /// [ms] Added to that, >= 0: the timeout of one move is
+  /// factor * (duration + dwell + delay) + margin.
+  double move_done_timeout_margin_ms = 500.0;
+  /// [ms] Jerk-limit delay of each move assumed when it is not read back, >= 0.
+  double move_done_delay_ms = 0.0;
+  /// Read the jerk-limit delay back from the drive (Motion.JrkLimitDelay) at
+  /// each Enable and use it instead of move_done_delay_ms.
+  bool read_jerk_limit_delay = true;
+
+  // --- enabling and the travel check ---
+  /// [ms] How long Enable waits for the drive to report ready, > 0.
+  double enable_timeout_ms = 3000.0;
+  /// Take the measured position at Enable as home (position 0); otherwise the
+  /// drive's own number space is used (home set by ClearView / homing).
+  bool zero_at_enable = true;
+  /// [m] Slack allowed when checking that a stroke from the current position
+  /// stays within 0..travel_m, >= 0.
+  double travel_tolerance_m = 0.0005;
+
+  // Checks every field; the message names the field and its value.
+  absl::Status Validate() const;
+};
+
+}  // namespace shuttle::hal::clearpath

@@ -1,0 +1,548 @@
+// The ClearPath-SC axis: state machine, move sequencing on a worker thread,
+// telemetry polling, and the mapping of drive alerts and errors.
+#include "shuttle/hal/clearpath/clearpath_axis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <system_error>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "shuttle/base/status_macros.h"
+
+namespace shuttle::hal::clearpath {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Returns the period of `hz` [Hz] > 0.
+Clock::duration PeriodOf(double hz) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / hz));
+}
+
+// Returns `d` as a chrono duration, clamped to [0, 24 h] so that adding it
+// to a time point cannot overflow.
+Clock::duration ToClock(absl::Duration d) {
+  const absl::Duration clamped = std::clamp(d, absl::ZeroDuration(), absl::Hours(24));
+  return std::chrono::duration_cast<Clock::duration>(absl::ToChronoNanoseconds(clamped));
+}
+
+// Returns `ms` [ms] as a chrono duration.
+Clock::duration Millis(double ms) { return ToClock(absl::Milliseconds(ms)); }
+
+ClearPathStopCode StopCodeFor(StopKind kind) {
+  switch (kind) {
+    case StopKind::kRamp:
+      return ClearPathStopCode::kRamp;
+    case StopKind::kAbrupt:
+      return ClearPathStopCode::kAbrupt;
+    case StopKind::kEStop:
+      return ClearPathStopCode::kEStopAbrupt;
+  }
+  return ClearPathStopCode::kAbrupt;
+}
+
+bool IsIdle(AxisState state) { return state == AxisState::kReady || state == AxisState::kDisabled; }
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<ClearPathAxis>> ClearPathAxis::Create(
+    const ClearPathAxisConfig& config, std::unique_ptr<ClearPathNode> node) {
+  SHUTTLE_RETURN_IF_ERROR(config.Validate());
+  if (node == nullptr) return absl::InvalidArgumentError("clearpath axis: no node given");
+  uint32_t resolution = 0;
+  try {
+    resolution = node->PositioningResolution();
+  } catch (...) {
+    return MapCurrentException("read the positioning resolution", false).status;
+  }
+  if (resolution == 0) {
+    return absl::FailedPreconditionError(
+        "clearpath axis: the drive reports a positioning resolution of 0 counts/rev");
+  }
+  if (config.encoder_counts_per_rev > 0.0 &&
+      std::abs(config.encoder_counts_per_rev - resolution) > 0.5) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("clearpath config: encoder_counts_per_rev = ", config.encoder_counts_per_rev,
+                     ": the drive reports ", resolution, " counts/rev"));
+  }
+  return std::unique_ptr<ClearPathAxis>(
+      new ClearPathAxis(config, std::move(node), static_cast<double>(resolution)));
+}
+
+ClearPathAxis::ClearPathAxis(const ClearPathAxisConfig& config, std::unique_ptr<ClearPathNode> node,
+                             double counts_per_rev)
+    : config_(config),
+      units_(counts_per_rev, config.lead_m, config.peak_torque_n_m),
+      sample_period_(PeriodOf(config.telemetry_rate_hz)),
+      poll_period_(PeriodOf(config.move_done_poll_hz)),
+      node_(std::move(node)),
+      last_refresh_(Clock::now() - sample_period_),
+      telemetry_(config.telemetry_buffer_samples),
+      motion_start_(Clock::now()),
+      move_done_delay_ms_(config.move_done_delay_ms) {}
+
+ClearPathAxis::~ClearPathAxis() {
+  bool moving = false;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    moving = motion_active_;
+    stop_requested_ = true;
+  }
+  wake_worker_.notify_all();
+  if (moving) {
+    try {
+      std::lock_guard<std::mutex> node_lock(node_mutex_);
+      node_->Stop(ClearPathStopCode::kRamp);
+    } catch (...) {
+      // Nothing more to do on the way out; the drive's watchdog remains.
+    }
+  }
+  JoinWorker();
+}
+
+double ClearPathAxis::move_done_delay_ms() const {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  return move_done_delay_ms_;
+}
+
+AxisDescription ClearPathAxis::DoDescribe() const {
+  AxisDescription description;
+  description.name = config_.axis_name;
+  description.backend = kClearPathBackendName;
+  description.stage = config_.stage_name;
+  description.capabilities.vendor_moves = true;
+  description.capabilities.streamed_trajectories = false;
+  description.encoder_counts_per_rev = units_.counts_per_rev();
+  description.lead_m = config_.lead_m;
+  description.travel_m = config_.travel_m;
+  description.max_vel_limit_rpm = config_.max_vel_limit_rpm;
+  description.max_acc_limit_rpm_s = config_.max_acc_limit_rpm_s;
+  description.servo_rate_hz = config_.servo_rate_hz;
+  return description;
+}
+
+absl::Status ClearPathAxis::DoEnable() {
+  JoinWorker();
+  const Clock::time_point deadline = Clock::now() + Millis(config_.enable_timeout_ms);
+  try {
+    {
+      std::lock_guard<std::mutex> node_lock(node_mutex_);
+      if (std::optional<AxisFault> fault = FaultFromAlerts(node_->ReadAlerts())) {
+        std::lock_guard<std::mutex> lock(state_mutex_);
+        EnterFaultLocked(*fault);
+        return absl::FailedPreconditionError(absl::StrCat("cannot enable: ", fault->reason));
+      }
+      node_->SetEnableRequest(true);
+    }
+    bool ready = false;
+    while (true) {
+      {
+        std::lock_guard<std::mutex> node_lock(node_mutex_);
+        ready = node_->IsReady();
+      }
+      if (ready || Clock::now() >= deadline) break;
+      std::this_thread::sleep_for(poll_period_);
+    }
+    std::lock_guard<std::mutex> node_lock(node_mutex_);
+    if (!ready) {
+      const ClearPathAlerts alerts = node_->ReadAlerts();
+      node_->SetEnableRequest(false);
+      if (std::optional<AxisFault> fault = FaultFromAlerts(alerts)) {
+        std::lock_guard<std::mutex> lock(state_mutex_);
+        EnterFaultLocked(*fault);
+        return absl::FailedPreconditionError(absl::StrCat("cannot enable: ", fault->reason));
+      }
+      return absl::DeadlineExceededError(
+          absl::StrCat("enable: the drive did not report ready within ", config_.enable_timeout_ms,
+                       " ms of the enable request"));
+    }
+    double delay_ms = config_.move_done_delay_ms;
+    if (config_.read_jerk_limit_delay) {
+      const double read_back_ms = node_->JerkLimitDelayMs();
+      if (std::isfinite(read_back_ms) && read_back_ms >= 0.0) delay_ms = read_back_ms;
+    }
+    const ClearPathReading reading = node_->Read();
+    const Clock::time_point now = Clock::now();
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    move_done_delay_ms_ = delay_ms;
+    home_counts_ = config_.zero_at_enable ? reading.position_counts : 0.0;
+    state_ = AxisState::kReady;
+    alerts_ = kAlertNone;
+    fault_.clear();
+    last_ = ToSample(reading, kAlertNone, now);
+    last_refresh_ = now;
+    return absl::OkStatus();
+  } catch (...) {
+    const ErrorOutcome outcome = MapCurrentException("enable", false);
+    try {
+      // Leave no enable request behind a failed enable.
+      std::lock_guard<std::mutex> node_lock(node_mutex_);
+      node_->SetEnableRequest(false);
+    } catch (...) {
+      // The first error is the one to report.
+    }
+    return Fail(outcome);
+  }
+}
+
+absl::Status ClearPathAxis::DoDisable() {
+  try {
+    std::lock_guard<std::mutex> node_lock(node_mutex_);
+    node_->SetEnableRequest(false);
+  } catch (...) {
+    return Fail(MapCurrentException("disable", false));
+  }
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (state_ == AxisState::kReady) state_ = AxisState::kDisabled;
+  return absl::OkStatus();
+}
+
+absl::Status ClearPathAxis::DoStartMove(const VendorMove& move) {
+  SHUTTLE_RETURN_IF_ERROR(ValidateForDrive(move));
+  JoinWorker();
+  const uint32_t dwell_ms = DriveDwellMs(move.dwell_ms);
+  const double stroke_m = units_.CountsToMetres(static_cast<double>(move.distance_counts));
+  const auto counts = static_cast<int32_t>(move.distance_counts);
+  MotionPlan plan;
+  plan.move = move;
+  try {
+    std::lock_guard<std::mutex> node_lock(node_mutex_);
+    const ClearPathAlerts alerts = node_->ReadAlerts();
+    if (std::optional<AxisFault> fault = FaultFromAlerts(alerts)) {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      EnterFaultLocked(*fault);
+      return absl::FailedPreconditionError(absl::StrCat("cannot start the move: ", fault->reason));
+    }
+    const ClearPathReading reading = node_->Read();
+    double home_counts = 0.0;
+    double delay_ms = 0.0;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      home_counts = home_counts_;
+      delay_ms = move_done_delay_ms_;
+    }
+    const double position_m = units_.CountsToMetres(reading.position_counts - home_counts);
+    const double tolerance_m = config_.travel_tolerance_m;
+    if (position_m < -tolerance_m || position_m + stroke_m > config_.travel_m + tolerance_m) {
+      return absl::OutOfRangeError(absl::StrFormat(
+          "a stroke of %.6g m from the current position %.6g m leaves the travel [0, %.6g] m",
+          stroke_m, position_m, config_.travel_m));
+    }
+    node_->SetMoveLimits(move.vel_limit_rpm, move.acc_limit_rpm_s, dwell_ms);
+    const double duration_ms =
+        std::max(node_->MoveDurationMs(counts), node_->MoveDurationMs(-counts));
+    plan.move_timeout =
+        MoveDoneTimeout(duration_ms, dwell_ms, delay_ms, config_.move_done_timeout_factor,
+                        config_.move_done_timeout_margin_ms);
+    const Clock::time_point now = Clock::now();
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    state_ = AxisState::kMoving;
+    alerts_ = AlertBits(alerts);
+    completed_cycles_ = 0;
+    telemetry_.Clear();
+    stop_requested_ = false;
+    motion_active_ = true;
+    motion_start_ = now;
+    last_ = ToSample(reading, alerts_, now);
+  } catch (...) {
+    return Fail(MapCurrentException("start move", false));
+  }
+  try {
+    worker_ = std::thread([this, plan] { RunMotion(plan); });
+  } catch (const std::system_error& e) {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    state_ = AxisState::kReady;
+    motion_active_ = false;
+    return absl::ResourceExhaustedError(
+        absl::StrCat("start move: cannot start the motion thread: ", e.what()));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ClearPathAxis::DoStop(StopKind kind) {
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (motion_active_) stop_requested_ = true;
+  }
+  wake_worker_.notify_all();
+  absl::Status status = absl::OkStatus();
+  std::optional<AxisFault> fault;
+  try {
+    std::lock_guard<std::mutex> node_lock(node_mutex_);
+    node_->Stop(StopCodeFor(kind));
+  } catch (...) {
+    ErrorOutcome outcome =
+        MapCurrentException(absl::StrCat("stop (", StopKindName(kind), ")"), false);
+    status = outcome.status;
+    fault = std::move(outcome.fault);
+  }
+  JoinWorker();
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  stop_requested_ = false;
+  if (fault) EnterFaultLocked(*fault);
+  if (kind == StopKind::kEStop) {
+    AxisFault e_stop;
+    e_stop.state = AxisState::kEStopped;
+    e_stop.alerts = kAlertEStop;
+    e_stop.reason = status.ok() ? "e-stop requested"
+                                : absl::StrCat("e-stop requested; the drive did not confirm it: ",
+                                               status.message());
+    EnterFaultLocked(e_stop);
+  } else if (state_ == AxisState::kMoving) {
+    state_ = AxisState::kReady;
+  }
+  return status;
+}
+
+absl::Status ClearPathAxis::DoClear() {
+  JoinWorker();
+  ClearPathAlerts alerts;
+  try {
+    std::lock_guard<std::mutex> node_lock(node_mutex_);
+    // Drop the enable request first: clearing alerts re-enables a drive
+    // whose request is still pending.
+    node_->SetEnableRequest(false);
+    node_->ClearNodeStop();
+    node_->ClearAlerts();
+    alerts = node_->ReadAlerts();
+  } catch (...) {
+    return Fail(MapCurrentException("clear", false));
+  }
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (std::optional<AxisFault> fault = FaultFromAlerts(alerts)) {
+    state_ = fault->state;
+    alerts_ = fault->alerts;
+    fault_ = absl::StrCat("alerts remain after clear: ", fault->reason);
+    return absl::FailedPreconditionError(absl::StrCat("clear: ", fault_));
+  }
+  state_ = AxisState::kDisabled;
+  alerts_ = AlertBits(alerts);
+  fault_.clear();
+  stop_requested_ = false;
+  return absl::OkStatus();
+}
+
+AxisStatus ClearPathAxis::DoReadStatus() const {
+  RefreshIfIdle();
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  AxisStatus status;
+  status.state = state_;
+  status.alerts = alerts_;
+  status.fault = fault_;
+  status.last = last_;
+  status.completed_cycles = completed_cycles_;
+  status.telemetry_dropped = telemetry_.dropped();
+  return status;
+}
+
+size_t ClearPathAxis::DoReadTelemetry(std::vector<AxisSample>& out, size_t max_samples,
+                                      absl::Duration wait) {
+  if (max_samples == 0) return 0;
+  std::unique_lock<std::mutex> lock(state_mutex_);
+  telemetry_cv_.wait_for(lock, ToClock(wait),
+                         [this] { return !telemetry_.empty() || !motion_active_; });
+  return telemetry_.Drain(out, max_samples);
+}
+
+void ClearPathAxis::RunMotion(const MotionPlan& plan) {
+  const int64_t total_moves = MoveCount(plan.move);
+  Clock::time_point next_sample = Clock::now();
+  for (int64_t index = 0; index < total_moves; ++index) {
+    const PlannedMove move = PlannedMoveAt(plan.move, index);
+    if (!StartPlannedMove(move)) return;
+    switch (WaitForMoveDone(move, total_moves, plan.move_timeout, next_sample)) {
+      case MoveEnd::kDone:
+        break;
+      case MoveEnd::kStopped:
+        FinishMotion();
+        return;
+      case MoveEnd::kFaulted:
+        return;
+    }
+    if (move.ends_cycle) {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      completed_cycles_ = move.cycle + 1;
+    }
+  }
+  FinishMotion();
+}
+
+bool ClearPathAxis::StartPlannedMove(const PlannedMove& move) {
+  std::optional<ErrorOutcome> failure;
+  {
+    // The stop flag is checked under the node lock: a Stop() either sees
+    // this move started (and stops it) or this move sees the flag.
+    std::lock_guard<std::mutex> node_lock(node_mutex_);
+    if (!StopRequested()) {
+      try {
+        node_->MoveWentDone();  // clears a stale move-done event
+        node_->StartRelativeMove(move.counts, move.dwell);
+        return true;
+      } catch (...) {
+        failure = MapCurrentException(absl::StrCat("start move ", move.index + 1), true);
+      }
+    }
+  }
+  if (!failure) {
+    FinishMotion();
+    return false;
+  }
+  FaultMotion(*failure->fault);
+  return false;
+}
+
+ClearPathAxis::MoveEnd ClearPathAxis::WaitForMoveDone(const PlannedMove& move, int64_t total_moves,
+                                                      absl::Duration timeout,
+                                                      Clock::time_point& next_sample) {
+  const Clock::time_point deadline = Clock::now() + ToClock(timeout);
+  Clock::time_point next_poll = Clock::now() + poll_period_;
+  while (true) {
+    {
+      std::unique_lock<std::mutex> lock(state_mutex_);
+      if (wake_worker_.wait_until(lock, std::min(next_poll, next_sample),
+                                  [this] { return stop_requested_; })) {
+        return MoveEnd::kStopped;
+      }
+    }
+    const Clock::time_point now = Clock::now();
+    std::optional<AxisFault> fault;
+    bool done = false;
+    try {
+      std::lock_guard<std::mutex> node_lock(node_mutex_);
+      if (now >= next_sample) {
+        fault = SampleLocked(true);
+        next_sample = std::max(next_sample + sample_period_, now);
+      }
+      if (!fault && now >= next_poll) {
+        next_poll = now + poll_period_;
+        done = node_->MoveWentDone();
+        // A move cut short by a shutdown may report done too: check first.
+        if (done) fault = FaultFromAlerts(node_->ReadAlerts());
+      }
+    } catch (...) {
+      fault = MapCurrentException(absl::StrCat("move ", move.index + 1, " of ", total_moves), true)
+                  .fault;
+    }
+    if (fault) {
+      FaultMotion(*fault);
+      return MoveEnd::kFaulted;
+    }
+    if (done) return MoveEnd::kDone;
+    if (Clock::now() >= deadline) {
+      AxisFault timed_out;
+      timed_out.reason =
+          absl::StrCat("move ", move.index + 1, " of ", total_moves, " (", move.counts,
+                       " counts) did not report done within ", absl::FormatDuration(timeout));
+      FaultMotion(timed_out);
+      return MoveEnd::kFaulted;
+    }
+  }
+}
+
+std::optional<AxisFault> ClearPathAxis::SampleLocked(bool to_telemetry) const {
+  const ClearPathReading reading = node_->Read();
+  const ClearPathAlerts alerts = node_->ReadAlerts();
+  const Clock::time_point now = Clock::now();
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    const uint32_t bits = AlertBits(alerts);
+    // A fault entered meanwhile keeps its alert bits.
+    alerts_ = IsIdle(state_) || state_ == AxisState::kMoving ? bits : alerts_ | bits;
+    last_ = ToSample(reading, bits, now);
+    last_refresh_ = now;
+    if (to_telemetry) telemetry_.Push(last_);
+  }
+  if (to_telemetry) telemetry_cv_.notify_all();
+  return FaultFromAlerts(alerts);
+}
+
+void ClearPathAxis::RefreshIfIdle() const {
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    const Clock::time_point now = Clock::now();
+    if (motion_active_ || !IsIdle(state_) || now - last_refresh_ < sample_period_) return;
+    last_refresh_ = now;
+  }
+  std::optional<AxisFault> fault;
+  try {
+    std::lock_guard<std::mutex> node_lock(node_mutex_);
+    fault = SampleLocked(false);
+  } catch (...) {
+    fault = MapCurrentException("read status", false).fault;
+  }
+  if (!fault) return;
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  // A motion that started meanwhile sees the fault itself.
+  if (!motion_active_ && IsIdle(state_)) EnterFaultLocked(*fault);
+}
+
+void ClearPathAxis::FinishMotion() {
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (state_ == AxisState::kMoving) state_ = AxisState::kReady;
+    motion_active_ = false;
+  }
+  telemetry_cv_.notify_all();
+}
+
+void ClearPathAxis::FaultMotion(const AxisFault& fault) {
+  const bool drive_reachable = (fault.alerts & kAlertLinkLost) == 0;
+  if (drive_reachable && fault.state != AxisState::kEStopped) {
+    try {
+      // Flush whatever the drive still has queued.
+      std::lock_guard<std::mutex> node_lock(node_mutex_);
+      node_->Stop(ClearPathStopCode::kAbrupt);
+    } catch (...) {
+      // Best effort: the fault is what gets reported.
+    }
+  }
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    EnterFaultLocked(fault);
+    motion_active_ = false;
+  }
+  telemetry_cv_.notify_all();
+}
+
+void ClearPathAxis::EnterFaultLocked(const AxisFault& fault) const {
+  alerts_ |= fault.alerts;
+  if (state_ == AxisState::kEStopped && fault.state != AxisState::kEStopped) return;
+  if (state_ == fault.state) return;  // the first reason stays
+  state_ = fault.state;
+  fault_ = fault.reason;
+}
+
+absl::Status ClearPathAxis::Fail(const ErrorOutcome& outcome) {
+  if (outcome.fault) {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    EnterFaultLocked(*outcome.fault);
+  }
+  return outcome.status;
+}
+
+void ClearPathAxis::JoinWorker() {
+  if (worker_.joinable() && worker_.get_id() != std::this_thread::get_id()) worker_.join();
+}
+
+bool ClearPathAxis::StopRequested() const {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  return stop_requested_;
+}
+
+AxisSample ClearPathAxis::ToSample(const ClearPathReading& reading, uint32_t alerts,
+                                   Clock::time_point at) const {
+  AxisSample sample;
+  sample.time_s = std::chrono::duration<double>(at - motion_start_).count();
+  sample.position_m = units_.CountsToMetres(reading.position_counts - home_counts_);
+  sample.velocity_m_s = units_.RpmToMetresPerSecond(reading.velocity_rpm);
+  sample.torque_n_m = units_.TorquePercentToNewtonMetres(reading.torque_percent);
+  sample.commanded_position_m =
+      units_.CountsToMetres(reading.commanded_position_counts - home_counts_);
+  sample.alerts = alerts;
+  return sample;
+}
+
+}  // namespace shuttle::hal::clearpath

@@ -1,0 +1,75 @@
+// Validation of ClearPathAxisConfig.
+#include "shuttle/hal/clearpath/clearpath_config.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace shuttle::hal::clearpath {
+namespace {
+
+// Returns an INVALID_ARGUMENT naming `field`, its `value` and the rule.
+template <typename T>
+absl::Status Bad(const char* field, const T& value, const char* rule) {
+  return absl::InvalidArgumentError(
+      absl::StrCat("clearpath config: ", field, " = ", value, ": ", rule));
+}
+
+bool Finite(double x) { return std::isfinite(x); }
+
+}  // namespace
+
+absl::Status ClearPathAxisConfig::Validate() const {
+  if (axis_name.empty()) return Bad("axis_name", "\"\"", "must not be empty");
+  if (port_index < 0) return Bad("port_index", port_index, "must be >= 0");
+  if (node_index < 0 || node_index > 15) {
+    return Bad("node_index", node_index, "must be in [0, 15]");
+  }
+  if (!(Finite(lead_m) && lead_m > 0.0)) return Bad("lead_m", lead_m, "must be > 0 m/rev");
+  if (!(Finite(travel_m) && travel_m > 0.0)) {
+    return Bad("travel_m", travel_m, "must be > 0 m");
+  }
+  if (!(Finite(encoder_counts_per_rev) && encoder_counts_per_rev >= 0.0)) {
+    return Bad("encoder_counts_per_rev", encoder_counts_per_rev,
+               "must be >= 0 counts/rev (0 = read from the drive)");
+  }
+  if (!(Finite(max_vel_limit_rpm) && max_vel_limit_rpm > 0.0)) {
+    return Bad("max_vel_limit_rpm", max_vel_limit_rpm, "must be > 0 rpm");
+  }
+  if (!(Finite(max_acc_limit_rpm_s) && max_acc_limit_rpm_s > 0.0)) {
+    return Bad("max_acc_limit_rpm_s", max_acc_limit_rpm_s, "must be > 0 rpm/s");
+  }
+  if (!(Finite(peak_torque_n_m) && peak_torque_n_m > 0.0)) {
+    return Bad("peak_torque_n_m", peak_torque_n_m, "must be > 0 N m");
+  }
+  if (!(Finite(servo_rate_hz) && servo_rate_hz >= 0.0)) {
+    return Bad("servo_rate_hz", servo_rate_hz, "must be >= 0 Hz (0 = unknown)");
+  }
+  if (!(Finite(telemetry_rate_hz) && telemetry_rate_hz > 0.0 && telemetry_rate_hz <= 1000.0)) {
+    return Bad("telemetry_rate_hz", telemetry_rate_hz, "must be in (0, 1000] Hz");
+  }
+  if (!(Finite(move_done_poll_hz) && move_done_poll_hz > 0.0 && move_done_poll_hz <= 10000.0)) {
+    return Bad("move_done_poll_hz", move_done_poll_hz, "must be in (0, 10000] Hz");
+  }
+  if (telemetry_buffer_samples < 1 || telemetry_buffer_samples > 10000000) {
+    return Bad("telemetry_buffer_samples", telemetry_buffer_samples, "must be in [1, 10000000]");
+  }
+  if (!(Finite(move_done_timeout_factor) && move_done_timeout_factor >= 1.0)) {
+    return Bad("move_done_timeout_factor", move_done_timeout_factor, "must be >= 1");
+  }
+  if (!(Finite(move_done_timeout_margin_ms) && move_done_timeout_margin_ms >= 0.0)) {
+    return Bad("move_done_timeout_margin_ms", move_done_timeout_margin_ms, "must be >= 0 ms");
+  }
+  if (!(Finite(move_done_delay_ms) && move_done_delay_ms >= 0.0)) {
+    return Bad("move_done_delay_ms", move_done_delay_ms, "must be >= 0 ms");
+  }
+  if (!(Finite(enable_timeout_ms) && enable_timeout_ms > 0.0)) {
+    return Bad("enable_timeout_ms", enable_timeout_ms, "must be > 0 ms");
+  }
+  if (!(Finite(travel_tolerance_m) && travel_tolerance_m >= 0.0)) {
+    return Bad("travel_tolerance_m", travel_tolerance_m, "must be >= 0 m");
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace shuttle::hal::clearpath

@@ -1,0 +1,20 @@
+// OpenClearPathAxis for builds without Teknic's sFoundation: it refuses
+// with UNIMPLEMENTED and says how to build the adapter.
+#include "absl/strings/str_cat.h"
+#include "shuttle/base/status_macros.h"
+#include "shuttle/hal/clearpath/clearpath_factory.h"
+
+namespace shuttle::hal::clearpath {
+
+bool HaveSFoundation() { return false; }
+
+absl::StatusOr<std::unique_ptr<Axis>> OpenClearPathAxis(const ClearPathAxisConfig& config) {
+  SHUTTLE_RETURN_IF_ERROR(config.Validate());
+  return absl::UnimplementedError(
+      absl::StrCat("clearpath axis '", config.axis_name,
+                   "': this build has no sFoundation (Teknic's ClearPath-SC SDK); rebuild with "
+                   "-DSHUTTLE_WITH_SFOUNDATION=ON -DSFOUNDATION_ROOT=<sFoundation tree> "
+                   "(see hal/clearpath/README.md)"));
+}
+
+}  // namespace shuttle::hal::clearpath

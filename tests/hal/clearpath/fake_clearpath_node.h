@@ -1,0 +1,194 @@
+// Test double of the ClearPath node interface: FakeDrive, a simply simulated
+// ClearPath-SC (each relative move takes a set time, position interpolated
+// linearly), with fault injection; and FakeClearPathNode, the ClearPathNode
+// handle that ClearPathAxis owns. The test keeps the shared FakeDrive, so it
+// can inject faults and inspect the commands, even after the axis is gone.
+//
+// Injectable: thrown errors (a ClearPathError with any sFoundation code, a
+// `const char*`, a std::exception) on the next call of a chosen method; a
+// lost link (every call throws MN_ERR_OFFLINE); a tracking-error shutdown; a
+// travel-limit alert; an e-stop input; moves that never report done; a drive
+// that never reports ready. All methods are thread-safe.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <utility>
+#include <vector>
+
+#include "shuttle/hal/clearpath/clearpath_node.h"
+
+namespace shuttle::hal::clearpath::testing {
+
+// The node methods a throw can be injected into.
+enum class NodeMethod {
+  kPositioningResolution,
+  kSetEnableRequest,
+  kIsReady,
+  kClearAlerts,
+  kClearNodeStop,
+  kSetMoveLimits,
+  kJerkLimitDelayMs,
+  kMoveDurationMs,
+  kStartRelativeMove,
+  kMoveWentDone,
+  kRead,
+  kReadAlerts,
+  kStop,
+};
+
+// What an injected throw throws.
+enum class ThrowKind {
+  kDriveError,    // ClearPathError with the given code (what the adapter makes of mnErr)
+  kCString,       // const char*
+  kStdException,  // std::runtime_error
+};
+
+struct InjectedThrow {
+  ThrowKind kind = ThrowKind::kDriveError;
+  uint32_t code = 0;  // for kDriveError: an sFoundation cnErrCode
+};
+
+// One StartRelativeMove as the drive received it, with the limits then set.
+struct RecordedMove {
+  int32_t counts = 0;  // [counts] signed
+  bool dwell = false;
+  double vel_limit_rpm = 0.0;    // [rpm]
+  double acc_limit_rpm_s = 0.0;  // [rpm/s]
+  uint32_t dwell_ms = 0;         // [ms]
+};
+
+class FakeDrive {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  FakeDrive() = default;
+  FakeDrive(const FakeDrive&) = delete;
+  FakeDrive& operator=(const FakeDrive&) = delete;
+
+  // --- simulation settings ---
+  // Sets the resolution the drive reports [counts/rev] (default 6400).
+  void set_resolution(uint32_t counts_per_rev);
+  // Sets how long each move takes (default 2 ms) and what
+  // MoveDurationMs reports for it.
+  void set_move_duration(std::chrono::microseconds duration);
+  // Makes IsReady report false for the first `polls` polls after an enable
+  // request (default 0).
+  void set_ready_after_polls(int polls);
+  // Sets the jerk-limit delay the drive reports [ms] (default 0).
+  void set_jerk_limit_delay_ms(double delay_ms);
+  // Sets the measured position [counts].
+  void set_position_counts(double counts);
+
+  // --- fault injection ---
+  // Makes the next call of `method` throw `what`.
+  void ThrowOnNext(NodeMethod method, InjectedThrow what);
+  // Loses (or restores) the link: while lost, every call throws a
+  // ClearPathError with MN_ERR_OFFLINE.
+  void SetLinkLost(bool lost);
+  // Makes moves reach their target but never report done.
+  void SetNeverDone(bool never_done);
+  // Raises a tracking-error shutdown: the move stops, the drive disables.
+  void InjectTrackingShutdown();
+  // Raises a travel-limit alert (soft limit): the move stops.
+  void InjectTravelLimit();
+  // Latches an e-stop at the drive, as its e-stop input would.
+  void InjectEStopInput();
+  // Makes ClearAlerts leave the shutdown alerts in place.
+  void SetAlertsSticky(bool sticky);
+
+  // --- observations ---
+  std::vector<RecordedMove> moves() const;
+  size_t move_count() const;
+  std::vector<ClearPathStopCode> stops() const;
+  bool enable_request() const;
+  bool e_stopped() const;
+  double position_counts() const;
+
+  // --- the node interface, called through FakeClearPathNode ---
+  uint32_t PositioningResolution();
+  void SetEnableRequest(bool enable);
+  bool IsReady();
+  void ClearAlerts();
+  void ClearNodeStop();
+  void SetMoveLimits(double vel_limit_rpm, double acc_limit_rpm_s, uint32_t dwell_ms);
+  double JerkLimitDelayMs();
+  double MoveDurationMs(int32_t counts);
+  void StartRelativeMove(int32_t counts, bool dwell);
+  bool MoveWentDone();
+  ClearPathReading Read();
+  ClearPathAlerts ReadAlerts();
+  void Stop(ClearPathStopCode code);
+
+ private:
+  // Throws what is injected for `method`, or the lost link. Requires mutex_.
+  void MaybeThrowLocked(NodeMethod method);
+  // Advances the running move to `now`. Requires mutex_.
+  void AdvanceLocked(Clock::time_point now);
+  // Stops the running move where it is. Requires mutex_.
+  void AbortMoveLocked(Clock::time_point now);
+  // Returns the position [counts] at `now`. Requires mutex_.
+  double PositionLocked(Clock::time_point now) const;
+  bool ShutdownLocked() const { return tracking_shutdown_ || travel_limit_; }
+
+  mutable std::mutex mutex_;
+  uint32_t resolution_ = 6400;
+  Clock::duration move_duration_ = std::chrono::milliseconds(2);
+  int ready_after_polls_ = 0;
+  int polls_since_enable_ = 0;
+  double jerk_limit_delay_ms_ = 0.0;
+  std::map<NodeMethod, InjectedThrow> injected_;
+  bool link_lost_ = false;
+  bool never_done_ = false;
+  bool alerts_sticky_ = false;
+
+  bool enable_request_ = false;
+  bool tracking_shutdown_ = false;
+  bool travel_limit_ = false;
+  bool e_stopped_ = false;
+  double vel_limit_rpm_ = 0.0;
+  double acc_limit_rpm_s_ = 0.0;
+  uint32_t dwell_ms_ = 0;
+
+  double position_counts_ = 0.0;  // at rest, or where the running move started
+  bool moving_ = false;
+  int32_t move_counts_ = 0;
+  Clock::time_point move_start_;
+  bool went_done_ = false;
+
+  std::vector<RecordedMove> moves_;
+  std::vector<ClearPathStopCode> stops_;
+};
+
+// The ClearPathNode the axis owns: forwards every call to a shared FakeDrive.
+class FakeClearPathNode final : public ClearPathNode {
+ public:
+  explicit FakeClearPathNode(std::shared_ptr<FakeDrive> drive) : drive_(std::move(drive)) {}
+
+  uint32_t PositioningResolution() override { return drive_->PositioningResolution(); }
+  void SetEnableRequest(bool enable) override { drive_->SetEnableRequest(enable); }
+  bool IsReady() override { return drive_->IsReady(); }
+  void ClearAlerts() override { drive_->ClearAlerts(); }
+  void ClearNodeStop() override { drive_->ClearNodeStop(); }
+  void SetMoveLimits(double vel_limit_rpm, double acc_limit_rpm_s, uint32_t dwell_ms) override {
+    drive_->SetMoveLimits(vel_limit_rpm, acc_limit_rpm_s, dwell_ms);
+  }
+  double JerkLimitDelayMs() override { return drive_->JerkLimitDelayMs(); }
+  double MoveDurationMs(int32_t counts) override { return drive_->MoveDurationMs(counts); }
+  void StartRelativeMove(int32_t counts, bool dwell) override {
+    drive_->StartRelativeMove(counts, dwell);
+  }
+  bool MoveWentDone() override { return drive_->MoveWentDone(); }
+  ClearPathReading Read() override { return drive_->Read(); }
+  ClearPathAlerts ReadAlerts() override { return drive_->ReadAlerts(); }
+  void Stop(ClearPathStopCode code) override { drive_->Stop(code); }
+
+ private:
+  std::shared_ptr<FakeDrive> drive_;
+};
+
+}  // namespace shuttle::hal::clearpath::testing
