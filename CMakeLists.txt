@@ -25,6 +25,7 @@ find_package(Eigen3 3.4 CONFIG REQUIRED NO_MODULE)
 
 add_subdirectory(planner)
 add_subdirectory(hal)
+add_subdirectory(server)
 
 if(SHUTTLE_BUILD_TESTS)
   enable_testing()

@@ -44,18 +44,18 @@ absl::Status TorqueSpeedCurve::Validate(const std::string& field) const {
   }
   for (size_t i = 0; i < points.size(); ++i) {
     const CurvePoint& p = points[i];
-    const std::string at = absl::StrCat(field, ".points[", i, "]");
+    const auto at = [&] { return absl::StrCat(field, ".points[", i, "]"); };
     if (!IsFiniteNonNegative(p.speed_rpm)) {
       return absl::InvalidArgumentError(
-          absl::StrCat(at, ".speed_rpm = ", p.speed_rpm, ": must be finite and >= 0"));
+          absl::StrCat(at(), ".speed_rpm = ", p.speed_rpm, ": must be finite and >= 0"));
     }
     if (!IsFiniteNonNegative(p.torque_n_m)) {
       return absl::InvalidArgumentError(
-          absl::StrCat(at, ".torque_n_m = ", p.torque_n_m, ": must be finite and >= 0"));
+          absl::StrCat(at(), ".torque_n_m = ", p.torque_n_m, ": must be finite and >= 0"));
     }
     if (i > 0 && !(p.speed_rpm > points[i - 1].speed_rpm)) {
       return absl::InvalidArgumentError(
-          absl::StrCat(at, ".speed_rpm = ", p.speed_rpm,
+          absl::StrCat(at(), ".speed_rpm = ", p.speed_rpm,
                        ": speeds must increase strictly (previous ", points[i - 1].speed_rpm,
                        ")"));
     }
