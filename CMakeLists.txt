@@ -22,7 +22,10 @@ endif()
 
 find_package(absl CONFIG REQUIRED)
 find_package(Eigen3 3.4 CONFIG REQUIRED NO_MODULE)
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
 
+add_subdirectory(proto)
 add_subdirectory(planner)
 add_subdirectory(hal)
 add_subdirectory(server)
