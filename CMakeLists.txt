@@ -12,6 +12,7 @@ endif()
 
 option(SHUTTLE_BUILD_TESTS "Build the tests (GoogleTest) and register them with CTest" ON)
 option(SHUTTLE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SHUTTLE_FUZZ "Build the libFuzzer targets only (needs clang)" OFF)
 option(SHUTTLE_WITH_SFOUNDATION "Build the ClearPath adapter against Teknic's sFoundation SDK" OFF)
 set(SHUTTLE_SANITIZE "" CACHE STRING "Sanitizers for every target: '', 'address,undefined' or 'thread'")
 
@@ -30,7 +31,9 @@ add_subdirectory(planner)
 add_subdirectory(hal)
 add_subdirectory(server)
 
-if(SHUTTLE_BUILD_TESTS)
+if(SHUTTLE_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(SHUTTLE_BUILD_TESTS)
   enable_testing()
   find_package(GTest CONFIG REQUIRED)
   add_subdirectory(tests)

@@ -20,8 +20,8 @@ packages=(
   libcli11-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
   # Python client and plots
   python3 python3-grpcio python3-protobuf python3-matplotlib python3-numpy
-  # tests: certificates for TLS tests
-  openssl
+  # tests: certificates for TLS tests; clang's libFuzzer for the fuzz targets
+  openssl clang libclang-rt-14-dev
 )
 
 missing=()

@@ -1,3 +1,31 @@
-# shuttled and the programs around it.
+# shuttled: the gRPC service, run records, config; and the reference report.
+find_package(CLI11 CONFIG REQUIRED)
+find_package(yaml-cpp CONFIG REQUIRED)
+find_package(spdlog CONFIG REQUIRED)
+find_package(SQLite3 REQUIRED)
+
+add_library(shuttle_server_core STATIC
+  axis_factory.cc
+  axis_registry.cc
+  catalog.cc
+  config.cc
+  conversion.cc
+  cycle_tracker.cc
+  execution.cc
+  grpc_status.cc
+  motion_service.cc
+  run_store.cc
+  sweep.cc)
+target_include_directories(shuttle_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(shuttle_server_core PRIVATE -Wall -Wextra)
+target_link_libraries(shuttle_server_core
+  PUBLIC shuttle::proto shuttle::planner shuttle::hal shuttle::hal_virtual shuttle::hal_clearpath
+         gRPC::grpc++ absl::status absl::statusor absl::strings absl::time
+  PRIVATE yaml-cpp SQLite::SQLite3 absl::str_format)
+
+add_executable(shuttled main.cc)
+target_link_libraries(shuttled PRIVATE shuttle_server_core gRPC::grpc++_reflection CLI11::CLI11
+  spdlog::spdlog)
+
 add_executable(shuttle-reference-report reference_report_main.cc)
 target_link_libraries(shuttle-reference-report PRIVATE shuttle::planner)

@@ -9,7 +9,11 @@
 namespace shuttle::planner {
 namespace {
 
+// Bounds past which a value is no motor, only an overflow in waiting.
+constexpr double kMaxCurveValue = 1e6;  // [rpm] and [N m]
+
 bool IsFiniteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
+bool InCurveRange(double v) { return IsFiniteNonNegative(v) && v <= kMaxCurveValue; }
 
 }  // namespace
 
@@ -45,13 +49,13 @@ absl::Status TorqueSpeedCurve::Validate(const std::string& field) const {
   for (size_t i = 0; i < points.size(); ++i) {
     const CurvePoint& p = points[i];
     const auto at = [&] { return absl::StrCat(field, ".points[", i, "]"); };
-    if (!IsFiniteNonNegative(p.speed_rpm)) {
+    if (!InCurveRange(p.speed_rpm)) {
       return absl::InvalidArgumentError(
-          absl::StrCat(at(), ".speed_rpm = ", p.speed_rpm, ": must be finite and >= 0"));
+          absl::StrCat(at(), ".speed_rpm = ", p.speed_rpm, ": must be in [0, 1e6]"));
     }
-    if (!IsFiniteNonNegative(p.torque_n_m)) {
+    if (!InCurveRange(p.torque_n_m)) {
       return absl::InvalidArgumentError(
-          absl::StrCat(at(), ".torque_n_m = ", p.torque_n_m, ": must be finite and >= 0"));
+          absl::StrCat(at(), ".torque_n_m = ", p.torque_n_m, ": must be in [0, 1e6]"));
     }
     if (i > 0 && !(p.speed_rpm > points[i - 1].speed_rpm)) {
       return absl::InvalidArgumentError(
@@ -77,17 +81,18 @@ absl::Status MotorModel::Validate() const {
   if (!rated.empty()) {
     if (absl::Status s = rated.Validate("motor.rated"); !s.ok()) return s;
   }
-  if (!IsFiniteNonNegative(rotor_inertia_kg_m2)) {
+  if (!(IsFiniteNonNegative(rotor_inertia_kg_m2) && rotor_inertia_kg_m2 <= 1e3)) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "motor.rotor_inertia_kg_m2 = ", rotor_inertia_kg_m2, ": must be finite and >= 0"));
+        "motor.rotor_inertia_kg_m2 = ", rotor_inertia_kg_m2, ": must be in [0, 1000]"));
   }
-  if (!(std::isfinite(max_speed_rpm) && max_speed_rpm > 0.0)) {
+  if (!(std::isfinite(max_speed_rpm) && max_speed_rpm >= 1.0 && max_speed_rpm <= kMaxCurveValue)) {
     return absl::InvalidArgumentError(
-        absl::StrCat("motor.max_speed_rpm = ", max_speed_rpm, ": must be finite and > 0"));
+        absl::StrCat("motor.max_speed_rpm = ", max_speed_rpm, ": must be in [1, 1e6]"));
   }
-  if (!(std::isfinite(encoder_counts_per_rev) && encoder_counts_per_rev >= 1.0)) {
+  if (!(std::isfinite(encoder_counts_per_rev) && encoder_counts_per_rev >= 1.0 &&
+        encoder_counts_per_rev <= 1e9)) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "motor.encoder_counts_per_rev = ", encoder_counts_per_rev, ": must be finite and >= 1"));
+        "motor.encoder_counts_per_rev = ", encoder_counts_per_rev, ": must be in [1, 1e9]"));
   }
   return absl::OkStatus();
 }

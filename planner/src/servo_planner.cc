@@ -78,9 +78,9 @@ absl::Status ServoOptions::Validate() const {
 }
 
 absl::Status ValidateStroke(const StageModel& stage, double stroke_m, const char* field) {
-  if (!(std::isfinite(stroke_m) && stroke_m > 0.0 && stroke_m <= kMaxStrokeM)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, " = ", stroke_m, ": must be in (0, ", kMaxStrokeM, "] m"));
+  if (!(std::isfinite(stroke_m) && stroke_m >= kMinStrokeM && stroke_m <= kMaxStrokeM)) {
+    return absl::InvalidArgumentError(absl::StrCat(field, " = ", stroke_m, ": must be in [",
+                                                   kMinStrokeM, ", ", kMaxStrokeM, "] m"));
   }
   if (stage.travel_m > 0.0 && stroke_m > stage.travel_m) {
     return absl::OutOfRangeError(absl::StrCat(field, " = ", stroke_m,
@@ -90,11 +90,11 @@ absl::Status ValidateStroke(const StageModel& stage, double stroke_m, const char
 }
 
 absl::Status ValidateCycleRate(double cycle_hz, const char* field) {
-  if (std::isfinite(cycle_hz) && cycle_hz > 0.0 && cycle_hz <= kMaxCycleHz) {
+  if (std::isfinite(cycle_hz) && cycle_hz >= kMinCycleHz && cycle_hz <= kMaxCycleHz) {
     return absl::OkStatus();
   }
-  return absl::InvalidArgumentError(
-      absl::StrCat(field, " = ", cycle_hz, ": must be in (0, ", kMaxCycleHz, "] Hz"));
+  return absl::InvalidArgumentError(absl::StrCat(field, " = ", cycle_hz, ": must be in [",
+                                                 kMinCycleHz, ", ", kMaxCycleHz, "] Hz"));
 }
 
 absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, double stroke_m,

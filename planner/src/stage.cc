@@ -9,16 +9,22 @@
 namespace shuttle::planner {
 namespace {
 
+// Magnitudes past these are no stage; they would only overflow the planner.
+constexpr double kMaxMagnitude = 1e9;
+constexpr double kMinPositive = 1e-12;
+
 absl::Status RequirePositive(const char* field, double value) {
-  if (std::isfinite(value) && value > 0.0) return absl::OkStatus();
-  return absl::InvalidArgumentError(
-      absl::StrCat(field, " = ", value, ": must be finite and > 0"));
+  if (std::isfinite(value) && value >= kMinPositive && value <= kMaxMagnitude) {
+    return absl::OkStatus();
+  }
+  return absl::InvalidArgumentError(absl::StrCat(field, " = ", value, ": must be in [",
+                                                 kMinPositive, ", ", kMaxMagnitude, "]"));
 }
 
 absl::Status RequireNonNegative(const char* field, double value) {
-  if (std::isfinite(value) && value >= 0.0) return absl::OkStatus();
+  if (std::isfinite(value) && value >= 0.0 && value <= kMaxMagnitude) return absl::OkStatus();
   return absl::InvalidArgumentError(
-      absl::StrCat(field, " = ", value, ": must be finite and >= 0"));
+      absl::StrCat(field, " = ", value, ": must be in [0, ", kMaxMagnitude, "]"));
 }
 
 }  // namespace
@@ -60,7 +66,10 @@ absl::Status StageModel::Validate() const {
       if (absl::Status s = RequirePositive(field, value); !s.ok()) return s;
     }
   }
-  if (absl::Status s = RequirePositive("screw.lead_m", screw.lead_m); !s.ok()) return s;
+  if (!(std::isfinite(screw.lead_m) && screw.lead_m >= 1e-6 && screw.lead_m <= 10.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("screw.lead_m = ", screw.lead_m, ": must be in [1e-6, 10] m"));
+  }
   if (!(std::isfinite(screw.efficiency) && screw.efficiency > 0.0 && screw.efficiency <= 1.0)) {
     return absl::InvalidArgumentError(
         absl::StrCat("screw.efficiency = ", screw.efficiency, ": must be in (0, 1]"));

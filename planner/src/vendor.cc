@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "absl/strings/str_cat.h"
 #include "shuttle/base/status_macros.h"
@@ -33,20 +34,20 @@ double TrapezoidMoveTime(double angle, double v_max, double a_max) {
 }  // namespace
 
 absl::Status VendorSettings::Validate(const MotorModel& motor) const {
-  if (distance_counts <= 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("vendor_settings.distance_counts = ", distance_counts, ": must be > 0"));
+  if (distance_counts <= 0 || distance_counts > INT32_MAX) {
+    return absl::InvalidArgumentError(absl::StrCat("vendor_settings.distance_counts = ",
+                                                   distance_counts, ": must be in [1, 2^31 - 1]"));
   }
-  if (!(std::isfinite(vel_limit_rpm) && vel_limit_rpm > 0.0 &&
+  if (!(std::isfinite(vel_limit_rpm) && vel_limit_rpm >= 0.01 &&
         vel_limit_rpm <= motor.max_speed_rpm)) {
     return absl::InvalidArgumentError(
         absl::StrCat("vendor_settings.vel_limit_rpm = ", vel_limit_rpm,
-                     ": must be > 0 and <= the motor's speed limit of ", motor.max_speed_rpm,
+                     ": must be >= 0.01 and <= the motor's speed limit of ", motor.max_speed_rpm,
                      " rpm"));
   }
-  if (!(std::isfinite(acc_limit_rpm_s) && acc_limit_rpm_s > 0.0)) {
+  if (!(std::isfinite(acc_limit_rpm_s) && acc_limit_rpm_s >= 0.01 && acc_limit_rpm_s <= 1e12)) {
     return absl::InvalidArgumentError(absl::StrCat("vendor_settings.acc_limit_rpm_s = ",
-                                                   acc_limit_rpm_s, ": must be finite and > 0"));
+                                                   acc_limit_rpm_s, ": must be in [0.01, 1e12]"));
   }
   if (!(std::isfinite(dwell_ms) && dwell_ms >= 0.0 && dwell_ms <= 60000.0)) {
     return absl::InvalidArgumentError(

@@ -41,7 +41,9 @@ absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, double cycl
                                             const ServoOptions& options);
 
 // Bounds on request values the planners accept.
+inline constexpr double kMinCycleHz = 1e-4;    // [Hz] a period under 3 hours
 inline constexpr double kMaxCycleHz = 1000.0;  // [Hz]
+inline constexpr double kMinStrokeM = 1e-6;    // [m]
 inline constexpr double kMaxStrokeM = 100.0;   // [m]
 
 // Checks a stroke [m] against its bounds and the stage travel (OUT_OF_RANGE past it).

@@ -1,0 +1,212 @@
+// YAML -> ServerConfig, strict about keys and types.
+#include "config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "absl/strings/str_cat.h"
+#include "shuttle/base/status_macros.h"
+
+namespace shuttle::server {
+namespace {
+
+// Reads one YAML map, remembering which keys were used.
+class MapReader {
+ public:
+  MapReader(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {}
+
+  absl::Status CheckIsMap() const {
+    if (node_.IsMap()) return absl::OkStatus();
+    return absl::InvalidArgumentError(absl::StrCat("config: ", Path(""), " must be a map"));
+  }
+
+  template <typename T>
+  absl::Status Read(const std::string& key, T& out) {
+    used_.insert(key);
+    const YAML::Node value = node_[key];
+    if (!value) return absl::OkStatus();
+    try {
+      out = value.as<T>();
+    } catch (const YAML::Exception&) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("config: ", Path(key), ": '", YAML::Dump(value), "' is not a valid value"));
+    }
+    return absl::OkStatus();
+  }
+
+  template <typename T>
+  absl::Status ReadOptional(const std::string& key, std::optional<T>& out) {
+    used_.insert(key);
+    if (!node_[key]) return absl::OkStatus();
+    T value{};
+    SHUTTLE_RETURN_IF_ERROR(Read(key, value));
+    out = value;
+    return absl::OkStatus();
+  }
+
+  YAML::Node Child(const std::string& key) {
+    used_.insert(key);
+    return node_[key];
+  }
+
+  // Fails on any key that was never read.
+  absl::Status CheckNoUnknownKeys() const {
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (used_.count(key) == 0) {
+        return absl::InvalidArgumentError(absl::StrCat("config: ", Path(key), ": unknown key"));
+      }
+    }
+    return absl::OkStatus();
+  }
+
+  std::string Path(const std::string& key) const {
+    return key.empty() ? path_ : (path_.empty() ? key : absl::StrCat(path_, ".", key));
+  }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  std::set<std::string> used_;
+};
+
+absl::Status ParseFaults(const YAML::Node& node, const std::string& path,
+                         hal::virtual_stage::VirtualFaults& f) {
+  MapReader r(node, path);
+  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
+  SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("lost_link_after_s", f.lost_link_after_s));
+  SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("e_stop_after_s", f.e_stop_after_s));
+  SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("tracking_shutdown_after_s", f.tracking_shutdown_after_s));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("extra_coulomb_n_m", f.extra_coulomb_n_m));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("extra_viscous_n_m_s_per_rad", f.extra_viscous_n_m_s_per_rad));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("position_noise_counts", f.position_noise_counts));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("seed", f.seed));
+  return r.CheckNoUnknownKeys();
+}
+
+absl::Status ParseVirtual(const YAML::Node& node, const std::string& path,
+                          hal::virtual_stage::VirtualAxisConfig& c) {
+  MapReader r(node, path);
+  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
+  std::string clock = "realtime";
+  SHUTTLE_RETURN_IF_ERROR(r.Read("clock", clock));
+  if (clock == "realtime") {
+    c.clock = hal::virtual_stage::ClockMode::kRealTime;
+  } else if (clock == "accelerated") {
+    c.clock = hal::virtual_stage::ClockMode::kAccelerated;
+  } else {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "config: ", r.Path("clock"), ": '", clock, "' is not one of realtime, accelerated"));
+  }
+  SHUTTLE_RETURN_IF_ERROR(r.Read("servo_rate_hz", c.servo_rate_hz));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("telemetry_rate_hz", c.telemetry_rate_hz));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("telemetry_buffer_samples", c.telemetry_buffer_samples));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("servo_bandwidth_hz", c.servo_bandwidth_hz));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("tracking_limit_counts", c.tracking_limit_counts));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("move_done_delay_ms", c.move_done_delay_ms));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("stop_decel_rpm_s", c.stop_decel_rpm_s));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("max_acc_limit_rpm_s", c.max_acc_limit_rpm_s));
+  if (const YAML::Node faults = r.Child("faults")) {
+    SHUTTLE_RETURN_IF_ERROR(ParseFaults(faults, r.Path("faults"), c.faults));
+  }
+  return r.CheckNoUnknownKeys();
+}
+
+absl::Status ParseClearPath(const YAML::Node& node, const std::string& path,
+                            hal::clearpath::ClearPathAxisConfig& c) {
+  MapReader r(node, path);
+  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
+  SHUTTLE_RETURN_IF_ERROR(r.Read("port_path", c.port_path));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("port_index", c.port_index));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("node_index", c.node_index));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("lead_m", c.lead_m));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("travel_m", c.travel_m));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("encoder_counts_per_rev", c.encoder_counts_per_rev));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("max_vel_limit_rpm", c.max_vel_limit_rpm));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("max_acc_limit_rpm_s", c.max_acc_limit_rpm_s));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("peak_torque_n_m", c.peak_torque_n_m));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("telemetry_rate_hz", c.telemetry_rate_hz));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("move_done_delay_ms", c.move_done_delay_ms));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("read_jerk_limit_delay", c.read_jerk_limit_delay));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("enable_timeout_ms", c.enable_timeout_ms));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("zero_at_enable", c.zero_at_enable));
+  return r.CheckNoUnknownKeys();
+}
+
+absl::Status ParseAxis(const YAML::Node& node, const std::string& path, AxisConfig& axis) {
+  MapReader r(node, path);
+  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
+  SHUTTLE_RETURN_IF_ERROR(r.Read("name", axis.name));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("backend", axis.backend));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("stage", axis.stage));
+  SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("load_kg", axis.load_kg));
+  if (axis.backend != "virtual" && axis.backend != "clearpath") {
+    return absl::InvalidArgumentError(absl::StrCat("config: ", r.Path("backend"), ": '",
+                                                   axis.backend,
+                                                   "' is not one of virtual, clearpath"));
+  }
+  if (const YAML::Node v = r.Child("virtual")) {
+    SHUTTLE_RETURN_IF_ERROR(ParseVirtual(v, r.Path("virtual"), axis.virtual_config));
+  }
+  if (const YAML::Node c = r.Child("clearpath")) {
+    SHUTTLE_RETURN_IF_ERROR(ParseClearPath(c, r.Path("clearpath"), axis.clearpath_config));
+  }
+  axis.virtual_config.axis_name = axis.name;
+  axis.clearpath_config.axis_name = axis.name;
+  axis.clearpath_config.stage_name = axis.stage;
+  return r.CheckNoUnknownKeys();
+}
+
+}  // namespace
+
+ServerConfig DefaultServerConfig() {
+  ServerConfig config;
+  config.axes.emplace_back();
+  return config;
+}
+
+absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    return absl::InvalidArgumentError(absl::StrCat("config: not valid YAML: ", e.what()));
+  }
+  ServerConfig config;
+  if (!root || root.IsNull()) return DefaultServerConfig();
+  MapReader r(root, "");
+  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
+  SHUTTLE_RETURN_IF_ERROR(r.Read("listen", config.listen));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("run_db", config.run_db));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("motor_files", config.motor_files));
+  if (const YAML::Node axes = r.Child("axes")) {
+    if (!axes.IsSequence()) return absl::InvalidArgumentError("config: axes must be a list");
+    for (size_t i = 0; i < axes.size(); ++i) {
+      AxisConfig axis;
+      SHUTTLE_RETURN_IF_ERROR(ParseAxis(axes[i], absl::StrCat("axes[", i, "]"), axis));
+      for (const AxisConfig& other : config.axes) {
+        if (other.name == axis.name) {
+          return absl::InvalidArgumentError(
+              absl::StrCat("config: axes[", i, "].name: '", axis.name, "' is used twice"));
+        }
+      }
+      config.axes.push_back(std::move(axis));
+    }
+  }
+  SHUTTLE_RETURN_IF_ERROR(r.CheckNoUnknownKeys());
+  if (config.axes.empty()) config.axes.emplace_back();
+  return config;
+}
+
+absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return absl::NotFoundError(absl::StrCat("config file '", path, "' cannot be read"));
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseServerConfig(text.str());
+}
+
+}  // namespace shuttle::server

@@ -1,0 +1,285 @@
+// proto <-> planner conversion and the Plan computation.
+#include "conversion.h"
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "shuttle/base/status_macros.h"
+#include "shuttle/planner/full_planner.h"
+#include "shuttle/planner/units.h"
+#include "shuttle/planner/vendor.h"
+
+namespace shuttle::server {
+namespace {
+
+using planner::CurvePoint;
+
+// Prefixes a planner status's field with the request path it came from.
+absl::Status AtPath(const absl::Status& status, const std::string& prefix) {
+  if (status.ok()) return status;
+  return absl::Status(status.code(), absl::StrCat(prefix, status.message()));
+}
+
+// The request path of a field the planner names in a goal or option error.
+std::string PathOf(absl::string_view message, const std::string& goal) {
+  for (const char* option : {"nodes", "dwell_ms", "move_done_delay_ms", "torque_level"}) {
+    if (absl::StartsWith(message, option)) return "options.";
+  }
+  if (absl::StartsWith(message, "motor.")) return "stage.";
+  if (absl::StartsWith(message, "vendor_settings.")) return goal + ".";
+  return goal.empty() ? "" : goal + ".";
+}
+
+absl::Status GoalError(const absl::Status& status, const std::string& goal) {
+  return AtPath(status, PathOf(status.message(), goal));
+}
+
+void CopyCurve(const google::protobuf::RepeatedPtrField<v1::CurvePoint>& wire,
+               planner::TorqueSpeedCurve& curve) {
+  if (wire.empty()) return;
+  curve.points.clear();
+  for (const v1::CurvePoint& p : wire) curve.points.push_back({p.speed_rpm(), p.torque_n_m()});
+}
+
+void CopyCurve(const planner::TorqueSpeedCurve& curve,
+               google::protobuf::RepeatedPtrField<v1::CurvePoint>* wire) {
+  for (const CurvePoint& p : curve.points) {
+    v1::CurvePoint* out = wire->Add();
+    out->set_speed_rpm(p.speed_rpm);
+    out->set_torque_n_m(p.torque_n_m);
+  }
+}
+
+planner::ProfileShape ToShape(v1::ProfileShape shape) {
+  switch (shape) {
+    case v1::PROFILE_SHAPE_TRIANGULAR: return planner::ProfileShape::kTriangular;
+    case v1::PROFILE_SHAPE_QUINTIC: return planner::ProfileShape::kQuintic;
+    case v1::PROFILE_SHAPE_SINUSOIDAL: return planner::ProfileShape::kSinusoidal;
+    case v1::PROFILE_SHAPE_CYCLOIDAL: return planner::ProfileShape::kCycloidal;
+    default: return planner::ProfileShape::kTrapezoidal;
+  }
+}
+
+void FillTrajectory(const planner::SampledTrajectory& t, v1::Trajectory* out) {
+  const auto copy = [](const Eigen::ArrayXd& column, google::protobuf::RepeatedField<double>* f) {
+    f->Reserve(static_cast<int>(column.size()));
+    for (Eigen::Index k = 0; k < column.size(); ++k) f->Add(column[k]);
+  };
+  copy(t.time_s, out->mutable_time_s());
+  copy(t.position_m, out->mutable_position_m());
+  copy(t.velocity_m_s, out->mutable_velocity_m_s());
+  copy(t.acceleration_m_s2, out->mutable_acceleration_m_s2());
+  copy(t.net_torque_n_m, out->mutable_net_torque_n_m());
+  copy(t.motor_torque_n_m, out->mutable_motor_torque_n_m());
+  copy(t.speed_rpm, out->mutable_speed_rpm());
+}
+
+void FillBinding(const planner::BindingConstraint& b, v1::Binding* out) {
+  out->set_limit(planner::LimitName(b.limit));
+  out->set_at_speed_rpm(b.at_speed_rpm);
+  out->set_detail(b.detail);
+}
+
+void FillServoPlan(const planner::ServoPlan& plan, v1::PlanResponse& out) {
+  out.set_branch("max_trajectory");
+  out.set_branch_reason(plan.reaches_speed_cap
+                            ? "the max trajectory reaches the motor's speed limit"
+                            : "the max trajectory accelerates on the envelope for a quarter period");
+  out.set_stroke_m(plan.stroke_m);
+  out.set_cycle_hz(plan.cycle_hz);
+  out.set_peak_rpm(plan.peak_speed_rpm);
+  out.set_predicted_cycle_hz(plan.prediction.predicted_cycle_hz);
+  *out.mutable_vendor_settings() = ToWire(plan.vendor_settings);
+  FillBinding(plan.binding, out.mutable_binding());
+  out.set_reaches_speed_cap(plan.reaches_speed_cap);
+  out.set_leans_on_torque_floor(plan.leans_on_torque_floor);
+  out.set_move_time_s(plan.prediction.move_time_s);
+  out.set_commanded_move_time_s(plan.prediction.commanded_move_time_s);
+  if (plan.leans_on_torque_floor) {
+    out.add_warnings("the result leans on the model's torque floor at speed");
+  }
+}
+
+}  // namespace
+
+absl::StatusOr<planner::StageModel> ResolveStage(const v1::StageModel& wire, const Catalog& catalog,
+                                                 const std::string& default_stage) {
+  SHUTTLE_ASSIGN_OR_RETURN(
+      planner::StageModel stage,
+      catalog.Stage(wire.stage_name().empty() ? default_stage : wire.stage_name()));
+  const v1::Motor& m = wire.motor();
+  if (!m.catalog_name().empty()) {
+    SHUTTLE_ASSIGN_OR_RETURN(stage.motor, catalog.Motor(m.catalog_name()));
+  }
+  if (!m.peak().empty() || !m.rated().empty()) stage.motor.name = "inline";
+  CopyCurve(m.peak(), stage.motor.peak);
+  CopyCurve(m.rated(), stage.motor.rated);
+  if (m.has_rotor_inertia_kg_m2()) stage.motor.rotor_inertia_kg_m2 = m.rotor_inertia_kg_m2();
+  if (m.has_max_speed_rpm()) stage.motor.max_speed_rpm = m.max_speed_rpm();
+  if (m.has_encoder_counts_per_rev()) stage.motor.encoder_counts_per_rev = m.encoder_counts_per_rev();
+  const v1::BallScrew& s = wire.screw();
+  if (s.has_diameter_m()) stage.screw.diameter_m = s.diameter_m();
+  if (s.has_length_m()) stage.screw.length_m = s.length_m();
+  if (s.has_density_kg_m3()) stage.screw.density_kg_m3 = s.density_kg_m3();
+  if (s.has_inertia_kg_m2()) stage.screw.inertia_kg_m2 = s.inertia_kg_m2();
+  if (s.has_lead_m()) stage.screw.lead_m = s.lead_m();
+  if (s.has_efficiency()) stage.screw.efficiency = s.efficiency();
+  if (wire.has_coupling_inertia_kg_m2()) stage.coupling_inertia_kg_m2 = wire.coupling_inertia_kg_m2();
+  if (wire.has_platform_mass_kg()) stage.platform_mass_kg = wire.platform_mass_kg();
+  if (wire.has_load_kg()) stage.load_mass_kg = wire.load_kg();
+  if (wire.has_rail_friction_coefficient()) {
+    stage.rail_friction_coefficient = wire.rail_friction_coefficient();
+  }
+  if (wire.has_viscous_damping_n_m_s_per_rad()) {
+    stage.viscous_damping_n_m_s_per_rad = wire.viscous_damping_n_m_s_per_rad();
+  }
+  if (wire.has_gravity_m_s2()) stage.gravity_m_s2 = wire.gravity_m_s2();
+  if (wire.has_torque_floor_n_m()) stage.torque_floor_n_m = wire.torque_floor_n_m();
+  if (wire.has_travel_m()) stage.travel_m = wire.travel_m();
+  // Planner messages name "motor.x" and plain stage fields; the wire path
+  // adds "stage." (and "screw." stays under it).
+  SHUTTLE_RETURN_IF_ERROR(AtPath(stage.Validate(), "stage."));
+  return stage;
+}
+
+absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire) {
+  planner::ServoOptions o;
+  o.planner.mode = wire.mode() == v1::PLANNER_MODE_PHYSICAL ? planner::PlannerMode::kPhysical
+                                                            : planner::PlannerMode::kPaper;
+  o.planner.torque_level = wire.torque_level() == v1::TORQUE_LEVEL_RATED
+                               ? planner::TorqueLevel::kRated
+                               : planner::TorqueLevel::kPeak;
+  o.planner.friction = wire.has_friction() ? wire.friction() : true;
+  o.planner.nodes = wire.nodes() == 0 ? 200 : wire.nodes();
+  if (wire.has_dwell_ms()) o.dwell_ms = wire.dwell_ms();
+  if (wire.has_move_done_delay_ms()) o.move_done_delay_ms = wire.move_done_delay_ms();
+  SHUTTLE_RETURN_IF_ERROR(AtPath(o.Validate(), "options."));
+  return o;
+}
+
+absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
+                                         const v1::PlanRequest& request) {
+  SHUTTLE_ASSIGN_OR_RETURN(const planner::ServoOptions options, ToServoOptions(request.options()));
+  v1::PlanResponse out;
+  out.set_mode(planner::PlannerModeName(options.planner.mode));
+  out.set_effective_inertia_kg_m2(stage.EffectiveInertia());
+  switch (request.goal_case()) {
+    case v1::PlanRequest::kMaxRate: {
+      auto plan = planner::PlanMaxRate(stage, request.max_rate().stroke_m(), options);
+      if (!plan.ok()) return GoalError(plan.status(), "max_rate");
+      FillServoPlan(*plan, out);
+      break;
+    }
+    case v1::PlanRequest::kStrokeForRate: {
+      auto plan = planner::PlanStrokeForRate(stage, request.stroke_for_rate().cycle_hz(), options);
+      if (!plan.ok()) return GoalError(plan.status(), "stroke_for_rate");
+      FillServoPlan(*plan, out);
+      break;
+    }
+    case v1::PlanRequest::kPredict: {
+      const planner::VendorSettings vs = FromWire(request.predict().vendor_settings());
+      auto p = planner::PredictVendorCycle(stage, options.planner.envelope(), vs);
+      if (!p.ok()) return GoalError(p.status(), "predict");
+      out.set_branch("vendor_prediction");
+      out.set_branch_reason(p->binding.detail);
+      out.set_stroke_m(planner::CountsToStroke(stage, vs.distance_counts));
+      out.set_cycle_hz(p->predicted_cycle_hz);
+      out.set_predicted_cycle_hz(p->predicted_cycle_hz);
+      out.set_peak_rpm(p->peak_speed_rpm);
+      *out.mutable_vendor_settings() = ToWire(vs);
+      FillBinding(p->binding, out.mutable_binding());
+      out.set_move_time_s(p->move_time_s);
+      out.set_commanded_move_time_s(p->commanded_move_time_s);
+      if (p->envelope_limits_acceleration) {
+        out.add_warnings("the torque envelope cannot follow the commanded acceleration at speed: "
+                         "the axis lags the command");
+      }
+      break;
+    }
+    case v1::PlanRequest::kFixedRate: {
+      const v1::FixedRateGoal& g = request.fixed_rate();
+      planner::FixedRateRequest r;
+      r.profile.shape = ToShape(g.profile());
+      if (g.ramp_fraction() != 0.0) r.profile.ramp_fraction = g.ramp_fraction();
+      r.stroke_m = g.stroke_m();
+      r.cycle_hz = g.cycle_hz();
+      r.options = options.planner;
+      auto plan = planner::PlanFixedRate(stage, r);
+      if (!plan.ok()) return GoalError(plan.status(), "fixed_rate");
+      out.set_branch(planner::BranchName(plan->branch));
+      out.set_branch_reason(plan->branch_reason);
+      out.set_stroke_m(plan->achieved_stroke_m);
+      out.set_cycle_hz(g.cycle_hz());
+      out.set_peak_rpm(plan->peak_rpm);
+      FillBinding(plan->binding, out.mutable_binding());
+      for (const std::string& w : plan->warnings) out.add_warnings(w);
+      out.set_leans_on_torque_floor(plan->leans_on_torque_floor);
+      out.set_desired_peak_rpm(plan->desired_peak_rpm);
+      out.set_max_trajectory_peak_rpm(plan->max_trajectory_peak_rpm);
+      out.set_max_trajectory_stroke_m(plan->max_trajectory_stroke_m);
+      out.set_end_position_drift_m(plan->end_position_drift_m);
+      out.set_end_velocity_drift_m_s(plan->end_velocity_drift_m_s);
+      out.set_peak_motor_torque_n_m(plan->peak_motor_torque_n_m);
+      out.set_rms_motor_torque_n_m(plan->rms_motor_torque_n_m);
+      out.set_capped_nodes(plan->capped_nodes);
+      if (!request.omit_trajectory()) {
+        FillTrajectory(plan->real, out.mutable_trajectory());
+        FillTrajectory(plan->desired, out.mutable_desired());
+      }
+      break;
+    }
+    case v1::PlanRequest::GOAL_NOT_SET:
+      return absl::InvalidArgumentError(
+          "goal: not set; give one of fixed_rate, max_rate, stroke_for_rate, predict");
+  }
+  return out;
+}
+
+v1::StageModel ToWire(const planner::StageModel& stage) {
+  v1::StageModel w;
+  w.set_stage_name(stage.name);
+  v1::Motor* m = w.mutable_motor();
+  m->set_catalog_name(stage.motor.name);
+  CopyCurve(stage.motor.peak, m->mutable_peak());
+  CopyCurve(stage.motor.rated, m->mutable_rated());
+  m->set_rotor_inertia_kg_m2(stage.motor.rotor_inertia_kg_m2);
+  m->set_max_speed_rpm(stage.motor.max_speed_rpm);
+  m->set_encoder_counts_per_rev(stage.motor.encoder_counts_per_rev);
+  m->set_notes(stage.motor.notes);
+  v1::BallScrew* s = w.mutable_screw();
+  s->set_diameter_m(stage.screw.diameter_m);
+  s->set_length_m(stage.screw.length_m);
+  s->set_density_kg_m3(stage.screw.density_kg_m3);
+  s->set_inertia_kg_m2(stage.screw.Inertia());
+  s->set_lead_m(stage.screw.lead_m);
+  s->set_efficiency(stage.screw.efficiency);
+  w.set_coupling_inertia_kg_m2(stage.coupling_inertia_kg_m2);
+  w.set_platform_mass_kg(stage.platform_mass_kg);
+  w.set_load_kg(stage.load_mass_kg);
+  w.set_rail_friction_coefficient(stage.rail_friction_coefficient);
+  w.set_viscous_damping_n_m_s_per_rad(stage.viscous_damping_n_m_s_per_rad);
+  w.set_gravity_m_s2(stage.gravity_m_s2);
+  w.set_torque_floor_n_m(stage.torque_floor_n_m);
+  w.set_travel_m(stage.travel_m);
+  return w;
+}
+
+v1::VendorSettings ToWire(const planner::VendorSettings& s) {
+  v1::VendorSettings w;
+  w.set_distance_counts(s.distance_counts);
+  w.set_vel_limit_rpm(s.vel_limit_rpm);
+  w.set_acc_limit_rpm_s(s.acc_limit_rpm_s);
+  w.set_dwell_ms(s.dwell_ms);
+  w.set_move_done_delay_ms(s.move_done_delay_ms);
+  return w;
+}
+
+planner::VendorSettings FromWire(const v1::VendorSettings& w) {
+  return {w.distance_counts(), w.vel_limit_rpm(), w.acc_limit_rpm_s(), w.dwell_ms(),
+          w.move_done_delay_ms()};
+}
+
+const char* ProfileName(v1::ProfileShape shape) {
+  return planner::ProfileShapeName(ToShape(shape));
+}
+
+}  // namespace shuttle::server

@@ -1,0 +1,37 @@
+// The one conversion layer between the wire (shuttle.v1) and the planner:
+// stage resolution with overrides, options, goals, and results. Every
+// planner error comes back as an absl::Status whose message starts with the
+// request field path (e.g. "max_rate.stroke_m = -1: ...").
+#pragma once
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "catalog.h"
+#include "shuttle/planner/servo_planner.h"
+#include "shuttle/planner/stage.h"
+#include "shuttle/v1/plan.pb.h"
+#include "shuttle/v1/stage.pb.h"
+
+namespace shuttle::server {
+
+// The stage a request describes: the named stage (or `default_stage`), with
+// every field the request sets applied over it; validated.
+absl::StatusOr<planner::StageModel> ResolveStage(const v1::StageModel& wire, const Catalog& catalog,
+                                                 const std::string& default_stage);
+
+// The planner options of a request; validated.
+absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire);
+
+// Runs a PlanRequest on a resolved stage.
+absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
+                                         const v1::PlanRequest& request);
+
+// The wire form of a resolved stage (for DescribeStage).
+v1::StageModel ToWire(const planner::StageModel& stage);
+v1::VendorSettings ToWire(const planner::VendorSettings& settings);
+planner::VendorSettings FromWire(const v1::VendorSettings& wire);
+
+const char* ProfileName(v1::ProfileShape shape);
+
+}  // namespace shuttle::server

@@ -1,0 +1,40 @@
+// absl::Status -> grpc::Status with rich error details.
+#include "grpc_status.h"
+
+#include "google/rpc/error_details.pb.h"
+
+namespace shuttle::server {
+
+std::string FieldOf(const absl::Status& status) {
+  const std::string message(status.message());
+  const size_t eq = message.find(" = ");
+  const size_t colon = message.find(": ");
+  const size_t end = std::min(eq, colon);
+  if (end == std::string::npos || end == 0) return "";
+  const std::string field = message.substr(0, end);
+  // A field path has no spaces ("motor.peak.points[1].speed_rpm").
+  return field.find(' ') == std::string::npos ? field : "";
+}
+
+grpc::Status ToGrpcStatus(const absl::Status& status, const std::string& field_prefix) {
+  if (status.ok()) return grpc::Status::OK;
+  const auto code = static_cast<grpc::StatusCode>(status.code());
+  const std::string message(status.message());
+  if (status.code() != absl::StatusCode::kInvalidArgument &&
+      status.code() != absl::StatusCode::kOutOfRange) {
+    return grpc::Status(code, message);
+  }
+  google::rpc::BadRequest bad_request;
+  auto* violation = bad_request.add_field_violations();
+  const std::string field = FieldOf(status);
+  const bool prefixed = field.empty() || field.compare(0, field_prefix.size(), field_prefix) == 0;
+  violation->set_field(prefixed ? field : field_prefix + field);
+  violation->set_description(message);
+  google::rpc::Status rich;
+  rich.set_code(static_cast<int>(code));
+  rich.set_message(message);
+  rich.add_details()->PackFrom(bad_request);
+  return grpc::Status(code, message, rich.SerializeAsString());
+}
+
+}  // namespace shuttle::server

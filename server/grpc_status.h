@@ -1,0 +1,22 @@
+// Turns absl::Status into grpc::Status with a google.rpc.BadRequest detail
+// naming the field, as the contract promises (proto/shuttle/v1/motion.proto).
+#pragma once
+
+#include <string>
+
+#include "absl/status/status.h"
+#include "grpcpp/support/status.h"
+
+namespace shuttle::server {
+
+// Maps the code one to one and, for INVALID_ARGUMENT and OUT_OF_RANGE,
+// attaches a BadRequest field violation. The field is the message's text
+// before " = " or ": " (the planner's and HAL's "field = value: why"
+// convention), prefixed with `field_prefix` (e.g. "max_rate.") unless it
+// already starts with it.
+grpc::Status ToGrpcStatus(const absl::Status& status, const std::string& field_prefix = "");
+
+// The field a status message names, or "" if it names none.
+std::string FieldOf(const absl::Status& status);
+
+}  // namespace shuttle::server

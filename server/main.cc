@@ -1,0 +1,121 @@
+// shuttled: the motion service. With no arguments it listens on
+// 127.0.0.1:50051 and serves one real-time virtual axis, axis0, modelling
+// the reference stage.
+#include <signal.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include "CLI/CLI.hpp"
+#include "axis_factory.h"
+#include "config.h"
+#include "grpcpp/ext/proto_server_reflection_plugin.h"
+#include "grpcpp/grpcpp.h"
+#include "grpcpp/health_check_service_interface.h"
+#include "motion_service.h"
+#include "shuttle/planner/motor_catalog.h"
+#include "spdlog/spdlog.h"
+
+namespace {
+
+using shuttle::server::ServiceContext;
+
+// Stops every axis with a ramp and waits (bounded) until none moves.
+void StopAllMotion(ServiceContext& context) {
+  context.shutting_down.store(true);
+  for (shuttle::server::AxisEntry* entry : context.axes.All()) {
+    entry->axis->Stop(shuttle::hal::StopKind::kRamp).IgnoreError();
+  }
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  for (shuttle::server::AxisEntry* entry : context.axes.All()) {
+    while (entry->axis->ReadStatus().state == shuttle::hal::AxisState::kMoving &&
+           std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+}
+
+int Fail(const absl::Status& status) {
+  spdlog::error("{}", status.ToString());
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"shuttled: plans, executes and sweeps reciprocating motion over gRPC"};
+  std::string config_path, listen, clock, run_db;
+  app.add_option("--config", config_path, "YAML config file (axes, backends, stages, motors)");
+  app.add_option("--listen", listen, "address:port to listen on (default 127.0.0.1:50051; port 0 picks one)");
+  app.add_option("--clock", clock, "virtual axes' clock: realtime or accelerated")
+      ->check(CLI::IsMember({"realtime", "accelerated"}));
+  app.add_option("--run-db", run_db, "SQLite file of run records (default shuttle-runs.db)");
+  CLI11_PARSE(app, argc, argv);
+
+  absl::StatusOr<shuttle::server::ServerConfig> config =
+      config_path.empty() ? shuttle::server::DefaultServerConfig()
+                          : shuttle::server::LoadServerConfig(config_path);
+  if (!config.ok()) return Fail(config.status());
+  if (!listen.empty()) config->listen = listen;
+  if (!run_db.empty()) config->run_db = run_db;
+  for (auto& axis : config->axes) {
+    if (clock == "accelerated") axis.virtual_config.clock = shuttle::hal::virtual_stage::ClockMode::kAccelerated;
+    if (clock == "realtime") axis.virtual_config.clock = shuttle::hal::virtual_stage::ClockMode::kRealTime;
+  }
+
+  ServiceContext context;
+  context.catalog = shuttle::server::Catalog::Embedded();
+  for (const std::string& file : config->motor_files) {
+    absl::StatusOr<shuttle::planner::MotorModel> motor = shuttle::planner::LoadMotorFile(file);
+    if (!motor.ok()) return Fail(motor.status());
+    context.catalog.AddMotor(*std::move(motor));
+  }
+  for (const auto& axis_config : config->axes) {
+    auto axis = shuttle::server::MakeAxis(axis_config, context.catalog);
+    if (!axis.ok()) return Fail(axis.status());
+    spdlog::info("axis {}: {} backend, stage {}", axis_config.name, axis_config.backend,
+                 axis_config.stage);
+    context.axes.Add(*std::move(axis));
+  }
+  absl::StatusOr<std::unique_ptr<shuttle::server::RunStore>> runs =
+      shuttle::server::RunStore::Open(config->run_db);
+  if (!runs.ok()) return Fail(runs.status());
+  context.runs = *std::move(runs);
+
+  // Block the stop signals in every thread; one thread waits for them.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  shuttle::server::MotionService service(context);
+  grpc::ServerBuilder builder;
+  int port = 0;
+  builder.AddListeningPort(config->listen, grpc::InsecureServerCredentials(), &port);
+  builder.RegisterService(&service);
+  // Notice a client that vanished without cancelling (killed, unplugged).
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, 2000);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 2000);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (server == nullptr || port == 0) {
+    return Fail(absl::UnavailableError("cannot listen on " + config->listen));
+  }
+  const std::string host = config->listen.substr(0, config->listen.rfind(':'));
+  std::printf("shuttled listening on %s:%d\n", host.c_str(), port);
+  std::fflush(stdout);
+
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  spdlog::info("signal {}: stopping motion, then the server", signal_number);
+  StopAllMotion(context);
+  server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  spdlog::info("shuttled stopped");
+  return 0;
+}

@@ -1,0 +1,204 @@
+// RPC handlers: validation and conversion at the edge, then the planner, the
+// axes and the run records.
+#include "motion_service.h"
+
+#include "absl/strings/str_cat.h"
+#include "conversion.h"
+#include "execution.h"
+#include "google/protobuf/util/json_util.h"
+#include "grpc_status.h"
+#include "shuttle/base/status_macros.h"
+#include "shuttle/planner/envelope.h"
+#include "streaming_reactor.h"
+#include "sweep.h"
+
+namespace shuttle::server {
+namespace {
+
+grpc::ServerUnaryReactor* Done(grpc::CallbackServerContext* call, const absl::Status& status) {
+  grpc::ServerUnaryReactor* reactor = call->DefaultReactor();
+  reactor->Finish(ToGrpcStatus(status));
+  return reactor;
+}
+
+std::string ToJson(const google::protobuf::Message& message) {
+  std::string json;
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  (void)google::protobuf::util::MessageToJsonString(message, &json, options);
+  return json;
+}
+
+// The vendor settings an ExecuteRequest asks for: given, or planned on the
+// axis's stage. Errors name the request field.
+absl::StatusOr<planner::VendorSettings> SettingsFor(ServiceContext& context,
+                                                    const v1::ExecuteRequest& request) {
+  switch (request.motion_case()) {
+    case v1::ExecuteRequest::kVendorSettings:
+      return FromWire(request.vendor_settings());
+    case v1::ExecuteRequest::kPlan: {
+      const v1::PlanRequest& plan = request.plan();
+      if (plan.goal_case() == v1::PlanRequest::kFixedRate ||
+          plan.goal_case() == v1::PlanRequest::GOAL_NOT_SET) {
+        return absl::InvalidArgumentError(
+            "plan.goal: Execute runs vendor moves; give max_rate, stroke_for_rate or predict");
+      }
+      SHUTTLE_ASSIGN_OR_RETURN(AxisEntry * axis, context.axes.Find(request.axis()));
+      absl::StatusOr<planner::StageModel> stage =
+          ResolveStage(plan.stage(), context.catalog, axis->stage.name);
+      if (!stage.ok()) {
+        return absl::Status(stage.status().code(), absl::StrCat("plan.", stage.status().message()));
+      }
+      v1::PlanRequest lean = plan;
+      lean.set_omit_trajectory(true);
+      absl::StatusOr<v1::PlanResponse> response = RunPlan(*stage, lean);
+      if (!response.ok()) {
+        return absl::Status(response.status().code(),
+                            absl::StrCat("plan.", response.status().message()));
+      }
+      return FromWire(response->vendor_settings());
+    }
+    case v1::ExecuteRequest::MOTION_NOT_SET:
+      break;
+  }
+  return absl::InvalidArgumentError("motion: not set; give vendor_settings or plan");
+}
+
+}  // namespace
+
+std::string DefaultStageName(const ServiceContext& context) {
+  const std::vector<AxisEntry*> axes = context.axes.All();
+  return axes.empty() ? std::string("reference") : axes.front()->stage.name;
+}
+
+namespace {
+
+// Forwards motion events to an Execute stream.
+class ExecuteSink final : public EventSink {
+ public:
+  explicit ExecuteSink(StreamingReactor<v1::ExecuteEvent>& reactor) : reactor_(reactor) {}
+  bool Send(v1::ExecuteEvent event) override { return reactor_.Send(std::move(event)); }
+
+ private:
+  StreamingReactor<v1::ExecuteEvent>& reactor_;
+};
+
+}  // namespace
+
+grpc::ServerUnaryReactor* MotionService::Plan(grpc::CallbackServerContext* call,
+                                              const v1::PlanRequest* request,
+                                              v1::PlanResponse* response) {
+  absl::StatusOr<planner::StageModel> stage =
+      ResolveStage(request->stage(), context_.catalog, DefaultStageName(context_));
+  if (!stage.ok()) return Done(call, stage.status());
+  absl::StatusOr<v1::PlanResponse> result = RunPlan(*stage, *request);
+  if (!result.ok()) return Done(call, result.status());
+  *response = *std::move(result);
+  return Done(call, absl::OkStatus());
+}
+
+grpc::ServerWriteReactor<v1::ExecuteEvent>* MotionService::Execute(
+    grpc::CallbackServerContext* call, const v1::ExecuteRequest* request) {
+  ServiceContext& context = context_;
+  const v1::ExecuteRequest copy = *request;
+  return StreamingReactor<v1::ExecuteEvent>::Start(
+      call, [&context, copy](StreamingReactor<v1::ExecuteEvent>& reactor) {
+        absl::StatusOr<planner::VendorSettings> settings = SettingsFor(context, copy);
+        if (!settings.ok()) return ToGrpcStatus(settings.status());
+        ExecutionRequest run;
+        run.axis = copy.axis();
+        run.settings = *settings;
+        run.cycles = copy.cycles() == 0 ? 1 : copy.cycles();
+        run.telemetry_hz = copy.telemetry_hz();
+        run.request_json = ToJson(copy);
+        run.idempotency_key = copy.idempotency_key();
+        ExecuteSink sink(reactor);
+        absl::StatusOr<v1::ExecuteSummary> summary =
+            RunExecution(context, run, sink, reactor.stop_cause());
+        if (!summary.ok()) {
+          return ToGrpcStatus(summary.status(), copy.has_vendor_settings() ? "vendor_settings." : "");
+        }
+        return ToGrpcStatus(StatusOfSummary(*summary));
+      });
+}
+
+grpc::ServerWriteReactor<v1::SweepEvent>* MotionService::Sweep(grpc::CallbackServerContext* call,
+                                                               const v1::SweepRequest* request) {
+  ServiceContext& context = context_;
+  const v1::SweepRequest copy = *request;
+  return StreamingReactor<v1::SweepEvent>::Start(
+      call, [&context, copy](StreamingReactor<v1::SweepEvent>& reactor) {
+        return RunSweep(
+            context, copy, [&reactor](v1::SweepEvent e) { return reactor.Send(std::move(e)); },
+            reactor.stop_cause());
+      });
+}
+
+grpc::ServerUnaryReactor* MotionService::DescribeStage(grpc::CallbackServerContext* call,
+                                                       const v1::DescribeStageRequest* request,
+                                                       v1::StageDescription* response) {
+  absl::StatusOr<AxisEntry*> entry = context_.axes.Find(request->axis());
+  if (!entry.ok()) return Done(call, entry.status());
+  const AxisEntry& axis = **entry;
+  const hal::AxisDescription d = axis.axis->Describe();
+  const hal::AxisStatus status = axis.axis->ReadStatus();
+  response->set_axis(axis.name);
+  response->set_backend(axis.backend);
+  *response->mutable_stage() = ToWire(axis.stage);
+  response->set_effective_inertia_kg_m2(axis.stage.EffectiveInertia());
+  response->set_coulomb_torque_n_m(axis.stage.CoulombTorque());
+  response->set_travel_m(d.travel_m);
+  response->set_max_vel_limit_rpm(d.max_vel_limit_rpm);
+  response->set_max_acc_limit_rpm_s(d.max_acc_limit_rpm_s);
+  response->set_axis_state(hal::AxisStateName(status.state));
+  response->set_fault(status.fault);
+  response->set_busy(axis.owned.load());
+  for (const std::string& name : context_.axes.Names()) response->add_axes(name);
+  for (const std::string& name : context_.catalog.MotorNames()) response->add_motors(name);
+  for (const std::string& name : context_.catalog.StageNames()) response->add_stages(name);
+  return Done(call, absl::OkStatus());
+}
+
+grpc::ServerUnaryReactor* MotionService::Stop(grpc::CallbackServerContext* call,
+                                              const v1::StopRequest* request,
+                                              v1::StopResponse* response) {
+  absl::StatusOr<AxisEntry*> entry = context_.axes.Find(request->axis());
+  if (!entry.ok()) return Done(call, entry.status());
+  hal::Axis& axis = *(*entry)->axis;
+  absl::Status status;
+  if (request->clear()) {
+    status = axis.Clear();
+  } else {
+    const hal::StopKind kind = request->kind() == v1::StopRequest::KIND_ESTOP    ? hal::StopKind::kEStop
+                               : request->kind() == v1::StopRequest::KIND_ABRUPT ? hal::StopKind::kAbrupt
+                                                                                 : hal::StopKind::kRamp;
+    status = axis.Stop(kind);
+  }
+  response->set_axis_state(hal::AxisStateName(axis.ReadStatus().state));
+  return Done(call, status);
+}
+
+grpc::ServerUnaryReactor* MotionService::GetRun(grpc::CallbackServerContext* call,
+                                                const v1::GetRunRequest* request,
+                                                v1::Run* response) {
+  absl::StatusOr<v1::Run> run = context_.runs->GetRun(request->run_id(), request->include_telemetry());
+  if (!run.ok()) return Done(call, run.status());
+  *response = *std::move(run);
+  return Done(call, absl::OkStatus());
+}
+
+grpc::ServerUnaryReactor* MotionService::ListRuns(grpc::CallbackServerContext* call,
+                                                  const v1::ListRunsRequest* request,
+                                                  v1::ListRunsResponse* response) {
+  if (request->limit() < 0 || request->limit() > 1000) {
+    return Done(call, absl::InvalidArgumentError(
+                          absl::StrCat("limit = ", request->limit(), ": must be in [0, 1000]")));
+  }
+  absl::StatusOr<std::vector<v1::Run>> runs =
+      context_.runs->ListRuns(request->limit() == 0 ? 50 : request->limit(), request->state());
+  if (!runs.ok()) return Done(call, runs.status());
+  for (v1::Run& run : *runs) *response->add_runs() = std::move(run);
+  return Done(call, absl::OkStatus());
+}
+
+}  // namespace shuttle::server

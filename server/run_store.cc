@@ -1,0 +1,245 @@
+// SQLite-backed run records.
+#include "run_store.h"
+
+#include <sqlite3.h>
+
+#include <random>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
+
+namespace shuttle::server {
+namespace {
+
+// A prepared statement that finalizes itself.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql) { rc_ = sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr); }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  bool ok() const { return rc_ == SQLITE_OK; }
+  sqlite3_stmt* get() { return stmt_; }
+  void Text(int i, const std::string& s) {
+    sqlite3_bind_text(stmt_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT);
+  }
+  void Blob(int i, const std::string& s) {
+    sqlite3_bind_blob(stmt_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT);
+  }
+  std::string ColumnText(int i) {
+    const unsigned char* p = sqlite3_column_text(stmt_, i);
+    return p == nullptr ? "" : reinterpret_cast<const char*>(p);
+  }
+  std::string ColumnBlob(int i) {
+    const void* p = sqlite3_column_blob(stmt_, i);
+    return p == nullptr ? "" : std::string(static_cast<const char*>(p), sqlite3_column_bytes(stmt_, i));
+  }
+
+ private:
+  sqlite3_stmt* stmt_ = nullptr;
+  int rc_ = SQLITE_ERROR;
+};
+
+absl::Status SqlError(sqlite3* db, const char* what) {
+  return absl::InternalError(absl::StrCat("run store: ", what, ": ", sqlite3_errmsg(db)));
+}
+
+std::string Now() { return absl::FormatTime("%Y-%m-%dT%H:%M:%E3SZ", absl::Now(), absl::UTCTimeZone()); }
+
+constexpr char kRunColumns[] =
+    "run_id, axis, state, request_json, summary, created_at, finished_at, telemetry_samples";
+
+v1::Run ReadRun(Statement& s) {
+  v1::Run run;
+  run.set_run_id(s.ColumnText(0));
+  run.set_axis(s.ColumnText(1));
+  run.set_state(s.ColumnText(2));
+  run.set_request_json(s.ColumnText(3));
+  const std::string summary = s.ColumnBlob(4);
+  if (!summary.empty()) run.mutable_summary()->ParseFromString(summary);
+  run.set_created_at(s.ColumnText(5));
+  run.set_finished_at(s.ColumnText(6));
+  run.set_telemetry_samples(sqlite3_column_int64(s.get(), 7));
+  return run;
+}
+
+}  // namespace
+
+std::string NewRunId() {
+  static thread_local std::mt19937_64 rng(std::random_device{}());
+  return absl::StrFormat("%016x%016x", rng(), rng());
+}
+
+absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+                      nullptr) != SQLITE_OK) {
+    const std::string why = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    return absl::UnavailableError(absl::StrCat("run store '", path, "': ", why));
+  }
+  std::unique_ptr<RunStore> store(new RunStore(db));
+  sqlite3_busy_timeout(db, 5000);
+  // WAL: a committed transaction survives a killed process.
+  for (const char* sql : {
+           "PRAGMA journal_mode=WAL",
+           "PRAGMA synchronous=NORMAL",
+           "CREATE TABLE IF NOT EXISTS runs (run_id TEXT PRIMARY KEY, axis TEXT NOT NULL, "
+           "state TEXT NOT NULL, request_json TEXT NOT NULL, summary BLOB, created_at TEXT NOT "
+           "NULL, finished_at TEXT, idempotency_key TEXT UNIQUE, telemetry_samples INTEGER NOT "
+           "NULL DEFAULT 0)",
+           "CREATE INDEX IF NOT EXISTS runs_by_time ON runs(created_at)",
+           "CREATE TABLE IF NOT EXISTS telemetry (run_id TEXT NOT NULL, idx INTEGER NOT NULL, "
+           "time_s REAL, position_m REAL, velocity_m_s REAL, torque_n_m REAL, "
+           "commanded_position_m REAL, alerts INTEGER, PRIMARY KEY (run_id, idx)) WITHOUT ROWID",
+           "UPDATE runs SET state = 'interrupted' WHERE state = 'running'",
+       }) {
+    if (absl::Status s = store->Exec(sql); !s.ok()) return s;
+  }
+  return store;
+}
+
+RunStore::~RunStore() { sqlite3_close(db_); }
+
+absl::Status RunStore::Exec(const char* sql) {
+  char* error = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+    const std::string why = error ? error : "unknown";
+    sqlite3_free(error);
+    return absl::InternalError(absl::StrCat("run store: ", why, " in: ", sql));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status RunStore::CreateRun(const std::string& run_id, const std::string& axis,
+                                 const std::string& request_json,
+                                 const std::string& idempotency_key) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Statement s(db_,
+              "INSERT INTO runs (run_id, axis, state, request_json, created_at, idempotency_key) "
+              "VALUES (?, ?, 'running', ?, ?, ?)");
+  if (!s.ok()) return SqlError(db_, "prepare insert");
+  s.Text(1, run_id);
+  s.Text(2, axis);
+  s.Text(3, request_json);
+  s.Text(4, Now());
+  if (idempotency_key.empty()) {
+    sqlite3_bind_null(s.get(), 5);
+  } else {
+    s.Text(5, idempotency_key);
+  }
+  const int rc = sqlite3_step(s.get());
+  if (rc == SQLITE_CONSTRAINT) {
+    return absl::AlreadyExistsError(
+        absl::StrCat("idempotency_key = '", idempotency_key, "': already used"));
+  }
+  if (rc != SQLITE_DONE) return SqlError(db_, "insert run");
+  return absl::OkStatus();
+}
+
+std::optional<std::string> RunStore::RunForKey(const std::string& idempotency_key) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Statement s(db_, "SELECT run_id FROM runs WHERE idempotency_key = ?");
+  if (!s.ok()) return std::nullopt;
+  s.Text(1, idempotency_key);
+  if (sqlite3_step(s.get()) != SQLITE_ROW) return std::nullopt;
+  return s.ColumnText(0);
+}
+
+absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_index,
+                                       const std::vector<v1::TelemetrySample>& samples) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (absl::Status st = Exec("BEGIN"); !st.ok()) return st;
+  {
+    Statement s(db_, "INSERT OR REPLACE INTO telemetry VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    if (!s.ok()) {
+      Exec("ROLLBACK").IgnoreError();
+      return SqlError(db_, "prepare telemetry");
+    }
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const v1::TelemetrySample& t = samples[i];
+      sqlite3_reset(s.get());
+      s.Text(1, run_id);
+      sqlite3_bind_int64(s.get(), 2, first_index + static_cast<int64_t>(i));
+      sqlite3_bind_double(s.get(), 3, t.time_s());
+      sqlite3_bind_double(s.get(), 4, t.position_m());
+      sqlite3_bind_double(s.get(), 5, t.velocity_m_s());
+      sqlite3_bind_double(s.get(), 6, t.torque_n_m());
+      sqlite3_bind_double(s.get(), 7, t.commanded_position_m());
+      sqlite3_bind_int64(s.get(), 8, t.alerts());
+      if (sqlite3_step(s.get()) != SQLITE_DONE) {
+        Exec("ROLLBACK").IgnoreError();
+        return SqlError(db_, "insert telemetry");
+      }
+    }
+    Statement count(db_, "UPDATE runs SET telemetry_samples = ? WHERE run_id = ?");
+    sqlite3_bind_int64(count.get(), 1, first_index + static_cast<int64_t>(samples.size()));
+    count.Text(2, run_id);
+    sqlite3_step(count.get());
+  }
+  return Exec("COMMIT");
+}
+
+absl::Status RunStore::FinishRun(const std::string& run_id, const std::string& state,
+                                 const v1::ExecuteSummary& summary) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Statement s(db_, "UPDATE runs SET state = ?, summary = ?, finished_at = ? WHERE run_id = ?");
+  if (!s.ok()) return SqlError(db_, "prepare finish");
+  s.Text(1, state);
+  s.Blob(2, summary.SerializeAsString());
+  s.Text(3, Now());
+  s.Text(4, run_id);
+  if (sqlite3_step(s.get()) != SQLITE_DONE) return SqlError(db_, "finish run");
+  return absl::OkStatus();
+}
+
+absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id, bool include_telemetry) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Statement s(db_, absl::StrCat("SELECT ", kRunColumns, " FROM runs WHERE run_id = ?").c_str());
+  if (!s.ok()) return SqlError(db_, "prepare get");
+  s.Text(1, run_id);
+  if (sqlite3_step(s.get()) != SQLITE_ROW) {
+    return absl::NotFoundError(absl::StrCat("run_id = '", run_id, "': no such run"));
+  }
+  v1::Run run = ReadRun(s);
+  if (include_telemetry) {
+    Statement t(db_,
+                "SELECT time_s, position_m, velocity_m_s, torque_n_m, commanded_position_m, "
+                "alerts FROM telemetry WHERE run_id = ? ORDER BY idx");
+    t.Text(1, run_id);
+    while (sqlite3_step(t.get()) == SQLITE_ROW) {
+      v1::TelemetrySample* sample = run.add_telemetry();
+      sample->set_time_s(sqlite3_column_double(t.get(), 0));
+      sample->set_position_m(sqlite3_column_double(t.get(), 1));
+      sample->set_velocity_m_s(sqlite3_column_double(t.get(), 2));
+      sample->set_torque_n_m(sqlite3_column_double(t.get(), 3));
+      sample->set_commanded_position_m(sqlite3_column_double(t.get(), 4));
+      sample->set_alerts(static_cast<uint32_t>(sqlite3_column_int64(t.get(), 5)));
+    }
+  }
+  return run;
+}
+
+absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, const std::string& state) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Statement s(db_, absl::StrCat("SELECT ", kRunColumns,
+                                " FROM runs WHERE (? = '' OR state = ?) ORDER BY created_at "
+                                "DESC, rowid DESC LIMIT ?")
+                       .c_str());
+  if (!s.ok()) return SqlError(db_, "prepare list");
+  s.Text(1, state);
+  s.Text(2, state);
+  sqlite3_bind_int(s.get(), 3, limit);
+  std::vector<v1::Run> runs;
+  while (sqlite3_step(s.get()) == SQLITE_ROW) runs.push_back(ReadRun(s));
+  return runs;
+}
+
+absl::StatusOr<std::string> RunStore::IntegrityCheck() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Statement s(db_, "PRAGMA integrity_check");
+  if (!s.ok() || sqlite3_step(s.get()) != SQLITE_ROW) return SqlError(db_, "integrity_check");
+  return s.ColumnText(0);
+}
+
+}  // namespace shuttle::server

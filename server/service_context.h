@@ -1,0 +1,20 @@
+// What every RPC handler shares: the catalogue, the axes, the run records.
+#pragma once
+
+#include <atomic>
+#include <memory>
+
+#include "axis_registry.h"
+#include "catalog.h"
+#include "run_store.h"
+
+namespace shuttle::server {
+
+struct ServiceContext {
+  Catalog catalog;
+  AxisRegistry axes;
+  std::unique_ptr<RunStore> runs;
+  std::atomic<bool> shutting_down{false};  // set first on SIGTERM: motions stop
+};
+
+}  // namespace shuttle::server

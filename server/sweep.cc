@@ -1,0 +1,170 @@
+// The sweep grid, its bounds, and each point's plan or execution.
+#include "sweep.h"
+
+#include <cmath>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "conversion.h"
+#include "execution.h"
+#include "grpc_status.h"
+#include "shuttle/base/status_macros.h"
+
+namespace shuttle::server {
+namespace {
+
+// Discards a sweep point's motion events; only its summary matters.
+class NullSink final : public EventSink {
+ public:
+  bool Send(v1::ExecuteEvent) override { return true; }
+};
+
+absl::StatusOr<std::vector<double>> Strokes(const v1::SweepRequest& r) {
+  std::vector<double> strokes(r.strokes_m().begin(), r.strokes_m().end());
+  if (r.has_stroke_range()) {
+    const v1::Range& range = r.stroke_range();
+    if (!(std::isfinite(range.start()) && std::isfinite(range.stop()) &&
+          std::isfinite(range.step()) && range.step() > 0 && range.stop() >= range.start())) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "stroke_range = [", range.start(), ", ", range.stop(), ", step ", range.step(),
+          "]: needs finite start <= stop and step > 0"));
+    }
+    const double count = std::floor((range.stop() - range.start()) / range.step() + 1e-9) + 1;
+    if (count > kMaxSweepAxisValues) {
+      return absl::InvalidArgumentError(absl::StrCat("stroke_range: ", count,
+                                                     " strokes, more than the bound of ",
+                                                     kMaxSweepAxisValues));
+    }
+    for (int i = 0; i < static_cast<int>(count); ++i) {
+      strokes.push_back(range.start() + i * range.step());
+    }
+  }
+  if (strokes.empty()) {
+    return absl::InvalidArgumentError("strokes_m: empty; give strokes_m or stroke_range");
+  }
+  if (strokes.size() > static_cast<size_t>(kMaxSweepAxisValues)) {
+    return absl::InvalidArgumentError(absl::StrCat("strokes_m: ", strokes.size(),
+                                                   " strokes, more than the bound of ",
+                                                   kMaxSweepAxisValues));
+  }
+  return strokes;
+}
+
+}  // namespace
+
+grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
+                      const std::function<bool(v1::SweepEvent)>& send,
+                      const std::atomic<int>& stop_cause) {
+  const absl::StatusOr<std::vector<double>> strokes = Strokes(request);
+  if (!strokes.ok()) return ToGrpcStatus(strokes.status());
+  std::vector<std::string> motors(request.motors().begin(), request.motors().end());
+  if (motors.empty()) motors.push_back("");
+  std::vector<double> loads(request.loads_kg().begin(), request.loads_kg().end());
+  const bool use_stage_load = loads.empty();
+  if (use_stage_load) loads.push_back(0.0);
+  const bool fixed_rate = request.cycle_hz() > 0.0;
+  std::vector<v1::ProfileShape> profiles;
+  for (int shape : request.profiles()) profiles.push_back(static_cast<v1::ProfileShape>(shape));
+  if (profiles.empty() || !fixed_rate) profiles.assign(1, v1::PROFILE_SHAPE_TRAPEZOIDAL);
+  for (size_t i = 0; i < loads.size(); ++i) {
+    if (!(std::isfinite(loads[i]) && loads[i] >= 0)) {
+      return ToGrpcStatus(absl::InvalidArgumentError(
+          absl::StrCat("loads_kg[", i, "] = ", loads[i], ": must be finite and >= 0")));
+    }
+  }
+  const uint64_t total = motors.size() * loads.size() * profiles.size() * strokes->size();
+  if (total > static_cast<uint64_t>(kMaxSweepPoints)) {
+    return ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
+        "sweep grid: ", total, " points, more than the bound of ", kMaxSweepPoints)));
+  }
+  if (request.execute() && fixed_rate) {
+    return ToGrpcStatus(absl::InvalidArgumentError(
+        "execute: executed sweeps run vendor moves; leave cycle_hz at 0 (max-rate points)"));
+  }
+  if (request.execute()) {
+    if (absl::StatusOr<AxisEntry*> axis = context.axes.Find(request.axis()); !axis.ok()) {
+      return ToGrpcStatus(axis.status());
+    }
+  }
+  const std::string default_stage = DefaultStageName(context);
+  // Check the options and the base stage once, so a bad request fails as a whole.
+  if (absl::StatusOr<planner::StageModel> base =
+          ResolveStage(request.stage(), context.catalog, default_stage);
+      !base.ok()) {
+    return ToGrpcStatus(base.status());
+  }
+  if (absl::Status s = ToServoOptions(request.options()).status(); !s.ok()) return ToGrpcStatus(s);
+
+  uint64_t index = 0;
+  for (const std::string& motor : motors) {
+    for (double load : loads) {
+      for (v1::ProfileShape profile : profiles) {
+        for (double stroke : *strokes) {
+          if (stop_cause.load() != 0) return grpc::Status(grpc::CANCELLED, "sweep cancelled");
+          v1::SweepEvent event;
+          v1::SweepPoint& point = *event.mutable_point();
+          point.set_index(index++);
+          v1::PlanRequest plan;
+          *plan.mutable_stage() = request.stage();
+          if (!motor.empty()) plan.mutable_stage()->mutable_motor()->set_catalog_name(motor);
+          if (!use_stage_load) plan.mutable_stage()->set_load_kg(load);
+          *plan.mutable_options() = request.options();
+          plan.set_omit_trajectory(true);
+          if (fixed_rate) {
+            plan.mutable_fixed_rate()->set_profile(profile);
+            plan.mutable_fixed_rate()->set_stroke_m(stroke);
+            plan.mutable_fixed_rate()->set_cycle_hz(request.cycle_hz());
+            point.set_profile(ProfileName(profile));
+          } else {
+            plan.mutable_max_rate()->set_stroke_m(stroke);
+            point.set_profile("vendor_trapezoid");
+          }
+          absl::StatusOr<planner::StageModel> stage =
+              ResolveStage(plan.stage(), context.catalog, default_stage);
+          point.set_motor(stage.ok() ? stage->motor.name : motor);
+          point.set_load_kg(stage.ok() ? stage->load_mass_kg : load);
+          point.set_stroke_m(stroke);
+          absl::StatusOr<v1::PlanResponse> result =
+              stage.ok() ? RunPlan(*stage, plan) : absl::StatusOr<v1::PlanResponse>(stage.status());
+          if (!result.ok()) {
+            point.set_error(std::string(result.status().message()));
+          } else {
+            if (fixed_rate) point.set_stroke_m(result->stroke_m());
+            point.set_cycle_hz(result->cycle_hz());
+            point.set_predicted_cycle_hz(result->predicted_cycle_hz());
+            *point.mutable_vendor_settings() = result->vendor_settings();
+            *point.mutable_binding() = result->binding();
+            if (request.execute()) {
+              ExecutionRequest run;
+              run.axis = request.axis();
+              run.settings = FromWire(result->vendor_settings());
+              run.cycles = request.cycles() > 0 ? request.cycles() : 3;
+              run.stream_telemetry = false;
+              run.request_json = absl::StrCat("{\"sweep_point\": ", point.index(), "}");
+              NullSink sink;
+              absl::StatusOr<v1::ExecuteSummary> summary =
+                  RunExecution(context, run, sink, stop_cause);
+              point.set_executed(summary.ok());
+              if (summary.ok()) {
+                point.set_measured_cycle_hz(summary->measured_cycle_hz());
+                point.set_run_id(summary->run_id());
+                if (summary->stop_reason() != "completed") {
+                  point.set_error(absl::StrCat("execution ended: ", summary->stop_reason(), " ",
+                                               summary->detail()));
+                }
+              } else {
+                point.set_error(std::string(summary.status().message()));
+              }
+            }
+          }
+          event.set_done(index);
+          event.set_total(total);
+          if (!send(std::move(event))) return grpc::Status(grpc::CANCELLED, "sweep cancelled");
+        }
+      }
+    }
+  }
+  return grpc::Status::OK;
+}
+
+}  // namespace shuttle::server

@@ -1,0 +1,28 @@
+// Sweep: the rate-versus-stroke grid, point by point, plan-only or executed.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "grpcpp/support/status.h"
+#include "service_context.h"
+#include "shuttle/v1/sweep.pb.h"
+
+namespace shuttle::server {
+
+// Bounds on a sweep, so no request asks for unbounded work.
+inline constexpr int kMaxSweepAxisValues = 100000;   // per list or range
+inline constexpr int64_t kMaxSweepPoints = 1000000;  // in the whole grid
+
+// Streams every point of the grid through `send` in a deterministic order
+// (motors, loads, profiles, strokes innermost), each computed only when the
+// stream has room. A failing point carries its error and the sweep goes on.
+grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
+                      const std::function<bool(v1::SweepEvent)>& send,
+                      const std::atomic<int>& stop_cause);
+
+// The stage name plans use when a request names none: the first axis's.
+std::string DefaultStageName(const ServiceContext& context);
+
+}  // namespace shuttle::server

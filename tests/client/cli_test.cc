@@ -1,0 +1,324 @@
+// shuttlectl end to end (RunShuttlectl) against in-process fake servers: the
+// documented invocations, output formats, exit codes and the fan-out over
+// several stages where one fails.
+#include "cli/app.h"
+
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "cli/exit_codes.h"
+#include "fake_motion_server.h"
+
+namespace shuttle::cli {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using ::testing::StartsWith;
+using testing::FakeBehaviour;
+using testing::FakeMotionServer;
+
+struct Outcome {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+Outcome Shuttlectl(std::vector<std::string> args) {
+  args.insert(args.begin(), "shuttlectl");
+  std::ostringstream out;
+  std::ostringstream err;
+  AppEnvironment env;
+  env.out = &out;
+  env.err = &err;
+  Outcome outcome;
+  outcome.code = RunShuttlectl(args, env);
+  outcome.out = out.str();
+  outcome.err = err.str();
+  return outcome;
+}
+
+FakeBehaviour Failing(grpc::StatusCode code, const std::string& field) {
+  FakeBehaviour behaviour;
+  behaviour.fail_code = code;
+  behaviour.fail_message = "rejected";
+  behaviour.fail_field = field;
+  behaviour.fail_description = "must be > 0, got -1";
+  return behaviour;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  FakeMotionServer server_;
+};
+
+TEST_F(CliTest, PlanMaxRateJsonIsThePlanResponse) {
+  const Outcome o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "1.5cm", "--mode",
+                         "paper", "--load", "40lb", "--json"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  v1::PlanResponse plan;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(o.out, &plan).ok()) << o.out;
+  EXPECT_DOUBLE_EQ(plan.stroke_m(), 0.015);
+  EXPECT_GT(plan.cycle_hz(), 0.0);
+  EXPECT_THAT(o.out, AllOf(HasSubstr("\"cycle_hz\""), HasSubstr("\"stroke_m\""),
+                           HasSubstr("\"branch\""), HasSubstr("\"distance_counts\""),
+                           HasSubstr("\"vel_limit_rpm\""), HasSubstr("\"acc_limit_rpm_s\""),
+                           HasSubstr("\"predicted_cycle_hz\"")));
+  const v1::PlanRequest sent = server_.service().last_plan();
+  EXPECT_EQ(sent.goal_case(), v1::PlanRequest::kMaxRate);
+  EXPECT_NEAR(sent.stage().load_kg(), 18.1436948, 1e-7);
+  EXPECT_EQ(sent.options().mode(), v1::PLANNER_MODE_PAPER);
+  EXPECT_FALSE(sent.omit_trajectory());  // JSON keeps the trajectory
+}
+
+TEST_F(CliTest, PlanFixedRateJsonHasTheTrajectory) {
+  const Outcome o = Shuttlectl({"plan", "--target", server_.target(), "--rate", "2hz", "--stroke", "4cm",
+                         "--profile", "trapezoidal", "--mode", "paper", "--json"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, AllOf(HasSubstr("\"branch\": \"max_to_real\""), HasSubstr("\"peak_rpm\""),
+                           HasSubstr("\"trajectory\": {"), HasSubstr("\"position_m\": [")));
+  EXPECT_EQ(server_.service().last_plan().goal_case(), v1::PlanRequest::kFixedRate);
+}
+
+TEST_F(CliTest, PlanStrokeForRateAndPredict) {
+  Outcome o = Shuttlectl({"--target", server_.target(), "plan", "--rate", "2hz"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(server_.service().last_plan().goal_case(), v1::PlanRequest::kStrokeForRate);
+  EXPECT_THAT(o.out, HasSubstr("cycle_hz"));
+  EXPECT_TRUE(server_.service().last_plan().omit_trajectory());  // text: no samples needed
+
+  o = Shuttlectl({"--target", server_.target(), "plan", "--predict", "--counts", "19200", "--vel-limit",
+           "3000rpm", "--acc-limit", "299880rpm/s", "--dwell", "1ms", "--json"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("\"predicted_cycle_hz\": 2.5"));
+  const v1::VendorSettings sent = server_.service().last_plan().predict().vendor_settings();
+  EXPECT_EQ(sent.distance_counts(), 19200);
+  EXPECT_DOUBLE_EQ(sent.acc_limit_rpm_s(), 299880.0);
+}
+
+TEST_F(CliTest, PlanTrajectoryCsv) {
+  const Outcome o = Shuttlectl({"--target", server_.target(), "--csv", "plan", "--rate", "2hz",
+                         "--stroke", "4cm", "--trajectory"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, StartsWith("time_s,position_m,"));
+  EXPECT_THAT(o.out, HasSubstr("desired_position_m"));
+  EXPECT_EQ(std::count(o.out.begin(), o.out.end(), '\n'), 6);  // header + 5 samples
+}
+
+TEST_F(CliTest, ExecuteJsonPrintsTheSummary) {
+  const Outcome o = Shuttlectl({"--target", server_.target(), "execute", "--counts", "19200",
+                         "--vel-limit", "3000rpm", "--acc-limit", "299880rpm/s", "--dwell", "1ms",
+                         "--cycles", "10", "--json", "--idempotency-key", "k-1", "--axis", "x"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  v1::ExecuteSummary summary;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(o.out, &summary).ok()) << o.out;
+  EXPECT_EQ(summary.completed_cycles(), 10);
+  EXPECT_EQ(summary.stop_reason(), "completed");
+  EXPECT_THAT(o.out, AllOf(HasSubstr("\"measured_cycle_hz\""), HasSubstr("\"predicted_cycle_hz\"")));
+  EXPECT_THAT(o.err, HasSubstr("accepted on axis x"));
+  const v1::ExecuteRequest sent = server_.service().last_execute();
+  EXPECT_EQ(sent.idempotency_key(), "k-1");
+  EXPECT_EQ(sent.vendor_settings().distance_counts(), 19200);
+}
+
+TEST_F(CliTest, ExecuteAPlanAndAnEarlyStop) {
+  FakeBehaviour behaviour;
+  behaviour.stop_reason = "estop";
+  server_.service().set_behaviour(behaviour);
+  const Outcome o = Shuttlectl({"--target", server_.target(), "execute", "--stroke", "4cm", "--rate",
+                         "max", "--cycles", "10"});
+  EXPECT_EQ(o.code, kExitRunIncomplete);
+  EXPECT_THAT(o.out, HasSubstr("stop_reason"));
+  EXPECT_THAT(o.err, HasSubstr("stopped early: estop"));
+  EXPECT_EQ(server_.service().last_execute().plan().goal_case(), v1::PlanRequest::kMaxRate);
+}
+
+TEST_F(CliTest, SweepCsvOneRowPerPoint) {
+  const Outcome o = Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "1.5cm:10cm:0.5cm",
+                         "--loads", "0,40lb,80lb", "--csv"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::vector<std::string> lines = absl::StrSplit(o.out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 1u + 18u * 3u);
+  EXPECT_THAT(lines[0], HasSubstr("stroke_m,load_kg,cycle_hz"));
+  EXPECT_THAT(lines[0], HasSubstr("predicted_cycle_hz"));
+  EXPECT_THAT(lines[0], Not(HasSubstr("measured_cycle_hz")));
+  EXPECT_TRUE(server_.service().last_sweep().has_stroke_range());
+  EXPECT_EQ(server_.service().last_sweep().loads_kg_size(), 3);
+}
+
+TEST_F(CliTest, SweepExecutedHasMeasuredRates) {
+  const Outcome o = Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "2cm,4cm", "--execute",
+                         "--cycles", "5", "--mode", "physical", "--csv"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("stroke_m,load_kg,cycle_hz,predicted_cycle_hz,measured_cycle_hz"));
+  EXPECT_EQ(server_.service().last_sweep().cycles(), 5);
+}
+
+TEST_F(CliTest, SweepJsonIsAnArrayOfPoints) {
+  const Outcome o = Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "2cm,4cm", "--json"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, StartsWith("[\n{"));
+  EXPECT_THAT(o.out, HasSubstr("\"stroke_m\": 0.04"));
+}
+
+TEST_F(CliTest, DescribeStopRuns) {
+  Outcome o = Shuttlectl({"--target", server_.target(), "describe"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, AllOf(HasSubstr("backend"), HasSubstr("virtual"), HasSubstr("fake-motor")));
+
+  o = Shuttlectl({"--target", server_.target(), "stop", "--kind", "estop", "--axis", "axis0"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("e-stopped"));
+  EXPECT_EQ(server_.service().last_stop().kind(), v1::StopRequest::KIND_ESTOP);
+  o = Shuttlectl({"--target", server_.target(), "stop", "--clear"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_TRUE(server_.service().last_stop().clear());
+
+  ASSERT_EQ(Shuttlectl({"--target", server_.target(), "execute", "--stroke", "4cm", "--cycles", "2"}).code,
+            0);
+  o = Shuttlectl({"--target", server_.target(), "runs", "list", "--csv"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, AllOf(StartsWith("run_id,"), HasSubstr("run-1,axis0,completed")));
+  o = Shuttlectl({"--target", server_.target(), "runs", "get", "run-1", "--telemetry", "--csv"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, StartsWith("time_s,position_m,"));
+  o = Shuttlectl({"--target", server_.target(), "runs", "get", "nope"});
+  EXPECT_EQ(o.code, kExitGrpcBase + static_cast<int>(grpc::StatusCode::NOT_FOUND));
+  EXPECT_THAT(o.err, HasSubstr("NOT_FOUND"));
+}
+
+TEST_F(CliTest, ServerErrorNamesCodeAndField) {
+  server_.service().set_behaviour(Failing(grpc::StatusCode::INVALID_ARGUMENT, "max_rate.stroke_m"));
+  const Outcome o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "-1", "--json"});
+  EXPECT_EQ(o.code, 23);
+  EXPECT_EQ(o.out, "");
+  EXPECT_THAT(o.err, HasSubstr(absl::StrCat(server_.target(), ": INVALID_ARGUMENT: rejected")));
+  EXPECT_THAT(o.err, HasSubstr("field max_rate.stroke_m: must be > 0, got -1"));
+}
+
+TEST_F(CliTest, UsageErrorsSendNothing) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"plan", "--stroke", "4parsecs"},
+        {"plan"},
+        {"plan", "--stroke", "4cm", "--json", "--csv"},
+        {"execute", "--stroke", "4cm"},
+        {"sweep", "--loads", "0"},
+        {"stop", "--kind", "gentle"},
+        {"runs"},
+        {"frobnicate"},
+        {"--deadline", "soon", "describe"},
+        {"--targets", "a:1", "--target", "b:2", "describe"}}) {
+    std::vector<std::string> full = {"--target", server_.target()};
+    if (args.size() > 2 && args[2] == "--target") full.clear();
+    full.insert(full.end(), args.begin(), args.end());
+    const Outcome o = Shuttlectl(full);
+    EXPECT_EQ(o.code, kExitUsage) << absl::StrJoin(args, " ") << "\n" << o.err;
+    EXPECT_FALSE(o.err.empty());
+  }
+  EXPECT_EQ(server_.service().calls(), 0);
+  EXPECT_EQ(Shuttlectl({"--help"}).code, 0);
+}
+
+// Three stages, one rejecting the request: every stage is reported, the
+// failure per target, and the exit code is the failure's.
+class FanOutTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    servers_[2].service().set_behaviour(
+        Failing(grpc::StatusCode::INVALID_ARGUMENT, "max_rate.stroke_m"));
+    targets_ = absl::StrCat(servers_[0].target(), ",", servers_[1].target(), ",",
+                            servers_[2].target());
+  }
+
+  FakeMotionServer servers_[3];
+  std::string targets_;
+};
+
+TEST_F(FanOutTest, TextTableHasEveryTargetAndTheFailure) {
+  const Outcome o = Shuttlectl({"--targets", targets_, "plan", "--stroke", "4cm"});
+  EXPECT_EQ(o.code, 23);
+  const std::vector<std::string> lines = absl::StrSplit(o.out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 4u) << o.out;
+  EXPECT_THAT(lines[0], StartsWith("target"));
+  EXPECT_THAT(lines[0], HasSubstr("cycle_hz"));
+  EXPECT_THAT(lines[1], AllOf(StartsWith(servers_[0].target()), HasSubstr("ok")));
+  EXPECT_THAT(lines[2], AllOf(StartsWith(servers_[1].target()), HasSubstr("ok")));
+  EXPECT_THAT(lines[3], AllOf(StartsWith(servers_[2].target()), HasSubstr("INVALID_ARGUMENT")));
+  EXPECT_THAT(o.err, HasSubstr(absl::StrCat(servers_[2].target(), ": INVALID_ARGUMENT")));
+  EXPECT_THAT(o.err, HasSubstr("field max_rate.stroke_m"));
+  EXPECT_THAT(o.err, Not(HasSubstr(servers_[0].target())));
+  for (auto& server : servers_) EXPECT_EQ(server.service().calls(), 1);
+}
+
+TEST_F(FanOutTest, JsonArrayPerTarget) {
+  const Outcome o = Shuttlectl({"--targets", targets_, "plan", "--stroke", "4cm", "--json"});
+  EXPECT_EQ(o.code, 23);
+  EXPECT_THAT(o.out, StartsWith("[\n{\"target\": \""));
+  EXPECT_THAT(o.out, HasSubstr(absl::StrCat("{\"target\": \"", servers_[0].target(),
+                                            "\", \"exit_code\": 0, \"status\": \"ok\", "
+                                            "\"result\": {")));
+  EXPECT_THAT(o.out, HasSubstr(absl::StrCat(
+                         "{\"target\": \"", servers_[2].target(),
+                         "\", \"exit_code\": 23, \"status\": \"INVALID_ARGUMENT\", \"error\": "
+                         "{\"code\": \"INVALID_ARGUMENT\", \"message\": \"rejected\", "
+                         "\"field_violations\": [{\"field\": \"max_rate.stroke_m\"")));
+}
+
+TEST_F(FanOutTest, SweepCsvHasATargetColumn) {
+  const Outcome o =
+      Shuttlectl({"--targets", targets_, "--csv", "sweep", "--strokes", "2cm,4cm", "--loads", "0,40lb"});
+  EXPECT_EQ(o.code, 23);
+  const std::vector<std::string> lines = absl::StrSplit(o.out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 1u + 4u + 4u + 1u) << o.out;
+  EXPECT_THAT(lines[0], StartsWith("target,status,index,"));
+  EXPECT_THAT(lines[0], HasSubstr("stroke_m,load_kg,cycle_hz"));
+  EXPECT_THAT(lines.back(), StartsWith(absl::StrCat(servers_[2].target(), ",INVALID_ARGUMENT,")));
+}
+
+TEST_F(FanOutTest, AnUnreachableStageAndAFleetFile) {
+  servers_[2].service().set_behaviour({});
+  servers_[1].Shutdown();
+  const std::string fleet = ::testing::TempDir() + "/fleet";
+  std::ofstream(fleet) << "# three stages\n"
+                       << servers_[0].target() << "\n"
+                       << servers_[1].target() << "  # down\n\n"
+                       << servers_[2].target() << "\n";
+  const Outcome o = Shuttlectl({"--fleet", fleet, "describe", "--csv"});
+  EXPECT_EQ(o.code, 34) << o.err;
+  EXPECT_THAT(o.out, HasSubstr(absl::StrCat(servers_[1].target(), ",UNAVAILABLE")));
+  EXPECT_THAT(o.out, HasSubstr(absl::StrCat(servers_[2].target(), ",ok,axis0,virtual")));
+  EXPECT_THAT(o.err, HasSubstr(absl::StrCat(servers_[1].target(), ": UNAVAILABLE")));
+}
+
+TEST_F(FanOutTest, DifferentFailuresGiveTheMixedCode) {
+  servers_[0].service().set_behaviour(Failing(grpc::StatusCode::ABORTED, ""));
+  const Outcome o = Shuttlectl({"--targets", targets_, "plan", "--stroke", "4cm"});
+  EXPECT_EQ(o.code, kExitMixed);
+  EXPECT_THAT(o.err, HasSubstr(absl::StrCat(servers_[0].target(), ": ABORTED")));
+  EXPECT_THAT(o.err, HasSubstr(absl::StrCat(servers_[2].target(), ": INVALID_ARGUMENT")));
+}
+
+TEST_F(FanOutTest, ExecuteOnEveryStage) {
+  servers_[2].service().set_behaviour({});
+  const Outcome o = Shuttlectl({"--targets", targets_, "execute", "--stroke", "4cm", "--cycles", "3",
+                         "--csv"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::vector<std::string> lines = absl::StrSplit(o.out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_THAT(lines[0], StartsWith("target,status,run_id,"));
+  for (auto& server : servers_) EXPECT_EQ(server.service().last_execute().cycles(), 3);
+}
+
+}  // namespace
+}  // namespace shuttle::cli

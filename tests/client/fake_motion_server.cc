@@ -1,0 +1,320 @@
+// The scripted fake Motion service and its in-process server.
+#include "fake_motion_server.h"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server_builder.h>
+
+#include "absl/strings/str_cat.h"
+#include "google/rpc/error_details.pb.h"
+
+namespace shuttle::cli::testing {
+namespace {
+
+constexpr double kCountsPerMetre = 640000.0;  // 6400 counts/rev on a 10 mm lead
+
+v1::VendorSettings VendorFor(double stroke_m) {
+  v1::VendorSettings vendor;
+  vendor.set_distance_counts(static_cast<int64_t>(std::lround(stroke_m * kCountsPerMetre)));
+  vendor.set_vel_limit_rpm(3000.0);
+  vendor.set_acc_limit_rpm_s(299880.0);
+  vendor.set_dwell_ms(1.0);
+  return vendor;
+}
+
+std::vector<double> Strokes(const v1::SweepRequest& request) {
+  std::vector<double> strokes(request.strokes_m().begin(), request.strokes_m().end());
+  if (request.has_stroke_range() && request.stroke_range().step() > 0) {
+    const v1::Range& r = request.stroke_range();
+    for (int i = 0; r.start() + i * r.step() <= r.stop() + r.step() * 1e-9; ++i) {
+      strokes.push_back(r.start() + i * r.step());
+    }
+  }
+  return strokes;
+}
+
+}  // namespace
+
+void FakeMotionService::set_behaviour(const FakeBehaviour& behaviour) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  behaviour_ = behaviour;
+}
+
+FakeBehaviour FakeMotionService::behaviour() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return behaviour_;
+}
+
+v1::PlanRequest FakeMotionService::last_plan() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_plan_;
+}
+
+v1::ExecuteRequest FakeMotionService::last_execute() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_execute_;
+}
+
+v1::SweepRequest FakeMotionService::last_sweep() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_sweep_;
+}
+
+v1::StopRequest FakeMotionService::last_stop() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_stop_;
+}
+
+grpc::Status FakeMotionService::Begin() {
+  ++calls_;
+  const FakeBehaviour b = behaviour();
+  if (b.fail_code == grpc::StatusCode::OK) return grpc::Status::OK;
+  google::rpc::Status details;
+  details.set_code(static_cast<int>(b.fail_code));
+  details.set_message(b.fail_message);
+  if (!b.fail_field.empty()) {
+    google::rpc::BadRequest bad_request;
+    auto* violation = bad_request.add_field_violations();
+    violation->set_field(b.fail_field);
+    violation->set_description(b.fail_description);
+    details.add_details()->PackFrom(bad_request);
+  }
+  return grpc::Status(b.fail_code, b.fail_message, details.SerializeAsString());
+}
+
+grpc::Status FakeMotionService::Plan(grpc::ServerContext*, const v1::PlanRequest* request,
+                                     v1::PlanResponse* response) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_plan_ = *request;
+  }
+  if (grpc::Status status = Begin(); !status.ok()) return status;
+  response->set_mode(request->options().mode() == v1::PLANNER_MODE_PHYSICAL ? "physical"
+                                                                              : "paper");
+  double stroke = 0.04;
+  switch (request->goal_case()) {
+    case v1::PlanRequest::kMaxRate:
+      stroke = request->max_rate().stroke_m();
+      response->set_branch("max_trajectory");
+      response->set_cycle_hz(RateForStroke(stroke));
+      break;
+    case v1::PlanRequest::kStrokeForRate:
+      stroke = 0.1076 / request->stroke_for_rate().cycle_hz();
+      response->set_branch("max_trajectory");
+      response->set_cycle_hz(request->stroke_for_rate().cycle_hz());
+      break;
+    case v1::PlanRequest::kFixedRate:
+      stroke = request->fixed_rate().stroke_m() * 0.9;
+      response->set_branch("max_to_real");
+      response->set_cycle_hz(request->fixed_rate().cycle_hz());
+      response->set_peak_rpm(2900.0);
+      for (int i = 0; i <= 4; ++i) {
+        response->mutable_trajectory()->add_time_s(i * 0.125);
+        response->mutable_trajectory()->add_position_m(stroke * (i % 2));
+        response->mutable_desired()->add_time_s(i * 0.125);
+        response->mutable_desired()->add_position_m(request->fixed_rate().stroke_m() * (i % 2));
+      }
+      break;
+    case v1::PlanRequest::kPredict:
+      response->set_branch("vendor_prediction");
+      *response->mutable_vendor_settings() = request->predict().vendor_settings();
+      response->set_predicted_cycle_hz(
+          2.5 * 19200.0 /
+          static_cast<double>(std::max<int64_t>(1, request->predict().vendor_settings()
+                                                         .distance_counts())));
+      response->set_move_time_s(0.2);
+      return grpc::Status::OK;
+    default:
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "no goal");
+  }
+  response->set_stroke_m(stroke);
+  *response->mutable_vendor_settings() = VendorFor(stroke);
+  response->set_predicted_cycle_hz(response->cycle_hz() * 0.97);
+  response->mutable_binding()->set_limit("torque_envelope");
+  return grpc::Status::OK;
+}
+
+grpc::Status FakeMotionService::Execute(grpc::ServerContext* context,
+                                        const v1::ExecuteRequest* request,
+                                        grpc::ServerWriter<v1::ExecuteEvent>* writer) {
+  std::string run_id;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_execute_ = *request;
+    run_id = absl::StrCat("run-", next_run_++);
+  }
+  if (grpc::Status status = Begin(); !status.ok()) return status;
+  const FakeBehaviour b = behaviour();
+  const std::string axis = request->axis().empty() ? "axis0" : request->axis();
+  v1::ExecuteEvent event;
+  event.mutable_accepted()->set_run_id(run_id);
+  event.mutable_accepted()->set_axis(axis);
+  event.mutable_accepted()->set_predicted_cycle_hz(2.6);
+  writer->Write(event);
+
+  v1::Run run;
+  run.set_run_id(run_id);
+  run.set_axis(axis);
+  run.set_created_at("2024-01-01T00:00:00Z");
+  v1::ExecuteSummary* summary = run.mutable_summary();
+  summary->set_run_id(run_id);
+  summary->set_axis(axis);
+  summary->set_predicted_cycle_hz(2.6);
+  summary->set_requested_cycles(request->cycles());
+  if (b.execute_blocks) {
+    execute_waiting_ = true;
+    while (!context->IsCancelled()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    execute_waiting_ = false;
+    summary->set_stop_reason("cancelled");
+    summary->set_completed_cycles(1);
+    run.set_state("cancelled");
+    std::lock_guard<std::mutex> lock(mutex_);
+    runs_[run_id] = run;
+    return grpc::Status::CANCELLED;
+  }
+  for (int cycle = 1; cycle <= request->cycles(); ++cycle) {
+    event.Clear();
+    event.mutable_cycle()->set_cycle(cycle);
+    event.mutable_cycle()->set_period_s(1.0 / 2.55);
+    writer->Write(event);
+    if (cycle == 1) {
+      event.Clear();
+      v1::TelemetrySample* sample = event.mutable_telemetry()->add_samples();
+      sample->set_time_s(0.01);
+      sample->set_position_m(0.001);
+      writer->Write(event);
+      *run.add_telemetry() = *sample;
+    }
+  }
+  summary->set_measured_cycle_hz(2.55);
+  summary->set_rate_error((2.55 - 2.6) / 2.6);
+  summary->set_completed_cycles(b.stop_reason == "completed" ? request->cycles() : 0);
+  summary->set_stop_reason(b.stop_reason);
+  summary->set_axis_state("ready");
+  run.set_state(b.stop_reason == "completed" ? "completed" : "failed");
+  run.set_telemetry_samples(run.telemetry_size());
+  event.Clear();
+  *event.mutable_summary() = *summary;
+  writer->Write(event);
+  std::lock_guard<std::mutex> lock(mutex_);
+  runs_[run_id] = run;
+  return grpc::Status::OK;
+}
+
+grpc::Status FakeMotionService::Sweep(grpc::ServerContext*, const v1::SweepRequest* request,
+                                      grpc::ServerWriter<v1::SweepEvent>* writer) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_sweep_ = *request;
+  }
+  if (grpc::Status status = Begin(); !status.ok()) return status;
+  const FakeBehaviour b = behaviour();
+  const std::vector<double> strokes = Strokes(*request);
+  std::vector<double> loads(request->loads_kg().begin(), request->loads_kg().end());
+  if (loads.empty()) loads.push_back(0.0);
+  const uint64_t total = strokes.size() * loads.size();
+  uint64_t index = 0;
+  for (double load : loads) {
+    for (double stroke : strokes) {
+      v1::SweepEvent event;
+      v1::SweepPoint* point = event.mutable_point();
+      point->set_index(index);
+      point->set_load_kg(load);
+      point->set_stroke_m(stroke);
+      if (stroke > b.travel_m) {
+        point->set_error(absl::StrCat("stroke_m = ", stroke, ": beyond the travel"));
+      } else {
+        point->set_cycle_hz(RateForStroke(stroke) / (1.0 + load / 100.0));
+        point->set_predicted_cycle_hz(point->cycle_hz() * 0.97);
+        *point->mutable_vendor_settings() = VendorFor(stroke);
+        if (request->execute()) {
+          point->set_executed(true);
+          point->set_measured_cycle_hz(point->cycle_hz() * 0.95);
+          point->set_run_id(absl::StrCat("sweep-run-", index));
+        }
+      }
+      event.set_done(++index);
+      event.set_total(total);
+      writer->Write(event);
+    }
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status FakeMotionService::DescribeStage(grpc::ServerContext*,
+                                              const v1::DescribeStageRequest* request,
+                                              v1::StageDescription* response) {
+  if (grpc::Status status = Begin(); !status.ok()) return status;
+  response->set_axis(request->axis().empty() ? "axis0" : request->axis());
+  response->set_backend("virtual");
+  response->set_axis_state("ready");
+  response->mutable_stage()->set_stage_name("reference");
+  response->mutable_stage()->mutable_motor()->set_catalog_name("fake-motor");
+  response->mutable_stage()->set_load_kg(0.0);
+  response->set_travel_m(0.3);
+  response->add_axes("axis0");
+  response->add_motors("fake-motor");
+  response->add_stages("reference");
+  return grpc::Status::OK;
+}
+
+grpc::Status FakeMotionService::Stop(grpc::ServerContext*, const v1::StopRequest* request,
+                                     v1::StopResponse* response) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_stop_ = *request;
+  }
+  if (grpc::Status status = Begin(); !status.ok()) return status;
+  response->set_axis_state(request->kind() == v1::StopRequest::KIND_ESTOP ? "e-stopped" : "ready");
+  return grpc::Status::OK;
+}
+
+grpc::Status FakeMotionService::GetRun(grpc::ServerContext*, const v1::GetRunRequest* request,
+                                       v1::Run* response) {
+  if (grpc::Status status = Begin(); !status.ok()) return status;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = runs_.find(request->run_id());
+  if (it == runs_.end()) {
+    return grpc::Status(grpc::StatusCode::NOT_FOUND, absl::StrCat("run ", request->run_id()));
+  }
+  *response = it->second;
+  if (!request->include_telemetry()) response->clear_telemetry();
+  return grpc::Status::OK;
+}
+
+grpc::Status FakeMotionService::ListRuns(grpc::ServerContext*, const v1::ListRunsRequest*,
+                                         v1::ListRunsResponse* response) {
+  if (grpc::Status status = Begin(); !status.ok()) return status;
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& [id, run] : runs_) {
+    v1::Run* listed = response->add_runs();
+    *listed = run;
+    listed->clear_telemetry();
+  }
+  return grpc::Status::OK;
+}
+
+FakeMotionServer::FakeMotionServer() {
+  int port = 0;
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
+  builder.RegisterService(&service_);
+  server_ = builder.BuildAndStart();
+  target_ = absl::StrCat("127.0.0.1:", port);
+}
+
+FakeMotionServer::~FakeMotionServer() { Shutdown(); }
+
+void FakeMotionServer::Shutdown() {
+  if (server_ == nullptr) return;
+  server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  server_->Wait();
+  server_.reset();
+}
+
+}  // namespace shuttle::cli::testing

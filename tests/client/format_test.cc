@@ -1,0 +1,185 @@
+// Tables (text, CSV) and proto formatting: JSON field names, sweep headers.
+#include "cli/format.h"
+
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+
+#include "cli/table.h"
+
+namespace shuttle::cli {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+using ::testing::StartsWith;
+
+TEST(Table, TextAlignsColumns) {
+  Table table;
+  table.columns = {"a", "long_name"};
+  table.AddRow({std::string("xyz"), 1.5});
+  table.AddRow({std::string("q"), int64_t{42}});
+  EXPECT_EQ(RenderText(table),
+            "a    long_name\n"
+            "xyz  1.5\n"
+            "q    42\n");
+}
+
+TEST(Table, KeyValueForOneRow) {
+  Table table;
+  table.columns = {"branch", "cycle_hz"};
+  table.AddRow({std::string("max_trajectory"), 2.6934210987});
+  EXPECT_EQ(RenderKeyValue(table),
+            "branch    max_trajectory\n"
+            "cycle_hz  2.69342\n");
+}
+
+TEST(Table, CsvQuotesAndKeepsExactNumbers) {
+  Table table;
+  table.columns = {"name", "value"};
+  table.AddRow({std::string("a,b"), 0.1 + 0.2});
+  table.AddRow({std::string("say \"hi\""), 2.0});
+  EXPECT_EQ(RenderCsv(table),
+            "name,value\n"
+            "\"a,b\",0.30000000000000004\n"
+            "\"say \"\"hi\"\"\",2\n");
+}
+
+TEST(Table, AddRowPadsShortRows) {
+  Table table;
+  table.columns = {"a", "b", "c"};
+  table.AddRow({std::string("x")});
+  ASSERT_EQ(table.rows.front().size(), 3u);
+  EXPECT_EQ(RenderCsv(table), "a,b,c\nx,,\n");
+}
+
+TEST(Table, MergeTakesTheUnionOfColumns) {
+  Table a;
+  a.columns = {"target", "x"};
+  a.AddRow({std::string("t1"), 1.0});
+  Table b;
+  b.columns = {"target", "y"};
+  b.AddRow({std::string("t2"), 2.0});
+  const Table merged = MergeTables(a, b);
+  EXPECT_EQ(RenderCsv(merged), "target,x,y\nt1,1,\nt2,,2\n");
+}
+
+v1::PlanResponse MaxRatePlan() {
+  v1::PlanResponse plan;
+  plan.set_branch("max_trajectory");
+  plan.set_mode("paper");
+  plan.set_stroke_m(0.04);
+  plan.set_cycle_hz(2.69);
+  plan.set_predicted_cycle_hz(2.61);
+  plan.mutable_vendor_settings()->set_distance_counts(25600);
+  plan.mutable_vendor_settings()->set_vel_limit_rpm(3000.0);
+  plan.mutable_vendor_settings()->set_acc_limit_rpm_s(299880.0);
+  return plan;
+}
+
+TEST(MessageJson, UsesProtoFieldNamesAndPrintsDefaults) {
+  const std::string json = MessageJson(MaxRatePlan());
+  EXPECT_THAT(json, HasSubstr("\"cycle_hz\": 2.69"));
+  EXPECT_THAT(json, HasSubstr("\"stroke_m\": 0.04"));
+  EXPECT_THAT(json, HasSubstr("\"predicted_cycle_hz\": 2.61"));
+  EXPECT_THAT(json, HasSubstr("\"vendor_settings\": {"));
+  EXPECT_THAT(json, HasSubstr("\"vel_limit_rpm\": 3000"));
+  EXPECT_THAT(json, HasSubstr("\"acc_limit_rpm_s\": 299880"));
+  EXPECT_THAT(json, HasSubstr("\"distance_counts\": \"25600\""));  // int64 as proto3 JSON
+  EXPECT_THAT(json, HasSubstr("\"capped_nodes\": 0"));  // a default, printed all the same
+  EXPECT_THAT(json, Not(HasSubstr("cycleHz")));
+  EXPECT_THAT(json, StartsWith("{"));
+  EXPECT_NE(json.back(), '\n');
+  // It is exactly the message: it reads back without ignoring unknown fields.
+  v1::PlanResponse back;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &back).ok());
+  EXPECT_EQ(back.vendor_settings().distance_counts(), 25600);
+}
+
+TEST(MessageJson, ArrayOfMessagesAndCompactForm) {
+  v1::SweepPoint a;
+  a.set_index(0);
+  v1::SweepPoint b;
+  b.set_index(1);
+  const std::string json = MessageJsonArray(std::vector<v1::SweepPoint>{a, b}, false);
+  EXPECT_THAT(json, StartsWith("[{\"index\":\"0\""));
+  EXPECT_THAT(json, HasSubstr("},{\"index\":\"1\""));
+  EXPECT_EQ(MessageJsonArray(std::vector<v1::SweepPoint>{}), "[]");
+}
+
+TEST(JsonString, Escapes) {
+  EXPECT_EQ(JsonString("a\"b\\c\nd\x01"), "\"a\\\"b\\\\c\\nd\\u0001\"");
+}
+
+TEST(PlanTable, FieldsPerBranch) {
+  Table table = PlanTable(MaxRatePlan());
+  EXPECT_GE(table.ColumnIndex("cycle_hz"), 0);
+  EXPECT_GE(table.ColumnIndex("distance_counts"), 0);
+  EXPECT_LT(table.ColumnIndex("rms_motor_torque_n_m"), 0);  // fixed rate only
+  v1::PlanResponse fixed = MaxRatePlan();
+  fixed.set_branch("max_to_real");
+  table = PlanTable(fixed);
+  EXPECT_GE(table.ColumnIndex("rms_motor_torque_n_m"), 0);
+  EXPECT_GE(table.ColumnIndex("end_position_drift_m"), 0);
+}
+
+TEST(TrajectoryTable, DesiredColumnsWhenPresent) {
+  v1::PlanResponse plan;
+  for (int i = 0; i < 3; ++i) {
+    plan.mutable_trajectory()->add_time_s(i);
+    plan.mutable_trajectory()->add_position_m(i * 0.01);
+  }
+  Table table = TrajectoryTable(plan);
+  EXPECT_EQ(table.rows.size(), 3u);
+  EXPECT_LT(table.ColumnIndex("desired_position_m"), 0);
+  for (int i = 0; i < 3; ++i) plan.mutable_desired()->add_time_s(i);
+  table = TrajectoryTable(plan);
+  EXPECT_GE(table.ColumnIndex("desired_position_m"), 0);
+  EXPECT_THAT(RenderCsv(table), StartsWith("time_s,position_m,velocity_m_s,"));
+}
+
+TEST(SweepTable, HeaderHoldsStrokeLoadRateAndMeasuredWhenExecuted) {
+  v1::SweepPoint point;
+  point.set_index(3);
+  point.set_stroke_m(0.02);
+  point.set_load_kg(18.14);
+  point.set_cycle_hz(3.5);
+  point.set_error("beyond the travel, at 0.4 m");
+  const std::string planned = RenderCsv(SweepTable({point}, false));
+  EXPECT_THAT(planned, HasSubstr("stroke_m,load_kg,cycle_hz"));
+  EXPECT_THAT(planned, HasSubstr("predicted_cycle_hz"));
+  EXPECT_THAT(planned, Not(HasSubstr("measured_cycle_hz")));
+  EXPECT_THAT(planned, HasSubstr("\"beyond the travel, at 0.4 m\""));
+  const std::string executed = RenderCsv(SweepTable({point}, true));
+  EXPECT_THAT(executed, HasSubstr("stroke_m,load_kg,cycle_hz,predicted_cycle_hz,measured_cycle_hz"));
+}
+
+TEST(OtherTables, OneRowEach) {
+  v1::StageDescription stage;
+  stage.set_axis("axis0");
+  stage.add_motors("m1");
+  stage.add_motors("m2");
+  Table table = StageTable(stage);
+  ASSERT_EQ(table.rows.size(), 1u);
+  EXPECT_EQ(table.rows[0][table.ColumnIndex("motors")].Text(), "m1 m2");
+  EXPECT_EQ(table.rows[0][table.ColumnIndex("load_kg")].Text(), "");  // unset optional
+
+  v1::ExecuteSummary summary;
+  summary.set_stop_reason("completed");
+  summary.set_measured_cycle_hz(2.5);
+  table = ExecuteSummaryTable(summary);
+  EXPECT_THAT(RenderCsv(table), HasSubstr("measured_cycle_hz,predicted_cycle_hz"));
+
+  v1::Run run;
+  run.set_run_id("r1");
+  run.add_telemetry()->set_time_s(0.5);
+  EXPECT_EQ(RunsTable({run}).rows.size(), 1u);
+  EXPECT_EQ(TelemetryTable(run).rows.size(), 1u);
+  EXPECT_EQ(ProfileName(v1::PROFILE_SHAPE_TRAPEZOIDAL), "trapezoidal");
+}
+
+}  // namespace
+}  // namespace shuttle::cli

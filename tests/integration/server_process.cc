@@ -1,0 +1,116 @@
+// Fork/exec of shuttled and reading its "listening on" line.
+#include "server_process.h"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "gtest/gtest.h"
+
+#include "google/rpc/error_details.pb.h"
+
+namespace shuttle::testing {
+
+ServerProcess::ServerProcess(std::vector<std::string> args, std::string run_db) {
+  if (run_db.empty()) {
+    std::random_device rd;
+    run_db = ::testing::TempDir() + "shuttle-test-" + std::to_string(rd()) + ".db";
+  }
+  run_db_ = run_db;
+  int out[2];
+  if (pipe(out) != 0) return;
+  pid_ = fork();
+  if (pid_ == 0) {
+    dup2(out[1], STDOUT_FILENO);
+    close(out[0]);
+    close(out[1]);
+    std::vector<std::string> all{SHUTTLED_PATH, "--listen", "127.0.0.1:0", "--run-db", run_db_};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  close(out[1]);
+  FILE* stream = fdopen(out[0], "r");
+  char line[256];
+  while (stream != nullptr && std::fgets(line, sizeof line, stream) != nullptr) {
+    const std::string text(line);
+    const size_t colon = text.rfind(':');
+    if (text.rfind("shuttled listening on", 0) == 0 && colon != std::string::npos) {
+      port_ = std::atoi(text.c_str() + colon + 1);
+      break;
+    }
+  }
+  // Keep draining stdout in the background so the server never blocks on it.
+  if (stream != nullptr) {
+    std::thread([stream] {
+      char buf[256];
+      while (std::fgets(buf, sizeof buf, stream) != nullptr) {
+      }
+      std::fclose(stream);
+    }).detach();
+  }
+}
+
+ServerProcess::~ServerProcess() {
+  if (pid_ > 0 && !reaped_) {
+    kill(pid_, SIGKILL);
+    Wait();
+  }
+}
+
+std::shared_ptr<grpc::Channel> ServerProcess::Channel() const {
+  return grpc::CreateChannel(target(), grpc::InsecureChannelCredentials());
+}
+
+std::unique_ptr<v1::Motion::Stub> ServerProcess::Stub() const {
+  return v1::Motion::NewStub(Channel());
+}
+
+void ServerProcess::Signal(int signal_number) {
+  if (pid_ > 0 && !reaped_) kill(pid_, signal_number);
+}
+
+int ServerProcess::Wait() {
+  if (pid_ <= 0 || reaped_) return -1;
+  int status = 0;
+  waitpid(pid_, &status, 0);
+  reaped_ = true;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+long ServerProcess::ResidentKb() const {
+  std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
+  std::string key;
+  while (in >> key) {
+    if (key == "VmRSS:") {
+      long kb = 0;
+      in >> kb;
+      return kb;
+    }
+  }
+  return -1;
+}
+
+std::string BadRequestField(const grpc::Status& status) {
+  google::rpc::Status rich;
+  if (!rich.ParseFromString(status.error_details())) return "";
+  for (const auto& any : rich.details()) {
+    google::rpc::BadRequest bad;
+    if (any.UnpackTo(&bad) && bad.field_violations_size() > 0) {
+      return bad.field_violations(0).field();
+    }
+  }
+  return "";
+}
+
+}  // namespace shuttle::testing

@@ -1,0 +1,46 @@
+// Starts a real shuttled process on a free loopback port for a test, and
+// kills it at the end: integration tests talk real gRPC over real sockets.
+#pragma once
+
+#include <sys/types.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "grpcpp/grpcpp.h"
+#include "shuttle/v1/motion.grpc.pb.h"
+
+namespace shuttle::testing {
+
+class ServerProcess {
+ public:
+  // Starts shuttled with `args` (plus --listen 127.0.0.1:0 and a fresh
+  // --run-db in a temp dir unless given) and waits until it listens.
+  explicit ServerProcess(std::vector<std::string> args = {"--clock", "accelerated"},
+                         std::string run_db = "");
+  ~ServerProcess();
+
+  bool started() const { return port_ > 0; }
+  std::string target() const { return "127.0.0.1:" + std::to_string(port_); }
+  const std::string& run_db() const { return run_db_; }
+  pid_t pid() const { return pid_; }
+  std::shared_ptr<grpc::Channel> Channel() const;
+  std::unique_ptr<v1::Motion::Stub> Stub() const;
+  // Sends a signal; Wait() returns the exit status (-1 if killed by a signal).
+  void Signal(int signal_number);
+  int Wait();
+  // The server's resident memory [kB] (VmRSS).
+  long ResidentKb() const;
+
+ private:
+  pid_t pid_ = -1;
+  int port_ = 0;
+  std::string run_db_;
+  bool reaped_ = false;
+};
+
+// The fields of the BadRequest details of a status, "" if none.
+std::string BadRequestField(const grpc::Status& status);
+
+}  // namespace shuttle::testing

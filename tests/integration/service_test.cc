@@ -1,0 +1,349 @@
+// Every RPC end to end against a real shuttled on a free port (accelerated
+// virtual clock): plans, errors with field names, execute, busy axis,
+// cancellation, e-stop latch, idempotency, runs, sweeps, health.
+#include <chrono>
+#include <thread>
+
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "gtest/gtest.h"
+#include "server_process.h"
+#include "shuttle/planner/reference_stage.h"
+#include "shuttle/planner/servo_planner.h"
+
+namespace shuttle::testing {
+namespace {
+
+using std::chrono::system_clock;
+
+class ServiceTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { server_ = new ServerProcess(); }
+  static void TearDownTestSuite() {
+    delete server_;
+    server_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_TRUE(server_->started()) << "shuttled did not start";
+    stub_ = server_->Stub();
+    WaitUntilFree();
+  }
+
+  // Waits (bounded) until no motion owns the axis: a cancelled motion keeps
+  // it while it ramps down and closes its record.
+  void WaitUntilFree() {
+    for (int i = 0; i < 500; ++i) {
+      v1::StageDescription d;
+      grpc::ClientContext ctx;
+      Deadline(ctx, 5);
+      if (stub_->DescribeStage(&ctx, v1::DescribeStageRequest(), &d).ok() && !d.busy()) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    FAIL() << "the axis stayed busy";
+  }
+
+  static void Deadline(grpc::ClientContext& ctx, int seconds = 60) {
+    ctx.set_deadline(system_clock::now() + std::chrono::seconds(seconds));
+  }
+
+  // Runs an Execute to its end; returns the final status and fills events.
+  grpc::Status Execute(const v1::ExecuteRequest& request, std::vector<v1::ExecuteEvent>* events) {
+    grpc::ClientContext ctx;
+    Deadline(ctx);
+    auto reader = stub_->Execute(&ctx, request);
+    v1::ExecuteEvent e;
+    while (reader->Read(&e)) events->push_back(e);
+    return reader->Finish();
+  }
+
+  static v1::ExecuteRequest ReferenceMove(int64_t counts, int cycles) {
+    v1::ExecuteRequest r;
+    r.mutable_vendor_settings()->set_distance_counts(counts);
+    r.mutable_vendor_settings()->set_vel_limit_rpm(3000);
+    r.mutable_vendor_settings()->set_acc_limit_rpm_s(299880);
+    r.mutable_vendor_settings()->set_dwell_ms(1);
+    r.set_cycles(cycles);
+    return r;
+  }
+
+  static ServerProcess* server_;
+  std::unique_ptr<v1::Motion::Stub> stub_;
+};
+
+ServerProcess* ServiceTest::server_ = nullptr;
+
+TEST_F(ServiceTest, PlanMaxRateOverTheWireEqualsThePlanner) {
+  v1::PlanRequest request;
+  request.mutable_max_rate()->set_stroke_m(0.015);
+  v1::PlanResponse response;
+  grpc::ClientContext ctx;
+  Deadline(ctx);
+  ASSERT_TRUE(stub_->Plan(&ctx, request, &response).ok());
+  const auto local = planner::PlanMaxRate(planner::ReferenceStage(), 0.015, {});
+  ASSERT_TRUE(local.ok());
+  EXPECT_DOUBLE_EQ(response.cycle_hz(), local->cycle_hz);
+  EXPECT_EQ(response.branch(), "max_trajectory");
+  EXPECT_EQ(response.vendor_settings().distance_counts(), 19200);
+  EXPECT_DOUBLE_EQ(response.predicted_cycle_hz(), local->prediction.predicted_cycle_hz);
+}
+
+TEST_F(ServiceTest, FixedRatePlanReturnsTheTrajectory) {
+  v1::PlanRequest request;
+  request.mutable_fixed_rate()->set_stroke_m(0.04);
+  request.mutable_fixed_rate()->set_cycle_hz(2.0);
+  v1::PlanResponse response;
+  grpc::ClientContext ctx;
+  Deadline(ctx);
+  ASSERT_TRUE(stub_->Plan(&ctx, request, &response).ok());
+  EXPECT_EQ(response.branch(), "real_torque");
+  EXPECT_EQ(response.trajectory().time_s_size(), 201);
+  EXPECT_NEAR(response.desired_peak_rpm(), 2560.0, 1e-6);
+}
+
+TEST_F(ServiceTest, InvalidRequestsNameTheField) {
+  struct Case {
+    v1::PlanRequest request;
+    grpc::StatusCode code;
+    std::string field;
+  };
+  std::vector<Case> cases(5);
+  cases[0].request.mutable_max_rate()->set_stroke_m(-0.01);
+  cases[0].code = grpc::INVALID_ARGUMENT;
+  cases[0].field = "max_rate.stroke_m";
+  cases[1].request.mutable_max_rate()->set_stroke_m(0.5);
+  cases[1].code = grpc::OUT_OF_RANGE;
+  cases[1].field = "max_rate.stroke_m";
+  cases[2].request.mutable_max_rate()->set_stroke_m(0.04);
+  cases[2].request.mutable_stage()->set_platform_mass_kg(-2);
+  cases[2].code = grpc::INVALID_ARGUMENT;
+  cases[2].field = "stage.platform_mass_kg";
+  cases[3].request.mutable_max_rate()->set_stroke_m(0.04);
+  cases[3].request.mutable_options()->set_nodes(7);
+  cases[3].code = grpc::INVALID_ARGUMENT;
+  cases[3].field = "options.nodes";
+  cases[4].request.mutable_predict()->mutable_vendor_settings()->set_distance_counts(19200);
+  cases[4].request.mutable_predict()->mutable_vendor_settings()->set_vel_limit_rpm(9000);
+  cases[4].request.mutable_predict()->mutable_vendor_settings()->set_acc_limit_rpm_s(1000);
+  cases[4].code = grpc::INVALID_ARGUMENT;
+  cases[4].field = "predict.vendor_settings.vel_limit_rpm";
+  for (const Case& c : cases) {
+    v1::PlanResponse response;
+    grpc::ClientContext ctx;
+    Deadline(ctx);
+    const grpc::Status status = stub_->Plan(&ctx, c.request, &response);
+    EXPECT_EQ(status.error_code(), c.code) << status.error_message();
+    EXPECT_EQ(BadRequestField(status), c.field) << status.error_message();
+  }
+  v1::PlanResponse response;
+  grpc::ClientContext ctx;
+  Deadline(ctx);
+  EXPECT_EQ(stub_->Plan(&ctx, v1::PlanRequest(), &response).error_code(), grpc::INVALID_ARGUMENT);
+}
+
+TEST_F(ServiceTest, ExecuteStreamsTelemetryAndRecordsTheRun) {
+  std::vector<v1::ExecuteEvent> events;
+  const grpc::Status status = Execute(ReferenceMove(51200, 4), &events);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_GE(events.size(), 3u);
+  ASSERT_TRUE(events.front().has_accepted());
+  ASSERT_TRUE(events.back().has_summary());
+  const v1::ExecuteSummary& summary = events.back().summary();
+  EXPECT_EQ(summary.completed_cycles(), 4);
+  EXPECT_EQ(summary.stop_reason(), "completed");
+  EXPECT_GT(summary.measured_cycle_hz(), 0.0);
+  std::cout << "4 cm reference settings: measured " << summary.measured_cycle_hz()
+            << " Hz, predicted " << summary.predicted_cycle_hz() << " Hz\n";
+  EXPECT_NEAR(summary.measured_cycle_hz(), summary.predicted_cycle_hz(),
+              0.03 * summary.predicted_cycle_hz());
+  int64_t streamed = 0;
+  int cycles = 0;
+  for (const auto& e : events) {
+    if (e.has_telemetry()) {
+      EXPECT_EQ(static_cast<int64_t>(e.telemetry().first_index()), streamed) << "no gaps";
+      streamed += e.telemetry().samples_size();
+    }
+    if (e.has_cycle()) ++cycles;
+  }
+  EXPECT_EQ(streamed, summary.telemetry_samples());
+  EXPECT_GE(cycles, 3);
+  v1::GetRunRequest get;
+  get.set_run_id(summary.run_id());
+  get.set_include_telemetry(true);
+  v1::Run run;
+  grpc::ClientContext ctx;
+  Deadline(ctx);
+  ASSERT_TRUE(stub_->GetRun(&ctx, get, &run).ok());
+  EXPECT_EQ(run.state(), "completed");
+  EXPECT_EQ(run.telemetry_size(), streamed);
+  EXPECT_EQ(run.summary().completed_cycles(), 4);
+}
+
+TEST_F(ServiceTest, SecondExecuteOnABusyAxisIsRefused) {
+  grpc::ClientContext first;
+  Deadline(first);
+  auto reader = stub_->Execute(&first, ReferenceMove(51200, 200));
+  v1::ExecuteEvent e;
+  ASSERT_TRUE(reader->Read(&e));
+  ASSERT_TRUE(e.has_accepted());
+  std::vector<v1::ExecuteEvent> events;
+  const grpc::Status second = Execute(ReferenceMove(51200, 1), &events);
+  EXPECT_EQ(second.error_code(), grpc::ABORTED) << second.error_message();
+  first.TryCancel();
+  while (reader->Read(&e)) {
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::CANCELLED);
+}
+
+TEST_F(ServiceTest, CancelledExecuteStopsTheAxisAndIsRecorded) {
+  grpc::ClientContext ctx;
+  Deadline(ctx);
+  auto reader = stub_->Execute(&ctx, ReferenceMove(51200, 500));
+  v1::ExecuteEvent e;
+  std::string run_id;
+  int batches = 0;
+  while (reader->Read(&e)) {
+    if (e.has_accepted()) run_id = e.accepted().run_id();
+    if (e.has_telemetry() && ++batches == 3) ctx.TryCancel();
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::CANCELLED);
+  ASSERT_FALSE(run_id.empty());
+  // The server records the stop once the ramp is over.
+  v1::Run run;
+  for (int i = 0; i < 200; ++i) {
+    grpc::ClientContext get_ctx;
+    v1::GetRunRequest get;
+    get.set_run_id(run_id);
+    ASSERT_TRUE(stub_->GetRun(&get_ctx, get, &run).ok());
+    if (run.state() != "running") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(run.state(), "cancelled");
+  EXPECT_EQ(run.summary().stop_reason(), "cancelled");
+  EXPECT_LT(run.summary().completed_cycles(), 500);
+  EXPECT_GT(run.telemetry_samples(), 0);
+  v1::StageDescription d;
+  grpc::ClientContext dctx;
+  ASSERT_TRUE(stub_->DescribeStage(&dctx, v1::DescribeStageRequest(), &d).ok());
+  EXPECT_EQ(d.axis_state(), "ready");
+}
+
+TEST_F(ServiceTest, EStopLatchesUntilCleared) {
+  v1::StopRequest stop;
+  stop.set_kind(v1::StopRequest::KIND_ESTOP);
+  v1::StopResponse response;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub_->Stop(&ctx, stop, &response).ok());
+    EXPECT_EQ(response.axis_state(), "e-stopped");
+  }
+  std::vector<v1::ExecuteEvent> events;
+  EXPECT_EQ(Execute(ReferenceMove(19200, 1), &events).error_code(), grpc::FAILED_PRECONDITION);
+  v1::StopRequest clear;
+  clear.set_clear(true);
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub_->Stop(&ctx, clear, &response).ok());
+  }
+  events.clear();
+  EXPECT_TRUE(Execute(ReferenceMove(19200, 1), &events).ok());
+}
+
+TEST_F(ServiceTest, IdempotencyKeyReplaysTheRun) {
+  v1::ExecuteRequest request = ReferenceMove(19200, 2);
+  request.set_idempotency_key("key-" + std::to_string(std::rand()));
+  std::vector<v1::ExecuteEvent> first, second;
+  ASSERT_TRUE(Execute(request, &first).ok());
+  ASSERT_TRUE(Execute(request, &second).ok());
+  ASSERT_TRUE(second.front().has_accepted());
+  EXPECT_TRUE(second.front().accepted().replayed());
+  EXPECT_EQ(second.front().accepted().run_id(), first.front().accepted().run_id());
+  EXPECT_EQ(second.back().summary().run_id(), first.back().summary().run_id());
+  v1::ListRunsResponse runs;
+  grpc::ClientContext ctx;
+  ASSERT_TRUE(stub_->ListRuns(&ctx, v1::ListRunsRequest(), &runs).ok());
+  int with_id = 0;
+  for (const v1::Run& r : runs.runs()) with_id += r.run_id() == first.front().accepted().run_id();
+  EXPECT_EQ(with_id, 1) << "moved once";
+}
+
+TEST_F(ServiceTest, ExecuteRefusesBadSettingsBeforeMoving) {
+  std::vector<v1::ExecuteEvent> events;
+  v1::ExecuteRequest r = ReferenceMove(0, 1);
+  grpc::Status s = Execute(r, &events);
+  EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);
+  EXPECT_EQ(BadRequestField(s), "vendor_settings.distance_counts") << s.error_message();
+  r = ReferenceMove(6400 * 100, 1);  // 0.5 m, past the 0.3 m travel
+  s = Execute(r, &events);
+  EXPECT_EQ(s.error_code(), grpc::OUT_OF_RANGE) << s.error_message();
+  EXPECT_TRUE(events.empty()) << "nothing accepted";
+}
+
+TEST_F(ServiceTest, SweepOfTenThousandPointsStreamsInBoundedMemory) {
+  v1::SweepRequest request;
+  request.mutable_stroke_range()->set_start(0.005);
+  request.mutable_stroke_range()->set_stop(0.105);
+  request.mutable_stroke_range()->set_step(0.00004);  // 2501 strokes
+  for (double kg : {0.0, 10.0, 20.0, 36.0}) request.add_loads_kg(kg);
+  request.mutable_options()->set_mode(v1::PLANNER_MODE_PHYSICAL);
+  const long rss_before = server_->ResidentKb();
+  grpc::ClientContext ctx;
+  Deadline(ctx, 120);
+  auto reader = stub_->Sweep(&ctx, request);
+  v1::SweepEvent e;
+  uint64_t expected = 0, total = 0;
+  long rss_peak = rss_before;
+  while (reader->Read(&e)) {
+    EXPECT_EQ(e.point().index(), expected++) << "deterministic order";
+    EXPECT_TRUE(e.point().error().empty()) << e.point().error();
+    total = e.total();
+    if (expected % 1000 == 0) rss_peak = std::max(rss_peak, server_->ResidentKb());
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  EXPECT_EQ(expected, total);
+  EXPECT_GE(total, 10000u);
+  std::cout << "sweep of " << total << " points: server RSS " << rss_before << " -> " << rss_peak
+            << " kB\n";
+  EXPECT_LT(rss_peak - rss_before, 64 * 1024) << "bounded: under 64 MB growth";
+}
+
+TEST_F(ServiceTest, OversizedSweepIsRefused) {
+  v1::SweepRequest request;
+  request.mutable_stroke_range()->set_start(0.001);
+  request.mutable_stroke_range()->set_stop(0.3);
+  request.mutable_stroke_range()->set_step(1e-9);
+  grpc::ClientContext ctx;
+  Deadline(ctx);
+  auto reader = stub_->Sweep(&ctx, request);
+  v1::SweepEvent e;
+  EXPECT_FALSE(reader->Read(&e));
+  const grpc::Status s = reader->Finish();
+  EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("stroke_range"), std::string::npos) << s.error_message();
+}
+
+TEST_F(ServiceTest, HealthIsServing) {
+  auto health = grpc::health::v1::Health::NewStub(server_->Channel());
+  grpc::health::v1::HealthCheckRequest request;
+  grpc::health::v1::HealthCheckResponse response;
+  grpc::ClientContext ctx;
+  Deadline(ctx);
+  ASSERT_TRUE(health->Check(&ctx, request, &response).ok());
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+}
+
+TEST_F(ServiceTest, DescribeStageShowsTheReferenceStageAndCatalogue) {
+  v1::StageDescription d;
+  grpc::ClientContext ctx;
+  ASSERT_TRUE(stub_->DescribeStage(&ctx, v1::DescribeStageRequest(), &d).ok());
+  EXPECT_EQ(d.axis(), "axis0");
+  EXPECT_EQ(d.backend(), "virtual");
+  EXPECT_EQ(d.stage().stage_name(), "reference");
+  EXPECT_NEAR(d.effective_inertia_kg_m2(), 1.8e-4, 1.8e-7);
+  EXPECT_NE(d.stage().motor().notes().find("ESTIMATE"), std::string::npos);
+  v1::DescribeStageRequest unknown;
+  unknown.set_axis("nope");
+  grpc::ClientContext ctx2;
+  EXPECT_EQ(stub_->DescribeStage(&ctx2, unknown, &d).error_code(), grpc::NOT_FOUND);
+}
+
+}  // namespace
+}  // namespace shuttle::testing
