@@ -5,6 +5,7 @@ find_package(spdlog CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
 
 add_library(shuttle_server_core STATIC
+  auth.cc
   axis_factory.cc
   axis_registry.cc
   catalog.cc

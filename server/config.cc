@@ -160,6 +160,53 @@ absl::Status ParseAxis(const YAML::Node& node, const std::string& path, AxisConf
   return r.CheckNoUnknownKeys();
 }
 
+absl::StatusOr<Role> ParseRole(const std::string& text, const std::string& path) {
+  if (text == "observe") return Role::kObserve;
+  if (text == "operate") return Role::kOperate;
+  return absl::InvalidArgumentError(
+      absl::StrCat("config: ", path, ": '", text, "' is not one of observe, operate"));
+}
+
+absl::Status ParseAuth(const YAML::Node& node, AuthConfig& auth) {
+  MapReader r(node, "auth");
+  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
+  if (const YAML::Node tokens = r.Child("tokens")) {
+    for (size_t i = 0; i < tokens.size(); ++i) {
+      MapReader t(tokens[i], absl::StrCat("auth.tokens[", i, "]"));
+      SHUTTLE_RETURN_IF_ERROR(t.CheckIsMap());
+      std::string role, token, token_file;
+      SHUTTLE_RETURN_IF_ERROR(t.Read("role", role));
+      SHUTTLE_RETURN_IF_ERROR(t.Read("token", token));
+      SHUTTLE_RETURN_IF_ERROR(t.Read("token_file", token_file));
+      SHUTTLE_RETURN_IF_ERROR(t.CheckNoUnknownKeys());
+      if (!token_file.empty()) {
+        std::ifstream in(token_file);
+        if (!in || !std::getline(in, token)) {
+          return absl::InvalidArgumentError(absl::StrCat(
+              "config: ", t.Path("token_file"), ": '", token_file, "' cannot be read"));
+        }
+      }
+      if (token.size() < 16) {  // the token itself is never echoed
+        return absl::InvalidArgumentError(
+            absl::StrCat("config: ", t.Path("token"), ": a token needs at least 16 characters"));
+      }
+      SHUTTLE_ASSIGN_OR_RETURN(auth.tokens[token], ParseRole(role, t.Path("role")));
+    }
+  }
+  if (const YAML::Node ids = r.Child("client_identities")) {
+    for (size_t i = 0; i < ids.size(); ++i) {
+      MapReader c(ids[i], absl::StrCat("auth.client_identities[", i, "]"));
+      SHUTTLE_RETURN_IF_ERROR(c.CheckIsMap());
+      std::string role, name;
+      SHUTTLE_RETURN_IF_ERROR(c.Read("role", role));
+      SHUTTLE_RETURN_IF_ERROR(c.Read("common_name", name));
+      SHUTTLE_RETURN_IF_ERROR(c.CheckNoUnknownKeys());
+      SHUTTLE_ASSIGN_OR_RETURN(auth.client_identities[name], ParseRole(role, c.Path("role")));
+    }
+  }
+  return r.CheckNoUnknownKeys();
+}
+
 }  // namespace
 
 ServerConfig DefaultServerConfig() {
@@ -182,6 +229,16 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text) {
   SHUTTLE_RETURN_IF_ERROR(r.Read("listen", config.listen));
   SHUTTLE_RETURN_IF_ERROR(r.Read("run_db", config.run_db));
   SHUTTLE_RETURN_IF_ERROR(r.Read("motor_files", config.motor_files));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("allow_insecure_remote", config.allow_insecure_remote));
+  if (const YAML::Node tls = r.Child("tls")) {
+    MapReader t(tls, "tls");
+    SHUTTLE_RETURN_IF_ERROR(t.CheckIsMap());
+    SHUTTLE_RETURN_IF_ERROR(t.Read("cert_file", config.tls.cert_file));
+    SHUTTLE_RETURN_IF_ERROR(t.Read("key_file", config.tls.key_file));
+    SHUTTLE_RETURN_IF_ERROR(t.Read("client_ca_file", config.tls.client_ca_file));
+    SHUTTLE_RETURN_IF_ERROR(t.CheckNoUnknownKeys());
+  }
+  if (const YAML::Node auth = r.Child("auth")) SHUTTLE_RETURN_IF_ERROR(ParseAuth(auth, config.auth));
   if (const YAML::Node axes = r.Child("axes")) {
     if (!axes.IsSequence()) return absl::InvalidArgumentError("config: axes must be a list");
     for (size_t i = 0; i < axes.size(); ++i) {

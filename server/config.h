@@ -13,6 +13,11 @@
 //                 tracking_limit_counts: 6400, move_done_delay_ms: 0,
 //                 faults: {lost_link_after_s: 2.0, extra_coulomb_n_m: 0.05, ...}}
 //       clearpath: {port_path: /dev/ttyXRUSB0, node_index: 0, lead_m: 0.005, ...}
+//   tls: {cert_file: server.pem, key_file: server.key, client_ca_file: ca.pem}  # CA: mTLS
+//   auth:
+//     tokens: [{role: observe, token_file: /etc/shuttle/observe.token}, {role: operate, token: "..."}]
+//     client_identities: [{common_name: operator, role: operate}]
+//   allow_insecure_remote: false   # a non-loopback listen address needs tls unless true
 #pragma once
 
 #include <optional>
@@ -20,6 +25,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "auth.h"
 #include "shuttle/hal/clearpath/clearpath_config.h"
 #include "shuttle/hal/virtual/virtual_config.h"
 
@@ -34,8 +40,17 @@ struct AxisConfig {
   hal::clearpath::ClearPathAxisConfig clearpath_config;  // backend: clearpath
 };
 
+struct TlsConfig {
+  std::string cert_file;       // PEM server certificate chain; empty: no TLS
+  std::string key_file;        // PEM private key
+  std::string client_ca_file;  // PEM CA of client certificates; set: mutual TLS required
+};
+
 struct ServerConfig {
   std::string listen = "127.0.0.1:50051";
+  TlsConfig tls;
+  AuthConfig auth;
+  bool allow_insecure_remote = false;
   std::string run_db = "shuttle-runs.db";
   std::vector<std::string> motor_files;
   std::vector<AxisConfig> axes;  // empty in a file: one virtual axis0 on the reference stage

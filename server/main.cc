@@ -5,6 +5,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <memory>
 #include <thread>
 
@@ -16,6 +18,7 @@
 #include "grpcpp/health_check_service_interface.h"
 #include "motion_service.h"
 #include "shuttle/planner/motor_catalog.h"
+#include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
 
 namespace {
@@ -37,6 +40,34 @@ void StopAllMotion(ServiceContext& context) {
   }
 }
 
+// Reads a whole file, or fails naming the config key.
+absl::StatusOr<std::string> ReadPem(const std::string& path, const char* key) {
+  std::ifstream in(path);
+  if (!in) return absl::NotFoundError(std::string("config: ") + key + ": '" + path + "' cannot be read");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Plaintext without a certificate; TLS with one; mutual TLS with a client CA.
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentialsFor(
+    const shuttle::server::TlsConfig& tls) {
+  if (tls.cert_file.empty()) return grpc::InsecureServerCredentials();
+  grpc::SslServerCredentialsOptions options;
+  absl::StatusOr<std::string> cert = ReadPem(tls.cert_file, "tls.cert_file");
+  if (!cert.ok()) return cert.status();
+  absl::StatusOr<std::string> key = ReadPem(tls.key_file, "tls.key_file");
+  if (!key.ok()) return key.status();
+  options.pem_key_cert_pairs.push_back({*key, *cert});
+  if (!tls.client_ca_file.empty()) {
+    absl::StatusOr<std::string> ca = ReadPem(tls.client_ca_file, "tls.client_ca_file");
+    if (!ca.ok()) return ca.status();
+    options.pem_root_certs = *ca;
+    options.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  }
+  return grpc::SslServerCredentials(options);
+}
+
 int Fail(const absl::Status& status) {
   spdlog::error("{}", status.ToString());
   return 2;
@@ -45,6 +76,9 @@ int Fail(const absl::Status& status) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Logs go to stderr (the journal under systemd); stdout carries only the
+  // "listening on" line that scripts read.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("shuttled"));
   CLI::App app{"shuttled: plans, executes and sweeps reciprocating motion over gRPC"};
   std::string config_path, listen, clock, run_db;
   app.add_option("--config", config_path, "YAML config file (axes, backends, stages, motors)");
@@ -52,6 +86,9 @@ int main(int argc, char** argv) {
   app.add_option("--clock", clock, "virtual axes' clock: realtime or accelerated")
       ->check(CLI::IsMember({"realtime", "accelerated"}));
   app.add_option("--run-db", run_db, "SQLite file of run records (default shuttle-runs.db)");
+  bool insecure_remote = false;
+  app.add_flag("--allow-insecure-remote", insecure_remote,
+               "allow a non-loopback listen address without TLS (e.g. inside a container)");
   CLI11_PARSE(app, argc, argv);
 
   absl::StatusOr<shuttle::server::ServerConfig> config =
@@ -60,12 +97,22 @@ int main(int argc, char** argv) {
   if (!config.ok()) return Fail(config.status());
   if (!listen.empty()) config->listen = listen;
   if (!run_db.empty()) config->run_db = run_db;
+  if (insecure_remote) config->allow_insecure_remote = true;
+  const std::string host = config->listen.substr(0, config->listen.rfind(':'));
+  const bool loopback = host == "127.0.0.1" || host == "localhost" || host == "[::1]" ||
+                        host.rfind("127.", 0) == 0;
+  if (!loopback && config->tls.cert_file.empty() && !config->allow_insecure_remote) {
+    return Fail(absl::FailedPreconditionError(
+        "listen = " + config->listen +
+        ": a non-loopback address needs tls (or --allow-insecure-remote to accept plaintext)"));
+  }
   for (auto& axis : config->axes) {
     if (clock == "accelerated") axis.virtual_config.clock = shuttle::hal::virtual_stage::ClockMode::kAccelerated;
     if (clock == "realtime") axis.virtual_config.clock = shuttle::hal::virtual_stage::ClockMode::kRealTime;
   }
 
   ServiceContext context;
+  context.authorizer = shuttle::server::Authorizer(config->auth);
   context.catalog = shuttle::server::Catalog::Embedded();
   for (const std::string& file : config->motor_files) {
     absl::StatusOr<shuttle::planner::MotorModel> motor = shuttle::planner::LoadMotorFile(file);
@@ -96,7 +143,10 @@ int main(int argc, char** argv) {
   shuttle::server::MotionService service(context);
   grpc::ServerBuilder builder;
   int port = 0;
-  builder.AddListeningPort(config->listen, grpc::InsecureServerCredentials(), &port);
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
+      ServerCredentialsFor(config->tls);
+  if (!credentials.ok()) return Fail(credentials.status());
+  builder.AddListeningPort(config->listen, *credentials, &port);
   builder.RegisterService(&service);
   // Notice a client that vanished without cancelling (killed, unplugged).
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, 2000);
@@ -107,7 +157,6 @@ int main(int argc, char** argv) {
   if (server == nullptr || port == 0) {
     return Fail(absl::UnavailableError("cannot listen on " + config->listen));
   }
-  const std::string host = config->listen.substr(0, config->listen.rfind(':'));
   std::printf("shuttled listening on %s:%d\n", host.c_str(), port);
   std::fflush(stdout);
 

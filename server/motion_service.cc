@@ -88,6 +88,9 @@ class ExecuteSink final : public EventSink {
 grpc::ServerUnaryReactor* MotionService::Plan(grpc::CallbackServerContext* call,
                                               const v1::PlanRequest* request,
                                               v1::PlanResponse* response) {
+  if (absl::Status auth = context_.authorizer.Check(*call, Role::kObserve); !auth.ok()) {
+    return Done(call, auth);
+  }
   absl::StatusOr<planner::StageModel> stage =
       ResolveStage(request->stage(), context_.catalog, DefaultStageName(context_));
   if (!stage.ok()) return Done(call, stage.status());
@@ -101,8 +104,10 @@ grpc::ServerWriteReactor<v1::ExecuteEvent>* MotionService::Execute(
     grpc::CallbackServerContext* call, const v1::ExecuteRequest* request) {
   ServiceContext& context = context_;
   const v1::ExecuteRequest copy = *request;
+  const absl::Status auth = context_.authorizer.Check(*call, Role::kOperate);
   return StreamingReactor<v1::ExecuteEvent>::Start(
-      call, [&context, copy](StreamingReactor<v1::ExecuteEvent>& reactor) {
+      call, [&context, copy, auth](StreamingReactor<v1::ExecuteEvent>& reactor) {
+        if (!auth.ok()) return ToGrpcStatus(auth);
         absl::StatusOr<planner::VendorSettings> settings = SettingsFor(context, copy);
         if (!settings.ok()) return ToGrpcStatus(settings.status());
         ExecutionRequest run;
@@ -126,8 +131,11 @@ grpc::ServerWriteReactor<v1::SweepEvent>* MotionService::Sweep(grpc::CallbackSer
                                                                const v1::SweepRequest* request) {
   ServiceContext& context = context_;
   const v1::SweepRequest copy = *request;
+  const absl::Status auth =
+      context_.authorizer.Check(*call, request->execute() ? Role::kOperate : Role::kObserve);
   return StreamingReactor<v1::SweepEvent>::Start(
-      call, [&context, copy](StreamingReactor<v1::SweepEvent>& reactor) {
+      call, [&context, copy, auth](StreamingReactor<v1::SweepEvent>& reactor) {
+        if (!auth.ok()) return ToGrpcStatus(auth);
         return RunSweep(
             context, copy, [&reactor](v1::SweepEvent e) { return reactor.Send(std::move(e)); },
             reactor.stop_cause());
@@ -137,6 +145,9 @@ grpc::ServerWriteReactor<v1::SweepEvent>* MotionService::Sweep(grpc::CallbackSer
 grpc::ServerUnaryReactor* MotionService::DescribeStage(grpc::CallbackServerContext* call,
                                                        const v1::DescribeStageRequest* request,
                                                        v1::StageDescription* response) {
+  if (absl::Status auth = context_.authorizer.Check(*call, Role::kObserve); !auth.ok()) {
+    return Done(call, auth);
+  }
   absl::StatusOr<AxisEntry*> entry = context_.axes.Find(request->axis());
   if (!entry.ok()) return Done(call, entry.status());
   const AxisEntry& axis = **entry;
@@ -162,6 +173,9 @@ grpc::ServerUnaryReactor* MotionService::DescribeStage(grpc::CallbackServerConte
 grpc::ServerUnaryReactor* MotionService::Stop(grpc::CallbackServerContext* call,
                                               const v1::StopRequest* request,
                                               v1::StopResponse* response) {
+  if (absl::Status auth = context_.authorizer.Check(*call, Role::kOperate); !auth.ok()) {
+    return Done(call, auth);
+  }
   absl::StatusOr<AxisEntry*> entry = context_.axes.Find(request->axis());
   if (!entry.ok()) return Done(call, entry.status());
   hal::Axis& axis = *(*entry)->axis;
@@ -181,6 +195,9 @@ grpc::ServerUnaryReactor* MotionService::Stop(grpc::CallbackServerContext* call,
 grpc::ServerUnaryReactor* MotionService::GetRun(grpc::CallbackServerContext* call,
                                                 const v1::GetRunRequest* request,
                                                 v1::Run* response) {
+  if (absl::Status auth = context_.authorizer.Check(*call, Role::kObserve); !auth.ok()) {
+    return Done(call, auth);
+  }
   absl::StatusOr<v1::Run> run = context_.runs->GetRun(request->run_id(), request->include_telemetry());
   if (!run.ok()) return Done(call, run.status());
   *response = *std::move(run);
@@ -190,6 +207,9 @@ grpc::ServerUnaryReactor* MotionService::GetRun(grpc::CallbackServerContext* cal
 grpc::ServerUnaryReactor* MotionService::ListRuns(grpc::CallbackServerContext* call,
                                                   const v1::ListRunsRequest* request,
                                                   v1::ListRunsResponse* response) {
+  if (absl::Status auth = context_.authorizer.Check(*call, Role::kObserve); !auth.ok()) {
+    return Done(call, auth);
+  }
   if (request->limit() < 0 || request->limit() > 1000) {
     return Done(call, absl::InvalidArgumentError(
                           absl::StrCat("limit = ", request->limit(), ": must be in [0, 1000]")));

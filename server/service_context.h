@@ -4,6 +4,7 @@
 #include <atomic>
 #include <memory>
 
+#include "auth.h"
 #include "axis_registry.h"
 #include "catalog.h"
 #include "run_store.h"
@@ -14,6 +15,7 @@ struct ServiceContext {
   Catalog catalog;
   AxisRegistry axes;
   std::unique_ptr<RunStore> runs;
+  Authorizer authorizer{AuthConfig{}};
   std::atomic<bool> shutting_down{false};  // set first on SIGTERM: motions stop
 };
 

@@ -10,7 +10,8 @@ namespace shuttle::planner {
 namespace {
 
 // Bounds past which a value is no motor, only an overflow in waiting.
-constexpr double kMaxCurveValue = 1e6;  // [rpm] and [N m]
+constexpr double kMaxCurveValue = 1e6;     // [rpm] and [N m]
+constexpr double kMinSpeedStepRpm = 1e-3;  // [rpm] between points: keeps slopes finite
 
 bool IsFiniteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 bool InCurveRange(double v) { return IsFiniteNonNegative(v) && v <= kMaxCurveValue; }
@@ -57,11 +58,10 @@ absl::Status TorqueSpeedCurve::Validate(const std::string& field) const {
       return absl::InvalidArgumentError(
           absl::StrCat(at(), ".torque_n_m = ", p.torque_n_m, ": must be in [0, 1e6]"));
     }
-    if (i > 0 && !(p.speed_rpm > points[i - 1].speed_rpm)) {
+    if (i > 0 && !(p.speed_rpm >= points[i - 1].speed_rpm + kMinSpeedStepRpm)) {
       return absl::InvalidArgumentError(
-          absl::StrCat(at(), ".speed_rpm = ", p.speed_rpm,
-                       ": speeds must increase strictly (previous ", points[i - 1].speed_rpm,
-                       ")"));
+          absl::StrCat(at(), ".speed_rpm = ", p.speed_rpm, ": speeds must increase by at least ",
+                       kMinSpeedStepRpm, " rpm (previous ", points[i - 1].speed_rpm, ")"));
     }
   }
   if (!(points.front().torque_n_m > 0.0)) {

@@ -26,9 +26,11 @@ ServerProcess::ServerProcess(std::vector<std::string> args, std::string run_db) 
   run_db_ = run_db;
   int out[2];
   if (pipe(out) != 0) return;
+  log_path_ = run_db_ + ".log";
   pid_ = fork();
   if (pid_ == 0) {
     dup2(out[1], STDOUT_FILENO);
+    if (FILE* log = std::fopen(log_path_.c_str(), "w")) dup2(fileno(log), STDERR_FILENO);
     close(out[0]);
     close(out[1]);
     std::vector<std::string> all{SHUTTLED_PATH, "--listen", "127.0.0.1:0", "--run-db", run_db_};

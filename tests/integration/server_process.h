@@ -24,6 +24,8 @@ class ServerProcess {
   bool started() const { return port_ > 0; }
   std::string target() const { return "127.0.0.1:" + std::to_string(port_); }
   const std::string& run_db() const { return run_db_; }
+  // The server's stderr (its log), written to a file beside the run DB.
+  const std::string& log_path() const { return log_path_; }
   pid_t pid() const { return pid_; }
   std::shared_ptr<grpc::Channel> Channel() const;
   std::unique_ptr<v1::Motion::Stub> Stub() const;
@@ -37,6 +39,7 @@ class ServerProcess {
   pid_t pid_ = -1;
   int port_ = 0;
   std::string run_db_;
+  std::string log_path_;
   bool reaped_ = false;
 };
 

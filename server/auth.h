@@ -1,0 +1,40 @@
+// Who may call what: per-role bearer tokens and mTLS client identities.
+//
+//   observe: Plan, Sweep (plan-only), DescribeStage, GetRun, ListRuns
+//   operate: all of observe, and Execute, executed Sweeps, Stop
+//
+// With no auth configured every caller may do everything (the default bind
+// is loopback only). With auth configured, a call without credentials gets
+// UNAUTHENTICATED and one without the role PERMISSION_DENIED, before any
+// handler runs. Tokens are compared in constant time and never logged.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "absl/status/status.h"
+#include "grpcpp/server_context.h"
+
+namespace shuttle::server {
+
+enum class Role { kObserve = 1, kOperate = 2 };
+
+struct AuthConfig {
+  std::map<std::string, Role> tokens;            // bearer token -> role
+  std::map<std::string, Role> client_identities; // mTLS certificate common name -> role
+  bool enabled() const { return !tokens.empty() || !client_identities.empty(); }
+};
+
+class Authorizer {
+ public:
+  explicit Authorizer(AuthConfig config) : config_(std::move(config)) {}
+  // OK if the caller holds `needed` (or a higher role).
+  absl::Status Check(const grpc::CallbackServerContext& call, Role needed) const;
+
+ private:
+  AuthConfig config_;
+};
+
+const char* RoleName(Role role);
+
+}  // namespace shuttle::server
