@@ -2,3 +2,8 @@
 find_package(benchmark CONFIG REQUIRED)
 add_executable(planner_bench planner_bench.cc ratio_reporter.cc)
 target_link_libraries(planner_bench PRIVATE shuttle::planner benchmark::benchmark)
+
+# The load generator (run it against a local shuttled; see its file comment).
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(shuttle-load load_generator.cc)
+target_link_libraries(shuttle-load PRIVATE shuttle::proto gRPC::grpc++ CLI11::CLI11)
