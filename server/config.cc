@@ -55,6 +55,9 @@ class MapReader {
   // Fails on any key that was never read.
   absl::Status CheckNoUnknownKeys() const {
     for (const auto& kv : node_) {
+      if (!kv.first.IsScalar()) {
+        return absl::InvalidArgumentError(absl::StrCat("config: ", Path(""), ": a key is not a name"));
+      }
       const std::string key = kv.first.as<std::string>();
       if (used_.count(key) == 0) {
         return absl::InvalidArgumentError(absl::StrCat("config: ", Path(key), ": unknown key"));
@@ -171,6 +174,7 @@ absl::Status ParseAuth(const YAML::Node& node, AuthConfig& auth) {
   MapReader r(node, "auth");
   SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
   if (const YAML::Node tokens = r.Child("tokens")) {
+    if (!tokens.IsSequence()) return absl::InvalidArgumentError("config: auth.tokens must be a list");
     for (size_t i = 0; i < tokens.size(); ++i) {
       MapReader t(tokens[i], absl::StrCat("auth.tokens[", i, "]"));
       SHUTTLE_RETURN_IF_ERROR(t.CheckIsMap());
@@ -194,6 +198,9 @@ absl::Status ParseAuth(const YAML::Node& node, AuthConfig& auth) {
     }
   }
   if (const YAML::Node ids = r.Child("client_identities")) {
+    if (!ids.IsSequence()) {
+      return absl::InvalidArgumentError("config: auth.client_identities must be a list");
+    }
     for (size_t i = 0; i < ids.size(); ++i) {
       MapReader c(ids[i], absl::StrCat("auth.client_identities[", i, "]"));
       SHUTTLE_RETURN_IF_ERROR(c.CheckIsMap());
@@ -207,6 +214,8 @@ absl::Status ParseAuth(const YAML::Node& node, AuthConfig& auth) {
   return r.CheckNoUnknownKeys();
 }
 
+absl::StatusOr<ServerConfig> ParseServerConfigOrThrow(const std::string& yaml_text);
+
 }  // namespace
 
 ServerConfig DefaultServerConfig() {
@@ -216,6 +225,18 @@ ServerConfig DefaultServerConfig() {
 }
 
 absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text) {
+  // yaml-cpp reports shape errors (a map where a scalar belongs, a key that
+  // is not a string, ...) by throwing: none may escape as a crash.
+  try {
+    return ParseServerConfigOrThrow(yaml_text);
+  } catch (const YAML::Exception& e) {
+    return absl::InvalidArgumentError(absl::StrCat("config: not a valid shuttled config: ", e.what()));
+  }
+}
+
+namespace {
+
+absl::StatusOr<ServerConfig> ParseServerConfigOrThrow(const std::string& yaml_text) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -257,6 +278,8 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text) {
   if (config.axes.empty()) config.axes.emplace_back();
   return config;
 }
+
+}  // namespace
 
 absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path) {
   std::ifstream in(path);

@@ -11,6 +11,7 @@ endfunction()
 
 add_subdirectory(planner)
 add_subdirectory(hal)
+add_subdirectory(server)
 add_subdirectory(integration)
 add_subdirectory(fault)
 add_subdirectory(security)

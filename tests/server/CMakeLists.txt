@@ -1,0 +1,4 @@
+# Server unit tests: config, conversion.
+shuttle_add_gtest(server_config_test unit SOURCES config_test.cc
+  LIBS shuttle_server_core GTest::gtest_main)
+target_compile_definitions(server_config_test PRIVATE SHUTTLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
