@@ -56,25 +56,9 @@ absl::StatusOr<TorqueEnvelope> TorqueEnvelope::Create(const StageModel& stage,
   const double tc = env.coulomb_n_m_;
   const double b = env.viscous_;
   const double floor = env.floor_n_m_;
-  for (const AffineSegment& m : env.motor_) {
-    const AffineSegment raw{m.speed_lo, m.speed_hi, m.c0 - tc, m.c1 - b};
-    const AffineSegment floor_piece{m.speed_lo, m.speed_hi, floor, 0.0};
-    const bool lo_above = raw.At(m.speed_lo) >= floor;
-    const bool hi_above = raw.At(m.speed_hi) >= floor;
-    if (lo_above == hi_above) {
-      env.drive_.push_back(lo_above ? raw : floor_piece);
-      if (!lo_above) env.floor_from_rad_s_ = std::min(env.floor_from_rad_s_, m.speed_lo);
-      continue;
-    }
-    const double cross = std::clamp((floor - raw.c0) / raw.c1, m.speed_lo, m.speed_hi);
-    AffineSegment first = lo_above ? raw : floor_piece;
-    AffineSegment second = lo_above ? floor_piece : raw;
-    first.speed_hi = cross;
-    second.speed_lo = cross;
-    Append(env.drive_, first);
-    Append(env.drive_, second);
-    env.floor_from_rad_s_ = std::min(env.floor_from_rad_s_, lo_above ? cross : m.speed_lo);
-  }
+  AffineSegments raw;  // T_m - tau_c - b w
+  for (const AffineSegment& m : env.motor_) raw.push_back({m.speed_lo, m.speed_hi, m.c0 - tc, m.c1 - b});
+  env.drive_ = ClampSegments(raw, floor, Clamp::kAtLeast, &env.floor_from_rad_s_);
   for (AffineSegment& d : env.drive_) {
     // Brake = T_m' + tau_c + b w = drive + 2 (tau_c + b w).
     env.brake_.push_back({d.speed_lo, d.speed_hi, (d.c0 + 2.0 * tc) * inv_i,
@@ -90,6 +74,34 @@ absl::StatusOr<TorqueEnvelope> TorqueEnvelope::Create(const StageModel& stage,
         " N m at standstill, so no stroke can be reached at any rate"));
   }
   return env;
+}
+
+AffineSegments ClampSegments(const AffineSegments& segments, double level, Clamp kind,
+                             double* first_clamped_rad_s) {
+  AffineSegments out;
+  double first = std::numeric_limits<double>::infinity();
+  // True where the level, not the piece, sets the value.
+  const auto clamped = [&](double v) { return kind == Clamp::kAtLeast ? v < level : v > level; };
+  for (const AffineSegment& s : segments) {
+    const AffineSegment flat{s.speed_lo, s.speed_hi, level, 0.0};
+    const bool lo = clamped(s.At(s.speed_lo));
+    const bool hi = clamped(s.At(s.speed_hi));
+    if (lo == hi) {
+      Append(out, lo ? flat : s);
+      if (lo) first = std::min(first, s.speed_lo);
+      continue;
+    }
+    const double cross = std::clamp((level - s.c0) / s.c1, s.speed_lo, s.speed_hi);
+    AffineSegment before = lo ? flat : s;
+    AffineSegment after = lo ? s : flat;
+    before.speed_hi = cross;
+    after.speed_lo = cross;
+    Append(out, before);
+    Append(out, after);
+    first = std::min(first, lo ? s.speed_lo : cross);
+  }
+  if (first_clamped_rad_s != nullptr) *first_clamped_rad_s = first;
+  return out;
 }
 
 const AffineSegment& TorqueEnvelope::SegmentAt(const AffineSegments& segments,

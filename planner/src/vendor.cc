@@ -71,27 +71,7 @@ double CountsToStroke(const StageModel& stage, int64_t counts) {
 }
 
 AffineSegments CapAcceleration(const AffineSegments& acceleration, double limit) {
-  AffineSegments out;
-  const auto push = [&out](const AffineSegment& s) {
-    if (s.speed_hi > s.speed_lo) out.push_back(s);
-  };
-  for (const AffineSegment& s : acceleration) {
-    const AffineSegment capped{s.speed_lo, s.speed_hi, limit, 0.0};
-    const bool lo_over = s.At(s.speed_lo) > limit;
-    const bool hi_over = s.At(s.speed_hi) > limit;
-    if (lo_over == hi_over) {
-      push(lo_over ? capped : s);
-      continue;
-    }
-    const double cross = std::clamp((limit - s.c0) / s.c1, s.speed_lo, s.speed_hi);
-    AffineSegment first = lo_over ? capped : s;
-    AffineSegment second = lo_over ? s : capped;
-    first.speed_hi = cross;
-    second.speed_lo = cross;
-    push(first);
-    push(second);
-  }
-  return out;
+  return ClampSegments(acceleration, limit, Clamp::kAtMost);
 }
 
 VendorPrediction PredictVendorCycle(const TorqueEnvelope& envelope, double stroke_rad,

@@ -25,6 +25,17 @@ struct AffineSegment {
 // Few curves have more than a handful of points: keep segments inline.
 using AffineSegments = absl::InlinedVector<AffineSegment, 12>;
 
+enum class Clamp {
+  kAtLeast,  // max(value, level): a floor
+  kAtMost,   // min(value, level): a cap
+};
+
+// Returns `segments` with every value clamped to the level, each piece split
+// where it crosses it. Sets *first_clamped_rad_s, when given, to the lowest
+// speed [rad/s] where the level sets the value (+inf if nowhere).
+AffineSegments ClampSegments(const AffineSegments& segments, double level, Clamp kind,
+                             double* first_clamped_rad_s = nullptr);
+
 struct EnvelopeOptions {
   TorqueLevel level = TorqueLevel::kPeak;
   bool friction = true;  // false: no Coulomb or viscous friction in the model
