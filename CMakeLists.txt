@@ -21,6 +21,11 @@ if(SHUTTLE_SANITIZE)
   add_link_options(-fsanitize=${SHUTTLE_SANITIZE})
 endif()
 
+if(SHUTTLE_FUZZ)
+  # Coverage instrumentation in every library, so the fuzzer sees the planner.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(absl CONFIG REQUIRED)
 find_package(Eigen3 3.4 CONFIG REQUIRED NO_MODULE)
 find_package(Protobuf REQUIRED)
