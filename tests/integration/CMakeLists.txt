@@ -17,3 +17,5 @@ add_dependencies(shuttle_server_process shuttled)
 
 shuttle_add_gtest(integration_service_test integration SOURCES service_test.cc
   LIBS shuttle_server_process shuttle_test_protos shuttle::planner GTest::gtest_main)
+# The generated health stubs must exist before the test compiles.
+add_dependencies(integration_service_test shuttle_test_protos)
