@@ -35,6 +35,7 @@ add_subdirectory(proto)
 add_subdirectory(planner)
 add_subdirectory(hal)
 add_subdirectory(server)
+add_subdirectory(client)
 
 if(SHUTTLE_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -2,13 +2,13 @@
 // server over a real socket: replies, error details, streams, cancellation.
 #include "cli/calls.h"
 
-#include <chrono>
-#include <future>
-#include <thread>
-
 #include <gmock/gmock.h>
 #include <grpcpp/create_channel.h>
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <future>
+#include <thread>
 
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
@@ -19,9 +19,9 @@
 namespace shuttle::cli {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::FakeBehaviour;
 using testing::FakeMotionServer;
+using ::testing::HasSubstr;
 
 class CallsTest : public ::testing::Test {
  protected:
@@ -103,14 +103,16 @@ TEST_F(CallsTest, CtrlCCancelsExecuteAndTheSummaryComesFromGetRun) {
   options.cancel = &cancel;
   v1::ExecuteRequest request;
   request.set_cycles(100);
+  std::promise<void> accepted;
+  ExecuteOptions execute_options;
+  execute_options.summary_wait_s = 5.0;
+  execute_options.on_event = [&](const v1::ExecuteEvent& event) {
+    if (event.has_accepted()) accepted.set_value();
+  };
   std::future<TargetResult> result = std::async(std::launch::async, [&] {
-    return RunExecute(stub_.get(), request, options, {}, ExecuteOptions{5.0});
+    return RunExecute(stub_.get(), request, options, {}, execute_options);
   });
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!server_.service().execute_waiting() && std::chrono::steady_clock::now() < until) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ASSERT_TRUE(server_.service().execute_waiting());
+  ASSERT_EQ(accepted.get_future().wait_for(std::chrono::seconds(10)), std::future_status::ready);
   cancel.CancelAll();  // what the SIGINT thread does
   const TargetResult outcome = result.get();
   EXPECT_EQ(outcome.status.error_code(), grpc::StatusCode::CANCELLED);
@@ -118,6 +120,22 @@ TEST_F(CallsTest, CtrlCCancelsExecuteAndTheSummaryComesFromGetRun) {
   EXPECT_THAT(outcome.json, HasSubstr("\"stop_reason\": \"cancelled\""));
   ASSERT_FALSE(outcome.notes.empty());
   EXPECT_THAT(outcome.notes[0], HasSubstr("interrupted: run run-1 ended 'cancelled'"));
+}
+
+TEST_F(CallsTest, CtrlCBeforeAcceptedSaysSo) {
+  FakeBehaviour behaviour;
+  behaviour.execute_blocks = true;
+  server_.service().set_behaviour(behaviour);
+  CancelRegistry cancel;
+  cancel.CancelAll();
+  CallOptions options;
+  options.cancel = &cancel;
+  v1::ExecuteRequest request;
+  request.set_cycles(1);
+  const TargetResult outcome = RunExecute(stub_.get(), request, options, {});
+  EXPECT_EQ(outcome.exit_code, kExitInterrupted);
+  ASSERT_FALSE(outcome.notes.empty());
+  EXPECT_THAT(outcome.notes[0], HasSubstr("before the server accepted the run"));
 }
 
 TEST_F(CallsTest, ACallStartedAfterCancelAllIsCancelled) {

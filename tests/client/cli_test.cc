@@ -1,21 +1,21 @@
 // shuttlectl end to end (RunShuttlectl) against in-process fake servers: the
 // documented invocations, output formats, exit codes and the fan-out over
 // several stages where one fails.
-#include "cli/app.h"
+#include <gmock/gmock.h>
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <gmock/gmock.h>
-#include <google/protobuf/util/json_util.h>
-#include <gtest/gtest.h>
-
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "cli/app.h"
 #include "cli/exit_codes.h"
 #include "fake_motion_server.h"
 
@@ -23,11 +23,11 @@ namespace shuttle::cli {
 namespace {
 
 using ::testing::AllOf;
+using testing::FakeBehaviour;
+using testing::FakeMotionServer;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
-using testing::FakeBehaviour;
-using testing::FakeMotionServer;
 
 struct Outcome {
   int code = -1;
@@ -65,16 +65,16 @@ class CliTest : public ::testing::Test {
 
 TEST_F(CliTest, PlanMaxRateJsonIsThePlanResponse) {
   const Outcome o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "1.5cm", "--mode",
-                         "paper", "--load", "40lb", "--json"});
+                                "paper", "--load", "40lb", "--json"});
   ASSERT_EQ(o.code, 0) << o.err;
   v1::PlanResponse plan;
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(o.out, &plan).ok()) << o.out;
   EXPECT_DOUBLE_EQ(plan.stroke_m(), 0.015);
   EXPECT_GT(plan.cycle_hz(), 0.0);
-  EXPECT_THAT(o.out, AllOf(HasSubstr("\"cycle_hz\""), HasSubstr("\"stroke_m\""),
-                           HasSubstr("\"branch\""), HasSubstr("\"distance_counts\""),
-                           HasSubstr("\"vel_limit_rpm\""), HasSubstr("\"acc_limit_rpm_s\""),
-                           HasSubstr("\"predicted_cycle_hz\"")));
+  EXPECT_THAT(o.out,
+              AllOf(HasSubstr("\"cycle_hz\""), HasSubstr("\"stroke_m\""), HasSubstr("\"branch\""),
+                    HasSubstr("\"distance_counts\""), HasSubstr("\"vel_limit_rpm\""),
+                    HasSubstr("\"acc_limit_rpm_s\""), HasSubstr("\"predicted_cycle_hz\"")));
   const v1::PlanRequest sent = server_.service().last_plan();
   EXPECT_EQ(sent.goal_case(), v1::PlanRequest::kMaxRate);
   EXPECT_NEAR(sent.stage().load_kg(), 18.1436948, 1e-7);
@@ -83,8 +83,8 @@ TEST_F(CliTest, PlanMaxRateJsonIsThePlanResponse) {
 }
 
 TEST_F(CliTest, PlanFixedRateJsonHasTheTrajectory) {
-  const Outcome o = Shuttlectl({"plan", "--target", server_.target(), "--rate", "2hz", "--stroke", "4cm",
-                         "--profile", "trapezoidal", "--mode", "paper", "--json"});
+  const Outcome o = Shuttlectl({"plan", "--target", server_.target(), "--rate", "2hz", "--stroke",
+                                "4cm", "--profile", "trapezoidal", "--mode", "paper", "--json"});
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_THAT(o.out, AllOf(HasSubstr("\"branch\": \"max_to_real\""), HasSubstr("\"peak_rpm\""),
                            HasSubstr("\"trajectory\": {"), HasSubstr("\"position_m\": [")));
@@ -98,8 +98,9 @@ TEST_F(CliTest, PlanStrokeForRateAndPredict) {
   EXPECT_THAT(o.out, HasSubstr("cycle_hz"));
   EXPECT_TRUE(server_.service().last_plan().omit_trajectory());  // text: no samples needed
 
-  o = Shuttlectl({"--target", server_.target(), "plan", "--predict", "--counts", "19200", "--vel-limit",
-           "3000rpm", "--acc-limit", "299880rpm/s", "--dwell", "1ms", "--json"});
+  o = Shuttlectl({"--target", server_.target(), "plan", "--predict", "--counts", "19200",
+                  "--vel-limit", "3000rpm", "--acc-limit", "299880rpm/s", "--dwell", "1ms",
+                  "--json"});
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_THAT(o.out, HasSubstr("\"predicted_cycle_hz\": 2.5"));
   const v1::VendorSettings sent = server_.service().last_plan().predict().vendor_settings();
@@ -109,7 +110,7 @@ TEST_F(CliTest, PlanStrokeForRateAndPredict) {
 
 TEST_F(CliTest, PlanTrajectoryCsv) {
   const Outcome o = Shuttlectl({"--target", server_.target(), "--csv", "plan", "--rate", "2hz",
-                         "--stroke", "4cm", "--trajectory"});
+                                "--stroke", "4cm", "--trajectory"});
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_THAT(o.out, StartsWith("time_s,position_m,"));
   EXPECT_THAT(o.out, HasSubstr("desired_position_m"));
@@ -117,15 +118,17 @@ TEST_F(CliTest, PlanTrajectoryCsv) {
 }
 
 TEST_F(CliTest, ExecuteJsonPrintsTheSummary) {
-  const Outcome o = Shuttlectl({"--target", server_.target(), "execute", "--counts", "19200",
-                         "--vel-limit", "3000rpm", "--acc-limit", "299880rpm/s", "--dwell", "1ms",
-                         "--cycles", "10", "--json", "--idempotency-key", "k-1", "--axis", "x"});
+  const Outcome o =
+      Shuttlectl({"--target", server_.target(), "execute", "--counts", "19200", "--vel-limit",
+                  "3000rpm", "--acc-limit", "299880rpm/s", "--dwell", "1ms", "--cycles", "10",
+                  "--json", "--idempotency-key", "k-1", "--axis", "x"});
   ASSERT_EQ(o.code, 0) << o.err;
   v1::ExecuteSummary summary;
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(o.out, &summary).ok()) << o.out;
   EXPECT_EQ(summary.completed_cycles(), 10);
   EXPECT_EQ(summary.stop_reason(), "completed");
-  EXPECT_THAT(o.out, AllOf(HasSubstr("\"measured_cycle_hz\""), HasSubstr("\"predicted_cycle_hz\"")));
+  EXPECT_THAT(o.out,
+              AllOf(HasSubstr("\"measured_cycle_hz\""), HasSubstr("\"predicted_cycle_hz\"")));
   EXPECT_THAT(o.err, HasSubstr("accepted on axis x"));
   const v1::ExecuteRequest sent = server_.service().last_execute();
   EXPECT_EQ(sent.idempotency_key(), "k-1");
@@ -136,8 +139,8 @@ TEST_F(CliTest, ExecuteAPlanAndAnEarlyStop) {
   FakeBehaviour behaviour;
   behaviour.stop_reason = "estop";
   server_.service().set_behaviour(behaviour);
-  const Outcome o = Shuttlectl({"--target", server_.target(), "execute", "--stroke", "4cm", "--rate",
-                         "max", "--cycles", "10"});
+  const Outcome o = Shuttlectl({"--target", server_.target(), "execute", "--stroke", "4cm",
+                                "--rate", "max", "--cycles", "10"});
   EXPECT_EQ(o.code, kExitRunIncomplete);
   EXPECT_THAT(o.out, HasSubstr("stop_reason"));
   EXPECT_THAT(o.err, HasSubstr("stopped early: estop"));
@@ -145,8 +148,8 @@ TEST_F(CliTest, ExecuteAPlanAndAnEarlyStop) {
 }
 
 TEST_F(CliTest, SweepCsvOneRowPerPoint) {
-  const Outcome o = Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "1.5cm:10cm:0.5cm",
-                         "--loads", "0,40lb,80lb", "--csv"});
+  const Outcome o = Shuttlectl({"--target", server_.target(), "sweep", "--strokes",
+                                "1.5cm:10cm:0.5cm", "--loads", "0,40lb,80lb", "--csv"});
   ASSERT_EQ(o.code, 0) << o.err;
   const std::vector<std::string> lines = absl::StrSplit(o.out, '\n', absl::SkipEmpty());
   ASSERT_EQ(lines.size(), 1u + 18u * 3u);
@@ -158,15 +161,16 @@ TEST_F(CliTest, SweepCsvOneRowPerPoint) {
 }
 
 TEST_F(CliTest, SweepExecutedHasMeasuredRates) {
-  const Outcome o = Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "2cm,4cm", "--execute",
-                         "--cycles", "5", "--mode", "physical", "--csv"});
+  const Outcome o = Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "2cm,4cm",
+                                "--execute", "--cycles", "5", "--mode", "physical", "--csv"});
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_THAT(o.out, HasSubstr("stroke_m,load_kg,cycle_hz,predicted_cycle_hz,measured_cycle_hz"));
   EXPECT_EQ(server_.service().last_sweep().cycles(), 5);
 }
 
 TEST_F(CliTest, SweepJsonIsAnArrayOfPoints) {
-  const Outcome o = Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "2cm,4cm", "--json"});
+  const Outcome o =
+      Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "2cm,4cm", "--json"});
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_THAT(o.out, StartsWith("[\n{"));
   EXPECT_THAT(o.out, HasSubstr("\"stroke_m\": 0.04"));
@@ -185,8 +189,10 @@ TEST_F(CliTest, DescribeStopRuns) {
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_TRUE(server_.service().last_stop().clear());
 
-  ASSERT_EQ(Shuttlectl({"--target", server_.target(), "execute", "--stroke", "4cm", "--cycles", "2"}).code,
-            0);
+  ASSERT_EQ(
+      Shuttlectl({"--target", server_.target(), "execute", "--stroke", "4cm", "--cycles", "2"})
+          .code,
+      0);
   o = Shuttlectl({"--target", server_.target(), "runs", "list", "--csv"});
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_THAT(o.out, AllOf(StartsWith("run_id,"), HasSubstr("run-1,axis0,completed")));
@@ -207,6 +213,15 @@ TEST_F(CliTest, ServerErrorNamesCodeAndField) {
   EXPECT_THAT(o.err, HasSubstr("field max_rate.stroke_m: must be > 0, got -1"));
 }
 
+TEST_F(CliTest, TokenIsSentAsBearerMetadata) {
+  ASSERT_EQ(Shuttlectl({"--target", server_.target(), "plan", "--stroke", "4cm"}).code, 0);
+  EXPECT_EQ(server_.service().last_authorization(), "");
+  const Outcome o =
+      Shuttlectl({"--target", server_.target(), "plan", "--stroke", "4cm", "--token", "s3cret"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(server_.service().last_authorization(), "Bearer s3cret");
+}
+
 TEST_F(CliTest, UsageErrorsSendNothing) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"plan", "--stroke", "4parsecs"},
@@ -218,7 +233,9 @@ TEST_F(CliTest, UsageErrorsSendNothing) {
         {"runs"},
         {"frobnicate"},
         {"--deadline", "soon", "describe"},
-        {"--targets", "a:1", "--target", "b:2", "describe"}}) {
+        {"--targets", "a:1", "--target", "b:2", "describe"},
+        {"--tls-cert", "client.pem", "describe"},
+        {"--tls-ca", "/nonexistent/ca.pem", "describe"}}) {
     std::vector<std::string> full = {"--target", server_.target()};
     if (args.size() > 2 && args[2] == "--target") full.clear();
     full.insert(full.end(), args.begin(), args.end());
@@ -230,6 +247,34 @@ TEST_F(CliTest, UsageErrorsSendNothing) {
   EXPECT_EQ(Shuttlectl({"--help"}).code, 0);
 }
 
+// TLS with a self-signed certificate made at run time (skipped without openssl).
+TEST(CliTlsTest, TlsWithTheServersCa) {
+  const std::string dir = ::testing::TempDir();
+  const std::string cert = dir + "/shuttle_client_cert.pem";
+  const std::string key = dir + "/shuttle_client_key.pem";
+  const std::string command = absl::StrCat(
+      "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost -addext "
+      "subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout ",
+      key, " -out ", cert, " >/dev/null 2>&1");
+  if (std::system(command.c_str()) != 0) GTEST_SKIP() << "openssl could not make a certificate";
+  const auto read = [](const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  grpc::SslServerCredentialsOptions ssl;
+  ssl.pem_key_cert_pairs.push_back({read(key), read(cert)});
+  FakeMotionServer server(grpc::SslServerCredentials(ssl));
+  Outcome o = Shuttlectl({"--target", server.target(), "--tls-ca", cert, "describe"});
+  EXPECT_EQ(o.code, 0) << o.err;
+  o = Shuttlectl({"--target", server.target(), "--tls-ca", cert, "--tls-server-name", "localhost",
+                  "describe"});
+  EXPECT_EQ(o.code, 0) << o.err;
+  o = Shuttlectl({"--target", server.target(), "describe"});  // plaintext to a TLS port
+  EXPECT_EQ(o.code, 34) << o.err;
+}
+
 // Three stages, one rejecting the request: every stage is reported, the
 // failure per target, and the exit code is the failure's.
 class FanOutTest : public ::testing::Test {
@@ -237,8 +282,8 @@ class FanOutTest : public ::testing::Test {
   void SetUp() override {
     servers_[2].service().set_behaviour(
         Failing(grpc::StatusCode::INVALID_ARGUMENT, "max_rate.stroke_m"));
-    targets_ = absl::StrCat(servers_[0].target(), ",", servers_[1].target(), ",",
-                            servers_[2].target());
+    targets_ =
+        absl::StrCat(servers_[0].target(), ",", servers_[1].target(), ",", servers_[2].target());
   }
 
   FakeMotionServer servers_[3];
@@ -276,8 +321,8 @@ TEST_F(FanOutTest, JsonArrayPerTarget) {
 }
 
 TEST_F(FanOutTest, SweepCsvHasATargetColumn) {
-  const Outcome o =
-      Shuttlectl({"--targets", targets_, "--csv", "sweep", "--strokes", "2cm,4cm", "--loads", "0,40lb"});
+  const Outcome o = Shuttlectl(
+      {"--targets", targets_, "--csv", "sweep", "--strokes", "2cm,4cm", "--loads", "0,40lb"});
   EXPECT_EQ(o.code, 23);
   const std::vector<std::string> lines = absl::StrSplit(o.out, '\n', absl::SkipEmpty());
   ASSERT_EQ(lines.size(), 1u + 4u + 4u + 1u) << o.out;
@@ -311,8 +356,8 @@ TEST_F(FanOutTest, DifferentFailuresGiveTheMixedCode) {
 
 TEST_F(FanOutTest, ExecuteOnEveryStage) {
   servers_[2].service().set_behaviour({});
-  const Outcome o = Shuttlectl({"--targets", targets_, "execute", "--stroke", "4cm", "--cycles", "3",
-                         "--csv"});
+  const Outcome o =
+      Shuttlectl({"--targets", targets_, "execute", "--stroke", "4cm", "--cycles", "3", "--csv"});
   ASSERT_EQ(o.code, 0) << o.err;
   const std::vector<std::string> lines = absl::StrSplit(o.out, '\n', absl::SkipEmpty());
   ASSERT_EQ(lines.size(), 4u);

@@ -1,10 +1,10 @@
 // Error decoding (google.rpc.BadRequest in the status details), exit codes,
 // target lists and fleet files, the progress bar's text.
-#include <fstream>
-#include <string>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
 
 #include "cli/exit_codes.h"
 #include "cli/progress.h"

@@ -1,14 +1,14 @@
 // The scripted fake Motion service and its in-process server.
 #include "fake_motion_server.h"
 
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server_builder.h>
+
 #include <chrono>
 #include <cmath>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <grpcpp/security/server_credentials.h>
-#include <grpcpp/server_builder.h>
 
 #include "absl/strings/str_cat.h"
 #include "google/rpc/error_details.pb.h"
@@ -70,6 +70,11 @@ v1::StopRequest FakeMotionService::last_stop() const {
   return last_stop_;
 }
 
+std::string FakeMotionService::last_authorization() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_authorization_;
+}
+
 grpc::Status FakeMotionService::Begin() {
   ++calls_;
   const FakeBehaviour b = behaviour();
@@ -87,15 +92,18 @@ grpc::Status FakeMotionService::Begin() {
   return grpc::Status(b.fail_code, b.fail_message, details.SerializeAsString());
 }
 
-grpc::Status FakeMotionService::Plan(grpc::ServerContext*, const v1::PlanRequest* request,
+grpc::Status FakeMotionService::Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
                                      v1::PlanResponse* response) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     last_plan_ = *request;
+    const auto found = context->client_metadata().find("authorization");
+    last_authorization_ = found == context->client_metadata().end()
+                              ? std::string()
+                              : std::string(found->second.data(), found->second.size());
   }
   if (grpc::Status status = Begin(); !status.ok()) return status;
-  response->set_mode(request->options().mode() == v1::PLANNER_MODE_PHYSICAL ? "physical"
-                                                                              : "paper");
+  response->set_mode(request->options().mode() == v1::PLANNER_MODE_PHYSICAL ? "physical" : "paper");
   double stroke = 0.04;
   switch (request->goal_case()) {
     case v1::PlanRequest::kMaxRate:
@@ -125,8 +133,8 @@ grpc::Status FakeMotionService::Plan(grpc::ServerContext*, const v1::PlanRequest
       *response->mutable_vendor_settings() = request->predict().vendor_settings();
       response->set_predicted_cycle_hz(
           2.5 * 19200.0 /
-          static_cast<double>(std::max<int64_t>(1, request->predict().vendor_settings()
-                                                         .distance_counts())));
+          static_cast<double>(
+              std::max<int64_t>(1, request->predict().vendor_settings().distance_counts())));
       response->set_move_time_s(0.2);
       return grpc::Status::OK;
     default:
@@ -299,11 +307,15 @@ grpc::Status FakeMotionService::ListRuns(grpc::ServerContext*, const v1::ListRun
   return grpc::Status::OK;
 }
 
-FakeMotionServer::FakeMotionServer() {
+FakeMotionServer::FakeMotionServer(std::shared_ptr<grpc::ServerCredentials> credentials) {
   int port = 0;
   grpc::ServerBuilder builder;
-  builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
+  builder.AddListeningPort("127.0.0.1:0",
+                           credentials != nullptr ? credentials : grpc::InsecureServerCredentials(),
+                           &port);
   builder.RegisterService(&service_);
+  // No SO_REUSEPORT, so this fake never shares a port with another server.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   server_ = builder.BuildAndStart();
   target_ = absl::StrCat("127.0.0.1:", port);
 }

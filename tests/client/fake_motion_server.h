@@ -2,14 +2,15 @@
 // scripted fake service: the client tests talk real gRPC over a real socket.
 #pragma once
 
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server.h>
+
 #include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
-
-#include <grpcpp/server.h>
 
 #include "shuttle/v1/motion.grpc.pb.h"
 
@@ -39,8 +40,7 @@ class FakeMotionService final : public v1::Motion::Service {
                        grpc::ServerWriter<v1::ExecuteEvent>* writer) override;
   grpc::Status Sweep(grpc::ServerContext* context, const v1::SweepRequest* request,
                      grpc::ServerWriter<v1::SweepEvent>* writer) override;
-  grpc::Status DescribeStage(grpc::ServerContext* context,
-                             const v1::DescribeStageRequest* request,
+  grpc::Status DescribeStage(grpc::ServerContext* context, const v1::DescribeStageRequest* request,
                              v1::StageDescription* response) override;
   grpc::Status Stop(grpc::ServerContext* context, const v1::StopRequest* request,
                     v1::StopResponse* response) override;
@@ -58,6 +58,8 @@ class FakeMotionService final : public v1::Motion::Service {
   v1::ExecuteRequest last_execute() const;
   v1::SweepRequest last_sweep() const;
   v1::StopRequest last_stop() const;
+  // The "authorization" metadata of the last Plan ("" when none was sent).
+  std::string last_authorization() const;
 
   // The cycle rate the fake plans for a stroke [Hz]: 0.1076 m Hz / stroke.
   static double RateForStroke(double stroke_m) { return 0.1076 / stroke_m; }
@@ -68,13 +70,14 @@ class FakeMotionService final : public v1::Motion::Service {
   FakeBehaviour behaviour() const;
 
   mutable std::mutex mutex_;
-  FakeBehaviour behaviour_;                // guarded by mutex_
-  v1::PlanRequest last_plan_;              // guarded by mutex_
-  v1::ExecuteRequest last_execute_;        // guarded by mutex_
-  v1::SweepRequest last_sweep_;            // guarded by mutex_
-  v1::StopRequest last_stop_;              // guarded by mutex_
-  std::map<std::string, v1::Run> runs_;    // guarded by mutex_
-  int next_run_ = 1;                       // guarded by mutex_
+  FakeBehaviour behaviour_;              // guarded by mutex_
+  v1::PlanRequest last_plan_;            // guarded by mutex_
+  v1::ExecuteRequest last_execute_;      // guarded by mutex_
+  v1::SweepRequest last_sweep_;          // guarded by mutex_
+  v1::StopRequest last_stop_;            // guarded by mutex_
+  std::string last_authorization_;       // guarded by mutex_
+  std::map<std::string, v1::Run> runs_;  // guarded by mutex_
+  int next_run_ = 1;                     // guarded by mutex_
   std::atomic<int> calls_{0};
   std::atomic<bool> execute_waiting_{false};
 };
@@ -82,7 +85,8 @@ class FakeMotionService final : public v1::Motion::Service {
 // Starts a FakeMotionService on 127.0.0.1:<free port>; stops it on destruction.
 class FakeMotionServer {
  public:
-  FakeMotionServer();
+  // `credentials`: null for plaintext.
+  explicit FakeMotionServer(std::shared_ptr<grpc::ServerCredentials> credentials = nullptr);
   ~FakeMotionServer();
   FakeMotionServer(const FakeMotionServer&) = delete;
   FakeMotionServer& operator=(const FakeMotionServer&) = delete;

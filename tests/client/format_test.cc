@@ -1,12 +1,12 @@
 // Tables (text, CSV) and proto formatting: JSON field names, sweep headers.
 #include "cli/format.h"
 
-#include <string>
-#include <vector>
-
 #include <gmock/gmock.h>
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
 
 #include "cli/table.h"
 
@@ -110,9 +110,7 @@ TEST(MessageJson, ArrayOfMessagesAndCompactForm) {
   EXPECT_EQ(MessageJsonArray(std::vector<v1::SweepPoint>{}), "[]");
 }
 
-TEST(JsonString, Escapes) {
-  EXPECT_EQ(JsonString("a\"b\\c\nd\x01"), "\"a\\\"b\\\\c\\nd\\u0001\"");
-}
+TEST(JsonString, Escapes) { EXPECT_EQ(JsonString("a\"b\\c\nd\x01"), "\"a\\\"b\\\\c\\nd\\u0001\""); }
 
 TEST(PlanTable, FieldsPerBranch) {
   Table table = PlanTable(MaxRatePlan());
@@ -154,7 +152,8 @@ TEST(SweepTable, HeaderHoldsStrokeLoadRateAndMeasuredWhenExecuted) {
   EXPECT_THAT(planned, Not(HasSubstr("measured_cycle_hz")));
   EXPECT_THAT(planned, HasSubstr("\"beyond the travel, at 0.4 m\""));
   const std::string executed = RenderCsv(SweepTable({point}, true));
-  EXPECT_THAT(executed, HasSubstr("stroke_m,load_kg,cycle_hz,predicted_cycle_hz,measured_cycle_hz"));
+  EXPECT_THAT(executed,
+              HasSubstr("stroke_m,load_kg,cycle_hz,predicted_cycle_hz,measured_cycle_hz"));
 }
 
 TEST(OtherTables, OneRowEach) {

@@ -155,11 +155,11 @@ TEST(BuildExecuteRequest, UsageErrors) {
   flags.plan = Goal("4cm", "max");
   EXPECT_FALSE(BuildExecuteRequest(flags).ok());  // no --cycles
   flags.cycles = 5;
-  flags.plan = Goal("4cm", "2hz");                 // fixed rate: not executable
+  flags.plan = Goal("4cm", "2hz");  // fixed rate: not executable
   EXPECT_THAT(std::string(BuildExecuteRequest(flags).status().message()),
               HasSubstr("not executable"));
   flags.plan = Goal("4cm", "");
-  flags.plan.goal.counts = "100";                  // both kinds of motion
+  flags.plan.goal.counts = "100";  // both kinds of motion
   EXPECT_FALSE(BuildExecuteRequest(flags).ok());
 }
 
@@ -175,8 +175,8 @@ TEST(BuildSweepRequest, RangeOfStrokesListOfLoads) {
   EXPECT_DOUBLE_EQ(request->stroke_range().stop(), 0.10);
   EXPECT_DOUBLE_EQ(request->stroke_range().step(), 0.005);
   EXPECT_EQ(request->strokes_m_size(), 0);
-  EXPECT_THAT(request->loads_kg(), ElementsAre(0.0, DoubleNear(18.1436948, 1e-7),
-                                               DoubleNear(36.2873896, 1e-7)));
+  EXPECT_THAT(request->loads_kg(),
+              ElementsAre(0.0, DoubleNear(18.1436948, 1e-7), DoubleNear(36.2873896, 1e-7)));
   EXPECT_FALSE(request->execute());
 }
 

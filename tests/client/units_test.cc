@@ -87,8 +87,8 @@ TEST(ParseValueSet, List) {
   absl::StatusOr<ValueSet> set = ParseValueSet("0,40lb,80lb", Quantity::kMass);
   ASSERT_TRUE(set.ok()) << set.status();
   EXPECT_FALSE(set->range.has_value());
-  EXPECT_THAT(set->values, ElementsAre(0.0, DoubleNear(18.1436948, 1e-7),
-                                       DoubleNear(36.2873896, 1e-7)));
+  EXPECT_THAT(set->values,
+              ElementsAre(0.0, DoubleNear(18.1436948, 1e-7), DoubleNear(36.2873896, 1e-7)));
   absl::StatusOr<ValueSet> one = ParseValueSet("4cm", Quantity::kLength);
   ASSERT_TRUE(one.ok());
   EXPECT_THAT(one->values, ElementsAre(0.04));

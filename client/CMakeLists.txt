@@ -1,0 +1,7 @@
+# Clients of shuttle.v1.Motion: shuttlectl (cli/) and the Python package
+# (python/, pure Python over the stubs of shuttle_python_stubs; nothing to build).
+# Depends on shuttle::proto only.
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(cli)

@@ -1,0 +1,38 @@
+# shuttlectl: units parsing (its own small library), the call layer and
+# formatting (shuttle::cli, testable against in-process servers), a thin main.
+# Headers are included as "cli/<name>.h".
+
+add_library(shuttle_cli_units STATIC units.cc)
+add_library(shuttle::cli_units ALIAS shuttle_cli_units)
+target_include_directories(shuttle_cli_units PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_options(shuttle_cli_units PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(shuttle_cli_units PUBLIC absl::status absl::statusor absl::strings)
+
+add_library(shuttle_cli STATIC
+  app.cc
+  calls.cc
+  cancel.cc
+  commands.cc
+  exit_codes.cc
+  fanout.cc
+  format.cc
+  progress.cc
+  report.cc
+  requests.cc
+  rpc_error.cc
+  table.cc
+  targets.cc)
+add_library(shuttle::cli ALIAS shuttle_cli)
+target_include_directories(shuttle_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_options(shuttle_cli PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(shuttle_cli
+  PUBLIC shuttle::cli_units shuttle::proto absl::status absl::statusor absl::strings
+         Threads::Threads
+  PRIVATE CLI11::CLI11 absl::str_format)
+
+add_executable(shuttlectl main.cc)
+target_compile_options(shuttlectl PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(shuttlectl PRIVATE shuttle::cli)
+
+include(GNUInstallDirs)
+install(TARGETS shuttlectl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

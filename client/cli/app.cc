@@ -1,0 +1,349 @@
+// shuttlectl: the CLI11 definition of every subcommand and the glue from
+// parsed flags to requests, fan-out and report.
+#include "cli/app.h"
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
+#include "cli/exit_codes.h"
+#include "cli/progress.h"
+#include "cli/report.h"
+#include "cli/requests.h"
+#include "cli/targets.h"
+#include "cli/units.h"
+
+namespace shuttle::cli {
+namespace {
+
+constexpr char kDefaultTarget[] = "127.0.0.1:50051";
+constexpr double kDefaultUnaryDeadlineS = 30.0;
+
+struct GlobalFlags {
+  std::string target = kDefaultTarget;
+  std::string targets;
+  std::string fleet;
+  bool json = false;
+  bool csv = false;
+  std::string deadline;
+  bool no_progress = false;
+  std::string token;
+  bool tls = false;
+  std::string tls_ca;
+  std::string tls_cert;
+  std::string tls_key;
+  std::string tls_server_name;
+};
+
+absl::StatusOr<std::string> ReadFile(const char* flag, const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return absl::NotFoundError(absl::StrCat(flag, ": cannot read '", path, "'"));
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+// Returns the stub factory of the flags: TLS when any --tls* flag is given,
+// otherwise `fallback` (insecure, or the test's).
+absl::StatusOr<StubFactory> BuildStubFactory(const GlobalFlags& flags,
+                                             const StubFactory& fallback) {
+  const bool tls = flags.tls || !flags.tls_ca.empty() || !flags.tls_cert.empty() ||
+                   !flags.tls_key.empty() || !flags.tls_server_name.empty();
+  if (!tls) return fallback;
+  if (flags.tls_cert.empty() != flags.tls_key.empty()) {
+    return absl::InvalidArgumentError("--tls-cert and --tls-key go together (mTLS)");
+  }
+  TlsOptions options;
+  options.server_name = flags.tls_server_name;
+  const std::pair<const char*, std::pair<const std::string*, std::string*>> files[] = {
+      {"--tls-ca", {&flags.tls_ca, &options.root_certs}},
+      {"--tls-cert", {&flags.tls_cert, &options.cert_chain}},
+      {"--tls-key", {&flags.tls_key, &options.private_key}}};
+  for (const auto& [flag, paths] : files) {
+    if (paths.first->empty()) continue;
+    absl::StatusOr<std::string> text = ReadFile(flag, *paths.first);
+    if (!text.ok()) return text.status();
+    *paths.second = *std::move(text);
+  }
+  return TlsStubFactory(options);
+}
+
+std::string UnitHelp(const char* what, Quantity quantity) {
+  return absl::StrCat(what, " [", CanonicalUnit(quantity), "; ", AcceptedUnits(quantity), "]");
+}
+
+void AddStageFlags(CLI::App* command, StageFlags* flags) {
+  command->add_option("--stage", flags->stage, "a stage configured on the server");
+  command->add_option("--motor", flags->motor, "a motor of the server's catalogue");
+  command
+      ->add_option("--load", flags->load,
+                   UnitHelp("load on the platform, e.g. 40lb", Quantity::kMass))
+      ->type_name("MASS");
+}
+
+void AddOptionFlags(CLI::App* command, PlanOptionFlags* flags) {
+  command->add_option("--mode", flags->mode, "planner mode: paper (default) or physical");
+  command->add_option("--torque-level", flags->torque_level,
+                      "motor curve: peak (default) or rated");
+  command->add_flag("--no-friction", flags->no_friction,
+                    "plan without Coulomb and viscous friction");
+  command->add_option("--nodes", flags->nodes, "samples per cycle, [8, 100000]; 0: 200");
+  command
+      ->add_option("--dwell", flags->dwell,
+                   UnitHelp("vendor dwell after each move, default 1ms", Quantity::kTimeMs))
+      ->type_name("TIME");
+  command
+      ->add_option("--move-done-delay", flags->move_done_delay,
+                   UnitHelp("vendor per-move delay, default 0", Quantity::kTimeMs))
+      ->type_name("TIME");
+}
+
+void AddMotionFlags(CLI::App* command, GoalFlags* goal) {
+  command
+      ->add_option("--stroke", goal->stroke,
+                   UnitHelp("one-way stroke, e.g. 4cm", Quantity::kLength))
+      ->type_name("LENGTH");
+  command
+      ->add_option("--rate", goal->rate, UnitHelp("cycle rate, e.g. 2hz, or max", Quantity::kRate))
+      ->type_name("RATE");
+  command->add_option("--counts", goal->counts, "vendor distance [counts], one way")
+      ->type_name("COUNTS");
+  command
+      ->add_option("--vel-limit", goal->vel_limit,
+                   UnitHelp("vendor velocity limit, e.g. 3000rpm", Quantity::kSpeed))
+      ->type_name("SPEED");
+  command
+      ->add_option("--acc-limit", goal->acc_limit,
+                   UnitHelp("vendor acceleration limit, e.g. 299880rpm/s", Quantity::kAcceleration))
+      ->type_name("ACCEL");
+}
+
+// Builds the call options of a command: --deadline, or the default of its kind.
+absl::StatusOr<CallOptions> BuildCallOptions(const GlobalFlags& flags, bool streaming,
+                                             CancelRegistry* cancel) {
+  CallOptions options;
+  options.cancel = cancel;
+  options.token = flags.token;
+  if (!flags.deadline.empty()) {
+    absl::StatusOr<double> seconds = ParseQuantity(flags.deadline, Quantity::kDurationS);
+    if (!seconds.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("--deadline: ", seconds.status().message()));
+    }
+    if (*seconds > 0.0) options.deadline = std::chrono::duration<double>(*seconds);
+  } else if (!streaming) {
+    options.deadline = std::chrono::duration<double>(kDefaultUnaryDeadlineS);
+  }
+  return options;
+}
+
+}  // namespace
+
+int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& env) {
+  std::ostream& out = *env.out;
+  std::ostream& err = *env.err;
+  CLI::App app{
+      "shuttlectl: plan, execute and sweep reciprocating motion on shuttle stages.\n"
+      "Bare numbers are in the unit shown in [brackets]; suffixes are accepted.",
+      "shuttlectl"};
+  app.fallthrough();
+  app.require_subcommand(1);
+  app.footer(absl::StrCat(
+      "\nSeveral stages: --targets a:50051,b:50051 or --fleet FILE (one host:port per line,\n"
+      "'#' comments) runs the call on all at once; results get a target column / field.\n\n",
+      ExitCodeHelp()));
+
+  GlobalFlags global;
+  app.add_option("--target", global.target, "server host:port")->capture_default_str();
+  app.add_option("--targets", global.targets, "comma-separated host:port list (fan-out)");
+  app.add_option("--fleet", global.fleet, "file of host:port lines (fan-out)");
+  CLI::Option* json = app.add_flag("--json", global.json, "proto3 JSON (proto field names)");
+  CLI::Option* csv = app.add_flag("--csv", global.csv, "CSV with a header line");
+  json->excludes(csv);
+  app.add_option("--deadline", global.deadline,
+                 UnitHelp("per-call deadline, 0: none (default 30s unary, none for streams)",
+                          Quantity::kDurationS));
+  app.add_flag("--no-progress", global.no_progress, "no progress bar even on a terminal");
+  app.add_option("--token", global.token, "bearer token for the server's roles (observe / operate)")
+      ->envname("SHUTTLE_TOKEN");
+  app.add_flag("--tls", global.tls, "TLS with the system's roots");
+  app.add_option("--tls-ca", global.tls_ca, "TLS: PEM file of the CA that signed the server");
+  app.add_option("--tls-cert", global.tls_cert, "mTLS: PEM file of the client certificate");
+  app.add_option("--tls-key", global.tls_key, "mTLS: PEM file of the client's private key");
+  app.add_option("--tls-server-name", global.tls_server_name,
+                 "TLS: the name to expect in the server's certificate");
+
+  PlanFlags plan_flags;
+  bool plan_trajectory = false;
+  CLI::App* plan = app.add_subcommand(
+      "plan",
+      "plan a motion: --stroke (max rate), --rate (stroke for a rate), both (fixed "
+      "rate), or --predict with vendor settings");
+  AddStageFlags(plan, &plan_flags.stage);
+  AddOptionFlags(plan, &plan_flags.options);
+  AddMotionFlags(plan, &plan_flags.goal);
+  plan->add_option("--profile", plan_flags.goal.profile,
+                   "fixed rate: trapezoidal (default), triangular, quintic, sinusoidal, cycloidal");
+  plan->add_option("--ramp-fraction", plan_flags.goal.ramp_fraction,
+                   "fixed rate, trapezoidal: (0, 0.25]; default 0.125");
+  plan->add_flag(
+      "--predict", plan_flags.goal.predict,
+      "predict the rate of vendor settings (--counts, --vel-limit, --acc-limit, --dwell)");
+  plan->add_flag("--trajectory", plan_trajectory, "print the sampled trajectory (text, CSV)");
+  plan->add_flag("--omit-trajectory", plan_flags.omit_trajectory,
+                 "leave the sampled trajectories out of the response");
+
+  ExecuteFlags execute_flags;
+  CLI::App* execute = app.add_subcommand(
+      "execute",
+      "run a motion on an axis: vendor settings (--counts, --vel-limit, --acc-limit) "
+      "or a plan (--stroke [--rate max], or --rate HZ); Ctrl-C stops it");
+  AddStageFlags(execute, &execute_flags.plan.stage);
+  AddOptionFlags(execute, &execute_flags.plan.options);
+  AddMotionFlags(execute, &execute_flags.plan.goal);
+  execute->add_option("--axis", execute_flags.axis, "axis name (default: the server's first)");
+  execute->add_option("--cycles", execute_flags.cycles, "out-and-back repetitions, required");
+  execute->add_option("--telemetry-rate", execute_flags.telemetry_rate,
+                      UnitHelp("telemetry rate, default the axis's", Quantity::kRate));
+  execute->add_option("--idempotency-key", execute_flags.idempotency_key,
+                      "a retry with the same key returns the same run");
+
+  SweepFlags sweep_flags;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "rate against stroke over strokes, loads, motors (and profiles at --rate)");
+  AddStageFlags(sweep, &sweep_flags.stage);
+  AddOptionFlags(sweep, &sweep_flags.options);
+  sweep
+      ->add_option("--strokes", sweep_flags.strokes,
+                   UnitHelp("start:stop:step or a,b,c, e.g. 1.5cm:10cm:0.5cm", Quantity::kLength))
+      ->required();
+  sweep->add_option("--loads", sweep_flags.loads,
+                    UnitHelp("a,b,c or start:stop:step, e.g. 0,40lb,80lb", Quantity::kMass));
+  sweep->add_option("--motors", sweep_flags.motors, "comma-separated catalogue motors");
+  sweep->add_option("--profiles", sweep_flags.profiles, "comma-separated profiles (with --rate)");
+  sweep->add_option("--rate", sweep_flags.rate,
+                    UnitHelp("fixed-rate sweep at this cycle rate", Quantity::kRate));
+  sweep->add_flag("--execute", sweep_flags.execute, "run each point on the axis");
+  sweep->add_option("--cycles", sweep_flags.cycles, "cycles per executed point");
+  sweep->add_option("--axis", sweep_flags.axis, "axis for --execute");
+
+  std::string describe_axis;
+  CLI::App* describe = app.add_subcommand("describe", "an axis, its resolved stage and state");
+  describe->add_option("--axis", describe_axis, "axis name (default: the first)");
+
+  std::string stop_axis;
+  std::string stop_kind;
+  bool stop_clear = false;
+  CLI::App* stop = app.add_subcommand("stop", "stop an axis, or clear its fault / e-stop latch");
+  stop->add_option("--axis", stop_axis, "axis name (default: the first)");
+  stop->add_option("--kind", stop_kind, "ramp (default), abrupt or estop (latches)");
+  stop->add_flag("--clear", stop_clear, "clear a fault or e-stop latch instead of stopping");
+
+  CLI::App* runs = app.add_subcommand("runs", "run records");
+  runs->require_subcommand(1);
+  v1::ListRunsRequest list_request;
+  int list_limit = 0;
+  std::string list_state;
+  CLI::App* runs_list = runs->add_subcommand("list", "runs, newest first");
+  runs_list->add_option("--limit", list_limit, "at most this many (0: 50)");
+  runs_list->add_option("--state", list_state,
+                        "running, completed, cancelled, failed or interrupted");
+  std::string run_id;
+  bool run_telemetry = false;
+  CLI::App* runs_get = runs->add_subcommand("get", "one run; --telemetry for its samples");
+  runs_get->add_option("ID", run_id, "run id")->required();
+  runs_get->add_flag("--telemetry", run_telemetry, "print the run's telemetry samples");
+
+  std::vector<const char*> argv;
+  for (const std::string& arg : args) argv.push_back(arg.c_str());
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e, out, err);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+
+  const auto usage = [&](const absl::Status& status) {
+    err << "shuttlectl: " << status.message() << "\n";
+    return kExitUsage;
+  };
+  absl::StatusOr<std::vector<std::string>> targets =
+      ResolveTargets(global.target, app.count("--target") > 0, global.targets, global.fleet);
+  if (!targets.ok()) return usage(targets.status());
+  const bool streaming = execute->parsed() || sweep->parsed();
+  absl::StatusOr<CallOptions> options = BuildCallOptions(global, streaming, env.cancel);
+  if (!options.ok()) return usage(options.status());
+  const OutputFormat format =
+      global.json ? OutputFormat::kJson : (global.csv ? OutputFormat::kCsv : OutputFormat::kText);
+  Progress progress(&err, env.stderr_is_terminal && !global.no_progress, targets->size(),
+                    execute->parsed() ? "cycles" : "points");
+  const auto label = [&](size_t slot) {
+    return targets->size() > 1 ? absl::StrCat((*targets)[slot], ": ") : std::string();
+  };
+
+  TargetCall call;
+  if (plan->parsed()) {
+    plan_flags.omit_trajectory =
+        plan_flags.omit_trajectory || (format != OutputFormat::kJson && !plan_trajectory);
+    absl::StatusOr<v1::PlanRequest> request = BuildPlanRequest(plan_flags);
+    if (!request.ok()) return usage(request.status());
+    call = [&, request = *request](v1::Motion::StubInterface* stub, size_t) {
+      return RunPlan(stub, request, plan_trajectory, *options);
+    };
+  } else if (execute->parsed()) {
+    absl::StatusOr<v1::ExecuteRequest> request = BuildExecuteRequest(execute_flags);
+    if (!request.ok()) return usage(request.status());
+    call = [&, request = *request](v1::Motion::StubInterface* stub, size_t slot) {
+      return RunExecute(stub, request, *options, {&progress, slot, label(slot)},
+                        env.execute_options);
+    };
+  } else if (sweep->parsed()) {
+    absl::StatusOr<v1::SweepRequest> request = BuildSweepRequest(sweep_flags);
+    if (!request.ok()) return usage(request.status());
+    call = [&, request = *request](v1::Motion::StubInterface* stub, size_t slot) {
+      return RunSweep(stub, request, *options, {&progress, slot, label(slot)});
+    };
+  } else if (describe->parsed()) {
+    v1::DescribeStageRequest request;
+    request.set_axis(describe_axis);
+    call = [&, request](v1::Motion::StubInterface* stub, size_t) {
+      return RunDescribe(stub, request, *options);
+    };
+  } else if (stop->parsed()) {
+    absl::StatusOr<v1::StopRequest> request = BuildStopRequest(stop_axis, stop_kind, stop_clear);
+    if (!request.ok()) return usage(request.status());
+    call = [&, request = *request](v1::Motion::StubInterface* stub, size_t) {
+      return RunStop(stub, request, *options);
+    };
+  } else if (runs_list->parsed()) {
+    list_request.set_limit(list_limit);
+    list_request.set_state(list_state);
+    call = [&](v1::Motion::StubInterface* stub, size_t) {
+      return RunListRuns(stub, list_request, *options);
+    };
+  } else if (runs_get->parsed()) {
+    v1::GetRunRequest request;
+    request.set_run_id(run_id);
+    request.set_include_telemetry(run_telemetry);
+    call = [&, request](v1::Motion::StubInterface* stub, size_t) {
+      return RunGetRun(stub, request, *options);
+    };
+  } else {
+    err << "shuttlectl: no command given\n" << app.help();
+    return kExitUsage;
+  }
+
+  absl::StatusOr<StubFactory> factory = BuildStubFactory(global, env.stub_factory);
+  if (!factory.ok()) return usage(factory.status());
+  std::vector<TargetResult> results = FanOut(*targets, *factory, call);
+  progress.Finish();
+  return WriteResults(results, format, out, err);
+}
+
+}  // namespace shuttle::cli

@@ -1,0 +1,99 @@
+// Context setup and stream draining for each Motion RPC.
+#include "cli/calls.h"
+
+#include <chrono>
+#include <memory>
+
+namespace shuttle::cli {
+namespace {
+
+// Runs one unary call with a fresh context.
+template <typename Request, typename Response, typename Method>
+grpc::Status Unary(const CallOptions& options, const Request& request, Response* response,
+                   Method method) {
+  grpc::ClientContext context;
+  ApplyCallOptions(options, &context);
+  CancelRegistry::Scope scope(options.cancel, &context);
+  return method(&context, request, response);
+}
+
+// Runs one server-streaming call with a fresh context, draining it into `on_message`.
+template <typename Message, typename Open>
+grpc::Status Stream(const CallOptions& options, Open open,
+                    const std::function<void(const Message&)>& on_message) {
+  grpc::ClientContext context;
+  ApplyCallOptions(options, &context);
+  CancelRegistry::Scope scope(options.cancel, &context);
+  std::unique_ptr<grpc::ClientReaderInterface<Message>> reader = open(&context);
+  Message message;
+  while (reader->Read(&message)) {
+    if (on_message) on_message(message);
+  }
+  return reader->Finish();
+}
+
+}  // namespace
+
+void ApplyCallOptions(const CallOptions& options, grpc::ClientContext* context) {
+  if (options.deadline.has_value() && options.deadline->count() > 0.0) {
+    context->set_deadline(
+        std::chrono::system_clock::now() +
+        std::chrono::duration_cast<std::chrono::system_clock::duration>(*options.deadline));
+  }
+  if (!options.token.empty()) context->AddMetadata("authorization", "Bearer " + options.token);
+}
+
+grpc::Status CallPlan(v1::Motion::StubInterface* stub, const v1::PlanRequest& request,
+                      const CallOptions& options, v1::PlanResponse* response) {
+  return Unary(options, request, response,
+               [stub](grpc::ClientContext* c, const v1::PlanRequest& q, v1::PlanResponse* r) {
+                 return stub->Plan(c, q, r);
+               });
+}
+
+grpc::Status CallExecute(v1::Motion::StubInterface* stub, const v1::ExecuteRequest& request,
+                         const CallOptions& options,
+                         const std::function<void(const v1::ExecuteEvent&)>& on_event) {
+  return Stream<v1::ExecuteEvent>(
+      options, [&](grpc::ClientContext* c) { return stub->Execute(c, request); }, on_event);
+}
+
+grpc::Status CallSweep(v1::Motion::StubInterface* stub, const v1::SweepRequest& request,
+                       const CallOptions& options,
+                       const std::function<void(const v1::SweepEvent&)>& on_event) {
+  return Stream<v1::SweepEvent>(
+      options, [&](grpc::ClientContext* c) { return stub->Sweep(c, request); }, on_event);
+}
+
+grpc::Status CallDescribeStage(v1::Motion::StubInterface* stub,
+                               const v1::DescribeStageRequest& request, const CallOptions& options,
+                               v1::StageDescription* response) {
+  return Unary(options, request, response,
+               [stub](grpc::ClientContext* c, const v1::DescribeStageRequest& q,
+                      v1::StageDescription* r) { return stub->DescribeStage(c, q, r); });
+}
+
+grpc::Status CallStop(v1::Motion::StubInterface* stub, const v1::StopRequest& request,
+                      const CallOptions& options, v1::StopResponse* response) {
+  return Unary(options, request, response,
+               [stub](grpc::ClientContext* c, const v1::StopRequest& q, v1::StopResponse* r) {
+                 return stub->Stop(c, q, r);
+               });
+}
+
+grpc::Status CallGetRun(v1::Motion::StubInterface* stub, const v1::GetRunRequest& request,
+                        const CallOptions& options, v1::Run* response) {
+  return Unary(options, request, response,
+               [stub](grpc::ClientContext* c, const v1::GetRunRequest& q, v1::Run* r) {
+                 return stub->GetRun(c, q, r);
+               });
+}
+
+grpc::Status CallListRuns(v1::Motion::StubInterface* stub, const v1::ListRunsRequest& request,
+                          const CallOptions& options, v1::ListRunsResponse* response) {
+  return Unary(options, request, response,
+               [stub](grpc::ClientContext* c, const v1::ListRunsRequest& q,
+                      v1::ListRunsResponse* r) { return stub->ListRuns(c, q, r); });
+}
+
+}  // namespace shuttle::cli

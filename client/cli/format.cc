@@ -1,0 +1,292 @@
+// shuttle.v1 messages to JSON and Tables.
+#include "cli/format.h"
+
+#include <google/protobuf/util/json_util.h>
+
+#include <string>
+#include <vector>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/strip.h"
+
+namespace shuttle::cli {
+namespace {
+
+bool IsFixedRateBranch(const std::string& branch) {
+  return branch == "real_torque" || branch == "max_to_real";
+}
+
+}  // namespace
+
+std::string MessageJson(const google::protobuf::Message& message, bool pretty) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = pretty;
+  options.always_print_primitive_fields = true;
+  options.preserve_proto_field_names = true;
+  std::string json;
+  const auto status = google::protobuf::util::MessageToJsonString(message, &json, options);
+  if (!status.ok()) {
+    // Only a message holding an Any of an unknown type fails; shuttle.v1 has none.
+    return absl::StrCat("{\"json_error\":", JsonString(status.ToString()), "}");
+  }
+  while (!json.empty() && absl::ascii_isspace(static_cast<unsigned char>(json.back()))) {
+    json.pop_back();
+  }
+  return json;
+}
+
+std::string JsonString(absl::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          out += absl::StrFormat("\\u%04x", static_cast<unsigned char>(c));
+        } else {
+          out += c;
+        }
+    }
+  }
+  out += "\"";
+  return out;
+}
+
+std::string ProfileName(v1::ProfileShape profile) {
+  const std::string full = v1::ProfileShape_Name(profile);
+  absl::string_view name = full;
+  absl::ConsumePrefix(&name, "PROFILE_SHAPE_");
+  return absl::AsciiStrToLower(name);
+}
+
+Table PlanTable(const v1::PlanResponse& plan) {
+  Table table;
+  std::vector<Cell> row;
+  const auto add = [&](const char* column, Cell cell) {
+    table.columns.push_back(column);
+    row.push_back(std::move(cell));
+  };
+  const v1::VendorSettings& vendor = plan.vendor_settings();
+  add("branch", plan.branch());
+  add("mode", plan.mode());
+  add("stroke_m", plan.stroke_m());
+  add("cycle_hz", plan.cycle_hz());
+  add("predicted_cycle_hz", plan.predicted_cycle_hz());
+  add("peak_rpm", plan.peak_rpm());
+  add("distance_counts", vendor.distance_counts());
+  add("vel_limit_rpm", vendor.vel_limit_rpm());
+  add("acc_limit_rpm_s", vendor.acc_limit_rpm_s());
+  add("dwell_ms", vendor.dwell_ms());
+  add("binding", plan.binding().limit());
+  add("binding_at_speed_rpm", plan.binding().at_speed_rpm());
+  add("reaches_speed_cap", plan.reaches_speed_cap());
+  add("leans_on_torque_floor", plan.leans_on_torque_floor());
+  add("effective_inertia_kg_m2", plan.effective_inertia_kg_m2());
+  if (IsFixedRateBranch(plan.branch())) {
+    add("desired_peak_rpm", plan.desired_peak_rpm());
+    add("max_trajectory_peak_rpm", plan.max_trajectory_peak_rpm());
+    add("max_trajectory_stroke_m", plan.max_trajectory_stroke_m());
+    add("end_position_drift_m", plan.end_position_drift_m());
+    add("end_velocity_drift_m_s", plan.end_velocity_drift_m_s());
+    add("peak_motor_torque_n_m", plan.peak_motor_torque_n_m());
+    add("rms_motor_torque_n_m", plan.rms_motor_torque_n_m());
+    add("capped_nodes", plan.capped_nodes());
+  }
+  if (plan.branch() == "vendor_prediction" || plan.move_time_s() != 0.0) {
+    add("move_time_s", plan.move_time_s());
+    add("commanded_move_time_s", plan.commanded_move_time_s());
+  }
+  add("branch_reason", plan.branch_reason());
+  add("warnings", absl::StrJoin(plan.warnings(), "; "));
+  table.AddRow(std::move(row));
+  return table;
+}
+
+Table TrajectoryTable(const v1::PlanResponse& plan) {
+  const v1::Trajectory& result = plan.trajectory();
+  const v1::Trajectory& desired = plan.desired();
+  const bool with_desired =
+      desired.time_s_size() > 0 && desired.time_s_size() == result.time_s_size();
+  Table table;
+  table.columns = {"time_s",         "position_m",       "velocity_m_s", "acceleration_m_s2",
+                   "net_torque_n_m", "motor_torque_n_m", "speed_rpm"};
+  if (with_desired) {
+    for (const char* column : {"desired_position_m", "desired_velocity_m_s",
+                               "desired_acceleration_m_s2", "desired_motor_torque_n_m"}) {
+      table.columns.push_back(column);
+    }
+  }
+  const auto at = [](const google::protobuf::RepeatedField<double>& values, int i) -> Cell {
+    if (i < values.size()) return values[i];
+    return Cell();
+  };
+  for (int i = 0; i < result.time_s_size(); ++i) {
+    std::vector<Cell> row = {at(result.time_s(), i),         at(result.position_m(), i),
+                             at(result.velocity_m_s(), i),   at(result.acceleration_m_s2(), i),
+                             at(result.net_torque_n_m(), i), at(result.motor_torque_n_m(), i),
+                             at(result.speed_rpm(), i)};
+    if (with_desired) {
+      row.push_back(at(desired.position_m(), i));
+      row.push_back(at(desired.velocity_m_s(), i));
+      row.push_back(at(desired.acceleration_m_s2(), i));
+      row.push_back(at(desired.motor_torque_n_m(), i));
+    }
+    table.AddRow(std::move(row));
+  }
+  return table;
+}
+
+Table ExecuteSummaryTable(const v1::ExecuteSummary& summary) {
+  Table table;
+  table.columns = {"run_id",
+                   "axis",
+                   "stop_reason",
+                   "completed_cycles",
+                   "requested_cycles",
+                   "measured_cycle_hz",
+                   "predicted_cycle_hz",
+                   "rate_error",
+                   "max_following_error_m",
+                   "peak_torque_n_m",
+                   "telemetry_samples",
+                   "telemetry_dropped",
+                   "axis_state",
+                   "detail"};
+  table.AddRow({summary.run_id(), summary.axis(), summary.stop_reason(), summary.completed_cycles(),
+                summary.requested_cycles(), summary.measured_cycle_hz(),
+                summary.predicted_cycle_hz(), summary.rate_error(), summary.max_following_error_m(),
+                summary.peak_torque_n_m(), summary.telemetry_samples(), summary.telemetry_dropped(),
+                summary.axis_state(), summary.detail()});
+  return table;
+}
+
+Table SweepTable(const std::vector<v1::SweepPoint>& points, bool executed) {
+  Table table;
+  table.columns = {"index",   "motor",    "profile",           "stroke_m",
+                   "load_kg", "cycle_hz", "predicted_cycle_hz"};
+  if (executed) {
+    for (const char* column : {"measured_cycle_hz", "executed", "run_id"}) {
+      table.columns.push_back(column);
+    }
+  }
+  for (const char* column :
+       {"distance_counts", "vel_limit_rpm", "acc_limit_rpm_s", "dwell_ms", "binding", "error"}) {
+    table.columns.push_back(column);
+  }
+  for (const v1::SweepPoint& point : points) {
+    std::vector<Cell> row = {
+        point.index(),   point.motor(),    point.profile(),           point.stroke_m(),
+        point.load_kg(), point.cycle_hz(), point.predicted_cycle_hz()};
+    if (executed) {
+      row.push_back(point.measured_cycle_hz());
+      row.push_back(point.executed());
+      row.push_back(point.run_id());
+    }
+    const v1::VendorSettings& vendor = point.vendor_settings();
+    row.push_back(vendor.distance_counts());
+    row.push_back(vendor.vel_limit_rpm());
+    row.push_back(vendor.acc_limit_rpm_s());
+    row.push_back(vendor.dwell_ms());
+    row.push_back(point.binding().limit());
+    row.push_back(point.error());
+    table.AddRow(std::move(row));
+  }
+  return table;
+}
+
+Table StageTable(const v1::StageDescription& stage) {
+  const v1::StageModel& model = stage.stage();
+  const auto optional = [](bool has, double value) -> Cell {
+    if (has) return value;
+    return Cell();
+  };
+  Table table;
+  table.columns = {"axis",
+                   "backend",
+                   "axis_state",
+                   "busy",
+                   "fault",
+                   "stage_name",
+                   "motor",
+                   "load_kg",
+                   "platform_mass_kg",
+                   "travel_m",
+                   "effective_inertia_kg_m2",
+                   "coulomb_torque_n_m",
+                   "torque_floor_n_m",
+                   "max_vel_limit_rpm",
+                   "max_acc_limit_rpm_s",
+                   "axes",
+                   "motors",
+                   "stages"};
+  table.AddRow({stage.axis(), stage.backend(), stage.axis_state(), stage.busy(), stage.fault(),
+                model.stage_name(), model.motor().catalog_name(),
+                optional(model.has_load_kg(), model.load_kg()),
+                optional(model.has_platform_mass_kg(), model.platform_mass_kg()), stage.travel_m(),
+                stage.effective_inertia_kg_m2(), stage.coulomb_torque_n_m(),
+                optional(model.has_torque_floor_n_m(), model.torque_floor_n_m()),
+                stage.max_vel_limit_rpm(), stage.max_acc_limit_rpm_s(),
+                absl::StrJoin(stage.axes(), " "), absl::StrJoin(stage.motors(), " "),
+                absl::StrJoin(stage.stages(), " ")});
+  return table;
+}
+
+Table StopTable(const v1::StopResponse& response) {
+  Table table;
+  table.columns = {"axis_state"};
+  table.AddRow({response.axis_state()});
+  return table;
+}
+
+Table RunsTable(const std::vector<v1::Run>& runs) {
+  Table table;
+  table.columns = {"run_id",
+                   "axis",
+                   "state",
+                   "created_at",
+                   "finished_at",
+                   "completed_cycles",
+                   "requested_cycles",
+                   "measured_cycle_hz",
+                   "predicted_cycle_hz",
+                   "stop_reason",
+                   "telemetry_samples"};
+  for (const v1::Run& run : runs) {
+    const v1::ExecuteSummary& summary = run.summary();
+    table.AddRow({run.run_id(), run.axis(), run.state(), run.created_at(), run.finished_at(),
+                  summary.completed_cycles(), summary.requested_cycles(),
+                  summary.measured_cycle_hz(), summary.predicted_cycle_hz(), summary.stop_reason(),
+                  run.telemetry_samples()});
+  }
+  return table;
+}
+
+Table TelemetryTable(const v1::Run& run) {
+  Table table;
+  table.columns = {"time_s",     "position_m",           "velocity_m_s",
+                   "torque_n_m", "commanded_position_m", "alerts"};
+  for (const v1::TelemetrySample& sample : run.telemetry()) {
+    table.AddRow({sample.time_s(), sample.position_m(), sample.velocity_m_s(), sample.torque_n_m(),
+                  sample.commanded_position_m(), sample.alerts()});
+  }
+  return table;
+}
+
+}  // namespace shuttle::cli

@@ -1,0 +1,59 @@
+// Conversion of shuttle.v1 messages to the CLI's outputs: proto3 JSON with
+// the proto field names (what outside scripts parse) and Tables for text and
+// CSV. Column names are the proto field names, units included.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "absl/strings/string_view.h"
+#include "cli/table.h"
+#include "shuttle/v1/motion.pb.h"
+
+namespace shuttle::cli {
+
+// Returns `message` as proto3 JSON: proto field names, primitive fields
+// always printed, enums as names; indented when `pretty`.
+std::string MessageJson(const google::protobuf::Message& message, bool pretty = true);
+// Returns a JSON array of the messages' JSON.
+template <typename M>
+std::string MessageJsonArray(const std::vector<M>& messages, bool pretty = true);
+// Returns `text` as a JSON string literal, quotes included.
+std::string JsonString(absl::string_view text);
+
+// One row: what a plan chose (branch, stroke, rates, vendor settings, binding).
+Table PlanTable(const v1::PlanResponse& plan);
+// One row per sample of the plan's trajectory; desired_* columns when the
+// plan has a desired profile of the same length (fixed rate).
+Table TrajectoryTable(const v1::PlanResponse& plan);
+// One row: an Execute's final summary.
+Table ExecuteSummaryTable(const v1::ExecuteSummary& summary);
+// One row per point; measured_cycle_hz, executed and run_id when `executed`.
+// The header holds "stroke_m,load_kg,cycle_hz" side by side.
+Table SweepTable(const std::vector<v1::SweepPoint>& points, bool executed);
+// One row: an axis and its resolved stage.
+Table StageTable(const v1::StageDescription& stage);
+// One row: the axis state after a Stop.
+Table StopTable(const v1::StopResponse& response);
+// One row per run (newest first as the server sends them).
+Table RunsTable(const std::vector<v1::Run>& runs);
+// One row per telemetry sample of a run.
+Table TelemetryTable(const v1::Run& run);
+
+// Returns the lower-case names used on the command line and in tables.
+std::string ProfileName(v1::ProfileShape profile);
+
+template <typename M>
+std::string MessageJsonArray(const std::vector<M>& messages, bool pretty) {
+  std::string out = "[";
+  for (size_t i = 0; i < messages.size(); ++i) {
+    out += (i == 0 ? "" : ",");
+    if (pretty) out += "\n";
+    out += MessageJson(messages[i], pretty);
+  }
+  if (pretty && !messages.empty()) out += "\n";
+  out += "]";
+  return out;
+}
+
+}  // namespace shuttle::cli

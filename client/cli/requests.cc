@@ -1,0 +1,317 @@
+// Flags to shuttle.v1 requests.
+#include "cli/requests.h"
+
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "cli/units.h"
+
+namespace shuttle::cli {
+namespace {
+
+// The vendor dwell when --dwell is not given: PlanOptions' documented default.
+constexpr double kDefaultDwellMs = 1.0;
+
+absl::Status FlagError(absl::string_view flag, absl::string_view message) {
+  return absl::InvalidArgumentError(absl::StrCat(flag, ": ", message));
+}
+
+// Parses a quantity flag, prefixing an error with the flag's name.
+absl::StatusOr<double> FlagQuantity(absl::string_view flag, const std::string& text,
+                                    Quantity quantity) {
+  absl::StatusOr<double> value = ParseQuantity(text, quantity);
+  if (!value.ok()) return FlagError(flag, value.status().message());
+  return value;
+}
+
+std::string Lower(absl::string_view text) {
+  return absl::AsciiStrToLower(absl::StripAsciiWhitespace(text));
+}
+
+absl::Status ApplyStage(const StageFlags& flags, v1::StageModel* stage) {
+  stage->set_stage_name(flags.stage);
+  if (!flags.motor.empty()) stage->mutable_motor()->set_catalog_name(flags.motor);
+  if (!flags.load.empty()) {
+    absl::StatusOr<double> load = FlagQuantity("--load", flags.load, Quantity::kMass);
+    if (!load.ok()) return load.status();
+    stage->set_load_kg(*load);
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ApplyOptions(const PlanOptionFlags& flags, v1::PlanOptions* options) {
+  if (!flags.mode.empty()) {
+    absl::StatusOr<v1::PlannerMode> mode = ParseMode(flags.mode);
+    if (!mode.ok()) return mode.status();
+    options->set_mode(*mode);
+  }
+  if (!flags.torque_level.empty()) {
+    absl::StatusOr<v1::TorqueLevel> level = ParseTorqueLevel(flags.torque_level);
+    if (!level.ok()) return level.status();
+    options->set_torque_level(*level);
+  }
+  if (flags.no_friction) options->set_friction(false);
+  options->set_nodes(flags.nodes);
+  if (!flags.dwell.empty()) {
+    absl::StatusOr<double> dwell = FlagQuantity("--dwell", flags.dwell, Quantity::kTimeMs);
+    if (!dwell.ok()) return dwell.status();
+    options->set_dwell_ms(*dwell);
+  }
+  if (!flags.move_done_delay.empty()) {
+    absl::StatusOr<double> delay =
+        FlagQuantity("--move-done-delay", flags.move_done_delay, Quantity::kTimeMs);
+    if (!delay.ok()) return delay.status();
+    options->set_move_done_delay_ms(*delay);
+  }
+  return absl::OkStatus();
+}
+
+bool AnyVendorFlag(const GoalFlags& goal) {
+  return !goal.counts.empty() || !goal.vel_limit.empty() || !goal.acc_limit.empty();
+}
+
+// Builds vendor settings from --counts, --vel-limit, --acc-limit (all three
+// required) and the dwell and move-done delay of `options`.
+absl::StatusOr<v1::VendorSettings> BuildVendorSettings(const GoalFlags& goal,
+                                                       const v1::PlanOptions& options) {
+  if (goal.counts.empty() || goal.vel_limit.empty() || goal.acc_limit.empty()) {
+    return absl::InvalidArgumentError(
+        "vendor settings need all of --counts, --vel-limit and --acc-limit");
+  }
+  v1::VendorSettings vendor;
+  int64_t counts = 0;
+  if (!absl::SimpleAtoi(absl::StripAsciiWhitespace(goal.counts), &counts)) {
+    return FlagError("--counts", absl::StrCat("'", goal.counts, "': expected an integer"));
+  }
+  vendor.set_distance_counts(counts);
+  absl::StatusOr<double> vel = FlagQuantity("--vel-limit", goal.vel_limit, Quantity::kSpeed);
+  if (!vel.ok()) return vel.status();
+  vendor.set_vel_limit_rpm(*vel);
+  absl::StatusOr<double> acc = FlagQuantity("--acc-limit", goal.acc_limit, Quantity::kAcceleration);
+  if (!acc.ok()) return acc.status();
+  vendor.set_acc_limit_rpm_s(*acc);
+  vendor.set_dwell_ms(options.has_dwell_ms() ? options.dwell_ms() : kDefaultDwellMs);
+  vendor.set_move_done_delay_ms(options.has_move_done_delay_ms() ? options.move_done_delay_ms()
+                                                                 : 0.0);
+  return vendor;
+}
+
+}  // namespace
+
+absl::StatusOr<v1::PlannerMode> ParseMode(absl::string_view text) {
+  const std::string mode = Lower(text);
+  if (mode == "paper") return v1::PLANNER_MODE_PAPER;
+  if (mode == "physical") return v1::PLANNER_MODE_PHYSICAL;
+  return FlagError("--mode", absl::StrCat("'", text, "': expected paper or physical"));
+}
+
+absl::StatusOr<v1::TorqueLevel> ParseTorqueLevel(absl::string_view text) {
+  const std::string level = Lower(text);
+  if (level == "peak") return v1::TORQUE_LEVEL_PEAK;
+  if (level == "rated") return v1::TORQUE_LEVEL_RATED;
+  return FlagError("--torque-level", absl::StrCat("'", text, "': expected peak or rated"));
+}
+
+absl::StatusOr<v1::ProfileShape> ParseProfile(absl::string_view text) {
+  const std::string profile = Lower(text);
+  if (profile == "trapezoidal") return v1::PROFILE_SHAPE_TRAPEZOIDAL;
+  if (profile == "triangular") return v1::PROFILE_SHAPE_TRIANGULAR;
+  if (profile == "quintic") return v1::PROFILE_SHAPE_QUINTIC;
+  if (profile == "sinusoidal") return v1::PROFILE_SHAPE_SINUSOIDAL;
+  if (profile == "cycloidal") return v1::PROFILE_SHAPE_CYCLOIDAL;
+  return FlagError("--profile", absl::StrCat("'", text,
+                                             "': expected trapezoidal, triangular, quintic, "
+                                             "sinusoidal or cycloidal"));
+}
+
+absl::StatusOr<v1::PlanRequest> BuildPlanRequest(const PlanFlags& flags) {
+  v1::PlanRequest request;
+  if (absl::Status s = ApplyStage(flags.stage, request.mutable_stage()); !s.ok()) return s;
+  if (absl::Status s = ApplyOptions(flags.options, request.mutable_options()); !s.ok()) return s;
+  request.set_omit_trajectory(flags.omit_trajectory);
+  const GoalFlags& goal = flags.goal;
+
+  if (goal.predict) {
+    if (!goal.stroke.empty() || !goal.rate.empty() || !goal.profile.empty()) {
+      return absl::InvalidArgumentError(
+          "--predict takes --counts, --vel-limit, --acc-limit and --dwell, not --stroke, "
+          "--rate or --profile");
+    }
+    absl::StatusOr<v1::VendorSettings> vendor = BuildVendorSettings(goal, request.options());
+    if (!vendor.ok()) return vendor.status();
+    *request.mutable_predict()->mutable_vendor_settings() = *vendor;
+    return request;
+  }
+  if (AnyVendorFlag(goal)) {
+    return absl::InvalidArgumentError(
+        "--counts, --vel-limit and --acc-limit predict a rate: add --predict");
+  }
+  if (goal.stroke.empty() && goal.rate.empty()) {
+    return absl::InvalidArgumentError(
+        "say what to plan: --stroke (max rate), --rate (stroke for a rate), both (fixed rate) "
+        "or --predict with vendor settings");
+  }
+  RateSpec rate{true, 0.0};
+  if (!goal.rate.empty()) {
+    absl::StatusOr<RateSpec> parsed = ParseRate(goal.rate);
+    if (!parsed.ok()) return FlagError("--rate", parsed.status().message());
+    rate = *parsed;
+  }
+  const bool fixed_rate = !goal.stroke.empty() && !rate.max;
+  if (!fixed_rate && (!goal.profile.empty() || !goal.ramp_fraction.empty())) {
+    return absl::InvalidArgumentError(
+        "--profile and --ramp-fraction shape a fixed-rate plan: give --rate HZ and --stroke");
+  }
+  if (goal.stroke.empty()) {
+    if (rate.max) return FlagError("--rate", "max needs --stroke");
+    request.mutable_stroke_for_rate()->set_cycle_hz(rate.cycle_hz);
+    return request;
+  }
+  absl::StatusOr<double> stroke = FlagQuantity("--stroke", goal.stroke, Quantity::kLength);
+  if (!stroke.ok()) return stroke.status();
+  if (!fixed_rate) {
+    request.mutable_max_rate()->set_stroke_m(*stroke);
+    return request;
+  }
+  v1::FixedRateGoal* fixed = request.mutable_fixed_rate();
+  fixed->set_stroke_m(*stroke);
+  fixed->set_cycle_hz(rate.cycle_hz);
+  if (!goal.profile.empty()) {
+    absl::StatusOr<v1::ProfileShape> profile = ParseProfile(goal.profile);
+    if (!profile.ok()) return profile.status();
+    fixed->set_profile(*profile);
+  }
+  if (!goal.ramp_fraction.empty()) {
+    double fraction = 0.0;
+    if (!absl::SimpleAtod(absl::StripAsciiWhitespace(goal.ramp_fraction), &fraction)) {
+      return FlagError("--ramp-fraction",
+                       absl::StrCat("'", goal.ramp_fraction, "': expected a number"));
+    }
+    fixed->set_ramp_fraction(fraction);
+  }
+  return request;
+}
+
+absl::StatusOr<v1::ExecuteRequest> BuildExecuteRequest(const ExecuteFlags& flags) {
+  v1::ExecuteRequest request;
+  if (flags.cycles < 1) return FlagError("--cycles", "required, >= 1");
+  request.set_cycles(flags.cycles);
+  request.set_axis(flags.axis);
+  request.set_idempotency_key(flags.idempotency_key);
+  if (!flags.telemetry_rate.empty()) {
+    absl::StatusOr<double> hz =
+        FlagQuantity("--telemetry-rate", flags.telemetry_rate, Quantity::kRate);
+    if (!hz.ok()) return hz.status();
+    request.set_telemetry_hz(*hz);
+  }
+  const GoalFlags& goal = flags.plan.goal;
+  if (goal.predict) {
+    return FlagError("--predict",
+                     "is for plan; execute takes --counts, --vel-limit, "
+                     "--acc-limit directly");
+  }
+  if (AnyVendorFlag(goal)) {
+    if (!goal.stroke.empty() || !goal.rate.empty()) {
+      return absl::InvalidArgumentError(
+          "execute takes either vendor settings (--counts, --vel-limit, --acc-limit) or a plan "
+          "(--stroke, --rate), not both");
+    }
+    v1::PlanOptions options;
+    if (absl::Status s = ApplyOptions(flags.plan.options, &options); !s.ok()) return s;
+    absl::StatusOr<v1::VendorSettings> vendor = BuildVendorSettings(goal, options);
+    if (!vendor.ok()) return vendor.status();
+    *request.mutable_vendor_settings() = *vendor;
+    return request;
+  }
+  absl::StatusOr<v1::PlanRequest> plan = BuildPlanRequest(flags.plan);
+  if (!plan.ok()) return plan.status();
+  if (plan->goal_case() == v1::PlanRequest::kFixedRate) {
+    return absl::InvalidArgumentError(
+        "execute runs a max-rate plan (--stroke S [--rate max]), a stroke-for-rate plan "
+        "(--rate HZ) or vendor settings; a fixed-rate plan (--stroke with --rate HZ) is not "
+        "executable");
+  }
+  *request.mutable_plan() = *std::move(plan);
+  return request;
+}
+
+absl::StatusOr<v1::SweepRequest> BuildSweepRequest(const SweepFlags& flags) {
+  v1::SweepRequest request;
+  if (absl::Status s = ApplyStage(flags.stage, request.mutable_stage()); !s.ok()) return s;
+  if (absl::Status s = ApplyOptions(flags.options, request.mutable_options()); !s.ok()) return s;
+  if (flags.strokes.empty()) return FlagError("--strokes", "required (start:stop:step or a,b,c)");
+  absl::StatusOr<ValueSet> strokes = ParseValueSet(flags.strokes, Quantity::kLength);
+  if (!strokes.ok()) return FlagError("--strokes", strokes.status().message());
+  if (strokes->range.has_value()) {
+    request.mutable_stroke_range()->set_start(strokes->range->start);
+    request.mutable_stroke_range()->set_stop(strokes->range->stop);
+    request.mutable_stroke_range()->set_step(strokes->range->step);
+  } else {
+    for (double stroke : strokes->values) request.add_strokes_m(stroke);
+  }
+  if (!flags.loads.empty()) {
+    absl::StatusOr<ValueSet> loads = ParseValueSet(flags.loads, Quantity::kMass);
+    if (!loads.ok()) return FlagError("--loads", loads.status().message());
+    absl::StatusOr<std::vector<double>> values = ValuesOf(*loads);
+    if (!values.ok()) return FlagError("--loads", values.status().message());
+    for (double load : *values) request.add_loads_kg(load);
+  }
+  for (absl::string_view motor : absl::StrSplit(flags.motors, ',', absl::SkipWhitespace())) {
+    request.add_motors(std::string(absl::StripAsciiWhitespace(motor)));
+  }
+  bool fixed_rate = false;
+  if (!flags.rate.empty()) {
+    absl::StatusOr<RateSpec> rate = ParseRate(flags.rate);
+    if (!rate.ok()) return FlagError("--rate", rate.status().message());
+    fixed_rate = !rate->max;
+    if (fixed_rate) request.set_cycle_hz(rate->cycle_hz);
+  }
+  for (absl::string_view name : absl::StrSplit(flags.profiles, ',', absl::SkipWhitespace())) {
+    if (!fixed_rate) {
+      return FlagError("--profiles", "fixed-rate sweeps only: add --rate HZ");
+    }
+    absl::StatusOr<v1::ProfileShape> profile = ParseProfile(name);
+    if (!profile.ok()) return FlagError("--profiles", profile.status().message());
+    request.add_profiles(*profile);
+  }
+  if (flags.execute) {
+    if (fixed_rate) return FlagError("--execute", "runs max-rate sweeps only (no --rate HZ)");
+    if (flags.cycles < 1) return FlagError("--cycles", "required with --execute, >= 1");
+    request.set_execute(true);
+    request.set_cycles(flags.cycles);
+  } else if (flags.cycles != 0) {
+    return FlagError("--cycles", "only with --execute");
+  }
+  request.set_axis(flags.axis);
+  return request;
+}
+
+absl::StatusOr<v1::StopRequest> BuildStopRequest(const std::string& axis, const std::string& kind,
+                                                 bool clear) {
+  v1::StopRequest request;
+  request.set_axis(axis);
+  if (clear) {
+    if (!kind.empty()) return FlagError("--clear", "clears a latch instead of stopping: no --kind");
+    request.set_clear(true);
+    return request;
+  }
+  const std::string name = Lower(kind);
+  if (name.empty() || name == "ramp") {
+    request.set_kind(v1::StopRequest::KIND_RAMP);
+  } else if (name == "abrupt") {
+    request.set_kind(v1::StopRequest::KIND_ABRUPT);
+  } else if (name == "estop") {
+    request.set_kind(v1::StopRequest::KIND_ESTOP);
+  } else {
+    return FlagError("--kind", absl::StrCat("'", kind, "': expected ramp, abrupt or estop"));
+  }
+  return request;
+}
+
+}  // namespace shuttle::cli

@@ -1,0 +1,92 @@
+// Flags as typed on the command line, and their conversion (units parsed,
+// goal chosen) into shuttle.v1 requests. Errors name the flag; values are
+// otherwise left to the server's validation.
+#pragma once
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "shuttle/v1/motion.pb.h"
+
+namespace shuttle::cli {
+
+// The stage a request plans for; every field optional (empty: not set).
+struct StageFlags {
+  std::string stage;  // --stage: a stage configured on the server
+  std::string motor;  // --motor: a catalogue motor
+  std::string load;   // --load: mass, e.g. 40lb
+};
+
+// PlanOptions; every field optional (empty / 0: the server's default).
+struct PlanOptionFlags {
+  std::string mode;             // --mode paper|physical
+  std::string torque_level;     // --torque-level peak|rated
+  bool no_friction = false;     // --no-friction
+  int nodes = 0;                // --nodes
+  std::string dwell;            // --dwell, e.g. 1ms (bare: ms)
+  std::string move_done_delay;  // --move-done-delay (bare: ms)
+};
+
+// What to plan: the goal follows from which of these are set.
+struct GoalFlags {
+  std::string stroke;         // --stroke
+  std::string rate;           // --rate HZ or max
+  std::string profile;        // --profile (fixed rate)
+  std::string ramp_fraction;  // --ramp-fraction (fixed rate, trapezoidal)
+  bool predict = false;       // --predict: the rate of vendor settings
+  std::string counts;         // --counts (predict / raw execute)
+  std::string vel_limit;      // --vel-limit, e.g. 3000rpm
+  std::string acc_limit;      // --acc-limit, e.g. 299880rpm/s
+};
+
+struct PlanFlags {
+  StageFlags stage;
+  PlanOptionFlags options;
+  GoalFlags goal;
+  bool omit_trajectory = false;
+};
+
+struct ExecuteFlags {
+  PlanFlags plan;               // --stroke/--rate (a plan) or --counts/--vel-limit/... (raw)
+  std::string axis;             // --axis
+  int cycles = 0;               // --cycles, required
+  std::string telemetry_rate;   // --telemetry-rate, e.g. 100hz
+  std::string idempotency_key;  // --idempotency-key
+};
+
+struct SweepFlags {
+  StageFlags stage;
+  PlanOptionFlags options;
+  std::string strokes;   // --strokes: range start:stop:step or list
+  std::string loads;     // --loads: list or range (expanded here)
+  std::string motors;    // --motors: comma-separated catalogue names
+  std::string profiles;  // --profiles: comma-separated, with --rate
+  std::string rate;      // --rate: fixed-rate sweep at this cycle rate
+  bool execute = false;  // --execute
+  int cycles = 0;        // --cycles per executed point
+  std::string axis;      // --axis
+};
+
+// Goal selection for plan:
+//   --predict --counts N --vel-limit V --acc-limit A [--dwell D]  -> predict
+//   --rate HZ --stroke S                                          -> fixed_rate
+//   --stroke S [--rate max]                                       -> max_rate
+//   --rate HZ                                                     -> stroke_for_rate
+absl::StatusOr<v1::PlanRequest> BuildPlanRequest(const PlanFlags& flags);
+
+// The motion is raw vendor settings (--counts, --vel-limit, --acc-limit,
+// --dwell) or a max_rate / stroke_for_rate plan (--stroke, --rate).
+absl::StatusOr<v1::ExecuteRequest> BuildExecuteRequest(const ExecuteFlags& flags);
+
+absl::StatusOr<v1::SweepRequest> BuildSweepRequest(const SweepFlags& flags);
+
+// `kind`: ramp | abrupt | estop (empty: ramp); --clear excludes --kind.
+absl::StatusOr<v1::StopRequest> BuildStopRequest(const std::string& axis, const std::string& kind,
+                                                 bool clear);
+
+absl::StatusOr<v1::PlannerMode> ParseMode(absl::string_view text);
+absl::StatusOr<v1::TorqueLevel> ParseTorqueLevel(absl::string_view text);
+absl::StatusOr<v1::ProfileShape> ParseProfile(absl::string_view text);
+
+}  // namespace shuttle::cli

@@ -1,0 +1,34 @@
+// A failed call as the user sees it: the gRPC code name, the message and the
+// google.rpc.BadRequest field violations from grpc-status-details-bin.
+#pragma once
+
+#include <grpcpp/support/status.h>
+
+#include <string>
+#include <vector>
+
+namespace shuttle::cli {
+
+struct FieldViolation {
+  std::string field;        // e.g. "max_rate.stroke_m"
+  std::string description;  // what is wrong, with the value
+};
+
+struct RpcError {
+  grpc::StatusCode code = grpc::StatusCode::OK;
+  std::string message;
+  std::vector<FieldViolation> violations;  // empty when the server attached none
+};
+
+// Returns the canonical name of `code` ("INVALID_ARGUMENT").
+const char* StatusCodeName(grpc::StatusCode code);
+
+// Decodes `status`, unpacking every google.rpc.BadRequest in its details; a
+// details blob that does not parse is ignored (the code and message remain).
+RpcError DecodeRpcError(const grpc::Status& status);
+
+// Formats `error` for stderr: "<prefix>CODE: message" then one line per
+// violation, "  field <field>: <description>".
+std::string FormatRpcError(const RpcError& error, const std::string& prefix);
+
+}  // namespace shuttle::cli

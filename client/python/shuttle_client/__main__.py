@@ -1,0 +1,138 @@
+"""python3 -m shuttle_client plot {rate-vs-stroke,envelope,trajectory} ...
+
+    plot rate-vs-stroke --strokes 1.5cm:10cm:0.5cm --loads 0,40lb,80lb --out rate.png
+    plot envelope --stroke 4cm --rate 2hz --out env.png
+    plot trajectory --stroke 4cm --rate 2hz --out traj.png
+
+--target defaults to $SHUTTLE_TARGET, then 127.0.0.1:50051. Units as in
+shuttlectl. Exit codes as shuttlectl's: 0 ok, 2 usage, 20 + the gRPC code of
+a failed call (e.g. 23 INVALID_ARGUMENT, 34 UNAVAILABLE).
+"""
+
+import argparse
+import os
+import sys
+
+from . import units
+from .client import DEFAULT_TARGET, ShuttleClient, ShuttleError
+
+EXIT_USAGE = 2
+EXIT_GRPC_BASE = 20
+
+
+def _add_common(parser):
+    parser.add_argument("--target", default=os.environ.get("SHUTTLE_TARGET", DEFAULT_TARGET),
+                        help="server host:port (default: $SHUTTLE_TARGET or %(default)s)")
+    parser.add_argument("--out", required=True, help="PNG file to write")
+    parser.add_argument("--mode", choices=("paper", "physical"))
+    parser.add_argument("--torque-level", choices=("peak", "rated"))
+    parser.add_argument("--no-friction", action="store_true")
+    parser.add_argument("--load", help="load on the platform, e.g. 40lb [kg]")
+    parser.add_argument("--stage", help="a stage configured on the server")
+    parser.add_argument("--motor", help="a catalogue motor")
+    parser.add_argument("--deadline", type=float, default=120.0, help="per call [s]")
+    parser.add_argument("--token", default=os.environ.get("SHUTTLE_TOKEN"),
+                        help="bearer token (default: $SHUTTLE_TOKEN)")
+    parser.add_argument("--tls-ca", help="TLS: PEM file of the CA that signed the server")
+    parser.add_argument("--tls-server-name", help="TLS: the name in the server's certificate")
+
+
+def _parser():
+    parser = argparse.ArgumentParser(prog="python3 -m shuttle_client",
+                                     description="Plots from a shuttle server.")
+    commands = parser.add_subparsers(dest="command", required=True)
+    plot = commands.add_parser("plot", help="write a PNG plot")
+    kinds = plot.add_subparsers(dest="kind", required=True)
+
+    rate = kinds.add_parser("rate-vs-stroke", help="max cycle rate against stroke, per load")
+    _add_common(rate)
+    rate.add_argument("--strokes", required=True, help="start:stop:step or a,b,c [m]")
+    rate.add_argument("--loads", help="a,b,c or start:stop:step [kg]")
+    rate.add_argument("--execute", action="store_true", help="also run each point on the axis")
+    rate.add_argument("--cycles", type=int, default=0, help="per executed point")
+    rate.add_argument("--axis", default="")
+
+    for name, text in (("envelope", "torque-speed envelope with the plan's path"),
+                       ("trajectory", "x, v, a and torque over one cycle")):
+        kind = kinds.add_parser(name, help=text)
+        _add_common(kind)
+        kind.add_argument("--stroke", required=True, help="one-way stroke, e.g. 4cm [m]")
+        kind.add_argument("--rate", default="max", help="cycle rate, e.g. 2hz, or max [Hz]")
+        kind.add_argument("--profile", default="trapezoidal", help="fixed-rate profile")
+        kind.add_argument("--axis", default="", help="envelope: the axis to describe")
+    return parser
+
+
+def _plan_options(args):
+    options = {}
+    if args.mode:
+        options["mode"] = args.mode
+    if args.torque_level:
+        options["torque_level"] = args.torque_level
+    if args.no_friction:
+        options["friction"] = False
+    return options
+
+
+def _stage_options(args):
+    stage = {"stage": args.stage, "motor": args.motor}
+    if args.load:
+        stage["load_kg"] = units.parse_quantity(args.load, units.MASS)
+    return stage
+
+
+def _run(args):
+    from . import plots  # matplotlib only when plotting
+
+    root_certificates = None
+    if args.tls_ca:
+        with open(args.tls_ca, "rb") as ca:
+            root_certificates = ca.read()
+    client = ShuttleClient(args.target, timeout=args.deadline, token=args.token,
+                           root_certificates=root_certificates,
+                           server_name=args.tls_server_name)
+    options = _plan_options(args)
+    stage = _stage_options(args)
+    if args.kind == "rate-vs-stroke":
+        strokes = units.parse_values(args.strokes, units.LENGTH)
+        sweep = dict(stroke_range=strokes) if isinstance(strokes, tuple) else dict(
+            strokes_m=strokes)
+        if args.loads:
+            sweep["loads_kg"] = units.expand(units.parse_values(args.loads, units.MASS))
+        if args.execute:
+            sweep.update(execute=True, cycles=args.cycles, axis=args.axis)
+        points = client.sweep(timeout=args.deadline, **sweep, **stage, **options)
+        plots.rate_vs_stroke(points, args.out)
+        return 0
+    stroke_m = units.parse_quantity(args.stroke, units.LENGTH)
+    cycle_hz = units.parse_rate(args.rate)
+    if cycle_hz is None:
+        plan = client.plan_max_rate(stroke_m, **stage, **options)
+    else:
+        plan = client.plan_fixed_rate(stroke_m, cycle_hz, profile=args.profile, **stage,
+                                      **options)
+    if args.kind == "envelope":
+        description = client.describe(args.axis)
+        plots.envelope(description, plan, args.out, torque_level=args.torque_level or "peak",
+                       friction=not args.no_friction)
+    else:
+        plots.trajectory(plan, args.out)
+    return 0
+
+
+def main(argv=None):
+    args = _parser().parse_args(argv)
+    try:
+        code = _run(args)
+    except (ValueError, OSError) as error:
+        print(f"shuttle_client: {error}", file=sys.stderr)
+        return EXIT_USAGE
+    except ShuttleError as error:
+        print(f"shuttle_client: {error}", file=sys.stderr)
+        return EXIT_GRPC_BASE + (error.code.value[0] if error.code is not None else 2)
+    print(args.out)
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,302 @@
+"""A small client of shuttle.v1.Motion: one method per use, requests built
+from keyword arguments in SI units, errors raised as ShuttleError with the
+gRPC code name and the google.rpc.BadRequest field violations."""
+
+import grpc
+
+from . import _stubs  # noqa: F401  (puts the generated stubs on sys.path)
+from google.rpc import error_details_pb2
+from shuttle.v1 import execute_pb2, motion_pb2, motion_pb2_grpc, plan_pb2, runs_pb2, stage_pb2
+from shuttle.v1 import sweep_pb2
+
+DEFAULT_TARGET = "127.0.0.1:50051"
+
+_MODES = {"paper": plan_pb2.PLANNER_MODE_PAPER, "physical": plan_pb2.PLANNER_MODE_PHYSICAL}
+_TORQUE_LEVELS = {"peak": plan_pb2.TORQUE_LEVEL_PEAK, "rated": plan_pb2.TORQUE_LEVEL_RATED}
+_PROFILES = {
+    "trapezoidal": plan_pb2.PROFILE_SHAPE_TRAPEZOIDAL,
+    "triangular": plan_pb2.PROFILE_SHAPE_TRIANGULAR,
+    "quintic": plan_pb2.PROFILE_SHAPE_QUINTIC,
+    "sinusoidal": plan_pb2.PROFILE_SHAPE_SINUSOIDAL,
+    "cycloidal": plan_pb2.PROFILE_SHAPE_CYCLOIDAL,
+}
+_STOP_KINDS = {
+    "ramp": motion_pb2.StopRequest.KIND_RAMP,
+    "abrupt": motion_pb2.StopRequest.KIND_ABRUPT,
+    "estop": motion_pb2.StopRequest.KIND_ESTOP,
+}
+_STATUS_DETAILS_KEY = "grpc-status-details-bin"
+
+
+class FieldViolation:
+    """One google.rpc.BadRequest field violation."""
+
+    def __init__(self, field, description):
+        self.field = field
+        self.description = description
+
+    def __repr__(self):
+        return f"FieldViolation({self.field!r}, {self.description!r})"
+
+
+class ShuttleError(Exception):
+    """A failed call: `code` (grpc.StatusCode), `code_name` ("INVALID_ARGUMENT"),
+    `message`, `violations` (list of FieldViolation) and `target`."""
+
+    def __init__(self, code, message, violations=(), target=""):
+        self.code = code
+        self.code_name = code.name if code is not None else "UNKNOWN"
+        self.message = message
+        self.violations = list(violations)
+        self.target = target
+        lines = [f"{target + ': ' if target else ''}{self.code_name}: {message}"]
+        lines += [f"  field {v.field}: {v.description}" for v in self.violations]
+        super().__init__("\n".join(lines))
+
+    @classmethod
+    def from_rpc_error(cls, error, target=""):
+        """Decodes a grpc.RpcError, unpacking BadRequest details from its trailers."""
+        violations = []
+        for key, value in (error.trailing_metadata() or ()):
+            if key != _STATUS_DETAILS_KEY:
+                continue
+            status = error_details_pb2.Status()
+            try:
+                status.ParseFromString(value)
+            except Exception:  # a malformed blob: keep the code and message
+                continue
+            for detail in status.details:
+                bad_request = error_details_pb2.BadRequest()
+                if detail.Is(bad_request.DESCRIPTOR) and detail.Unpack(bad_request):
+                    violations += [FieldViolation(v.field, v.description)
+                                   for v in bad_request.field_violations]
+        return cls(error.code(), error.details() or "", violations, target)
+
+
+def _stage(stage=None, motor=None, load_kg=None):
+    model = stage_pb2.StageModel()
+    if stage:
+        model.stage_name = stage
+    if motor:
+        model.motor.catalog_name = motor
+    if load_kg is not None:
+        model.load_kg = float(load_kg)
+    return model
+
+
+def _options(mode=None, torque_level=None, friction=None, nodes=0, dwell_ms=None,
+             move_done_delay_ms=None):
+    options = plan_pb2.PlanOptions(nodes=int(nodes))
+    if mode:
+        options.mode = _MODES[mode]
+    if torque_level:
+        options.torque_level = _TORQUE_LEVELS[torque_level]
+    if friction is not None:
+        options.friction = bool(friction)
+    if dwell_ms is not None:
+        options.dwell_ms = float(dwell_ms)
+    if move_done_delay_ms is not None:
+        options.move_done_delay_ms = float(move_done_delay_ms)
+    return options
+
+
+def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.0,
+                 vendor_settings=None, stage=None, motor=None, load_kg=None, mode=None,
+                 torque_level=None, friction=None, nodes=0, dwell_ms=None,
+                 move_done_delay_ms=None, omit_trajectory=False):
+    """Builds a PlanRequest; the goal follows from the arguments, as in shuttlectl:
+    vendor_settings -> predict; stroke_m and cycle_hz -> fixed rate; stroke_m ->
+    max rate; cycle_hz -> stroke for rate."""
+    request = plan_pb2.PlanRequest(
+        stage=_stage(stage, motor, load_kg),
+        options=_options(mode, torque_level, friction, nodes, dwell_ms, move_done_delay_ms),
+        omit_trajectory=omit_trajectory)
+    if vendor_settings is not None:
+        request.predict.vendor_settings.CopyFrom(vendor_settings)
+    elif stroke_m is not None and cycle_hz is not None:
+        request.fixed_rate.stroke_m = float(stroke_m)
+        request.fixed_rate.cycle_hz = float(cycle_hz)
+        request.fixed_rate.profile = _PROFILES[profile or "trapezoidal"]
+        request.fixed_rate.ramp_fraction = float(ramp_fraction)
+    elif stroke_m is not None:
+        request.max_rate.stroke_m = float(stroke_m)
+    elif cycle_hz is not None:
+        request.stroke_for_rate.cycle_hz = float(cycle_hz)
+    else:
+        raise ValueError("plan_request needs stroke_m, cycle_hz or vendor_settings")
+    return request
+
+
+def vendor_settings(distance_counts, vel_limit_rpm, acc_limit_rpm_s, dwell_ms=1.0,
+                    move_done_delay_ms=0.0):
+    """Builds VendorSettings (dwell defaults to PlanOptions' 1 ms)."""
+    return plan_pb2.VendorSettings(
+        distance_counts=int(distance_counts), vel_limit_rpm=float(vel_limit_rpm),
+        acc_limit_rpm_s=float(acc_limit_rpm_s), dwell_ms=float(dwell_ms),
+        move_done_delay_ms=float(move_done_delay_ms))
+
+
+class ShuttleClient:
+    """A client of one shuttled. Plan options (stage, motor, load_kg, mode,
+    torque_level, friction, nodes, dwell_ms) are keyword arguments of every
+    planning method. `timeout` [s] applies to unary calls; streams have none
+    unless given."""
+
+    def __init__(self, target=DEFAULT_TARGET, timeout=30.0, channel=None, token=None,
+                 root_certificates=None, certificate_chain=None, private_key=None,
+                 server_name=None, tls=False):
+        """`token`: sent as "authorization: Bearer <token>" (the server's roles).
+        TLS when `tls` or any of root_certificates (PEM bytes of the server's
+        CA), certificate_chain and private_key (mTLS, PEM bytes) or
+        server_name (the name expected in the server's certificate) is given."""
+        self.target = target
+        self.timeout = timeout
+        self._metadata = (("authorization", f"Bearer {token}"),) if token else None
+        if channel is None:
+            if tls or root_certificates or certificate_chain or private_key or server_name:
+                credentials = grpc.ssl_channel_credentials(root_certificates, private_key,
+                                                           certificate_chain)
+                options = [("grpc.ssl_target_name_override", server_name)] if server_name else []
+                channel = grpc.secure_channel(target, credentials, options=options)
+            else:
+                channel = grpc.insecure_channel(target)
+        self._channel = channel
+        self._stub = motion_pb2_grpc.MotionStub(self._channel)
+
+    def close(self):
+        self._channel.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def wait_ready(self, timeout=10.0):
+        """Waits until the channel connects; raises ShuttleError(UNAVAILABLE) if not."""
+        try:
+            grpc.channel_ready_future(self._channel).result(timeout=timeout)
+        except grpc.FutureTimeoutError:
+            raise ShuttleError(grpc.StatusCode.UNAVAILABLE,
+                               f"no server reachable within {timeout} s",
+                               target=self.target) from None
+
+    def _unary(self, method, request, timeout=None):
+        try:
+            return method(request, timeout=self.timeout if timeout is None else timeout,
+                          metadata=self._metadata)
+        except grpc.RpcError as error:
+            raise ShuttleError.from_rpc_error(error, self.target) from None
+
+    def _stream(self, call):
+        try:
+            for message in call:
+                yield message
+        except grpc.RpcError as error:
+            raise ShuttleError.from_rpc_error(error, self.target) from None
+        finally:
+            call.cancel()  # no-op once finished; stops the call if the caller quits early
+
+    # Plan -------------------------------------------------------------------
+
+    def plan(self, request, timeout=None):
+        """Sends a PlanRequest as is; returns the PlanResponse."""
+        return self._unary(self._stub.Plan, request, timeout)
+
+    def plan_max_rate(self, stroke_m, **options):
+        """The max cycle rate for a one-way stroke [m]."""
+        return self.plan(plan_request(stroke_m=stroke_m, **options))
+
+    def plan_fixed_rate(self, stroke_m, cycle_hz, profile="trapezoidal", **options):
+        """The full planner at a fixed cycle rate [Hz] and desired stroke [m]."""
+        return self.plan(plan_request(stroke_m=stroke_m, cycle_hz=cycle_hz, profile=profile,
+                                      **options))
+
+    def plan_stroke_for_rate(self, cycle_hz, **options):
+        """The longest stroke at a cycle rate [Hz]."""
+        return self.plan(plan_request(cycle_hz=cycle_hz, **options))
+
+    def predict(self, distance_counts, vel_limit_rpm, acc_limit_rpm_s, dwell_ms=1.0,
+                move_done_delay_ms=0.0, **options):
+        """The cycle rate a motor achieves with vendor settings."""
+        settings = vendor_settings(distance_counts, vel_limit_rpm, acc_limit_rpm_s, dwell_ms,
+                                   move_done_delay_ms)
+        return self.plan(plan_request(vendor_settings=settings, **options))
+
+    # Execute ----------------------------------------------------------------
+
+    def execute(self, cycles, *, vendor=None, plan=None, stroke_m=None, cycle_hz=None, axis="",
+                telemetry_hz=0.0, idempotency_key="", timeout=None, **options):
+        """Runs a motion and yields its ExecuteEvents (accepted, telemetry,
+        cycle, summary). The motion: `vendor` (VendorSettings), `plan` (a
+        PlanRequest), or stroke_m (max rate) / cycle_hz (stroke for rate).
+        Closing the iterator early cancels the call (the server ramps the
+        axis to a stop)."""
+        request = execute_pb2.ExecuteRequest(axis=axis, cycles=int(cycles),
+                                             telemetry_hz=float(telemetry_hz),
+                                             idempotency_key=idempotency_key)
+        if vendor is not None:
+            request.vendor_settings.CopyFrom(vendor)
+        elif plan is not None:
+            request.plan.CopyFrom(plan)
+        elif stroke_m is not None or cycle_hz is not None:
+            if stroke_m is not None and cycle_hz is not None:
+                raise ValueError("execute: a fixed-rate plan is not executable; give stroke_m "
+                                 "or cycle_hz")
+            request.plan.CopyFrom(plan_request(stroke_m=stroke_m, cycle_hz=cycle_hz, **options))
+        else:
+            raise ValueError("execute needs vendor, plan, stroke_m or cycle_hz")
+        return self._stream(self._stub.Execute(request, timeout=timeout, metadata=self._metadata))
+
+    # Sweep ------------------------------------------------------------------
+
+    def sweep_events(self, strokes_m=None, *, stroke_range=None, loads_kg=(), motors=(),
+                     profiles=(), cycle_hz=0.0, execute=False, cycles=0, axis="", timeout=None,
+                     stage=None, motor=None, load_kg=None, **options):
+        """Yields the SweepEvents of a sweep over strokes [m] (a list, or
+        stroke_range=(start, stop, step)), loads [kg], motors and profiles."""
+        request = sweep_pb2.SweepRequest(
+            stage=_stage(stage, motor, load_kg), options=_options(**options),
+            strokes_m=list(strokes_m or ()), loads_kg=list(loads_kg), motors=list(motors),
+            profiles=[_PROFILES[p] for p in profiles], cycle_hz=float(cycle_hz),
+            execute=bool(execute), cycles=int(cycles), axis=axis)
+        if stroke_range is not None:
+            start, stop, step = stroke_range
+            request.stroke_range.start = float(start)
+            request.stroke_range.stop = float(stop)
+            request.stroke_range.step = float(step)
+        return self._stream(self._stub.Sweep(request, timeout=timeout, metadata=self._metadata))
+
+    def sweep(self, strokes_m=None, *, on_progress=None, **kwargs):
+        """Runs a sweep (arguments of sweep_events) and returns its SweepPoints
+        in index order; on_progress(done, total) is called per point."""
+        points = []
+        for event in self.sweep_events(strokes_m, **kwargs):
+            points.append(event.point)
+            if on_progress is not None:
+                on_progress(event.done, event.total)
+        return sorted(points, key=lambda p: p.index)
+
+    # Stage, stop, runs ------------------------------------------------------
+
+    def describe(self, axis=""):
+        """The axis, its fully resolved stage model and its state."""
+        return self._unary(self._stub.DescribeStage, motion_pb2.DescribeStageRequest(axis=axis))
+
+    def stop(self, axis="", kind="ramp", clear=False):
+        """Stops an axis (ramp, abrupt, estop) or clears its latch; returns StopResponse."""
+        request = motion_pb2.StopRequest(axis=axis, clear=clear)
+        if not clear:
+            request.kind = _STOP_KINDS[kind]
+        return self._unary(self._stub.Stop, request)
+
+    def runs(self, limit=0, state=""):
+        """Run records, newest first."""
+        response = self._unary(self._stub.ListRuns, runs_pb2.ListRunsRequest(limit=limit,
+                                                                              state=state))
+        return list(response.runs)
+
+    def get_run(self, run_id, include_telemetry=False):
+        """One run record, with its telemetry when asked."""
+        return self._unary(self._stub.GetRun, runs_pb2.GetRunRequest(
+            run_id=run_id, include_telemetry=include_telemetry))
