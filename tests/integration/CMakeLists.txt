@@ -1,13 +1,13 @@
 # Integration tests: a real shuttled process, real gRPC over loopback sockets.
-add_library(shuttle_test_protos STATIC protos/grpc/health/v1/health.proto)
-target_include_directories(shuttle_test_protos PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/protos)
+add_library(shuttle_test_protos STATIC grpc/health/v1/health.proto)
+target_include_directories(shuttle_test_protos PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(shuttle_test_protos PUBLIC protobuf::libprotobuf gRPC::grpc++)
 protobuf_generate(TARGET shuttle_test_protos LANGUAGE cpp
-  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/protos PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 protobuf_generate(TARGET shuttle_test_protos LANGUAGE grpc
   GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc
   PLUGIN "protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>"
-  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/protos PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 
 add_library(shuttle_server_process STATIC server_process.cc)
 target_include_directories(shuttle_server_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
