@@ -19,3 +19,8 @@ shuttle_add_gtest(integration_service_test integration SOURCES service_test.cc
   LIBS shuttle_server_process shuttle_test_protos shuttle::planner GTest::gtest_main)
 # The generated health stubs must exist before the test compiles.
 add_dependencies(integration_service_test shuttle_test_protos)
+
+shuttle_add_gtest(integration_fleet_test integration SOURCES fleet_test.cc
+  LIBS shuttle_server_process GTest::gtest_main)
+target_compile_definitions(integration_fleet_test PRIVATE SHUTTLECTL_PATH="$<TARGET_FILE:shuttlectl>")
+add_dependencies(integration_fleet_test shuttlectl)

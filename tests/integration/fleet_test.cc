@@ -1,0 +1,81 @@
+// The fleet: three real shuttled processes on loopback, one sweep and one
+// execute fanned out over them by shuttlectl --targets, with per-stage
+// results; a dead stage is reported, not hidden.
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <string>
+
+#include "gtest/gtest.h"
+#include "server_process.h"
+
+namespace shuttle::testing {
+namespace {
+
+// Runs a command; returns its stdout and sets *exit_code.
+std::string RunCommand(const std::string& command, int* exit_code) {
+  FILE* p = popen(command.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int status = pclose(p);
+  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
+}
+
+int Count(const std::string& text, const std::string& needle) {
+  int count = 0;
+  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) {
+    ++count;
+  }
+  return count;
+}
+
+class Fleet : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    for (auto& s : stages_) ASSERT_TRUE(s.started());
+    targets_ = stages_[0].target() + "," + stages_[1].target() + "," + stages_[2].target();
+  }
+  ServerProcess stages_[3];
+  std::string targets_;
+};
+
+TEST_F(Fleet, SweepRunsOnEveryStage) {
+  int rc = 0;
+  const std::string csv = RunCommand(std::string(SHUTTLECTL_PATH) + " --targets " + targets_ +
+                                  " sweep --strokes 1.5cm:4cm:0.5cm --loads 0,40lb --csv",
+                              &rc);
+  EXPECT_EQ(rc, 0) << csv;
+  for (auto& s : stages_) EXPECT_EQ(Count(csv, s.target()), 12) << csv;  // 6 strokes x 2 loads
+  EXPECT_NE(csv.find("stroke_m"), std::string::npos);
+}
+
+TEST_F(Fleet, ExecuteRunsOnEveryStageAndReportsEach) {
+  int rc = 0;
+  const std::string json =
+      RunCommand(std::string(SHUTTLECTL_PATH) + " --targets " + targets_ +
+              " execute --stroke 2cm --rate max --cycles 3 --json",
+          &rc);
+  EXPECT_EQ(rc, 0) << json;
+  EXPECT_EQ(Count(json, "\"measured_cycle_hz\""), 3) << json;
+  EXPECT_EQ(Count(json, "\"completed\""), 3) << json;
+}
+
+TEST_F(Fleet, ADeadStageIsReportedNotHidden) {
+  stages_[1].Signal(SIGKILL);
+  stages_[1].Wait();
+  int rc = 0;
+  const std::string json = RunCommand(std::string(SHUTTLECTL_PATH) + " --targets " + targets_ +
+                                   " plan --stroke 4cm --json 2>/dev/null",
+                               &rc);
+  EXPECT_NE(rc, 0) << json;
+  EXPECT_EQ(Count(json, "\"cycle_hz\""), 2) << json;
+  EXPECT_NE(json.find("UNAVAILABLE"), std::string::npos) << json;
+  EXPECT_NE(json.find(stages_[1].target()), std::string::npos) << json;
+}
+
+}  // namespace
+}  // namespace shuttle::testing
