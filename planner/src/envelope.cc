@@ -67,7 +67,9 @@ absl::StatusOr<TorqueEnvelope> TorqueEnvelope::Create(const StageModel& stage,
     d.c1 *= inv_i;
   }
 
-  if (!(env.DriveTorque(0.0) > 0.0)) {
+  // The motor must break away on its own: the floor is a model of the
+  // envelope at speed, not a torque that moves a stage the motor cannot.
+  if (!(env.motor_.front().At(0.0) - tc > 0.0)) {
     return absl::InvalidArgumentError(absl::StrCat(
         "motor.", TorqueLevelName(options.level), ".points[0].torque_n_m = ",
         curve.points.front().torque_n_m, ": does not overcome the Coulomb friction of ", tc,

@@ -14,7 +14,10 @@ constexpr double kMaxCurveValue = 1e6;     // [rpm] and [N m]
 constexpr double kMinSpeedStepRpm = 1e-3;  // [rpm] between points: keeps slopes finite
 
 bool IsFiniteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
-bool InCurveRange(double v) { return IsFiniteNonNegative(v) && v <= kMaxCurveValue; }
+// 0, or a magnitude a double can divide by without overflowing.
+bool InCurveRange(double v) {
+  return IsFiniteNonNegative(v) && v <= kMaxCurveValue && (v == 0.0 || v >= 1e-12);
+}
 
 }  // namespace
 
@@ -52,11 +55,11 @@ absl::Status TorqueSpeedCurve::Validate(const std::string& field) const {
     const auto at = [&] { return absl::StrCat(field, ".points[", i, "]"); };
     if (!InCurveRange(p.speed_rpm)) {
       return absl::InvalidArgumentError(
-          absl::StrCat(at(), ".speed_rpm = ", p.speed_rpm, ": must be in [0, 1e6]"));
+          absl::StrCat(at(), ".speed_rpm = ", p.speed_rpm, ": must be 0 or in [1e-12, 1e6]"));
     }
     if (!InCurveRange(p.torque_n_m)) {
       return absl::InvalidArgumentError(
-          absl::StrCat(at(), ".torque_n_m = ", p.torque_n_m, ": must be in [0, 1e6]"));
+          absl::StrCat(at(), ".torque_n_m = ", p.torque_n_m, ": must be 0 or in [1e-12, 1e6]"));
     }
     if (i > 0 && !(p.speed_rpm >= points[i - 1].speed_rpm + kMinSpeedStepRpm)) {
       return absl::InvalidArgumentError(

@@ -109,6 +109,11 @@ absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, double stroke_m,
 
   // Closed form: the quarter period is the time to cover half the stroke.
   const double exact_hz = 0.25 / profile.TimeToAngle(half_angle);
+  if (!(std::isfinite(exact_hz) && exact_hz > 0.0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "stroke_m = ", stroke_m, ": no finite max rate on this stage (the drive envelope gives ",
+        env.DriveTorque(0.0), " N m at standstill)"));
+  }
   double cycle_hz = exact_hz;
   if (options.planner.mode == PlannerMode::kPaper) {
     // D_max(f) falls monotonically with f: bracket the root around the exact

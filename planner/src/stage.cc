@@ -22,9 +22,11 @@ absl::Status RequirePositive(const char* field, double value) {
 }
 
 absl::Status RequireNonNegative(const char* field, double value) {
-  if (std::isfinite(value) && value >= 0.0 && value <= kMaxMagnitude) return absl::OkStatus();
-  return absl::InvalidArgumentError(
-      absl::StrCat(field, " = ", value, ": must be in [0, ", kMaxMagnitude, "]"));
+  if (std::isfinite(value) && (value == 0.0 || (value >= kMinPositive && value <= kMaxMagnitude))) {
+    return absl::OkStatus();
+  }
+  return absl::InvalidArgumentError(absl::StrCat(field, " = ", value, ": must be 0 or in [",
+                                                 kMinPositive, ", ", kMaxMagnitude, "]"));
 }
 
 }  // namespace

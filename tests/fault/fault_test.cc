@@ -5,7 +5,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <memory>
+#include <vector>
 #include <cstdio>
 #include <fstream>
 #include <thread>
@@ -106,6 +109,110 @@ TEST(Fault, CancelledExecuteRampsToAStopWithinTheBound) {
               kCancelStopBoundS * 1e3);
   EXPECT_LE(stop_s, kCancelStopBoundS);
   EXPECT_EQ(AxisState(*stub), "ready");
+}
+
+TEST(Fault, PassedDeadlineRampsToAStopAndIsRecorded) {
+  ServerProcess server({"--clock", "realtime"});
+  ASSERT_TRUE(server.started());
+  auto stub = server.Stub();
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(800));
+  auto reader = stub->Execute(&ctx, LongMove(1000));
+  v1::ExecuteEvent e;
+  std::string run_id;
+  while (reader->Read(&e)) {
+    if (e.has_accepted()) run_id = e.accepted().run_id();
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::DEADLINE_EXCEEDED);
+  ASSERT_FALSE(run_id.empty());
+  const v1::Run run = WaitFinished(*stub, run_id);
+  EXPECT_EQ(run.state(), "cancelled");
+  EXPECT_EQ(run.summary().stop_reason(), "deadline");
+  EXPECT_GT(run.telemetry_samples(), 0);
+  EXPECT_EQ(AxisState(*stub), "ready");
+}
+
+TEST(Fault, OfConcurrentExecutesExactlyOneMoves) {
+  ServerProcess server({"--clock", "realtime"});
+  ASSERT_TRUE(server.started());
+  constexpr int kCallers = 6;
+  std::vector<grpc::StatusCode> codes(kCallers);
+  std::vector<int> accepted(kCallers, 0);
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  for (int i = 0; i < kCallers; ++i) contexts.push_back(std::make_unique<grpc::ClientContext>());
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kCallers; ++i) {
+    threads.emplace_back([&, i] {
+      auto stub = server.Stub();
+      auto reader = stub->Execute(contexts[i].get(), LongMove(3));
+      v1::ExecuteEvent e;
+      while (reader->Read(&e)) accepted[i] += e.has_accepted();
+      codes[i] = reader->Finish().error_code();
+    });
+  }
+  for (auto& t : threads) t.join();
+  int ok = 0, aborted = 0, moved = 0;
+  for (int i = 0; i < kCallers; ++i) {
+    ok += codes[i] == grpc::OK;
+    aborted += codes[i] == grpc::ABORTED;
+    moved += accepted[i];
+  }
+  EXPECT_EQ(ok, 1);
+  EXPECT_EQ(aborted, kCallers - 1);
+  EXPECT_EQ(moved, 1) << "only the owner was accepted";
+}
+
+TEST(Fault, PlansAndSweepsNeverBlockAnExecutesTelemetry) {
+  ServerProcess server({"--clock", "realtime"});
+  ASSERT_TRUE(server.started());
+  std::atomic<bool> done{false};
+  std::atomic<long> plans{0};
+  std::vector<std::thread> load;
+  for (int i = 0; i < 4; ++i) {
+    load.emplace_back([&] {
+      auto stub = server.Stub();
+      while (!done.load()) {
+        grpc::ClientContext ctx;
+        v1::SweepRequest sweep;
+        sweep.mutable_stroke_range()->set_start(0.01);
+        sweep.mutable_stroke_range()->set_stop(0.1);
+        sweep.mutable_stroke_range()->set_step(0.001);
+        auto reader = stub->Sweep(&ctx, sweep);
+        v1::SweepEvent e;
+        while (reader->Read(&e)) {
+        }
+        reader->Finish();
+        v1::PlanRequest plan;
+        plan.mutable_max_rate()->set_stroke_m(0.04);
+        v1::PlanResponse response;
+        grpc::ClientContext pctx;
+        if (stub->Plan(&pctx, plan, &response).ok()) ++plans;
+      }
+    });
+  }
+  auto stub = server.Stub();
+  grpc::ClientContext ctx;
+  auto reader = stub->Execute(&ctx, LongMove(4));
+  v1::ExecuteEvent e;
+  int64_t streamed = 0, gaps = 0;
+  v1::ExecuteSummary summary;
+  while (reader->Read(&e)) {
+    if (e.has_telemetry()) {
+      gaps += static_cast<int64_t>(e.telemetry().first_index()) != streamed;
+      streamed = static_cast<int64_t>(e.telemetry().first_index()) + e.telemetry().samples_size();
+    }
+    if (e.has_summary()) summary = e.summary();
+  }
+  done.store(true);
+  for (auto& t : load) t.join();
+  EXPECT_TRUE(reader->Finish().ok());
+  EXPECT_GT(plans.load(), 0);
+  EXPECT_EQ(gaps, 0);
+  EXPECT_EQ(summary.telemetry_dropped(), 0);
+  EXPECT_EQ(streamed, summary.telemetry_samples());
+  EXPECT_EQ(summary.completed_cycles(), 4);
+  std::printf("%ld plans beside the Execute; %lld samples, none lost\n", plans.load(),
+              static_cast<long long>(streamed));
 }
 
 TEST(Fault, KilledClientStopsTheAxis) {

@@ -14,5 +14,6 @@ foreach(test_name
 endforeach()
 
 # Seeded randomized properties: cases and seed from argv (--cases=N --seed=S).
-shuttle_add_gtest(planner_property_test unit SOURCES property_test.cc property_main.cc
+shuttle_add_gtest(planner_property_test unit SOURCES property_test.cc invalid_input_property_test.cc
+  property_main.cc
   LIBS shuttle_planner_test_support)
