@@ -64,15 +64,6 @@ absl::StatusOr<planner::VendorSettings> SettingsFor(ServiceContext& context,
   return absl::InvalidArgumentError("motion: not set; give vendor_settings or plan");
 }
 
-}  // namespace
-
-std::string DefaultStageName(const ServiceContext& context) {
-  const std::vector<AxisEntry*> axes = context.axes.All();
-  return axes.empty() ? std::string("reference") : axes.front()->stage.name;
-}
-
-namespace {
-
 // Forwards motion events to an Execute stream.
 class ExecuteSink final : public EventSink {
  public:

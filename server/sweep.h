@@ -22,7 +22,4 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
                       const std::function<bool(v1::SweepEvent)>& send,
                       const std::atomic<int>& stop_cause);
 
-// The stage name plans use when a request names none: the first axis's.
-std::string DefaultStageName(const ServiceContext& context);
-
 }  // namespace shuttle::server
