@@ -21,4 +21,10 @@ struct ServiceContext {
   std::atomic<bool> shutting_down{false};  // set first on SIGTERM: motions stop
 };
 
+// The stage name plans use when a request names none: the first axis's.
+inline std::string DefaultStageName(const ServiceContext& context) {
+  const std::vector<AxisEntry*> axes = context.axes.All();
+  return axes.empty() ? std::string("reference") : axes.front()->stage.name;
+}
+
 }  // namespace shuttle::server
