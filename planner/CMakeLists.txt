@@ -25,11 +25,16 @@ configure_file(src/motor_catalog_data.cc.in ${CMAKE_CURRENT_BINARY_DIR}/motor_ca
 add_library(shuttle_planner STATIC
   src/binding.cc
   src/closed_form.cc
+  src/cycle_samples.cc
+  src/energy.cc
   src/envelope.cc
+  src/feasible_settings.cc
   src/full_planner.cc
+  src/identification.cc
   src/max_trajectory.cc
   src/motor.cc
   src/motor_catalog.cc
+  src/periodic_plan.cc
   src/planner_options.cc
   src/profile.cc
   src/reference_integrator.cc
@@ -37,6 +42,8 @@ add_library(shuttle_planner STATIC
   src/root_finding.cc
   src/servo_planner.cc
   src/stage.cc
+  src/thermal.cc
+  src/time_optimal.cc
   src/trajectory.cc
   src/vendor.cc
   ${CMAKE_CURRENT_BINARY_DIR}/motor_catalog_data.cc)

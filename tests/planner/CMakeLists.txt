@@ -8,12 +8,15 @@ target_compile_definitions(shuttle_planner_test_support PUBLIC
 
 foreach(test_name
     motor_test stage_test envelope_test closed_form_test profile_test full_planner_test
-    servo_planner_test vendor_test reproduction_test validation_test)
+    servo_planner_test vendor_test reproduction_test validation_test
+    time_optimal_test feasible_settings_test periodic_plan_test thermal_test energy_test
+    identification_test)
   shuttle_add_gtest(planner_${test_name} unit SOURCES ${test_name}.cc
     LIBS shuttle_planner_test_support GTest::gtest_main)
 endforeach()
 
 # Seeded randomized properties: cases and seed from argv (--cases=N --seed=S).
-shuttle_add_gtest(planner_property_test unit SOURCES property_test.cc invalid_input_property_test.cc
+shuttle_add_gtest(planner_property_test unit SOURCES property_test.cc beyond_paper_property_test.cc
+  invalid_input_property_test.cc
   property_main.cc
   LIBS shuttle_planner_test_support)

@@ -1,0 +1,194 @@
+// Least-squares fit of inertia, viscous and Coulomb friction from telemetry.
+#include "shuttle/planner/identification.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "shuttle/base/status_macros.h"
+#include "shuttle/planner/units.h"
+
+namespace shuttle::planner {
+namespace {
+
+// Fewest regression rows accepted (3 parameters, so at least 7 degrees of freedom).
+constexpr int kMinRows = 10;
+// Above this condition number of the column-scaled regressors the run does
+// not tell the three terms apart.
+constexpr double kMaxConditionNumber = 1e7;
+
+absl::Status ValidateTelemetry(const Telemetry& t) {
+  const size_t n = t.time_s.size();
+  if (t.torque_n_m.size() != n || t.velocity.size() != n) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("telemetry: ", n, " times, ", t.torque_n_m.size(), " torques and ",
+                     t.velocity.size(), " velocities: the arrays must have one length"));
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(t.time_s[i]) || (i > 0 && !(t.time_s[i] > t.time_s[i - 1]))) {
+      return absl::InvalidArgumentError(absl::StrCat("telemetry.time_s[", i, "] = ", t.time_s[i],
+                                                     ": times must be finite and increasing"));
+    }
+    if (!std::isfinite(t.torque_n_m[i]) || !std::isfinite(t.velocity[i])) {
+      return absl::InvalidArgumentError(absl::StrCat("telemetry sample ", i, ": torque ",
+                                                     t.torque_n_m[i], " and velocity ",
+                                                     t.velocity[i], " must be finite"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+// Value and slope at t_i of the least-squares quadratic through the samples
+// i - h .. i + h of (t, w).
+struct LocalFit {
+  double value;  // [rad/s]
+  double slope;  // [rad/s^2]
+};
+LocalFit FitQuadratic(const std::vector<double>& t, const Eigen::ArrayXd& w, int i, int h) {
+  const double scale = t[i + h] - t[i - h];  // times scaled to O(1) for conditioning
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  for (int j = i - h; j <= i + h; ++j) {
+    const double x = (t[j] - t[i]) / scale;
+    const Eigen::Vector3d row(1.0, x, x * x);
+    normal += row * row.transpose();
+    rhs += row * w[j];
+  }
+  const Eigen::Vector3d c = normal.ldlt().solve(rhs);
+  return {c[0], c[1] / scale};
+}
+
+}  // namespace
+
+double StudentT975(int dof) {
+  static constexpr double kTable[] = {12.70620474, 4.30265273, 3.18244631, 2.77644511,
+                                      2.57058184,  2.44691185, 2.36462425};
+  if (dof < 1) dof = 1;
+  if (dof <= 7) return kTable[dof - 1];
+  // Abramowitz & Stegun 26.7.5 around the normal quantile.
+  constexpr double z = 1.959963984540054;
+  const double z2 = z * z, z3 = z2 * z, z5 = z3 * z2, z7 = z5 * z2, z9 = z7 * z2;
+  const double n = dof;
+  const double g1 = (z3 + z) / 4.0;
+  const double g2 = (5.0 * z5 + 16.0 * z3 + 3.0 * z) / 96.0;
+  const double g3 = (3.0 * z7 + 19.0 * z5 + 17.0 * z3 - 15.0 * z) / 384.0;
+  const double g4 = (79.0 * z9 + 776.0 * z7 + 1482.0 * z5 - 1920.0 * z3 - 945.0 * z) / 92160.0;
+  return z + g1 / n + g2 / (n * n) + g3 / (n * n * n) + g4 / (n * n * n * n);
+}
+
+absl::Status IdentificationOptions::Validate() const {
+  if (velocity_unit == VelocityUnit::kMetresPerS &&
+      !(std::isfinite(lead_m) && lead_m >= 1e-6 && lead_m <= 10.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("lead_m = ", lead_m, ": must be in [1e-6, 10] m/rev with velocities in m/s"));
+  }
+  if (half_window < 2 || half_window > 1000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("half_window = ", half_window, ": must be in [2, 1000] samples"));
+  }
+  if (!(std::isfinite(min_speed_fraction) && min_speed_fraction >= 0.0 &&
+        min_speed_fraction < 1.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("min_speed_fraction = ", min_speed_fraction, ": must be in [0, 1)"));
+  }
+  if (!(std::isfinite(min_speed_rad_s) && min_speed_rad_s >= 0.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("min_speed_rad_s = ", min_speed_rad_s, ": must be finite and >= 0"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<IdentificationResult> IdentifyDrive(const Telemetry& telemetry,
+                                                   const IdentificationOptions& options) {
+  SHUTTLE_RETURN_IF_ERROR(options.Validate());
+  SHUTTLE_RETURN_IF_ERROR(ValidateTelemetry(telemetry));
+  const int n = static_cast<int>(telemetry.time_s.size());
+  const int h = options.half_window;
+  if (n < 2 * h + 1 + kMinRows) {
+    return absl::InvalidArgumentError(absl::StrCat("telemetry: ", n, " samples, at least ",
+                                                   2 * h + 1 + kMinRows,
+                                                   " needed with half_window = ", h));
+  }
+  const double to_rad =
+      options.velocity_unit == VelocityUnit::kMetresPerS ? kTwoPi / options.lead_m : 1.0;
+  const Eigen::ArrayXd w = Eigen::Map<const Eigen::ArrayXd>(telemetry.velocity.data(), n) * to_rad;
+
+  // Smoothed speed and its derivative at every sample with a full window.
+  const int inner = n - 2 * h;
+  Eigen::ArrayXd speed(inner), accel(inner), torque(inner);
+  for (int i = h; i < n - h; ++i) {
+    const LocalFit fit = FitQuadratic(telemetry.time_s, w, i, h);
+    speed[i - h] = fit.value;
+    accel[i - h] = fit.slope;
+    torque[i - h] = telemetry.torque_n_m[i];
+  }
+  IdentificationResult result;
+  result.speed_threshold_rad_s =
+      std::max(options.min_speed_rad_s, options.min_speed_fraction * speed.abs().maxCoeff());
+  std::vector<int> rows;
+  for (int k = 0; k < inner; ++k) {
+    if (std::fabs(speed[k]) >= result.speed_threshold_rad_s && speed[k] != 0.0) {
+      rows.push_back(k);
+    } else {
+      ++result.samples_below_speed;
+    }
+  }
+  const int m = static_cast<int>(rows.size());
+  if (m < kMinRows) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "telemetry: only %d samples at or above the speed threshold of %.4g rad/s, at least %d "
+        "needed",
+        m, result.speed_threshold_rad_s, kMinRows));
+  }
+  Eigen::MatrixXd a(m, 3);
+  Eigen::VectorXd y(m);
+  for (int r = 0; r < m; ++r) {
+    const int k = rows[r];
+    a(r, 0) = accel[k];
+    a(r, 1) = speed[k];
+    a(r, 2) = speed[k] > 0.0 ? 1.0 : -1.0;
+    y[r] = torque[k];
+  }
+  // Scale columns to unit norm so the conditioning reflects excitation, not units.
+  const Eigen::Vector3d norms = a.colwise().norm().transpose();
+  if (!(norms.minCoeff() > 0.0)) {
+    return absl::FailedPreconditionError(
+        "telemetry: the acceleration is zero at every usable sample, so the inertia cannot be "
+        "told apart; run a motion that accelerates");
+  }
+  const Eigen::MatrixXd scaled = a * norms.cwiseInverse().asDiagonal();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled);
+  const Eigen::VectorXd sv = svd.singularValues();
+  result.condition_number = sv[0] / sv[2];
+  if (!(result.condition_number <= kMaxConditionNumber)) {
+    return absl::FailedPreconditionError(absl::StrFormat(
+        "telemetry: the regressors (acceleration, speed, sign of speed) are nearly collinear "
+        "(condition number %.3g): the run does not excite the three terms apart",
+        result.condition_number));
+  }
+  const Eigen::Vector3d x = scaled.colPivHouseholderQr().solve(y);
+  const Eigen::Vector3d beta = x.cwiseQuotient(norms);
+  const Eigen::VectorXd residual = y - a * beta;
+  const double rss = residual.squaredNorm();
+  const double tss = (y.array() - y.mean()).square().sum();
+  result.residual_rms_n_m = std::sqrt(rss / m);
+  result.r_squared = tss > 0.0 ? 1.0 - rss / tss : (rss == 0.0 ? 1.0 : 0.0);
+  result.samples_used = m;
+  // Covariance sigma^2 (A^T A)^-1 = sigma^2 D^-1 (S^T S)^-1 D^-1 with S = A D^-1.
+  const double sigma2 = rss / (m - 3);
+  const Eigen::Matrix3d inv_normal = (scaled.transpose() * scaled).inverse();
+  const double t975 = StudentT975(m - 3);
+  ParameterEstimate* estimates[] = {&result.inertia, &result.viscous, &result.coulomb};
+  for (int p = 0; p < 3; ++p) {
+    ParameterEstimate& e = *estimates[p];
+    e.value = beta[p];
+    e.std_error = std::sqrt(sigma2 * inv_normal(p, p)) / norms[p];
+    e.ci95_low = e.value - t975 * e.std_error;
+    e.ci95_high = e.value + t975 * e.std_error;
+  }
+  return result;
+}
+
+}  // namespace shuttle::planner
