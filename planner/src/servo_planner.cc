@@ -65,16 +65,8 @@ absl::StatusOr<ServoPlan> Finish(const StageModel& stage, const TorqueEnvelope& 
 
 absl::Status ServoOptions::Validate() const {
   SHUTTLE_RETURN_IF_ERROR(planner.Validate());
-  if (!(std::isfinite(dwell_ms) && dwell_ms >= 0.0 && dwell_ms <= 60000.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("dwell_ms = ", dwell_ms, ": must be in [0, 60000]"));
-  }
-  if (!(std::isfinite(move_done_delay_ms) && move_done_delay_ms >= 0.0 &&
-        move_done_delay_ms <= 60000.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("move_done_delay_ms = ", move_done_delay_ms, ": must be in [0, 60000]"));
-  }
-  return absl::OkStatus();
+  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
+  return ValidateDelayMs("move_done_delay_ms", move_done_delay_ms);
 }
 
 absl::Status ValidateStroke(const StageModel& stage, double stroke_m, const char* field) {

@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "shuttle/base/status_macros.h"
+#include "shuttle/planner/vendor.h"
 #include "shuttle/planner/closed_form.h"
 #include "shuttle/planner/planner_options.h"
 #include "shuttle/planner/root_finding.h"
@@ -130,10 +131,7 @@ void SampleTimeOptimalCycle(const TorqueEnvelope& envelope, double metres_per_ra
 
 absl::Status TimeOptimalRequest::Validate(const StageModel& stage) const {
   SHUTTLE_RETURN_IF_ERROR(ValidateStroke(stage, stroke_m, "stroke_m"));
-  if (!(std::isfinite(dwell_ms) && dwell_ms >= 0.0 && dwell_ms <= 60000.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("dwell_ms = ", dwell_ms, ": must be in [0, 60000]"));
-  }
+  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
   if (paper_nodes < kMinNodes || paper_nodes > kMaxNodes || paper_nodes % 4 != 0) {
     return absl::InvalidArgumentError(absl::StrCat("paper_nodes = ", paper_nodes,
                                                    ": must be a multiple of 4 in [", kMinNodes,

@@ -33,6 +33,12 @@ double TrapezoidMoveTime(double angle, double v_max, double a_max) {
 
 }  // namespace
 
+absl::Status ValidateDelayMs(const char* field, double ms) {
+  if (std::isfinite(ms) && ms >= 0.0 && ms <= kMaxDelayMs) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrCat(field, " = ", ms, ": must be in [0, ", kMaxDelayMs, "] ms"));
+}
+
 absl::Status VendorSettings::Validate(const MotorModel& motor) const {
   if (distance_counts <= 0 || distance_counts > INT32_MAX) {
     return absl::InvalidArgumentError(absl::StrCat("vendor_settings.distance_counts = ",
@@ -49,16 +55,8 @@ absl::Status VendorSettings::Validate(const MotorModel& motor) const {
     return absl::InvalidArgumentError(absl::StrCat("vendor_settings.acc_limit_rpm_s = ",
                                                    acc_limit_rpm_s, ": must be in [0.01, 1e12]"));
   }
-  if (!(std::isfinite(dwell_ms) && dwell_ms >= 0.0 && dwell_ms <= 60000.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("vendor_settings.dwell_ms = ", dwell_ms, ": must be in [0, 60000]"));
-  }
-  if (!(std::isfinite(move_done_delay_ms) && move_done_delay_ms >= 0.0 &&
-        move_done_delay_ms <= 60000.0)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "vendor_settings.move_done_delay_ms = ", move_done_delay_ms, ": must be in [0, 60000]"));
-  }
-  return absl::OkStatus();
+  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("vendor_settings.dwell_ms", dwell_ms));
+  return ValidateDelayMs("vendor_settings.move_done_delay_ms", move_done_delay_ms);
 }
 
 int64_t StrokeToCounts(const StageModel& stage, double stroke_m) {

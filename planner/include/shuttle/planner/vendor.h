@@ -25,6 +25,12 @@ inline constexpr double kDefaultMoveDoneDelayMs = 0.0;
 // Default dwell [ms] after each move: the reference hardware runs used 1 ms.
 inline constexpr double kDefaultDwellMs = 1.0;
 
+// Bound on a dwell or per-move delay [ms].
+inline constexpr double kMaxDelayMs = 60000.0;
+
+// Checks a dwell or delay [ms] is in [0, kMaxDelayMs]; `field` names it.
+absl::Status ValidateDelayMs(const char* field, double ms);
+
 struct VendorSettings {
   int64_t distance_counts = 0;  // [counts] one-way move, > 0
   double vel_limit_rpm = 0.0;   // [rpm] > 0, <= the motor's speed limit
