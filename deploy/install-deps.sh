@@ -3,26 +3,43 @@
 # The one list: the README commands, .ci/run and the container build call it.
 # Idempotent: packages already present are left alone; apt runs only when
 # something is missing.
+#
+#   install-deps.sh            everything: build, tests, benchmarks, fuzzing, Python client
+#   install-deps.sh --server   only what building shuttled needs (SHUTTLE_BUILD_TESTS=OFF,
+#                              SHUTTLE_BUILD_BENCHMARKS=OFF): the container's build stage
 set -euo pipefail
 
-packages=(
+profile=all
+case "${1:-}" in
+  "") ;;
+  --server) profile=server ;;
+  *) echo "usage: $0 [--server]" >&2; exit 2 ;;
+esac
+
+# What building shuttled needs.
+server_packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git ca-certificates
   # RPC and messages
   libgrpc++-dev libgrpc-dev protobuf-compiler protobuf-compiler-grpc libprotobuf-dev
   # numerics and base library
   libeigen3-dev libabsl-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
   # run records
   libsqlite3-dev sqlite3
   # CLI parsing, config files, logging
   libcli11-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
+)
+# The rest of a developer's or CI's machine.
+other_packages=(
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
   # Python client and plots
   python3 python3-grpcio python3-protobuf python3-matplotlib python3-numpy
   # tests: certificates for TLS tests; clang's libFuzzer for the fuzz targets
   openssl clang libclang-rt-14-dev
 )
+packages=("${server_packages[@]}")
+if [[ $profile == all ]]; then packages+=("${other_packages[@]}"); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,23 @@
+# Only orchestrator pods (label shuttle.example/client: "true", in this
+# namespace) reach the stages' gRPC port. Kubelet probes come from the node
+# and are not subject to it on common CNIs.
+apiVersion: networking.k8s.io/v1
+kind: NetworkPolicy
+metadata:
+  name: shuttle-stage
+  labels:
+    app.kubernetes.io/name: shuttle-stage
+    app.kubernetes.io/part-of: shuttle
+spec:
+  podSelector:
+    matchLabels:
+      app.kubernetes.io/name: shuttle-stage
+  policyTypes: ["Ingress"]
+  ingress:
+    - from:
+        - podSelector:
+            matchLabels:
+              shuttle.example/client: "true"
+      ports:
+        - port: 50051
+          protocol: TCP
