@@ -5,6 +5,7 @@ set(SHUTTLE_PROTOS
   shuttle/v1/execute.proto
   shuttle/v1/sweep.proto
   shuttle/v1/runs.proto
+  shuttle/v1/identify.proto
   shuttle/v1/motion.proto
   google/rpc/error_details.proto)
 

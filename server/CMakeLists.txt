@@ -8,12 +8,14 @@ add_library(shuttle_server_core STATIC
   auth.cc
   axis_factory.cc
   axis_registry.cc
+  beyond_paper.cc
   catalog.cc
   config.cc
   conversion.cc
   cycle_tracker.cc
   execution.cc
   grpc_status.cc
+  identify.cc
   motion_service.cc
   run_store.cc
   sweep.cc)

@@ -1,6 +1,6 @@
 // Who may call what: per-role bearer tokens and mTLS client identities.
 //
-//   observe: Plan, Sweep (plan-only), DescribeStage, GetRun, ListRuns
+//   observe: Plan, Sweep (plan-only), DescribeStage, GetRun, ListRuns, Identify
 //   operate: all of observe, and Execute, executed Sweeps, Stop
 //
 // With no auth configured every caller may do everything (the default bind

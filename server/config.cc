@@ -85,6 +85,7 @@ absl::Status ParseFaults(const YAML::Node& node, const std::string& path,
   SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("tracking_shutdown_after_s", f.tracking_shutdown_after_s));
   SHUTTLE_RETURN_IF_ERROR(r.Read("extra_coulomb_n_m", f.extra_coulomb_n_m));
   SHUTTLE_RETURN_IF_ERROR(r.Read("extra_viscous_n_m_s_per_rad", f.extra_viscous_n_m_s_per_rad));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("extra_inertia_kg_m2", f.extra_inertia_kg_m2));
   SHUTTLE_RETURN_IF_ERROR(r.Read("position_noise_counts", f.position_noise_counts));
   SHUTTLE_RETURN_IF_ERROR(r.Read("seed", f.seed));
   return r.CheckNoUnknownKeys();
@@ -109,6 +110,7 @@ absl::Status ParseVirtual(const YAML::Node& node, const std::string& path,
   SHUTTLE_RETURN_IF_ERROR(r.Read("telemetry_buffer_samples", c.telemetry_buffer_samples));
   SHUTTLE_RETURN_IF_ERROR(r.Read("servo_bandwidth_hz", c.servo_bandwidth_hz));
   SHUTTLE_RETURN_IF_ERROR(r.Read("tracking_limit_counts", c.tracking_limit_counts));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("servo_tuned_to_plant", c.servo_tuned_to_plant));
   SHUTTLE_RETURN_IF_ERROR(r.Read("move_done_delay_ms", c.move_done_delay_ms));
   SHUTTLE_RETURN_IF_ERROR(r.Read("stop_decel_rpm_s", c.stop_decel_rpm_s));
   SHUTTLE_RETURN_IF_ERROR(r.Read("max_acc_limit_rpm_s", c.max_acc_limit_rpm_s));

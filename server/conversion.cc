@@ -1,6 +1,8 @@
 // proto <-> planner conversion and the Plan computation.
 #include "conversion.h"
 
+#include "beyond_paper.h"
+
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "shuttle/base/status_macros.h"
@@ -59,26 +61,6 @@ planner::ProfileShape ToShape(v1::ProfileShape shape) {
   }
 }
 
-void FillTrajectory(const planner::SampledTrajectory& t, v1::Trajectory* out) {
-  const auto copy = [](const Eigen::ArrayXd& column, google::protobuf::RepeatedField<double>* f) {
-    f->Reserve(static_cast<int>(column.size()));
-    for (Eigen::Index k = 0; k < column.size(); ++k) f->Add(column[k]);
-  };
-  copy(t.time_s, out->mutable_time_s());
-  copy(t.position_m, out->mutable_position_m());
-  copy(t.velocity_m_s, out->mutable_velocity_m_s());
-  copy(t.acceleration_m_s2, out->mutable_acceleration_m_s2());
-  copy(t.net_torque_n_m, out->mutable_net_torque_n_m());
-  copy(t.motor_torque_n_m, out->mutable_motor_torque_n_m());
-  copy(t.speed_rpm, out->mutable_speed_rpm());
-}
-
-void FillBinding(const planner::BindingConstraint& b, v1::Binding* out) {
-  out->set_limit(planner::LimitName(b.limit));
-  out->set_at_speed_rpm(b.at_speed_rpm);
-  out->set_detail(b.detail);
-}
-
 void FillServoPlan(const planner::ServoPlan& plan, v1::PlanResponse& out) {
   out.set_branch("max_trajectory");
   out.set_branch_reason(plan.reaches_speed_cap
@@ -100,6 +82,26 @@ void FillServoPlan(const planner::ServoPlan& plan, v1::PlanResponse& out) {
 }
 
 }  // namespace
+
+void FillTrajectory(const planner::SampledTrajectory& t, v1::Trajectory* out) {
+  const auto copy = [](const Eigen::ArrayXd& column, google::protobuf::RepeatedField<double>* f) {
+    f->Reserve(static_cast<int>(column.size()));
+    for (Eigen::Index k = 0; k < column.size(); ++k) f->Add(column[k]);
+  };
+  copy(t.time_s, out->mutable_time_s());
+  copy(t.position_m, out->mutable_position_m());
+  copy(t.velocity_m_s, out->mutable_velocity_m_s());
+  copy(t.acceleration_m_s2, out->mutable_acceleration_m_s2());
+  copy(t.net_torque_n_m, out->mutable_net_torque_n_m());
+  copy(t.motor_torque_n_m, out->mutable_motor_torque_n_m());
+  copy(t.speed_rpm, out->mutable_speed_rpm());
+}
+
+void FillBinding(const planner::BindingConstraint& b, v1::Binding* out) {
+  out->set_limit(planner::LimitName(b.limit));
+  out->set_at_speed_rpm(b.at_speed_rpm);
+  out->set_detail(b.detail);
+}
 
 absl::StatusOr<planner::StageModel> ResolveStage(const v1::StageModel& wire, const Catalog& catalog,
                                                  const std::string& default_stage) {
@@ -135,6 +137,10 @@ absl::StatusOr<planner::StageModel> ResolveStage(const v1::StageModel& wire, con
   if (wire.has_gravity_m_s2()) stage.gravity_m_s2 = wire.gravity_m_s2();
   if (wire.has_torque_floor_n_m()) stage.torque_floor_n_m = wire.torque_floor_n_m();
   if (wire.has_travel_m()) stage.travel_m = wire.travel_m();
+  if (wire.has_effective_inertia_kg_m2()) {
+    stage.measured_inertia_kg_m2 = wire.effective_inertia_kg_m2();
+  }
+  if (wire.has_coulomb_torque_n_m()) stage.measured_coulomb_n_m = wire.coulomb_torque_n_m();
   // Planner messages name "motor.x" and plain stage fields; the wire path
   // adds "stage." (and "screw." stays under it).
   SHUTTLE_RETURN_IF_ERROR(AtPath(stage.Validate(), "stage."));
@@ -157,8 +163,10 @@ absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire
 }
 
 absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
-                                         const v1::PlanRequest& request) {
+                                         const v1::PlanRequest& request, PlanDetail detail) {
   SHUTTLE_ASSIGN_OR_RETURN(const planner::ServoOptions options, ToServoOptions(request.options()));
+  SHUTTLE_ASSIGN_OR_RETURN(const ReportOptions reports, ToReportOptions(request.options()));
+  const bool full = detail == PlanDetail::kFull;
   v1::PlanResponse out;
   out.set_mode(planner::PlannerModeName(options.planner.mode));
   out.set_effective_inertia_kg_m2(stage.EffectiveInertia());
@@ -167,12 +175,20 @@ absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
       auto plan = planner::PlanMaxRate(stage, request.max_rate().stroke_m(), options);
       if (!plan.ok()) return GoalError(plan.status(), "max_rate");
       FillServoPlan(*plan, out);
+      if (full) {
+        AddServoReports(stage, options, reports, plan->stroke_m, plan->cycle_hz,
+                        plan->vendor_settings, out);
+      }
       break;
     }
     case v1::PlanRequest::kStrokeForRate: {
       auto plan = planner::PlanStrokeForRate(stage, request.stroke_for_rate().cycle_hz(), options);
       if (!plan.ok()) return GoalError(plan.status(), "stroke_for_rate");
       FillServoPlan(*plan, out);
+      if (full) {
+        AddServoReports(stage, options, reports, plan->stroke_m, plan->cycle_hz,
+                        plan->vendor_settings, out);
+      }
       break;
     }
     case v1::PlanRequest::kPredict: {
@@ -193,6 +209,7 @@ absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
         out.add_warnings("the torque envelope cannot follow the commanded acceleration at speed: "
                          "the axis lags the command");
       }
+      if (full) AddPredictReports(stage, options, vs, out);
       break;
     }
     case v1::PlanRequest::kFixedRate: {
@@ -225,6 +242,7 @@ absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
         FillTrajectory(plan->real, out.mutable_trajectory());
         FillTrajectory(plan->desired, out.mutable_desired());
       }
+      if (full) AddFixedRateReports(stage, r, reports, plan->real, !request.omit_trajectory(), out);
       break;
     }
     case v1::PlanRequest::GOAL_NOT_SET:
@@ -260,6 +278,8 @@ v1::StageModel ToWire(const planner::StageModel& stage) {
   w.set_gravity_m_s2(stage.gravity_m_s2);
   w.set_torque_floor_n_m(stage.torque_floor_n_m);
   w.set_travel_m(stage.travel_m);
+  if (stage.measured_inertia_kg_m2) w.set_effective_inertia_kg_m2(*stage.measured_inertia_kg_m2);
+  if (stage.measured_coulomb_n_m) w.set_coulomb_torque_n_m(*stage.measured_coulomb_n_m);
   return w;
 }
 

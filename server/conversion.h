@@ -10,6 +10,7 @@
 #include "catalog.h"
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/stage.h"
+#include "shuttle/planner/trajectory.h"
 #include "shuttle/v1/plan.pb.h"
 #include "shuttle/v1/stage.pb.h"
 
@@ -23,9 +24,16 @@ absl::StatusOr<planner::StageModel> ResolveStage(const v1::StageModel& wire, con
 // The planner options of a request; validated.
 absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire);
 
+// How much a plan reports beside its result.
+enum class PlanDetail {
+  kFull,       // with the beyond-the-paper reports (beyond_paper.h)
+  kPaperOnly,  // the result alone: what Execute needs, and fast sweeps
+};
+
 // Runs a PlanRequest on a resolved stage.
 absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
-                                         const v1::PlanRequest& request);
+                                         const v1::PlanRequest& request,
+                                         PlanDetail detail = PlanDetail::kFull);
 
 // The wire form of a resolved stage (for DescribeStage).
 v1::StageModel ToWire(const planner::StageModel& stage);
@@ -33,5 +41,8 @@ v1::VendorSettings ToWire(const planner::VendorSettings& settings);
 planner::VendorSettings FromWire(const v1::VendorSettings& wire);
 
 const char* ProfileName(v1::ProfileShape shape);
+
+void FillTrajectory(const planner::SampledTrajectory& trajectory, v1::Trajectory* out);
+void FillBinding(const planner::BindingConstraint& binding, v1::Binding* out);
 
 }  // namespace shuttle::server

@@ -89,7 +89,8 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                              request.cycles};
   SHUTTLE_RETURN_IF_ERROR(hal::ValidateVendorMove(axis.Describe(), move));
   SHUTTLE_ASSIGN_OR_RETURN(const planner::VendorPrediction prediction,
-                           planner::PredictVendorCycle(stage, {}, request.settings));
+                           planner::PredictVendorCycle(request.model.value_or(stage), {},
+                                                       request.settings));
 
   hal::AxisStatus status = axis.ReadStatus();
   if (status.state == hal::AxisState::kDisabled) {
@@ -240,6 +241,38 @@ absl::Status StatusOfSummary(const v1::ExecuteSummary& summary) {
     return absl::FailedPreconditionError(absl::StrCat("axis fault: ", summary.detail()));
   }
   return absl::InternalError(absl::StrCat("motion ended early: ", summary.detail()));
+}
+
+absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteRequest& request) {
+  switch (request.motion_case()) {
+    case v1::ExecuteRequest::kVendorSettings:
+      return MotionSpec{FromWire(request.vendor_settings()), std::nullopt};
+    case v1::ExecuteRequest::kPlan: {
+      const v1::PlanRequest& plan = request.plan();
+      if (plan.goal_case() == v1::PlanRequest::kFixedRate ||
+          plan.goal_case() == v1::PlanRequest::GOAL_NOT_SET) {
+        return absl::InvalidArgumentError(
+            "plan.goal: Execute runs vendor moves; give max_rate, stroke_for_rate or predict");
+      }
+      SHUTTLE_ASSIGN_OR_RETURN(AxisEntry * axis, context.axes.Find(request.axis()));
+      absl::StatusOr<planner::StageModel> stage =
+          ResolveStage(plan.stage(), context.catalog, axis->stage.name);
+      if (!stage.ok()) {
+        return absl::Status(stage.status().code(), absl::StrCat("plan.", stage.status().message()));
+      }
+      v1::PlanRequest lean = plan;
+      lean.set_omit_trajectory(true);
+      absl::StatusOr<v1::PlanResponse> response = RunPlan(*stage, lean, PlanDetail::kPaperOnly);
+      if (!response.ok()) {
+        return absl::Status(response.status().code(),
+                            absl::StrCat("plan.", response.status().message()));
+      }
+      return MotionSpec{FromWire(response->vendor_settings()), *std::move(stage)};
+    }
+    case v1::ExecuteRequest::MOTION_NOT_SET:
+      break;
+  }
+  return absl::InvalidArgumentError("motion: not set; give vendor_settings or plan");
 }
 
 }  // namespace shuttle::server

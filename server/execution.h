@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <optional>
 #include <string>
 
 #include "absl/status/statusor.h"
@@ -31,6 +32,9 @@ struct ExecutionRequest {
   std::string request_json;       // for the run record
   std::string idempotency_key;
   bool stream_telemetry = true;   // false: summary and cycles only (sweeps)
+  // The stage model that predicts the rate; unset: the axis's. The axis's
+  // own limits (motor, travel) bound the settings either way.
+  std::optional<planner::StageModel> model;
 };
 
 // Runs the motion: refuses (ABORTED busy, FAILED_PRECONDITION faulted or
@@ -41,6 +45,18 @@ struct ExecutionRequest {
 absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                                                 const ExecutionRequest& request, EventSink& sink,
                                                 const std::atomic<int>& stop_cause);
+
+// What an ExecuteRequest asks for: its vendor settings, given or planned
+// (max_rate, stroke_for_rate, predict), and the stage model they were
+// planned with.
+struct MotionSpec {
+  planner::VendorSettings settings;
+  // The plan's stage with its overrides (e.g. identified values); unset for
+  // raw vendor settings: the axis's stage predicts them.
+  std::optional<planner::StageModel> model;
+};
+// Errors name the request field.
+absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteRequest& request);
 
 // The status an Execute call ends with, given its summary.
 absl::Status StatusOfSummary(const v1::ExecuteSummary& summary);

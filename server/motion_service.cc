@@ -7,6 +7,7 @@
 #include "execution.h"
 #include "google/protobuf/util/json_util.h"
 #include "grpc_status.h"
+#include "identify.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/envelope.h"
 #include "streaming_reactor.h"
@@ -27,41 +28,6 @@ std::string ToJson(const google::protobuf::Message& message) {
   options.preserve_proto_field_names = true;
   (void)google::protobuf::util::MessageToJsonString(message, &json, options);
   return json;
-}
-
-// The vendor settings an ExecuteRequest asks for: given, or planned on the
-// axis's stage. Errors name the request field.
-absl::StatusOr<planner::VendorSettings> SettingsFor(ServiceContext& context,
-                                                    const v1::ExecuteRequest& request) {
-  switch (request.motion_case()) {
-    case v1::ExecuteRequest::kVendorSettings:
-      return FromWire(request.vendor_settings());
-    case v1::ExecuteRequest::kPlan: {
-      const v1::PlanRequest& plan = request.plan();
-      if (plan.goal_case() == v1::PlanRequest::kFixedRate ||
-          plan.goal_case() == v1::PlanRequest::GOAL_NOT_SET) {
-        return absl::InvalidArgumentError(
-            "plan.goal: Execute runs vendor moves; give max_rate, stroke_for_rate or predict");
-      }
-      SHUTTLE_ASSIGN_OR_RETURN(AxisEntry * axis, context.axes.Find(request.axis()));
-      absl::StatusOr<planner::StageModel> stage =
-          ResolveStage(plan.stage(), context.catalog, axis->stage.name);
-      if (!stage.ok()) {
-        return absl::Status(stage.status().code(), absl::StrCat("plan.", stage.status().message()));
-      }
-      v1::PlanRequest lean = plan;
-      lean.set_omit_trajectory(true);
-      absl::StatusOr<v1::PlanResponse> response = RunPlan(*stage, lean);
-      if (!response.ok()) {
-        return absl::Status(response.status().code(),
-                            absl::StrCat("plan.", response.status().message()));
-      }
-      return FromWire(response->vendor_settings());
-    }
-    case v1::ExecuteRequest::MOTION_NOT_SET:
-      break;
-  }
-  return absl::InvalidArgumentError("motion: not set; give vendor_settings or plan");
 }
 
 // Forwards motion events to an Execute stream.
@@ -99,11 +65,12 @@ grpc::ServerWriteReactor<v1::ExecuteEvent>* MotionService::Execute(
   return StreamingReactor<v1::ExecuteEvent>::Start(
       call, [&context, copy, auth](StreamingReactor<v1::ExecuteEvent>& reactor) {
         if (!auth.ok()) return ToGrpcStatus(auth);
-        absl::StatusOr<planner::VendorSettings> settings = SettingsFor(context, copy);
-        if (!settings.ok()) return ToGrpcStatus(settings.status());
+        absl::StatusOr<MotionSpec> motion = MotionFor(context, copy);
+        if (!motion.ok()) return ToGrpcStatus(motion.status());
         ExecutionRequest run;
         run.axis = copy.axis();
-        run.settings = *settings;
+        run.settings = motion->settings;
+        run.model = std::move(motion->model);
         run.cycles = copy.cycles() == 0 ? 1 : copy.cycles();
         run.telemetry_hz = copy.telemetry_hz();
         run.request_json = ToJson(copy);
@@ -209,6 +176,18 @@ grpc::ServerUnaryReactor* MotionService::ListRuns(grpc::CallbackServerContext* c
       context_.runs->ListRuns(request->limit() == 0 ? 50 : request->limit(), request->state());
   if (!runs.ok()) return Done(call, runs.status());
   for (v1::Run& run : *runs) *response->add_runs() = std::move(run);
+  return Done(call, absl::OkStatus());
+}
+
+grpc::ServerUnaryReactor* MotionService::Identify(grpc::CallbackServerContext* call,
+                                                  const v1::IdentifyRequest* request,
+                                                  v1::IdentifyResponse* response) {
+  if (absl::Status auth = context_.authorizer.Check(*call, Role::kObserve); !auth.ok()) {
+    return Done(call, auth);
+  }
+  absl::StatusOr<v1::IdentifyResponse> result = RunIdentify(context_, *request);
+  if (!result.ok()) return Done(call, result.status());
+  *response = *std::move(result);
   return Done(call, absl::OkStatus());
 }
 

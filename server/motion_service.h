@@ -26,6 +26,9 @@ class MotionService final : public v1::Motion::CallbackService {
   grpc::ServerUnaryReactor* ListRuns(grpc::CallbackServerContext* call,
                                      const v1::ListRunsRequest* request,
                                      v1::ListRunsResponse* response) override;
+  grpc::ServerUnaryReactor* Identify(grpc::CallbackServerContext* call,
+                                     const v1::IdentifyRequest* request,
+                                     v1::IdentifyResponse* response) override;
 
  private:
   ServiceContext& context_;

@@ -5,8 +5,10 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "beyond_paper.h"
 #include "conversion.h"
 #include "execution.h"
+#include "google/protobuf/util/json_util.h"
 #include "grpc_status.h"
 #include "shuttle/base/status_macros.h"
 
@@ -18,6 +20,20 @@ class NullSink final : public EventSink {
  public:
   bool Send(v1::ExecuteEvent) override { return true; }
 };
+
+// An executed point's run record: the ExecuteRequest it amounts to, so
+// Identify (and people) can read its settings.
+std::string RunRecordJson(const ExecutionRequest& run) {
+  v1::ExecuteRequest request;
+  request.set_axis(run.axis);
+  *request.mutable_vendor_settings() = ToWire(run.settings);
+  request.set_cycles(run.cycles);
+  std::string json;
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  (void)google::protobuf::util::MessageToJsonString(request, &json, options);
+  return json;
+}
 
 absl::StatusOr<std::vector<double>> Strokes(const v1::SweepRequest& r) {
   std::vector<double> strokes(r.strokes_m().begin(), r.strokes_m().end());
@@ -95,6 +111,8 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
   }
   if (absl::Status s = ToServoOptions(request.options()).status(); !s.ok()) return ToGrpcStatus(s);
 
+  const PlanDetail detail =
+      request.paper_columns_only() ? PlanDetail::kPaperOnly : PlanDetail::kFull;
   uint64_t index = 0;
   for (const std::string& motor : motors) {
     for (double load : loads) {
@@ -125,7 +143,8 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
           point.set_load_kg(stage.ok() ? stage->load_mass_kg : load);
           point.set_stroke_m(stroke);
           absl::StatusOr<v1::PlanResponse> result =
-              stage.ok() ? RunPlan(*stage, plan) : absl::StatusOr<v1::PlanResponse>(stage.status());
+              stage.ok() ? RunPlan(*stage, plan, detail)
+                         : absl::StatusOr<v1::PlanResponse>(stage.status());
           if (!result.ok()) {
             point.set_error(std::string(result.status().message()));
           } else {
@@ -134,13 +153,15 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
             point.set_predicted_cycle_hz(result->predicted_cycle_hz());
             *point.mutable_vendor_settings() = result->vendor_settings();
             *point.mutable_binding() = result->binding();
+            FillSweepColumns(*result, point);
             if (request.execute()) {
               ExecutionRequest run;
               run.axis = request.axis();
               run.settings = FromWire(result->vendor_settings());
+              run.model = *stage;  // the point's motor and load predict its rate
               run.cycles = request.cycles() > 0 ? request.cycles() : 3;
               run.stream_telemetry = false;
-              run.request_json = absl::StrCat("{\"sweep_point\": ", point.index(), "}");
+              run.request_json = RunRecordJson(run);
               NullSink sink;
               absl::StatusOr<v1::ExecuteSummary> summary =
                   RunExecution(context, run, sink, stop_cause);

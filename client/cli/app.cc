@@ -103,6 +103,16 @@ void AddOptionFlags(CLI::App* command, PlanOptionFlags* flags) {
       ->add_option("--move-done-delay", flags->move_done_delay,
                    UnitHelp("vendor per-move delay, default 0", Quantity::kTimeMs))
       ->type_name("TIME");
+  command
+      ->add_option("--thermal-time-constant", flags->thermal_time_constant,
+                   UnitHelp("motor heating time constant of the thermal check, default 600s",
+                            Quantity::kDurationS))
+      ->type_name("TIME");
+  command->add_option("--motor-constant", flags->motor_constant,
+                      "motor constant K_m = k_t/sqrt(R) of the energy estimate [N m/sqrt(W)], "
+                      "default 0.2");
+  command->add_option("--regen-efficiency", flags->regen_efficiency,
+                      "share of returned power the supply recovers [-], default 0.8");
 }
 
 void AddMotionFlags(CLI::App* command, GoalFlags* goal) {
@@ -232,6 +242,9 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   sweep->add_flag("--execute", sweep_flags.execute, "run each point on the axis");
   sweep->add_option("--cycles", sweep_flags.cycles, "cycles per executed point");
   sweep->add_option("--axis", sweep_flags.axis, "axis for --execute");
+  sweep->add_flag("--paper-columns-only", sweep_flags.paper_columns_only,
+                  "leave out the time-optimal, feasible-settings, thermal and energy columns "
+                  "(faster for large grids)");
 
   std::string describe_axis;
   CLI::App* describe = app.add_subcommand("describe", "an axis, its resolved stage and state");
@@ -259,6 +272,21 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   CLI::App* runs_get = runs->add_subcommand("get", "one run; --telemetry for its samples");
   runs_get->add_option("ID", run_id, "run id")->required();
   runs_get->add_flag("--telemetry", run_telemetry, "print the run's telemetry samples");
+
+  v1::IdentifyRequest identify_request;
+  std::string identify_run;
+  int identify_half_window = 0;
+  double identify_min_speed_fraction = 0.0;  // sent only when given
+  CLI::App* identify = app.add_subcommand(
+      "identify",
+      "fit inertia, viscous and Coulomb friction to a run's telemetry, and compare the rate "
+      "predicted with them and with the configured model against the measured");
+  identify->add_option("RUN_ID", identify_run, "run id (see `shuttlectl runs list`)")->required();
+  identify->add_option("--half-window", identify_half_window,
+                       "smoothing half window [samples], [2, 1000]; 0: 2");
+  identify->add_option("--min-speed-fraction", identify_min_speed_fraction,
+                       "leave out samples slower than this share of the peak speed, [0, 1); "
+                       "default 0.05");
 
   std::vector<const char*> argv;
   for (const std::string& arg : args) argv.push_back(arg.c_str());
@@ -333,6 +361,15 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
     request.set_include_telemetry(run_telemetry);
     call = [&, request](v1::Motion::StubInterface* stub, size_t) {
       return RunGetRun(stub, request, *options);
+    };
+  } else if (identify->parsed()) {
+    identify_request.set_run_id(identify_run);
+    identify_request.set_half_window(identify_half_window);
+    if (identify->count("--min-speed-fraction") > 0) {
+      identify_request.set_min_speed_fraction(identify_min_speed_fraction);
+    }
+    call = [&](v1::Motion::StubInterface* stub, size_t) {
+      return RunIdentify(stub, identify_request, *options);
     };
   } else {
     err << "shuttlectl: no command given\n" << app.help();

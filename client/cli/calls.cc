@@ -96,4 +96,11 @@ grpc::Status CallListRuns(v1::Motion::StubInterface* stub, const v1::ListRunsReq
                       v1::ListRunsResponse* r) { return stub->ListRuns(c, q, r); });
 }
 
+grpc::Status CallIdentify(v1::Motion::StubInterface* stub, const v1::IdentifyRequest& request,
+                          const CallOptions& options, v1::IdentifyResponse* response) {
+  return Unary(options, request, response,
+               [stub](grpc::ClientContext* c, const v1::IdentifyRequest& q,
+                      v1::IdentifyResponse* r) { return stub->Identify(c, q, r); });
+}
+
 }  // namespace shuttle::cli

@@ -51,6 +51,9 @@ grpc::Status CallStop(v1::Motion::StubInterface* stub, const v1::StopRequest& re
 grpc::Status CallGetRun(v1::Motion::StubInterface* stub, const v1::GetRunRequest& request,
                         const CallOptions& options, v1::Run* response);
 
+grpc::Status CallIdentify(v1::Motion::StubInterface* stub, const v1::IdentifyRequest& request,
+                          const CallOptions& options, v1::IdentifyResponse* response);
+
 grpc::Status CallListRuns(v1::Motion::StubInterface* stub, const v1::ListRunsRequest& request,
                           const CallOptions& options, v1::ListRunsResponse* response);
 

@@ -216,4 +216,13 @@ TargetResult RunGetRun(v1::Motion::StubInterface* stub, const v1::GetRunRequest&
       });
 }
 
+TargetResult RunIdentify(v1::Motion::StubInterface* stub, const v1::IdentifyRequest& request,
+                         const CallOptions& options) {
+  TargetResult result = Unary<v1::IdentifyResponse>(
+      options, true,
+      [&](v1::IdentifyResponse* r) { return CallIdentify(stub, request, options, r); },
+      [](const v1::IdentifyResponse& r) { return IdentifyTable(r); });
+  return result;
+}
+
 }  // namespace shuttle::cli

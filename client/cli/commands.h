@@ -71,4 +71,7 @@ TargetResult RunListRuns(v1::Motion::StubInterface* stub, const v1::ListRunsRequ
 TargetResult RunGetRun(v1::Motion::StubInterface* stub, const v1::GetRunRequest& request,
                        const CallOptions& options);
 
+TargetResult RunIdentify(v1::Motion::StubInterface* stub, const v1::IdentifyRequest& request,
+                         const CallOptions& options);
+
 }  // namespace shuttle::cli

@@ -3,6 +3,7 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -113,6 +114,56 @@ Table PlanTable(const v1::PlanResponse& plan) {
     add("move_time_s", plan.move_time_s());
     add("commanded_move_time_s", plan.commanded_move_time_s());
   }
+  if (plan.has_time_optimal()) {
+    const v1::TimeOptimal& t = plan.time_optimal();
+    add("time_optimal_cycle_hz", t.cycle_hz());
+    add("symmetric_cycle_hz", t.symmetric_cycle_hz());
+    add("paper_cycle_hz", t.paper_cycle_hz());
+    add("time_optimal_gain_over_symmetric", t.gain_over_symmetric());
+    add("time_optimal_peak_rpm", t.peak_speed_rpm());
+    add("time_optimal_switch_position_m", t.switch_position_m());
+    add("time_optimal_binding", t.binding().limit());
+  }
+  if (plan.has_feasible_settings()) {
+    const v1::FeasibleSettings& f = plan.feasible_settings();
+    add("feasible_cycle_hz", f.cycle_hz());
+    add("feasible_vel_limit_rpm", f.vendor_settings().vel_limit_rpm());
+    add("feasible_acc_limit_rpm_s", f.vendor_settings().acc_limit_rpm_s());
+    add("feasible_shortfall", f.shortfall());
+    add("feasible_binding_at_speed_rpm", f.binding().at_speed_rpm());
+  }
+  if (plan.has_followability()) {
+    const v1::Followability& f = plan.followability();
+    add("followable", f.followable());
+    add("acceleration_margin_rpm_s", f.acceleration_margin_rpm_s());
+    if (!f.followable()) {
+      add("fails_from_rpm", f.first_failing_speed_rpm());
+      add("fails_until_rpm", f.failing_until_rpm());
+    }
+  }
+  if (plan.has_periodic()) {
+    const v1::PeriodicPlan& p = plan.periodic();
+    add("periodic_stroke_m", p.stroke_m());
+    add("periodic_peak_rpm", p.peak_rpm());
+    add("periodic_rms_motor_torque_n_m", p.rms_motor_torque_n_m());
+    add("periodic_binding", p.binding().limit());
+  }
+  if (plan.has_thermal()) {
+    const v1::Thermal& t = plan.thermal();
+    add("rms_torque_n_m", t.rms_torque_n_m());
+    add("rated_torque_n_m", t.rated_torque_n_m());
+    add("thermal_load", t.thermal_load());
+    add("thermal_continuous", t.continuous());
+    add("thermal_time_allowed_s", t.continuous() ? Cell() : Cell(t.time_allowed_s()));
+  }
+  if (plan.has_energy()) {
+    const v1::Energy& e = plan.energy();
+    add("energy_per_cycle_j", e.net_electrical_j());
+    add("motoring_work_j", e.motoring_work_j());
+    add("regenerated_work_j", e.regenerated_work_j());
+    add("regenerated_share", e.regenerated_share());
+    add("mean_electrical_power_w", e.mean_electrical_power_w());
+  }
   add("branch_reason", plan.branch_reason());
   add("warnings", absl::StrJoin(plan.warnings(), "; "));
   table.AddRow(std::move(row));
@@ -187,9 +238,35 @@ Table SweepTable(const std::vector<v1::SweepPoint>& points, bool executed) {
     }
   }
   for (const char* column :
-       {"distance_counts", "vel_limit_rpm", "acc_limit_rpm_s", "dwell_ms", "binding", "error"}) {
+       {"distance_counts", "vel_limit_rpm", "acc_limit_rpm_s", "dwell_ms", "binding"}) {
     table.columns.push_back(column);
   }
+  // The beyond-the-paper columns, when the server filled them.
+  const bool time_optimal = std::any_of(points.begin(), points.end(), [](const v1::SweepPoint& p) {
+    return p.time_optimal_cycle_hz() != 0.0;
+  });
+  const bool periodic = std::any_of(points.begin(), points.end(), [](const v1::SweepPoint& p) {
+    return p.periodic_stroke_m() != 0.0;
+  });
+  const bool checks = std::any_of(points.begin(), points.end(), [](const v1::SweepPoint& p) {
+    return p.rms_torque_n_m() != 0.0;
+  });
+  if (time_optimal) {
+    for (const char* column : {"paper_cycle_hz", "symmetric_cycle_hz", "time_optimal_cycle_hz",
+                               "feasible_cycle_hz", "feasible_vel_limit_rpm",
+                               "feasible_acc_limit_rpm_s"}) {
+      table.columns.push_back(column);
+    }
+  }
+  if (periodic) table.columns.push_back("periodic_stroke_m");
+  if (checks) {
+    for (const char* column : {"rms_torque_n_m", "rated_torque_n_m", "thermal_continuous",
+                               "thermal_time_allowed_s", "energy_per_cycle_j",
+                               "regenerated_share"}) {
+      table.columns.push_back(column);
+    }
+  }
+  table.columns.push_back("error");
   for (const v1::SweepPoint& point : points) {
     std::vector<Cell> row = {
         point.index(),   point.motor(),    point.profile(),           point.stroke_m(),
@@ -205,6 +282,23 @@ Table SweepTable(const std::vector<v1::SweepPoint>& points, bool executed) {
     row.push_back(vendor.acc_limit_rpm_s());
     row.push_back(vendor.dwell_ms());
     row.push_back(point.binding().limit());
+    if (time_optimal) {
+      row.push_back(point.paper_cycle_hz());
+      row.push_back(point.symmetric_cycle_hz());
+      row.push_back(point.time_optimal_cycle_hz());
+      row.push_back(point.feasible_cycle_hz());
+      row.push_back(point.feasible_settings().vel_limit_rpm());
+      row.push_back(point.feasible_settings().acc_limit_rpm_s());
+    }
+    if (periodic) row.push_back(point.periodic_stroke_m());
+    if (checks) {
+      row.push_back(point.rms_torque_n_m());
+      row.push_back(point.rated_torque_n_m());
+      row.push_back(point.thermal_continuous());
+      row.push_back(point.thermal_continuous() ? Cell() : Cell(point.thermal_time_allowed_s()));
+      row.push_back(point.energy_per_cycle_j());
+      row.push_back(point.regenerated_share());
+    }
     row.push_back(point.error());
     table.AddRow(std::move(row));
   }
@@ -275,6 +369,40 @@ Table RunsTable(const std::vector<v1::Run>& runs) {
                   summary.measured_cycle_hz(), summary.predicted_cycle_hz(), summary.stop_reason(),
                   run.telemetry_samples()});
   }
+  return table;
+}
+
+Table IdentifyTable(const v1::IdentifyResponse& fit) {
+  Table table;
+  std::vector<Cell> row;
+  const auto add = [&](const std::string& column, Cell cell) {
+    table.columns.push_back(column);
+    row.push_back(std::move(cell));
+  };
+  const auto estimate = [&](const char* name, const v1::ParameterEstimate& e, double model) {
+    add(name, e.value());
+    add(absl::StrCat(name, "_ci95_low"), e.ci95_low());
+    add(absl::StrCat(name, "_ci95_high"), e.ci95_high());
+    add(absl::StrCat("model_", name), model);
+  };
+  add("run_id", fit.run_id());
+  add("axis", fit.axis());
+  estimate("effective_inertia_kg_m2", fit.effective_inertia_kg_m2(),
+           fit.model_effective_inertia_kg_m2());
+  estimate("viscous_damping_n_m_s_per_rad", fit.viscous_damping_n_m_s_per_rad(),
+           fit.model_viscous_damping_n_m_s_per_rad());
+  estimate("coulomb_torque_n_m", fit.coulomb_torque_n_m(), fit.model_coulomb_torque_n_m());
+  add("residual_rms_n_m", fit.residual_rms_n_m());
+  add("r_squared", fit.r_squared());
+  add("samples_used", fit.samples_used());
+  add("condition_number", fit.condition_number());
+  add("measured_cycle_hz", fit.measured_cycle_hz());
+  add("model_predicted_cycle_hz", fit.model_predicted_cycle_hz());
+  add("model_rate_error", fit.model_rate_error());
+  add("identified_predicted_cycle_hz", fit.identified_predicted_cycle_hz());
+  add("identified_rate_error", fit.identified_rate_error());
+  add("warnings", absl::StrJoin(fit.warnings(), "; "));
+  table.AddRow(std::move(row));
   return table;
 }
 

@@ -39,6 +39,9 @@ Table StopTable(const v1::StopResponse& response);
 Table RunsTable(const std::vector<v1::Run>& runs);
 // One row per telemetry sample of a run.
 Table TelemetryTable(const v1::Run& run);
+// One row: the fitted parameters with their 95 % intervals beside the model's,
+// and the two predicted rates against the measured.
+Table IdentifyTable(const v1::IdentifyResponse& fit);
 
 // Returns the lower-case names used on the command line and in tables.
 std::string ProfileName(v1::ProfileShape profile);

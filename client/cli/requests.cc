@@ -1,6 +1,7 @@
 // Flags to shuttle.v1 requests.
 #include "cli/requests.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,15 @@ absl::StatusOr<double> FlagQuantity(absl::string_view flag, const std::string& t
 
 std::string Lower(absl::string_view text) {
   return absl::AsciiStrToLower(absl::StripAsciiWhitespace(text));
+}
+
+// A number without a unit (the flag's unit is fixed).
+absl::StatusOr<double> PlainNumber(absl::string_view flag, const std::string& text) {
+  double value = 0.0;
+  if (!absl::SimpleAtod(text, &value) || !std::isfinite(value)) {
+    return FlagError(flag, absl::StrCat("'", text, "' is not a finite number"));
+  }
+  return value;
 }
 
 absl::Status ApplyStage(const StageFlags& flags, v1::StageModel* stage) {
@@ -68,6 +78,23 @@ absl::Status ApplyOptions(const PlanOptionFlags& flags, v1::PlanOptions* options
         FlagQuantity("--move-done-delay", flags.move_done_delay, Quantity::kTimeMs);
     if (!delay.ok()) return delay.status();
     options->set_move_done_delay_ms(*delay);
+  }
+  if (!flags.thermal_time_constant.empty()) {
+    absl::StatusOr<double> tau = FlagQuantity("--thermal-time-constant",
+                                              flags.thermal_time_constant, Quantity::kDurationS);
+    if (!tau.ok()) return tau.status();
+    options->set_thermal_time_constant_s(*tau);
+  }
+  // The server checks the ranges and names the field.
+  if (!flags.motor_constant.empty()) {
+    absl::StatusOr<double> k = PlainNumber("--motor-constant", flags.motor_constant);
+    if (!k.ok()) return k.status();
+    options->set_motor_constant_n_m_per_sqrt_w(*k);
+  }
+  if (!flags.regen_efficiency.empty()) {
+    absl::StatusOr<double> eta = PlainNumber("--regen-efficiency", flags.regen_efficiency);
+    if (!eta.ok()) return eta.status();
+    options->set_regen_efficiency(*eta);
   }
   return absl::OkStatus();
 }
@@ -289,6 +316,7 @@ absl::StatusOr<v1::SweepRequest> BuildSweepRequest(const SweepFlags& flags) {
     return FlagError("--cycles", "only with --execute");
   }
   request.set_axis(flags.axis);
+  request.set_paper_columns_only(flags.paper_columns_only);
   return request;
 }
 

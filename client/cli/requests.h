@@ -26,6 +26,9 @@ struct PlanOptionFlags {
   int nodes = 0;                // --nodes
   std::string dwell;            // --dwell, e.g. 1ms (bare: ms)
   std::string move_done_delay;  // --move-done-delay (bare: ms)
+  std::string thermal_time_constant;   // --thermal-time-constant, e.g. 10min (bare: s)
+  std::string motor_constant;    // --motor-constant [N m/sqrt(W)]
+  std::string regen_efficiency;  // --regen-efficiency [-]
 };
 
 // What to plan: the goal follows from which of these are set.
@@ -66,6 +69,7 @@ struct SweepFlags {
   bool execute = false;  // --execute
   int cycles = 0;        // --cycles per executed point
   std::string axis;      // --axis
+  bool paper_columns_only = false;  // --paper-columns-only
 };
 
 // Goal selection for plan:

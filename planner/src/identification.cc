@@ -15,6 +15,8 @@ namespace {
 
 // Fewest regression rows accepted (3 parameters, so at least 7 degrees of freedom).
 constexpr int kMinRows = 10;
+// Trimming passes at most (each drops the samples past outlier_sigma RMS).
+constexpr int kTrimPasses = 3;
 // Above this condition number of the column-scaled regressors the run does
 // not tell the three terms apart.
 constexpr double kMaxConditionNumber = 1e7;
@@ -93,6 +95,11 @@ absl::Status IdentificationOptions::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("min_speed_fraction = ", min_speed_fraction, ": must be in [0, 1)"));
   }
+  if (!(std::isfinite(outlier_sigma) && (outlier_sigma == 0.0 ||
+                                          (outlier_sigma >= 1.0 && outlier_sigma <= 100.0)))) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "outlier_sigma = ", outlier_sigma, ": must be 0 (no trimming) or in [1, 100]"));
+  }
   if (!(std::isfinite(min_speed_rad_s) && min_speed_rad_s >= 0.0)) {
     return absl::InvalidArgumentError(
         absl::StrCat("min_speed_rad_s = ", min_speed_rad_s, ": must be finite and >= 0"));
@@ -158,7 +165,35 @@ absl::StatusOr<IdentificationResult> IdentifyDrive(const Telemetry& telemetry,
         "telemetry: the acceleration is zero at every usable sample, so the inertia cannot be "
         "told apart; run a motion that accelerates");
   }
-  const Eigen::MatrixXd scaled = a * norms.cwiseInverse().asDiagonal();
+  Eigen::MatrixXd scaled = a * norms.cwiseInverse().asDiagonal();
+  // Trimmed least squares: samples whose residual exceeds outlier_sigma
+  // times the RMS (the instants where the torque switches faster than the
+  // smoothing window can follow) are dropped and the fit repeated.
+  if (options.outlier_sigma > 0.0) {
+    for (int pass = 0; pass < kTrimPasses; ++pass) {
+      const Eigen::Vector3d x0 = scaled.colPivHouseholderQr().solve(y);
+      const Eigen::VectorXd r0 = y - scaled * x0;
+      const double limit = options.outlier_sigma * std::sqrt(r0.squaredNorm() / r0.size());
+      std::vector<int> keep;
+      for (int r = 0; r < r0.size(); ++r) {
+        if (std::fabs(r0[r]) <= limit) keep.push_back(r);
+      }
+      if (static_cast<int>(keep.size()) == r0.size() || static_cast<int>(keep.size()) < kMinRows) {
+        break;
+      }
+      result.samples_trimmed += static_cast<int>(r0.size() - keep.size());
+      Eigen::MatrixXd kept_a(keep.size(), 3);
+      Eigen::VectorXd kept_y(keep.size());
+      for (size_t r = 0; r < keep.size(); ++r) {
+        kept_a.row(r) = a.row(keep[r]);
+        kept_y[r] = y[keep[r]];
+      }
+      a = std::move(kept_a);
+      y = std::move(kept_y);
+      scaled = a * norms.cwiseInverse().asDiagonal();
+    }
+  }
+  const int used = static_cast<int>(y.size());
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled);
   const Eigen::VectorXd sv = svd.singularValues();
   result.condition_number = sv[0] / sv[2];
@@ -173,13 +208,13 @@ absl::StatusOr<IdentificationResult> IdentifyDrive(const Telemetry& telemetry,
   const Eigen::VectorXd residual = y - a * beta;
   const double rss = residual.squaredNorm();
   const double tss = (y.array() - y.mean()).square().sum();
-  result.residual_rms_n_m = std::sqrt(rss / m);
+  result.residual_rms_n_m = std::sqrt(rss / used);
   result.r_squared = tss > 0.0 ? 1.0 - rss / tss : (rss == 0.0 ? 1.0 : 0.0);
-  result.samples_used = m;
+  result.samples_used = used;
   // Covariance sigma^2 (A^T A)^-1 = sigma^2 D^-1 (S^T S)^-1 D^-1 with S = A D^-1.
-  const double sigma2 = rss / (m - 3);
+  const double sigma2 = rss / (used - 3);
   const Eigen::Matrix3d inv_normal = (scaled.transpose() * scaled).inverse();
-  const double t975 = StudentT975(m - 3);
+  const double t975 = StudentT975(used - 3);
   ParameterEstimate* estimates[] = {&result.inertia, &result.viscous, &result.coulomb};
   for (int p = 0; p < 3; ++p) {
     ParameterEstimate& e = *estimates[p];

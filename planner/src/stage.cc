@@ -45,11 +45,13 @@ double StageModel::PlatformInertia() const {
 }
 
 double StageModel::EffectiveInertia() const {
+  if (measured_inertia_kg_m2.has_value()) return *measured_inertia_kg_m2;
   return screw.Inertia() + coupling_inertia_kg_m2 + PlatformInertia() +
          motor.rotor_inertia_kg_m2;
 }
 
 double StageModel::CoulombTorque() const {
+  if (measured_coulomb_n_m.has_value()) return *measured_coulomb_n_m;
   return rail_friction_coefficient * (platform_mass_kg + load_mass_kg) * gravity_m_s2 *
          screw.lead_m / (kTwoPi * screw.efficiency);
 }
@@ -84,6 +86,18 @@ absl::Status StageModel::Validate() const {
         std::pair{"gravity_m_s2", gravity_m_s2}, std::pair{"torque_floor_n_m", torque_floor_n_m},
         std::pair{"travel_m", travel_m}}) {
     if (absl::Status s = RequireNonNegative(field, value); !s.ok()) return s;
+  }
+  if (measured_inertia_kg_m2.has_value()) {
+    if (absl::Status s = RequirePositive("effective_inertia_kg_m2", *measured_inertia_kg_m2);
+        !s.ok()) {
+      return s;
+    }
+  }
+  if (measured_coulomb_n_m.has_value()) {
+    if (absl::Status s = RequireNonNegative("coulomb_torque_n_m", *measured_coulomb_n_m);
+        !s.ok()) {
+      return s;
+    }
   }
   const double inertia = EffectiveInertia();
   if (!(std::isfinite(inertia) && inertia > 0.0)) {

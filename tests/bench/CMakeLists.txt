@@ -7,3 +7,7 @@ target_link_libraries(planner_bench PRIVATE shuttle::planner benchmark::benchmar
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(shuttle-load load_generator.cc)
 target_link_libraries(shuttle-load PRIVATE shuttle::proto gRPC::grpc++ CLI11::CLI11)
+
+# The beyond-the-paper reports, and a Plan with and without them.
+add_executable(beyond_paper_bench beyond_paper_bench.cc)
+target_link_libraries(beyond_paper_bench PRIVATE shuttle_server_core benchmark::benchmark)

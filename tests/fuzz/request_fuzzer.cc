@@ -1,7 +1,7 @@
 // libFuzzer target: serialized PlanRequest / SweepRequest bytes and config
 // YAML through validation, conversion and the planner. Fails (abort) on a
 // crash, an unbounded loop (libFuzzer's -timeout) or a NaN or infinity in
-// any OK response.
+// any OK response (every double field, found by reflection).
 //
 // The first byte picks the input kind: 0 PlanRequest, 1 SweepRequest, 2
 // server config YAML; the rest is the payload.
@@ -9,10 +9,12 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "config.h"
 #include "conversion.h"
 #include "service_context.h"
+#include "google/protobuf/message.h"
 #include "shuttle/v1/plan.pb.h"
 #include "shuttle/v1/sweep.pb.h"
 #include "sweep.h"
@@ -28,20 +30,30 @@ void RequireFinite(double value, const char* what) {
   }
 }
 
-void CheckResponse(const shuttle::v1::PlanResponse& r) {
-  for (double v : {r.stroke_m(), r.cycle_hz(), r.peak_rpm(), r.predicted_cycle_hz(),
-                   r.effective_inertia_kg_m2(), r.desired_peak_rpm(), r.max_trajectory_peak_rpm(),
-                   r.max_trajectory_stroke_m(), r.end_position_drift_m(), r.end_velocity_drift_m_s(),
-                   r.peak_motor_torque_n_m(), r.rms_motor_torque_n_m(), r.move_time_s(),
-                   r.commanded_move_time_s(), r.vendor_settings().vel_limit_rpm(),
-                   r.vendor_settings().acc_limit_rpm_s(), r.binding().at_speed_rpm()}) {
-    RequireFinite(v, "field");
-  }
-  for (const auto* t : {&r.trajectory(), &r.desired()}) {
-    for (const auto* column : {&t->time_s(), &t->position_m(), &t->velocity_m_s(),
-                               &t->acceleration_m_s2(), &t->net_torque_n_m(),
-                               &t->motor_torque_n_m(), &t->speed_rpm()}) {
-      for (double v : *column) RequireFinite(v, "trajectory sample");
+// Aborts on a non-finite double anywhere in `message`, nested messages and
+// repeated fields included (every report the response carries).
+void RequireFiniteMessage(const google::protobuf::Message& message) {
+  const google::protobuf::Reflection* reflection = message.GetReflection();
+  std::vector<const google::protobuf::FieldDescriptor*> fields;
+  reflection->ListFields(message, &fields);
+  for (const google::protobuf::FieldDescriptor* field : fields) {
+    const std::string& name = field->full_name();
+    if (field->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE) {
+      if (field->is_repeated()) {
+        for (int k = 0; k < reflection->FieldSize(message, field); ++k) {
+          RequireFinite(reflection->GetRepeatedDouble(message, field, k), name.c_str());
+        }
+      } else {
+        RequireFinite(reflection->GetDouble(message, field), name.c_str());
+      }
+    } else if (field->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE) {
+      if (field->is_repeated()) {
+        for (int k = 0; k < reflection->FieldSize(message, field); ++k) {
+          RequireFiniteMessage(reflection->GetRepeatedMessage(message, field, k));
+        }
+      } else {
+        RequireFiniteMessage(reflection->GetMessage(message, field));
+      }
     }
   }
 }
@@ -68,7 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       auto stage = shuttle::server::ResolveStage(request.stage(), context.catalog, "reference");
       if (!stage.ok()) return 0;
       auto response = shuttle::server::RunPlan(*stage, request);
-      if (response.ok()) CheckResponse(*response);
+      if (response.ok()) RequireFiniteMessage(*response);
       return 0;
     }
     case 1: {
@@ -80,12 +92,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       shuttle::server::RunSweep(
           context, request,
           [&points](shuttle::v1::SweepEvent e) {
-            const auto& p = e.point();
-            if (p.error().empty()) {
-              RequireFinite(p.cycle_hz(), "sweep cycle_hz");
-              RequireFinite(p.stroke_m(), "sweep stroke_m");
-              RequireFinite(p.predicted_cycle_hz(), "sweep predicted_cycle_hz");
-            }
+            if (e.point().error().empty()) RequireFiniteMessage(e.point());
             return ++points < 64;  // a bounded look at the stream
           },
           stop);

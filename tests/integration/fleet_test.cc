@@ -72,7 +72,7 @@ TEST_F(Fleet, ADeadStageIsReportedNotHidden) {
                                    " plan --stroke 4cm --json 2>/dev/null",
                                &rc);
   EXPECT_NE(rc, 0) << json;
-  EXPECT_EQ(Count(json, "\"cycle_hz\""), 2) << json;
+  EXPECT_EQ(Count(json, "\"branch\""), 2) << json;  // one per plan that came back
   EXPECT_NE(json.find("UNAVAILABLE"), std::string::npos) << json;
   EXPECT_NE(json.find(stages_[1].target()), std::string::npos) << json;
 }

@@ -196,9 +196,10 @@ TEST(Identification, RejectsMalformedInput) {
   options = {};
   options.half_window = 1;
   EXPECT_EQ(IdentifyDrive(t, options).status().code(), absl::StatusCode::kInvalidArgument);
-  t.time_s.resize(20);
-  t.torque_n_m.resize(20);
-  t.velocity.resize(20);
+  // Fewer samples than one window plus the least rows of the regression.
+  t.time_s.resize(12);
+  t.torque_n_m.resize(12);
+  t.velocity.resize(12);
   EXPECT_EQ(IdentifyDrive(t).status().code(), absl::StatusCode::kInvalidArgument);
 }
 

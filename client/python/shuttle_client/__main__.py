@@ -1,8 +1,9 @@
-"""python3 -m shuttle_client plot {rate-vs-stroke,envelope,trajectory} ...
+"""python3 -m shuttle_client {plot {rate-vs-stroke,envelope,trajectory},identify} ...
 
     plot rate-vs-stroke --strokes 1.5cm:10cm:0.5cm --loads 0,40lb,80lb --out rate.png
     plot envelope --stroke 4cm --rate 2hz --out env.png
     plot trajectory --stroke 4cm --rate 2hz --out traj.png
+    identify RUN_ID [--half-window 10] [--min-speed-fraction 0.05] [--min-speed 5rad/s]
 
 --target defaults to $SHUTTLE_TARGET, then 127.0.0.1:50051. Units as in
 shuttlectl. Exit codes as shuttlectl's: 0 ok, 2 usage, 20 + the gRPC code of
@@ -20,16 +21,9 @@ EXIT_USAGE = 2
 EXIT_GRPC_BASE = 20
 
 
-def _add_common(parser):
+def _add_connection(parser):
     parser.add_argument("--target", default=os.environ.get("SHUTTLE_TARGET", DEFAULT_TARGET),
                         help="server host:port (default: $SHUTTLE_TARGET or %(default)s)")
-    parser.add_argument("--out", required=True, help="PNG file to write")
-    parser.add_argument("--mode", choices=("paper", "physical"))
-    parser.add_argument("--torque-level", choices=("peak", "rated"))
-    parser.add_argument("--no-friction", action="store_true")
-    parser.add_argument("--load", help="load on the platform, e.g. 40lb [kg]")
-    parser.add_argument("--stage", help="a stage configured on the server")
-    parser.add_argument("--motor", help="a catalogue motor")
     parser.add_argument("--deadline", type=float, default=120.0, help="per call [s]")
     parser.add_argument("--token", default=os.environ.get("SHUTTLE_TOKEN"),
                         help="bearer token (default: $SHUTTLE_TOKEN)")
@@ -37,20 +31,36 @@ def _add_common(parser):
     parser.add_argument("--tls-server-name", help="TLS: the name in the server's certificate")
 
 
+def _add_common(parser):
+    _add_connection(parser)
+    parser.add_argument("--out", required=True, help="PNG file to write")
+    parser.add_argument("--mode", choices=("paper", "physical"))
+    parser.add_argument("--torque-level", choices=("peak", "rated"))
+    parser.add_argument("--no-friction", action="store_true")
+    parser.add_argument("--load", help="load on the platform, e.g. 40lb [kg]")
+    parser.add_argument("--stage", help="a stage configured on the server")
+    parser.add_argument("--motor", help="a catalogue motor")
+
+
 def _parser():
     parser = argparse.ArgumentParser(prog="python3 -m shuttle_client",
-                                     description="Plots from a shuttle server.")
+                                     description="Plots and drive identification from a "
+                                                 "shuttle server.")
     commands = parser.add_subparsers(dest="command", required=True)
     plot = commands.add_parser("plot", help="write a PNG plot")
     kinds = plot.add_subparsers(dest="kind", required=True)
 
-    rate = kinds.add_parser("rate-vs-stroke", help="max cycle rate against stroke, per load")
+    rate = kinds.add_parser("rate-vs-stroke",
+                            help="max cycle rate against stroke, per load: paper-compatible, "
+                                 "time-optimal and feasible-settings curves")
     _add_common(rate)
     rate.add_argument("--strokes", required=True, help="start:stop:step or a,b,c [m]")
     rate.add_argument("--loads", help="a,b,c or start:stop:step [kg]")
     rate.add_argument("--execute", action="store_true", help="also run each point on the axis")
     rate.add_argument("--cycles", type=int, default=0, help="per executed point")
     rate.add_argument("--axis", default="")
+    rate.add_argument("--paper-columns-only", action="store_true",
+                      help="only the paper-compatible and predicted curves (faster sweeps)")
 
     for name, text in (("envelope", "torque-speed envelope with the plan's path"),
                        ("trajectory", "x, v, a and torque over one cycle")):
@@ -60,6 +70,17 @@ def _parser():
         kind.add_argument("--rate", default="max", help="cycle rate, e.g. 2hz, or max [Hz]")
         kind.add_argument("--profile", default="trapezoidal", help="fixed-rate profile")
         kind.add_argument("--axis", default="", help="envelope: the axis to describe")
+
+    identify = commands.add_parser(
+        "identify", help="fit inertia, viscous damping and Coulomb friction to a run")
+    _add_connection(identify)
+    identify.add_argument("run_id", metavar="RUN_ID", help="a run with recorded telemetry")
+    identify.add_argument("--half-window", type=int, default=0,
+                          help="smoothing half window [samples]; 0 = the server's (10)")
+    identify.add_argument("--min-speed-fraction", type=float,
+                          help="leave out samples slower than this share of the peak [-]")
+    identify.add_argument("--min-speed",
+                          help="... or slower than this, e.g. 5rad/s (a bare number: rpm)")
     return parser
 
 
@@ -81,16 +102,74 @@ def _stage_options(args):
     return stage
 
 
-def _run(args):
-    from . import plots  # matplotlib only when plotting
-
+def _client(args):
     root_certificates = None
     if args.tls_ca:
         with open(args.tls_ca, "rb") as ca:
             root_certificates = ca.read()
-    client = ShuttleClient(args.target, timeout=args.deadline, token=args.token,
-                           root_certificates=root_certificates,
-                           server_name=args.tls_server_name)
+    return ShuttleClient(args.target, timeout=args.deadline, token=args.token,
+                         root_certificates=root_certificates, server_name=args.tls_server_name)
+
+
+def _estimate(name, estimate, unit, model):
+    half_width = (estimate.ci95_high - estimate.ci95_low) / 2.0
+    return (f"{name:<17} {estimate.value:.4g} ± {half_width:.2g} {unit} (95 % CI "
+            f"[{estimate.ci95_low:.4g}, {estimate.ci95_high:.4g}]; model {model:.4g})")
+
+
+def _predicted(name, predicted_hz, error):
+    if not predicted_hz > 0:
+        return f"{name:<17} none"
+    return f"{name:<17} {predicted_hz:.4g} Hz, error {error * 100.0:+.2f} %"
+
+
+def format_identify(response):
+    """The text `identify` prints for an IdentifyResponse: each parameter as
+    value ± the half width of its 95 % interval, the fit's residual and R²,
+    and the run's rate predicted with the model and with the fit against the
+    measured one (errors: measured / predicted - 1)."""
+    lines = [
+        f"run {response.run_id} on {response.axis}: {response.samples_used} samples fitted "
+        f"({response.samples_below_speed} below {response.speed_threshold_rad_s:.3g} rad/s "
+        f"left out), condition number {response.condition_number:.3g}",
+        _estimate("effective inertia", response.effective_inertia_kg_m2, "kg m^2",
+                  response.model_effective_inertia_kg_m2),
+        _estimate("viscous damping", response.viscous_damping_n_m_s_per_rad, "N m s/rad",
+                  response.model_viscous_damping_n_m_s_per_rad),
+        _estimate("Coulomb torque", response.coulomb_torque_n_m, "N m",
+                  response.model_coulomb_torque_n_m),
+        f"{'fit':<17} residual {response.residual_rms_n_m:.3g} N m rms, "
+        f"R² {response.r_squared:.4f}",
+    ]
+    if response.measured_cycle_hz > 0:
+        lines.append(f"{'measured rate':<17} {response.measured_cycle_hz:.4g} Hz "
+                     "(errors: measured / predicted - 1)")
+        lines.append(_predicted("model predicts", response.model_predicted_cycle_hz,
+                                response.model_rate_error))
+        lines.append(_predicted("fit predicts", response.identified_predicted_cycle_hz,
+                                response.identified_rate_error))
+    lines += [f"warning: {warning}" for warning in response.warnings]
+    return "\n".join(lines)
+
+
+def _identify(args):
+    min_speed_rad_s = None
+    if args.min_speed:
+        min_speed_rad_s = units.parse_quantity(args.min_speed, units.SPEED) / units.SPEED["rad/s"]
+    with _client(args) as client:
+        response = client.identify(args.run_id, half_window=args.half_window,
+                                   min_speed_fraction=args.min_speed_fraction,
+                                   min_speed_rad_s=min_speed_rad_s)
+    print(format_identify(response))
+    return 0
+
+
+def _run(args):
+    if args.command == "identify":
+        return _identify(args)
+    from . import plots  # matplotlib only when plotting
+
+    client = _client(args)
     options = _plan_options(args)
     stage = _stage_options(args)
     if args.kind == "rate-vs-stroke":
@@ -101,6 +180,8 @@ def _run(args):
             sweep["loads_kg"] = units.expand(units.parse_values(args.loads, units.MASS))
         if args.execute:
             sweep.update(execute=True, cycles=args.cycles, axis=args.axis)
+        if args.paper_columns_only:
+            sweep["paper_columns_only"] = True
         points = client.sweep(timeout=args.deadline, **sweep, **stage, **options)
         plots.rate_vs_stroke(points, args.out)
         return 0
@@ -130,7 +211,8 @@ def main(argv=None):
     except ShuttleError as error:
         print(f"shuttle_client: {error}", file=sys.stderr)
         return EXIT_GRPC_BASE + (error.code.value[0] if error.code is not None else 2)
-    print(args.out)
+    if args.command == "plot":
+        print(args.out)
     return code
 
 

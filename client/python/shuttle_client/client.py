@@ -6,8 +6,8 @@ import grpc
 
 from . import _stubs  # noqa: F401  (puts the generated stubs on sys.path)
 from google.rpc import error_details_pb2
-from shuttle.v1 import execute_pb2, motion_pb2, motion_pb2_grpc, plan_pb2, runs_pb2, stage_pb2
-from shuttle.v1 import sweep_pb2
+from shuttle.v1 import execute_pb2, identify_pb2, motion_pb2, motion_pb2_grpc, plan_pb2, runs_pb2
+from shuttle.v1 import stage_pb2, sweep_pb2
 
 DEFAULT_TARGET = "127.0.0.1:50051"
 
@@ -73,19 +73,31 @@ class ShuttleError(Exception):
         return cls(error.code(), error.details() or "", violations, target)
 
 
-def _stage(stage=None, motor=None, load_kg=None):
+def _stage(stage=None, motor=None, load_kg=None, effective_inertia_kg_m2=None,
+           coulomb_torque_n_m=None):
+    """A StageModel: `stage` names a configured stage, or is a StageModel to
+    start from (e.g. IdentifyResponse.identified_stage); the other arguments
+    override it when given (measured I_eff [kg m^2] and tau_c [N m] replace
+    the server's models)."""
     model = stage_pb2.StageModel()
-    if stage:
+    if isinstance(stage, stage_pb2.StageModel):
+        model.CopyFrom(stage)
+    elif stage:
         model.stage_name = stage
     if motor:
         model.motor.catalog_name = motor
     if load_kg is not None:
         model.load_kg = float(load_kg)
+    if effective_inertia_kg_m2 is not None:
+        model.effective_inertia_kg_m2 = float(effective_inertia_kg_m2)
+    if coulomb_torque_n_m is not None:
+        model.coulomb_torque_n_m = float(coulomb_torque_n_m)
     return model
 
 
 def _options(mode=None, torque_level=None, friction=None, nodes=0, dwell_ms=None,
-             move_done_delay_ms=None):
+             move_done_delay_ms=None, thermal_time_constant_s=None,
+             motor_constant_n_m_per_sqrt_w=None, regen_efficiency=None):
     options = plan_pb2.PlanOptions(nodes=int(nodes))
     if mode:
         options.mode = _MODES[mode]
@@ -97,19 +109,37 @@ def _options(mode=None, torque_level=None, friction=None, nodes=0, dwell_ms=None
         options.dwell_ms = float(dwell_ms)
     if move_done_delay_ms is not None:
         options.move_done_delay_ms = float(move_done_delay_ms)
+    if thermal_time_constant_s is not None:
+        options.thermal_time_constant_s = float(thermal_time_constant_s)
+    if motor_constant_n_m_per_sqrt_w is not None:
+        options.motor_constant_n_m_per_sqrt_w = float(motor_constant_n_m_per_sqrt_w)
+    if regen_efficiency is not None:
+        options.regen_efficiency = float(regen_efficiency)
     return options
 
 
 def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.0,
-                 vendor_settings=None, stage=None, motor=None, load_kg=None, mode=None,
+                 vendor_settings=None, stage=None, motor=None, load_kg=None,
+                 effective_inertia_kg_m2=None, coulomb_torque_n_m=None, mode=None,
                  torque_level=None, friction=None, nodes=0, dwell_ms=None,
-                 move_done_delay_ms=None, omit_trajectory=False):
+                 move_done_delay_ms=None, thermal_time_constant_s=None,
+                 motor_constant_n_m_per_sqrt_w=None, regen_efficiency=None,
+                 omit_trajectory=False):
     """Builds a PlanRequest; the goal follows from the arguments, as in shuttlectl:
     vendor_settings -> predict; stroke_m and cycle_hz -> fixed rate; stroke_m ->
-    max rate; cycle_hz -> stroke for rate."""
+    max rate; cycle_hz -> stroke for rate.
+
+    The stage: `stage` (a configured stage's name, or a StageModel such as
+    IdentifyResponse.identified_stage), overridden by motor, load_kg [kg],
+    effective_inertia_kg_m2 [kg m^2] and coulomb_torque_n_m [N m] when given.
+    The thermal and energy reports' models: thermal_time_constant_s [s],
+    motor_constant_n_m_per_sqrt_w [N m/sqrt(W)] and regen_efficiency [-]
+    (server defaults 600 s, 0.2 and 0.8)."""
     request = plan_pb2.PlanRequest(
-        stage=_stage(stage, motor, load_kg),
-        options=_options(mode, torque_level, friction, nodes, dwell_ms, move_done_delay_ms),
+        stage=_stage(stage, motor, load_kg, effective_inertia_kg_m2, coulomb_torque_n_m),
+        options=_options(mode, torque_level, friction, nodes, dwell_ms, move_done_delay_ms,
+                         thermal_time_constant_s, motor_constant_n_m_per_sqrt_w,
+                         regen_efficiency),
         omit_trajectory=omit_trajectory)
     if vendor_settings is not None:
         request.predict.vendor_settings.CopyFrom(vendor_settings)
@@ -137,10 +167,12 @@ def vendor_settings(distance_counts, vel_limit_rpm, acc_limit_rpm_s, dwell_ms=1.
 
 
 class ShuttleClient:
-    """A client of one shuttled. Plan options (stage, motor, load_kg, mode,
-    torque_level, friction, nodes, dwell_ms) are keyword arguments of every
-    planning method. `timeout` [s] applies to unary calls; streams have none
-    unless given."""
+    """A client of one shuttled. Plan options (stage, motor, load_kg,
+    effective_inertia_kg_m2, coulomb_torque_n_m, mode, torque_level, friction,
+    nodes, dwell_ms, move_done_delay_ms, thermal_time_constant_s,
+    motor_constant_n_m_per_sqrt_w, regen_efficiency; see plan_request) are
+    keyword arguments of every planning method. `timeout` [s] applies to
+    unary calls; streams have none unless given."""
 
     def __init__(self, target=DEFAULT_TARGET, timeout=30.0, channel=None, token=None,
                  root_certificates=None, certificate_chain=None, private_key=None,
@@ -252,14 +284,21 @@ class ShuttleClient:
 
     def sweep_events(self, strokes_m=None, *, stroke_range=None, loads_kg=(), motors=(),
                      profiles=(), cycle_hz=0.0, execute=False, cycles=0, axis="", timeout=None,
-                     stage=None, motor=None, load_kg=None, **options):
+                     paper_columns_only=False, stage=None, motor=None, load_kg=None,
+                     effective_inertia_kg_m2=None, coulomb_torque_n_m=None, **options):
         """Yields the SweepEvents of a sweep over strokes [m] (a list, or
-        stroke_range=(start, stop, step)), loads [kg], motors and profiles."""
+        stroke_range=(start, stop, step)), loads [kg], motors and profiles.
+        Each point carries the paper-compatible rate and, unless
+        paper_columns_only (much faster on large grids), the beyond-the-paper
+        columns: time-optimal, symmetric, paper and feasible-settings rates
+        [Hz], thermal and energy figures."""
         request = sweep_pb2.SweepRequest(
-            stage=_stage(stage, motor, load_kg), options=_options(**options),
-            strokes_m=list(strokes_m or ()), loads_kg=list(loads_kg), motors=list(motors),
+            stage=_stage(stage, motor, load_kg, effective_inertia_kg_m2, coulomb_torque_n_m),
+            options=_options(**options), strokes_m=list(strokes_m or ()),
+            loads_kg=list(loads_kg), motors=list(motors),
             profiles=[_PROFILES[p] for p in profiles], cycle_hz=float(cycle_hz),
-            execute=bool(execute), cycles=int(cycles), axis=axis)
+            execute=bool(execute), cycles=int(cycles), axis=axis,
+            paper_columns_only=bool(paper_columns_only))
         if stroke_range is not None:
             start, stop, step = stroke_range
             request.stroke_range.start = float(start)
@@ -276,6 +315,25 @@ class ShuttleClient:
             if on_progress is not None:
                 on_progress(event.done, event.total)
         return sorted(points, key=lambda p: p.index)
+
+    # Identify ---------------------------------------------------------------
+
+    def identify(self, run_id, half_window=0, min_speed_fraction=None, min_speed_rad_s=None,
+                 timeout=None):
+        """Fits the effective inertia [kg m^2], viscous damping [N m s/rad] and
+        Coulomb torque [N m] to a recorded run's telemetry; returns the
+        IdentifyResponse (estimates with 95 % intervals, the fit's residual
+        and R², identified_stage to re-plan with, and the run's rate predicted
+        with the model and with the fit against the measured one).
+        half_window [samples]: the smoothing half window, 0 = the server's
+        (10); samples slower than min_speed_fraction [-] of the peak speed or
+        min_speed_rad_s [rad/s] are left out (server defaults 0.05 and 0)."""
+        request = identify_pb2.IdentifyRequest(run_id=run_id, half_window=int(half_window))
+        if min_speed_fraction is not None:
+            request.min_speed_fraction = float(min_speed_fraction)
+        if min_speed_rad_s is not None:
+            request.min_speed_rad_s = float(min_speed_rad_s)
+        return self._unary(self._stub.Identify, request, timeout)
 
     # Stage, stop, runs ------------------------------------------------------
 

@@ -1,7 +1,8 @@
 """Plots of shuttle results with matplotlib (Agg backend, PNG files):
-rate against stroke per load (from a sweep), the torque-speed envelope with a
-plan's path over it (from DescribeStage and Plan), and a plan's trajectory
-over one cycle, desired against result."""
+rate against stroke per load (from a sweep: paper-compatible, symmetric,
+time-optimal, feasible-settings, predicted and measured rates), the
+torque-speed envelope with a plan's path over it (from DescribeStage and
+Plan), and a plan's trajectory over one cycle, desired against result."""
 
 import math
 
@@ -10,6 +11,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 _RPM_TO_RAD_S = 2.0 * math.pi / 60.0
 _DPI = 120
@@ -22,37 +24,101 @@ def _save(figure, out):
     return out
 
 
-def rate_vs_stroke(points, out, title="Max cycle rate against stroke"):
-    """One curve per load: planned cycle rate (solid), predicted for the vendor
-    settings (dashed) and measured (markers, executed points) against stroke.
-    `points`: SweepPoints; failed points are left out. Returns `out`."""
+# The rate-against-stroke curves, in drawing order: (name, SweepPoint column,
+# line style, line width). The paper-compatible curve falls back to cycle_hz
+# (the planned rate: paper-compatible in paper mode, the default) where
+# paper_cycle_hz is absent, so sweeps without the beyond-the-paper columns
+# (older servers, paper_columns_only) still plot.
+RATE_CURVES = (
+    ("paper-compatible", "paper_cycle_hz", "-", 1.8),
+    ("symmetric", "symmetric_cycle_hz", "-.", 1.2),
+    ("time-optimal", "time_optimal_cycle_hz", ":", 2.2),
+    ("feasible settings", "feasible_cycle_hz", (0, (6, 2, 1, 2, 1, 2)), 1.2),
+    ("predicted", "predicted_cycle_hz", "--", 1.2),
+)
+
+
+def _load_label(load_kg):
+    return f"load {load_kg:.3g} kg ({load_kg / 0.45359237:.0f} lb)"
+
+
+def rate_curves(points):
+    """The curves of rate_vs_stroke as data: {load_kg: {name: (strokes_m,
+    rates_hz)}}, loads ascending, names in RATE_CURVES order plus "measured"
+    (executed points). A curve is there only when its column is non-zero at
+    some point; points where it is zero hold NaN (a gap in the line). Failed
+    points are left out."""
     by_load = {}
     for point in points:
         if point.error:
             continue
         by_load.setdefault(round(point.load_kg, 9), []).append(point)
-    figure, axes = plt.subplots(figsize=(8, 5))
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for i, (load, group) in enumerate(sorted(by_load.items())):
+    curves = {}
+    for load, group in sorted(by_load.items()):
         group.sort(key=lambda p: p.stroke_m)
-        colour = colours[i % len(colours)]
-        stroke_cm = [p.stroke_m * 100.0 for p in group]
-        label = f"load {load:.3g} kg ({load / 0.45359237:.0f} lb)"
-        axes.plot(stroke_cm, [p.cycle_hz for p in group], "-", color=colour, label=label)
-        if any(p.predicted_cycle_hz > 0 for p in group):
-            axes.plot(stroke_cm, [p.predicted_cycle_hz for p in group], "--", color=colour,
-                      alpha=0.7, label=f"{label}, predicted")
+        strokes_m = np.array([p.stroke_m for p in group], dtype=float)
+        curves[load] = {}
+        for name, column, _, _ in RATE_CURVES:
+            rates = np.array([getattr(p, column) for p in group], dtype=float)
+            if column == "paper_cycle_hz":
+                rates = np.where(rates > 0, rates, [p.cycle_hz for p in group])
+            if not np.any(rates > 0):
+                continue
+            curves[load][name] = (strokes_m, np.where(rates > 0, rates, np.nan))
         executed = [p for p in group if p.executed]
         if executed:
-            axes.plot([p.stroke_m * 100.0 for p in executed],
-                      [p.measured_cycle_hz for p in executed], "o", color=colour,
-                      label=f"{label}, measured")
-    axes.set_xlabel("stroke [cm]")
+            curves[load]["measured"] = (np.array([p.stroke_m for p in executed], dtype=float),
+                                        np.array([p.measured_cycle_hz for p in executed],
+                                                 dtype=float))
+    return curves
+
+
+def draw_rate_vs_stroke(axes, points, title="Max cycle rate against stroke"):
+    """Draws rate_vs_stroke's curves on matplotlib `axes`, one colour per
+    load and one line style per curve, each line labelled "<load>, <curve>";
+    the legend keys the colours (loads) and the styles (curves) apart.
+    Returns `axes`."""
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    styles = {name: (style, width) for name, _, style, width in RATE_CURVES}
+    styles["measured"] = ("none", 1.0)
+    load_handles, drawn = [], set()
+    for i, (load, curves) in enumerate(rate_curves(points).items()):
+        colour = colours[i % len(colours)]
+        load_handles.append(Line2D([], [], color=colour, lw=2.0, label=_load_label(load)))
+        for name, (strokes_m, rates_hz) in curves.items():
+            style, width = styles[name]
+            axes.plot(strokes_m * 100.0, rates_hz, linestyle=style, lw=width, color=colour,
+                      marker="o" if name == "measured" else None,
+                      alpha=0.7 if name == "predicted" else 1.0,
+                      label=f"{_load_label(load)}, {name}")
+            drawn.add(name)
+    axes.set_xlabel("stroke (one way) [cm]")
     axes.set_ylabel("cycle rate [Hz]")
     axes.set_title(title)
     axes.grid(True, alpha=0.3)
-    if by_load:
-        axes.legend(fontsize="small")
+    curve_handles = [Line2D([], [], color="0.25", linestyle=styles[name][0], lw=styles[name][1],
+                            marker="o" if name == "measured" else None, label=name)
+                     for name in [c[0] for c in RATE_CURVES] + ["measured"] if name in drawn]
+    if len(load_handles) > 1:
+        axes.add_artist(axes.legend(handles=load_handles, fontsize="small", loc="upper right"))
+        axes.legend(handles=curve_handles, fontsize="small", loc="center right")
+    elif load_handles:
+        axes.legend(handles=curve_handles, fontsize="small", loc="upper right",
+                    title=load_handles[0].get_label(), title_fontsize="small")
+    return axes
+
+
+def rate_vs_stroke(points, out, title="Max cycle rate against stroke"):
+    """One colour per load: the paper-compatible cycle rate (solid), and
+    where the sweep has them the symmetric exact max trajectory (dash-dot),
+    the time-optimal stroke (dotted, the stroke's true max rate), the fastest
+    followable vendor settings (dash-dot-dot), the rate predicted for the
+    paper's vendor settings (dashed) and the measured rate (markers,
+    executed points), against stroke. The beyond-the-paper rates include the
+    per-move dwell. `points`: SweepPoints; failed points are left out.
+    Returns `out`."""
+    figure, axes = plt.subplots(figsize=(9, 6))
+    draw_rate_vs_stroke(axes, points, title)
     return _save(figure, out)
 
 

@@ -30,9 +30,18 @@ double LeastBraking(const planner::TorqueEnvelope& envelope) {
   return least;
 }
 
+// The stage as simulated: the model with the injected extras set as measured values.
+planner::StageModel PlantStageOf(const VirtualAxisConfig& config) {
+  planner::StageModel plant = config.stage;
+  plant.measured_inertia_kg_m2 = config.stage.EffectiveInertia() + config.faults.extra_inertia_kg_m2;
+  plant.measured_coulomb_n_m = config.stage.CoulombTorque() + config.faults.extra_coulomb_n_m;
+  plant.viscous_damping_n_m_s_per_rad += config.faults.extra_viscous_n_m_s_per_rad;
+  return plant;
+}
+
 PlantParameters PlantOf(const VirtualAxisConfig& config) {
   PlantParameters p;
-  p.inertia_kg_m2 = config.stage.EffectiveInertia();
+  p.inertia_kg_m2 = config.stage.EffectiveInertia() + config.faults.extra_inertia_kg_m2;
   p.coulomb_n_m = config.stage.CoulombTorque() + config.faults.extra_coulomb_n_m;
   p.viscous_n_m_s_per_rad =
       config.stage.viscous_damping_n_m_s_per_rad + config.faults.extra_viscous_n_m_s_per_rad;
@@ -99,8 +108,10 @@ absl::StatusOr<std::unique_ptr<StageSimulator>> StageSimulator::Create(
   planner::EnvelopeOptions options;
   options.level = config.torque_level;
   options.friction = true;
-  SHUTTLE_ASSIGN_OR_RETURN(planner::TorqueEnvelope envelope,
-                           planner::TorqueEnvelope::Create(config.stage, options));
+  SHUTTLE_ASSIGN_OR_RETURN(
+      planner::TorqueEnvelope envelope,
+      planner::TorqueEnvelope::Create(
+          config.servo_tuned_to_plant ? PlantStageOf(config) : config.stage, options));
   return std::unique_ptr<StageSimulator>(new StageSimulator(config, envelope));
 }
 

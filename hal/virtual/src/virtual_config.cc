@@ -93,6 +93,11 @@ absl::Status VirtualAxisConfig::Validate() const {
     return Bad("faults.extra_viscous_n_m_s_per_rad", faults.extra_viscous_n_m_s_per_rad,
                "must be >= 0 N m s/rad");
   }
+  if (!(Finite(faults.extra_inertia_kg_m2) && faults.extra_inertia_kg_m2 >= 0.0 &&
+        faults.extra_inertia_kg_m2 <= 1e3)) {
+    return Bad("faults.extra_inertia_kg_m2", faults.extra_inertia_kg_m2,
+               "must be in [0, 1000] kg m^2");
+  }
   if (!(Finite(faults.position_noise_counts) && faults.position_noise_counts >= 0.0)) {
     return Bad("faults.position_noise_counts", faults.position_noise_counts, "must be >= 0 counts");
   }

@@ -1,5 +1,7 @@
 """A tiny fake shuttled for checking the Python client without the real one:
-plausible numbers (no physics), trapezoidal trajectories, BadRequest errors.
+plausible numbers (no physics), trapezoidal trajectories, BadRequest errors,
+made-up beyond-the-paper reports (time-optimal >= symmetric >= feasible
+settings, paper-compatible near symmetric) and a made-up Identify fit.
 
     python3 fake_server.py [--port 0]   # prints "127.0.0.1:<port>", serves until killed
 
@@ -22,8 +24,8 @@ import grpc  # noqa: E402
 
 from shuttle_client import _stubs  # noqa: E402,F401  (stubs on sys.path)
 from google.rpc import error_details_pb2  # noqa: E402
-from shuttle.v1 import execute_pb2, motion_pb2, motion_pb2_grpc, plan_pb2, runs_pb2  # noqa: E402
-from shuttle.v1 import stage_pb2, sweep_pb2  # noqa: E402
+from shuttle.v1 import execute_pb2, identify_pb2, motion_pb2, motion_pb2_grpc  # noqa: E402
+from shuttle.v1 import plan_pb2, runs_pb2, stage_pb2, sweep_pb2  # noqa: E402
 
 LEAD_M = 0.01           # [m/rev]
 COUNTS_PER_REV = 6400
@@ -32,6 +34,12 @@ COULOMB = 0.04          # [N m]
 VISCOUS = 1e-5          # [N m s/rad]
 FLOOR = 0.1             # [N m]
 PEAK = ((0.0, 0.95), (1000.0, 0.9), (2000.0, 0.8), (3000.0, 0.6), (4000.0, 0.35))
+RATED = 0.5             # [N m] the rated curve, flat
+DWELL_S = 1e-3          # [s] the default dwell after each move
+# The beyond-the-paper rates as shares of the symmetric one (with dwell):
+TIME_OPTIMAL_GAIN = 1.12
+PAPER_SHARE = 0.985
+FEASIBLE_SHARE = 0.9
 
 
 def _bad_request(context, code, message, field, description):
@@ -44,6 +52,98 @@ def _bad_request(context, code, message, field, description):
 
 def _rate(stroke_m, load_kg):
     return 0.1076 / stroke_m / (1.0 + load_kg / 100.0)
+
+
+def _with_dwell(cycle_hz):
+    return 1.0 / (1.0 / cycle_hz + 2.0 * DWELL_S)
+
+
+def _rates(stroke_m, load_kg):
+    """(time_optimal, symmetric, paper, feasible) [Hz] of a stroke, with dwell."""
+    symmetric = _with_dwell(_rate(stroke_m, load_kg))
+    return (symmetric * TIME_OPTIMAL_GAIN, symmetric, symmetric * PAPER_SHARE,
+            symmetric * FEASIBLE_SHARE)
+
+
+def _check_models(context, stage, options):
+    """The validation of the real server's measured-value and report options."""
+    checks = (
+        (stage.HasField("effective_inertia_kg_m2"), "stage.effective_inertia_kg_m2",
+         stage.effective_inertia_kg_m2, lambda v: v > 0, "must be > 0"),
+        (stage.HasField("coulomb_torque_n_m"), "stage.coulomb_torque_n_m",
+         stage.coulomb_torque_n_m, lambda v: v >= 0, "must be >= 0"),
+        (options.HasField("thermal_time_constant_s"), "options.thermal_time_constant_s",
+         options.thermal_time_constant_s, lambda v: 1e-3 <= v <= 1e7, "must be in [1e-3, 1e7]"),
+        (options.HasField("motor_constant_n_m_per_sqrt_w"), "options.motor_constant_n_m_per_sqrt_w",
+         options.motor_constant_n_m_per_sqrt_w, lambda v: 1e-6 <= v <= 1e6,
+         "must be in [1e-6, 1e6]"),
+        (options.HasField("regen_efficiency"), "options.regen_efficiency",
+         options.regen_efficiency, lambda v: 0 <= v <= 1, "must be in [0, 1]"),
+    )
+    for given, field, value, ok, rule in checks:
+        if given and not ok(value):
+            _bad_request(context, grpc.StatusCode.INVALID_ARGUMENT, f"{field} = {value}: {rule}",
+                         field, f"{field} = {value}: {rule}")
+
+
+def _thermal(options, load_kg, out):
+    """Made-up RMS torque growing with the load against a flat rated curve."""
+    tau = options.thermal_time_constant_s if options.HasField("thermal_time_constant_s") else 600.0
+    out.rms_torque_n_m = 0.3 * (1.0 + load_kg / 40.0)
+    out.peak_torque_n_m = 0.9
+    out.rms_speed_rpm = 1500.0
+    out.rated_torque_n_m = RATED
+    out.thermal_load = (out.rms_torque_n_m / RATED) ** 2
+    out.continuous = out.thermal_load <= 1.0
+    out.time_allowed_s = 0.0 if out.continuous else tau * math.log(
+        out.thermal_load / (out.thermal_load - 1.0))
+    out.time_constant_s = tau
+    if not out.continuous:
+        out.binding.limit = "thermal"
+
+
+def _energy(options, out):
+    """Made-up work per cycle; the regenerated share follows the efficiency."""
+    efficiency = options.regen_efficiency if options.HasField("regen_efficiency") else 0.8
+    out.motoring_work_j = 0.5
+    out.regenerated_work_j = 0.3
+    out.friction_work_j = 0.2
+    out.copper_loss_j = 0.1
+    out.electrical_input_j = out.motoring_work_j + out.copper_loss_j
+    out.electrical_returned_j = efficiency * out.regenerated_work_j
+    out.net_electrical_j = out.electrical_input_j - out.electrical_returned_j
+    out.regenerated_share = out.electrical_returned_j / out.electrical_input_j
+    out.mean_electrical_power_w = out.net_electrical_j * 2.6
+    out.peak_mechanical_power_w = 40.0
+
+
+def _time_optimal(stroke_m, load_kg, out):
+    time_optimal, symmetric, paper, _ = _rates(stroke_m, load_kg)
+    out.cycle_hz = time_optimal
+    out.symmetric_cycle_hz = symmetric
+    out.paper_cycle_hz = paper
+    out.gain_over_symmetric = time_optimal / symmetric - 1.0
+    out.gain_over_paper = time_optimal / paper - 1.0
+    out.stroke_m = stroke_m
+    out.move_time_s = 1.0 / (2.0 * time_optimal) - DWELL_S
+    out.accelerate_time_s = out.move_time_s * 0.55
+    out.brake_time_s = out.move_time_s * 0.45
+    out.peak_speed_rpm = 3000.0
+    out.switch_position_m = stroke_m * 0.6
+    out.binding.limit = "torque_envelope"
+
+
+def _feasible(stroke_m, load_kg, out):
+    time_optimal, _, _, feasible = _rates(stroke_m, load_kg)
+    out.vendor_settings.CopyFrom(_vendor(stroke_m))
+    out.vendor_settings.acc_limit_rpm_s *= 0.8
+    out.cycle_hz = feasible
+    out.predicted_cycle_hz = feasible * 0.99
+    out.time_optimal_cycle_hz = time_optimal
+    out.shortfall = 1.0 - feasible / time_optimal
+    out.move_time_s = 1.0 / (2.0 * feasible) - DWELL_S
+    out.peak_speed_rpm = 2800.0
+    out.binding.limit = "torque_envelope"
 
 
 def _trapezoid(stroke_m, cycle_hz, nodes=200, ramp=0.125):
@@ -90,7 +190,11 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
     def Plan(self, request, context):
         load = request.stage.load_kg if request.stage.HasField("load_kg") else 0.0
         goal = request.WhichOneof("goal")
+        _check_models(context, request.stage, request.options)
         response = plan_pb2.PlanResponse(mode="physical" if request.options.mode == 2 else "paper")
+        response.effective_inertia_kg_m2 = (request.stage.effective_inertia_kg_m2
+                                            if request.stage.HasField("effective_inertia_kg_m2")
+                                            else INERTIA)
         if goal == "max_rate":
             stroke = request.max_rate.stroke_m
             if not stroke > 0:
@@ -111,6 +215,12 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
             response.branch = "vendor_prediction"
             response.vendor_settings.CopyFrom(request.predict.vendor_settings)
             response.predicted_cycle_hz = 2.6
+            stroke = request.predict.vendor_settings.distance_counts / COUNTS_PER_REV * LEAD_M
+            if stroke > 0:
+                _time_optimal(stroke, load, response.time_optimal)
+                _feasible(stroke, load, response.feasible_settings)
+            response.followability.followable = True
+            response.followability.acceleration_margin_rpm_s = 1000.0
             return response
         else:
             _bad_request(context, grpc.StatusCode.INVALID_ARGUMENT, "no goal", "goal", "not set")
@@ -120,6 +230,21 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
         if not request.omit_trajectory:
             response.trajectory.CopyFrom(_trapezoid(stroke, response.cycle_hz))
             response.peak_rpm = max(abs(s) for s in response.trajectory.speed_rpm)
+        if goal == "fixed_rate":
+            periodic = response.periodic
+            periodic.stroke_m = request.fixed_rate.stroke_m * 0.9
+            periodic.cycle_hz = response.cycle_hz
+            periodic.speed_cap_stroke_m = request.fixed_rate.stroke_m * 1.2
+            periodic.peak_rpm = 2900.0
+            periodic.torque_utilisation = 1.0
+            periodic.binding.limit = "torque_envelope"
+        else:
+            _time_optimal(stroke, load, response.time_optimal)
+            _feasible(stroke, load, response.feasible_settings)
+            response.followability.followable = True
+            response.followability.acceleration_margin_rpm_s = 1000.0
+        _thermal(request.options, load, response.thermal)
+        _energy(request.options, response.energy)
         return response
 
     def Sweep(self, request, context):
@@ -129,6 +254,7 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
             n = math.floor((r.stop - r.start) / r.step + 1e-9) + 1
             strokes += [r.start + i * r.step for i in range(n)]
         loads = list(request.loads_kg) or [request.stage.load_kg]
+        _check_models(context, request.stage, request.options)
         total = len(strokes) * len(loads)
         index = 0
         for load in loads:
@@ -137,6 +263,22 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
                                              cycle_hz=_rate(stroke, load),
                                              vendor_settings=_vendor(stroke))
                 point.predicted_cycle_hz = point.cycle_hz * 0.97
+                if not request.paper_columns_only:
+                    (point.time_optimal_cycle_hz, point.symmetric_cycle_hz,
+                     point.paper_cycle_hz, point.feasible_cycle_hz) = _rates(stroke, load)
+                    feasible = plan_pb2.FeasibleSettings()
+                    _feasible(stroke, load, feasible)
+                    point.feasible_settings.CopyFrom(feasible.vendor_settings)
+                    thermal = plan_pb2.Thermal()
+                    _thermal(request.options, load, thermal)
+                    point.rms_torque_n_m = thermal.rms_torque_n_m
+                    point.rated_torque_n_m = thermal.rated_torque_n_m
+                    point.thermal_continuous = thermal.continuous
+                    point.thermal_time_allowed_s = thermal.time_allowed_s
+                    energy = plan_pb2.Energy()
+                    _energy(request.options, energy)
+                    point.energy_per_cycle_j = energy.net_electrical_j
+                    point.regenerated_share = energy.regenerated_share
                 if request.execute:
                     point.executed = True
                     point.measured_cycle_hz = point.cycle_hz * 0.95
@@ -181,6 +323,56 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
 
     def ListRuns(self, request, context):
         return runs_pb2.ListRunsResponse(runs=list(self.runs.values()))
+
+    def Identify(self, request, context):
+        """A made-up fit near the fake's model, with the real server's errors:
+        INVALID_ARGUMENT (BadRequest) for bad options, NOT_FOUND for an
+        unknown run."""
+        if not request.run_id:
+            _bad_request(context, grpc.StatusCode.INVALID_ARGUMENT,
+                         'run_id = "": give the id of a recorded run', "run_id",
+                         'run_id = "": give the id of a recorded run')
+        if request.half_window != 0 and not 2 <= request.half_window <= 1000:
+            _bad_request(context, grpc.StatusCode.INVALID_ARGUMENT, "invalid identify request",
+                         "half_window", f"half_window = {request.half_window}: must be in "
+                         "[2, 1000]")
+        fraction = request.min_speed_fraction if request.HasField("min_speed_fraction") else 0.05
+        if not 0.0 <= fraction < 1.0:
+            _bad_request(context, grpc.StatusCode.INVALID_ARGUMENT, "invalid identify request",
+                         "min_speed_fraction", f"min_speed_fraction = {fraction}: must be in "
+                         "[0, 1)")
+        if request.run_id not in self.runs:
+            context.abort(grpc.StatusCode.NOT_FOUND, f"run_id = '{request.run_id}': no such run")
+        run = self.runs[request.run_id]
+        half_window = request.half_window or 10
+        peak_rad_s = 3000.0 * 2.0 * math.pi / 60.0
+        threshold = max(fraction * peak_rad_s, request.min_speed_rad_s)
+        below = round(400 * threshold / peak_rad_s)
+        response = identify_pb2.IdentifyResponse(
+            run_id=run.run_id, axis=run.axis, residual_rms_n_m=0.004, r_squared=0.995,
+            samples_used=2000 - 2 * half_window - below, samples_below_speed=below,
+            speed_threshold_rad_s=threshold, condition_number=12.0,
+            model_effective_inertia_kg_m2=INERTIA, model_viscous_damping_n_m_s_per_rad=VISCOUS,
+            model_coulomb_torque_n_m=COULOMB)
+        for estimate, value in ((response.effective_inertia_kg_m2, INERTIA * 1.04),
+                                (response.viscous_damping_n_m_s_per_rad, VISCOUS * 0.8),
+                                (response.coulomb_torque_n_m, COULOMB * 1.1)):
+            estimate.value = value
+            estimate.std_error = 0.02 * value
+            estimate.ci95_low = value - 1.96 * estimate.std_error
+            estimate.ci95_high = value + 1.96 * estimate.std_error
+        response.identified_stage.CopyFrom(stage_pb2.StageModel(
+            stage_name="reference", load_kg=0.0,
+            viscous_damping_n_m_s_per_rad=response.viscous_damping_n_m_s_per_rad.value,
+            effective_inertia_kg_m2=response.effective_inertia_kg_m2.value,
+            coulomb_torque_n_m=response.coulomb_torque_n_m.value))
+        measured = run.summary.measured_cycle_hz
+        response.measured_cycle_hz = measured
+        response.model_predicted_cycle_hz = run.summary.predicted_cycle_hz
+        response.identified_predicted_cycle_hz = measured * 1.004
+        response.model_rate_error = measured / response.model_predicted_cycle_hz - 1.0
+        response.identified_rate_error = measured / response.identified_predicted_cycle_hz - 1.0
+        return response
 
 
 def start(port=0):

@@ -9,10 +9,17 @@
 // samples, with the true sample times otherwise): the fit's value smooths w,
 // its slope is alpha, with no phase lag. Samples nearer zero speed than a
 // threshold are left out (sign(w) is ill defined there and stick-slip rules),
-// as are the h samples at each end. Uncertainty: covariance
-// sigma^2 (A^T A)^-1 with sigma^2 = RSS / (n - 3), Student-t 95 % intervals.
-// These assume independent residuals; smoothing-induced bias in alpha (which
-// grows with the window and the signal's frequency) is not in them.
+// as are the h samples at each end. Optionally (outlier_sigma > 0) a trimmed
+// fit: samples whose residual exceeds outlier_sigma RMS (where the torque
+// switches within the smoothing window, as at every bang-bang reversal) are
+// dropped and the fit repeated. On the virtual stage's telemetry trimming
+// cuts the residual tenfold but pulls tau_c towards 0, so it is off by
+// default. Uncertainty: covariance sigma^2 (A^T A)^-1 with
+// sigma^2 = RSS / (n - 3), Student-t 95 % intervals. These assume
+// independent residuals and ignore the trimming (so they are optimistic);
+// smoothing-induced bias in alpha (which grows with the window and the
+// signal's frequency) is not in them either: keep the window well inside
+// the shortest acceleration phase.
 #pragma once
 
 #include <vector>
@@ -36,11 +43,18 @@ struct Telemetry {
 struct IdentificationOptions {
   VelocityUnit velocity_unit = VelocityUnit::kRadPerS;
   double lead_m = 0.0;   // [m/rev] in [1e-6, 10]; used (and required) with kMetresPerS
-  int half_window = 10;  // [samples] h in [2, 1000]: the smoothing window is 2h + 1 samples
+  // [samples] h in [2, 1000]: the smoothing window is 2h + 1 samples. Keep it
+  // well inside the shortest acceleration phase: on 1 kHz telemetry of the
+  // reference stage, h = 2 recovers I_eff within 2 %, h = 10 overestimates it
+  // by 13 % (the window straddles the torque reversals).
+  int half_window = 2;
   // [-] in [0, 1): samples with |w| below this fraction of the largest |w|
   // are left out; the threshold is the larger of this and min_speed_rad_s.
   double min_speed_fraction = 0.05;
   double min_speed_rad_s = 0.0;  // [rad/s] >= 0, absolute threshold
+  // [-] 0 or in [1, 100]: samples whose residual exceeds this many RMS are
+  // dropped and the fit repeated (up to 3 passes); 0 = no trimming.
+  double outlier_sigma = 0.0;
 
   // Checks every field; messages name the field and value.
   absl::Status Validate() const;
@@ -62,6 +76,7 @@ struct IdentificationResult {
   double r_squared = 0.0;              // [-] 1 - RSS / TSS
   int samples_used = 0;                // [-] rows of the regression
   int samples_below_speed = 0;         // [-] left out near zero speed
+  int samples_trimmed = 0;             // [-] left out as outliers (outlier_sigma)
   double speed_threshold_rad_s = 0.0;  // [rad/s] the threshold applied
   double condition_number = 0.0;       // [-] of the column-scaled regressor matrix
 };

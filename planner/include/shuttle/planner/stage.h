@@ -36,13 +36,19 @@ struct StageModel {
   double gravity_m_s2 = 9.81;                    // [m/s^2], >= 0
   double torque_floor_n_m = 0.0;  // [N m], >= 0: least accelerating torque the model allows
   double travel_m = 0.0;          // [m], >= 0: usable one-way travel; 0 = not limited
+  // Measured values (identification) that replace the models when set. A
+  // measured inertia holds at the load it was measured with: it does not
+  // follow load_mass_kg.
+  std::optional<double> measured_inertia_kg_m2;    // [kg m^2], > 0: replaces the geometry's I_eff
+  std::optional<double> measured_coulomb_n_m;      // [N m], >= 0: replaces the rail friction's
 
-  // Returns I_eff [kg m^2] = screw + coupling + platform(+load) + rotor.
+  // Returns I_eff [kg m^2] = screw + coupling + platform(+load) + rotor, or
+  // the measured value when set.
   double EffectiveInertia() const;
   // Returns the translating mass reflected to the motor [kg m^2].
   double PlatformInertia() const;
   // Returns the Coulomb friction torque at the motor [N m]:
-  // mu * (m_p + m_l) * g * L / (2 pi eta).
+  // mu * (m_p + m_l) * g * L / (2 pi eta), or the measured value when set.
   double CoulombTorque() const;
   // Returns metres of platform travel per radian of motor angle [m/rad].
   double MetresPerRadian() const;

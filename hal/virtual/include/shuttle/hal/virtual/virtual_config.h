@@ -46,6 +46,9 @@ struct VirtualFaults {
   double extra_coulomb_n_m = 0.0;
   /// [N m s/rad] Viscous friction added to the simulated plant, >= 0.
   double extra_viscous_n_m_s_per_rad = 0.0;
+  /// [kg m^2] Inertia added to the simulated plant (an unmodelled coupling or
+  /// load the planner does not know about), >= 0.
+  double extra_inertia_kg_m2 = 0.0;
   /// [counts] Standard deviation of Gaussian noise on the position reading
   /// (before quantisation to whole counts), >= 0.
   double position_noise_counts = 0.0;
@@ -95,6 +98,12 @@ struct VirtualAxisConfig {
   /// Catch up a lag on the braking curve (PTOS, see servo.h); false = a plain
   /// linear PD at any error, which overshoots when it saturates.
   bool time_optimal_catch_up = true;
+  /// The drive's own model (servo feedforward, speed observer, catch-up
+  /// braking, torque floor) uses the simulated plant's inertia and friction,
+  /// model plus the injected extras, as a drive auto-tuned on its load does
+  /// (ClearPath's auto-tune); false = the stage model's, a drive tuned for a
+  /// load it does not carry. The planner never sees the extras either way.
+  bool servo_tuned_to_plant = true;
 
   // --- the vendor's move generator and protective behaviour ---
   /// [ms] Delay the drive adds before reporting a move done (jerk-limit

@@ -1,0 +1,54 @@
+// The beyond-the-paper reports (METHOD.md section 5) on the wire: the
+// time-optimal stroke, the fastest followable vendor settings, whether given
+// settings can be followed, the exactly periodic fixed-rate plan, and the
+// thermal and energy checks of a cycle. Part of the conversion layer: it
+// calls the planner and fills shuttle.v1 messages, nothing else.
+//
+// A report that cannot be made for a result (say, a motor without a rated
+// curve has no thermal check) leaves its message unset and adds a warning;
+// it never fails the plan it sits beside.
+#pragma once
+
+#include "absl/status/statusor.h"
+#include "shuttle/planner/energy.h"
+#include "shuttle/planner/full_planner.h"
+#include "shuttle/planner/servo_planner.h"
+#include "shuttle/planner/stage.h"
+#include "shuttle/planner/thermal.h"
+#include "shuttle/v1/plan.pb.h"
+#include "shuttle/v1/sweep.pb.h"
+
+namespace shuttle::server {
+
+// The models of the thermal and energy reports, from PlanOptions.
+struct ReportOptions {
+  planner::ThermalOptions thermal;
+  planner::EnergyOptions energy;
+};
+
+// Reads and validates the report options; errors name "options.<field>".
+absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire);
+
+// Adds the reports beside a max-rate or stroke-for-rate plan of `stroke_m`
+// [m] whose max trajectory runs at `cycle_hz` [Hz] with `settings`.
+void AddServoReports(const planner::StageModel& stage, const planner::ServoOptions& options,
+                     const ReportOptions& reports, double stroke_m, double cycle_hz,
+                     const planner::VendorSettings& settings, v1::PlanResponse& out);
+
+// Adds the reports beside a prediction of given `settings`: the time-optimal
+// and feasible-settings rates for their stroke, and whether the motor can
+// follow them. No thermal or energy check: the planner has no sampled
+// vendor cycle.
+void AddPredictReports(const planner::StageModel& stage, const planner::ServoOptions& options,
+                       const planner::VendorSettings& settings, v1::PlanResponse& out);
+
+// Adds the periodic alternative and the thermal and energy checks of the
+// fixed-rate result `real` beside a fixed-rate plan.
+void AddFixedRateReports(const planner::StageModel& stage, const planner::FixedRateRequest& request,
+                         const ReportOptions& reports, const planner::SampledTrajectory& real,
+                         bool include_trajectory, v1::PlanResponse& out);
+
+// Copies a plan's reports into the sweep point's columns.
+void FillSweepColumns(const v1::PlanResponse& plan, v1::SweepPoint& point);
+
+}  // namespace shuttle::server
