@@ -204,6 +204,62 @@ TEST_F(CliTest, DescribeStopRuns) {
   EXPECT_THAT(o.err, HasSubstr("NOT_FOUND"));
 }
 
+TEST_F(CliTest, IdentifyPrintsTheFitBesideTheModelAndSendsItsOptions) {
+  ASSERT_EQ(
+      Shuttlectl({"--target", server_.target(), "execute", "--stroke", "4cm", "--cycles", "2"})
+          .code,
+      0);
+  Outcome o = Shuttlectl({"--target", server_.target(), "identify", "run-1", "--half-window",
+                          "3", "--min-speed-fraction", "0.1"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, AllOf(HasSubstr("effective_inertia_kg_m2"), HasSubstr("0.00024"),
+                           HasSubstr("model_effective_inertia_kg_m2"), HasSubstr("0.00018"),
+                           HasSubstr("identified_rate_error"), HasSubstr("coulomb_torque_n_m")));
+  v1::IdentifyRequest sent = server_.service().last_identify();
+  EXPECT_EQ(sent.run_id(), "run-1");
+  EXPECT_EQ(sent.half_window(), 3);
+  ASSERT_TRUE(sent.has_min_speed_fraction());
+  EXPECT_DOUBLE_EQ(sent.min_speed_fraction(), 0.1);
+
+  o = Shuttlectl({"--target", server_.target(), "identify", "run-1", "--csv"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, StartsWith("run_id,axis,effective_inertia_kg_m2,"));
+  EXPECT_FALSE(server_.service().last_identify().has_min_speed_fraction());  // not given
+
+  o = Shuttlectl({"--target", server_.target(), "identify", "nope"});
+  EXPECT_EQ(o.code, kExitGrpcBase + static_cast<int>(grpc::StatusCode::NOT_FOUND));
+  o = Shuttlectl({"--target", server_.target(), "identify"});
+  EXPECT_EQ(o.code, kExitUsage);  // the run id is required
+}
+
+TEST_F(CliTest, PlanReportOptionsAreSentAndBadOnesRefusedBeforeCalling) {
+  Outcome o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "4cm",
+                          "--thermal-time-constant", "10min", "--motor-constant", "0.3",
+                          "--regen-efficiency", "0.5"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const v1::PlanOptions sent = server_.service().last_plan().options();
+  EXPECT_DOUBLE_EQ(sent.thermal_time_constant_s(), 600.0);
+  EXPECT_DOUBLE_EQ(sent.motor_constant_n_m_per_sqrt_w(), 0.3);
+  EXPECT_DOUBLE_EQ(sent.regen_efficiency(), 0.5);
+  const int calls = server_.service().calls();
+  o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "4cm", "--motor-constant",
+                  "abc"});
+  EXPECT_EQ(o.code, kExitUsage);
+  EXPECT_THAT(o.err, HasSubstr("--motor-constant"));
+  EXPECT_EQ(server_.service().calls(), calls);
+
+  o = Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "2cm,4cm", "--csv"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, AllOf(HasSubstr("time_optimal_cycle_hz"), HasSubstr("feasible_cycle_hz"),
+                           HasSubstr("paper_cycle_hz"), HasSubstr("thermal_time_allowed_s"),
+                           HasSubstr("energy_per_cycle_j")));
+  o = Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "2cm,4cm", "--csv",
+                  "--paper-columns-only"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_TRUE(server_.service().last_sweep().paper_columns_only());
+  EXPECT_THAT(o.out, Not(HasSubstr("time_optimal_cycle_hz")));  // no empty columns
+}
+
 TEST_F(CliTest, ServerErrorNamesCodeAndField) {
   server_.service().set_behaviour(Failing(grpc::StatusCode::INVALID_ARGUMENT, "max_rate.stroke_m"));
   const Outcome o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "-1", "--json"});

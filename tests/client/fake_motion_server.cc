@@ -240,6 +240,16 @@ grpc::Status FakeMotionService::Sweep(grpc::ServerContext*, const v1::SweepReque
         point->set_cycle_hz(RateForStroke(stroke) / (1.0 + load / 100.0));
         point->set_predicted_cycle_hz(point->cycle_hz() * 0.97);
         *point->mutable_vendor_settings() = VendorFor(stroke);
+        if (!request->paper_columns_only()) {
+          point->set_paper_cycle_hz(point->cycle_hz());
+          point->set_symmetric_cycle_hz(point->cycle_hz() * 0.99);
+          point->set_time_optimal_cycle_hz(point->cycle_hz() * 1.04);
+          point->set_feasible_cycle_hz(point->cycle_hz() * 0.8);
+          point->set_rms_torque_n_m(3.0);
+          point->set_rated_torque_n_m(1.2);
+          point->set_thermal_time_allowed_s(110.0);
+          point->set_energy_per_cycle_j(370.0);
+        }
         if (request->execute()) {
           point->set_executed(true);
           point->set_measured_cycle_hz(point->cycle_hz() * 0.95);
@@ -305,6 +315,40 @@ grpc::Status FakeMotionService::ListRuns(grpc::ServerContext*, const v1::ListRun
     listed->clear_telemetry();
   }
   return grpc::Status::OK;
+}
+
+grpc::Status FakeMotionService::Identify(grpc::ServerContext*, const v1::IdentifyRequest* request,
+                                         v1::IdentifyResponse* response) {
+  if (grpc::Status status = Begin(); !status.ok()) return status;
+  std::lock_guard<std::mutex> lock(mutex_);
+  last_identify_ = *request;
+  const auto it = runs_.find(request->run_id());
+  if (it == runs_.end()) {
+    return grpc::Status(grpc::StatusCode::NOT_FOUND, absl::StrCat("run ", request->run_id()));
+  }
+  response->set_run_id(it->first);
+  response->set_axis(it->second.axis());
+  const auto estimate = [](double value, v1::ParameterEstimate* e) {
+    e->set_value(value);
+    e->set_std_error(0.01 * value);
+    e->set_ci95_low(0.98 * value);
+    e->set_ci95_high(1.02 * value);
+  };
+  estimate(2.4e-4, response->mutable_effective_inertia_kg_m2());
+  estimate(0.012, response->mutable_viscous_damping_n_m_s_per_rad());
+  estimate(0.05, response->mutable_coulomb_torque_n_m());
+  response->set_model_effective_inertia_kg_m2(1.8e-4);
+  response->set_measured_cycle_hz(2.6);
+  response->set_model_predicted_cycle_hz(2.8);
+  response->set_model_rate_error(2.6 / 2.8 - 1.0);
+  response->set_identified_predicted_cycle_hz(2.65);
+  response->set_identified_rate_error(2.6 / 2.65 - 1.0);
+  return grpc::Status::OK;
+}
+
+v1::IdentifyRequest FakeMotionService::last_identify() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_identify_;
 }
 
 FakeMotionServer::FakeMotionServer(std::shared_ptr<grpc::ServerCredentials> credentials) {

@@ -48,6 +48,9 @@ class FakeMotionService final : public v1::Motion::Service {
                       v1::Run* response) override;
   grpc::Status ListRuns(grpc::ServerContext* context, const v1::ListRunsRequest* request,
                         v1::ListRunsResponse* response) override;
+  // A fixed fit for any recorded run; NOT_FOUND for others.
+  grpc::Status Identify(grpc::ServerContext* context, const v1::IdentifyRequest* request,
+                        v1::IdentifyResponse* response) override;
 
   void set_behaviour(const FakeBehaviour& behaviour);
   // The number of RPCs received.
@@ -58,6 +61,7 @@ class FakeMotionService final : public v1::Motion::Service {
   v1::ExecuteRequest last_execute() const;
   v1::SweepRequest last_sweep() const;
   v1::StopRequest last_stop() const;
+  v1::IdentifyRequest last_identify() const;
   // The "authorization" metadata of the last Plan ("" when none was sent).
   std::string last_authorization() const;
 
@@ -75,6 +79,7 @@ class FakeMotionService final : public v1::Motion::Service {
   v1::ExecuteRequest last_execute_;      // guarded by mutex_
   v1::SweepRequest last_sweep_;          // guarded by mutex_
   v1::StopRequest last_stop_;            // guarded by mutex_
+  v1::IdentifyRequest last_identify_;    // guarded by mutex_
   std::string last_authorization_;       // guarded by mutex_
   std::map<std::string, v1::Run> runs_;  // guarded by mutex_
   int next_run_ = 1;                     // guarded by mutex_

@@ -27,3 +27,6 @@ add_dependencies(integration_fleet_test shuttlectl)
 
 shuttle_add_gtest(integration_identify_test integration SOURCES identify_test.cc
   LIBS shuttle_server_process GTest::gtest_main)
+
+shuttle_add_gtest(integration_beyond_paper_test integration SOURCES beyond_paper_test.cc
+  LIBS shuttle_server_process GTest::gtest_main)
