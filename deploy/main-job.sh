@@ -26,11 +26,11 @@ ctl describe | head -8
 echo
 echo "== Plan: the 4 cm / 2 Hz trapezoid, paper mode (keep the time, cap the torque)"
 ctl plan --rate 2hz --stroke 4cm --profile trapezoidal --mode paper \
-  | grep -E "^(branch|stroke_m|peak_rpm|desired_peak_rpm|end_position_drift_m|binding) "
+  | grep -E "^(branch|stroke_m|peak_rpm|desired_peak_rpm|end_position_drift_m|binding|periodic_stroke_m) "
 echo
 echo "== Plan: the max cycle rate for a 4 cm stroke, and the vendor settings"
 ctl plan --stroke 4cm --mode paper \
-  | grep -E "^(cycle_hz|predicted_cycle_hz|distance_counts|vel_limit_rpm|acc_limit_rpm_s|dwell_ms) "
+  | grep -E "^(cycle_hz|predicted_cycle_hz|distance_counts|vel_limit_rpm|acc_limit_rpm_s|dwell_ms|time_optimal_cycle_hz|feasible_cycle_hz|thermal_continuous|thermal_time_allowed_s) "
 echo
 echo "== Execute: those settings, 10 cycles on the virtual stage (real time)"
 summary="$(ctl execute --stroke 4cm --rate max --cycles 10 --json)"
