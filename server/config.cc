@@ -109,10 +109,17 @@ absl::Status ParseVirtual(const YAML::Node& node, const std::string& path,
   SHUTTLE_RETURN_IF_ERROR(r.Read("telemetry_rate_hz", c.telemetry_rate_hz));
   SHUTTLE_RETURN_IF_ERROR(r.Read("telemetry_buffer_samples", c.telemetry_buffer_samples));
   SHUTTLE_RETURN_IF_ERROR(r.Read("servo_bandwidth_hz", c.servo_bandwidth_hz));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("tracking_limit_counts", c.tracking_limit_counts));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("observer_bandwidth_hz", c.observer_bandwidth_hz));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("catch_up_brake_fraction", c.catch_up_brake_fraction));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("time_optimal_catch_up", c.time_optimal_catch_up));
   SHUTTLE_RETURN_IF_ERROR(r.Read("servo_tuned_to_plant", c.servo_tuned_to_plant));
   SHUTTLE_RETURN_IF_ERROR(r.Read("move_done_delay_ms", c.move_done_delay_ms));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("in_position_window_counts", c.in_position_window_counts));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("in_position_speed_rpm", c.in_position_speed_rpm));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("tracking_limit_counts", c.tracking_limit_counts));
   SHUTTLE_RETURN_IF_ERROR(r.Read("stop_decel_rpm_s", c.stop_decel_rpm_s));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("travel_margin_m", c.travel_margin_m));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("max_vel_limit_rpm", c.max_vel_limit_rpm));
   SHUTTLE_RETURN_IF_ERROR(r.Read("max_acc_limit_rpm_s", c.max_acc_limit_rpm_s));
   if (const YAML::Node faults = r.Child("faults")) {
     SHUTTLE_RETURN_IF_ERROR(ParseFaults(faults, r.Path("faults"), c.faults));

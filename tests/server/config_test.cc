@@ -44,11 +44,49 @@ axes:
   EXPECT_DOUBLE_EQ(config->axes[0].virtual_config.servo_rate_hz, 20000);
   EXPECT_DOUBLE_EQ(config->axes[0].virtual_config.faults.extra_coulomb_n_m, 0.05);
   EXPECT_DOUBLE_EQ(*config->axes[0].virtual_config.faults.lost_link_after_s, 2.0);
+  EXPECT_TRUE(config->axes[0].virtual_config.servo_tuned_to_plant);  // the default
   EXPECT_EQ(config->axes[1].clearpath_config.node_index, 1);
   EXPECT_EQ(config->axes[1].clearpath_config.axis_name, "right");
   EXPECT_EQ(config->tls.client_ca_file, "ca.pem");
   EXPECT_EQ(config->auth.tokens.size(), 1u);
   EXPECT_EQ(config->auth.client_identities.at("bench-7"), Role::kObserve);
+}
+
+// Every tunable of the virtual stage can be set from the config; the
+// virtual stage's own validation (when shuttled makes the axis) names a bad one.
+TEST(Config, ReadsEveryVirtualStageSetting) {
+  const auto config = ParseServerConfig(R"(
+axes:
+  - name: a
+    virtual:
+      observer_bandwidth_hz: 500
+      catch_up_brake_fraction: 0.9
+      time_optimal_catch_up: false
+      servo_tuned_to_plant: false
+      in_position_window_counts: 30
+      in_position_speed_rpm: 12
+      tracking_limit_counts: 5000
+      travel_margin_m: 0.002
+      max_vel_limit_rpm: 2500
+      faults: {extra_inertia_kg_m2: 6.0e-5}
+)");
+  ASSERT_TRUE(config.ok()) << config.status();
+  const hal::virtual_stage::VirtualAxisConfig& v = config->axes[0].virtual_config;
+  EXPECT_DOUBLE_EQ(v.observer_bandwidth_hz, 500);
+  EXPECT_DOUBLE_EQ(v.catch_up_brake_fraction, 0.9);
+  EXPECT_FALSE(v.time_optimal_catch_up);
+  EXPECT_FALSE(v.servo_tuned_to_plant);
+  EXPECT_DOUBLE_EQ(v.in_position_window_counts, 30);
+  EXPECT_DOUBLE_EQ(v.in_position_speed_rpm, 12);
+  EXPECT_DOUBLE_EQ(v.tracking_limit_counts, 5000);
+  EXPECT_DOUBLE_EQ(v.travel_margin_m, 0.002);
+  EXPECT_DOUBLE_EQ(v.max_vel_limit_rpm, 2500);
+  EXPECT_DOUBLE_EQ(v.faults.extra_inertia_kg_m2, 6.0e-5);
+  const auto bad = ParseServerConfig(
+      "axes:\n  - name: a\n    virtual: {faults: {extra_inertia_kg_m2: -1}}\n");
+  ASSERT_TRUE(bad.ok()) << bad.status();  // parsed; the axis refuses it when it is made
+  const absl::Status refused = bad->axes[0].virtual_config.Validate();
+  EXPECT_NE(refused.message().find("faults.extra_inertia_kg_m2"), std::string::npos) << refused;
 }
 
 TEST(Config, ErrorsNameTheKey) {
