@@ -42,32 +42,50 @@ def _load_label(load_kg):
     return f"load {load_kg:.3g} kg ({load_kg / 0.45359237:.0f} lb)"
 
 
+def _series_labels(keys):
+    """Labels of (motor, profile, load_kg) series: the load always, the motor
+    and the profile only when they differ between series."""
+    motors = {k[0] for k in keys}
+    profiles = {k[1] for k in keys}
+    labels = {}
+    for motor, profile, load in keys:
+        parts = [motor] if len(motors) > 1 else []
+        parts += [profile] if len(profiles) > 1 else []
+        labels[(motor, profile, load)] = ", ".join(parts + [_load_label(load)])
+    return labels
+
+
 def rate_curves(points):
-    """The curves of rate_vs_stroke as data: {load_kg: {name: (strokes_m,
-    rates_hz)}}, loads ascending, names in RATE_CURVES order plus "measured"
-    (executed points). A curve is there only when its column is non-zero at
-    some point; points where it is zero hold NaN (a gap in the line). Failed
-    points are left out."""
-    by_load = {}
+    """The curves of rate_vs_stroke as data: {series label: {name:
+    (strokes_m, rates_hz)}}, one series per motor, profile and load (the
+    label names the load, and the motor and profile when a sweep varies
+    them), names in RATE_CURVES order plus "measured" (executed points). A
+    curve is there only when its column is non-zero at some point; points
+    where it is zero hold NaN (a gap in the line). Failed points are left
+    out."""
+    by_series = {}
     for point in points:
         if point.error:
             continue
-        by_load.setdefault(round(point.load_kg, 9), []).append(point)
+        key = (point.motor, point.profile, round(point.load_kg, 9))
+        by_series.setdefault(key, []).append(point)
+    labels = _series_labels(by_series.keys())
     curves = {}
-    for load, group in sorted(by_load.items()):
+    for key, group in sorted(by_series.items()):
+        series = labels[key]
         group.sort(key=lambda p: p.stroke_m)
         strokes_m = np.array([p.stroke_m for p in group], dtype=float)
-        curves[load] = {}
+        curves[series] = {}
         for name, column, _, _ in RATE_CURVES:
             rates = np.array([getattr(p, column) for p in group], dtype=float)
             if column == "paper_cycle_hz":
                 rates = np.where(rates > 0, rates, [p.cycle_hz for p in group])
             if not np.any(rates > 0):
                 continue
-            curves[load][name] = (strokes_m, np.where(rates > 0, rates, np.nan))
+            curves[series][name] = (strokes_m, np.where(rates > 0, rates, np.nan))
         executed = [p for p in group if p.executed]
         if executed:
-            curves[load]["measured"] = (np.array([p.stroke_m for p in executed], dtype=float),
+            curves[series]["measured"] = (np.array([p.stroke_m for p in executed], dtype=float),
                                         np.array([p.measured_cycle_hz for p in executed],
                                                  dtype=float))
     return curves
@@ -75,22 +93,23 @@ def rate_curves(points):
 
 def draw_rate_vs_stroke(axes, points, title="Max cycle rate against stroke"):
     """Draws rate_vs_stroke's curves on matplotlib `axes`, one colour per
-    load and one line style per curve, each line labelled "<load>, <curve>";
-    the legend keys the colours (loads) and the styles (curves) apart.
+    series (load; motor and profile when they vary) and one line style per
+    curve, each line labelled "<series>, <curve>"; the legend keys the
+    colours (series) and the styles (curves) apart.
     Returns `axes`."""
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     styles = {name: (style, width) for name, _, style, width in RATE_CURVES}
     styles["measured"] = ("none", 1.0)
     load_handles, drawn = [], set()
-    for i, (load, curves) in enumerate(rate_curves(points).items()):
+    for i, (series, curves) in enumerate(rate_curves(points).items()):
         colour = colours[i % len(colours)]
-        load_handles.append(Line2D([], [], color=colour, lw=2.0, label=_load_label(load)))
+        load_handles.append(Line2D([], [], color=colour, lw=2.0, label=series))
         for name, (strokes_m, rates_hz) in curves.items():
             style, width = styles[name]
             axes.plot(strokes_m * 100.0, rates_hz, linestyle=style, lw=width, color=colour,
                       marker="o" if name == "measured" else None,
                       alpha=0.7 if name == "predicted" else 1.0,
-                      label=f"{_load_label(load)}, {name}")
+                      label=f"{series}, {name}")
             drawn.add(name)
     axes.set_xlabel("stroke (one way) [cm]")
     axes.set_ylabel("cycle rate [Hz]")

@@ -323,8 +323,8 @@ class PlotTest(unittest.TestCase):
                for i, s in enumerate((0.02, 0.04))]
         self.assertEqual(set(self.draw(old)), {"paper-compatible"})
         curves = plots.rate_curves(old)
-        self.assertEqual(list(curves), [0.0])
-        strokes_m, rates_hz = curves[0.0]["paper-compatible"]
+        self.assertEqual(list(curves), ["load 0 kg (0 lb)"])
+        strokes_m, rates_hz = curves["load 0 kg (0 lb)"]["paper-compatible"]
         self.assertEqual(list(strokes_m), [0.02, 0.04])
         self.assertEqual(list(rates_hz), [50.0, 25.0])  # cycle_hz without paper_cycle_hz
         # A point without the time-optimal column leaves a gap, not a zero.
@@ -332,12 +332,24 @@ class PlotTest(unittest.TestCase):
                                       time_optimal_cycle_hz=5.5),
                  sweep_pb2.SweepPoint(stroke_m=0.04, cycle_hz=2.5),
                  sweep_pb2.SweepPoint(stroke_m=0.03, error="failed")]
-        curves = plots.rate_curves(mixed)[0.0]
+        curves = plots.rate_curves(mixed)["load 0 kg (0 lb)"]
         self.assertEqual(set(curves), {"paper-compatible", "time-optimal"})
         self.assertEqual(list(curves["paper-compatible"][1]), [4.9, 2.5])
         optimal = curves["time-optimal"][1]
         self.assertEqual(optimal[0], 5.5)
         self.assertTrue(math.isnan(optimal[1]))
+
+    def test_rate_curves_keep_motors_and_profiles_apart(self):
+        from shuttle_client import plots
+        from shuttle.v1 import sweep_pb2
+        points = [sweep_pb2.SweepPoint(motor=m, profile="vendor_trapezoid", load_kg=0.0,
+                                       stroke_m=s, cycle_hz=r / s)
+                  for m, r in (("motor-a", 0.1), ("motor-b", 0.2)) for s in (0.02, 0.04)]
+        curves = plots.rate_curves(points)
+        self.assertEqual(sorted(curves), ["motor-a, load 0 kg (0 lb)",
+                                          "motor-b, load 0 kg (0 lb)"])
+        self.assertEqual(list(curves["motor-b, load 0 kg (0 lb)"]["paper-compatible"][1]),
+                         [10.0, 5.0])
 
     def test_envelope(self):
         self.plot("env.png", "envelope", "--stroke", "4cm", "--rate", "2hz")
