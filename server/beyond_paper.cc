@@ -68,7 +68,9 @@ void FillThermal(const planner::ThermalCheck& t, v1::Thermal* out) {
   out->set_peak_torque_n_m(t.peak_torque_n_m);
   out->set_rms_speed_rpm(t.rms_speed_rpm);
   out->set_rated_torque_n_m(t.rated_torque_n_m);
-  out->set_thermal_load(t.thermal_load);
+  // (T_rms / 0)^2 where the rated curve has ended: 0 on the wire, with
+  // continuous false and no time allowed, rather than an infinity.
+  out->set_thermal_load(std::isfinite(t.thermal_load) ? t.thermal_load : 0.0);
   out->set_continuous(t.continuous);
   // +inf (continuous) is not a number a client should have to handle: 0.
   out->set_time_allowed_s(std::isfinite(t.time_allowed_s) ? t.time_allowed_s : 0.0);
@@ -113,13 +115,15 @@ void AddCycleChecks(const planner::StageModel& stage, const ReportOptions& repor
   }
 }
 
-// The time-optimal and feasible-settings reports for a stroke.
+// The time-optimal and feasible-settings reports for a stroke, with the
+// per-move overheads `dwell_ms` and `move_done_delay_ms` [ms].
 void AddStrokeReports(const planner::StageModel& stage, const planner::ServoOptions& options,
-                      double stroke_m, v1::PlanResponse& out) {
+                      double stroke_m, double dwell_ms, double move_done_delay_ms,
+                      v1::PlanResponse& out) {
   planner::TimeOptimalRequest t;
   t.stroke_m = stroke_m;
   // Both per-move overheads, as the feasible settings' time-optimal rate counts them.
-  t.dwell_ms = options.dwell_ms + options.move_done_delay_ms;
+  t.dwell_ms = dwell_ms + move_done_delay_ms;
   t.torque_level = options.planner.torque_level;
   t.friction = options.planner.friction;
   absl::StatusOr<planner::TimeOptimalPlan> optimal = planner::PlanTimeOptimal(stage, t);
@@ -130,8 +134,8 @@ void AddStrokeReports(const planner::StageModel& stage, const planner::ServoOpti
   }
   planner::FeasibleSettingsRequest f;
   f.stroke_m = stroke_m;
-  f.dwell_ms = options.dwell_ms;
-  f.move_done_delay_ms = options.move_done_delay_ms;
+  f.dwell_ms = dwell_ms;
+  f.move_done_delay_ms = move_done_delay_ms;
   f.torque_level = options.planner.torque_level;
   f.friction = options.planner.friction;
   absl::StatusOr<planner::FeasibleSettings> feasible = planner::PlanFeasibleSettings(stage, f);
@@ -177,7 +181,7 @@ absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire) {
 void AddServoReports(const planner::StageModel& stage, const planner::ServoOptions& options,
                      const ReportOptions& reports, double stroke_m, double cycle_hz,
                      const planner::VendorSettings& settings, v1::PlanResponse& out) {
-  AddStrokeReports(stage, options, stroke_m, out);
+  AddStrokeReports(stage, options, stroke_m, options.dwell_ms, options.move_done_delay_ms, out);
   AddFollowability(stage, options, settings, out);
   absl::StatusOr<planner::TorqueEnvelope> envelope =
       planner::TorqueEnvelope::Create(stage, options.planner.envelope());
@@ -194,7 +198,9 @@ void AddServoReports(const planner::StageModel& stage, const planner::ServoOptio
 
 void AddPredictReports(const planner::StageModel& stage, const planner::ServoOptions& options,
                        const planner::VendorSettings& settings, v1::PlanResponse& out) {
-  AddStrokeReports(stage, options, planner::CountsToStroke(stage, settings.distance_counts), out);
+  // The settings' own overheads, not the options' defaults.
+  AddStrokeReports(stage, options, planner::CountsToStroke(stage, settings.distance_counts),
+                   settings.dwell_ms, settings.move_done_delay_ms, out);
   AddFollowability(stage, options, settings, out);
 }
 

@@ -106,8 +106,18 @@ void FillBinding(const planner::BindingConstraint& b, v1::Binding* out) {
 absl::StatusOr<planner::StageModel> ResolveStage(const v1::StageModel& wire, const Catalog& catalog,
                                                  const std::string& default_stage) {
   SHUTTLE_ASSIGN_OR_RETURN(
-      planner::StageModel stage,
+      planner::StageModel base,
       catalog.Stage(wire.stage_name().empty() ? default_stage : wire.stage_name()));
+  return ResolveStageOver(wire, catalog, base);
+}
+
+absl::StatusOr<planner::StageModel> ResolveStageOver(const v1::StageModel& wire,
+                                                     const Catalog& catalog,
+                                                     const planner::StageModel& base) {
+  planner::StageModel stage = base;
+  if (!wire.stage_name().empty()) {
+    SHUTTLE_ASSIGN_OR_RETURN(stage, catalog.Stage(wire.stage_name()));
+  }
   const v1::Motor& m = wire.motor();
   if (!m.catalog_name().empty()) {
     SHUTTLE_ASSIGN_OR_RETURN(stage.motor, catalog.Motor(m.catalog_name()));
@@ -256,7 +266,8 @@ v1::StageModel ToWire(const planner::StageModel& stage) {
   v1::StageModel w;
   w.set_stage_name(stage.name);
   v1::Motor* m = w.mutable_motor();
-  m->set_catalog_name(stage.motor.name);
+  // An inline motor has no catalogue name: its curves below describe it.
+  if (stage.motor.name != "inline") m->set_catalog_name(stage.motor.name);
   CopyCurve(stage.motor.peak, m->mutable_peak());
   CopyCurve(stage.motor.rated, m->mutable_rated());
   m->set_rotor_inertia_kg_m2(stage.motor.rotor_inertia_kg_m2);

@@ -21,6 +21,12 @@ namespace shuttle::server {
 absl::StatusOr<planner::StageModel> ResolveStage(const v1::StageModel& wire, const Catalog& catalog,
                                                  const std::string& default_stage);
 
+// The same over `base` (e.g. an axis's configured stage, load included):
+// the named stage instead when the request names one; validated.
+absl::StatusOr<planner::StageModel> ResolveStageOver(const v1::StageModel& wire,
+                                                     const Catalog& catalog,
+                                                     const planner::StageModel& base);
+
 // The planner options of a request; validated.
 absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire);
 

@@ -255,8 +255,9 @@ absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteR
             "plan.goal: Execute runs vendor moves; give max_rate, stroke_for_rate or predict");
       }
       SHUTTLE_ASSIGN_OR_RETURN(AxisEntry * axis, context.axes.Find(request.axis()));
+      // Over the axis's own stage (its configured load included).
       absl::StatusOr<planner::StageModel> stage =
-          ResolveStage(plan.stage(), context.catalog, axis->stage.name);
+          ResolveStageOver(plan.stage(), context.catalog, axis->stage);
       if (!stage.ok()) {
         return absl::Status(stage.status().code(), absl::StrCat("plan.", stage.status().message()));
       }

@@ -17,6 +17,9 @@ namespace {
 
 // Telemetry Identify loads at most (about 100 MB in memory at the bound).
 constexpr int64_t kMaxIdentifySamples = 2'000'000;
+// Samples times window length the smoothing may cost at most (about a
+// second of one core): it runs on the calling gRPC thread.
+constexpr int64_t kMaxSmoothingWork = 200'000'000;
 
 void FillEstimate(const planner::ParameterEstimate& e, v1::ParameterEstimate* out) {
   out->set_value(e.value);
@@ -25,11 +28,12 @@ void FillEstimate(const planner::ParameterEstimate& e, v1::ParameterEstimate* ou
   out->set_ci95_high(e.ci95_high);
 }
 
-absl::StatusOr<planner::IdentificationOptions> ToOptions(const v1::IdentifyRequest& request,
-                                                         double lead_m) {
+// The fit's options; validated. The screw lead is a placeholder until the
+// run's axis is known.
+absl::StatusOr<planner::IdentificationOptions> ToOptions(const v1::IdentifyRequest& request) {
   planner::IdentificationOptions o;
   o.velocity_unit = planner::VelocityUnit::kMetresPerS;  // telemetry carries platform speed
-  o.lead_m = lead_m;
+  o.lead_m = 1.0;
   if (request.half_window() != 0) o.half_window = request.half_window();
   if (request.has_min_speed_fraction()) o.min_speed_fraction = request.min_speed_fraction();
   if (request.has_min_speed_rad_s()) o.min_speed_rad_s = request.min_speed_rad_s();
@@ -45,6 +49,8 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
   if (request.run_id().empty()) {
     return absl::InvalidArgumentError("run_id = \"\": give the id of a recorded run");
   }
+  // Bad options are refused before any record is read.
+  SHUTTLE_ASSIGN_OR_RETURN(planner::IdentificationOptions options, ToOptions(request));
   SHUTTLE_ASSIGN_OR_RETURN(const v1::Run record, context.runs->GetRun(request.run_id(), false));
   if (record.state() == "running") {
     return absl::FailedPreconditionError(
@@ -56,14 +62,20 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
         " telemetry samples, more than the ", kMaxIdentifySamples,
         " Identify reads; identify a shorter run (or one recorded at a lower telemetry_hz)"));
   }
-  SHUTTLE_ASSIGN_OR_RETURN(const v1::Run run, context.runs->GetRun(request.run_id(), true));
-  absl::StatusOr<AxisEntry*> axis = context.axes.Find(run.axis());
+  const int64_t window = 2 * static_cast<int64_t>(options.half_window) + 1;
+  if (record.telemetry_samples() * window > kMaxSmoothingWork) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "half_window = ", options.half_window, ": smoothing the run's ",
+        record.telemetry_samples(), " samples over ", window, " each exceeds the bound of ",
+        kMaxSmoothingWork, " sample-windows; use a smaller half window or a shorter run"));
+  }
+  absl::StatusOr<AxisEntry*> axis = context.axes.Find(record.axis());
   if (!axis.ok()) {
     return absl::NotFoundError(absl::StrCat("run_id = ", request.run_id(), ": its axis \"",
-                                            run.axis(), "\" is not served here"));
+                                            record.axis(), "\" is not served here"));
   }
-  SHUTTLE_ASSIGN_OR_RETURN(const planner::IdentificationOptions options,
-                           ToOptions(request, (*axis)->stage.screw.lead_m));
+  options.lead_m = (*axis)->stage.screw.lead_m;
+  SHUTTLE_ASSIGN_OR_RETURN(const v1::Run run, context.runs->GetRun(request.run_id(), true));
   // The model the run was predicted with: its plan's stage, or the axis's.
   v1::ExecuteRequest executed;
   google::protobuf::util::JsonParseOptions parse;

@@ -21,12 +21,14 @@ class NullSink final : public EventSink {
   bool Send(v1::ExecuteEvent) override { return true; }
 };
 
-// An executed point's run record: the ExecuteRequest it amounts to, so
-// Identify (and people) can read its settings.
-std::string RunRecordJson(const ExecutionRequest& run) {
+// An executed point's run record: the ExecuteRequest it amounts to, a
+// prediction of its settings on its stage (motor and load), so Identify (and
+// people) read the settings and the model that predicted them.
+std::string RunRecordJson(const ExecutionRequest& run, const v1::StageModel& stage) {
   v1::ExecuteRequest request;
   request.set_axis(run.axis);
-  *request.mutable_vendor_settings() = ToWire(run.settings);
+  *request.mutable_plan()->mutable_stage() = stage;
+  *request.mutable_plan()->mutable_predict()->mutable_vendor_settings() = ToWire(run.settings);
   request.set_cycles(run.cycles);
   std::string json;
   google::protobuf::util::JsonPrintOptions options;
@@ -97,19 +99,26 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
     return ToGrpcStatus(absl::InvalidArgumentError(
         "execute: executed sweeps run vendor moves; leave cycle_hz at 0 (max-rate points)"));
   }
+  const AxisEntry* axis = nullptr;
   if (request.execute()) {
-    if (absl::StatusOr<AxisEntry*> axis = context.axes.Find(request.axis()); !axis.ok()) {
-      return ToGrpcStatus(axis.status());
-    }
+    absl::StatusOr<AxisEntry*> found = context.axes.Find(request.axis());
+    if (!found.ok()) return ToGrpcStatus(found.status());
+    axis = *found;
   }
   const std::string default_stage = DefaultStageName(context);
+  // Executed points plan over the axis's own stage (its configured load included).
+  const auto resolve = [&](const v1::StageModel& wire) {
+    return axis != nullptr ? ResolveStageOver(wire, context.catalog, axis->stage)
+                           : ResolveStage(wire, context.catalog, default_stage);
+  };
   // Check the options and the base stage once, so a bad request fails as a whole.
-  if (absl::StatusOr<planner::StageModel> base =
-          ResolveStage(request.stage(), context.catalog, default_stage);
-      !base.ok()) {
+  if (absl::StatusOr<planner::StageModel> base = resolve(request.stage()); !base.ok()) {
     return ToGrpcStatus(base.status());
   }
   if (absl::Status s = ToServoOptions(request.options()).status(); !s.ok()) return ToGrpcStatus(s);
+  if (absl::Status s = ToReportOptions(request.options()).status(); !s.ok()) {
+    return ToGrpcStatus(s);
+  }
 
   const PlanDetail detail =
       request.paper_columns_only() ? PlanDetail::kPaperOnly : PlanDetail::kFull;
@@ -137,8 +146,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
             plan.mutable_max_rate()->set_stroke_m(stroke);
             point.set_profile("vendor_trapezoid");
           }
-          absl::StatusOr<planner::StageModel> stage =
-              ResolveStage(plan.stage(), context.catalog, default_stage);
+          absl::StatusOr<planner::StageModel> stage = resolve(plan.stage());
           point.set_motor(stage.ok() ? stage->motor.name : motor);
           point.set_load_kg(stage.ok() ? stage->load_mass_kg : load);
           point.set_stroke_m(stroke);
@@ -161,7 +169,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
               run.model = *stage;  // the point's motor and load predict its rate
               run.cycles = request.cycles() > 0 ? request.cycles() : 3;
               run.stream_telemetry = false;
-              run.request_json = RunRecordJson(run);
+              run.request_json = RunRecordJson(run, plan.stage());
               NullSink sink;
               absl::StatusOr<v1::ExecuteSummary> summary =
                   RunExecution(context, run, sink, stop_cause);

@@ -284,6 +284,10 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   identify->add_option("RUN_ID", identify_run, "run id (see `shuttlectl runs list`)")->required();
   identify->add_option("--half-window", identify_half_window,
                        "smoothing half window [samples], [2, 1000]; 0: 2");
+  double identify_outlier_sigma = 0.0;  // sent only when given
+  identify->add_option("--outlier-sigma", identify_outlier_sigma,
+                       "drop residuals past this many RMS and refit, 0 or [1, 100]; default 0 "
+                       "(no trimming)");
   identify->add_option("--min-speed-fraction", identify_min_speed_fraction,
                        "leave out samples slower than this share of the peak speed, [0, 1); "
                        "default 0.05");
@@ -367,6 +371,9 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
     identify_request.set_half_window(identify_half_window);
     if (identify->count("--min-speed-fraction") > 0) {
       identify_request.set_min_speed_fraction(identify_min_speed_fraction);
+    }
+    if (identify->count("--outlier-sigma") > 0) {
+      identify_request.set_outlier_sigma(identify_outlier_sigma);
     }
     call = [&](v1::Motion::StubInterface* stub, size_t) {
       return RunIdentify(stub, identify_request, *options);

@@ -395,6 +395,7 @@ Table IdentifyTable(const v1::IdentifyResponse& fit) {
   add("residual_rms_n_m", fit.residual_rms_n_m());
   add("r_squared", fit.r_squared());
   add("samples_used", fit.samples_used());
+  add("samples_trimmed", fit.samples_trimmed());
   add("condition_number", fit.condition_number());
   add("measured_cycle_hz", fit.measured_cycle_hz());
   add("model_predicted_cycle_hz", fit.model_predicted_cycle_hz());

@@ -224,6 +224,40 @@ TEST_F(BeyondPaperTest, BadReportOptionsNameTheField) {
   }
 }
 
+TEST_F(BeyondPaperTest, ASweepWithBadReportOptionsFailsAsAWhole) {
+  v1::SweepRequest request;
+  request.add_strokes_m(0.04);
+  request.mutable_options()->set_regen_efficiency(1.5);
+  request.set_paper_columns_only(true);  // refused all the same: the request is wrong
+  grpc::ClientContext ctx;
+  ctx.set_deadline(system_clock::now() + std::chrono::seconds(30));
+  auto reader = stub_->Sweep(&ctx, request);
+  v1::SweepEvent e;
+  int points = 0;
+  while (reader->Read(&e)) ++points;
+  const grpc::Status status = reader->Finish();
+  EXPECT_EQ(points, 0);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(BadRequestField(status), "options.regen_efficiency") << status.error_message();
+}
+
+// Beside a prediction, the time-optimal and feasible rates carry the
+// predicted settings' own dwell, not the options' default.
+TEST_F(BeyondPaperTest, PredictReportsUseTheSettingsOwnDwell) {
+  v1::PlanResponse max_rate;
+  ASSERT_TRUE(Plan(MaxRate(0.04), &max_rate).ok());
+  v1::PlanRequest predict;
+  v1::VendorSettings* vs = predict.mutable_predict()->mutable_vendor_settings();
+  *vs = max_rate.vendor_settings();
+  vs->set_dwell_ms(50.0);
+  v1::PlanResponse plan;
+  ASSERT_TRUE(Plan(predict, &plan).ok());
+  const v1::TimeOptimal& t = plan.time_optimal();
+  EXPECT_NEAR(t.cycle_hz(), 1.0 / (2.0 * (t.move_time_s() + 0.050)), 1e-9);
+  EXPECT_DOUBLE_EQ(plan.feasible_settings().vendor_settings().dwell_ms(), 50.0);
+  EXPECT_LT(t.cycle_hz(), max_rate.time_optimal().cycle_hz());
+}
+
 // A measured inertia replaces the geometry's and moves the plan.
 TEST_F(BeyondPaperTest, MeasuredStageValuesReplaceTheModels) {
   v1::PlanResponse model;

@@ -31,6 +31,9 @@ constexpr double kInertiaTolerance = 0.04;     // [-] reached: +1.7 %
 constexpr double kViscousToleranceNmS = 5e-4;  // [N m s/rad] reached: 1e-6
 constexpr double kCoulombToleranceNm = 0.015;  // [N m] reached: 0.002
 
+// The axis carries a configured load (the model knows it; the plant too).
+constexpr double kAxisLoadKg = 18.1;  // [kg], 40 lb
+
 // The model's plan commands more acceleration than the heavier plant can
 // follow, so the axis lags past the default 3,200-count tracking limit and
 // trips (as a real drive would); the test rig allows more lag.
@@ -39,7 +42,8 @@ constexpr int kTrackingLimitCounts = 20000;
 std::string WriteConfig() {
   const std::string path = ::testing::TempDir() + "shuttle-identify-" +
                            std::to_string(getpid()) + ".yaml";
-  std::ofstream(path) << "axes:\n  - name: axis0\n    backend: virtual\n    virtual:\n"
+  std::ofstream(path) << "axes:\n  - name: axis0\n    backend: virtual\n    load_kg: "
+                      << kAxisLoadKg << "\n    virtual:\n"
                          "      clock: accelerated\n      tracking_limit_counts: "
                       << kTrackingLimitCounts << "\n      faults: {extra_inertia_kg_m2: "
                       << kExtraInertiaKgM2 << ", extra_coulomb_n_m: " << kExtraCoulombNm
@@ -180,7 +184,68 @@ TEST_F(IdentifyTest, RecoversThePlantAndReplanningPredictsTheMeasuredRateBetter)
   EXPECT_LT(std::abs(replanned_error), 0.03);
 }
 
-TEST_F(IdentifyTest, BadRequestsNameTheFieldAndMoveNothing) {
+// A wide window on a long run would hold a server thread for long: refused
+// by its cost (samples times window), naming the window.
+TEST_F(IdentifyTest, AWindowTooCostlyForTheRunIsRefused) {
+  const v1::ExecuteSummary run = Execute(MaxRate(0.1), 150);  // about 125 s: 125,000 samples
+  ASSERT_EQ(run.stop_reason(), "completed") << run.detail();
+  ASSERT_GT(run.telemetry_samples(), 100'000);
+  v1::IdentifyRequest request;
+  request.set_run_id(run.run_id());
+  request.set_half_window(1000);
+  grpc::ClientContext ctx;
+  Deadline(ctx, 30);
+  v1::IdentifyResponse response;
+  const grpc::Status status = stub_->Identify(&ctx, request, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(BadRequestField(status), "half_window") << status.error_message();
+}
+
+// Execute and executed Sweep points predict with the axis's stage, its
+// configured load included, and Identify compares against that same model.
+TEST_F(IdentifyTest, PredictionsUseTheAxisStageWithItsLoad) {
+  v1::PlanRequest plan = MaxRate(0.03);
+  plan.mutable_stage()->set_load_kg(kAxisLoadKg);
+  v1::PlanResponse planned;
+  {
+    grpc::ClientContext ctx;
+    Deadline(ctx, 10);
+    ASSERT_TRUE(stub_->Plan(&ctx, plan, &planned).ok());
+  }
+  const v1::ExecuteSummary run = Execute(MaxRate(0.03), 3);
+  ASSERT_EQ(run.stop_reason(), "completed") << run.detail();
+  EXPECT_NEAR(run.predicted_cycle_hz(), planned.predicted_cycle_hz(), 1e-9);
+
+  v1::SweepRequest sweep;
+  sweep.add_strokes_m(0.03);
+  sweep.set_execute(true);
+  sweep.set_cycles(3);
+  sweep.set_paper_columns_only(true);
+  v1::SweepPoint point;
+  {
+    grpc::ClientContext ctx;
+    Deadline(ctx);
+    auto reader = stub_->Sweep(&ctx, sweep);
+    v1::SweepEvent e;
+    while (reader->Read(&e)) point = e.point();
+    ASSERT_TRUE(reader->Finish().ok());
+  }
+  ASSERT_TRUE(point.executed()) << point.error();
+  EXPECT_DOUBLE_EQ(point.load_kg(), kAxisLoadKg);
+  EXPECT_NEAR(point.predicted_cycle_hz(), planned.predicted_cycle_hz(), 1e-9);
+  v1::IdentifyRequest request;
+  request.set_run_id(point.run_id());
+  v1::IdentifyResponse fit;
+  grpc::ClientContext ctx;
+  Deadline(ctx, 30);
+  const grpc::Status status = stub_->Identify(&ctx, request, &fit);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_NEAR(fit.model_predicted_cycle_hz(), point.predicted_cycle_hz(), 1e-9);
+  EXPECT_DOUBLE_EQ(fit.measured_cycle_hz(), point.measured_cycle_hz());
+  EXPECT_EQ(fit.warnings_size(), 0);
+}
+
+TEST_F(IdentifyTest, BadRequestsNameTheFieldAndLeaveTheAxisReady) {
   const auto identify = [&](const v1::IdentifyRequest& request) {
     grpc::ClientContext ctx;
     Deadline(ctx, 10);
@@ -195,6 +260,11 @@ TEST_F(IdentifyTest, BadRequestsNameTheFieldAndMoveNothing) {
   request.set_run_id("00000000000000000000000000000000");
   status = identify(request);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND) << status.error_message();
+  request.set_outlier_sigma(0.5);  // bad options are refused before the run is looked up
+  status = identify(request);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(BadRequestField(status), "outlier_sigma") << status.error_message();
+  request.clear_outlier_sigma();
 
   const v1::ExecuteSummary run = Execute(MaxRate(0.02), 2);
   ASSERT_EQ(run.stop_reason(), "completed");
@@ -203,6 +273,10 @@ TEST_F(IdentifyTest, BadRequestsNameTheFieldAndMoveNothing) {
   status = identify(request);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(BadRequestField(status), "half_window") << status.error_message();
+  // A run too short for the window cannot be fitted (and says so).
+  request.set_half_window(1000);
+  status = identify(request);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << status.error_message();
   request.set_half_window(0);
   request.set_min_speed_fraction(std::nan(""));
   status = identify(request);

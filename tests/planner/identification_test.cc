@@ -182,6 +182,35 @@ TEST(Identification, RefusesRunsThatDoNotExciteTheModel) {
   EXPECT_EQ(IdentifyDrive(t).status().code(), absl::StatusCode::kFailedPrecondition);
 }
 
+// Torque spikes on 1 % of the samples (glitches, or reversals faster than
+// the window): the trimmed fit drops them and recovers the drive; the plain
+// fit is pulled off.
+TEST(Identification, TrimmedFitDropsOutliers) {
+  const TrueDrive d;
+  Telemetry t = MultiSine(d, 1000.0, 10.0, 0.0, 0.0, 3);
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<size_t> pick(0, t.time_s.size() - 1);
+  for (int k = 0; k < 100; ++k) t.torque_n_m[pick(rng)] += 2.0;  // [N m], always positive
+  IdentificationOptions options;
+  options.half_window = 5;
+  const auto plain = IdentifyDrive(t, options);
+  options.outlier_sigma = 3.0;
+  const auto trimmed = IdentifyDrive(t, options);
+  ASSERT_TRUE(plain.ok()) << plain.status();
+  ASSERT_TRUE(trimmed.ok()) << trimmed.status();
+  EXPECT_EQ(plain->samples_trimmed, 0);
+  EXPECT_GE(trimmed->samples_trimmed, 80);
+  EXPECT_LE(trimmed->samples_trimmed, 400);
+  EXPECT_EQ(trimmed->samples_used + trimmed->samples_trimmed, plain->samples_used);
+  EXPECT_TRUE(NearRelative(trimmed->inertia.value, d.inertia, 3e-3));
+  EXPECT_NEAR(trimmed->coulomb.value, d.coulomb, 2e-3);
+  EXPECT_GT(std::fabs(plain->coulomb.value - d.coulomb),
+            5.0 * std::fabs(trimmed->coulomb.value - d.coulomb));
+  EXPECT_LT(trimmed->residual_rms_n_m, 0.1 * plain->residual_rms_n_m);
+  options.outlier_sigma = 0.5;
+  EXPECT_EQ(IdentifyDrive(t, options).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
 TEST(Identification, RejectsMalformedInput) {
   Telemetry t = MultiSine(TrueDrive{}, 1000.0, 1.0, 0.0, 0.0, 1);
   t.torque_n_m.pop_back();

@@ -319,20 +319,24 @@ class ShuttleClient:
     # Identify ---------------------------------------------------------------
 
     def identify(self, run_id, half_window=0, min_speed_fraction=None, min_speed_rad_s=None,
-                 timeout=None):
+                 outlier_sigma=None, timeout=None):
         """Fits the effective inertia [kg m^2], viscous damping [N m s/rad] and
         Coulomb torque [N m] to a recorded run's telemetry; returns the
         IdentifyResponse (estimates with 95 % intervals, the fit's residual
         and R², identified_stage to re-plan with, and the run's rate predicted
         with the model and with the fit against the measured one).
         half_window [samples]: the smoothing half window, 0 = the server's
-        (10); samples slower than min_speed_fraction [-] of the peak speed or
-        min_speed_rad_s [rad/s] are left out (server defaults 0.05 and 0)."""
+        (2); samples slower than min_speed_fraction [-] of the peak speed or
+        min_speed_rad_s [rad/s] are left out (server defaults 0.05 and 0);
+        outlier_sigma [-]: drop residuals past this many RMS and refit (0 or
+        None: no trimming, the server's default)."""
         request = identify_pb2.IdentifyRequest(run_id=run_id, half_window=int(half_window))
         if min_speed_fraction is not None:
             request.min_speed_fraction = float(min_speed_fraction)
         if min_speed_rad_s is not None:
             request.min_speed_rad_s = float(min_speed_rad_s)
+        if outlier_sigma is not None:
+            request.outlier_sigma = float(outlier_sigma)
         return self._unary(self._stub.Identify, request, timeout)
 
     # Stage, stop, runs ------------------------------------------------------
