@@ -225,7 +225,9 @@ Followability CheckFollowable(const TorqueEnvelope& envelope, const VendorSettin
                  "the commanded acceleration is within the envelope up to the velocity limit"};
     return f;
   }
-  f.first_failing_speed_rpm = RadPerSToRpm(drive.front().lo);
+  // A failure from standstill is located by a root a rounding error off 0.
+  const double lo = drive.front().lo <= 1e-9 * std::max(v, 1.0) ? 0.0 : drive.front().lo;
+  f.first_failing_speed_rpm = RadPerSToRpm(lo);
   f.failing_until_rpm = RadPerSToRpm(drive.front().hi);
   // Just right of the failure's start, where the envelope is below a_cmd.
   const double probe = std::nextafter(drive.front().lo, v + 1.0);
