@@ -2,3 +2,6 @@
 shuttle_add_gtest(server_config_test unit SOURCES config_test.cc
   LIBS shuttle_server_core GTest::gtest_main)
 target_compile_definitions(server_config_test PRIVATE SHUTTLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+shuttle_add_gtest(server_conversion_test unit SOURCES conversion_test.cc
+  LIBS shuttle_server_core GTest::gtest_main)
