@@ -117,15 +117,8 @@ TEST_F(BeyondPaperTest, FeasibleSettingsAreFollowedOnTheStage) {
   v1::ExecuteRequest run;
   *run.mutable_vendor_settings() = feasible;
   run.set_cycles(6);
-  grpc::ClientContext ctx;
-  ctx.set_deadline(system_clock::now() + std::chrono::seconds(60));
-  auto reader = stub_->Execute(&ctx, run);
-  v1::ExecuteEvent e;
   v1::ExecuteSummary summary;
-  while (reader->Read(&e)) {
-    if (e.has_summary()) summary = e.summary();
-  }
-  ASSERT_TRUE(reader->Finish().ok());
+  ASSERT_TRUE(ExecuteToEnd(*stub_, run, 60, &summary).ok());
   ASSERT_EQ(summary.stop_reason(), "completed") << summary.detail();
   std::printf("feasible settings %.1f rpm, %.0f rpm/s: measured %.4f Hz, predicted %.4f Hz "
               "(%+.3f %%), commanded trapezoid %.4f Hz\n",
@@ -146,15 +139,8 @@ TEST_F(BeyondPaperTest, NoMeasuredRateBeatsTheTimeOptimalRate) {
     v1::ExecuteRequest run;
     *run.mutable_vendor_settings() = plan.vendor_settings();
     run.set_cycles(4);
-    grpc::ClientContext ctx;
-    ctx.set_deadline(system_clock::now() + std::chrono::seconds(60));
-    auto reader = stub_->Execute(&ctx, run);
-    v1::ExecuteEvent e;
     v1::ExecuteSummary summary;
-    while (reader->Read(&e)) {
-      if (e.has_summary()) summary = e.summary();
-    }
-    ASSERT_TRUE(reader->Finish().ok());
+    ASSERT_TRUE(ExecuteToEnd(*stub_, run, 60, &summary).ok());
     ASSERT_EQ(summary.stop_reason(), "completed") << summary.detail();
     std::printf("%.1f cm: measured %.4f Hz, time-optimal %.4f Hz (%.2f %% below it)\n",
                 100.0 * stroke_m, summary.measured_cycle_hz(), plan.time_optimal().cycle_hz(),

@@ -71,15 +71,8 @@ class IdentifyTest : public ::testing::Test {
     v1::ExecuteRequest request;
     *request.mutable_plan() = plan;
     request.set_cycles(cycles);
-    grpc::ClientContext ctx;
-    Deadline(ctx);
-    auto reader = stub_->Execute(&ctx, request);
-    v1::ExecuteEvent e;
     v1::ExecuteSummary summary;
-    while (reader->Read(&e)) {
-      if (e.has_summary()) summary = e.summary();
-    }
-    const grpc::Status status = reader->Finish();
+    const grpc::Status status = ExecuteToEnd(*stub_, request, 120, &summary);
     EXPECT_TRUE(status.ok()) << status.error_message();
     return summary;
   }

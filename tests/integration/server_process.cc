@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -113,6 +114,20 @@ std::string BadRequestField(const grpc::Status& status) {
     }
   }
   return "";
+}
+
+grpc::Status ExecuteToEnd(v1::Motion::Stub& stub, const v1::ExecuteRequest& request,
+                          int deadline_s, v1::ExecuteSummary* summary,
+                          std::vector<v1::ExecuteEvent>* events) {
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(deadline_s));
+  auto reader = stub.Execute(&ctx, request);
+  v1::ExecuteEvent e;
+  while (reader->Read(&e)) {
+    if (summary != nullptr && e.has_summary()) *summary = e.summary();
+    if (events != nullptr) events->push_back(e);
+  }
+  return reader->Finish();
 }
 
 }  // namespace shuttle::testing

@@ -46,4 +46,11 @@ class ServerProcess {
 // The fields of the BadRequest details of a status, "" if none.
 std::string BadRequestField(const grpc::Status& status);
 
+// Runs an Execute on `stub` to its end within `deadline_s` [s] and returns
+// its final status; the summary, if one came, goes to `summary` and every
+// event to `events` (each may be null).
+grpc::Status ExecuteToEnd(v1::Motion::Stub& stub, const v1::ExecuteRequest& request,
+                          int deadline_s, v1::ExecuteSummary* summary,
+                          std::vector<v1::ExecuteEvent>* events = nullptr);
+
 }  // namespace shuttle::testing

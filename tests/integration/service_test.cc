@@ -47,12 +47,7 @@ class ServiceTest : public ::testing::Test {
 
   // Runs an Execute to its end; returns the final status and fills events.
   grpc::Status Execute(const v1::ExecuteRequest& request, std::vector<v1::ExecuteEvent>* events) {
-    grpc::ClientContext ctx;
-    Deadline(ctx);
-    auto reader = stub_->Execute(&ctx, request);
-    v1::ExecuteEvent e;
-    while (reader->Read(&e)) events->push_back(e);
-    return reader->Finish();
+    return ExecuteToEnd(*stub_, request, 60, nullptr, events);
   }
 
   static v1::ExecuteRequest ReferenceMove(int64_t counts, int cycles) {
