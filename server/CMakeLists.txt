@@ -17,14 +17,17 @@ add_library(shuttle_server_core STATIC
   grpc_status.cc
   identify.cc
   motion_service.cc
+  record_writer.cc
+  request_pool.cc
   run_store.cc
-  sweep.cc)
+  sweep.cc
+  wire_paths.cc)
 target_include_directories(shuttle_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(shuttle_server_core PRIVATE -Wall -Wextra)
 target_link_libraries(shuttle_server_core
   PUBLIC shuttle::proto shuttle::planner shuttle::hal shuttle::hal_virtual shuttle::hal_clearpath
          gRPC::grpc++ absl::status absl::statusor absl::strings absl::time
-  PRIVATE yaml-cpp SQLite::SQLite3 absl::str_format)
+  PRIVATE yaml-cpp SQLite::SQLite3 absl::str_format spdlog::spdlog)
 
 add_executable(shuttled main.cc)
 target_link_libraries(shuttled PRIVATE shuttle_server_core gRPC::grpc++_reflection CLI11::CLI11

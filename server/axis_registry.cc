@@ -3,6 +3,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "grpc_status.h"
 
 namespace shuttle::server {
 
@@ -15,7 +16,7 @@ absl::StatusOr<AxisEntry*> AxisRegistry::Find(const std::string& name) const {
     if (e->name == name) return e.get();
   }
   return absl::NotFoundError(
-      absl::StrCat("axis = '", name, "': no such axis (known: ", absl::StrJoin(Names(), ", "), ")"));
+      absl::StrCat("axis = '", Quote(name), "': no such axis (known: ", absl::StrJoin(Names(), ", "), ")"));
 }
 
 absl::StatusOr<AxisLease> AxisRegistry::Acquire(const std::string& name) const {

@@ -21,6 +21,9 @@ struct AxisEntry {
   double default_telemetry_hz = 0.0;  // [Hz]
   std::unique_ptr<hal::Axis> axis;
   std::atomic<bool> owned{false};  // a motion (Execute or executed Sweep point) holds it
+  // Operator Stops (the Stop RPC) so far: a motion that sees it change was
+  // stopped by an operator.
+  std::atomic<int64_t> operator_stops{0};
 };
 
 // Holds an axis for one motion; releases it when destroyed.

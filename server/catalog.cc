@@ -3,6 +3,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "grpc_status.h"
+#include "grpc_status.h"
 #include "shuttle/planner/motor_catalog.h"
 #include "shuttle/planner/reference_stage.h"
 
@@ -30,7 +32,7 @@ void Catalog::AddStage(planner::StageModel stage) {
 absl::StatusOr<planner::MotorModel> Catalog::Motor(const std::string& name) const {
   const auto it = motors_.find(name);
   if (it != motors_.end()) return it->second;
-  return absl::NotFoundError(absl::StrCat("stage.motor.catalog_name = '", name,
+  return absl::NotFoundError(absl::StrCat("stage.motor.catalog_name = '", Quote(name),
                                           "': not in the catalogue (known: ",
                                           absl::StrJoin(MotorNames(), ", "), ")"));
 }
@@ -38,7 +40,7 @@ absl::StatusOr<planner::MotorModel> Catalog::Motor(const std::string& name) cons
 absl::StatusOr<planner::StageModel> Catalog::Stage(const std::string& name) const {
   const auto it = stages_.find(name);
   if (it != stages_.end()) return it->second;
-  return absl::NotFoundError(absl::StrCat("stage.stage_name = '", name,
+  return absl::NotFoundError(absl::StrCat("stage.stage_name = '", Quote(name),
                                           "': not configured (known: ",
                                           absl::StrJoin(StageNames(), ", "), ")"));
 }

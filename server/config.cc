@@ -118,6 +118,7 @@ absl::Status ParseVirtual(const YAML::Node& node, const std::string& path,
   SHUTTLE_RETURN_IF_ERROR(r.Read("in_position_speed_rpm", c.in_position_speed_rpm));
   SHUTTLE_RETURN_IF_ERROR(r.Read("tracking_limit_counts", c.tracking_limit_counts));
   SHUTTLE_RETURN_IF_ERROR(r.Read("stop_decel_rpm_s", c.stop_decel_rpm_s));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("host_watchdog_ms", c.host_watchdog_ms));
   SHUTTLE_RETURN_IF_ERROR(r.Read("travel_margin_m", c.travel_margin_m));
   SHUTTLE_RETURN_IF_ERROR(r.Read("max_vel_limit_rpm", c.max_vel_limit_rpm));
   SHUTTLE_RETURN_IF_ERROR(r.Read("max_acc_limit_rpm_s", c.max_acc_limit_rpm_s));
@@ -223,6 +224,40 @@ absl::Status ParseAuth(const YAML::Node& node, AuthConfig& auth) {
   return r.CheckNoUnknownKeys();
 }
 
+// Reads an integer key and checks it lies in [lo, hi].
+template <typename T>
+absl::Status ReadInRange(MapReader& r, const std::string& key, T& out, T lo, T hi) {
+  SHUTTLE_RETURN_IF_ERROR(r.Read(key, out));
+  if (out < lo || out > hi) {
+    return absl::InvalidArgumentError(absl::StrCat("config: ", r.Path(key), " = ", out,
+                                                   ": must be in [", lo, ", ", hi, "]"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ParseLimits(const YAML::Node& node, ServerLimits& l) {
+  MapReader r(node, "limits");
+  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
+  SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "max_streams", l.max_streams, 1, 4096));
+  SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "request_threads", l.request_threads, 0, 256));
+  SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "max_queued_requests", l.max_queued_requests, 1, 100000));
+  SHUTTLE_RETURN_IF_ERROR(ReadInRange<int64_t>(r, "stream_buffer_bytes", l.stream_buffer_bytes,
+                                               65536, int64_t{1} << 30));
+  SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "max_message_bytes", l.max_message_bytes, 65536, 64 << 20));
+  SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "record_queue_batches", l.record_queue_batches, 4, 100000));
+  return r.CheckNoUnknownKeys();
+}
+
+absl::Status ParseKeepalive(const YAML::Node& node, KeepaliveConfig& k) {
+  MapReader r(node, "keepalive");
+  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
+  SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "time_ms", k.time_ms, 1000, 7200000));
+  SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "timeout_ms", k.timeout_ms, 1000, 600000));
+  SHUTTLE_RETURN_IF_ERROR(
+      ReadInRange(r, "min_client_ping_interval_ms", k.min_client_ping_interval_ms, 100, 600000));
+  return r.CheckNoUnknownKeys();
+}
+
 absl::StatusOr<ServerConfig> ParseServerConfigOrThrow(const std::string& yaml_text);
 
 }  // namespace
@@ -269,6 +304,24 @@ absl::StatusOr<ServerConfig> ParseServerConfigOrThrow(const std::string& yaml_te
     SHUTTLE_RETURN_IF_ERROR(t.CheckNoUnknownKeys());
   }
   if (const YAML::Node auth = r.Child("auth")) SHUTTLE_RETURN_IF_ERROR(ParseAuth(auth, config.auth));
+  if (const YAML::Node limits = r.Child("limits")) {
+    SHUTTLE_RETURN_IF_ERROR(ParseLimits(limits, config.limits));
+  }
+  if (const YAML::Node keepalive = r.Child("keepalive")) {
+    SHUTTLE_RETURN_IF_ERROR(ParseKeepalive(keepalive, config.keepalive));
+  }
+  std::string reflection = "auto";
+  SHUTTLE_RETURN_IF_ERROR(r.Read("reflection", reflection));
+  if (reflection == "auto") {
+    config.reflection = ReflectionMode::kAuto;
+  } else if (reflection == "on") {
+    config.reflection = ReflectionMode::kOn;
+  } else if (reflection == "off") {
+    config.reflection = ReflectionMode::kOff;
+  } else {
+    return absl::InvalidArgumentError(
+        absl::StrCat("config: reflection: '", reflection, "' is not one of auto, on, off"));
+  }
   if (const YAML::Node axes = r.Child("axes")) {
     if (!axes.IsSequence()) return absl::InvalidArgumentError("config: axes must be a list");
     for (size_t i = 0; i < axes.size(); ++i) {

@@ -18,6 +18,11 @@
 //     tokens: [{role: observe, token_file: /etc/shuttle/observe.token}, {role: operate, token: "..."}]
 //     client_identities: [{common_name: operator, role: operate}]
 //   allow_insecure_remote: false   # a non-loopback listen address needs tls unless true
+//   reflection: auto               # auto (served unless auth is on) | on | off
+//   limits: {max_streams: 32, request_threads: 0, max_queued_requests: 64,
+//            stream_buffer_bytes: 1048576, max_message_bytes: 2097152,
+//            record_queue_batches: 64}
+//   keepalive: {time_ms: 20000, timeout_ms: 10000, min_client_ping_interval_ms: 1000}
 #pragma once
 
 #include <optional>
@@ -46,6 +51,34 @@ struct TlsConfig {
   std::string client_ca_file;  // PEM CA of client certificates; set: mutual TLS required
 };
 
+// Bounds on what requests may hold; the defaults fit the 512 MiB of the
+// Kubernetes manifests with room to spare (see the README's "Limits").
+struct ServerLimits {
+  /// Concurrent Execute and Sweep streams; past it RESOURCE_EXHAUSTED. [1, 4096]
+  int max_streams = 32;
+  /// Threads for request work (Plan, Identify, run reads); 0: one per core. [0, 256]
+  int request_threads = 0;
+  /// Unary requests waiting for a request thread; past it RESOURCE_EXHAUSTED. [1, 100000]
+  int max_queued_requests = 64;
+  /// [bytes] Serialized messages one stream may hold unsent. [65536, 1073741824]
+  int64_t stream_buffer_bytes = 1 << 20;
+  /// [bytes] Largest request message accepted. [65536, 67108864]
+  int max_message_bytes = 2 << 20;
+  /// Telemetry batches (about 20 ms each) waiting for the disk; full: motion stops. [4, 100000]
+  int record_queue_batches = 64;
+};
+
+// HTTP/2 keepalive. The server pings an idle connection every time_ms and
+// drops it after timeout_ms without an answer (a vanished client); it accepts
+// client pings as often as min_client_ping_interval_ms, with or without calls.
+struct KeepaliveConfig {
+  int time_ms = 20000;                     /// [ms] [1000, 7200000]
+  int timeout_ms = 10000;                  /// [ms] [1000, 600000]
+  int min_client_ping_interval_ms = 1000;  /// [ms] [100, 600000]
+};
+
+enum class ReflectionMode { kAuto, kOn, kOff };
+
 struct ServerConfig {
   std::string listen = "127.0.0.1:50051";
   TlsConfig tls;
@@ -54,6 +87,11 @@ struct ServerConfig {
   std::string run_db = "shuttle-runs.db";
   std::vector<std::string> motor_files;
   std::vector<AxisConfig> axes;  // empty in a file: one virtual axis0 on the reference stage
+  ServerLimits limits;
+  KeepaliveConfig keepalive;
+  // Server reflection lists the services to anyone who can connect: kAuto
+  // serves it only when auth is off.
+  ReflectionMode reflection = ReflectionMode::kAuto;
 };
 
 // Parses YAML text. Unknown keys are errors, so a typo never goes unnoticed.

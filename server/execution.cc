@@ -3,14 +3,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <optional>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "conversion.h"
 #include "cycle_tracker.h"
+#include "grpc_status.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/vendor.h"
+#include "spdlog/spdlog.h"
 
 namespace shuttle::server {
 namespace {
@@ -29,18 +34,28 @@ v1::TelemetrySample ToWire(const hal::AxisSample& s) {
   return w;
 }
 
+// The run state a stop reason is recorded as.
 const char* RunStateOf(const std::string& stop_reason) {
   if (stop_reason == "completed") return "completed";
-  if (stop_reason == "cancelled" || stop_reason == "deadline" || stop_reason == "shutdown") {
-    return "cancelled";
-  }
+  if (stop_reason == "deadline") return "deadline";
+  if (stop_reason == "stopped") return "stopped";
+  if (stop_reason == "cancelled" || stop_reason == "shutdown") return "cancelled";
   return "failed";
 }
 
-// Replays a recorded run for a repeated idempotency key.
+// Replays a recorded run for a repeated idempotency key, if the key was
+// given for this same axis and request.
 absl::StatusOr<v1::ExecuteSummary> Replay(ServiceContext& context, const std::string& run_id,
-                                          EventSink& sink) {
+                                          const ExecutionRequest& request, EventSink& sink) {
   SHUTTLE_ASSIGN_OR_RETURN(const v1::Run run, context.runs->GetRun(run_id, false));
+  SHUTTLE_ASSIGN_OR_RETURN(const AxisEntry* axis, context.axes.Find(request.axis));
+  if (run.axis() != axis->name || run.request_json() != request.request_json) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "idempotency_key = '", request.idempotency_key, "': already used by run ", run_id,
+        " on axis '", run.axis(), "' with ",
+        run.axis() != axis->name ? "another axis" : "another request",
+        "; a key names one request: use a new key"));
+  }
   v1::ExecuteEvent accepted;
   accepted.mutable_accepted()->set_run_id(run_id);
   accepted.mutable_accepted()->set_axis(run.axis());
@@ -59,35 +74,72 @@ absl::StatusOr<v1::ExecuteSummary> Replay(ServiceContext& context, const std::st
   return summary;
 }
 
+absl::Status ValidateExecution(const ExecutionRequest& request, double axis_hz) {
+  if (request.cycles < 1 || request.cycles > 1000000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("cycles = ", request.cycles, ": must be in [1, 1000000]"));
+  }
+  if (!(request.telemetry_hz == 0.0 ||
+        (request.telemetry_hz >= 1.0 && request.telemetry_hz <= axis_hz))) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "telemetry_hz = ", request.telemetry_hz, ": must be 0 (the axis rate) or in [1, ", axis_hz,
+        "] Hz, the axis's telemetry rate"));
+  }
+  return absl::OkStatus();
+}
+
+// Names the request field a settings error belongs to: raw settings' own
+// field under "vendor_settings.", or the plan as a whole ("plan") when the
+// settings were planned.
+absl::Status AtSettingsField(const absl::Status& status, const std::string& field) {
+  if (status.ok()) return status;
+  const std::string message(status.message());
+  if (field == "vendor_settings") {
+    if (absl::StartsWith(message, "vendor_settings.")) return status;
+    return absl::Status(status.code(), absl::StrCat("vendor_settings.", message));
+  }
+  return absl::Status(status.code(), absl::StrCat(field, ": the planned settings: ", message));
+}
+
+// What ended a motion, from why the loop asked it to stop (if it did) and
+// the axis's state after it.
+struct StopOutcome {
+  std::string reason;
+  std::string detail;
+};
+
 }  // namespace
 
 absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                                                 const ExecutionRequest& request, EventSink& sink,
                                                 const std::atomic<int>& stop_cause) {
+  if (request.idempotency_key.size() > kMaxIdempotencyKeyBytes) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "idempotency_key = '", Quote(request.idempotency_key), "': ",
+        request.idempotency_key.size(), " bytes, more than ", kMaxIdempotencyKeyBytes));
+  }
   if (!request.idempotency_key.empty()) {
     if (auto run_id = context.runs->RunForKey(request.idempotency_key); run_id.has_value()) {
-      return Replay(context, *run_id, sink);
+      return Replay(context, *run_id, request, sink);
     }
   }
-  if (request.cycles < 1 || request.cycles > 1000000) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("cycles = ", request.cycles, ": must be in [1, 1000000]"));
-  }
-  if (!(std::isfinite(request.telemetry_hz) && request.telemetry_hz >= 0.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("telemetry_hz = ", request.telemetry_hz, ": must be finite and >= 0"));
-  }
+  SHUTTLE_ASSIGN_OR_RETURN(const AxisEntry* entry, context.axes.Find(request.axis));
+  const double axis_hz = entry->default_telemetry_hz > 0 ? entry->default_telemetry_hz : 1000.0;
+  SHUTTLE_RETURN_IF_ERROR(ValidateExecution(request, axis_hz));
   if (context.shutting_down.load()) return absl::UnavailableError("the server is shutting down");
   SHUTTLE_ASSIGN_OR_RETURN(AxisLease lease, context.axes.Acquire(request.axis));
   hal::Axis& axis = *lease->axis;
   const planner::StageModel& stage = lease->stage;
 
-  // Bad settings are refused here, before a record or any motion.
-  SHUTTLE_RETURN_IF_ERROR(planner::VendorSettings(request.settings).Validate(stage.motor));
+  // Bad settings are refused here, before a record or any motion, naming
+  // the request field they came from.
+  SHUTTLE_RETURN_IF_ERROR(AtSettingsField(
+      planner::VendorSettings(request.settings).Validate(stage.motor), request.settings_field));
   const hal::VendorMove move{request.settings.distance_counts, request.settings.vel_limit_rpm,
                              request.settings.acc_limit_rpm_s, request.settings.dwell_ms,
                              request.cycles};
-  SHUTTLE_RETURN_IF_ERROR(hal::ValidateVendorMove(axis.Describe(), move));
+  SHUTTLE_RETURN_IF_ERROR(
+      AtSettingsField(hal::ValidateVendorMove(axis.Describe(), move), request.settings_field));
   SHUTTLE_ASSIGN_OR_RETURN(const planner::VendorPrediction prediction,
                            planner::PredictVendorCycle(request.model.value_or(stage), {},
                                                        request.settings));
@@ -104,15 +156,17 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
         ": clear it (Stop with clear) before moving"));
   }
 
+  // The record exists before anything moves.
   const std::string run_id = NewRunId();
   absl::Status created =
       context.runs->CreateRun(run_id, lease->name, request.request_json, request.idempotency_key);
   if (absl::IsAlreadyExists(created)) {  // a concurrent retry with the same key won the race
     if (auto other = context.runs->RunForKey(request.idempotency_key)) {
-      return Replay(context, *other, sink);
+      return Replay(context, *other, request, sink);
     }
   }
   SHUTTLE_RETURN_IF_ERROR(created);
+  const std::shared_ptr<RecordWriter::Recording> recording = context.records->Begin(run_id);
 
   v1::ExecuteSummary summary;
   summary.set_run_id(run_id);
@@ -120,11 +174,16 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   summary.set_predicted_cycle_hz(prediction.predicted_cycle_hz);
   summary.set_requested_cycles(request.cycles);
 
+  const int64_t operator_stops_before = lease->operator_stops.load();
   if (absl::Status started = axis.StartMove(move); !started.ok()) {
     summary.set_stop_reason("error");
     summary.set_detail(std::string(started.message()));
     summary.set_axis_state(hal::AxisStateName(axis.ReadStatus().state));
-    context.runs->FinishRun(run_id, "failed", summary).IgnoreError();
+    if (absl::Status closed = context.records->Close(recording, "failed", summary,
+                                                     absl::Seconds(kCloseWaitS));
+        !closed.ok()) {
+      spdlog::error("run {}: {}", run_id, std::string(closed.message()));
+    }
     return started;
   }
 
@@ -137,30 +196,53 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
 
   const double stroke_m = planner::CountsToStroke(stage, request.settings.distance_counts);
   CycleTracker cycles(stroke_m);
-  const double axis_hz = lease->default_telemetry_hz > 0 ? lease->default_telemetry_hz : 1000.0;
   const int decimate = request.telemetry_hz > 0.0
                            ? std::max(1, static_cast<int>(std::lround(axis_hz / request.telemetry_hz)))
                            : 1;
   std::vector<hal::AxisSample> samples;
   std::vector<v1::TelemetrySample> batch;
-  int64_t sample_index = 0;  // samples kept (streamed and recorded)
+  int64_t sample_index = 0;  // samples kept (queued for the record, and streamed)
   int64_t seen = 0;          // samples read from the axis
+  int64_t not_streamed = 0;  // kept, but left out of a stream that fell behind
   double max_error_m = 0.0, peak_torque = 0.0;
-  bool stop_requested = false;
-  std::string stop_reason;
+  std::optional<StopOutcome> stop;  // set once the loop has asked the axis to stop
+  // Telemetry is streamed once it is on disk, so a streamed sample is a
+  // recorded one even if the process dies the next moment. At most the
+  // record queue's worth of batches wait here.
+  std::deque<v1::ExecuteEvent> unstored;
+  const auto stream_stored = [&] {
+    const int64_t stored = recording->stored_samples();
+    while (!unstored.empty()) {
+      const v1::TelemetryBatch& t = unstored.front().telemetry();
+      const int64_t end = static_cast<int64_t>(t.first_index()) + t.samples_size();
+      if (end > stored) break;
+      if (stream_alive) {
+        bool dropped = false;
+        const int samples = t.samples_size();
+        stream_alive = sink.TrySend(std::move(unstored.front()), dropped);
+        if (dropped) not_streamed += samples;
+      }
+      unstored.pop_front();
+    }
+  };
+  const auto stop_axis = [&](std::string reason, std::string detail) {
+    if (stop.has_value()) return;
+    axis.Stop(hal::StopKind::kRamp).IgnoreError();
+    stop = StopOutcome{std::move(reason), std::move(detail)};
+  };
 
   while (true) {
     const int cause = stop_cause.load();
-    if (!stop_requested && (cause != 0 || !stream_alive || context.shutting_down.load())) {
-      axis.Stop(hal::StopKind::kRamp).IgnoreError();
-      stop_requested = true;
-      stop_reason = cause == static_cast<int>(StopCause::kDeadline) ? "deadline"
-                    : cause == static_cast<int>(StopCause::kShutdown) || context.shutting_down.load()
-                        ? "shutdown"
-                        : "cancelled";
+    if (cause == static_cast<int>(StopCause::kDeadline)) {
+      stop_axis("deadline", "the call's deadline passed");
+    } else if (cause == static_cast<int>(StopCause::kShutdown) || context.shutting_down.load()) {
+      stop_axis("shutdown", "the server is shutting down");
+    } else if (cause != 0 || !stream_alive) {
+      stop_axis("cancelled", "the client went away or cancelled");
     }
     // One batch per ~20 ms of wall time (or 2000 samples): few, full
-    // messages and transactions rather than one per sample.
+    // messages and transactions rather than one per sample. Reading
+    // telemetry is also what keeps the axis's host watchdog fed.
     samples.clear();
     const absl::Time batch_end = absl::Now() + kBatchPeriod;
     while (samples.size() < kMaxBatchSamples) {
@@ -183,27 +265,47 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
       }
     }
     if (!batch.empty()) {
-      // Durable before it is streamed: an acknowledged batch is on disk.
-      context.runs->AppendTelemetry(run_id, sample_index, batch).IgnoreError();
+      const int64_t first = sample_index;
+      sample_index += static_cast<int64_t>(batch.size());
       if (request.stream_telemetry && stream_alive) {
         v1::ExecuteEvent e;
-        e.mutable_telemetry()->set_first_index(static_cast<uint64_t>(sample_index));
-        for (v1::TelemetrySample& t : batch) *e.mutable_telemetry()->add_samples() = std::move(t);
-        stream_alive = sink.Send(std::move(e));
+        e.mutable_telemetry()->set_first_index(static_cast<uint64_t>(first));
+        for (const v1::TelemetrySample& t : batch) *e.mutable_telemetry()->add_samples() = t;
+        unstored.push_back(std::move(e));
       }
-      sample_index += static_cast<int64_t>(batch.size());
+      // Queued for the record; a write that cannot keep up or fails stops
+      // the motion: no motion goes on unrecorded.
+      if (absl::Status queued = context.records->Append(recording, first, std::move(batch));
+          !queued.ok()) {
+        stop_axis("storage", std::string(queued.message()));
+      }
+      batch = {};
     }
+    stream_stored();
     status = axis.ReadStatus();
     if (status.state != hal::AxisState::kMoving && samples.empty()) break;
   }
 
-  if (stop_reason.empty()) {
-    switch (status.state) {
-      case hal::AxisState::kFaulted: stop_reason = "fault"; break;
-      case hal::AxisState::kEStopped: stop_reason = "estop"; break;
-      default:
-        stop_reason = status.completed_cycles >= request.cycles ? "completed" : "error";
-    }
+  // Why it ended: the loop's own reason first, then an operator's Stop, then the axis.
+  const bool operator_stopped = lease->operator_stops.load() != operator_stops_before;
+  StopOutcome outcome;
+  if (stop.has_value()) {
+    outcome = *stop;
+  } else if (status.state == hal::AxisState::kFaulted) {
+    outcome = {"fault", status.fault};
+  } else if (status.state == hal::AxisState::kEStopped) {
+    outcome = {"estop", status.fault};
+  } else if (status.completed_cycles >= request.cycles) {
+    outcome = {"completed", ""};
+  } else if (operator_stopped) {
+    outcome = {"stopped", absl::StrCat("an operator's Stop after ", status.completed_cycles, " of ",
+                                       request.cycles, " cycles")};
+  } else {
+    outcome = {"error", status.fault.empty() ? "the axis stopped before its last cycle"
+                                             : status.fault};
+  }
+  if (absl::Status failed = recording->error(); !failed.ok() && outcome.reason != "storage") {
+    outcome = {"storage", std::string(failed.message())};
   }
   summary.set_measured_cycle_hz(cycles.MeanRateHz());
   if (summary.predicted_cycle_hz() > 0 && summary.measured_cycle_hz() > 0) {
@@ -211,14 +313,25 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                            summary.predicted_cycle_hz());
   }
   summary.set_completed_cycles(status.completed_cycles);
-  summary.set_stop_reason(stop_reason);
-  summary.set_detail(status.fault);
+  summary.set_stop_reason(outcome.reason);
+  summary.set_detail(outcome.detail);
   summary.set_max_following_error_m(max_error_m);
   summary.set_peak_torque_n_m(peak_torque);
-  summary.set_telemetry_samples(sample_index);
   summary.set_telemetry_dropped(status.telemetry_dropped);
   summary.set_axis_state(hal::AxisStateName(status.state));
-  context.runs->FinishRun(run_id, RunStateOf(stop_reason), summary).IgnoreError();
+  const absl::Status closed = context.records->Close(recording, RunStateOf(outcome.reason), summary,
+                                                     absl::Seconds(kCloseWaitS));
+  // What is on disk, not what was read: the record is the truth.
+  summary.set_telemetry_samples(recording->stored_samples());
+  stream_stored();  // batches never stored are never streamed
+  summary.set_telemetry_not_streamed(not_streamed);
+  if (!closed.ok()) {
+    spdlog::error("run {}: {}", run_id, std::string(closed.message()));
+    if (outcome.reason != "storage") {
+      summary.set_stop_reason("storage");
+      summary.set_detail(std::string(closed.message()));
+    }
+  }
   if (stream_alive) {
     v1::ExecuteEvent e;
     *e.mutable_summary() = summary;
@@ -229,18 +342,24 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
 
 absl::Status StatusOfSummary(const v1::ExecuteSummary& summary) {
   const std::string& reason = summary.stop_reason();
+  const std::string& detail = summary.detail();
   if (reason == "completed") return absl::OkStatus();
   if (reason == "cancelled") return absl::CancelledError("the client cancelled; the axis ramped to a stop");
   if (reason == "deadline") return absl::DeadlineExceededError("deadline passed; the axis ramped to a stop");
   if (reason == "shutdown") return absl::UnavailableError("the server is shutting down; motion stopped");
-  if (reason == "estop") return absl::FailedPreconditionError(absl::StrCat("e-stop: ", summary.detail()));
+  if (reason == "stopped") return absl::AbortedError(absl::StrCat("stopped: ", detail));
+  if (reason == "storage") {
+    return absl::UnavailableError(
+        absl::StrCat("the run record could not be written, so the axis ramped to a stop: ", detail));
+  }
+  if (reason == "estop") return absl::FailedPreconditionError(absl::StrCat("e-stop: ", detail));
   if (reason == "fault") {
     if (summary.detail().find("link") != std::string::npos) {
-      return absl::UnavailableError(absl::StrCat("axis fault: ", summary.detail()));
+      return absl::UnavailableError(absl::StrCat("axis fault: ", detail));
     }
-    return absl::FailedPreconditionError(absl::StrCat("axis fault: ", summary.detail()));
+    return absl::FailedPreconditionError(absl::StrCat("axis fault: ", detail));
   }
-  return absl::InternalError(absl::StrCat("motion ended early: ", summary.detail()));
+  return absl::InternalError(absl::StrCat("motion ended early: ", detail));
 }
 
 absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteRequest& request) {

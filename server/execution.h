@@ -13,16 +13,27 @@
 
 namespace shuttle::server {
 
-// Where a motion's events go. Send blocks while the client is behind and
-// returns false once the stream is gone (the motion then stops).
+// Where a motion's events go. Neither call blocks the motion's loop:
+// Send queues an event that must arrive (accepted, cycle, summary), TrySend
+// drops a telemetry batch while the client is behind (it stays recorded).
+// Both return false once the stream is gone (the motion then stops), and
+// Send also once the client has stopped reading altogether.
 class EventSink {
  public:
   virtual ~EventSink() = default;
   virtual bool Send(v1::ExecuteEvent event) = 0;
+  // False: gone. `dropped` is set when the batch was left out.
+  virtual bool TrySend(v1::ExecuteEvent event, bool& dropped) = 0;
 };
 
 // Why a motion should stop early; set from another thread.
 enum class StopCause : int { kNone = 0, kCancelled, kDeadline, kShutdown };
+
+// [bytes] The longest idempotency key accepted.
+inline constexpr size_t kMaxIdempotencyKeyBytes = 256;
+
+// [s] How long a motion waits, after it has ended, for its record to close.
+inline constexpr double kCloseWaitS = 2.0;
 
 struct ExecutionRequest {
   std::string axis;
@@ -31,6 +42,9 @@ struct ExecutionRequest {
   double telemetry_hz = 0.0;      // [Hz] 0 = the axis rate
   std::string request_json;       // for the run record
   std::string idempotency_key;
+  // The request field the settings came from: "vendor_settings" (given) or
+  // "plan" (planned); a settings error names it.
+  std::string settings_field = "vendor_settings";
   bool stream_telemetry = true;   // false: summary and cycles only (sweeps)
   // The stage model that predicts the rate; unset: the axis's. The axis's
   // own limits (motor, travel) bound the settings either way.
@@ -41,7 +55,10 @@ struct ExecutionRequest {
 // e-stopped, INVALID_ARGUMENT / OUT_OF_RANGE bad settings) before anything
 // moves; otherwise records the run, moves, streams, and returns the summary,
 // recorded too, however the motion ends. A replayed idempotency key returns
-// the recorded run without moving.
+// the recorded run without moving; the same key with another axis or
+// request is refused (FAILED_PRECONDITION). If the record cannot be written
+// (a full or stalled disk), the axis ramps to a stop and the summary's
+// stop_reason is "storage".
 absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                                                 const ExecutionRequest& request, EventSink& sink,
                                                 const std::atomic<int>& stop_cause);

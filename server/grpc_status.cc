@@ -2,6 +2,7 @@
 #include "grpc_status.h"
 
 #include "google/rpc/error_details.pb.h"
+#include "wire_paths.h"
 
 namespace shuttle::server {
 
@@ -16,10 +17,19 @@ std::string FieldOf(const absl::Status& status) {
   return field.find(' ') == std::string::npos ? field : "";
 }
 
+std::string Quote(const std::string& value) {
+  constexpr size_t kMaxQuoted = 64;
+  if (value.size() <= kMaxQuoted) return value;
+  return value.substr(0, kMaxQuoted) + "... (" + std::to_string(value.size()) + " bytes)";
+}
+
 grpc::Status ToGrpcStatus(const absl::Status& status, const std::string& field_prefix) {
   if (status.ok()) return grpc::Status::OK;
   const auto code = static_cast<grpc::StatusCode>(status.code());
-  const std::string message(status.message());
+  std::string message(status.message());
+  if (message.size() > kMaxStatusMessageBytes) {
+    message = message.substr(0, kMaxStatusMessageBytes) + "... (cut)";
+  }
   if (status.code() != absl::StatusCode::kInvalidArgument &&
       status.code() != absl::StatusCode::kOutOfRange) {
     return grpc::Status(code, message);
@@ -28,7 +38,7 @@ grpc::Status ToGrpcStatus(const absl::Status& status, const std::string& field_p
   auto* violation = bad_request.add_field_violations();
   const std::string field = FieldOf(status);
   const bool prefixed = field.empty() || field.compare(0, field_prefix.size(), field_prefix) == 0;
-  violation->set_field(prefixed ? field : field_prefix + field);
+  violation->set_field(WireFieldPath(prefixed ? field : field_prefix + field));
   violation->set_description(message);
   google::rpc::Status rich;
   rich.set_code(static_cast<int>(code));

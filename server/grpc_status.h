@@ -16,6 +16,14 @@ namespace shuttle::server {
 // already starts with it.
 grpc::Status ToGrpcStatus(const absl::Status& status, const std::string& field_prefix = "");
 
+// Returns `value` fit to quote in an error message: a value of more than
+// 64 bytes is cut there and its length said, so no request string can make
+// a status too large for its trailers.
+std::string Quote(const std::string& value);
+
+// [bytes] The longest status message sent; a longer one is cut.
+inline constexpr size_t kMaxStatusMessageBytes = 2048;
+
 // The field a status message names, or "" if it names none.
 std::string FieldOf(const absl::Status& status);
 

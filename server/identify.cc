@@ -15,10 +15,12 @@
 namespace shuttle::server {
 namespace {
 
-// Telemetry Identify loads at most (about 100 MB in memory at the bound).
+// Telemetry Identify loads at most: 24 bytes a sample as read (48 MB at the
+// bound), and the fit's working arrays beside it (measured in the README's
+// "Limits").
 constexpr int64_t kMaxIdentifySamples = 2'000'000;
-// Samples times window length the smoothing may cost at most (about a
-// second of one core): it runs on the calling gRPC thread.
+// Samples times window length the smoothing may cost at most: it runs on a
+// request thread, uncancellable once begun (measured in "Limits").
 constexpr int64_t kMaxSmoothingWork = 200'000'000;
 
 void FillEstimate(const planner::ParameterEstimate& e, v1::ParameterEstimate* out) {
@@ -45,7 +47,8 @@ absl::StatusOr<planner::IdentificationOptions> ToOptions(const v1::IdentifyReque
 }  // namespace
 
 absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
-                                                 const v1::IdentifyRequest& request) {
+                                                 const v1::IdentifyRequest& request,
+                                                 const std::function<bool()>& cancelled) {
   if (request.run_id().empty()) {
     return absl::InvalidArgumentError("run_id = \"\": give the id of a recorded run");
   }
@@ -75,7 +78,11 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
                                             record.axis(), "\" is not served here"));
   }
   options.lead_m = (*axis)->stage.screw.lead_m;
-  SHUTTLE_ASSIGN_OR_RETURN(const v1::Run run, context.runs->GetRun(request.run_id(), true));
+  const v1::Run& run = record;
+  SHUTTLE_ASSIGN_OR_RETURN(const planner::Telemetry telemetry,
+                           context.runs->ReadFitTelemetry(run.run_id(), kMaxIdentifySamples,
+                                                          cancelled));
+  if (cancelled()) return absl::CancelledError("identify: the call was cancelled");
   // The model the run was predicted with: its plan's stage, or the axis's.
   v1::ExecuteRequest executed;
   google::protobuf::util::JsonParseOptions parse;
@@ -88,16 +95,10 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
   const planner::StageModel model =
       motion.ok() && motion->model.has_value() ? *motion->model : (*axis)->stage;
 
-  planner::Telemetry telemetry;
-  for (const v1::TelemetrySample& s : run.telemetry()) {
-    telemetry.time_s.push_back(s.time_s());
-    telemetry.torque_n_m.push_back(s.torque_n_m());
-    telemetry.velocity.push_back(s.velocity_m_s());
-  }
   absl::StatusOr<planner::IdentificationResult> fit = planner::IdentifyDrive(telemetry, options);
   if (!fit.ok()) {
     return absl::FailedPreconditionError(absl::StrCat(
-        "run_id = ", request.run_id(), ": cannot identify from its ", run.telemetry_size(),
+        "run_id = ", request.run_id(), ": cannot identify from its ", telemetry.time_s.size(),
         " telemetry samples: ", fit.status().message()));
   }
   if (!(fit->inertia.value > 0.0)) {

@@ -3,6 +3,8 @@
 // models against the measured rate.
 #pragma once
 
+#include <functional>
+
 #include "absl/status/statusor.h"
 #include "service_context.h"
 #include "shuttle/v1/identify.pb.h"
@@ -11,8 +13,10 @@ namespace shuttle::server {
 
 // Errors: INVALID_ARGUMENT for bad options (naming the field), NOT_FOUND for
 // an unknown run or an axis no longer served, FAILED_PRECONDITION for a run
-// still running, without telemetry, or whose fit is not physical.
+// still running, without telemetry, or whose fit is not physical;
+// CANCELLED once `cancelled()` says so while the telemetry is read.
 absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
-                                                 const v1::IdentifyRequest& request);
+                                                 const v1::IdentifyRequest& request,
+                                                 const std::function<bool()>& cancelled);
 
 }  // namespace shuttle::server

@@ -3,6 +3,7 @@
 // the reference stage.
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -130,6 +131,16 @@ int main(int argc, char** argv) {
       shuttle::server::RunStore::Open(config->run_db);
   if (!runs.ok()) return Fail(runs.status());
   context.runs = *std::move(runs);
+  context.records = std::make_unique<shuttle::server::RecordWriter>(
+      *context.runs, static_cast<size_t>(config->limits.record_queue_batches));
+  const int request_threads =
+      config->limits.request_threads > 0
+          ? config->limits.request_threads
+          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  context.requests = std::make_unique<shuttle::server::RequestPool>(
+      request_threads, static_cast<size_t>(config->limits.max_queued_requests));
+  context.streams = std::make_unique<shuttle::server::StreamSlots>(config->limits.max_streams);
+  context.stream_buffer_bytes = static_cast<size_t>(config->limits.stream_buffer_bytes);
 
   // Block the stop signals in every thread; one thread waits for them.
   sigset_t stop_signals;
@@ -139,7 +150,12 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   grpc::EnableDefaultHealthCheckService(true);
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  const bool reflection =
+      config->reflection == shuttle::server::ReflectionMode::kOn ||
+      (config->reflection == shuttle::server::ReflectionMode::kAuto && !config->auth.enabled());
+  if (reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  if (!reflection) spdlog::info("server reflection is off (reflection: {})",
+                                config->auth.enabled() ? "auto, auth is on" : "off");
   shuttle::server::MotionService service(context);
   grpc::ServerBuilder builder;
   int port = 0;
@@ -148,11 +164,19 @@ int main(int argc, char** argv) {
   if (!credentials.ok()) return Fail(credentials.status());
   builder.AddListeningPort(config->listen, *credentials, &port);
   builder.RegisterService(&service);
-  // Notice a client that vanished without cancelling (killed, unplugged).
-  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, 2000);
-  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 2000);
+  // Notice a client that vanished without cancelling (unplugged; a killed
+  // one closes its socket and is noticed at once), and accept the pings of
+  // a healthy client as often as min_client_ping_interval_ms, with or
+  // without calls, so an idle client is never dropped for pinging.
+  const shuttle::server::KeepaliveConfig& keepalive = config->keepalive;
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, keepalive.time_ms);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, keepalive.timeout_ms);
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
   builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS,
+                             keepalive.min_client_ping_interval_ms);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 0);
+  builder.SetMaxReceiveMessageSize(config->limits.max_message_bytes);
   // No SO_REUSEPORT: with it, a second server binding port 0 can be given
   // this server's port, and connections are then split between the two.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);

@@ -30,11 +30,22 @@ std::string ToJson(const google::protobuf::Message& message) {
   return json;
 }
 
-// Forwards motion events to an Execute stream.
+// Forwards motion events to an Execute stream without ever blocking the
+// motion: telemetry waits within the stream's byte budget or is left out;
+// the few events that must arrive may take four budgets, and a client that
+// has let that much pile up has stopped reading: the stream counts as gone.
 class ExecuteSink final : public EventSink {
  public:
+  static constexpr size_t kMustArriveBudgets = 4;
   explicit ExecuteSink(StreamingReactor<v1::ExecuteEvent>& reactor) : reactor_(reactor) {}
-  bool Send(v1::ExecuteEvent event) override { return reactor_.Send(std::move(event)); }
+  bool Send(v1::ExecuteEvent event) override {
+    return reactor_.TrySend(std::move(event), kMustArriveBudgets) == SendResult::kQueued;
+  }
+  bool TrySend(v1::ExecuteEvent event, bool& dropped) override {
+    const SendResult result = reactor_.TrySend(std::move(event));
+    dropped = result == SendResult::kFull;
+    return result != SendResult::kBroken;
+  }
 
  private:
   StreamingReactor<v1::ExecuteEvent>& reactor_;
@@ -42,19 +53,54 @@ class ExecuteSink final : public EventSink {
 
 }  // namespace
 
+grpc::ServerUnaryReactor* MotionService::Offload(grpc::CallbackServerContext* call, Role role,
+                                                 std::function<absl::Status()> work) {
+  if (absl::Status auth = context_.authorizer.Check(*call, role); !auth.ok()) return Done(call, auth);
+  grpc::ServerUnaryReactor* reactor = call->DefaultReactor();
+  const bool queued = context_.requests->TrySubmit([this, call, reactor, work = std::move(work)] {
+    // Work whose caller has gone or whose deadline has passed is not begun.
+    if (call->IsCancelled()) {
+      reactor->Finish(grpc::Status(grpc::CANCELLED, "the call was cancelled before it ran"));
+      return;
+    }
+    if (call->deadline() <= std::chrono::system_clock::now()) {
+      reactor->Finish(grpc::Status(grpc::DEADLINE_EXCEEDED,
+                                   "the call's deadline passed while it waited for a request thread"));
+      return;
+    }
+    if (context_.shutting_down.load()) {
+      reactor->Finish(grpc::Status(grpc::UNAVAILABLE, "the server is shutting down"));
+      return;
+    }
+    reactor->Finish(ToGrpcStatus(work()));
+  });
+  if (!queued) {
+    reactor->Finish(grpc::Status(
+        grpc::RESOURCE_EXHAUSTED,
+        absl::StrCat("the server is busy: ", context_.requests->max_queued(),
+                     " requests already wait for its ", context_.requests->threads(),
+                     " request threads (limits.max_queued_requests); retry later")));
+  }
+  return reactor;
+}
+
+bool MotionService::Cancelled(const grpc::CallbackServerContext* call) const {
+  return context_.shutting_down.load() || call->IsCancelled() ||
+         call->deadline() <= std::chrono::system_clock::now();
+}
+
 grpc::ServerUnaryReactor* MotionService::Plan(grpc::CallbackServerContext* call,
                                               const v1::PlanRequest* request,
                                               v1::PlanResponse* response) {
-  if (absl::Status auth = context_.authorizer.Check(*call, Role::kObserve); !auth.ok()) {
-    return Done(call, auth);
-  }
-  absl::StatusOr<planner::StageModel> stage =
-      ResolveStage(request->stage(), context_.catalog, DefaultStageName(context_));
-  if (!stage.ok()) return Done(call, stage.status());
-  absl::StatusOr<v1::PlanResponse> result = RunPlan(*stage, *request);
-  if (!result.ok()) return Done(call, result.status());
-  *response = *std::move(result);
-  return Done(call, absl::OkStatus());
+  return Offload(call, Role::kObserve, [this, request, response]() -> absl::Status {
+    absl::StatusOr<planner::StageModel> stage =
+        ResolveStage(request->stage(), context_.catalog, DefaultStageName(context_));
+    if (!stage.ok()) return stage.status();
+    absl::StatusOr<v1::PlanResponse> result = RunPlan(*stage, *request);
+    if (!result.ok()) return result.status();
+    *response = *std::move(result);
+    return absl::OkStatus();
+  });
 }
 
 grpc::ServerWriteReactor<v1::ExecuteEvent>* MotionService::Execute(
@@ -62,8 +108,12 @@ grpc::ServerWriteReactor<v1::ExecuteEvent>* MotionService::Execute(
   ServiceContext& context = context_;
   const v1::ExecuteRequest copy = *request;
   const absl::Status auth = context_.authorizer.Check(*call, Role::kOperate);
+  // Execute's worker keeps the process's priority: it runs a motion's loop.
+  StreamOptions options;
+  options.max_queued_bytes = context_.stream_buffer_bytes;
   return StreamingReactor<v1::ExecuteEvent>::Start(
-      call, [&context, copy, auth](StreamingReactor<v1::ExecuteEvent>& reactor) {
+      call, *context_.streams, options,
+      [&context, copy, auth](StreamingReactor<v1::ExecuteEvent>& reactor) {
         if (!auth.ok()) return ToGrpcStatus(auth);
         absl::StatusOr<MotionSpec> motion = MotionFor(context, copy);
         if (!motion.ok()) return ToGrpcStatus(motion.status());
@@ -71,15 +121,16 @@ grpc::ServerWriteReactor<v1::ExecuteEvent>* MotionService::Execute(
         run.axis = copy.axis();
         run.settings = motion->settings;
         run.model = std::move(motion->model);
-        run.cycles = copy.cycles() == 0 ? 1 : copy.cycles();
+        run.cycles = copy.cycles();
         run.telemetry_hz = copy.telemetry_hz();
         run.request_json = ToJson(copy);
         run.idempotency_key = copy.idempotency_key();
+        run.settings_field = copy.has_plan() ? "plan" : "vendor_settings";
         ExecuteSink sink(reactor);
         absl::StatusOr<v1::ExecuteSummary> summary =
             RunExecution(context, run, sink, reactor.stop_cause());
         if (!summary.ok()) {
-          return ToGrpcStatus(summary.status(), copy.has_vendor_settings() ? "vendor_settings." : "");
+          return ToGrpcStatus(summary.status());
         }
         return ToGrpcStatus(StatusOfSummary(*summary));
       });
@@ -91,8 +142,15 @@ grpc::ServerWriteReactor<v1::SweepEvent>* MotionService::Sweep(grpc::CallbackSer
   const v1::SweepRequest copy = *request;
   const absl::Status auth =
       context_.authorizer.Check(*call, request->execute() ? Role::kOperate : Role::kObserve);
+  // A sweep's planning is request work: it runs at the request pool's
+  // priority (its executed points too: each motion's loop reads the axis
+  // every few milliseconds, well within the host watchdog).
+  StreamOptions options;
+  options.max_queued_bytes = context_.stream_buffer_bytes;
+  options.request_priority = true;
   return StreamingReactor<v1::SweepEvent>::Start(
-      call, [&context, copy, auth](StreamingReactor<v1::SweepEvent>& reactor) {
+      call, *context_.streams, options,
+      [&context, copy, auth](StreamingReactor<v1::SweepEvent>& reactor) {
         if (!auth.ok()) return ToGrpcStatus(auth);
         return RunSweep(
             context, copy, [&reactor](v1::SweepEvent e) { return reactor.Send(std::move(e)); },
@@ -138,6 +196,7 @@ grpc::ServerUnaryReactor* MotionService::Stop(grpc::CallbackServerContext* call,
   if (!entry.ok()) return Done(call, entry.status());
   hal::Axis& axis = *(*entry)->axis;
   absl::Status status;
+  if (!request->clear()) (*entry)->operator_stops.fetch_add(1);
   if (request->clear()) {
     status = axis.Clear();
   } else {
@@ -153,42 +212,42 @@ grpc::ServerUnaryReactor* MotionService::Stop(grpc::CallbackServerContext* call,
 grpc::ServerUnaryReactor* MotionService::GetRun(grpc::CallbackServerContext* call,
                                                 const v1::GetRunRequest* request,
                                                 v1::Run* response) {
-  if (absl::Status auth = context_.authorizer.Check(*call, Role::kObserve); !auth.ok()) {
-    return Done(call, auth);
-  }
-  absl::StatusOr<v1::Run> run = context_.runs->GetRun(request->run_id(), request->include_telemetry());
-  if (!run.ok()) return Done(call, run.status());
-  *response = *std::move(run);
-  return Done(call, absl::OkStatus());
+  return Offload(call, Role::kObserve, [this, request, response]() -> absl::Status {
+    absl::StatusOr<v1::Run> run =
+        context_.runs->GetRun(request->run_id(), request->include_telemetry());
+    if (!run.ok()) return run.status();
+    *response = *std::move(run);
+    return absl::OkStatus();
+  });
 }
 
 grpc::ServerUnaryReactor* MotionService::ListRuns(grpc::CallbackServerContext* call,
                                                   const v1::ListRunsRequest* request,
                                                   v1::ListRunsResponse* response) {
-  if (absl::Status auth = context_.authorizer.Check(*call, Role::kObserve); !auth.ok()) {
-    return Done(call, auth);
-  }
-  if (request->limit() < 0 || request->limit() > 1000) {
-    return Done(call, absl::InvalidArgumentError(
-                          absl::StrCat("limit = ", request->limit(), ": must be in [0, 1000]")));
-  }
-  absl::StatusOr<std::vector<v1::Run>> runs =
-      context_.runs->ListRuns(request->limit() == 0 ? 50 : request->limit(), request->state());
-  if (!runs.ok()) return Done(call, runs.status());
-  for (v1::Run& run : *runs) *response->add_runs() = std::move(run);
-  return Done(call, absl::OkStatus());
+  return Offload(call, Role::kObserve, [this, request, response]() -> absl::Status {
+    if (request->limit() < 0 || request->limit() > 1000) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("limit = ", request->limit(), ": must be in [0, 1000]"));
+    }
+    SHUTTLE_RETURN_IF_ERROR(ValidateRunStateFilter(request->state()));
+    absl::StatusOr<std::vector<v1::Run>> runs =
+        context_.runs->ListRuns(request->limit() == 0 ? 50 : request->limit(), request->state());
+    if (!runs.ok()) return runs.status();
+    for (v1::Run& run : *runs) *response->add_runs() = std::move(run);
+    return absl::OkStatus();
+  });
 }
 
 grpc::ServerUnaryReactor* MotionService::Identify(grpc::CallbackServerContext* call,
                                                   const v1::IdentifyRequest* request,
                                                   v1::IdentifyResponse* response) {
-  if (absl::Status auth = context_.authorizer.Check(*call, Role::kObserve); !auth.ok()) {
-    return Done(call, auth);
-  }
-  absl::StatusOr<v1::IdentifyResponse> result = RunIdentify(context_, *request);
-  if (!result.ok()) return Done(call, result.status());
-  *response = *std::move(result);
-  return Done(call, absl::OkStatus());
+  return Offload(call, Role::kObserve, [this, call, request, response]() -> absl::Status {
+    absl::StatusOr<v1::IdentifyResponse> result =
+        RunIdentify(context_, *request, [this, call] { return Cancelled(call); });
+    if (!result.ok()) return result.status();
+    *response = *std::move(result);
+    return absl::OkStatus();
+  });
 }
 
 }  // namespace shuttle::server

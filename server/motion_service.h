@@ -1,6 +1,9 @@
 // The shuttle.v1.Motion service on gRPC's callback API.
 #pragma once
 
+#include <functional>
+
+#include "absl/status/status.h"
 #include "service_context.h"
 #include "shuttle/v1/motion.grpc.pb.h"
 
@@ -31,6 +34,14 @@ class MotionService final : public v1::Motion::CallbackService {
                                      v1::IdentifyResponse* response) override;
 
  private:
+  // Checks `role`, then runs `work` on the request pool and finishes the
+  // call with its status: gRPC's thread returns at once. A full queue is
+  // RESOURCE_EXHAUSTED.
+  grpc::ServerUnaryReactor* Offload(grpc::CallbackServerContext* call, Role role,
+                                    std::function<absl::Status()> work);
+  // True once the call is cancelled, past its deadline, or the server stops.
+  bool Cancelled(const grpc::CallbackServerContext* call) const;
+
   ServiceContext& context_;
 };
 

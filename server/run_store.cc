@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 
@@ -64,6 +65,16 @@ v1::Run ReadRun(Statement& s) {
 }
 
 }  // namespace
+
+absl::Status ValidateRunStateFilter(const std::string& state) {
+  if (state.empty()) return absl::OkStatus();
+  for (const char* known : kRunStates) {
+    if (state == known) return absl::OkStatus();
+  }
+  return absl::InvalidArgumentError(absl::StrCat(
+      "state = '", state.substr(0, 64), "': not a run state; one of ",
+      absl::StrJoin(kRunStates, ", "), ", or empty for all"));
+}
 
 std::string NewRunId() {
   static thread_local std::mt19937_64 rng(std::random_device{}());
@@ -175,9 +186,17 @@ absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_
     Statement count(db_, "UPDATE runs SET telemetry_samples = ? WHERE run_id = ?");
     sqlite3_bind_int64(count.get(), 1, first_index + static_cast<int64_t>(samples.size()));
     count.Text(2, run_id);
-    sqlite3_step(count.get());
+    if (sqlite3_step(count.get()) != SQLITE_DONE) {
+      const absl::Status failed = SqlError(db_, "count telemetry");
+      Exec("ROLLBACK").IgnoreError();
+      return failed;
+    }
   }
-  return Exec("COMMIT");
+  if (absl::Status committed = Exec("COMMIT"); !committed.ok()) {
+    Exec("ROLLBACK").IgnoreError();  // a failed COMMIT can leave the transaction open
+    return committed;
+  }
+  return absl::OkStatus();
 }
 
 absl::Status RunStore::FinishRun(const std::string& run_id, const std::string& state,
@@ -233,6 +252,30 @@ absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, const std::st
   std::vector<v1::Run> runs;
   while (sqlite3_step(s.get()) == SQLITE_ROW) runs.push_back(ReadRun(s));
   return runs;
+}
+
+absl::StatusOr<planner::Telemetry> RunStore::ReadFitTelemetry(
+    const std::string& run_id, int64_t max_samples, const std::function<bool()>& cancelled) {
+  constexpr int kRowsPerCheck = 4096;
+  std::lock_guard<std::mutex> lock(mutex_);
+  Statement t(db_,
+              "SELECT time_s, torque_n_m, velocity_m_s FROM telemetry WHERE run_id = ? "
+              "ORDER BY idx LIMIT ?");
+  if (!t.ok()) return SqlError(db_, "prepare telemetry read");
+  t.Text(1, run_id);
+  sqlite3_bind_int64(t.get(), 2, max_samples);
+  planner::Telemetry out;
+  int rc;
+  while ((rc = sqlite3_step(t.get())) == SQLITE_ROW) {
+    out.time_s.push_back(sqlite3_column_double(t.get(), 0));
+    out.torque_n_m.push_back(sqlite3_column_double(t.get(), 1));
+    out.velocity.push_back(sqlite3_column_double(t.get(), 2));
+    if (out.time_s.size() % kRowsPerCheck == 0 && cancelled()) {
+      return absl::CancelledError("reading the run's telemetry: the call was cancelled");
+    }
+  }
+  if (rc != SQLITE_DONE) return SqlError(db_, "read telemetry");
+  return out;
 }
 
 absl::StatusOr<std::string> RunStore::IntegrityCheck() {

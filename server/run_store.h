@@ -10,7 +10,10 @@
 #include <string>
 #include <vector>
 
+#include <functional>
+
 #include "absl/status/statusor.h"
+#include "shuttle/planner/identification.h"
 #include "shuttle/v1/runs.pb.h"
 
 struct sqlite3;
@@ -40,6 +43,12 @@ class RunStore {
                          const v1::ExecuteSummary& summary);
   absl::StatusOr<v1::Run> GetRun(const std::string& run_id, bool include_telemetry);
   absl::StatusOr<std::vector<v1::Run>> ListRuns(int limit, const std::string& state);
+  // The run's telemetry as the fit needs it (time, torque, velocity: 24
+  // bytes a sample, not a message each), at most `max_samples`; CANCELLED
+  // as soon as `cancelled()` says so (asked every few thousand rows).
+  absl::StatusOr<planner::Telemetry> ReadFitTelemetry(const std::string& run_id,
+                                                      int64_t max_samples,
+                                                      const std::function<bool()>& cancelled);
   // PRAGMA integrity_check: "ok" when the file is sound.
   absl::StatusOr<std::string> IntegrityCheck();
 
@@ -50,6 +59,12 @@ class RunStore {
   std::mutex mutex_;
   sqlite3* db_;
 };
+
+// The states a run record can be in, and a ListRuns filter's check: empty
+// or one of them (INVALID_ARGUMENT naming `state` otherwise).
+inline constexpr const char* kRunStates[] = {"running", "completed", "cancelled", "deadline",
+                                             "stopped", "failed",    "interrupted"};
+absl::Status ValidateRunStateFilter(const std::string& state);
 
 // A new random run id (32 hex digits).
 std::string NewRunId();

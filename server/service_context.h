@@ -1,4 +1,5 @@
-// What every RPC handler shares: the catalogue, the axes, the run records.
+// What every RPC handler shares: the catalogue, the axes, the run records,
+// and the bounded resources request work runs on.
 #pragma once
 
 #include <atomic>
@@ -9,7 +10,10 @@
 #include "auth.h"
 #include "axis_registry.h"
 #include "catalog.h"
+#include "record_writer.h"
+#include "request_pool.h"
 #include "run_store.h"
+#include "stream_slots.h"
 
 namespace shuttle::server {
 
@@ -17,7 +21,13 @@ struct ServiceContext {
   Catalog catalog;
   AxisRegistry axes;
   std::unique_ptr<RunStore> runs;
+  // Writes each motion's telemetry and close off the motion's thread.
+  std::unique_ptr<RecordWriter> records;
   Authorizer authorizer{AuthConfig{}};
+  // Request work (Plan, Identify, run reads), apart from gRPC's threads.
+  std::unique_ptr<RequestPool> requests;
+  std::unique_ptr<StreamSlots> streams = std::make_unique<StreamSlots>(32);
+  size_t stream_buffer_bytes = 1 << 20;  // [bytes] per stream
   std::atomic<bool> shutting_down{false};  // set first on SIGTERM: motions stop
 };
 

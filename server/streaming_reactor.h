@@ -1,10 +1,13 @@
 // A server-streaming reactor whose messages come from a worker thread: the
 // one place where the callback API's self-owned reactor lives and dies.
 //
-// The worker calls Send() for each message (it blocks while too many are
-// queued: bounded memory however long the stream) and returns the final
-// status. Client cancellation or a passed deadline sets stop_cause(), and
-// Send() then returns false, so the worker can stop its motion and finish.
+// The worker calls Send() for each message (it blocks while the queue holds
+// more than its byte budget: bounded memory however slow the reader) or
+// TrySend() (never blocks), and returns the final status. Client
+// cancellation or a passed deadline sets stop_cause(), and Send() then
+// returns false, so the worker can stop its motion and finish. Each stream
+// holds one of the server's StreamSlots while it lives; with none free, or
+// no thread to be had, the call ends at once with RESOURCE_EXHAUSTED.
 #pragma once
 
 #include <atomic>
@@ -13,40 +16,79 @@
 #include <functional>
 #include <mutex>
 #include <optional>
+#include <string>
+#include <system_error>
 #include <thread>
 
 #include "execution.h"
 #include "grpcpp/grpcpp.h"
+#include "request_pool.h"
+#include "stream_slots.h"
 
 namespace shuttle::server {
+
+enum class SendResult { kQueued, kFull, kBroken };
+
+// How a stream's worker thread runs.
+struct StreamOptions {
+  size_t max_queued_bytes = 1 << 20;  // [bytes] of serialized messages waiting to be written
+  bool request_priority = false;      // true: the worker runs at the request pool's lower priority
+};
 
 template <typename Message>
 class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
  public:
   using Work = std::function<grpc::Status(StreamingReactor&)>;
-  static constexpr size_t kMaxQueued = 64;
 
   // Starts `work` on its own thread. The reactor deletes itself in OnDone.
-  static StreamingReactor* Start(grpc::CallbackServerContext* context, Work work) {
-    auto* reactor = new StreamingReactor(context);
+  static StreamingReactor* Start(grpc::CallbackServerContext* context, StreamSlots& slots,
+                                 const StreamOptions& options, Work work) {
+    auto* reactor = new StreamingReactor(context, options);
+    if (!slots.TryTake()) {
+      reactor->Refuse(grpc::Status(
+          grpc::RESOURCE_EXHAUSTED,
+          "the server already serves its limit of " + std::to_string(slots.max()) +
+              " streams (limits.max_streams); retry when one has ended"));
+      return reactor;
+    }
+    reactor->slots_ = &slots;
     // The worker waits for mu_ until worker_ is assigned: OnDone joins it.
     std::lock_guard<std::mutex> lock(reactor->mu_);
-    reactor->worker_ = std::thread([reactor, work = std::move(work)] {
-      { std::lock_guard<std::mutex> started(reactor->mu_); }
-      const grpc::Status status = work(*reactor);
-      reactor->FinishWhenDrained(status);
-    });
+    try {
+      reactor->worker_ = std::thread([reactor, work = std::move(work)] {
+        { std::lock_guard<std::mutex> started(reactor->mu_); }
+        if (reactor->options_.request_priority) LowerThisThreadPriority(kRequestThreadNiceness);
+        const grpc::Status status = work(*reactor);
+        reactor->FinishWhenDrained(status);
+      });
+    } catch (const std::system_error& e) {
+      reactor->final_status_ = grpc::Status(
+          grpc::RESOURCE_EXHAUSTED, std::string("the server cannot start a stream: ") + e.what());
+      reactor->StartNextWrite();
+    }
     return reactor;
   }
 
-  // Queues a message; false once the stream is cancelled or broken.
+  // Queues a message, waiting while the queue is over its byte budget;
+  // false once the stream is cancelled or broken.
   bool Send(Message message) {
+    const size_t bytes = message.ByteSizeLong();
     std::unique_lock<std::mutex> lock(mu_);
-    cv_.wait(lock, [&] { return queue_.size() < kMaxQueued || broken_; });
+    cv_.wait(lock, [&] { return broken_ || Fits(bytes); });
     if (broken_) return false;
-    queue_.push_back(std::move(message));
-    StartNextWrite();
+    Push(std::move(message), bytes);
     return true;
+  }
+
+  // Queues a message unless the queue would then hold more than
+  // `budget_factor` times its byte budget.
+  SendResult TrySend(Message message, size_t budget_factor = 1) {
+    const size_t bytes = message.ByteSizeLong();
+    std::lock_guard<std::mutex> lock(mu_);
+    if (broken_) return SendResult::kBroken;
+    if (!Fits(bytes, budget_factor)) return SendResult::kFull;
+    Push(std::move(message), bytes);
+    return SendResult::kQueued;
   }
 
   const std::atomic<int>& stop_cause() const { return stop_cause_; }
@@ -57,8 +99,10 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
     if (!ok) {
       broken_ = true;
       queue_.clear();
+      queued_bytes_ = 0;
       if (stop_cause_.load() == 0) stop_cause_.store(static_cast<int>(StopCause::kCancelled));
     } else {
+      queued_bytes_ -= queue_.front().second;
       queue_.pop_front();
     }
     cv_.notify_all();
@@ -75,11 +119,30 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
 
   void OnDone() override {
     if (worker_.joinable()) worker_.join();
+    if (slots_ != nullptr) slots_->Give();
     delete this;
   }
 
  private:
-  explicit StreamingReactor(grpc::CallbackServerContext* context) : context_(context) {}
+  StreamingReactor(grpc::CallbackServerContext* context, const StreamOptions& options)
+      : context_(context), options_(options) {}
+
+  void Refuse(const grpc::Status& status) {
+    std::lock_guard<std::mutex> lock(mu_);
+    final_status_ = status;
+    StartNextWrite();
+  }
+
+  // One message always fits an empty queue, however large.
+  bool Fits(size_t bytes, size_t budget_factor = 1) const {
+    return queue_.empty() || queued_bytes_ + bytes <= budget_factor * options_.max_queued_bytes;
+  }
+
+  void Push(Message message, size_t bytes) {
+    queue_.emplace_back(std::move(message), bytes);
+    queued_bytes_ += bytes;
+    StartNextWrite();
+  }
 
   void FinishWhenDrained(const grpc::Status& status) {
     std::lock_guard<std::mutex> lock(mu_);
@@ -92,7 +155,7 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
     if (writing_ || finished_) return;
     if (!queue_.empty() && !broken_) {
       writing_ = true;
-      this->StartWrite(&queue_.front());
+      this->StartWrite(&queue_.front().first);
       return;
     }
     if (final_status_.has_value()) {
@@ -102,9 +165,12 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
   }
 
   grpc::CallbackServerContext* context_;
+  const StreamOptions options_;
+  StreamSlots* slots_ = nullptr;
   std::mutex mu_;
   std::condition_variable cv_;
-  std::deque<Message> queue_;
+  std::deque<std::pair<Message, size_t>> queue_;  // message, its serialized size [bytes]
+  size_t queued_bytes_ = 0;
   bool writing_ = false;
   bool broken_ = false;
   bool finished_ = false;

@@ -19,6 +19,10 @@ namespace {
 class NullSink final : public EventSink {
  public:
   bool Send(v1::ExecuteEvent) override { return true; }
+  bool TrySend(v1::ExecuteEvent, bool& dropped) override {
+    dropped = false;
+    return true;
+  }
 };
 
 // An executed point's run record: the ExecuteRequest it amounts to, a
@@ -76,10 +80,28 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
   const absl::StatusOr<std::vector<double>> strokes = Strokes(request);
   if (!strokes.ok()) return ToGrpcStatus(strokes.status());
   std::vector<std::string> motors(request.motors().begin(), request.motors().end());
+  for (size_t i = 0; i < motors.size(); ++i) {
+    if (motors[i].size() > kMaxNameBytes) {
+      return ToGrpcStatus(absl::InvalidArgumentError(
+          absl::StrCat("motors[", i, "] = '", Quote(motors[i]), "': ", motors[i].size(),
+                       " bytes, more than a name's ", kMaxNameBytes)));
+    }
+  }
   if (motors.empty()) motors.push_back("");
   std::vector<double> loads(request.loads_kg().begin(), request.loads_kg().end());
   const bool use_stage_load = loads.empty();
   if (use_stage_load) loads.push_back(0.0);
+  // 0 = max-rate points; anything else must be a rate.
+  if (!(request.cycle_hz() == 0.0 ||
+        (std::isfinite(request.cycle_hz()) && request.cycle_hz() > 0.0))) {
+    return ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
+        "cycle_hz = ", request.cycle_hz(), ": must be 0 (max-rate points) or a rate > 0 Hz")));
+  }
+  // 0 = the default of 3 cycles per executed point.
+  if (request.cycles() < 0 || request.cycles() > 1000000) {
+    return ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
+        "cycles = ", request.cycles(), ": must be 0 (3 per point) or in [1, 1000000]")));
+  }
   const bool fixed_rate = request.cycle_hz() > 0.0;
   std::vector<v1::ProfileShape> profiles;
   for (int shape : request.profiles()) profiles.push_back(static_cast<v1::ProfileShape>(shape));
@@ -123,7 +145,8 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
   const PlanDetail detail =
       request.paper_columns_only() ? PlanDetail::kPaperOnly : PlanDetail::kFull;
   uint64_t index = 0;
-  for (const std::string& motor : motors) {
+  for (size_t motor_index = 0; motor_index < motors.size(); ++motor_index) {
+    const std::string& motor = motors[motor_index];
     for (double load : loads) {
       for (v1::ProfileShape profile : profiles) {
         for (double stroke : *strokes) {
@@ -147,7 +170,9 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
             point.set_profile("vendor_trapezoid");
           }
           absl::StatusOr<planner::StageModel> stage = resolve(plan.stage());
-          point.set_motor(stage.ok() ? stage->motor.name : motor);
+          // The resolved motor's name; an unresolved one is named by its
+          // index in the request, never echoed (it can be long).
+          point.set_motor(stage.ok() ? stage->motor.name : absl::StrCat("motors[", motor_index, "]"));
           point.set_load_kg(stage.ok() ? stage->load_mass_kg : load);
           point.set_stroke_m(stroke);
           absl::StatusOr<v1::PlanResponse> result =
@@ -169,6 +194,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
               run.model = *stage;  // the point's motor and load predict its rate
               run.cycles = request.cycles() > 0 ? request.cycles() : 3;
               run.stream_telemetry = false;
+              run.settings_field = "plan";
               run.request_json = RunRecordJson(run, plan.stage());
               NullSink sink;
               absl::StatusOr<v1::ExecuteSummary> summary =

@@ -14,6 +14,7 @@ namespace shuttle::server {
 // Bounds on a sweep, so no request asks for unbounded work.
 inline constexpr int kMaxSweepAxisValues = 100000;   // per list or range
 inline constexpr int64_t kMaxSweepPoints = 1000000;  // in the whole grid
+inline constexpr size_t kMaxNameBytes = 256;           // a motor, stage or axis name
 
 // Streams every point of the grid through `send` in a deterministic order
 // (motors, loads, profiles, strokes innermost), each computed only when the

@@ -2,6 +2,7 @@
 // around the backend's Do*() methods.
 #include "shuttle/hal/axis.h"
 
+#include <chrono>
 #include <cmath>
 #include <exception>
 
@@ -44,6 +45,22 @@ absl::Status RefuseMotionIn(const AxisStatus& status) {
 
 }  // namespace
 
+namespace {
+int64_t SteadyNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+Axis::Axis() : host_contact_ns_(SteadyNowNs()) {}
+
+void Axis::KeepAlive() { host_contact_ns_.store(SteadyNowNs(), std::memory_order_relaxed); }
+
+absl::Duration Axis::SinceHostContact() const {
+  return absl::Nanoseconds(SteadyNowNs() - host_contact_ns_.load(std::memory_order_relaxed));
+}
+
 AxisDescription Axis::Describe() const { return DoDescribe(); }
 
 absl::Status Axis::Enable() {
@@ -72,6 +89,7 @@ absl::Status Axis::StartMove(const VendorMove& move) {
   std::lock_guard<std::mutex> lock(command_mutex_);
   if (absl::Status s = ValidateVendorMove(DoDescribe(), move); !s.ok()) return s;
   if (absl::Status s = RefuseMotionIn(DoReadStatus()); !s.ok()) return s;
+  KeepAlive();
   return Contain("start move", [&] { return DoStartMove(move); });
 }
 
@@ -96,6 +114,7 @@ absl::Status Axis::StartTrajectory(const TrajectoryMove& move) {
     }
   }
   if (absl::Status s = RefuseMotionIn(DoReadStatus()); !s.ok()) return s;
+  KeepAlive();
   return Contain("start trajectory", [&] { return DoStartTrajectory(move); });
 }
 
@@ -127,6 +146,7 @@ AxisStatus Axis::ReadStatus() const {
 
 size_t Axis::ReadTelemetry(std::vector<AxisSample>& out, size_t max_samples,
                            absl::Duration wait) {
+  KeepAlive();
   try {
     return DoReadTelemetry(out, max_samples, wait);
   } catch (...) {

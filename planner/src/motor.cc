@@ -45,6 +45,11 @@ absl::Status TorqueSpeedCurve::Validate(const std::string& field) const {
         field, ": the curve has ", points.size(),
         " point(s); it needs at least two (0 rpm and the speed where it ends)"));
   }
+  if (points.size() > kMaxCurvePoints) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        field, ": the curve has ", points.size(), " points, more than the bound of ",
+        kMaxCurvePoints, " (a manufacturer's curve has a few dozen)"));
+  }
   if (points.front().speed_rpm != 0.0) {
     return absl::InvalidArgumentError(absl::StrCat(field, ".points[0].speed_rpm = ",
                                                    points.front().speed_rpm,

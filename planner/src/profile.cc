@@ -68,9 +68,10 @@ Kinematics Mirrored(Shape (*shape)(double), double stroke, double period, double
 
 absl::Status ProfileSpec::Validate() const {
   if (shape == ProfileShape::kTrapezoidal &&
-      !(std::isfinite(ramp_fraction) && ramp_fraction > 0.0 && ramp_fraction <= 0.25)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("profile.ramp_fraction = ", ramp_fraction, ": must be in (0, 0.25]"));
+      !(std::isfinite(ramp_fraction) && ramp_fraction >= kMinRampFraction &&
+        ramp_fraction <= 0.25)) {
+    return absl::InvalidArgumentError(absl::StrCat("profile.ramp_fraction = ", ramp_fraction,
+                                                   ": must be in [", kMinRampFraction, ", 0.25]"));
   }
   return absl::OkStatus();
 }

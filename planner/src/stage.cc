@@ -74,9 +74,11 @@ absl::Status StageModel::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("screw.lead_m = ", screw.lead_m, ": must be in [1e-6, 10] m"));
   }
-  if (!(std::isfinite(screw.efficiency) && screw.efficiency > 0.0 && screw.efficiency <= 1.0)) {
+  // Below 1 % no screw drives anything (lead screws run 20-80 %, ball
+  // screws 90 %+); a subnormal one would make the friction infinite.
+  if (!(std::isfinite(screw.efficiency) && screw.efficiency >= 0.01 && screw.efficiency <= 1.0)) {
     return absl::InvalidArgumentError(
-        absl::StrCat("screw.efficiency = ", screw.efficiency, ": must be in (0, 1]"));
+        absl::StrCat("screw.efficiency = ", screw.efficiency, ": must be in [0.01, 1]"));
   }
   for (auto [field, value] :
        {std::pair{"coupling_inertia_kg_m2", coupling_inertia_kg_m2},

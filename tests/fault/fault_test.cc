@@ -126,7 +126,7 @@ TEST(Fault, PassedDeadlineRampsToAStopAndIsRecorded) {
   EXPECT_EQ(reader->Finish().error_code(), grpc::DEADLINE_EXCEEDED);
   ASSERT_FALSE(run_id.empty());
   const v1::Run run = WaitFinished(*stub, run_id);
-  EXPECT_EQ(run.state(), "cancelled");
+  EXPECT_EQ(run.state(), "deadline");  // recorded as what it was (issue 14, item 5)
   EXPECT_EQ(run.summary().stop_reason(), "deadline");
   EXPECT_GT(run.telemetry_samples(), 0);
   EXPECT_EQ(AxisState(*stub), "ready");

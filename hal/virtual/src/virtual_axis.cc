@@ -203,6 +203,18 @@ void VirtualAxis::EnterFaultLocked(AxisState state, uint32_t alerts, const std::
   fault_ = reason;
 }
 
+void VirtualAxis::CheckHostWatchdogLocked() {
+  if (config_.host_watchdog_ms <= 0.0 || stopping_ || stop_pending_.has_value()) return;
+  const absl::Duration silent = SinceHostContact();
+  if (silent <= absl::Milliseconds(config_.host_watchdog_ms)) return;
+  EnterFaultLocked(AxisState::kFaulted, kAlertHostWatchdog,
+                   absl::StrCat("host watchdog: no telemetry read for ",
+                                absl::ToInt64Milliseconds(silent), " ms (limit ",
+                                config_.host_watchdog_ms, " ms), so the axis ramped to a stop"));
+  stop_pending_ = StopKind::kRamp;
+  stopping_ = true;
+}
+
 void VirtualAxis::TakeFaultLocked() {
   if (sim_->fault_count() == faults_seen_) return;
   faults_seen_ = sim_->fault_count();
@@ -263,6 +275,7 @@ void VirtualAxis::Run() {
     ticks_run_ += ticks;
     ticks_since_origin += ticks;
     TakeFaultLocked();
+    if (real_time) CheckHostWatchdogLocked();
     PublishLocked(n, lock);
     completed_cycles_ = sim_->completed_cycles();
     if (!sim_->busy()) {

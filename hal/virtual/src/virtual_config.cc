@@ -68,6 +68,10 @@ absl::Status VirtualAxisConfig::Validate() const {
   if (!(Finite(tracking_limit_counts) && tracking_limit_counts > 0.0)) {
     return Bad("tracking_limit_counts", tracking_limit_counts, "must be > 0 counts");
   }
+  if (!(host_watchdog_ms == 0.0 ||
+        (Finite(host_watchdog_ms) && host_watchdog_ms >= 20.0 && host_watchdog_ms <= 60000.0))) {
+    return Bad("host_watchdog_ms", host_watchdog_ms, "must be 0 (off) or in [20, 60000] ms");
+  }
   if (!(Finite(stop_decel_rpm_s) && stop_decel_rpm_s > 0.0)) {
     return Bad("stop_decel_rpm_s", stop_decel_rpm_s, "must be > 0 rpm/s");
   }

@@ -7,7 +7,7 @@
 //   kDisabled --Enable()--> kReady --StartMove()/StartTrajectory()--> kMoving
 //   kMoving --motion ends--> kReady          kMoving --Stop(kRamp|kAbrupt)--> kReady
 //   any --Stop(kEStop) or e-stop input--> kEStopped   (latched)
-//   any --backend fault (tracking error, lost link, travel)--> kFaulted
+//   any --backend fault (tracking error, lost link, travel, host watchdog)--> kFaulted
 //   kFaulted / kEStopped --Clear()--> kDisabled     kReady --Disable()--> kDisabled
 //
 //   kDisabled: no torque. Allows Describe, ReadState, Enable, Clear, Stop.
@@ -18,12 +18,18 @@
 //              is in AxisStatus::fault.
 //   kEStopped: motion refused (FAILED_PRECONDITION) until Clear().
 //
+// Host watchdog: the host (the server's motion loop) shows it still runs by
+// reading telemetry (or KeepAlive()). A moving axis whose host has been
+// silent for its watchdog period (a backend setting) ramps to a stop by
+// itself and faults with kAlertHostWatchdog, whatever the host is doing.
+//
 // Public methods are non-virtual: they check the state machine and the
 // limits, time the call and turn any backend exception into an
 // absl::Status, then forward to the protected Do*() virtuals. No exception
 // crosses this interface.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <mutex>
 #include <string>
@@ -96,6 +102,7 @@ enum AxisAlert : uint32_t {
   kAlertLinkLost = 1u << 2,       // no answer from the drive
   kAlertEStop = 1u << 3,          // e-stop input or request
   kAlertTorqueSaturated = 1u << 4,  // torque at the envelope (warning, not a fault)
+  kAlertHostWatchdog = 1u << 5,   // the host was silent past the watchdog: ramped to a stop
 };
 
 struct AxisStatus {
@@ -128,9 +135,15 @@ class Axis {
   // `wait` for the first; returns early when motion ends. Returns the number
   // appended.
   size_t ReadTelemetry(std::vector<AxisSample>& out, size_t max_samples, absl::Duration wait);
+  // Tells the axis its host still runs (ReadTelemetry and StartMove do too).
+  void KeepAlive();
 
  protected:
-  Axis() = default;
+  Axis();
+
+  // How long the host has been silent (since KeepAlive, ReadTelemetry or
+  // StartMove): what a backend's own loop compares with its watchdog period.
+  absl::Duration SinceHostContact() const;
 
   virtual AxisDescription DoDescribe() const = 0;
   virtual absl::Status DoEnable() = 0;
@@ -146,6 +159,7 @@ class Axis {
  private:
   // Serialises the state-changing calls (enable, start, stop, clear).
   mutable std::mutex command_mutex_;
+  std::atomic<int64_t> host_contact_ns_;  // [ns] steady clock of the last host contact
 };
 
 const char* AxisStateName(AxisState state);

@@ -21,8 +21,14 @@ struct CurvePoint {
   double torque_n_m = 0.0;  // [N m], >= 0
 };
 
+// The most points a curve may have: a lookup scans them, and a plan looks
+// up thousands of times, so the bound bounds a plan's cost (measured in the
+// README's "Limits").
+inline constexpr size_t kMaxCurvePoints = 256;
+
 // A torque-speed curve: points at strictly increasing speeds starting at
-// 0 rpm, linearly interpolated, zero beyond the last point.
+// 0 rpm, linearly interpolated, zero beyond the last point; at most
+// kMaxCurvePoints of them.
 struct TorqueSpeedCurve {
   std::vector<CurvePoint> points;
 

@@ -19,10 +19,14 @@ enum class ProfileShape {
   kCycloidal,    // x = D (u - sin(2 pi u) / (2 pi)) on each half period
 };
 
+// [-] The shortest trapezoid ramp, as a fraction of the period: shorter
+// ones ask accelerations no drive has (a subnormal one, infinite ones).
+inline constexpr double kMinRampFraction = 1e-3;
+
 struct ProfileSpec {
   ProfileShape shape = ProfileShape::kTrapezoidal;
   // [-] trapezoidal only: duration of the ramp from rest to full speed, as a
-  // fraction of the period, in (0, 0.25]. The paper's split is 0.125.
+  // fraction of the period, in [kMinRampFraction, 0.25]. The paper's split is 0.125.
   double ramp_fraction = 0.125;
 
   absl::Status Validate() const;

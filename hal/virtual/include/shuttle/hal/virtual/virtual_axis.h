@@ -78,6 +78,9 @@ class VirtualAxis final : public Axis {
   // Moves `n` staged samples into the ring (waiting for the reader in
   // kAccelerated unless a stop is under way). Requires mutex_ held by `lock`.
   void PublishLocked(size_t n, std::unique_lock<std::mutex>& lock);
+  // Ramps to a stop and faults if the host has been silent past the
+  // watchdog. Requires mutex_.
+  void CheckHostWatchdogLocked();
   // Takes up a new fault of the simulation. Requires mutex_.
   void TakeFaultLocked();
   // Enters `state` with `alerts` and `reason` (an e-stop is not overridden

@@ -120,6 +120,11 @@ struct VirtualAxisConfig {
   /// by at most about 2,440 counts, whatever the stroke; twice that
   /// acceleration limit lags about 3,350 and trips, ten times about 3,900.
   double tracking_limit_counts = 3200.0;
+  /// [ms] Host watchdog (kRealTime): a moving axis whose host has not read
+  /// telemetry for this long ramps to a stop by itself and faults
+  /// (kAlertHostWatchdog). 0 = off, else in [20, 60000]. kAccelerated needs
+  /// none: its clock waits for its reader, so a silent host stalls it.
+  double host_watchdog_ms = 500.0;
   /// [rpm/s] Deceleration of Stop(kRamp), > 0.
   double stop_decel_rpm_s = 100000.0;
   /// [m] Slack of the travel limits [0, travel]: the axis faults

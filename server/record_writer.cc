@@ -1,0 +1,145 @@
+// The run-record writer thread.
+#include "record_writer.h"
+
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "spdlog/spdlog.h"
+
+namespace shuttle::server {
+namespace {
+
+constexpr int kMaxCloseAttempts = 60;
+constexpr auto kCloseRetryPeriod = std::chrono::seconds(1);
+
+}  // namespace
+
+int64_t RecordWriter::Recording::stored_samples() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stored_samples_;
+}
+
+absl::Status RecordWriter::Recording::error() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return error_;
+}
+
+RecordWriter::RecordWriter(RunStore& store, size_t max_queued_batches)
+    : store_(store), max_queued_batches_(max_queued_batches), worker_([this] { Work(); }) {}
+
+RecordWriter::~RecordWriter() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  worker_.join();
+}
+
+std::shared_ptr<RecordWriter::Recording> RecordWriter::Begin(const std::string& run_id) {
+  return std::make_shared<Recording>(run_id);
+}
+
+absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, int64_t first_index,
+                                  std::vector<v1::TelemetrySample> batch) {
+  if (absl::Status failed = recording->error(); !failed.ok()) return failed;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (queued_batches_ >= max_queued_batches_) {
+      return absl::UnavailableError(absl::StrCat(
+          "run store: the disk has fallen behind (", queued_batches_,
+          " telemetry batches wait to be written, limits.record_queue_batches)"));
+    }
+    Item item;
+    item.recording = recording;
+    item.first_index = first_index;
+    item.batch = std::move(batch);
+    queue_.push_back(std::move(item));
+    ++queued_batches_;
+  }
+  wake_.notify_one();
+  return absl::OkStatus();
+}
+
+absl::Status RecordWriter::Close(const std::shared_ptr<Recording>& recording,
+                                 const std::string& state, v1::ExecuteSummary summary,
+                                 absl::Duration wait) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Item item;
+    item.recording = recording;
+    item.close = true;
+    item.state = state;
+    item.summary = std::move(summary);
+    queue_.push_back(std::move(item));  // a close is never refused: it is small and once per run
+  }
+  wake_.notify_one();
+  std::unique_lock<std::mutex> lock(recording->mutex_);
+  recording->closed_cv_.wait_for(lock, absl::ToChronoNanoseconds(wait),
+                                 [&] { return recording->closed_.has_value(); });
+  if (!recording->closed_.has_value()) {
+    return absl::DeadlineExceededError(absl::StrCat(
+        "run store: closing run ", recording->run_id(), " still waits for the disk after ",
+        absl::FormatDuration(wait)));
+  }
+  return *recording->closed_;
+}
+
+void RecordWriter::Write(Item& item) {
+  Recording& r = *item.recording;
+  if (!item.close) {
+    if (!r.error().ok()) return;  // after a failed write nothing more of the run is written
+    absl::Status written = store_.AppendTelemetry(r.run_id(), item.first_index, item.batch);
+    std::lock_guard<std::mutex> lock(r.mutex_);
+    if (written.ok()) {
+      r.stored_samples_ = item.first_index + static_cast<int64_t>(item.batch.size());
+    } else if (r.error_.ok()) {
+      spdlog::error("run {}: telemetry not recorded, the motion stops: {}", r.run_id(),
+                    std::string(written.message()));
+      r.error_ = written;
+    }
+    return;
+  }
+  item.summary.set_telemetry_samples(r.stored_samples());
+  absl::Status closed = store_.FinishRun(r.run_id(), item.state, item.summary);
+  ++item.attempts;
+  if (!closed.ok()) {
+    spdlog::error("run {}: closing the record failed (attempt {} of {}): {}", r.run_id(),
+                  item.attempts, kMaxCloseAttempts, std::string(closed.message()));
+    if (item.attempts < kMaxCloseAttempts) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      retries_.push_back(item);
+    }
+  } else if (item.attempts > 1) {
+    spdlog::info("run {}: record closed at attempt {}", r.run_id(), item.attempts);
+  }
+  std::lock_guard<std::mutex> lock(r.mutex_);
+  if (!r.closed_.has_value()) {
+    r.closed_ = closed;
+    if (!closed.ok() && r.error_.ok()) r.error_ = closed;
+  }
+  r.closed_cv_.notify_all();
+}
+
+void RecordWriter::Work() {
+  while (true) {
+    Item item;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait_for(lock, kCloseRetryPeriod, [this] { return stopping_ || !queue_.empty(); });
+      if (queue_.empty()) {
+        if (stopping_) return;  // retries left are given up: the next start marks them interrupted
+        if (retries_.empty()) continue;
+        item = std::move(retries_.front());
+        retries_.pop_front();
+      } else {
+        item = std::move(queue_.front());
+        queue_.pop_front();
+        if (!item.close) --queued_batches_;
+      }
+    }
+    Write(item);
+  }
+}
+
+}  // namespace shuttle::server

@@ -1,0 +1,92 @@
+// Writes motions' run records off the motion's thread. Telemetry batches and
+// each run's close go through one bounded queue to one writer thread, so a
+// slow, stalled or full disk never holds a moving axis: a motion learns of
+// a full queue or a failed write at its next Append, and then stops.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/time/time.h"
+#include "run_store.h"
+#include "shuttle/v1/execute.pb.h"
+
+namespace shuttle::server {
+
+class RecordWriter {
+ public:
+  // What has become of one run's record.
+  class Recording {
+   public:
+    explicit Recording(std::string run_id) : run_id_(std::move(run_id)) {}
+    const std::string& run_id() const { return run_id_; }
+    // Samples on disk so far.
+    int64_t stored_samples() const;
+    // The first failed write of this run (telemetry or close); OK if none.
+    absl::Status error() const;
+
+   private:
+    friend class RecordWriter;
+    const std::string run_id_;
+    mutable std::mutex mutex_;
+    std::condition_variable closed_cv_;
+    int64_t stored_samples_ = 0;
+    absl::Status error_;
+    std::optional<absl::Status> closed_;  // the close's outcome, once written or failed
+  };
+
+  // `max_queued_batches`: telemetry batches that may wait for the disk.
+  RecordWriter(RunStore& store, size_t max_queued_batches);
+  ~RecordWriter();  // writes what is queued, then joins
+  RecordWriter(const RecordWriter&) = delete;
+  RecordWriter& operator=(const RecordWriter&) = delete;
+
+  std::shared_ptr<Recording> Begin(const std::string& run_id);
+
+  // Queues a batch of samples numbered from `first_index`. Not OK, with
+  // nothing queued, when an earlier write of this run failed (that error)
+  // or the queue is full (UNAVAILABLE): the motion must then stop.
+  absl::Status Append(const std::shared_ptr<Recording>& recording, int64_t first_index,
+                      std::vector<v1::TelemetrySample> batch);
+
+  // Queues the run's close after its batches (the summary's
+  // telemetry_samples becomes the stored count) and waits up to `wait` for
+  // it. Returns the close's outcome, or DEADLINE_EXCEEDED while it still
+  // waits. A close that fails is retried in the background for about a
+  // minute, so a disk that comes back still gets the record closed.
+  absl::Status Close(const std::shared_ptr<Recording>& recording, const std::string& state,
+                     v1::ExecuteSummary summary, absl::Duration wait);
+
+ private:
+  struct Item {
+    std::shared_ptr<Recording> recording;
+    int64_t first_index = 0;
+    std::vector<v1::TelemetrySample> batch;
+    bool close = false;
+    std::string state;
+    v1::ExecuteSummary summary;
+    int attempts = 0;
+  };
+  void Work();
+  void Write(Item& item);
+
+  RunStore& store_;
+  const size_t max_queued_batches_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Item> queue_;
+  size_t queued_batches_ = 0;
+  std::deque<Item> retries_;  // closes that failed, retried while the queue is idle
+  bool stopping_ = false;
+  std::thread worker_;
+};
+
+}  // namespace shuttle::server
