@@ -27,7 +27,8 @@ absl::Status Authorizer::Check(const grpc::CallbackServerContext& call, Role nee
   for (auto it = metadata.lower_bound("authorization"); it != metadata.upper_bound("authorization");
        ++it) {
     const std::string value(it->second.data(), it->second.size());
-    if (!absl::StartsWith(value, "Bearer ")) continue;
+    // RFC 6750 / RFC 7235: the scheme is case-insensitive.
+    if (value.size() < 7 || !absl::EqualsIgnoreCase(value.substr(0, 7), "Bearer ")) continue;
     presented = true;
     const std::string token = value.substr(7);
     for (const auto& [known, role] : config_.tokens) {

@@ -22,7 +22,7 @@
 //   limits: {max_streams: 32, request_threads: 0, max_queued_requests: 64,
 //            stream_buffer_bytes: 1048576, max_message_bytes: 2097152,
 //            record_queue_batches: 64}
-//   keepalive: {time_ms: 20000, timeout_ms: 10000, min_client_ping_interval_ms: 1000}
+//   keepalive: {time_ms: 5000, timeout_ms: 5000, min_client_ping_interval_ms: 1000}
 #pragma once
 
 #include <optional>
@@ -68,12 +68,14 @@ struct ServerLimits {
   int record_queue_batches = 64;
 };
 
-// HTTP/2 keepalive. The server pings an idle connection every time_ms and
-// drops it after timeout_ms without an answer (a vanished client); it accepts
+// HTTP/2 keepalive. While calls are in flight the server pings every
+// time_ms and drops a connection that does not answer within timeout_ms (a
+// vanished client: its motion then ramps to a stop); it never pings an idle
+// connection (Python's gRPC answers only during its own calls). It accepts
 // client pings as often as min_client_ping_interval_ms, with or without calls.
 struct KeepaliveConfig {
-  int time_ms = 20000;                     /// [ms] [1000, 7200000]
-  int timeout_ms = 10000;                  /// [ms] [1000, 600000]
+  int time_ms = 5000;                      /// [ms] [1000, 7200000]
+  int timeout_ms = 5000;                   /// [ms] [1000, 600000]
   int min_client_ping_interval_ms = 1000;  /// [ms] [100, 600000]
 };
 

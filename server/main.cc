@@ -164,15 +164,22 @@ int main(int argc, char** argv) {
   if (!credentials.ok()) return Fail(credentials.status());
   builder.AddListeningPort(config->listen, *credentials, &port);
   builder.RegisterService(&service);
-  // Notice a client that vanished without cancelling (unplugged; a killed
-  // one closes its socket and is noticed at once), and accept the pings of
-  // a healthy client as often as min_client_ping_interval_ms, with or
-  // without calls, so an idle client is never dropped for pinging.
+  // Notice a client that vanished mid-call without cancelling (unplugged; a
+  // killed one closes its socket and is noticed at once): pings every
+  // time_ms while calls are in flight, never on an idle connection, since
+  // Python's gRPC answers pings only while it has a call of its own and
+  // would be dropped for it. Accept a client's pings as often as
+  // min_client_ping_interval_ms, with or without calls, never counting
+  // them as abuse.
   const shuttle::server::KeepaliveConfig& keepalive = config->keepalive;
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, keepalive.time_ms);
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, keepalive.timeout_ms);
-  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 0);
   builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+  // Without this the server may not send its own keepalive ping to an idle
+  // client more often than every 5 minutes, and its watchdog then drops a
+  // healthy idle connection after time_ms + timeout_ms.
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_SENT_PING_INTERVAL_WITHOUT_DATA_MS, keepalive.time_ms);
   builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS,
                              keepalive.min_client_ping_interval_ms);
   builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 0);

@@ -94,7 +94,7 @@ void AddOptionFlags(CLI::App* command, PlanOptionFlags* flags) {
                       "motor curve: peak (default) or rated");
   command->add_flag("--no-friction", flags->no_friction,
                     "plan without Coulomb and viscous friction");
-  command->add_option("--nodes", flags->nodes, "samples per cycle, [8, 100000]; 0: 200");
+  command->add_option("--nodes", flags->nodes, "samples per cycle, [8, 20000]; 0: 200");
   command
       ->add_option("--dwell", flags->dwell,
                    UnitHelp("vendor dwell after each move, default 1ms", Quantity::kTimeMs))

@@ -19,7 +19,8 @@
 
 namespace shuttle::testing {
 
-ServerProcess::ServerProcess(std::vector<std::string> args, std::string run_db) {
+ServerProcess::ServerProcess(std::vector<std::string> args, std::string run_db,
+                             std::vector<std::string> launcher) {
   if (run_db.empty()) {
     std::random_device rd;
     run_db = ::testing::TempDir() + "shuttle-test-" + std::to_string(rd()) + ".db";
@@ -34,12 +35,14 @@ ServerProcess::ServerProcess(std::vector<std::string> args, std::string run_db) 
     if (FILE* log = std::fopen(log_path_.c_str(), "w")) dup2(fileno(log), STDERR_FILENO);
     close(out[0]);
     close(out[1]);
-    std::vector<std::string> all{SHUTTLED_PATH, "--listen", "127.0.0.1:0", "--run-db", run_db_};
+    std::vector<std::string> all = launcher;
+    for (const char* a : {SHUTTLED_PATH, "--listen", "127.0.0.1:0", "--run-db"}) all.push_back(a);
+    all.push_back(run_db_);
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;
     for (std::string& a : all) argv.push_back(a.data());
     argv.push_back(nullptr);
-    execv(argv[0], argv.data());
+    execvp(argv[0], argv.data());
     _exit(127);
   }
   close(out[1]);

@@ -17,8 +17,11 @@ class ServerProcess {
  public:
   // Starts shuttled with `args` (plus --listen 127.0.0.1:0 and a fresh
   // --run-db in a temp dir unless given) and waits until it listens.
+  // A non-empty `launcher` runs shuttled under it (e.g. {"unshare", "-m",
+  // "sh", "-c", "mount ... && exec \"$0\" \"$@\""}): the server's command
+  // line follows the launcher's words.
   explicit ServerProcess(std::vector<std::string> args = {"--clock", "accelerated"},
-                         std::string run_db = "");
+                         std::string run_db = "", std::vector<std::string> launcher = {});
   ~ServerProcess();
 
   bool started() const { return port_ > 0; }

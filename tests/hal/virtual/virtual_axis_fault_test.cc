@@ -2,6 +2,7 @@
 // protective behaviour (tracking-error shutdown, travel limits) and the
 // faults injected by configuration; stops; telemetry without gaps.
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -323,6 +324,61 @@ TEST(VirtualAxis, SensorNoiseKeepsTheAxisWorking) {
   ASSERT_TRUE(run.ended);
   EXPECT_EQ(run.status.state, AxisState::kReady) << run.status.fault;
   EXPECT_EQ(run.status.completed_cycles, 3);
+}
+
+
+// A real-time axis whose host stops reading telemetry ramps to a stop by
+// itself within the watchdog period (plus the ramp) and faults; a host that
+// keeps reading is never tripped.
+TEST(VirtualAxis, SilentHostTripsTheHostWatchdog) {
+  VirtualAxisConfig config = AcceleratedConfig();
+  config.clock = ClockMode::kRealTime;
+  config.host_watchdog_ms = 100.0;
+  auto axis = MakeEnabledAxis(config);
+  ASSERT_NE(axis, nullptr);
+  ASSERT_TRUE(axis->StartMove(ReferenceMove(config, 0.04, 1000)).ok());  // minutes of motion
+  const absl::Time start = absl::Now();
+  // The host polls the status but reads no telemetry. The fault latches
+  // when the watchdog fires; the ramp to rest follows.
+  while (axis->ReadStatus().state == AxisState::kMoving && absl::Now() - start < absl::Seconds(5)) {
+    absl::SleepFor(absl::Milliseconds(2));
+  }
+  const double tripped_ms = absl::ToDoubleMilliseconds(absl::Now() - start);
+  while (std::fabs(axis->ReadStatus().last.velocity_m_s) >= 1e-3 &&
+         absl::Now() - start < absl::Seconds(5)) {
+    absl::SleepFor(absl::Milliseconds(2));
+  }
+  const double stopped_ms = absl::ToDoubleMilliseconds(absl::Now() - start);
+  std::printf("host watchdog 100 ms: tripped after %.0f ms, at rest after %.0f ms\n", tripped_ms,
+              stopped_ms);
+  const AxisStatus status = axis->ReadStatus();
+  EXPECT_EQ(status.state, AxisState::kFaulted) << status.fault;
+  EXPECT_NE(status.alerts & kAlertHostWatchdog, 0u);
+  EXPECT_NE(status.fault.find("host watchdog"), std::string::npos) << status.fault;
+  EXPECT_GE(tripped_ms, 100.0);
+  EXPECT_LT(stopped_ms, 1000.0);
+  EXPECT_LT(std::fabs(status.last.velocity_m_s), 1e-3);  // ramped to rest
+  ExpectLatchedUntilClear(*axis, config);
+}
+
+TEST(VirtualAxis, HostThatReadsTelemetryKeepsTheWatchdogQuiet) {
+  VirtualAxisConfig config = AcceleratedConfig();
+  config.clock = ClockMode::kRealTime;
+  config.host_watchdog_ms = 100.0;
+  auto axis = MakeEnabledAxis(config);
+  ASSERT_NE(axis, nullptr);
+  const RunRecord run = RunMotion(*axis, ReferenceMove(config, 0.04, 2));
+  ASSERT_TRUE(run.ended);
+  EXPECT_EQ(run.status.state, AxisState::kReady) << run.status.fault;
+  EXPECT_EQ(run.status.completed_cycles, 2);
+}
+
+TEST(VirtualAxis, HostWatchdogIsValidated) {
+  VirtualAxisConfig config = AcceleratedConfig();
+  config.host_watchdog_ms = 5.0;
+  EXPECT_EQ(VirtualAxis::Create(config).status().code(), absl::StatusCode::kInvalidArgument);
+  config.host_watchdog_ms = 0.0;  // off
+  EXPECT_TRUE(VirtualAxis::Create(config).ok());
 }
 
 }  // namespace

@@ -15,8 +15,11 @@ enum class PlannerMode {
 };
 
 // Bounds on user-controlled sizes, so no request can ask for unbounded work.
+// At kMaxNodes a fixed-rate Plan with its sampled trajectory answers in
+// about 3.4 MB (inside a client's default 4 MB) and costs about a quarter
+// of a second (the README's "Limits").
 inline constexpr int kMinNodes = 8;
-inline constexpr int kMaxNodes = 100000;
+inline constexpr int kMaxNodes = 20000;
 
 struct PlannerOptions {
   PlannerMode mode = PlannerMode::kPaper;

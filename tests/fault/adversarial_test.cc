@@ -1,0 +1,445 @@
+// The attacks of issue 14, each against a real shuttled process: request
+// work that saturates the server while an operator stops the axis, stalled
+// streams past the cap, a full and a stalled run database, reused
+// idempotency keys, an idle client under keepalive. Each test prints the
+// figure it measures, beside its stated bound.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "server_process.h"
+#include "shuttle/v1/motion.grpc.pb.h"
+
+namespace shuttle::testing {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Stated bounds (README, "Limits"), checked here.
+constexpr double kStopAnswerBoundS = 0.25;    // Stop answered, whatever else runs
+constexpr double kStorageStopBoundS = 3.0;    // a stalled disk stops the motion by itself
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string WriteConfig(const std::string& yaml) {
+  const std::string path = ::testing::TempDir() + "shuttle-adversarial-" + std::to_string(getpid()) +
+                           "-" + std::to_string(std::rand()) + ".yaml";
+  std::ofstream(path) << yaml;
+  return path;
+}
+
+v1::ExecuteRequest LongMove(int cycles, int64_t counts = 51200) {
+  v1::ExecuteRequest r;
+  r.mutable_vendor_settings()->set_distance_counts(counts);
+  r.mutable_vendor_settings()->set_vel_limit_rpm(3000);
+  r.mutable_vendor_settings()->set_acc_limit_rpm_s(299880);
+  r.mutable_vendor_settings()->set_dwell_ms(1);
+  r.set_cycles(cycles);
+  return r;
+}
+
+// The heaviest Plan the bounds allow: a 256-point inline curve, fixed rate,
+// 20,000 nodes, every report (about 0.2 s of one core).
+v1::PlanRequest HeavyPlan() {
+  v1::PlanRequest r;
+  for (int i = 0; i < 256; ++i) {
+    v1::CurvePoint* p = r.mutable_stage()->mutable_motor()->add_peak();
+    p->set_speed_rpm(i * 3000.0 / 255.0);
+    p->set_torque_n_m(5.0 - i * 0.01);
+  }
+  r.mutable_fixed_rate()->set_stroke_m(0.04);
+  r.mutable_fixed_rate()->set_cycle_hz(2.0);
+  r.mutable_options()->set_nodes(20000);
+  return r;
+}
+
+// What an Execute read to its end in the background saw.
+struct ExecuteOutcome {
+  grpc::Status status;
+  v1::ExecuteSummary summary;
+  std::string run_id;
+};
+
+// Reads an Execute to its end on its own thread.
+class BackgroundExecute {
+ public:
+  BackgroundExecute(v1::Motion::Stub& stub, v1::ExecuteRequest request) {
+    thread_ = std::thread([this, &stub, request] {
+      grpc::ClientContext ctx;
+      ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+      auto reader = stub.Execute(&ctx, request);
+      v1::ExecuteEvent e;
+      while (reader->Read(&e)) {
+        if (e.has_accepted()) {
+          outcome_.run_id = e.accepted().run_id();
+          accepted_.store(true);
+        }
+        if (e.has_summary()) outcome_.summary = e.summary();
+      }
+      outcome_.status = reader->Finish();
+    });
+  }
+  ~BackgroundExecute() {
+    if (thread_.joinable()) thread_.join();
+  }
+  bool WaitAccepted(double seconds) {
+    const auto start = Clock::now();
+    while (!accepted_.load() && SecondsSince(start) < seconds) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return accepted_.load();
+  }
+  const ExecuteOutcome& Join() {
+    thread_.join();
+    return outcome_;
+  }
+
+ private:
+  std::atomic<bool> accepted_{false};
+  ExecuteOutcome outcome_;
+  std::thread thread_;
+};
+
+// Sends Stop and returns how long it took to be answered [s].
+double TimedStop(v1::Motion::Stub& stub, grpc::Status* status) {
+  v1::StopRequest request;
+  v1::StopResponse response;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  const auto start = Clock::now();
+  *status = stub.Stop(&ctx, request, &response);
+  return SecondsSince(start);
+}
+
+std::string AxisState(v1::Motion::Stub& stub) {
+  v1::StageDescription d;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  if (!stub.DescribeStage(&ctx, v1::DescribeStageRequest(), &d).ok()) return "unreachable";
+  return d.axis_state();
+}
+
+// Item 1: observe-role work that would fill every thread, then an operator's Stop.
+TEST(Adversarial, StopIsAnsweredAtOnceWhileRequestWorkSaturatesTheServer) {
+  ServerProcess server({"--clock", "realtime"});
+  ASSERT_TRUE(server.started());
+  auto stub = server.Stub();
+  BackgroundExecute execute(*stub, LongMove(1000));
+  ASSERT_TRUE(execute.WaitAccepted(5.0));
+
+  // Eight callers keep the heaviest Plans and 100k-point curves coming.
+  std::atomic<bool> done{false};
+  std::atomic<int> plans{0}, exhausted{0}, refused_curves{0};
+  std::vector<std::thread> callers;
+  for (int i = 0; i < 8; ++i) {
+    callers.emplace_back([&, i] {
+      auto own = server.Stub();
+      v1::PlanRequest heavy = HeavyPlan();
+      v1::PlanRequest huge = heavy;
+      for (int k = 0; k < 100000; ++k) {
+        v1::CurvePoint* p = huge.mutable_stage()->mutable_motor()->add_peak();
+        p->set_speed_rpm(3001.0 + k * 0.01);
+        p->set_torque_n_m(1.0);
+      }
+      while (!done.load()) {
+        grpc::ClientContext ctx;
+        ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
+        v1::PlanResponse response;
+        const grpc::Status s = own->Plan(&ctx, i % 2 == 0 ? heavy : huge, &response);
+        if (s.ok()) ++plans;
+        if (s.error_code() == grpc::RESOURCE_EXHAUSTED) ++exhausted;
+        if (s.error_code() == grpc::INVALID_ARGUMENT) ++refused_curves;
+      }
+    });
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  grpc::Status stop_status;
+  const double stop_s = TimedStop(*stub, &stop_status);
+  const ExecuteOutcome& outcome = execute.Join();
+  done.store(true);
+  for (std::thread& t : callers) t.join();
+
+  std::printf("Stop answered in %.1f ms (bound %.0f ms) with 8 callers of heavy Plans: %d planned, "
+              "%d refused as too large, %d RESOURCE_EXHAUSTED\n",
+              stop_s * 1e3, kStopAnswerBoundS * 1e3, plans.load(), refused_curves.load(),
+              exhausted.load());
+  EXPECT_TRUE(stop_status.ok()) << stop_status.error_message();
+  EXPECT_LT(stop_s, kStopAnswerBoundS);
+  // The operator's Stop is what ended the motion, and it says so.
+  EXPECT_EQ(outcome.status.error_code(), grpc::ABORTED) << outcome.status.error_message();
+  EXPECT_EQ(outcome.summary.stop_reason(), "stopped");
+  EXPECT_NE(outcome.summary.detail().find("operator"), std::string::npos);
+  EXPECT_LT(outcome.summary.completed_cycles(), 1000);
+  EXPECT_GT(refused_curves.load(), 0);
+  EXPECT_EQ(AxisState(*stub), "ready");
+}
+
+// Item 2: streams past the cap are refused, never held as threads.
+TEST(Adversarial, StreamsPastTheCapAreRefusedWithResourceExhausted) {
+  const std::string config = WriteConfig("limits: {max_streams: 4}\n");
+  ServerProcess server({"--clock", "accelerated", "--config", config});
+  ASSERT_TRUE(server.started());
+  const long rss_before_kb = server.ResidentKb();
+  // Four sweeps that are never read: they hold their slots.
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::ClientReader<v1::SweepEvent>>> readers;
+  auto stub = server.Stub();
+  v1::SweepRequest big;
+  big.mutable_stroke_range()->set_start(0.01);
+  big.mutable_stroke_range()->set_stop(0.10);
+  big.mutable_stroke_range()->set_step(0.0001);
+  for (int i = 0; i < 4; ++i) {
+    contexts.push_back(std::make_unique<grpc::ClientContext>());
+    readers.push_back(stub->Sweep(contexts.back().get(), big));
+    v1::SweepEvent first;
+    ASSERT_TRUE(readers.back()->Read(&first));  // started, then left unread
+  }
+  // The fifth is refused at once, and says which limit.
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  auto fifth = stub->Sweep(&ctx, big);
+  v1::SweepEvent e;
+  EXPECT_FALSE(fifth->Read(&e));
+  const grpc::Status refused = fifth->Finish();
+  EXPECT_EQ(refused.error_code(), grpc::RESOURCE_EXHAUSTED);
+  EXPECT_NE(refused.error_message().find("max_streams"), std::string::npos)
+      << refused.error_message();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const long rss_stalled_kb = server.ResidentKb();
+  // Cancelled, they free their slots: a new stream runs.
+  for (auto& c : contexts) c->TryCancel();
+  for (auto& r : readers) {
+    while (r->Read(&e)) {
+    }
+    r->Finish();
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  grpc::ClientContext again;
+  v1::SweepRequest small;
+  small.add_strokes_m(0.04);
+  auto sixth = stub->Sweep(&again, small);
+  while (sixth->Read(&e)) {
+  }
+  EXPECT_TRUE(sixth->Finish().ok());
+  std::printf("4 stalled sweeps: server RSS %ld -> %ld kB (+%ld kB); the 5th refused: %s\n",
+              rss_before_kb, rss_stalled_kb, rss_stalled_kb - rss_before_kb,
+              refused.error_message().c_str());
+  // Four streams of at most a 1 MiB buffer each, and their threads.
+  EXPECT_LT(rss_stalled_kb - rss_before_kb, 64 * 1024);
+}
+
+// Item 3: a run database on a full disk stops the motion and says so.
+TEST(Adversarial, FullDiskStopsTheMotionAndRecordsOnlyWhatIsStored) {
+  if (geteuid() != 0 || std::system("unshare -m true 2>/dev/null") != 0) {
+    GTEST_SKIP() << "needs root and mount namespaces (unshare -m) to mount a 2 MB tmpfs";
+  }
+  const std::string dir = ::testing::TempDir() + "shuttle-full-" + std::to_string(getpid());
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  // A private mount namespace: the 2 MB tmpfs exists only for this server.
+  setenv("SHUTTLE_FULL_DIR", dir.c_str(), 1);
+  ServerProcess server({"--clock", "accelerated"}, dir + "/runs.db",
+                       {"unshare", "-m", "sh", "-c",
+                        "mount -t tmpfs -o size=2m tmpfs \"$SHUTTLE_FULL_DIR\" && exec \"$0\" \"$@\""});
+  ASSERT_TRUE(server.started());
+  auto stub = server.Stub();
+  v1::ExecuteSummary summary;
+  std::vector<v1::ExecuteEvent> events;
+  const grpc::Status status = ExecuteToEnd(*stub, LongMove(500), 120, &summary, &events);
+  std::string run_id;
+  int64_t streamed = 0;
+  for (const v1::ExecuteEvent& e : events) {
+    if (e.has_accepted()) run_id = e.accepted().run_id();
+    if (e.has_telemetry()) streamed += e.telemetry().samples_size();
+  }
+  ASSERT_FALSE(run_id.empty());
+  EXPECT_EQ(status.error_code(), grpc::UNAVAILABLE) << status.error_message();
+  EXPECT_NE(status.error_message().find("run record"), std::string::npos) << status.error_message();
+  EXPECT_EQ(summary.stop_reason(), "storage");
+  EXPECT_LT(summary.completed_cycles(), 500);
+  // The count reported is the count stored, and nothing unstored was streamed.
+  v1::GetRunRequest get;
+  get.set_run_id(run_id);
+  get.set_include_telemetry(true);
+  v1::Run run;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
+  ASSERT_TRUE(stub->GetRun(&ctx, get, &run).ok());
+  EXPECT_EQ(summary.telemetry_samples(), run.telemetry_size());
+  EXPECT_LE(streamed, run.telemetry_size());
+  std::ifstream log(server.log_path());
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("telemetry not recorded"), std::string::npos) << text;
+  EXPECT_EQ(AxisState(*stub), "ready");
+  std::printf("full disk: motion stopped after %d of 500 cycles; %lld samples stored, %lld streamed, "
+              "summary says %lld; status %s\n",
+              summary.completed_cycles(), static_cast<long long>(run.telemetry_size()),
+              static_cast<long long>(streamed), static_cast<long long>(summary.telemetry_samples()),
+              status.error_message().c_str());
+}
+
+// Holds the run database's write lock from another process for `seconds`
+// (sqlite3's CLI in an exclusive transaction): to the server, a disk whose
+// writes stall, as a frozen filesystem's do.
+class WriteLockHolder {
+ public:
+  WriteLockHolder(const std::string& db, double seconds) {
+    const std::string command = "(echo 'PRAGMA busy_timeout=5000; BEGIN EXCLUSIVE; "
+                                "INSERT INTO runs (run_id, axis, state, request_json, created_at) "
+                                "VALUES (\"lock\", \"x\", \"x\", \"{}\", \"x\");'; sleep " +
+                                std::to_string(seconds) + "; echo 'ROLLBACK;') | sqlite3 " + db + " >/dev/null";
+    pid_ = fork();
+    if (pid_ == 0) {
+      execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+  ~WriteLockHolder() {
+    if (pid_ > 0) waitpid(pid_, nullptr, 0);
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// Item 4: a stalled disk, three ListRuns pollers: Stop still answers at once,
+// and without a Stop the motion stops by itself once its writes fall behind.
+TEST(Adversarial, StalledDiskNeitherDelaysStopNorLetsMotionRunUnrecorded) {
+  if (std::system("command -v sqlite3 >/dev/null") != 0) GTEST_SKIP() << "needs the sqlite3 CLI";
+  ServerProcess server({"--clock", "realtime"});
+  ASSERT_TRUE(server.started());
+  auto stub = server.Stub();
+  std::atomic<bool> done{false};
+  std::vector<std::thread> pollers;
+  for (int i = 0; i < 3; ++i) {
+    pollers.emplace_back([&] {
+      auto own = server.Stub();
+      while (!done.load()) {
+        grpc::ClientContext ctx;
+        ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
+        v1::ListRunsResponse response;
+        own->ListRuns(&ctx, v1::ListRunsRequest(), &response);
+      }
+    });
+  }
+
+  // With a Stop during the stall.
+  double stop_s = 0.0;
+  {
+    BackgroundExecute execute(*stub, LongMove(1000));
+    ASSERT_TRUE(execute.WaitAccepted(5.0));
+    WriteLockHolder stall(server.run_db(), 4.0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    grpc::Status stop_status;
+    stop_s = TimedStop(*stub, &stop_status);
+    EXPECT_TRUE(stop_status.ok()) << stop_status.error_message();
+    EXPECT_LT(stop_s, kStopAnswerBoundS);
+    EXPECT_EQ(AxisState(*stub), "ready");
+    execute.Join();
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+
+  // Without one: the motion stops itself when the record falls behind.
+  BackgroundExecute execute(*stub, LongMove(1000));
+  ASSERT_TRUE(execute.WaitAccepted(8.0));
+  const auto stall_start = Clock::now();
+  double stopped_s = -1.0;
+  {
+    WriteLockHolder stall(server.run_db(), 6.0);
+    while (SecondsSince(stall_start) < 5.5) {
+      if (AxisState(*stub) != "moving") {
+        stopped_s = SecondsSince(stall_start);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  const ExecuteOutcome& outcome = execute.Join();
+  done.store(true);
+  for (std::thread& t : pollers) t.join();
+  std::printf("stalled disk with 3 ListRuns pollers: Stop answered in %.1f ms (bound %.0f ms); "
+              "unstopped, the motion stopped itself %.2f s into the stall (bound %.1f s): %s\n",
+              stop_s * 1e3, kStopAnswerBoundS * 1e3, stopped_s, kStorageStopBoundS,
+              outcome.summary.detail().c_str());
+  EXPECT_GE(stopped_s, 0.0) << "the axis kept moving through the stall";
+  EXPECT_LT(stopped_s, kStorageStopBoundS);
+  EXPECT_EQ(outcome.summary.stop_reason(), "storage");
+  EXPECT_EQ(outcome.status.error_code(), grpc::UNAVAILABLE);
+}
+
+// Item 6: an idempotency key names one request on one axis.
+TEST(Adversarial, IdempotencyKeyReusedWithAnotherAxisOrRequestIsRefused) {
+  const std::string config = WriteConfig(
+      "axes:\n  - {name: axis0, backend: virtual, virtual: {clock: accelerated}}\n"
+      "  - {name: axis1, backend: virtual, virtual: {clock: accelerated}}\n");
+  ServerProcess server({"--config", config});
+  ASSERT_TRUE(server.started());
+  auto stub = server.Stub();
+  v1::ExecuteRequest first = LongMove(2, 19200);
+  first.set_axis("axis0");
+  first.set_idempotency_key("key-issue-14");
+  v1::ExecuteSummary summary;
+  ASSERT_TRUE(ExecuteToEnd(*stub, first, 30, &summary).ok());
+  const std::string run_id = summary.run_id();
+
+  v1::ExecuteSummary replay;
+  EXPECT_TRUE(ExecuteToEnd(*stub, first, 30, &replay).ok());
+  EXPECT_EQ(replay.run_id(), run_id);
+
+  v1::ExecuteRequest other_settings = LongMove(7, 19200);
+  other_settings.set_axis("axis0");
+  other_settings.set_idempotency_key("key-issue-14");
+  v1::ExecuteRequest other_axis = first;
+  other_axis.set_axis("axis1");
+  for (const v1::ExecuteRequest& reuse : {other_settings, other_axis}) {
+    std::vector<v1::ExecuteEvent> events;
+    const grpc::Status s = ExecuteToEnd(*stub, reuse, 30, nullptr, &events);
+    EXPECT_EQ(s.error_code(), grpc::FAILED_PRECONDITION) << s.error_message();
+    EXPECT_NE(s.error_message().find(run_id), std::string::npos) << s.error_message();
+    EXPECT_TRUE(events.empty()) << "a refused reuse moved or replayed something";
+  }
+}
+
+// Item 7 is tested with a real Python client (python_idle_client.py): the
+// C++ client answers pings from its own poller and never showed the drop.
+
+// Item 11: SIGTERM while the heaviest Plans run exits promptly.
+TEST(Adversarial, SigtermDuringHeavyPlansExitsPromptly) {
+  ServerProcess server({"--clock", "accelerated"});
+  ASSERT_TRUE(server.started());
+  std::atomic<bool> done{false};
+  std::vector<std::thread> callers;
+  for (int i = 0; i < 4; ++i) {
+    callers.emplace_back([&] {
+      auto own = server.Stub();
+      while (!done.load()) {
+        grpc::ClientContext ctx;
+        ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+        v1::PlanResponse response;
+        if (!own->Plan(&ctx, HeavyPlan(), &response).ok()) break;
+      }
+    });
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  const auto start = Clock::now();
+  server.Signal(SIGTERM);
+  const int exit_status = server.Wait();
+  const double exit_s = SecondsSince(start);
+  done.store(true);
+  for (std::thread& t : callers) t.join();
+  std::printf("SIGTERM with 4 callers of heavy Plans: exited %d after %.2f s\n", exit_status, exit_s);
+  EXPECT_EQ(exit_status, 0);
+  EXPECT_LT(exit_s, 2.0);
+}
+
+}  // namespace
+}  // namespace shuttle::testing
