@@ -30,8 +30,12 @@ target_link_libraries(shuttle_server_core
   PRIVATE yaml-cpp SQLite::SQLite3 absl::str_format spdlog::spdlog)
 
 add_executable(shuttled main.cc)
-target_link_libraries(shuttled PRIVATE shuttle_server_core gRPC::grpc++_reflection CLI11::CLI11
-  spdlog::spdlog)
+# Server reflection is loaded only when the config serves it: linking gRPC's
+# reflection library would register it in every server by a static
+# initializer, whatever the config says.
+target_link_libraries(shuttled PRIVATE shuttle_server_core CLI11::CLI11 spdlog::spdlog ${CMAKE_DL_LIBS})
+target_compile_definitions(shuttled PRIVATE
+  SHUTTLE_GRPC_REFLECTION_LIBRARY="$<TARGET_SONAME_FILE_NAME:gRPC::grpc++_reflection>")
 
 add_executable(shuttle-reference-report reference_report_main.cc)
 target_link_libraries(shuttle-reference-report PRIVATE shuttle::planner)

@@ -1,6 +1,7 @@
 // shuttled: the motion service. With no arguments it listens on
 // 127.0.0.1:50051 and serves one real-time virtual axis, axis0, modelling
 // the reference stage.
+#include <dlfcn.h>
 #include <signal.h>
 
 #include <algorithm>
@@ -14,7 +15,6 @@
 #include "CLI/CLI.hpp"
 #include "axis_factory.h"
 #include "config.h"
-#include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
 #include "motion_service.h"
@@ -153,9 +153,15 @@ int main(int argc, char** argv) {
   const bool reflection =
       config->reflection == shuttle::server::ReflectionMode::kOn ||
       (config->reflection == shuttle::server::ReflectionMode::kAuto && !config->auth.enabled());
-  if (reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-  if (!reflection) spdlog::info("server reflection is off (reflection: {})",
-                                config->auth.enabled() ? "auto, auth is on" : "off");
+  if (reflection) {
+    // Loading the library registers its builder plugin (its static initializer).
+    if (dlopen(SHUTTLE_GRPC_REFLECTION_LIBRARY, RTLD_NOW | RTLD_GLOBAL) == nullptr) {
+      spdlog::warn("server reflection unavailable: {}", dlerror());
+    }
+  } else {
+    spdlog::info("server reflection is off (reflection: {})",
+                 config->auth.enabled() ? "auto, auth is on" : "off");
+  }
   shuttle::server::MotionService service(context);
   grpc::ServerBuilder builder;
   int port = 0;

@@ -30,3 +30,6 @@ shuttle_add_gtest(integration_identify_test integration SOURCES identify_test.cc
 
 shuttle_add_gtest(integration_beyond_paper_test integration SOURCES beyond_paper_test.cc
   LIBS shuttle_server_process GTest::gtest_main)
+
+shuttle_add_gtest(integration_refusal_test integration SOURCES refusal_test.cc
+  LIBS shuttle_server_process absl::strings GTest::gtest_main)

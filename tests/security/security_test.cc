@@ -10,6 +10,7 @@
 
 #include "gtest/gtest.h"
 #include "server_process.h"
+#include "grpcpp/generic/generic_stub.h"
 
 namespace shuttle::testing {
 namespace {
@@ -169,6 +170,56 @@ TEST_F(Security, RemoteBindWithoutTlsIsRefused) {
   const int rc = std::system(command.c_str());
   EXPECT_NE(rc, 0);
   EXPECT_NE(Read(Dir() + "/refused.log").find("needs tls"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace shuttle::testing
+
+namespace shuttle::testing {
+namespace {
+
+// The status a server reflection call ends with ("" credentials: none).
+grpc::Status ReflectionStatus(const std::shared_ptr<grpc::Channel>& channel) {
+  grpc::GenericStub generic(channel);
+  grpc::CompletionQueue cq;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  auto call = generic.PrepareCall(
+      &ctx, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
+  void* tag = nullptr;
+  bool ok = false;
+  call->StartCall(reinterpret_cast<void*>(1));
+  cq.Next(&tag, &ok);
+  call->WritesDone(reinterpret_cast<void*>(2));
+  cq.Next(&tag, &ok);
+  grpc::Status status;
+  call->Finish(&status, reinterpret_cast<void*>(3));
+  while (cq.Next(&tag, &ok) && tag != reinterpret_cast<void*>(3)) {
+  }
+  return status;
+}
+
+// Item 11 of issue 14: the scheme is case-insensitive (RFC 6750); with auth
+// on, reflection is not served unless the config asks for it.
+TEST_F(Security, BearerSchemeIsCaseInsensitiveAndReflectionFollowsAuth) {
+  ServerProcess server({"--config", WriteConfig(false)});
+  ASSERT_TRUE(server.started());
+  auto channel = TlsChannel(server, "");
+  auto stub = v1::Motion::NewStub(channel);
+  for (const char* scheme : {"bearer ", "BEARER ", "Bearer "}) {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("authorization", std::string(scheme) + kObserveToken);
+    v1::PlanRequest request;
+    request.mutable_max_rate()->set_stroke_m(0.04);
+    v1::PlanResponse response;
+    EXPECT_TRUE(stub->Plan(&ctx, request, &response).ok()) << scheme;
+  }
+  EXPECT_EQ(ReflectionStatus(channel).error_code(), grpc::UNIMPLEMENTED);
+
+  // Without auth (and by default) reflection is served.
+  ServerProcess open({"--clock", "accelerated"});
+  ASSERT_TRUE(open.started());
+  EXPECT_NE(ReflectionStatus(open.Channel()).error_code(), grpc::UNIMPLEMENTED);
 }
 
 }  // namespace
