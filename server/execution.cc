@@ -22,6 +22,7 @@ namespace {
 
 constexpr absl::Duration kBatchPeriod = absl::Milliseconds(20);
 constexpr size_t kMaxBatchSamples = 2000;
+constexpr absl::Duration kStoreWait = absl::Milliseconds(3);
 
 v1::TelemetrySample ToWire(const hal::AxisSample& s) {
   v1::TelemetrySample w;
@@ -280,6 +281,9 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
         stop_axis("storage", std::string(queued.message()));
       }
       batch = {};
+      // A healthy disk stores a batch in about a millisecond: give it that
+      // long, so the stream lags the axis by no more than it must.
+      recording->WaitStored(sample_index, kStoreWait);
     }
     stream_stored();
     status = axis.ReadStatus();

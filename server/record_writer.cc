@@ -24,6 +24,13 @@ absl::Status RecordWriter::Recording::error() const {
   return error_;
 }
 
+bool RecordWriter::Recording::WaitStored(int64_t samples, absl::Duration max_wait) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  stored_cv_.wait_for(lock, absl::ToChronoNanoseconds(max_wait),
+                      [&] { return stored_samples_ >= samples || !error_.ok(); });
+  return stored_samples_ >= samples;
+}
+
 RecordWriter::RecordWriter(RunStore& store, size_t max_queued_batches)
     : store_(store), max_queued_batches_(max_queued_batches), worker_([this] { Work(); }) {}
 
@@ -98,6 +105,7 @@ void RecordWriter::Write(Item& item) {
                     std::string(written.message()));
       r.error_ = written;
     }
+    r.stored_cv_.notify_all();
     return;
   }
   item.summary.set_telemetry_samples(r.stored_samples());

@@ -32,12 +32,16 @@ class RecordWriter {
     int64_t stored_samples() const;
     // The first failed write of this run (telemetry or close); OK if none.
     absl::Status error() const;
+    // Waits up to `max_wait` until `samples` are stored (or a write failed);
+    // true if they are.
+    bool WaitStored(int64_t samples, absl::Duration max_wait) const;
 
    private:
     friend class RecordWriter;
     const std::string run_id_;
     mutable std::mutex mutex_;
     std::condition_variable closed_cv_;
+    mutable std::condition_variable stored_cv_;
     int64_t stored_samples_ = 0;
     absl::Status error_;
     std::optional<absl::Status> closed_;  // the close's outcome, once written or failed

@@ -100,7 +100,8 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
       broken_ = true;
       queue_.clear();
       queued_bytes_ = 0;
-      if (stop_cause_.load() == 0) stop_cause_.store(static_cast<int>(StopCause::kCancelled));
+      int none = 0;  // the first cause stays
+      stop_cause_.compare_exchange_strong(none, static_cast<int>(CauseOfEnd()));
     } else {
       queued_bytes_ -= queue_.front().second;
       queue_.pop_front();
@@ -110,8 +111,8 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
   }
 
   void OnCancel() override {
-    const bool deadline = context_->deadline() <= std::chrono::system_clock::now();
-    stop_cause_.store(static_cast<int>(deadline ? StopCause::kDeadline : StopCause::kCancelled));
+    int none = 0;  // a failed write may have come first, for the same reason
+    stop_cause_.compare_exchange_strong(none, static_cast<int>(CauseOfEnd()));
     std::lock_guard<std::mutex> lock(mu_);
     broken_ = true;
     cv_.notify_all();
@@ -126,6 +127,12 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
  private:
   StreamingReactor(grpc::CallbackServerContext* context, const StreamOptions& options)
       : context_(context), options_(options) {}
+
+  // Why the call ended without the worker: its deadline passed, or it was cancelled.
+  StopCause CauseOfEnd() const {
+    return context_->deadline() <= std::chrono::system_clock::now() ? StopCause::kDeadline
+                                                                    : StopCause::kCancelled;
+  }
 
   void Refuse(const grpc::Status& status) {
     std::lock_guard<std::mutex> lock(mu_);

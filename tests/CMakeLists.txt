@@ -17,6 +17,11 @@ add_subdirectory(integration)
 add_subdirectory(fault)
 add_subdirectory(security)
 add_subdirectory(fuzz)
+
+# The container test's fast part: the smoke client against a host-built shuttled.
+add_test(NAME deploy_container_smoke
+  COMMAND ${CMAKE_SOURCE_DIR}/deploy/container/smoke-host.sh $<TARGET_FILE:shuttled>)
+set_tests_properties(deploy_container_smoke PROPERTIES LABELS integration TIMEOUT 120)
 if(SHUTTLE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -2,7 +2,8 @@
 # Proves deploy/container/Containerfile: builds the image with buildah (no
 # container engine, no registry), starts shuttled inside it, checks health from
 # the host and with the image's own probe, runs a Plan and a short Execute from
-# the host, and cleans up. Not part of the default test command; run as root:
+# the host, and cleans up. Not part of the default test command (its fast
+# part, smoke-host.sh, is); run as root:
 #
 #   deploy/container/test.sh [--git-head | --git-rev=REV] [--clean]
 #
@@ -175,10 +176,7 @@ step "shuttled pid $shuttled_pid runs as uid $uid"
   /usr/local/bin/shuttle-health || die "HEALTHCHECK command in the container"
 step "health: SERVING (host and in-container probe)"
 
-protoc -I proto --python_out="$stubs" --grpc_out="$stubs" \
-  --plugin=protoc-gen-grpc="$(command -v grpc_python_plugin)" \
-  shuttle/v1/stage.proto shuttle/v1/plan.proto shuttle/v1/execute.proto shuttle/v1/sweep.proto \
-  shuttle/v1/runs.proto shuttle/v1/motion.proto google/rpc/error_details.proto
+deploy/container/make-stubs.sh "$stubs"
 SHUTTLE_PY_STUBS=$stubs "$PY" deploy/container/smoke.py "$listen" || die "Plan/Execute smoke test"
 
 [[ -s $runs/runs.db ]] || die "no run records in the volume ($runs/runs.db)"

@@ -31,23 +31,6 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-std::string WriteConfig(const std::string& yaml) {
-  const std::string path = ::testing::TempDir() + "shuttle-adversarial-" + std::to_string(getpid()) +
-                           "-" + std::to_string(std::rand()) + ".yaml";
-  std::ofstream(path) << yaml;
-  return path;
-}
-
-v1::ExecuteRequest LongMove(int cycles, int64_t counts = 51200) {
-  v1::ExecuteRequest r;
-  r.mutable_vendor_settings()->set_distance_counts(counts);
-  r.mutable_vendor_settings()->set_vel_limit_rpm(3000);
-  r.mutable_vendor_settings()->set_acc_limit_rpm_s(299880);
-  r.mutable_vendor_settings()->set_dwell_ms(1);
-  r.set_cycles(cycles);
-  return r;
-}
-
 // The heaviest Plan the bounds allow: a 256-point inline curve, fixed rate,
 // 20,000 nodes, every report (about 0.2 s of one core).
 v1::PlanRequest HeavyPlan() {
@@ -121,20 +104,12 @@ double TimedStop(v1::Motion::Stub& stub, grpc::Status* status) {
   return SecondsSince(start);
 }
 
-std::string AxisState(v1::Motion::Stub& stub) {
-  v1::StageDescription d;
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
-  if (!stub.DescribeStage(&ctx, v1::DescribeStageRequest(), &d).ok()) return "unreachable";
-  return d.axis_state();
-}
-
 // Item 1: observe-role work that would fill every thread, then an operator's Stop.
 TEST(Adversarial, StopIsAnsweredAtOnceWhileRequestWorkSaturatesTheServer) {
   ServerProcess server({"--clock", "realtime"});
   ASSERT_TRUE(server.started());
   auto stub = server.Stub();
-  BackgroundExecute execute(*stub, LongMove(1000));
+  BackgroundExecute execute(*stub, ReferenceSettingsMove(1000));
   ASSERT_TRUE(execute.WaitAccepted(5.0));
 
   // Eight callers keep the heaviest Plans and 100k-point curves coming.
@@ -186,7 +161,7 @@ TEST(Adversarial, StopIsAnsweredAtOnceWhileRequestWorkSaturatesTheServer) {
 
 // Item 2: streams past the cap are refused, never held as threads.
 TEST(Adversarial, StreamsPastTheCapAreRefusedWithResourceExhausted) {
-  const std::string config = WriteConfig("limits: {max_streams: 4}\n");
+  const std::string config = WriteTempConfig("limits: {max_streams: 4}\n");
   ServerProcess server({"--clock", "accelerated", "--config", config});
   ASSERT_TRUE(server.started());
   const long rss_before_kb = server.ResidentKb();
@@ -254,7 +229,7 @@ TEST(Adversarial, FullDiskStopsTheMotionAndRecordsOnlyWhatIsStored) {
   auto stub = server.Stub();
   v1::ExecuteSummary summary;
   std::vector<v1::ExecuteEvent> events;
-  const grpc::Status status = ExecuteToEnd(*stub, LongMove(500), 120, &summary, &events);
+  const grpc::Status status = ExecuteToEnd(*stub, ReferenceSettingsMove(500), 120, &summary, &events);
   std::string run_id;
   int64_t streamed = 0;
   for (const v1::ExecuteEvent& e : events) {
@@ -335,7 +310,7 @@ TEST(Adversarial, StalledDiskNeitherDelaysStopNorLetsMotionRunUnrecorded) {
   // With a Stop during the stall.
   double stop_s = 0.0;
   {
-    BackgroundExecute execute(*stub, LongMove(1000));
+    BackgroundExecute execute(*stub, ReferenceSettingsMove(1000));
     ASSERT_TRUE(execute.WaitAccepted(5.0));
     WriteLockHolder stall(server.run_db(), 4.0);
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -349,7 +324,7 @@ TEST(Adversarial, StalledDiskNeitherDelaysStopNorLetsMotionRunUnrecorded) {
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
 
   // Without one: the motion stops itself when the record falls behind.
-  BackgroundExecute execute(*stub, LongMove(1000));
+  BackgroundExecute execute(*stub, ReferenceSettingsMove(1000));
   ASSERT_TRUE(execute.WaitAccepted(8.0));
   const auto stall_start = Clock::now();
   double stopped_s = -1.0;
@@ -378,13 +353,13 @@ TEST(Adversarial, StalledDiskNeitherDelaysStopNorLetsMotionRunUnrecorded) {
 
 // Item 6: an idempotency key names one request on one axis.
 TEST(Adversarial, IdempotencyKeyReusedWithAnotherAxisOrRequestIsRefused) {
-  const std::string config = WriteConfig(
+  const std::string config = WriteTempConfig(
       "axes:\n  - {name: axis0, backend: virtual, virtual: {clock: accelerated}}\n"
       "  - {name: axis1, backend: virtual, virtual: {clock: accelerated}}\n");
   ServerProcess server({"--config", config});
   ASSERT_TRUE(server.started());
   auto stub = server.Stub();
-  v1::ExecuteRequest first = LongMove(2, 19200);
+  v1::ExecuteRequest first = ReferenceSettingsMove(2, 19200);
   first.set_axis("axis0");
   first.set_idempotency_key("key-issue-14");
   v1::ExecuteSummary summary;
@@ -395,7 +370,7 @@ TEST(Adversarial, IdempotencyKeyReusedWithAnotherAxisOrRequestIsRefused) {
   EXPECT_TRUE(ExecuteToEnd(*stub, first, 30, &replay).ok());
   EXPECT_EQ(replay.run_id(), run_id);
 
-  v1::ExecuteRequest other_settings = LongMove(7, 19200);
+  v1::ExecuteRequest other_settings = ReferenceSettingsMove(7, 19200);
   other_settings.set_axis("axis0");
   other_settings.set_idempotency_key("key-issue-14");
   v1::ExecuteRequest other_axis = first;

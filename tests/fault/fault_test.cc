@@ -26,16 +26,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double kCancelStopBoundS = 0.10;  // cancel -> last motion sample, axis time
 constexpr double kKilledClientStopBoundS = 5.0;  // client SIGKILL -> axis stopped, wall time
 
-v1::ExecuteRequest LongMove(int cycles) {
-  v1::ExecuteRequest r;
-  r.mutable_vendor_settings()->set_distance_counts(51200);
-  r.mutable_vendor_settings()->set_vel_limit_rpm(3000);
-  r.mutable_vendor_settings()->set_acc_limit_rpm_s(299880);
-  r.mutable_vendor_settings()->set_dwell_ms(1);
-  r.set_cycles(cycles);
-  return r;
-}
-
 v1::Run GetRun(v1::Motion::Stub& stub, const std::string& run_id, bool telemetry) {
   v1::GetRunRequest request;
   request.set_run_id(run_id);
@@ -58,27 +48,12 @@ v1::Run WaitFinished(v1::Motion::Stub& stub, const std::string& run_id) {
   return run;
 }
 
-std::string AxisState(v1::Motion::Stub& stub) {
-  v1::StageDescription d;
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
-  if (!stub.DescribeStage(&ctx, v1::DescribeStageRequest(), &d).ok()) return "unreachable";
-  return d.axis_state();
-}
-
-std::string WriteConfig(const std::string& yaml) {
-  const std::string path = ::testing::TempDir() + "shuttle-fault-" + std::to_string(getpid()) +
-                           "-" + std::to_string(std::rand()) + ".yaml";
-  std::ofstream(path) << yaml;
-  return path;
-}
-
 TEST(Fault, CancelledExecuteRampsToAStopWithinTheBound) {
   ServerProcess server({"--clock", "realtime"});
   ASSERT_TRUE(server.started());
   auto stub = server.Stub();
   grpc::ClientContext ctx;
-  auto reader = stub->Execute(&ctx, LongMove(1000));
+  auto reader = stub->Execute(&ctx, ReferenceSettingsMove(1000));
   v1::ExecuteEvent e;
   std::string run_id;
   double last_seen_s = 0.0;
@@ -117,7 +92,7 @@ TEST(Fault, PassedDeadlineRampsToAStopAndIsRecorded) {
   auto stub = server.Stub();
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(800));
-  auto reader = stub->Execute(&ctx, LongMove(1000));
+  auto reader = stub->Execute(&ctx, ReferenceSettingsMove(1000));
   v1::ExecuteEvent e;
   std::string run_id;
   while (reader->Read(&e)) {
@@ -144,7 +119,7 @@ TEST(Fault, OfConcurrentExecutesExactlyOneMoves) {
   for (int i = 0; i < kCallers; ++i) {
     threads.emplace_back([&, i] {
       auto stub = server.Stub();
-      auto reader = stub->Execute(contexts[i].get(), LongMove(3));
+      auto reader = stub->Execute(contexts[i].get(), ReferenceSettingsMove(3));
       v1::ExecuteEvent e;
       while (reader->Read(&e)) accepted[i] += e.has_accepted();
       codes[i] = reader->Finish().error_code();
@@ -192,7 +167,7 @@ TEST(Fault, PlansAndSweepsNeverBlockAnExecutesTelemetry) {
   }
   auto stub = server.Stub();
   grpc::ClientContext ctx;
-  auto reader = stub->Execute(&ctx, LongMove(4));
+  auto reader = stub->Execute(&ctx, ReferenceSettingsMove(4));
   v1::ExecuteEvent e;
   int64_t streamed = 0, gaps = 0;
   v1::ExecuteSummary summary;
@@ -258,7 +233,7 @@ TEST(Fault, SigtermStopsMotionClosesRecordsAndExitsZero) {
   ASSERT_TRUE(server.started());
   auto stub = server.Stub();
   grpc::ClientContext ctx;
-  auto reader = stub->Execute(&ctx, LongMove(1000));
+  auto reader = stub->Execute(&ctx, ReferenceSettingsMove(1000));
   v1::ExecuteEvent e;
   std::string run_id;
   int batches = 0;
@@ -282,7 +257,7 @@ TEST(Fault, SigkillLeavesAnInterruptedRunWithItsTelemetry) {
   ASSERT_TRUE(server.started());
   auto stub = server.Stub();
   grpc::ClientContext ctx;
-  auto reader = stub->Execute(&ctx, LongMove(1000));
+  auto reader = stub->Execute(&ctx, ReferenceSettingsMove(1000));
   v1::ExecuteEvent e;
   std::string run_id;
   int64_t acknowledged = 0;  // samples received: each was written before it was sent
@@ -320,7 +295,7 @@ TEST(Fault, SigkillLeavesAnInterruptedRunWithItsTelemetry) {
 // refuses motion until cleared.
 void ExpectFaultThenRefusal(const std::string& faults_yaml, grpc::StatusCode end_code,
                             const std::string& state) {
-  const std::string config = WriteConfig(
+  const std::string config = WriteTempConfig(
       "axes:\n  - name: axis0\n    backend: virtual\n    virtual:\n      clock: accelerated\n"
       "      faults: {" + faults_yaml + "}\n");
   ServerProcess server({"--config", config});
@@ -329,7 +304,7 @@ void ExpectFaultThenRefusal(const std::string& faults_yaml, grpc::StatusCode end
   grpc::Status status;
   {
     grpc::ClientContext ctx;
-    auto reader = stub->Execute(&ctx, LongMove(50));
+    auto reader = stub->Execute(&ctx, ReferenceSettingsMove(50));
     v1::ExecuteEvent e;
     v1::ExecuteSummary summary;
     while (reader->Read(&e)) {
@@ -342,7 +317,7 @@ void ExpectFaultThenRefusal(const std::string& faults_yaml, grpc::StatusCode end
   EXPECT_EQ(AxisState(*stub), state);
   {
     grpc::ClientContext ctx;
-    auto reader = stub->Execute(&ctx, LongMove(1));
+    auto reader = stub->Execute(&ctx, ReferenceSettingsMove(1));
     v1::ExecuteEvent e;
     while (reader->Read(&e)) {
     }

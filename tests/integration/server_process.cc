@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -105,6 +106,32 @@ long ServerProcess::ResidentKb() const {
     }
   }
   return -1;
+}
+
+std::string AxisState(v1::Motion::Stub& stub) {
+  v1::StageDescription d;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  if (!stub.DescribeStage(&ctx, v1::DescribeStageRequest(), &d).ok()) return "unreachable";
+  return d.axis_state();
+}
+
+v1::ExecuteRequest ReferenceSettingsMove(int cycles, int64_t counts) {
+  v1::ExecuteRequest r;
+  r.mutable_vendor_settings()->set_distance_counts(counts);
+  r.mutable_vendor_settings()->set_vel_limit_rpm(3000);
+  r.mutable_vendor_settings()->set_acc_limit_rpm_s(299880);
+  r.mutable_vendor_settings()->set_dwell_ms(1);
+  r.set_cycles(cycles);
+  return r;
+}
+
+std::string WriteTempConfig(const std::string& yaml) {
+  static std::atomic<int> serial{0};
+  const std::string path = ::testing::TempDir() + "shuttle-config-" + std::to_string(getpid()) +
+                           "-" + std::to_string(serial++) + ".yaml";
+  std::ofstream(path) << yaml;
+  return path;
 }
 
 std::string BadRequestField(const grpc::Status& status) {

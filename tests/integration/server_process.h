@@ -49,6 +49,16 @@ class ServerProcess {
 // The fields of the BadRequest details of a status, "" if none.
 std::string BadRequestField(const grpc::Status& status);
 
+// The axis's state as DescribeStage reports it, "unreachable" if the call fails.
+std::string AxisState(v1::Motion::Stub& stub);
+
+// A reciprocating move with the reference settings (3000 rpm, 299,880 rpm/s,
+// 1 ms dwell) over `counts` (51,200 = 4 cm on the reference stage).
+v1::ExecuteRequest ReferenceSettingsMove(int cycles, int64_t counts = 51200);
+
+// Writes `yaml` to a new file in the test's temp dir; returns its path.
+std::string WriteTempConfig(const std::string& yaml);
+
 // Runs an Execute on `stub` to its end within `deadline_s` [s] and returns
 // its final status; the summary, if one came, goes to `summary` and every
 // event to `events` (each may be null).

@@ -50,16 +50,6 @@ class ServiceTest : public ::testing::Test {
     return ExecuteToEnd(*stub_, request, 60, nullptr, events);
   }
 
-  static v1::ExecuteRequest ReferenceMove(int64_t counts, int cycles) {
-    v1::ExecuteRequest r;
-    r.mutable_vendor_settings()->set_distance_counts(counts);
-    r.mutable_vendor_settings()->set_vel_limit_rpm(3000);
-    r.mutable_vendor_settings()->set_acc_limit_rpm_s(299880);
-    r.mutable_vendor_settings()->set_dwell_ms(1);
-    r.set_cycles(cycles);
-    return r;
-  }
-
   static ServerProcess* server_;
   std::unique_ptr<v1::Motion::Stub> stub_;
 };
@@ -136,7 +126,7 @@ TEST_F(ServiceTest, InvalidRequestsNameTheField) {
 
 TEST_F(ServiceTest, ExecuteStreamsTelemetryAndRecordsTheRun) {
   std::vector<v1::ExecuteEvent> events;
-  const grpc::Status status = Execute(ReferenceMove(51200, 4), &events);
+  const grpc::Status status = Execute(ReferenceSettingsMove(4, 51200), &events);
   ASSERT_TRUE(status.ok()) << status.error_message();
   ASSERT_GE(events.size(), 3u);
   ASSERT_TRUE(events.front().has_accepted());
@@ -175,12 +165,12 @@ TEST_F(ServiceTest, ExecuteStreamsTelemetryAndRecordsTheRun) {
 TEST_F(ServiceTest, SecondExecuteOnABusyAxisIsRefused) {
   grpc::ClientContext first;
   Deadline(first);
-  auto reader = stub_->Execute(&first, ReferenceMove(51200, 200));
+  auto reader = stub_->Execute(&first, ReferenceSettingsMove(200, 51200));
   v1::ExecuteEvent e;
   ASSERT_TRUE(reader->Read(&e));
   ASSERT_TRUE(e.has_accepted());
   std::vector<v1::ExecuteEvent> events;
-  const grpc::Status second = Execute(ReferenceMove(51200, 1), &events);
+  const grpc::Status second = Execute(ReferenceSettingsMove(1, 51200), &events);
   EXPECT_EQ(second.error_code(), grpc::ABORTED) << second.error_message();
   first.TryCancel();
   while (reader->Read(&e)) {
@@ -191,7 +181,7 @@ TEST_F(ServiceTest, SecondExecuteOnABusyAxisIsRefused) {
 TEST_F(ServiceTest, CancelledExecuteStopsTheAxisAndIsRecorded) {
   grpc::ClientContext ctx;
   Deadline(ctx);
-  auto reader = stub_->Execute(&ctx, ReferenceMove(51200, 500));
+  auto reader = stub_->Execute(&ctx, ReferenceSettingsMove(500, 51200));
   v1::ExecuteEvent e;
   std::string run_id;
   int batches = 0;
@@ -231,7 +221,7 @@ TEST_F(ServiceTest, EStopLatchesUntilCleared) {
     EXPECT_EQ(response.axis_state(), "e-stopped");
   }
   std::vector<v1::ExecuteEvent> events;
-  EXPECT_EQ(Execute(ReferenceMove(19200, 1), &events).error_code(), grpc::FAILED_PRECONDITION);
+  EXPECT_EQ(Execute(ReferenceSettingsMove(1, 19200), &events).error_code(), grpc::FAILED_PRECONDITION);
   v1::StopRequest clear;
   clear.set_clear(true);
   {
@@ -239,11 +229,11 @@ TEST_F(ServiceTest, EStopLatchesUntilCleared) {
     ASSERT_TRUE(stub_->Stop(&ctx, clear, &response).ok());
   }
   events.clear();
-  EXPECT_TRUE(Execute(ReferenceMove(19200, 1), &events).ok());
+  EXPECT_TRUE(Execute(ReferenceSettingsMove(1, 19200), &events).ok());
 }
 
 TEST_F(ServiceTest, IdempotencyKeyReplaysTheRun) {
-  v1::ExecuteRequest request = ReferenceMove(19200, 2);
+  v1::ExecuteRequest request = ReferenceSettingsMove(2, 19200);
   request.set_idempotency_key("key-" + std::to_string(std::rand()));
   std::vector<v1::ExecuteEvent> first, second;
   ASSERT_TRUE(Execute(request, &first).ok());
@@ -262,11 +252,11 @@ TEST_F(ServiceTest, IdempotencyKeyReplaysTheRun) {
 
 TEST_F(ServiceTest, ExecuteRefusesBadSettingsBeforeMoving) {
   std::vector<v1::ExecuteEvent> events;
-  v1::ExecuteRequest r = ReferenceMove(0, 1);
+  v1::ExecuteRequest r = ReferenceSettingsMove(1, 0);
   grpc::Status s = Execute(r, &events);
   EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);
   EXPECT_EQ(BadRequestField(s), "vendor_settings.distance_counts") << s.error_message();
-  r = ReferenceMove(6400 * 100, 1);  // 0.5 m, past the 0.3 m travel
+  r = ReferenceSettingsMove(1, 6400 * 100);  // 0.5 m, past the 0.3 m travel
   s = Execute(r, &events);
   EXPECT_EQ(s.error_code(), grpc::OUT_OF_RANGE) << s.error_message();
   EXPECT_TRUE(events.empty()) << "nothing accepted";
