@@ -173,6 +173,15 @@ absl::Status ParseAxis(const YAML::Node& node, const std::string& path, AxisConf
   return r.CheckNoUnknownKeys();
 }
 
+// A token's rules; the token itself is never echoed.
+absl::Status CheckToken(const std::string& token, const std::string& what) {
+  if (token.size() < 16) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("config: ", what, ": a token needs at least 16 characters"));
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<Role> ParseRole(const std::string& text, const std::string& path) {
   if (text == "observe") return Role::kObserve;
   if (text == "operate") return Role::kOperate;
@@ -194,16 +203,9 @@ absl::Status ParseAuth(const YAML::Node& node, AuthConfig& auth) {
       SHUTTLE_RETURN_IF_ERROR(t.Read("token_file", token_file));
       SHUTTLE_RETURN_IF_ERROR(t.CheckNoUnknownKeys());
       if (!token_file.empty()) {
-        std::ifstream in(token_file);
-        if (!in || !std::getline(in, token)) {
-          return absl::InvalidArgumentError(absl::StrCat(
-              "config: ", t.Path("token_file"), ": '", token_file, "' cannot be read"));
-        }
+        SHUTTLE_ASSIGN_OR_RETURN(token, ReadTokenFile(token_file, t.Path("token_file")));
       }
-      if (token.size() < 16) {  // the token itself is never echoed
-        return absl::InvalidArgumentError(
-            absl::StrCat("config: ", t.Path("token"), ": a token needs at least 16 characters"));
-      }
+      SHUTTLE_RETURN_IF_ERROR(CheckToken(token, t.Path("token")));
       SHUTTLE_ASSIGN_OR_RETURN(auth.tokens[token], ParseRole(role, t.Path("role")));
     }
   }
@@ -261,6 +263,30 @@ absl::Status ParseKeepalive(const YAML::Node& node, KeepaliveConfig& k) {
 absl::StatusOr<ServerConfig> ParseServerConfigOrThrow(const std::string& yaml_text);
 
 }  // namespace
+
+absl::StatusOr<std::string> ReadTokenFile(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  std::string token;
+  if (!in || !std::getline(in, token)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("config: ", what, ": '", path, "' cannot be read"));
+  }
+  return token;
+}
+
+absl::Status AddTokenFile(const std::string& role_equals_path, AuthConfig& auth) {
+  const size_t eq = role_equals_path.find('=');
+  const std::string what = absl::StrCat("--token-file ", role_equals_path);
+  if (eq == std::string::npos) {
+    return absl::InvalidArgumentError(absl::StrCat(what, ": give ROLE=FILE (observe or operate)"));
+  }
+  SHUTTLE_ASSIGN_OR_RETURN(const Role role, ParseRole(role_equals_path.substr(0, eq), what));
+  SHUTTLE_ASSIGN_OR_RETURN(const std::string token,
+                           ReadTokenFile(role_equals_path.substr(eq + 1), what));
+  SHUTTLE_RETURN_IF_ERROR(CheckToken(token, what));
+  auth.tokens[token] = role;
+  return absl::OkStatus();
+}
 
 ServerConfig DefaultServerConfig() {
   ServerConfig config;

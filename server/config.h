@@ -100,6 +100,10 @@ struct ServerConfig {
 absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text);
 // Reads and parses a file.
 absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path);
+// Reads a token from the first line of `path`; `what` names it in errors.
+absl::StatusOr<std::string> ReadTokenFile(const std::string& path, const std::string& what);
+// Adds the token of "ROLE=FILE" (shuttled's --token-file) to `auth`.
+absl::Status AddTokenFile(const std::string& role_equals_path, AuthConfig& auth);
 // The embedded default: one real-time virtual axis0 on the reference stage.
 ServerConfig DefaultServerConfig();
 

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "CLI/CLI.hpp"
 #include "axis_factory.h"
@@ -87,6 +88,14 @@ int main(int argc, char** argv) {
   app.add_option("--clock", clock, "virtual axes' clock: realtime or accelerated")
       ->check(CLI::IsMember({"realtime", "accelerated"}));
   app.add_option("--run-db", run_db, "SQLite file of run records (default shuttle-runs.db)");
+  std::string tls_cert, tls_key, tls_client_ca;
+  std::vector<std::string> token_files;
+  app.add_option("--tls-cert", tls_cert, "PEM server certificate chain (overrides tls.cert_file)");
+  app.add_option("--tls-key", tls_key, "PEM private key (overrides tls.key_file)");
+  app.add_option("--tls-client-ca", tls_client_ca,
+                 "PEM CA of client certificates: mutual TLS (overrides tls.client_ca_file)");
+  app.add_option("--token-file", token_files,
+                 "ROLE=FILE: a bearer token for observe or operate, first line of FILE (repeatable)");
   bool insecure_remote = false;
   app.add_flag("--allow-insecure-remote", insecure_remote,
                "allow a non-loopback listen address without TLS (e.g. inside a container)");
@@ -99,6 +108,14 @@ int main(int argc, char** argv) {
   if (!listen.empty()) config->listen = listen;
   if (!run_db.empty()) config->run_db = run_db;
   if (insecure_remote) config->allow_insecure_remote = true;
+  if (!tls_cert.empty()) config->tls.cert_file = tls_cert;
+  if (!tls_key.empty()) config->tls.key_file = tls_key;
+  if (!tls_client_ca.empty()) config->tls.client_ca_file = tls_client_ca;
+  for (const std::string& file : token_files) {
+    if (absl::Status added = shuttle::server::AddTokenFile(file, config->auth); !added.ok()) {
+      return Fail(added);
+    }
+  }
   const std::string host = config->listen.substr(0, config->listen.rfind(':'));
   const bool loopback = host == "127.0.0.1" || host == "localhost" || host == "[::1]" ||
                         host.rfind("127.", 0) == 0;

@@ -22,6 +22,11 @@ add_subdirectory(fuzz)
 add_test(NAME deploy_container_smoke
   COMMAND ${CMAKE_SOURCE_DIR}/deploy/container/smoke-host.sh $<TARGET_FILE:shuttled>)
 set_tests_properties(deploy_container_smoke PROPERTIES LABELS integration TIMEOUT 120)
+# The Kubernetes manifests: lint, structure (and its mutations), the Secrets
+# make-secrets.sh makes, and the ConfigMap's config served over TLS.
+add_test(NAME deploy_k8s_check
+  COMMAND ${CMAKE_SOURCE_DIR}/deploy/k8s/check.sh $<TARGET_FILE:shuttled>)
+set_tests_properties(deploy_k8s_check PROPERTIES LABELS integration TIMEOUT 120)
 if(SHUTTLE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

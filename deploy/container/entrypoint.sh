@@ -8,8 +8,14 @@
 #                                  without it: one real-time virtual axis0 on the reference stage)
 #   SHUTTLE_RUN_DB                 --run-db (default /var/lib/shuttle/runs.db, in the volume)
 #   SHUTTLE_CLOCK                  --clock realtime|accelerated for virtual axes (default: the config's)
-#   SHUTTLE_ALLOW_INSECURE_REMOTE  1: plaintext on a non-loopback address (--allow-insecure-remote,
-#                                  when this shuttled has it); 0: a non-loopback address needs tls
+#   SHUTTLE_TLS_DIR                TLS when it holds tls.crt and tls.key (a Kubernetes TLS Secret's
+#                                  layout; client-ca.crt there too: mutual TLS). Default /etc/shuttle/tls
+#   SHUTTLE_TOKENS_DIR             a bearer token per role from the files observe and operate there
+#                                  (default /etc/shuttle/tokens)
+#   SHUTTLE_BINARY                 the shuttled to run (default /usr/local/bin/shuttled; tests)
+#   SHUTTLE_ALLOW_INSECURE_REMOTE  1: plaintext on a non-loopback address (--allow-insecure-remote).
+#                                  Default 0: without TLS the server listens on the container's own
+#                                  loopback only, for a proxy beside it (README, "Container")
 set -eu
 
 case "${1:-}" in
@@ -17,7 +23,32 @@ case "${1:-}" in
   *) exec "$@" ;;
 esac
 
-set -- --listen "${SHUTTLE_LISTEN:-0.0.0.0:50051}" --run-db "${SHUTTLE_RUN_DB:-/var/lib/shuttle/runs.db}" "$@"
+listen="${SHUTTLE_LISTEN:-0.0.0.0:50051}"
+tls_dir="${SHUTTLE_TLS_DIR:-/etc/shuttle/tls}"
+tokens_dir="${SHUTTLE_TOKENS_DIR:-/etc/shuttle/tokens}"
+tls=0
+if [ -f "$tls_dir/tls.crt" ] && [ -f "$tls_dir/tls.key" ]; then
+  tls=1
+  set -- --tls-cert "$tls_dir/tls.crt" --tls-key "$tls_dir/tls.key" "$@"
+  if [ -f "$tls_dir/client-ca.crt" ]; then set -- --tls-client-ca "$tls_dir/client-ca.crt" "$@"; fi
+fi
+for role in observe operate; do
+  if [ -f "$tokens_dir/$role" ]; then set -- --token-file "$role=$tokens_dir/$role" "$@"; fi
+done
+host="${listen%:*}"
+case "$host" in
+  127.* | localhost | "[::1]") ;;
+  *)
+    if [ "$tls" = 0 ] && [ "${SHUTTLE_ALLOW_INSECURE_REMOTE:-0}" != 1 ]; then
+      listen="127.0.0.1:${listen##*:}"
+      echo "shuttled-entrypoint: no TLS in $tls_dir: listening on the container's loopback" \
+           "($listen) only; mount a certificate there, or set SHUTTLE_ALLOW_INSECURE_REMOTE=1" >&2
+    fi
+    ;;
+esac
+if [ "${SHUTTLE_ALLOW_INSECURE_REMOTE:-0}" = 1 ]; then set -- --allow-insecure-remote "$@"; fi
+
+set -- --listen "$listen" --run-db "${SHUTTLE_RUN_DB:-/var/lib/shuttle/runs.db}" "$@"
 config="${SHUTTLE_CONFIG:-/etc/shuttle/shuttled.yaml}"
 if [ -f "$config" ]; then
   set -- --config "$config" "$@"
@@ -27,8 +58,4 @@ fi
 if [ -n "${SHUTTLE_CLOCK:-}" ]; then
   set -- --clock "$SHUTTLE_CLOCK" "$@"
 fi
-if [ "${SHUTTLE_ALLOW_INSECURE_REMOTE:-0}" = 1 ] &&
-   /usr/local/bin/shuttled --help 2>/dev/null | grep -q -- --allow-insecure-remote; then
-  set -- --allow-insecure-remote "$@"
-fi
-exec /usr/local/bin/shuttled "$@"
+exec "${SHUTTLE_BINARY:-/usr/local/bin/shuttled}" "$@"

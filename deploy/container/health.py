@@ -7,7 +7,9 @@ TARGET: host:port; default $SHUTTLE_HEALTH_TARGET, else $SHUTTLE_LISTEN with
 an any-address host (0.0.0.0, [::]) replaced by 127.0.0.1, else
 127.0.0.1:50051. SERVICE: default "" (the whole server).
 $SHUTTLE_HEALTH_CA: a PEM CA file to check a TLS server with (and
-$SHUTTLE_HEALTH_SERVER_NAME to override the name checked).
+$SHUTTLE_HEALTH_SERVER_NAME to override the name checked); unset, the
+container's $SHUTTLE_TLS_DIR/ca.crt (default /etc/shuttle/tls) when the server
+certificate is there too.
 
 No generated stubs: the request and the response are serialized by hand.
 HealthCheckRequest {string service = 1}; HealthCheckResponse {enum status = 1}
@@ -71,6 +73,10 @@ def main(argv):
     target = argv[1] if len(argv) > 1 else default_target()
     service = argv[2] if len(argv) > 2 else ""
     ca_file = os.environ.get("SHUTTLE_HEALTH_CA")
+    if ca_file is None:  # the container's own TLS directory, when it serves TLS
+        tls_dir = os.environ.get("SHUTTLE_TLS_DIR", "/etc/shuttle/tls")
+        if all(os.path.exists(os.path.join(tls_dir, f)) for f in ("tls.crt", "ca.crt")):
+            ca_file = os.path.join(tls_dir, "ca.crt")
     if ca_file:
         with open(ca_file, "rb") as f:
             credentials = grpc.ssl_channel_credentials(root_certificates=f.read())

@@ -4,6 +4,8 @@ by idempotency key, GetRun and ListRuns.
 
     SHUTTLE_PY_STUBS=<dir with shuttle/v1/*_pb2.py> /usr/bin/python3 smoke.py HOST:PORT
 
+Over TLS with a token: SHUTTLE_SMOKE_CA=ca.crt SHUTTLE_SMOKE_TOKEN_FILE=operate.
+
 Uses the generated stubs only (not client/python), so it depends on nothing
 but the .proto files. Prints one line per step; exits non-zero on the first
 check that fails.
@@ -39,8 +41,25 @@ def execute(stub, request):
     return accepted[0], summaries[0], events
 
 
+def channel_for(target):
+    """Plaintext, or TLS with $SHUTTLE_SMOKE_CA and the bearer token in the
+    file $SHUTTLE_SMOKE_TOKEN_FILE on every call."""
+    ca_file = os.environ.get("SHUTTLE_SMOKE_CA")
+    if not ca_file:
+        return grpc.insecure_channel(target)
+    with open(ca_file, "rb") as f:
+        credentials = grpc.ssl_channel_credentials(root_certificates=f.read())
+    token_file = os.environ.get("SHUTTLE_SMOKE_TOKEN_FILE")
+    if token_file:
+        with open(token_file) as f:
+            token = f.readline().strip()
+        credentials = grpc.composite_channel_credentials(
+            credentials, grpc.access_token_call_credentials(token))
+    return grpc.secure_channel(target, credentials)
+
+
 def main(target):
-    channel = grpc.insecure_channel(target)
+    channel = channel_for(target)
     grpc.channel_ready_future(channel).result(timeout=10)
     stub = motion_pb2_grpc.MotionStub(channel)
 

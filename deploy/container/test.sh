@@ -147,10 +147,15 @@ trap cleanup EXIT
 port=$("$PY" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 listen=127.0.0.1:$port
 chown 10001:10001 "$runs"   # the image's shuttle user owns its run records
+# TLS and tokens as a deployment gets them (deploy/k8s/make-secrets.sh),
+# readable by the shuttle user.
+deploy/k8s/make-secrets.sh "$stubs/secrets" > /dev/null
+chown -R 10001:10001 "$stubs/secrets"
 ctr=$("${B[@]}" from --pull=never --name "shuttle-test-$$" "$image")
 # chroot isolation shares the host's network namespace (--network host says
 # so), so the server's loopback port is the host's.
 "${B[@]}" run --isolation chroot --network host -v "$runs:/var/lib/shuttle" \
+  -v "$stubs/secrets:/etc/shuttle/tls:ro" -v "$stubs/secrets:/etc/shuttle/tokens:ro" \
   -e SHUTTLE_LISTEN="$listen" "$ctr" -- /usr/local/bin/shuttled-entrypoint > "$log" 2>&1 &
 server_pid=$!
 for _ in $(seq 150); do
@@ -170,14 +175,21 @@ uid=$(awk '/^Uid:/ {print $2}' /proc/"$shuttled_pid"/status)
 [[ $uid == 10001 ]] || die "shuttled runs as uid $uid, not 10001"
 step "shuttled pid $shuttled_pid runs as uid $uid"
 
-"$PY" deploy/container/health.py "$listen" || die "health from the host"
+SHUTTLE_HEALTH_CA="$stubs/secrets/ca.crt" "$PY" deploy/container/health.py "$listen" ||
+  die "health over TLS from the host"
 # The image's own HEALTHCHECK command, in the container (its python3-grpcio).
-"${B[@]}" run --isolation chroot --network host -e SHUTTLE_LISTEN="$listen" "$ctr" -- \
-  /usr/local/bin/shuttle-health || die "HEALTHCHECK command in the container"
-step "health: SERVING (host and in-container probe)"
+"${B[@]}" run --isolation chroot --network host -v "$stubs/secrets:/etc/shuttle/tls:ro" \
+  -e SHUTTLE_LISTEN="$listen" "$ctr" -- /usr/local/bin/shuttle-health ||
+  die "HEALTHCHECK command in the container (TLS, the image's default CA path)"
+step "health: SERVING over TLS (host and in-container probe)"
 
 deploy/container/make-stubs.sh "$stubs"
-SHUTTLE_PY_STUBS=$stubs "$PY" deploy/container/smoke.py "$listen" || die "Plan/Execute smoke test"
+SHUTTLE_PY_STUBS=$stubs SHUTTLE_SMOKE_CA="$stubs/secrets/ca.crt" \
+  SHUTTLE_SMOKE_TOKEN_FILE="$stubs/secrets/operate" "$PY" deploy/container/smoke.py "$listen" ||
+  die "Plan/Execute smoke test over TLS with the operate token"
+if SHUTTLE_PY_STUBS=$stubs "$PY" deploy/container/smoke.py "$listen" > /dev/null 2>&1; then
+  die "plaintext reached the TLS server"
+fi
 
 [[ -s $runs/runs.db ]] || die "no run records in the volume ($runs/runs.db)"
 [[ $(stat -c %u "$runs/runs.db") == 10001 ]] || die "runs.db not owned by the shuttle user"

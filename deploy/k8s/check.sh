@@ -4,9 +4,12 @@
 #   2. the structural check (check_manifests.py, python3-yaml), and
 #      `kubectl kustomize` when kubectl is installed (it needs no cluster);
 #   3. that the structural check catches broken manifests (mutated copies);
-#   4. when a shuttled is built (build/server/shuttled, or $1): it starts with
-#      the ConfigMap's shuttled.yaml and answers grpc.health.v1 as the probes
-#      would ask it (on 127.0.0.1 here, a free port).
+#   4. make-secrets.sh makes a CA, the server certificate and the tokens, and
+#      the Secrets it writes hold what the StatefulSet mounts;
+#   5. when a shuttled is built (build/server/shuttled, or $1): it starts with
+#      the ConfigMap's shuttled.yaml and the Secrets' certificate and tokens,
+#      as the entrypoint gives them, and answers grpc.health.v1 over TLS as
+#      the probes ask it (on 127.0.0.1 here, a free port); plaintext fails.
 #
 #   deploy/k8s/check.sh [SHUTTLED]
 set -euo pipefail
@@ -40,8 +43,11 @@ mutations=(
   "service.yaml|clusterIP: None|clusterIP: 10.0.0.1"
   "statefulset.yaml|serviceName: shuttle-stage|serviceName: other"
   "statefulset.yaml|      app.kubernetes.io/name: shuttle-stage\n  template|      app.kubernetes.io/name: other\n  template"
-  "statefulset.yaml|          readinessProbe:\n            grpc:\n              port: 50051|          readinessProbe:\n            tcpSocket:\n              port: 50051"
-  "statefulset.yaml|          livenessProbe:\n            grpc:\n              port: 50051|          livenessProbe:\n            grpc:\n              port: 8080"
+  "statefulset.yaml|          readinessProbe:\n            exec:|          readinessProbe:\n            grpc:\n              port: 50051\n            exek:"
+  "statefulset.yaml|          livenessProbe:\n            exec:\n              command: [\"/usr/local/bin/shuttle-health\"]|          livenessProbe:\n            exec:\n              command: [\"/bin/true\"]"
+  "statefulset.yaml|            - name: SHUTTLE_ALLOW_INSECURE_REMOTE\n              value: \"0\"|            - name: SHUTTLE_ALLOW_INSECURE_REMOTE\n              value: \"1\""
+  "statefulset.yaml|            secretName: shuttle-stage-tls|            secretName: other-tls"
+  "statefulset.yaml|              mountPath: /etc/shuttle-tokens|              mountPath: /etc/other-tokens"
   "statefulset.yaml|            limits:|            limitz:"
   "statefulset.yaml|            name: shuttle-stage-config|            name: wrong-config"
   "statefulset.yaml|              mountPath: /etc/shuttle|              mountPath: /etc/other"
@@ -67,17 +73,36 @@ EOF
 done
 echo "k8s-check: the structural check caught all $caught broken variants"
 
-# 4. The ConfigMap's config, served for real.
+# 4. The Secrets, made as the README says.
+deploy/k8s/make-secrets.sh "$tmp/secrets" shuttle > "$tmp/make-secrets.log"
+"$PY" -c '
+import sys, yaml
+docs = {d["metadata"]["name"]: d for d in yaml.safe_load_all(open(sys.argv[1]))}
+assert set(docs["shuttle-stage-tls"]["data"]) == {"tls.crt", "tls.key", "ca.crt"}, docs.keys()
+assert docs["shuttle-stage-tls"]["type"] == "kubernetes.io/tls"
+assert set(docs["shuttle-stage-tokens"]["data"]) == {"observe", "operate"}
+' "$tmp/secrets/secrets.yaml"
+openssl x509 -in "$tmp/secrets/tls.crt" -noout -ext subjectAltName | grep -q "shuttle-stage.shuttle.svc.cluster.local" ||
+  { echo "k8s-check: FAILED: the certificate lacks the pods' DNS names" >&2; exit 1; }
+echo "k8s-check: make-secrets.sh: CA, server certificate (verified) and tokens in two Secrets"
+
+# 5. The ConfigMap's config with the Secrets' certificate and tokens, served for real.
 shuttled=${1:-build/server/shuttled}
 if [[ -x $shuttled ]]; then
   "$PY" -c 'import sys, yaml; d = yaml.safe_load(open(sys.argv[1])); open(sys.argv[2], "w").write(d["data"]["shuttled.yaml"])' \
     deploy/k8s/configmap.yaml "$tmp/shuttled.yaml"
-  "$shuttled" --config "$tmp/shuttled.yaml" --listen 127.0.0.1:0 --run-db "$tmp/runs.db" > "$tmp/log" 2>&1 &
+  "$shuttled" --config "$tmp/shuttled.yaml" --listen 127.0.0.1:0 --run-db "$tmp/runs.db" \
+    --tls-cert "$tmp/secrets/tls.crt" --tls-key "$tmp/secrets/tls.key" \
+    --token-file "observe=$tmp/secrets/observe" --token-file "operate=$tmp/secrets/operate" > "$tmp/log" 2>&1 &
   server_pid=$!
   for _ in $(seq 50); do grep -q "listening on" "$tmp/log" && break; sleep 0.1; done
   port=$(sed -n 's/^shuttled listening on .*:\([0-9]*\)$/\1/p' "$tmp/log")
   [[ -n $port ]] || { cat "$tmp/log" >&2; echo "k8s-check: FAILED: shuttled with the ConfigMap config" >&2; exit 1; }
-  "$PY" deploy/container/health.py "127.0.0.1:$port" | sed 's/^/k8s-check: ConfigMap config: /'
+  SHUTTLE_TLS_DIR="$tmp/secrets" "$PY" deploy/container/health.py "127.0.0.1:$port" |
+    sed 's/^/k8s-check: ConfigMap config over TLS: /'
+  if SHUTTLE_TLS_DIR=/nonexistent "$PY" deploy/container/health.py "127.0.0.1:$port" > /dev/null 2>&1; then
+    echo "k8s-check: FAILED: the TLS server answered plaintext" >&2; exit 1
+  fi
 else
   echo "k8s-check: (no $shuttled: skipped serving the ConfigMap config)"
 fi

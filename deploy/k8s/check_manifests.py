@@ -6,8 +6,9 @@
 Loads every manifest that kustomization.yaml lists (python3-yaml) and checks:
 kinds and names; the StatefulSet's selector matches its pod labels and the
 Service's selector; serviceName is a headless Service (clusterIP: None) with
-the gRPC port; readiness and liveness (and startup) probes are native grpc
-probes on the container's port; resources have requests and limits; the
+the gRPC port; readiness and liveness (and startup) probes run shuttle-health
+(gRPC health over TLS); the server gets TLS and tokens from the Secrets
+make-secrets.sh makes, and no plaintext remote bind; resources have requests and limits; the
 ConfigMap is mounted at /etc/shuttle, referenced by name, holds the file the
 container is told to read, and that file is a virtual axis with accelerated
 off; a volumeClaimTemplate is mounted at the run-record directory; the pod
@@ -23,6 +24,9 @@ import yaml
 GRPC_PORT = 50051
 CONFIG_DIR = "/etc/shuttle"
 RUNS_DIR = "/var/lib/shuttle"
+HEALTH_PROBE = "/usr/local/bin/shuttle-health"
+SECRETS = {"SHUTTLE_TLS_DIR": ("shuttle-stage-tls", {"tls.crt", "tls.key", "ca.crt"}),
+           "SHUTTLE_TOKENS_DIR": ("shuttle-stage-tokens", {"observe", "operate"})}
 
 failures = []
 
@@ -63,14 +67,13 @@ def check_probe(container, kind, ports):
     probe = container.get(kind)
     if not check(probe is not None, f"container {container['name']}: no {kind}"):
         return
-    check(set(probe) & {"grpc", "httpGet", "tcpSocket", "exec"} == {"grpc"},
-          f"{kind}: must be a native grpc probe only (got {sorted(probe)})")
-    grpc = probe.get("grpc") or {}
-    check(grpc.get("port") in ports,
-          f"{kind}: grpc.port {grpc.get('port')} is not a container port {sorted(ports)}")
-    check(grpc.get("port") == GRPC_PORT, f"{kind}: grpc.port must be {GRPC_PORT}")
-    check(grpc.get("service", "") == "",
-          f"{kind}: grpc.service must be empty (shuttled serves the default health service)")
+    # Native grpc probes speak plaintext only: the TLS server is checked by
+    # the image's shuttle-health, which dials the listen port on 127.0.0.1.
+    check(set(probe) & {"grpc", "httpGet", "tcpSocket", "exec"} == {"exec"},
+          f"{kind}: must be an exec probe of shuttle-health only (got {sorted(probe)})")
+    command = (probe.get("exec") or {}).get("command", [])
+    check(command[:1] == [HEALTH_PROBE], f"{kind}: command must be {HEALTH_PROBE} (got {command})")
+    check(probe.get("timeoutSeconds", 1) >= 2, f"{kind}: timeoutSeconds >= 2 (a Python probe starts)")
 
 
 def main(directory):
@@ -125,6 +128,22 @@ def main(directory):
     listen = env.get("SHUTTLE_LISTEN", "")
     check(listen.rsplit(":", 1)[-1] == str(GRPC_PORT) and listen.rsplit(":", 1)[0] in ("0.0.0.0", "[::]"),
           f"container: SHUTTLE_LISTEN {listen!r} must be a wildcard address on {GRPC_PORT} (probes and peers use the pod IP)")
+
+    # Secure by default: TLS and tokens from Secrets, never plaintext on the pod IP.
+    check(env.get("SHUTTLE_ALLOW_INSECURE_REMOTE", "0") == "0",
+          "container: SHUTTLE_ALLOW_INSECURE_REMOTE must be 0 (TLS from the Secrets instead)")
+    volumes_by_name = {v["name"]: v for v in template["spec"].get("volumes", [])}
+    mounts_by_path = {m["mountPath"]: m for m in c.get("volumeMounts", [])}
+    for variable, (secret_name, keys) in SECRETS.items():
+        directory = env.get(variable, "")
+        mount = mounts_by_path.get(directory)
+        if check(mount is not None, f"container: {variable} {directory!r} is a mounted volume"):
+            secret = volumes_by_name.get(mount["name"], {}).get("secret", {})
+            check(secret.get("secretName") == secret_name,
+                  f"volume {mount['name']}: secret.secretName must be {secret_name!r} (make-secrets.sh)")
+            check(mount.get("readOnly") is True, f"{directory}: mounted read-only")
+            items = {i.get("key") for i in secret.get("items", [])}
+            check(not items or keys <= items, f"volume {mount['name']}: items must include {sorted(keys)}")
 
     resources = c.get("resources", {})
     for part in ("requests", "limits"):

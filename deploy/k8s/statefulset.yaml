@@ -44,29 +44,36 @@ spec:
               value: /etc/shuttle/shuttled.yaml
             - name: SHUTTLE_RUN_DB
               value: /var/lib/shuttle/runs.db
-            # Plaintext gRPC inside the cluster, limited by networkpolicy.yaml;
-            # set "0" and add tls to the config to require TLS.
+            # TLS and per-role tokens from the Secrets that
+            # deploy/k8s/make-secrets.sh makes; no plaintext on the pod IP.
+            - name: SHUTTLE_TLS_DIR
+              value: /etc/shuttle-tls
+            - name: SHUTTLE_TOKENS_DIR
+              value: /etc/shuttle-tokens
             - name: SHUTTLE_ALLOW_INSECURE_REMOTE
-              value: "1"
+              value: "0"
           ports:
             - name: grpc
               containerPort: 50051
               protocol: TCP
-          # Native gRPC probes (grpc.health.v1.Health/Check, service "").
+          # grpc.health.v1.Health/Check over TLS from inside the pod (native
+          # grpc probes speak plaintext only): shuttle-health dials
+          # 127.0.0.1 and checks the certificate against SHUTTLE_TLS_DIR/ca.crt.
           startupProbe:
-            grpc:
-              port: 50051
+            exec:
+              command: ["/usr/local/bin/shuttle-health"]
             periodSeconds: 2
+            timeoutSeconds: 3
             failureThreshold: 30
           readinessProbe:
-            grpc:
-              port: 50051
+            exec:
+              command: ["/usr/local/bin/shuttle-health"]
             periodSeconds: 5
-            timeoutSeconds: 2
+            timeoutSeconds: 3
             failureThreshold: 2
           livenessProbe:
-            grpc:
-              port: 50051
+            exec:
+              command: ["/usr/local/bin/shuttle-health"]
             periodSeconds: 10
             timeoutSeconds: 3
             failureThreshold: 3
@@ -86,6 +93,12 @@ spec:
             - name: config
               mountPath: /etc/shuttle
               readOnly: true
+            - name: tls
+              mountPath: /etc/shuttle-tls
+              readOnly: true
+            - name: tokens
+              mountPath: /etc/shuttle-tokens
+              readOnly: true
             - name: runs
               mountPath: /var/lib/shuttle
             - name: tmp                # SQLite's temporary files; the root is read-only
@@ -94,6 +107,14 @@ spec:
         - name: config
           configMap:
             name: shuttle-stage-config
+        - name: tls
+          secret:
+            secretName: shuttle-stage-tls
+            defaultMode: 0440       # group shuttle (fsGroup) reads the key
+        - name: tokens
+          secret:
+            secretName: shuttle-stage-tokens
+            defaultMode: 0440
         - name: tmp
           emptyDir:
             sizeLimit: 64Mi
