@@ -146,6 +146,7 @@ absl::Status ParseClearPath(const YAML::Node& node, const std::string& path,
   SHUTTLE_RETURN_IF_ERROR(r.Read("read_jerk_limit_delay", c.read_jerk_limit_delay));
   SHUTTLE_RETURN_IF_ERROR(r.Read("enable_timeout_ms", c.enable_timeout_ms));
   SHUTTLE_RETURN_IF_ERROR(r.Read("zero_at_enable", c.zero_at_enable));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("host_watchdog_ms", c.host_watchdog_ms));
   return r.CheckNoUnknownKeys();
 }
 

@@ -430,6 +430,10 @@ ClearPathAxis::MoveEnd ClearPathAxis::WaitForMoveDone(const PlannedMove& move, i
       FaultMotion(*fault);
       return MoveEnd::kFaulted;
     }
+    if (HostSilent()) {
+      RampOnHostWatchdog();
+      return MoveEnd::kFaulted;
+    }
     if (done) return MoveEnd::kDone;
     if (Clock::now() >= deadline) {
       AxisFault timed_out;
@@ -483,6 +487,31 @@ void ClearPathAxis::FinishMotion() {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     if (state_ == AxisState::kMoving) state_ = AxisState::kReady;
+    motion_active_ = false;
+  }
+  telemetry_cv_.notify_all();
+}
+
+bool ClearPathAxis::HostSilent() const {
+  return config_.host_watchdog_ms > 0.0 &&
+         SinceHostContact() > absl::Milliseconds(config_.host_watchdog_ms);
+}
+
+void ClearPathAxis::RampOnHostWatchdog() {
+  try {
+    std::lock_guard<std::mutex> node_lock(node_mutex_);
+    node_->Stop(ClearPathStopCode::kRamp);
+  } catch (...) {
+    // Best effort: the drive's own network watchdog remains.
+  }
+  AxisFault silent;
+  silent.alerts = kAlertHostWatchdog;
+  silent.reason = absl::StrCat("host watchdog: no telemetry read for ",
+                               absl::ToInt64Milliseconds(SinceHostContact()), " ms (limit ",
+                               config_.host_watchdog_ms, " ms), so the axis ramped to a stop");
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    EnterFaultLocked(silent);
     motion_active_ = false;
   }
   telemetry_cv_.notify_all();

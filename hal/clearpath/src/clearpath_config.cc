@@ -60,6 +60,10 @@ absl::Status ClearPathAxisConfig::Validate() const {
   if (!(Finite(move_done_timeout_margin_ms) && move_done_timeout_margin_ms >= 0.0)) {
     return Bad("move_done_timeout_margin_ms", move_done_timeout_margin_ms, "must be >= 0 ms");
   }
+  if (!(host_watchdog_ms == 0.0 ||
+        (Finite(host_watchdog_ms) && host_watchdog_ms >= 20.0 && host_watchdog_ms <= 60000.0))) {
+    return Bad("host_watchdog_ms", host_watchdog_ms, "must be 0 (off) or in [20, 60000] ms");
+  }
   if (!(Finite(move_done_delay_ms) && move_done_delay_ms >= 0.0)) {
     return Bad("move_done_delay_ms", move_done_delay_ms, "must be >= 0 ms");
   }

@@ -374,3 +374,61 @@ TEST(ClearPathAxisLifetimeTest, DestroyingAnIdleAxisIssuesNoStop) {
 
 }  // namespace
 }  // namespace shuttle::hal::clearpath::testing
+
+namespace shuttle::hal::clearpath::testing {
+namespace {
+
+// A moving axis whose host stops reading telemetry ramps the drive to a stop
+// (a ramp, not the abrupt flush of a fault) and faults with the host
+// watchdog's alert; a host that reads is never tripped.
+TEST(ClearPathAxisWatchdogTest, SilentHostRampsTheDriveToAStop) {
+  auto drive = std::make_shared<FakeDrive>();
+  drive->SetNeverDone(true);
+  ClearPathAxisConfig config = TestConfig();
+  config.host_watchdog_ms = 50.0;
+  std::unique_ptr<ClearPathAxis> axis = MakeAxis(drive, config);
+  ASSERT_NE(axis, nullptr);
+  ASSERT_TRUE(axis->Enable().ok());
+  ASSERT_TRUE(axis->StartMove(TestMove(1, 0.0)).ok());
+  const auto start = std::chrono::steady_clock::now();
+  while (axis->ReadStatus().state == AxisState::kMoving &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(5)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // status only, no telemetry
+  }
+  const AxisStatus status = axis->ReadStatus();
+  EXPECT_EQ(status.state, AxisState::kFaulted);
+  EXPECT_NE(status.alerts & kAlertHostWatchdog, 0u);
+  EXPECT_NE(status.fault.find("host watchdog"), std::string::npos) << status.fault;
+  const std::vector<ClearPathStopCode> stops = drive->stops();
+  ASSERT_FALSE(stops.empty());
+  EXPECT_EQ(stops.front(), ClearPathStopCode::kRamp);
+}
+
+TEST(ClearPathAxisWatchdogTest, HostThatReadsTelemetryIsNeverTripped) {
+  auto drive = std::make_shared<FakeDrive>();
+  drive->SetNeverDone(true);
+  ClearPathAxisConfig config = TestConfig();
+  config.host_watchdog_ms = 50.0;
+  std::unique_ptr<ClearPathAxis> axis = MakeAxis(drive, config);
+  ASSERT_NE(axis, nullptr);
+  ASSERT_TRUE(axis->Enable().ok());
+  ASSERT_TRUE(axis->StartMove(TestMove(1, 0.0)).ok());
+  std::vector<AxisSample> samples;
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(300)) {
+    axis->ReadTelemetry(samples, 1000, absl::Milliseconds(10));
+  }
+  EXPECT_EQ(axis->ReadStatus().state, AxisState::kMoving) << axis->ReadStatus().fault;
+  ASSERT_TRUE(axis->Stop(StopKind::kRamp).ok());
+}
+
+TEST(ClearPathAxisWatchdogTest, WatchdogPeriodIsValidated) {
+  ClearPathAxisConfig config = TestConfig();
+  config.host_watchdog_ms = 5.0;
+  EXPECT_EQ(config.Validate().code(), absl::StatusCode::kInvalidArgument);
+  config.host_watchdog_ms = 0.0;
+  EXPECT_TRUE(config.Validate().ok());
+}
+
+}  // namespace
+}  // namespace shuttle::hal::clearpath::testing

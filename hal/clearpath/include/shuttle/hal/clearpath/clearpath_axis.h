@@ -107,6 +107,10 @@ class ClearPathAxis final : public Axis {
   void RefreshIfIdle() const;
   // Ends the motion: kMoving becomes kReady, telemetry readers wake.
   void FinishMotion();
+  // True once a moving axis's host has been silent past the host watchdog.
+  bool HostSilent() const;
+  // Ramps the drive to a stop and faults with kAlertHostWatchdog.
+  void RampOnHostWatchdog();
   // Enters `fault` from the worker: flushes the drive's moves (except on a
   // lost link or an e-stop) and ends the motion.
   void FaultMotion(const AxisFault& fault);

@@ -74,6 +74,13 @@ struct ClearPathAxisConfig {
   /// each Enable and use it instead of move_done_delay_ms.
   bool read_jerk_limit_delay = true;
 
+  /// [ms] Host watchdog: a moving axis whose host (the server's motion
+  /// loop) has not read telemetry for this long ramps to a stop and faults
+  /// (kAlertHostWatchdog). 0 = off, else in [20, 60000]. The drive's own
+  /// network watchdog (NetWatchdogMsec, set in ClearView) covers a host
+  /// that is gone altogether.
+  double host_watchdog_ms = 500.0;
+
   // --- enabling and the travel check ---
   /// [ms] How long Enable waits for the drive to report ready, > 0.
   double enable_timeout_ms = 3000.0;
