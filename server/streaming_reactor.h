@@ -10,6 +10,8 @@
 // no thread to be had, the call ends at once with RESOURCE_EXHAUSTED.
 #pragma once
 
+#include <malloc.h>
+
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -122,6 +124,9 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
     if (worker_.joinable()) worker_.join();
     if (slots_ != nullptr) slots_->Give();
     delete this;
+    // The stream's buffers and its thread's arena go back to the system, not
+    // only to malloc: memory is returned after a cancel (a few ms at most).
+    malloc_trim(0);
   }
 
  private:

@@ -206,9 +206,12 @@ TEST(Adversarial, StreamsPastTheCapAreRefusedWithResourceExhausted) {
   while (sixth->Read(&e)) {
   }
   EXPECT_TRUE(sixth->Finish().ok());
-  std::printf("4 stalled sweeps: server RSS %ld -> %ld kB (+%ld kB); the 5th refused: %s\n",
-              rss_before_kb, rss_stalled_kb, rss_stalled_kb - rss_before_kb,
+  const long rss_after_kb = server.ResidentKb();
+  std::printf("4 stalled sweeps: server RSS %ld -> %ld kB (+%ld kB), %ld kB after cancel; the 5th "
+              "refused: %s\n",
+              rss_before_kb, rss_stalled_kb, rss_stalled_kb - rss_before_kb, rss_after_kb,
               refused.error_message().c_str());
+  EXPECT_LT(rss_after_kb - rss_before_kb, 16 * 1024) << "memory kept after the streams ended";
   // Four streams of at most a 1 MiB buffer each, and their threads.
   EXPECT_LT(rss_stalled_kb - rss_before_kb, 64 * 1024);
 }
