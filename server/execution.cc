@@ -23,6 +23,9 @@ namespace {
 constexpr absl::Duration kBatchPeriod = absl::Milliseconds(20);
 constexpr size_t kMaxBatchSamples = 2000;
 constexpr absl::Duration kStoreWait = absl::Milliseconds(3);
+// [s] How long a simulation paced by its reader waits for room in the record
+// queue before the disk counts as stalled.
+constexpr double kPacedRecordWaitS = 10.0;
 
 v1::TelemetrySample ToWire(const hal::AxisSample& s) {
   v1::TelemetrySample w;
@@ -200,6 +203,11 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   const int decimate = request.telemetry_hz > 0.0
                            ? std::max(1, static_cast<int>(std::lround(axis_hz / request.telemetry_hz)))
                            : 1;
+  // An axis paced by its reader (a simulation) waits for a slow disk; real
+  // motion never does.
+  const absl::Duration wait_for_room = axis.Describe().capabilities.paced_by_reader
+                                           ? absl::Seconds(kPacedRecordWaitS)
+                                           : absl::ZeroDuration();
   std::vector<hal::AxisSample> samples;
   std::vector<v1::TelemetrySample> batch;
   int64_t sample_index = 0;  // samples kept (queued for the record, and streamed)
@@ -276,7 +284,8 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
       }
       // Queued for the record; a write that cannot keep up or fails stops
       // the motion: no motion goes on unrecorded.
-      if (absl::Status queued = context.records->Append(recording, first, std::move(batch));
+      if (absl::Status queued =
+              context.records->Append(recording, first, std::move(batch), wait_for_room);
           !queued.ok()) {
         stop_axis("storage", std::string(queued.message()));
       }

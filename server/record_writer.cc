@@ -48,10 +48,13 @@ std::shared_ptr<RecordWriter::Recording> RecordWriter::Begin(const std::string& 
 }
 
 absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, int64_t first_index,
-                                  std::vector<v1::TelemetrySample> batch) {
+                                  std::vector<v1::TelemetrySample> batch,
+                                  absl::Duration wait_for_room) {
   if (absl::Status failed = recording->error(); !failed.ok()) return failed;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::unique_lock<std::mutex> lock(mutex_);
+    room_.wait_for(lock, absl::ToChronoNanoseconds(wait_for_room),
+                   [this] { return queued_batches_ < max_queued_batches_; });
     if (queued_batches_ >= max_queued_batches_) {
       return absl::UnavailableError(absl::StrCat(
           "run store: the disk has fallen behind (", queued_batches_,
@@ -143,10 +146,15 @@ void RecordWriter::Work() {
       } else {
         item = std::move(queue_.front());
         queue_.pop_front();
-        if (!item.close) --queued_batches_;
       }
     }
     Write(item);
+    if (!item.close) {
+      // Counted until written: a batch being written still holds the disk's attention.
+      std::lock_guard<std::mutex> lock(mutex_);
+      --queued_batches_;
+      room_.notify_all();
+    }
   }
 }
 

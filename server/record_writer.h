@@ -55,11 +55,13 @@ class RecordWriter {
 
   std::shared_ptr<Recording> Begin(const std::string& run_id);
 
-  // Queues a batch of samples numbered from `first_index`. Not OK, with
-  // nothing queued, when an earlier write of this run failed (that error)
-  // or the queue is full (UNAVAILABLE): the motion must then stop.
+  // Queues a batch of samples numbered from `first_index`, waiting up to
+  // `wait_for_room` while the queue is full. Not OK, with nothing queued,
+  // when an earlier write of this run failed (that error) or the queue is
+  // still full (UNAVAILABLE): the motion must then stop.
   absl::Status Append(const std::shared_ptr<Recording>& recording, int64_t first_index,
-                      std::vector<v1::TelemetrySample> batch);
+                      std::vector<v1::TelemetrySample> batch,
+                      absl::Duration wait_for_room = absl::ZeroDuration());
 
   // Queues the run's close after its batches (the summary's
   // telemetry_samples becomes the stored count) and waits up to `wait` for
@@ -86,6 +88,7 @@ class RecordWriter {
   const size_t max_queued_batches_;
   std::mutex mutex_;
   std::condition_variable wake_;
+  std::condition_variable room_;  // a batch left the queue
   std::deque<Item> queue_;
   size_t queued_batches_ = 0;
   std::deque<Item> retries_;  // closes that failed, retried while the queue is idle

@@ -82,6 +82,7 @@ AxisDescription VirtualAxis::DoDescribe() const {
   d.stage = config_.stage.name;
   d.capabilities.vendor_moves = true;
   d.capabilities.streamed_trajectories = false;
+  d.capabilities.paced_by_reader = config_.clock == ClockMode::kAccelerated;
   d.encoder_counts_per_rev = config_.stage.motor.encoder_counts_per_rev;
   d.lead_m = config_.stage.screw.lead_m;
   d.travel_m = config_.stage.travel_m;

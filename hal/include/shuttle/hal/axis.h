@@ -52,6 +52,9 @@ enum class StopKind {
 struct AxisCapabilities {
   bool vendor_moves = true;            // StartMove: distance, limits, dwell, cycles
   bool streamed_trajectories = false;  // StartTrajectory: sampled positions
+  // The axis's clock waits for its telemetry reader (a simulation on an
+  // accelerated clock): a slow reader slows the motion instead of losing it.
+  bool paced_by_reader = false;
 };
 
 struct AxisDescription {
