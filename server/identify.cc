@@ -78,6 +78,7 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
                                             record.axis(), "\" is not served here"));
   }
   options.lead_m = (*axis)->stage.screw.lead_m;
+  options.cancelled = cancelled;
   const v1::Run& run = record;
   SHUTTLE_ASSIGN_OR_RETURN(const planner::Telemetry telemetry,
                            context.runs->ReadFitTelemetry(run.run_id(), kMaxIdentifySamples,
@@ -96,6 +97,7 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
       motion.ok() && motion->model.has_value() ? *motion->model : (*axis)->stage;
 
   absl::StatusOr<planner::IdentificationResult> fit = planner::IdentifyDrive(telemetry, options);
+  if (absl::IsCancelled(fit.status())) return fit.status();
   if (!fit.ok()) {
     return absl::FailedPreconditionError(absl::StrCat(
         "run_id = ", request.run_id(), ": cannot identify from its ", telemetry.time_s.size(),

@@ -125,7 +125,12 @@ absl::StatusOr<IdentificationResult> IdentifyDrive(const Telemetry& telemetry,
   // Smoothed speed and its derivative at every sample with a full window.
   const int inner = n - 2 * h;
   Eigen::ArrayXd speed(inner), accel(inner), torque(inner);
+  constexpr int kSamplesPerCancelCheck = 1 << 15;
+  const auto cancelled = [&] { return options.cancelled && options.cancelled(); };
   for (int i = h; i < n - h; ++i) {
+    if ((i - h) % kSamplesPerCancelCheck == 0 && cancelled()) {
+      return absl::CancelledError("identification: cancelled while smoothing");
+    }
     const LocalFit fit = FitQuadratic(telemetry.time_s, w, i, h);
     speed[i - h] = fit.value;
     accel[i - h] = fit.slope;
@@ -193,6 +198,7 @@ absl::StatusOr<IdentificationResult> IdentifyDrive(const Telemetry& telemetry,
       scaled = a * norms.cwiseInverse().asDiagonal();
     }
   }
+  if (cancelled()) return absl::CancelledError("identification: cancelled before the fit");
   const int used = static_cast<int>(y.size());
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled);
   const Eigen::VectorXd sv = svd.singularValues();

@@ -390,6 +390,42 @@ TEST(Adversarial, IdempotencyKeyReusedWithAnotherAxisOrRequestIsRefused) {
 // Item 7 is tested with a real Python client (python_idle_client.py): the
 // C++ client answers pings from its own poller and never showed the drop.
 
+// Item 1: Identify honours its deadline inside its long loops, and gives its
+// request thread back at once.
+TEST(Adversarial, IdentifyStopsAtItsDeadline) {
+  ServerProcess server({"--clock", "accelerated"});
+  ASSERT_TRUE(server.started());
+  auto stub = server.Stub();
+  v1::ExecuteSummary summary;
+  ASSERT_TRUE(ExecuteToEnd(*stub, ReferenceSettingsMove(1500), 120, &summary).ok());
+  ASSERT_GT(summary.telemetry_samples(), 400000);
+  v1::IdentifyRequest request;
+  request.set_run_id(summary.run_id());
+  double late_s = 0.0;
+  for (int i = 0; i < 2; ++i) {  // both request threads at once
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(100));
+    v1::IdentifyResponse response;
+    const auto start = Clock::now();
+    const grpc::Status s = stub->Identify(&ctx, request, &response);
+    EXPECT_EQ(s.error_code(), grpc::DEADLINE_EXCEEDED) << s.error_message();
+    late_s = std::max(late_s, SecondsSince(start) - 0.1);
+  }
+  // The request threads are free again at once: a Plan is answered.
+  const auto start = Clock::now();
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  v1::PlanRequest plan;
+  plan.mutable_max_rate()->set_stroke_m(0.04);
+  v1::PlanResponse response;
+  EXPECT_TRUE(stub->Plan(&ctx, plan, &response).ok());
+  const double plan_s = SecondsSince(start);
+  std::printf("Identify of %lld samples with a 100 ms deadline: answered at most %.0f ms late; "
+              "a Plan right after took %.0f ms\n",
+              static_cast<long long>(summary.telemetry_samples()), late_s * 1e3, plan_s * 1e3);
+  EXPECT_LT(plan_s, 1.0);
+}
+
 // Item 11: SIGTERM while the heaviest Plans run exits promptly.
 TEST(Adversarial, SigtermDuringHeavyPlansExitsPromptly) {
   ServerProcess server({"--clock", "accelerated"});

@@ -242,3 +242,23 @@ TEST(Identification, StudentQuantileMatchesTables) {
 
 }  // namespace
 }  // namespace shuttle::planner
+
+namespace shuttle::planner {
+namespace {
+
+// The cancel hook ends a fit at its next check, and is asked while smoothing.
+TEST(Identification, CancelHookEndsTheFit) {
+  const TrueDrive d;
+  const Telemetry t = MultiSine(d, 1000.0, 100.0, 0.0, 0.0, 1);  // 100,000 samples
+  IdentificationOptions options;
+  int asked = 0;
+  options.cancelled = [&asked] { return ++asked >= 2; };
+  const absl::StatusOr<IdentificationResult> fit = IdentifyDrive(t, options);
+  EXPECT_EQ(fit.status().code(), absl::StatusCode::kCancelled) << fit.status();
+  EXPECT_EQ(asked, 2);
+  options.cancelled = [] { return false; };
+  EXPECT_TRUE(IdentifyDrive(t, options).ok());
+}
+
+}  // namespace
+}  // namespace shuttle::planner

@@ -22,6 +22,7 @@
 // the shortest acceleration phase.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -55,6 +56,9 @@ struct IdentificationOptions {
   // [-] 0 or in [1, 100]: samples whose residual exceeds this many RMS are
   // dropped and the fit repeated (up to 3 passes); 0 = no trimming.
   double outlier_sigma = 0.0;
+  // Asked every few ten thousand samples of the smoothing and between the
+  // fit's steps; true ends the fit with CANCELLED. Empty: never.
+  std::function<bool()> cancelled;
 
   // Checks every field; messages name the field and value.
   absl::Status Validate() const;
