@@ -142,12 +142,11 @@ grpc::ServerWriteReactor<v1::SweepEvent>* MotionService::Sweep(grpc::CallbackSer
   const v1::SweepRequest copy = *request;
   const absl::Status auth =
       context_.authorizer.Check(*call, request->execute() ? Role::kOperate : Role::kObserve);
-  // A sweep's planning is request work: it runs at the request pool's
-  // priority (its executed points too: each motion's loop reads the axis
-  // every few milliseconds, well within the host watchdog).
+  // A plan-only sweep is request work: it runs at the request pool's lower
+  // priority. An executed sweep runs motions, so it keeps the process's.
   StreamOptions options;
   options.max_queued_bytes = context_.stream_buffer_bytes;
-  options.request_priority = true;
+  options.request_priority = !request->execute();
   return StreamingReactor<v1::SweepEvent>::Start(
       call, *context_.streams, options,
       [&context, copy, auth](StreamingReactor<v1::SweepEvent>& reactor) {
