@@ -132,6 +132,9 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   SHUTTLE_RETURN_IF_ERROR(ValidateExecution(request, axis_hz));
   if (context.shutting_down.load()) return absl::UnavailableError("the server is shutting down");
   SHUTTLE_ASSIGN_OR_RETURN(AxisLease lease, context.axes.Acquire(request.axis));
+  // An operator's Stop from here on stops this motion, even one that comes
+  // before it has started.
+  const int64_t operator_stops_before = lease->operator_stops.load();
   hal::Axis& axis = *lease->axis;
   const planner::StageModel& stage = lease->stage;
 
@@ -178,13 +181,17 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   summary.set_predicted_cycle_hz(prediction.predicted_cycle_hz);
   summary.set_requested_cycles(request.cycles);
 
-  const int64_t operator_stops_before = lease->operator_stops.load();
-  if (absl::Status started = axis.StartMove(move); !started.ok()) {
-    summary.set_stop_reason("error");
+  absl::Status started =
+      lease->operator_stops.load() != operator_stops_before
+          ? absl::AbortedError("an operator's Stop came while the motion was being prepared; "
+                               "nothing moved")
+          : axis.StartMove(move);
+  if (!started.ok()) {
+    summary.set_stop_reason(absl::IsAborted(started) ? "stopped" : "error");
     summary.set_detail(std::string(started.message()));
     summary.set_axis_state(hal::AxisStateName(axis.ReadStatus().state));
-    if (absl::Status closed = context.records->Close(recording, "failed", summary,
-                                                     absl::Seconds(kCloseWaitS));
+    if (absl::Status closed = context.records->Close(recording, RunStateOf(summary.stop_reason()),
+                                                     summary, absl::Seconds(kCloseWaitS));
         !closed.ok()) {
       spdlog::error("run {}: {}", run_id, std::string(closed.message()));
     }
@@ -247,7 +254,9 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
     } else if (cause == static_cast<int>(StopCause::kShutdown) || context.shutting_down.load()) {
       stop_axis("shutdown", "the server is shutting down");
     } else if (cause != 0 || !stream_alive) {
-      stop_axis("cancelled", "the client went away or cancelled");
+      stop_axis("cancelled", sink.ReaderStalled()
+                                 ? "the client stopped reading: its stream's buffer is full"
+                                 : "the client went away or cancelled");
     }
     // One batch per ~20 ms of wall time (or 2000 samples): few, full
     // messages and transactions rather than one per sample. Reading
@@ -299,7 +308,8 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
     if (status.state != hal::AxisState::kMoving && samples.empty()) break;
   }
 
-  // Why it ended: the loop's own reason first, then an operator's Stop, then the axis.
+  // Why it ended: the loop's own reason first; then the axis's fault or
+  // e-stop; then all cycles done; then an operator's Stop or the shutdown.
   const bool operator_stopped = lease->operator_stops.load() != operator_stops_before;
   StopOutcome outcome;
   if (stop.has_value()) {
@@ -313,12 +323,11 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   } else if (operator_stopped) {
     outcome = {"stopped", absl::StrCat("an operator's Stop after ", status.completed_cycles, " of ",
                                        request.cycles, " cycles")};
+  } else if (context.shutting_down.load()) {
+    outcome = {"shutdown", "the server is shutting down"};
   } else {
     outcome = {"error", status.fault.empty() ? "the axis stopped before its last cycle"
                                              : status.fault};
-  }
-  if (absl::Status failed = recording->error(); !failed.ok() && outcome.reason != "storage") {
-    outcome = {"storage", std::string(failed.message())};
   }
   summary.set_measured_cycle_hz(cycles.MeanRateHz());
   if (summary.predicted_cycle_hz() > 0 && summary.measured_cycle_hz() > 0) {
@@ -332,18 +341,18 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   summary.set_peak_torque_n_m(peak_torque);
   summary.set_telemetry_dropped(status.telemetry_dropped);
   summary.set_axis_state(hal::AxisStateName(status.state));
+  if (absl::Status failed = recording->error(); !failed.ok()) {
+    summary.set_record_error(std::string(failed.message()));
+  }
   const absl::Status closed = context.records->Close(recording, RunStateOf(outcome.reason), summary,
                                                      absl::Seconds(kCloseWaitS));
   // What is on disk, not what was read: the record is the truth.
   summary.set_telemetry_samples(recording->stored_samples());
   stream_stored();  // batches never stored are never streamed
   summary.set_telemetry_not_streamed(not_streamed);
-  if (!closed.ok()) {
-    spdlog::error("run {}: {}", run_id, std::string(closed.message()));
-    if (outcome.reason != "storage") {
-      summary.set_stop_reason("storage");
-      summary.set_detail(std::string(closed.message()));
-    }
+  if (!closed.ok()) spdlog::error("run {}: {}", run_id, std::string(closed.message()));
+  if (absl::Status failed = !closed.ok() ? closed : recording->error(); !failed.ok()) {
+    summary.set_record_error(std::string(failed.message()));
   }
   if (stream_alive) {
     v1::ExecuteEvent e;
@@ -356,7 +365,13 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
 absl::Status StatusOfSummary(const v1::ExecuteSummary& summary) {
   const std::string& reason = summary.stop_reason();
   const std::string& detail = summary.detail();
-  if (reason == "completed") return absl::OkStatus();
+  if (reason == "completed") {
+    if (!summary.record_error().empty()) {
+      return absl::UnavailableError(absl::StrCat(
+          "the motion completed, but its run record is incomplete: ", summary.record_error()));
+    }
+    return absl::OkStatus();
+  }
   if (reason == "cancelled") return absl::CancelledError("the client cancelled; the axis ramped to a stop");
   if (reason == "deadline") return absl::DeadlineExceededError("deadline passed; the axis ramped to a stop");
   if (reason == "shutdown") return absl::UnavailableError("the server is shutting down; motion stopped");

@@ -24,6 +24,9 @@ class EventSink {
   virtual bool Send(v1::ExecuteEvent event) = 0;
   // False: gone. `dropped` is set when the batch was left out.
   virtual bool TrySend(v1::ExecuteEvent event, bool& dropped) = 0;
+  // True once Send failed because the client stopped reading (it is still
+  // connected), rather than because it went away.
+  virtual bool ReaderStalled() const { return false; }
 };
 
 // Why a motion should stop early; set from another thread.

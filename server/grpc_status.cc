@@ -17,10 +17,19 @@ std::string FieldOf(const absl::Status& status) {
   return field.find(' ') == std::string::npos ? field : "";
 }
 
+// The longest prefix of `text` of at most `max` bytes that ends on a UTF-8
+// character boundary (a proto3 string must stay valid UTF-8).
+std::string CutAt(const std::string& text, size_t max) {
+  if (text.size() <= max) return text;
+  size_t end = max;
+  while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end;
+  return text.substr(0, end);
+}
+
 std::string Quote(const std::string& value) {
   constexpr size_t kMaxQuoted = 64;
   if (value.size() <= kMaxQuoted) return value;
-  return value.substr(0, kMaxQuoted) + "... (" + std::to_string(value.size()) + " bytes)";
+  return CutAt(value, kMaxQuoted) + "... (" + std::to_string(value.size()) + " bytes)";
 }
 
 grpc::Status ToGrpcStatus(const absl::Status& status, const std::string& field_prefix) {
@@ -28,7 +37,7 @@ grpc::Status ToGrpcStatus(const absl::Status& status, const std::string& field_p
   const auto code = static_cast<grpc::StatusCode>(status.code());
   std::string message(status.message());
   if (message.size() > kMaxStatusMessageBytes) {
-    message = message.substr(0, kMaxStatusMessageBytes) + "... (cut)";
+    message = CutAt(message, kMaxStatusMessageBytes) + "... (cut)";
   }
   if (status.code() != absl::StatusCode::kInvalidArgument &&
       status.code() != absl::StatusCode::kOutOfRange) {

@@ -20,7 +20,7 @@ namespace {
 // "Limits").
 constexpr int64_t kMaxIdentifySamples = 2'000'000;
 // Samples times window length the smoothing may cost at most: it runs on a
-// request thread, uncancellable once begun (measured in "Limits").
+// request thread (cancelled between chunks; measured in "Limits").
 constexpr int64_t kMaxSmoothingWork = 200'000'000;
 
 void FillEstimate(const planner::ParameterEstimate& e, v1::ParameterEstimate* out) {

@@ -39,8 +39,11 @@ class ExecuteSink final : public EventSink {
   static constexpr size_t kMustArriveBudgets = 4;
   explicit ExecuteSink(StreamingReactor<v1::ExecuteEvent>& reactor) : reactor_(reactor) {}
   bool Send(v1::ExecuteEvent event) override {
-    return reactor_.TrySend(std::move(event), kMustArriveBudgets) == SendResult::kQueued;
+    const SendResult result = reactor_.TrySend(std::move(event), kMustArriveBudgets);
+    if (result == SendResult::kFull) stalled_ = true;
+    return result == SendResult::kQueued;
   }
+  bool ReaderStalled() const override { return stalled_; }
   bool TrySend(v1::ExecuteEvent event, bool& dropped) override {
     const SendResult result = reactor_.TrySend(std::move(event));
     dropped = result == SendResult::kFull;
@@ -49,6 +52,7 @@ class ExecuteSink final : public EventSink {
 
  private:
   StreamingReactor<v1::ExecuteEvent>& reactor_;
+  bool stalled_ = false;
 };
 
 }  // namespace
@@ -72,7 +76,11 @@ grpc::ServerUnaryReactor* MotionService::Offload(grpc::CallbackServerContext* ca
       reactor->Finish(grpc::Status(grpc::UNAVAILABLE, "the server is shutting down"));
       return;
     }
-    reactor->Finish(ToGrpcStatus(work()));
+    absl::Status status = work();
+    if (absl::IsCancelled(status) && call->deadline() <= std::chrono::system_clock::now()) {
+      status = absl::DeadlineExceededError(status.message());  // the work stopped at the deadline
+    }
+    reactor->Finish(ToGrpcStatus(status));
   });
   if (!queued) {
     reactor->Finish(grpc::Status(
@@ -107,14 +115,15 @@ grpc::ServerWriteReactor<v1::ExecuteEvent>* MotionService::Execute(
     grpc::CallbackServerContext* call, const v1::ExecuteRequest* request) {
   ServiceContext& context = context_;
   const v1::ExecuteRequest copy = *request;
-  const absl::Status auth = context_.authorizer.Check(*call, Role::kOperate);
+  if (absl::Status auth = context_.authorizer.Check(*call, Role::kOperate); !auth.ok()) {
+    return StreamingReactor<v1::ExecuteEvent>::Refused(call, ToGrpcStatus(auth));
+  }
   // Execute's worker keeps the process's priority: it runs a motion's loop.
   StreamOptions options;
   options.max_queued_bytes = context_.stream_buffer_bytes;
   return StreamingReactor<v1::ExecuteEvent>::Start(
       call, *context_.streams, options,
-      [&context, copy, auth](StreamingReactor<v1::ExecuteEvent>& reactor) {
-        if (!auth.ok()) return ToGrpcStatus(auth);
+      [&context, copy](StreamingReactor<v1::ExecuteEvent>& reactor) {
         absl::StatusOr<MotionSpec> motion = MotionFor(context, copy);
         if (!motion.ok()) return ToGrpcStatus(motion.status());
         ExecutionRequest run;
@@ -140,8 +149,11 @@ grpc::ServerWriteReactor<v1::SweepEvent>* MotionService::Sweep(grpc::CallbackSer
                                                                const v1::SweepRequest* request) {
   ServiceContext& context = context_;
   const v1::SweepRequest copy = *request;
-  const absl::Status auth =
-      context_.authorizer.Check(*call, request->execute() ? Role::kOperate : Role::kObserve);
+  if (absl::Status auth =
+          context_.authorizer.Check(*call, request->execute() ? Role::kOperate : Role::kObserve);
+      !auth.ok()) {
+    return StreamingReactor<v1::SweepEvent>::Refused(call, ToGrpcStatus(auth));
+  }
   // A plan-only sweep is request work: it runs at the request pool's lower
   // priority. An executed sweep runs motions, so it keeps the process's.
   StreamOptions options;
@@ -149,8 +161,7 @@ grpc::ServerWriteReactor<v1::SweepEvent>* MotionService::Sweep(grpc::CallbackSer
   options.request_priority = !request->execute();
   return StreamingReactor<v1::SweepEvent>::Start(
       call, *context_.streams, options,
-      [&context, copy, auth](StreamingReactor<v1::SweepEvent>& reactor) {
-        if (!auth.ok()) return ToGrpcStatus(auth);
+      [&context, copy](StreamingReactor<v1::SweepEvent>& reactor) {
         return RunSweep(
             context, copy, [&reactor](v1::SweepEvent e) { return reactor.Send(std::move(e)); },
             reactor.stop_cause());

@@ -1,6 +1,7 @@
 // The run-record writer thread.
 #include "record_writer.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -10,6 +11,7 @@ namespace shuttle::server {
 namespace {
 
 constexpr int kMaxCloseAttempts = 60;
+constexpr size_t kMaxPendingCloses = 64;
 constexpr auto kCloseRetryPeriod = std::chrono::seconds(1);
 
 }  // namespace
@@ -27,9 +29,10 @@ absl::Status RecordWriter::Recording::error() const {
 bool RecordWriter::Recording::WaitStored(int64_t samples, absl::Duration max_wait) const {
   std::unique_lock<std::mutex> lock(mutex_);
   stored_cv_.wait_for(lock, absl::ToChronoNanoseconds(max_wait),
-                      [&] { return stored_samples_ >= samples || !error_.ok(); });
+                      [&] { return stored_samples_ >= samples || write_failed_; });
   return stored_samples_ >= samples;
 }
+
 
 RecordWriter::RecordWriter(RunStore& store, size_t max_queued_batches)
     : store_(store), max_queued_batches_(max_queued_batches), worker_([this] { Work(); }) {}
@@ -56,9 +59,17 @@ absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, i
     room_.wait_for(lock, absl::ToChronoNanoseconds(wait_for_room),
                    [this] { return queued_batches_ < max_queued_batches_; });
     if (queued_batches_ >= max_queued_batches_) {
-      return absl::UnavailableError(absl::StrCat(
+      const absl::Status behind = absl::UnavailableError(absl::StrCat(
           "run store: the disk has fallen behind (", queued_batches_,
           " telemetry batches wait to be written, limits.record_queue_batches)"));
+      // The record now has a gap: what is queued before it is still
+      // written, nothing after it, so the stored count is of a record
+      // without holes.
+      std::lock_guard<std::mutex> record_lock(recording->mutex_);
+      if (recording->error_.ok()) recording->error_ = behind;
+      recording->first_refused_ = std::min(recording->first_refused_, first_index);
+      recording->stored_cv_.notify_all();
+      return behind;
     }
     Item item;
     item.recording = recording;
@@ -98,15 +109,21 @@ absl::Status RecordWriter::Close(const std::shared_ptr<Recording>& recording,
 void RecordWriter::Write(Item& item) {
   Recording& r = *item.recording;
   if (!item.close) {
-    if (!r.error().ok()) return;  // after a failed write nothing more of the run is written
+    {
+      std::lock_guard<std::mutex> lock(r.mutex_);
+      if (r.write_failed_ || item.first_index >= r.first_refused_) return;  // past a gap
+    }
     absl::Status written = store_.AppendTelemetry(r.run_id(), item.first_index, item.batch);
     std::lock_guard<std::mutex> lock(r.mutex_);
     if (written.ok()) {
       r.stored_samples_ = item.first_index + static_cast<int64_t>(item.batch.size());
-    } else if (r.error_.ok()) {
-      spdlog::error("run {}: telemetry not recorded, the motion stops: {}", r.run_id(),
-                    std::string(written.message()));
-      r.error_ = written;
+    } else {
+      r.write_failed_ = true;
+      if (r.error_.ok()) {
+        spdlog::error("run {}: telemetry not recorded, the motion stops: {}", r.run_id(),
+                      std::string(written.message()));
+        r.error_ = written;
+      }
     }
     r.stored_cv_.notify_all();
     return;
@@ -118,7 +135,13 @@ void RecordWriter::Write(Item& item) {
     spdlog::error("run {}: closing the record failed (attempt {} of {}): {}", r.run_id(),
                   item.attempts, kMaxCloseAttempts, std::string(closed.message()));
     if (item.attempts < kMaxCloseAttempts) {
+      item.retry_at = std::chrono::steady_clock::now() + kCloseRetryPeriod;
       std::lock_guard<std::mutex> lock(mutex_);
+      if (retries_.size() >= kMaxPendingCloses) {
+        spdlog::error("run {}: given up closing its record ({} closes wait)",
+                      retries_.front().recording->run_id(), retries_.size());
+        retries_.pop_front();
+      }
       retries_.push_back(item);
     }
   } else if (item.attempts > 1) {
@@ -137,15 +160,21 @@ void RecordWriter::Work() {
     Item item;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait_for(lock, kCloseRetryPeriod, [this] { return stopping_ || !queue_.empty(); });
-      if (queue_.empty()) {
-        if (stopping_) return;  // retries left are given up: the next start marks them interrupted
-        if (retries_.empty()) continue;
+      const auto retry_due = [this] {
+        return !retries_.empty() && retries_.front().retry_at <= std::chrono::steady_clock::now();
+      };
+      wake_.wait_for(lock, kCloseRetryPeriod,
+                     [&] { return stopping_ || !queue_.empty() || retry_due(); });
+      if (retry_due()) {  // due retries go first: a busy queue never starves them
         item = std::move(retries_.front());
         retries_.pop_front();
-      } else {
+      } else if (!queue_.empty()) {
         item = std::move(queue_.front());
         queue_.pop_front();
+      } else if (stopping_) {
+        return;  // retries left are given up: the next start marks them interrupted
+      } else {
+        continue;
       }
     }
     Write(item);

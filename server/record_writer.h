@@ -4,8 +4,10 @@
 // a full queue or a failed write at its next Append, and then stops.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <limits>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -44,6 +46,8 @@ class RecordWriter {
     mutable std::condition_variable stored_cv_;
     int64_t stored_samples_ = 0;
     absl::Status error_;
+    bool write_failed_ = false;  // nothing more of the run is written
+    int64_t first_refused_ = INT64_MAX;  // batches from here on were refused: a gap
     std::optional<absl::Status> closed_;  // the close's outcome, once written or failed
   };
 
@@ -80,6 +84,7 @@ class RecordWriter {
     std::string state;
     v1::ExecuteSummary summary;
     int attempts = 0;
+    std::chrono::steady_clock::time_point retry_at;  // a failed close's next attempt
   };
   void Work();
   void Write(Item& item);
@@ -91,7 +96,7 @@ class RecordWriter {
   std::condition_variable room_;  // a batch left the queue
   std::deque<Item> queue_;
   size_t queued_batches_ = 0;
-  std::deque<Item> retries_;  // closes that failed, retried while the queue is idle
+  std::deque<Item> retries_;  // closes that failed, retried once a second (at most 64 wait)
   bool stopping_ = false;
   std::thread worker_;
 };

@@ -107,10 +107,19 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
        }) {
     if (absl::Status s = store->Exec(sql); !s.ok()) return s;
   }
+  if (sqlite3_open_v2(path.c_str(), &store->read_db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_FULLMUTEX,
+                      nullptr) != SQLITE_OK) {
+    return absl::UnavailableError(
+        absl::StrCat("run store '", path, "': read connection: ", sqlite3_errmsg(store->read_db_)));
+  }
+  sqlite3_busy_timeout(store->read_db_, 5000);
   return store;
 }
 
-RunStore::~RunStore() { sqlite3_close(db_); }
+RunStore::~RunStore() {
+  sqlite3_close(read_db_);
+  sqlite3_close(db_);
+}
 
 absl::Status RunStore::Exec(const char* sql) {
   char* error = nullptr;
@@ -149,8 +158,8 @@ absl::Status RunStore::CreateRun(const std::string& run_id, const std::string& a
 }
 
 std::optional<std::string> RunStore::RunForKey(const std::string& idempotency_key) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  Statement s(db_, "SELECT run_id FROM runs WHERE idempotency_key = ?");
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement s(read_db_, "SELECT run_id FROM runs WHERE idempotency_key = ?");
   if (!s.ok()) return std::nullopt;
   s.Text(1, idempotency_key);
   if (sqlite3_step(s.get()) != SQLITE_ROW) return std::nullopt;
@@ -213,16 +222,16 @@ absl::Status RunStore::FinishRun(const std::string& run_id, const std::string& s
 }
 
 absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id, bool include_telemetry) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  Statement s(db_, absl::StrCat("SELECT ", kRunColumns, " FROM runs WHERE run_id = ?").c_str());
-  if (!s.ok()) return SqlError(db_, "prepare get");
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement s(read_db_, absl::StrCat("SELECT ", kRunColumns, " FROM runs WHERE run_id = ?").c_str());
+  if (!s.ok()) return SqlError(read_db_, "prepare get");
   s.Text(1, run_id);
   if (sqlite3_step(s.get()) != SQLITE_ROW) {
     return absl::NotFoundError(absl::StrCat("run_id = '", run_id, "': no such run"));
   }
   v1::Run run = ReadRun(s);
   if (include_telemetry) {
-    Statement t(db_,
+    Statement t(read_db_,
                 "SELECT time_s, position_m, velocity_m_s, torque_n_m, commanded_position_m, "
                 "alerts FROM telemetry WHERE run_id = ? ORDER BY idx");
     t.Text(1, run_id);
@@ -240,12 +249,12 @@ absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id, bool include
 }
 
 absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, const std::string& state) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  Statement s(db_, absl::StrCat("SELECT ", kRunColumns,
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement s(read_db_, absl::StrCat("SELECT ", kRunColumns,
                                 " FROM runs WHERE (? = '' OR state = ?) ORDER BY created_at "
                                 "DESC, rowid DESC LIMIT ?")
                        .c_str());
-  if (!s.ok()) return SqlError(db_, "prepare list");
+  if (!s.ok()) return SqlError(read_db_, "prepare list");
   s.Text(1, state);
   s.Text(2, state);
   sqlite3_bind_int(s.get(), 3, limit);
@@ -257,11 +266,11 @@ absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, const std::st
 absl::StatusOr<planner::Telemetry> RunStore::ReadFitTelemetry(
     const std::string& run_id, int64_t max_samples, const std::function<bool()>& cancelled) {
   constexpr int kRowsPerCheck = 4096;
-  std::lock_guard<std::mutex> lock(mutex_);
-  Statement t(db_,
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement t(read_db_,
               "SELECT time_s, torque_n_m, velocity_m_s FROM telemetry WHERE run_id = ? "
               "ORDER BY idx LIMIT ?");
-  if (!t.ok()) return SqlError(db_, "prepare telemetry read");
+  if (!t.ok()) return SqlError(read_db_, "prepare telemetry read");
   t.Text(1, run_id);
   sqlite3_bind_int64(t.get(), 2, max_samples);
   planner::Telemetry out;
@@ -274,14 +283,14 @@ absl::StatusOr<planner::Telemetry> RunStore::ReadFitTelemetry(
       return absl::CancelledError("reading the run's telemetry: the call was cancelled");
     }
   }
-  if (rc != SQLITE_DONE) return SqlError(db_, "read telemetry");
+  if (rc != SQLITE_DONE) return SqlError(read_db_, "read telemetry");
   return out;
 }
 
 absl::StatusOr<std::string> RunStore::IntegrityCheck() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  Statement s(db_, "PRAGMA integrity_check");
-  if (!s.ok() || sqlite3_step(s.get()) != SQLITE_ROW) return SqlError(db_, "integrity_check");
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement s(read_db_, "PRAGMA integrity_check");
+  if (!s.ok() || sqlite3_step(s.get()) != SQLITE_ROW) return SqlError(read_db_, "integrity_check");
   return s.ColumnText(0);
 }
 

@@ -56,8 +56,13 @@ class RunStore {
   explicit RunStore(sqlite3* db) : db_(db) {}
   absl::Status Exec(const char* sql);
 
-  std::mutex mutex_;
+  // Writes go through db_; reads through their own connection (WAL lets
+  // them run beside a write), so no read, however long, holds up the
+  // telemetry of a moving axis.
+  std::mutex mutex_;  // db_
   sqlite3* db_;
+  std::mutex read_mutex_;  // read_db_
+  sqlite3* read_db_ = nullptr;
 };
 
 // The states a run record can be in, and a ListRuns filter's check: empty

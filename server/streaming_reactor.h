@@ -42,6 +42,15 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
  public:
   using Work = std::function<grpc::Status(StreamingReactor&)>;
 
+  // Ends the call at once with `status` (e.g. UNAUTHENTICATED), holding no
+  // slot and no thread. The reactor deletes itself in OnDone.
+  static StreamingReactor* Refused(grpc::CallbackServerContext* context,
+                                   const grpc::Status& status) {
+    auto* reactor = new StreamingReactor(context, StreamOptions{});
+    reactor->Refuse(status);
+    return reactor;
+  }
+
   // Starts `work` on its own thread. The reactor deletes itself in OnDone.
   static StreamingReactor* Start(grpc::CallbackServerContext* context, StreamSlots& slots,
                                  const StreamOptions& options, Work work) {
@@ -62,6 +71,9 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
         if (reactor->options_.request_priority) LowerThisThreadPriority(kRequestThreadNiceness);
         const grpc::Status status = work(*reactor);
         reactor->FinishWhenDrained(status);
+        // What the work allocated goes back to the system, not only to
+        // malloc (here, on the stream's own thread, never on gRPC's).
+        malloc_trim(0);
       });
     } catch (const std::system_error& e) {
       reactor->final_status_ = grpc::Status(
@@ -124,9 +136,6 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
     if (worker_.joinable()) worker_.join();
     if (slots_ != nullptr) slots_->Give();
     delete this;
-    // The stream's buffers and its thread's arena go back to the system, not
-    // only to malloc: memory is returned after a cancel (a few ms at most).
-    malloc_trim(0);
   }
 
  private:

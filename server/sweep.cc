@@ -206,6 +206,13 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
                 if (summary->stop_reason() != "completed") {
                   point.set_error(absl::StrCat("execution ended: ", summary->stop_reason(), " ",
                                                summary->detail()));
+                  // A point that did not complete (an operator's Stop, a
+                  // fault, an e-stop, the disk) ends the sweep: the next
+                  // point must not move the axis again.
+                  event.set_done(index);
+                  event.set_total(total);
+                  send(std::move(event));
+                  return ToGrpcStatus(StatusOfSummary(*summary));
                 }
               } else {
                 point.set_error(std::string(summary.status().message()));

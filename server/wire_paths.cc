@@ -8,8 +8,9 @@
 namespace shuttle::server {
 
 std::string WireFieldPath(const std::string& cpp_path) {
-  // Where the planner's struct and the request message part ways. Each pair
-  // is a path fragment, matched with its surrounding separators.
+  // Where the planner's struct and the request message part ways: each pair
+  // is a path fragment and its wire spelling, replaced wherever it occurs
+  // (the fragments occur in no other field's name).
   static const std::pair<const char*, const char*> kRenames[] = {
       {".points[", "["},                              // TorqueSpeedCurve::points -> repeated CurvePoint
       {"load_mass_kg", "load_kg"},                    // StageModel

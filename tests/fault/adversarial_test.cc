@@ -352,6 +352,58 @@ TEST(Adversarial, StalledDiskNeitherDelaysStopNorLetsMotionRunUnrecorded) {
   EXPECT_LT(stopped_s, kStorageStopBoundS);
   EXPECT_EQ(outcome.summary.stop_reason(), "storage");
   EXPECT_EQ(outcome.status.error_code(), grpc::UNAVAILABLE);
+  // The count reported is the count stored: the batches refused during the
+  // stall left a gap, and nothing past it was written or counted.
+  v1::GetRunRequest get;
+  get.set_run_id(outcome.run_id);
+  get.set_include_telemetry(true);
+  v1::Run run;
+  for (int i = 0; i < 100; ++i) {  // the record closes once the disk is back
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
+    ASSERT_TRUE(stub->GetRun(&ctx, get, &run).ok());
+    if (run.state() != "running") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_EQ(run.state(), "failed");
+  EXPECT_EQ(run.telemetry_size(), outcome.summary.telemetry_samples());
+  EXPECT_EQ(run.summary().telemetry_samples(), outcome.summary.telemetry_samples());
+  for (int i = 0; i < run.telemetry_size(); ++i) {
+    ASSERT_GE(run.telemetry(i).time_s(), i == 0 ? 0.0 : run.telemetry(i - 1).time_s()) << i;
+  }
+  EXPECT_FALSE(outcome.summary.record_error().empty());
+}
+
+// An executed sweep ends at an operator's Stop: no later point moves.
+TEST(Adversarial, OperatorStopEndsAnExecutedSweep) {
+  ServerProcess server({"--clock", "realtime"});
+  ASSERT_TRUE(server.started());
+  auto stub = server.Stub();
+  v1::SweepRequest sweep;
+  for (double stroke : {0.03, 0.04, 0.05, 0.06, 0.07}) sweep.add_strokes_m(stroke);
+  sweep.set_execute(true);
+  sweep.set_cycles(20);
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  auto reader = stub->Sweep(&ctx, sweep);
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // inside the first point
+    grpc::Status s;
+    TimedStop(*stub, &s);
+  });
+  v1::SweepEvent e;
+  int points = 0;
+  std::string last_error;
+  while (reader->Read(&e)) {
+    ++points;
+    last_error = e.point().error();
+  }
+  stopper.join();
+  const grpc::Status status = reader->Finish();
+  EXPECT_EQ(status.error_code(), grpc::ABORTED) << status.error_message();
+  EXPECT_EQ(points, 1);
+  EXPECT_NE(last_error.find("stopped"), std::string::npos) << last_error;
+  EXPECT_EQ(AxisState(*stub), "ready");
 }
 
 // Item 6: an idempotency key names one request on one axis.
