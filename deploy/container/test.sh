@@ -191,7 +191,8 @@ if SHUTTLE_PY_STUBS=$stubs "$PY" deploy/container/smoke.py "$listen" > /dev/null
   die "plaintext reached the TLS server"
 fi
 
-[[ -s $runs/runs.db ]] || die "no run records in the volume ($runs/runs.db)"
+[[ -s $runs/runs.db ]] || die "no run records in the volume ($runs/runs.db): $(ls -la "$runs");" \
+  "the server has open: $(ls -l /proc/"$shuttled_pid"/fd 2> /dev/null | grep -o '/[^ ]*runs[^ ]*' | tr '\n' ' ')"
 [[ $(stat -c %u "$runs/runs.db") == 10001 ]] || die "runs.db not owned by the shuttle user"
 step "run records in the volume: $(stat -c %s "$runs/runs.db") bytes"
 
