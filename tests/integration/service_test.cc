@@ -208,7 +208,7 @@ TEST_F(ServiceTest, CancelledExecuteStopsTheAxisAndIsRecorded) {
   v1::StageDescription d;
   grpc::ClientContext dctx;
   ASSERT_TRUE(stub_->DescribeStage(&dctx, v1::DescribeStageRequest(), &d).ok());
-  EXPECT_EQ(d.axis_state(), "ready");
+  EXPECT_EQ(d.axis_state(), "ready") << d.fault();
 }
 
 TEST_F(ServiceTest, EStopLatchesUntilCleared) {
