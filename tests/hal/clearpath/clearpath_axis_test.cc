@@ -378,18 +378,27 @@ TEST(ClearPathAxisLifetimeTest, DestroyingAnIdleAxisIssuesNoStop) {
 namespace shuttle::hal::clearpath::testing {
 namespace {
 
+// An enabled axis with a 50 ms host watchdog, running a move that never
+// reports done; null (after a failed expectation) if it cannot start.
+std::unique_ptr<ClearPathAxis> StartEndlessMove(const std::shared_ptr<FakeDrive>& drive) {
+  drive->SetNeverDone(true);
+  ClearPathAxisConfig config = TestConfig();
+  config.host_watchdog_ms = 50.0;
+  std::unique_ptr<ClearPathAxis> axis = MakeAxis(drive, config);
+  if (axis == nullptr || !axis->Enable().ok() || !axis->StartMove(TestMove(1, 0.0)).ok()) {
+    ADD_FAILURE() << "the axis did not start its move";
+    return nullptr;
+  }
+  return axis;
+}
+
 // A moving axis whose host stops reading telemetry ramps the drive to a stop
 // (a ramp, not the abrupt flush of a fault) and faults with the host
 // watchdog's alert; a host that reads is never tripped.
 TEST(ClearPathAxisWatchdogTest, SilentHostRampsTheDriveToAStop) {
   auto drive = std::make_shared<FakeDrive>();
-  drive->SetNeverDone(true);
-  ClearPathAxisConfig config = TestConfig();
-  config.host_watchdog_ms = 50.0;
-  std::unique_ptr<ClearPathAxis> axis = MakeAxis(drive, config);
+  std::unique_ptr<ClearPathAxis> axis = StartEndlessMove(drive);
   ASSERT_NE(axis, nullptr);
-  ASSERT_TRUE(axis->Enable().ok());
-  ASSERT_TRUE(axis->StartMove(TestMove(1, 0.0)).ok());
   const auto start = std::chrono::steady_clock::now();
   while (axis->ReadStatus().state == AxisState::kMoving &&
          std::chrono::steady_clock::now() - start < std::chrono::seconds(5)) {
@@ -406,13 +415,8 @@ TEST(ClearPathAxisWatchdogTest, SilentHostRampsTheDriveToAStop) {
 
 TEST(ClearPathAxisWatchdogTest, HostThatReadsTelemetryIsNeverTripped) {
   auto drive = std::make_shared<FakeDrive>();
-  drive->SetNeverDone(true);
-  ClearPathAxisConfig config = TestConfig();
-  config.host_watchdog_ms = 50.0;
-  std::unique_ptr<ClearPathAxis> axis = MakeAxis(drive, config);
+  std::unique_ptr<ClearPathAxis> axis = StartEndlessMove(drive);
   ASSERT_NE(axis, nullptr);
-  ASSERT_TRUE(axis->Enable().ok());
-  ASSERT_TRUE(axis->StartMove(TestMove(1, 0.0)).ok());
   std::vector<AxisSample> samples;
   const auto start = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(300)) {
