@@ -26,6 +26,7 @@ add_library(shuttle_planner STATIC
   src/binding.cc
   src/closed_form.cc
   src/cycle_samples.cc
+  src/drive_timing.cc
   src/energy.cc
   src/envelope.cc
   src/feasible_settings.cc

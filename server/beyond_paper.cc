@@ -119,7 +119,7 @@ void AddCycleChecks(const planner::StageModel& stage, const ReportOptions& repor
 // per-move overheads `dwell_ms` and `move_done_delay_ms` [ms].
 void AddStrokeReports(const planner::StageModel& stage, const planner::ServoOptions& options,
                       double stroke_m, double dwell_ms, double move_done_delay_ms,
-                      v1::PlanResponse& out) {
+                      const planner::DriveTimingSettings& timing, v1::PlanResponse& out) {
   planner::TimeOptimalRequest t;
   t.stroke_m = stroke_m;
   // Both per-move overheads, as the feasible settings' time-optimal rate counts them.
@@ -136,6 +136,7 @@ void AddStrokeReports(const planner::StageModel& stage, const planner::ServoOpti
   f.stroke_m = stroke_m;
   f.dwell_ms = dwell_ms;
   f.move_done_delay_ms = move_done_delay_ms;
+  f.timing = timing;
   f.torque_level = options.planner.torque_level;
   f.friction = options.planner.friction;
   absl::StatusOr<planner::FeasibleSettings> feasible = planner::PlanFeasibleSettings(stage, f);
@@ -181,7 +182,8 @@ absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire) {
 void AddServoReports(const planner::StageModel& stage, const planner::ServoOptions& options,
                      const ReportOptions& reports, double stroke_m, double cycle_hz,
                      const planner::VendorSettings& settings, v1::PlanResponse& out) {
-  AddStrokeReports(stage, options, stroke_m, options.dwell_ms, options.move_done_delay_ms, out);
+  AddStrokeReports(stage, options, stroke_m, options.dwell_ms, options.move_done_delay_ms,
+                   options.timing, out);
   AddFollowability(stage, options, settings, out);
   absl::StatusOr<planner::TorqueEnvelope> envelope =
       planner::TorqueEnvelope::Create(stage, options.planner.envelope());
@@ -200,7 +202,7 @@ void AddPredictReports(const planner::StageModel& stage, const planner::ServoOpt
                        const planner::VendorSettings& settings, v1::PlanResponse& out) {
   // The settings' own overheads, not the options' defaults.
   AddStrokeReports(stage, options, planner::CountsToStroke(stage, settings.distance_counts),
-                   settings.dwell_ms, settings.move_done_delay_ms, out);
+                   settings.dwell_ms, settings.move_done_delay_ms, settings.timing, out);
   AddFollowability(stage, options, settings, out);
 }
 

@@ -114,6 +114,9 @@ absl::Status ParseVirtual(const YAML::Node& node, const std::string& path,
   SHUTTLE_RETURN_IF_ERROR(r.Read("time_optimal_catch_up", c.time_optimal_catch_up));
   SHUTTLE_RETURN_IF_ERROR(r.Read("servo_tuned_to_plant", c.servo_tuned_to_plant));
   SHUTTLE_RETURN_IF_ERROR(r.Read("move_done_delay_ms", c.move_done_delay_ms));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("ras_delay_ms", c.ras_delay_ms));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("move_done_verify_ms", c.move_done_verify_ms));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("in_range_window_counts", c.in_range_window_counts));
   SHUTTLE_RETURN_IF_ERROR(r.Read("in_position_window_counts", c.in_position_window_counts));
   SHUTTLE_RETURN_IF_ERROR(r.Read("in_position_speed_rpm", c.in_position_speed_rpm));
   SHUTTLE_RETURN_IF_ERROR(r.Read("tracking_limit_counts", c.tracking_limit_counts));
@@ -143,6 +146,9 @@ absl::Status ParseClearPath(const YAML::Node& node, const std::string& path,
   SHUTTLE_RETURN_IF_ERROR(r.Read("peak_torque_n_m", c.peak_torque_n_m));
   SHUTTLE_RETURN_IF_ERROR(r.Read("telemetry_rate_hz", c.telemetry_rate_hz));
   SHUTTLE_RETURN_IF_ERROR(r.Read("move_done_delay_ms", c.move_done_delay_ms));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("ras_delay_ms", c.ras_delay_ms));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("move_done_verify_ms", c.move_done_verify_ms));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("in_range_window_counts", c.in_range_window_counts));
   SHUTTLE_RETURN_IF_ERROR(r.Read("read_jerk_limit_delay", c.read_jerk_limit_delay));
   SHUTTLE_RETURN_IF_ERROR(r.Read("enable_timeout_ms", c.enable_timeout_ms));
   SHUTTLE_RETURN_IF_ERROR(r.Read("zero_at_enable", c.zero_at_enable));

@@ -11,6 +11,7 @@
 //       load_kg: 0                   # optional, on the platform
 //       virtual: {clock: realtime, servo_rate_hz: 10000, telemetry_rate_hz: 1000,
 //                 tracking_limit_counts: 6400, move_done_delay_ms: 0,
+//                 ras_delay_ms: 3, move_done_verify_ms: 10, in_range_window_counts: 10,
 //                 faults: {lost_link_after_s: 2.0, extra_coulomb_n_m: 0.05, ...}}
 //       clearpath: {port_path: /dev/ttyXRUSB0, node_index: 0, lead_m: 0.005, ...}
 //   tls: {cert_file: server.pem, key_file: server.key, client_ca_file: ca.pem}  # CA: mTLS

@@ -23,7 +23,9 @@ absl::Status AtPath(const absl::Status& status, const std::string& prefix) {
 
 // The request path of a field the planner names in a goal or option error.
 std::string PathOf(absl::string_view message, const std::string& goal) {
-  for (const char* option : {"nodes", "dwell_ms", "move_done_delay_ms", "torque_level"}) {
+  for (const char* option : {"nodes", "dwell_ms", "move_done_delay_ms", "torque_level",
+                             "ras_delay_ms", "move_done_verify_ms", "in_range_window_counts",
+                             "per_move_overhead_ms"}) {
     if (absl::StartsWith(message, option)) return "options.";
   }
   if (absl::StartsWith(message, "motor.")) return "stage.";
@@ -61,6 +63,13 @@ planner::ProfileShape ToShape(v1::ProfileShape shape) {
   }
 }
 
+// Where a prediction's drive timing came from, when the request gave it.
+const char* TimingSource(const planner::DriveTimingSettings& t) {
+  if (t.per_move_overhead_ms) return "request (per_move_overhead_ms)";
+  if (t.ras_delay_ms || t.move_done_verify_ms || t.in_range_window_counts) return "request";
+  return "defaults";
+}
+
 void FillServoPlan(const planner::ServoPlan& plan, v1::PlanResponse& out) {
   out.set_branch("max_trajectory");
   out.set_branch_reason(plan.reaches_speed_cap
@@ -76,6 +85,7 @@ void FillServoPlan(const planner::ServoPlan& plan, v1::PlanResponse& out) {
   out.set_leans_on_torque_floor(plan.leans_on_torque_floor);
   out.set_move_time_s(plan.prediction.move_time_s);
   out.set_commanded_move_time_s(plan.prediction.commanded_move_time_s);
+  FillDriveOverhead(plan.prediction, TimingSource(plan.vendor_settings.timing), out);
   if (plan.leans_on_torque_floor) {
     out.add_warnings("the result leans on the model's torque floor at speed");
   }
@@ -168,6 +178,12 @@ absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire
   o.planner.nodes = wire.nodes() == 0 ? 200 : wire.nodes();
   if (wire.has_dwell_ms()) o.dwell_ms = wire.dwell_ms();
   if (wire.has_move_done_delay_ms()) o.move_done_delay_ms = wire.move_done_delay_ms();
+  if (wire.has_ras_delay_ms()) o.timing.ras_delay_ms = wire.ras_delay_ms();
+  if (wire.has_move_done_verify_ms()) o.timing.move_done_verify_ms = wire.move_done_verify_ms();
+  if (wire.has_in_range_window_counts()) {
+    o.timing.in_range_window_counts = wire.in_range_window_counts();
+  }
+  if (wire.has_per_move_overhead_ms()) o.timing.per_move_overhead_ms = wire.per_move_overhead_ms();
   SHUTTLE_RETURN_IF_ERROR(AtPath(o.Validate(), "options."));
   return o;
 }
@@ -202,7 +218,8 @@ absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
       break;
     }
     case v1::PlanRequest::kPredict: {
-      const planner::VendorSettings vs = FromWire(request.predict().vendor_settings());
+      planner::VendorSettings vs = FromWire(request.predict().vendor_settings());
+      vs.timing = vs.timing.Or(options.timing);  // the settings' own, else the options'
       auto p = planner::PredictVendorCycle(stage, options.planner.envelope(), vs);
       if (!p.ok()) return GoalError(p.status(), "predict");
       out.set_branch("vendor_prediction");
@@ -215,6 +232,7 @@ absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
       FillBinding(p->binding, out.mutable_binding());
       out.set_move_time_s(p->move_time_s);
       out.set_commanded_move_time_s(p->commanded_move_time_s);
+      FillDriveOverhead(*p, TimingSource(vs.timing), out);
       if (p->envelope_limits_acceleration) {
         out.add_warnings("the torque envelope cannot follow the commanded acceleration at speed: "
                          "the axis lags the command");
@@ -301,12 +319,37 @@ v1::VendorSettings ToWire(const planner::VendorSettings& s) {
   w.set_acc_limit_rpm_s(s.acc_limit_rpm_s);
   w.set_dwell_ms(s.dwell_ms);
   w.set_move_done_delay_ms(s.move_done_delay_ms);
+  if (s.timing.ras_delay_ms) w.set_ras_delay_ms(*s.timing.ras_delay_ms);
+  if (s.timing.move_done_verify_ms) w.set_move_done_verify_ms(*s.timing.move_done_verify_ms);
+  if (s.timing.in_range_window_counts) {
+    w.set_in_range_window_counts(*s.timing.in_range_window_counts);
+  }
+  if (s.timing.per_move_overhead_ms) w.set_per_move_overhead_ms(*s.timing.per_move_overhead_ms);
   return w;
 }
 
 planner::VendorSettings FromWire(const v1::VendorSettings& w) {
-  return {w.distance_counts(), w.vel_limit_rpm(), w.acc_limit_rpm_s(), w.dwell_ms(),
-          w.move_done_delay_ms()};
+  planner::VendorSettings s{w.distance_counts(), w.vel_limit_rpm(), w.acc_limit_rpm_s(),
+                            w.dwell_ms(), w.move_done_delay_ms()};
+  if (w.has_ras_delay_ms()) s.timing.ras_delay_ms = w.ras_delay_ms();
+  if (w.has_move_done_verify_ms()) s.timing.move_done_verify_ms = w.move_done_verify_ms();
+  if (w.has_in_range_window_counts()) s.timing.in_range_window_counts = w.in_range_window_counts();
+  if (w.has_per_move_overhead_ms()) s.timing.per_move_overhead_ms = w.per_move_overhead_ms();
+  return s;
+}
+
+void FillDriveOverhead(const planner::VendorPrediction& p, const std::string& source,
+                       v1::PlanResponse& out) {
+  out.set_predicted_cycle_hz_low(p.predicted_cycle_hz_low);
+  out.set_predicted_cycle_hz_high(p.predicted_cycle_hz_high);
+  out.set_per_move_overhead_ms(p.per_move_overhead_ms);
+  v1::DriveOverhead& d = *out.mutable_drive_overhead();
+  d.set_per_move_overhead_ms(p.per_move_overhead_ms);
+  d.set_ras_delay_ms(p.timing.ras_delay_ms);
+  d.set_move_done_verify_ms(p.timing.move_done_verify_ms);
+  d.set_in_range_window_counts(p.timing.in_range_window_counts);
+  d.set_overhead_given(p.overhead_given);
+  d.set_source(source);
 }
 
 const char* ProfileName(v1::ProfileShape shape) {

@@ -20,6 +20,7 @@
 namespace shuttle::server {
 namespace {
 
+
 constexpr absl::Duration kBatchPeriod = absl::Milliseconds(20);
 constexpr size_t kMaxBatchSamples = 2000;
 constexpr absl::Duration kStoreWait = absl::Milliseconds(3);
@@ -114,6 +115,19 @@ struct StopOutcome {
 
 }  // namespace
 
+planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
+                                       const hal::AxisDescription& axis) {
+  planner::VendorSettings out = settings;
+  const hal::DriveTiming& t = axis.drive_timing;
+  if (t.source.empty()) return out;  // the backend does not say: the defaults and band
+  planner::DriveTimingSettings known;
+  known.ras_delay_ms = t.ras_delay_ms;
+  known.move_done_verify_ms = t.move_done_verify_ms;
+  known.in_range_window_counts = t.in_range_window_counts;
+  out.timing = settings.timing.Or(known);
+  return out;
+}
+
 absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                                                 const ExecutionRequest& request, EventSink& sink,
                                                 const std::atomic<int>& stop_cause) {
@@ -147,9 +161,13 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                              request.cycles};
   SHUTTLE_RETURN_IF_ERROR(
       AtSettingsField(hal::ValidateVendorMove(axis.Describe(), move), request.settings_field));
+  // The drive's timing: the request's values, else the axis's own (read
+  // from the drive or configured).
+  const planner::VendorSettings predicted_settings =
+      WithAxisTiming(request.settings, axis.Describe());
   SHUTTLE_ASSIGN_OR_RETURN(const planner::VendorPrediction prediction,
                            planner::PredictVendorCycle(request.model.value_or(stage), {},
-                                                       request.settings));
+                                                       predicted_settings));
 
   hal::AxisStatus status = axis.ReadStatus();
   if (status.state == hal::AxisState::kDisabled) {
@@ -179,6 +197,9 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   summary.set_run_id(run_id);
   summary.set_axis(lease->name);
   summary.set_predicted_cycle_hz(prediction.predicted_cycle_hz);
+  summary.set_predicted_cycle_hz_low(prediction.predicted_cycle_hz_low);
+  summary.set_predicted_cycle_hz_high(prediction.predicted_cycle_hz_high);
+  summary.set_per_move_overhead_ms(prediction.per_move_overhead_ms);
   summary.set_requested_cycles(request.cycles);
 
   absl::Status started =
@@ -202,6 +223,9 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   accepted.mutable_accepted()->set_run_id(run_id);
   accepted.mutable_accepted()->set_axis(lease->name);
   accepted.mutable_accepted()->set_predicted_cycle_hz(prediction.predicted_cycle_hz);
+  accepted.mutable_accepted()->set_predicted_cycle_hz_low(prediction.predicted_cycle_hz_low);
+  accepted.mutable_accepted()->set_predicted_cycle_hz_high(prediction.predicted_cycle_hz_high);
+  accepted.mutable_accepted()->set_per_move_overhead_ms(prediction.per_move_overhead_ms);
   *accepted.mutable_accepted()->mutable_vendor_settings() = server::ToWire(request.settings);
   bool stream_alive = sink.Send(accepted);
 

@@ -54,6 +54,12 @@ struct ExecutionRequest {
   std::optional<planner::StageModel> model;
 };
 
+// Returns `settings` with the drive timing they leave unset taken from the
+// axis (read from its drive or configured), as every prediction for a
+// motion on that axis uses it.
+planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
+                                       const hal::AxisDescription& axis);
+
 // Runs the motion: refuses (ABORTED busy, FAILED_PRECONDITION faulted or
 // e-stopped, INVALID_ARGUMENT / OUT_OF_RANGE bad settings) before anything
 // moves; otherwise records the run, moves, streams, and returns the summary,

@@ -141,10 +141,13 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
     out.add_warnings(absl::StrCat("no predictions: the run's settings: ", motion.status().message()));
     return out;
   }
+  // The drive timing as the run was predicted with: its own, else the axis's.
+  const planner::VendorSettings settings =
+      WithAxisTiming(motion->settings, (*axis)->axis->Describe());
   absl::StatusOr<planner::VendorPrediction> before =
-      planner::PredictVendorCycle(model, {}, motion->settings);
+      planner::PredictVendorCycle(model, {}, settings);
   absl::StatusOr<planner::VendorPrediction> after =
-      planner::PredictVendorCycle(identified, {}, motion->settings);
+      planner::PredictVendorCycle(identified, {}, settings);
   const double measured = run.summary().measured_cycle_hz();
   out.set_measured_cycle_hz(measured);
   if (before.ok()) {

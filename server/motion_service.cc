@@ -190,6 +190,11 @@ grpc::ServerUnaryReactor* MotionService::DescribeStage(grpc::CallbackServerConte
   response->set_axis_state(hal::AxisStateName(status.state));
   response->set_fault(status.fault);
   response->set_busy(axis.owned.load());
+  v1::AxisDriveTiming& timing = *response->mutable_drive_timing();
+  timing.set_ras_delay_ms(d.drive_timing.ras_delay_ms);
+  timing.set_move_done_verify_ms(d.drive_timing.move_done_verify_ms);
+  timing.set_in_range_window_counts(d.drive_timing.in_range_window_counts);
+  timing.set_source(d.drive_timing.source);
   for (const std::string& name : context_.axes.Names()) response->add_axes(name);
   for (const std::string& name : context_.catalog.MotorNames()) response->add_motors(name);
   for (const std::string& name : context_.catalog.StageNames()) response->add_stages(name);

@@ -126,6 +126,32 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
     absl::StatusOr<AxisEntry*> found = context.axes.Find(request.axis());
     if (!found.ok()) return ToGrpcStatus(found.status());
     axis = *found;
+    // The load and the motor of an executed point are physical (on a
+    // virtual axis: its configured plant). A point whose load or motor the
+    // axis does not carry would measure another stage than it predicts.
+    const double axis_load_kg = axis->stage.load_mass_kg;
+    const auto carried = [&](double kg) { return std::fabs(kg - axis_load_kg) <= 1e-9; };
+    const auto refuse_load = [&](const std::string& field, double kg) {
+      return ToGrpcStatus(absl::FailedPreconditionError(absl::StrCat(
+          field, " = ", kg, ": an executed sweep runs on the axis's own load (", axis_load_kg,
+          " kg on '", axis->name, "'); the ", axis->backend,
+          " axis cannot change it per point. Plan the load sweep without execute, or configure "
+          "an axis with that load_kg")));
+    };
+    if (request.stage().has_load_kg() && !carried(request.stage().load_kg())) {
+      return refuse_load("stage.load_kg", request.stage().load_kg());
+    }
+    for (size_t i = 0; i < loads.size() && !use_stage_load; ++i) {
+      if (!carried(loads[i])) return refuse_load(absl::StrCat("loads_kg[", i, "]"), loads[i]);
+    }
+    for (size_t i = 0; i < motors.size(); ++i) {
+      if (!motors[i].empty() && motors[i] != axis->stage.motor.name) {
+        return ToGrpcStatus(absl::FailedPreconditionError(absl::StrCat(
+            "motors[", i, "] = '", Quote(motors[i]), "': an executed sweep runs on the axis's own "
+            "motor ('", axis->stage.motor.name, "' on '", axis->name,
+            "'); plan the motor sweep without execute")));
+      }
+    }
   }
   const std::string default_stage = DefaultStageName(context);
   // Executed points plan over the axis's own stage (its configured load included).
@@ -144,6 +170,19 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
 
   const PlanDetail detail =
       request.paper_columns_only() ? PlanDetail::kPaperOnly : PlanDetail::kFull;
+  // Executed points predict with the axis's drive timing where the request
+  // gives none, as their executions do.
+  v1::PlanOptions options = request.options();
+  if (axis != nullptr) {
+    const hal::DriveTiming t = axis->axis->Describe().drive_timing;
+    if (!t.source.empty()) {
+      if (!options.has_ras_delay_ms()) options.set_ras_delay_ms(t.ras_delay_ms);
+      if (!options.has_move_done_verify_ms()) options.set_move_done_verify_ms(t.move_done_verify_ms);
+      if (!options.has_in_range_window_counts()) {
+        options.set_in_range_window_counts(t.in_range_window_counts);
+      }
+    }
+  }
   uint64_t index = 0;
   for (size_t motor_index = 0; motor_index < motors.size(); ++motor_index) {
     const std::string& motor = motors[motor_index];
@@ -158,7 +197,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
           *plan.mutable_stage() = request.stage();
           if (!motor.empty()) plan.mutable_stage()->mutable_motor()->set_catalog_name(motor);
           if (!use_stage_load) plan.mutable_stage()->set_load_kg(load);
-          *plan.mutable_options() = request.options();
+          *plan.mutable_options() = options;
           plan.set_omit_trajectory(true);
           if (fixed_rate) {
             plan.mutable_fixed_rate()->set_profile(profile);
@@ -184,6 +223,9 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
             if (fixed_rate) point.set_stroke_m(result->stroke_m());
             point.set_cycle_hz(result->cycle_hz());
             point.set_predicted_cycle_hz(result->predicted_cycle_hz());
+            point.set_predicted_cycle_hz_low(result->predicted_cycle_hz_low());
+            point.set_predicted_cycle_hz_high(result->predicted_cycle_hz_high());
+            point.set_per_move_overhead_ms(result->per_move_overhead_ms());
             *point.mutable_vendor_settings() = result->vendor_settings();
             *point.mutable_binding() = result->binding();
             FillSweepColumns(*result, point);

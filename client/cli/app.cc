@@ -101,7 +101,30 @@ void AddOptionFlags(CLI::App* command, PlanOptionFlags* flags) {
       ->type_name("TIME");
   command
       ->add_option("--move-done-delay", flags->move_done_delay,
-                   UnitHelp("vendor per-move delay, default 0", Quantity::kTimeMs))
+                   UnitHelp("extra delay after each move's Move Done, default 0",
+                            Quantity::kTimeMs))
+      ->type_name("TIME");
+  command
+      ->add_option("--ras-delay", flags->ras_delay,
+                   UnitHelp("the drive's RAS jerk-limit delay per move, [0, 60] ms; default: "
+                            "the axis's, else 3ms, and the band spans 0 to 10ms",
+                            Quantity::kTimeMs))
+      ->type_name("TIME");
+  command
+      ->add_option("--move-done-verify", flags->move_done_verify,
+                   UnitHelp("the drive's Move Done verify time, [0, 1000] ms; default: the "
+                            "axis's, else 10ms, and the band spans 0 to 20ms",
+                            Quantity::kTimeMs))
+      ->type_name("TIME");
+  command
+      ->add_option("--in-range-window", flags->in_range_window,
+                   "the drive's Move Done In Range window [counts], [1, 100000]; default 10")
+      ->type_name("COUNTS");
+  command
+      ->add_option("--per-move-overhead", flags->per_move_overhead,
+                   UnitHelp("replace the modelled per-move overhead (RAS, Move Done, delay) as a "
+                            "whole, e.g. with a calibrated value; the band collapses to it",
+                            Quantity::kTimeMs))
       ->type_name("TIME");
   command
       ->add_option("--thermal-time-constant", flags->thermal_time_constant,

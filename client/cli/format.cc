@@ -90,6 +90,11 @@ Table PlanTable(const v1::PlanResponse& plan) {
   add("stroke_m", plan.stroke_m());
   add("cycle_hz", plan.cycle_hz());
   add("predicted_cycle_hz", plan.predicted_cycle_hz());
+  if (plan.has_drive_overhead()) {
+    add("predicted_cycle_hz_low", plan.predicted_cycle_hz_low());
+    add("predicted_cycle_hz_high", plan.predicted_cycle_hz_high());
+    add("per_move_overhead_ms", plan.per_move_overhead_ms());
+  }
   add("peak_rpm", plan.peak_rpm());
   add("distance_counts", vendor.distance_counts());
   add("vel_limit_rpm", vendor.vel_limit_rpm());
@@ -213,6 +218,9 @@ Table ExecuteSummaryTable(const v1::ExecuteSummary& summary) {
                    "requested_cycles",
                    "measured_cycle_hz",
                    "predicted_cycle_hz",
+                   "predicted_cycle_hz_low",
+                   "predicted_cycle_hz_high",
+                   "per_move_overhead_ms",
                    "rate_error",
                    "max_following_error_m",
                    "peak_torque_n_m",
@@ -222,7 +230,9 @@ Table ExecuteSummaryTable(const v1::ExecuteSummary& summary) {
                    "detail"};
   table.AddRow({summary.run_id(), summary.axis(), summary.stop_reason(), summary.completed_cycles(),
                 summary.requested_cycles(), summary.measured_cycle_hz(),
-                summary.predicted_cycle_hz(), summary.rate_error(), summary.max_following_error_m(),
+                summary.predicted_cycle_hz(), summary.predicted_cycle_hz_low(),
+                summary.predicted_cycle_hz_high(), summary.per_move_overhead_ms(),
+                summary.rate_error(), summary.max_following_error_m(),
                 summary.peak_torque_n_m(), summary.telemetry_samples(), summary.telemetry_dropped(),
                 summary.axis_state(), summary.detail()});
   return table;
@@ -236,6 +246,10 @@ Table SweepTable(const std::vector<v1::SweepPoint>& points, bool executed) {
     for (const char* column : {"measured_cycle_hz", "executed", "run_id"}) {
       table.columns.push_back(column);
     }
+  }
+  for (const char* column :
+       {"predicted_cycle_hz_low", "predicted_cycle_hz_high", "per_move_overhead_ms"}) {
+    table.columns.push_back(column);
   }
   for (const char* column :
        {"distance_counts", "vel_limit_rpm", "acc_limit_rpm_s", "dwell_ms", "binding"}) {
@@ -276,6 +290,9 @@ Table SweepTable(const std::vector<v1::SweepPoint>& points, bool executed) {
       row.push_back(point.executed());
       row.push_back(point.run_id());
     }
+    row.push_back(point.predicted_cycle_hz_low());
+    row.push_back(point.predicted_cycle_hz_high());
+    row.push_back(point.per_move_overhead_ms());
     const v1::VendorSettings& vendor = point.vendor_settings();
     row.push_back(vendor.distance_counts());
     row.push_back(vendor.vel_limit_rpm());
@@ -329,7 +346,11 @@ Table StageTable(const v1::StageDescription& stage) {
                    "max_acc_limit_rpm_s",
                    "axes",
                    "motors",
-                   "stages"};
+                   "stages",
+                   "ras_delay_ms",
+                   "move_done_verify_ms",
+                   "in_range_window_counts",
+                   "drive_timing_source"};
   table.AddRow({stage.axis(), stage.backend(), stage.axis_state(), stage.busy(), stage.fault(),
                 model.stage_name(), model.motor().catalog_name(),
                 optional(model.has_load_kg(), model.load_kg()),
@@ -338,7 +359,9 @@ Table StageTable(const v1::StageDescription& stage) {
                 optional(model.has_torque_floor_n_m(), model.torque_floor_n_m()),
                 stage.max_vel_limit_rpm(), stage.max_acc_limit_rpm_s(),
                 absl::StrJoin(stage.axes(), " "), absl::StrJoin(stage.motors(), " "),
-                absl::StrJoin(stage.stages(), " ")});
+                absl::StrJoin(stage.stages(), " "), stage.drive_timing().ras_delay_ms(),
+                stage.drive_timing().move_done_verify_ms(),
+                stage.drive_timing().in_range_window_counts(), stage.drive_timing().source()});
   return table;
 }
 

@@ -79,6 +79,27 @@ absl::Status ApplyOptions(const PlanOptionFlags& flags, v1::PlanOptions* options
     if (!delay.ok()) return delay.status();
     options->set_move_done_delay_ms(*delay);
   }
+  // The drive's timing (the server checks the ranges and names the field).
+  const struct {
+    const char* flag;
+    const std::string& text;
+    void (v1::PlanOptions::*set)(double);
+  } timing[] = {
+      {"--ras-delay", flags.ras_delay, &v1::PlanOptions::set_ras_delay_ms},
+      {"--move-done-verify", flags.move_done_verify, &v1::PlanOptions::set_move_done_verify_ms},
+      {"--per-move-overhead", flags.per_move_overhead, &v1::PlanOptions::set_per_move_overhead_ms},
+  };
+  for (const auto& t : timing) {
+    if (t.text.empty()) continue;
+    absl::StatusOr<double> ms = FlagQuantity(t.flag, t.text, Quantity::kTimeMs);
+    if (!ms.ok()) return ms.status();
+    (options->*t.set)(*ms);
+  }
+  if (!flags.in_range_window.empty()) {
+    absl::StatusOr<double> window = PlainNumber("--in-range-window", flags.in_range_window);
+    if (!window.ok()) return window.status();
+    options->set_in_range_window_counts(*window);
+  }
   if (!flags.thermal_time_constant.empty()) {
     absl::StatusOr<double> tau = FlagQuantity("--thermal-time-constant",
                                               flags.thermal_time_constant, Quantity::kDurationS);
@@ -126,6 +147,14 @@ absl::StatusOr<v1::VendorSettings> BuildVendorSettings(const GoalFlags& goal,
   vendor.set_dwell_ms(options.has_dwell_ms() ? options.dwell_ms() : kDefaultDwellMs);
   vendor.set_move_done_delay_ms(options.has_move_done_delay_ms() ? options.move_done_delay_ms()
                                                                  : 0.0);
+  if (options.has_ras_delay_ms()) vendor.set_ras_delay_ms(options.ras_delay_ms());
+  if (options.has_move_done_verify_ms()) vendor.set_move_done_verify_ms(options.move_done_verify_ms());
+  if (options.has_in_range_window_counts()) {
+    vendor.set_in_range_window_counts(options.in_range_window_counts());
+  }
+  if (options.has_per_move_overhead_ms()) {
+    vendor.set_per_move_overhead_ms(options.per_move_overhead_ms());
+  }
   return vendor;
 }
 

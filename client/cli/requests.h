@@ -26,6 +26,10 @@ struct PlanOptionFlags {
   int nodes = 0;                // --nodes
   std::string dwell;            // --dwell, e.g. 1ms (bare: ms)
   std::string move_done_delay;  // --move-done-delay (bare: ms)
+  std::string ras_delay;          // --ras-delay: the drive's RAS jerk-limit delay (bare: ms)
+  std::string move_done_verify;   // --move-done-verify: Move Done verify time (bare: ms)
+  std::string in_range_window;    // --in-range-window: Move Done window [counts]
+  std::string per_move_overhead;  // --per-move-overhead: replaces the modelled one (bare: ms)
   std::string thermal_time_constant;   // --thermal-time-constant, e.g. 10min (bare: s)
   std::string motor_constant;    // --motor-constant [N m/sqrt(W)]
   std::string regen_efficiency;  // --regen-efficiency [-]

@@ -4,13 +4,14 @@
 # Without the SDK, OpenClearPathAxis returns UNIMPLEMENTED and the adapter is
 # compile-checked against the declared-API double in sdk_double/.
 set(SFOUNDATION_ROOT "" CACHE PATH
-  "Teknic sFoundation tree built from Teknic's source (holds inc/inc-pub/pubSysCls.h and libsFoundation20.so); used with SHUTTLE_WITH_SFOUNDATION")
+  "Directory where Teknic's sFoundation 'make' ran (holds libsFoundation20.so; headers in ../inc/inc-pub); used with SHUTTLE_WITH_SFOUNDATION")
 
 find_package(Threads REQUIRED)
 
 add_library(shuttle_hal_clearpath STATIC
   src/clearpath_axis.cc
   src/clearpath_config.cc
+  src/drive_timing.cc
   src/fault_mapping.cc
   src/move_sequence.cc
   src/telemetry_buffer.cc
@@ -24,19 +25,40 @@ target_link_libraries(shuttle_hal_clearpath
   PRIVATE absl::str_format)
 
 if(SHUTTLE_WITH_SFOUNDATION)
+  # Teknic's package builds the library in .../sFoundation/sFoundation (its
+  # Makefile includes ../inc/inc-pub), so the headers sit beside the
+  # directory where make ran. Both layouts are searched: SFOUNDATION_ROOT is
+  # that make directory (headers in <root>/../inc/inc-pub), or the package
+  # directory above it (headers in <root>/inc/inc-pub, library in
+  # <root>/sFoundation). The library may also be installed system-wide.
+  set(_sfnd_include_hints "")
+  set(_sfnd_library_hints "")
+  if(SFOUNDATION_ROOT)
+    get_filename_component(_sfnd_root "${SFOUNDATION_ROOT}" ABSOLUTE)
+    get_filename_component(_sfnd_parent "${_sfnd_root}" DIRECTORY)
+    list(APPEND _sfnd_include_hints
+      "${_sfnd_root}/inc/inc-pub"
+      "${_sfnd_parent}/inc/inc-pub"
+      "${_sfnd_root}/sFoundation/inc/inc-pub")
+    list(APPEND _sfnd_library_hints
+      "${_sfnd_root}"
+      "${_sfnd_root}/sFoundation"
+      "${_sfnd_root}/sFoundation/sFoundation"
+      "${_sfnd_root}/lib")
+  endif()
   find_path(SFOUNDATION_INCLUDE_DIR pubSysCls.h
-    HINTS ${SFOUNDATION_ROOT}
-    PATH_SUFFIXES inc/inc-pub sFoundation/inc/inc-pub
-    DOC "Directory of Teknic's pubSysCls.h")
+    HINTS ${_sfnd_include_hints}
+    DOC "Directory of Teknic's pubSysCls.h (inc/inc-pub)")
   find_library(SFOUNDATION_LIBRARY NAMES sFoundation20
-    HINTS ${SFOUNDATION_ROOT}
-    PATH_SUFFIXES sFoundation sFoundation/sFoundation lib
+    HINTS ${_sfnd_library_hints}
     DOC "Teknic's libsFoundation20")
   if(NOT SFOUNDATION_INCLUDE_DIR OR NOT SFOUNDATION_LIBRARY)
     message(FATAL_ERROR
       "SHUTTLE_WITH_SFOUNDATION=ON but sFoundation was not found under SFOUNDATION_ROOT='${SFOUNDATION_ROOT}' "
       "(pubSysCls.h: ${SFOUNDATION_INCLUDE_DIR}, libsFoundation20: ${SFOUNDATION_LIBRARY}). "
-      "Build it from Teknic's source first: see hal/clearpath/README.md.")
+      "Pass the directory where Teknic's sFoundation 'make' ran (it holds libsFoundation20.so; "
+      "the headers are in ../inc/inc-pub beside it). Build it from Teknic's source first: see "
+      "hal/clearpath/README.md.")
   endif()
   message(STATUS "ClearPath backend: sFoundation ${SFOUNDATION_LIBRARY} (headers ${SFOUNDATION_INCLUDE_DIR})")
   add_library(shuttle_sfoundation UNKNOWN IMPORTED)

@@ -7,6 +7,7 @@ add_library(shuttle_hal_virtual STATIC
   src/encoder.cc
   src/move_generator.cc
   src/plant.cc
+  src/ras_filter.cc
   src/servo.cc
   src/speed_observer.cc
   src/stage_simulator.cc

@@ -151,7 +151,8 @@ double FollowableAcceleration(const TorqueEnvelope& envelope, double speed_rad_s
 absl::Status FeasibleSettingsRequest::Validate(const StageModel& stage) const {
   SHUTTLE_RETURN_IF_ERROR(ValidateStroke(stage, stroke_m, "stroke_m"));
   SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
-  return ValidateDelayMs("move_done_delay_ms", move_done_delay_ms);
+  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("move_done_delay_ms", move_done_delay_ms));
+  return timing.Validate();
 }
 
 absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
@@ -174,6 +175,7 @@ absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
   vs.acc_limit_rpm_s = RadPerS2ToRpmPerS(lowest.value * (1.0 - kFollowableMargin));
   vs.dwell_ms = request.dwell_ms;
   vs.move_done_delay_ms = request.move_done_delay_ms;
+  vs.timing = request.timing;
   SHUTTLE_RETURN_IF_ERROR(vs.Validate(stage.motor));
 
   const double v_cmd = std::min(RpmToRadPerS(vs.vel_limit_rpm), env.speed_cap_rad_s());

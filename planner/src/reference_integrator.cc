@@ -181,4 +181,80 @@ double ReferenceVendorMoveTime(const TorqueEnvelope& envelope, double stroke_rad
 }
 
 
+// Position [rad] of a rest-to-rest trapezoid from 0 to `distance` at `t_s`.
+double TrapezoidAngleAt(double distance, double v, double a, double t_s) {
+  const double ramp = distance * a >= v * v ? v / a : std::sqrt(distance / a);
+  const double peak = a * ramp;
+  const double cruise = distance * a >= v * v ? distance / v - ramp : 0.0;
+  const double total = 2.0 * ramp + cruise;
+  if (t_s <= 0.0) return 0.0;
+  if (t_s >= total) return distance;
+  if (t_s < ramp) return 0.5 * a * t_s * t_s;
+  if (t_s < ramp + cruise) return 0.5 * a * ramp * ramp + peak * (t_s - ramp);
+  const double left = total - t_s;
+  return distance - 0.5 * a * left * left;
+}
+
+double ReferenceVendorOverhead(const TorqueEnvelope& envelope, double stroke_rad,
+                               const VendorSettings& settings, const DriveTimingValues& timing,
+                               double dt_s) {
+  const double a_cmd = RpmPerSToRadPerS2(settings.acc_limit_rpm_s);
+  const double v_cmd = std::min(RpmToRadPerS(settings.vel_limit_rpm), envelope.speed_cap_rad_s());
+  const double tracked_s = ReferenceVendorMoveTime(envelope, stroke_rad, settings, dt_s);
+  const double ras_s = 1e-3 * timing.ras_delay_ms;
+  const double window_rad =
+      timing.in_range_window_counts * stroke_rad / static_cast<double>(settings.distance_counts);
+
+  // The lagging axis's final approach, time-reversed: braking from rest, in
+  // fixed steps, until it has covered more than the window.
+  const AffineSegments down = CapAcceleration(envelope.brake_acceleration(), a_cmd);
+  std::vector<double> approach_rad{0.0};  // angle covered k steps before arrival
+  ReferenceState back{0.0, 0.0};
+  size_t piece = 0;
+  while (back.angle_rad <= window_rad && approach_rad.size() < 10'000'000) {
+    back = AdvancePiecewise(down, v_cmd, back, dt_s, piece);
+    approach_rad.push_back(back.angle_rad);
+  }
+  const double lag_arrival_s = tracked_s + 0.5 * ras_s;
+  // The lagging axis's distance to go [rad] at time t (its path near the
+  // end only: it is farther than the window before that).
+  const auto lag_to_go = [&](double t) {
+    const double before = lag_arrival_s - t;
+    if (before <= 0.0) return 0.0;
+    const double k = before / dt_s;
+    const size_t i = static_cast<size_t>(k);
+    if (i + 1 >= approach_rad.size()) return approach_rad.back() + 1.0;  // far
+    const double f = k - static_cast<double>(i);
+    return approach_rad[i] + f * (approach_rad[i + 1] - approach_rad[i]);
+  };
+  // The smoothed command's distance to go: the moving average of the
+  // trapezoid over [t - r, t], by the midpoint rule on 256 points.
+  const auto command_to_go = [&](double t) {
+    if (ras_s <= 0.0) return stroke_rad - TrapezoidAngleAt(stroke_rad, v_cmd, a_cmd, t);
+    double sum = 0.0;
+    constexpr int kPoints = 256;
+    for (int j = 0; j < kPoints; ++j) {
+      sum += TrapezoidAngleAt(stroke_rad, v_cmd, a_cmd, t - ras_s * (j + 0.5) / kPoints);
+    }
+    return stroke_rad - sum / kPoints;
+  };
+  const double commanded_s = [&] {
+    const double d = stroke_rad;
+    return d * a_cmd >= v_cmd * v_cmd ? d / v_cmd + v_cmd / a_cmd : 2.0 * std::sqrt(d / a_cmd);
+  }();
+  // Step in time: the command has ended once its whole window is past the
+  // trapezoid's end; the axis is as far as the farther of the two; the
+  // timer runs once the command has ended and the axis is in the window.
+  // (Nothing can start the timer before the command has ended: step from there.)
+  double t = 0.0;
+  const int64_t first = std::max<int64_t>(0, static_cast<int64_t>((commanded_s + ras_s) / dt_s) - 1);
+  for (int64_t k = first; k < first + 1'000'000'000; ++k) {
+    t = static_cast<double>(k) * dt_s;
+    const bool ended = t - ras_s >= commanded_s;
+    const double to_go = std::max(command_to_go(t), lag_to_go(t));
+    if (ended && to_go <= window_rad) break;
+  }
+  return t + 1e-3 * timing.move_done_verify_ms + 1e-3 * settings.move_done_delay_ms - tracked_s;
+}
+
 }  // namespace shuttle::planner

@@ -52,6 +52,7 @@ absl::StatusOr<ServoPlan> Finish(const StageModel& stage, const TorqueEnvelope& 
   vs.acc_limit_rpm_s = RadPerS2ToRpmPerS(env.DriveTorque(0.0) / env.inertia_kg_m2());
   vs.dwell_ms = options.dwell_ms;
   vs.move_done_delay_ms = options.move_done_delay_ms;
+  vs.timing = options.timing;
   if (vs.distance_counts < 1) {
     return absl::InvalidArgumentError(absl::StrCat("stroke_m = ", plan.stroke_m,
                                                    ": shorter than one encoder count"));
@@ -66,7 +67,8 @@ absl::StatusOr<ServoPlan> Finish(const StageModel& stage, const TorqueEnvelope& 
 absl::Status ServoOptions::Validate() const {
   SHUTTLE_RETURN_IF_ERROR(planner.Validate());
   SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
-  return ValidateDelayMs("move_done_delay_ms", move_done_delay_ms);
+  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("move_done_delay_ms", move_done_delay_ms));
+  return timing.Validate();
 }
 
 absl::Status ValidateStroke(const StageModel& stage, double stroke_m, const char* field) {

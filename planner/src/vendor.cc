@@ -56,7 +56,8 @@ absl::Status VendorSettings::Validate(const MotorModel& motor) const {
                                                    acc_limit_rpm_s, ": must be in [0.01, 1e12]"));
   }
   SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("vendor_settings.dwell_ms", dwell_ms));
-  return ValidateDelayMs("vendor_settings.move_done_delay_ms", move_done_delay_ms);
+  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("vendor_settings.move_done_delay_ms", move_done_delay_ms));
+  return timing.Validate("vendor_settings.");
 }
 
 int64_t StrokeToCounts(const StageModel& stage, double stroke_m) {
@@ -70,6 +71,10 @@ double CountsToStroke(const StageModel& stage, int64_t counts) {
 
 AffineSegments CapAcceleration(const AffineSegments& acceleration, double limit) {
   return ClampSegments(acceleration, limit, Clamp::kAtMost);
+}
+
+double CycleHzOf(double move_time_s, double overhead_s, double dwell_s) {
+  return 1.0 / (2.0 * (move_time_s + overhead_s + dwell_s));
 }
 
 VendorPrediction PredictVendorCycle(const TorqueEnvelope& envelope, double stroke_rad,
@@ -103,8 +108,34 @@ VendorPrediction PredictVendorCycle(const TorqueEnvelope& envelope, double strok
   p.peak_speed_rpm = RadPerSToRpm(switch_speed);
   p.envelope_limits_acceleration = MinOver(envelope.drive_acceleration(), switch_speed) < a_cmd;
   p.envelope_limits_braking = MinOver(envelope.brake_acceleration(), switch_speed) < a_cmd;
-  const double per_move_overhead_s = 1e-3 * (settings.dwell_ms + settings.move_done_delay_ms);
-  p.predicted_cycle_hz = 1.0 / (2.0 * (p.move_time_s + per_move_overhead_s));
+  const double dwell_s = 1e-3 * settings.dwell_ms;
+  const double extra_s = 1e-3 * settings.move_done_delay_ms;
+  p.timing = PointTiming(settings.timing);
+  if (settings.timing.per_move_overhead_ms) {
+    p.overhead_given = true;
+    p.per_move_overhead_ms = *settings.timing.per_move_overhead_ms;
+    p.predicted_cycle_hz = CycleHzOf(p.move_time_s, 1e-3 * p.per_move_overhead_ms, dwell_s);
+    p.predicted_cycle_hz_low = p.predicted_cycle_hz_high = p.predicted_cycle_hz;
+  } else {
+    // The braking at rest, and the counts per radian of this move.
+    const double a_end = std::min(a_cmd, envelope.brake_acceleration().front().At(0.0));
+    const double rad_per_count =
+        settings.distance_counts > 0 ? stroke_rad / static_cast<double>(settings.distance_counts)
+                                     : 0.0;
+    const auto overhead_s = [&](const DriveTimingValues& timing) {
+      const double window_rad = timing.in_range_window_counts * rad_per_count;
+      const double window_entry_s = a_end > 0.0 ? std::sqrt(2.0 * window_rad / a_end) : 0.0;
+      return PerMoveOverheadS(p.commanded_move_time_s, p.move_time_s, window_entry_s, timing,
+                              extra_s);
+    };
+    const double point_s = overhead_s(p.timing);
+    p.per_move_overhead_ms = 1e3 * point_s;
+    p.predicted_cycle_hz = CycleHzOf(p.move_time_s, point_s, dwell_s);
+    p.predicted_cycle_hz_low =
+        CycleHzOf(p.move_time_s, overhead_s(SlowTiming(settings.timing)), dwell_s);
+    p.predicted_cycle_hz_high =
+        CycleHzOf(p.move_time_s, overhead_s(FastTiming(settings.timing)), dwell_s);
+  }
 
   if (p.cruise_time_s > 0.0) {
     p.binding = {Limit::kVelocityLimit, p.peak_speed_rpm,

@@ -148,6 +148,21 @@ void PredictClosedForm(benchmark::State& state) {
 }
 BENCHMARK(PredictClosedForm)->Name("vendor_prediction/closed_form");
 
+// The baseline of the drive timing's cost, in the same process: the same
+// prediction with the overhead given (no model, no band), as before issue 11.
+void PredictWithoutDriveTiming(benchmark::State& state) {
+  const auto env = TorqueEnvelope::Create(Stage(), {});
+  VendorSettings vs{51200, 3000, 299880, 1, 0};
+  vs.timing.per_move_overhead_ms = 0.0;
+  const double stroke_rad = CountsToStroke(Stage(), vs.distance_counts) / Stage().MetresPerRadian();
+  for (auto _ : state) {
+    auto p = PredictVendorCycle(*env, stroke_rad, vs);
+    benchmark::DoNotOptimize(p);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(PredictWithoutDriveTiming)->Name("vendor_prediction/overhead_given_baseline");
+
 void PredictReference(benchmark::State& state) {
   const auto env = TorqueEnvelope::Create(Stage(), {});
   const VendorSettings vs{51200, 3000, 299880, 1, 0};

@@ -83,7 +83,7 @@ TEST(Fault, CancelledExecuteRampsToAStopWithinTheBound) {
   std::printf("cancel -> stopped: %.1f ms of axis time (bound %.0f ms)\n", stop_s * 1e3,
               kCancelStopBoundS * 1e3);
   EXPECT_LE(stop_s, kCancelStopBoundS);
-  EXPECT_EQ(AxisState(*stub), "ready");
+  EXPECT_EQ(AxisState(*stub), "ready") << AxisFault(*stub);
 }
 
 TEST(Fault, PassedDeadlineRampsToAStopAndIsRecorded) {

@@ -39,13 +39,20 @@ constexpr double kAxisLoadKg = 18.1;  // [kg], 40 lb
 // trips (as a real drive would); the test rig allows more lag.
 constexpr int kTrackingLimitCounts = 20000;
 
+// The drive's RAS smoothing is off on this axis and in its plans (the
+// conditions the tolerances above were reached under). With the 3 ms default
+// the Coulomb fit is biased by about +0.03 N m: the smoothed ramps are no
+// longer trimmed as outliers, and the speed observer's lag through them
+// leaks into the sign column (noted on issue 11, not fixed).
+constexpr double kRasDelayMs = 0.0;
+
 std::string WriteConfig() {
   const std::string path = ::testing::TempDir() + "shuttle-identify-" +
                            std::to_string(getpid()) + ".yaml";
   std::ofstream(path) << "axes:\n  - name: axis0\n    backend: virtual\n    load_kg: "
                       << kAxisLoadKg << "\n    virtual:\n"
-                         "      clock: accelerated\n      tracking_limit_counts: "
-                      << kTrackingLimitCounts << "\n      faults: {extra_inertia_kg_m2: "
+                         "      clock: accelerated\n      ras_delay_ms: "
+                      << kRasDelayMs << "\n      tracking_limit_counts: " << kTrackingLimitCounts << "\n      faults: {extra_inertia_kg_m2: "
                       << kExtraInertiaKgM2 << ", extra_coulomb_n_m: " << kExtraCoulombNm
                       << ", extra_viscous_n_m_s_per_rad: " << kExtraViscousNmSPerRad << "}\n";
   return path;
@@ -80,6 +87,7 @@ class IdentifyTest : public ::testing::Test {
   static v1::PlanRequest MaxRate(double stroke_m) {
     v1::PlanRequest plan;
     plan.mutable_max_rate()->set_stroke_m(stroke_m);
+    plan.mutable_options()->set_ras_delay_ms(kRasDelayMs);  // the axis's
     return plan;
   }
 

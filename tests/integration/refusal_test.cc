@@ -92,6 +92,19 @@ TEST(Refusal, EveryBadPlanNamesItsWireField) {
       {"options.nodes", [](v1::PlanRequest& r) { r.mutable_options()->set_nodes(100000); }},
       {"stage.effective_inertia_kg_m2", [](v1::PlanRequest& r) { r.mutable_stage()->set_effective_inertia_kg_m2(-1); }},
       {"stage.coulomb_torque_n_m", [](v1::PlanRequest& r) { r.mutable_stage()->set_coulomb_torque_n_m(-1); }},
+      // The drive's timing (issue 11).
+      {"options.ras_delay_ms", [](v1::PlanRequest& r) { r.mutable_options()->set_ras_delay_ms(61); }},
+      {"options.move_done_verify_ms", [](v1::PlanRequest& r) { r.mutable_options()->set_move_done_verify_ms(-1); }},
+      {"options.in_range_window_counts", [](v1::PlanRequest& r) { r.mutable_options()->set_in_range_window_counts(0); }},
+      {"options.per_move_overhead_ms", [](v1::PlanRequest& r) { r.mutable_options()->set_per_move_overhead_ms(std::nan("")); }},
+      {"predict.vendor_settings.ras_delay_ms",
+       [](v1::PlanRequest& r) {
+         auto* vs = r.mutable_predict()->mutable_vendor_settings();
+         vs->set_distance_counts(51200);
+         vs->set_vel_limit_rpm(3000);
+         vs->set_acc_limit_rpm_s(299880);
+         vs->set_ras_delay_ms(1e300);
+       }},
   };
   for (const PlanCase& c : cases) {
     v1::PlanRequest request = FixedRate();
@@ -177,6 +190,28 @@ TEST(Refusal, ExecuteAndSweepValuesAreRefusedNotCoerced) {
     EXPECT_EQ(BadRequestField(s), field) << s.error_message();
     EXPECT_TRUE(IsWirePath(v1::SweepRequest::descriptor(), BadRequestField(s)));
     EXPECT_LT(s.error_message().size(), 1024u);
+  }
+
+  // An executed sweep over loads or motors the axis does not carry is
+  // refused before anything moves (the load is physical; the virtual axis
+  // simulates its configured one).
+  for (const auto& [needle, spoil] :
+       std::vector<std::pair<std::string, std::function<void(v1::SweepRequest&)>>>{
+           {"loads_kg[1] = 20", [](v1::SweepRequest& r) { r.add_loads_kg(0); r.add_loads_kg(20); }},
+           {"stage.load_kg = 18.1", [](v1::SweepRequest& r) { r.mutable_stage()->set_load_kg(18.1); }},
+       }) {
+    const grpc::Status s = sweep([&](v1::SweepRequest& r) {
+      r.set_execute(true);
+      spoil(r);
+    });
+    EXPECT_EQ(s.error_code(), grpc::FAILED_PRECONDITION) << s.error_message();
+    EXPECT_NE(s.error_message().find(needle), std::string::npos) << s.error_message();
+  }
+  {
+    grpc::ClientContext ctx;
+    v1::ListRunsResponse runs;
+    ASSERT_TRUE(stub->ListRuns(&ctx, v1::ListRunsRequest(), &runs).ok());
+    EXPECT_EQ(runs.runs_size(), 0) << "a refused sweep moved the axis";
   }
 
   // ListRuns: only the run states.

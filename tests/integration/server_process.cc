@@ -108,12 +108,27 @@ long ServerProcess::ResidentKb() const {
   return -1;
 }
 
-std::string AxisState(v1::Motion::Stub& stub) {
+namespace {
+
+// DescribeStage of the first axis; nullopt when the call fails.
+std::optional<v1::StageDescription> DescribeFirstAxis(v1::Motion::Stub& stub) {
   v1::StageDescription d;
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
-  if (!stub.DescribeStage(&ctx, v1::DescribeStageRequest(), &d).ok()) return "unreachable";
-  return d.axis_state();
+  if (!stub.DescribeStage(&ctx, v1::DescribeStageRequest(), &d).ok()) return std::nullopt;
+  return d;
+}
+
+}  // namespace
+
+std::string AxisState(v1::Motion::Stub& stub) {
+  const std::optional<v1::StageDescription> d = DescribeFirstAxis(stub);
+  return d ? d->axis_state() : "unreachable";
+}
+
+std::string AxisFault(v1::Motion::Stub& stub) {
+  const std::optional<v1::StageDescription> d = DescribeFirstAxis(stub);
+  return d ? d->fault() : "unreachable";
 }
 
 v1::ExecuteRequest ReferenceSettingsMove(int cycles, int64_t counts) {

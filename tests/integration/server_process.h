@@ -51,6 +51,8 @@ std::string BadRequestField(const grpc::Status& status);
 
 // The axis's state as DescribeStage reports it, "unreachable" if the call fails.
 std::string AxisState(v1::Motion::Stub& stub);
+// The axis's fault text (empty when none), "unreachable" if the call fails.
+std::string AxisFault(v1::Motion::Stub& stub);
 
 // A reciprocating move with the reference settings (3000 rpm, 299,880 rpm/s,
 // 1 ms dwell) over `counts` (51,200 = 4 cm on the reference stage).

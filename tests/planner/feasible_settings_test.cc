@@ -92,9 +92,14 @@ TEST(FeasibleSettings, ReferenceStrokesAreFollowedExactly) {
     request.stroke_m = cm / 100.0;  // default dwell 1 ms, as on the reference hardware
     const auto fs = PlanFeasibleSettings(stage, request);
     ASSERT_TRUE(fs.ok()) << fs.status();
-    // The prediction (which integrates min(a_cmd, envelope)) is the command itself.
+    // The prediction (which integrates min(a_cmd, envelope)) is the command
+    // itself, plus the drive's RAS delay and verify time per move (followed:
+    // no lag, so the window adds nothing).
     EXPECT_TRUE(NearRelative(fs->prediction.move_time_s, fs->move_time_s, 1e-9)) << cm;
-    EXPECT_TRUE(NearRelative(fs->prediction.predicted_cycle_hz, fs->cycle_hz, 1e-9)) << cm;
+    const double drive_s = 1e-3 * (kDefaultRasDelayMs + kDefaultMoveDoneVerifyMs);
+    EXPECT_TRUE(NearRelative(fs->prediction.predicted_cycle_hz,
+                             1.0 / (1.0 / fs->cycle_hz + 2.0 * drive_s), 1e-9))
+        << cm;
     const Followability f = CheckFollowable(*env, fs->settings);
     EXPECT_TRUE(f.followable) << cm << ": " << f.binding.detail;
     EXPECT_GE(f.acceleration_margin_rpm_s, 0.0);

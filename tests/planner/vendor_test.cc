@@ -24,7 +24,8 @@ TEST(Counts, RoundTripThroughTheStroke) {
 TEST(VendorPrediction, FeasibleSettingsRunTheCommandedTrapezoid) {
   // 1000 rpm and 20,000 rpm/s are far inside the envelope: no lag.
   const StageModel stage = ReferenceStage();
-  const VendorSettings vs{51200, 1000, 20000, 0, 0};
+  VendorSettings vs{51200, 1000, 20000, 0, 0};
+  vs.timing.per_move_overhead_ms = 0.0;  // the profile alone
   const auto p = PredictVendorCycle(stage, {}, vs);
   ASSERT_TRUE(p.ok()) << p.status();
   EXPECT_FALSE(p->envelope_limits_acceleration);

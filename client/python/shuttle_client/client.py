@@ -95,10 +95,27 @@ def _stage(stage=None, motor=None, load_kg=None, effective_inertia_kg_m2=None,
     return model
 
 
+# The drive's per-move timing (PlanOptions and VendorSettings fields, ms or
+# counts); unset: the axis's or the documented defaults, and the band.
+DRIVE_TIMING_FIELDS = ("ras_delay_ms", "move_done_verify_ms", "in_range_window_counts",
+                       "per_move_overhead_ms")
+
+
+def _set_timing(message, timing):
+    for name in DRIVE_TIMING_FIELDS:
+        value = timing.get(name)
+        if value is not None:
+            setattr(message, name, float(value))
+
+
 def _options(mode=None, torque_level=None, friction=None, nodes=0, dwell_ms=None,
              move_done_delay_ms=None, thermal_time_constant_s=None,
-             motor_constant_n_m_per_sqrt_w=None, regen_efficiency=None):
+             motor_constant_n_m_per_sqrt_w=None, regen_efficiency=None, ras_delay_ms=None,
+             move_done_verify_ms=None, in_range_window_counts=None, per_move_overhead_ms=None):
     options = plan_pb2.PlanOptions(nodes=int(nodes))
+    _set_timing(options, dict(ras_delay_ms=ras_delay_ms, move_done_verify_ms=move_done_verify_ms,
+                              in_range_window_counts=in_range_window_counts,
+                              per_move_overhead_ms=per_move_overhead_ms))
     if mode:
         options.mode = _MODES[mode]
     if torque_level:
@@ -124,7 +141,8 @@ def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.
                  torque_level=None, friction=None, nodes=0, dwell_ms=None,
                  move_done_delay_ms=None, thermal_time_constant_s=None,
                  motor_constant_n_m_per_sqrt_w=None, regen_efficiency=None,
-                 omit_trajectory=False):
+                 omit_trajectory=False, ras_delay_ms=None, move_done_verify_ms=None,
+                 in_range_window_counts=None, per_move_overhead_ms=None):
     """Builds a PlanRequest; the goal follows from the arguments, as in shuttlectl:
     vendor_settings -> predict; stroke_m and cycle_hz -> fixed rate; stroke_m ->
     max rate; cycle_hz -> stroke for rate.
@@ -139,7 +157,8 @@ def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.
         stage=_stage(stage, motor, load_kg, effective_inertia_kg_m2, coulomb_torque_n_m),
         options=_options(mode, torque_level, friction, nodes, dwell_ms, move_done_delay_ms,
                          thermal_time_constant_s, motor_constant_n_m_per_sqrt_w,
-                         regen_efficiency),
+                         regen_efficiency, ras_delay_ms, move_done_verify_ms,
+                         in_range_window_counts, per_move_overhead_ms),
         omit_trajectory=omit_trajectory)
     if vendor_settings is not None:
         request.predict.vendor_settings.CopyFrom(vendor_settings)
@@ -158,12 +177,18 @@ def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.
 
 
 def vendor_settings(distance_counts, vel_limit_rpm, acc_limit_rpm_s, dwell_ms=1.0,
-                    move_done_delay_ms=0.0):
-    """Builds VendorSettings (dwell defaults to PlanOptions' 1 ms)."""
-    return plan_pb2.VendorSettings(
+                    move_done_delay_ms=0.0, **timing):
+    """Builds VendorSettings (dwell defaults to PlanOptions' 1 ms); `timing`:
+    any of DRIVE_TIMING_FIELDS."""
+    unknown = set(timing) - set(DRIVE_TIMING_FIELDS)
+    if unknown:
+        raise TypeError(f"unknown drive timing {sorted(unknown)}; expected {DRIVE_TIMING_FIELDS}")
+    settings = plan_pb2.VendorSettings(
         distance_counts=int(distance_counts), vel_limit_rpm=float(vel_limit_rpm),
         acc_limit_rpm_s=float(acc_limit_rpm_s), dwell_ms=float(dwell_ms),
         move_done_delay_ms=float(move_done_delay_ms))
+    _set_timing(settings, timing)
+    return settings
 
 
 class ShuttleClient:
@@ -251,8 +276,9 @@ class ShuttleClient:
     def predict(self, distance_counts, vel_limit_rpm, acc_limit_rpm_s, dwell_ms=1.0,
                 move_done_delay_ms=0.0, **options):
         """The cycle rate a motor achieves with vendor settings."""
+        timing = {k: options.pop(k) for k in DRIVE_TIMING_FIELDS if k in options}
         settings = vendor_settings(distance_counts, vel_limit_rpm, acc_limit_rpm_s, dwell_ms,
-                                   move_done_delay_ms)
+                                   move_done_delay_ms, **timing)
         return self.plan(plan_request(vendor_settings=settings, **options))
 
     # Execute ----------------------------------------------------------------

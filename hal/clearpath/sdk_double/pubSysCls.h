@@ -22,6 +22,18 @@
 // Error code and node address types (integers here; the adapter only casts them).
 typedef uint32_t cnErrCode;
 typedef uint32_t multiaddr;
+// Node parameter number (tekTypes.h: Uint32).
+typedef uint32_t nodeparam;
+
+// The ClearPath-SC parameter numbers the adapter reads through
+// IInfoEx::Parameter (pubCpmRegs.h, enum _cpmParams; these values are
+// Teknic's, the rest of the enumeration is left out).
+typedef enum _cpmParams {
+  CPM_P_APP_RAS_DELAY = 57,   // delay the RAS (jerk limit) adds [ms]
+  CPM_P_JERK_LIM = 63,        // jerk limit (RAS) register
+  CPM_P_POSN_TRK_RANGE = 91,  // In Range window of Move Done [counts]
+  CPM_P_DRV_MV_DN_TC = 92,    // Move Done time constant [ms]
+} cpmParams;
 
 // Serial rates of a hub port.
 typedef enum _netRates { MN_BAUD_12X, MN_BAUD_24X } netRates;
@@ -64,6 +76,7 @@ typedef struct _mnErr {
 class ValueDouble {
  public:
   void Refresh();
+  void AutoRefresh(bool newState);  // ValueBase::AutoRefresh in the SDK
   double Value(bool getNonVolatile = false);
   double operator=(double newValue);
 };
@@ -81,15 +94,29 @@ class ValueAlert {
   alertReg Value();
 };
 
+// Raw parameter access of a node.
+class IInfoEx {
+ public:
+  virtual double Parameter(nodeparam index) = 0;
+  virtual ~IInfoEx();
+};
+
 class IInfo {
  public:
   ValueUnsigned PositioningResolution;
+  IInfoEx& Ex;
+
+  virtual ~IInfo();
+
+ protected:
+  explicit IInfo(IInfoEx& ex);
 };
 
 class IMotion {
  public:
   ValueDouble AccLimit;
   ValueDouble VelLimit;
+  ValueUnsigned JrkLimit;
   ValueDouble JrkLimitDelay;
   ValueUnsigned DwellMs;
   ValueDouble PosnMeasured;

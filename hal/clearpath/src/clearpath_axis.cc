@@ -82,7 +82,7 @@ ClearPathAxis::ClearPathAxis(const ClearPathAxisConfig& config, std::unique_ptr<
       last_refresh_(Clock::now() - sample_period_),
       telemetry_(config.telemetry_buffer_samples),
       motion_start_(Clock::now()),
-      move_done_delay_ms_(config.move_done_delay_ms) {}
+      drive_timing_(ConfiguredDriveTiming(config)) {}
 
 ClearPathAxis::~ClearPathAxis() {
   bool moving = false;
@@ -103,9 +103,9 @@ ClearPathAxis::~ClearPathAxis() {
   JoinWorker();
 }
 
-double ClearPathAxis::move_done_delay_ms() const {
+ClearPathTimingReading ClearPathAxis::drive_timing_reading() const {
   std::lock_guard<std::mutex> lock(state_mutex_);
-  return move_done_delay_ms_;
+  return timing_reading_;
 }
 
 AxisDescription ClearPathAxis::DoDescribe() const {
@@ -121,6 +121,8 @@ AxisDescription ClearPathAxis::DoDescribe() const {
   description.max_vel_limit_rpm = config_.max_vel_limit_rpm;
   description.max_acc_limit_rpm_s = config_.max_acc_limit_rpm_s;
   description.servo_rate_hz = config_.servo_rate_hz;
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  description.drive_timing = drive_timing_;
   return description;
 }
 
@@ -159,15 +161,18 @@ absl::Status ClearPathAxis::DoEnable() {
           absl::StrCat("enable: the drive did not report ready within ", config_.enable_timeout_ms,
                        " ms of the enable request"));
     }
-    double delay_ms = config_.move_done_delay_ms;
-    if (config_.read_jerk_limit_delay) {
-      const double read_back_ms = node_->JerkLimitDelayMs();
-      if (std::isfinite(read_back_ms) && read_back_ms >= 0.0) delay_ms = read_back_ms;
-    }
+    // Only described, never used for timeouts (see drive_timing.h); a
+    // failed read falls back to the configured value instead of failing
+    // the enable.
+    std::optional<ClearPathTimingReading> timing;
+    if (config_.read_jerk_limit_delay) timing = ReadDriveTiming(*node_);
     const ClearPathReading reading = node_->Read();
     const Clock::time_point now = Clock::now();
     std::lock_guard<std::mutex> lock(state_mutex_);
-    move_done_delay_ms_ = delay_ms;
+    if (timing) {
+      timing_reading_ = *timing;
+      drive_timing_ = ResolveDriveTiming(config_, *timing);
+    }
     home_counts_ = config_.zero_at_enable ? reading.position_counts : 0.0;
     state_ = AxisState::kReady;
     alerts_ = kAlertNone;
@@ -218,11 +223,9 @@ absl::Status ClearPathAxis::DoStartMove(const VendorMove& move) {
     }
     const ClearPathReading reading = node_->Read();
     double home_counts = 0.0;
-    double delay_ms = 0.0;
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
       home_counts = home_counts_;
-      delay_ms = move_done_delay_ms_;
     }
     const double position_m = units_.CountsToMetres(reading.position_counts - home_counts);
     const double tolerance_m = config_.travel_tolerance_m;
@@ -232,11 +235,13 @@ absl::Status ClearPathAxis::DoStartMove(const VendorMove& move) {
           stroke_m, position_m, config_.travel_m));
     }
     node_->SetMoveLimits(move.vel_limit_rpm, move.acc_limit_rpm_s, dwell_ms);
+    // MovePosnDurationMsec already holds the drive's RAS delay and Move Done
+    // time constant: only the user's extra delay is added.
     const double duration_ms =
         std::max(node_->MoveDurationMs(counts), node_->MoveDurationMs(-counts));
     plan.move_timeout =
-        MoveDoneTimeout(duration_ms, dwell_ms, delay_ms, config_.move_done_timeout_factor,
-                        config_.move_done_timeout_margin_ms);
+        MoveDoneTimeout(duration_ms, dwell_ms, config_.move_done_delay_ms,
+                        config_.move_done_timeout_factor, config_.move_done_timeout_margin_ms);
     const Clock::time_point now = Clock::now();
     std::lock_guard<std::mutex> lock(state_mutex_);
     state_ = AxisState::kMoving;

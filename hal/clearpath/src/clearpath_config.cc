@@ -67,6 +67,17 @@ absl::Status ClearPathAxisConfig::Validate() const {
   if (!(Finite(move_done_delay_ms) && move_done_delay_ms >= 0.0)) {
     return Bad("move_done_delay_ms", move_done_delay_ms, "must be >= 0 ms");
   }
+  if (!(Finite(ras_delay_ms) && ras_delay_ms >= 0.0 && ras_delay_ms <= 60.0)) {
+    return Bad("ras_delay_ms", ras_delay_ms, "must be in [0, 60] ms");
+  }
+  if (!(Finite(move_done_verify_ms) && move_done_verify_ms >= 0.0 &&
+        move_done_verify_ms <= 1000.0)) {
+    return Bad("move_done_verify_ms", move_done_verify_ms, "must be in [0, 1000] ms");
+  }
+  if (!(Finite(in_range_window_counts) && in_range_window_counts >= 1.0 &&
+        in_range_window_counts <= 100000.0)) {
+    return Bad("in_range_window_counts", in_range_window_counts, "must be in [1, 100000] counts");
+  }
   if (!(Finite(enable_timeout_ms) && enable_timeout_ms > 0.0)) {
     return Bad("enable_timeout_ms", enable_timeout_ms, "must be > 0 ms");
   }

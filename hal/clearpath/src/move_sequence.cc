@@ -42,10 +42,10 @@ uint32_t DriveDwellMs(double dwell_ms) {
   return static_cast<uint32_t>(std::llround(NonNegative(dwell_ms)));
 }
 
-absl::Duration MoveDoneTimeout(double duration_ms, double dwell_ms, double delay_ms, double factor,
-                               double margin_ms) {
+absl::Duration MoveDoneTimeout(double duration_ms, double dwell_ms, double extra_delay_ms,
+                               double factor, double margin_ms) {
   const double expected_ms =
-      NonNegative(duration_ms) + NonNegative(dwell_ms) + NonNegative(delay_ms);
+      NonNegative(duration_ms) + NonNegative(dwell_ms) + NonNegative(extra_delay_ms);
   const double timeout_ms =
       std::max(1.0, NonNegative(factor)) * expected_ms + NonNegative(margin_ms);
   return absl::Milliseconds(timeout_ms);

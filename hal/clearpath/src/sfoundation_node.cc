@@ -1,6 +1,9 @@
 // The thin adapter to Teknic's sFoundation SDK: ClearPathNode over an
-// sFnd::INode, and OpenClearPathAxis, which finds and opens the SC4-HUB
-// ports once per process and picks the configured port and node.
+// sFnd::INode, and OpenClearPathAxis, which opens the configured SC4-HUB
+// port (only that one) once per process and picks the configured node.
+//
+// Needs an SDK with SysManager::Instance() (sFoundation 2.1.38 has it; the
+// 2017 release 2.1.25 does not). Checked against Teknic's 2.1.38 headers.
 //
 // Every SDK call goes through Translate(), which rethrows sFnd::mnErr as a
 // ClearPathError; everything else (mapping, states, retries) is
@@ -26,9 +29,6 @@
 namespace shuttle::hal::clearpath {
 namespace {
 
-// sFoundation drives at most this many ports (net numbers 0..2).
-constexpr size_t kMaxPorts = 3;
-
 // Returns the NUL-terminated text in `buffer` of `size` chars.
 std::string BoundedString(const char* buffer, size_t size) {
   return std::string(buffer, strnlen(buffer, size));
@@ -45,66 +45,94 @@ auto Translate(Fn&& fn) -> decltype(fn()) {
   }
 }
 
-// The SC4-HUB ports of this process: opened by the first axis, closed when
-// the last one goes.
+// The one SC4-HUB port of this process, opened by the first axis and
+// closed when the last one goes. Only the configured port is opened
+// (SysManager::ComHubPort as net number 0, then PortsOpen(1)): PortsOpen
+// throws when any port it is given fails, so opening every hub found would
+// let one bad hub block every axis. sFoundation opens its ports all in one
+// call, so a second port cannot join while axes use the first: an axis on
+// another port is refused until the axes on the open one are gone.
 class PortSession {
  public:
-  // Returns the open session, opening every hub port found if there is none.
-  static absl::StatusOr<std::shared_ptr<PortSession>> Acquire();
+  // Returns the open session on `port_path`, opening that port if no
+  // session is open. FAILED_PRECONDITION when another port is open.
+  static absl::StatusOr<std::shared_ptr<PortSession>> Acquire(const std::string& port_path);
 
   PortSession(const PortSession&) = delete;
   PortSession& operator=(const PortSession&) = delete;
   ~PortSession() {
+    std::lock_guard<std::mutex> lock(State().mutex);
+    // An Acquire that found this session expired may have closed and
+    // reopened the ports already; then they are not this session's to close.
+    if (State().generation == generation_ && State().ports_open) ClosePortsLocked();
+  }
+
+  // The open port (net number 0).
+  sFnd::IPort& port() {
+    return Translate([&]() -> sFnd::IPort& { return manager_->Ports(0); });
+  }
+  const std::string& port_path() const { return port_path_; }
+
+ private:
+  // Process-wide: which session holds the ports, and whether they are open.
+  struct SharedState {
+    std::mutex mutex;
+    std::weak_ptr<PortSession> slot;
+    uint64_t generation = 0;  // bumped at each open
+    bool ports_open = false;
+  };
+  static SharedState& State() {
+    static auto* state = new SharedState;
+    return *state;
+  }
+  // Closes the ports (best effort). Requires State().mutex.
+  static void ClosePortsLocked() {
     try {
-      Translate([&] { manager_->PortsClose(); });
+      Translate([] { sFnd::SysManager::Instance()->PortsClose(); });
     } catch (...) {
       // Closing is best effort.
     }
+    State().ports_open = false;
   }
 
-  sFnd::SysManager& manager() { return *manager_; }
-  const std::vector<std::string>& hub_ports() const { return hub_ports_; }
-
- private:
-  PortSession(sFnd::SysManager* manager, std::vector<std::string> hub_ports)
-      : manager_(manager), hub_ports_(std::move(hub_ports)) {}
-
-  static std::mutex& Mutex() {
-    static auto* mutex = new std::mutex;
-    return *mutex;
-  }
-  static std::weak_ptr<PortSession>& Slot() {
-    static auto* slot = new std::weak_ptr<PortSession>;
-    return *slot;
-  }
+  PortSession(sFnd::SysManager* manager, std::string port_path, uint64_t generation)
+      : manager_(manager), port_path_(std::move(port_path)), generation_(generation) {}
 
   sFnd::SysManager* manager_;
-  std::vector<std::string> hub_ports_;
+  const std::string port_path_;
+  const uint64_t generation_;
 };
 
-absl::StatusOr<std::shared_ptr<PortSession>> PortSession::Acquire() {
-  std::lock_guard<std::mutex> lock(Mutex());
-  if (std::shared_ptr<PortSession> open = Slot().lock()) return open;
-  try {
-    std::vector<std::string> ports;
-    Translate([&] { sFnd::SysManager::FindComHubPorts(ports); });
-    if (ports.empty()) {
-      return absl::UnavailableError(
-          "no SC4-HUB found: check the USB cable, the hub's 24 V supply, the Exar USB driver "
-          "and that this user is in the dialout group");
-    }
-    if (ports.size() > kMaxPorts) ports.resize(kMaxPorts);
-    sFnd::SysManager* manager = sFnd::SysManager::Instance();
-    Translate([&] {
-      for (size_t i = 0; i < ports.size(); ++i) manager->ComHubPort(i, ports[i].c_str());
-      manager->PortsOpen(static_cast<int>(ports.size()));
-    });
-    std::shared_ptr<PortSession> session(new PortSession(manager, std::move(ports)));
-    Slot() = session;
-    return session;
-  } catch (...) {
-    return MapCurrentException("open the SC4-HUB ports", false).status;
+absl::StatusOr<std::shared_ptr<PortSession>> PortSession::Acquire(const std::string& port_path) {
+  SharedState& state = State();
+  // Declared before the lock: should this be the last reference, the
+  // session's destructor (which takes the lock) runs after it is released.
+  std::shared_ptr<PortSession> open;
+  std::lock_guard<std::mutex> lock(state.mutex);
+  if ((open = state.slot.lock())) {
+    if (open->port_path() == port_path) return open;
+    return absl::FailedPreconditionError(absl::StrCat(
+        "SC4-HUB port ", port_path, ": this process already drives the hub on ", open->port_path(),
+        " and sFoundation opens all its ports in one call; run one server per hub"));
   }
+  // The last session is gone but its destructor has not closed the ports yet.
+  if (state.ports_open) ClosePortsLocked();
+  sFnd::SysManager* manager = nullptr;
+  try {
+    manager = sFnd::SysManager::Instance();
+    Translate([&] {
+      manager->ComHubPort(0, port_path.c_str());
+      manager->PortsOpen(1);
+    });
+  } catch (...) {
+    // PortsOpen may leave the SDK's threads running after a failure: close.
+    ClosePortsLocked();
+    return MapCurrentException(absl::StrCat("open the SC4-HUB port ", port_path), false).status;
+  }
+  state.ports_open = true;
+  std::shared_ptr<PortSession> session(new PortSession(manager, port_path, ++state.generation));
+  state.slot = session;
+  return session;
 }
 
 // ClearPathNode over one sFoundation node.
@@ -144,11 +172,33 @@ class SFoundationNode final : public ClearPathNode {
     });
   }
 
+  // The timing settings are not auto-refreshed (ValueBase::AutoRefresh is
+  // off for them): Refresh() reads the node once, and Value() then returns
+  // that copy without another transaction.
+  uint32_t JerkLimitCode() override {
+    return Translate([&] {
+      node_.Motion.JrkLimit.Refresh();
+      return static_cast<uint32_t>(node_.Motion.JrkLimit.Value());
+    });
+  }
+
   double JerkLimitDelayMs() override {
     return Translate([&] {
       node_.Motion.JrkLimitDelay.Refresh();
       return static_cast<double>(node_.Motion.JrkLimitDelay.Value());
     });
+  }
+
+  // No named SDK member holds these two: they are read by parameter number
+  // through Info.Ex.Parameter, as the SDK's own CPMmotion::MovePosnDurationMsec
+  // reads the Move Done time constant. Units per Teknic's parameter table:
+  // ms and counts.
+  double MoveDoneVerifyMs() override {
+    return Translate([&] { return node_.Info.Ex.Parameter(CPM_P_DRV_MV_DN_TC); });
+  }
+
+  double InRangeWindowCounts() override {
+    return Translate([&] { return node_.Info.Ex.Parameter(CPM_P_POSN_TRK_RANGE); });
   }
 
   double MoveDurationMs(int32_t counts) override {
@@ -163,21 +213,24 @@ class SFoundationNode final : public ClearPathNode {
     return Translate([&] { return node_.Motion.MoveWentDone(); });
   }
 
+  // One node transaction per value: these four auto-refresh (the SDK
+  // constructs them so, and OpenClearPathAxis sets ValueBase::AutoRefresh
+  // again), so Value() reads the node itself; a Refresh() first would read
+  // it twice.
   ClearPathReading Read() override {
     return Translate([&] {
       ClearPathReading reading;
-      node_.Motion.PosnMeasured.Refresh();
       reading.position_counts = node_.Motion.PosnMeasured.Value();
-      node_.Motion.PosnCommanded.Refresh();
       reading.commanded_position_counts = node_.Motion.PosnCommanded.Value();
-      node_.Motion.VelMeasured.Refresh();
       reading.velocity_rpm = node_.Motion.VelMeasured.Value();
-      node_.Motion.TrqMeasured.Refresh();
       reading.torque_percent = node_.Motion.TrqMeasured.Value();
       return reading;
     });
   }
 
+  // Three node transactions: the alert register (not auto-refreshed, so
+  // Refresh() then the cached Value()), and HadTorqueSaturation, which reads
+  // the warning register twice inside the SDK.
   ClearPathAlerts ReadAlerts() override {
     return Translate([&] {
       node_.Status.Alerts.Refresh();
@@ -221,22 +274,28 @@ class SFoundationNode final : public ClearPathNode {
   sFnd::INode& node_;
 };
 
-// Returns the index of the hub port `config` names among `hub_ports`.
-absl::StatusOr<size_t> PickPort(const ClearPathAxisConfig& config,
-                                const std::vector<std::string>& hub_ports) {
-  if (!config.port_path.empty()) {
-    for (size_t i = 0; i < hub_ports.size(); ++i) {
-      if (hub_ports[i] == config.port_path) return i;
-    }
-    return absl::NotFoundError(absl::StrCat("clearpath config: port_path = \"", config.port_path,
-                                            "\": no SC4-HUB there (", hub_ports.size(),
-                                            " hub port(s) found)"));
+// Returns the serial device of the hub port `config` names: port_path as
+// given (opened as is, so a udev link works too), or the port_index-th of
+// the hubs SysManager::FindComHubPorts lists (it only lists /dev/ttyXRUSB*
+// devices, the Exar driver's; it opens nothing).
+absl::StatusOr<std::string> PickPortPath(const ClearPathAxisConfig& config) {
+  if (!config.port_path.empty()) return config.port_path;
+  std::vector<std::string> hub_ports;
+  try {
+    Translate([&] { sFnd::SysManager::FindComHubPorts(hub_ports); });
+  } catch (...) {
+    return MapCurrentException("list the SC4-HUB ports", false).status;
+  }
+  if (hub_ports.empty()) {
+    return absl::UnavailableError(
+        "no SC4-HUB found (no /dev/ttyXRUSB* device): check the USB cable, the hub's 24 V "
+        "supply, Teknic's Exar USB driver and that this user is in the dialout group");
   }
   if (static_cast<size_t>(config.port_index) >= hub_ports.size()) {
     return absl::NotFoundError(absl::StrCat("clearpath config: port_index = ", config.port_index,
                                             ": only ", hub_ports.size(), " SC4-HUB port(s) found"));
   }
-  return static_cast<size_t>(config.port_index);
+  return hub_ports[static_cast<size_t>(config.port_index)];
 }
 
 }  // namespace
@@ -245,17 +304,16 @@ bool HaveSFoundation() { return true; }
 
 absl::StatusOr<std::unique_ptr<Axis>> OpenClearPathAxis(const ClearPathAxisConfig& config) {
   SHUTTLE_RETURN_IF_ERROR(config.Validate());
-  SHUTTLE_ASSIGN_OR_RETURN(std::shared_ptr<PortSession> session, PortSession::Acquire());
-  SHUTTLE_ASSIGN_OR_RETURN(const size_t port_index, PickPort(config, session->hub_ports()));
+  SHUTTLE_ASSIGN_OR_RETURN(const std::string port_path, PickPortPath(config));
+  SHUTTLE_ASSIGN_OR_RETURN(std::shared_ptr<PortSession> session, PortSession::Acquire(port_path));
   const auto node_index = static_cast<size_t>(config.node_index);
   std::unique_ptr<ClearPathNode> node;
   try {
-    sFnd::IPort& port =
-        Translate([&]() -> sFnd::IPort& { return session->manager().Ports(port_index); });
+    sFnd::IPort& port = session->port();
     const size_t node_count = Translate([&] { return static_cast<size_t>(port.NodeCount()); });
     if (node_index >= node_count) {
       return absl::NotFoundError(absl::StrCat("clearpath config: node_index = ", config.node_index,
-                                              ": port ", port_index, " has ", node_count,
+                                              ": the SC4-HUB on ", port_path, " has ", node_count,
                                               " node(s)"));
     }
     sFnd::INode& inode = Translate([&]() -> sFnd::INode& { return port.Nodes(node_index); });
@@ -269,6 +327,11 @@ absl::StatusOr<std::unique_ptr<Axis>> OpenClearPathAxis(const ClearPathAxisConfi
       inode.AccUnit(sFnd::INode::RPM_PER_SEC);
       inode.VelUnit(sFnd::INode::RPM);
       inode.TrqUnit(sFnd::INode::PCT_MAX);
+      // Read() relies on these refreshing on each Value() (the SDK's default).
+      inode.Motion.PosnMeasured.AutoRefresh(true);
+      inode.Motion.PosnCommanded.AutoRefresh(true);
+      inode.Motion.VelMeasured.AutoRefresh(true);
+      inode.Motion.TrqMeasured.AutoRefresh(true);
     });
     node = std::make_unique<SFoundationNode>(session, inode);
   } catch (...) {

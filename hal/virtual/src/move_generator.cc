@@ -1,5 +1,6 @@
-// The vendor move generator: trapezoids at the commanded limits, move-done
-// on arrival, delay and dwell, reciprocation; and the controlled stop ramp.
+// The vendor move generator: trapezoids at the commanded limits through the
+// RAS filter, Move Done by window and verify time, delay and dwell,
+// reciprocation; and the controlled stop ramp.
 #include "shuttle/hal/virtual/move_generator.h"
 
 #include <algorithm>
@@ -51,6 +52,7 @@ void MoveGenerator::Hold(double angle_rad) {
   phase_ = Phase::kHold;
   target_rad_ = angle_rad;
   command_ = {angle_rad, 0.0, 0.0};
+  ras_.Reset({angle_rad, 0.0, 0.0});
   phase_ticks_ = 0;
   finished_ = true;
 }
@@ -60,6 +62,8 @@ void MoveGenerator::Start(const SequenceSettings& settings) {
   completed_moves_ = 0;
   finished_ = false;
   move_ = TrapezoidMove(settings.distance_rad, settings.vel_rad_s, settings.acc_rad_s2);
+  ras_.Configure(static_cast<int>(std::lround(settings.ras_delay_s / dt_s_)));
+  ras_.Reset({target_rad_, 0.0, 0.0});
   StartNextMove();
 }
 
@@ -74,6 +78,7 @@ void MoveGenerator::RampStop(double angle_rad, double speed_rad_s, double decel_
   target_rad_ = angle_rad + 0.5 * speed_rad_s * stop_s;
   command_ = {angle_rad, speed_rad_s,
               speed_rad_s == 0.0 ? 0.0 : -std::copysign(decel_rad_s2, speed_rad_s)};
+  ras_.Reset({command_.angle_rad, command_.speed_rad_s, command_.acc_rad_s2});
 }
 
 void MoveGenerator::StartNextMove() {
@@ -82,7 +87,16 @@ void MoveGenerator::StartNextMove() {
   target_rad_ = move_origin_rad_ + direction_ * settings_.distance_rad;
   phase_ = Phase::kProfile;
   phase_ticks_ = 0;
-  command_ = {move_origin_rad_, 0.0, direction_ * settings_.acc_rad_s2};
+  if (ras_.taps() == 1) {
+    command_ = {move_origin_rad_, 0.0, direction_ * settings_.acc_rad_s2};
+  } else {
+    command_ = {ras_.output().angle_rad, ras_.output().speed_rad_s, ras_.output().acc_rad_s2};
+  }
+}
+
+void MoveGenerator::Emit(const FilteredCommand& raw) {
+  const FilteredCommand& out = ras_.Push(raw);
+  command_ = {out.angle_rad, out.speed_rad_s, out.acc_rad_s2};
 }
 
 void MoveGenerator::EndMove() {
@@ -97,7 +111,7 @@ void MoveGenerator::EndMove() {
   StartNextMove();
 }
 
-void MoveGenerator::Step(bool arrived) {
+void MoveGenerator::Step(bool in_window) {
   ++phase_ticks_;
   const double t = static_cast<double>(phase_ticks_) * dt_s_;
   // A tiny allowance so that durations that are whole periods end on time.
@@ -108,16 +122,28 @@ void MoveGenerator::Step(bool arrived) {
     case Phase::kProfile: {
       double angle = 0.0, speed = 0.0, acc = 0.0;
       move_.At(t, angle, speed, acc);
-      command_ = {move_origin_rad_ + direction_ * angle, direction_ * speed, direction_ * acc};
-      if (t >= move_.duration_s() - eps) {
-        command_ = {target_rad_, 0.0, 0.0};
-        phase_ = Phase::kSettle;
-        phase_ticks_ = 0;
+      if (t < move_.duration_s() - eps) {
+        Emit({move_origin_rad_ + direction_ * angle, direction_ * speed, direction_ * acc});
+        return;
       }
-      return;
+      phase_ = Phase::kSmoothing;
+      phase_ticks_ = 0;
+      [[fallthrough]];
     }
-    case Phase::kSettle:
-      if (!arrived) return;
+    case Phase::kSmoothing:
+      Emit({target_rad_, 0.0, 0.0});
+      if (!ras_.settled()) return;
+      phase_ = Phase::kMoveDone;
+      phase_ticks_ = 0;
+      in_window_ticks_ = 0;
+      return;
+    case Phase::kMoveDone:
+      // The verify timer restarts whenever the position leaves the window.
+      in_window_ticks_ = in_window ? in_window_ticks_ + 1 : 0;
+      if (!in_window || static_cast<double>(in_window_ticks_ - 1) * dt_s_ <
+                            settings_.move_done_verify_s - eps) {
+        return;
+      }
       phase_ = Phase::kDoneDelay;
       phase_ticks_ = 0;
       [[fallthrough]];
@@ -134,6 +160,7 @@ void MoveGenerator::Step(bool arrived) {
       const double stop_s = std::fabs(ramp_speed_rad_s_) / ramp_decel_rad_s2_;
       if (t >= stop_s) {
         command_ = {target_rad_, 0.0, 0.0};
+        ras_.Reset({target_rad_, 0.0, 0.0});
         phase_ = Phase::kHold;
         phase_ticks_ = 0;
         finished_ = true;
@@ -142,6 +169,7 @@ void MoveGenerator::Step(bool arrived) {
       const double decel = -std::copysign(ramp_decel_rad_s2_, ramp_speed_rad_s_);
       command_ = {ramp_origin_rad_ + ramp_speed_rad_s_ * t + 0.5 * decel * t * t,
                   ramp_speed_rad_s_ + decel * t, decel};
+      ras_.Reset({command_.angle_rad, command_.speed_rad_s, command_.acc_rad_s2});
       return;
     }
   }

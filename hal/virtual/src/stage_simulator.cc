@@ -124,6 +124,8 @@ StageSimulator::StageSimulator(const VirtualAxisConfig& config,
       window_rad_(config.in_position_window_counts * planner::kTwoPi /
                   config.stage.motor.encoder_counts_per_rev),
       window_rad_s_(planner::RpmToRadPerS(config.in_position_speed_rpm)),
+      in_range_rad_(config.in_range_window_counts * planner::kTwoPi /
+                    config.stage.motor.encoder_counts_per_rev),
       tracking_limit_rad_(config.tracking_limit_counts * planner::kTwoPi /
                           config.stage.motor.encoder_counts_per_rev),
       brake_decel_rad_s2_(config.catch_up_brake_fraction * LeastBraking(envelope)),
@@ -201,6 +203,8 @@ absl::Status StageSimulator::StartSequence(const VendorMove& move) {
   s.acc_rad_s2 = planner::RpmPerSToRadPerS2(move.acc_limit_rpm_s);
   s.dwell_s = 1e-3 * move.dwell_ms;
   s.move_done_delay_s = 1e-3 * config_.move_done_delay_ms;
+  s.ras_delay_s = 1e-3 * config_.ras_delay_ms;
+  s.move_done_verify_s = 1e-3 * config_.move_done_verify_ms;
   s.cycles = move.cycles;
   servo_.SetCatchUpDeceleration(
       config_.time_optimal_catch_up ? std::min(s.acc_rad_s2, brake_decel_rad_s2_) : 0.0);
@@ -227,8 +231,16 @@ void StageSimulator::Stop(StopKind kind) {
     return;
   }
   if (mode_ == Mode::kBraking) return;  // already stopping harder
-  const double decel = planner::RpmPerSToRadPerS2(config_.stop_decel_rpm_s);
-  generator_.RampStop(observer_.angle_rad(), observer_.speed_rad_s(), decel);
+  double decel = planner::RpmPerSToRadPerS2(config_.stop_decel_rpm_s);
+  // During a move, a ramp stop ends before the move's target where the
+  // envelope can brake that hard: the stop rate alone would carry a fast
+  // move past its end, and a move back home past the travel limit.
+  const double speed = observer_.speed_rad_s();
+  const double ahead = (generator_.target_rad() - observer_.angle_rad()) * (speed > 0 ? 1 : -1);
+  if (mode_ == Mode::kSequence && speed != 0.0 && ahead > 0.0) {
+    decel = std::max(decel, std::min(speed * speed / (2.0 * ahead), brake_decel_rad_s2_));
+  }
+  generator_.RampStop(observer_.angle_rad(), speed, decel);
   servo_.SetCatchUpDeceleration(config_.time_optimal_catch_up ? std::min(decel, brake_decel_rad_s2_)
                                                               : 0.0);
   mode_ = Mode::kStopping;
@@ -332,12 +344,14 @@ void StageSimulator::Tick() {
   // 2. Protection and injected faults.
   CheckProtection(t_s, measured_rad);
 
-  // 3. The move generator (move-done needs the axis in position and at rest).
+  // 3. The move generator (Move Done: the position in the In Range window;
+  // settling after a stop: in position and at rest).
   const bool servo_on = mode_ == Mode::kHold || mode_ == Mode::kSequence ||
                         mode_ == Mode::kStopping || mode_ == Mode::kSettling;
+  const bool in_range = std::fabs(generator_.target_rad() - measured_rad) <= in_range_rad_;
   const bool arrived = std::fabs(generator_.target_rad() - measured_rad) <= window_rad_ &&
                        std::fabs(observer_.speed_rad_s()) <= window_rad_s_;
-  if (servo_on) generator_.Step(arrived);
+  if (servo_on) generator_.Step(in_range);
 
   // 4. The torque the drive asks for, saturated by the motor.
   const double w = plant_.speed_rad_s();

@@ -59,6 +59,17 @@ absl::Status VirtualAxisConfig::Validate() const {
   if (!(Finite(move_done_delay_ms) && move_done_delay_ms >= 0.0 && move_done_delay_ms <= 60000.0)) {
     return Bad("move_done_delay_ms", move_done_delay_ms, "must be in [0, 60000] ms");
   }
+  if (!(Finite(ras_delay_ms) && ras_delay_ms >= 0.0 && ras_delay_ms <= planner::kMaxRasDelayMs)) {
+    return Bad("ras_delay_ms", ras_delay_ms, "must be in [0, 60] ms");
+  }
+  if (!(Finite(move_done_verify_ms) && move_done_verify_ms >= 0.0 &&
+        move_done_verify_ms <= planner::kMaxMoveDoneVerifyMs)) {
+    return Bad("move_done_verify_ms", move_done_verify_ms, "must be in [0, 1000] ms");
+  }
+  if (!(Finite(in_range_window_counts) && in_range_window_counts >= 1.0 &&
+        in_range_window_counts <= planner::kMaxInRangeWindowCounts)) {
+    return Bad("in_range_window_counts", in_range_window_counts, "must be in [1, 100000] counts");
+  }
   if (!(Finite(in_position_window_counts) && in_position_window_counts > 0.0)) {
     return Bad("in_position_window_counts", in_position_window_counts, "must be > 0 counts");
   }

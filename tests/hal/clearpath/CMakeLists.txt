@@ -9,8 +9,10 @@ target_link_libraries(shuttle_clearpath_test_support PUBLIC shuttle::hal_clearpa
 shuttle_add_gtest(hal_clearpath_logic_test unit
   SOURCES clearpath_config_test.cc clearpath_units_test.cc clearpath_move_sequence_test.cc
           clearpath_fault_mapping_test.cc clearpath_telemetry_buffer_test.cc
+          clearpath_drive_timing_test.cc
   LIBS shuttle::hal_clearpath GTest::gtest_main)
 
 shuttle_add_gtest(hal_clearpath_axis_test unit
-  SOURCES clearpath_axis_test.cc clearpath_axis_fault_test.cc clearpath_factory_test.cc
+  SOURCES clearpath_axis_test.cc clearpath_axis_fault_test.cc clearpath_axis_timing_test.cc
+          clearpath_factory_test.cc
   LIBS shuttle_clearpath_test_support GTest::gtest_main)

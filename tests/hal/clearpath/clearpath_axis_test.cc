@@ -92,26 +92,6 @@ TEST(ClearPathAxisStateTest, EnableGivesUpWhenTheDriveNeverGetsReady) {
   EXPECT_FALSE(drive->enable_request());
 }
 
-TEST(ClearPathAxisStateTest, ReadsTheJerkLimitDelayBackAtEnable) {
-  auto drive = std::make_shared<FakeDrive>();
-  drive->set_jerk_limit_delay_ms(7.5);
-  ClearPathAxisConfig config = TestConfig();
-  config.move_done_delay_ms = 3.0;
-  std::unique_ptr<ClearPathAxis> axis = MakeAxis(drive, config);
-  ASSERT_NE(axis, nullptr);
-  EXPECT_EQ(axis->move_done_delay_ms(), 3.0);
-  ASSERT_TRUE(axis->Enable().ok());
-  EXPECT_EQ(axis->move_done_delay_ms(), 7.5);
-
-  config.read_jerk_limit_delay = false;
-  auto other_drive = std::make_shared<FakeDrive>();
-  other_drive->set_jerk_limit_delay_ms(7.5);
-  std::unique_ptr<ClearPathAxis> fixed = MakeAxis(other_drive, config);
-  ASSERT_NE(fixed, nullptr);
-  ASSERT_TRUE(fixed->Enable().ok());
-  EXPECT_EQ(fixed->move_done_delay_ms(), 3.0);
-}
-
 TEST(ClearPathAxisMotionTest, NCyclesRunTwoNMovesWithSignedCountsAndDwell) {
   auto drive = std::make_shared<FakeDrive>();
   std::unique_ptr<ClearPathAxis> axis = MakeAxis(drive);

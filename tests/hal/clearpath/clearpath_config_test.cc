@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,24 @@ namespace {
 
 TEST(ClearPathConfigTest, DefaultsAreValid) {
   EXPECT_TRUE(ClearPathAxisConfig().Validate().ok()) << ClearPathAxisConfig().Validate();
+}
+
+TEST(ClearPathConfigTest, DriveTimingDefaultsAndRangeEnds) {
+  ClearPathAxisConfig config;
+  EXPECT_EQ(config.ras_delay_ms, 3.0);
+  EXPECT_EQ(config.move_done_verify_ms, 10.0);
+  EXPECT_EQ(config.in_range_window_counts, 10.0);
+  EXPECT_EQ(config.move_done_delay_ms, 0.0);
+  EXPECT_TRUE(config.read_jerk_limit_delay);
+  // The ends of each range are valid.
+  config.ras_delay_ms = 0.0;
+  config.move_done_verify_ms = 0.0;
+  config.in_range_window_counts = 1.0;
+  EXPECT_TRUE(config.Validate().ok()) << config.Validate();
+  config.ras_delay_ms = 60.0;
+  config.move_done_verify_ms = 1000.0;
+  config.in_range_window_counts = 100000.0;
+  EXPECT_TRUE(config.Validate().ok()) << config.Validate();
 }
 
 struct BadCase {
@@ -45,6 +64,20 @@ TEST(ClearPathConfigTest, EachBadFieldIsNamedWithItsValue) {
       {"move_done_timeout_margin_ms = -1",
        [](ClearPathAxisConfig& c) { c.move_done_timeout_margin_ms = -1.0; }},
       {"move_done_delay_ms = -2", [](ClearPathAxisConfig& c) { c.move_done_delay_ms = -2.0; }},
+      {"ras_delay_ms = -0.5", [](ClearPathAxisConfig& c) { c.ras_delay_ms = -0.5; }},
+      {"ras_delay_ms = 61", [](ClearPathAxisConfig& c) { c.ras_delay_ms = 61.0; }},
+      {"ras_delay_ms = nan", [](ClearPathAxisConfig& c) { c.ras_delay_ms = std::nan(""); }},
+      {"move_done_verify_ms = -1", [](ClearPathAxisConfig& c) { c.move_done_verify_ms = -1.0; }},
+      {"move_done_verify_ms = 1001",
+       [](ClearPathAxisConfig& c) { c.move_done_verify_ms = 1001.0; }},
+      {"in_range_window_counts = 0.5",
+       [](ClearPathAxisConfig& c) { c.in_range_window_counts = 0.5; }},
+      {"in_range_window_counts = 100001",
+       [](ClearPathAxisConfig& c) { c.in_range_window_counts = 100001.0; }},
+      {"in_range_window_counts = inf",
+       [](ClearPathAxisConfig& c) {
+         c.in_range_window_counts = std::numeric_limits<double>::infinity();
+       }},
       {"enable_timeout_ms = 0", [](ClearPathAxisConfig& c) { c.enable_timeout_ms = 0.0; }},
       {"travel_tolerance_m = -0.001",
        [](ClearPathAxisConfig& c) { c.travel_tolerance_m = -0.001; }},

@@ -67,7 +67,8 @@ TEST(MoveSequenceTest, DriveDwellIsWholeMilliseconds) {
 }
 
 TEST(MoveSequenceTest, MoveDoneTimeoutIsFactorTimesExpectedPlusMargin) {
-  // 1.5 * (100 + 10 + 5) + 200 = 372.5 ms.
+  // 1.5 * (duration 100 + dwell 10 + extra delay 5) + 200 = 372.5 ms; the
+  // duration is MovePosnDurationMsec's, which holds the drive's own delays.
   EXPECT_EQ(MoveDoneTimeout(100.0, 10.0, 5.0, 1.5, 200.0), absl::Microseconds(372500));
   // Negative or non-finite parts count as 0; a factor below 1 as 1.
   EXPECT_EQ(MoveDoneTimeout(-1.0, std::nan(""), 0.0, 0.5, 50.0), absl::Milliseconds(50));

@@ -2,6 +2,7 @@
 #include "fake_clearpath_node.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "shuttle/hal/clearpath/clearpath_error.h"
@@ -23,9 +24,24 @@ void FakeDrive::set_ready_after_polls(int polls) {
   ready_after_polls_ = polls;
 }
 
+void FakeDrive::set_jerk_limit_code(uint32_t code) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  jerk_limit_code_ = code;
+}
+
 void FakeDrive::set_jerk_limit_delay_ms(double delay_ms) {
   std::lock_guard<std::mutex> lock(mutex_);
   jerk_limit_delay_ms_ = delay_ms;
+}
+
+void FakeDrive::set_move_done_verify_ms(double verify_ms) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  move_done_verify_ms_ = verify_ms;
+}
+
+void FakeDrive::set_in_range_window_counts(double window_counts) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  in_range_window_counts_ = window_counts;
 }
 
 void FakeDrive::set_position_counts(double counts) {
@@ -101,6 +117,11 @@ double FakeDrive::position_counts() const {
   return PositionLocked(Clock::now());
 }
 
+int FakeDrive::timing_reads() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return timing_reads_;
+}
+
 uint32_t FakeDrive::PositioningResolution() {
   std::lock_guard<std::mutex> lock(mutex_);
   MaybeThrowLocked(NodeMethod::kPositioningResolution);
@@ -144,16 +165,42 @@ void FakeDrive::SetMoveLimits(double vel_limit_rpm, double acc_limit_rpm_s, uint
   dwell_ms_ = dwell_ms;
 }
 
+uint32_t FakeDrive::JerkLimitCode() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++timing_reads_;
+  MaybeThrowLocked(NodeMethod::kJerkLimitCode);
+  return jerk_limit_code_;
+}
+
 double FakeDrive::JerkLimitDelayMs() {
   std::lock_guard<std::mutex> lock(mutex_);
+  ++timing_reads_;
   MaybeThrowLocked(NodeMethod::kJerkLimitDelayMs);
   return jerk_limit_delay_ms_;
+}
+
+double FakeDrive::MoveDoneVerifyMs() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++timing_reads_;
+  MaybeThrowLocked(NodeMethod::kMoveDoneVerifyMs);
+  return move_done_verify_ms_;
+}
+
+double FakeDrive::InRangeWindowCounts() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++timing_reads_;
+  MaybeThrowLocked(NodeMethod::kInRangeWindowCounts);
+  return in_range_window_counts_;
 }
 
 double FakeDrive::MoveDurationMs(int32_t /*counts*/) {
   std::lock_guard<std::mutex> lock(mutex_);
   MaybeThrowLocked(NodeMethod::kMoveDurationMs);
-  return std::chrono::duration<double, std::milli>(move_duration_).count();
+  // As the SDK's CPMmotion::MovePosnDurationMsec: the profile time, plus
+  // the RAS delay (JrkLimitDelay) and the Move Done time constant.
+  const auto finite = [](double x) { return std::isfinite(x) ? x : 0.0; };
+  return std::chrono::duration<double, std::milli>(move_duration_).count() +
+         finite(jerk_limit_delay_ms_) + finite(move_done_verify_ms_);
 }
 
 void FakeDrive::StartRelativeMove(int32_t counts, bool dwell) {

@@ -8,7 +8,11 @@
 // `const char*`, a std::exception) on the next call of a chosen method; a
 // lost link (every call throws MN_ERR_OFFLINE); a tracking-error shutdown; a
 // travel-limit alert; an e-stop input; moves that never report done; a drive
-// that never reports ready. All methods are thread-safe.
+// that never reports ready. Its timing settings (RAS code and delay, Move
+// Done time constant, In Range window) can be set, NaN included, and
+// MoveDurationMs adds the RAS delay and the Move Done time constant to the
+// move time, as the SDK's MovePosnDurationMsec does. All methods are
+// thread-safe.
 #pragma once
 
 #include <chrono>
@@ -32,7 +36,10 @@ enum class NodeMethod {
   kClearAlerts,
   kClearNodeStop,
   kSetMoveLimits,
+  kJerkLimitCode,
   kJerkLimitDelayMs,
+  kMoveDoneVerifyMs,
+  kInRangeWindowCounts,
   kMoveDurationMs,
   kStartRelativeMove,
   kMoveWentDone,
@@ -73,14 +80,20 @@ class FakeDrive {
   // --- simulation settings ---
   // Sets the resolution the drive reports [counts/rev] (default 6400).
   void set_resolution(uint32_t counts_per_rev);
-  // Sets how long each move takes (default 2 ms) and what
-  // MoveDurationMs reports for it.
+  // Sets how long each move takes (default 2 ms); MoveDurationMs reports it
+  // plus the jerk-limit delay and the Move Done time constant.
   void set_move_duration(std::chrono::microseconds duration);
   // Makes IsReady report false for the first `polls` polls after an enable
   // request (default 0).
   void set_ready_after_polls(int polls);
+  // Sets the jerk-limit (RAS) register the drive reports [code] (default 0).
+  void set_jerk_limit_code(uint32_t code);
   // Sets the jerk-limit delay the drive reports [ms] (default 0).
   void set_jerk_limit_delay_ms(double delay_ms);
+  // Sets the Move Done time constant the drive reports [ms] (default 0).
+  void set_move_done_verify_ms(double verify_ms);
+  // Sets the In Range window the drive reports [counts] (default 10).
+  void set_in_range_window_counts(double window_counts);
   // Sets the measured position [counts].
   void set_position_counts(double counts);
 
@@ -108,6 +121,8 @@ class FakeDrive {
   bool enable_request() const;
   bool e_stopped() const;
   double position_counts() const;
+  // Calls of the four timing reads, failed ones included.
+  int timing_reads() const;
 
   // --- the node interface, called through FakeClearPathNode ---
   uint32_t PositioningResolution();
@@ -116,7 +131,10 @@ class FakeDrive {
   void ClearAlerts();
   void ClearNodeStop();
   void SetMoveLimits(double vel_limit_rpm, double acc_limit_rpm_s, uint32_t dwell_ms);
+  uint32_t JerkLimitCode();
   double JerkLimitDelayMs();
+  double MoveDoneVerifyMs();
+  double InRangeWindowCounts();
   double MoveDurationMs(int32_t counts);
   void StartRelativeMove(int32_t counts, bool dwell);
   bool MoveWentDone();
@@ -140,7 +158,11 @@ class FakeDrive {
   Clock::duration move_duration_ = std::chrono::milliseconds(2);
   int ready_after_polls_ = 0;
   int polls_since_enable_ = 0;
+  uint32_t jerk_limit_code_ = 0;
   double jerk_limit_delay_ms_ = 0.0;
+  double move_done_verify_ms_ = 0.0;
+  double in_range_window_counts_ = 10.0;
+  int timing_reads_ = 0;
   std::map<NodeMethod, InjectedThrow> injected_;
   bool link_lost_ = false;
   bool never_done_ = false;
@@ -177,7 +199,10 @@ class FakeClearPathNode final : public ClearPathNode {
   void SetMoveLimits(double vel_limit_rpm, double acc_limit_rpm_s, uint32_t dwell_ms) override {
     drive_->SetMoveLimits(vel_limit_rpm, acc_limit_rpm_s, dwell_ms);
   }
+  uint32_t JerkLimitCode() override { return drive_->JerkLimitCode(); }
   double JerkLimitDelayMs() override { return drive_->JerkLimitDelayMs(); }
+  double MoveDoneVerifyMs() override { return drive_->MoveDoneVerifyMs(); }
+  double InRangeWindowCounts() override { return drive_->InRangeWindowCounts(); }
   double MoveDurationMs(int32_t counts) override { return drive_->MoveDurationMs(counts); }
   void StartRelativeMove(int32_t counts, bool dwell) override {
     drive_->StartRelativeMove(counts, dwell);

@@ -73,8 +73,8 @@ TEST(MoveGenerator, HoldsTheNextMoveUntilTheAxisArrives) {
   EXPECT_DOUBLE_EQ(g.command().angle_rad, 11.0);
   EXPECT_DOUBLE_EQ(g.command().speed_rad_s, 0.0);
   // Not arrived: it waits, however long.
-  EXPECT_EQ(StepsIn(g, MoveGenerator::Phase::kSettle, false, 5000), 5000);
-  EXPECT_EQ(g.phase(), MoveGenerator::Phase::kSettle);
+  EXPECT_EQ(StepsIn(g, MoveGenerator::Phase::kMoveDone, false, 5000), 5000);
+  EXPECT_EQ(g.phase(), MoveGenerator::Phase::kMoveDone);
   // Arrived: the delay, then the dwell, then the way back.
   g.Step(true);
   EXPECT_EQ(g.phase(), MoveGenerator::Phase::kDoneDelay);
@@ -131,6 +131,69 @@ TEST(MoveGenerator, RampStopDeceleratesToRest) {
   EXPECT_NEAR(steps, 500, 1);
   EXPECT_NEAR(g.command().angle_rad, 0.75, 1e-12);
   EXPECT_EQ(g.phase(), MoveGenerator::Phase::kHold);
+}
+
+// The RAS filter: the smoothed command ends one RAS delay after the
+// trapezoid, reaches the target exactly, and has no step in acceleration.
+TEST(MoveGenerator, RasFilterEndsTheCommandOneDelayAfterTheTrapezoid) {
+  for (const double ras_s : {3e-3, 10e-3}) {
+    SequenceSettings s = Settings(1);
+    s.ras_delay_s = ras_s;
+    s.move_done_verify_s = 0.0;
+    MoveGenerator g(kDt);
+    g.Hold(0.0);
+    g.Start(s);
+    const int trapezoid = static_cast<int>(
+        std::ceil(TrapezoidMove(10.0, 100.0, 2000.0).duration_s() / kDt - 1e-6));
+    double last_acc = g.command().acc_rad_s2;
+    double max_jerk = 0.0;
+    int steps = 0;
+    while ((g.phase() == MoveGenerator::Phase::kProfile ||
+            g.phase() == MoveGenerator::Phase::kSmoothing) &&
+           steps < 1000000) {
+      g.Step(false);
+      ++steps;
+      max_jerk = std::max(max_jerk, std::fabs(g.command().acc_rad_s2 - last_acc) / kDt);
+      last_acc = g.command().acc_rad_s2;
+      EXPECT_LE(std::fabs(g.command().speed_rad_s), 100.0 + 1e-9);
+    }
+    EXPECT_EQ(g.phase(), MoveGenerator::Phase::kMoveDone);
+    EXPECT_NEAR(steps, trapezoid + std::lround(ras_s / kDt), 1) << ras_s;
+    EXPECT_DOUBLE_EQ(g.command().angle_rad, 10.0);
+    EXPECT_DOUBLE_EQ(g.command().speed_rad_s, 0.0);
+    // The acceleration ramps over the window: jerk a_max / delay (plus a tick's rounding).
+    EXPECT_LE(max_jerk, 2000.0 / ras_s * 1.05) << ras_s;
+    EXPECT_GT(max_jerk, 2000.0 / ras_s * 0.5) << ras_s;
+  }
+}
+
+// Move Done: the verify timer runs only while the position is in the
+// window, and restarts whenever it leaves.
+TEST(MoveGenerator, MoveDoneWaitsForTheVerifyTimeInTheWindowAndRestartsOnLeavingIt) {
+  SequenceSettings s = Settings(1);
+  s.move_done_verify_s = 10e-3;  // 100 periods
+  s.move_done_delay_s = 0.0;
+  MoveGenerator g(kDt);
+  g.Hold(0.0);
+  g.Start(s);
+  StepsIn(g, MoveGenerator::Phase::kProfile, false);
+  StepsIn(g, MoveGenerator::Phase::kSmoothing, false);
+  ASSERT_EQ(g.phase(), MoveGenerator::Phase::kMoveDone);
+  // Out of the window: never done.
+  EXPECT_EQ(StepsIn(g, MoveGenerator::Phase::kMoveDone, false, 5000), 5000);
+  // In the window for 60 periods, out once, then in: the timer restarts.
+  for (int i = 0; i < 60; ++i) g.Step(true);
+  g.Step(false);
+  EXPECT_EQ(g.phase(), MoveGenerator::Phase::kMoveDone);
+  int in_window = 0;
+  while (g.phase() == MoveGenerator::Phase::kMoveDone && in_window < 1000) {
+    g.Step(true);
+    ++in_window;
+  }
+  // 10 ms from the first period back in the window (101 periods: the first
+  // one starts the timer), not 10 ms from the first entry.
+  EXPECT_EQ(in_window, 101);
+  EXPECT_EQ(g.phase(), MoveGenerator::Phase::kDwell);
 }
 
 }  // namespace

@@ -24,7 +24,8 @@ using testing::RunMotion;
 using testing::RunRecord;
 
 // Returns the commanded cycle period [s] of a trapezoid (or triangle) move
-// of `stroke_m` at the limits, with dwell and move-done delay per move.
+// of `stroke_m` at the limits, with dwell and the drive's per-move time: the
+// RAS delay, the verify time and the extra delay `delay_ms`.
 double CommandedPeriod(const planner::StageModel& stage, const VendorMove& move, double delay_ms) {
   const double angle =
       planner::CountsToStroke(stage, move.distance_counts) / stage.MetresPerRadian();
@@ -38,6 +39,7 @@ TEST(VirtualAxisRate, FollowsTheCommandWhereTheEnvelopeEasilyCan) {
   for (const double delay_ms : {0.0, 5.0}) {
     VirtualAxisConfig config = AcceleratedConfig();
     config.move_done_delay_ms = delay_ms;
+    const double drive_ms = config.ras_delay_ms + config.move_done_verify_ms;
     auto axis = MakeEnabledAxis(config);
     ASSERT_NE(axis, nullptr);
     const VendorMove move = MoveOf(config, 0.04, 1000.0, 20000.0, 1.0, 6);
@@ -47,7 +49,7 @@ TEST(VirtualAxisRate, FollowsTheCommandWhereTheEnvelopeEasilyCan) {
     EXPECT_EQ(run.status.completed_cycles, 6);
     const CycleMeasurement m = MeasureCycles(run.samples);
     ASSERT_EQ(m.periods_s.size(), 5u);
-    const double commanded_hz = 1.0 / CommandedPeriod(config.stage, move, delay_ms);
+    const double commanded_hz = 1.0 / CommandedPeriod(config.stage, move, delay_ms + drive_ms);
     const double error = m.mean_rate_hz / commanded_hz - 1.0;
     std::printf(
         "easy settings, delay %.0f ms: measured %.5f Hz, commanded %.5f Hz, error %+.3f %%\n",
@@ -75,6 +77,9 @@ TEST(VirtualAxisRate, ReferenceSettingsAgreeWithThePrediction) {
     settings.acc_limit_rpm_s = move.acc_limit_rpm_s;
     settings.dwell_ms = move.dwell_ms;
     settings.move_done_delay_ms = config.move_done_delay_ms;
+    settings.timing.ras_delay_ms = config.ras_delay_ms;
+    settings.timing.move_done_verify_ms = config.move_done_verify_ms;
+    settings.timing.in_range_window_counts = config.in_range_window_counts;
     const absl::StatusOr<planner::VendorPrediction> predicted =
         planner::PredictVendorCycle(stage, planner::EnvelopeOptions{}, settings);
     ASSERT_TRUE(predicted.ok()) << predicted.status();

@@ -57,6 +57,17 @@ struct AxisCapabilities {
   bool paced_by_reader = false;
 };
 
+// The drive's own per-move timing (METHOD.md section 7): what the drive adds
+// to every move beyond its profile. A backend fills it from its configuration
+// or, where it can, from the drive itself; the server's predictions for the
+// axis use it wherever a request does not give these values.
+struct DriveTiming {
+  double ras_delay_ms = 0.0;            // [ms] RAS jerk-limit smoothing delay per move
+  double move_done_verify_ms = 0.0;     // [ms] Move Done verify time (time constant)
+  double in_range_window_counts = 0.0;  // [counts] In Range window of Move Done
+  std::string source;                   // e.g. "configured", "read from the drive at enable"
+};
+
 struct AxisDescription {
   std::string name;      // e.g. "axis0"
   std::string backend;   // "virtual", "clearpath"
@@ -68,6 +79,7 @@ struct AxisDescription {
   double max_vel_limit_rpm = 0.0;       // [rpm] highest velocity limit accepted
   double max_acc_limit_rpm_s = 0.0;     // [rpm/s] highest acceleration limit accepted
   double servo_rate_hz = 0.0;           // [Hz] control loop rate, where known
+  DriveTiming drive_timing;             // the drive's per-move timing
 };
 
 // A vendor-style reciprocating move: out by `distance_counts`, back by the

@@ -30,6 +30,7 @@ struct FeasibleSettingsRequest {
   double stroke_m = 0.04;  // [m] one way, in [kMinStrokeM, kMaxStrokeM] and within the travel
   double dwell_ms = kDefaultDwellMs;                    // [ms] in [0, 60000], after each move
   double move_done_delay_ms = kDefaultMoveDoneDelayMs;  // [ms] in [0, 60000], the vendor's
+  DriveTimingSettings timing;  // the drive's per-move timing, for the prediction
   TorqueLevel torque_level = TorqueLevel::kPeak;  // which manufacturer curve bounds the torque
   bool friction = true;  // false: no Coulomb or viscous friction in the model
 

@@ -27,4 +27,14 @@ double ReferenceMaxRate(const TorqueEnvelope& envelope, double stroke_rad, doubl
 double ReferenceVendorMoveTime(const TorqueEnvelope& envelope, double stroke_rad,
                                const VendorSettings& settings, double dt_s);
 
+// The per-move overhead [s] of the drive timing model (drive_timing.h), by
+// fixed steps of `dt_s`: the tracked move time from ReferenceVendorMoveTime;
+// the RAS-smoothed command as a numerical moving average of the trapezoid;
+// the lagging axis's final approach stepped back from rest on the braking
+// envelope; the Move Done timer started at the first step where the command
+// has ended and the farther of the two is within the window.
+double ReferenceVendorOverhead(const TorqueEnvelope& envelope, double stroke_rad,
+                               const VendorSettings& settings, const DriveTimingValues& timing,
+                               double dt_s);
+
 }  // namespace shuttle::planner

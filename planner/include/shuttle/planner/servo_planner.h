@@ -14,7 +14,8 @@ namespace shuttle::planner {
 struct ServoOptions {
   PlannerOptions planner;
   double dwell_ms = kDefaultDwellMs;                    // [ms] programmed after each move
-  double move_done_delay_ms = kDefaultMoveDoneDelayMs;  // [ms] the vendor's per-move delay
+  double move_done_delay_ms = kDefaultMoveDoneDelayMs;  // [ms] extra per-move delay
+  DriveTimingSettings timing;  // the drive's per-move timing (drive_timing.h)
 
   absl::Status Validate() const;
 };

@@ -6,21 +6,24 @@
 // the torque envelope cannot supply the commanded acceleration the axis lags
 // and the move ends later; the prediction integrates min(a_cmd, drive
 // envelope) up to the velocity limit and min(a_cmd, braking envelope) down to
-// rest at the stroke, in closed form, plus the per-move overheads.
+// rest at the stroke, in closed form, plus what the drive adds to every move
+// (RAS delay, Move Done: drive_timing.h) and the dwell. Beside the point it
+// gives a band: the rates over the documented range of the timing values the
+// settings leave unset.
 #pragma once
 
 #include <cstdint>
 
 #include "absl/status/statusor.h"
 #include "shuttle/planner/binding.h"
+#include "shuttle/planner/drive_timing.h"
 #include "shuttle/planner/envelope.h"
 #include "shuttle/planner/stage.h"
 
 namespace shuttle::planner {
 
-// Default delay [ms] the vendor adds before reporting a move done (its
-// jerk-limit smoothing, sFoundation's Motion.JrkLimitDelay). 0 = smoothing
-// off; set it to the motor's configured value when comparing with hardware.
+// Default extra delay [ms] per move, on top of the drive's modelled timing
+// (drive_timing.h): none.
 inline constexpr double kDefaultMoveDoneDelayMs = 0.0;
 // Default dwell [ms] after each move: the reference hardware runs used 1 ms.
 inline constexpr double kDefaultDwellMs = 1.0;
@@ -36,7 +39,8 @@ struct VendorSettings {
   double vel_limit_rpm = 0.0;   // [rpm] > 0, <= the motor's speed limit
   double acc_limit_rpm_s = 0.0; // [rpm/s] > 0
   double dwell_ms = kDefaultDwellMs;                    // [ms] >= 0, after each move
-  double move_done_delay_ms = kDefaultMoveDoneDelayMs;  // [ms] >= 0, per move
+  double move_done_delay_ms = kDefaultMoveDoneDelayMs;  // [ms] >= 0, extra per move
+  DriveTimingSettings timing;  // the drive's RAS delay, Move Done, or a calibrated overhead
 
   absl::Status Validate(const MotorModel& motor) const;
 };
@@ -47,7 +51,12 @@ int64_t StrokeToCounts(const StageModel& stage, double stroke_m);
 double CountsToStroke(const StageModel& stage, int64_t counts);
 
 struct VendorPrediction {
-  double predicted_cycle_hz = 0.0;   // [Hz] out and back, with dwell and move-done delays
+  double predicted_cycle_hz = 0.0;   // [Hz] out and back, with the drive's overhead and the dwell
+  double predicted_cycle_hz_low = 0.0;   // [Hz] the band's slow end (unset timing at its slowest)
+  double predicted_cycle_hz_high = 0.0;  // [Hz] the band's fast end
+  double per_move_overhead_ms = 0.0;     // [ms] what the drive adds per move beyond move_time_s
+  bool overhead_given = false;           // per_move_overhead_ms came from the settings
+  DriveTimingValues timing;              // the values of the point prediction
   double move_time_s = 0.0;          // [s] one move, rest to rest, as the axis really runs it
   double commanded_move_time_s = 0.0;// [s] one move of the commanded trapezoid
   double peak_speed_rpm = 0.0;       // [rpm] the highest speed reached
@@ -56,6 +65,10 @@ struct VendorPrediction {
   bool envelope_limits_braking = false;       // the braking envelope fell below a_cmd
   BindingConstraint binding;
 };
+
+// Returns the cycle rate [Hz] of moves of `move_time_s` [s] with a
+// per-move overhead and dwell [s].
+double CycleHzOf(double move_time_s, double overhead_s, double dwell_s);
 
 // Predicts the real cycle rate of the motor running `settings` on `stage`.
 absl::StatusOr<VendorPrediction> PredictVendorCycle(const StageModel& stage,

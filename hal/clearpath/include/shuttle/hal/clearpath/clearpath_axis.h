@@ -21,6 +21,11 @@
 // Stop() interrupts a running sequence promptly (it wakes the worker, issues
 // the node stop and joins the worker before returning). The destructor ramps
 // a running motion to a stop and joins the worker; it does not disable.
+//
+// Describe() reports the drive's per-move timing (drive_timing): the
+// configured values until an Enable reads the drive's own (with
+// config.read_jerk_limit_delay), then those, per field, where the read gave
+// a usable value.
 #pragma once
 
 #include <chrono>
@@ -39,6 +44,7 @@
 #include "shuttle/hal/axis.h"
 #include "shuttle/hal/clearpath/clearpath_config.h"
 #include "shuttle/hal/clearpath/clearpath_node.h"
+#include "shuttle/hal/clearpath/drive_timing.h"
 #include "shuttle/hal/clearpath/fault_mapping.h"
 #include "shuttle/hal/clearpath/move_sequence.h"
 #include "shuttle/hal/clearpath/telemetry_buffer.h"
@@ -61,9 +67,10 @@ class ClearPathAxis final : public Axis {
   ~ClearPathAxis() override;
 
   const ClearPathAxisConfig& config() const { return config_; }
-  // Returns the jerk-limit delay [ms] the move-done timeouts use: the one read
-  // back at the last Enable, or config().move_done_delay_ms.
-  double move_done_delay_ms() const;
+  // Returns the timing settings the last successful Enable read from the
+  // drive, the RAS level code (Motion.JrkLimit) included; all unread before
+  // such an Enable or when config().read_jerk_limit_delay is off.
+  ClearPathTimingReading drive_timing_reading() const;
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -149,8 +156,9 @@ class ClearPathAxis final : public Axis {
   bool motion_active_ = false;
   bool stop_requested_ = false;
   Clock::time_point motion_start_;
-  double home_counts_ = 0.0;         // [counts] drive position of home
-  double move_done_delay_ms_ = 0.0;  // [ms]
+  double home_counts_ = 0.0;               // [counts] drive position of home
+  ClearPathTimingReading timing_reading_;  // read at the last successful Enable
+  DriveTiming drive_timing_;               // what Describe reports
 
   // Started and joined only under the Axis command mutex or in the destructor.
   std::thread worker_;

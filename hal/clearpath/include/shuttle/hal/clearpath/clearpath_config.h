@@ -52,7 +52,8 @@ struct ClearPathAxisConfig {
 
   // --- polling and telemetry ---
   /// [Hz] Telemetry sampling rate while moving, in (0, 1000]. Each sample
-  /// costs about six node transactions on the serial link.
+  /// costs seven node transactions on the serial link (four measured
+  /// values, the alert register, the warning register twice).
   double telemetry_rate_hz = 50.0;
   /// [Hz] Rate of the move-done poll while moving, in (0, 10000].
   double move_done_poll_hz = 500.0;
@@ -63,16 +64,32 @@ struct ClearPathAxisConfig {
 
   // --- move-done timeouts ---
   /// [-] Factor on the expected move time (MovePosnDurationMsec + dwell +
-  /// jerk-limit delay) before a move counts as never done, >= 1.
+  /// move_done_delay_ms) before a move counts as never done, >= 1. The
+  /// drive's MovePosnDurationMsec already holds its jerk-limit (RAS) delay
+  /// and its Move Done time constant.
   double move_done_timeout_factor = 1.5;
   /// [ms] Added to that, >= 0: the timeout of one move is
-  /// factor * (duration + dwell + delay) + margin.
+  /// factor * (duration + dwell + move_done_delay_ms) + margin.
   double move_done_timeout_margin_ms = 500.0;
-  /// [ms] Jerk-limit delay of each move assumed when it is not read back, >= 0.
+  /// [ms] Extra delay the user adds to the expected time of each move, >= 0
+  /// (0: MovePosnDurationMsec already covers the drive's own delays).
   double move_done_delay_ms = 0.0;
-  /// Read the jerk-limit delay back from the drive (Motion.JrkLimitDelay) at
-  /// each Enable and use it instead of move_done_delay_ms.
+
+  // --- the drive's per-move timing (AxisDescription::drive_timing) ---
+  /// Read the drive's timing at each Enable (Motion.JrkLimit,
+  /// Motion.JrkLimitDelay, the Move Done time constant and In Range window)
+  /// and describe those instead of the three values below. The name is the
+  /// historical one: it covers all four settings now.
   bool read_jerk_limit_delay = true;
+  /// [ms] RAS (jerk-limit) delay per move described until it is read from
+  /// the drive, in [0, 60].
+  double ras_delay_ms = 3.0;
+  /// [ms] Move Done verify time (time constant) described until it is read
+  /// from the drive, in [0, 1000].
+  double move_done_verify_ms = 10.0;
+  /// [counts] In Range window of Move Done described until it is read from
+  /// the drive, in [1, 100000].
+  double in_range_window_counts = 10.0;
 
   /// [ms] Host watchdog: a moving axis whose host (the server's motion
   /// loop) has not read telemetry for this long ramps to a stop and faults

@@ -1,9 +1,9 @@
 // Opens a ClearPath-SC axis on real hardware through Teknic's sFoundation.
 //
-// Built with -DSHUTTLE_WITH_SFOUNDATION=ON (and SFOUNDATION_ROOT), it finds
-// the SC4-HUB ports, opens them once per process, picks the port and node
-// of the config and returns a ClearPathAxis over the sFoundation adapter.
-// Built without the SDK, it returns UNIMPLEMENTED.
+// Built with -DSHUTTLE_WITH_SFOUNDATION=ON (and SFOUNDATION_ROOT), it opens
+// the SC4-HUB port of the config (only that one; once per process, shared by
+// the axes on it), picks the node and returns a ClearPathAxis over the
+// sFoundation adapter. Built without the SDK, it returns UNIMPLEMENTED.
 #pragma once
 
 #include <memory>
@@ -20,7 +20,8 @@ bool HaveSFoundation();
 // Opens the axis `config` describes. Errors: INVALID_ARGUMENT (bad config),
 // UNIMPLEMENTED (no sFoundation in this build), UNAVAILABLE (no hub, port
 // failure, no answer), NOT_FOUND (no such port or node), FAILED_PRECONDITION
-// (ClearView holds full access, resolution mismatch).
+// (ClearView holds full access, resolution mismatch, another hub port
+// already open in this process).
 absl::StatusOr<std::unique_ptr<Axis>> OpenClearPathAxis(const ClearPathAxisConfig& config);
 
 }  // namespace shuttle::hal::clearpath

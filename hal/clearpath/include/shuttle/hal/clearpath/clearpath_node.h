@@ -66,10 +66,25 @@ class ClearPathNode {
   // [rpm/s] and the dwell [ms] after a move started with `dwell`
   // (Motion.VelLimit, Motion.AccLimit, Motion.DwellMs).
   virtual void SetMoveLimits(double vel_limit_rpm, double acc_limit_rpm_s, uint32_t dwell_ms) = 0;
-  // Returns the delay [ms] the jerk limit adds to each move (Motion.JrkLimitDelay).
+  // --- the drive's per-move timing settings (read at Enable) ---
+  // Returns the jerk limit register [RAS level code] (Motion.JrkLimit,
+  // parameter CPM_P_JERK_LIM, 63).
+  virtual uint32_t JerkLimitCode() = 0;
+  // Returns the delay [ms] the jerk limit (RAS) adds to each move
+  // (Motion.JrkLimitDelay, parameter CPM_P_APP_RAS_DELAY, 57).
   virtual double JerkLimitDelayMs() = 0;
+  // Returns the Move Done time constant [ms]: how long the position must
+  // stay in range before the move counts as done (Info.Ex.Parameter of
+  // CPM_P_DRV_MV_DN_TC, 92; no named SDK member).
+  virtual double MoveDoneVerifyMs() = 0;
+  // Returns the In Range window [counts] of Move Done (Info.Ex.Parameter of
+  // CPM_P_POSN_TRK_RANGE, 91; no named SDK member).
+  virtual double InRangeWindowCounts() = 0;
+
   // Returns the expected duration [ms] of a relative move of `counts` at the
-  // current limits (Motion.MovePosnDurationMsec).
+  // current limits (Motion.MovePosnDurationMsec). The SDK's figure already
+  // holds the jerk-limit delay (JrkLimitDelay) and the Move Done time
+  // constant, so callers must not add them again.
   virtual double MoveDurationMs(int32_t counts) = 0;
   // Starts a relative positional move of `counts` [counts], followed by the
   // dwell when `dwell` is set (Motion.MovePosnStart(counts, false, dwell)).

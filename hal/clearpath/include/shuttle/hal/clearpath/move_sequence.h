@@ -37,9 +37,13 @@ absl::Status ValidateForDrive(const VendorMove& move);
 uint32_t DriveDwellMs(double dwell_ms);
 
 // Returns how long to wait for one move to report done: `factor` * (the
-// expected move time `duration_ms` + `dwell_ms` + `delay_ms`) + `margin_ms`,
-// all [ms]. Negative or non-finite inputs count as 0.
-absl::Duration MoveDoneTimeout(double duration_ms, double dwell_ms, double delay_ms, double factor,
-                               double margin_ms);
+// expected move time `duration_ms` + `dwell_ms` + `extra_delay_ms`) +
+// `margin_ms`, all [ms]. `duration_ms` is the drive's own figure
+// (Motion.MovePosnDurationMsec), which already holds the jerk-limit delay
+// (JrkLimitDelay) and the Move Done time constant, so neither is added
+// here; `extra_delay_ms` is only a delay the user adds on top.
+// Negative or non-finite inputs count as 0.
+absl::Duration MoveDoneTimeout(double duration_ms, double dwell_ms, double extra_delay_ms,
+                               double factor, double margin_ms);
 
 }  // namespace shuttle::hal::clearpath

@@ -1,9 +1,13 @@
-// The vendor's move generator, as an integrated servo runs it: a
-// rest-to-rest trapezoid (or triangle, when the velocity limit is not
-// reached) at the COMMANDED limits over the commanded distance; then it
-// waits until the axis has really arrived (the drive's move-done: in
-// position and nearly at rest), adds the move-done delay and the dwell, and
-// starts the next move: out +distance, back -distance, N cycles.
+// The vendor's move generator, as an integrated servo runs it (METHOD.md
+// section 7): a rest-to-rest trapezoid (or triangle, when the velocity limit
+// is not reached) at the COMMANDED limits over the commanded distance,
+// smoothed by the RAS filter (ras_filter.h: the smoothed command ends one
+// RAS delay after the trapezoid); then Move Done: once the smoothed command
+// has ended, a timer of the verify time runs while the position stays in
+// the In Range window, restarting whenever it leaves; Move Done when it
+// expires. Then the extra move-done delay and the dwell, and the next move:
+// out +distance, back -distance, N cycles. (Whether a real drive's
+// repeating move waits for Move Done is not public; this one does.)
 //
 // It also runs the controlled stop (a ramp from a given position and speed
 // to rest) and holds a position. Motor-side units: [rad], [rad/s], [rad/s^2].
@@ -11,6 +15,8 @@
 #pragma once
 
 #include <cstdint>
+
+#include "shuttle/hal/virtual/ras_filter.h"
 
 namespace shuttle::hal::virtual_stage {
 
@@ -49,7 +55,9 @@ struct SequenceSettings {
   double vel_rad_s = 0.0;          // [rad/s] commanded velocity limit, > 0
   double acc_rad_s2 = 0.0;         // [rad/s^2] commanded acceleration limit, > 0
   double dwell_s = 0.0;            // [s] after each move, >= 0
-  double move_done_delay_s = 0.0;  // [s] before each move reports done, >= 0
+  double move_done_delay_s = 0.0;  // [s] extra, after Move Done, >= 0
+  double ras_delay_s = 0.0;        // [s] RAS filter window, >= 0 (0 = off)
+  double move_done_verify_s = 0.0; // [s] Move Done verify time, >= 0
   int cycles = 1;                  // out-and-back repetitions, >= 1
 };
 
@@ -57,9 +65,10 @@ class MoveGenerator {
  public:
   enum class Phase {
     kHold,       // holding `target`; nothing to do
-    kProfile,    // running a move's trapezoid
-    kSettle,     // the trapezoid is over: waiting for the axis to arrive
-    kDoneDelay,  // arrived: the move-done delay runs
+    kProfile,    // running a move's trapezoid (through the RAS filter)
+    kSmoothing,  // the trapezoid is over; the RAS filter's output is still moving
+    kMoveDone,   // the command has ended: the verify timer runs while in the window
+    kDoneDelay,  // Move Done: the extra move-done delay runs
     kDwell,      // move done: the dwell runs
     kRampStop,   // a controlled stop ramps the command to rest
   };
@@ -74,9 +83,9 @@ class MoveGenerator {
   // Starts a controlled stop: from `angle_rad` [rad] at `speed_rad_s`
   // [rad/s], decelerating at `decel_rad_s2` [rad/s^2] > 0, then holds.
   void RampStop(double angle_rad, double speed_rad_s, double decel_rad_s2);
-  // Advances one servo period. `arrived`: the axis is in position at
-  // target() and nearly at rest (consulted in kSettle only).
-  void Step(bool arrived);
+  // Advances one servo period. `in_window`: the measured position is within
+  // the In Range window of target() (consulted in kMoveDone only).
+  void Step(bool in_window);
 
   const MotionCommand& command() const { return command_; }
   Phase phase() const { return phase_; }
@@ -92,10 +101,14 @@ class MoveGenerator {
   void StartNextMove();
   // Ends the current move (after its dwell): next move or finished.
   void EndMove();
+  // Sets command_ to the RAS filter's output for the raw command `raw`.
+  void Emit(const FilteredCommand& raw);
 
   const double dt_s_;
   SequenceSettings settings_;
   TrapezoidMove move_;
+  RasFilter ras_;
+  int64_t in_window_ticks_ = 0;  // periods in a row in the window, in kMoveDone
   Phase phase_ = Phase::kHold;
   MotionCommand command_;
   double move_origin_rad_ = 0.0;  // [rad] where the current move started

@@ -134,6 +134,7 @@ class StageSimulator {
   const double metres_per_rad_;
   const double window_rad_;    // [rad] in-position window
   const double window_rad_s_;  // [rad/s] at-rest speed
+  const double in_range_rad_;  // [rad] Move Done's In Range window
   const double tracking_limit_rad_;
   const double
       brake_decel_rad_s2_;  // [rad/s^2] least braking the envelope gives, times the fraction

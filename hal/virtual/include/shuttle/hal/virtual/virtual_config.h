@@ -17,6 +17,7 @@
 #include "shuttle/planner/motor.h"
 #include "shuttle/planner/reference_stage.h"
 #include "shuttle/planner/stage.h"
+#include "shuttle/planner/drive_timing.h"
 #include "shuttle/planner/vendor.h"
 
 namespace shuttle::hal::virtual_stage {
@@ -106,11 +107,19 @@ struct VirtualAxisConfig {
   bool servo_tuned_to_plant = true;
 
   // --- the vendor's move generator and protective behaviour ---
-  /// [ms] Delay the drive adds before reporting a move done (jerk-limit
-  /// smoothing), per move, in [0, 60000].
+  /// [ms] RAS jerk-limit delay: the window of the moving-average filter on
+  /// the command (ras_filter.h), in [0, 60]. Default: the planner's.
+  double ras_delay_ms = planner::kDefaultRasDelayMs;
+  /// [ms] Move Done verify time: the position must stay in the In Range
+  /// window this long after the command ended, in [0, 1000].
+  double move_done_verify_ms = planner::kDefaultMoveDoneVerifyMs;
+  /// [counts] Move Done's In Range window around the move's target, in
+  /// [1, 100000].
+  double in_range_window_counts = planner::kDefaultInRangeWindowCounts;
+  /// [ms] Extra delay after Move Done, per move, in [0, 60000].
   double move_done_delay_ms = planner::kDefaultMoveDoneDelayMs;
-  /// [counts] The move is done only once the measured position is this close
-  /// to the move's target, > 0.
+  /// [counts] After a stop, the axis counts as settled once the measured
+  /// position is this close to the hold target, > 0.
   double in_position_window_counts = 20.0;
   /// [rpm] ... and the measured speed below this, > 0.
   double in_position_speed_rpm = 10.0;
@@ -125,7 +134,9 @@ struct VirtualAxisConfig {
   /// (kAlertHostWatchdog). 0 = off, else in [20, 60000]. kAccelerated needs
   /// none: its clock waits for its reader, so a silent host stalls it.
   double host_watchdog_ms = 500.0;
-  /// [rpm/s] Deceleration of Stop(kRamp), > 0.
+  /// [rpm/s] Deceleration of Stop(kRamp), > 0; during a move, more (up to
+  /// what the envelope brakes) where that is needed to stop short of the
+  /// move's target.
   double stop_decel_rpm_s = 100000.0;
   /// [m] Slack of the travel limits [0, travel]: the axis faults
   /// (kAlertTravelLimit) past [-margin, travel + margin], and a move must end

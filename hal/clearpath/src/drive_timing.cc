@@ -1,0 +1,76 @@
+// The drive's per-move timing: reading it at Enable and choosing, per field,
+// the value read or the configured one.
+#include "shuttle/hal/clearpath/drive_timing.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+
+namespace shuttle::hal::clearpath {
+namespace {
+
+// Returns `read()`, or kNotRead when it throws.
+template <typename Fn>
+double ReadOrNaN(Fn&& read) {
+  try {
+    return read();
+  } catch (...) {
+    return ClearPathTimingReading::kNotRead;
+  }
+}
+
+bool Usable(double x) { return std::isfinite(x) && x >= 0.0; }
+
+}  // namespace
+
+ClearPathTimingReading ReadDriveTiming(ClearPathNode& node) {
+  ClearPathTimingReading reading;
+  try {
+    reading.ras_code = node.JerkLimitCode();
+  } catch (...) {
+    reading.ras_code.reset();
+  }
+  reading.ras_delay_ms = ReadOrNaN([&] { return node.JerkLimitDelayMs(); });
+  reading.move_done_verify_ms = ReadOrNaN([&] { return node.MoveDoneVerifyMs(); });
+  reading.in_range_window_counts = ReadOrNaN([&] { return node.InRangeWindowCounts(); });
+  return reading;
+}
+
+DriveTiming ConfiguredDriveTiming(const ClearPathAxisConfig& config) {
+  DriveTiming timing;
+  timing.ras_delay_ms = config.ras_delay_ms;
+  timing.move_done_verify_ms = config.move_done_verify_ms;
+  timing.in_range_window_counts = config.in_range_window_counts;
+  timing.source = kTimingConfigured;
+  return timing;
+}
+
+DriveTiming ResolveDriveTiming(const ClearPathAxisConfig& config,
+                               const ClearPathTimingReading& reading) {
+  DriveTiming timing = ConfiguredDriveTiming(config);
+  std::vector<std::string> configured;
+  const auto take = [&configured](double read, double& field, const char* name) {
+    if (Usable(read)) {
+      field = read;
+    } else {
+      configured.push_back(name);
+    }
+  };
+  take(reading.ras_delay_ms, timing.ras_delay_ms, "ras_delay_ms");
+  take(reading.move_done_verify_ms, timing.move_done_verify_ms, "move_done_verify_ms");
+  take(reading.in_range_window_counts, timing.in_range_window_counts, "in_range_window_counts");
+  if (configured.empty()) {
+    timing.source = kTimingReadAtEnable;
+  } else if (configured.size() == 3) {
+    timing.source = kTimingConfigured;
+  } else {
+    timing.source =
+        absl::StrCat(kTimingReadAtEnable, "; configured: ", absl::StrJoin(configured, ", "));
+  }
+  return timing;
+}
+
+}  // namespace shuttle::hal::clearpath

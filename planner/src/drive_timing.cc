@@ -1,0 +1,78 @@
+// The drive's per-move timing: validation, the band's ends, the overhead model.
+#include "shuttle/planner/drive_timing.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace shuttle::planner {
+namespace {
+
+absl::Status CheckRange(const char* prefix, const char* field,
+                        const std::optional<double>& value, double lo, double hi,
+                        const char* unit) {
+  if (!value || (std::isfinite(*value) && *value >= lo && *value <= hi)) {
+    return absl::OkStatus();
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat(prefix, field, " = ", *value, ": must be in [", lo, ", ", hi, "] ", unit));
+}
+
+}  // namespace
+
+absl::Status DriveTimingSettings::Validate(const char* prefix) const {
+  if (absl::Status s = CheckRange(prefix, "ras_delay_ms", ras_delay_ms, 0.0, kMaxRasDelayMs, "ms");
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s = CheckRange(prefix, "move_done_verify_ms", move_done_verify_ms, 0.0,
+                                  kMaxMoveDoneVerifyMs, "ms");
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s = CheckRange(prefix, "in_range_window_counts", in_range_window_counts, 1.0,
+                                  kMaxInRangeWindowCounts, "counts");
+      !s.ok()) {
+    return s;
+  }
+  return CheckRange(prefix, "per_move_overhead_ms", per_move_overhead_ms, 0.0, kMaxPerMoveOverheadMs,
+                    "ms");
+}
+
+DriveTimingSettings DriveTimingSettings::Or(const DriveTimingSettings& fallback) const {
+  DriveTimingSettings out = *this;
+  if (!out.ras_delay_ms) out.ras_delay_ms = fallback.ras_delay_ms;
+  if (!out.move_done_verify_ms) out.move_done_verify_ms = fallback.move_done_verify_ms;
+  if (!out.in_range_window_counts) out.in_range_window_counts = fallback.in_range_window_counts;
+  if (!out.per_move_overhead_ms) out.per_move_overhead_ms = fallback.per_move_overhead_ms;
+  return out;
+}
+
+DriveTimingValues PointTiming(const DriveTimingSettings& s) {
+  return {s.ras_delay_ms.value_or(kDefaultRasDelayMs),
+          s.move_done_verify_ms.value_or(kDefaultMoveDoneVerifyMs),
+          s.in_range_window_counts.value_or(kDefaultInRangeWindowCounts)};
+}
+
+DriveTimingValues SlowTiming(const DriveTimingSettings& s) {
+  return {s.ras_delay_ms.value_or(kRasDelayBandHighMs),
+          s.move_done_verify_ms.value_or(kMoveDoneVerifyBandHighMs),
+          s.in_range_window_counts.value_or(kDefaultInRangeWindowCounts)};
+}
+
+DriveTimingValues FastTiming(const DriveTimingSettings& s) {
+  return {s.ras_delay_ms.value_or(kRasDelayBandLowMs),
+          s.move_done_verify_ms.value_or(kMoveDoneVerifyBandLowMs),
+          s.in_range_window_counts.value_or(kDefaultInRangeWindowCounts)};
+}
+
+double PerMoveOverheadS(double commanded_move_s, double tracked_move_s, double window_entry_s,
+                        const DriveTimingValues& timing, double move_done_delay_s) {
+  const double ras_s = 1e-3 * timing.ras_delay_ms;
+  const double start_s =
+      std::max(commanded_move_s + ras_s, tracked_move_s + 0.5 * ras_s - window_entry_s);
+  return (start_s - tracked_move_s) + 1e-3 * timing.move_done_verify_ms + move_done_delay_s;
+}
+
+}  // namespace shuttle::planner
