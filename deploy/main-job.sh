@@ -30,7 +30,7 @@ ctl plan --rate 2hz --stroke 4cm --profile trapezoidal --mode paper \
 echo
 echo "== Plan: the max cycle rate for a 4 cm stroke, and the vendor settings"
 ctl plan --stroke 4cm --mode paper \
-  | grep -E "^(cycle_hz|predicted_cycle_hz|distance_counts|vel_limit_rpm|acc_limit_rpm_s|dwell_ms|time_optimal_cycle_hz|feasible_cycle_hz|thermal_continuous|thermal_time_allowed_s) "
+  | grep -E "^(cycle_hz|predicted_cycle_hz|predicted_cycle_hz_low|predicted_cycle_hz_high|per_move_overhead_ms|distance_counts|vel_limit_rpm|acc_limit_rpm_s|dwell_ms|time_optimal_cycle_hz|feasible_cycle_hz|thermal_continuous|thermal_time_allowed_s) "
 echo
 echo "== Execute: those settings, 10 cycles on the virtual stage (real time)"
 summary="$(ctl execute --stroke 4cm --rate max --cycles 10 --json)"
@@ -41,6 +41,8 @@ p, m = s["predicted_cycle_hz"], s["measured_cycle_hz"]
 print("completed %d of %d cycles (%s), run %s"
       % (s["completed_cycles"], s["requested_cycles"], s["stop_reason"], s["run_id"]))
 print("predicted %.3f Hz   measured %.3f Hz   error %+.2f %%" % (p, m, 100 * (m - p) / p))
+print("  with the drive timing of the axis: %.2f ms per move (RAS delay, Move Done; "
+      "the plan above gives the band when it is unknown)" % s.get("per_move_overhead_ms", 0.0))
 '
 kill -TERM "$server"
 wait "$server"
