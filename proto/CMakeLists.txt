@@ -6,6 +6,7 @@ set(SHUTTLE_PROTOS
   shuttle/v1/sweep.proto
   shuttle/v1/runs.proto
   shuttle/v1/identify.proto
+  shuttle/v1/calibrate.proto
   shuttle/v1/motion.proto
   google/rpc/error_details.proto)
 

@@ -16,6 +16,7 @@ add_library(shuttle_server_core STATIC
   execution.cc
   grpc_status.cc
   identify.cc
+  calibrate.cc
   motion_service.cc
   record_writer.cc
   request_pool.cc

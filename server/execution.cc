@@ -1,6 +1,8 @@
 // The motion runner: lease, record, start, stream, stop, summarise.
 #include "execution.h"
 
+#include "calibrate.h"
+
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -116,14 +118,17 @@ struct StopOutcome {
 }  // namespace
 
 planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
-                                       const hal::AxisDescription& axis) {
+                                       const hal::AxisDescription& axis,
+                                       std::optional<double> calibrated_overhead_ms) {
   planner::VendorSettings out = settings;
-  const hal::DriveTiming& t = axis.drive_timing;
-  if (t.source.empty()) return out;  // the backend does not say: the defaults and band
   planner::DriveTimingSettings known;
-  known.ras_delay_ms = t.ras_delay_ms;
-  known.move_done_verify_ms = t.move_done_verify_ms;
-  known.in_range_window_counts = t.in_range_window_counts;
+  known.per_move_overhead_ms = calibrated_overhead_ms;
+  const hal::DriveTiming& t = axis.drive_timing;
+  if (!t.source.empty()) {  // else the backend does not say: the defaults and band
+    known.ras_delay_ms = t.ras_delay_ms;
+    known.move_done_verify_ms = t.move_done_verify_ms;
+    known.in_range_window_counts = t.in_range_window_counts;
+  }
   out.timing = settings.timing.Or(known);
   return out;
 }
@@ -163,8 +168,12 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
       AtSettingsField(hal::ValidateVendorMove(axis.Describe(), move), request.settings_field));
   // The drive's timing: the request's values, else the axis's own (read
   // from the drive or configured).
+  std::optional<double> calibrated_ms;
+  if (std::optional<v1::Calibration> c = LatestCalibration(context, lease->name)) {
+    calibrated_ms = c->per_move_overhead_ms();
+  }
   const planner::VendorSettings predicted_settings =
-      WithAxisTiming(request.settings, axis.Describe());
+      WithAxisTiming(request.settings, axis.Describe(), calibrated_ms);
   SHUTTLE_ASSIGN_OR_RETURN(const planner::VendorPrediction prediction,
                            planner::PredictVendorCycle(request.model.value_or(stage), {},
                                                        predicted_settings));

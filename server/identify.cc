@@ -5,6 +5,7 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "calibrate.h"
 #include "conversion.h"
 #include "execution.h"
 #include "google/protobuf/util/json_util.h"
@@ -142,8 +143,12 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
     return out;
   }
   // The drive timing as the run was predicted with: its own, else the axis's.
+  std::optional<double> calibrated_ms;
+  if (std::optional<v1::Calibration> c = LatestCalibration(context, run.axis())) {
+    calibrated_ms = c->per_move_overhead_ms();
+  }
   const planner::VendorSettings settings =
-      WithAxisTiming(motion->settings, (*axis)->axis->Describe());
+      WithAxisTiming(motion->settings, (*axis)->axis->Describe(), calibrated_ms);
   absl::StatusOr<planner::VendorPrediction> before =
       planner::PredictVendorCycle(model, {}, settings);
   absl::StatusOr<planner::VendorPrediction> after =
@@ -155,6 +160,19 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
     if (measured > 0.0) out.set_model_rate_error(measured / before->predicted_cycle_hz - 1.0);
   }
   if (after.ok()) {
+    out.set_modelled_per_move_overhead_ms(after->per_move_overhead_ms);
+    // The overhead the measured rate implies with the identified mechanics.
+    const double implied_ms =
+        measured > 0.0 ? 1e3 * (0.5 / measured - after->move_time_s - 1e-3 * settings.dwell_ms)
+                       : -1.0;
+    if (implied_ms >= 0.0) {
+      out.set_identified_per_move_overhead_ms(implied_ms);
+    } else if (measured > 0.0) {
+      out.add_warnings(absl::StrCat(
+          "the measured rate is above what the identified model gives with no per-move "
+          "overhead (", after->predicted_cycle_hz, " Hz with ", after->per_move_overhead_ms,
+          " ms): no overhead fitted"));
+    }
     out.set_identified_predicted_cycle_hz(after->predicted_cycle_hz);
     if (measured > 0.0) out.set_identified_rate_error(measured / after->predicted_cycle_hz - 1.0);
   } else {

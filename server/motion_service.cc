@@ -2,6 +2,7 @@
 // axes and the run records.
 #include "motion_service.h"
 
+#include "calibrate.h"
 #include "absl/strings/str_cat.h"
 #include "conversion.h"
 #include "execution.h"
@@ -195,6 +196,9 @@ grpc::ServerUnaryReactor* MotionService::DescribeStage(grpc::CallbackServerConte
   timing.set_move_done_verify_ms(d.drive_timing.move_done_verify_ms);
   timing.set_in_range_window_counts(d.drive_timing.in_range_window_counts);
   timing.set_source(d.drive_timing.source);
+  if (std::optional<v1::Calibration> c = LatestCalibration(context_, axis.name)) {
+    *response->mutable_calibration() = *std::move(c);
+  }
   for (const std::string& name : context_.axes.Names()) response->add_axes(name);
   for (const std::string& name : context_.catalog.MotorNames()) response->add_motors(name);
   for (const std::string& name : context_.catalog.StageNames()) response->add_stages(name);
@@ -249,6 +253,30 @@ grpc::ServerUnaryReactor* MotionService::ListRuns(grpc::CallbackServerContext* c
         context_.runs->ListRuns(request->limit() == 0 ? 50 : request->limit(), request->state());
     if (!runs.ok()) return runs.status();
     for (v1::Run& run : *runs) *response->add_runs() = std::move(run);
+    return absl::OkStatus();
+  });
+}
+
+grpc::ServerUnaryReactor* MotionService::Calibrate(grpc::CallbackServerContext* call,
+                                                   const v1::CalibrateRequest* request,
+                                                   v1::CalibrateResponse* response) {
+  // Saving changes what later motions on the axis predict: operate.
+  return Offload(call, request->save() ? Role::kOperate : Role::kObserve,
+                 [this, request, response]() -> absl::Status {
+                   absl::StatusOr<v1::CalibrateResponse> result = RunCalibrate(context_, *request);
+                   if (!result.ok()) return result.status();
+                   *response = *std::move(result);
+                   return absl::OkStatus();
+                 });
+}
+
+grpc::ServerUnaryReactor* MotionService::ListCalibrations(
+    grpc::CallbackServerContext* call, const v1::ListCalibrationsRequest* request,
+    v1::ListCalibrationsResponse* response) {
+  return Offload(call, Role::kObserve, [this, request, response]() -> absl::Status {
+    absl::StatusOr<v1::ListCalibrationsResponse> result = RunListCalibrations(context_, *request);
+    if (!result.ok()) return result.status();
+    *response = *std::move(result);
     return absl::OkStatus();
   });
 }

@@ -32,6 +32,12 @@ class MotionService final : public v1::Motion::CallbackService {
   grpc::ServerUnaryReactor* Identify(grpc::CallbackServerContext* call,
                                      const v1::IdentifyRequest* request,
                                      v1::IdentifyResponse* response) override;
+  grpc::ServerUnaryReactor* Calibrate(grpc::CallbackServerContext* call,
+                                      const v1::CalibrateRequest* request,
+                                      v1::CalibrateResponse* response) override;
+  grpc::ServerUnaryReactor* ListCalibrations(grpc::CallbackServerContext* call,
+                                             const v1::ListCalibrationsRequest* request,
+                                             v1::ListCalibrationsResponse* response) override;
 
  private:
   // Checks `role`, then runs `work` on the request pool and finishes the

@@ -103,6 +103,8 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
            "CREATE TABLE IF NOT EXISTS telemetry (run_id TEXT NOT NULL, idx INTEGER NOT NULL, "
            "time_s REAL, position_m REAL, velocity_m_s REAL, torque_n_m REAL, "
            "commanded_position_m REAL, alerts INTEGER, PRIMARY KEY (run_id, idx)) WITHOUT ROWID",
+           "CREATE TABLE IF NOT EXISTS calibrations (id INTEGER PRIMARY KEY, axis TEXT NOT NULL, "
+           "created_at TEXT NOT NULL, calibration BLOB NOT NULL)",
            "UPDATE runs SET state = 'interrupted' WHERE state = 'running'",
        }) {
     if (absl::Status s = store->Exec(sql); !s.ok()) return s;
@@ -261,6 +263,41 @@ absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, const std::st
   std::vector<v1::Run> runs;
   while (sqlite3_step(s.get()) == SQLITE_ROW) runs.push_back(ReadRun(s));
   return runs;
+}
+
+absl::StatusOr<v1::Calibration> RunStore::SaveCalibration(v1::Calibration calibration) {
+  calibration.set_created_at(Now());
+  std::lock_guard<std::mutex> lock(mutex_);
+  Statement s(db_, "INSERT INTO calibrations (axis, created_at, calibration) VALUES (?, ?, ?)");
+  if (!s.ok()) return SqlError(db_, "prepare calibration insert");
+  s.Text(1, calibration.axis());
+  s.Text(2, calibration.created_at());
+  s.Blob(3, calibration.SerializeAsString());
+  if (sqlite3_step(s.get()) != SQLITE_DONE) return SqlError(db_, "insert calibration");
+  return calibration;
+}
+
+absl::StatusOr<std::vector<v1::Calibration>> RunStore::ListCalibrations(const std::string& axis,
+                                                                        int limit) {
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement s(read_db_,
+              "SELECT calibration FROM calibrations WHERE (? = '' OR axis = ?) ORDER BY id DESC "
+              "LIMIT ?");
+  if (!s.ok()) return SqlError(read_db_, "prepare calibration list");
+  s.Text(1, axis);
+  s.Text(2, axis);
+  sqlite3_bind_int(s.get(), 3, limit);
+  std::vector<v1::Calibration> out;
+  int rc;
+  while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) {
+    v1::Calibration c;
+    if (!c.ParseFromString(s.ColumnBlob(0))) {
+      return absl::DataLossError("run store: a stored calibration does not parse");
+    }
+    out.push_back(std::move(c));
+  }
+  if (rc != SQLITE_DONE) return SqlError(read_db_, "list calibrations");
+  return out;
 }
 
 absl::StatusOr<planner::Telemetry> RunStore::ReadFitTelemetry(

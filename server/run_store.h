@@ -14,6 +14,7 @@
 
 #include "absl/status/statusor.h"
 #include "shuttle/planner/identification.h"
+#include "shuttle/v1/calibrate.pb.h"
 #include "shuttle/v1/runs.pb.h"
 
 struct sqlite3;
@@ -49,6 +50,10 @@ class RunStore {
   absl::StatusOr<planner::Telemetry> ReadFitTelemetry(const std::string& run_id,
                                                       int64_t max_samples,
                                                       const std::function<bool()>& cancelled);
+  // Saves a calibration (its created_at is set here) and returns it.
+  absl::StatusOr<v1::Calibration> SaveCalibration(v1::Calibration calibration);
+  // The calibrations of `axis` (empty: every axis), newest first, at most `limit`.
+  absl::StatusOr<std::vector<v1::Calibration>> ListCalibrations(const std::string& axis, int limit);
   // PRAGMA integrity_check: "ok" when the file is sound.
   absl::StatusOr<std::string> IntegrityCheck();
 

@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "beyond_paper.h"
+#include "calibrate.h"
 #include "conversion.h"
 #include "execution.h"
 #include "google/protobuf/util/json_util.h"
@@ -181,6 +182,10 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       if (!options.has_in_range_window_counts()) {
         options.set_in_range_window_counts(t.in_range_window_counts);
       }
+    }
+    if (std::optional<v1::Calibration> c = LatestCalibration(context, axis->name);
+        c && !options.has_per_move_overhead_ms()) {
+      options.set_per_move_overhead_ms(c->per_move_overhead_ms());
     }
   }
   uint64_t index = 0;

@@ -296,6 +296,32 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   runs_get->add_option("ID", run_id, "run id")->required();
   runs_get->add_flag("--telemetry", run_telemetry, "print the run's telemetry samples");
 
+  CalibrateFlags calibrate_flags;
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate",
+      "fit the drive's per-move overhead to a rate you measured with vendor settings (--counts, "
+      "--vel-limit, --acc-limit, --dwell, --measured-rate) and re-predict the other strokes");
+  AddStageFlags(calibrate, &calibrate_flags.stage);
+  AddOptionFlags(calibrate, &calibrate_flags.options);
+  AddMotionFlags(calibrate, &calibrate_flags.goal);
+  calibrate
+      ->add_option("--measured-rate", calibrate_flags.measured_rate,
+                   UnitHelp("the cycle rate measured with those settings", Quantity::kRate))
+      ->type_name("RATE");
+  calibrate
+      ->add_option("--strokes", calibrate_flags.strokes,
+                   UnitHelp("re-predict these strokes (a,b,c or start:stop:step); default the "
+                            "reference strokes",
+                            Quantity::kLength));
+  calibrate->add_option("--axis", calibrate_flags.axis,
+                        "the axis the settings ran on (its stage and drive timing)");
+  calibrate->add_flag("--save", calibrate_flags.save,
+                      "save it for --axis (role operate): later executions predict with it");
+  std::string calibrations_axis;
+  CLI::App* calibrations =
+      app.add_subcommand("calibrations", "the saved calibrations, newest first");
+  calibrations->add_option("--axis", calibrations_axis, "only this axis");
+
   v1::IdentifyRequest identify_request;
   std::string identify_run;
   int identify_half_window = 0;
@@ -388,6 +414,18 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
     request.set_include_telemetry(run_telemetry);
     call = [&, request](v1::Motion::StubInterface* stub, size_t) {
       return RunGetRun(stub, request, *options);
+    };
+  } else if (calibrate->parsed()) {
+    absl::StatusOr<v1::CalibrateRequest> request = BuildCalibrateRequest(calibrate_flags);
+    if (!request.ok()) return usage(request.status());
+    call = [&, request = *request](v1::Motion::StubInterface* stub, size_t) {
+      return RunCalibrate(stub, request, *options);
+    };
+  } else if (calibrations->parsed()) {
+    v1::ListCalibrationsRequest request;
+    request.set_axis(calibrations_axis);
+    call = [&, request](v1::Motion::StubInterface* stub, size_t) {
+      return RunListCalibrations(stub, request, *options);
     };
   } else if (identify->parsed()) {
     identify_request.set_run_id(identify_run);

@@ -96,6 +96,22 @@ grpc::Status CallListRuns(v1::Motion::StubInterface* stub, const v1::ListRunsReq
                       v1::ListRunsResponse* r) { return stub->ListRuns(c, q, r); });
 }
 
+grpc::Status CallCalibrate(v1::Motion::StubInterface* stub, const v1::CalibrateRequest& request,
+                           const CallOptions& options, v1::CalibrateResponse* response) {
+  return Unary(options, request, response,
+               [stub](grpc::ClientContext* c, const v1::CalibrateRequest& q,
+                      v1::CalibrateResponse* r) { return stub->Calibrate(c, q, r); });
+}
+
+grpc::Status CallListCalibrations(v1::Motion::StubInterface* stub,
+                                  const v1::ListCalibrationsRequest& request,
+                                  const CallOptions& options,
+                                  v1::ListCalibrationsResponse* response) {
+  return Unary(options, request, response,
+               [stub](grpc::ClientContext* c, const v1::ListCalibrationsRequest& q,
+                      v1::ListCalibrationsResponse* r) { return stub->ListCalibrations(c, q, r); });
+}
+
 grpc::Status CallIdentify(v1::Motion::StubInterface* stub, const v1::IdentifyRequest& request,
                           const CallOptions& options, v1::IdentifyResponse* response) {
   return Unary(options, request, response,

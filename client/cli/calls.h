@@ -51,6 +51,12 @@ grpc::Status CallStop(v1::Motion::StubInterface* stub, const v1::StopRequest& re
 grpc::Status CallGetRun(v1::Motion::StubInterface* stub, const v1::GetRunRequest& request,
                         const CallOptions& options, v1::Run* response);
 
+grpc::Status CallCalibrate(v1::Motion::StubInterface* stub, const v1::CalibrateRequest& request,
+                           const CallOptions& options, v1::CalibrateResponse* response);
+grpc::Status CallListCalibrations(v1::Motion::StubInterface* stub,
+                                  const v1::ListCalibrationsRequest& request,
+                                  const CallOptions& options,
+                                  v1::ListCalibrationsResponse* response);
 grpc::Status CallIdentify(v1::Motion::StubInterface* stub, const v1::IdentifyRequest& request,
                           const CallOptions& options, v1::IdentifyResponse* response);
 

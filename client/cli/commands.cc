@@ -225,4 +225,23 @@ TargetResult RunIdentify(v1::Motion::StubInterface* stub, const v1::IdentifyRequ
   return result;
 }
 
+TargetResult RunCalibrate(v1::Motion::StubInterface* stub, const v1::CalibrateRequest& request,
+                          const CallOptions& options) {
+  return Unary<v1::CalibrateResponse>(
+      options, true,
+      [&](v1::CalibrateResponse* r) { return CallCalibrate(stub, request, options, r); },
+      [](const v1::CalibrateResponse& r) { return CalibrateTable(r); });
+}
+
+TargetResult RunListCalibrations(v1::Motion::StubInterface* stub,
+                                 const v1::ListCalibrationsRequest& request,
+                                 const CallOptions& options) {
+  return Unary<v1::ListCalibrationsResponse>(
+      options, false,
+      [&](v1::ListCalibrationsResponse* r) {
+        return CallListCalibrations(stub, request, options, r);
+      },
+      [](const v1::ListCalibrationsResponse& r) { return CalibrationsTable(r); });
+}
+
 }  // namespace shuttle::cli

@@ -74,4 +74,10 @@ TargetResult RunGetRun(v1::Motion::StubInterface* stub, const v1::GetRunRequest&
 TargetResult RunIdentify(v1::Motion::StubInterface* stub, const v1::IdentifyRequest& request,
                          const CallOptions& options);
 
+TargetResult RunCalibrate(v1::Motion::StubInterface* stub, const v1::CalibrateRequest& request,
+                          const CallOptions& options);
+TargetResult RunListCalibrations(v1::Motion::StubInterface* stub,
+                                 const v1::ListCalibrationsRequest& request,
+                                 const CallOptions& options);
+
 }  // namespace shuttle::cli

@@ -350,7 +350,10 @@ Table StageTable(const v1::StageDescription& stage) {
                    "ras_delay_ms",
                    "move_done_verify_ms",
                    "in_range_window_counts",
-                   "drive_timing_source"};
+                   "drive_timing_source",
+                   "calibrated_overhead_ms",
+                   "calibrated_at",
+                   "calibration_source"};
   table.AddRow({stage.axis(), stage.backend(), stage.axis_state(), stage.busy(), stage.fault(),
                 model.stage_name(), model.motor().catalog_name(),
                 optional(model.has_load_kg(), model.load_kg()),
@@ -361,7 +364,9 @@ Table StageTable(const v1::StageDescription& stage) {
                 absl::StrJoin(stage.axes(), " "), absl::StrJoin(stage.motors(), " "),
                 absl::StrJoin(stage.stages(), " "), stage.drive_timing().ras_delay_ms(),
                 stage.drive_timing().move_done_verify_ms(),
-                stage.drive_timing().in_range_window_counts(), stage.drive_timing().source()});
+                stage.drive_timing().in_range_window_counts(), stage.drive_timing().source(),
+                stage.has_calibration() ? Cell(stage.calibration().per_move_overhead_ms()) : Cell(),
+                stage.calibration().created_at(), stage.calibration().source()});
   return table;
 }
 
@@ -391,6 +396,30 @@ Table RunsTable(const std::vector<v1::Run>& runs) {
                   summary.completed_cycles(), summary.requested_cycles(),
                   summary.measured_cycle_hz(), summary.predicted_cycle_hz(), summary.stop_reason(),
                   run.telemetry_samples()});
+  }
+  return table;
+}
+
+Table CalibrateTable(const v1::CalibrateResponse& c) {
+  Table table;
+  table.columns = {"stroke_m",          "distance_counts",      "predicted_cycle_hz",
+                   "modelled_cycle_hz", "per_move_overhead_ms", "modelled_overhead_ms",
+                   "saved_at"};
+  for (const v1::StrokePrediction& p : c.predictions()) {
+    table.AddRow({p.stroke_m(), p.distance_counts(), p.predicted_cycle_hz(), p.modelled_cycle_hz(),
+                  c.per_move_overhead_ms(), c.modelled_overhead_ms(), c.saved().created_at()});
+  }
+  return table;
+}
+
+Table CalibrationsTable(const v1::ListCalibrationsResponse& list) {
+  Table table;
+  table.columns = {"axis", "per_move_overhead_ms", "created_at", "source", "distance_counts",
+                   "vel_limit_rpm", "acc_limit_rpm_s", "dwell_ms"};
+  for (const v1::Calibration& c : list.calibrations()) {
+    const v1::VendorSettings& v = c.vendor_settings();
+    table.AddRow({c.axis(), c.per_move_overhead_ms(), c.created_at(), c.source(),
+                  v.distance_counts(), v.vel_limit_rpm(), v.acc_limit_rpm_s(), v.dwell_ms()});
   }
   return table;
 }

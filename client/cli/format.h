@@ -42,6 +42,9 @@ Table TelemetryTable(const v1::Run& run);
 // One row: the fitted parameters with their 95 % intervals beside the model's,
 // and the two predicted rates against the measured.
 Table IdentifyTable(const v1::IdentifyResponse& fit);
+// One row per re-predicted stroke, with the fitted overhead on each.
+Table CalibrateTable(const v1::CalibrateResponse& calibration);
+Table CalibrationsTable(const v1::ListCalibrationsResponse& list);
 
 // Returns the lower-case names used on the command line and in tables.
 std::string ProfileName(v1::ProfileShape profile);

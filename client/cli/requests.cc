@@ -297,6 +297,33 @@ absl::StatusOr<v1::ExecuteRequest> BuildExecuteRequest(const ExecuteFlags& flags
   return request;
 }
 
+absl::StatusOr<v1::CalibrateRequest> BuildCalibrateRequest(const CalibrateFlags& flags) {
+  v1::CalibrateRequest request;
+  if (absl::Status s = ApplyStage(flags.stage, request.mutable_stage()); !s.ok()) return s;
+  if (absl::Status s = ApplyOptions(flags.options, request.mutable_options()); !s.ok()) return s;
+  absl::StatusOr<v1::VendorSettings> vendor = BuildVendorSettings(flags.goal, request.options());
+  if (!vendor.ok()) return vendor.status();
+  *request.mutable_vendor_settings() = *vendor;
+  if (flags.measured_rate.empty()) return FlagError("--measured-rate", "required, e.g. 2.5hz");
+  absl::StatusOr<RateSpec> rate = ParseRate(flags.measured_rate);
+  if (!rate.ok()) return FlagError("--measured-rate", rate.status().message());
+  if (rate->max) return FlagError("--measured-rate", "a measured rate, not max");
+  request.set_measured_cycle_hz(rate->cycle_hz);
+  if (!flags.strokes.empty()) {
+    absl::StatusOr<ValueSet> strokes = ParseValueSet(flags.strokes, Quantity::kLength);
+    if (!strokes.ok()) return FlagError("--strokes", strokes.status().message());
+    absl::StatusOr<std::vector<double>> values = ValuesOf(*strokes, 1000);
+    if (!values.ok()) return FlagError("--strokes", values.status().message());
+    for (double stroke : *values) request.add_strokes_m(stroke);
+  }
+  request.set_axis(flags.axis);
+  if (flags.save && flags.axis.empty()) {
+    return FlagError("--save", "needs --axis, the axis the settings ran on");
+  }
+  request.set_save(flags.save);
+  return request;
+}
+
 absl::StatusOr<v1::SweepRequest> BuildSweepRequest(const SweepFlags& flags) {
   v1::SweepRequest request;
   if (absl::Status s = ApplyStage(flags.stage, request.mutable_stage()); !s.ok()) return s;

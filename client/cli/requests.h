@@ -7,6 +7,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "shuttle/v1/calibrate.pb.h"
 #include "shuttle/v1/motion.pb.h"
 
 namespace shuttle::cli {
@@ -76,6 +77,17 @@ struct SweepFlags {
   bool paper_columns_only = false;  // --paper-columns-only
 };
 
+// calibrate: vendor settings that ran and the rate measured with them.
+struct CalibrateFlags {
+  StageFlags stage;
+  PlanOptionFlags options;
+  GoalFlags goal;              // --counts, --vel-limit, --acc-limit
+  std::string measured_rate;   // --measured-rate, e.g. 2.5hz
+  std::string strokes;         // --strokes: re-predict these (list or range)
+  std::string axis;            // --axis the settings ran on
+  bool save = false;           // --save for the axis
+};
+
 // Goal selection for plan:
 //   --predict --counts N --vel-limit V --acc-limit A [--dwell D]  -> predict
 //   --rate HZ --stroke S                                          -> fixed_rate
@@ -88,6 +100,7 @@ absl::StatusOr<v1::PlanRequest> BuildPlanRequest(const PlanFlags& flags);
 absl::StatusOr<v1::ExecuteRequest> BuildExecuteRequest(const ExecuteFlags& flags);
 
 absl::StatusOr<v1::SweepRequest> BuildSweepRequest(const SweepFlags& flags);
+absl::StatusOr<v1::CalibrateRequest> BuildCalibrateRequest(const CalibrateFlags& flags);
 
 // `kind`: ramp | abrupt | estop (empty: ramp); --clear excludes --kind.
 absl::StatusOr<v1::StopRequest> BuildStopRequest(const std::string& axis, const std::string& kind,

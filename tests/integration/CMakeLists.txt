@@ -33,3 +33,6 @@ shuttle_add_gtest(integration_beyond_paper_test integration SOURCES beyond_paper
 
 shuttle_add_gtest(integration_refusal_test integration SOURCES refusal_test.cc
   LIBS shuttle_server_process absl::strings GTest::gtest_main)
+
+shuttle_add_gtest(integration_calibrate_test integration SOURCES calibrate_test.cc
+  LIBS shuttle_server_process GTest::gtest_main)

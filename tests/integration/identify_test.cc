@@ -12,6 +12,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "absl/strings/str_join.h"
 #include "gtest/gtest.h"
 #include "server_process.h"
 
@@ -158,6 +159,15 @@ TEST_F(IdentifyTest, RecoversThePlantAndReplanningPredictsTheMeasuredRateBetter)
   EXPECT_NEAR(fit.model_predicted_cycle_hz(), first.predicted_cycle_hz(), 1e-9);
   EXPECT_LT(std::abs(fit.identified_rate_error()), std::abs(fit.model_rate_error()));
   EXPECT_LT(std::abs(fit.identified_rate_error()), 0.03);
+  // The per-move overhead the measured rate implies with the identified
+  // mechanics, against the modelled one (the virtual drive runs the model's
+  // timing). Reached: 11.5 against 9.1 ms: the identified model's remaining
+  // error and the servo's tracking, which the closed form does not model,
+  // land in the implied overhead; the bound is 3 ms.
+  ASSERT_TRUE(fit.has_identified_per_move_overhead_ms()) << absl::StrJoin(fit.warnings(), "; ");
+  std::printf("per-move overhead: %.2f ms implied by the run, %.2f ms modelled\n",
+              fit.identified_per_move_overhead_ms(), fit.modelled_per_move_overhead_ms());
+  EXPECT_NEAR(fit.identified_per_move_overhead_ms(), fit.modelled_per_move_overhead_ms(), 3.0);
 
   // 4. Re-plan with the identified stage and run that plan on the same axis.
   v1::PlanRequest replan = MaxRate(0.04);

@@ -1,0 +1,151 @@
+// Calibration (issue 11, item 3) over real gRPC: one measured rate on the
+// virtual stage, whose drive adds a delay the prediction does not know,
+// re-anchors the per-move overhead; the bound refuses the impossible; a
+// saved calibration is described and used by the next Execute.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "gtest/gtest.h"
+#include "server_process.h"
+#include "shuttle/v1/motion.grpc.pb.h"
+
+namespace shuttle::testing {
+namespace {
+
+// [ms] The delay the virtual drive adds after Move Done: the "unknown"
+// overhead (DescribeStage.drive_timing does not carry it, so the
+// prediction leaves it out).
+constexpr double kInjectedDelayMs = 7.0;
+
+std::string Config() {
+  return WriteTempConfig(
+      "axes:\n  - name: axis0\n    backend: virtual\n    virtual:\n"
+      "      clock: accelerated\n      move_done_delay_ms: " +
+      std::to_string(kInjectedDelayMs) + "\n");
+}
+
+// Settings the envelope follows (no lag): the drive's own timing is then
+// all that separates the measured rate from the trapezoid's.
+v1::VendorSettings Followed() {
+  v1::VendorSettings v;
+  v.set_distance_counts(25600);  // 2 cm
+  v.set_vel_limit_rpm(1000);
+  v.set_acc_limit_rpm_s(20000);
+  v.set_dwell_ms(1);
+  return v;
+}
+
+v1::ExecuteSummary RunFiveCycles(v1::Motion::Stub& stub, const v1::VendorSettings& settings) {
+  v1::ExecuteRequest r;
+  *r.mutable_vendor_settings() = settings;
+  r.set_cycles(5);
+  v1::ExecuteSummary summary;
+  const grpc::Status s = ExecuteToEnd(stub, r, 60, &summary);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(summary.stop_reason(), "completed") << summary.detail();
+  return summary;
+}
+
+grpc::Status Calibrate(v1::Motion::Stub& stub, const v1::CalibrateRequest& request,
+                       v1::CalibrateResponse* response) {
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  return stub.Calibrate(&ctx, request, response);
+}
+
+TEST(Calibrate, RecoversAnInjectedOverheadAndTheNextExecutePredictsWithIt) {
+  ServerProcess server({"--config", Config()});
+  ASSERT_TRUE(server.started());
+  auto stub = server.Stub();
+
+  const v1::ExecuteSummary first = RunFiveCycles(*stub, Followed());
+  ASSERT_GT(first.measured_cycle_hz(), 0.0);
+  // The prediction misses the injected delay: the measured rate is lower.
+  EXPECT_LT(first.measured_cycle_hz(), first.predicted_cycle_hz() * 0.99);
+
+  v1::CalibrateRequest request;
+  request.set_axis("axis0");
+  *request.mutable_vendor_settings() = Followed();
+  request.set_measured_cycle_hz(first.measured_cycle_hz());
+  request.set_save(true);
+  v1::CalibrateResponse fit;
+  const grpc::Status s = Calibrate(*stub, request, &fit);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  const double recovered_ms = fit.per_move_overhead_ms() - fit.modelled_overhead_ms();
+  std::printf("calibration: overhead %.3f ms (modelled %.3f ms): recovered %.3f ms of the %.1f "
+              "ms injected\n",
+              fit.per_move_overhead_ms(), fit.modelled_overhead_ms(), recovered_ms,
+              kInjectedDelayMs);
+  EXPECT_NEAR(recovered_ms, kInjectedDelayMs, 0.5);
+  ASSERT_EQ(fit.predictions_size(), 7);  // the reference strokes
+  for (const v1::StrokePrediction& p : fit.predictions()) {
+    EXPECT_LT(p.predicted_cycle_hz(), p.modelled_cycle_hz()) << p.stroke_m();
+  }
+  EXPECT_FALSE(fit.saved().created_at().empty());
+
+  // Described, with its date and source.
+  v1::StageDescription d;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub->DescribeStage(&ctx, v1::DescribeStageRequest(), &d).ok());
+  }
+  EXPECT_DOUBLE_EQ(d.calibration().per_move_overhead_ms(), fit.per_move_overhead_ms());
+  EXPECT_EQ(d.calibration().created_at(), fit.saved().created_at());
+  EXPECT_NE(d.calibration().source().find("measured rate"), std::string::npos);
+
+  // The next Execute on the axis predicts with it: another stroke of the
+  // same family now agrees with what it measures.
+  v1::VendorSettings longer = Followed();
+  longer.set_distance_counts(64000);  // 5 cm
+  const v1::ExecuteSummary second = RunFiveCycles(*stub, longer);
+  EXPECT_DOUBLE_EQ(second.per_move_overhead_ms(), fit.per_move_overhead_ms());
+  std::printf("5 cm after calibration: measured %.4f Hz, predicted %.4f Hz (%+.3f %%)\n",
+              second.measured_cycle_hz(), second.predicted_cycle_hz(),
+              100.0 * (second.measured_cycle_hz() / second.predicted_cycle_hz() - 1.0));
+  EXPECT_NEAR(second.measured_cycle_hz() / second.predicted_cycle_hz(), 1.0, 0.002);
+
+  v1::ListCalibrationsResponse list;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub->ListCalibrations(&ctx, v1::ListCalibrationsRequest(), &list).ok());
+  }
+  ASSERT_EQ(list.calibrations_size(), 1);
+  EXPECT_EQ(list.calibrations(0).axis(), "axis0");
+}
+
+TEST(Calibrate, ARateAboveTheBoundIsRefusedWithTheBound) {
+  ServerProcess server;
+  ASSERT_TRUE(server.started());
+  auto stub = server.Stub();
+  v1::CalibrateRequest request;
+  request.mutable_vendor_settings()->set_distance_counts(51200);
+  request.mutable_vendor_settings()->set_vel_limit_rpm(3000);
+  request.mutable_vendor_settings()->set_acc_limit_rpm_s(299880);
+  request.mutable_vendor_settings()->set_dwell_ms(1);
+  request.set_axis("axis0");
+  request.set_save(true);
+  for (const double hz : {3.5, 2.805}) {  // above time-optimal; above the settings' zero-overhead rate
+    request.set_measured_cycle_hz(hz);
+    v1::CalibrateResponse response;
+    const grpc::Status s = Calibrate(*stub, request, &response);
+    EXPECT_EQ(s.error_code(), grpc::OUT_OF_RANGE) << hz << ": " << s.error_message();
+    EXPECT_EQ(BadRequestField(s), "measured_cycle_hz") << s.error_message();
+    EXPECT_NE(s.error_message().find("2.80951"), std::string::npos) << s.error_message();
+  }
+  for (const double hz : {0.0, -1.0, std::nan("")}) {
+    request.set_measured_cycle_hz(hz);
+    v1::CalibrateResponse response;
+    const grpc::Status s = Calibrate(*stub, request, &response);
+    EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT) << s.error_message();
+    EXPECT_EQ(BadRequestField(s), "measured_cycle_hz");
+  }
+  // Nothing was saved.
+  v1::ListCalibrationsResponse list;
+  grpc::ClientContext ctx;
+  ASSERT_TRUE(stub->ListCalibrations(&ctx, v1::ListCalibrationsRequest(), &list).ok());
+  EXPECT_EQ(list.calibrations_size(), 0);
+}
+
+}  // namespace
+}  // namespace shuttle::testing
