@@ -3,14 +3,16 @@
 // crash, an unbounded loop (libFuzzer's -timeout) or a NaN or infinity in
 // any OK response (every double field, found by reflection).
 //
-// The first byte picks the input kind: 0 PlanRequest, 1 SweepRequest, 2
-// server config YAML; the rest is the payload.
+// The first byte picks the input kind (mod 4): 0 PlanRequest, 1
+// SweepRequest, 2 server config YAML, 3 CalibrateRequest; the rest is the
+// payload.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "calibrate.h"
 #include "config.h"
 #include "conversion.h"
 #include "service_context.h"
@@ -73,7 +75,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   const std::string payload(reinterpret_cast<const char*>(data) + 1, size - 1);
   ServiceContext& context = Context();
-  switch (data[0] % 3) {
+  switch (data[0] % 4) {
     case 0: {
       shuttle::v1::PlanRequest request;
       if (!request.ParseFromString(payload)) return 0;
@@ -96,6 +98,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             return ++points < 64;  // a bounded look at the stream
           },
           stop);
+      return 0;
+    }
+    case 3: {
+      shuttle::v1::CalibrateRequest request;
+      if (!request.ParseFromString(payload)) return 0;
+      request.set_save(false);  // no run store here
+      auto response = shuttle::server::RunCalibrate(context, request);
+      if (response.ok()) RequireFiniteMessage(*response);
       return 0;
     }
     default:

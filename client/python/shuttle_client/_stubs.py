@@ -38,7 +38,8 @@ add_stubs_to_path()
 
 try:
     from google.rpc import error_details_pb2  # noqa: E402,F401
-    from shuttle.v1 import execute_pb2, identify_pb2, motion_pb2, motion_pb2_grpc  # noqa: E402,F401
+    from shuttle.v1 import calibrate_pb2, execute_pb2, identify_pb2  # noqa: E402,F401
+    from shuttle.v1 import motion_pb2, motion_pb2_grpc  # noqa: E402,F401
     from shuttle.v1 import plan_pb2, runs_pb2, stage_pb2, sweep_pb2  # noqa: E402,F401
 except ImportError as error:  # pragma: no cover - depends on the build
     raise ImportError(

@@ -6,7 +6,8 @@ import grpc
 
 from . import _stubs  # noqa: F401  (puts the generated stubs on sys.path)
 from google.rpc import error_details_pb2
-from shuttle.v1 import execute_pb2, identify_pb2, motion_pb2, motion_pb2_grpc, plan_pb2, runs_pb2
+from shuttle.v1 import calibrate_pb2, execute_pb2, identify_pb2, motion_pb2, motion_pb2_grpc
+from shuttle.v1 import plan_pb2, runs_pb2
 from shuttle.v1 import stage_pb2, sweep_pb2
 
 DEFAULT_TARGET = "127.0.0.1:50051"
@@ -377,6 +378,34 @@ class ShuttleClient:
         if not clear:
             request.kind = _STOP_KINDS[kind]
         return self._unary(self._stub.Stop, request)
+
+    def calibrate(self, distance_counts, vel_limit_rpm, acc_limit_rpm_s, measured_cycle_hz,
+                  dwell_ms=1.0, move_done_delay_ms=0.0, strokes_m=(), axis="", save=False,
+                  **options):
+        """Fits the drive's per-move overhead [ms] so that the prediction of
+        these vendor settings equals the rate measured with them
+        (measured_cycle_hz [Hz]), and re-predicts strokes_m [m] (default: the
+        reference strokes) with it. With `axis`, its stage and drive timing;
+        save=True (role operate) keeps it for the axis's later predictions.
+        A rate above the physical bound is refused (OUT_OF_RANGE, the bound
+        in the message). Returns the CalibrateResponse."""
+        timing = {k: options.pop(k) for k in DRIVE_TIMING_FIELDS if k in options}
+        built = plan_request(
+            vendor_settings=vendor_settings(distance_counts, vel_limit_rpm, acc_limit_rpm_s,
+                                            dwell_ms, move_done_delay_ms, **timing),
+            **options)
+        request = calibrate_pb2.CalibrateRequest(
+            axis=axis, stage=built.stage, options=built.options,
+            vendor_settings=built.predict.vendor_settings,
+            measured_cycle_hz=float(measured_cycle_hz), strokes_m=[float(x) for x in strokes_m],
+            save=bool(save))
+        return self._unary(self._stub.Calibrate, request)
+
+    def calibrations(self, axis=""):
+        """The saved calibrations (of `axis`, or every axis), newest first."""
+        response = self._unary(self._stub.ListCalibrations,
+                               calibrate_pb2.ListCalibrationsRequest(axis=axis))
+        return list(response.calibrations)
 
     def runs(self, limit=0, state=""):
         """Run records, newest first."""

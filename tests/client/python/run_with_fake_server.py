@@ -18,6 +18,7 @@ import fake_server  # noqa: E402
 def main():
     server, target = fake_server.start()
     os.environ["SHUTTLE_TARGET"] = target
+    os.environ["SHUTTLE_FAKE_SERVER"] = "1"  # tests of the real server's physics skip
     try:
         import test_client  # noqa: E402  (reads SHUTTLE_TARGET at import)
         suite = unittest.defaultTestLoader.loadTestsFromModule(test_client)

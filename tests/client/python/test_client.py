@@ -132,6 +132,34 @@ class PlanTest(unittest.TestCase):
                         caught.exception.violations)
 
 
+@unittest.skipIf(os.environ.get("SHUTTLE_FAKE_SERVER"),
+                 "the real server's drive-timing model (client_python_real_server_test)")
+class DriveTimingTest(unittest.TestCase):
+    """The drive's per-move timing (issue 11): band, overrides, calibration."""
+
+    def test_predict_has_the_band_and_the_overhead(self):
+        plan = CLIENT.predict(51200, 3000, 299880, dwell_ms=1.0)
+        self.assertLess(plan.predicted_cycle_hz_low, plan.predicted_cycle_hz)
+        self.assertGreater(plan.predicted_cycle_hz_high, plan.predicted_cycle_hz)
+        self.assertGreater(plan.per_move_overhead_ms, 0.0)
+        given = CLIENT.predict(51200, 3000, 299880, dwell_ms=1.0, ras_delay_ms=0.0,
+                               move_done_verify_ms=0.0)
+        self.assertAlmostEqual(given.predicted_cycle_hz, plan.predicted_cycle_hz_high, places=9)
+        overridden = CLIENT.predict(51200, 3000, 299880, per_move_overhead_ms=5.0)
+        self.assertAlmostEqual(overridden.per_move_overhead_ms, 5.0, places=12)
+        self.assertTrue(overridden.drive_overhead.overhead_given)
+
+    def test_calibrate_refits_and_refuses_the_impossible(self):
+        fit = CLIENT.calibrate(51200, 3000, 299880, measured_cycle_hz=2.5, strokes_m=[0.02, 0.05])
+        self.assertGreater(fit.per_move_overhead_ms, fit.modelled_overhead_ms)
+        self.assertEqual([p.stroke_m for p in fit.predictions], [0.02, 0.05])
+        with self.assertRaises(ShuttleError) as caught:
+            CLIENT.calibrate(51200, 3000, 299880, measured_cycle_hz=5.0)
+        self.assertEqual(caught.exception.code, grpc.StatusCode.OUT_OF_RANGE)
+        self.assertTrue(any(v.field == "measured_cycle_hz" for v in caught.exception.violations),
+                        caught.exception.violations)
+
+
 class SweepTest(unittest.TestCase):
     def test_small_grid_in_order(self):
         progress = []
