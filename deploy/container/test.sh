@@ -152,6 +152,12 @@ chown 10001:10001 "$runs"   # the image's shuttle user owns its run records
 deploy/k8s/make-secrets.sh "$stubs/secrets" > /dev/null
 chown -R 10001:10001 "$stubs/secrets"
 ctr=$("${B[@]}" from --pull=never --name "shuttle-test-$$" "$image")
+# buildah run gives each of the image's VOLUMEs an anonymous volume of its
+# own and binds it over the same path as a -v mount, in no fixed order: the
+# server then wrote its records to the anonymous one about two runs in
+# three, and the volume stayed empty. The test container drops the image's
+# VOLUME, so the -v mount below is the only one at /var/lib/shuttle.
+"${B[@]}" config --volume /var/lib/shuttle- "$ctr"
 # chroot isolation shares the host's network namespace (--network host says
 # so), so the server's loopback port is the host's.
 "${B[@]}" run --isolation chroot --network host -v "$runs:/var/lib/shuttle" \
