@@ -10,6 +10,7 @@
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/time_optimal.h"
 #include "shuttle/planner/vendor.h"
+#include "spdlog/spdlog.h"
 
 namespace shuttle::server {
 namespace {
@@ -29,9 +30,23 @@ absl::Status AtField(const absl::Status& status, const std::string& prefix) {
 }  // namespace
 
 std::optional<v1::Calibration> LatestCalibration(ServiceContext& context, const std::string& axis) {
+  {
+    std::lock_guard<std::mutex> lock(context.calibrations_mutex);
+    if (auto it = context.latest_calibrations.find(axis); it != context.latest_calibrations.end()) {
+      return it->second;
+    }
+  }
   absl::StatusOr<std::vector<v1::Calibration>> latest = context.runs->ListCalibrations(axis, 1);
-  if (!latest.ok() || latest->empty()) return std::nullopt;
-  return latest->front();
+  if (!latest.ok()) {
+    // Not cached: the next call asks the store again.
+    spdlog::warn("axis {}: its saved calibration cannot be read ({}); predicting without it",
+                 axis, std::string(latest.status().message()));
+    return std::nullopt;
+  }
+  std::optional<v1::Calibration> found;
+  if (!latest->empty()) found = latest->front();
+  std::lock_guard<std::mutex> lock(context.calibrations_mutex);
+  return context.latest_calibrations.emplace(axis, found).first->second;
 }
 
 absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
@@ -46,7 +61,16 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
                                                    " strokes, more than ", kMaxStrokes));
   }
   if (request.save() && request.axis().empty()) {
-    return absl::InvalidArgumentError("save = true: needs the axis the settings ran on (axis)");
+    return absl::InvalidArgumentError(
+        "axis = '': saving (save = true) needs the axis the settings ran on");
+  }
+  if (!request.axis().empty() && request.has_stage()) {
+    // A calibration saved for an axis must be fitted on the axis's own
+    // stage, or it would absorb the difference (as an executed sweep refuses
+    // a load the axis does not carry).
+    return absl::InvalidArgumentError(
+        "stage: give no stage with an axis; the axis's own stage (load and motor included) "
+        "predicts the settings that ran on it");
   }
   // The stage and drive timing the settings ran with: the axis's, or the request's stage.
   const AxisEntry* axis = nullptr;
@@ -61,8 +85,16 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
   SHUTTLE_ASSIGN_OR_RETURN(const planner::ServoOptions options, ToServoOptions(request.options()));
   planner::VendorSettings settings = FromWire(request.vendor_settings());
   settings.timing = settings.timing.Or(options.timing);
-  if (axis != nullptr) settings = WithAxisTiming(settings, axis->axis->Describe());
-  settings.timing.per_move_overhead_ms.reset();  // the modelled one: this is what is fitted
+  if (axis != nullptr) {
+    const hal::AxisDescription described = axis->axis->Describe();
+    settings = WithAxisTiming(settings, described);
+    const hal::VendorMove move{settings.distance_counts, settings.vel_limit_rpm,
+                               settings.acc_limit_rpm_s, settings.dwell_ms, 1};
+    SHUTTLE_RETURN_IF_ERROR(AtField(hal::ValidateVendorMove(described, move), "vendor_settings."));
+  }
+  // The modelled overhead, uncorrected: this is what is fitted.
+  settings.timing.per_move_overhead_ms.reset();
+  settings.timing.overhead_correction_ms.reset();
   SHUTTLE_RETURN_IF_ERROR(settings.Validate(stage.motor));
   SHUTTLE_ASSIGN_OR_RETURN(const planner::VendorPrediction modelled,
                            planner::PredictVendorCycle(stage, options.planner.envelope(), settings));
@@ -98,8 +130,10 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
   }
 
   v1::CalibrateResponse out;
+  const double correction_ms = overhead_ms - modelled.per_move_overhead_ms;
   out.set_per_move_overhead_ms(overhead_ms);
   out.set_modelled_overhead_ms(modelled.per_move_overhead_ms);
+  out.set_overhead_correction_ms(correction_ms);
   out.set_modelled_cycle_hz(modelled.predicted_cycle_hz);
   out.set_zero_overhead_cycle_hz(zero_overhead_hz);
   out.set_time_optimal_cycle_hz(time_optimal_hz);
@@ -117,7 +151,7 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
     const double angle = planner::CountsToStroke(stage, family.distance_counts) /
                          stage.MetresPerRadian();
     const planner::VendorPrediction before = planner::PredictVendorCycle(envelope, angle, family);
-    family.timing.per_move_overhead_ms = overhead_ms;
+    family.timing.overhead_correction_ms = correction_ms;
     const planner::VendorPrediction after = planner::PredictVendorCycle(envelope, angle, family);
     v1::StrokePrediction* p = out.add_predictions();
     p->set_stroke_m(strokes[i]);
@@ -129,10 +163,13 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
     v1::Calibration c;
     c.set_axis(axis->name);
     c.set_per_move_overhead_ms(overhead_ms);
+    c.set_overhead_correction_ms(correction_ms);
     c.set_source(absl::StrCat("measured rate ", measured_hz, " Hz"));
     *c.mutable_vendor_settings() = ToWire(settings);
     c.set_measured_cycle_hz(measured_hz);
     SHUTTLE_ASSIGN_OR_RETURN(*out.mutable_saved(), context.runs->SaveCalibration(std::move(c)));
+    std::lock_guard<std::mutex> lock(context.calibrations_mutex);
+    context.latest_calibrations[axis->name] = out.saved();
   }
   return out;
 }

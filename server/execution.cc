@@ -67,6 +67,9 @@ absl::StatusOr<v1::ExecuteSummary> Replay(ServiceContext& context, const std::st
   accepted.mutable_accepted()->set_run_id(run_id);
   accepted.mutable_accepted()->set_axis(run.axis());
   accepted.mutable_accepted()->set_predicted_cycle_hz(run.summary().predicted_cycle_hz());
+  accepted.mutable_accepted()->set_predicted_cycle_hz_low(run.summary().predicted_cycle_hz_low());
+  accepted.mutable_accepted()->set_predicted_cycle_hz_high(run.summary().predicted_cycle_hz_high());
+  accepted.mutable_accepted()->set_per_move_overhead_ms(run.summary().per_move_overhead_ms());
   accepted.mutable_accepted()->set_replayed(true);
   sink.Send(accepted);
   if (run.state() == "running") {
@@ -119,10 +122,10 @@ struct StopOutcome {
 
 planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
                                        const hal::AxisDescription& axis,
-                                       std::optional<double> calibrated_overhead_ms) {
+                                       std::optional<double> correction_ms) {
   planner::VendorSettings out = settings;
   planner::DriveTimingSettings known;
-  known.per_move_overhead_ms = calibrated_overhead_ms;
+  known.overhead_correction_ms = correction_ms;
   const hal::DriveTiming& t = axis.drive_timing;
   if (!t.source.empty()) {  // else the backend does not say: the defaults and band
     known.ras_delay_ms = t.ras_delay_ms;
@@ -166,18 +169,6 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                              request.cycles};
   SHUTTLE_RETURN_IF_ERROR(
       AtSettingsField(hal::ValidateVendorMove(axis.Describe(), move), request.settings_field));
-  // The drive's timing: the request's values, else the axis's own (read
-  // from the drive or configured).
-  std::optional<double> calibrated_ms;
-  if (std::optional<v1::Calibration> c = LatestCalibration(context, lease->name)) {
-    calibrated_ms = c->per_move_overhead_ms();
-  }
-  const planner::VendorSettings predicted_settings =
-      WithAxisTiming(request.settings, axis.Describe(), calibrated_ms);
-  SHUTTLE_ASSIGN_OR_RETURN(const planner::VendorPrediction prediction,
-                           planner::PredictVendorCycle(request.model.value_or(stage), {},
-                                                       predicted_settings));
-
   hal::AxisStatus status = axis.ReadStatus();
   if (status.state == hal::AxisState::kDisabled) {
     SHUTTLE_RETURN_IF_ERROR(axis.Enable());
@@ -189,6 +180,19 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
         status.fault.empty() ? "" : absl::StrCat(" (", status.fault, ")"),
         ": clear it (Stop with clear) before moving"));
   }
+
+  // The drive's timing: the request's values, else the axis's own (read
+  // from the drive at the enable above, or configured), with its saved
+  // calibration.
+  std::optional<double> correction_ms;
+  if (std::optional<v1::Calibration> c = LatestCalibration(context, lease->name)) {
+    correction_ms = c->overhead_correction_ms();
+  }
+  const planner::VendorSettings predicted_settings =
+      WithAxisTiming(request.settings, axis.Describe(), correction_ms);
+  SHUTTLE_ASSIGN_OR_RETURN(const planner::VendorPrediction prediction,
+                           planner::PredictVendorCycle(request.model.value_or(stage), {},
+                                                       predicted_settings));
 
   // The record exists before anything moves.
   const std::string run_id = NewRunId();
@@ -235,7 +239,8 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   accepted.mutable_accepted()->set_predicted_cycle_hz_low(prediction.predicted_cycle_hz_low);
   accepted.mutable_accepted()->set_predicted_cycle_hz_high(prediction.predicted_cycle_hz_high);
   accepted.mutable_accepted()->set_per_move_overhead_ms(prediction.per_move_overhead_ms);
-  *accepted.mutable_accepted()->mutable_vendor_settings() = server::ToWire(request.settings);
+  // The settings with the drive timing they were predicted with.
+  *accepted.mutable_accepted()->mutable_vendor_settings() = server::ToWire(predicted_settings);
   bool stream_alive = sink.Send(accepted);
 
   const double stroke_m = planner::CountsToStroke(stage, request.settings.distance_counts);

@@ -56,11 +56,11 @@ struct ExecutionRequest {
 
 // Returns `settings` with the drive timing they leave unset taken from the
 // axis (read from its drive or configured) and, when given, the axis's
-// calibrated per-move overhead [ms], as every prediction for a motion on
-// that axis uses them.
+// calibration correction [ms] (Calibration.overhead_correction_ms), as
+// every prediction for a motion on that axis uses them.
 planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
                                        const hal::AxisDescription& axis,
-                                       std::optional<double> calibrated_overhead_ms = std::nullopt);
+                                       std::optional<double> correction_ms = std::nullopt);
 
 // Runs the motion: refuses (ABORTED busy, FAILED_PRECONDITION faulted or
 // e-stopped, INVALID_ARGUMENT / OUT_OF_RANGE bad settings) before anything

@@ -5,7 +5,6 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
-#include "calibrate.h"
 #include "conversion.h"
 #include "execution.h"
 #include "google/protobuf/util/json_util.h"
@@ -142,13 +141,11 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
     out.add_warnings(absl::StrCat("no predictions: the run's settings: ", motion.status().message()));
     return out;
   }
-  // The drive timing as the run was predicted with: its own, else the axis's.
-  std::optional<double> calibrated_ms;
-  if (std::optional<v1::Calibration> c = LatestCalibration(context, run.axis())) {
-    calibrated_ms = c->per_move_overhead_ms();
-  }
-  const planner::VendorSettings settings =
-      WithAxisTiming(motion->settings, (*axis)->axis->Describe(), calibrated_ms);
+  // The drive overhead the run was predicted with (its summary's: a run
+  // recorded before the drive timing existed has 0, as it was predicted),
+  // so the model's prediction here is the run's.
+  planner::VendorSettings settings = motion->settings;
+  settings.timing.per_move_overhead_ms = run.summary().per_move_overhead_ms();
   absl::StatusOr<planner::VendorPrediction> before =
       planner::PredictVendorCycle(model, {}, settings);
   absl::StatusOr<planner::VendorPrediction> after =

@@ -3,7 +3,10 @@
 #pragma once
 
 #include <atomic>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +32,10 @@ struct ServiceContext {
   std::unique_ptr<StreamSlots> streams = std::make_unique<StreamSlots>(32);
   size_t stream_buffer_bytes = 1 << 20;  // [bytes] per stream
   std::atomic<bool> shutting_down{false};  // set first on SIGTERM: motions stop
+  // Each axis's latest saved calibration, once read from the run store
+  // (nullopt: it has none), so DescribeStage and Execute read no SQLite.
+  std::mutex calibrations_mutex;
+  std::map<std::string, std::optional<v1::Calibration>> latest_calibrations;
 };
 
 // The stage name plans use when a request names none: the first axis's.

@@ -6,7 +6,6 @@
 
 #include "absl/strings/str_cat.h"
 #include "beyond_paper.h"
-#include "calibrate.h"
 #include "conversion.h"
 #include "execution.h"
 #include "google/protobuf/util/json_util.h"
@@ -171,23 +170,6 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
 
   const PlanDetail detail =
       request.paper_columns_only() ? PlanDetail::kPaperOnly : PlanDetail::kFull;
-  // Executed points predict with the axis's drive timing where the request
-  // gives none, as their executions do.
-  v1::PlanOptions options = request.options();
-  if (axis != nullptr) {
-    const hal::DriveTiming t = axis->axis->Describe().drive_timing;
-    if (!t.source.empty()) {
-      if (!options.has_ras_delay_ms()) options.set_ras_delay_ms(t.ras_delay_ms);
-      if (!options.has_move_done_verify_ms()) options.set_move_done_verify_ms(t.move_done_verify_ms);
-      if (!options.has_in_range_window_counts()) {
-        options.set_in_range_window_counts(t.in_range_window_counts);
-      }
-    }
-    if (std::optional<v1::Calibration> c = LatestCalibration(context, axis->name);
-        c && !options.has_per_move_overhead_ms()) {
-      options.set_per_move_overhead_ms(c->per_move_overhead_ms());
-    }
-  }
   uint64_t index = 0;
   for (size_t motor_index = 0; motor_index < motors.size(); ++motor_index) {
     const std::string& motor = motors[motor_index];
@@ -202,7 +184,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
           *plan.mutable_stage() = request.stage();
           if (!motor.empty()) plan.mutable_stage()->mutable_motor()->set_catalog_name(motor);
           if (!use_stage_load) plan.mutable_stage()->set_load_kg(load);
-          *plan.mutable_options() = options;
+          *plan.mutable_options() = request.options();
           plan.set_omit_trajectory(true);
           if (fixed_rate) {
             plan.mutable_fixed_rate()->set_profile(profile);
@@ -248,6 +230,12 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
                   RunExecution(context, run, sink, stop_cause);
               point.set_executed(summary.ok());
               if (summary.ok()) {
+                // The execution's own prediction: with the axis's drive
+                // timing (read at its enable) and its calibration.
+                point.set_predicted_cycle_hz(summary->predicted_cycle_hz());
+                point.set_predicted_cycle_hz_low(summary->predicted_cycle_hz_low());
+                point.set_predicted_cycle_hz_high(summary->predicted_cycle_hz_high());
+                point.set_per_move_overhead_ms(summary->per_move_overhead_ms());
                 point.set_measured_cycle_hz(summary->measured_cycle_hz());
                 point.set_run_id(summary->run_id());
                 if (summary->stop_reason() != "completed") {

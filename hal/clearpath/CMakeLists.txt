@@ -22,7 +22,8 @@ target_compile_options(shuttle_hal_clearpath PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(shuttle_hal_clearpath
   PUBLIC shuttle::hal shuttle::base Threads::Threads absl::status absl::statusor absl::time
          absl::strings
-  PRIVATE absl::str_format)
+  # The planner only for the ranges of the drive timing it accepts.
+  PRIVATE absl::str_format shuttle::planner)
 
 if(SHUTTLE_WITH_SFOUNDATION)
   # Teknic's package builds the library in .../sFoundation/sFoundation (its

@@ -36,8 +36,13 @@ absl::Status DriveTimingSettings::Validate(const char* prefix) const {
       !s.ok()) {
     return s;
   }
-  return CheckRange(prefix, "per_move_overhead_ms", per_move_overhead_ms, 0.0, kMaxPerMoveOverheadMs,
-                    "ms");
+  if (absl::Status s = CheckRange(prefix, "per_move_overhead_ms", per_move_overhead_ms, 0.0,
+                                  kMaxPerMoveOverheadMs, "ms");
+      !s.ok()) {
+    return s;
+  }
+  return CheckRange(prefix, "overhead_correction_ms", overhead_correction_ms,
+                    -kMaxPerMoveOverheadMs, kMaxPerMoveOverheadMs, "ms");
 }
 
 DriveTimingSettings DriveTimingSettings::Or(const DriveTimingSettings& fallback) const {
@@ -46,6 +51,7 @@ DriveTimingSettings DriveTimingSettings::Or(const DriveTimingSettings& fallback)
   if (!out.move_done_verify_ms) out.move_done_verify_ms = fallback.move_done_verify_ms;
   if (!out.in_range_window_counts) out.in_range_window_counts = fallback.in_range_window_counts;
   if (!out.per_move_overhead_ms) out.per_move_overhead_ms = fallback.per_move_overhead_ms;
+  if (!out.overhead_correction_ms) out.overhead_correction_ms = fallback.overhead_correction_ms;
   return out;
 }
 
@@ -70,8 +76,8 @@ DriveTimingValues FastTiming(const DriveTimingSettings& s) {
 double PerMoveOverheadS(double commanded_move_s, double tracked_move_s, double window_entry_s,
                         const DriveTimingValues& timing, double move_done_delay_s) {
   const double ras_s = 1e-3 * timing.ras_delay_ms;
-  const double start_s =
-      std::max(commanded_move_s + ras_s, tracked_move_s + 0.5 * ras_s - window_entry_s);
+  const double start_s = std::max(commanded_move_s + ras_s,
+                                  tracked_move_s + std::max(0.5 * ras_s - window_entry_s, 0.0));
   return (start_s - tracked_move_s) + 1e-3 * timing.move_done_verify_ms + move_done_delay_s;
 }
 

@@ -232,7 +232,7 @@ double ReferenceVendorOverhead(const TorqueEnvelope& envelope, double stroke_rad
   const auto command_to_go = [&](double t) {
     if (ras_s <= 0.0) return stroke_rad - TrapezoidAngleAt(stroke_rad, v_cmd, a_cmd, t);
     double sum = 0.0;
-    constexpr int kPoints = 256;
+    constexpr int kPoints = 1024;  // the average ends within r / 2048 of its true end
     for (int j = 0; j < kPoints; ++j) {
       sum += TrapezoidAngleAt(stroke_rad, v_cmd, a_cmd, t - ras_s * (j + 0.5) / kPoints);
     }
@@ -242,17 +242,20 @@ double ReferenceVendorOverhead(const TorqueEnvelope& envelope, double stroke_rad
     const double d = stroke_rad;
     return d * a_cmd >= v_cmd * v_cmd ? d / v_cmd + v_cmd / a_cmd : 2.0 * std::sqrt(d / a_cmd);
   }();
-  // Step in time: the command has ended once its whole window is past the
-  // trapezoid's end; the axis is as far as the farther of the two; the
-  // timer runs once the command has ended and the axis is in the window.
-  // (Nothing can start the timer before the command has ended: step from there.)
+  // Step in time: the command has ended once its numerical average has
+  // reached the target; the axis is as far as the farther of the two; the
+  // timer runs once the command has ended, the axis is in the window, and
+  // the tracked move has arrived (the model's floor). Stepping starts 0.5 ms
+  // before the command's end the model predicts, so that the average's own
+  // end is found, not assumed.
   double t = 0.0;
-  const int64_t first = std::max<int64_t>(0, static_cast<int64_t>((commanded_s + ras_s) / dt_s) - 1);
+  const double eps_rad = 1e-12 * stroke_rad;
+  const int64_t first =
+      std::max<int64_t>(0, static_cast<int64_t>((commanded_s + ras_s - 5e-4) / dt_s));
   for (int64_t k = first; k < first + 1'000'000'000; ++k) {
     t = static_cast<double>(k) * dt_s;
-    const bool ended = t - ras_s >= commanded_s;
-    const double to_go = std::max(command_to_go(t), lag_to_go(t));
-    if (ended && to_go <= window_rad) break;
+    const bool ended = command_to_go(t) <= eps_rad;
+    if (ended && t >= tracked_s && lag_to_go(t) <= window_rad) break;
   }
   return t + 1e-3 * timing.move_done_verify_ms + 1e-3 * settings.move_done_delay_ms - tracked_s;
 }

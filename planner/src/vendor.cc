@@ -122,11 +122,13 @@ VendorPrediction PredictVendorCycle(const TorqueEnvelope& envelope, double strok
     const double rad_per_count =
         settings.distance_counts > 0 ? stroke_rad / static_cast<double>(settings.distance_counts)
                                      : 0.0;
+    const double correction_s = 1e-3 * settings.timing.overhead_correction_ms.value_or(0.0);
     const auto overhead_s = [&](const DriveTimingValues& timing) {
       const double window_rad = timing.in_range_window_counts * rad_per_count;
       const double window_entry_s = a_end > 0.0 ? std::sqrt(2.0 * window_rad / a_end) : 0.0;
-      return PerMoveOverheadS(p.commanded_move_time_s, p.move_time_s, window_entry_s, timing,
-                              extra_s);
+      return std::max(0.0, PerMoveOverheadS(p.commanded_move_time_s, p.move_time_s,
+                                            window_entry_s, timing, extra_s) +
+                               correction_s);
     };
     const double point_s = overhead_s(p.timing);
     p.per_move_overhead_ms = 1e3 * point_s;

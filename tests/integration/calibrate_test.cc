@@ -99,11 +99,35 @@ TEST(Calibrate, RecoversAnInjectedOverheadAndTheNextExecutePredictsWithIt) {
   v1::VendorSettings longer = Followed();
   longer.set_distance_counts(64000);  // 5 cm
   const v1::ExecuteSummary second = RunFiveCycles(*stub, longer);
-  EXPECT_DOUBLE_EQ(second.per_move_overhead_ms(), fit.per_move_overhead_ms());
+  // (Followed settings: the same modelled overhead, plus the correction.)
+  EXPECT_NEAR(second.per_move_overhead_ms(), fit.per_move_overhead_ms(), 1e-9);
+  EXPECT_NEAR(fit.overhead_correction_ms(), recovered_ms, 1e-12);
   std::printf("5 cm after calibration: measured %.4f Hz, predicted %.4f Hz (%+.3f %%)\n",
               second.measured_cycle_hz(), second.predicted_cycle_hz(),
               100.0 * (second.measured_cycle_hz() / second.predicted_cycle_hz() - 1.0));
   EXPECT_NEAR(second.measured_cycle_hz() / second.predicted_cycle_hz(), 1.0, 0.002);
+
+  // Settings with another lag keep the model's own overhead for them, plus
+  // the correction (not the followed settings' overhead frozen).
+  const v1::VendorSettings reference = [] {
+    v1::VendorSettings v;
+    v.set_distance_counts(51200);
+    v.set_vel_limit_rpm(3000);
+    v.set_acc_limit_rpm_s(299880);
+    v.set_dwell_ms(1);
+    return v;
+  }();
+  v1::PlanResponse modelled;  // the virtual axis runs the default timing
+  {
+    v1::PlanRequest plan;
+    *plan.mutable_predict()->mutable_vendor_settings() = reference;
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub->Plan(&ctx, plan, &modelled).ok());
+  }
+  const v1::ExecuteSummary lagging = RunFiveCycles(*stub, reference);
+  EXPECT_NEAR(lagging.per_move_overhead_ms(),
+              modelled.per_move_overhead_ms() + fit.overhead_correction_ms(), 1e-9);
+  EXPECT_NE(modelled.per_move_overhead_ms(), fit.modelled_overhead_ms());  // another lag indeed
 
   v1::ListCalibrationsResponse list;
   {
@@ -112,6 +136,13 @@ TEST(Calibrate, RecoversAnInjectedOverheadAndTheNextExecutePredictsWithIt) {
   }
   ASSERT_EQ(list.calibrations_size(), 1);
   EXPECT_EQ(list.calibrations(0).axis(), "axis0");
+
+  // With an axis, a stage is refused: the axis's own predicts.
+  request.mutable_stage()->set_load_kg(10.0);
+  v1::CalibrateResponse refused;
+  const grpc::Status with_stage = Calibrate(*stub, request, &refused);
+  EXPECT_EQ(with_stage.error_code(), grpc::INVALID_ARGUMENT) << with_stage.error_message();
+  EXPECT_EQ(BadRequestField(with_stage), "stage") << with_stage.error_message();
 }
 
 TEST(Calibrate, ARateAboveTheBoundIsRefusedWithTheBound) {

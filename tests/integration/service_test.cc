@@ -242,6 +242,14 @@ TEST_F(ServiceTest, IdempotencyKeyReplaysTheRun) {
   EXPECT_TRUE(second.front().accepted().replayed());
   EXPECT_EQ(second.front().accepted().run_id(), first.front().accepted().run_id());
   EXPECT_EQ(second.back().summary().run_id(), first.back().summary().run_id());
+  // The replay says what the run was predicted with, band and overhead included.
+  const v1::Accepted& a = first.front().accepted();
+  const v1::Accepted& b = second.front().accepted();
+  EXPECT_GT(a.per_move_overhead_ms(), 0.0);
+  EXPECT_DOUBLE_EQ(b.predicted_cycle_hz(), a.predicted_cycle_hz());
+  EXPECT_DOUBLE_EQ(b.predicted_cycle_hz_low(), a.predicted_cycle_hz_low());
+  EXPECT_DOUBLE_EQ(b.predicted_cycle_hz_high(), a.predicted_cycle_hz_high());
+  EXPECT_DOUBLE_EQ(b.per_move_overhead_ms(), a.per_move_overhead_ms());
   v1::ListRunsResponse runs;
   grpc::ClientContext ctx;
   ASSERT_TRUE(stub_->ListRuns(&ctx, v1::ListRunsRequest(), &runs).ok());

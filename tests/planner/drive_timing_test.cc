@@ -8,6 +8,7 @@
 #include "gtest/gtest.h"
 #include "shuttle/planner/reference_integrator.h"
 #include "shuttle/planner/reference_stage.h"
+#include "shuttle/planner/time_optimal.h"
 #include "shuttle/planner/vendor.h"
 #include "test_support.h"
 
@@ -50,10 +51,9 @@ TEST(DriveTiming, OverheadMatchesTheFixedStepReference) {
             EXPECT_NEAR(p.per_move_overhead_ms, ref_ms, 0.02)
                 << counts << " counts, " << vel << " rpm, RAS " << ras << ", verify " << verify
                 << ", window " << window;
-            // Move Done never comes before the smoothed command has ended
-            // (a lagging axis may be in a wide window before it arrives).
-            EXPECT_GE(p.per_move_overhead_ms,
-                      1e3 * (p.commanded_move_time_s - p.move_time_s) + ras + verify + 2.0 - 1e-9);
+            // Never less than the verify time and the extra delay: no
+            // prediction above what the tracked move allows.
+            EXPECT_GE(p.per_move_overhead_ms, verify + 2.0 - 1e-9);
           }
         }
       }
@@ -81,6 +81,13 @@ TEST(DriveTiming, BandHoldsThePointAndNarrowsToWhatIsGiven) {
     ASSERT_TRUE(p.ok());
     EXPECT_LT(p->predicted_cycle_hz_low, p->predicted_cycle_hz);
     EXPECT_GT(p->predicted_cycle_hz_high, p->predicted_cycle_hz);
+    // Even the band's fast end stays below the stroke's time-optimal rate
+    // (same dwell): no drive timing makes the motor faster than physics.
+    const auto env = TorqueEnvelope::Create(stage, {});
+    ASSERT_TRUE(env.ok());
+    const double angle = CountsToStroke(stage, counts) / stage.MetresPerRadian();
+    EXPECT_LE(p->predicted_cycle_hz_high,
+              CycleHzOf(SolveTimeOptimalMove(*env, angle).move_time_s, 0.0, 1e-3 * open.dwell_ms));
     // The fast end: no RAS, no verify; the slow end: 10 ms and 20 ms.
     VendorSettings fast = open, slow = open;
     fast.timing.ras_delay_ms = kRasDelayBandLowMs;

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "shuttle/planner/drive_timing.h"
 
 namespace shuttle::hal::clearpath {
 namespace {
@@ -22,7 +23,11 @@ double ReadOrNaN(Fn&& read) {
   }
 }
 
-bool Usable(double x) { return std::isfinite(x) && x >= 0.0; }
+// A value read is used only inside the range the planner accepts
+// (planner/drive_timing.h); otherwise the configured one stands, and the
+// source says so (a prediction for the axis must never fail on a value
+// nobody sent).
+bool Usable(double x, double lo, double hi) { return std::isfinite(x) && x >= lo && x <= hi; }
 
 }  // namespace
 
@@ -52,16 +57,19 @@ DriveTiming ResolveDriveTiming(const ClearPathAxisConfig& config,
                                const ClearPathTimingReading& reading) {
   DriveTiming timing = ConfiguredDriveTiming(config);
   std::vector<std::string> configured;
-  const auto take = [&configured](double read, double& field, const char* name) {
-    if (Usable(read)) {
+  const auto take = [&configured](double read, double& field, const char* name, double lo,
+                                  double hi) {
+    if (Usable(read, lo, hi)) {
       field = read;
     } else {
       configured.push_back(name);
     }
   };
-  take(reading.ras_delay_ms, timing.ras_delay_ms, "ras_delay_ms");
-  take(reading.move_done_verify_ms, timing.move_done_verify_ms, "move_done_verify_ms");
-  take(reading.in_range_window_counts, timing.in_range_window_counts, "in_range_window_counts");
+  take(reading.ras_delay_ms, timing.ras_delay_ms, "ras_delay_ms", 0.0, planner::kMaxRasDelayMs);
+  take(reading.move_done_verify_ms, timing.move_done_verify_ms, "move_done_verify_ms", 0.0,
+       planner::kMaxMoveDoneVerifyMs);
+  take(reading.in_range_window_counts, timing.in_range_window_counts, "in_range_window_counts",
+       1.0, planner::kMaxInRangeWindowCounts);
   if (configured.empty()) {
     timing.source = kTimingReadAtEnable;
   } else if (configured.size() == 3) {

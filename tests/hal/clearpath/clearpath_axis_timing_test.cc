@@ -97,6 +97,22 @@ TEST(ClearPathAxisTimingTest, ANonFiniteOrFailedReadFallsBackPerField) {
   EXPECT_EQ(drive->timing_reads(), 4);  // the failed read did not stop the others
 }
 
+// A value the planner would refuse (a window of 0 counts, RAS past 60 ms)
+// is not taken: every later prediction on the axis would fail on it.
+TEST(ClearPathAxisTimingTest, AReadOutsideThePlannersRangeStaysConfigured) {
+  auto drive = TimedDrive();
+  drive->set_jerk_limit_delay_ms(80.0);
+  drive->set_in_range_window_counts(0.0);
+  std::unique_ptr<ClearPathAxis> axis = MakeAxis(drive, TimingConfig());
+  ASSERT_NE(axis, nullptr);
+  ASSERT_TRUE(axis->Enable().ok());
+  const DriveTiming timing = axis->Describe().drive_timing;
+  EXPECT_EQ(timing.ras_delay_ms, TimingConfig().ras_delay_ms);
+  EXPECT_EQ(timing.in_range_window_counts, TimingConfig().in_range_window_counts);
+  EXPECT_EQ(timing.source,
+            "read from the drive at enable; configured: ras_delay_ms, in_range_window_counts");
+}
+
 TEST(ClearPathAxisTimingTest, NoUsableReadAtAllStaysConfigured) {
   auto drive = TimedDrive();
   drive->set_jerk_limit_delay_ms(std::numeric_limits<double>::infinity());

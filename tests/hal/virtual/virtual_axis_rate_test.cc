@@ -93,7 +93,9 @@ TEST(VirtualAxisRate, ReferenceSettingsAgreeWithThePrediction) {
         "(peak lag %.0f counts)\n",
         stroke_cm, m.mean_rate_hz, predicted->predicted_cycle_hz, 100.0 * error,
         peak_lag / stage.screw.lead_m * stage.motor.encoder_counts_per_rev);
-    EXPECT_NEAR(error, 0.0, 0.03);
+    // Reached: -0.05 % to +0.76 %; the drive's own timing is 3 to 12 % of
+    // the period over these strokes, so a prediction without it fails here.
+    EXPECT_NEAR(error, 0.0, 0.01);
   }
 }
 

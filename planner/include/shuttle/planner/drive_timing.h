@@ -36,11 +36,14 @@
 //    enters it on its final braking, delta = sqrt(2 w / a_end) before it
 //    arrives (a_end: the braking at rest, min(a_cmd, braking envelope)). It
 //    is assumed to stay in the window (an ideal tracker: no overshoot, no
-//    servo tail), so Move Done is asserted one verify time v after
-//        T_start = max(T_cmd + r, T_track + r/2 - delta),
+//    servo tail). The timer is taken to start no earlier than the tracked
+//    arrival T_track either (a next move never starts before the axis has
+//    arrived, so no prediction exceeds the stroke's time-optimal rate), so
+//    Move Done is asserted one verify time v after
+//        T_start = max(T_cmd + r, T_track + max(r/2 - delta, 0)),
 //    and the next move starts after the user's extra delay and the dwell.
 // So the overhead the drive adds beyond the tracked profile is
-//   per_move_overhead = (T_start + v - T_track) + move_done_delay,
+//   per_move_overhead = (T_start + v - T_track) + move_done_delay >= 0,
 // and one cycle is 2 (T_track + per_move_overhead + dwell).
 // What the model leaves out: the servo's own settling tail and any
 // overshoot past the window (a real servo adds some), the shape of the
@@ -91,6 +94,12 @@ struct DriveTimingSettings {
   // [ms] Replaces the modelled overhead as a whole (e.g. a calibrated
   // value), in [0, kMaxPerMoveOverheadMs]; the band then collapses to it.
   std::optional<double> per_move_overhead_ms;
+  // [ms] Added to the modelled overhead (a calibration's fitted minus
+  // modelled value: it corrects the model rather than freezing one value,
+  // so settings with another lag keep theirs), in [-kMaxPerMoveOverheadMs,
+  // kMaxPerMoveOverheadMs]; the total is kept >= 0. Ignored when
+  // per_move_overhead_ms is given.
+  std::optional<double> overhead_correction_ms;
 
   // Checks every value given; the message names the field (after
   // `field_prefix`, e.g. "vendor_settings.") and its value.
