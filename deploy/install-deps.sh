@@ -37,8 +37,9 @@ other_packages=(
   python3 python3-grpcio python3-protobuf python3-matplotlib python3-numpy
   # tests: certificates for TLS tests; clang's libFuzzer for the fuzz targets
   openssl clang libclang-rt-14-dev
-  # deploy checks in the test command: the Kubernetes manifests (deploy/k8s/check.sh)
-  yamllint python3-yaml
+  # deploy checks in the test command: the Kubernetes manifests (deploy/k8s/check.sh),
+  # the systemd unit and sysusers file (deploy/systemd/check.sh: systemd-analyze)
+  yamllint python3-yaml systemd
 )
 packages=("${server_packages[@]}")
 if [[ $profile == all ]]; then packages+=("${other_packages[@]}"); fi

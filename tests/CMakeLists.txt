@@ -27,6 +27,12 @@ set_tests_properties(deploy_container_smoke PROPERTIES LABELS integration TIMEOU
 add_test(NAME deploy_k8s_check
   COMMAND ${CMAKE_SOURCE_DIR}/deploy/k8s/check.sh $<TARGET_FILE:shuttled>)
 set_tests_properties(deploy_k8s_check PROPERTIES LABELS integration TIMEOUT 120)
+# The systemd unit: systemd-analyze verify and security, the sysusers file,
+# and shuttled parsing the example config (deploy/boot-test.sh is the slow
+# part: the unit booted in a container).
+add_test(NAME deploy_systemd_check
+  COMMAND ${CMAKE_SOURCE_DIR}/deploy/systemd/check.sh $<TARGET_FILE:shuttled>)
+set_tests_properties(deploy_systemd_check PROPERTIES LABELS integration TIMEOUT 120)
 if(SHUTTLE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
