@@ -118,7 +118,8 @@ void AddOptionFlags(CLI::App* command, PlanOptionFlags* flags) {
       ->type_name("TIME");
   command
       ->add_option("--in-range-window", flags->in_range_window,
-                   "the drive's Move Done In Range window [counts], [1, 100000]; default 10")
+                   "the drive's Move Done In Range window [counts], [1, 100000]; default: the "
+                   "axis's, else 10")
       ->type_name("COUNTS");
   command
       ->add_option("--per-move-overhead", flags->per_move_overhead,
