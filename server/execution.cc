@@ -1,8 +1,6 @@
 // The motion runner: lease, record, start, stream, stop, summarise.
 #include "execution.h"
 
-#include "calibrate.h"
-
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -12,6 +10,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "calibrate.h"
 #include "conversion.h"
 #include "cycle_tracker.h"
 #include "grpc_status.h"
@@ -21,7 +20,6 @@
 
 namespace shuttle::server {
 namespace {
-
 
 constexpr absl::Duration kBatchPeriod = absl::Milliseconds(20);
 constexpr size_t kMaxBatchSamples = 2000;

@@ -2,8 +2,8 @@
 // axes and the run records.
 #include "motion_service.h"
 
-#include "calibrate.h"
 #include "absl/strings/str_cat.h"
+#include "calibrate.h"
 #include "conversion.h"
 #include "execution.h"
 #include "google/protobuf/util/json_util.h"
