@@ -22,11 +22,6 @@ constexpr double kMaxMeasuredHz = 1000.0;  // [Hz]
 constexpr int kMaxStrokes = 1000;
 constexpr int kMaxListed = 1000;
 
-absl::Status AtField(const absl::Status& status, const std::string& prefix) {
-  if (status.ok()) return status;
-  return absl::Status(status.code(), absl::StrCat(prefix, status.message()));
-}
-
 }  // namespace
 
 std::optional<v1::Calibration> LatestCalibration(ServiceContext& context, const std::string& axis) {
@@ -90,7 +85,7 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
     settings = WithAxisTiming(settings, described);
     const hal::VendorMove move{settings.distance_counts, settings.vel_limit_rpm,
                                settings.acc_limit_rpm_s, settings.dwell_ms, 1};
-    SHUTTLE_RETURN_IF_ERROR(AtField(hal::ValidateVendorMove(described, move), "vendor_settings."));
+    SHUTTLE_RETURN_IF_ERROR(AtPath(hal::ValidateVendorMove(described, move), "vendor_settings."));
   }
   // The modelled overhead, uncorrected: this is what is fitted.
   settings.timing.per_move_overhead_ms.reset();

@@ -15,11 +15,6 @@ namespace {
 
 using planner::CurvePoint;
 
-// Prefixes a planner status's field with the request path it came from.
-absl::Status AtPath(const absl::Status& status, const std::string& prefix) {
-  if (status.ok()) return status;
-  return absl::Status(status.code(), absl::StrCat(prefix, status.message()));
-}
 
 // The request path of a field the planner names in a goal or option error.
 std::string PathOf(absl::string_view message, const std::string& goal) {
@@ -63,6 +58,18 @@ planner::ProfileShape ToShape(v1::ProfileShape shape) {
   }
 }
 
+// The drive timing a PlanOptions or VendorSettings message gives (the two
+// carry the same optional fields).
+template <typename Wire>
+planner::DriveTimingSettings TimingFromWire(const Wire& w) {
+  planner::DriveTimingSettings t;
+  if (w.has_ras_delay_ms()) t.ras_delay_ms = w.ras_delay_ms();
+  if (w.has_move_done_verify_ms()) t.move_done_verify_ms = w.move_done_verify_ms();
+  if (w.has_in_range_window_counts()) t.in_range_window_counts = w.in_range_window_counts();
+  if (w.has_per_move_overhead_ms()) t.per_move_overhead_ms = w.per_move_overhead_ms();
+  return t;
+}
+
 // Where a prediction's drive timing came from, when the request gave it.
 const char* TimingSource(const planner::DriveTimingSettings& t) {
   if (t.per_move_overhead_ms) return "request (per_move_overhead_ms)";
@@ -92,6 +99,12 @@ void FillServoPlan(const planner::ServoPlan& plan, v1::PlanResponse& out) {
 }
 
 }  // namespace
+
+// Prefixes a planner status's field with the request path it came from.
+absl::Status AtPath(const absl::Status& status, const std::string& prefix) {
+  if (status.ok()) return status;
+  return absl::Status(status.code(), absl::StrCat(prefix, status.message()));
+}
 
 void FillTrajectory(const planner::SampledTrajectory& t, v1::Trajectory* out) {
   const auto copy = [](const Eigen::ArrayXd& column, google::protobuf::RepeatedField<double>* f) {
@@ -178,12 +191,7 @@ absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire
   o.planner.nodes = wire.nodes() == 0 ? 200 : wire.nodes();
   if (wire.has_dwell_ms()) o.dwell_ms = wire.dwell_ms();
   if (wire.has_move_done_delay_ms()) o.move_done_delay_ms = wire.move_done_delay_ms();
-  if (wire.has_ras_delay_ms()) o.timing.ras_delay_ms = wire.ras_delay_ms();
-  if (wire.has_move_done_verify_ms()) o.timing.move_done_verify_ms = wire.move_done_verify_ms();
-  if (wire.has_in_range_window_counts()) {
-    o.timing.in_range_window_counts = wire.in_range_window_counts();
-  }
-  if (wire.has_per_move_overhead_ms()) o.timing.per_move_overhead_ms = wire.per_move_overhead_ms();
+  o.timing = TimingFromWire(wire);
   SHUTTLE_RETURN_IF_ERROR(AtPath(o.Validate(), "options."));
   return o;
 }
@@ -331,10 +339,7 @@ v1::VendorSettings ToWire(const planner::VendorSettings& s) {
 planner::VendorSettings FromWire(const v1::VendorSettings& w) {
   planner::VendorSettings s{w.distance_counts(), w.vel_limit_rpm(), w.acc_limit_rpm_s(),
                             w.dwell_ms(), w.move_done_delay_ms()};
-  if (w.has_ras_delay_ms()) s.timing.ras_delay_ms = w.ras_delay_ms();
-  if (w.has_move_done_verify_ms()) s.timing.move_done_verify_ms = w.move_done_verify_ms();
-  if (w.has_in_range_window_counts()) s.timing.in_range_window_counts = w.in_range_window_counts();
-  if (w.has_per_move_overhead_ms()) s.timing.per_move_overhead_ms = w.per_move_overhead_ms();
+  s.timing = TimingFromWire(w);
   return s;
 }
 

@@ -45,6 +45,10 @@ absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
 v1::StageModel ToWire(const planner::StageModel& stage);
 v1::VendorSettings ToWire(const planner::VendorSettings& settings);
 planner::VendorSettings FromWire(const v1::VendorSettings& wire);
+// Prefixes a status's message (its field) with the request path `prefix`
+// it came from, e.g. "options."; OK stays OK.
+absl::Status AtPath(const absl::Status& status, const std::string& prefix);
+
 // Sets the prediction's band, per-move overhead and drive timing on `out`;
 // `source` says where the timing came from.
 void FillDriveOverhead(const planner::VendorPrediction& prediction, const std::string& source,

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/status_macros.h"
 
 namespace shuttle::planner {
 namespace {
@@ -22,25 +23,14 @@ absl::Status CheckRange(const char* prefix, const char* field,
 }  // namespace
 
 absl::Status DriveTimingSettings::Validate(const char* prefix) const {
-  if (absl::Status s = CheckRange(prefix, "ras_delay_ms", ras_delay_ms, 0.0, kMaxRasDelayMs, "ms");
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s = CheckRange(prefix, "move_done_verify_ms", move_done_verify_ms, 0.0,
-                                  kMaxMoveDoneVerifyMs, "ms");
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s = CheckRange(prefix, "in_range_window_counts", in_range_window_counts, 1.0,
-                                  kMaxInRangeWindowCounts, "counts");
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s = CheckRange(prefix, "per_move_overhead_ms", per_move_overhead_ms, 0.0,
-                                  kMaxPerMoveOverheadMs, "ms");
-      !s.ok()) {
-    return s;
-  }
+  SHUTTLE_RETURN_IF_ERROR(
+      CheckRange(prefix, "ras_delay_ms", ras_delay_ms, 0.0, kMaxRasDelayMs, "ms"));
+  SHUTTLE_RETURN_IF_ERROR(CheckRange(prefix, "move_done_verify_ms", move_done_verify_ms, 0.0,
+                                     kMaxMoveDoneVerifyMs, "ms"));
+  SHUTTLE_RETURN_IF_ERROR(CheckRange(prefix, "in_range_window_counts", in_range_window_counts,
+                                     1.0, kMaxInRangeWindowCounts, "counts"));
+  SHUTTLE_RETURN_IF_ERROR(CheckRange(prefix, "per_move_overhead_ms", per_move_overhead_ms, 0.0,
+                                     kMaxPerMoveOverheadMs, "ms"));
   return CheckRange(prefix, "overhead_correction_ms", overhead_correction_ms,
                     -kMaxPerMoveOverheadMs, kMaxPerMoveOverheadMs, "ms");
 }
@@ -55,22 +45,10 @@ DriveTimingSettings DriveTimingSettings::Or(const DriveTimingSettings& fallback)
   return out;
 }
 
-DriveTimingValues PointTiming(const DriveTimingSettings& s) {
-  return {s.ras_delay_ms.value_or(kDefaultRasDelayMs),
-          s.move_done_verify_ms.value_or(kDefaultMoveDoneVerifyMs),
-          s.in_range_window_counts.value_or(kDefaultInRangeWindowCounts)};
-}
-
-DriveTimingValues SlowTiming(const DriveTimingSettings& s) {
-  return {s.ras_delay_ms.value_or(kRasDelayBandHighMs),
-          s.move_done_verify_ms.value_or(kMoveDoneVerifyBandHighMs),
-          s.in_range_window_counts.value_or(kDefaultInRangeWindowCounts)};
-}
-
-DriveTimingValues FastTiming(const DriveTimingSettings& s) {
-  return {s.ras_delay_ms.value_or(kRasDelayBandLowMs),
-          s.move_done_verify_ms.value_or(kMoveDoneVerifyBandLowMs),
-          s.in_range_window_counts.value_or(kDefaultInRangeWindowCounts)};
+DriveTimingValues ResolveTiming(const DriveTimingSettings& s, const DriveTimingValues& unset) {
+  return {s.ras_delay_ms.value_or(unset.ras_delay_ms),
+          s.move_done_verify_ms.value_or(unset.move_done_verify_ms),
+          s.in_range_window_counts.value_or(unset.in_range_window_counts)};
 }
 
 double PerMoveOverheadS(double commanded_move_s, double tracked_move_s, double window_entry_s,

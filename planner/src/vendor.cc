@@ -110,7 +110,7 @@ VendorPrediction PredictVendorCycle(const TorqueEnvelope& envelope, double strok
   p.envelope_limits_braking = MinOver(envelope.brake_acceleration(), switch_speed) < a_cmd;
   const double dwell_s = 1e-3 * settings.dwell_ms;
   const double extra_s = 1e-3 * settings.move_done_delay_ms;
-  p.timing = PointTiming(settings.timing);
+  p.timing = ResolveTiming(settings.timing, kPointTiming);
   if (settings.timing.per_move_overhead_ms) {
     p.overhead_given = true;
     p.per_move_overhead_ms = *settings.timing.per_move_overhead_ms;
@@ -134,9 +134,9 @@ VendorPrediction PredictVendorCycle(const TorqueEnvelope& envelope, double strok
     p.per_move_overhead_ms = 1e3 * point_s;
     p.predicted_cycle_hz = CycleHzOf(p.move_time_s, point_s, dwell_s);
     p.predicted_cycle_hz_low =
-        CycleHzOf(p.move_time_s, overhead_s(SlowTiming(settings.timing)), dwell_s);
+        CycleHzOf(p.move_time_s, overhead_s(ResolveTiming(settings.timing, kSlowTiming)), dwell_s);
     p.predicted_cycle_hz_high =
-        CycleHzOf(p.move_time_s, overhead_s(FastTiming(settings.timing)), dwell_s);
+        CycleHzOf(p.move_time_s, overhead_s(ResolveTiming(settings.timing, kFastTiming)), dwell_s);
   }
 
   if (p.cruise_time_s > 0.0) {

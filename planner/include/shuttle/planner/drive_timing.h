@@ -115,11 +115,18 @@ struct DriveTimingValues {
   double in_range_window_counts = kDefaultInRangeWindowCounts;
 };
 
-// The values for the point prediction (given, else the defaults), and for
-// the band's slow end (given, else the top of each range) and fast end.
-DriveTimingValues PointTiming(const DriveTimingSettings& settings);
-DriveTimingValues SlowTiming(const DriveTimingSettings& settings);
-DriveTimingValues FastTiming(const DriveTimingSettings& settings);
+// What an unset value stands for: the defaults (the point prediction), the
+// top of each band range (the band's slow end), the bottom (its fast end).
+// The window is no band term: its default at both ends.
+inline constexpr DriveTimingValues kPointTiming{};
+inline constexpr DriveTimingValues kSlowTiming{kRasDelayBandHighMs, kMoveDoneVerifyBandHighMs,
+                                               kDefaultInRangeWindowCounts};
+inline constexpr DriveTimingValues kFastTiming{kRasDelayBandLowMs, kMoveDoneVerifyBandLowMs,
+                                               kDefaultInRangeWindowCounts};
+
+// Returns the values `settings` give, each unset one from `unset`.
+DriveTimingValues ResolveTiming(const DriveTimingSettings& settings,
+                                const DriveTimingValues& unset);
 
 // The overhead [s] the drive adds to one move beyond the tracked profile
 // (see the model above): `commanded_move_s` T_cmd, `tracked_move_s` T_track
