@@ -1,6 +1,7 @@
 // The sweep grid, its bounds, and each point's plan or execution.
 #include "sweep.h"
 
+#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "execution.h"
 #include "google/protobuf/util/json_util.h"
 #include "grpc_status.h"
+#include "ordered_chunks.h"
 #include "shuttle/base/status_macros.h"
 
 namespace shuttle::server {
@@ -72,6 +74,121 @@ absl::StatusOr<std::vector<double>> Strokes(const v1::SweepRequest& r) {
   return strokes;
 }
 
+// One (motor, load, profile) of the grid: its stage, resolved once, and the
+// plan request its strokes share.
+struct SweepCell {
+  size_t motor_index = 0;
+  double load_kg = 0.0;  // [kg] as requested (the stage's when not swept)
+  v1::ProfileShape profile = v1::PROFILE_SHAPE_TRAPEZOIDAL;
+  absl::StatusOr<planner::StageModel> stage = absl::UnknownError("unresolved");
+  v1::PlanRequest plan;  // the goal's stroke left to each point
+};
+
+// Plans one point of `cell` at `stroke_m`; `plan` is a scratch copy of the
+// cell's request.
+v1::SweepPoint PlanPoint(const SweepCell& cell, double stroke_m, uint64_t index, bool fixed_rate,
+                         PlanDetail detail, v1::PlanRequest& plan) {
+  v1::SweepPoint point;
+  point.set_index(index);
+  if (fixed_rate) {
+    plan.mutable_fixed_rate()->set_stroke_m(stroke_m);
+    point.set_profile(ProfileName(cell.profile));
+  } else {
+    plan.mutable_max_rate()->set_stroke_m(stroke_m);
+    point.set_profile("vendor_trapezoid");
+  }
+  // The resolved motor's name; an unresolved one is named by its index in
+  // the request, never echoed (it can be long).
+  point.set_motor(cell.stage.ok() ? cell.stage->motor.name
+                                  : absl::StrCat("motors[", cell.motor_index, "]"));
+  point.set_load_kg(cell.stage.ok() ? cell.stage->load_mass_kg : cell.load_kg);
+  point.set_stroke_m(stroke_m);
+  absl::StatusOr<v1::PlanResponse> result =
+      cell.stage.ok() ? RunPlan(*cell.stage, plan, detail)
+                      : absl::StatusOr<v1::PlanResponse>(cell.stage.status());
+  if (!result.ok()) {
+    point.set_error(std::string(result.status().message()));
+    return point;
+  }
+  if (fixed_rate) point.set_stroke_m(result->stroke_m());
+  point.set_cycle_hz(result->cycle_hz());
+  point.set_predicted_cycle_hz(result->predicted_cycle_hz());
+  point.set_predicted_cycle_hz_low(result->predicted_cycle_hz_low());
+  point.set_predicted_cycle_hz_high(result->predicted_cycle_hz_high());
+  point.set_per_move_overhead_ms(result->per_move_overhead_ms());
+  *point.mutable_vendor_settings() = std::move(*result->mutable_vendor_settings());
+  *point.mutable_binding() = std::move(*result->mutable_binding());
+  FillSweepColumns(*result, point);
+  return point;
+}
+
+// Sends the points in index order: in batches of about `batch_bytes`, or
+// one per event in the per-point form. A batch also goes out when
+// `max_wait` has passed since the previous message (the first point goes
+// out at once), or after every point when `flush_each`.
+class SweepEmitter {
+ public:
+  SweepEmitter(const std::function<bool(v1::SweepEvent)>& send, uint64_t total, bool per_point,
+               size_t batch_bytes, bool flush_each)
+      : send_(send),
+        total_(total),
+        per_point_(per_point),
+        batch_bytes_(batch_bytes),
+        flush_each_(flush_each) {}
+
+  // False once the stream is broken or cancelled.
+  bool Add(v1::SweepPoint&& point) {
+    ++done_;
+    if (per_point_) {
+      v1::SweepEvent event;
+      *event.mutable_point() = std::move(point);
+      return SendEvent(std::move(event));
+    }
+    bytes_ += point.ByteSizeLong();
+    *batch_.add_points() = std::move(point);
+    const auto now = std::chrono::steady_clock::now();
+    if (flush_each_ || bytes_ >= batch_bytes_ || !sent_any_ || now - last_sent_ >= kMaxWait) {
+      return Flush();
+    }
+    return true;
+  }
+
+  bool Flush() {
+    if (batch_.points_size() == 0) return true;
+    v1::SweepEvent event = std::move(batch_);
+    batch_ = v1::SweepEvent();
+    bytes_ = 0;
+    return SendEvent(std::move(event));
+  }
+
+ private:
+  static constexpr std::chrono::milliseconds kMaxWait{50};
+
+  bool SendEvent(v1::SweepEvent event) {
+    event.set_done(done_);
+    event.set_total(total_);
+    sent_any_ = true;
+    last_sent_ = std::chrono::steady_clock::now();
+    return send_(std::move(event));
+  }
+
+  const std::function<bool(v1::SweepEvent)>& send_;
+  const uint64_t total_;
+  const bool per_point_;
+  const size_t batch_bytes_;
+  const bool flush_each_;
+  uint64_t done_ = 0;
+  v1::SweepEvent batch_;
+  size_t bytes_ = 0;
+  bool sent_any_ = false;
+  std::chrono::steady_clock::time_point last_sent_;
+};
+
+// Points per chunk of a plan-only sweep's parallel planning (about 0.1 to
+// 10 ms of work), and chunks in flight per helper.
+constexpr size_t kPointsPerChunk = 256;
+constexpr size_t kChunksInFlightPerWorker = 4;
+
 }  // namespace
 
 grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
@@ -111,6 +228,14 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       return ToGrpcStatus(absl::InvalidArgumentError(
           absl::StrCat("loads_kg[", i, "] = ", loads[i], ": must be finite and >= 0")));
     }
+  }
+  size_t batch_bytes = 65536;
+  if (request.batch_bytes() != 0) {
+    if (request.batch_bytes() < 1024 || request.batch_bytes() > 1048576) {
+      return ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
+          "batch_bytes = ", request.batch_bytes(), ": must be 0 (65536) or in [1024, 1048576]")));
+    }
+    batch_bytes = request.batch_bytes();
   }
   const uint64_t total = motors.size() * loads.size() * profiles.size() * strokes->size();
   if (total > static_cast<uint64_t>(kMaxSweepPoints)) {
@@ -168,99 +293,129 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
     return ToGrpcStatus(s);
   }
 
+
   const PlanDetail detail =
       request.paper_columns_only() ? PlanDetail::kPaperOnly : PlanDetail::kFull;
-  uint64_t index = 0;
+  // The grid's cells in order (motors, loads, profiles), each resolved once.
+  std::vector<SweepCell> cells;
   for (size_t motor_index = 0; motor_index < motors.size(); ++motor_index) {
-    const std::string& motor = motors[motor_index];
     for (double load : loads) {
       for (v1::ProfileShape profile : profiles) {
-        for (double stroke : *strokes) {
-          if (stop_cause.load() != 0) return grpc::Status(grpc::CANCELLED, "sweep cancelled");
-          v1::SweepEvent event;
-          v1::SweepPoint& point = *event.mutable_point();
-          point.set_index(index++);
-          v1::PlanRequest plan;
-          *plan.mutable_stage() = request.stage();
-          if (!motor.empty()) plan.mutable_stage()->mutable_motor()->set_catalog_name(motor);
-          if (!use_stage_load) plan.mutable_stage()->set_load_kg(load);
-          *plan.mutable_options() = request.options();
-          plan.set_omit_trajectory(true);
-          if (fixed_rate) {
-            plan.mutable_fixed_rate()->set_profile(profile);
-            plan.mutable_fixed_rate()->set_stroke_m(stroke);
-            plan.mutable_fixed_rate()->set_cycle_hz(request.cycle_hz());
-            point.set_profile(ProfileName(profile));
-          } else {
-            plan.mutable_max_rate()->set_stroke_m(stroke);
-            point.set_profile("vendor_trapezoid");
-          }
-          absl::StatusOr<planner::StageModel> stage = resolve(plan.stage());
-          // The resolved motor's name; an unresolved one is named by its
-          // index in the request, never echoed (it can be long).
-          point.set_motor(stage.ok() ? stage->motor.name : absl::StrCat("motors[", motor_index, "]"));
-          point.set_load_kg(stage.ok() ? stage->load_mass_kg : load);
-          point.set_stroke_m(stroke);
-          absl::StatusOr<v1::PlanResponse> result =
-              stage.ok() ? RunPlan(*stage, plan, detail)
-                         : absl::StatusOr<v1::PlanResponse>(stage.status());
-          if (!result.ok()) {
-            point.set_error(std::string(result.status().message()));
-          } else {
-            if (fixed_rate) point.set_stroke_m(result->stroke_m());
-            point.set_cycle_hz(result->cycle_hz());
-            point.set_predicted_cycle_hz(result->predicted_cycle_hz());
-            point.set_predicted_cycle_hz_low(result->predicted_cycle_hz_low());
-            point.set_predicted_cycle_hz_high(result->predicted_cycle_hz_high());
-            point.set_per_move_overhead_ms(result->per_move_overhead_ms());
-            *point.mutable_vendor_settings() = result->vendor_settings();
-            *point.mutable_binding() = result->binding();
-            FillSweepColumns(*result, point);
-            if (request.execute()) {
-              ExecutionRequest run;
-              run.axis = request.axis();
-              run.settings = FromWire(result->vendor_settings());
-              run.model = *stage;  // the point's motor and load predict its rate
-              run.cycles = request.cycles() > 0 ? request.cycles() : 3;
-              run.stream_telemetry = false;
-              run.settings_field = "plan";
-              run.request_json = RunRecordJson(run, plan.stage());
-              NullSink sink;
-              absl::StatusOr<v1::ExecuteSummary> summary =
-                  RunExecution(context, run, sink, stop_cause);
-              point.set_executed(summary.ok());
-              if (summary.ok()) {
-                // The execution's own prediction: with the axis's drive
-                // timing (read at its enable) and its calibration.
-                point.set_predicted_cycle_hz(summary->predicted_cycle_hz());
-                point.set_predicted_cycle_hz_low(summary->predicted_cycle_hz_low());
-                point.set_predicted_cycle_hz_high(summary->predicted_cycle_hz_high());
-                point.set_per_move_overhead_ms(summary->per_move_overhead_ms());
-                point.set_measured_cycle_hz(summary->measured_cycle_hz());
-                point.set_run_id(summary->run_id());
-                if (summary->stop_reason() != "completed") {
-                  point.set_error(absl::StrCat("execution ended: ", summary->stop_reason(), " ",
-                                               summary->detail()));
-                  // A point that did not complete (an operator's Stop, a
-                  // fault, an e-stop, the disk) ends the sweep: the next
-                  // point must not move the axis again.
-                  event.set_done(index);
-                  event.set_total(total);
-                  send(std::move(event));
-                  return ToGrpcStatus(StatusOfSummary(*summary));
-                }
-              } else {
-                point.set_error(std::string(summary.status().message()));
-              }
-            }
-          }
-          event.set_done(index);
-          event.set_total(total);
-          if (!send(std::move(event))) return grpc::Status(grpc::CANCELLED, "sweep cancelled");
+        SweepCell& cell = cells.emplace_back();
+        cell.motor_index = motor_index;
+        cell.load_kg = load;
+        cell.profile = profile;
+        v1::PlanRequest& plan = cell.plan;
+        *plan.mutable_stage() = request.stage();
+        if (!motors[motor_index].empty()) {
+          plan.mutable_stage()->mutable_motor()->set_catalog_name(motors[motor_index]);
         }
+        if (!use_stage_load) plan.mutable_stage()->set_load_kg(load);
+        *plan.mutable_options() = request.options();
+        plan.set_omit_trajectory(true);
+        if (fixed_rate) {
+          plan.mutable_fixed_rate()->set_profile(profile);
+          plan.mutable_fixed_rate()->set_cycle_hz(request.cycle_hz());
+        } else {
+          plan.mutable_max_rate();
+        }
+        cell.stage = resolve(plan.stage());
       }
     }
   }
+  const size_t strokes_per_cell = strokes->size();
+  SweepEmitter emitter(send, total, request.per_point_events(), batch_bytes, request.execute());
+  const auto cancelled = [] { return grpc::Status(grpc::CANCELLED, "sweep cancelled"); };
+
+  if (request.execute()) {
+    // Executed points run one after another on the axis.
+    for (uint64_t index = 0; index < total; ++index) {
+      if (stop_cause.load() != 0) return cancelled();
+      const SweepCell& cell = cells[index / strokes_per_cell];
+      v1::PlanRequest plan = cell.plan;
+      v1::SweepPoint point = PlanPoint(cell, (*strokes)[index % strokes_per_cell], index,
+                                       fixed_rate, detail, plan);
+      if (!point.error().empty()) {
+        if (!emitter.Add(std::move(point))) return cancelled();
+        continue;
+      }
+      ExecutionRequest run;
+      run.axis = request.axis();
+      run.settings = FromWire(point.vendor_settings());
+      run.model = *cell.stage;  // the point's motor and load predict its rate
+      run.cycles = request.cycles() > 0 ? request.cycles() : 3;
+      run.stream_telemetry = false;
+      run.settings_field = "plan";
+      run.request_json = RunRecordJson(run, plan.stage());
+      NullSink sink;
+      absl::StatusOr<v1::ExecuteSummary> summary = RunExecution(context, run, sink, stop_cause);
+      point.set_executed(summary.ok());
+      if (!summary.ok()) {
+        point.set_error(std::string(summary.status().message()));
+        if (!emitter.Add(std::move(point))) return cancelled();
+        continue;
+      }
+      // The execution's own prediction: with the axis's drive timing (read
+      // at its enable) and its calibration.
+      point.set_predicted_cycle_hz(summary->predicted_cycle_hz());
+      point.set_predicted_cycle_hz_low(summary->predicted_cycle_hz_low());
+      point.set_predicted_cycle_hz_high(summary->predicted_cycle_hz_high());
+      point.set_per_move_overhead_ms(summary->per_move_overhead_ms());
+      point.set_measured_cycle_hz(summary->measured_cycle_hz());
+      point.set_run_id(summary->run_id());
+      if (summary->stop_reason() != "completed") {
+        point.set_error(absl::StrCat("execution ended: ", summary->stop_reason(), " ",
+                                     summary->detail()));
+        // A point that did not complete (an operator's Stop, a fault, an
+        // e-stop, the disk) ends the sweep: the next point must not move
+        // the axis again.
+        emitter.Add(std::move(point));
+        return ToGrpcStatus(StatusOfSummary(*summary));
+      }
+      if (!emitter.Add(std::move(point))) return cancelled();
+    }
+    return grpc::Status::OK;
+  }
+
+  // Plan-only: chunks of points planned on the request pool and this
+  // thread, sent in index order; at most a few chunks per worker are held.
+  RequestPool* pool = context.requests.get();
+  const int helpers = pool != nullptr ? pool->threads() : 0;
+  OrderedChunksOptions chunking;
+  chunking.chunks = static_cast<size_t>((total + kPointsPerChunk - 1) / kPointsPerChunk);
+  chunking.window = kChunksInFlightPerWorker * static_cast<size_t>(helpers + 1);
+  chunking.helpers = helpers;
+  bool stream_ok = true;
+  RunOrderedChunks<std::vector<v1::SweepPoint>>(
+      pool, chunking,
+      [&](size_t chunk) {
+        std::vector<v1::SweepPoint> points;
+        const uint64_t first = chunk * kPointsPerChunk;
+        const uint64_t end = std::min<uint64_t>(total, first + kPointsPerChunk);
+        points.reserve(end - first);
+        v1::PlanRequest plan;
+        size_t plan_cell = cells.size();  // none yet
+        for (uint64_t index = first; index < end; ++index) {
+          if (stop_cause.load() != 0) break;  // the consumer ends the sweep
+          const size_t cell = index / strokes_per_cell;
+          if (cell != plan_cell) {
+            plan = cells[cell].plan;
+            plan_cell = cell;
+          }
+          points.push_back(PlanPoint(cells[cell], (*strokes)[index % strokes_per_cell], index,
+                                     fixed_rate, detail, plan));
+        }
+        return points;
+      },
+      [&](std::vector<v1::SweepPoint>&& points) {
+        if (stop_cause.load() != 0) return stream_ok = false;
+        for (v1::SweepPoint& point : points) {
+          if (!emitter.Add(std::move(point))) return stream_ok = false;
+        }
+        return true;
+      });
+  if (!stream_ok || stop_cause.load() != 0) return cancelled();
+  if (!emitter.Flush()) return cancelled();
   return grpc::Status::OK;
 }
 

@@ -17,8 +17,11 @@ inline constexpr int64_t kMaxSweepPoints = 1000000;  // in the whole grid
 inline constexpr size_t kMaxNameBytes = 256;           // a motor, stage or axis name
 
 // Streams every point of the grid through `send` in a deterministic order
-// (motors, loads, profiles, strokes innermost), each computed only when the
-// stream has room. A failing point carries its error and the sweep goes on.
+// (motors, loads, profiles, strokes innermost), in batches (or one per event
+// when the request asks for it). Plan-only points are planned in chunks on
+// the request pool and this thread, a bounded window of chunks ahead of the
+// stream; executed points run one by one. A failing point carries its error
+// and the sweep goes on.
 grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
                       const std::function<bool(v1::SweepEvent)>& send,
                       const std::atomic<int>& stop_cause);

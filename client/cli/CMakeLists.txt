@@ -20,6 +20,7 @@ add_library(shuttle_cli STATIC
   report.cc
   requests.cc
   rpc_error.cc
+  sweep_writer.cc
   table.cc
   targets.cc)
 add_library(shuttle::cli ALIAS shuttle_cli)

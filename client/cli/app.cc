@@ -17,6 +17,7 @@
 #include "cli/progress.h"
 #include "cli/report.h"
 #include "cli/requests.h"
+#include "cli/sweep_writer.h"
 #include "cli/targets.h"
 #include "cli/units.h"
 
@@ -269,6 +270,12 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   sweep->add_flag("--paper-columns-only", sweep_flags.paper_columns_only,
                   "leave out the time-optimal, feasible-settings, thermal and energy columns "
                   "(faster for large grids)");
+  sweep->add_flag("--per-point-events", sweep_flags.per_point_events,
+                  "ask for one point per stream message instead of batches (slower; for "
+                  "comparison and old servers)");
+  sweep->add_option("--batch-bytes", sweep_flags.batch_bytes,
+                    "bytes of points per stream message, [1024, 1048576]; default 65536")
+      ->check(CLI::Range(1024u, 1048576u));
 
   std::string describe_axis;
   CLI::App* describe = app.add_subcommand("describe", "an axis, its resolved stage and state");
@@ -370,6 +377,7 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   };
 
   TargetCall call;
+  std::optional<SweepRowWriter> sweep_rows;
   if (plan->parsed()) {
     plan_flags.omit_trajectory =
         plan_flags.omit_trajectory || (format != OutputFormat::kJson && !plan_trajectory);
@@ -388,8 +396,14 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   } else if (sweep->parsed()) {
     absl::StatusOr<v1::SweepRequest> request = BuildSweepRequest(sweep_flags);
     if (!request.ok()) return usage(request.status());
+    // One target: rows go out as they arrive. Several: they are held, to
+    // be merged into one table with a target column.
+    if (targets->size() == 1) {
+      sweep_rows.emplace(format, SweepColumnsFor(*request), &out);
+    }
     call = [&, request = *request](v1::Motion::StubInterface* stub, size_t slot) {
-      return RunSweep(stub, request, *options, {&progress, slot, label(slot)});
+      return RunSweep(stub, request, *options, {&progress, slot, label(slot)},
+                      sweep_rows.has_value() ? &*sweep_rows : nullptr);
     };
   } else if (describe->parsed()) {
     v1::DescribeStageRequest request;

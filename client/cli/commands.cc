@@ -12,6 +12,7 @@
 #include "absl/strings/str_format.h"
 #include "cli/exit_codes.h"
 #include "cli/format.h"
+#include "cli/sweep_writer.h"
 
 namespace shuttle::cli {
 namespace {
@@ -148,34 +149,47 @@ TargetResult RunExecute(v1::Motion::StubInterface* stub, const v1::ExecuteReques
 }
 
 TargetResult RunSweep(v1::Motion::StubInterface* stub, const v1::SweepRequest& request,
-                      const CallOptions& options, const ProgressSlot& progress) {
+                      const CallOptions& options, const ProgressSlot& progress,
+                      SweepRowWriter* rows) {
   TargetResult result;
-  std::vector<v1::SweepPoint> points;
-  uint64_t total = 0;
+  result.streamed = rows != nullptr;
+  std::vector<v1::SweepPoint> points;  // held only without `rows`
+  uint64_t received = 0, failed = 0, total = 0;
+  const auto take = [&](const v1::SweepPoint& point) {
+    ++received;
+    if (!point.error().empty()) ++failed;
+    if (rows != nullptr) {
+      rows->Write(point);
+    } else {
+      points.push_back(point);
+    }
+  };
   result.status = CallSweep(stub, request, options, [&](const v1::SweepEvent& event) {
-    points.push_back(event.point());
+    // A batch (the default) or one point per event (per_point_events).
+    for (const v1::SweepPoint& point : event.points()) take(point);
+    if (event.has_point()) take(event.point());
     total = event.total();
     if (progress.progress != nullptr) {
       progress.progress->Update(progress.slot, event.done(), event.total());
     }
   });
   SetExitFromStatus(options, &result);
-  std::stable_sort(
-      points.begin(), points.end(),
-      [](const v1::SweepPoint& a, const v1::SweepPoint& b) { return a.index() < b.index(); });
-  if (result.status.ok() || !points.empty()) {
+  if (rows != nullptr) {
+    rows->Finish(result.status.ok());
+  } else if (result.status.ok() || !points.empty()) {
+    // The server sends in index order; a sort keeps the table's promise anyway.
+    std::stable_sort(
+        points.begin(), points.end(),
+        [](const v1::SweepPoint& a, const v1::SweepPoint& b) { return a.index() < b.index(); });
     result.json = MessageJsonArray(points);
-    result.table = SweepTable(points, request.execute());
+    result.table = SweepTable(points, SweepColumnsFor(request));
   }
-  const size_t failed = static_cast<size_t>(std::count_if(
-      points.begin(), points.end(), [](const v1::SweepPoint& p) { return !p.error().empty(); }));
-  if (!result.status.ok() && !points.empty()) {
-    result.notes.push_back(
-        absl::StrCat("sweep stopped after ", points.size(), " of ", total, " points"));
+  if (!result.status.ok() && received > 0) {
+    result.notes.push_back(absl::StrCat("sweep stopped after ", received, " of ", total, " points"));
   }
   if (failed > 0) {
     result.notes.push_back(
-        absl::StrCat(failed, " of ", points.size(), " points failed (see the error column)"));
+        absl::StrCat(failed, " of ", received, " points failed (see the error column)"));
     if (result.exit_code == kExitOk) result.exit_code = kExitPointsFailed;
   }
   return result;

@@ -17,6 +17,8 @@
 
 namespace shuttle::cli {
 
+class SweepRowWriter;
+
 // The outcome of one command on one target.
 struct TargetResult {
   std::string target;
@@ -26,6 +28,7 @@ struct TargetResult {
   Table table;                     // the result for text and CSV; empty: none
   bool record = false;             // the table is one record (text: "column value" lines)
   std::vector<std::string> notes;  // lines for stderr: warnings, early stops
+  bool streamed = false;           // the output was written while the call ran
 };
 
 // Where a streaming command reports progress: `progress` may be null;
@@ -54,9 +57,11 @@ TargetResult RunExecute(v1::Motion::StubInterface* stub, const v1::ExecuteReques
                         const ExecuteOptions& execute_options = {});
 
 // sweep: one row per point, in index order; the points received before a
-// failure are kept.
+// failure are kept. With `rows`, each point is written there as it arrives
+// and the result holds none (`streamed`); otherwise the result holds them all.
 TargetResult RunSweep(v1::Motion::StubInterface* stub, const v1::SweepRequest& request,
-                      const CallOptions& options, const ProgressSlot& progress);
+                      const CallOptions& options, const ProgressSlot& progress,
+                      SweepRowWriter* rows = nullptr);
 
 TargetResult RunDescribe(v1::Motion::StubInterface* stub, const v1::DescribeStageRequest& request,
                          const CallOptions& options);

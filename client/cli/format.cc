@@ -238,87 +238,83 @@ Table ExecuteSummaryTable(const v1::ExecuteSummary& summary) {
   return table;
 }
 
-Table SweepTable(const std::vector<v1::SweepPoint>& points, bool executed) {
+SweepColumns SweepColumnsFor(const v1::SweepRequest& request) {
+  SweepColumns columns;
+  const bool full = !request.paper_columns_only();
+  const bool fixed_rate = request.cycle_hz() > 0.0;
+  columns.executed = request.execute();
+  columns.time_optimal = full && !fixed_rate;
+  columns.periodic = full && fixed_rate;
+  columns.checks = full;
+  return columns;
+}
+
+std::vector<std::string> SweepHeader(const SweepColumns& layout) {
+  std::vector<std::string> columns = {"index",   "motor",    "profile",           "stroke_m",
+                                      "load_kg", "cycle_hz", "predicted_cycle_hz"};
+  const auto add = [&](std::initializer_list<const char*> names) {
+    for (const char* name : names) columns.push_back(name);
+  };
+  if (layout.executed) add({"measured_cycle_hz", "executed", "run_id"});
+  add({"predicted_cycle_hz_low", "predicted_cycle_hz_high", "per_move_overhead_ms"});
+  add({"distance_counts", "vel_limit_rpm", "acc_limit_rpm_s", "dwell_ms", "binding"});
+  if (layout.time_optimal) {
+    add({"paper_cycle_hz", "symmetric_cycle_hz", "time_optimal_cycle_hz", "feasible_cycle_hz",
+         "feasible_vel_limit_rpm", "feasible_acc_limit_rpm_s"});
+  }
+  if (layout.periodic) add({"periodic_stroke_m"});
+  if (layout.checks) {
+    add({"rms_torque_n_m", "rated_torque_n_m", "thermal_continuous", "thermal_time_allowed_s",
+         "energy_per_cycle_j", "regenerated_share"});
+  }
+  columns.push_back("error");
+  return columns;
+}
+
+std::vector<Cell> SweepRow(const v1::SweepPoint& point, const SweepColumns& layout) {
+  std::vector<Cell> row = {point.index(),   point.motor(),    point.profile(),
+                           point.stroke_m(), point.load_kg(), point.cycle_hz(),
+                           point.predicted_cycle_hz()};
+  row.reserve(32);
+  if (layout.executed) {
+    row.emplace_back(point.measured_cycle_hz());
+    row.emplace_back(point.executed());
+    row.emplace_back(point.run_id());
+  }
+  row.emplace_back(point.predicted_cycle_hz_low());
+  row.emplace_back(point.predicted_cycle_hz_high());
+  row.emplace_back(point.per_move_overhead_ms());
+  const v1::VendorSettings& vendor = point.vendor_settings();
+  row.emplace_back(vendor.distance_counts());
+  row.emplace_back(vendor.vel_limit_rpm());
+  row.emplace_back(vendor.acc_limit_rpm_s());
+  row.emplace_back(vendor.dwell_ms());
+  row.emplace_back(point.binding().limit());
+  if (layout.time_optimal) {
+    row.emplace_back(point.paper_cycle_hz());
+    row.emplace_back(point.symmetric_cycle_hz());
+    row.emplace_back(point.time_optimal_cycle_hz());
+    row.emplace_back(point.feasible_cycle_hz());
+    row.emplace_back(point.feasible_settings().vel_limit_rpm());
+    row.emplace_back(point.feasible_settings().acc_limit_rpm_s());
+  }
+  if (layout.periodic) row.emplace_back(point.periodic_stroke_m());
+  if (layout.checks) {
+    row.emplace_back(point.rms_torque_n_m());
+    row.emplace_back(point.rated_torque_n_m());
+    row.emplace_back(point.thermal_continuous());
+    row.push_back(point.thermal_continuous() ? Cell() : Cell(point.thermal_time_allowed_s()));
+    row.emplace_back(point.energy_per_cycle_j());
+    row.emplace_back(point.regenerated_share());
+  }
+  row.emplace_back(point.error());
+  return row;
+}
+
+Table SweepTable(const std::vector<v1::SweepPoint>& points, const SweepColumns& layout) {
   Table table;
-  table.columns = {"index",   "motor",    "profile",           "stroke_m",
-                   "load_kg", "cycle_hz", "predicted_cycle_hz"};
-  if (executed) {
-    for (const char* column : {"measured_cycle_hz", "executed", "run_id"}) {
-      table.columns.push_back(column);
-    }
-  }
-  for (const char* column :
-       {"predicted_cycle_hz_low", "predicted_cycle_hz_high", "per_move_overhead_ms"}) {
-    table.columns.push_back(column);
-  }
-  for (const char* column :
-       {"distance_counts", "vel_limit_rpm", "acc_limit_rpm_s", "dwell_ms", "binding"}) {
-    table.columns.push_back(column);
-  }
-  // The beyond-the-paper columns, when the server filled them.
-  const bool time_optimal = std::any_of(points.begin(), points.end(), [](const v1::SweepPoint& p) {
-    return p.time_optimal_cycle_hz() != 0.0;
-  });
-  const bool periodic = std::any_of(points.begin(), points.end(), [](const v1::SweepPoint& p) {
-    return p.periodic_stroke_m() != 0.0;
-  });
-  const bool checks = std::any_of(points.begin(), points.end(), [](const v1::SweepPoint& p) {
-    return p.rms_torque_n_m() != 0.0;
-  });
-  if (time_optimal) {
-    for (const char* column : {"paper_cycle_hz", "symmetric_cycle_hz", "time_optimal_cycle_hz",
-                               "feasible_cycle_hz", "feasible_vel_limit_rpm",
-                               "feasible_acc_limit_rpm_s"}) {
-      table.columns.push_back(column);
-    }
-  }
-  if (periodic) table.columns.push_back("periodic_stroke_m");
-  if (checks) {
-    for (const char* column : {"rms_torque_n_m", "rated_torque_n_m", "thermal_continuous",
-                               "thermal_time_allowed_s", "energy_per_cycle_j",
-                               "regenerated_share"}) {
-      table.columns.push_back(column);
-    }
-  }
-  table.columns.push_back("error");
-  for (const v1::SweepPoint& point : points) {
-    std::vector<Cell> row = {
-        point.index(),   point.motor(),    point.profile(),           point.stroke_m(),
-        point.load_kg(), point.cycle_hz(), point.predicted_cycle_hz()};
-    if (executed) {
-      row.push_back(point.measured_cycle_hz());
-      row.push_back(point.executed());
-      row.push_back(point.run_id());
-    }
-    row.push_back(point.predicted_cycle_hz_low());
-    row.push_back(point.predicted_cycle_hz_high());
-    row.push_back(point.per_move_overhead_ms());
-    const v1::VendorSettings& vendor = point.vendor_settings();
-    row.push_back(vendor.distance_counts());
-    row.push_back(vendor.vel_limit_rpm());
-    row.push_back(vendor.acc_limit_rpm_s());
-    row.push_back(vendor.dwell_ms());
-    row.push_back(point.binding().limit());
-    if (time_optimal) {
-      row.push_back(point.paper_cycle_hz());
-      row.push_back(point.symmetric_cycle_hz());
-      row.push_back(point.time_optimal_cycle_hz());
-      row.push_back(point.feasible_cycle_hz());
-      row.push_back(point.feasible_settings().vel_limit_rpm());
-      row.push_back(point.feasible_settings().acc_limit_rpm_s());
-    }
-    if (periodic) row.push_back(point.periodic_stroke_m());
-    if (checks) {
-      row.push_back(point.rms_torque_n_m());
-      row.push_back(point.rated_torque_n_m());
-      row.push_back(point.thermal_continuous());
-      row.push_back(point.thermal_continuous() ? Cell() : Cell(point.thermal_time_allowed_s()));
-      row.push_back(point.energy_per_cycle_j());
-      row.push_back(point.regenerated_share());
-    }
-    row.push_back(point.error());
-    table.AddRow(std::move(row));
-  }
+  table.columns = SweepHeader(layout);
+  for (const v1::SweepPoint& point : points) table.AddRow(SweepRow(point, layout));
   return table;
 }
 

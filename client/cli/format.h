@@ -28,9 +28,21 @@ Table PlanTable(const v1::PlanResponse& plan);
 Table TrajectoryTable(const v1::PlanResponse& plan);
 // One row: an Execute's final summary.
 Table ExecuteSummaryTable(const v1::ExecuteSummary& summary);
-// One row per point; measured_cycle_hz, executed and run_id when `executed`.
-// The header holds "stroke_m,load_kg,cycle_hz" side by side.
-Table SweepTable(const std::vector<v1::SweepPoint>& points, bool executed);
+// A sweep's columns, known from its request before any point arrives (so
+// rows can be written as they come).
+struct SweepColumns {
+  bool executed = false;      // measured_cycle_hz, executed, run_id
+  bool time_optimal = false;  // max-rate points with every report
+  bool periodic = false;      // fixed-rate points with every report
+  bool checks = false;        // thermal and energy (every report)
+};
+SweepColumns SweepColumnsFor(const v1::SweepRequest& request);
+// The header: "stroke_m,load_kg,cycle_hz" side by side, "error" last.
+std::vector<std::string> SweepHeader(const SweepColumns& layout);
+// One point's row under SweepHeader(layout).
+std::vector<Cell> SweepRow(const v1::SweepPoint& point, const SweepColumns& layout);
+// One row per point.
+Table SweepTable(const std::vector<v1::SweepPoint>& points, const SweepColumns& layout);
 // One row: an axis and its resolved stage.
 Table StageTable(const v1::StageDescription& stage);
 // One row: the axis state after a Stop.

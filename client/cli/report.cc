@@ -92,7 +92,9 @@ int WriteResults(const std::vector<TargetResult>& results, OutputFormat format, 
       err << FormatRpcError(DecodeRpcError(result.status), prefix) << "\n";
     }
   }
-  if (results.size() == 1) {
+  if (results.size() == 1 && results.front().streamed) {
+    // Written while the call ran.
+  } else if (results.size() == 1) {
     const TargetResult& result = results.front();
     switch (format) {
       case OutputFormat::kJson:

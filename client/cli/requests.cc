@@ -373,6 +373,8 @@ absl::StatusOr<v1::SweepRequest> BuildSweepRequest(const SweepFlags& flags) {
   }
   request.set_axis(flags.axis);
   request.set_paper_columns_only(flags.paper_columns_only);
+  request.set_per_point_events(flags.per_point_events);
+  request.set_batch_bytes(flags.batch_bytes);
   return request;
 }
 

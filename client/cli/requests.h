@@ -75,6 +75,8 @@ struct SweepFlags {
   int cycles = 0;        // --cycles per executed point
   std::string axis;      // --axis
   bool paper_columns_only = false;  // --paper-columns-only
+  bool per_point_events = false;    // --per-point-events
+  uint32_t batch_bytes = 0;         // --batch-bytes (0: the server's default)
 };
 
 // calibrate: vendor settings that ran and the rate measured with them.

@@ -11,3 +11,8 @@ target_link_libraries(shuttle-load PRIVATE shuttle::proto gRPC::grpc++ CLI11::CL
 # The beyond-the-paper reports, and a Plan with and without them.
 add_executable(beyond_paper_bench beyond_paper_bench.cc)
 target_link_libraries(beyond_paper_bench PRIVATE shuttle_server_core benchmark::benchmark)
+
+# The end-to-end sweep: a real shuttled and shuttlectl per grid size (see its
+# file comment; the README's "Throughput" section).
+add_executable(shuttle-sweep-bench sweep_bench.cc)
+target_link_libraries(shuttle-sweep-bench PRIVATE CLI11::CLI11)

@@ -168,12 +168,14 @@ TEST_F(CliTest, SweepExecutedHasMeasuredRates) {
   EXPECT_EQ(server_.service().last_sweep().cycles(), 5);
 }
 
-TEST_F(CliTest, SweepJsonIsAnArrayOfPoints) {
+TEST_F(CliTest, SweepJsonIsOnePointPerLine) {
   const Outcome o =
       Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "2cm,4cm", "--json"});
   ASSERT_EQ(o.code, 0) << o.err;
-  EXPECT_THAT(o.out, StartsWith("[\n{"));
-  EXPECT_THAT(o.out, HasSubstr("\"stroke_m\": 0.04"));
+  const std::vector<std::string> lines = absl::StrSplit(o.out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 2u) << o.out;
+  EXPECT_THAT(lines[0], StartsWith("{\"index\":\"0\""));
+  EXPECT_THAT(lines[1], HasSubstr("\"stroke_m\":0.04"));
 }
 
 TEST_F(CliTest, DescribeStopRuns) {

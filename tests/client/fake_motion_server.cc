@@ -227,10 +227,13 @@ grpc::Status FakeMotionService::Sweep(grpc::ServerContext*, const v1::SweepReque
   if (loads.empty()) loads.push_back(0.0);
   const uint64_t total = strokes.size() * loads.size();
   uint64_t index = 0;
+  // Like shuttled: batches (here of up to 3 points), or one point per event.
+  v1::SweepEvent batch;
   for (double load : loads) {
     for (double stroke : strokes) {
       v1::SweepEvent event;
-      v1::SweepPoint* point = event.mutable_point();
+      v1::SweepPoint* point =
+          request->per_point_events() ? event.mutable_point() : batch.add_points();
       point->set_index(index);
       point->set_load_kg(load);
       point->set_stroke_m(stroke);
@@ -256,9 +259,17 @@ grpc::Status FakeMotionService::Sweep(grpc::ServerContext*, const v1::SweepReque
           point->set_run_id(absl::StrCat("sweep-run-", index));
         }
       }
-      event.set_done(++index);
-      event.set_total(total);
-      writer->Write(event);
+      ++index;
+      if (request->per_point_events()) {
+        event.set_done(index);
+        event.set_total(total);
+        writer->Write(event);
+      } else if (batch.points_size() == 3 || index == total) {
+        batch.set_done(index);
+        batch.set_total(total);
+        writer->Write(batch);
+        batch.Clear();
+      }
     }
   }
   return grpc::Status::OK;

@@ -146,12 +146,14 @@ TEST(SweepTable, HeaderHoldsStrokeLoadRateAndMeasuredWhenExecuted) {
   point.set_load_kg(18.14);
   point.set_cycle_hz(3.5);
   point.set_error("beyond the travel, at 0.4 m");
-  const std::string planned = RenderCsv(SweepTable({point}, false));
+  v1::SweepRequest request;
+  const std::string planned = RenderCsv(SweepTable({point}, SweepColumnsFor(request)));
   EXPECT_THAT(planned, HasSubstr("stroke_m,load_kg,cycle_hz"));
   EXPECT_THAT(planned, HasSubstr("predicted_cycle_hz"));
   EXPECT_THAT(planned, Not(HasSubstr("measured_cycle_hz")));
   EXPECT_THAT(planned, HasSubstr("\"beyond the travel, at 0.4 m\""));
-  const std::string executed = RenderCsv(SweepTable({point}, true));
+  request.set_execute(true);
+  const std::string executed = RenderCsv(SweepTable({point}, SweepColumnsFor(request)));
   EXPECT_THAT(executed,
               HasSubstr("stroke_m,load_kg,cycle_hz,predicted_cycle_hz,measured_cycle_hz"));
 }

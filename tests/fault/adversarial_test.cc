@@ -172,7 +172,9 @@ TEST(Adversarial, StreamsPastTheCapAreRefusedWithResourceExhausted) {
   v1::SweepRequest big;
   big.mutable_stroke_range()->set_start(0.01);
   big.mutable_stroke_range()->set_stop(0.10);
-  big.mutable_stroke_range()->set_step(0.0001);
+  // 90,001 points (tens of MB): far more than a stream's buffer and the
+  // transport's windows hold, so an unread sweep cannot finish and free its slot.
+  big.mutable_stroke_range()->set_step(0.000001);
   for (int i = 0; i < 4; ++i) {
     contexts.push_back(std::make_unique<grpc::ClientContext>());
     readers.push_back(stub->Sweep(contexts.back().get(), big));
@@ -395,8 +397,10 @@ TEST(Adversarial, OperatorStopEndsAnExecutedSweep) {
   int points = 0;
   std::string last_error;
   while (reader->Read(&e)) {
-    ++points;
-    last_error = e.point().error();
+    for (const v1::SweepPoint& p : PointsOf(e)) {
+      ++points;
+      last_error = p.error();
+    }
   }
   stopper.join();
   const grpc::Status status = reader->Finish();

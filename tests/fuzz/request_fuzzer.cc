@@ -95,7 +95,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           context, request,
           [&points](shuttle::v1::SweepEvent e) {
             if (e.point().error().empty()) RequireFiniteMessage(e.point());
-            return ++points < 64;  // a bounded look at the stream
+            for (const shuttle::v1::SweepPoint& p : e.points()) {
+              if (p.error().empty()) RequireFiniteMessage(p);
+            }
+            return ++points < 64;  // a bounded look at the stream (events)
           },
           stop);
       return 0;

@@ -160,8 +160,11 @@ TEST_F(BeyondPaperTest, SweepColumnsAndPaperColumnsOnly) {
     v1::SweepEvent e;
     int points = 0;
     double last_time_optimal = 1e9;
+    std::vector<v1::SweepPoint> all;
     while (reader->Read(&e)) {
-      const v1::SweepPoint& p = e.point();
+      for (const v1::SweepPoint& p : PointsOf(e)) all.push_back(p);
+    }
+    for (const v1::SweepPoint& p : all) {
       ASSERT_TRUE(p.error().empty()) << p.error();
       ++points;
       if (paper_only) {

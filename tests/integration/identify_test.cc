@@ -238,7 +238,9 @@ TEST_F(IdentifyTest, PredictionsUseTheAxisStageWithItsLoad) {
     Deadline(ctx);
     auto reader = stub_->Sweep(&ctx, sweep);
     v1::SweepEvent e;
-    while (reader->Read(&e)) point = e.point();
+    while (reader->Read(&e)) {
+      for (const v1::SweepPoint& p : PointsOf(e)) point = p;
+    }
     ASSERT_TRUE(reader->Finish().ok());
   }
   ASSERT_TRUE(point.executed()) << point.error();

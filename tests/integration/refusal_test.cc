@@ -184,6 +184,8 @@ TEST(Refusal, ExecuteAndSweepValuesAreRefusedNotCoerced) {
            {"cycle_hz", [](v1::SweepRequest& r) { r.set_cycle_hz(-2.0); }},
            {"cycles", [](v1::SweepRequest& r) { r.set_cycles(-1); }},
            {"motors[0]", [](v1::SweepRequest& r) { r.add_motors(std::string(10000, 'm')); }},
+           {"batch_bytes", [](v1::SweepRequest& r) { r.set_batch_bytes(100); }},
+           {"batch_bytes", [](v1::SweepRequest& r) { r.set_batch_bytes(1u << 24); }},
        }) {
     const grpc::Status s = sweep(spoil);
     EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT) << field << " " << s.error_message();

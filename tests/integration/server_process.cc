@@ -95,6 +95,12 @@ int ServerProcess::Wait() {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+std::vector<v1::SweepPoint> PointsOf(const v1::SweepEvent& event) {
+  std::vector<v1::SweepPoint> points(event.points().begin(), event.points().end());
+  if (event.has_point()) points.push_back(event.point());
+  return points;
+}
+
 long ServerProcess::ResidentKb() const {
   std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
   std::string key;

@@ -46,6 +46,10 @@ class ServerProcess {
   bool reaped_ = false;
 };
 
+// The points of a sweep event: its batch (the default form) or its one point
+// (per_point_events).
+std::vector<v1::SweepPoint> PointsOf(const v1::SweepEvent& event);
+
 // The fields of the BadRequest details of a status, "" if none.
 std::string BadRequestField(const grpc::Status& status);
 

@@ -270,6 +270,57 @@ TEST_F(ServiceTest, ExecuteRefusesBadSettingsBeforeMoving) {
   EXPECT_TRUE(events.empty()) << "nothing accepted";
 }
 
+// The batched form (planned in parallel chunks) and the per-point form give
+// the same points in the same order; a batch holds about batch_bytes.
+TEST_F(ServiceTest, SweepBatchesAndPerPointEventsGiveTheSamePoints) {
+  v1::SweepRequest request;
+  request.mutable_stroke_range()->set_start(0.01);
+  request.mutable_stroke_range()->set_stop(0.1);
+  request.mutable_stroke_range()->set_step(0.0003);  // 301 strokes
+  for (double kg : {0.0, 18.0, 36.0}) request.add_loads_kg(kg);
+  request.set_paper_columns_only(true);
+  const auto run = [&](const v1::SweepRequest& r, std::vector<v1::SweepEvent>* events) {
+    grpc::ClientContext ctx;
+    Deadline(ctx, 60);
+    auto reader = stub_->Sweep(&ctx, r);
+    v1::SweepEvent e;
+    std::vector<v1::SweepPoint> points;
+    while (reader->Read(&e)) {
+      for (const v1::SweepPoint& p : PointsOf(e)) points.push_back(p);
+      events->push_back(e);
+    }
+    EXPECT_TRUE(reader->Finish().ok());
+    return points;
+  };
+  std::vector<v1::SweepEvent> batches, singles, small_batches;
+  const std::vector<v1::SweepPoint> batched = run(request, &batches);
+  v1::SweepRequest per_point = request;
+  per_point.set_per_point_events(true);
+  const std::vector<v1::SweepPoint> one_by_one = run(per_point, &singles);
+  v1::SweepRequest small = request;
+  small.set_batch_bytes(1024);
+  const std::vector<v1::SweepPoint> in_small_batches = run(small, &small_batches);
+  ASSERT_EQ(batched.size(), 903u);
+  ASSERT_EQ(one_by_one.size(), batched.size());
+  ASSERT_EQ(in_small_batches.size(), batched.size());
+  for (size_t i = 0; i < batched.size(); ++i) {
+    EXPECT_EQ(batched[i].index(), i);
+    EXPECT_EQ(batched[i].SerializeAsString(), one_by_one[i].SerializeAsString()) << i;
+    EXPECT_EQ(batched[i].SerializeAsString(), in_small_batches[i].SerializeAsString()) << i;
+  }
+  EXPECT_EQ(singles.size(), batched.size());
+  for (const v1::SweepEvent& e : singles) EXPECT_TRUE(e.has_point() && e.points_size() == 0);
+  EXPECT_LT(batches.size(), 20u) << "64 kB batches";
+  EXPECT_EQ(batches.front().points_size(), 1) << "the first point goes out at once";
+  size_t largest_point = 0;
+  for (const v1::SweepPoint& p : batched) largest_point = std::max(largest_point, p.ByteSizeLong());
+  for (const v1::SweepEvent& e : small_batches) {
+    EXPECT_LT(e.ByteSizeLong(), 1024u + 2 * largest_point + 64) << "a batch ends past 1024 bytes";
+  }
+  EXPECT_GT(small_batches.size(), batches.size());
+  EXPECT_EQ(small_batches.back().done(), batched.size());
+}
+
 TEST_F(ServiceTest, SweepOfTenThousandPointsStreamsInBoundedMemory) {
   v1::SweepRequest request;
   request.mutable_stroke_range()->set_start(0.005);
@@ -285,10 +336,15 @@ TEST_F(ServiceTest, SweepOfTenThousandPointsStreamsInBoundedMemory) {
   uint64_t expected = 0, total = 0;
   long rss_peak = rss_before;
   while (reader->Read(&e)) {
-    EXPECT_EQ(e.point().index(), expected++) << "deterministic order";
-    EXPECT_TRUE(e.point().error().empty()) << e.point().error();
+    EXPECT_FALSE(e.has_point()) << "batches by default";
+    EXPECT_GT(e.points_size(), 0);
+    for (const v1::SweepPoint& p : e.points()) {
+      EXPECT_EQ(p.index(), expected++) << "deterministic order";
+      EXPECT_TRUE(p.error().empty()) << p.error();
+    }
+    EXPECT_EQ(e.done(), expected);
     total = e.total();
-    if (expected % 1000 == 0) rss_peak = std::max(rss_peak, server_->ResidentKb());
+    rss_peak = std::max(rss_peak, server_->ResidentKb());
   }
   ASSERT_TRUE(reader->Finish().ok());
   EXPECT_EQ(expected, total);

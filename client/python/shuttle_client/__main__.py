@@ -1,8 +1,9 @@
-"""python3 -m shuttle_client {plot {rate-vs-stroke,envelope,trajectory},identify} ...
+"""python3 -m shuttle_client {plot {rate-vs-stroke,envelope,trajectory},sweep,identify} ...
 
     plot rate-vs-stroke --strokes 1.5cm:10cm:0.5cm --loads 0,40lb,80lb --out rate.png
     plot envelope --stroke 4cm --rate 2hz --out env.png
     plot trajectory --stroke 4cm --rate 2hz --out traj.png
+    sweep --strokes 1cm:10cm:0.01cm [--loads 0,40lb] [--paper-columns-only] > rate.csv
     identify RUN_ID [--half-window 10] [--min-speed-fraction 0.05] [--min-speed 5rad/s]
 
 --target defaults to $SHUTTLE_TARGET, then 127.0.0.1:50051. Units as in
@@ -71,6 +72,14 @@ def _parser():
         kind.add_argument("--profile", default="trapezoidal", help="fixed-rate profile")
         kind.add_argument("--axis", default="", help="envelope: the axis to describe")
 
+    sweep = commands.add_parser("sweep", help="a plan-only sweep as CSV on stdout, each row "
+                                              "written as it arrives")
+    _add_connection(sweep)
+    sweep.add_argument("--strokes", required=True, help="start:stop:step or a,b,c [m]")
+    sweep.add_argument("--loads", help="a,b,c or start:stop:step [kg]")
+    sweep.add_argument("--mode", choices=("paper", "physical"))
+    sweep.add_argument("--paper-columns-only", action="store_true",
+                       help="leave out the beyond-the-paper columns (faster)")
     identify = commands.add_parser(
         "identify", help="fit inertia, viscous damping and Coulomb friction to a run")
     _add_connection(identify)
@@ -164,24 +173,45 @@ def _identify(args):
     return 0
 
 
+def _sweep_request(args):
+    """The sweep_points arguments of --strokes, --loads and --paper-columns-only."""
+    strokes = units.parse_values(args.strokes, units.LENGTH)
+    sweep = dict(stroke_range=strokes) if isinstance(strokes, tuple) else dict(strokes_m=strokes)
+    if args.loads:
+        sweep["loads_kg"] = units.expand(units.parse_values(args.loads, units.MASS))
+    if args.paper_columns_only:
+        sweep["paper_columns_only"] = True
+    return sweep
+
+
+def _sweep(args):
+    from .sweep_csv import write_csv
+
+    options = dict(mode=args.mode) if args.mode else {}
+    with _client(args) as client:
+        points = client.sweep_points(timeout=args.deadline, **_sweep_request(args), **options)
+        rows, failed = write_csv(points, sys.stdout)
+    if failed:
+        print(f"shuttle_client: {failed} of {rows} points failed (see the error column)",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
 def _run(args):
     if args.command == "identify":
         return _identify(args)
+    if args.command == "sweep":
+        return _sweep(args)
     from . import plots  # matplotlib only when plotting
 
     client = _client(args)
     options = _plan_options(args)
     stage = _stage_options(args)
     if args.kind == "rate-vs-stroke":
-        strokes = units.parse_values(args.strokes, units.LENGTH)
-        sweep = dict(stroke_range=strokes) if isinstance(strokes, tuple) else dict(
-            strokes_m=strokes)
-        if args.loads:
-            sweep["loads_kg"] = units.expand(units.parse_values(args.loads, units.MASS))
+        sweep = _sweep_request(args)
         if args.execute:
             sweep.update(execute=True, cycles=args.cycles, axis=args.axis)
-        if args.paper_columns_only:
-            sweep["paper_columns_only"] = True
         points = client.sweep(timeout=args.deadline, **sweep, **stage, **options)
         plots.rate_vs_stroke(points, args.out)
         return 0

@@ -311,21 +311,25 @@ class ShuttleClient:
 
     def sweep_events(self, strokes_m=None, *, stroke_range=None, loads_kg=(), motors=(),
                      profiles=(), cycle_hz=0.0, execute=False, cycles=0, axis="", timeout=None,
-                     paper_columns_only=False, stage=None, motor=None, load_kg=None,
-                     effective_inertia_kg_m2=None, coulomb_torque_n_m=None, **options):
+                     paper_columns_only=False, per_point_events=False, batch_bytes=0,
+                     stage=None, motor=None, load_kg=None, effective_inertia_kg_m2=None,
+                     coulomb_torque_n_m=None, **options):
         """Yields the SweepEvents of a sweep over strokes [m] (a list, or
         stroke_range=(start, stop, step)), loads [kg], motors and profiles.
         Each point carries the paper-compatible rate and, unless
         paper_columns_only (much faster on large grids), the beyond-the-paper
         columns: time-optimal, symmetric, paper and feasible-settings rates
-        [Hz], thermal and energy figures."""
+        [Hz], thermal and energy figures. Points come in batches (event.points,
+        about batch_bytes each, 64 kB by default) unless per_point_events
+        (one per event.point)."""
         request = sweep_pb2.SweepRequest(
             stage=_stage(stage, motor, load_kg, effective_inertia_kg_m2, coulomb_torque_n_m),
             options=_options(**options), strokes_m=list(strokes_m or ()),
             loads_kg=list(loads_kg), motors=list(motors),
             profiles=[_PROFILES[p] for p in profiles], cycle_hz=float(cycle_hz),
             execute=bool(execute), cycles=int(cycles), axis=axis,
-            paper_columns_only=bool(paper_columns_only))
+            paper_columns_only=bool(paper_columns_only),
+            per_point_events=bool(per_point_events), batch_bytes=int(batch_bytes))
         if stroke_range is not None:
             start, stop, step = stroke_range
             request.stroke_range.start = float(start)
@@ -333,14 +337,21 @@ class ShuttleClient:
             request.stroke_range.step = float(step)
         return self._stream(self._stub.Sweep(request, timeout=timeout, metadata=self._metadata))
 
-    def sweep(self, strokes_m=None, *, on_progress=None, **kwargs):
-        """Runs a sweep (arguments of sweep_events) and returns its SweepPoints
-        in index order; on_progress(done, total) is called per point."""
-        points = []
+    def sweep_points(self, strokes_m=None, *, on_progress=None, **kwargs):
+        """Yields a sweep's SweepPoints (arguments of sweep_events) as they
+        arrive, in index order, holding none: a grid of any size streams in
+        bounded memory. on_progress(done, total) is called per event."""
         for event in self.sweep_events(strokes_m, **kwargs):
-            points.append(event.point)
+            yield from event.points
+            if event.HasField("point"):
+                yield event.point
             if on_progress is not None:
                 on_progress(event.done, event.total)
+
+    def sweep(self, strokes_m=None, *, on_progress=None, **kwargs):
+        """Runs a sweep (arguments of sweep_events) and returns its SweepPoints
+        in index order, all held (for plots; sweep_points streams)."""
+        points = list(self.sweep_points(strokes_m, on_progress=on_progress, **kwargs))
         return sorted(points, key=lambda p: p.index)
 
     # Identify ---------------------------------------------------------------

@@ -257,6 +257,7 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
         _check_models(context, request.stage, request.options)
         total = len(strokes) * len(loads)
         index = 0
+        batch = []  # like shuttled: batches (here of up to 3 points) unless per_point_events
         for load in loads:
             for stroke in strokes:
                 point = sweep_pb2.SweepPoint(index=index, load_kg=load, stroke_m=stroke,
@@ -283,7 +284,13 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
                     point.executed = True
                     point.measured_cycle_hz = point.cycle_hz * 0.95
                 index += 1
-                yield sweep_pb2.SweepEvent(point=point, done=index, total=total)
+                if request.per_point_events:
+                    yield sweep_pb2.SweepEvent(point=point, done=index, total=total)
+                    continue
+                batch.append(point)
+                if len(batch) == 3 or index == total:
+                    yield sweep_pb2.SweepEvent(points=batch, done=index, total=total)
+                    batch = []
 
     def DescribeStage(self, request, context):
         motor = stage_pb2.Motor(catalog_name="fake-motor", max_speed_rpm=4000.0,

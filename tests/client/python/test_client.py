@@ -177,6 +177,26 @@ class SweepTest(unittest.TestCase):
             self.assertGreaterEqual(by_key[(0.0, stroke)] * (1 + 1e-9),
                                     by_key[(round(40 * LB, 6), stroke)])  # heavier: not faster
 
+    def test_batches_and_per_point_events_give_the_same_points(self):
+        batched = list(CLIENT.sweep_points([0.02, 0.03, 0.04, 0.05], paper_columns_only=True))
+        events = list(CLIENT.sweep_events([0.02, 0.03, 0.04, 0.05], paper_columns_only=True))
+        self.assertTrue(all(not e.HasField("point") for e in events))
+        self.assertEqual(sum(len(e.points) for e in events), 4)
+        per_point = list(CLIENT.sweep_points([0.02, 0.03, 0.04, 0.05], paper_columns_only=True,
+                                             per_point_events=True))
+        self.assertEqual([p.index for p in batched], [0, 1, 2, 3])
+        self.assertEqual(batched, per_point)
+
+    def test_sweep_command_writes_csv(self):
+        with tempfile.TemporaryDirectory() as directory:
+            done = run_cli("sweep", "--strokes", "2cm,4cm", "--paper-columns-only",
+                           directory=directory)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        lines = done.stdout.splitlines()
+        self.assertEqual(len(lines), 3, done.stdout)
+        self.assertTrue(lines[0].startswith("index,motor,profile,stroke_m,load_kg,cycle_hz"))
+        self.assertTrue(lines[2].startswith("1,"), lines[2])
+
     def test_stroke_range_includes_the_stop(self):
         points = CLIENT.sweep(stroke_range=(0.015, 0.03, 0.005))
         self.assertEqual(len(points), 4)
