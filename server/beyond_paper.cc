@@ -117,7 +117,8 @@ void AddCycleChecks(const planner::StageModel& stage, const ReportOptions& repor
 
 // The time-optimal and feasible-settings reports for a stroke, with the
 // per-move overheads `dwell_ms` and `move_done_delay_ms` [ms].
-void AddStrokeReports(const planner::StageModel& stage, const planner::ServoOptions& options,
+void AddStrokeReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
+                      const planner::KnownMaxRates& known, const planner::ServoOptions& options,
                       double stroke_m, double dwell_ms, double move_done_delay_ms,
                       const planner::DriveTimingSettings& timing, v1::PlanResponse& out) {
   planner::TimeOptimalRequest t;
@@ -126,7 +127,8 @@ void AddStrokeReports(const planner::StageModel& stage, const planner::ServoOpti
   t.dwell_ms = dwell_ms + move_done_delay_ms;
   t.torque_level = options.planner.torque_level;
   t.friction = options.planner.friction;
-  absl::StatusOr<planner::TimeOptimalPlan> optimal = planner::PlanTimeOptimal(stage, t);
+  absl::StatusOr<planner::TimeOptimalPlan> optimal =
+      planner::PlanTimeOptimal(stage, envelope, t, known);
   if (optimal.ok()) {
     FillTimeOptimal(*optimal, out.mutable_time_optimal());
   } else {
@@ -139,7 +141,8 @@ void AddStrokeReports(const planner::StageModel& stage, const planner::ServoOpti
   f.timing = timing;
   f.torque_level = options.planner.torque_level;
   f.friction = options.planner.friction;
-  absl::StatusOr<planner::FeasibleSettings> feasible = planner::PlanFeasibleSettings(stage, f);
+  absl::StatusOr<planner::FeasibleSettings> feasible =
+      planner::PlanFeasibleSettings(stage, envelope, f);
   if (feasible.ok()) {
     FillFeasible(*feasible, out.mutable_feasible_settings());
   } else {
@@ -147,15 +150,13 @@ void AddStrokeReports(const planner::StageModel& stage, const planner::ServoOpti
   }
 }
 
-void AddFollowability(const planner::StageModel& stage, const planner::ServoOptions& options,
+void AddFollowability(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
                       const planner::VendorSettings& settings, v1::PlanResponse& out) {
-  absl::StatusOr<planner::Followability> follow =
-      planner::CheckFollowable(stage, options.planner.envelope(), settings);
-  if (follow.ok()) {
-    FillFollowability(*follow, out.mutable_followability());
-  } else {
-    Warn(out, "followability", follow.status());
+  if (absl::Status valid = settings.Validate(stage.motor); !valid.ok()) {
+    Warn(out, "followability", valid);
+    return;
   }
+  FillFollowability(planner::CheckFollowable(envelope, settings), out.mutable_followability());
 }
 
 }  // namespace
@@ -179,31 +180,28 @@ absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire) {
   return r;
 }
 
-void AddServoReports(const planner::StageModel& stage, const planner::ServoOptions& options,
+void AddServoReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
+                     const planner::KnownMaxRates& known, const planner::ServoOptions& options,
                      const ReportOptions& reports, double stroke_m, double cycle_hz,
                      const planner::VendorSettings& settings, v1::PlanResponse& out) {
-  AddStrokeReports(stage, options, stroke_m, options.dwell_ms, options.move_done_delay_ms,
-                   options.timing, out);
-  AddFollowability(stage, options, settings, out);
-  absl::StatusOr<planner::TorqueEnvelope> envelope =
-      planner::TorqueEnvelope::Create(stage, options.planner.envelope());
-  if (!envelope.ok()) {
-    Warn(out, "thermal and energy", envelope.status());
-    return;
-  }
+  AddStrokeReports(stage, envelope, known, options, stroke_m, options.dwell_ms,
+                   options.move_done_delay_ms, options.timing, out);
+  AddFollowability(stage, envelope, settings, out);
   planner::PlannerOptions sampling = options.planner;
   sampling.nodes = kReportNodes;
   planner::SampledTrajectory cycle;
-  planner::SampleMaxTrajectory(*envelope, stage.MetresPerRadian(), cycle_hz, sampling, cycle);
+  planner::SampleMaxTrajectory(envelope, stage.MetresPerRadian(), cycle_hz, sampling, cycle);
   AddCycleChecks(stage, reports, cycle, out);
 }
 
-void AddPredictReports(const planner::StageModel& stage, const planner::ServoOptions& options,
+void AddPredictReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
+                       const planner::ServoOptions& options,
                        const planner::VendorSettings& settings, v1::PlanResponse& out) {
   // The settings' own overheads, not the options' defaults.
-  AddStrokeReports(stage, options, planner::CountsToStroke(stage, settings.distance_counts),
-                   settings.dwell_ms, settings.move_done_delay_ms, settings.timing, out);
-  AddFollowability(stage, options, settings, out);
+  AddStrokeReports(stage, envelope, {}, options,
+                   planner::CountsToStroke(stage, settings.distance_counts), settings.dwell_ms,
+                   settings.move_done_delay_ms, settings.timing, out);
+  AddFollowability(stage, envelope, settings, out);
 }
 
 void AddFixedRateReports(const planner::StageModel& stage, const planner::FixedRateRequest& request,

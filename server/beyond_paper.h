@@ -15,6 +15,7 @@
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/stage.h"
 #include "shuttle/planner/thermal.h"
+#include "shuttle/planner/time_optimal.h"
 #include "shuttle/v1/plan.pb.h"
 #include "shuttle/v1/sweep.pb.h"
 
@@ -30,8 +31,11 @@ struct ReportOptions {
 absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire);
 
 // Adds the reports beside a max-rate or stroke-for-rate plan of `stroke_m`
-// [m] whose max trajectory runs at `cycle_hz` [Hz] with `settings`.
-void AddServoReports(const planner::StageModel& stage, const planner::ServoOptions& options,
+// [m] whose max trajectory runs at `cycle_hz` [Hz] with `settings`, on the
+// plan's own `envelope` (built for `stage` with options.planner); `known`
+// holds the max rates of the stroke the plan already solved.
+void AddServoReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
+                     const planner::KnownMaxRates& known, const planner::ServoOptions& options,
                      const ReportOptions& reports, double stroke_m, double cycle_hz,
                      const planner::VendorSettings& settings, v1::PlanResponse& out);
 
@@ -39,7 +43,8 @@ void AddServoReports(const planner::StageModel& stage, const planner::ServoOptio
 // and feasible-settings rates for their stroke, and whether the motor can
 // follow them. No thermal or energy check: the planner has no sampled
 // vendor cycle.
-void AddPredictReports(const planner::StageModel& stage, const planner::ServoOptions& options,
+void AddPredictReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
+                       const planner::ServoOptions& options,
                        const planner::VendorSettings& settings, v1::PlanResponse& out);
 
 // Adds the periodic alternative and the thermal and energy checks of the

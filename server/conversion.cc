@@ -196,32 +196,70 @@ absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire
   return o;
 }
 
+absl::StatusOr<PreparedPlan> PreparePlan(const planner::StageModel& stage,
+                                         const v1::PlanOptions& options) {
+  PreparedPlan prepared;
+  SHUTTLE_ASSIGN_OR_RETURN(prepared.options, ToServoOptions(options));
+  SHUTTLE_ASSIGN_OR_RETURN(prepared.reports, ToReportOptions(options));
+  prepared.envelope = planner::TorqueEnvelope::Create(stage, prepared.options.planner.envelope());
+  return prepared;
+}
+
 absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
                                          const v1::PlanRequest& request, PlanDetail detail) {
-  SHUTTLE_ASSIGN_OR_RETURN(const planner::ServoOptions options, ToServoOptions(request.options()));
-  SHUTTLE_ASSIGN_OR_RETURN(const ReportOptions reports, ToReportOptions(request.options()));
+  SHUTTLE_ASSIGN_OR_RETURN(const PreparedPlan prepared, PreparePlan(stage, request.options()));
+  return RunPlan(stage, prepared, request, detail);
+}
+
+absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
+                                         const PreparedPlan& prepared,
+                                         const v1::PlanRequest& request, PlanDetail detail) {
+  const planner::ServoOptions& options = prepared.options;
+  const ReportOptions& reports = prepared.reports;
   const bool full = detail == PlanDetail::kFull;
   v1::PlanResponse out;
   out.set_mode(planner::PlannerModeName(options.planner.mode));
   out.set_effective_inertia_kg_m2(stage.EffectiveInertia());
   switch (request.goal_case()) {
     case v1::PlanRequest::kMaxRate: {
-      auto plan = planner::PlanMaxRate(stage, request.max_rate().stroke_m(), options);
+      const double stroke_m = request.max_rate().stroke_m();
+      // The planner's order of checks: the stroke, then the envelope.
+      if (absl::Status s = planner::ValidateStroke(stage, stroke_m, "stroke_m"); !s.ok()) {
+        return GoalError(s, "max_rate");
+      }
+      if (!prepared.envelope.ok()) return GoalError(prepared.envelope.status(), "max_rate");
+      auto plan = planner::PlanMaxRate(stage, *prepared.envelope, stroke_m, options);
       if (!plan.ok()) return GoalError(plan.status(), "max_rate");
       FillServoPlan(*plan, out);
       if (full) {
-        AddServoReports(stage, options, reports, plan->stroke_m, plan->cycle_hz,
-                        plan->vendor_settings, out);
+        // The plan's own rates, so the time-optimal report does not solve
+        // them again: the symmetric (physical) one always, the paper one
+        // when the plan is the report's paper comparison (200 nodes).
+        planner::KnownMaxRates known;
+        known.symmetric_hz = plan->exact_cycle_hz;
+        if (options.planner.mode == planner::PlannerMode::kPaper &&
+            options.planner.nodes == planner::TimeOptimalRequest().paper_nodes) {
+          known.paper_hz = plan->cycle_hz;
+        }
+        AddServoReports(stage, *prepared.envelope, known, options, reports, plan->stroke_m,
+                        plan->cycle_hz, plan->vendor_settings, out);
       }
       break;
     }
     case v1::PlanRequest::kStrokeForRate: {
-      auto plan = planner::PlanStrokeForRate(stage, request.stroke_for_rate().cycle_hz(), options);
+      const double cycle_hz = request.stroke_for_rate().cycle_hz();
+      if (absl::Status s = planner::ValidateCycleRate(cycle_hz, "cycle_hz"); !s.ok()) {
+        return GoalError(s, "stroke_for_rate");
+      }
+      if (!prepared.envelope.ok()) {
+        return GoalError(prepared.envelope.status(), "stroke_for_rate");
+      }
+      auto plan = planner::PlanStrokeForRate(stage, *prepared.envelope, cycle_hz, options);
       if (!plan.ok()) return GoalError(plan.status(), "stroke_for_rate");
       FillServoPlan(*plan, out);
       if (full) {
-        AddServoReports(stage, options, reports, plan->stroke_m, plan->cycle_hz,
-                        plan->vendor_settings, out);
+        AddServoReports(stage, *prepared.envelope, {}, options, reports, plan->stroke_m,
+                        plan->cycle_hz, plan->vendor_settings, out);
       }
       break;
     }
@@ -245,7 +283,9 @@ absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
         out.add_warnings("the torque envelope cannot follow the commanded acceleration at speed: "
                          "the axis lags the command");
       }
-      if (full) AddPredictReports(stage, options, vs, out);
+      if (full && prepared.envelope.ok()) {
+        AddPredictReports(stage, *prepared.envelope, options, vs, out);
+      }
       break;
     }
     case v1::PlanRequest::kFixedRate: {

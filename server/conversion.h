@@ -7,6 +7,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "beyond_paper.h"
 #include "catalog.h"
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/stage.h"
@@ -36,10 +37,27 @@ enum class PlanDetail {
   kPaperOnly,  // the result alone: what Execute needs, and fast sweeps
 };
 
+// What a Plan needs beside its goal, made once: the options, converted and
+// validated, and the torque envelope that the plan and every report share.
+// A sweep makes one per grid cell (stage and options), not per point.
+struct PreparedPlan {
+  planner::ServoOptions options;
+  ReportOptions reports;
+  // The envelope of the options on the stage, or why there is none (the
+  // goal reports it, as the planner would have).
+  absl::StatusOr<planner::TorqueEnvelope> envelope = absl::UnknownError("not prepared");
+};
+absl::StatusOr<PreparedPlan> PreparePlan(const planner::StageModel& stage,
+                                         const v1::PlanOptions& options);
+
 // Runs a PlanRequest on a resolved stage.
 absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
                                          const v1::PlanRequest& request,
                                          PlanDetail detail = PlanDetail::kFull);
+// The same with its options prepared (`prepared` from request.options()).
+absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
+                                         const PreparedPlan& prepared,
+                                         const v1::PlanRequest& request, PlanDetail detail);
 
 // The wire form of a resolved stage (for DescribeStage).
 v1::StageModel ToWire(const planner::StageModel& stage);

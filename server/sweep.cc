@@ -81,6 +81,8 @@ struct SweepCell {
   double load_kg = 0.0;  // [kg] as requested (the stage's when not swept)
   v1::ProfileShape profile = v1::PROFILE_SHAPE_TRAPEZOIDAL;
   absl::StatusOr<planner::StageModel> stage = absl::UnknownError("unresolved");
+  // Its options and envelope, made once for all its strokes (with the stage).
+  absl::StatusOr<PreparedPlan> prepared = absl::UnknownError("unresolved");
   v1::PlanRequest plan;  // the goal's stroke left to each point
 };
 
@@ -104,8 +106,9 @@ v1::SweepPoint PlanPoint(const SweepCell& cell, double stroke_m, uint64_t index,
   point.set_load_kg(cell.stage.ok() ? cell.stage->load_mass_kg : cell.load_kg);
   point.set_stroke_m(stroke_m);
   absl::StatusOr<v1::PlanResponse> result =
-      cell.stage.ok() ? RunPlan(*cell.stage, plan, detail)
-                      : absl::StatusOr<v1::PlanResponse>(cell.stage.status());
+      !cell.stage.ok()      ? absl::StatusOr<v1::PlanResponse>(cell.stage.status())
+      : !cell.prepared.ok() ? absl::StatusOr<v1::PlanResponse>(cell.prepared.status())
+                            : RunPlan(*cell.stage, *cell.prepared, plan, detail);
   if (!result.ok()) {
     point.set_error(std::string(result.status().message()));
     return point;
@@ -320,6 +323,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
           plan.mutable_max_rate();
         }
         cell.stage = resolve(plan.stage());
+        if (cell.stage.ok()) cell.prepared = PreparePlan(*cell.stage, plan.options());
       }
     }
   }

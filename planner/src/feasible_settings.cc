@@ -132,13 +132,18 @@ double BestVelocityLimit(const TorqueEnvelope& env, double angle) {
   }
   std::sort(candidates.begin(), candidates.end());
   size_t best = 0;
+  double best_time = time_of(candidates[0]);
   for (size_t i = 1; i < candidates.size(); ++i) {
-    if (time_of(candidates[i]) < time_of(candidates[best])) best = i;
+    const double t = time_of(candidates[i]);
+    if (t < best_time) {
+      best = i;
+      best_time = t;
+    }
   }
   const double lo = best == 0 ? 0.5 * candidates[0] : candidates[best - 1];
   const double hi = best + 1 < candidates.size() ? candidates[best + 1] : candidates[best];
   const double refined = GoldenMinimum(time_of, lo, hi);
-  return time_of(refined) < time_of(candidates[best]) ? refined : candidates[best];
+  return time_of(refined) < best_time ? refined : candidates[best];
 }
 
 }  // namespace
@@ -161,6 +166,13 @@ absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
   SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
                            TorqueEnvelope::Create(stage, {request.torque_level, request.friction}));
+  return PlanFeasibleSettings(stage, env, request);
+}
+
+absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
+                                                      const TorqueEnvelope& env,
+                                                      const FeasibleSettingsRequest& request) {
+  SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
   FeasibleSettings out;
   VendorSettings& vs = out.settings;
   vs.distance_counts = StrokeToCounts(stage, request.stroke_m);

@@ -43,29 +43,56 @@ void WriteMirrored(const TorqueEnvelope& env, double metres_per_rad, double quar
 
 }  // namespace
 
-QuarterResult PaperQuarter(const TorqueEnvelope& envelope, double quarter_period_s, int steps,
-                           PaperSteps* trace) {
+namespace {
+
+// The paper's stepping; with `kSlope`, also the derivative of every state
+// with respect to the quarter period (dt = Q / steps, so d dt / dQ =
+// 1 / steps), in variables of its own: the state's arithmetic is the same
+// with and without it.
+template <bool kSlope>
+PaperQuarterSlope StepQuarter(const TorqueEnvelope& envelope, double quarter_period_s, int steps,
+                              PaperSteps* trace) {
   const double dt = quarter_period_s / steps;
+  const double ddt = 1.0 / steps;
   const double cap = envelope.speed_cap_rad_s();
+  const double inertia = envelope.inertia_kg_m2();
+  const double floor = envelope.torque_floor_n_m();
   if (trace != nullptr) {
     trace->angle_rad.resize(steps + 1);
     trace->speed_rad_s.resize(steps + 1);
     trace->accel_rad_s2.resize(steps + 1);
   }
-  QuarterResult r;
+  PaperQuarterSlope out;
+  QuarterResult& r = out.quarter;
   double w = 0.0;
+  double dw = 0.0, dangle = 0.0;  // d/dQ
+  size_t piece = 0;
   for (int j = 0; j < steps; ++j) {
-    r.leans_on_floor |= (w < cap && envelope.FloorActive(w));
-    const double a = DriveAcceleration(envelope, w);
-    const double w_next = std::min(w + a * dt, cap);
+    // a = DriveAcceleration(w): max(T_m - tau_c - b w, floor) / I, 0 at the cap.
+    double a = 0.0, da_dw = 0.0;
+    if (w < cap) {
+      const TorqueEnvelope::RawDrive raw = envelope.RawDriveAt(w, piece);
+      const bool on_floor = raw.torque_n_m < floor;
+      r.leans_on_floor |= on_floor;
+      a = std::max(raw.torque_n_m, floor) / inertia;
+      if constexpr (kSlope) da_dw = on_floor ? 0.0 : raw.slope_n_m_s_per_rad / inertia;
+    }
+    const double free_w = w + a * dt;
+    const double w_next = std::min(free_w, cap);
     if (trace != nullptr) {
       trace->angle_rad[j] = r.angle_rad;
       trace->speed_rad_s[j] = w;
       trace->accel_rad_s2[j] = a;
     }
+    if constexpr (kSlope) {
+      const double dw_next = free_w < cap ? dw + da_dw * dw * dt + a * ddt : 0.0;
+      dangle += dw * dt + w * ddt + 0.5 * ((dw_next - dw) * dt + (w_next - w) * ddt);
+      dw = dw_next;
+    }
     r.angle_rad += w * dt + 0.5 * (w_next - w) * dt;
     w = w_next;
   }
+  out.angle_per_quarter_period = dangle;
   if (trace != nullptr) {
     trace->angle_rad[steps] = r.angle_rad;
     trace->speed_rad_s[steps] = w;
@@ -73,7 +100,19 @@ QuarterResult PaperQuarter(const TorqueEnvelope& envelope, double quarter_period
   }
   r.peak_speed_rad_s = w;
   r.reaches_speed_cap = w >= cap;
-  return r;
+  return out;
+}
+
+}  // namespace
+
+QuarterResult PaperQuarter(const TorqueEnvelope& envelope, double quarter_period_s, int steps,
+                           PaperSteps* trace) {
+  return StepQuarter<false>(envelope, quarter_period_s, steps, trace).quarter;
+}
+
+PaperQuarterSlope PaperQuarterWithSlope(const TorqueEnvelope& envelope, double quarter_period_s,
+                                        int steps) {
+  return StepQuarter<true>(envelope, quarter_period_s, steps, nullptr);
 }
 
 QuarterResult ExactQuarter(const TorqueEnvelope& envelope, const AccelerationProfile& profile,

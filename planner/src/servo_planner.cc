@@ -1,7 +1,9 @@
 // Max cycle rate for a stroke, stroke for a rate, vendor settings.
 #include "shuttle/planner/servo_planner.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "absl/strings/str_cat.h"
 #include "shuttle/base/status_macros.h"
@@ -91,6 +93,116 @@ absl::Status ValidateCycleRate(double cycle_hz, const char* field) {
                                                  kMinCycleHz, ", ", kMaxCycleHz, "] Hz"));
 }
 
+namespace {
+
+struct PaperRoot {
+  double cycle_hz = 0.0;  // [Hz]
+  QuarterResult quarter;  // the paper quarter at cycle_hz
+};
+
+// The paper-mode max rate: the f where the stepped quarter PaperQuarter(1 /
+// (4 f)) covers `half_angle` [rad]. Its angle rises monotonically with the
+// quarter period, so g(f) = angle - half_angle falls with f. Newton steps
+// on g with the scheme's exact slope (PaperQuarterWithSlope), seeded by the
+// closed-form rate `seed_hz` (the paper's stepping moves the root by a few
+// percent), safeguarded by the bracket the steps find: a step that leaves
+// it, or does not halve |g|, bisects. Ends when the step is below a few
+// ulps of f: the root of the same stepped scheme as a bracketed solve to
+// 1e-13 finds, in about a third of the evaluations.
+absl::StatusOr<PaperRoot> SolvePaperRate(const TorqueEnvelope& env, double half_angle, int steps,
+                                         double seed_hz) {
+  double lo = 0.0, hi = std::numeric_limits<double>::infinity();  // g(lo) > 0 > g(hi)
+  double f = seed_hz;
+  double previous_abs_g = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 200; ++i) {
+    const double quarter_s = 0.25 / f;
+    const PaperQuarterSlope q = PaperQuarterWithSlope(env, quarter_s, steps);
+    const double g = q.quarter.angle_rad - half_angle;
+    if (g == 0.0) return PaperRoot{f, q.quarter};
+    (g > 0.0 ? lo : hi) = f;
+    // dg/df = d angle / dQ * dQ/df, with Q = 1 / (4 f).
+    const double slope = -q.angle_per_quarter_period * quarter_s / f;
+    double next = slope < 0.0 && std::isfinite(slope) ? f - g / slope : 0.5 * (lo + hi);
+    const bool bracketed = lo > 0.0 && std::isfinite(hi);
+    const bool halved = std::fabs(g) <= 0.5 * previous_abs_g;
+    if (bracketed && (!(next > lo && next < hi) || !halved)) {
+      next = 0.5 * (lo + hi);
+    } else if (!bracketed) {
+      next = std::clamp(next, 0.5 * f, 2.0 * f);  // no bracket yet: at most a factor 2
+    }
+    previous_abs_g = std::fabs(g);
+    if (std::fabs(next - f) <= 4.0 * std::numeric_limits<double>::epsilon() * f ||
+        (bracketed && hi - lo <= 4.0 * std::numeric_limits<double>::epsilon() * hi)) {
+      return PaperRoot{f, q.quarter};
+    }
+    f = next;
+  }
+  return absl::InternalError(absl::StrCat("the paper-mode max rate did not converge near ", f,
+                                          " Hz (bracket [", lo, ", ", hi, "] Hz)"));
+}
+
+struct MaxRate {
+  double exact_hz = 0.0;  // [Hz] physical mode
+  double cycle_hz = 0.0;  // [Hz] in the requested mode
+  QuarterResult quarter;  // at cycle_hz
+};
+
+absl::StatusOr<MaxRate> SolveMaxRate(const StageModel& stage, const TorqueEnvelope& env,
+                                     double stroke_m, const PlannerOptions& options) {
+  SHUTTLE_RETURN_IF_ERROR(ValidateStroke(stage, stroke_m, "stroke_m"));
+  const AccelerationProfile profile(env.drive_acceleration(), env.speed_cap_rad_s());
+  const double half_angle = 0.5 * stroke_m / stage.MetresPerRadian();
+
+  // Closed form: the quarter period is the time to cover half the stroke.
+  MaxRate out;
+  out.exact_hz = 0.25 / profile.TimeToAngle(half_angle);
+  if (!(std::isfinite(out.exact_hz) && out.exact_hz > 0.0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "stroke_m = ", stroke_m, ": no finite max rate on this stage (the drive envelope gives ",
+        env.DriveTorque(0.0), " N m at standstill)"));
+  }
+  out.cycle_hz = out.exact_hz;
+  if (options.mode == PlannerMode::kPaper) {
+    SHUTTLE_ASSIGN_OR_RETURN(const PaperRoot root,
+                             SolvePaperRate(env, half_angle, options.nodes / 4, out.exact_hz));
+    out.cycle_hz = root.cycle_hz;
+    out.quarter = root.quarter;
+  } else {
+    out.quarter = ExactQuarter(env, profile, 0.25 / out.cycle_hz);
+  }
+  if (!(out.cycle_hz <= kMaxCycleHz)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "stroke_m = ", stroke_m, ": so short that its max rate ", out.cycle_hz,
+        " Hz is past the planner's bound of ", kMaxCycleHz, " Hz"));
+  }
+  return out;
+}
+
+}  // namespace
+
+absl::StatusOr<double> MaxRateHz(const StageModel& stage, const TorqueEnvelope& envelope,
+                                 double stroke_m, const PlannerOptions& options) {
+  SHUTTLE_ASSIGN_OR_RETURN(const MaxRate rate, SolveMaxRate(stage, envelope, stroke_m, options));
+  // PlanMaxRate also refuses a stroke whose max-trajectory stroke rounds to
+  // no encoder count: the same answer here.
+  const double stroke = 2.0 * rate.quarter.angle_rad * stage.MetresPerRadian();
+  if (StrokeToCounts(stage, stroke) < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("stroke_m = ", stroke, ": shorter than one encoder count"));
+  }
+  return rate.cycle_hz;
+}
+
+absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, const TorqueEnvelope& envelope,
+                                      double stroke_m, const ServoOptions& options) {
+  SHUTTLE_ASSIGN_OR_RETURN(const MaxRate rate,
+                           SolveMaxRate(stage, envelope, stroke_m, options.planner));
+  SHUTTLE_ASSIGN_OR_RETURN(ServoPlan plan,
+                           Finish(stage, envelope, options, rate.cycle_hz, rate.quarter));
+  plan.exact_cycle_hz = rate.exact_hz;
+  return plan;
+}
+
 absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, double stroke_m,
                                       const ServoOptions& options) {
   SHUTTLE_RETURN_IF_ERROR(stage.Validate());
@@ -98,43 +210,13 @@ absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, double stroke_m,
   SHUTTLE_RETURN_IF_ERROR(ValidateStroke(stage, stroke_m, "stroke_m"));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
                            TorqueEnvelope::Create(stage, options.planner.envelope()));
-  const AccelerationProfile profile(env.drive_acceleration(), env.speed_cap_rad_s());
-  const double half_angle = 0.5 * stroke_m / stage.MetresPerRadian();
-
-  // Closed form: the quarter period is the time to cover half the stroke.
-  const double exact_hz = 0.25 / profile.TimeToAngle(half_angle);
-  if (!(std::isfinite(exact_hz) && exact_hz > 0.0)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "stroke_m = ", stroke_m, ": no finite max rate on this stage (the drive envelope gives ",
-        env.DriveTorque(0.0), " N m at standstill)"));
-  }
-  double cycle_hz = exact_hz;
-  if (options.planner.mode == PlannerMode::kPaper) {
-    // D_max(f) falls monotonically with f: bracket the root around the exact
-    // rate (the paper's stepping moves it by a few percent) and solve.
-    const auto excess = [&](double f) {
-      return Quarter(env, profile, options.planner, f).angle_rad - half_angle;
-    };
-    double lo = exact_hz / 1.25, hi = exact_hz * 1.25;
-    for (int i = 0; i < 60 && excess(lo) < 0.0; ++i) lo /= 2.0;
-    for (int i = 0; i < 60 && excess(hi) > 0.0; ++i) hi *= 2.0;
-    SHUTTLE_ASSIGN_OR_RETURN(cycle_hz, SolveBracketed(excess, lo, hi, 1e-13));
-  }
-  if (!(cycle_hz <= kMaxCycleHz)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "stroke_m = ", stroke_m, ": so short that its max rate ", cycle_hz,
-        " Hz is past the planner's bound of ", kMaxCycleHz, " Hz"));
-  }
-  return Finish(stage, env, options, cycle_hz, Quarter(env, profile, options.planner, cycle_hz));
+  return PlanMaxRate(stage, env, stroke_m, options);
 }
 
-absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, double cycle_hz,
+absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage,
+                                            const TorqueEnvelope& env, double cycle_hz,
                                             const ServoOptions& options) {
-  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
-  SHUTTLE_RETURN_IF_ERROR(options.Validate());
   SHUTTLE_RETURN_IF_ERROR(ValidateCycleRate(cycle_hz, "cycle_hz"));
-  SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
-                           TorqueEnvelope::Create(stage, options.planner.envelope()));
   const AccelerationProfile profile(env.drive_acceleration(), env.speed_cap_rad_s());
   const QuarterResult q = Quarter(env, profile, options.planner, cycle_hz);
   const double stroke_m = 2.0 * q.angle_rad * stage.MetresPerRadian();
@@ -144,6 +226,16 @@ absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, double cycl
                                               stage.travel_m, " m"));
   }
   return Finish(stage, env, options, cycle_hz, q);
+}
+
+absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, double cycle_hz,
+                                            const ServoOptions& options) {
+  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
+  SHUTTLE_RETURN_IF_ERROR(options.Validate());
+  SHUTTLE_RETURN_IF_ERROR(ValidateCycleRate(cycle_hz, "cycle_hz"));
+  SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
+                           TorqueEnvelope::Create(stage, options.planner.envelope()));
+  return PlanStrokeForRate(stage, env, cycle_hz, options);
 }
 
 }  // namespace shuttle::planner

@@ -147,6 +147,14 @@ absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage,
   const EnvelopeOptions envelope_options{request.torque_level, request.friction};
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
                            TorqueEnvelope::Create(stage, envelope_options));
+  return PlanTimeOptimal(stage, env, request);
+}
+
+absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage,
+                                                const TorqueEnvelope& env,
+                                                const TimeOptimalRequest& request,
+                                                const KnownMaxRates& known) {
+  SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
   const double r = stage.MetresPerRadian();
   const TimeOptimalMove m = SolveTimeOptimalMove(env, request.stroke_m / r);
   const double dwell_s = 1e-3 * request.dwell_ms;
@@ -173,16 +181,25 @@ absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage,
   // The symmetric max rate on the same envelope, exact and paper-stepped,
   // with the same per-move dwell: like with like.
   const auto with_dwell = [dwell_s](double hz) { return 1.0 / (1.0 / hz + 2.0 * dwell_s); };
-  ServoOptions servo;
-  servo.planner.torque_level = request.torque_level;
-  servo.planner.friction = request.friction;
-  servo.planner.mode = PlannerMode::kPhysical;
-  SHUTTLE_ASSIGN_OR_RETURN(const ServoPlan symmetric, PlanMaxRate(stage, request.stroke_m, servo));
-  servo.planner.mode = PlannerMode::kPaper;
-  servo.planner.nodes = request.paper_nodes;
-  SHUTTLE_ASSIGN_OR_RETURN(const ServoPlan paper, PlanMaxRate(stage, request.stroke_m, servo));
-  plan.symmetric_cycle_hz = with_dwell(symmetric.cycle_hz);
-  plan.paper_cycle_hz = with_dwell(paper.cycle_hz);
+  PlannerOptions rates;
+  rates.torque_level = request.torque_level;
+  rates.friction = request.friction;
+  rates.mode = PlannerMode::kPhysical;
+  double symmetric_hz = 0.0, paper_hz = 0.0;
+  if (known.symmetric_hz.has_value()) {
+    symmetric_hz = *known.symmetric_hz;
+  } else {
+    SHUTTLE_ASSIGN_OR_RETURN(symmetric_hz, MaxRateHz(stage, env, request.stroke_m, rates));
+  }
+  if (known.paper_hz.has_value()) {
+    paper_hz = *known.paper_hz;
+  } else {
+    rates.mode = PlannerMode::kPaper;
+    rates.nodes = request.paper_nodes;
+    SHUTTLE_ASSIGN_OR_RETURN(paper_hz, MaxRateHz(stage, env, request.stroke_m, rates));
+  }
+  plan.symmetric_cycle_hz = with_dwell(symmetric_hz);
+  plan.paper_cycle_hz = with_dwell(paper_hz);
   plan.gain_over_symmetric = plan.cycle_hz / plan.symmetric_cycle_hz - 1.0;
   plan.gain_over_paper = plan.cycle_hz / plan.paper_cycle_hz - 1.0;
 

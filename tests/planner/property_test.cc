@@ -3,6 +3,7 @@
 // from argv (property_main.cc).
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <random>
 
 #include "gtest/gtest.h"
@@ -10,6 +11,7 @@
 #include "shuttle/planner/full_planner.h"
 #include "shuttle/planner/max_trajectory.h"
 #include "shuttle/planner/reference_integrator.h"
+#include "shuttle/planner/root_finding.h"
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/units.h"
 #include "shuttle/planner/vendor.h"
@@ -193,6 +195,102 @@ TEST(Property, CountsRoundTrip) {
     const double per_count = stage.screw.lead_m / stage.motor.encoder_counts_per_rev;
     EXPECT_LE(std::fabs(CountsToStroke(stage, StrokeToCounts(stage, stroke)) - stroke),
               0.5 * per_count * (1 + 1e-9));
+  });
+}
+
+// The fused paper step (RawDriveAt with a cursor) is the scheme as the
+// envelope states it: DriveTorque and FloorActive at every step, bit for bit.
+TEST(Property, PaperQuarterIsTheEnvelopesSchemeBitForBit) {
+  ForRandomStages(31, [](const StageModel& stage, std::mt19937_64& rng) {
+    for (const bool friction : {true, false}) {
+      const absl::StatusOr<TorqueEnvelope> env =
+          TorqueEnvelope::Create(stage, {TorqueLevel::kPeak, friction});
+      ASSERT_TRUE(env.ok()) << env.status();
+      std::uniform_real_distribution<double> log_quarter(std::log(1e-4), std::log(5.0));
+      const double quarter_s = std::exp(log_quarter(rng));
+      const int steps = 1 + static_cast<int>(rng() % 300);
+      // The scheme written with the envelope's own accessors.
+      const double dt = quarter_s / steps;
+      const double cap = env->speed_cap_rad_s();
+      double w = 0.0, angle = 0.0;
+      bool floor = false;
+      for (int j = 0; j < steps; ++j) {
+        floor |= (w < cap && env->FloorActive(w));
+        const double a = w >= cap ? 0.0 : env->DriveTorque(w) / env->inertia_kg_m2();
+        const double w_next = std::min(w + a * dt, cap);
+        angle += w * dt + 0.5 * (w_next - w) * dt;
+        w = w_next;
+      }
+      const QuarterResult q = PaperQuarter(*env, quarter_s, steps);
+      EXPECT_EQ(q.angle_rad, angle) << quarter_s << " s, " << steps << " steps";
+      EXPECT_EQ(q.peak_speed_rad_s, w);
+      EXPECT_EQ(q.leans_on_floor, floor);
+      const PaperQuarterSlope with_slope = PaperQuarterWithSlope(*env, quarter_s, steps);
+      EXPECT_EQ(with_slope.quarter.angle_rad, angle);
+      // The carried slope against a central difference of the scheme
+      // (where no step crosses the cap or a knot between the two).
+      const double h = 1e-7 * quarter_s;
+      const double fd = (PaperQuarter(*env, quarter_s + h, steps).angle_rad -
+                         PaperQuarter(*env, quarter_s - h, steps).angle_rad) /
+                        (2.0 * h);
+      EXPECT_NEAR(with_slope.angle_per_quarter_period, fd,
+                  1e-5 * std::fabs(fd) + 1e-9 * angle / quarter_s);
+    }
+  });
+}
+
+// The paper-mode max rate (a safeguarded Newton solve) is the root the
+// former bracketed solve found, to 1e-12, at any stage, stroke and node count.
+TEST(Property, PaperRateIsTheBracketedSolvesRoot) {
+  ForRandomStages(37, [](const StageModel& stage, std::mt19937_64& rng) {
+    ServoOptions options;
+    options.planner.friction = rng() % 4 != 0;
+    const int node_choices[] = {8, 40, 200, 1000};
+    options.planner.nodes = node_choices[rng() % 4];
+    const double stroke_m = RandomStroke(stage, rng);
+    SCOPED_TRACE(::testing::Message() << "stroke_m " << stroke_m << ", nodes "
+                                      << options.planner.nodes << ", friction "
+                                      << options.planner.friction);
+    const absl::StatusOr<ServoPlan> plan = PlanMaxRate(stage, stroke_m, options);
+    const absl::StatusOr<TorqueEnvelope> env =
+        TorqueEnvelope::Create(stage, options.planner.envelope());
+    ASSERT_TRUE(env.ok()) << env.status();
+    // The former solve: Brent on [exact / 1.25, exact * 1.25], widened.
+    const AccelerationProfile profile(env->drive_acceleration(), env->speed_cap_rad_s());
+    const double half_angle = 0.5 * stroke_m / stage.MetresPerRadian();
+    const double exact_hz = 0.25 / profile.TimeToAngle(half_angle);
+    const auto excess = [&](double f) {
+      return PaperQuarter(*env, 0.25 / f, options.planner.nodes / 4).angle_rad - half_angle;
+    };
+    double lo = exact_hz / 1.25, hi = exact_hz * 1.25;
+    for (int i = 0; i < 60 && excess(lo) < 0.0; ++i) lo /= 2.0;
+    for (int i = 0; i < 60 && excess(hi) > 0.0; ++i) hi *= 2.0;
+    const absl::StatusOr<double> former = SolveBracketed(excess, lo, hi, 1e-13);
+    ASSERT_TRUE(former.ok()) << former.status();
+    if (!(*former <= kMaxCycleHz)) {
+      EXPECT_FALSE(plan.ok());  // past the planner's bound both ways
+      return;
+    }
+    ASSERT_TRUE(plan.ok()) << plan.status();
+    // A root of the same stepped scheme, to rounding.
+    const double ulps = 64.0 * std::numeric_limits<double>::epsilon() * half_angle;
+    EXPECT_LE(std::fabs(excess(plan->cycle_hz)), ulps) << plan->cycle_hz;
+    if (NearRelative(plan->cycle_hz, *former, 1e-12)) return;
+    // Or another root: with coarse steps the stepped quarter's angle is not
+    // monotone in its period (a longer step jumps past the curve's knee),
+    // and the two solves can settle on different roots. Then the scheme
+    // really has a root between them that is not a crossing of one sign.
+    EXPECT_LE(std::fabs(excess(*former)), ulps);
+    bool not_monotone = false;
+    const double a = std::min(plan->cycle_hz, *former), b = std::max(plan->cycle_hz, *former);
+    double previous = excess(a);
+    for (int k = 1; k <= 64 && !not_monotone; ++k) {
+      const double g = excess(a + (b - a) * k / 64.0);
+      not_monotone = g > previous + ulps;  // g must fall with f where it is monotone
+      previous = g;
+    }
+    EXPECT_TRUE(not_monotone || std::fabs(excess(0.5 * (a + b))) <= ulps)
+        << plan->cycle_hz << " vs " << *former << ": a monotone stretch with two roots";
   });
 }
 

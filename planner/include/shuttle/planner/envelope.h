@@ -64,6 +64,23 @@ class TorqueEnvelope {
   double BrakeTorque(double speed_rad_s) const;
   // True where the torque floor, not the motor curve, sets DriveTorque.
   bool FloorActive(double speed_rad_s) const;
+  // T_m(w) - tau_c - b w at speed w >= 0 [N m] and its slope [N m s/rad],
+  // on the motor piece that holds w, found from `piece` (a cursor into the
+  // pieces: start it at 0; stepping speeds reuse it). The arithmetic of
+  // DriveTorque and FloorActive: max(torque_n_m, torque_floor_n_m()) is
+  // DriveTorque(w) to the bit, and torque_n_m < torque_floor_n_m() is
+  // FloorActive(w).
+  struct RawDrive {
+    double torque_n_m;
+    double slope_n_m_s_per_rad;
+  };
+  RawDrive RawDriveAt(double speed_rad_s, size_t& piece) const {
+    while (piece > 0 && speed_rad_s <= motor_[piece - 1].speed_hi) --piece;
+    while (piece + 1 < motor_.size() && speed_rad_s > motor_[piece].speed_hi) ++piece;
+    const AffineSegment& s = motor_[piece];
+    return {s.At(speed_rad_s) - coulomb_n_m_ - viscous_ * speed_rad_s, s.c1 - viscous_};
+  }
+
   // The lowest speed [rad/s] from which the floor sets DriveTorque; +inf if
   // it never does below the cap. A motion faster than this leans on the floor.
   double floor_from_rad_s() const { return floor_from_rad_s_; }

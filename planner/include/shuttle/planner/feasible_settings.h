@@ -56,6 +56,11 @@ struct FeasibleSettings {
 // maximises the cycle rate for the request's stroke on `stage`.
 absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
                                                       const FeasibleSettingsRequest& request);
+// The same on an envelope built for `stage` with the request's torque level
+// and friction (precondition, like `stage` being valid).
+absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
+                                                      const TorqueEnvelope& envelope,
+                                                      const FeasibleSettingsRequest& request);
 
 // Returns the largest followable acceleration a(v) [rad/s^2] for a velocity
 // limit `speed_rad_s` [rad/s]: the minimum of the drive acceleration over

@@ -32,6 +32,16 @@ struct PaperSteps {
 QuarterResult PaperQuarter(const TorqueEnvelope& envelope, double quarter_period_s, int steps,
                            PaperSteps* trace = nullptr);
 
+// PaperQuarter's result (the same bits) and d angle / d quarter_period_s
+// [rad/s] of the stepped scheme, carried through its steps exactly: what a
+// Newton solve of the paper's max rate needs.
+struct PaperQuarterSlope {
+  QuarterResult quarter;
+  double angle_per_quarter_period = 0.0;  // [rad/s]
+};
+PaperQuarterSlope PaperQuarterWithSlope(const TorqueEnvelope& envelope, double quarter_period_s,
+                                        int steps);
+
 // The exact quarter from the closed form.
 QuarterResult ExactQuarter(const TorqueEnvelope& envelope, const AccelerationProfile& profile,
                            double quarter_period_s);

@@ -5,6 +5,7 @@
 
 #include "absl/status/statusor.h"
 #include "shuttle/planner/binding.h"
+#include "shuttle/planner/envelope.h"
 #include "shuttle/planner/planner_options.h"
 #include "shuttle/planner/stage.h"
 #include "shuttle/planner/vendor.h"
@@ -22,6 +23,7 @@ struct ServoOptions {
 
 struct ServoPlan {
   double cycle_hz = 0.0;          // [Hz] the max-trajectory rate for the stroke
+  double exact_cycle_hz = 0.0;    // [Hz] max-rate plans: the rate in physical mode (closed form)
   double stroke_m = 0.0;          // [m] one way
   double peak_speed_rpm = 0.0;    // [rpm] at the end of the accelerating quarter
   bool reaches_speed_cap = false;
@@ -40,6 +42,22 @@ absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, double stroke_m,
 // The max-trajectory stroke D_max(f) [m] at `cycle_hz`.
 absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, double cycle_hz,
                                             const ServoOptions& options);
+
+// The same on an envelope already built for `stage` with
+// `options.planner.envelope()` (one envelope per Plan, shared by its
+// reports). Preconditions: `stage` and `options` are valid (the overloads
+// above check them); the stroke or rate is checked here.
+absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, const TorqueEnvelope& envelope,
+                                      double stroke_m, const ServoOptions& options);
+absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage,
+                                            const TorqueEnvelope& envelope, double cycle_hz,
+                                            const ServoOptions& options);
+
+// The max cycle rate [Hz] alone (no vendor settings, no prediction) for
+// `stroke_m` on `envelope`, in the mode and nodes of `options`; the errors
+// of PlanMaxRate.
+absl::StatusOr<double> MaxRateHz(const StageModel& stage, const TorqueEnvelope& envelope,
+                                 double stroke_m, const PlannerOptions& options);
 
 // Bounds on request values the planners accept.
 inline constexpr double kMinCycleHz = 1e-4;    // [Hz] a period under 3 hours

@@ -12,6 +12,8 @@
 // the drive envelope instead, so it is never faster on the same envelope.
 #pragma once
 
+#include <optional>
+
 #include "absl/status/statusor.h"
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/envelope.h"
@@ -86,5 +88,20 @@ struct TimeOptimalPlan {
 // symmetric and paper-compatible max rates for the same stroke and dwell.
 absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage,
                                                 const TimeOptimalRequest& request);
+
+// Max rates [Hz, no dwell] of the same stroke a caller already has (a Plan's
+// own answer), so the report does not solve them again.
+struct KnownMaxRates {
+  std::optional<double> symmetric_hz;  // physical mode
+  std::optional<double> paper_hz;      // paper mode at the request's paper_nodes
+};
+
+// The same on an envelope built for `stage` with the request's torque level
+// and friction (precondition, like `stage` being valid); rates in `known`
+// are taken as they are.
+absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage,
+                                                const TorqueEnvelope& envelope,
+                                                const TimeOptimalRequest& request,
+                                                const KnownMaxRates& known = {});
 
 }  // namespace shuttle::planner
