@@ -40,8 +40,8 @@ size_t RunOrderedChunks(RequestPool* pool, const OrderedChunksOptions& options,
     std::vector<std::optional<Chunk>> ring;  // chunk i at i % window
     size_t next_claim = 0;
     size_t consumed = 0;
-    size_t running = 0;    // compute calls in progress (pool and inline)
-    size_t helpers = 0;    // pool tasks queued or working
+    size_t running = 0;  // compute calls in progress (pool and inline)
+    size_t helpers = 0;  // pool tasks queued or working
     bool abandoned = false;
     size_t chunks = 0, window = 1;
     std::function<Chunk(size_t)> compute;

@@ -296,7 +296,6 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
     return ToGrpcStatus(s);
   }
 
-
   const PlanDetail detail =
       request.paper_columns_only() ? PlanDetail::kPaperOnly : PlanDetail::kFull;
   // The grid's cells in order (motors, loads, profiles), each resolved once.
@@ -337,8 +336,8 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       if (stop_cause.load() != 0) return cancelled();
       const SweepCell& cell = cells[index / strokes_per_cell];
       v1::PlanRequest plan = cell.plan;
-      v1::SweepPoint point = PlanPoint(cell, (*strokes)[index % strokes_per_cell], index,
-                                       fixed_rate, detail, plan);
+      v1::SweepPoint point =
+          PlanPoint(cell, (*strokes)[index % strokes_per_cell], index, fixed_rate, detail, plan);
       if (!point.error().empty()) {
         if (!emitter.Add(std::move(point))) return cancelled();
         continue;
@@ -368,8 +367,8 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       point.set_measured_cycle_hz(summary->measured_cycle_hz());
       point.set_run_id(summary->run_id());
       if (summary->stop_reason() != "completed") {
-        point.set_error(absl::StrCat("execution ended: ", summary->stop_reason(), " ",
-                                     summary->detail()));
+        point.set_error(
+            absl::StrCat("execution ended: ", summary->stop_reason(), " ", summary->detail()));
         // A point that did not complete (an operator's Stop, a fault, an
         // e-stop, the disk) ends the sweep: the next point must not move
         // the axis again.

@@ -273,8 +273,9 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   sweep->add_flag("--per-point-events", sweep_flags.per_point_events,
                   "ask for one point per stream message instead of batches (slower; for "
                   "comparison and old servers)");
-  sweep->add_option("--batch-bytes", sweep_flags.batch_bytes,
-                    "bytes of points per stream message, [1024, 1048576]; default 65536")
+  sweep
+      ->add_option("--batch-bytes", sweep_flags.batch_bytes,
+                   "bytes of points per stream message, [1024, 1048576]; default 65536")
       ->check(CLI::Range(1024u, 1048576u));
 
   std::string describe_axis;

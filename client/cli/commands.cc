@@ -185,7 +185,8 @@ TargetResult RunSweep(v1::Motion::StubInterface* stub, const v1::SweepRequest& r
     result.table = SweepTable(points, SweepColumnsFor(request));
   }
   if (!result.status.ok() && received > 0) {
-    result.notes.push_back(absl::StrCat("sweep stopped after ", received, " of ", total, " points"));
+    result.notes.push_back(
+        absl::StrCat("sweep stopped after ", received, " of ", total, " points"));
   }
   if (failed > 0) {
     result.notes.push_back(

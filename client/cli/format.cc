@@ -272,42 +272,17 @@ std::vector<std::string> SweepHeader(const SweepColumns& layout) {
 }
 
 std::vector<Cell> SweepRow(const v1::SweepPoint& point, const SweepColumns& layout) {
-  std::vector<Cell> row = {point.index(),   point.motor(),    point.profile(),
-                           point.stroke_m(), point.load_kg(), point.cycle_hz(),
-                           point.predicted_cycle_hz()};
+  std::vector<Cell> row;
   row.reserve(32);
-  if (layout.executed) {
-    row.emplace_back(point.measured_cycle_hz());
-    row.emplace_back(point.executed());
-    row.emplace_back(point.run_id());
-  }
-  row.emplace_back(point.predicted_cycle_hz_low());
-  row.emplace_back(point.predicted_cycle_hz_high());
-  row.emplace_back(point.per_move_overhead_ms());
-  const v1::VendorSettings& vendor = point.vendor_settings();
-  row.emplace_back(vendor.distance_counts());
-  row.emplace_back(vendor.vel_limit_rpm());
-  row.emplace_back(vendor.acc_limit_rpm_s());
-  row.emplace_back(vendor.dwell_ms());
-  row.emplace_back(point.binding().limit());
-  if (layout.time_optimal) {
-    row.emplace_back(point.paper_cycle_hz());
-    row.emplace_back(point.symmetric_cycle_hz());
-    row.emplace_back(point.time_optimal_cycle_hz());
-    row.emplace_back(point.feasible_cycle_hz());
-    row.emplace_back(point.feasible_settings().vel_limit_rpm());
-    row.emplace_back(point.feasible_settings().acc_limit_rpm_s());
-  }
-  if (layout.periodic) row.emplace_back(point.periodic_stroke_m());
-  if (layout.checks) {
-    row.emplace_back(point.rms_torque_n_m());
-    row.emplace_back(point.rated_torque_n_m());
-    row.emplace_back(point.thermal_continuous());
-    row.push_back(point.thermal_continuous() ? Cell() : Cell(point.thermal_time_allowed_s()));
-    row.emplace_back(point.energy_per_cycle_j());
-    row.emplace_back(point.regenerated_share());
-  }
-  row.emplace_back(point.error());
+  struct ToCell {
+    std::vector<Cell>& row;
+    void operator()(double v) { row.emplace_back(v); }
+    void operator()(int64_t v) { row.emplace_back(v); }
+    void operator()(absl::string_view v) { row.emplace_back(v); }
+    void operator()(bool v) { row.emplace_back(v); }
+    void operator()(std::monostate) { row.emplace_back(); }
+  };
+  VisitSweepRow(point, layout, ToCell{row});
   return row;
 }
 

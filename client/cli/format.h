@@ -3,7 +3,9 @@
 // CSV. Column names are the proto field names, units included.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "absl/strings/string_view.h"
@@ -39,6 +41,12 @@ struct SweepColumns {
 SweepColumns SweepColumnsFor(const v1::SweepRequest& request);
 // The header: "stroke_m,load_kg,cycle_hz" side by side, "error" last.
 std::vector<std::string> SweepHeader(const SweepColumns& layout);
+// Calls `cell` with each cell of a point's row under SweepHeader(layout), in
+// order, as a double, an int64_t, an absl::string_view, a bool, or
+// std::monostate (an empty cell). SweepRow and the streaming CSV writer
+// share it: the row's columns have one definition.
+template <typename Visit>
+void VisitSweepRow(const v1::SweepPoint& point, const SweepColumns& layout, Visit&& cell);
 // One point's row under SweepHeader(layout).
 std::vector<Cell> SweepRow(const v1::SweepPoint& point, const SweepColumns& layout);
 // One row per point.
@@ -60,6 +68,54 @@ Table CalibrationsTable(const v1::ListCalibrationsResponse& list);
 
 // Returns the lower-case names used on the command line and in tables.
 std::string ProfileName(v1::ProfileShape profile);
+
+template <typename Visit>
+void VisitSweepRow(const v1::SweepPoint& point, const SweepColumns& layout, Visit&& cell) {
+  const auto count = [&](uint64_t n) { cell(static_cast<int64_t>(n)); };
+  count(point.index());
+  cell(absl::string_view(point.motor()));
+  cell(absl::string_view(point.profile()));
+  cell(point.stroke_m());
+  cell(point.load_kg());
+  cell(point.cycle_hz());
+  cell(point.predicted_cycle_hz());
+  if (layout.executed) {
+    cell(point.measured_cycle_hz());
+    cell(point.executed());
+    cell(absl::string_view(point.run_id()));
+  }
+  cell(point.predicted_cycle_hz_low());
+  cell(point.predicted_cycle_hz_high());
+  cell(point.per_move_overhead_ms());
+  const v1::VendorSettings& vendor = point.vendor_settings();
+  cell(static_cast<int64_t>(vendor.distance_counts()));
+  cell(vendor.vel_limit_rpm());
+  cell(vendor.acc_limit_rpm_s());
+  cell(vendor.dwell_ms());
+  cell(absl::string_view(point.binding().limit()));
+  if (layout.time_optimal) {
+    cell(point.paper_cycle_hz());
+    cell(point.symmetric_cycle_hz());
+    cell(point.time_optimal_cycle_hz());
+    cell(point.feasible_cycle_hz());
+    cell(point.feasible_settings().vel_limit_rpm());
+    cell(point.feasible_settings().acc_limit_rpm_s());
+  }
+  if (layout.periodic) cell(point.periodic_stroke_m());
+  if (layout.checks) {
+    cell(point.rms_torque_n_m());
+    cell(point.rated_torque_n_m());
+    cell(point.thermal_continuous());
+    if (point.thermal_continuous()) {
+      cell(std::monostate());
+    } else {
+      cell(point.thermal_time_allowed_s());
+    }
+    cell(point.energy_per_cycle_j());
+    cell(point.regenerated_share());
+  }
+  cell(absl::string_view(point.error()));
+}
 
 template <typename M>
 std::string MessageJsonArray(const std::vector<M>& messages, bool pretty) {

@@ -4,10 +4,13 @@
 // their header or first row; a later wider cell widens only its own line).
 #pragma once
 
+#include <cstdint>
 #include <ostream>
 #include <string>
+#include <variant>
 #include <vector>
 
+#include "absl/strings/string_view.h"
 #include "cli/format.h"
 #include "cli/report.h"
 #include "shuttle/v1/motion.pb.h"
@@ -27,6 +30,12 @@ class SweepRowWriter {
 
  private:
   void WriteHeader(const std::vector<std::string>& first_row);
+  // CSV cells appended to line_.
+  void AppendCsv(double value);
+  void AppendCsv(int64_t value);
+  void AppendCsv(absl::string_view text);
+  void AppendCsv(bool flag);
+  void AppendCsv(std::monostate);
   void WriteText(const std::vector<std::string>& cells);
 
   const OutputFormat format_;
@@ -35,7 +44,7 @@ class SweepRowWriter {
   std::vector<size_t> widths_;  // text: column widths, fixed by the header and first row
   bool header_written_ = false;
   uint64_t rows_ = 0;
-  std::string line_;            // reused between rows
+  std::string line_;  // reused between rows
 };
 
 }  // namespace shuttle::cli

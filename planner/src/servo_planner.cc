@@ -171,9 +171,9 @@ absl::StatusOr<MaxRate> SolveMaxRate(const StageModel& stage, const TorqueEnvelo
     out.quarter = ExactQuarter(env, profile, 0.25 / out.cycle_hz);
   }
   if (!(out.cycle_hz <= kMaxCycleHz)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "stroke_m = ", stroke_m, ": so short that its max rate ", out.cycle_hz,
-        " Hz is past the planner's bound of ", kMaxCycleHz, " Hz"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("stroke_m = ", stroke_m, ": so short that its max rate ", out.cycle_hz,
+                     " Hz is past the planner's bound of ", kMaxCycleHz, " Hz"));
   }
   return out;
 }
@@ -213,9 +213,8 @@ absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, double stroke_m,
   return PlanMaxRate(stage, env, stroke_m, options);
 }
 
-absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage,
-                                            const TorqueEnvelope& env, double cycle_hz,
-                                            const ServoOptions& options) {
+absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, const TorqueEnvelope& env,
+                                            double cycle_hz, const ServoOptions& options) {
   SHUTTLE_RETURN_IF_ERROR(ValidateCycleRate(cycle_hz, "cycle_hz"));
   const AccelerationProfile profile(env.drive_acceleration(), env.speed_cap_rad_s());
   const QuarterResult q = Quarter(env, profile, options.planner, cycle_hz);

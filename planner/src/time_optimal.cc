@@ -9,12 +9,11 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "shuttle/base/status_macros.h"
-#include "shuttle/planner/vendor.h"
 #include "shuttle/planner/closed_form.h"
 #include "shuttle/planner/planner_options.h"
-#include "shuttle/planner/root_finding.h"
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/units.h"
+#include "shuttle/planner/vendor.h"
 
 namespace shuttle::planner {
 namespace {
@@ -31,6 +30,58 @@ struct MoveTables {
       : up(env.drive_acceleration(), env.speed_cap_rad_s()),
         down(env.brake_acceleration(), env.speed_cap_rad_s()) {}
 };
+
+// The switch time [s] of a move that brakes before the top speed: the root
+// of excess(t) = angle_up(t) + angle_down(speed_up(t)) - stroke on [0,
+// t_hi], where excess(0) < 0 <= excess(t_hi). Both tables are closed forms,
+// affine in speed piece by piece, so excess is smooth between the knots of
+// the accelerating table and the times the speed crosses a knot of the
+// braking one: the knots bracket the root in one pair of pieces, and there
+// Newton steps on excess' = v (1 + a_up(v) / a_down(v)) converge in a few
+// evaluations (a step leaving the bracket bisects it).
+double SwitchTime(const MoveTables& tables, double stroke_rad, double t_hi) {
+  const AccelerationProfile& up = tables.up;
+  const AccelerationProfile& down = tables.down;
+  const auto excess_at = [&](const AccelerationProfile::State& s) {
+    return s.angle_rad + down.AtSpeed(s.speed_rad_s).angle_rad - stroke_rad;
+  };
+  double lo = 0.0, hi = t_hi;
+  double e_lo = -stroke_rad, e_hi = excess_at(up.AtTime(t_hi));
+  if (e_hi <= 0.0) return t_hi;
+  // The accelerating table's knots, then the braking table's (by speed).
+  for (const AccelerationProfile::State& knot : up.knots()) {
+    if (!(knot.time_s > lo && knot.time_s < hi)) continue;
+    const double e = excess_at(knot);
+    (e < 0.0 ? lo : hi) = knot.time_s;
+    (e < 0.0 ? e_lo : e_hi) = e;
+    if (e >= 0.0) break;
+  }
+  const double v_lo = up.AtTime(lo).speed_rad_s, v_hi = up.AtTime(hi).speed_rad_s;
+  for (const AccelerationProfile::State& knot : down.knots()) {
+    if (!(knot.speed_rad_s > v_lo && knot.speed_rad_s < v_hi)) continue;
+    const AccelerationProfile::State s = up.AtSpeed(knot.speed_rad_s);
+    if (!(s.time_s > lo && s.time_s < hi)) continue;
+    const double e = excess_at(s);
+    (e < 0.0 ? lo : hi) = s.time_s;
+    (e < 0.0 ? e_lo : e_hi) = e;
+  }
+  // Newton from the secant point of the bracket.
+  double t = lo - e_lo * (hi - lo) / (e_hi - e_lo);
+  for (int i = 0; i < 100; ++i) {
+    if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
+    const AccelerationProfile::State s = up.AtTime(t);
+    const double e = excess_at(s);
+    if (e == 0.0) return t;
+    (e < 0.0 ? lo : hi) = t;
+    const double a_down = down.AccelerationAt(s.speed_rad_s);
+    const double slope = s.speed_rad_s * (1.0 + up.AccelerationAt(s.speed_rad_s) / a_down);
+    const double next = slope > 0.0 && std::isfinite(slope) ? t - e / slope : 0.5 * (lo + hi);
+    if (std::fabs(next - t) <= 1e-15 * t || hi - lo <= 1e-15 * hi)
+      return next > lo && next < hi ? next : t;
+    t = next;
+  }
+  return t;
+}
 
 TimeOptimalMove Solve(const TorqueEnvelope& env, const MoveTables& tables, double stroke_rad) {
   const AccelerationProfile& up = tables.up;
@@ -53,7 +104,7 @@ TimeOptimalMove Solve(const TorqueEnvelope& env, const MoveTables& tables, doubl
     // excess(0) = -stroke < 0; once the stroke alone is covered it is >= 0.
     const double t_hi =
         std::min(up.TimeToAngle(stroke_rad), up.reaches_top() ? up.top().time_s : kInf);
-    t_switch = SolveBracketed(excess, 0.0, t_hi, 1e-14).value_or(t_hi);
+    t_switch = SwitchTime(tables, stroke_rad, t_hi);
   }
   const AccelerationProfile::State at_switch = up.AtTime(t_switch);
   m.accelerate_time_s = t_switch;
@@ -150,8 +201,7 @@ absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage,
   return PlanTimeOptimal(stage, env, request);
 }
 
-absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage,
-                                                const TorqueEnvelope& env,
+absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage, const TorqueEnvelope& env,
                                                 const TimeOptimalRequest& request,
                                                 const KnownMaxRates& known) {
   SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));

@@ -5,17 +5,20 @@
 //
 //   build/tests/bench/beyond_paper_bench --benchmark_repetitions=5 \
 //       --benchmark_report_aggregates_only=true
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "benchmark/benchmark.h"
 #include "conversion.h"
+#include "shuttle/planner/closed_form.h"
 #include "shuttle/planner/energy.h"
 #include "shuttle/planner/feasible_settings.h"
 #include "shuttle/planner/identification.h"
 #include "shuttle/planner/max_trajectory.h"
 #include "shuttle/planner/periodic_plan.h"
 #include "shuttle/planner/reference_stage.h"
+#include "shuttle/planner/root_finding.h"
 #include "shuttle/planner/thermal.h"
 #include "shuttle/planner/time_optimal.h"
 
@@ -35,6 +38,34 @@ void TimeOptimalSolve(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(SolveTimeOptimalMove(*env, stroke_rad));
 }
 BENCHMARK(TimeOptimalSolve)->Name("time_optimal_solve");
+
+// A stroke that brakes before the speed limit (4 cm cruises at it, with no
+// root to solve): the knot-bracketed Newton switch, against the bracketed
+// Brent solve of the same closed forms it replaced (the baseline, here).
+constexpr double kBrakingStrokeM = 0.015;  // [m]
+
+void TimeOptimalSolveBraking(benchmark::State& state) {
+  const auto env = TorqueEnvelope::Create(Stage(), {});
+  const double stroke_rad = kBrakingStrokeM / Stage().MetresPerRadian();
+  for (auto _ : state) benchmark::DoNotOptimize(SolveTimeOptimalMove(*env, stroke_rad));
+}
+BENCHMARK(TimeOptimalSolveBraking)->Name("time_optimal_solve/braking_1.5cm");
+
+void TimeOptimalSwitchBrent(benchmark::State& state) {
+  const auto env = TorqueEnvelope::Create(Stage(), {});
+  const double stroke_rad = kBrakingStrokeM / Stage().MetresPerRadian();
+  for (auto _ : state) {
+    const AccelerationProfile up(env->drive_acceleration(), env->speed_cap_rad_s());
+    const AccelerationProfile down(env->brake_acceleration(), env->speed_cap_rad_s());
+    const auto excess = [&](double t) {
+      const AccelerationProfile::State s = up.AtTime(t);
+      return s.angle_rad + down.AtSpeed(s.speed_rad_s).angle_rad - stroke_rad;
+    };
+    const double t_hi = std::min(up.TimeToAngle(stroke_rad), up.top().time_s);
+    benchmark::DoNotOptimize(SolveBracketed(excess, 0.0, t_hi, 1e-14));
+  }
+}
+BENCHMARK(TimeOptimalSwitchBrent)->Name("time_optimal_solve/braking_1.5cm_brent_baseline");
 
 // With the symmetric and paper-mode comparisons it reports.
 void TimeOptimalPlan(benchmark::State& state) {

@@ -46,8 +46,8 @@ Server StartServer(const std::string& shuttled, const std::string& run_db) {
     dup2(null, STDERR_FILENO);
     close(out[0]);
     close(out[1]);
-    execl(shuttled.c_str(), shuttled.c_str(), "--listen", "127.0.0.1:0", "--run-db",
-          run_db.c_str(), static_cast<char*>(nullptr));
+    execl(shuttled.c_str(), shuttled.c_str(), "--listen", "127.0.0.1:0", "--run-db", run_db.c_str(),
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   close(out[1]);
@@ -80,8 +80,8 @@ long PeakKb(pid_t pid) {
 
 struct Run {
   bool ok = false;
-  long rows = 0;          // CSV data lines
-  double seconds = 0.0;   // the client's wall time
+  long rows = 0;         // CSV data lines
+  double seconds = 0.0;  // the client's wall time
   long client_peak_kb = 0;
   long server_peak_kb = 0;
 };
@@ -124,8 +124,7 @@ Run RunClient(const std::string& shuttlectl, const std::vector<std::string>& arg
 
 Run Measure(const std::string& shuttled, const std::string& shuttlectl, long points,
             bool paper_columns_only, bool per_point) {
-  const std::string run_db =
-      "/tmp/shuttle-sweep-bench-" + std::to_string(getpid()) + ".db";
+  const std::string run_db = "/tmp/shuttle-sweep-bench-" + std::to_string(getpid()) + ".db";
   const Server server = StartServer(shuttled, run_db);
   Run run;
   if (server.port <= 0) {
@@ -139,10 +138,13 @@ Run Measure(const std::string& shuttled, const std::string& shuttlectl, long poi
   std::snprintf(range, sizeof range, "0.01m:0.1m:%.17gm", step_m);
   std::string load_list;
   for (long i = 0; i < loads; ++i) load_list += (i ? "," : "") + std::to_string(i) + "kg";
-  std::vector<std::string> args = {"--target", "127.0.0.1:" + std::to_string(server.port),
-                                   "--csv", "--no-progress", "--deadline", "600s",
-                                   "sweep", "--strokes", range, "--loads", load_list,
-                                   "--mode", "physical"};
+  std::vector<std::string> args = {"--target",   "127.0.0.1:" + std::to_string(server.port),
+                                   "--csv",      "--no-progress",
+                                   "--deadline", "600s",
+                                   "sweep",      "--strokes",
+                                   range,        "--loads",
+                                   load_list,    "--mode",
+                                   "physical"};
   if (paper_columns_only) args.push_back("--paper-columns-only");
   if (per_point) args.push_back("--per-point-events");
   run = RunClient(shuttlectl, args);

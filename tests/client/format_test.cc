@@ -5,9 +5,12 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_split.h"
+#include "cli/sweep_writer.h"
 #include "cli/table.h"
 
 namespace shuttle::cli {
@@ -156,6 +159,57 @@ TEST(SweepTable, HeaderHoldsStrokeLoadRateAndMeasuredWhenExecuted) {
   const std::string executed = RenderCsv(SweepTable({point}, SweepColumnsFor(request)));
   EXPECT_THAT(executed,
               HasSubstr("stroke_m,load_kg,cycle_hz,predicted_cycle_hz,measured_cycle_hz"));
+}
+
+// The streaming writer renders rows as the table does: its CSV is
+// RenderCsv(SweepTable(...)) byte for byte, whatever the columns and cells.
+TEST(SweepRowWriter, CsvIsTheTablesCsvAndTextKeepsTheColumns) {
+  std::vector<v1::SweepPoint> points(3);
+  points[0].set_index(0);
+  points[0].set_motor("m, with a comma");
+  points[0].set_profile("vendor_trapezoid");
+  points[0].set_stroke_m(0.1 + 0.2);  // shortest round trip: 0.30000000000000004
+  points[0].set_cycle_hz(1.0 / 3.0);
+  points[0].mutable_vendor_settings()->set_distance_counts(51200);
+  points[0].mutable_binding()->set_limit("speed_cap");
+  points[0].set_thermal_continuous(true);
+  points[1].set_index(1);
+  points[1].set_error("say \"no\"\nand stop");
+  points[1].set_thermal_time_allowed_s(110.5);
+  points[1].set_executed(true);
+  points[1].set_run_id("run-1");
+  points[2].set_index(18446744073709551615u);
+  points[2].set_load_kg(-0.0);
+  points[2].set_measured_cycle_hz(1e-300);
+  for (const bool execute : {false, true}) {
+    for (const double rate : {0.0, 2.0}) {
+      for (const bool paper_only : {false, true}) {
+        v1::SweepRequest request;
+        request.set_execute(execute);
+        request.set_cycle_hz(rate);
+        request.set_paper_columns_only(paper_only);
+        const SweepColumns layout = SweepColumnsFor(request);
+        std::ostringstream csv;
+        SweepRowWriter writer(OutputFormat::kCsv, layout, &csv);
+        for (const v1::SweepPoint& p : points) writer.Write(p);
+        writer.Finish(true);
+        EXPECT_EQ(csv.str(), RenderCsv(SweepTable(points, layout)));
+        EXPECT_EQ(writer.rows(), 3u);
+      }
+    }
+  }
+  v1::SweepRequest request;
+  std::ostringstream text;
+  SweepRowWriter writer(OutputFormat::kText, SweepColumnsFor(request), &text);
+  writer.Write(points[0]);
+  writer.Finish(true);
+  const std::vector<std::string> lines = absl::StrSplit(text.str(), '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[1].find("51200"), lines[0].find("distance_counts")) << text.str();
+  std::ostringstream empty;
+  SweepRowWriter none(OutputFormat::kCsv, SweepColumnsFor(request), &empty);
+  none.Finish(true);
+  EXPECT_THAT(empty.str(), StartsWith("index,motor,profile,stroke_m"));
 }
 
 TEST(OtherTables, OneRowEach) {

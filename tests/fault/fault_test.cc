@@ -91,7 +91,9 @@ TEST(Fault, PassedDeadlineRampsToAStopAndIsRecorded) {
   ASSERT_TRUE(server.started());
   auto stub = server.Stub();
   grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(800));
+  // Long enough for the run to be accepted on a loaded machine (a passed
+  // deadline before that refuses it instead), far shorter than its 1000 cycles.
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(2000));
   auto reader = stub->Execute(&ctx, ReferenceSettingsMove(1000));
   v1::ExecuteEvent e;
   std::string run_id;

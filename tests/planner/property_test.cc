@@ -13,6 +13,7 @@
 #include "shuttle/planner/reference_integrator.h"
 #include "shuttle/planner/root_finding.h"
 #include "shuttle/planner/servo_planner.h"
+#include "shuttle/planner/time_optimal.h"
 #include "shuttle/planner/units.h"
 #include "shuttle/planner/vendor.h"
 #include "test_support.h"
@@ -248,9 +249,9 @@ TEST(Property, PaperRateIsTheBracketedSolvesRoot) {
     const int node_choices[] = {8, 40, 200, 1000};
     options.planner.nodes = node_choices[rng() % 4];
     const double stroke_m = RandomStroke(stage, rng);
-    SCOPED_TRACE(::testing::Message() << "stroke_m " << stroke_m << ", nodes "
-                                      << options.planner.nodes << ", friction "
-                                      << options.planner.friction);
+    SCOPED_TRACE(::testing::Message()
+                 << "stroke_m " << stroke_m << ", nodes " << options.planner.nodes << ", friction "
+                 << options.planner.friction);
     const absl::StatusOr<ServoPlan> plan = PlanMaxRate(stage, stroke_m, options);
     const absl::StatusOr<TorqueEnvelope> env =
         TorqueEnvelope::Create(stage, options.planner.envelope());
@@ -291,6 +292,43 @@ TEST(Property, PaperRateIsTheBracketedSolvesRoot) {
     }
     EXPECT_TRUE(not_monotone || std::fabs(excess(0.5 * (a + b))) <= ulps)
         << plan->cycle_hz << " vs " << *former << ": a monotone stretch with two roots";
+  });
+}
+
+// The time-optimal switch (the knots bracket it in one pair of pieces, then
+// Newton) is the root a bracketed solve of the same closed forms finds.
+TEST(Property, TimeOptimalSwitchIsTheBracketedRoot) {
+  ForRandomStages(41, [](const StageModel& stage, std::mt19937_64& rng) {
+    for (const bool friction : {true, false}) {
+      const absl::StatusOr<TorqueEnvelope> env =
+          TorqueEnvelope::Create(stage, {TorqueLevel::kPeak, friction});
+      ASSERT_TRUE(env.ok()) << env.status();
+      const AccelerationProfile up(env->drive_acceleration(), env->speed_cap_rad_s());
+      const AccelerationProfile down(env->brake_acceleration(), env->speed_cap_rad_s());
+      // Short strokes too: most moves of a random stage brake before the top.
+      std::uniform_real_distribution<double> log_fraction(std::log(1e-4), std::log(2.0));
+      const double full_rad =
+          up.reaches_top() ? up.top().angle_rad + down.AtSpeed(up.top_speed()).angle_rad : 100.0;
+      const double stroke_rad = std::exp(log_fraction(rng)) * full_rad;
+      const auto excess = [&](double t) {
+        const AccelerationProfile::State s = up.AtTime(t);
+        return s.angle_rad + down.AtSpeed(s.speed_rad_s).angle_rad - stroke_rad;
+      };
+      const TimeOptimalMove m = SolveTimeOptimalMove(*env, stroke_rad);
+      if (up.reaches_top() && excess(up.top().time_s) <= 0.0) {
+        EXPECT_TRUE(m.cruises);
+        continue;
+      }
+      const double t_hi =
+          std::min(up.TimeToAngle(stroke_rad),
+                   up.reaches_top() ? up.top().time_s : std::numeric_limits<double>::infinity());
+      const absl::StatusOr<double> former = SolveBracketed(excess, 0.0, t_hi, 1e-14);
+      ASSERT_TRUE(former.ok()) << former.status();
+      EXPECT_FALSE(m.cruises);
+      EXPECT_TRUE(NearRelative(m.accelerate_time_s, *former, 1e-12))
+          << "stroke " << stroke_rad << " rad: " << m.accelerate_time_s << " vs " << *former;
+      EXPECT_LE(std::fabs(excess(m.accelerate_time_s)), 1e-10 * stroke_rad);
+    }
   });
 }
 

@@ -49,9 +49,8 @@ absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, double cycl
 // above check them); the stroke or rate is checked here.
 absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, const TorqueEnvelope& envelope,
                                       double stroke_m, const ServoOptions& options);
-absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage,
-                                            const TorqueEnvelope& envelope, double cycle_hz,
-                                            const ServoOptions& options);
+absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, const TorqueEnvelope& envelope,
+                                            double cycle_hz, const ServoOptions& options);
 
 // The max cycle rate [Hz] alone (no vendor settings, no prediction) for
 // `stroke_m` on `envelope`, in the mode and nodes of `options`; the errors
