@@ -142,11 +142,17 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
   StreamingReactor(grpc::CallbackServerContext* context, const StreamOptions& options)
       : context_(context), options_(options) {}
 
-  // Why the call ended without the worker: its deadline passed, or it was cancelled.
+  // Why the call ended without the worker: its deadline passed, or it was
+  // cancelled. The server's deadline is the client's plus the time the call
+  // took to arrive (gRPC sends the time left, not the instant), and a client
+  // whose deadline passes cancels the call at its own instant: a cancel
+  // within kDeadlineSkew of the server's deadline is that deadline.
   StopCause CauseOfEnd() const {
-    return context_->deadline() <= std::chrono::system_clock::now() ? StopCause::kDeadline
-                                                                    : StopCause::kCancelled;
+    return context_->deadline() <= std::chrono::system_clock::now() + kDeadlineSkew
+               ? StopCause::kDeadline
+               : StopCause::kCancelled;
   }
+  static constexpr std::chrono::milliseconds kDeadlineSkew{500};
 
   void Refuse(const grpc::Status& status) {
     std::lock_guard<std::mutex> lock(mu_);
