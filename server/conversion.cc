@@ -214,10 +214,16 @@ absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
 absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
                                          const PreparedPlan& prepared,
                                          const v1::PlanRequest& request, PlanDetail detail) {
+  v1::PlanResponse out;
+  SHUTTLE_RETURN_IF_ERROR(RunPlan(stage, prepared, request, detail, out));
+  return out;
+}
+
+absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepared,
+                     const v1::PlanRequest& request, PlanDetail detail, v1::PlanResponse& out) {
   const planner::ServoOptions& options = prepared.options;
   const ReportOptions& reports = prepared.reports;
   const bool full = detail == PlanDetail::kFull;
-  v1::PlanResponse out;
   out.set_mode(planner::PlannerModeName(options.planner.mode));
   out.set_effective_inertia_kg_m2(stage.EffectiveInertia());
   switch (request.goal_case()) {
@@ -325,7 +331,7 @@ absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
       return absl::InvalidArgumentError(
           "goal: not set; give one of fixed_rate, max_rate, stroke_for_rate, predict");
   }
-  return out;
+  return absl::OkStatus();
 }
 
 v1::StageModel ToWire(const planner::StageModel& stage) {

@@ -58,6 +58,9 @@ absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
 absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
                                          const PreparedPlan& prepared,
                                          const v1::PlanRequest& request, PlanDetail detail);
+// The same into `out` (cleared by the caller; it may live on an arena).
+absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepared,
+                     const v1::PlanRequest& request, PlanDetail detail, v1::PlanResponse& out);
 
 // The wire form of a resolved stage (for DescribeStage).
 v1::StageModel ToWire(const planner::StageModel& stage);

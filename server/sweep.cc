@@ -9,6 +9,7 @@
 #include "beyond_paper.h"
 #include "conversion.h"
 #include "execution.h"
+#include "google/protobuf/arena.h"
 #include "google/protobuf/util/json_util.h"
 #include "grpc_status.h"
 #include "ordered_chunks.h"
@@ -87,9 +88,11 @@ struct SweepCell {
 };
 
 // Plans one point of `cell` at `stroke_m`; `plan` is a scratch copy of the
-// cell's request.
+// cell's request, `arena` holds the plan's response while the point is made
+// (one arena per chunk: a response's many small allocations go at once).
 v1::SweepPoint PlanPoint(const SweepCell& cell, double stroke_m, uint64_t index, bool fixed_rate,
-                         PlanDetail detail, v1::PlanRequest& plan) {
+                         PlanDetail detail, v1::PlanRequest& plan,
+                         google::protobuf::Arena& arena) {
   v1::SweepPoint point;
   point.set_index(index);
   if (fixed_rate) {
@@ -105,12 +108,13 @@ v1::SweepPoint PlanPoint(const SweepCell& cell, double stroke_m, uint64_t index,
                                   : absl::StrCat("motors[", cell.motor_index, "]"));
   point.set_load_kg(cell.stage.ok() ? cell.stage->load_mass_kg : cell.load_kg);
   point.set_stroke_m(stroke_m);
-  absl::StatusOr<v1::PlanResponse> result =
-      !cell.stage.ok()      ? absl::StatusOr<v1::PlanResponse>(cell.stage.status())
-      : !cell.prepared.ok() ? absl::StatusOr<v1::PlanResponse>(cell.prepared.status())
-                            : RunPlan(*cell.stage, *cell.prepared, plan, detail);
-  if (!result.ok()) {
-    point.set_error(std::string(result.status().message()));
+  v1::PlanResponse* result = google::protobuf::Arena::CreateMessage<v1::PlanResponse>(&arena);
+  const absl::Status status = !cell.stage.ok()      ? cell.stage.status()
+                              : !cell.prepared.ok() ? cell.prepared.status()
+                                                    : RunPlan(*cell.stage, *cell.prepared, plan,
+                                                              detail, *result);
+  if (!status.ok()) {
+    point.set_error(std::string(status.message()));
     return point;
   }
   if (fixed_rate) point.set_stroke_m(result->stroke_m());
@@ -119,8 +123,8 @@ v1::SweepPoint PlanPoint(const SweepCell& cell, double stroke_m, uint64_t index,
   point.set_predicted_cycle_hz_low(result->predicted_cycle_hz_low());
   point.set_predicted_cycle_hz_high(result->predicted_cycle_hz_high());
   point.set_per_move_overhead_ms(result->per_move_overhead_ms());
-  *point.mutable_vendor_settings() = std::move(*result->mutable_vendor_settings());
-  *point.mutable_binding() = std::move(*result->mutable_binding());
+  *point.mutable_vendor_settings() = result->vendor_settings();
+  *point.mutable_binding() = result->binding();
   FillSweepColumns(*result, point);
   return point;
 }
@@ -336,8 +340,9 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       if (stop_cause.load() != 0) return cancelled();
       const SweepCell& cell = cells[index / strokes_per_cell];
       v1::PlanRequest plan = cell.plan;
-      v1::SweepPoint point =
-          PlanPoint(cell, (*strokes)[index % strokes_per_cell], index, fixed_rate, detail, plan);
+      google::protobuf::Arena arena;
+      v1::SweepPoint point = PlanPoint(cell, (*strokes)[index % strokes_per_cell], index,
+                                       fixed_rate, detail, plan, arena);
       if (!point.error().empty()) {
         if (!emitter.Add(std::move(point))) return cancelled();
         continue;
@@ -398,6 +403,10 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
         points.reserve(end - first);
         v1::PlanRequest plan;
         size_t plan_cell = cells.size();  // none yet
+        google::protobuf::ArenaOptions arena_options;
+        arena_options.start_block_size = 64 * 1024;
+        arena_options.max_block_size = 64 * 1024;
+        google::protobuf::Arena arena(arena_options);
         for (uint64_t index = first; index < end; ++index) {
           if (stop_cause.load() != 0) break;  // the consumer ends the sweep
           const size_t cell = index / strokes_per_cell;
@@ -406,7 +415,8 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
             plan_cell = cell;
           }
           points.push_back(PlanPoint(cells[cell], (*strokes)[index % strokes_per_cell], index,
-                                     fixed_rate, detail, plan));
+                                     fixed_rate, detail, plan, arena));
+          if (arena.SpaceUsed() > 256 * 1024) arena.Reset();  // the responses made so far
         }
         return points;
       },

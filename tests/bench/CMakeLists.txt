@@ -16,3 +16,9 @@ target_link_libraries(beyond_paper_bench PRIVATE shuttle_server_core benchmark::
 # file comment; the README's "Throughput" section).
 add_executable(shuttle-sweep-bench sweep_bench.cc)
 target_link_libraries(shuttle-sweep-bench PRIVATE CLI11::CLI11)
+# Its fast part runs in the test command (so it cannot rot): a 2,000-point
+# grid both ways, every row counted; the figures are not checked.
+add_test(NAME sweep_bench_smoke
+  COMMAND shuttle-sweep-bench --shuttled $<TARGET_FILE:shuttled>
+          --shuttlectl $<TARGET_FILE:shuttlectl> --points 2000 --baseline-max 2000)
+set_tests_properties(sweep_bench_smoke PROPERTIES LABELS integration TIMEOUT 120)
