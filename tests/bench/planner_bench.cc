@@ -48,6 +48,24 @@ void MaxRateClosedForm(benchmark::State& state) {
 }
 BENCHMARK(MaxRateClosedForm)->Name("max_rate/closed_form");
 
+// The same Plan on an envelope built once (as a Plan's reports and a sweep's
+// grid cell share it): vendor settings and their prediction included.
+void MaxRateOnBuiltEnvelope(benchmark::State& state) {
+  const ServoOptions options = Physical();
+  const auto env = TorqueEnvelope::Create(Stage(), options.planner.envelope());
+  for (auto _ : state) {
+    auto plan = PlanMaxRate(Stage(), *env, kStrokeM, options);
+    benchmark::DoNotOptimize(plan);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(MaxRateOnBuiltEnvelope)->Name("max_rate_on_built_envelope");
+
+void EnvelopeCreate(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(TorqueEnvelope::Create(Stage(), {}));
+}
+BENCHMARK(EnvelopeCreate)->Name("torque_envelope_create");
+
 void MaxRateReference(benchmark::State& state);
 
 // The solve alone on a prebuilt envelope: the closed-form inversion of
