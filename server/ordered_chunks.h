@@ -69,17 +69,21 @@ size_t RunOrderedChunks(RequestPool* pool, const OrderedChunksOptions& options,
   state->ring.resize(state->window);
   state->compute = std::move(compute);
 
-  // A helper claims chunks until the window is full, then ends; the
-  // consumer starts new helpers as the window opens again.
+  // A helper computes one chunk and ends; the consumer starts helpers as the
+  // window opens, while the pool's queue has room to spare: a job never
+  // takes more than a quarter of the queue, nor a pool thread for longer than
+  // a chunk, from the requests queued behind it.
   const auto top_up_helpers = [&](std::unique_lock<std::mutex>&) {
     if (pool == nullptr) return;
     while (static_cast<int>(state->helpers) < options.helpers && !state->abandoned &&
-           state->next_claim < std::min(state->chunks, state->consumed + state->window)) {
+           state->next_claim + state->helpers <
+               std::min(state->chunks, state->consumed + state->window) &&
+           pool->queued() < pool->max_queued() / 4) {
       ++state->helpers;
       const bool queued = pool->TrySubmit([state] {
         std::unique_lock<std::mutex> lock(state->mutex);
         size_t index = 0;
-        while (state->Claim(index)) state->ComputeAndStore(lock, index);
+        if (state->Claim(index)) state->ComputeAndStore(lock, index);
         --state->helpers;
         state->changed.notify_all();
       });
@@ -89,8 +93,23 @@ size_t RunOrderedChunks(RequestPool* pool, const OrderedChunksOptions& options,
       }
     }
   };
+  // However the loop below ends (an early stop, an exception from
+  // `consume`), queued helpers find the job abandoned and running computes
+  // finish first, so `compute` (and what it refers to) is never used after
+  // this returns; computed chunks are let go at once.
+  struct Abandon {
+    State& state;
+    std::unique_lock<std::mutex>& lock;
+    ~Abandon() {
+      if (!lock.owns_lock()) lock.lock();
+      state.abandoned = true;
+      state.changed.wait(lock, [&] { return state.running == 0; });
+      state.ring.clear();
+    }
+  };
 
   std::unique_lock<std::mutex> lock(state->mutex);
+  const Abandon abandon{*state, lock};
   while (state->consumed < state->chunks) {
     top_up_helpers(lock);
     std::optional<Chunk>& slot = state->ring[state->consumed % state->window];
@@ -111,10 +130,6 @@ size_t RunOrderedChunks(RequestPool* pool, const OrderedChunksOptions& options,
     lock.lock();
     if (!more) break;
   }
-  // Queued helpers find the job abandoned; running computes finish first,
-  // so `compute` (and what it refers to) is never used after this returns.
-  state->abandoned = true;
-  state->changed.wait(lock, [&] { return state->running == 0; });
   return state->consumed;
 }
 

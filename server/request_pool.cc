@@ -16,6 +16,11 @@ void LowerThisThreadPriority(int niceness) {
   if (errno == 0) (void)setpriority(PRIO_PROCESS, tid, now + niceness);  // raising nice never needs rights
 }
 
+size_t RequestPool::queued() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return queue_.size();
+}
+
 RequestPool::RequestPool(int threads, size_t max_queued) : max_queued_(max_queued) {
   for (int i = 0; i < (threads < 1 ? 1 : threads); ++i) workers_.emplace_back([this] { Work(); });
 }

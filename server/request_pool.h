@@ -34,6 +34,8 @@ class RequestPool {
   // Queues `task`; false (and `task` is dropped) when the queue is full.
   bool TrySubmit(std::function<void()> task);
   size_t max_queued() const { return max_queued_; }
+  // Tasks waiting now (a snapshot).
+  size_t queued();
   int threads() const { return static_cast<int>(workers_.size()); }
 
  private:

@@ -12,7 +12,9 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -140,19 +142,20 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
 
  private:
   StreamingReactor(grpc::CallbackServerContext* context, const StreamOptions& options)
-      : context_(context), options_(options) {}
+      : context_(context), options_(options), started_(std::chrono::system_clock::now()) {}
 
   // Why the call ended without the worker: its deadline passed, or it was
   // cancelled. The server's deadline is the client's plus the time the call
   // took to arrive (gRPC sends the time left, not the instant), and a client
-  // whose deadline passes cancels the call at its own instant: a cancel
-  // within kDeadlineSkew of the server's deadline is that deadline.
+  // whose deadline passes cancels the call at its own instant. So a cancel
+  // in the last 5 % of the call's time (at most 500 ms) is its deadline.
   StopCause CauseOfEnd() const {
-    return context_->deadline() <= std::chrono::system_clock::now() + kDeadlineSkew
-               ? StopCause::kDeadline
-               : StopCause::kCancelled;
+    const auto now = std::chrono::system_clock::now();
+    const auto deadline = context_->deadline();
+    const auto skew = std::min<std::chrono::system_clock::duration>(
+        std::chrono::milliseconds(500), (deadline - started_) / 20);
+    return deadline <= now + skew ? StopCause::kDeadline : StopCause::kCancelled;
   }
-  static constexpr std::chrono::milliseconds kDeadlineSkew{500};
 
   void Refuse(const grpc::Status& status) {
     std::lock_guard<std::mutex> lock(mu_);
@@ -193,6 +196,7 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
 
   grpc::CallbackServerContext* context_;
   const StreamOptions options_;
+  const std::chrono::system_clock::time_point started_;  // when the call arrived
   StreamSlots* slots_ = nullptr;
   std::mutex mu_;
   std::condition_variable cv_;

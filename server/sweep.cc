@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -160,6 +161,13 @@ class SweepEmitter {
     return true;
   }
 
+  // Sends the batch if its time has come (between chunks: a slow chunk
+  // must not hold the points before it past the wait).
+  bool FlushIfDue() {
+    if (std::chrono::steady_clock::now() - last_sent_ < kMaxWait) return true;
+    return Flush();
+  }
+
   bool Flush() {
     if (batch_.points_size() == 0) return true;
     v1::SweepEvent event = std::move(batch_);
@@ -302,43 +310,48 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
 
   const PlanDetail detail =
       request.paper_columns_only() ? PlanDetail::kPaperOnly : PlanDetail::kFull;
-  // The grid's cells in order (motors, loads, profiles), each resolved once.
-  std::vector<SweepCell> cells;
-  for (size_t motor_index = 0; motor_index < motors.size(); ++motor_index) {
-    for (double load : loads) {
-      for (v1::ProfileShape profile : profiles) {
-        SweepCell& cell = cells.emplace_back();
-        cell.motor_index = motor_index;
-        cell.load_kg = load;
-        cell.profile = profile;
-        v1::PlanRequest& plan = cell.plan;
-        *plan.mutable_stage() = request.stage();
-        if (!motors[motor_index].empty()) {
-          plan.mutable_stage()->mutable_motor()->set_catalog_name(motors[motor_index]);
-        }
-        if (!use_stage_load) plan.mutable_stage()->set_load_kg(load);
-        *plan.mutable_options() = request.options();
-        plan.set_omit_trajectory(true);
-        if (fixed_rate) {
-          plan.mutable_fixed_rate()->set_profile(profile);
-          plan.mutable_fixed_rate()->set_cycle_hz(request.cycle_hz());
-        } else {
-          plan.mutable_max_rate();
-        }
-        cell.stage = resolve(plan.stage());
-        if (cell.stage.ok()) cell.prepared = PreparePlan(*cell.stage, plan.options());
-      }
+  // Cell c of the grid (motors, loads, profiles in that order), made when a
+  // point needs it: a chunk of points spans few cells, and no list of cells
+  // grows with the grid.
+  const auto make_cell = [&](size_t c) {
+    SweepCell cell;
+    cell.profile = profiles[c % profiles.size()];
+    c /= profiles.size();
+    cell.load_kg = loads[c % loads.size()];
+    cell.motor_index = c / loads.size();
+    v1::PlanRequest& plan = cell.plan;
+    *plan.mutable_stage() = request.stage();
+    if (!motors[cell.motor_index].empty()) {
+      plan.mutable_stage()->mutable_motor()->set_catalog_name(motors[cell.motor_index]);
     }
-  }
+    if (!use_stage_load) plan.mutable_stage()->set_load_kg(cell.load_kg);
+    *plan.mutable_options() = request.options();
+    plan.set_omit_trajectory(true);
+    if (fixed_rate) {
+      plan.mutable_fixed_rate()->set_profile(cell.profile);
+      plan.mutable_fixed_rate()->set_cycle_hz(request.cycle_hz());
+    } else {
+      plan.mutable_max_rate();
+    }
+    cell.stage = resolve(plan.stage());
+    if (cell.stage.ok()) cell.prepared = PreparePlan(*cell.stage, plan.options());
+    return cell;
+  };
   const size_t strokes_per_cell = strokes->size();
   SweepEmitter emitter(send, total, request.per_point_events(), batch_bytes, request.execute());
   const auto cancelled = [] { return grpc::Status(grpc::CANCELLED, "sweep cancelled"); };
 
   if (request.execute()) {
     // Executed points run one after another on the axis.
+    std::optional<SweepCell> cell_made;
+    size_t made = 0;
     for (uint64_t index = 0; index < total; ++index) {
       if (stop_cause.load() != 0) return cancelled();
-      const SweepCell& cell = cells[index / strokes_per_cell];
+      if (!cell_made.has_value() || made != index / strokes_per_cell) {
+        made = index / strokes_per_cell;
+        cell_made = make_cell(made);
+      }
+      const SweepCell& cell = *cell_made;
       v1::PlanRequest plan = cell.plan;
       google::protobuf::Arena arena;
       v1::SweepPoint point = PlanPoint(cell, (*strokes)[index % strokes_per_cell], index,
@@ -402,19 +415,20 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
         const uint64_t end = std::min<uint64_t>(total, first + kPointsPerChunk);
         points.reserve(end - first);
         v1::PlanRequest plan;
-        size_t plan_cell = cells.size();  // none yet
+        std::optional<SweepCell> cell_made;
+        size_t made = 0;
         google::protobuf::ArenaOptions arena_options;
         arena_options.start_block_size = 64 * 1024;
         arena_options.max_block_size = 64 * 1024;
         google::protobuf::Arena arena(arena_options);
         for (uint64_t index = first; index < end; ++index) {
           if (stop_cause.load() != 0) break;  // the consumer ends the sweep
-          const size_t cell = index / strokes_per_cell;
-          if (cell != plan_cell) {
-            plan = cells[cell].plan;
-            plan_cell = cell;
+          if (!cell_made.has_value() || made != index / strokes_per_cell) {
+            made = index / strokes_per_cell;
+            cell_made = make_cell(made);
+            plan = cell_made->plan;
           }
-          points.push_back(PlanPoint(cells[cell], (*strokes)[index % strokes_per_cell], index,
+          points.push_back(PlanPoint(*cell_made, (*strokes)[index % strokes_per_cell], index,
                                      fixed_rate, detail, plan, arena));
           if (arena.SpaceUsed() > 256 * 1024) arena.Reset();  // the responses made so far
         }
@@ -425,7 +439,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
         for (v1::SweepPoint& point : points) {
           if (!emitter.Add(std::move(point))) return stream_ok = false;
         }
-        return true;
+        return stream_ok = emitter.FlushIfDue();
       });
   if (!stream_ok || stop_cause.load() != 0) return cancelled();
   if (!emitter.Flush()) return cancelled();

@@ -371,7 +371,11 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   if (!options.ok()) return usage(options.status());
   const OutputFormat format =
       global.json ? OutputFormat::kJson : (global.csv ? OutputFormat::kCsv : OutputFormat::kText);
-  Progress progress(&err, env.stderr_is_terminal && !global.no_progress, targets->size(),
+  // A sweep of one target streams its rows to stdout as they come: no bar
+  // on the same terminal to cross them.
+  const bool rows_on_terminal = sweep->parsed() && targets->size() == 1 && env.stdout_is_terminal;
+  Progress progress(&err, env.stderr_is_terminal && !global.no_progress && !rows_on_terminal,
+                    targets->size(),
                     execute->parsed() ? "cycles" : "points");
   const auto label = [&](size_t slot) {
     return targets->size() > 1 ? absl::StrCat((*targets)[slot], ": ") : std::string();

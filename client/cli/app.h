@@ -20,6 +20,7 @@ struct AppEnvironment {
   StubFactory stub_factory = InsecureStubFactory();
   CancelRegistry* cancel = nullptr;  // Ctrl-C; may be null
   bool stderr_is_terminal = false;   // draw progress bars
+  bool stdout_is_terminal = false;   // rows streamed there would cross the bar
   ExecuteOptions execute_options;
 };
 

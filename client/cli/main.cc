@@ -14,5 +14,6 @@ int main(int argc, char** argv) {
   shuttle::cli::AppEnvironment env;
   env.cancel = &cancel;
   env.stderr_is_terminal = isatty(STDERR_FILENO) == 1;
+  env.stdout_is_terminal = isatty(STDOUT_FILENO) == 1;
   return shuttle::cli::RunShuttlectl(std::vector<std::string>(argv, argv + argc), env);
 }

@@ -236,6 +236,14 @@ absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage, const T
   rates.friction = request.friction;
   rates.mode = PlannerMode::kPhysical;
   double symmetric_hz = 0.0, paper_hz = 0.0;
+  // A known rate past the planner's bound fails as solving it would.
+  for (const std::optional<double>& hz : {known.symmetric_hz, known.paper_hz}) {
+    if (hz.has_value() && !(*hz <= kMaxCycleHz)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "stroke_m = ", request.stroke_m, ": so short that its max rate ", *hz,
+          " Hz is past the planner's bound of ", kMaxCycleHz, " Hz"));
+    }
+  }
   if (known.symmetric_hz.has_value()) {
     symmetric_hz = *known.symmetric_hz;
   } else {

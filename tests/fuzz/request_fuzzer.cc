@@ -98,7 +98,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             for (const shuttle::v1::SweepPoint& p : e.points()) {
               if (p.error().empty()) RequireFiniteMessage(p);
             }
-            return ++points < 64;  // a bounded look at the stream (events)
+            points += e.points_size() + (e.has_point() ? 1 : 0);
+            return points < 64;  // a bounded look at the stream
           },
           stop);
       return 0;

@@ -1,6 +1,8 @@
-"""A sweep's points as CSV, written row by row as they arrive (nothing held):
-the columns of `shuttlectl --csv sweep` that every sweep carries, plus the
-beyond-the-paper rates when the server filled them."""
+"""A sweep's points as CSV, written row by row as they arrive (nothing held).
+The columns are fixed, whatever the sweep: the point, its rates (measured
+only on executed sweeps), the vendor settings and binding, three of the
+beyond-the-paper rates (0 under paper_columns_only), the error. shuttlectl's
+CSV chooses its columns by request and carries more of them."""
 
 import csv
 
