@@ -321,6 +321,35 @@ TEST_F(ServiceTest, SweepBatchesAndPerPointEventsGiveTheSamePoints) {
   EXPECT_EQ(small_batches.back().done(), batched.size());
 }
 
+// A grid of many cells (50,000 loads) holds no list of them: the server's
+// memory stays bounded while its points stream, and a cancel ends it.
+TEST_F(ServiceTest, SweepOfManyLoadsHoldsNoListOfCells) {
+  v1::SweepRequest request;
+  for (double s : {0.02, 0.04}) request.add_strokes_m(s);
+  for (int i = 0; i < 50000; ++i) request.add_loads_kg(i * 0.001);
+  request.set_paper_columns_only(true);
+  request.mutable_options()->set_mode(v1::PLANNER_MODE_PHYSICAL);
+  const long rss_before = server_->ResidentKb();
+  grpc::ClientContext ctx;
+  Deadline(ctx, 120);
+  auto reader = stub_->Sweep(&ctx, request);
+  v1::SweepEvent e;
+  uint64_t points = 0;
+  long rss_peak = rss_before;
+  while (points < 20000 && reader->Read(&e)) {
+    points += e.points_size();
+    rss_peak = std::max(rss_peak, server_->ResidentKb());
+  }
+  EXPECT_EQ(e.total(), 100000u);
+  ctx.TryCancel();
+  while (reader->Read(&e)) {
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::CANCELLED);
+  std::cout << "sweep of 50,000 loads: server RSS " << rss_before << " -> " << rss_peak
+            << " kB over its first " << points << " points\n";
+  EXPECT_LT(rss_peak - rss_before, 48 * 1024) << "kB: a list of 50,000 cells would be ~150 MB";
+}
+
 TEST_F(ServiceTest, SweepOfTenThousandPointsStreamsInBoundedMemory) {
   v1::SweepRequest request;
   request.mutable_stroke_range()->set_start(0.005);
