@@ -131,9 +131,9 @@ v1::SweepPoint PlanPoint(const SweepCell& cell, double stroke_m, uint64_t index,
 }
 
 // Sends the points in index order: in batches of about `batch_bytes`, or
-// one per event in the per-point form. A batch also goes out when
-// `max_wait` has passed since the previous message (the first point goes
-// out at once), or after every point when `flush_each`.
+// one per event in the per-point form. A batch also goes out when kMaxWait
+// has passed since the previous message (the first point goes out at once),
+// or after every point when `flush_each`.
 class SweepEmitter {
  public:
   SweepEmitter(const std::function<bool(v1::SweepEvent)>& send, uint64_t total, bool per_point,
