@@ -271,8 +271,8 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
                   "leave out the time-optimal, feasible-settings, thermal and energy columns "
                   "(faster for large grids)");
   sweep->add_flag("--per-point-events", sweep_flags.per_point_events,
-                  "ask for one point per stream message instead of batches (slower; for "
-                  "comparison and old servers)");
+                  "ask for one point per stream message instead of batches (slower; the "
+                  "baseline of shuttle-sweep-bench)");
   sweep
       ->add_option("--batch-bytes", sweep_flags.batch_bytes,
                    "bytes of points per stream message, [1024, 1048576]; default 65536")
