@@ -85,15 +85,39 @@ struct SweepCell {
   absl::StatusOr<planner::StageModel> stage = absl::UnknownError("unresolved");
   // Its options and envelope, made once for all its strokes (with the stage).
   absl::StatusOr<PreparedPlan> prepared = absl::UnknownError("unresolved");
-  v1::PlanRequest plan;  // the goal's stroke left to each point
+  v1::PlanRequest plan;  // the goal's stroke set by each point in turn
 };
 
-// Plans one point of `cell` at `stroke_m`; `plan` is a scratch copy of the
-// cell's request, `arena` holds the plan's response while the point is made
-// (one arena per chunk: a response's many small allocations go at once).
-v1::SweepPoint PlanPoint(const SweepCell& cell, double stroke_m, uint64_t index, bool fixed_rate,
-                         PlanDetail detail, v1::PlanRequest& plan,
-                         google::protobuf::Arena& arena) {
+// The cell of each point, made when a point's cell is not the previous
+// point's: one per thread of a sweep, so its cell's request is that
+// thread's to set strokes in.
+class CellCursor {
+ public:
+  CellCursor(const std::function<SweepCell(size_t)>& make, size_t strokes_per_cell)
+      : make_(make), strokes_per_cell_(strokes_per_cell) {}
+
+  SweepCell& For(uint64_t index) {
+    const size_t cell = index / strokes_per_cell_;
+    if (!made_.has_value() || cell_ != cell) {
+      made_ = make_(cell);
+      cell_ = cell;
+    }
+    return *made_;
+  }
+
+ private:
+  const std::function<SweepCell(size_t)>& make_;
+  const size_t strokes_per_cell_;
+  std::optional<SweepCell> made_;
+  size_t cell_ = 0;
+};
+
+// Plans one point of `cell` at `stroke_m` (set in the cell's request);
+// `arena` holds the plan's response while the point is made (one arena per
+// chunk: a response's many small allocations go at once).
+v1::SweepPoint PlanPoint(SweepCell& cell, double stroke_m, uint64_t index, bool fixed_rate,
+                         PlanDetail detail, google::protobuf::Arena& arena) {
+  v1::PlanRequest& plan = cell.plan;
   v1::SweepPoint point;
   point.set_index(index);
   if (fixed_rate) {
@@ -154,19 +178,13 @@ class SweepEmitter {
     }
     bytes_ += point.ByteSizeLong();
     *batch_.add_points() = std::move(point);
-    const auto now = std::chrono::steady_clock::now();
-    if (flush_each_ || bytes_ >= batch_bytes_ || !sent_any_ || now - last_sent_ >= kMaxWait) {
-      return Flush();
-    }
+    if (flush_each_ || bytes_ >= batch_bytes_ || Due()) return Flush();
     return true;
   }
 
   // Sends the batch if its time has come (between chunks: a slow chunk
   // must not hold the points before it past the wait).
-  bool FlushIfDue() {
-    if (std::chrono::steady_clock::now() - last_sent_ < kMaxWait) return true;
-    return Flush();
-  }
+  bool FlushIfDue() { return Due() ? Flush() : true; }
 
   bool Flush() {
     if (batch_.points_size() == 0) return true;
@@ -178,6 +196,11 @@ class SweepEmitter {
 
  private:
   static constexpr std::chrono::milliseconds kMaxWait{50};
+
+  // Nothing sent yet, or kMaxWait since the last message.
+  bool Due() const {
+    return !sent_any_ || std::chrono::steady_clock::now() - last_sent_ >= kMaxWait;
+  }
 
   bool SendEvent(v1::SweepEvent event) {
     event.set_done(done_);
@@ -313,7 +336,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
   // Cell c of the grid (motors, loads, profiles in that order), made when a
   // point needs it: a chunk of points spans few cells, and no list of cells
   // grows with the grid.
-  const auto make_cell = [&](size_t c) {
+  const std::function<SweepCell(size_t)> make_cell = [&](size_t c) {
     SweepCell cell;
     cell.profile = profiles[c % profiles.size()];
     c /= profiles.size();
@@ -343,19 +366,13 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
 
   if (request.execute()) {
     // Executed points run one after another on the axis.
-    std::optional<SweepCell> cell_made;
-    size_t made = 0;
+    CellCursor cells(make_cell, strokes_per_cell);
     for (uint64_t index = 0; index < total; ++index) {
       if (stop_cause.load() != 0) return cancelled();
-      if (!cell_made.has_value() || made != index / strokes_per_cell) {
-        made = index / strokes_per_cell;
-        cell_made = make_cell(made);
-      }
-      const SweepCell& cell = *cell_made;
-      v1::PlanRequest plan = cell.plan;
+      SweepCell& cell = cells.For(index);
       google::protobuf::Arena arena;
-      v1::SweepPoint point = PlanPoint(cell, (*strokes)[index % strokes_per_cell], index,
-                                       fixed_rate, detail, plan, arena);
+      v1::SweepPoint point =
+          PlanPoint(cell, (*strokes)[index % strokes_per_cell], index, fixed_rate, detail, arena);
       if (!point.error().empty()) {
         if (!emitter.Add(std::move(point))) return cancelled();
         continue;
@@ -367,7 +384,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       run.cycles = request.cycles() > 0 ? request.cycles() : 3;
       run.stream_telemetry = false;
       run.settings_field = "plan";
-      run.request_json = RunRecordJson(run, plan.stage());
+      run.request_json = RunRecordJson(run, cell.plan.stage());
       NullSink sink;
       absl::StatusOr<v1::ExecuteSummary> summary = RunExecution(context, run, sink, stop_cause);
       point.set_executed(summary.ok());
@@ -414,22 +431,15 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
         const uint64_t first = chunk * kPointsPerChunk;
         const uint64_t end = std::min<uint64_t>(total, first + kPointsPerChunk);
         points.reserve(end - first);
-        v1::PlanRequest plan;
-        std::optional<SweepCell> cell_made;
-        size_t made = 0;
+        CellCursor cells(make_cell, strokes_per_cell);
         google::protobuf::ArenaOptions arena_options;
         arena_options.start_block_size = 64 * 1024;
         arena_options.max_block_size = 64 * 1024;
         google::protobuf::Arena arena(arena_options);
         for (uint64_t index = first; index < end; ++index) {
           if (stop_cause.load() != 0) break;  // the consumer ends the sweep
-          if (!cell_made.has_value() || made != index / strokes_per_cell) {
-            made = index / strokes_per_cell;
-            cell_made = make_cell(made);
-            plan = cell_made->plan;
-          }
-          points.push_back(PlanPoint(*cell_made, (*strokes)[index % strokes_per_cell], index,
-                                     fixed_rate, detail, plan, arena));
+          points.push_back(PlanPoint(cells.For(index), (*strokes)[index % strokes_per_cell], index,
+                                     fixed_rate, detail, arena));
           if (arena.SpaceUsed() > 256 * 1024) arena.Reset();  // the responses made so far
         }
         return points;

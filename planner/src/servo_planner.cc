@@ -36,29 +36,40 @@ BindingConstraint BindingOf(const QuarterResult& q) {
   return {Limit::kTorqueEnvelope, rpm, "peak torque minus friction, all the way up"};
 }
 
+// The one-way stroke [m] of a max-trajectory quarter.
+double QuarterStrokeM(const StageModel& stage, const QuarterResult& q) {
+  return 2.0 * q.angle_rad * stage.MetresPerRadian();
+}
+
+// The encoder counts of `stroke_m` [m]; a stroke that rounds to none is refused.
+absl::StatusOr<int64_t> CountsOf(const StageModel& stage, double stroke_m) {
+  const int64_t counts = StrokeToCounts(stage, stroke_m);
+  if (counts < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("stroke_m = ", stroke_m, ": shorter than one encoder count"));
+  }
+  return counts;
+}
+
 absl::StatusOr<ServoPlan> Finish(const StageModel& stage, const TorqueEnvelope& env,
                                  const ServoOptions& options, double cycle_hz,
                                  const QuarterResult& q) {
   ServoPlan plan;
   plan.cycle_hz = cycle_hz;
-  plan.stroke_m = 2.0 * q.angle_rad * stage.MetresPerRadian();
+  plan.stroke_m = QuarterStrokeM(stage, q);
   plan.peak_speed_rpm = RadPerSToRpm(q.peak_speed_rad_s);
   plan.reaches_speed_cap = q.reaches_speed_cap;
   plan.leans_on_torque_floor = q.leans_on_floor;
   plan.binding = BindingOf(q);
 
   VendorSettings& vs = plan.vendor_settings;
-  vs.distance_counts = StrokeToCounts(stage, plan.stroke_m);
+  SHUTTLE_ASSIGN_OR_RETURN(vs.distance_counts, CountsOf(stage, plan.stroke_m));
   vs.vel_limit_rpm = stage.motor.max_speed_rpm;
   // The paper's acceleration limit: the envelope at standstill over I_eff.
   vs.acc_limit_rpm_s = RadPerS2ToRpmPerS(env.DriveTorque(0.0) / env.inertia_kg_m2());
   vs.dwell_ms = options.dwell_ms;
   vs.move_done_delay_ms = options.move_done_delay_ms;
   vs.timing = options.timing;
-  if (vs.distance_counts < 1) {
-    return absl::InvalidArgumentError(absl::StrCat("stroke_m = ", plan.stroke_m,
-                                                   ": shorter than one encoder count"));
-  }
   plan.prediction = PredictVendorCycle(
       env, CountsToStroke(stage, vs.distance_counts) / stage.MetresPerRadian(), vs);
   return plan;
@@ -185,11 +196,7 @@ absl::StatusOr<double> MaxRateHz(const StageModel& stage, const TorqueEnvelope& 
   SHUTTLE_ASSIGN_OR_RETURN(const MaxRate rate, SolveMaxRate(stage, envelope, stroke_m, options));
   // PlanMaxRate also refuses a stroke whose max-trajectory stroke rounds to
   // no encoder count: the same answer here.
-  const double stroke = 2.0 * rate.quarter.angle_rad * stage.MetresPerRadian();
-  if (StrokeToCounts(stage, stroke) < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("stroke_m = ", stroke, ": shorter than one encoder count"));
-  }
+  SHUTTLE_RETURN_IF_ERROR(CountsOf(stage, QuarterStrokeM(stage, rate.quarter)).status());
   return rate.cycle_hz;
 }
 
@@ -218,7 +225,7 @@ absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, const Torqu
   SHUTTLE_RETURN_IF_ERROR(ValidateCycleRate(cycle_hz, "cycle_hz"));
   const AccelerationProfile profile(env.drive_acceleration(), env.speed_cap_rad_s());
   const QuarterResult q = Quarter(env, profile, options.planner, cycle_hz);
-  const double stroke_m = 2.0 * q.angle_rad * stage.MetresPerRadian();
+  const double stroke_m = QuarterStrokeM(stage, q);
   if (stage.travel_m > 0.0 && stroke_m > stage.travel_m) {
     return absl::OutOfRangeError(absl::StrCat("cycle_hz = ", cycle_hz, ": its max stroke of ",
                                               stroke_m, " m is past the stage travel of ",

@@ -29,6 +29,14 @@ struct MoveTables {
   explicit MoveTables(const TorqueEnvelope& env)
       : up(env.drive_acceleration(), env.speed_cap_rad_s()),
         down(env.brake_acceleration(), env.speed_cap_rad_s()) {}
+
+  // Distance left over [rad] when braking starts from `s`, a state of the
+  // accelerating table: negative before the switch, rising through zero at
+  // it. Parametrised by time, which stays well conditioned where the speed
+  // creeps up to an asymptote.
+  double Excess(const AccelerationProfile::State& s, double stroke_rad) const {
+    return s.angle_rad + down.AtSpeed(s.speed_rad_s).angle_rad - stroke_rad;
+  }
 };
 
 // The switch time [s] of a move that brakes before the top speed: the root
@@ -42,16 +50,13 @@ struct MoveTables {
 double SwitchTime(const MoveTables& tables, double stroke_rad, double t_hi) {
   const AccelerationProfile& up = tables.up;
   const AccelerationProfile& down = tables.down;
-  const auto excess_at = [&](const AccelerationProfile::State& s) {
-    return s.angle_rad + down.AtSpeed(s.speed_rad_s).angle_rad - stroke_rad;
-  };
   double lo = 0.0, hi = t_hi;
-  double e_lo = -stroke_rad, e_hi = excess_at(up.AtTime(t_hi));
+  double e_lo = -stroke_rad, e_hi = tables.Excess(up.AtTime(t_hi), stroke_rad);
   if (e_hi <= 0.0) return t_hi;
   // The accelerating table's knots, then the braking table's (by speed).
   for (const AccelerationProfile::State& knot : up.knots()) {
     if (!(knot.time_s > lo && knot.time_s < hi)) continue;
-    const double e = excess_at(knot);
+    const double e = tables.Excess(knot, stroke_rad);
     (e < 0.0 ? lo : hi) = knot.time_s;
     (e < 0.0 ? e_lo : e_hi) = e;
     if (e >= 0.0) break;
@@ -61,7 +66,7 @@ double SwitchTime(const MoveTables& tables, double stroke_rad, double t_hi) {
     if (!(knot.speed_rad_s > v_lo && knot.speed_rad_s < v_hi)) continue;
     const AccelerationProfile::State s = up.AtSpeed(knot.speed_rad_s);
     if (!(s.time_s > lo && s.time_s < hi)) continue;
-    const double e = excess_at(s);
+    const double e = tables.Excess(s, stroke_rad);
     (e < 0.0 ? lo : hi) = s.time_s;
     (e < 0.0 ? e_lo : e_hi) = e;
   }
@@ -70,7 +75,7 @@ double SwitchTime(const MoveTables& tables, double stroke_rad, double t_hi) {
   for (int i = 0; i < 100; ++i) {
     if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
     const AccelerationProfile::State s = up.AtTime(t);
-    const double e = excess_at(s);
+    const double e = tables.Excess(s, stroke_rad);
     if (e == 0.0) return t;
     (e < 0.0 ? lo : hi) = t;
     const double a_down = down.AccelerationAt(s.speed_rad_s);
@@ -86,14 +91,7 @@ double SwitchTime(const MoveTables& tables, double stroke_rad, double t_hi) {
 TimeOptimalMove Solve(const TorqueEnvelope& env, const MoveTables& tables, double stroke_rad) {
   const AccelerationProfile& up = tables.up;
   const AccelerationProfile& down = tables.down;
-  // Distance left over [rad] when braking starts after accelerating for t:
-  // negative before the switch, rising through zero at it. Parametrised by
-  // time, which stays well conditioned where the speed creeps up to an
-  // asymptote.
-  const auto excess = [&](double t) {
-    const AccelerationProfile::State s = up.AtTime(t);
-    return s.angle_rad + down.AtSpeed(s.speed_rad_s).angle_rad - stroke_rad;
-  };
+  const auto excess = [&](double t) { return tables.Excess(up.AtTime(t), stroke_rad); };
   TimeOptimalMove m;
   double t_switch = 0.0;
   if (up.reaches_top() && excess(up.top().time_s) <= 0.0) {
