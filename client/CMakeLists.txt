@@ -3,5 +3,6 @@
 # Depends on shuttle::proto only.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(yaml-cpp CONFIG REQUIRED)  # shuttlectl fleet run FILE
 
 add_subdirectory(cli)

@@ -4,7 +4,8 @@
 # Idempotent: packages already present are left alone; apt runs only when
 # something is missing.
 #
-#   install-deps.sh            everything: build, tests, benchmarks, fuzzing, Python client
+#   install-deps.sh            everything: build, tests, benchmarks, fuzzing, Python client,
+#                              Node client (node and npm, then `npm ci` in client/node)
 #   install-deps.sh --server   only what building shuttled needs (SHUTTLE_BUILD_TESTS=OFF,
 #                              SHUTTLE_BUILD_BENCHMARKS=OFF): the container's build stage
 set -euo pipefail
@@ -50,15 +51,34 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+# The Node client: Debian's nodejs (18) and npm unless a node and an npm are
+# on PATH already (e.g. NodeSource's nodejs, which bundles npm and conflicts
+# with Debian's npm).
+if [[ $profile == all ]]; then
+  command -v node >/dev/null || missing+=(nodejs)
+  command -v npm >/dev/null || missing+=(npm)
+fi
 
 if ((${#missing[@]} == 0)); then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  SUDO=""
+  if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-SUDO=""
-if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The Node client's npm packages, exactly as client/node/package-lock.json
+# pins them: only when node_modules is missing or older than the lock.
+if [[ $profile == all ]]; then
+  node_dir="$(cd "$(dirname "$0")/.." && pwd)/client/node"
+  installed="$node_dir/node_modules/.package-lock.json"  # npm ci writes it last
+  if [[ ! -f $installed || $node_dir/package-lock.json -nt $installed ]]; then
+    echo "install-deps: npm ci in client/node"
+    (cd "$node_dir" && npm ci --no-audit --no-fund)
+  else
+    echo "install-deps: client/node/node_modules up to date"
+  fi
+fi

@@ -38,6 +38,7 @@ add_library(shuttle_planner STATIC
   src/periodic_plan.cc
   src/planner_options.cc
   src/profile.cc
+  src/rate_settings.cc
   src/reference_integrator.cc
   src/reference_stage.cc
   src/root_finding.cc
@@ -46,6 +47,8 @@ add_library(shuttle_planner STATIC
   src/thermal.cc
   src/time_optimal.cc
   src/trajectory.cc
+  src/vendor_cycle.cc
+  src/duty.cc
   src/vendor.cc
   ${CMAKE_CURRENT_BINARY_DIR}/motor_catalog_data.cc)
 add_library(shuttle::planner ALIAS shuttle_planner)

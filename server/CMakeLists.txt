@@ -18,6 +18,7 @@ add_library(shuttle_server_core STATIC
   identify.cc
   calibrate.cc
   motion_service.cc
+  recommendation.cc
   record_writer.cc
   request_pool.cc
   run_store.cc

@@ -26,7 +26,7 @@ void Warn(v1::PlanResponse& out, const char* report, const absl::Status& status)
 void FillTimeOptimal(const planner::TimeOptimalPlan& p, v1::TimeOptimal* out) {
   out->set_cycle_hz(p.cycle_hz);
   out->set_symmetric_cycle_hz(p.symmetric_cycle_hz);
-  out->set_paper_cycle_hz(p.paper_cycle_hz);
+  out->set_paper_method_cycle_hz(p.paper_method_cycle_hz);
   out->set_gain_over_symmetric(p.gain_over_symmetric);
   out->set_gain_over_paper(p.gain_over_paper);
   out->set_stroke_m(p.stroke_m);
@@ -98,6 +98,7 @@ void AddCycleChecks(const planner::StageModel& stage, const ReportOptions& repor
       planner::CheckThermal(stage.motor, cycle, reports.thermal);
   if (thermal.ok()) {
     FillThermal(*thermal, out.mutable_thermal());
+    out.mutable_thermal()->set_time_constant_source(reports.thermal_source);
     if (!thermal->continuous) {
       out.add_warnings(absl::StrCat("thermal: RMS torque ", thermal->rms_torque_n_m,
                                     " N m is above the rated ", thermal->rated_torque_n_m,
@@ -110,6 +111,7 @@ void AddCycleChecks(const planner::StageModel& stage, const ReportOptions& repor
   absl::StatusOr<planner::CycleEnergy> energy = planner::ComputeCycleEnergy(cycle, reports.energy);
   if (energy.ok()) {
     FillEnergy(*energy, out.mutable_energy());
+    out.mutable_energy()->set_motor_constant_source(reports.energy_source);
   } else {
     Warn(out, "energy", energy.status());
   }
@@ -161,15 +163,40 @@ void AddFollowability(const planner::StageModel& stage, const planner::TorqueEnv
 
 }  // namespace
 
-absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire) {
+absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
+                                              const planner::MotorModel* motor) {
   ReportOptions r;
+  const std::string catalogue =
+      motor != nullptr ? absl::StrCat("motor catalogue (", motor->name, ")") : "";
   if (wire.has_thermal_time_constant_s()) {
     r.thermal.time_constant_s = wire.thermal_time_constant_s();
+    r.thermal_source = "request";
+  } else if (motor != nullptr && motor->thermal_time_constant_s) {
+    r.thermal.time_constant_s = *motor->thermal_time_constant_s;
+    r.thermal_source = catalogue;
+  } else {
+    r.thermal_source = absl::StrCat("placeholder (", r.thermal.time_constant_s,
+                                    " s): set the motor's thermal_time_constant_s");
+    r.thermal_placeholder = true;
   }
   if (wire.has_motor_constant_n_m_per_sqrt_w()) {
     r.energy.motor_constant_n_m_per_sqrt_w = wire.motor_constant_n_m_per_sqrt_w();
+    r.energy_source = "request";
+  } else if (motor != nullptr && motor->motor_constant_n_m_per_sqrt_w) {
+    r.energy.motor_constant_n_m_per_sqrt_w = *motor->motor_constant_n_m_per_sqrt_w;
+    r.energy_source = catalogue;
+  } else {
+    r.energy_source = absl::StrCat("placeholder (", r.energy.motor_constant_n_m_per_sqrt_w,
+                                   " N m/sqrt(W)): set the motor's motor_constant_n_m_per_sqrt_w");
   }
   if (wire.has_regen_efficiency()) r.energy.regen_efficiency = wire.regen_efficiency();
+  if (wire.has_tracking_limit_counts()) {
+    r.tracking_limit_counts = wire.tracking_limit_counts();
+    if (!(r.tracking_limit_counts > 0.0 && r.tracking_limit_counts <= 1e9)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "options.tracking_limit_counts = ", r.tracking_limit_counts, ": must be in (0, 1e9]"));
+    }
+  }
   // The planner names "time_constant_s"; the wire field is thermal_time_constant_s.
   if (absl::Status s = r.thermal.Validate(); !s.ok()) {
     return absl::Status(s.code(), absl::StrCat("options.thermal_", s.message()));
@@ -237,7 +264,7 @@ void FillSweepColumns(const v1::PlanResponse& plan, v1::SweepPoint& point) {
   if (plan.has_time_optimal()) {
     point.set_time_optimal_cycle_hz(plan.time_optimal().cycle_hz());
     point.set_symmetric_cycle_hz(plan.time_optimal().symmetric_cycle_hz());
-    point.set_paper_cycle_hz(plan.time_optimal().paper_cycle_hz());
+    point.set_paper_method_cycle_hz(plan.time_optimal().paper_method_cycle_hz());
   }
   if (plan.has_feasible_settings()) {
     point.set_feasible_cycle_hz(plan.feasible_settings().cycle_hz());

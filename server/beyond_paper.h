@@ -16,6 +16,7 @@
 #include "shuttle/planner/stage.h"
 #include "shuttle/planner/thermal.h"
 #include "shuttle/planner/time_optimal.h"
+#include "shuttle/planner/vendor_cycle.h"
 #include "shuttle/v1/plan.pb.h"
 #include "shuttle/v1/sweep.pb.h"
 
@@ -25,10 +26,21 @@ namespace shuttle::server {
 struct ReportOptions {
   planner::ThermalOptions thermal;
   planner::EnergyOptions energy;
+  // [counts] The axis's following-error limit the recommendation keeps its
+  // lag within (recommendation.h), > 0.
+  double tracking_limit_counts = planner::kDefaultTrackingLimitCounts;
+  // Where the thermal time constant and the motor constant came from:
+  // "request", "motor catalogue (<motor>)", or a placeholder said as such.
+  std::string thermal_source;
+  std::string energy_source;
+  bool thermal_placeholder = false;  // the time constant is the planner's placeholder
 };
 
 // Reads and validates the report options; errors name "options.<field>".
-absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire);
+// Values the request leaves unset come from `motor`'s facts when it has
+// them, else the planner's placeholders.
+absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
+                                              const planner::MotorModel* motor = nullptr);
 
 // Adds the reports beside a max-rate or stroke-for-rate plan of `stroke_m`
 // [m] whose max trajectory runs at `cycle_hz` [Hz] with `settings`, on the

@@ -3,17 +3,24 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/strip.h"
 #include "shuttle/base/status_macros.h"
+#include "shuttle/planner/motor_catalog.h"
+#include "shuttle/planner/reference_stage.h"
 
 namespace shuttle::server {
 namespace {
 
-// Reads one YAML map, remembering which keys were used.
+// Reads one YAML map, remembering which keys were asked for: those are the
+// map's valid keys, listed (in the order they are read) when one is unknown.
 class MapReader {
  public:
   MapReader(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {}
@@ -25,7 +32,7 @@ class MapReader {
 
   template <typename T>
   absl::Status Read(const std::string& key, T& out) {
-    used_.insert(key);
+    Use(key);
     const YAML::Node value = node_[key];
     if (!value) return absl::OkStatus();
     try {
@@ -39,7 +46,7 @@ class MapReader {
 
   template <typename T>
   absl::Status ReadOptional(const std::string& key, std::optional<T>& out) {
-    used_.insert(key);
+    Use(key);
     if (!node_[key]) return absl::OkStatus();
     T value{};
     SHUTTLE_RETURN_IF_ERROR(Read(key, value));
@@ -48,19 +55,24 @@ class MapReader {
   }
 
   YAML::Node Child(const std::string& key) {
-    used_.insert(key);
+    Use(key);
     return node_[key];
   }
 
-  // Fails on any key that was never read.
+  // Fails on any key that was never read, naming the map, the key and the
+  // valid keys: "config: stages.x.screw: unknown key 'leed_m'; valid keys:
+  // diameter_m, ...". Call it after every Read and Child of the map.
   absl::Status CheckNoUnknownKeys() const {
+    const std::string where = path_.empty() ? "top level" : path_;
     for (const auto& kv : node_) {
       if (!kv.first.IsScalar()) {
-        return absl::InvalidArgumentError(absl::StrCat("config: ", Path(""), ": a key is not a name"));
+        return absl::InvalidArgumentError(absl::StrCat("config: ", where, ": a key is not a name"));
       }
       const std::string key = kv.first.as<std::string>();
       if (used_.count(key) == 0) {
-        return absl::InvalidArgumentError(absl::StrCat("config: ", Path(key), ": unknown key"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("config: ", where, ": unknown key '", key,
+                         "'; valid keys: ", absl::StrJoin(keys_, ", ")));
       }
     }
     return absl::OkStatus();
@@ -71,9 +83,14 @@ class MapReader {
   }
 
  private:
+  void Use(const std::string& key) {
+    if (used_.insert(key).second) keys_.push_back(key);
+  }
+
   YAML::Node node_;
   std::string path_;
   std::set<std::string> used_;
+  std::vector<std::string> keys_;  // used_ in the order first read
 };
 
 absl::Status ParseFaults(const YAML::Node& node, const std::string& path,
@@ -267,6 +284,181 @@ absl::Status ParseKeepalive(const YAML::Node& node, KeepaliveConfig& k) {
   return r.CheckNoUnknownKeys();
 }
 
+// A motor of the catalogue by name: a config's motor file (the last of that
+// name, as the server's catalogue keeps it) or an embedded motor.
+absl::StatusOr<planner::MotorModel> CatalogueMotor(const std::string& name,
+                                                   const std::vector<std::string>& motor_files,
+                                                   const std::string& path) {
+  std::vector<std::string> known = planner::EmbeddedMotorNames();
+  for (auto file = motor_files.rbegin(); file != motor_files.rend(); ++file) {
+    absl::string_view stem = *file;
+    if (const size_t slash = stem.rfind('/'); slash != absl::string_view::npos) {
+      stem.remove_prefix(slash + 1);
+    }
+    absl::ConsumeSuffix(&stem, ".csv");
+    if (stem != name) {
+      known.push_back(std::string(stem));
+      continue;
+    }
+    absl::StatusOr<planner::MotorModel> motor = planner::LoadMotorFile(*file);
+    if (!motor.ok()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("config: ", path, ": ", motor.status().message()));
+    }
+    return motor;
+  }
+  if (absl::StatusOr<planner::MotorModel> motor = planner::EmbeddedMotor(name); motor.ok()) {
+    return motor;
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("config: ", path, ": '", name,
+                   "' is not a catalogue motor (known: ", absl::StrJoin(known, ", "), ")"));
+}
+
+// A torque-speed curve: a list of {speed_rpm, torque_n_m}.
+absl::Status ParseCurve(const YAML::Node& node, const std::string& path,
+                        planner::TorqueSpeedCurve& curve) {
+  if (!node.IsSequence()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("config: ", path, " must be a list of {speed_rpm, torque_n_m}"));
+  }
+  curve.points.clear();
+  for (size_t i = 0; i < node.size(); ++i) {
+    MapReader p(node[i], absl::StrCat(path, "[", i, "]"));
+    SHUTTLE_RETURN_IF_ERROR(p.CheckIsMap());
+    std::optional<double> speed_rpm, torque_n_m;
+    SHUTTLE_RETURN_IF_ERROR(p.ReadOptional("speed_rpm", speed_rpm));
+    SHUTTLE_RETURN_IF_ERROR(p.ReadOptional("torque_n_m", torque_n_m));
+    SHUTTLE_RETURN_IF_ERROR(p.CheckNoUnknownKeys());
+    if (!speed_rpm || !torque_n_m) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("config: ", p.Path(""), ": needs both speed_rpm and torque_n_m"));
+    }
+    curve.points.push_back({*speed_rpm, *torque_n_m});
+  }
+  return absl::OkStatus();
+}
+
+// A stage's motor: the reference stage's, a catalogue motor, or one given
+// here (its own curves), with any fact set over it.
+absl::Status ParseMotor(const YAML::Node& node, const std::string& path,
+                        const std::vector<std::string>& motor_files, planner::MotorModel& motor) {
+  MapReader r(node, path);
+  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
+  std::string catalog_name;
+  SHUTTLE_RETURN_IF_ERROR(r.Read("catalog_name", catalog_name));
+  if (!catalog_name.empty()) {
+    SHUTTLE_ASSIGN_OR_RETURN(motor,
+                             CatalogueMotor(catalog_name, motor_files, r.Path("catalog_name")));
+  }
+  // A curve given here makes a new motor: it keeps neither the rated curve
+  // nor the notes (caveats) of the motor it replaces.
+  if (const YAML::Node peak = r.Child("peak")) {
+    SHUTTLE_RETURN_IF_ERROR(ParseCurve(peak, r.Path("peak"), motor.peak));
+    motor.rated.points.clear();
+    motor.notes.clear();
+    motor.name = "inline";
+  }
+  if (const YAML::Node rated = r.Child("rated")) {
+    SHUTTLE_RETURN_IF_ERROR(ParseCurve(rated, r.Path("rated"), motor.rated));
+    motor.name = "inline";
+  }
+  SHUTTLE_RETURN_IF_ERROR(r.Read("rotor_inertia_kg_m2", motor.rotor_inertia_kg_m2));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("max_speed_rpm", motor.max_speed_rpm));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("encoder_counts_per_rev", motor.encoder_counts_per_rev));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("notes", motor.notes));
+  return r.CheckNoUnknownKeys();
+}
+
+absl::Status ParseScrew(const YAML::Node& node, const std::string& path,
+                        planner::BallScrew& screw) {
+  MapReader r(node, path);
+  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
+  SHUTTLE_RETURN_IF_ERROR(r.Read("lead_m", screw.lead_m));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("diameter_m", screw.diameter_m));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("length_m", screw.length_m));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("density_kg_m3", screw.density_kg_m3));
+  SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("inertia_kg_m2", screw.inertia_kg_m2));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("efficiency", screw.efficiency));
+  return r.CheckNoUnknownKeys();
+}
+
+// The planner's stage check, its field named by the config key under
+// `path` (load_kg, motor.peak[i], ...).
+absl::Status StageError(const absl::Status& status, const std::string& path) {
+  if (status.ok()) return status;
+  std::string message(status.message());
+  for (const char* curve : {"motor.peak", "motor.rated"}) {
+    const std::string points = absl::StrCat(curve, ".points[");
+    if (absl::StartsWith(message, points)) {
+      message = absl::StrCat(curve, "[", message.substr(points.size()));
+    }
+  }
+  if (absl::StartsWith(message, "load_mass_kg")) {
+    message = absl::StrCat("load_kg", message.substr(std::string("load_mass_kg").size()));
+  }
+  // "effective inertia = ...": the sum of several keys, not one of them.
+  const char* joint = absl::StartsWith(message, "effective inertia") ? ": " : ".";
+  return absl::InvalidArgumentError(absl::StrCat("config: ", path, joint, message));
+}
+
+// One stage: the reference stage with every key given here set over it;
+// validated as a request's stage is.
+absl::Status ParseStage(const YAML::Node& node, const std::string& path,
+                        const std::vector<std::string>& motor_files, planner::StageModel& stage) {
+  MapReader r(node, path);
+  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
+  if (const YAML::Node motor = r.Child("motor")) {
+    SHUTTLE_RETURN_IF_ERROR(ParseMotor(motor, r.Path("motor"), motor_files, stage.motor));
+  }
+  if (const YAML::Node screw = r.Child("screw")) {
+    SHUTTLE_RETURN_IF_ERROR(ParseScrew(screw, r.Path("screw"), stage.screw));
+  }
+  SHUTTLE_RETURN_IF_ERROR(r.Read("platform_mass_kg", stage.platform_mass_kg));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("load_kg", stage.load_mass_kg));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("coupling_inertia_kg_m2", stage.coupling_inertia_kg_m2));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("rail_friction_coefficient", stage.rail_friction_coefficient));
+  SHUTTLE_RETURN_IF_ERROR(
+      r.Read("viscous_damping_n_m_s_per_rad", stage.viscous_damping_n_m_s_per_rad));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("gravity_m_s2", stage.gravity_m_s2));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("torque_floor_n_m", stage.torque_floor_n_m));
+  SHUTTLE_RETURN_IF_ERROR(r.Read("travel_m", stage.travel_m));
+  SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("effective_inertia_kg_m2", stage.measured_inertia_kg_m2));
+  SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("coulomb_torque_n_m", stage.measured_coulomb_n_m));
+  SHUTTLE_RETURN_IF_ERROR(r.CheckNoUnknownKeys());
+  return StageError(stage.Validate(), path);
+}
+
+// The `stages` map: name -> stage.
+absl::Status ParseStages(const YAML::Node& node, const std::vector<std::string>& motor_files,
+                         std::vector<planner::StageModel>& stages) {
+  if (!node.IsMap()) {
+    return absl::InvalidArgumentError("config: stages must be a map of name: stage");
+  }
+  for (const auto& kv : node) {
+    if (!kv.first.IsScalar()) {
+      return absl::InvalidArgumentError("config: stages: a stage name is not a name");
+    }
+    const std::string name = kv.first.as<std::string>();
+    const std::string path = absl::StrCat("stages.", name);
+    if (name.empty()) return absl::InvalidArgumentError("config: stages: a stage name is empty");
+    if (name == planner::kReferenceStageName) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "config: ", path, ": the reference stage is built in; give this stage another name"));
+    }
+    for (const planner::StageModel& other : stages) {
+      if (other.name == name) {
+        return absl::InvalidArgumentError(absl::StrCat("config: ", path, ": defined twice"));
+      }
+    }
+    planner::StageModel stage = planner::ReferenceStage();
+    stage.name = name;
+    SHUTTLE_RETURN_IF_ERROR(ParseStage(kv.second, path, motor_files, stage));
+    stages.push_back(std::move(stage));
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<ServerConfig> ParseServerConfigOrThrow(const std::string& yaml_text);
 
 }  // namespace
@@ -355,11 +547,21 @@ absl::StatusOr<ServerConfig> ParseServerConfigOrThrow(const std::string& yaml_te
     return absl::InvalidArgumentError(
         absl::StrCat("config: reflection: '", reflection, "' is not one of auto, on, off"));
   }
+  if (const YAML::Node stages = r.Child("stages")) {
+    SHUTTLE_RETURN_IF_ERROR(ParseStages(stages, config.motor_files, config.stages));
+  }
   if (const YAML::Node axes = r.Child("axes")) {
     if (!axes.IsSequence()) return absl::InvalidArgumentError("config: axes must be a list");
+    std::vector<std::string> stage_names = {planner::kReferenceStageName};
+    for (const planner::StageModel& stage : config.stages) stage_names.push_back(stage.name);
     for (size_t i = 0; i < axes.size(); ++i) {
       AxisConfig axis;
       SHUTTLE_RETURN_IF_ERROR(ParseAxis(axes[i], absl::StrCat("axes[", i, "]"), axis));
+      if (std::find(stage_names.begin(), stage_names.end(), axis.stage) == stage_names.end()) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "config: axes[", i, "].stage: '", axis.stage,
+            "' is not a configured stage (known: ", absl::StrJoin(stage_names, ", "), ")"));
+      }
       for (const AxisConfig& other : config.axes) {
         if (other.name == axis.name) {
           return absl::InvalidArgumentError(

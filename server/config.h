@@ -4,10 +4,17 @@
 //   listen: 127.0.0.1:50051          # a remote bind must be asked for
 //   run_db: shuttle-runs.db          # SQLite file of run records
 //   motor_files: [my-motor.csv]      # added to the embedded catalogue
+//   stages:                          # beside "reference"; each starts as the reference stage
+//     my-stage:                      # its name, for axes and requests (stage_name)
+//       motor: {catalog_name: my-motor, max_speed_rpm: 4000}  # or its own curve:
+//                                    # peak: [{speed_rpm: 0, torque_n_m: 2.4}, ...]
+//       screw: {lead_m: 0.010}
+//       platform_mass_kg: 4.0        # every key, unit and range: the README's "Stage config";
+//                                    # a whole example: deploy/examples/custom-stage.yaml
 //   axes:
 //     - name: axis0
 //       backend: virtual             # virtual | clearpath
-//       stage: reference             # a catalogue stage
+//       stage: reference             # reference or one of `stages`
 //       load_kg: 0                   # optional, on the platform
 //       virtual: {clock: realtime, servo_rate_hz: 10000, telemetry_rate_hz: 1000,
 //                 tracking_limit_counts: 6400, move_done_delay_ms: 0,
@@ -16,8 +23,8 @@
 //       clearpath: {port_path: /dev/ttyXRUSB0, node_index: 0, lead_m: 0.005, ...}
 //   tls: {cert_file: server.pem, key_file: server.key, client_ca_file: ca.pem}  # CA: mTLS
 //   auth:
-//     tokens: [{role: observe, token_file: /etc/shuttle/observe.token}, {role: operate, token: "..."}]
-//     client_identities: [{common_name: operator, role: operate}]
+//     tokens: [{role: observe, token_file: /etc/shuttle/observe.token}, {role: operate, token:
+//     "..."}] client_identities: [{common_name: operator, role: operate}]
 //   allow_insecure_remote: false   # a non-loopback listen address needs tls unless true
 //   reflection: auto               # auto (served unless auth is on) | on | off
 //   limits: {max_streams: 32, request_threads: 0, max_queued_requests: 64,
@@ -34,13 +41,14 @@
 #include "auth.h"
 #include "shuttle/hal/clearpath/clearpath_config.h"
 #include "shuttle/hal/virtual/virtual_config.h"
+#include "shuttle/planner/stage.h"
 
 namespace shuttle::server {
 
 struct AxisConfig {
   std::string name = "axis0";
   std::string backend = "virtual";  // virtual | clearpath
-  std::string stage = "reference";
+  std::string stage = "reference";  // "reference" or the name of one of ServerConfig::stages
   std::optional<double> load_kg;    // [kg]
   hal::virtual_stage::VirtualAxisConfig virtual_config;  // backend: virtual
   hal::clearpath::ClearPathAxisConfig clearpath_config;  // backend: clearpath
@@ -89,6 +97,10 @@ struct ServerConfig {
   bool allow_insecure_remote = false;
   std::string run_db = "shuttle-runs.db";
   std::vector<std::string> motor_files;
+  // The config's own stages, resolved (motors included) and validated: the
+  // reference stage with the keys each sets. Named motors are looked up in
+  // motor_files and the embedded catalogue; a motor file is read here.
+  std::vector<planner::StageModel> stages;
   std::vector<AxisConfig> axes;  // empty in a file: one virtual axis0 on the reference stage
   ServerLimits limits;
   KeepaliveConfig keepalive;
@@ -97,7 +109,8 @@ struct ServerConfig {
   ReflectionMode reflection = ReflectionMode::kAuto;
 };
 
-// Parses YAML text. Unknown keys are errors, so a typo never goes unnoticed.
+// Parses YAML text. Unknown keys are errors, so a typo never goes unnoticed:
+// "config: stages.my-stage: unknown key 'leed_m'; valid keys: motor, screw, ...".
 absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text);
 // Reads and parses a file.
 absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path);

@@ -1,12 +1,15 @@
 // proto <-> planner conversion and the Plan computation.
 #include "conversion.h"
 
-#include "beyond_paper.h"
-
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "beyond_paper.h"
+#include "grpc_status.h"
+#include "recommendation.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/full_planner.h"
+#include "shuttle/planner/max_trajectory.h"
 #include "shuttle/planner/units.h"
 #include "shuttle/planner/vendor.h"
 
@@ -26,10 +29,6 @@ std::string PathOf(absl::string_view message, const std::string& goal) {
   if (absl::StartsWith(message, "motor.")) return "stage.";
   if (absl::StartsWith(message, "vendor_settings.")) return goal + ".";
   return goal.empty() ? "" : goal + ".";
-}
-
-absl::Status GoalError(const absl::Status& status, const std::string& goal) {
-  return AtPath(status, PathOf(status.message(), goal));
 }
 
 void CopyCurve(const google::protobuf::RepeatedPtrField<v1::CurvePoint>& wire,
@@ -77,6 +76,17 @@ const char* TimingSource(const planner::DriveTimingSettings& t) {
   return "defaults";
 }
 
+// The max trajectory of a max-rate or stroke-for-rate plan, sampled at the
+// options' nodes (what `plot trajectory` draws), unless omitted.
+void FillMaxTrajectory(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
+                       const planner::ServoOptions& options, const v1::PlanRequest& request,
+                       double cycle_hz, v1::PlanResponse& out) {
+  if (request.omit_trajectory()) return;
+  planner::SampledTrajectory cycle;
+  planner::SampleMaxTrajectory(envelope, stage.MetresPerRadian(), cycle_hz, options.planner, cycle);
+  FillTrajectory(cycle, out.mutable_trajectory());
+}
+
 void FillServoPlan(const planner::ServoPlan& plan, v1::PlanResponse& out) {
   out.set_branch("max_trajectory");
   out.set_branch_reason(plan.reaches_speed_cap
@@ -100,10 +110,23 @@ void FillServoPlan(const planner::ServoPlan& plan, v1::PlanResponse& out) {
 
 }  // namespace
 
+absl::Status GoalError(const absl::Status& status, const std::string& goal) {
+  return AtPath(status, PathOf(status.message(), goal));
+}
+
+void FillPrediction(const planner::VendorSettings& settings,
+                    const planner::VendorPrediction& prediction, v1::PlanResponse& out) {
+  *out.mutable_vendor_settings() = ToWire(settings);
+  out.set_predicted_cycle_hz(prediction.predicted_cycle_hz);
+  out.set_move_time_s(prediction.move_time_s);
+  out.set_commanded_move_time_s(prediction.commanded_move_time_s);
+  FillDriveOverhead(prediction, TimingSource(settings.timing), out);
+}
+
 // Prefixes a planner status's field with the request path it came from.
 absl::Status AtPath(const absl::Status& status, const std::string& prefix) {
   if (status.ok()) return status;
-  return absl::Status(status.code(), absl::StrCat(prefix, status.message()));
+  return WithMessage(status, absl::StrCat(prefix, status.message()));
 }
 
 void FillTrajectory(const planner::SampledTrajectory& t, v1::Trajectory* out) {
@@ -200,7 +223,7 @@ absl::StatusOr<PreparedPlan> PreparePlan(const planner::StageModel& stage,
                                          const v1::PlanOptions& options) {
   PreparedPlan prepared;
   SHUTTLE_ASSIGN_OR_RETURN(prepared.options, ToServoOptions(options));
-  SHUTTLE_ASSIGN_OR_RETURN(prepared.reports, ToReportOptions(options));
+  SHUTTLE_ASSIGN_OR_RETURN(prepared.reports, ToReportOptions(options, &stage.motor));
   prepared.envelope = planner::TorqueEnvelope::Create(stage, prepared.options.planner.envelope());
   return prepared;
 }
@@ -237,6 +260,13 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       auto plan = planner::PlanMaxRate(stage, *prepared.envelope, stroke_m, options);
       if (!plan.ok()) return GoalError(plan.status(), "max_rate");
       FillServoPlan(*plan, out);
+      FillMaxTrajectory(stage, *prepared.envelope, options, request, plan->cycle_hz, out);
+      const AnswerContext answer{stage, *prepared.envelope, options, reports};
+      if (request.max_rate().has_duty()) {
+        SHUTTLE_RETURN_IF_ERROR(AnswerDuty(answer, request.max_rate().duty(), *plan, out));
+      } else if (detail != PlanDetail::kPaperOnly) {
+        RecommendServoPlan(answer, *plan, *out.mutable_recommendation());
+      }
       if (full) {
         // The plan's own rates, so the time-optimal report does not solve
         // them again: the symmetric (physical) one always, the paper one
@@ -263,6 +293,11 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       auto plan = planner::PlanStrokeForRate(stage, *prepared.envelope, cycle_hz, options);
       if (!plan.ok()) return GoalError(plan.status(), "stroke_for_rate");
       FillServoPlan(*plan, out);
+      FillMaxTrajectory(stage, *prepared.envelope, options, request, plan->cycle_hz, out);
+      if (detail != PlanDetail::kPaperOnly) {
+        const AnswerContext answer{stage, *prepared.envelope, options, reports};
+        RecommendServoPlan(answer, *plan, *out.mutable_recommendation());
+      }
       if (full) {
         AddServoReports(stage, *prepared.envelope, {}, options, reports, plan->stroke_m,
                         plan->cycle_hz, plan->vendor_settings, out);
@@ -289,6 +324,12 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
         out.add_warnings("the torque envelope cannot follow the commanded acceleration at speed: "
                          "the axis lags the command");
       }
+      if (detail != PlanDetail::kPaperOnly && prepared.envelope.ok()) {
+        const AnswerContext answer{stage, *prepared.envelope, options, reports};
+        FillRecommendation(answer, vs, *p, "predict", p->binding,
+                           "the settings given, as the motor runs them",
+                           *out.mutable_recommendation());
+      }
       if (full && prepared.envelope.ok()) {
         AddPredictReports(stage, *prepared.envelope, options, vs, out);
       }
@@ -304,6 +345,8 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       r.options = options.planner;
       auto plan = planner::PlanFixedRate(stage, r);
       if (!plan.ok()) return GoalError(plan.status(), "fixed_rate");
+      if (!prepared.envelope.ok()) return GoalError(prepared.envelope.status(), "fixed_rate");
+      const AnswerContext answer{stage, *prepared.envelope, options, reports};
       out.set_branch(planner::BranchName(plan->branch));
       out.set_branch_reason(plan->branch_reason);
       out.set_stroke_m(plan->achieved_stroke_m);
@@ -323,6 +366,9 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       if (!request.omit_trajectory()) {
         FillTrajectory(plan->real, out.mutable_trajectory());
         FillTrajectory(plan->desired, out.mutable_desired());
+      }
+      if (detail != PlanDetail::kPaperOnly) {
+        SHUTTLE_RETURN_IF_ERROR(AnswerFixedRate(answer, g, r, *plan, out));
       }
       if (full) AddFixedRateReports(stage, r, reports, plan->real, !request.omit_trajectory(), out);
       break;
@@ -383,8 +429,12 @@ v1::VendorSettings ToWire(const planner::VendorSettings& s) {
 }
 
 planner::VendorSettings FromWire(const v1::VendorSettings& w) {
-  planner::VendorSettings s{w.distance_counts(), w.vel_limit_rpm(), w.acc_limit_rpm_s(),
-                            w.dwell_ms(), w.move_done_delay_ms()};
+  planner::VendorSettings s;
+  s.distance_counts = w.distance_counts();
+  s.vel_limit_rpm = w.vel_limit_rpm();
+  s.acc_limit_rpm_s = w.acc_limit_rpm_s();
+  s.dwell_ms = w.dwell_ms();
+  s.move_done_delay_ms = w.move_done_delay_ms();
   s.timing = TimingFromWire(w);
   return s;
 }

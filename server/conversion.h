@@ -33,8 +33,9 @@ absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire
 
 // How much a plan reports beside its result.
 enum class PlanDetail {
-  kFull,       // with the beyond-the-paper reports (beyond_paper.h)
-  kPaperOnly,  // the result alone: what Execute needs, and fast sweeps
+  kFull,       // with the beyond-the-paper reports (beyond_paper.h) and the recommendation
+  kAnswer,     // the result and its recommendation (recommendation.h): what Execute runs
+  kPaperOnly,  // the result alone (a fixed rate without its settings): fast sweeps
 };
 
 // What a Plan needs beside its goal, made once: the options, converted and
@@ -69,6 +70,15 @@ planner::VendorSettings FromWire(const v1::VendorSettings& wire);
 // Prefixes a status's message (its field) with the request path `prefix`
 // it came from, e.g. "options."; OK stays OK.
 absl::Status AtPath(const absl::Status& status, const std::string& prefix);
+
+// Prefixes a planner status's field with the path of the goal it came from
+// (e.g. "fixed_rate"), as the wire names it.
+absl::Status GoalError(const absl::Status& status, const std::string& goal);
+
+// Sets `settings` and their prediction (rate, move times, band, overhead)
+// as the response's own.
+void FillPrediction(const planner::VendorSettings& settings,
+                    const planner::VendorPrediction& prediction, v1::PlanResponse& out);
 
 // Sets the prediction's band, per-move overhead and drive timing on `out`;
 // `source` says where the timing came from.

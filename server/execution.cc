@@ -28,6 +28,20 @@ constexpr absl::Duration kStoreWait = absl::Milliseconds(3);
 // queue before the disk counts as stalled.
 constexpr double kPacedRecordWaitS = 10.0;
 
+// The wire's alert bits are the HAL's (execute.proto AlertBit).
+static_assert(static_cast<uint32_t>(hal::kAlertTrackingError) ==
+              static_cast<uint32_t>(v1::ALERT_BIT_TRACKING_ERROR));
+static_assert(static_cast<uint32_t>(hal::kAlertTravelLimit) ==
+              static_cast<uint32_t>(v1::ALERT_BIT_TRAVEL_LIMIT));
+static_assert(static_cast<uint32_t>(hal::kAlertLinkLost) ==
+              static_cast<uint32_t>(v1::ALERT_BIT_LINK_LOST));
+static_assert(static_cast<uint32_t>(hal::kAlertEStop) ==
+              static_cast<uint32_t>(v1::ALERT_BIT_E_STOP));
+static_assert(static_cast<uint32_t>(hal::kAlertTorqueSaturated) ==
+              static_cast<uint32_t>(v1::ALERT_BIT_TORQUE_SATURATED));
+static_assert(static_cast<uint32_t>(hal::kAlertHostWatchdog) ==
+              static_cast<uint32_t>(v1::ALERT_BIT_HOST_WATCHDOG));
+
 v1::TelemetrySample ToWire(const hal::AxisSample& s) {
   v1::TelemetrySample w;
   w.set_time_s(s.time_s);
@@ -68,6 +82,7 @@ absl::StatusOr<v1::ExecuteSummary> Replay(ServiceContext& context, const std::st
   accepted.mutable_accepted()->set_predicted_cycle_hz_low(run.summary().predicted_cycle_hz_low());
   accepted.mutable_accepted()->set_predicted_cycle_hz_high(run.summary().predicted_cycle_hz_high());
   accepted.mutable_accepted()->set_per_move_overhead_ms(run.summary().per_move_overhead_ms());
+  *accepted.mutable_accepted()->mutable_vendor_settings() = run.summary().vendor_settings();
   accepted.mutable_accepted()->set_replayed(true);
   sink.Send(accepted);
   if (run.state() == "running") {
@@ -212,6 +227,8 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   summary.set_predicted_cycle_hz_high(prediction.predicted_cycle_hz_high);
   summary.set_per_move_overhead_ms(prediction.per_move_overhead_ms);
   summary.set_requested_cycles(request.cycles);
+  // Resolved, with the timing predicted with: what the run record keeps.
+  *summary.mutable_vendor_settings() = server::ToWire(predicted_settings);
 
   absl::Status started =
       lease->operator_stops.load() != operator_stops_before
@@ -432,10 +449,9 @@ absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteR
       return MotionSpec{FromWire(request.vendor_settings()), std::nullopt};
     case v1::ExecuteRequest::kPlan: {
       const v1::PlanRequest& plan = request.plan();
-      if (plan.goal_case() == v1::PlanRequest::kFixedRate ||
-          plan.goal_case() == v1::PlanRequest::GOAL_NOT_SET) {
+      if (plan.goal_case() == v1::PlanRequest::GOAL_NOT_SET) {
         return absl::InvalidArgumentError(
-            "plan.goal: Execute runs vendor moves; give max_rate, stroke_for_rate or predict");
+            "plan.goal: not set; give fixed_rate, max_rate, stroke_for_rate or predict");
       }
       SHUTTLE_ASSIGN_OR_RETURN(AxisEntry * axis, context.axes.Find(request.axis()));
       // Over the axis's own stage (its configured load included).
@@ -446,12 +462,21 @@ absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteR
       }
       v1::PlanRequest lean = plan;
       lean.set_omit_trajectory(true);
-      absl::StatusOr<v1::PlanResponse> response = RunPlan(*stage, lean, PlanDetail::kPaperOnly);
+      // The recommendation keeps clear of this axis's own tracking limit.
+      const double tracking_limit = axis->axis->Describe().tracking_limit_counts;
+      if (!lean.options().has_tracking_limit_counts() && tracking_limit > 0.0) {
+        lean.mutable_options()->set_tracking_limit_counts(tracking_limit);
+      }
+      absl::StatusOr<v1::PlanResponse> response = RunPlan(*stage, lean, PlanDetail::kAnswer);
       if (!response.ok()) {
         return absl::Status(response.status().code(),
                             absl::StrCat("plan.", response.status().message()));
       }
-      return MotionSpec{FromWire(response->vendor_settings()), *std::move(stage)};
+      // The recommendation is what the plan says to program.
+      const v1::VendorSettings& settings = response->has_recommendation()
+                                               ? response->recommendation().vendor_settings()
+                                               : response->vendor_settings();
+      return MotionSpec{FromWire(settings), *std::move(stage)};
     }
     case v1::ExecuteRequest::MOTION_NOT_SET:
       break;

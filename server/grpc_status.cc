@@ -1,6 +1,7 @@
 // absl::Status -> grpc::Status with rich error details.
 #include "grpc_status.h"
 
+#include "absl/strings/match.h"
 #include "google/rpc/error_details.pb.h"
 #include "wire_paths.h"
 
@@ -32,6 +33,14 @@ std::string Quote(const std::string& value) {
   return CutAt(value, kMaxQuoted) + "... (" + std::to_string(value.size()) + " bytes)";
 }
 
+absl::Status WithMessage(const absl::Status& status, absl::string_view message) {
+  absl::Status out(status.code(), message);
+  status.ForEachPayload([&out](absl::string_view type_url, const absl::Cord& payload) {
+    out.SetPayload(type_url, payload);
+  });
+  return out;
+}
+
 grpc::Status ToGrpcStatus(const absl::Status& status, const std::string& field_prefix) {
   if (status.ok()) return grpc::Status::OK;
   const auto code = static_cast<grpc::StatusCode>(status.code());
@@ -47,12 +56,24 @@ grpc::Status ToGrpcStatus(const absl::Status& status, const std::string& field_p
   auto* violation = bad_request.add_field_violations();
   const std::string field = FieldOf(status);
   const bool prefixed = field.empty() || field.compare(0, field_prefix.size(), field_prefix) == 0;
-  violation->set_field(WireFieldPath(prefixed ? field : field_prefix + field));
+  const std::string wire_field = WireFieldPath(prefixed ? field : field_prefix + field);
+  violation->set_field(wire_field);
+  // The message leads with the field too: in the wire's spelling there.
+  if (!field.empty() && message.compare(0, field.size(), field) == 0) {
+    message = (prefixed ? wire_field : WireFieldPath(field)) + message.substr(field.size());
+  }
   violation->set_description(message);
   google::rpc::Status rich;
   rich.set_code(static_cast<int>(code));
   rich.set_message(message);
   rich.add_details()->PackFrom(bad_request);
+  // Typed details the core attached (e.g. shuttle.v1.RateOutOfReach) go beside it.
+  status.ForEachPayload([&rich](absl::string_view type_url, const absl::Cord& payload) {
+    if (!absl::StartsWith(type_url, "type.googleapis.com/shuttle.")) return;
+    google::protobuf::Any* any = rich.add_details();
+    any->set_type_url(std::string(type_url));
+    any->set_value(std::string(payload));
+  });
   return grpc::Status(code, message, rich.SerializeAsString());
 }
 

@@ -24,6 +24,9 @@ std::string Quote(const std::string& value);
 // [bytes] The longest status message sent; a longer one is cut.
 inline constexpr size_t kMaxStatusMessageBytes = 2048;
 
+// Returns `status` with `message` instead of its own, its payloads kept.
+absl::Status WithMessage(const absl::Status& status, absl::string_view message);
+
 // The field a status message names, or "" if it names none.
 std::string FieldOf(const absl::Status& status);
 

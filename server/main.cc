@@ -137,6 +137,8 @@ int main(int argc, char** argv) {
     if (!motor.ok()) return Fail(motor.status());
     context.catalog.AddMotor(*std::move(motor));
   }
+  // The config's own stages (validated while parsing), after its motors.
+  for (const auto& stage : config->stages) context.catalog.AddStage(stage);
   for (const auto& axis_config : config->axes) {
     auto axis = shuttle::server::MakeAxis(axis_config, context.catalog);
     if (!axis.ok()) return Fail(axis.status());

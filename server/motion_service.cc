@@ -188,6 +188,7 @@ grpc::ServerUnaryReactor* MotionService::DescribeStage(grpc::CallbackServerConte
   response->set_travel_m(d.travel_m);
   response->set_max_vel_limit_rpm(d.max_vel_limit_rpm);
   response->set_max_acc_limit_rpm_s(d.max_acc_limit_rpm_s);
+  response->set_tracking_limit_counts(d.tracking_limit_counts);
   response->set_axis_state(hal::AxisStateName(status.state));
   response->set_fault(status.fault);
   response->set_busy(axis.owned.load());

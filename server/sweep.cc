@@ -115,8 +115,12 @@ class CellCursor {
 // Plans one point of `cell` at `stroke_m` (set in the cell's request);
 // `arena` holds the plan's response while the point is made (one arena per
 // chunk: a response's many small allocations go at once).
+//
+// With `recommended` (executed points) the point carries the plan's
+// recommendation, the settings Execute would run, instead of the plan's own.
 v1::SweepPoint PlanPoint(SweepCell& cell, double stroke_m, uint64_t index, bool fixed_rate,
-                         PlanDetail detail, google::protobuf::Arena& arena) {
+                         PlanDetail detail, google::protobuf::Arena& arena,
+                         bool recommended = false) {
   v1::PlanRequest& plan = cell.plan;
   v1::SweepPoint point;
   point.set_index(index);
@@ -150,6 +154,13 @@ v1::SweepPoint PlanPoint(SweepCell& cell, double stroke_m, uint64_t index, bool 
   point.set_per_move_overhead_ms(result->per_move_overhead_ms());
   *point.mutable_vendor_settings() = result->vendor_settings();
   *point.mutable_binding() = result->binding();
+  if (recommended && result->has_recommendation()) {
+    const v1::Recommendation& r = result->recommendation();
+    point.set_predicted_cycle_hz(r.predicted_cycle_hz());
+    point.set_predicted_cycle_hz_low(r.predicted_cycle_hz_low());
+    point.set_predicted_cycle_hz_high(r.predicted_cycle_hz_high());
+    *point.mutable_vendor_settings() = r.vendor_settings();
+  }
   FillSweepColumns(*result, point);
   return point;
 }
@@ -349,10 +360,18 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
     }
     if (!use_stage_load) plan.mutable_stage()->set_load_kg(cell.load_kg);
     *plan.mutable_options() = request.options();
+    // Executed points keep their recommendation clear of the axis's limit.
+    if (axis != nullptr && !plan.options().has_tracking_limit_counts() &&
+        axis->axis->Describe().tracking_limit_counts > 0.0) {
+      plan.mutable_options()->set_tracking_limit_counts(
+          axis->axis->Describe().tracking_limit_counts);
+    }
     plan.set_omit_trajectory(true);
     if (fixed_rate) {
       plan.mutable_fixed_rate()->set_profile(cell.profile);
       plan.mutable_fixed_rate()->set_cycle_hz(request.cycle_hz());
+      // A fixed-rate sweep is the paper's "keep the time, give up stroke" curve.
+      plan.mutable_fixed_rate()->set_allow_shorter_stroke(true);
     } else {
       plan.mutable_max_rate();
     }
@@ -371,8 +390,11 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       if (stop_cause.load() != 0) return cancelled();
       SweepCell& cell = cells.For(index);
       google::protobuf::Arena arena;
+      // The recommendation is what runs, as an Execute of the same plan would.
       v1::SweepPoint point =
-          PlanPoint(cell, (*strokes)[index % strokes_per_cell], index, fixed_rate, detail, arena);
+          PlanPoint(cell, (*strokes)[index % strokes_per_cell], index, fixed_rate,
+                    detail == PlanDetail::kPaperOnly ? PlanDetail::kAnswer : detail, arena,
+                    /*recommended=*/true);
       if (!point.error().empty()) {
         if (!emitter.Add(std::move(point))) return cancelled();
         continue;

@@ -1,4 +1,4 @@
-# Tests by module; every test carries one label of: unit integration python fault security fuzz.
+# Tests by module; every test carries one label of: unit integration python node fault security fuzz.
 include(GoogleTest)
 
 # shuttle_add_gtest(NAME LABEL SOURCES... LIBS...)

@@ -15,6 +15,7 @@ add_library(shuttle_cli STATIC
   commands.cc
   exit_codes.cc
   fanout.cc
+  fleet_file.cc
   format.cc
   progress.cc
   report.cc
@@ -29,7 +30,7 @@ target_compile_options(shuttle_cli PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(shuttle_cli
   PUBLIC shuttle::cli_units shuttle::proto absl::status absl::statusor absl::strings
          Threads::Threads
-  PRIVATE CLI11::CLI11 absl::str_format)
+  PRIVATE CLI11::CLI11 absl::str_format yaml-cpp)
 
 add_executable(shuttlectl main.cc)
 target_compile_options(shuttlectl PRIVATE -Wall -Wextra -Wpedantic)

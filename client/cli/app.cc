@@ -14,6 +14,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "cli/exit_codes.h"
+#include "cli/fleet_file.h"
 #include "cli/progress.h"
 #include "cli/report.h"
 #include "cli/requests.h"
@@ -87,6 +88,35 @@ void AddStageFlags(CLI::App* command, StageFlags* flags) {
       ->add_option("--load", flags->load,
                    UnitHelp("load on the platform, e.g. 40lb", Quantity::kMass))
       ->type_name("MASS");
+  // The stage model's overrides (the server's stage otherwise; `describe`
+  // prints the effective stage).
+  const struct {
+    const char* name;
+    std::string* value;
+    const char* what;
+    Quantity quantity;
+    const char* type;
+  } quantities[] = {
+      {"--lead", &flags->lead, "ball-screw lead per revolution, e.g. 10mm", Quantity::kLength,
+       "LENGTH"},
+      {"--platform-mass", &flags->platform_mass, "moving platform's mass, e.g. 4kg",
+       Quantity::kMass, "MASS"},
+      {"--screw-diameter", &flags->screw_diameter, "ball-screw diameter, e.g. 16mm",
+       Quantity::kLength, "LENGTH"},
+      {"--screw-length", &flags->screw_length, "ball-screw length, e.g. 500mm", Quantity::kLength,
+       "LENGTH"},
+      {"--travel", &flags->travel, "the stage's usable travel, 0: not limited, e.g. 300mm",
+       Quantity::kLength, "LENGTH"},
+      {"--max-speed", &flags->max_speed, "the motor's speed limit, e.g. 4000rpm", Quantity::kSpeed,
+       "SPEED"},
+  };
+  for (const auto& q : quantities) {
+    command->add_option(q.name, *q.value, UnitHelp(q.what, q.quantity))->type_name(q.type);
+  }
+  command->add_option("--rail-friction", flags->rail_friction,
+                      "rail friction coefficient [-], e.g. 0.01");
+  command->add_option("--encoder-counts", flags->encoder_counts,
+                      "encoder counts per motor revolution [counts/rev], e.g. 6400");
 }
 
 void AddOptionFlags(CLI::App* command, PlanOptionFlags* flags) {
@@ -138,6 +168,11 @@ void AddOptionFlags(CLI::App* command, PlanOptionFlags* flags) {
                       "default 0.2");
   command->add_option("--regen-efficiency", flags->regen_efficiency,
                       "share of returned power the supply recovers [-], default 0.8");
+  command
+      ->add_option("--tracking-limit", flags->tracking_limit,
+                   "the axis's following-error limit [counts] a recommendation keeps 80 % "
+                   "clear of; default 3200 (the virtual stage's)")
+      ->type_name("COUNTS");
 }
 
 void AddMotionFlags(CLI::App* command, GoalFlags* goal) {
@@ -158,6 +193,14 @@ void AddMotionFlags(CLI::App* command, GoalFlags* goal) {
       ->add_option("--acc-limit", goal->acc_limit,
                    UnitHelp("vendor acceleration limit, e.g. 299880rpm/s", Quantity::kAcceleration))
       ->type_name("ACCEL");
+  command->add_flag("--allow-shorter-stroke", goal->allow_shorter_stroke,
+                    "fixed rate: when the motor cannot keep the rate at the stroke, keep the rate "
+                    "and give up stroke (the paper's branch) instead of failing with OUT_OF_RANGE");
+  command
+      ->add_option("--duty", goal->duty,
+                   "max rate: 'continuous' (RMS torque within the rated curve indefinitely) or "
+                   "a run's length from cold, e.g. 2h [s; s, ms, min, h]")
+      ->type_name("DUTY");
 }
 
 // Builds the call options of a command: --deadline, or the default of its kind.
@@ -185,7 +228,8 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   std::ostream& err = *env.err;
   CLI::App app{
       "shuttlectl: plan, execute and sweep reciprocating motion on shuttle stages.\n"
-      "Bare numbers are in the unit shown in [brackets]; suffixes are accepted.",
+      "Numbers take a unit, e.g. 4cm, 2hz, 40lb, 3000rpm (the first unit in [brackets] is the "
+      "wire's); only 0 and durations in seconds [s] may be bare.",
       "shuttlectl"};
   app.fallthrough();
   app.require_subcommand(1);
@@ -216,6 +260,7 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
 
   PlanFlags plan_flags;
   bool plan_trajectory = false;
+  bool plan_details = false;
   CLI::App* plan = app.add_subcommand(
       "plan",
       "plan a motion: --stroke (max rate), --rate (stroke for a rate), both (fixed "
@@ -231,6 +276,10 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
       "--predict", plan_flags.goal.predict,
       "predict the rate of vendor settings (--counts, --vel-limit, --acc-limit, --dwell)");
   plan->add_flag("--trajectory", plan_trajectory, "print the sampled trajectory (text, CSV)");
+  plan->add_flag("--details", plan_details,
+                 "text, CSV: after the recommendation, every rate, setting and report of the "
+                 "plan (JSON always has them)");
+
   plan->add_flag("--omit-trajectory", plan_flags.omit_trajectory,
                  "leave the sampled trajectories out of the response");
 
@@ -289,6 +338,17 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   stop->add_option("--axis", stop_axis, "axis name (default: the first)");
   stop->add_option("--kind", stop_kind, "ramp (default), abrupt or estop (latches)");
   stop->add_flag("--clear", stop_clear, "clear a fault or e-stop latch instead of stopping");
+
+  std::string fleet_file;
+  CLI::App* fleet = app.add_subcommand(
+      "fleet", "several stages at once, each with its own request (see `fleet run`)");
+  fleet->require_subcommand(1);
+  CLI::App* fleet_run = fleet->add_subcommand(
+      "run",
+      "execute every stage of a fleet file concurrently, each its own request (YAML: stages: "
+      "target, axis, stroke, rate, cycles, load, dwell, duty, allow_shorter_stroke); progress "
+      "per stage, one table, one exit code; a failing stage never stops the others");
+  fleet_run->add_option("FILE", fleet_file, "the fleet file (client/cli/README.md)")->required();
 
   CLI::App* runs = app.add_subcommand("runs", "run records");
   runs->require_subcommand(1);
@@ -363,10 +423,24 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
     err << "shuttlectl: " << status.message() << "\n";
     return kExitUsage;
   };
-  absl::StatusOr<std::vector<std::string>> targets =
-      ResolveTargets(global.target, app.count("--target") > 0, global.targets, global.fleet);
+  std::vector<FleetStage> fleet_stages;
+  absl::StatusOr<std::vector<std::string>> targets;
+  if (fleet_run->parsed()) {
+    if (app.count("--target") > 0 || !global.targets.empty() || !global.fleet.empty()) {
+      return usage(absl::InvalidArgumentError(
+          "fleet run takes its targets from FILE: no --target, --targets or --fleet"));
+    }
+    absl::StatusOr<std::vector<FleetStage>> stages = ReadFleetStages(fleet_file);
+    if (!stages.ok()) return usage(stages.status());
+    fleet_stages = *std::move(stages);
+    targets.emplace();
+    for (const FleetStage& stage : fleet_stages) targets->push_back(stage.target);
+  } else {
+    targets =
+        ResolveTargets(global.target, app.count("--target") > 0, global.targets, global.fleet);
+  }
   if (!targets.ok()) return usage(targets.status());
-  const bool streaming = execute->parsed() || sweep->parsed();
+  const bool streaming = execute->parsed() || sweep->parsed() || fleet_run->parsed();
   absl::StatusOr<CallOptions> options = BuildCallOptions(global, streaming, env.cancel);
   if (!options.ok()) return usage(options.status());
   const OutputFormat format =
@@ -376,8 +450,9 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   const bool rows_on_terminal = sweep->parsed() && targets->size() == 1 && env.stdout_is_terminal;
   Progress progress(&err, env.stderr_is_terminal && !global.no_progress && !rows_on_terminal,
                     targets->size(),
-                    execute->parsed() ? "cycles" : "points");
+                    execute->parsed() || fleet_run->parsed() ? "cycles" : "points");
   const auto label = [&](size_t slot) {
+    if (!fleet_stages.empty()) return absl::StrCat(fleet_stages[slot].name, ": ");
     return targets->size() > 1 ? absl::StrCat((*targets)[slot], ": ") : std::string();
   };
 
@@ -389,7 +464,7 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
     absl::StatusOr<v1::PlanRequest> request = BuildPlanRequest(plan_flags);
     if (!request.ok()) return usage(request.status());
     call = [&, request = *request](v1::Motion::StubInterface* stub, size_t) {
-      return RunPlan(stub, request, plan_trajectory, *options);
+      return RunPlan(stub, request, plan_trajectory, *options, plan_details);
     };
   } else if (execute->parsed()) {
     absl::StatusOr<v1::ExecuteRequest> request = BuildExecuteRequest(execute_flags);
@@ -409,6 +484,21 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
     call = [&, request = *request](v1::Motion::StubInterface* stub, size_t slot) {
       return RunSweep(stub, request, *options, {&progress, slot, label(slot)},
                       sweep_rows.has_value() ? &*sweep_rows : nullptr);
+    };
+  } else if (fleet_run->parsed()) {
+    std::vector<v1::ExecuteRequest> requests;
+    for (size_t i = 0; i < fleet_stages.size(); ++i) {
+      absl::StatusOr<v1::ExecuteRequest> request = BuildExecuteRequest(fleet_stages[i].flags);
+      if (!request.ok()) {
+        return usage(absl::InvalidArgumentError(absl::StrCat(fleet_file, ": stages[", i, "] (",
+                                                             fleet_stages[i].name,
+                                                             "): ", request.status().message())));
+      }
+      requests.push_back(*std::move(request));
+    }
+    call = [&, requests](v1::Motion::StubInterface* stub, size_t slot) {
+      return RunExecute(stub, requests[slot], *options, {&progress, slot, label(slot)},
+                        env.execute_options);
     };
   } else if (describe->parsed()) {
     v1::DescribeStageRequest request;
@@ -468,6 +558,12 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   if (!factory.ok()) return usage(factory.status());
   std::vector<TargetResult> results = FanOut(*targets, *factory, call);
   progress.Finish();
+  // A fleet's stages by name (two stages may share a server).
+  for (size_t i = 0; i < fleet_stages.size(); ++i) {
+    if (fleet_stages[i].name != fleet_stages[i].target) {
+      results[i].target = absl::StrCat(fleet_stages[i].name, "@", fleet_stages[i].target);
+    }
+  }
   return WriteResults(results, format, out, err);
 }
 

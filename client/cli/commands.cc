@@ -74,11 +74,13 @@ TargetResult Unary(const CallOptions& options, bool record, Call call, ToTable t
 }  // namespace
 
 TargetResult RunPlan(v1::Motion::StubInterface* stub, const v1::PlanRequest& request,
-                     bool trajectory, const CallOptions& options) {
+                     bool trajectory, const CallOptions& options, bool details) {
   TargetResult result = Unary<v1::PlanResponse>(
       options, !trajectory,
       [&](v1::PlanResponse* r) { return CallPlan(stub, request, options, r); },
-      [&](const v1::PlanResponse& r) { return trajectory ? TrajectoryTable(r) : PlanTable(r); });
+      [&](const v1::PlanResponse& r) {
+        return trajectory ? TrajectoryTable(r) : PlanTable(r, details);
+      });
   return result;
 }
 

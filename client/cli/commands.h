@@ -39,9 +39,10 @@ struct ProgressSlot {
   std::string label;
 };
 
-// plan: the plan's summary row, or its sampled trajectory when `trajectory`.
+// plan: the plan's summary row (the recommendation; all of it with
+// `details`), or its sampled trajectory when `trajectory`.
 TargetResult RunPlan(v1::Motion::StubInterface* stub, const v1::PlanRequest& request,
-                     bool trajectory, const CallOptions& options);
+                     bool trajectory, const CallOptions& options, bool details = true);
 
 struct ExecuteOptions {
   // After Ctrl-C, how long to poll GetRun for the run's summary [s].

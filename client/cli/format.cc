@@ -77,13 +77,38 @@ std::string ProfileName(v1::ProfileShape profile) {
   return absl::AsciiStrToLower(name);
 }
 
-Table PlanTable(const v1::PlanResponse& plan) {
+Table PlanTable(const v1::PlanResponse& plan, bool details) {
   Table table;
   std::vector<Cell> row;
   const auto add = [&](const char* column, Cell cell) {
     table.columns.push_back(column);
     row.push_back(std::move(cell));
   };
+  if (plan.has_recommendation()) {
+    const v1::Recommendation& r = plan.recommendation();
+    if (r.stroke_shortfall_m() > 0.0) add("stroke_shortfall_m", r.stroke_shortfall_m());
+    const v1::VendorSettings& s = r.vendor_settings();
+    add("recommendation", r.kind());
+    add("recommended_stroke_m", r.stroke_m());
+    add("recommended_distance_counts", s.distance_counts());
+    add("recommended_vel_limit_rpm", s.vel_limit_rpm());
+    add("recommended_acc_limit_rpm_s", s.acc_limit_rpm_s());
+    add("recommended_dwell_ms", s.dwell_ms());
+    add("recommended_predicted_cycle_hz", r.predicted_cycle_hz());
+    add("recommended_predicted_cycle_hz_low", r.predicted_cycle_hz_low());
+    add("recommended_predicted_cycle_hz_high", r.predicted_cycle_hz_high());
+    add("recommended_followable", r.followable());
+    add("recommended_thermal_continuous", r.thermal_continuous());
+    add("recommended_thermal_time_allowed_s",
+        r.thermal_continuous() ? Cell() : Cell(r.thermal_time_allowed_s()));
+    add("recommended_binding", r.binding().limit());
+    add("why", r.why());
+    if (!details) {
+      add("warnings", absl::StrJoin(plan.warnings(), "; "));
+      table.AddRow(std::move(row));
+      return table;
+    }
+  }
   const v1::VendorSettings& vendor = plan.vendor_settings();
   add("branch", plan.branch());
   add("mode", plan.mode());
@@ -123,7 +148,7 @@ Table PlanTable(const v1::PlanResponse& plan) {
     const v1::TimeOptimal& t = plan.time_optimal();
     add("time_optimal_cycle_hz", t.cycle_hz());
     add("symmetric_cycle_hz", t.symmetric_cycle_hz());
-    add("paper_cycle_hz", t.paper_cycle_hz());
+    add("paper_method_cycle_hz", t.paper_method_cycle_hz());
     add("time_optimal_gain_over_symmetric", t.gain_over_symmetric());
     add("time_optimal_peak_rpm", t.peak_speed_rpm());
     add("time_optimal_switch_position_m", t.switch_position_m());
@@ -259,8 +284,8 @@ std::vector<std::string> SweepHeader(const SweepColumns& layout) {
   add({"predicted_cycle_hz_low", "predicted_cycle_hz_high", "per_move_overhead_ms"});
   add({"distance_counts", "vel_limit_rpm", "acc_limit_rpm_s", "dwell_ms", "binding"});
   if (layout.time_optimal) {
-    add({"paper_cycle_hz", "symmetric_cycle_hz", "time_optimal_cycle_hz", "feasible_cycle_hz",
-         "feasible_vel_limit_rpm", "feasible_acc_limit_rpm_s"});
+    add({"paper_method_cycle_hz", "symmetric_cycle_hz", "time_optimal_cycle_hz",
+         "feasible_cycle_hz", "feasible_vel_limit_rpm", "feasible_acc_limit_rpm_s"});
   }
   if (layout.periodic) add({"periodic_stroke_m"});
   if (layout.checks) {
@@ -309,6 +334,12 @@ Table StageTable(const v1::StageDescription& stage) {
                    "motor",
                    "load_kg",
                    "platform_mass_kg",
+                   "lead_m",
+                   "screw_diameter_m",
+                   "screw_length_m",
+                   "motor_max_speed_rpm",
+                   "encoder_counts_per_rev",
+                   "rail_friction_coefficient",
                    "travel_m",
                    "effective_inertia_kg_m2",
                    "coulomb_torque_n_m",
@@ -325,19 +356,38 @@ Table StageTable(const v1::StageDescription& stage) {
                    "calibrated_overhead_ms",
                    "calibrated_at",
                    "calibration_source"};
-  table.AddRow({stage.axis(), stage.backend(), stage.axis_state(), stage.busy(), stage.fault(),
-                model.stage_name(), model.motor().catalog_name(),
-                optional(model.has_load_kg(), model.load_kg()),
-                optional(model.has_platform_mass_kg(), model.platform_mass_kg()), stage.travel_m(),
-                stage.effective_inertia_kg_m2(), stage.coulomb_torque_n_m(),
-                optional(model.has_torque_floor_n_m(), model.torque_floor_n_m()),
-                stage.max_vel_limit_rpm(), stage.max_acc_limit_rpm_s(),
-                absl::StrJoin(stage.axes(), " "), absl::StrJoin(stage.motors(), " "),
-                absl::StrJoin(stage.stages(), " "), stage.drive_timing().ras_delay_ms(),
-                stage.drive_timing().move_done_verify_ms(),
-                stage.drive_timing().in_range_window_counts(), stage.drive_timing().source(),
-                stage.has_calibration() ? Cell(stage.calibration().per_move_overhead_ms()) : Cell(),
-                stage.calibration().created_at(), stage.calibration().source()});
+  table.AddRow(
+      {stage.axis(),
+       stage.backend(),
+       stage.axis_state(),
+       stage.busy(),
+       stage.fault(),
+       model.stage_name(),
+       model.motor().catalog_name(),
+       optional(model.has_load_kg(), model.load_kg()),
+       optional(model.has_platform_mass_kg(), model.platform_mass_kg()),
+       optional(model.screw().has_lead_m(), model.screw().lead_m()),
+       optional(model.screw().has_diameter_m(), model.screw().diameter_m()),
+       optional(model.screw().has_length_m(), model.screw().length_m()),
+       optional(model.motor().has_max_speed_rpm(), model.motor().max_speed_rpm()),
+       optional(model.motor().has_encoder_counts_per_rev(), model.motor().encoder_counts_per_rev()),
+       optional(model.has_rail_friction_coefficient(), model.rail_friction_coefficient()),
+       stage.travel_m(),
+       stage.effective_inertia_kg_m2(),
+       stage.coulomb_torque_n_m(),
+       optional(model.has_torque_floor_n_m(), model.torque_floor_n_m()),
+       stage.max_vel_limit_rpm(),
+       stage.max_acc_limit_rpm_s(),
+       absl::StrJoin(stage.axes(), " "),
+       absl::StrJoin(stage.motors(), " "),
+       absl::StrJoin(stage.stages(), " "),
+       stage.drive_timing().ras_delay_ms(),
+       stage.drive_timing().move_done_verify_ms(),
+       stage.drive_timing().in_range_window_counts(),
+       stage.drive_timing().source(),
+       stage.has_calibration() ? Cell(stage.calibration().per_move_overhead_ms()) : Cell(),
+       stage.calibration().created_at(),
+       stage.calibration().source()});
   return table;
 }
 
@@ -360,13 +410,23 @@ Table RunsTable(const std::vector<v1::Run>& runs) {
                    "measured_cycle_hz",
                    "predicted_cycle_hz",
                    "stop_reason",
-                   "telemetry_samples"};
+                   "telemetry_samples",
+                   "distance_counts",
+                   "vel_limit_rpm",
+                   "acc_limit_rpm_s",
+                   "dwell_ms",
+                   "per_move_overhead_ms"};
   for (const v1::Run& run : runs) {
     const v1::ExecuteSummary& summary = run.summary();
-    table.AddRow({run.run_id(), run.axis(), run.state(), run.created_at(), run.finished_at(),
-                  summary.completed_cycles(), summary.requested_cycles(),
-                  summary.measured_cycle_hz(), summary.predicted_cycle_hz(), summary.stop_reason(),
-                  run.telemetry_samples()});
+    const v1::VendorSettings& ran = summary.vendor_settings();
+    const bool known = summary.has_vendor_settings();  // runs recorded before it was kept: none
+    table.AddRow(
+        {run.run_id(), run.axis(), run.state(), run.created_at(), run.finished_at(),
+         summary.completed_cycles(), summary.requested_cycles(), summary.measured_cycle_hz(),
+         summary.predicted_cycle_hz(), summary.stop_reason(), run.telemetry_samples(),
+         known ? Cell(ran.distance_counts()) : Cell(), known ? Cell(ran.vel_limit_rpm()) : Cell(),
+         known ? Cell(ran.acc_limit_rpm_s()) : Cell(), known ? Cell(ran.dwell_ms()) : Cell(),
+         known ? Cell(summary.per_move_overhead_ms()) : Cell()});
   }
   return table;
 }
@@ -430,13 +490,27 @@ Table IdentifyTable(const v1::IdentifyResponse& fit) {
   return table;
 }
 
+std::string AlertNames(uint32_t alerts) {
+  std::vector<std::string> names;
+  const google::protobuf::EnumDescriptor* bits = v1::AlertBit_descriptor();
+  uint32_t named = 0;
+  for (int i = 0; i < bits->value_count(); ++i) {
+    const auto bit = static_cast<uint32_t>(bits->value(i)->number());
+    if (bit == 0 || (alerts & bit) == 0) continue;
+    named |= bit;
+    names.push_back(absl::AsciiStrToLower(absl::StripPrefix(bits->value(i)->name(), "ALERT_BIT_")));
+  }
+  if (alerts & ~named) names.push_back(absl::StrCat("0x", absl::Hex(alerts & ~named)));
+  return absl::StrJoin(names, "|");
+}
+
 Table TelemetryTable(const v1::Run& run) {
   Table table;
   table.columns = {"time_s",     "position_m",           "velocity_m_s",
                    "torque_n_m", "commanded_position_m", "alerts"};
   for (const v1::TelemetrySample& sample : run.telemetry()) {
     table.AddRow({sample.time_s(), sample.position_m(), sample.velocity_m_s(), sample.torque_n_m(),
-                  sample.commanded_position_m(), sample.alerts()});
+                  sample.commanded_position_m(), AlertNames(sample.alerts())});
   }
   return table;
 }

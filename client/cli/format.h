@@ -23,8 +23,11 @@ std::string MessageJsonArray(const std::vector<M>& messages, bool pretty = true)
 // Returns `text` as a JSON string literal, quotes included.
 std::string JsonString(absl::string_view text);
 
-// One row: what a plan chose (branch, stroke, rates, vendor settings, binding).
-Table PlanTable(const v1::PlanResponse& plan);
+// One row: what a plan recommends (the settings to program, their predicted
+// rate and band, followability, heating, why) and, with `details` or when
+// the plan has no recommendation, everything else it chose (branch, stroke,
+// rates, the plan's own settings, binding, reports).
+Table PlanTable(const v1::PlanResponse& plan, bool details = true);
 // One row per sample of the plan's trajectory; desired_* columns when the
 // plan has a desired profile of the same length (fixed rate).
 Table TrajectoryTable(const v1::PlanResponse& plan);
@@ -57,6 +60,9 @@ Table StageTable(const v1::StageDescription& stage);
 Table StopTable(const v1::StopResponse& response);
 // One row per run (newest first as the server sends them).
 Table RunsTable(const std::vector<v1::Run>& runs);
+// The names of the set bits of a TelemetrySample's alerts ("torque_saturated|
+// tracking_error"; unknown bits in hex; "" for none).
+std::string AlertNames(uint32_t alerts);
 // One row per telemetry sample of a run.
 Table TelemetryTable(const v1::Run& run);
 // One row: the fitted parameters with their 95 % intervals beside the model's,
@@ -94,7 +100,7 @@ void VisitSweepRow(const v1::SweepPoint& point, const SweepColumns& layout, Visi
   cell(vendor.dwell_ms());
   cell(absl::string_view(point.binding().limit()));
   if (layout.time_optimal) {
-    cell(point.paper_cycle_hz());
+    cell(point.paper_method_cycle_hz());
     cell(point.symmetric_cycle_hz());
     cell(point.time_optimal_cycle_hz());
     cell(point.feasible_cycle_hz());

@@ -52,6 +52,46 @@ absl::Status ApplyStage(const StageFlags& flags, v1::StageModel* stage) {
     if (!load.ok()) return load.status();
     stage->set_load_kg(*load);
   }
+  struct Override {
+    const char* flag;
+    const std::string& text;
+    Quantity quantity;
+    void (*set)(v1::StageModel*, double);
+  };
+  const Override overrides[] = {
+      {"--lead", flags.lead, Quantity::kLength,
+       [](v1::StageModel* s, double v) { s->mutable_screw()->set_lead_m(v); }},
+      {"--platform-mass", flags.platform_mass, Quantity::kMass,
+       [](v1::StageModel* s, double v) { s->set_platform_mass_kg(v); }},
+      {"--screw-diameter", flags.screw_diameter, Quantity::kLength,
+       [](v1::StageModel* s, double v) { s->mutable_screw()->set_diameter_m(v); }},
+      {"--screw-length", flags.screw_length, Quantity::kLength,
+       [](v1::StageModel* s, double v) { s->mutable_screw()->set_length_m(v); }},
+      {"--travel", flags.travel, Quantity::kLength,
+       [](v1::StageModel* s, double v) { s->set_travel_m(v); }},
+      {"--max-speed", flags.max_speed, Quantity::kSpeed,
+       [](v1::StageModel* s, double v) { s->mutable_motor()->set_max_speed_rpm(v); }},
+  };
+  for (const Override& o : overrides) {
+    if (o.text.empty()) continue;
+    absl::StatusOr<double> value = FlagQuantity(o.flag, o.text, o.quantity);
+    if (!value.ok()) return value.status();
+    o.set(stage, *value);
+  }
+  const std::pair<const char*, const std::string*> plain[] = {
+      {"--rail-friction", &flags.rail_friction}, {"--encoder-counts", &flags.encoder_counts}};
+  for (const auto& [flag, text] : plain) {
+    if (text->empty()) continue;
+    double value = 0.0;
+    if (!absl::SimpleAtod(absl::StripAsciiWhitespace(*text), &value)) {
+      return FlagError(flag, absl::StrCat("'", *text, "': expected a number"));
+    }
+    if (text == &flags.rail_friction) {
+      stage->set_rail_friction_coefficient(value);
+    } else {
+      stage->mutable_motor()->set_encoder_counts_per_rev(value);
+    }
+  }
   return absl::OkStatus();
 }
 
@@ -116,6 +156,11 @@ absl::Status ApplyOptions(const PlanOptionFlags& flags, v1::PlanOptions* options
     absl::StatusOr<double> eta = PlainNumber("--regen-efficiency", flags.regen_efficiency);
     if (!eta.ok()) return eta.status();
     options->set_regen_efficiency(*eta);
+  }
+  if (!flags.tracking_limit.empty()) {
+    absl::StatusOr<double> counts = PlainNumber("--tracking-limit", flags.tracking_limit);
+    if (!counts.ok()) return counts.status();
+    options->set_tracking_limit_counts(*counts);
   }
   return absl::OkStatus();
 }
@@ -231,12 +276,32 @@ absl::StatusOr<v1::PlanRequest> BuildPlanRequest(const PlanFlags& flags) {
   }
   absl::StatusOr<double> stroke = FlagQuantity("--stroke", goal.stroke, Quantity::kLength);
   if (!stroke.ok()) return stroke.status();
+  if (!fixed_rate && goal.allow_shorter_stroke) {
+    return FlagError("--allow-shorter-stroke", "is for a fixed rate: give --stroke and --rate HZ");
+  }
   if (!fixed_rate) {
     request.mutable_max_rate()->set_stroke_m(*stroke);
+    if (!goal.duty.empty()) {
+      v1::Duty* duty = request.mutable_max_rate()->mutable_duty();
+      if (Lower(goal.duty) == "continuous") {
+        duty->set_continuous(true);
+      } else {
+        absl::StatusOr<double> seconds = FlagQuantity("--duty", goal.duty, Quantity::kDurationS);
+        if (!seconds.ok()) {
+          return FlagError("--duty",
+                           absl::StrCat("'", goal.duty, "': 'continuous' or a duration, e.g. 2h"));
+        }
+        duty->set_duration_s(*seconds);
+      }
+    }
     return request;
+  }
+  if (!goal.duty.empty()) {
+    return FlagError("--duty", "is for a max rate (--stroke without --rate HZ)");
   }
   v1::FixedRateGoal* fixed = request.mutable_fixed_rate();
   fixed->set_stroke_m(*stroke);
+  fixed->set_allow_shorter_stroke(goal.allow_shorter_stroke);
   fixed->set_cycle_hz(rate.cycle_hz);
   if (!goal.profile.empty()) {
     absl::StatusOr<v1::ProfileShape> profile = ParseProfile(goal.profile);
@@ -287,12 +352,6 @@ absl::StatusOr<v1::ExecuteRequest> BuildExecuteRequest(const ExecuteFlags& flags
   }
   absl::StatusOr<v1::PlanRequest> plan = BuildPlanRequest(flags.plan);
   if (!plan.ok()) return plan.status();
-  if (plan->goal_case() == v1::PlanRequest::kFixedRate) {
-    return absl::InvalidArgumentError(
-        "execute runs a max-rate plan (--stroke S [--rate max]), a stroke-for-rate plan "
-        "(--rate HZ) or vendor settings; a fixed-rate plan (--stroke with --rate HZ) is not "
-        "executable");
-  }
   *request.mutable_plan() = *std::move(plan);
   return request;
 }

@@ -17,6 +17,15 @@ struct StageFlags {
   std::string stage;  // --stage: a stage configured on the server
   std::string motor;  // --motor: a catalogue motor
   std::string load;   // --load: mass, e.g. 40lb
+  // Overrides of the stage's model (StageModel on the wire), with units:
+  std::string lead;            // --lead: ball-screw lead per revolution, e.g. 10mm
+  std::string platform_mass;   // --platform-mass, e.g. 4kg
+  std::string screw_diameter;  // --screw-diameter, e.g. 16mm
+  std::string screw_length;    // --screw-length, e.g. 500mm
+  std::string travel;          // --travel: the stage's usable travel, e.g. 300mm
+  std::string max_speed;       // --max-speed: the motor's speed cap, e.g. 4000rpm
+  std::string rail_friction;   // --rail-friction: coefficient [-]
+  std::string encoder_counts;  // --encoder-counts: per revolution [counts/rev]
 };
 
 // PlanOptions; every field optional (empty / 0: the server's default).
@@ -34,6 +43,7 @@ struct PlanOptionFlags {
   std::string thermal_time_constant;   // --thermal-time-constant, e.g. 10min (bare: s)
   std::string motor_constant;    // --motor-constant [N m/sqrt(W)]
   std::string regen_efficiency;  // --regen-efficiency [-]
+  std::string tracking_limit;    // --tracking-limit: the axis's following-error limit [counts]
 };
 
 // What to plan: the goal follows from which of these are set.
@@ -46,6 +56,8 @@ struct GoalFlags {
   std::string counts;         // --counts (predict / raw execute)
   std::string vel_limit;      // --vel-limit, e.g. 3000rpm
   std::string acc_limit;      // --acc-limit, e.g. 299880rpm/s
+  bool allow_shorter_stroke = false;  // --allow-shorter-stroke (fixed rate)
+  std::string duty;                   // --duty continuous|DURATION (max rate)
 };
 
 struct PlanFlags {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "google/rpc/error_details.pb.h"
 
 namespace shuttle::cli {
@@ -58,6 +59,10 @@ RpcError DecodeRpcError(const grpc::Status& status) {
   if (!details.ParseFromString(status.error_details())) return error;
   if (error.message.empty()) error.message = details.message();
   for (const google::protobuf::Any& any : details.details()) {
+    if (v1::RateOutOfReach reach; any.Is<v1::RateOutOfReach>() && any.UnpackTo(&reach)) {
+      error.out_of_reach = reach;
+      continue;
+    }
     google::rpc::BadRequest bad_request;
     if (!any.Is<google::rpc::BadRequest>() || !any.UnpackTo(&bad_request)) continue;
     for (const auto& violation : bad_request.field_violations()) {
@@ -70,7 +75,20 @@ RpcError DecodeRpcError(const grpc::Status& status) {
 std::string FormatRpcError(const RpcError& error, const std::string& prefix) {
   std::string text = absl::StrCat(prefix, StatusCodeName(error.code), ": ", error.message);
   for (const FieldViolation& violation : error.violations) {
-    absl::StrAppend(&text, "\n  field ", violation.field, ": ", violation.description);
+    if (violation.description == error.message) {
+      absl::StrAppend(&text, "\n  field ", violation.field);
+    } else {
+      absl::StrAppend(&text, "\n  field ", violation.field, ": ", violation.description);
+    }
+  }
+  if (error.out_of_reach) {
+    const v1::RateOutOfReach& r = *error.out_of_reach;
+    absl::StrAppend(
+        &text, absl::StrFormat("\n  max rate at %.4g m: %.4g Hz\n  max stroke at %.4g Hz: %.4g m"
+                               "\n  (or --allow-shorter-stroke to keep %.4g Hz on a shorter "
+                               "stroke)",
+                               r.stroke_m(), r.max_cycle_hz_at_stroke(), r.requested_cycle_hz(),
+                               r.max_stroke_m_at_rate(), r.requested_cycle_hz()));
   }
   return text;
 }

@@ -4,8 +4,11 @@
 
 #include <grpcpp/support/status.h>
 
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "shuttle/v1/plan.pb.h"
 
 namespace shuttle::cli {
 
@@ -18,6 +21,8 @@ struct RpcError {
   grpc::StatusCode code = grpc::StatusCode::OK;
   std::string message;
   std::vector<FieldViolation> violations;  // empty when the server attached none
+  // A rate the motor cannot reach: what it can (shuttle.v1.RateOutOfReach).
+  std::optional<v1::RateOutOfReach> out_of_reach;
 };
 
 // Returns the canonical name of `code` ("INVALID_ARGUMENT").
@@ -28,7 +33,8 @@ const char* StatusCodeName(grpc::StatusCode code);
 RpcError DecodeRpcError(const grpc::Status& status);
 
 // Formats `error` for stderr: "<prefix>CODE: message" then one line per
-// violation, "  field <field>: <description>".
+// violation, "  field <field>: <description>" (the message itself when the
+// description repeats it), then the limits of a RateOutOfReach.
 std::string FormatRpcError(const RpcError& error, const std::string& prefix);
 
 }  // namespace shuttle::cli

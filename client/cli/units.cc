@@ -100,6 +100,31 @@ const char* CanonicalUnit(Quantity quantity) { return Info(quantity).canonical; 
 
 const char* AcceptedUnits(Quantity quantity) { return Info(quantity).accepted; }
 
+// What a bare `number` most likely meant, for the error's hint.
+std::string BareHint(absl::string_view number, Quantity quantity) {
+  switch (quantity) {
+    case Quantity::kLength: {
+      double v = 0.0;
+      const bool whole = absl::SimpleAtod(number, &v) && std::abs(v) >= 1.0;
+      return whole ? absl::StrCat(number, "cm or ", number, "mm")
+                   : absl::StrCat(number, "m or ", number, "in");
+    }
+    case Quantity::kMass:
+      return absl::StrCat(number, "kg or ", number, "lb");
+    case Quantity::kRate:
+      return absl::StrCat(number, "hz");
+    case Quantity::kSpeed:
+      return absl::StrCat(number, "rpm");
+    case Quantity::kAcceleration:
+      return absl::StrCat(number, "rpm/s");
+    case Quantity::kTimeMs:
+      return absl::StrCat(number, "ms");
+    case Quantity::kDurationS:
+      break;
+  }
+  return absl::StrCat(number, "s");
+}
+
 absl::StatusOr<double> ParseQuantity(absl::string_view text, Quantity quantity) {
   const absl::string_view trimmed = absl::StripAsciiWhitespace(text);
   const QuantityInfo& info = Info(quantity);
@@ -113,7 +138,14 @@ absl::StatusOr<double> ParseQuantity(absl::string_view text, Quantity quantity) 
   }
   const std::string unit =
       absl::AsciiStrToLower(absl::StripAsciiWhitespace(trimmed.substr(length)));
-  if (unit.empty()) return number;
+  if (unit.empty()) {
+    // A bare number is ambiguous ("--stroke 4" is 4 m, "--load 40" may be
+    // pounds): only 0 and seconds, the SI durations, go without a unit.
+    if (number == 0.0 || quantity == Quantity::kDurationS) return number;
+    return absl::InvalidArgumentError(absl::StrCat("'", text, "': no unit; did you mean ",
+                                                   BareHint(trimmed, quantity),
+                                                   "? (units: ", info.accepted, ")"));
+  }
   for (const UnitFactor& candidate : info.units) {
     if (unit == candidate.suffix) return number * candidate.factor;
   }

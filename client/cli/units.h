@@ -31,9 +31,11 @@ const char* CanonicalUnit(Quantity quantity);
 const char* AcceptedUnits(Quantity quantity);
 
 // Parses "<number>[unit]" into the canonical unit of `quantity`: ("4cm",
-// kLength) -> 0.04. A bare number is in the canonical unit; a space between
-// number and unit is allowed. Fails, naming the text, on a missing or
-// non-finite number or an unknown unit.
+// kLength) -> 0.04. A space between number and unit is allowed. A bare
+// number is refused with a hint ("4: no unit; did you mean 4cm or 4mm?"),
+// except 0 and a duration in seconds (kDurationS, the SI unit its help
+// names). Fails, naming the text, on a missing or non-finite number or an
+// unknown unit.
 absl::StatusOr<double> ParseQuantity(absl::string_view text, Quantity quantity);
 
 // start, start + step, ... up to and including stop (within step * 1e-9), in

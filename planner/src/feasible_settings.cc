@@ -188,6 +188,8 @@ absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
   vs.dwell_ms = request.dwell_ms;
   vs.move_done_delay_ms = request.move_done_delay_ms;
   vs.timing = request.timing;
+  // As the drive takes them; down keeps them followable.
+  if (request.round_for_drive) vs = RoundForDrive(vs, stage.motor);
   SHUTTLE_RETURN_IF_ERROR(vs.Validate(stage.motor));
 
   const double v_cmd = std::min(RpmToRadPerS(vs.vel_limit_rpm), env.speed_cap_rad_s());

@@ -48,6 +48,16 @@ absl::Status SetFact(MotorModel& motor, absl::string_view name, int line, absl::
     motor.encoder_counts_per_rev = value;
   } else if (key == "max_speed_rpm") {
     motor.max_speed_rpm = value;
+  } else if (key == "thermal_time_constant_s") {
+    if (!(value >= 1e-3 && value <= 1e7)) {
+      return LineError(name, line, "thermal_time_constant_s must be in [1e-3, 1e7] s");
+    }
+    motor.thermal_time_constant_s = value;
+  } else if (key == "motor_constant_n_m_per_sqrt_w") {
+    if (!(value >= 1e-6 && value <= 1e6)) {
+      return LineError(name, line, "motor_constant_n_m_per_sqrt_w must be in [1e-6, 1e6]");
+    }
+    motor.motor_constant_n_m_per_sqrt_w = value;
   } else {
     return LineError(name, line, absl::StrCat("unknown fact '", key, "'"));
   }

@@ -70,6 +70,7 @@ absl::StatusOr<ServoPlan> Finish(const StageModel& stage, const TorqueEnvelope& 
   vs.dwell_ms = options.dwell_ms;
   vs.move_done_delay_ms = options.move_done_delay_ms;
   vs.timing = options.timing;
+  vs = RoundForDrive(vs, stage.motor);  // predicted as the drive takes them
   plan.prediction = PredictVendorCycle(
       env, CountsToStroke(stage, vs.distance_counts) / stage.MetresPerRadian(), vs);
   return plan;

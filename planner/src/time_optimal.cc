@@ -255,9 +255,9 @@ absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage, const T
     SHUTTLE_ASSIGN_OR_RETURN(paper_hz, MaxRateHz(stage, env, request.stroke_m, rates));
   }
   plan.symmetric_cycle_hz = with_dwell(symmetric_hz);
-  plan.paper_cycle_hz = with_dwell(paper_hz);
+  plan.paper_method_cycle_hz = with_dwell(paper_hz);
   plan.gain_over_symmetric = plan.cycle_hz / plan.symmetric_cycle_hz - 1.0;
-  plan.gain_over_paper = plan.cycle_hz / plan.paper_cycle_hz - 1.0;
+  plan.gain_over_paper = plan.cycle_hz / plan.paper_method_cycle_hz - 1.0;
 
   if (m.reaches_speed_cap) {
     plan.binding = {Limit::kSpeedCap, plan.peak_speed_rpm,

@@ -60,6 +60,17 @@ absl::Status VendorSettings::Validate(const MotorModel& motor) const {
   return timing.Validate("vendor_settings.");
 }
 
+VendorSettings RoundForDrive(VendorSettings s, const MotorModel& motor) {
+  // A relative hair up first, so a value a unit conversion left just under
+  // a whole step keeps it.
+  const auto down = [](double value, double step) {
+    return std::max(step, step * std::floor(value / step * (1.0 + 1e-12)));
+  };
+  s.vel_limit_rpm = std::min(down(s.vel_limit_rpm, kVelLimitResolutionRpm), motor.max_speed_rpm);
+  s.acc_limit_rpm_s = down(s.acc_limit_rpm_s, kAccLimitResolutionRpmS);
+  return s;
+}
+
 int64_t StrokeToCounts(const StageModel& stage, double stroke_m) {
   return static_cast<int64_t>(
       std::llround(stage.motor.encoder_counts_per_rev * stroke_m / stage.screw.lead_m));

@@ -253,7 +253,7 @@ TEST_F(CliTest, PlanReportOptionsAreSentAndBadOnesRefusedBeforeCalling) {
   o = Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "2cm,4cm", "--csv"});
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_THAT(o.out, AllOf(HasSubstr("time_optimal_cycle_hz"), HasSubstr("feasible_cycle_hz"),
-                           HasSubstr("paper_cycle_hz"), HasSubstr("thermal_time_allowed_s"),
+                           HasSubstr("paper_method_cycle_hz"), HasSubstr("thermal_time_allowed_s"),
                            HasSubstr("energy_per_cycle_j")));
   o = Shuttlectl({"--target", server_.target(), "sweep", "--strokes", "2cm,4cm", "--csv",
                   "--paper-columns-only"});
@@ -264,11 +264,49 @@ TEST_F(CliTest, PlanReportOptionsAreSentAndBadOnesRefusedBeforeCalling) {
 
 TEST_F(CliTest, ServerErrorNamesCodeAndField) {
   server_.service().set_behaviour(Failing(grpc::StatusCode::INVALID_ARGUMENT, "max_rate.stroke_m"));
-  const Outcome o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "-1", "--json"});
+  const Outcome o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "-1m", "--json"});
   EXPECT_EQ(o.code, 23);
   EXPECT_EQ(o.out, "");
   EXPECT_THAT(o.err, HasSubstr(absl::StrCat(server_.target(), ": INVALID_ARGUMENT: rejected")));
   EXPECT_THAT(o.err, HasSubstr("field max_rate.stroke_m: must be > 0, got -1"));
+}
+
+// Text leads with the recommendation and keeps the rest for --details.
+TEST_F(CliTest, PlanTextLeadsWithTheRecommendation) {
+  Outcome o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "4cm"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.out.rfind("recommendation ", 0), 0u) << o.out;
+  EXPECT_THAT(o.out, AllOf(HasSubstr("recommended_vel_limit_rpm"), HasSubstr("why"),
+                           Not(HasSubstr("branch"))));
+  o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "4cm", "--details"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.out.rfind("recommendation ", 0), 0u) << o.out;
+  EXPECT_THAT(o.out, AllOf(HasSubstr("branch"), HasSubstr("max_trajectory")));
+}
+
+// A rate out of reach exits 31 and prints what is reachable; asked for, the
+// stroke may shrink instead.
+TEST_F(CliTest, AnUnreachableRatePrintsTheLimits) {
+  Outcome o =
+      Shuttlectl({"--target", server_.target(), "plan", "--stroke", "4cm", "--rate", "9hz"});
+  EXPECT_EQ(o.code, 31) << o.err;
+  EXPECT_THAT(o.err,
+              AllOf(HasSubstr("OUT_OF_RANGE"), HasSubstr("max rate at 0.04 m: 2.5 Hz"),
+                    HasSubstr("max stroke at 9 Hz: 0.01 m"), HasSubstr("--allow-shorter-stroke")));
+  o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "4cm", "--rate", "9hz",
+                  "--allow-shorter-stroke"});
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_TRUE(server_.service().last_plan().fixed_rate().allow_shorter_stroke());
+}
+
+// A bare number is refused before anything is sent, with a hint.
+TEST_F(CliTest, ABareNumberIsRefusedWithAHint) {
+  const Outcome o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "4"});
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.err, HasSubstr("'4': no unit; did you mean 4cm or 4mm?"));
+  EXPECT_EQ(
+      Shuttlectl({"--target", server_.target(), "plan", "--stroke", "4cm", "--load", "40"}).code,
+      2);
 }
 
 TEST_F(CliTest, TokenIsSentAsBearerMetadata) {

@@ -92,6 +92,33 @@ grpc::Status FakeMotionService::Begin() {
   return grpc::Status(b.fail_code, b.fail_message, details.SerializeAsString());
 }
 
+namespace {
+
+// OUT_OF_RANGE on fixed_rate.cycle_hz with a BadRequest and a
+// RateOutOfReach detail, as shuttled's refusal of a rate out of reach.
+grpc::Status RateOutOfReach(const v1::FixedRateGoal& goal) {
+  const std::string message =
+      absl::StrCat("fixed_rate.cycle_hz = ", goal.cycle_hz(), ": the motor cannot keep it");
+  google::rpc::BadRequest bad;
+  auto* violation = bad.add_field_violations();
+  violation->set_field("fixed_rate.cycle_hz");
+  violation->set_description(message);
+  v1::RateOutOfReach reach;
+  reach.set_field("fixed_rate.cycle_hz");
+  reach.set_requested_cycle_hz(goal.cycle_hz());
+  reach.set_stroke_m(goal.stroke_m());
+  reach.set_max_cycle_hz_at_stroke(2.5);
+  reach.set_max_stroke_m_at_rate(0.01);
+  google::rpc::Status rich;
+  rich.set_code(grpc::StatusCode::OUT_OF_RANGE);
+  rich.set_message(message);
+  rich.add_details()->PackFrom(bad);
+  rich.add_details()->PackFrom(reach);
+  return grpc::Status(grpc::StatusCode::OUT_OF_RANGE, message, rich.SerializeAsString());
+}
+
+}  // namespace
+
 grpc::Status FakeMotionService::Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
                                      v1::PlanResponse* response) {
   {
@@ -117,6 +144,11 @@ grpc::Status FakeMotionService::Plan(grpc::ServerContext* context, const v1::Pla
       response->set_cycle_hz(request->stroke_for_rate().cycle_hz());
       break;
     case v1::PlanRequest::kFixedRate:
+      // As shuttled: a rate out of reach (here, past 5 Hz) is refused with
+      // what is reachable, unless the stroke may shrink.
+      if (request->fixed_rate().cycle_hz() > 5.0 && !request->fixed_rate().allow_shorter_stroke()) {
+        return RateOutOfReach(request->fixed_rate());
+      }
       stroke = request->fixed_rate().stroke_m() * 0.9;
       response->set_branch("max_to_real");
       response->set_cycle_hz(request->fixed_rate().cycle_hz());
@@ -144,6 +176,16 @@ grpc::Status FakeMotionService::Plan(grpc::ServerContext* context, const v1::Pla
   *response->mutable_vendor_settings() = VendorFor(stroke);
   response->set_predicted_cycle_hz(response->cycle_hz() * 0.97);
   response->mutable_binding()->set_limit("torque_envelope");
+  // Every plan leads with its recommendation (here, the plan's settings).
+  v1::Recommendation& r = *response->mutable_recommendation();
+  *r.mutable_vendor_settings() = response->vendor_settings();
+  r.set_predicted_cycle_hz(response->predicted_cycle_hz());
+  r.set_predicted_cycle_hz_low(response->predicted_cycle_hz() * 0.95);
+  r.set_predicted_cycle_hz_high(response->predicted_cycle_hz() * 1.05);
+  r.set_stroke_m(stroke);
+  r.set_kind(request->goal_case() == v1::PlanRequest::kFixedRate ? "target_rate" : "max_rate");
+  r.set_why("fake: the plan's settings");
+  r.mutable_binding()->set_limit("torque_envelope");
   return grpc::Status::OK;
 }
 
@@ -244,7 +286,7 @@ grpc::Status FakeMotionService::Sweep(grpc::ServerContext*, const v1::SweepReque
         point->set_predicted_cycle_hz(point->cycle_hz() * 0.97);
         *point->mutable_vendor_settings() = VendorFor(stroke);
         if (!request->paper_columns_only()) {
-          point->set_paper_cycle_hz(point->cycle_hz());
+          point->set_paper_method_cycle_hz(point->cycle_hz());
           point->set_symmetric_cycle_hz(point->cycle_hz() * 0.99);
           point->set_time_optimal_cycle_hz(point->cycle_hz() * 1.04);
           point->set_feasible_cycle_hz(point->cycle_hz() * 0.8);

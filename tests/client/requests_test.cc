@@ -155,9 +155,15 @@ TEST(BuildExecuteRequest, UsageErrors) {
   flags.plan = Goal("4cm", "max");
   EXPECT_FALSE(BuildExecuteRequest(flags).ok());  // no --cycles
   flags.cycles = 5;
-  flags.plan = Goal("4cm", "2hz");  // fixed rate: not executable
+  flags.plan = Goal("4cm", "2hz");  // fixed rate: the settings that keep it
+  ASSERT_TRUE(BuildExecuteRequest(flags).ok());
+  EXPECT_TRUE(BuildExecuteRequest(flags)->plan().has_fixed_rate());
+  flags.plan.goal.duty = "continuous";  // a duty is for a max rate
+  EXPECT_THAT(std::string(BuildExecuteRequest(flags).status().message()), HasSubstr("--duty"));
+  flags.plan = Goal("4cm", "max");
+  flags.plan.goal.allow_shorter_stroke = true;  // for a fixed rate
   EXPECT_THAT(std::string(BuildExecuteRequest(flags).status().message()),
-              HasSubstr("not executable"));
+              HasSubstr("--allow-shorter-stroke"));
   flags.plan = Goal("4cm", "");
   flags.plan.goal.counts = "100";  // both kinds of motion
   EXPECT_FALSE(BuildExecuteRequest(flags).ok());

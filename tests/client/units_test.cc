@@ -22,7 +22,6 @@ TEST(ParseQuantity, LengthSuffixes) {
   EXPECT_DOUBLE_EQ(Parse("1.5cm", Quantity::kLength), 0.015);
   EXPECT_DOUBLE_EQ(Parse("15mm", Quantity::kLength), 0.015);
   EXPECT_DOUBLE_EQ(Parse("0.04m", Quantity::kLength), 0.04);
-  EXPECT_DOUBLE_EQ(Parse("0.04", Quantity::kLength), 0.04);  // bare: metres
   EXPECT_DOUBLE_EQ(Parse("1in", Quantity::kLength), 0.0254);
   EXPECT_DOUBLE_EQ(Parse(" 4 CM ", Quantity::kLength), 0.04);  // spaces, any case
   EXPECT_DOUBLE_EQ(Parse("4e1mm", Quantity::kLength), 0.04);   // exponent, then a unit
@@ -41,14 +40,32 @@ TEST(ParseQuantity, MassRateSpeedAccelerationTime) {
   EXPECT_DOUBLE_EQ(Parse("50rps", Quantity::kSpeed), 3000.0);
   EXPECT_NEAR(Parse("314.159265rad/s", Quantity::kSpeed), 3000.0, 1e-5);
   EXPECT_DOUBLE_EQ(Parse("299880rpm/s", Quantity::kAcceleration), 299880.0);
-  EXPECT_DOUBLE_EQ(Parse("299880", Quantity::kAcceleration), 299880.0);
   EXPECT_NEAR(Parse("1rad/s^2", Quantity::kAcceleration), 9.5492966, 1e-6);
   EXPECT_DOUBLE_EQ(Parse("1ms", Quantity::kTimeMs), 1.0);
   EXPECT_DOUBLE_EQ(Parse("0.5s", Quantity::kTimeMs), 500.0);
-  EXPECT_DOUBLE_EQ(Parse("1", Quantity::kTimeMs), 1.0);  // bare: ms, like dwell_ms
   EXPECT_DOUBLE_EQ(Parse("30s", Quantity::kDurationS), 30.0);
   EXPECT_DOUBLE_EQ(Parse("2min", Quantity::kDurationS), 120.0);
   EXPECT_DOUBLE_EQ(Parse("250ms", Quantity::kDurationS), 0.25);
+}
+
+// A bare number is ambiguous ("--stroke 4", "--load 40"): refused with a
+// hint, except 0 and durations in seconds (the SI unit their help names).
+TEST(ParseQuantity, BareNumbersAreRefusedWithAHint) {
+  const auto message = [](const char* text, Quantity quantity) {
+    return std::string(ParseQuantity(text, quantity).status().message());
+  };
+  EXPECT_EQ(message("4", Quantity::kLength),
+            "'4': no unit; did you mean 4cm or 4mm? (units: "
+            "m, cm, mm, um, in)");
+  EXPECT_THAT(message("0.04", Quantity::kLength), HasSubstr("did you mean 0.04m or 0.04in?"));
+  EXPECT_THAT(message("40", Quantity::kMass), HasSubstr("did you mean 40kg or 40lb?"));
+  EXPECT_THAT(message("2", Quantity::kRate), HasSubstr("did you mean 2hz?"));
+  EXPECT_THAT(message("3000", Quantity::kSpeed), HasSubstr("did you mean 3000rpm?"));
+  EXPECT_THAT(message("299880", Quantity::kAcceleration), HasSubstr("did you mean 299880rpm/s?"));
+  EXPECT_THAT(message("1", Quantity::kTimeMs), HasSubstr("did you mean 1ms?"));
+  EXPECT_DOUBLE_EQ(Parse("30", Quantity::kDurationS), 30.0);
+  EXPECT_DOUBLE_EQ(Parse("0", Quantity::kLength), 0.0);
+  EXPECT_FALSE(ParseValueSet("1:5:1", Quantity::kLength).ok());
 }
 
 TEST(ParseQuantity, NegativeValuesParseAndAreLeftToTheServer) {

@@ -52,7 +52,7 @@ TEST_F(BeyondPaperTest, MaxRatePlanCarriesEveryReport) {
   ASSERT_TRUE(plan.has_time_optimal());
   const v1::TimeOptimal& t = plan.time_optimal();
   EXPECT_GE(t.cycle_hz(), t.symmetric_cycle_hz());
-  EXPECT_GT(t.paper_cycle_hz(), 0.0);
+  EXPECT_GT(t.paper_method_cycle_hz(), 0.0);
   EXPECT_NEAR(t.gain_over_symmetric(), t.cycle_hz() / t.symmetric_cycle_hz() - 1.0, 1e-12);
   EXPECT_DOUBLE_EQ(t.stroke_m(), 0.04);
   EXPECT_FALSE(t.binding().limit().empty());
@@ -174,7 +174,7 @@ TEST_F(BeyondPaperTest, SweepColumnsAndPaperColumnsOnly) {
       }
       EXPECT_GE(p.time_optimal_cycle_hz(), p.symmetric_cycle_hz());
       EXPECT_LT(p.feasible_cycle_hz(), p.time_optimal_cycle_hz());
-      EXPECT_GT(p.paper_cycle_hz(), 0.0);
+      EXPECT_GT(p.paper_method_cycle_hz(), 0.0);
       EXPECT_GT(p.rms_torque_n_m(), 0.0);
       EXPECT_GT(p.energy_per_cycle_j(), 0.0);
       EXPECT_GT(p.feasible_settings().acc_limit_rpm_s(), 0.0);

@@ -64,6 +64,63 @@ TEST_F(Fleet, ExecuteRunsOnEveryStageAndReportsEach) {
   EXPECT_EQ(Count(json, "\"completed\""), 3) << json;
 }
 
+// A fleet file gives each stage its own request: three stages, three
+// strokes and rates, one table and one exit code.
+TEST_F(Fleet, AFleetFileRunsEachStageItsOwnRequest) {
+  const std::string path = WriteTempConfig(
+      "stages:\n"
+      "  - name: rig-a\n    target: " +
+      stages_[0].target() +
+      "\n    stroke: 2cm\n"
+      "    rate: max\n    cycles: 3\n"
+      "  - name: rig-b\n    target: " +
+      stages_[1].target() +
+      "\n    stroke: 4cm\n"
+      "    rate: 2hz\n    cycles: 4\n    load: 1kg\n"
+      "  - name: rig-c\n    target: " +
+      stages_[2].target() +
+      "\n    stroke: 3cm\n"
+      "    rate: 1.5hz\n    cycles: 2\n    dwell: 5ms\n");
+  int rc = 0;
+  const std::string json =
+      RunCommand(std::string(SHUTTLECTL_PATH) + " --json fleet run " + path + " 2>/dev/null", &rc);
+  EXPECT_EQ(rc, 0) << json;
+  EXPECT_EQ(Count(json, "\"completed\""), 3) << json;
+  EXPECT_NE(json.find("rig-b@" + stages_[1].target()), std::string::npos) << json;
+  EXPECT_NE(json.find("\"requested_cycles\": 4"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"requested_cycles\": 2"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"dwell_ms\": 5"), std::string::npos) << json;
+}
+
+// A stage that fails (an unreachable rate) never stops the others.
+TEST_F(Fleet, AFailingStageInAFleetFileStopsNoOther) {
+  const std::string path = WriteTempConfig(
+      "stages:\n"
+      "  - target: " +
+      stages_[0].target() +
+      "\n    stroke: 2cm\n    cycles: 3\n"
+      "  - target: " +
+      stages_[1].target() +
+      "\n    stroke: 4cm\n    rate: 9hz\n"
+      "    cycles: 3\n"
+      "  - target: " +
+      stages_[2].target() + "\n    stroke: 2cm\n    cycles: 3\n");
+  int rc = 0;
+  const std::string json =
+      RunCommand(std::string(SHUTTLECTL_PATH) + " --json fleet run " + path + " 2>/dev/null", &rc);
+  EXPECT_EQ(rc, 20 + static_cast<int>(grpc::StatusCode::OUT_OF_RANGE)) << json;
+  EXPECT_EQ(Count(json, "\"completed\""), 2) << json;
+  EXPECT_NE(json.find("OUT_OF_RANGE"), std::string::npos) << json;
+
+  // A misspelt key is refused before anything moves, naming the valid ones.
+  const std::string bad =
+      WriteTempConfig("stages:\n  - target: " + stages_[0].target() + "\n    strok: 2cm\n");
+  const std::string out =
+      RunCommand(std::string(SHUTTLECTL_PATH) + " fleet run " + bad + " 2>&1", &rc);
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("unknown key 'strok'; valid keys: name, target"), std::string::npos) << out;
+}
+
 TEST_F(Fleet, ADeadStageIsReportedNotHidden) {
   stages_[1].Signal(SIGKILL);
   stages_[1].Wait();

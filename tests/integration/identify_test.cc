@@ -217,6 +217,9 @@ TEST_F(IdentifyTest, AWindowTooCostlyForTheRunIsRefused) {
 TEST_F(IdentifyTest, PredictionsUseTheAxisStageWithItsLoad) {
   v1::PlanRequest plan = MaxRate(0.03);
   plan.mutable_stage()->set_load_kg(kAxisLoadKg);
+  // A Plan names no axis: it is told the axis's tracking limit, which an
+  // Execute on the axis takes by itself.
+  plan.mutable_options()->set_tracking_limit_counts(kTrackingLimitCounts);
   v1::PlanResponse planned;
   {
     grpc::ClientContext ctx;
@@ -225,7 +228,8 @@ TEST_F(IdentifyTest, PredictionsUseTheAxisStageWithItsLoad) {
   }
   const v1::ExecuteSummary run = Execute(MaxRate(0.03), 3);
   ASSERT_EQ(run.stop_reason(), "completed") << run.detail();
-  EXPECT_NEAR(run.predicted_cycle_hz(), planned.predicted_cycle_hz(), 1e-9);
+  // Execute runs the plan's recommendation.
+  EXPECT_NEAR(run.predicted_cycle_hz(), planned.recommendation().predicted_cycle_hz(), 1e-9);
 
   v1::SweepRequest sweep;
   sweep.add_strokes_m(0.03);
@@ -245,7 +249,7 @@ TEST_F(IdentifyTest, PredictionsUseTheAxisStageWithItsLoad) {
   }
   ASSERT_TRUE(point.executed()) << point.error();
   EXPECT_DOUBLE_EQ(point.load_kg(), kAxisLoadKg);
-  EXPECT_NEAR(point.predicted_cycle_hz(), planned.predicted_cycle_hz(), 1e-9);
+  EXPECT_NEAR(point.predicted_cycle_hz(), planned.recommendation().predicted_cycle_hz(), 1e-9);
   v1::IdentifyRequest request;
   request.set_run_id(point.run_id());
   v1::IdentifyResponse fit;

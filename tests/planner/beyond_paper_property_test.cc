@@ -297,6 +297,7 @@ TEST(BeyondPaperProperty, SampledTimeOptimalCycleStaysOnTheEnvelope) {
 TEST(BeyondPaperProperty, FeasibleSettingsAreFollowedAndNoVelocityLimitDoesBetter) {
   ForRandomStages(105, [](const StageModel& stage, std::mt19937_64& rng) {
     FeasibleSettingsRequest request;
+    request.round_for_drive = false;  // the exact optimum, before the drive's rounding
     request.stroke_m = RandomStroke(stage, rng);
     request.dwell_ms = 0.0;
     const auto fs = PlanFeasibleSettings(stage, request);

@@ -30,6 +30,7 @@ TEST(FeasibleSettings, ConstantAccelerationGivesTheTimeOptimalMove) {
   stage.torque_floor_n_m = 0.0;
   for (double stroke : {0.005, 0.04}) {  // a triangle below the cap; a trapezoid at the cap
     FeasibleSettingsRequest request;
+    request.round_for_drive = false;  // the exact optimum, before the drive's rounding
     request.stroke_m = stroke;
     request.friction = false;
     request.dwell_ms = 0.0;
@@ -51,6 +52,7 @@ TEST(FeasibleSettings, ReferenceOptimaMatchTheStationaryPointOfEachPiece) {
   // 2 mm: optimum on the flat part of the curve (below 2000 rpm), drive 5.65 - tc - b w.
   {
     FeasibleSettingsRequest request;
+    request.round_for_drive = false;  // the exact optimum, before the drive's rounding
     request.stroke_m = 0.002;
     const auto fs = PlanFeasibleSettings(stage, request);
     ASSERT_TRUE(fs.ok()) << fs.status();
@@ -66,6 +68,7 @@ TEST(FeasibleSettings, ReferenceOptimaMatchTheStationaryPointOfEachPiece) {
   // 1.5 cm: optimum on the falling part, T_m = 5.65 - 4.75 (w - w_2000) / (w_3000 - w_2000).
   {
     FeasibleSettingsRequest request;
+    request.round_for_drive = false;  // the exact optimum, before the drive's rounding
     request.stroke_m = 0.015;
     const auto fs = PlanFeasibleSettings(stage, request);
     ASSERT_TRUE(fs.ok()) << fs.status();
@@ -89,6 +92,7 @@ TEST(FeasibleSettings, ReferenceStrokesAreFollowedExactly) {
                "f_paper_settings_predicted_hz  binding\n";
   for (double cm : {1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 7.5, 10.0}) {
     FeasibleSettingsRequest request;
+    request.round_for_drive = false;  // the exact optimum, before the drive's rounding
     request.stroke_m = cm / 100.0;  // default dwell 1 ms, as on the reference hardware
     const auto fs = PlanFeasibleSettings(stage, request);
     ASSERT_TRUE(fs.ok()) << fs.status();
@@ -169,6 +173,7 @@ TEST(Followability, ReportsWhereTheCommandOutrunsTheEnvelope) {
 TEST(FeasibleSettings, RejectsBadRequests) {
   const StageModel stage = ReferenceStage();
   FeasibleSettingsRequest request;
+  request.round_for_drive = false;  // the exact optimum, before the drive's rounding
   request.stroke_m = -1.0;
   EXPECT_EQ(PlanFeasibleSettings(stage, request).status().code(),
             absl::StatusCode::kInvalidArgument);

@@ -70,6 +70,26 @@ TEST(MotorCatalog, ParseErrorsNameTheLine) {
   EXPECT_TRUE(ok->rated.empty());
 }
 
+TEST(MotorCatalog, ThermalConstantsAreFactsOrUnknown) {
+  const absl::StatusOr<MotorModel> with =
+      ParseMotorCsv("m",
+                    "#@ thermal_time_constant_s = 1500\n#@ motor_constant_n_m_per_sqrt_w = 0.35\n"
+                    "rpm,peak_nm\n0,2\n1000,1\n");
+  ASSERT_TRUE(with.ok()) << with.status();
+  ASSERT_TRUE(with->thermal_time_constant_s.has_value());
+  EXPECT_DOUBLE_EQ(*with->thermal_time_constant_s, 1500.0);
+  EXPECT_DOUBLE_EQ(*with->motor_constant_n_m_per_sqrt_w, 0.35);
+  // The reference motor's are not published: unknown, so plans say they use a placeholder.
+  const absl::StatusOr<MotorModel> reference = ParseMotorCsv("m", "rpm,peak_nm\n0,2\n1000,1\n");
+  ASSERT_TRUE(reference.ok());
+  EXPECT_FALSE(reference->thermal_time_constant_s.has_value());
+  EXPECT_NE(ParseMotorCsv("m", "#@ thermal_time_constant_s = -1\nrpm,peak_nm\n0,1\n")
+                .status()
+                .message()
+                .find("thermal_time_constant_s"),
+            absl::string_view::npos);
+}
+
 TEST(MotorCatalog, LoadsFromAFile) {
   const std::string path = ::testing::TempDir() + "/my-motor.csv";
   {

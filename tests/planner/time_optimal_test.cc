@@ -127,7 +127,7 @@ TEST(TimeOptimal, ReferenceStrokesBesideTheSymmetricAndPaperRates) {
     EXPECT_TRUE(NearRelative(plan->move_time_s, ref, 1e-5)) << cm;
     std::cout << absl::StrFormat(
         "%9.1f  %8.4f  %13.4f  %10.4f  %10.2f  %12.2f  %8.1f  %12.1f  %s\n", cm, plan->cycle_hz,
-        plan->symmetric_cycle_hz, plan->paper_cycle_hz, 100 * plan->gain_over_symmetric,
+        plan->symmetric_cycle_hz, plan->paper_method_cycle_hz, 100 * plan->gain_over_symmetric,
         100 * plan->gain_over_paper, plan->peak_speed_rpm,
         100 * plan->switch_position_m / request.stroke_m, LimitName(plan->binding.limit));
   }

@@ -1,11 +1,16 @@
-// The server config: defaults, typed parsing, errors that name the key, and
-// no crash on malformed YAML (a fuzzer finding).
+// The server config: defaults, typed parsing, the config's own stages,
+// errors that name the key (and list the valid ones), the example in
+// deploy/examples, and no crash on malformed YAML (a fuzzer finding).
 #include "config.h"
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "gtest/gtest.h"
+#include "shuttle/planner/reference_stage.h"
 
 namespace shuttle::server {
 namespace {
@@ -96,8 +101,9 @@ TEST(Config, ErrorsNameTheKey) {
     EXPECT_EQ(config.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_NE(config.status().message().find(fragment), std::string::npos) << config.status();
   };
-  expect("listne: 1\n", "listne: unknown key");
-  expect("axes:\n  - name: a\n    virtual: {servo_rate: 1}\n", "axes[0].virtual.servo_rate");
+  expect("listne: 1\n", "top level: unknown key 'listne'");
+  expect("axes:\n  - name: a\n    virtual: {servo_rate: 1}\n",
+         "axes[0].virtual: unknown key 'servo_rate'");
   expect("axes:\n  - name: a\n    virtual: {servo_rate_hz: fast}\n", "axes[0].virtual.servo_rate_hz");
   expect("axes:\n  - name: a\n    backend: steam\n", "axes[0].backend");
   expect("axes:\n  - name: a\n  - name: a\n", "axes[1].name");
@@ -105,6 +111,135 @@ TEST(Config, ErrorsNameTheKey) {
   expect("auth:\n  tokens: [{role: operate, token: short}]\n", "at least 16 characters");
   expect("axes: 3\n", "axes must be a list");
   expect("{", "not valid YAML");
+  expect("stages:\n  s: {screw: {lead_m: 0}}\n", "config: stages.s.screw.lead_m = 0: must be in");
+  expect("stages:\n  s: {load_kg: -1}\n", "config: stages.s.load_kg = -1");
+  expect(
+      "stages:\n  s:\n    motor: {peak: [{speed_rpm: 5, torque_n_m: 1}, "
+      "{speed_rpm: 9, torque_n_m: 1}]}\n",
+      "config: stages.s.motor.peak[0].speed_rpm = 5: the curve must start at 0 rpm");
+  expect("stages:\n  s:\n    motor: {peak: [{speed_rpm: 0}]}\n",
+         "stages.s.motor.peak[0]: needs both speed_rpm and torque_n_m");
+  expect("stages:\n  s: {motor: {catalog_name: nope}}\n",
+         "stages.s.motor.catalog_name: 'nope' is not a catalogue motor (known: "
+         "teknic-clearpath-schp-3426.estimate");
+  expect("motor_files: [/nonexistent/gone.csv]\nstages:\n  s: {motor: {catalog_name: gone}}\n",
+         "stages.s.motor.catalog_name: motor file '/nonexistent/gone.csv' cannot be read");
+  expect("stages:\n  reference: {platform_mass_kg: 3}\n", "stages.reference: the reference stage");
+  expect("stages:\n  s: {}\naxes:\n  - name: a\n    stage: t\n",
+         "axes[0].stage: 't' is not a configured stage (known: reference, s)");
+}
+
+// A misspelt key's message says where it is and lists the keys valid there,
+// so the config can be fixed without reading config.cc.
+TEST(Config, UnknownKeysListTheValidOnes) {
+  const auto message = [](const std::string& yaml) {
+    const auto config = ParseServerConfig(yaml);
+    EXPECT_FALSE(config.ok()) << yaml;
+    EXPECT_EQ(config.status().code(), absl::StatusCode::kInvalidArgument);
+    return std::string(config.status().message());
+  };
+  EXPECT_EQ(message("listne: 127.0.0.1:6000\n"),
+            "config: top level: unknown key 'listne'; valid keys: listen, run_db, motor_files, "
+            "allow_insecure_remote, tls, auth, limits, keepalive, reflection, stages, axes");
+  EXPECT_EQ(message("stages:\n  mystage:\n    leed_m: 0.01\n"),
+            "config: stages.mystage: unknown key 'leed_m'; valid keys: motor, screw, "
+            "platform_mass_kg, load_kg, coupling_inertia_kg_m2, rail_friction_coefficient, "
+            "viscous_damping_n_m_s_per_rad, gravity_m_s2, torque_floor_n_m, travel_m, "
+            "effective_inertia_kg_m2, coulomb_torque_n_m");
+  EXPECT_EQ(message("stages:\n  mystage:\n    screw: {leed_m: 0.01}\n"),
+            "config: stages.mystage.screw: unknown key 'leed_m'; valid keys: lead_m, diameter_m, "
+            "length_m, density_kg_m3, inertia_kg_m2, efficiency");
+  EXPECT_EQ(message("stages:\n  mystage:\n    motor: {max_speed: 4000}\n"),
+            "config: stages.mystage.motor: unknown key 'max_speed'; valid keys: catalog_name, "
+            "peak, rated, rotor_inertia_kg_m2, max_speed_rpm, encoder_counts_per_rev, notes");
+  EXPECT_EQ(message("stages:\n  s:\n    motor: {peak: [{rpm: 0, torque_n_m: 1}]}\n"),
+            "config: stages.s.motor.peak[0]: unknown key 'rpm'; valid keys: speed_rpm, torque_n_m");
+  // Every other checked map names itself the same way.
+  for (const auto& [yaml, where] : std::vector<std::pair<std::string, std::string>>{
+           {"tls: {cert: a.pem}\n", "config: tls: unknown key 'cert'; valid keys: cert_file,"},
+           {"limits: {streams: 3}\n", "config: limits: unknown key 'streams'; valid keys: "},
+           {"keepalive: {time: 3}\n", "config: keepalive: unknown key 'time'; valid keys: "},
+           {"auth: {token: x}\n", "config: auth: unknown key 'token'; valid keys: tokens, "},
+           {"auth:\n  tokens: [{role: operate, tok: x}]\n",
+            "config: auth.tokens[0]: unknown key 'tok'; valid keys: role, token, token_file"},
+           {"auth:\n  client_identities: [{cn: x, role: observe}]\n",
+            "config: auth.client_identities[0]: unknown key 'cn'; valid keys: role, common_name"},
+           {"axes:\n  - nme: a\n", "config: axes[0]: unknown key 'nme'; valid keys: name, "},
+           {"axes:\n  - name: a\n    virtual: {faults: {seeed: 1}}\n",
+            "config: axes[0].virtual.faults: unknown key 'seeed'; valid keys: lost_link_after_s,"},
+           {"axes:\n  - name: a\n    clearpath: {node: 1}\n",
+            "config: axes[0].clearpath: unknown key 'node'; valid keys: port_path,"}}) {
+    EXPECT_EQ(message(yaml).rfind(where, 0), 0u) << message(yaml);
+  }
+}
+
+// A stage of the config is the reference stage with the keys it sets; its
+// motor may be the reference's, a motor file's or its own curves.
+TEST(Config, ParsesStages) {
+  const std::string motor_file = ::testing::TempDir() + "config_test_motor.csv";
+  {
+    std::ofstream out(motor_file);
+    out << "# a test motor\n#@ max_speed_rpm = 4500\n#@ rotor_inertia_kg_m2 = 1e-4\n"
+           "rpm,peak_nm\n0,3.0\n4500,1.0\n";
+  }
+  const auto config = ParseServerConfig(R"(
+motor_files: [)" + motor_file + R"(]
+stages:
+  heavier: {platform_mass_kg: 3.5}
+  filed:
+    motor: {catalog_name: config_test_motor, encoder_counts_per_rev: 8000}
+  own:
+    motor:
+      peak: [{speed_rpm: 0, torque_n_m: 2}, {speed_rpm: 5000, torque_n_m: 1}]
+      max_speed_rpm: 5000
+axes:
+  - name: a
+    stage: own
+)");
+  ASSERT_TRUE(config.ok()) << config.status();
+  ASSERT_EQ(config->stages.size(), 3u);
+  const planner::StageModel reference = planner::ReferenceStage();
+  const planner::StageModel& heavier = config->stages[0];
+  EXPECT_EQ(heavier.name, "heavier");
+  EXPECT_DOUBLE_EQ(heavier.platform_mass_kg, 3.5);
+  EXPECT_DOUBLE_EQ(heavier.screw.lead_m, reference.screw.lead_m);
+  EXPECT_EQ(heavier.motor.name, reference.motor.name);
+  const planner::StageModel& filed = config->stages[1];
+  EXPECT_EQ(filed.motor.name, "config_test_motor");
+  EXPECT_DOUBLE_EQ(filed.motor.max_speed_rpm, 4500);
+  EXPECT_DOUBLE_EQ(filed.motor.encoder_counts_per_rev, 8000);
+  const planner::StageModel& own = config->stages[2];
+  EXPECT_EQ(own.motor.name, "inline");
+  EXPECT_DOUBLE_EQ(own.motor.max_speed_rpm, 5000);
+  EXPECT_EQ(own.motor.peak.points.size(), 2u);
+  // Its own peak curve: the reference motor's rated curve and caveats are not kept.
+  EXPECT_TRUE(own.motor.rated.empty());
+  EXPECT_TRUE(own.motor.notes.empty());
+  EXPECT_EQ(config->axes[0].stage, "own");
+  std::remove(motor_file.c_str());
+}
+
+// deploy/examples/custom-stage.yaml, the documented example, is a config
+// shuttled accepts, and its virtual axis accepts its stage.
+TEST(Config, CustomStageExampleIsAccepted) {
+  const auto config =
+      LoadServerConfig(std::string(SHUTTLE_SOURCE_DIR) + "/deploy/examples/custom-stage.yaml");
+  ASSERT_TRUE(config.ok()) << config.status();
+  ASSERT_EQ(config->stages.size(), 1u);
+  const planner::StageModel& stage = config->stages[0];
+  EXPECT_EQ(stage.name, "custom-10mm");
+  EXPECT_DOUBLE_EQ(stage.screw.lead_m, 0.010);
+  EXPECT_DOUBLE_EQ(stage.platform_mass_kg, 4.0);
+  EXPECT_DOUBLE_EQ(stage.motor.max_speed_rpm, 4000);
+  EXPECT_DOUBLE_EQ(stage.motor.peak.points.back().speed_rpm, 4000);
+  EXPECT_DOUBLE_EQ(stage.motor.rated.points.front().torque_n_m, 1.6);
+  ASSERT_EQ(config->axes.size(), 1u);
+  EXPECT_EQ(config->axes[0].backend, "virtual");
+  EXPECT_EQ(config->axes[0].stage, "custom-10mm");
+  hal::virtual_stage::VirtualAxisConfig axis = config->axes[0].virtual_config;
+  axis.stage = stage;
+  const absl::Status valid = axis.Validate();
+  EXPECT_TRUE(valid.ok()) << valid;
 }
 
 TEST(Config, MalformedShapesAreErrorsNotCrashes) {
@@ -116,8 +251,10 @@ TEST(Config, MalformedShapesAreErrorsNotCrashes) {
   bytes << in.rdbuf();
   const std::string yaml = bytes.str().substr(1);  // the fuzzer's first byte picks the kind
   EXPECT_FALSE(ParseServerConfig(yaml).ok());
-  for (const char* text : {"? [a, b]\n: 1\n", "axes: {a: 1}\n", "tls: [1, 2]\n",
-                           "axes:\n  - [1, 2]\n", "auth: {tokens: 7}\n"}) {
+  for (const char* text :
+       {"? [a, b]\n: 1\n", "axes: {a: 1}\n", "tls: [1, 2]\n", "axes:\n  - [1, 2]\n",
+        "auth: {tokens: 7}\n", "stages: [1]\n", "stages: {s: 3}\n", "stages: {[a]: {}}\n",
+        "stages: {s: {motor: {peak: 7}}}\n", "stages: {s: {motor: {peak: [[0, 1]]}}}\n"}) {
     EXPECT_FALSE(ParseServerConfig(text).ok()) << text;
   }
 }

@@ -4,6 +4,7 @@
     with ShuttleClient("127.0.0.1:50051") as client:
         plan = client.plan_max_rate(0.04)
         print(plan.cycle_hz, plan.vendor_settings.distance_counts)
+        print(plan.recommendation.kind, plan.recommendation.vendor_settings)
 
 The generated stubs come from SHUTTLE_PY_STUBS or the repository's
 build/proto/python (see _stubs.py). Plots: shuttle_client.plots, or
@@ -15,9 +16,11 @@ from .client import (  # noqa: F401
     FieldViolation,
     ShuttleClient,
     ShuttleError,
+    format_out_of_reach,
+    make_duty,
     plan_request,
     vendor_settings,
 )
 
-__all__ = ["DEFAULT_TARGET", "FieldViolation", "ShuttleClient", "ShuttleError", "plan_request",
-           "vendor_settings"]
+__all__ = ["DEFAULT_TARGET", "FieldViolation", "ShuttleClient", "ShuttleError",
+           "format_out_of_reach", "make_duty", "plan_request", "vendor_settings"]

@@ -1,6 +1,7 @@
 """A small client of shuttle.v1.Motion: one method per use, requests built
 from keyword arguments in SI units, errors raised as ShuttleError with the
-gRPC code name and the google.rpc.BadRequest field violations."""
+gRPC code name, the google.rpc.BadRequest field violations and, for a rate
+the motor cannot reach, the shuttle.v1.RateOutOfReach detail."""
 
 import grpc
 
@@ -40,24 +41,44 @@ class FieldViolation:
         return f"FieldViolation({self.field!r}, {self.description!r})"
 
 
+def format_out_of_reach(reach):
+    """The limits of a shuttle.v1.RateOutOfReach, two lines as shuttlectl
+    prints them: the max rate at the requested stroke and the max stroke at
+    the requested rate."""
+    return (f"max rate at {reach.stroke_m:.4g} m: {reach.max_cycle_hz_at_stroke:.4g} Hz\n"
+            f"max stroke at {reach.requested_cycle_hz:.4g} Hz: "
+            f"{reach.max_stroke_m_at_rate:.4g} m")
+
+
 class ShuttleError(Exception):
     """A failed call: `code` (grpc.StatusCode), `code_name` ("INVALID_ARGUMENT"),
-    `message`, `violations` (list of FieldViolation) and `target`."""
+    `message`, `violations` (list of FieldViolation), `out_of_reach` (the
+    shuttle.v1.RateOutOfReach of an OUT_OF_RANGE refusal of a fixed rate the
+    motor cannot reach, else None) and `target`. Its text: the code and
+    message, each violation's field (and description, unless it repeats the
+    message), then the limits of out_of_reach (format_out_of_reach)."""
 
-    def __init__(self, code, message, violations=(), target=""):
+    def __init__(self, code, message, violations=(), target="", out_of_reach=None):
         self.code = code
         self.code_name = code.name if code is not None else "UNKNOWN"
         self.message = message
         self.violations = list(violations)
+        self.out_of_reach = out_of_reach
         self.target = target
         lines = [f"{target + ': ' if target else ''}{self.code_name}: {message}"]
-        lines += [f"  field {v.field}: {v.description}" for v in self.violations]
+        lines += [f"  field {v.field}" if v.description == message
+                  else f"  field {v.field}: {v.description}" for v in self.violations]
+        if out_of_reach is not None:
+            lines += ["  " + line for line in format_out_of_reach(out_of_reach).splitlines()]
         super().__init__("\n".join(lines))
 
     @classmethod
     def from_rpc_error(cls, error, target=""):
-        """Decodes a grpc.RpcError, unpacking BadRequest details from its trailers."""
+        """Decodes a grpc.RpcError, unpacking the BadRequest and RateOutOfReach
+        details of the google.rpc.Status in its trailers
+        (grpc-status-details-bin); other details are ignored."""
         violations = []
+        out_of_reach = None
         for key, value in (error.trailing_metadata() or ()):
             if key != _STATUS_DETAILS_KEY:
                 continue
@@ -68,10 +89,13 @@ class ShuttleError(Exception):
                 continue
             for detail in status.details:
                 bad_request = error_details_pb2.BadRequest()
+                reach = plan_pb2.RateOutOfReach()
                 if detail.Is(bad_request.DESCRIPTOR) and detail.Unpack(bad_request):
                     violations += [FieldViolation(v.field, v.description)
                                    for v in bad_request.field_violations]
-        return cls(error.code(), error.details() or "", violations, target)
+                elif detail.Is(reach.DESCRIPTOR) and detail.Unpack(reach):
+                    out_of_reach = reach
+        return cls(error.code(), error.details() or "", violations, target, out_of_reach)
 
 
 def _stage(stage=None, motor=None, load_kg=None, effective_inertia_kg_m2=None,
@@ -112,8 +136,11 @@ def _set_timing(message, timing):
 def _options(mode=None, torque_level=None, friction=None, nodes=0, dwell_ms=None,
              move_done_delay_ms=None, thermal_time_constant_s=None,
              motor_constant_n_m_per_sqrt_w=None, regen_efficiency=None, ras_delay_ms=None,
-             move_done_verify_ms=None, in_range_window_counts=None, per_move_overhead_ms=None):
+             move_done_verify_ms=None, in_range_window_counts=None, per_move_overhead_ms=None,
+             tracking_limit_counts=None):
     options = plan_pb2.PlanOptions(nodes=int(nodes))
+    if tracking_limit_counts is not None:
+        options.tracking_limit_counts = float(tracking_limit_counts)
     _set_timing(options, dict(ras_delay_ms=ras_delay_ms, move_done_verify_ms=move_done_verify_ms,
                               in_range_window_counts=in_range_window_counts,
                               per_move_overhead_ms=per_move_overhead_ms))
@@ -136,6 +163,18 @@ def _options(mode=None, torque_level=None, friction=None, nodes=0, dwell_ms=None
     return options
 
 
+def make_duty(spec):
+    """A shuttle.v1.Duty: "continuous" (or True) holds the rate indefinitely,
+    a number [s] for a run of that length from cold; a Duty is copied."""
+    if isinstance(spec, plan_pb2.Duty):
+        return plan_pb2.Duty(continuous=spec.continuous, duration_s=spec.duration_s)
+    if spec is True or spec == "continuous":
+        return plan_pb2.Duty(continuous=True)
+    if isinstance(spec, (bool, str)):
+        raise ValueError(f"duty = {spec!r}: give \"continuous\" or a duration in seconds")
+    return plan_pb2.Duty(duration_s=float(spec))
+
+
 def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.0,
                  vendor_settings=None, stage=None, motor=None, load_kg=None,
                  effective_inertia_kg_m2=None, coulomb_torque_n_m=None, mode=None,
@@ -143,7 +182,8 @@ def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.
                  move_done_delay_ms=None, thermal_time_constant_s=None,
                  motor_constant_n_m_per_sqrt_w=None, regen_efficiency=None,
                  omit_trajectory=False, ras_delay_ms=None, move_done_verify_ms=None,
-                 in_range_window_counts=None, per_move_overhead_ms=None):
+                 in_range_window_counts=None, per_move_overhead_ms=None,
+                 tracking_limit_counts=None, allow_shorter_stroke=False, duty=None):
     """Builds a PlanRequest; the goal follows from the arguments, as in shuttlectl:
     vendor_settings -> predict; stroke_m and cycle_hz -> fixed rate; stroke_m ->
     max rate; cycle_hz -> stroke for rate.
@@ -153,13 +193,23 @@ def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.
     effective_inertia_kg_m2 [kg m^2] and coulomb_torque_n_m [N m] when given.
     The thermal and energy reports' models: thermal_time_constant_s [s],
     motor_constant_n_m_per_sqrt_w [N m/sqrt(W)] and regen_efficiency [-]
-    (server defaults 600 s, 0.2 and 0.8)."""
+    (server defaults 600 s, 0.2 and 0.8). tracking_limit_counts [counts]:
+    the axis's following-error limit the recommendation keeps within (server
+    default 3200).
+
+    Fixed rate only: a rate the motor cannot reach at the stroke is refused
+    (ShuttleError OUT_OF_RANGE with `out_of_reach`) unless
+    allow_shorter_stroke, which keeps the rate on a shorter stroke (the
+    response's stroke_shortfall_m says by how much). Max rate only: `duty`
+    ("continuous", a run's length [s], or a Duty; see make_duty) asks for the
+    highest rate the motor holds that long. ValueError for either with
+    another goal."""
     request = plan_pb2.PlanRequest(
         stage=_stage(stage, motor, load_kg, effective_inertia_kg_m2, coulomb_torque_n_m),
         options=_options(mode, torque_level, friction, nodes, dwell_ms, move_done_delay_ms,
                          thermal_time_constant_s, motor_constant_n_m_per_sqrt_w,
                          regen_efficiency, ras_delay_ms, move_done_verify_ms,
-                         in_range_window_counts, per_move_overhead_ms),
+                         in_range_window_counts, per_move_overhead_ms, tracking_limit_counts),
         omit_trajectory=omit_trajectory)
     if vendor_settings is not None:
         request.predict.vendor_settings.CopyFrom(vendor_settings)
@@ -168,12 +218,21 @@ def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.
         request.fixed_rate.cycle_hz = float(cycle_hz)
         request.fixed_rate.profile = _PROFILES[profile or "trapezoidal"]
         request.fixed_rate.ramp_fraction = float(ramp_fraction)
+        request.fixed_rate.allow_shorter_stroke = bool(allow_shorter_stroke)
     elif stroke_m is not None:
         request.max_rate.stroke_m = float(stroke_m)
+        if duty is not None:
+            request.max_rate.duty.CopyFrom(make_duty(duty))
     elif cycle_hz is not None:
         request.stroke_for_rate.cycle_hz = float(cycle_hz)
     else:
         raise ValueError("plan_request needs stroke_m, cycle_hz or vendor_settings")
+    goal = request.WhichOneof("goal")
+    if allow_shorter_stroke and goal != "fixed_rate":
+        raise ValueError(f"allow_shorter_stroke is of a fixed-rate plan (stroke_m and cycle_hz), "
+                         f"not of {goal}")
+    if duty is not None and goal != "max_rate":
+        raise ValueError(f"duty is of a max-rate plan (stroke_m only), not of {goal}")
     return request
 
 
@@ -196,8 +255,9 @@ class ShuttleClient:
     """A client of one shuttled. Plan options (stage, motor, load_kg,
     effective_inertia_kg_m2, coulomb_torque_n_m, mode, torque_level, friction,
     nodes, dwell_ms, move_done_delay_ms, thermal_time_constant_s,
-    motor_constant_n_m_per_sqrt_w, regen_efficiency; see plan_request) are
-    keyword arguments of every planning method. `timeout` [s] applies to
+    motor_constant_n_m_per_sqrt_w, regen_efficiency, tracking_limit_counts and
+    the drive timing of DRIVE_TIMING_FIELDS; see plan_request) are keyword
+    arguments of every planning method. `timeout` [s] applies to
     unary calls; streams have none unless given."""
 
     def __init__(self, target=DEFAULT_TARGET, timeout=30.0, channel=None, token=None,
@@ -261,14 +321,23 @@ class ShuttleClient:
         """Sends a PlanRequest as is; returns the PlanResponse."""
         return self._unary(self._stub.Plan, request, timeout)
 
-    def plan_max_rate(self, stroke_m, **options):
-        """The max cycle rate for a one-way stroke [m]."""
-        return self.plan(plan_request(stroke_m=stroke_m, **options))
+    def plan_max_rate(self, stroke_m, duty=None, **options):
+        """The max cycle rate for a one-way stroke [m]; with `duty`
+        ("continuous", or a run's length [s] from cold) the highest rate the
+        motor holds that long (recommendation.kind "duty"). The response
+        carries the sampled max trajectory unless omit_trajectory."""
+        return self.plan(plan_request(stroke_m=stroke_m, duty=duty, **options))
 
-    def plan_fixed_rate(self, stroke_m, cycle_hz, profile="trapezoidal", **options):
-        """The full planner at a fixed cycle rate [Hz] and desired stroke [m]."""
+    def plan_fixed_rate(self, stroke_m, cycle_hz, profile="trapezoidal",
+                        allow_shorter_stroke=False, **options):
+        """The full planner at a fixed cycle rate [Hz] and desired stroke [m].
+        A rate the motor cannot reach at that stroke raises ShuttleError
+        (OUT_OF_RANGE, its `out_of_reach` the limits), unless
+        allow_shorter_stroke: then the rate is kept on a shorter stroke and
+        the response's stroke_shortfall_m (and recommendation) says by how
+        much."""
         return self.plan(plan_request(stroke_m=stroke_m, cycle_hz=cycle_hz, profile=profile,
-                                      **options))
+                                      allow_shorter_stroke=allow_shorter_stroke, **options))
 
     def plan_stroke_for_rate(self, cycle_hz, **options):
         """The longest stroke at a cycle rate [Hz]."""

@@ -1,8 +1,10 @@
 """Plots of shuttle results with matplotlib (Agg backend, PNG files):
 rate against stroke per load (from a sweep: paper-compatible, symmetric,
-time-optimal, feasible-settings, predicted and measured rates), the
-torque-speed envelope with a plan's path over it (from DescribeStage and
-Plan), and a plan's trajectory over one cycle, desired against result."""
+time-optimal, feasible-settings, predicted and measured rates, one panel per
+kind, one line per load), the torque-speed envelope with a plan's path over
+it (from DescribeStage and Plan), and a plan's trajectory over one cycle,
+desired against result. A plot with nothing to draw raises NothingToPlot and
+writes no file."""
 
 import math
 
@@ -27,15 +29,28 @@ def _save(figure, out):
 # The rate-against-stroke curves, in drawing order: (name, SweepPoint column,
 # line style, line width). The paper-compatible curve falls back to cycle_hz
 # (the planned rate: paper-compatible in paper mode, the default) where
-# paper_cycle_hz is absent, so sweeps without the beyond-the-paper columns
-# (older servers, paper_columns_only) still plot.
+# paper_method_cycle_hz is absent, so sweeps without the beyond-the-paper
+# columns (older servers, paper_columns_only) still plot.
 RATE_CURVES = (
-    ("paper-compatible", "paper_cycle_hz", "-", 1.8),
+    ("paper-compatible", "paper_method_cycle_hz", "-", 1.8),
     ("symmetric", "symmetric_cycle_hz", "-.", 1.2),
     ("time-optimal", "time_optimal_cycle_hz", ":", 2.2),
     ("feasible settings", "feasible_cycle_hz", (0, (6, 2, 1, 2, 1, 2)), 1.2),
     ("predicted", "predicted_cycle_hz", "--", 1.2),
 )
+
+
+# The kinds of rate rate_vs_stroke draws, one panel each: RATE_CURVES' names
+# and "measured" (executed points), with the SweepPoint column of each, as
+# the plotted table names it.
+RATE_KINDS = tuple(name for name, _, _, _ in RATE_CURVES) + ("measured",)
+KIND_COLUMNS = {**{name: column for name, column, _, _ in RATE_CURVES},
+                "measured": "measured_cycle_hz"}
+
+
+class NothingToPlot(ValueError):
+    """A plot with no data to draw (every point failed, or none has the rate
+    asked for); nothing is drawn and no file is written."""
 
 
 def _load_label(load_kg):
@@ -55,6 +70,30 @@ def _series_labels(keys):
     return labels
 
 
+def _by_series(points):
+    """The successful points grouped by (motor, profile, load_kg), the groups
+    in key order and each by stroke: [(key, [SweepPoint])]."""
+    by_series = {}
+    for point in points:
+        if point.error:
+            continue
+        key = (point.motor, point.profile, round(point.load_kg, 9))
+        by_series.setdefault(key, []).append(point)
+    return [(key, sorted(group, key=lambda p: p.stroke_m))
+            for key, group in sorted(by_series.items())]
+
+
+def _point_rates(point):
+    """{kind: rate [Hz]} of a SweepPoint, NaN where it has none (a zero
+    column): paper-compatible falls back to cycle_hz where
+    paper_method_cycle_hz is absent, measured is of executed points only."""
+    rates = {name: getattr(point, column) for name, column, _, _ in RATE_CURVES}
+    if not rates["paper-compatible"] > 0:
+        rates["paper-compatible"] = point.cycle_hz
+    rates["measured"] = point.measured_cycle_hz if point.executed else 0.0
+    return {kind: rate if rate > 0 else math.nan for kind, rate in rates.items()}
+
+
 def rate_curves(points):
     """The curves of rate_vs_stroke as data: {series label: {name:
     (strokes_m, rates_hz)}}, one series per motor, profile and load (the
@@ -63,32 +102,60 @@ def rate_curves(points):
     curve is there only when its column is non-zero at some point; points
     where it is zero hold NaN (a gap in the line). Failed points are left
     out."""
-    by_series = {}
-    for point in points:
-        if point.error:
-            continue
-        key = (point.motor, point.profile, round(point.load_kg, 9))
-        by_series.setdefault(key, []).append(point)
-    labels = _series_labels(by_series.keys())
+    groups = _by_series(points)
+    labels = _series_labels([key for key, _ in groups])
     curves = {}
-    for key, group in sorted(by_series.items()):
+    for key, group in groups:
         series = labels[key]
-        group.sort(key=lambda p: p.stroke_m)
         strokes_m = np.array([p.stroke_m for p in group], dtype=float)
+        rates = [_point_rates(p) for p in group]
         curves[series] = {}
-        for name, column, _, _ in RATE_CURVES:
-            rates = np.array([getattr(p, column) for p in group], dtype=float)
-            if column == "paper_cycle_hz":
-                rates = np.where(rates > 0, rates, [p.cycle_hz for p in group])
-            if not np.any(rates > 0):
-                continue
-            curves[series][name] = (strokes_m, np.where(rates > 0, rates, np.nan))
+        for name, _, _, _ in RATE_CURVES:
+            values = np.array([r[name] for r in rates], dtype=float)
+            if not np.all(np.isnan(values)):
+                curves[series][name] = (strokes_m, values)
         executed = [p for p in group if p.executed]
         if executed:
             curves[series]["measured"] = (np.array([p.stroke_m for p in executed], dtype=float),
                                         np.array([p.measured_cycle_hz for p in executed],
                                                  dtype=float))
     return curves
+
+
+def plotted_kinds(points, kinds=None):
+    """The kinds of rate rate_vs_stroke draws of `points`: those of `kinds`
+    (names of RATE_KINDS; default all) that some successful point has, in
+    RATE_KINDS order. Raises ValueError on an unknown name."""
+    unknown = set(kinds or ()) - set(RATE_KINDS)
+    if unknown:
+        raise ValueError(f"unknown rate kind {sorted(unknown)}; expected one of {RATE_KINDS}")
+    present = set()
+    for _, group in _by_series(points):
+        for point in group:
+            present |= {k for k, rate in _point_rates(point).items() if not math.isnan(rate)}
+    return [k for k in RATE_KINDS if k in present and (kinds is None or k in kinds)]
+
+
+def rate_table(points, kinds=None):
+    """The table rate_vs_stroke plots, as (header, rows): one row per
+    successful point in plotting order (series, then stroke), with stroke_m
+    [m], load_kg [kg], motor and profile when the sweep varies them, then the
+    rate [Hz] of each plotted kind (plotted_kinds) in its KIND_COLUMNS column
+    (paper_method_cycle_hz holds cycle_hz where a point lacks it), None where
+    the point has none."""
+    groups = _by_series(points)
+    shown = plotted_kinds(points, kinds)
+    varied = [(i, name) for i, name in ((0, "motor"), (1, "profile"))
+              if len({key[i] for key, _ in groups}) > 1]  # key: (motor, profile, load)
+    header = ["stroke_m", "load_kg"] + [name for _, name in varied] + [KIND_COLUMNS[k]
+                                                                       for k in shown]
+    rows = []
+    for key, group in groups:
+        for point in group:
+            rates = _point_rates(point)
+            rows.append([point.stroke_m, point.load_kg] + [key[i] for i, _ in varied]
+                        + [None if math.isnan(rates[k]) else rates[k] for k in shown])
+    return header, rows
 
 
 def draw_rate_vs_stroke(axes, points, title="Max cycle rate against stroke"):
@@ -127,18 +194,97 @@ def draw_rate_vs_stroke(axes, points, title="Max cycle rate against stroke"):
     return axes
 
 
-def rate_vs_stroke(points, out, title="Max cycle rate against stroke"):
-    """One colour per load: the paper-compatible cycle rate (solid), and
-    where the sweep has them the symmetric exact max trajectory (dash-dot),
-    the time-optimal stroke (dotted, the stroke's true max rate), the fastest
-    followable vendor settings (dash-dot-dot), the rate predicted for the
-    paper's vendor settings (dashed) and the measured rate (markers,
-    executed points), against stroke. The beyond-the-paper rates include the
-    per-move dwell. `points`: SweepPoints; failed points are left out.
-    Returns `out`."""
-    figure, axes = plt.subplots(figsize=(9, 6))
-    draw_rate_vs_stroke(axes, points, title)
-    return _save(figure, out)
+def _series_colours(count):
+    """`count` distinct colours: the colour cycle's, or viridis past its length."""
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    if count <= len(cycle):
+        return cycle[:count]
+    return [plt.cm.viridis(x) for x in np.linspace(0.0, 0.9, count)]
+
+
+# One marker per series besides its colour, so that series lying on one
+# another (loads that barely change the rate) stay apart.
+_SERIES_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "<", ">", "*")
+
+
+def _panel_grid(count):
+    """(rows, columns) of `count` panels: up to three in a row, four as 2 x 2."""
+    columns = 2 if count == 4 else min(count, 3)
+    return math.ceil(count / columns), columns
+
+
+def draw_rate_panel(axes, points, kind, colours=None):
+    """Draws one kind of rate (a name of RATE_KINDS) against stroke on
+    matplotlib `axes`: one line per series (load; motor and profile when
+    they vary), labelled with the series, coloured by `colours` (one per
+    series of rate_curves; default distinct ones) and marked with its own
+    marker (about 12 per line; measured rates: markers only). The axes'
+    title is the kind. Returns `axes`."""
+    curves = rate_curves(points)
+    colours = colours or _series_colours(len(curves))
+    measured = kind == "measured"
+    for i, ((series, named), colour) in enumerate(zip(curves.items(), colours)):
+        if kind in named:
+            strokes_m, rates_hz = named[kind]
+            axes.plot(strokes_m * 100.0, rates_hz, color=colour, lw=1.6,
+                      linestyle="none" if measured else "-",
+                      marker=_SERIES_MARKERS[i % len(_SERIES_MARKERS)], markersize=4,
+                      markevery=1 if measured else max(1, len(strokes_m) // 12), label=series)
+    axes.set_title(kind)
+    axes.grid(True, alpha=0.3)
+    axes.legend(fontsize="small", loc="upper right")
+    return axes
+
+
+def _why_no_rates(points, kinds):
+    """Why plotted_kinds(points, kinds) is empty, in words."""
+    failed = sum(bool(p.error) for p in points)
+    if not points:
+        return "the sweep has no points"
+    if failed == len(points):
+        return f"every point failed ({failed} of {len(points)})"
+    return f"no point has a {' or '.join(kinds or RATE_KINDS)} rate"
+
+
+def rate_vs_stroke_figure(points, kinds=None, title="Max cycle rate against stroke"):
+    """A matplotlib figure of rate against stroke [cm]: one panel per kind of
+    rate the sweep has (plotted_kinds: the paper-compatible rate, the
+    symmetric exact max trajectory, the time-optimal stroke (the stroke's
+    true max rate), the fastest followable vendor settings, the rate
+    predicted for the paper's vendor settings, and the measured rate of
+    executed points), or only `kinds`; in each, one line per load (motor and
+    profile when they vary), the same colour in every panel. Panels share
+    their axes. Raises NothingToPlot when no successful point has a rate of
+    those kinds. Returns the figure (the caller closes it)."""
+    shown = plotted_kinds(points, kinds)
+    if not shown:
+        raise NothingToPlot(f"nothing to plot: {_why_no_rates(points, kinds)}")
+    rows, columns = _panel_grid(len(shown))
+    size = (9, 6) if len(shown) == 1 else (5.2 * columns, 3.9 * rows + 0.4)
+    figure, grid = plt.subplots(rows, columns, figsize=size, sharex=True, sharey=True,
+                                squeeze=False)
+    colours = _series_colours(len(rate_curves(points)))
+    for i, axes in enumerate(grid.flat):
+        if i >= len(shown):
+            figure.delaxes(axes)
+            continue
+        draw_rate_panel(axes, points, shown[i], colours)
+        if i + columns >= len(shown):  # no panel below: this one shows the stroke
+            axes.tick_params(labelbottom=True)
+            axes.set_xlabel("stroke (one way) [cm]")
+        if i % columns == 0:
+            axes.set_ylabel("cycle rate [Hz]")
+    figure.suptitle(title)
+    return figure
+
+
+def rate_vs_stroke(points, out, title="Max cycle rate against stroke", kinds=None):
+    """Writes rate_vs_stroke_figure(points, kinds, title) as a PNG: one
+    panel per kind of rate (or only `kinds`), one line per load. The
+    beyond-the-paper rates include the per-move dwell. `points`:
+    SweepPoints; failed points are left out. Raises NothingToPlot, writing
+    nothing, when no point has a rate to draw. Returns `out`."""
+    return _save(rate_vs_stroke_figure(points, kinds, title), out)
 
 
 def envelope_curves(description, torque_level="peak", friction=True, samples=400):
@@ -150,7 +296,7 @@ def envelope_curves(description, torque_level="peak", friction=True, samples=400
     speeds = np.array([p.speed_rpm for p in curve], dtype=float)
     torques = np.array([p.torque_n_m for p in curve], dtype=float)
     if speeds.size == 0:
-        raise ValueError(f"the stage's motor has no {torque_level} curve")
+        raise NothingToPlot(f"nothing to plot: the stage's motor has no {torque_level} curve")
     if stage.motor.HasField("max_speed_rpm"):
         cap = stage.motor.max_speed_rpm
     else:
@@ -203,11 +349,16 @@ def envelope(description, plan, out, torque_level="peak", friction=True, title=N
 
 def trajectory(plan, out, title=None):
     """Position, velocity, acceleration and torque over one cycle: the plan's
-    result (solid) and the desired profile (dashed, fixed-rate plans).
-    Returns `out`."""
+    result (solid: the max trajectory of a max-rate or stroke-for-rate
+    plan, the fixed-rate result) and the desired profile (dashed, fixed-rate
+    plans). Raises NothingToPlot, writing nothing, when the plan has no
+    sampled trajectory (omit_trajectory, a predict plan, or a max-rate plan
+    from a server older than the one that samples it). Returns `out`."""
     result, desired = plan.trajectory, plan.desired
     if len(result.time_s) == 0:
-        raise ValueError("the plan has no sampled trajectory (omit_trajectory?)")
+        raise NothingToPlot("nothing to plot, no file written: the plan carries no sampled "
+                            "trajectory (omit_trajectory, a predict plan, or an older server "
+                            "that samples none for a max-rate plan)")
     rows = (
         ("position [mm]", "position_m", 1e3),
         ("velocity [m/s]", "velocity_m_s", 1.0),

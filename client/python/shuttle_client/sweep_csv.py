@@ -24,7 +24,7 @@ COLUMNS = (
     ("acc_limit_rpm_s", lambda p: p.vendor_settings.acc_limit_rpm_s),
     ("dwell_ms", lambda p: p.vendor_settings.dwell_ms),
     ("binding", lambda p: p.binding.limit),
-    ("paper_cycle_hz", lambda p: p.paper_cycle_hz),
+    ("paper_method_cycle_hz", lambda p: p.paper_method_cycle_hz),
     ("time_optimal_cycle_hz", lambda p: p.time_optimal_cycle_hz),
     ("feasible_cycle_hz", lambda p: p.feasible_cycle_hz),
     ("error", lambda p: p.error),

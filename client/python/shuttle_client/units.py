@@ -1,7 +1,9 @@
 """Values with units, as shuttlectl takes them: "4cm", "40lb", "2hz", ranges
 "1.5cm:10cm:0.5cm" and lists "0,40lb,80lb". The same tables as
-client/cli/units.cc: a bare number is in the canonical unit (m, kg, Hz,
-rpm, rpm/s, ms)."""
+client/cli/units.cc, but a bare number other than 0 is refused with a hint
+("0.04: no unit; did you mean 0.04m or 4cm?") unless allow_bare=True, which
+reads it in the table's canonical unit (m, kg, Hz, rpm, rpm/s, ms): "0.04" is
+too easily meant as 4 cm, or "4" as 4 cm. Zero is zero in any unit."""
 
 import math
 import re
@@ -15,37 +17,56 @@ SPEED = {"": 1.0, "rpm": 1.0, "rps": 60.0, "rad/s": 30.0 / _PI}
 ACCELERATION = {"": 1.0, "rpm/s": 1.0, "rps/s": 60.0, "rad/s^2": 30.0 / _PI, "rad/s2": 30.0 / _PI}
 TIME_MS = {"": 1.0, "ms": 1.0, "s": 1e3, "us": 1e-3}
 
+# (table, its canonical unit, the other unit a bare number's hint offers)
+_HINT_UNITS = ((LENGTH, "m", "cm"), (MASS, "kg", "lb"), (RATE, "hz", "cpm"),
+               (SPEED, "rpm", "rad/s"), (ACCELERATION, "rpm/s", "rps/s"), (TIME_MS, "ms", "s"))
+
 _NUMBER = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*?)\s*$")
 
 
-def parse_quantity(text, units):
-    """Parses "<number>[unit]" into the canonical unit of the `units` table."""
+def _no_unit(number_text, units):
+    """The error of a bare number: the number read in the canonical unit, and
+    the same quantity in the hint's other unit ("0.04m or 4cm")."""
+    for table, canonical, other in _HINT_UNITS:
+        if table is units:
+            converted = float(number_text) * units[canonical] / units[other]
+            return ValueError(f"{number_text}: no unit; did you mean {number_text}{canonical} "
+                              f"or {converted:.4g}{other}?")
+    return ValueError(f"{number_text}: no unit (accepted: {', '.join(u for u in units if u)})")
+
+
+def parse_quantity(text, units, allow_bare=False):
+    """Parses "<number><unit>" into the canonical unit of the `units` table.
+    A bare number is refused (ValueError with a hint) unless it is 0 or
+    `allow_bare`, which reads it in the canonical unit."""
     match = _NUMBER.match(text)
     if not match:
-        raise ValueError(f"'{text}': expected a number with an optional unit "
+        raise ValueError(f"'{text}': expected a number with a unit "
                          f"({', '.join(u for u in units if u)})")
     number = float(match.group(1))
     unit = match.group(2).lower()
+    if unit == "" and number != 0.0 and not allow_bare:
+        raise _no_unit(match.group(1), units)
     if unit not in units:
         raise ValueError(f"'{text}': unknown unit '{unit}' "
                          f"(accepted: {', '.join(u for u in units if u)})")
     return number * units[unit]
 
 
-def parse_values(text, units):
+def parse_values(text, units, allow_bare=False):
     """Parses a range "start:stop:step" into a (start, stop, step) tuple, or a
-    list "a,b,c" into a list of floats."""
+    list "a,b,c" into a list of floats (each as parse_quantity)."""
     if ":" in text:
         parts = text.split(":")
         if len(parts) != 3:
             raise ValueError(f"'{text}': a range is start:stop:step")
-        start, stop, step = (parse_quantity(p, units) for p in parts)
+        start, stop, step = (parse_quantity(p, units, allow_bare) for p in parts)
         if not step > 0:
             raise ValueError(f"'{text}': the step must be > 0")
         if stop < start:
             raise ValueError(f"'{text}': stop is below start")
         return (start, stop, step)
-    return [parse_quantity(p, units) for p in text.split(",")]
+    return [parse_quantity(p, units, allow_bare) for p in text.split(",")]
 
 
 def expand(values, max_count=100000):
@@ -59,8 +80,8 @@ def expand(values, max_count=100000):
     return list(values)
 
 
-def parse_rate(text):
-    """Parses "max" (returns None) or a rate in Hz."""
+def parse_rate(text, allow_bare=False):
+    """Parses "max" (returns None) or a rate in Hz (as parse_quantity)."""
     if text.strip().lower() == "max":
         return None
-    return parse_quantity(text, RATE)
+    return parse_quantity(text, RATE, allow_bare)

@@ -89,6 +89,7 @@ AxisDescription VirtualAxis::DoDescribe() const {
   d.max_vel_limit_rpm = sim_->max_vel_limit_rpm();
   d.max_acc_limit_rpm_s = sim_->max_acc_limit_rpm_s();
   d.servo_rate_hz = config_.servo_rate_hz;
+  d.tracking_limit_counts = config_.tracking_limit_counts;
   d.drive_timing = {config_.ras_delay_ms, config_.move_done_verify_ms,
                     config_.in_range_window_counts, "configured (virtual stage)"};
   return d;

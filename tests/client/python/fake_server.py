@@ -1,7 +1,15 @@
 """A tiny fake shuttled for checking the Python client without the real one:
-plausible numbers (no physics), trapezoidal trajectories, BadRequest errors,
-made-up beyond-the-paper reports (time-optimal >= symmetric >= feasible
-settings, paper-compatible near symmetric) and a made-up Identify fit.
+plausible numbers (no physics), trapezoidal trajectories (max-rate and
+stroke-for-rate plans carry theirs too, as shuttled's do), BadRequest errors
+(a stroke outside [1e-6, 100] m or past the 0.3 m travel fails as in
+shuttled: the Plan call, or the sweep point with its error string), a
+recommendation on every plan, the OUT_OF_RANGE refusal of a fixed rate the
+motor cannot reach (above REACH_SHARE of the fake's max rate: about 2.8 Hz
+at 4 cm) with a shuttle.v1.RateOutOfReach detail beside the BadRequest, and
+that rate kept on a shorter stroke with allow_shorter_stroke (the shortfall
+in stroke_shortfall_m), made-up beyond-the-paper reports (time-optimal >=
+symmetric >= feasible settings, paper-compatible near symmetric) and a
+made-up Identify fit.
 
     python3 fake_server.py [--port 0]   # prints "127.0.0.1:<port>", serves until killed
 
@@ -33,6 +41,7 @@ INERTIA = 2e-5          # [kg m^2]
 COULOMB = 0.04          # [N m]
 VISCOUS = 1e-5          # [N m s/rad]
 FLOOR = 0.1             # [N m]
+TRAVEL_M = 0.3          # [m] the stage travel; longer strokes fail
 PEAK = ((0.0, 0.95), (1000.0, 0.9), (2000.0, 0.8), (3000.0, 0.6), (4000.0, 0.35))
 RATED = 0.5             # [N m] the rated curve, flat
 DWELL_S = 1e-3          # [s] the default dwell after each move
@@ -40,18 +49,96 @@ DWELL_S = 1e-3          # [s] the default dwell after each move
 TIME_OPTIMAL_GAIN = 1.12
 PAPER_SHARE = 0.985
 FEASIBLE_SHARE = 0.9
+# A fixed rate is reachable up to this share of _rate (the max-rate plan's):
+# 2.798 Hz at 4 cm and no load; faster ones are refused (RateOutOfReach).
+REACH_SHARE = 1.04
 
 
-def _bad_request(context, code, message, field, description):
+def _abort(context, code, message, details):
+    """Aborts with a google.rpc.Status of `details` (messages) in the trailers."""
     status = error_details_pb2.Status(code=code.value[0], message=message)
-    status.details.add().Pack(error_details_pb2.BadRequest(field_violations=[
-        error_details_pb2.BadRequest.FieldViolation(field=field, description=description)]))
+    for detail in details:
+        status.details.add().Pack(detail)
     context.set_trailing_metadata((("grpc-status-details-bin", status.SerializeToString()),))
     context.abort(code, message)
 
 
+def _violation(field, description):
+    return error_details_pb2.BadRequest(field_violations=[
+        error_details_pb2.BadRequest.FieldViolation(field=field, description=description)])
+
+
+def _bad_request(context, code, message, field, description):
+    _abort(context, code, message, [_violation(field, description)])
+
+
+def _stroke_error(stroke_m, field):
+    """shuttled's refusal of a one-way stroke [m], as (gRPC code, message), or
+    None: outside [1e-6, 100] m (INVALID_ARGUMENT), past the travel
+    (OUT_OF_RANGE)."""
+    if not 1e-6 <= stroke_m <= 100.0:
+        return grpc.StatusCode.INVALID_ARGUMENT, (f"{field} = {stroke_m:g}: must be in "
+                                                  "[1e-06, 100] m")
+    if stroke_m > TRAVEL_M:
+        return grpc.StatusCode.OUT_OF_RANGE, (f"{field} = {stroke_m:g}: past the stage travel "
+                                              f"of {TRAVEL_M:g} m")
+    return None
+
+
+def _check_stroke(context, stroke_m, field):
+    """Aborts the call as shuttled does for a stroke _stroke_error refuses."""
+    refused = _stroke_error(stroke_m, field)
+    if refused:
+        _bad_request(context, refused[0], refused[1], field, refused[1])
+
+
 def _rate(stroke_m, load_kg):
     return 0.1076 / stroke_m / (1.0 + load_kg / 100.0)
+
+
+def _max_reach_hz(stroke_m, load_kg):
+    """[Hz] The fastest fixed rate the fake keeps at a stroke."""
+    return REACH_SHARE * _rate(stroke_m, load_kg)
+
+
+def _max_reach_stroke_m(cycle_hz, load_kg):
+    """[m] The longest stroke the fake keeps at a fixed rate (at most the travel)."""
+    return min(TRAVEL_M, REACH_SHARE * _rate(1.0, load_kg) / cycle_hz)
+
+
+def _refuse_rate(context, goal, load_kg):
+    """Aborts as shuttled refuses a fixed rate the motor cannot reach:
+    OUT_OF_RANGE, a BadRequest naming fixed_rate.cycle_hz and a
+    RateOutOfReach with the limits."""
+    reach = plan_pb2.RateOutOfReach(
+        field="fixed_rate.cycle_hz", requested_cycle_hz=goal.cycle_hz, stroke_m=goal.stroke_m,
+        max_cycle_hz_at_stroke=_max_reach_hz(goal.stroke_m, load_kg),
+        max_stroke_m_at_rate=_max_reach_stroke_m(goal.cycle_hz, load_kg),
+        reason="the fake's torque cannot keep the profile at that rate")
+    message = (f"fixed_rate.cycle_hz = {goal.cycle_hz:g}: the motor cannot keep "
+               f"{goal.cycle_hz:g} Hz at a stroke of {goal.stroke_m:g} m ({reach.reason}); at "
+               f"most {reach.max_cycle_hz_at_stroke:.4g} Hz at that stroke, or at most "
+               f"{reach.max_stroke_m_at_rate:.4g} m at that rate")
+    _abort(context, grpc.StatusCode.OUT_OF_RANGE, message,
+           [_violation("fixed_rate.cycle_hz", message), reach])
+
+
+def _recommend(out, settings, predicted_hz, stroke_m, kind, why, thermal, shortfall_m=0.0,
+               binding="torque_envelope"):
+    """Fills a Recommendation like shuttled's: the settings, their prediction
+    with a +-2 % band, followable, the thermal check and why."""
+    out.vendor_settings.CopyFrom(settings)
+    out.predicted_cycle_hz = predicted_hz
+    out.predicted_cycle_hz_low = predicted_hz * 0.98
+    out.predicted_cycle_hz_high = predicted_hz * 1.02
+    out.stroke_m = stroke_m
+    out.followable = True
+    out.thermal_continuous = thermal.continuous
+    out.thermal_time_allowed_s = thermal.time_allowed_s
+    out.binding.limit = binding
+    out.kind = kind
+    out.why = why
+    out.stroke_shortfall_m = shortfall_m
 
 
 def _with_dwell(cycle_hz):
@@ -79,6 +166,8 @@ def _check_models(context, stage, options):
          "must be in [1e-6, 1e6]"),
         (options.HasField("regen_efficiency"), "options.regen_efficiency",
          options.regen_efficiency, lambda v: 0 <= v <= 1, "must be in [0, 1]"),
+        (options.HasField("tracking_limit_counts"), "options.tracking_limit_counts",
+         options.tracking_limit_counts, lambda v: 0 < v <= 1e9, "must be in (0, 1e9]"),
     )
     for given, field, value, ok, rule in checks:
         if given and not ok(value):
@@ -121,7 +210,7 @@ def _time_optimal(stroke_m, load_kg, out):
     time_optimal, symmetric, paper, _ = _rates(stroke_m, load_kg)
     out.cycle_hz = time_optimal
     out.symmetric_cycle_hz = symmetric
-    out.paper_cycle_hz = paper
+    out.paper_method_cycle_hz = paper
     out.gain_over_symmetric = time_optimal / symmetric - 1.0
     out.gain_over_paper = time_optimal / paper - 1.0
     out.stroke_m = stroke_m
@@ -183,6 +272,80 @@ def _vendor(stroke_m):
                                    vel_limit_rpm=3000.0, acc_limit_rpm_s=299880.0, dwell_ms=1.0)
 
 
+def _sweep_point(request, index, stroke_m, load_kg):
+    """One SweepPoint of a max-rate sweep; a stroke shuttled refuses fails
+    the point with its error string (the sweep goes on)."""
+    point = sweep_pb2.SweepPoint(index=index, load_kg=load_kg, stroke_m=stroke_m)
+    refused = _stroke_error(stroke_m, "max_rate.stroke_m")
+    if refused:
+        point.error = refused[1]
+        return point
+    point.cycle_hz = _rate(stroke_m, load_kg)
+    point.vendor_settings.CopyFrom(_vendor(stroke_m))
+    point.predicted_cycle_hz = point.cycle_hz * 0.97
+    if not request.paper_columns_only:
+        (point.time_optimal_cycle_hz, point.symmetric_cycle_hz,
+         point.paper_method_cycle_hz, point.feasible_cycle_hz) = _rates(stroke_m, load_kg)
+        feasible = plan_pb2.FeasibleSettings()
+        _feasible(stroke_m, load_kg, feasible)
+        point.feasible_settings.CopyFrom(feasible.vendor_settings)
+        thermal = plan_pb2.Thermal()
+        _thermal(request.options, load_kg, thermal)
+        point.rms_torque_n_m = thermal.rms_torque_n_m
+        point.rated_torque_n_m = thermal.rated_torque_n_m
+        point.thermal_continuous = thermal.continuous
+        point.thermal_time_allowed_s = thermal.time_allowed_s
+        energy = plan_pb2.Energy()
+        _energy(request.options, energy)
+        point.energy_per_cycle_j = energy.net_electrical_j
+        point.regenerated_share = energy.regenerated_share
+    if request.execute:
+        point.executed = True
+        point.measured_cycle_hz = point.cycle_hz * 0.95
+    return point
+
+
+def _answer_duty(context, request, response):
+    """A max rate with a duty, as shuttled answers it: the highest rate the
+    duty holds (made up: the RMS torque scales with the rate), branch "duty",
+    recommendation kind "duty"; INVALID_ARGUMENT for a duty that is neither
+    continuous nor a duration > 0, or both."""
+    duty = request.max_rate.duty
+    if duty.continuous == (duty.duration_s != 0.0):
+        message = (f"max_rate.duty.duration_s = {duty.duration_s:g}: give continuous or a "
+                   "duration_s > 0, not both or neither")
+        _bad_request(context, grpc.StatusCode.INVALID_ARGUMENT, message,
+                     "max_rate.duty.duration_s", message)
+    if not duty.continuous and not duty.duration_s > 0.0:
+        message = f"max_rate.duty.duration_s = {duty.duration_s:g}: must be > 0 s"
+        _bad_request(context, grpc.StatusCode.INVALID_ARGUMENT, message,
+                     "max_rate.duty.duration_s", message)
+    load = response.thermal.thermal_load
+    tau = response.thermal.time_constant_s
+    allowed = 1.0 if duty.continuous else 1.0 / -math.expm1(-duty.duration_s / tau)
+    share = min(1.0, math.sqrt(allowed / load)) if load > 0 else 1.0
+    held = plan_pb2.Thermal()
+    held.CopyFrom(response.thermal)
+    if share < 1.0:
+        held.continuous = duty.continuous
+        held.time_allowed_s = 0.0 if duty.continuous else duty.duration_s
+    settings = plan_pb2.VendorSettings()
+    settings.CopyFrom(response.vendor_settings)
+    settings.vel_limit_rpm *= share
+    settings.acc_limit_rpm_s *= share * share
+    response.branch = "duty"
+    response.vendor_settings.CopyFrom(settings)
+    response.predicted_cycle_hz *= share
+    text = "continuously" if duty.continuous else f"for {duty.duration_s:g} s from cold"
+    why = (f"the max rate holds {text}: heat does not bind" if share >= 1.0 else
+           f"the highest rate the motor holds {text}, {100.0 * (1.0 - share):.1f}% below the "
+           "max rate")
+    response.branch_reason = why
+    _recommend(response.recommendation, settings, response.predicted_cycle_hz,
+               response.stroke_m, "duty", why, held,
+               binding="thermal" if share < 1.0 else "torque_envelope")
+
+
 class FakeMotion(motion_pb2_grpc.MotionServicer):
     def __init__(self):
         self.runs = {}
@@ -197,16 +360,28 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
                                             else INERTIA)
         if goal == "max_rate":
             stroke = request.max_rate.stroke_m
-            if not stroke > 0:
-                _bad_request(context, grpc.StatusCode.INVALID_ARGUMENT, "invalid plan request",
-                             "max_rate.stroke_m", f"must be > 0, got {stroke}")
+            _check_stroke(context, stroke, "max_rate.stroke_m")
             response.branch = "max_trajectory"
             response.cycle_hz = _rate(stroke, load)
         elif goal == "fixed_rate":
-            stroke = request.fixed_rate.stroke_m * 0.93
-            response.branch = "max_to_real"
-            response.cycle_hz = request.fixed_rate.cycle_hz
-            response.desired.CopyFrom(_trapezoid(request.fixed_rate.stroke_m, response.cycle_hz))
+            fixed = request.fixed_rate
+            _check_stroke(context, fixed.stroke_m, "fixed_rate.stroke_m")
+            if not 0.0 < fixed.cycle_hz <= 1000.0:
+                message = f"fixed_rate.cycle_hz = {fixed.cycle_hz:g}: must be in (0, 1000] Hz"
+                _bad_request(context, grpc.StatusCode.INVALID_ARGUMENT, message,
+                             "fixed_rate.cycle_hz", message)
+            response.cycle_hz = fixed.cycle_hz
+            if fixed.cycle_hz <= _max_reach_hz(fixed.stroke_m, load):
+                stroke = fixed.stroke_m
+                response.branch = "real_torque"
+            elif fixed.allow_shorter_stroke:  # keep the time, give up stroke
+                stroke = _max_reach_stroke_m(fixed.cycle_hz, load)
+                response.branch = "max_to_real"
+                response.stroke_shortfall_m = fixed.stroke_m - stroke
+            else:
+                _refuse_rate(context, fixed, load)
+            if not request.omit_trajectory:
+                response.desired.CopyFrom(_trapezoid(fixed.stroke_m, response.cycle_hz))
         elif goal == "stroke_for_rate":
             stroke = 0.1076 / request.stroke_for_rate.cycle_hz
             response.branch = "max_trajectory"
@@ -221,6 +396,11 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
                 _feasible(stroke, load, response.feasible_settings)
             response.followability.followable = True
             response.followability.acceleration_margin_rpm_s = 1000.0
+            thermal = plan_pb2.Thermal()
+            _thermal(request.options, load, thermal)
+            _recommend(response.recommendation, response.vendor_settings,
+                       response.predicted_cycle_hz, stroke, "predict",
+                       "the settings given, as the motor runs them", thermal)
             return response
         else:
             _bad_request(context, grpc.StatusCode.INVALID_ARGUMENT, "no goal", "goal", "not set")
@@ -245,6 +425,24 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
             response.followability.acceleration_margin_rpm_s = 1000.0
         _thermal(request.options, load, response.thermal)
         _energy(request.options, response.energy)
+        if goal == "fixed_rate":
+            gentle = _vendor(stroke)
+            gentle.acc_limit_rpm_s *= 0.6
+            why = (f"the gentlest settings that keep {response.cycle_hz:g} Hz at {stroke:.4g} m: "
+                   "the fake's made-up acceleration")
+            if response.stroke_shortfall_m > 0:
+                requested = request.fixed_rate.stroke_m
+                why = (f"stroke shortfall: {response.stroke_shortfall_m:.4g} m, "
+                       f"{100.0 * response.stroke_shortfall_m / requested:.1f}% short of the "
+                       f"{requested:.4g} m requested (allow_shorter_stroke); " + why)
+            _recommend(response.recommendation, gentle, response.cycle_hz, stroke, "target_rate",
+                       why, response.thermal, response.stroke_shortfall_m)
+        elif goal == "max_rate" and request.max_rate.HasField("duty"):
+            _answer_duty(context, request, response)
+        else:
+            _recommend(response.recommendation, response.vendor_settings,
+                       response.predicted_cycle_hz, stroke, "max_rate",
+                       "the max-rate plan's settings: the motor follows them", response.thermal)
         return response
 
     def Sweep(self, request, context):
@@ -260,29 +458,7 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
         batch = []  # like shuttled: batches (here of up to 3 points) unless per_point_events
         for load in loads:
             for stroke in strokes:
-                point = sweep_pb2.SweepPoint(index=index, load_kg=load, stroke_m=stroke,
-                                             cycle_hz=_rate(stroke, load),
-                                             vendor_settings=_vendor(stroke))
-                point.predicted_cycle_hz = point.cycle_hz * 0.97
-                if not request.paper_columns_only:
-                    (point.time_optimal_cycle_hz, point.symmetric_cycle_hz,
-                     point.paper_cycle_hz, point.feasible_cycle_hz) = _rates(stroke, load)
-                    feasible = plan_pb2.FeasibleSettings()
-                    _feasible(stroke, load, feasible)
-                    point.feasible_settings.CopyFrom(feasible.vendor_settings)
-                    thermal = plan_pb2.Thermal()
-                    _thermal(request.options, load, thermal)
-                    point.rms_torque_n_m = thermal.rms_torque_n_m
-                    point.rated_torque_n_m = thermal.rated_torque_n_m
-                    point.thermal_continuous = thermal.continuous
-                    point.thermal_time_allowed_s = thermal.time_allowed_s
-                    energy = plan_pb2.Energy()
-                    _energy(request.options, energy)
-                    point.energy_per_cycle_j = energy.net_electrical_j
-                    point.regenerated_share = energy.regenerated_share
-                if request.execute:
-                    point.executed = True
-                    point.measured_cycle_hz = point.cycle_hz * 0.95
+                point = _sweep_point(request, index, stroke, load)
                 index += 1
                 if request.per_point_events:
                     yield sweep_pb2.SweepEvent(point=point, done=index, total=total)
@@ -385,7 +561,8 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
 def start(port=0):
     """Starts the fake on 127.0.0.1:port (0: a free one); returns (server, target)."""
     # No SO_REUSEPORT: otherwise port 0 may be given a port another server holds.
-    server = grpc.server(futures.ThreadPoolExecutor(max_workers=8), options=[("grpc.so_reuseport", 0)])
+    server = grpc.server(futures.ThreadPoolExecutor(max_workers=8),
+                         options=[("grpc.so_reuseport", 0)])
     motion_pb2_grpc.add_MotionServicer_to_server(FakeMotion(), server)
     bound = server.add_insecure_port(f"127.0.0.1:{port}")
     server.start()

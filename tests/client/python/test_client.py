@@ -10,6 +10,7 @@ Environment:
     SHUTTLE_CLIENT_PY  the directory holding shuttle_client (default: client/python)
 """
 
+import csv
 import math
 import os
 import pathlib
@@ -29,11 +30,18 @@ from shuttle_client import ShuttleClient, ShuttleError  # noqa: E402
 TARGET = os.environ.get("SHUTTLE_TARGET", "127.0.0.1:50051")
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 LB = 0.45359237  # [kg]
+EXIT_USAGE = 2
+EXIT_POINTS_FAILED = 5  # sweep: some points failed; plot: nothing to draw
 EXIT_NOT_FOUND = 20 + grpc.StatusCode.NOT_FOUND.value[0]
+EXIT_OUT_OF_RANGE = 20 + grpc.StatusCode.OUT_OF_RANGE.value[0]
 # The rate-vs-stroke curves: paper-compatible and predicted always, the
 # others from the beyond-the-paper columns.
 PAPER_CURVES = {"paper-compatible", "predicted"}
 BEYOND_PAPER_CURVES = {"symmetric", "time-optimal", "feasible settings"}
+# Strokes past the 0.3 m travel of shuttled's (and the fake's) stage fail.
+PAST_TRAVEL = "past the stage travel"
+# A fixed rate neither shuttled nor the fake reaches at 4 cm (both reach 2 Hz).
+UNREACHABLE_HZ = 3.0
 
 
 def run_cli(*args, directory):
@@ -55,6 +63,11 @@ def curve_names(axes):
         name = line.get_label().rsplit(", ", 1)[-1]
         names[name] = names.get(name, 0) + 1
     return names
+
+
+def csv_rows(text):
+    """The rows of CSV text, the header first."""
+    return list(csv.reader(text.splitlines()))
 
 
 def setUpModule():
@@ -101,7 +114,7 @@ class PlanTest(unittest.TestCase):
         plan = CLIENT.plan_max_rate(0.04, omit_trajectory=True)
         optimal, feasible = plan.time_optimal, plan.feasible_settings
         self.assertGreater(optimal.symmetric_cycle_hz, 0.0)
-        self.assertGreater(optimal.paper_cycle_hz, 0.0)
+        self.assertGreater(optimal.paper_method_cycle_hz, 0.0)
         self.assertGreaterEqual(optimal.cycle_hz, optimal.symmetric_cycle_hz * (1 - 1e-9))
         self.assertGreater(feasible.cycle_hz, 0.0)
         self.assertLessEqual(feasible.cycle_hz, optimal.cycle_hz * (1 + 1e-9))
@@ -130,6 +143,176 @@ class PlanTest(unittest.TestCase):
         self.assertEqual(caught.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
         self.assertTrue(any("stroke_m" in v.field for v in caught.exception.violations),
                         caught.exception.violations)
+        self.assertIsNone(caught.exception.out_of_reach)
+
+    def test_max_rate_and_stroke_for_rate_carry_their_trajectory(self):
+        plan = CLIENT.plan_max_rate(0.04)
+        trajectory = plan.trajectory
+        self.assertGreater(len(trajectory.time_s), 8)
+        self.assertEqual(len(trajectory.position_m), len(trajectory.time_s))
+        self.assertEqual(len(trajectory.motor_torque_n_m), len(trajectory.time_s))
+        self.assertAlmostEqual(max(trajectory.position_m) / plan.stroke_m, 1.0, delta=0.02)
+        self.assertEqual(len(CLIENT.plan_max_rate(0.04, omit_trajectory=True).trajectory.time_s),
+                         0)
+        self.assertGreater(len(CLIENT.plan_stroke_for_rate(2.0).trajectory.time_s), 8)
+
+
+class RecommendationTest(unittest.TestCase):
+    """Every plan leads with a recommendation; a fixed rate the motor cannot
+    reach is refused with a RateOutOfReach unless allow_shorter_stroke."""
+
+    def assert_recommends(self, plan, kind):
+        r = plan.recommendation
+        self.assertTrue(plan.HasField("recommendation"), plan)
+        self.assertIn(r.kind, kind if isinstance(kind, tuple) else (kind,))
+        self.assertGreater(r.vendor_settings.distance_counts, 0)
+        self.assertGreater(r.vendor_settings.vel_limit_rpm, 0.0)
+        self.assertGreater(r.vendor_settings.acc_limit_rpm_s, 0.0)
+        self.assertGreater(r.predicted_cycle_hz, 0.0)
+        self.assertLessEqual(r.predicted_cycle_hz_low, r.predicted_cycle_hz)
+        self.assertGreaterEqual(r.predicted_cycle_hz_high, r.predicted_cycle_hz)
+        self.assertGreater(r.stroke_m, 0.0)
+        self.assertNotEqual(r.why, "")
+        return r
+
+    def test_every_goal_leads_with_a_recommendation(self):
+        self.assert_recommends(CLIENT.plan_max_rate(0.04, omit_trajectory=True),
+                               ("max_rate", "tracking", "feasible"))
+        self.assert_recommends(CLIENT.plan_stroke_for_rate(2.0, omit_trajectory=True),
+                               ("max_rate", "tracking", "feasible"))
+        fixed = CLIENT.plan_fixed_rate(0.04, 2.0, omit_trajectory=True)
+        r = self.assert_recommends(fixed, "target_rate")
+        self.assertAlmostEqual(r.predicted_cycle_hz / 2.0, 1.0, delta=0.005)
+        self.assertEqual(r.stroke_shortfall_m, 0.0)
+        self.assertEqual(fixed.stroke_shortfall_m, 0.0)
+        self.assert_recommends(CLIENT.predict(25600, 3000, 299880), "predict")
+
+    def test_an_unreachable_fixed_rate_is_out_of_reach(self):
+        with self.assertRaises(ShuttleError) as caught:
+            CLIENT.plan_fixed_rate(0.04, UNREACHABLE_HZ)
+        error = caught.exception
+        self.assertEqual(error.code, grpc.StatusCode.OUT_OF_RANGE)
+        self.assertIn("fixed_rate.cycle_hz", [v.field for v in error.violations])
+        reach = error.out_of_reach
+        self.assertIsNotNone(reach, str(error))
+        self.assertEqual(reach.field, "fixed_rate.cycle_hz")
+        self.assertEqual(reach.requested_cycle_hz, UNREACHABLE_HZ)
+        self.assertEqual(reach.stroke_m, 0.04)
+        self.assertGreater(reach.max_cycle_hz_at_stroke, 1.0)
+        self.assertLess(reach.max_cycle_hz_at_stroke, UNREACHABLE_HZ)
+        self.assertGreater(reach.max_stroke_m_at_rate, 0.005)
+        self.assertLess(reach.max_stroke_m_at_rate, 0.04)
+        self.assertNotEqual(reach.reason, "")
+        text = str(error)
+        self.assertIn(f"max rate at 0.04 m: {reach.max_cycle_hz_at_stroke:.4g} Hz", text)
+        self.assertIn(f"max stroke at 3 Hz: {reach.max_stroke_m_at_rate:.4g} m", text)
+        # The limits it names are reachable: just inside both, the plan succeeds.
+        inside = CLIENT.plan_fixed_rate(0.04, 0.99 * reach.max_cycle_hz_at_stroke,
+                                        omit_trajectory=True)
+        self.assertEqual(inside.stroke_shortfall_m, 0.0)
+        shorter = CLIENT.plan_fixed_rate(0.99 * reach.max_stroke_m_at_rate, UNREACHABLE_HZ,
+                                         omit_trajectory=True)
+        self.assertAlmostEqual(shorter.recommendation.predicted_cycle_hz / UNREACHABLE_HZ, 1.0,
+                               delta=0.005)
+
+    def test_allow_shorter_stroke_gives_a_shortfall(self):
+        plan = CLIENT.plan_fixed_rate(0.04, UNREACHABLE_HZ, allow_shorter_stroke=True,
+                                      omit_trajectory=True)
+        self.assertGreater(plan.stroke_shortfall_m, 0.0)
+        self.assertLess(plan.stroke_shortfall_m, 0.04)
+        r = self.assert_recommends(plan, "target_rate")
+        self.assertEqual(r.stroke_shortfall_m, plan.stroke_shortfall_m)
+        self.assertAlmostEqual(r.stroke_m + r.stroke_shortfall_m, 0.04, delta=1e-6)
+        self.assertTrue(r.why.startswith("stroke shortfall"), r.why)
+        self.assertAlmostEqual(r.predicted_cycle_hz / UNREACHABLE_HZ, 1.0, delta=0.005)
+        # A reachable rate gives up nothing.
+        kept = CLIENT.plan_fixed_rate(0.04, 2.0, allow_shorter_stroke=True, omit_trajectory=True)
+        self.assertEqual(kept.stroke_shortfall_m, 0.0)
+
+    def test_a_continuous_duty_is_no_faster_than_the_max_rate(self):
+        fastest = CLIENT.plan_max_rate(0.04, omit_trajectory=True)
+        held = CLIENT.plan_max_rate(0.04, duty="continuous", omit_trajectory=True)
+        r = self.assert_recommends(held, "duty")
+        self.assertTrue(r.thermal_continuous, r)
+        self.assertLessEqual(r.predicted_cycle_hz,
+                             fastest.recommendation.predicted_cycle_hz * (1 + 1e-9))
+        run = CLIENT.plan_max_rate(0.04, duty=600.0, omit_trajectory=True)
+        self.assertGreaterEqual(run.recommendation.predicted_cycle_hz,
+                                r.predicted_cycle_hz * (1 - 1e-9))
+        with self.assertRaises(ShuttleError) as caught:
+            CLIENT.plan_max_rate(0.04, duty=-5.0, omit_trajectory=True)
+        self.assertEqual(caught.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn("max_rate.duty.duration_s", [v.field for v in caught.exception.violations])
+
+    def test_tracking_limit_is_validated(self):
+        with self.assertRaises(ShuttleError) as caught:
+            CLIENT.plan_max_rate(0.04, tracking_limit_counts=-1, omit_trajectory=True)
+        self.assertEqual(caught.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn("options.tracking_limit_counts",
+                      [v.field for v in caught.exception.violations])
+
+    def test_the_goal_options_need_their_goal(self):
+        from shuttle_client import make_duty, plan_request
+        with self.assertRaisesRegex(ValueError, "allow_shorter_stroke"):
+            plan_request(stroke_m=0.04, allow_shorter_stroke=True)
+        with self.assertRaisesRegex(ValueError, "duty"):
+            plan_request(stroke_m=0.04, cycle_hz=2.0, duty="continuous")
+        with self.assertRaisesRegex(ValueError, "continuous"):
+            make_duty("forever")
+        request = plan_request(stroke_m=0.04, cycle_hz=2.0, allow_shorter_stroke=True)
+        self.assertTrue(request.fixed_rate.allow_shorter_stroke)
+        self.assertTrue(plan_request(stroke_m=0.04, duty=True).max_rate.duty.continuous)
+        self.assertEqual(plan_request(stroke_m=0.04, duty=60).max_rate.duty.duration_s, 60.0)
+        self.assertEqual(plan_request(stroke_m=0.04, tracking_limit_counts=1500)
+                         .options.tracking_limit_counts, 1500.0)
+
+
+class _RpcError(grpc.RpcError):
+    """A grpc.RpcError as a failed call raises it, for decoding without a server."""
+
+    def __init__(self, code, details, trailers):
+        self._code, self._details, self._trailers = code, details, trailers
+
+    def code(self):
+        return self._code
+
+    def details(self):
+        return self._details
+
+    def trailing_metadata(self):
+        return self._trailers
+
+
+class ErrorDecodingTest(unittest.TestCase):
+    def test_bad_request_and_rate_out_of_reach_are_decoded(self):
+        from google.rpc import error_details_pb2
+        from shuttle.v1 import plan_pb2
+        status = error_details_pb2.Status(code=11, message="too fast")
+        status.details.add().Pack(error_details_pb2.BadRequest(field_violations=[
+            error_details_pb2.BadRequest.FieldViolation(field="fixed_rate.cycle_hz",
+                                                        description="too fast")]))
+        status.details.add().Pack(plan_pb2.RateOutOfReach(
+            field="fixed_rate.cycle_hz", requested_cycle_hz=3.0, stroke_m=0.04,
+            max_cycle_hz_at_stroke=2.61234, max_stroke_m_at_rate=0.0312345, reason="torque"))
+        status.details.add().Pack(plan_pb2.Binding(limit="not a detail the client decodes"))
+        error = ShuttleError.from_rpc_error(_RpcError(
+            grpc.StatusCode.OUT_OF_RANGE, "too fast",
+            (("other", "x"), ("grpc-status-details-bin", status.SerializeToString()))), "t:1")
+        self.assertEqual(error.code_name, "OUT_OF_RANGE")
+        self.assertEqual([v.field for v in error.violations], ["fixed_rate.cycle_hz"])
+        self.assertEqual(error.out_of_reach.max_cycle_hz_at_stroke, 2.61234)
+        self.assertEqual(error.out_of_reach.reason, "torque")
+        self.assertEqual(str(error), "t:1: OUT_OF_RANGE: too fast\n  field fixed_rate.cycle_hz\n"
+                                     "  max rate at 0.04 m: 2.612 Hz\n"
+                                     "  max stroke at 3 Hz: 0.03123 m")
+
+    def test_no_or_malformed_details_keep_the_code_and_message(self):
+        for trailers in (None, (), (("grpc-status-details-bin", b"\xff\xff not a status"),)):
+            error = ShuttleError.from_rpc_error(_RpcError(grpc.StatusCode.INTERNAL, "boom",
+                                                          trailers))
+            self.assertEqual((error.code_name, error.message), ("INTERNAL", "boom"))
+            self.assertEqual(error.violations, [])
+            self.assertIsNone(error.out_of_reach)
 
 
 @unittest.skipIf(os.environ.get("SHUTTLE_FAKE_SERVER"),
@@ -197,6 +380,16 @@ class SweepTest(unittest.TestCase):
         self.assertTrue(lines[0].startswith("index,motor,profile,stroke_m,load_kg,cycle_hz"))
         self.assertTrue(lines[2].startswith("1,"), lines[2])
 
+    def test_sweep_command_with_a_failed_point_exits_5(self):
+        with tempfile.TemporaryDirectory() as directory:
+            done = run_cli("sweep", "--strokes", "2cm,1m", "--paper-columns-only",
+                           directory=directory)
+        self.assertEqual(done.returncode, EXIT_POINTS_FAILED, done.stderr)
+        self.assertIn("1 of 2 points failed", done.stderr)
+        rows = csv_rows(done.stdout)
+        self.assertEqual(len(rows), 3, done.stdout)
+        self.assertIn(PAST_TRAVEL, rows[2][rows[0].index("error")])
+
     def test_stroke_range_includes_the_stop(self):
         points = CLIENT.sweep(stroke_range=(0.015, 0.03, 0.005))
         self.assertEqual(len(points), 4)
@@ -212,7 +405,7 @@ class SweepTest(unittest.TestCase):
             self.assertLessEqual(point.feasible_cycle_hz,
                                  point.time_optimal_cycle_hz * (1 + 1e-9), point)
             # Paper-compatible: the symmetric rate, paper-stepped (a few percent off).
-            self.assertLess(abs(point.paper_cycle_hz / point.symmetric_cycle_hz - 1.0), 0.15,
+            self.assertLess(abs(point.paper_method_cycle_hz / point.symmetric_cycle_hz - 1.0), 0.15,
                             point)
             self.assertGreater(point.feasible_settings.distance_counts, 0, point)
             self.assertGreater(point.rms_torque_n_m, 0.0, point)
@@ -226,6 +419,53 @@ class SweepTest(unittest.TestCase):
         self.assertEqual(point.time_optimal_cycle_hz, 0.0)
         self.assertEqual(point.symmetric_cycle_hz, 0.0)
         self.assertEqual(point.feasible_cycle_hz, 0.0)
+
+
+class UnitsTest(unittest.TestCase):
+    """A bare number is refused with a hint, unless 0 (issue 12)."""
+
+    def test_a_bare_number_is_refused_with_a_hint(self):
+        from shuttle_client import units
+        with self.assertRaises(ValueError) as caught:
+            units.parse_quantity("0.04", units.LENGTH)
+        self.assertEqual(str(caught.exception), "0.04: no unit; did you mean 0.04m or 4cm?")
+        with self.assertRaisesRegex(ValueError, r"^40: no unit; did you mean 40kg or 88.18lb\?$"):
+            units.parse_values("0,40", units.MASS)
+        with self.assertRaisesRegex(ValueError, r"^1\.5: no unit; did you mean 1\.5m or 150cm"):
+            units.parse_values("1.5:10:0.5", units.LENGTH)
+        with self.assertRaisesRegex(ValueError, r"^2: no unit; did you mean 2hz or 120cpm\?$"):
+            units.parse_rate("2")
+        with self.assertRaisesRegex(ValueError, r"^5: no unit; did you mean 5rpm or 0\.5236rad/s"):
+            units.parse_quantity("5", units.SPEED)
+
+    def test_zero_units_and_allow_bare(self):
+        from shuttle_client import units
+        self.assertEqual(units.parse_values("0,40lb", units.MASS), [0.0, 40 * LB])
+        self.assertEqual(units.parse_values("1.5cm:3cm:0.5cm", units.LENGTH), (0.015, 0.03, 0.005))
+        self.assertEqual(units.parse_quantity("0.04", units.LENGTH, allow_bare=True), 0.04)
+        self.assertEqual(units.parse_quantity("4 CM", units.LENGTH), 0.04)
+        self.assertIsNone(units.parse_rate("max"))
+        with self.assertRaisesRegex(ValueError, "unknown unit 'ft'"):
+            units.parse_quantity("4ft", units.LENGTH)
+
+    def test_the_cli_refuses_bare_strokes_and_says_so_in_its_help(self):
+        with tempfile.TemporaryDirectory() as directory:
+            out = pathlib.Path(directory) / "rate.png"
+            done = run_cli("plot", "rate-vs-stroke", "--strokes", "0.01,0.02", "--out", str(out),
+                           directory=directory)
+            self.assertEqual(done.returncode, EXIT_USAGE, done.stderr)
+            self.assertIn("0.01: no unit; did you mean 0.01m or 1cm?", done.stderr)
+            self.assertFalse(out.exists())
+            for command in (("plot", "rate-vs-stroke"), ("plot", "trajectory"), ("sweep",)):
+                shown = run_cli(*command, "--help", directory=directory)
+                self.assertEqual(shown.returncode, 0, shown.stderr)
+                help_text = " ".join(shown.stdout.split())  # argparse wraps it
+                self.assertIn("A bare number other than 0 is refused", help_text)
+
+    def test_kind_options_are_the_plotted_kinds(self):
+        from shuttle_client import plots
+        from shuttle_client.__main__ import RATE_KIND_OPTIONS
+        self.assertEqual(RATE_KIND_OPTIONS, tuple(k.replace(" ", "-") for k in plots.RATE_KINDS))
 
 
 class IdentifyTest(unittest.TestCase):
@@ -330,7 +570,7 @@ class PlotTest(unittest.TestCase):
         data = out.read_bytes()
         self.assertTrue(data.startswith(PNG_SIGNATURE), name)
         self.assertGreater(len(data), 10_000, name)
-        return out
+        return completed
 
     def test_rate_vs_stroke(self):
         self.plot("rate.png", "rate-vs-stroke", "--strokes", "1.5cm:10cm:0.5cm", "--loads",
@@ -374,9 +614,9 @@ class PlotTest(unittest.TestCase):
         self.assertEqual(list(curves), ["load 0 kg (0 lb)"])
         strokes_m, rates_hz = curves["load 0 kg (0 lb)"]["paper-compatible"]
         self.assertEqual(list(strokes_m), [0.02, 0.04])
-        self.assertEqual(list(rates_hz), [50.0, 25.0])  # cycle_hz without paper_cycle_hz
+        self.assertEqual(list(rates_hz), [50.0, 25.0])  # cycle_hz without paper_method_cycle_hz
         # A point without the time-optimal column leaves a gap, not a zero.
-        mixed = [sweep_pb2.SweepPoint(stroke_m=0.02, cycle_hz=5.0, paper_cycle_hz=4.9,
+        mixed = [sweep_pb2.SweepPoint(stroke_m=0.02, cycle_hz=5.0, paper_method_cycle_hz=4.9,
                                       time_optimal_cycle_hz=5.5),
                  sweep_pb2.SweepPoint(stroke_m=0.04, cycle_hz=2.5),
                  sweep_pb2.SweepPoint(stroke_m=0.03, error="failed")]
@@ -399,11 +639,157 @@ class PlotTest(unittest.TestCase):
         self.assertEqual(list(curves["motor-b, load 0 kg (0 lb)"]["paper-compatible"][1]),
                          [10.0, 5.0])
 
+    def plot_nothing(self, name, *args, code=EXIT_POINTS_FAILED):
+        """Runs a plot that must fail with `code`, writing no file; returns its stderr."""
+        out = pathlib.Path(self.directory.name) / name
+        completed = run_cli("plot", *args, "--out", str(out), directory=self.directory.name)
+        self.assertEqual(completed.returncode, code, completed.stderr)
+        self.assertFalse(out.exists(), completed.stderr)
+        self.assertEqual(completed.stdout, "")
+        return completed.stderr
+
+    def test_rate_vs_stroke_with_every_point_failing_writes_no_png(self):
+        stderr = self.plot_nothing("failed.png", "rate-vs-stroke", "--strokes", "1m,2m",
+                                   "--loads", "0,40lb")
+        self.assertIn("every point failed (4 of 4)", stderr)
+        self.assertIn("no file written", stderr)
+        self.assertEqual(stderr.count(PAST_TRAVEL), 4, stderr)  # each point's error
+        self.assertIn("max_rate.stroke_m = 2", stderr)
+
+    def test_rate_vs_stroke_plots_the_points_that_succeed_and_warns(self):
+        out = pathlib.Path(self.directory.name) / "partial.png"
+        completed = run_cli("plot", "rate-vs-stroke", "--strokes", "2cm,4cm,1m", "--loads",
+                            "0,40lb", "--out", str(out), directory=self.directory.name)
+        self.assertEqual(completed.returncode, 0, completed.stderr)
+        self.assertTrue(out.read_bytes().startswith(PNG_SIGNATURE))
+        self.assertIn("warning: 2 of 6 points failed", completed.stderr)
+        self.assertIn(PAST_TRAVEL, completed.stderr)
+        rows = csv_rows(completed.stdout)
+        self.assertEqual(len(rows), 1 + 4, completed.stdout)  # the failed points left out
+        self.assertEqual({row[0] for row in rows[1:]}, {"0.02", "0.04"})
+
+    def test_rate_vs_stroke_has_a_panel_per_kind_and_a_line_per_load(self):
+        from shuttle_client import plots
+        points = CLIENT.sweep([0.02, 0.04, 0.06], loads_kg=[0.0, 40 * LB, 80 * LB])
+        figure = plots.rate_vs_stroke_figure(points)
+        self.addCleanup(plots.plt.close, figure)
+        kinds = [axes.get_title() for axes in figure.axes]
+        self.assertEqual(kinds, [k for k in plots.RATE_KINDS if k != "measured"])
+        loads = ["load 0 kg (0 lb)", "load 18.1 kg (40 lb)", "load 36.3 kg (80 lb)"]
+        for axes in figure.axes:
+            lines = axes.get_lines()
+            self.assertEqual([line.get_label() for line in lines], loads, axes.get_title())
+            self.assertEqual(len({line.get_color() for line in lines}), 3)  # distinct colours
+            self.assertEqual([t.get_text() for t in axes.get_legend().get_texts()], loads)
+            self.assertEqual([len(line.get_xdata()) for line in lines], [3, 3, 3])
+        # The same colour for a load in every panel.
+        self.assertEqual(len({tuple(line.get_color() for line in axes.get_lines())
+                              for axes in figure.axes}), 1)
+        one = plots.rate_vs_stroke_figure(points, kinds=["time-optimal"])
+        self.addCleanup(plots.plt.close, one)
+        self.assertEqual([axes.get_title() for axes in one.axes], ["time-optimal"])
+        self.assertEqual(len(one.axes[0].get_lines()), 3)
+        with self.assertRaises(plots.NothingToPlot):
+            plots.rate_vs_stroke_figure(points, kinds=["measured"])  # nothing executed
+
+    def test_rate_vs_stroke_prints_the_plotted_table(self):
+        out = pathlib.Path(self.directory.name) / "table.png"
+        completed = run_cli("plot", "rate-vs-stroke", "--strokes", "2cm,4cm,6cm", "--loads",
+                            "0,40lb,80lb", "--out", str(out), directory=self.directory.name)
+        self.assertEqual(completed.returncode, 0, completed.stderr)
+        self.assertIn(f"wrote {out}", completed.stderr)
+        rows = csv_rows(completed.stdout)
+        self.assertEqual(rows[0], ["stroke_m", "load_kg", "paper_method_cycle_hz",
+                                   "symmetric_cycle_hz", "time_optimal_cycle_hz",
+                                   "feasible_cycle_hz", "predicted_cycle_hz"])
+        self.assertEqual(len(rows), 1 + 9, completed.stdout)  # one row per point
+        self.assertEqual(len({row[1] for row in rows[1:]}), 3)  # three loads
+        self.assertTrue(all(float(v) > 0 for row in rows[1:] for v in row[2:]), completed.stdout)
+        # --kind: one panel, one rate column.
+        completed = run_cli("plot", "rate-vs-stroke", "--strokes", "2cm,4cm,6cm", "--loads",
+                            "0,40lb,80lb", "--kind", "time-optimal", "--out", str(out),
+                            directory=self.directory.name)
+        self.assertEqual(completed.returncode, 0, completed.stderr)
+        rows = csv_rows(completed.stdout)
+        self.assertEqual(rows[0], ["stroke_m", "load_kg", "time_optimal_cycle_hz"])
+        self.assertEqual(len(rows), 1 + 9, completed.stdout)
+
+    def test_rate_vs_stroke_refuses_a_kind_the_sweep_cannot_have(self):
+        stderr = self.plot_nothing("measured.png", "rate-vs-stroke", "--strokes", "2cm,4cm",
+                                   "--kind", "measured", code=EXIT_USAGE)
+        self.assertIn("--kind measured needs --execute", stderr)
+        stderr = self.plot_nothing("symmetric.png", "rate-vs-stroke", "--strokes", "2cm,4cm",
+                                   "--kind", "symmetric", "--paper-columns-only", code=EXIT_USAGE)
+        self.assertIn("--paper-columns-only", stderr)
+
     def test_envelope(self):
         self.plot("env.png", "envelope", "--stroke", "4cm", "--rate", "2hz")
 
     def test_trajectory(self):
         self.plot("traj.png", "trajectory", "--stroke", "4cm", "--rate", "2hz")
+
+    def test_plots_of_a_failed_plan_write_no_png(self):
+        for kind in ("trajectory", "envelope"):  # a slow rate: only the travel refuses it
+            stderr = self.plot_nothing(f"{kind}.png", kind, "--stroke", "1m", "--rate", "0.1hz",
+                                       code=EXIT_OUT_OF_RANGE)
+            self.assertIn("fixed_rate.stroke_m", stderr)
+            self.assertIn(PAST_TRAVEL, stderr)
+
+    def test_trajectory_of_a_max_rate_plan(self):
+        for args in ((), ("--rate", "max")):  # max is the default
+            completed = self.plot("traj_max.png", "trajectory", "--stroke", "4cm", *args)
+            self.assertIn("recommendation (", completed.stdout)
+            self.assertRegex(completed.stdout, r"predicted \S+ Hz .*at a stroke of 0\.04 m")
+        self.assertIn("recommendation (", self.plot("env_max.png", "envelope", "--stroke",
+                                                    "4cm").stdout)
+
+    def test_plots_print_the_recommendation(self):
+        completed = self.plot("traj_fixed.png", "trajectory", "--stroke", "4cm", "--rate", "2hz")
+        self.assertIn("recommendation (target_rate): ", completed.stdout)
+        self.assertIn(" counts, ", completed.stdout)
+        self.assertIn("  why: ", completed.stdout)
+        self.assertNotIn("stroke shortfall", completed.stdout)
+
+    def test_plots_of_an_unreachable_rate_exit_31_with_the_limits(self):
+        for kind in ("trajectory", "envelope"):
+            stderr = self.plot_nothing(f"{kind}_fast.png", kind, "--stroke", "4cm", "--rate",
+                                       "3hz", code=EXIT_OUT_OF_RANGE)
+            self.assertIn("OUT_OF_RANGE", stderr)
+            self.assertIn("field fixed_rate.cycle_hz", stderr)
+            self.assertRegex(stderr, r"max rate at 0\.04 m: \S+ Hz")
+            self.assertRegex(stderr, r"max stroke at 3 Hz: \S+ m")
+            self.assertIn("--allow-shorter-stroke", stderr)
+
+    def test_allow_shorter_stroke_plots_and_prints_the_shortfall(self):
+        for kind in ("trajectory", "envelope"):
+            completed = self.plot(f"{kind}_short.png", kind, "--stroke", "4cm", "--rate", "3hz",
+                                  "--allow-shorter-stroke")
+            self.assertRegex(completed.stdout,
+                             r"stroke shortfall: \S+ m, \d+\.\d % short of the 0\.04 m requested")
+        stderr = self.plot_nothing("max_short.png", "trajectory", "--stroke", "4cm",
+                                   "--allow-shorter-stroke", code=EXIT_USAGE)
+        self.assertIn("--allow-shorter-stroke is of a fixed --rate", stderr)
+
+    def test_format_recommendation(self):
+        from shuttle_client.__main__ import format_recommendation
+        from shuttle.v1 import plan_pb2
+        self.assertEqual(format_recommendation(plan_pb2.PlanResponse()), "")
+        plan = plan_pb2.PlanResponse(stroke_shortfall_m=0.01)
+        r = plan.recommendation
+        r.vendor_settings.distance_counts = 19200
+        r.vendor_settings.vel_limit_rpm = 2500.0
+        r.vendor_settings.acc_limit_rpm_s = 150000.0
+        r.vendor_settings.dwell_ms = 1.0
+        r.predicted_cycle_hz, r.predicted_cycle_hz_low, r.predicted_cycle_hz_high = 3.0, 2.9, 3.1
+        r.stroke_m, r.stroke_shortfall_m, r.kind, r.why = 0.03, 0.01, "target_rate", "because"
+        r.thermal_time_allowed_s = 120.0
+        r.binding.limit = "torque_envelope"
+        self.assertEqual(format_recommendation(plan, requested_stroke_m=0.04).splitlines(), [
+            "recommendation (target_rate): 19200 counts, 2500 rpm, 150000 rpm/s, dwell 1 ms",
+            "  predicted 3 Hz (band 2.9 to 3.1 Hz) at a stroke of 0.03 m",
+            "  stroke shortfall: 0.01 m, 25.0 % short of the 0.04 m requested",
+            "  followable: no; thermal: 120 s from cold; binding: torque_envelope",
+            "  why: because"])
 
 
 if __name__ == "__main__":

@@ -79,6 +79,8 @@ struct AxisDescription {
   double max_vel_limit_rpm = 0.0;       // [rpm] highest velocity limit accepted
   double max_acc_limit_rpm_s = 0.0;     // [rpm/s] highest acceleration limit accepted
   double servo_rate_hz = 0.0;           // [Hz] control loop rate, where known
+  // [counts] Following error past which the drive shuts down; 0 = not known.
+  double tracking_limit_counts = 0.0;
   DriveTiming drive_timing;             // the drive's per-move timing
 };
 

@@ -33,6 +33,9 @@ struct FeasibleSettingsRequest {
   DriveTimingSettings timing;  // the drive's per-move timing, for the prediction
   TorqueLevel torque_level = TorqueLevel::kPeak;  // which manufacturer curve bounds the torque
   bool friction = true;  // false: no Coulomb or viscous friction in the model
+  // Round the limits down to what the drive takes (RoundForDrive, vendor.h)
+  // and report the rates of those; false: the exact optimum (to check it).
+  bool round_for_drive = true;
 
   // Checks every field against `stage`; messages name the field and value.
   absl::Status Validate(const StageModel& stage) const;

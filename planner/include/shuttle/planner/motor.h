@@ -2,6 +2,7 @@
 // planner needs (rotor inertia, speed limit, encoder resolution).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,11 @@ struct MotorModel {
   double rotor_inertia_kg_m2 = 0.0;      // [kg m^2], >= 0
   double max_speed_rpm = 3000.0;         // [rpm], the speed cap used by the planner, > 0
   double encoder_counts_per_rev = 6400;  // [counts/rev], > 0
+  // The thermal and energy models' constants from the maker's data (motor
+  // file facts '#@ thermal_time_constant_s', '#@ motor_constant_n_m_per_sqrt_w');
+  // unset: not known, and a plan uses (and says it uses) a placeholder.
+  std::optional<double> thermal_time_constant_s;        // [s] winding heating, in [1e-3, 1e7]
+  std::optional<double> motor_constant_n_m_per_sqrt_w;  // [N m/sqrt(W)] k_t/sqrt(R), in [1e-6, 1e6]
 
   // Returns the curve for `level`.
   const TorqueSpeedCurve& Curve(TorqueLevel level) const;

@@ -78,9 +78,9 @@ struct TimeOptimalPlan {
   double symmetric_cycle_hz = 0.0;
   // [Hz] the paper-compatible rate (PlanMaxRate, paper mode, paper_nodes),
   // with the same dwell: its coarse stepping moves it by a few percent.
-  double paper_cycle_hz = 0.0;
+  double paper_method_cycle_hz = 0.0;
   double gain_over_symmetric = 0.0;  // [-] cycle_hz / symmetric_cycle_hz - 1, >= 0
-  double gain_over_paper = 0.0;      // [-] cycle_hz / paper_cycle_hz - 1 (either sign)
+  double gain_over_paper = 0.0;      // [-] cycle_hz / paper_method_cycle_hz - 1 (either sign)
   BindingConstraint binding;         // speed_cap, torque_floor or torque_envelope
 };
 

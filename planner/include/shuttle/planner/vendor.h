@@ -45,6 +45,18 @@ struct VendorSettings {
   absl::Status Validate(const MotorModel& motor) const;
 };
 
+// The resolution the drive takes its limits in: whole rpm and rpm/s (what
+// ClearView and the sFoundation examples program; the drive's own units are
+// finer, so this is what a user can type).
+inline constexpr double kVelLimitResolutionRpm = 1.0;   // [rpm]
+inline constexpr double kAccLimitResolutionRpmS = 1.0;  // [rpm/s]
+
+// Returns `settings` with the limits rounded down to the drive's resolution
+// (down: never faster or harder than planned, so followable settings stay
+// followable), at least one step, and the velocity limit at most the
+// motor's speed limit.
+VendorSettings RoundForDrive(VendorSettings settings, const MotorModel& motor);
+
 // Converts a stroke [m] to encoder counts (rounded to the nearest count).
 int64_t StrokeToCounts(const StageModel& stage, double stroke_m);
 // Converts encoder counts to a stroke [m].

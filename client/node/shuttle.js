@@ -1,0 +1,259 @@
+'use strict';
+// A small client of shuttle.v1.Motion. The protos are loaded at run time
+// from ../../proto (the repository's contract; nothing is generated), with
+// the proto field names (keepCase): requests are plain objects such as
+// { max_rate: { stroke_m: 0.04 } }, responses come back the same way.
+//
+// Conventions of the decoded messages (the proto-loader options below):
+// unset scalars read as their proto3 defaults (0, "", false) and unset
+// messages as null; enums as their names ("PROFILE_SHAPE_TRAPEZOIDAL"; a
+// request may give the name or the number); 64-bit integers (SweepPoint.index,
+// VendorSettings.distance_counts, sample counts) as JavaScript numbers; a set
+// oneof is named by its oneof's field (ExecuteEvent.event === 'summary').
+//
+// Errors reject (or throw from the async generators) as ShuttleError: the
+// gRPC code and its name, the status message and the google.rpc.BadRequest
+// field violations of grpc-status-details-bin.
+//
+// Node 18 or later.
+
+const path = require('node:path');
+const grpc = require('@grpc/grpc-js');
+const protoLoader = require('@grpc/proto-loader');
+
+const DEFAULT_TARGET = '127.0.0.1:50051';
+const PROTO_DIR = path.resolve(__dirname, '..', '..', 'proto');
+const LOADER_OPTIONS = {
+  keepCase: true,
+  longs: Number,
+  enums: String,
+  defaults: true,
+  oneofs: true,
+  includeDirs: [PROTO_DIR],
+};
+const STATUS_DETAILS_KEY = 'grpc-status-details-bin';
+const BAD_REQUEST_TYPE = 'type.googleapis.com/google.rpc.BadRequest';
+const CODE_NAMES = Object.fromEntries(Object.entries(grpc.status).map(([name, code]) => [code, name]));
+
+let motionService = null;
+
+// The generated service constructor, loaded once.
+function loadMotion() {
+  if (motionService === null) {
+    const definition = protoLoader.loadSync('shuttle/v1/motion.proto', LOADER_OPTIONS);
+    motionService = grpc.loadPackageDefinition(definition).shuttle.v1.Motion;
+  }
+  return motionService;
+}
+
+// --- google.rpc.Status in grpc-status-details-bin --------------------------
+// Status {1: code, 2: message, 3: repeated Any}, Any {1: type_url, 2: value},
+// BadRequest {1: repeated FieldViolation}, FieldViolation {1: field,
+// 2: description} (proto/google/rpc/error_details.proto). Only these fields
+// are read, by a minimal wire-format reader; anything else is skipped.
+
+function readVarint(buffer, at) {
+  let value = 0;
+  let scale = 1;
+  for (;;) {
+    if (at.offset >= buffer.length) throw new Error('truncated varint');
+    const byte = buffer[at.offset++];
+    value += (byte & 0x7f) * scale;
+    if ((byte & 0x80) === 0) return value;
+    scale *= 128;
+    if (scale > 2 ** 63) throw new Error('varint too long');
+  }
+}
+
+// {field number: [Buffer, ...]} of a message's length-delimited fields.
+function lengthDelimitedFields(buffer) {
+  const fields = {};
+  const at = { offset: 0 };
+  while (at.offset < buffer.length) {
+    const key = readVarint(buffer, at);
+    const number = Math.floor(key / 8);
+    const wireType = key % 8;
+    if (wireType === 0) {
+      readVarint(buffer, at);
+    } else if (wireType === 1) {
+      at.offset += 8;
+    } else if (wireType === 5) {
+      at.offset += 4;
+    } else if (wireType === 2) {
+      const length = readVarint(buffer, at);
+      if (at.offset + length > buffer.length) throw new Error('truncated field');
+      (fields[number] = fields[number] || []).push(buffer.subarray(at.offset, at.offset + length));
+      at.offset += length;
+    } else {
+      throw new Error(`unsupported wire type ${wireType}`);
+    }
+  }
+  if (at.offset > buffer.length) throw new Error('truncated message');
+  return fields;
+}
+
+function firstString(fields, number) {
+  return fields[number] ? fields[number][0].toString('utf8') : '';
+}
+
+// The BadRequest field violations of a serialized google.rpc.Status.
+function decodeViolations(statusBytes) {
+  const violations = [];
+  for (const any of lengthDelimitedFields(statusBytes)[3] || []) {
+    const anyFields = lengthDelimitedFields(any);
+    if (firstString(anyFields, 1) !== BAD_REQUEST_TYPE || !anyFields[2]) continue;
+    for (const violation of lengthDelimitedFields(anyFields[2][0])[1] || []) {
+      const fields = lengthDelimitedFields(violation);
+      violations.push({ field: firstString(fields, 1), description: firstString(fields, 2) });
+    }
+  }
+  return violations;
+}
+
+/** A failed call: code (number), codeName ("INVALID_ARGUMENT"), details (the
+ * status message), violations ([{field, description}]) and target. */
+class ShuttleError extends Error {
+  constructor(code, details, violations = [], target = '') {
+    const codeName = CODE_NAMES[code] || 'UNKNOWN';
+    const lines = [`${target ? target + ': ' : ''}${codeName}: ${details}`];
+    for (const v of violations) lines.push(`  field ${v.field}: ${v.description}`);
+    super(lines.join('\n'));
+    this.name = 'ShuttleError';
+    this.code = code;
+    this.codeName = codeName;
+    this.details = details;
+    this.violations = violations;
+    this.target = target;
+  }
+
+  /** From a grpc-js ServiceError, its BadRequest details unpacked. */
+  static fromServiceError(error, target = '') {
+    if (error instanceof ShuttleError) return error;
+    const violations = [];
+    const blobs = error.metadata ? error.metadata.get(STATUS_DETAILS_KEY) : [];
+    for (const blob of blobs) {
+      try {
+        violations.push(...decodeViolations(Buffer.from(blob)));
+      } catch {
+        // A malformed blob: keep the code and message.
+      }
+    }
+    const code = typeof error.code === 'number' ? error.code : grpc.status.UNKNOWN;
+    return new ShuttleError(code, error.details || error.message || '', violations, target);
+  }
+}
+
+// --- the client ------------------------------------------------------------
+
+/** A client of one shuttled; see connect(). */
+class ShuttleClient {
+  constructor(target = DEFAULT_TARGET, { token, credentials, timeoutMs = 30000, channelOptions } = {}) {
+    const Motion = loadMotion();
+    this.target = target;
+    this.timeoutMs = timeoutMs;
+    this._metadata = new grpc.Metadata();
+    if (token) this._metadata.set('authorization', `Bearer ${token}`);
+    this._stub = new Motion(target, credentials || grpc.credentials.createInsecure(), channelOptions || {});
+  }
+
+  close() {
+    this._stub.close();
+  }
+
+  /** Resolves once the channel is connected; rejects with UNAVAILABLE if not within timeoutMs. */
+  waitReady(timeoutMs = 10000) {
+    return new Promise((resolve, reject) => {
+      this._stub.waitForReady(Date.now() + timeoutMs, (error) => {
+        if (!error) return resolve();
+        reject(new ShuttleError(grpc.status.UNAVAILABLE,
+          `no server reachable within ${timeoutMs} ms (${error.message})`, [], this.target));
+      });
+    });
+  }
+
+  _unary(method, request, timeoutMs) {
+    const deadline = Date.now() + (timeoutMs === undefined ? this.timeoutMs : timeoutMs);
+    return new Promise((resolve, reject) => {
+      this._stub[method](request, this._metadata, { deadline }, (error, response) => {
+        if (error) reject(ShuttleError.fromServiceError(error, this.target));
+        else resolve(response);
+      });
+    });
+  }
+
+  // The messages of a server stream; leaving the loop early cancels the call.
+  async *_stream(method, request, timeoutMs) {
+    const options = timeoutMs ? { deadline: Date.now() + timeoutMs } : {};
+    const call = this._stub[method](request, this._metadata, options);
+    try {
+      for await (const message of call) yield message;
+    } catch (error) {
+      throw ShuttleError.fromServiceError(error, this.target);
+    } finally {
+      call.cancel(); // a no-op once the call has finished
+    }
+  }
+
+  /** Motion.Plan: a PlanRequest object; resolves to the PlanResponse. */
+  plan(request, { timeoutMs } = {}) {
+    return this._unary('Plan', request, timeoutMs);
+  }
+
+  /** Motion.Sweep: yields the SweepEvents ({points, point, done, total}). */
+  sweepEvents(request, { timeoutMs } = {}) {
+    return this._stream('Sweep', request, timeoutMs);
+  }
+
+  /** Motion.Sweep: yields the SweepPoints one by one as they arrive, in index
+   * order, holding none (the batches of SweepEvent.points, or SweepEvent.point
+   * with per_point_events). onProgress(done, total) is called per event. */
+  async *sweepPoints(request, { onProgress, timeoutMs } = {}) {
+    for await (const event of this.sweepEvents(request, { timeoutMs })) {
+      yield* event.points;
+      if (event.point) yield event.point;
+      if (onProgress) onProgress(event.done, event.total);
+    }
+  }
+
+  /** Motion.Execute: yields the ExecuteEvents (accepted, telemetry, cycle,
+   * summary; event.event names which). Leaving the loop early cancels the
+   * call (the server ramps the axis to a stop). */
+  execute(request, { timeoutMs } = {}) {
+    return this._stream('Execute', request, timeoutMs);
+  }
+
+  /** Motion.GetRun: one run record, with its telemetry when asked. */
+  getRun(runId, { includeTelemetry = false, timeoutMs } = {}) {
+    return this._unary('GetRun', { run_id: runId, include_telemetry: includeTelemetry }, timeoutMs);
+  }
+
+  /** Motion.ListRuns: run records, newest first (limit 0: the server's 50). */
+  async listRuns({ limit = 0, state = '', timeoutMs } = {}) {
+    const response = await this._unary('ListRuns', { limit, state }, timeoutMs);
+    return response.runs;
+  }
+
+  /** Motion.DescribeStage: the axis, its resolved stage model and its state. */
+  describeStage(axis = '', { timeoutMs } = {}) {
+    return this._unary('DescribeStage', { axis }, timeoutMs);
+  }
+}
+
+/** A client of the shuttled at target ("host:port"). Options: token (sent as
+ * "authorization: Bearer <token>"), credentials (a grpc.ChannelCredentials,
+ * e.g. grpc.credentials.createSsl(ca); default insecure), timeoutMs (unary
+ * calls' deadline, default 30000; streams have none unless given),
+ * channelOptions (grpc-js channel options). */
+function connect(target = DEFAULT_TARGET, options = {}) {
+  return new ShuttleClient(target, options);
+}
+
+module.exports = {
+  connect,
+  ShuttleClient,
+  ShuttleError,
+  DEFAULT_TARGET,
+  PROTO_DIR,
+  grpc,
+  decodeViolations,
+};

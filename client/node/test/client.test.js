@@ -1,0 +1,195 @@
+'use strict';
+// The Node client against a running shuttled (ctest label `node`; the
+// server on the accelerated clock, as tests/integration/with_server.sh starts it):
+//
+//   SHUTTLE_TARGET=127.0.0.1:50051 node --test test/client.test.js
+//
+// Environment: SHUTTLE_TARGET (default 127.0.0.1:50051), SHUTTLE_TOKEN (a
+// bearer token, when the server has auth configured).
+
+const { describe, it, before, after } = require('node:test');
+const assert = require('node:assert/strict');
+const { connect, ShuttleError, decodeViolations, grpc } = require('../shuttle.js');
+
+const TARGET = process.env.SHUTTLE_TARGET || '127.0.0.1:50051';
+let client;
+
+describe('shuttle client against a real shuttled', () => {
+
+  before(async () => {
+    client = connect(TARGET, { token: process.env.SHUTTLE_TOKEN, timeoutMs: 120000 });
+    try {
+      await client.waitReady(15000);
+    } catch (error) {
+      throw new Error(`no shuttled at ${TARGET} (set SHUTTLE_TARGET): ${error.message}`);
+    }
+  });
+
+  after(() => {
+    if (client) client.close();
+  });
+
+  async function rejection(promise) {
+    try {
+      await promise;
+    } catch (error) {
+      return error;
+    }
+    assert.fail('expected a rejection');
+  }
+
+  it('plan: the max rate at a 4 cm stroke', async () => {
+    const plan = await client.plan({ max_rate: { stroke_m: 0.04 }, omit_trajectory: true });
+    assert.equal(plan.branch, 'max_trajectory');
+    assert.ok(Math.abs(plan.stroke_m - 0.04) < 1e-12, `stroke_m ${plan.stroke_m}`);
+    assert.ok(plan.cycle_hz > 0, `cycle_hz ${plan.cycle_hz}`);
+    assert.ok(plan.predicted_cycle_hz > 0, `predicted_cycle_hz ${plan.predicted_cycle_hz}`);
+    assert.equal(typeof plan.vendor_settings.distance_counts, 'number');
+    assert.ok(plan.vendor_settings.distance_counts > 0);
+    assert.ok(plan.vendor_settings.vel_limit_rpm > 0);
+    assert.ok(plan.vendor_settings.acc_limit_rpm_s > 0);
+    assert.equal(plan.trajectory, null); // omit_trajectory: an unset message
+  });
+
+  it('plan: enums by name, trajectories included', async () => {
+    const plan = await client.plan({
+      fixed_rate: { stroke_m: 0.04, cycle_hz: 2, profile: 'PROFILE_SHAPE_TRAPEZOIDAL' },
+      options: { mode: 'PLANNER_MODE_PAPER' },
+    });
+    assert.equal(plan.mode, 'paper');
+    assert.ok(plan.cycle_hz > 0);
+    assert.equal(plan.trajectory.time_s.length, plan.trajectory.position_m.length);
+    assert.ok(plan.trajectory.time_s.length > 2);
+  });
+
+  it('plan: nodes = 3 rejects with INVALID_ARGUMENT naming the field', async () => {
+    const error = await rejection(client.plan({ max_rate: { stroke_m: 0.04 }, options: { nodes: 3 } }));
+    assert.ok(error instanceof ShuttleError, String(error));
+    assert.equal(error.code, grpc.status.INVALID_ARGUMENT);
+    assert.equal(error.codeName, 'INVALID_ARGUMENT');
+    assert.ok(error.details.length > 0);
+    assert.ok(error.violations.some((v) => v.field.includes('nodes')), JSON.stringify(error.violations));
+    assert.ok(error.violations.every((v) => v.description.length > 0));
+    assert.match(error.message, /INVALID_ARGUMENT/);
+    assert.match(error.message, /field \S*nodes/);
+  });
+
+  it('plan: a negative stroke names max_rate.stroke_m', async () => {
+    const error = await rejection(client.plan({ max_rate: { stroke_m: -0.04 } }));
+    assert.equal(error.codeName, 'INVALID_ARGUMENT');
+    assert.ok(error.violations.some((v) => v.field.includes('stroke_m')), JSON.stringify(error.violations));
+  });
+
+  async function collect(iterable) {
+    const items = [];
+    for await (const item of iterable) items.push(item);
+    return items;
+  }
+
+  function checkStrokes(points, strokes) {
+    assert.equal(points.length, strokes.length);
+    points.forEach((point, i) => {
+      assert.equal(point.index, i, 'points in index order');
+      assert.ok(Math.abs(point.stroke_m - strokes[i]) < 1e-9, `stroke ${point.stroke_m}`);
+      assert.equal(point.error, '');
+      assert.ok(point.cycle_hz > 0);
+      assert.ok(point.predicted_cycle_hz > 0);
+      assert.ok(point.vendor_settings.distance_counts > 0);
+    });
+  }
+
+  const STROKES = [0.01, 0.02, 0.03, 0.04, 0.05];
+
+  it('sweepPoints: strokes 1..5 cm in batches, streamed in index order', async () => {
+    const progress = [];
+    const points = await collect(client.sweepPoints(
+      { stroke_range: { start: 0.01, stop: 0.05, step: 0.01 }, paper_columns_only: true },
+      { onProgress: (done, total) => progress.push([done, total]) }));
+    checkStrokes(points, STROKES);
+    assert.ok(progress.length >= 1);
+    assert.deepEqual(progress[progress.length - 1], [5, 5]);
+    // Rate falls with stroke.
+    for (let i = 1; i < points.length; i++) assert.ok(points[i].cycle_hz < points[i - 1].cycle_hz);
+  });
+
+  it('sweepPoints: per-point events (SweepEvent.point)', async () => {
+    const events = await collect(client.sweepEvents({ strokes_m: STROKES, per_point_events: true }));
+    assert.equal(events.length, STROKES.length);
+    for (const event of events) assert.deepEqual(event.points, []);
+    const points = await collect(client.sweepPoints({ strokes_m: STROKES, per_point_events: true }));
+    checkStrokes(points, STROKES);
+    assert.ok(points.every((p) => p.time_optimal_cycle_hz > 0)); // beyond-the-paper columns
+  });
+
+  it('sweepPoints: leaving early cancels the sweep', async () => {
+    let seen = 0;
+    for await (const point of client.sweepPoints({ strokes_m: STROKES, per_point_events: true })) {
+      assert.equal(point.index, 0);
+      seen++;
+      break;
+    }
+    assert.equal(seen, 1);
+    // The channel still serves calls.
+    const plan = await client.plan({ max_rate: { stroke_m: 0.02 }, omit_trajectory: true });
+    assert.ok(plan.cycle_hz > 0);
+  });
+
+  it('sweepPoints: an invalid range throws INVALID_ARGUMENT', async () => {
+    const request = { stroke_range: { start: 0.01, stop: 0.05, step: 0 } };
+    const error = await rejection(collect(client.sweepPoints(request)));
+    assert.equal(error.codeName, 'INVALID_ARGUMENT');
+    assert.ok(error.violations.length > 0);
+  });
+
+  it('execute a few cycles, then read its run record', async () => {
+    const events = await collect(client.execute({
+      plan: { max_rate: { stroke_m: 0.04 } }, cycles: 3, telemetry_hz: 0,
+    }));
+    assert.equal(events[0].event, 'accepted');
+    const runId = events[0].accepted.run_id;
+    assert.ok(runId.length > 0);
+    const summaries = events.filter((e) => e.event === 'summary').map((e) => e.summary);
+    assert.equal(summaries.length, 1);
+    assert.equal(summaries[0].run_id, runId);
+    assert.equal(summaries[0].stop_reason, 'completed');
+    assert.equal(summaries[0].completed_cycles, 3);
+    assert.ok(summaries[0].measured_cycle_hz > 0);
+
+    const run = await client.getRun(runId);
+    assert.equal(run.run_id, runId);
+    assert.equal(run.state, 'completed');
+    assert.equal(run.summary.completed_cycles, 3);
+    assert.ok(run.telemetry_samples > 0);
+    assert.deepEqual(run.telemetry, []);
+    const withTelemetry = await client.getRun(runId, { includeTelemetry: true });
+    assert.equal(withTelemetry.telemetry.length, run.telemetry_samples);
+
+    const runs = await client.listRuns();
+    assert.ok(runs.some((r) => r.run_id === runId));
+    const completed = await client.listRuns({ limit: 1, state: 'completed' });
+    assert.equal(completed.length, 1);
+  });
+
+  it('getRun: an unknown run is NOT_FOUND', async () => {
+    const error = await rejection(client.getRun('no-such-run'));
+    assert.equal(error.codeName, 'NOT_FOUND');
+    assert.match(error.details, /no-such-run/);
+  });
+
+  it('describeStage: the first axis', async () => {
+    const description = await client.describeStage();
+    assert.ok(description.axis.length > 0);
+    assert.ok(description.axes.includes(description.axis));
+  });
+
+  it('decodeViolations: a hand-built google.rpc.Status', () => {
+    const field = (number, bytes) => Buffer.concat([Buffer.from([number * 8 + 2, bytes.length]), bytes]);
+    const text = (number, string) => field(number, Buffer.from(string));
+    const violation = Buffer.concat([text(1, 'options.nodes'), text(2, 'too few')]);
+    const badRequest = field(1, violation);
+    const any = Buffer.concat([text(1, 'type.googleapis.com/google.rpc.BadRequest'), field(2, badRequest)]);
+    const status = Buffer.concat([Buffer.from([0x08, 3]), text(2, 'bad'), field(3, any)]);
+    assert.deepEqual(decodeViolations(status), [{ field: 'options.nodes', description: 'too few' }]);
+    assert.throws(() => decodeViolations(Buffer.from([0x1a, 0x05, 0x00])));
+  });
+});

@@ -1,0 +1,209 @@
+// Vendor settings for a target rate: the gentlest followable trapezoid whose
+// prediction keeps the rate (rate_settings.h).
+#include "shuttle/planner/rate_settings.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "shuttle/base/status_macros.h"
+#include "shuttle/planner/feasible_settings.h"
+#include "shuttle/planner/servo_planner.h"
+#include "shuttle/planner/units.h"
+
+namespace shuttle::planner {
+namespace {
+
+// The most a gentlest command may ask, as a multiple of the drive's
+// acceleration at standstill: past it the axis only lags the command more.
+constexpr double kMaxAccelerationOverDrive = 50.0;
+// Velocity limits tried below the triangle's peak before the refinement.
+constexpr int kFollowScanPoints = 48;
+
+// A commanded trapezoid [rad/s], [rad/s^2] and why it was chosen.
+struct Command {
+  double speed_rad_s = 0.0;
+  double accel_rad_s2 = 0.0;
+  bool followable = false;
+  BindingConstraint binding;
+};
+
+// The acceleration [rad/s^2] of the trapezoid at velocity limit `v` [rad/s]
+// covering `angle` [rad] in `t` [s] (requires v t > angle).
+double AccelerationFor(double angle, double t, double v) { return v * v / (v * t - angle); }
+
+bool Follows(const TorqueEnvelope& env, double v, double a) {
+  return a <= FollowableAcceleration(env, v) * (1.0 - kFollowableMargin);
+}
+
+// The gentlest command covering `angle` in `t`: see rate_settings.h.
+Command GentlestCommand(const TorqueEnvelope& env, double angle, double t) {
+  const double cap = env.speed_cap_rad_s();
+  const double triangle_peak = 2.0 * angle / t;
+  Command c;
+  c.speed_rad_s = std::min(triangle_peak, cap);
+  c.accel_rad_s2 = AccelerationFor(angle, t, c.speed_rad_s);
+  if (Follows(env, c.speed_rad_s, c.accel_rad_s2)) {
+    c.followable = true;
+    if (triangle_peak >= cap) {
+      c.binding = {Limit::kSpeedCap, RadPerSToRpm(cap),
+                   "the velocity limit is the motor's speed limit; the acceleration limit is the "
+                   "lowest that keeps the rate"};
+    } else {
+      c.binding = {Limit::kNone, RadPerSToRpm(c.speed_rad_s),
+                   "the requested rate: the gentlest move that keeps it (a triangle, the lowest "
+                   "acceleration and torque)"};
+    }
+    return c;
+  }
+  // Lower limits need more acceleration, and the envelope gives more at low
+  // speed: the highest followable limit is the gentlest followable command.
+  const double v_floor = angle / t;  // the limit at which a would be infinite
+  double failing = c.speed_rad_s;
+  for (int i = 1; i < kFollowScanPoints; ++i) {
+    const double v = c.speed_rad_s - (c.speed_rad_s - v_floor) * i / kFollowScanPoints;
+    if (!Follows(env, v, AccelerationFor(angle, t, v))) {
+      failing = v;
+      continue;
+    }
+    double ok = v;
+    for (int k = 0; k < 40 && failing - ok > 1e-12 * failing; ++k) {
+      const double mid = 0.5 * (ok + failing);
+      (Follows(env, mid, AccelerationFor(angle, t, mid)) ? ok : failing) = mid;
+    }
+    Command f;
+    f.speed_rad_s = ok;
+    f.accel_rad_s2 = AccelerationFor(angle, t, ok);
+    f.followable = true;
+    f.binding = {Limit::kTorqueEnvelope, RadPerSToRpm(c.speed_rad_s),
+                 absl::StrFormat("the gentlest move (a %.0f rpm peak) needs more acceleration "
+                                 "than the motor has at speed: a velocity limit of %.0f rpm with "
+                                 "a higher acceleration keeps the rate and is followed",
+                                 RadPerSToRpm(c.speed_rad_s), RadPerSToRpm(ok))};
+    return f;
+  }
+  c.binding = {Limit::kTorqueEnvelope, RadPerSToRpm(c.speed_rad_s),
+               "no followable settings keep this rate: the axis lags the command, and the "
+               "prediction includes the lag"};
+  return c;
+}
+
+}  // namespace
+
+absl::Status RateSettingsRequest::Validate(const StageModel& stage) const {
+  SHUTTLE_RETURN_IF_ERROR(ValidateStroke(stage, stroke_m, "stroke_m"));
+  SHUTTLE_RETURN_IF_ERROR(ValidateCycleRate(cycle_hz, "cycle_hz"));
+  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
+  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("move_done_delay_ms", move_done_delay_ms));
+  return timing.Validate();
+}
+
+absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
+                                                 const TorqueEnvelope& envelope,
+                                                 const RateSettingsRequest& request) {
+  SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
+  const int64_t counts = StrokeToCounts(stage, request.stroke_m);
+  if (counts < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("stroke_m = ", request.stroke_m, ": less than one encoder count"));
+  }
+  const double angle = CountsToStroke(stage, counts) / stage.MetresPerRadian();  // [rad]
+  const double cap = envelope.speed_cap_rad_s();
+  // [s] the longest move: the half period less the dwell and extra delay
+  // (the drive's own overhead is >= 0).
+  const double t_max =
+      0.5 / request.cycle_hz - 1e-3 * (request.dwell_ms + request.move_done_delay_ms);
+  // [s] the shortest move worth commanding: its gentlest acceleration at the cap.
+  const double a_cap =
+      kMaxAccelerationOverDrive * envelope.DriveTorque(0.0) / envelope.inertia_kg_m2();
+  double t_min = 2.0 * std::sqrt(angle / a_cap);
+  if (2.0 * angle / t_min > cap) t_min = (cap * cap / a_cap + angle) / cap;
+
+  const auto settings_for = [&](double t, Command* command) {
+    *command = GentlestCommand(envelope, angle, t);
+    VendorSettings s;
+    s.distance_counts = counts;
+    s.vel_limit_rpm = RadPerSToRpm(command->speed_rad_s);
+    s.acc_limit_rpm_s = RadPerS2ToRpmPerS(command->accel_rad_s2);
+    s.dwell_ms = request.dwell_ms;
+    s.move_done_delay_ms = request.move_done_delay_ms;
+    s.timing = request.timing;
+    return RoundForDrive(s, stage.motor);
+  };
+  const auto rate_of = [&](const VendorSettings& s) {
+    return PredictVendorCycle(envelope, angle, s).predicted_cycle_hz;
+  };
+  const auto too_fast = [&](double best_hz) {
+    return absl::OutOfRangeError(absl::StrFormat(
+        "cycle_hz = %g: vendor settings reach at most %.4g Hz at a stroke of %g m (the move, the "
+        "drive's per-move overhead and the dwell of %g ms)",
+        request.cycle_hz, best_hz, request.stroke_m, request.dwell_ms));
+  };
+  if (!(t_max > t_min)) {
+    Command c;
+    return too_fast(rate_of(settings_for(t_min, &c)));
+  }
+
+  // The prediction falls as the commanded move time grows: bisect on it.
+  Command command;
+  double lo = t_min, hi = t_max;
+  VendorSettings best = settings_for(lo, &command);
+  double best_hz = rate_of(best);
+  if (best_hz < request.cycle_hz * (1.0 - kRateTolerance)) return too_fast(best_hz);
+  Command best_command = command;
+  // The slowest settings still at least as fast as the rate: a dwell can
+  // slow them to it where the drive's whole units cannot.
+  VendorSettings above = best;
+  double above_hz = best_hz;
+  Command above_command = command;
+  for (int i = 0; i < 80 && hi - lo > 1e-12 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const VendorSettings s = settings_for(mid, &command);
+    const double hz = rate_of(s);
+    if (std::abs(hz / request.cycle_hz - 1.0) < std::abs(best_hz / request.cycle_hz - 1.0)) {
+      best = s;
+      best_hz = hz;
+      best_command = command;
+    }
+    if (hz >= request.cycle_hz && hz < above_hz) {
+      above = s;
+      above_hz = hz;
+      above_command = command;
+    }
+    (hz > request.cycle_hz ? lo : hi) = mid;
+    if (std::abs(hz / request.cycle_hz - 1.0) < 1e-5) break;
+  }
+  if (std::abs(best_hz / request.cycle_hz - 1.0) > 0.5 * kRateTolerance &&
+      above_hz >= request.cycle_hz) {
+    // Slow moves step in whole rpm and rpm/s by more than the tolerance:
+    // take the slowest that is fast enough and lengthen its dwell (whole ms,
+    // as the drive takes it) by the time it is early.
+    const double early_ms = 1e3 * (0.5 / request.cycle_hz - 0.5 / above_hz);
+    above.dwell_ms += std::round(early_ms);
+    best = above;
+    best_hz = rate_of(above);
+    best_command = above_command;
+    best_command.binding.detail += absl::StrFormat(
+        "; the dwell is %g ms longer than asked: whole rpm and rpm/s cannot command a move this "
+        "slow to the rate",
+        std::round(early_ms));
+  }
+  RateSettings out;
+  out.settings = best;
+  out.prediction = PredictVendorCycle(envelope, angle, best);
+  out.rate_error = out.prediction.predicted_cycle_hz / request.cycle_hz - 1.0;
+  if (out.rate_error > kRateTolerance) {
+    // Whole rpm/s cannot command a move this slow (the gentlest is faster).
+    return absl::OutOfRangeError(absl::StrFormat(
+        "cycle_hz = %g: slower than the gentlest settings the drive takes (whole rpm and rpm/s) "
+        "give at a stroke of %g m, %.4g Hz; add dwell to slow them",
+        request.cycle_hz, request.stroke_m, best_hz));
+  }
+  if (out.rate_error < -kRateTolerance) return too_fast(best_hz);
+  out.followable = CheckFollowable(envelope, best).followable;
+  out.binding = best_command.binding;
+  return out;
+}
+
+}  // namespace shuttle::planner

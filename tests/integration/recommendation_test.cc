@@ -1,0 +1,260 @@
+// What a user can program, end to end against a real shuttled (accelerated
+// virtual clock): settings for a target rate that the virtual stage (its
+// own drive and servo, never the planner) runs at that rate; a rate the
+// motor cannot reach refused OUT_OF_RANGE with what it can reach; the
+// paper's shorter stroke only when asked; a recommendation on every plan;
+// a continuous duty.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "google/rpc/error_details.pb.h"
+#include "gtest/gtest.h"
+#include "server_process.h"
+
+namespace shuttle::testing {
+namespace {
+
+using std::chrono::system_clock;
+
+class RecommendationTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { server_ = new ServerProcess(); }
+  static void TearDownTestSuite() {
+    delete server_;
+    server_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_TRUE(server_->started()) << "shuttled did not start";
+    stub_ = server_->Stub();
+  }
+
+  grpc::Status Plan(const v1::PlanRequest& request, v1::PlanResponse* response) {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(system_clock::now() + std::chrono::seconds(30));
+    return stub_->Plan(&ctx, request, response);
+  }
+
+  static v1::PlanRequest FixedRate(double stroke_m, double cycle_hz, bool allow_shorter = false) {
+    v1::PlanRequest r;
+    r.mutable_fixed_rate()->set_stroke_m(stroke_m);
+    r.mutable_fixed_rate()->set_cycle_hz(cycle_hz);
+    r.mutable_fixed_rate()->set_allow_shorter_stroke(allow_shorter);
+    r.set_omit_trajectory(true);
+    return r;
+  }
+
+  static ServerProcess* server_;
+  std::unique_ptr<v1::Motion::Stub> stub_;
+};
+
+ServerProcess* RecommendationTest::server_ = nullptr;
+
+// The RateOutOfReach detail of a status, or false.
+bool OutOfReachOf(const grpc::Status& status, v1::RateOutOfReach* out) {
+  google::rpc::Status rich;
+  if (!rich.ParseFromString(status.error_details())) return false;
+  for (const google::protobuf::Any& any : rich.details()) {
+    if (any.UnpackTo(out)) return true;
+  }
+  return false;
+}
+
+TEST_F(RecommendationTest, FixedRateGivesSettingsThatKeepTheRate) {
+  v1::PlanResponse plan;
+  ASSERT_TRUE(Plan(FixedRate(0.04, 2.0), &plan).ok());
+  ASSERT_TRUE(plan.has_recommendation());
+  const v1::Recommendation& r = plan.recommendation();
+  EXPECT_EQ(r.kind(), "target_rate");
+  const v1::VendorSettings& s = r.vendor_settings();
+  EXPECT_EQ(s.distance_counts(), 51200);
+  EXPECT_GT(s.vel_limit_rpm(), 0.0);
+  EXPECT_LE(s.vel_limit_rpm(), 3000.0);
+  EXPECT_GT(s.acc_limit_rpm_s(), 0.0);
+  EXPECT_EQ(s.vel_limit_rpm(), std::floor(s.vel_limit_rpm()));  // as the drive takes it
+  EXPECT_EQ(s.acc_limit_rpm_s(), std::floor(s.acc_limit_rpm_s()));
+  EXPECT_NEAR(r.predicted_cycle_hz() / 2.0, 1.0, 0.005);
+  EXPECT_LE(r.predicted_cycle_hz_low(), r.predicted_cycle_hz());
+  EXPECT_GE(r.predicted_cycle_hz_high(), r.predicted_cycle_hz());
+  EXPECT_FALSE(r.why().empty());
+  // The plan's own settings are the recommendation's.
+  EXPECT_EQ(plan.vendor_settings().SerializeAsString(), s.SerializeAsString());
+  EXPECT_NEAR(plan.predicted_cycle_hz(), r.predicted_cycle_hz(), 1e-12);
+
+  // The same prediction from a predict goal on those settings.
+  v1::PlanRequest predict;
+  *predict.mutable_predict()->mutable_vendor_settings() = s;
+  v1::PlanResponse check;
+  ASSERT_TRUE(Plan(predict, &check).ok());
+  EXPECT_NEAR(check.predicted_cycle_hz(), r.predicted_cycle_hz(), 1e-9);
+  EXPECT_EQ(check.followability().followable(), r.followable());
+}
+
+TEST_F(RecommendationTest, AFixedRateExecutesAtTheRate) {
+  v1::ExecuteRequest run;
+  *run.mutable_plan() = FixedRate(0.04, 2.0);
+  run.set_cycles(10);
+  v1::ExecuteSummary summary;
+  ASSERT_TRUE(ExecuteToEnd(*stub_, run, 120, &summary).ok());
+  ASSERT_EQ(summary.stop_reason(), "completed") << summary.detail();
+  std::printf("2 Hz at 4 cm: measured %.4f Hz, predicted %.4f Hz (%+.3f %%)\n",
+              summary.measured_cycle_hz(), summary.predicted_cycle_hz(),
+              100.0 * summary.rate_error());
+  EXPECT_NEAR(summary.measured_cycle_hz() / 2.0, 1.0, 0.03);
+}
+
+TEST_F(RecommendationTest, AnUnreachableRateIsRefusedWithWhatIsReachable) {
+  v1::PlanResponse plan;
+  const grpc::Status status = Plan(FixedRate(0.04, 3.0), &plan);
+  ASSERT_EQ(status.error_code(), grpc::StatusCode::OUT_OF_RANGE) << status.error_message();
+  EXPECT_EQ(BadRequestField(status), "fixed_rate.cycle_hz");
+  v1::RateOutOfReach reach;
+  ASSERT_TRUE(OutOfReachOf(status, &reach));
+  EXPECT_EQ(reach.field(), "fixed_rate.cycle_hz");
+  EXPECT_DOUBLE_EQ(reach.requested_cycle_hz(), 3.0);
+  EXPECT_DOUBLE_EQ(reach.stroke_m(), 0.04);
+  EXPECT_GT(reach.max_cycle_hz_at_stroke(), 1.0);
+  EXPECT_LT(reach.max_cycle_hz_at_stroke(), 3.0);
+  EXPECT_GT(reach.max_stroke_m_at_rate(), 0.005);
+  EXPECT_LT(reach.max_stroke_m_at_rate(), 0.04);
+
+  // The limits it names are reachable: just inside both, the plan succeeds.
+  ASSERT_TRUE(Plan(FixedRate(0.04, 0.99 * reach.max_cycle_hz_at_stroke()), &plan).ok());
+  EXPECT_NEAR(plan.recommendation().predicted_cycle_hz() / (0.99 * reach.max_cycle_hz_at_stroke()),
+              1.0, 0.005);
+  ASSERT_TRUE(Plan(FixedRate(0.99 * reach.max_stroke_m_at_rate(), 3.0), &plan).ok());
+  EXPECT_NEAR(plan.recommendation().predicted_cycle_hz() / 3.0, 1.0, 0.005);
+
+  // Far past it too (10 Hz at 4 cm once quietly gave 8.5 mm).
+  EXPECT_EQ(Plan(FixedRate(0.04, 10.0), &plan).error_code(), grpc::StatusCode::OUT_OF_RANGE);
+  // A triangular profile at 2 Hz needs more than the speed cap.
+  v1::PlanRequest triangular = FixedRate(0.04, 2.0);
+  triangular.mutable_fixed_rate()->set_profile(v1::PROFILE_SHAPE_TRIANGULAR);
+  EXPECT_EQ(Plan(triangular, &plan).error_code(), grpc::StatusCode::OUT_OF_RANGE);
+}
+
+TEST_F(RecommendationTest, AShorterStrokeOnlyWhenAsked) {
+  v1::PlanResponse plan;
+  ASSERT_TRUE(Plan(FixedRate(0.04, 3.0, /*allow_shorter=*/true), &plan).ok());
+  EXPECT_GT(plan.stroke_shortfall_m(), 0.0);
+  const v1::Recommendation& r = plan.recommendation();
+  EXPECT_DOUBLE_EQ(r.stroke_shortfall_m(), plan.stroke_shortfall_m());
+  EXPECT_NEAR(r.stroke_m() + r.stroke_shortfall_m(), 0.04, 1e-6);
+  EXPECT_EQ(r.why().rfind("stroke shortfall", 0), 0u) << r.why();
+  EXPECT_NEAR(r.predicted_cycle_hz() / 3.0, 1.0, 0.005);
+}
+
+TEST_F(RecommendationTest, EveryGoalLeadsWithARecommendation) {
+  v1::PlanRequest max_rate;
+  max_rate.mutable_max_rate()->set_stroke_m(0.04);
+  max_rate.set_omit_trajectory(true);
+  v1::PlanResponse plan;
+  ASSERT_TRUE(Plan(max_rate, &plan).ok());
+  ASSERT_TRUE(plan.has_recommendation());
+  // The reference settings lag the command (METHOD.md) but stay within the
+  // tracking limit: they are the answer, and what the main job executes.
+  EXPECT_EQ(plan.recommendation().kind(), "max_rate");
+  EXPECT_EQ(plan.recommendation().vendor_settings().SerializeAsString(),
+            plan.vendor_settings().SerializeAsString());
+  EXPECT_FALSE(plan.recommendation().followable());
+
+  // A tracking limit below that lag gives slower settings between the
+  // max-rate and the followable ones.
+  max_rate.mutable_options()->set_tracking_limit_counts(1500);
+  v1::PlanResponse tight;
+  ASSERT_TRUE(Plan(max_rate, &tight).ok());
+  EXPECT_EQ(tight.recommendation().kind(), "tracking") << tight.recommendation().why();
+  EXPECT_LT(tight.recommendation().predicted_cycle_hz(),
+            plan.recommendation().predicted_cycle_hz());
+  EXPECT_GE(tight.recommendation().predicted_cycle_hz(),
+            tight.feasible_settings().predicted_cycle_hz());
+
+  v1::PlanRequest stroke_for_rate;
+  stroke_for_rate.mutable_stroke_for_rate()->set_cycle_hz(2.0);
+  stroke_for_rate.set_omit_trajectory(true);
+  ASSERT_TRUE(Plan(stroke_for_rate, &plan).ok());
+  EXPECT_TRUE(plan.has_recommendation());
+
+  v1::PlanRequest predict;
+  *predict.mutable_predict()->mutable_vendor_settings() =
+      ReferenceSettingsMove(1).vendor_settings();
+  ASSERT_TRUE(Plan(predict, &plan).ok());
+  EXPECT_EQ(plan.recommendation().kind(), "predict");
+
+  max_rate.mutable_options()->set_tracking_limit_counts(-1);
+  EXPECT_EQ(BadRequestField(Plan(max_rate, &plan)), "options.tracking_limit_counts");
+}
+
+TEST_F(RecommendationTest, AContinuousDutyHoldsAndAFasterRateDoesNot) {
+  v1::PlanRequest duty;
+  duty.mutable_max_rate()->set_stroke_m(0.04);
+  duty.mutable_max_rate()->mutable_duty()->set_continuous(true);
+  duty.set_omit_trajectory(true);
+  v1::PlanResponse plan;
+  ASSERT_TRUE(Plan(duty, &plan).ok());
+  const v1::Recommendation& r = plan.recommendation();
+  EXPECT_EQ(r.kind(), "duty");
+  EXPECT_TRUE(r.thermal_continuous());
+  EXPECT_EQ(plan.binding().limit(), "thermal");
+  const double held_hz = r.predicted_cycle_hz();
+
+  // 2 % faster, with the gentlest settings for that rate, is not continuous.
+  v1::PlanResponse faster;
+  ASSERT_TRUE(Plan(FixedRate(0.04, 1.02 * held_hz), &faster).ok());
+  EXPECT_FALSE(faster.recommendation().thermal_continuous());
+
+  // A run of 10 minutes from cold allows more than an endless one.
+  duty.mutable_max_rate()->mutable_duty()->set_continuous(false);
+  duty.mutable_max_rate()->mutable_duty()->set_duration_s(600.0);
+  v1::PlanResponse ten_minutes;
+  ASSERT_TRUE(Plan(duty, &ten_minutes).ok());
+  EXPECT_GT(ten_minutes.recommendation().predicted_cycle_hz(), held_hz);
+  EXPECT_GE(ten_minutes.recommendation().thermal_time_allowed_s(), 600.0 * (1.0 - 1e-3));
+
+  duty.mutable_max_rate()->mutable_duty()->set_duration_s(-5.0);
+  EXPECT_EQ(BadRequestField(Plan(duty, &plan)), "max_rate.duty.duration_s");
+}
+
+// A custom stage from the shipped example config (10 mm lead, 4 kg
+// platform, its own 4000 rpm motor): the virtual axis runs it at its own
+// motor's speed, and describe gives the effective stage.
+TEST(CustomStage, TheExampleConfigPlansAndRunsAtItsMotorsSpeed) {
+  ServerProcess server({"--clock", "accelerated", "--config",
+                        std::string(SHUTTLE_SOURCE_DIR) + "/deploy/examples/custom-stage.yaml"});
+  ASSERT_TRUE(server.started());
+  std::unique_ptr<v1::Motion::Stub> stub = server.Stub();
+  {
+    grpc::ClientContext ctx;
+    v1::DescribeStageRequest request;
+    v1::StageDescription description;
+    ASSERT_TRUE(stub->DescribeStage(&ctx, request, &description).ok());
+    EXPECT_DOUBLE_EQ(description.stage().screw().lead_m(), 0.010);
+    EXPECT_DOUBLE_EQ(description.stage().platform_mass_kg(), 4.0);
+    EXPECT_DOUBLE_EQ(description.stage().motor().max_speed_rpm(), 4000.0);
+  }
+  v1::PlanRequest plan;
+  plan.mutable_max_rate()->set_stroke_m(0.1);
+  plan.set_omit_trajectory(true);
+  v1::PlanResponse planned;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub->Plan(&ctx, plan, &planned).ok());
+  }
+  EXPECT_GT(planned.recommendation().vendor_settings().vel_limit_rpm(), 3000.0);
+  v1::ExecuteRequest run;
+  *run.mutable_plan() = plan;
+  run.set_cycles(3);
+  v1::ExecuteSummary summary;
+  ASSERT_TRUE(ExecuteToEnd(*stub, run, 60, &summary).ok());
+  ASSERT_EQ(summary.stop_reason(), "completed") << summary.detail();
+  EXPECT_GT(summary.vendor_settings().vel_limit_rpm(), 3000.0);
+  std::printf(
+      "custom stage, 10 cm at the max rate: measured %.4f Hz, predicted %.4f Hz "
+      "(%+.3f %%)\n",
+      summary.measured_cycle_hz(), summary.predicted_cycle_hz(), 100.0 * summary.rate_error());
+  EXPECT_NEAR(summary.rate_error(), 0.0, 0.03);
+}
+
+}  // namespace
+}  // namespace shuttle::testing
