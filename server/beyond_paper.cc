@@ -210,10 +210,15 @@ absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
 void AddServoReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
                      const planner::KnownMaxRates& known, const planner::ServoOptions& options,
                      const ReportOptions& reports, double stroke_m, double cycle_hz,
-                     const planner::VendorSettings& settings, v1::PlanResponse& out) {
+                     const planner::VendorSettings& settings, v1::PlanResponse& out,
+                     const planner::SampledTrajectory* result_cycle) {
   AddStrokeReports(stage, envelope, known, options, stroke_m, options.dwell_ms,
                    options.move_done_delay_ms, options.timing, out);
   AddFollowability(stage, envelope, settings, out);
+  if (result_cycle != nullptr) {
+    AddCycleChecks(stage, reports, *result_cycle, out);
+    return;
+  }
   planner::PlannerOptions sampling = options.planner;
   sampling.nodes = kReportNodes;
   planner::SampledTrajectory cycle;

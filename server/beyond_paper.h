@@ -46,10 +46,13 @@ absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
 // [m] whose max trajectory runs at `cycle_hz` [Hz] with `settings`, on the
 // plan's own `envelope` (built for `stage` with options.planner); `known`
 // holds the max rates of the stroke the plan already solved.
+// With `result_cycle` the thermal and energy checks read that cycle (a
+// duty's settings as the axis runs them) instead of the max trajectory.
 void AddServoReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
                      const planner::KnownMaxRates& known, const planner::ServoOptions& options,
                      const ReportOptions& reports, double stroke_m, double cycle_hz,
-                     const planner::VendorSettings& settings, v1::PlanResponse& out);
+                     const planner::VendorSettings& settings, v1::PlanResponse& out,
+                     const planner::SampledTrajectory* result_cycle = nullptr);
 
 // Adds the reports beside a prediction of given `settings`: the time-optimal
 // and feasible-settings rates for their stroke, and whether the motor can

@@ -12,9 +12,13 @@
 #include "shuttle/planner/max_trajectory.h"
 #include "shuttle/planner/units.h"
 #include "shuttle/planner/vendor.h"
+#include "shuttle/planner/vendor_cycle.h"
 
 namespace shuttle::server {
 namespace {
+
+// Samples of a duty's cycle in its thermal and energy reports.
+constexpr int kReportSamples = 400;
 
 using planner::CurvePoint;
 
@@ -246,7 +250,8 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
                      const v1::PlanRequest& request, PlanDetail detail, v1::PlanResponse& out) {
   const planner::ServoOptions& options = prepared.options;
   const ReportOptions& reports = prepared.reports;
-  const bool full = detail == PlanDetail::kFull;
+  const bool full = detail == PlanDetail::kFull || detail == PlanDetail::kReports;
+  const bool recommend = detail == PlanDetail::kFull || detail == PlanDetail::kAnswer;
   out.set_mode(planner::PlannerModeName(options.planner.mode));
   out.set_effective_inertia_kg_m2(stage.EffectiveInertia());
   switch (request.goal_case()) {
@@ -264,7 +269,7 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       const AnswerContext answer{stage, *prepared.envelope, options, reports};
       if (request.max_rate().has_duty()) {
         SHUTTLE_RETURN_IF_ERROR(AnswerDuty(answer, request.max_rate().duty(), *plan, out));
-      } else if (detail != PlanDetail::kPaperOnly) {
+      } else if (recommend) {
         RecommendServoPlan(answer, *plan, *out.mutable_recommendation());
       }
       if (full) {
@@ -277,8 +282,20 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
             options.planner.nodes == planner::TimeOptimalRequest().paper_nodes) {
           known.paper_hz = plan->cycle_hz;
         }
-        AddServoReports(stage, *prepared.envelope, known, options, reports, plan->stroke_m,
-                        plan->cycle_hz, plan->vendor_settings, out);
+        if (request.max_rate().has_duty()) {
+          // The result is the duty's settings: their cycle is what heats.
+          const planner::VendorSettings held = FromWire(out.vendor_settings());
+          const double angle =
+              planner::CountsToStroke(stage, held.distance_counts) / stage.MetresPerRadian();
+          const planner::SampledTrajectory cycle = planner::SampleVendorCycle(
+              *prepared.envelope, stage.MetresPerRadian(), angle, held,
+              planner::PredictVendorCycle(*prepared.envelope, angle, held), kReportSamples);
+          AddServoReports(stage, *prepared.envelope, known, options, reports, plan->stroke_m,
+                          plan->cycle_hz, held, out, &cycle);
+        } else {
+          AddServoReports(stage, *prepared.envelope, known, options, reports, plan->stroke_m,
+                          plan->cycle_hz, plan->vendor_settings, out);
+        }
       }
       break;
     }
@@ -294,9 +311,9 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       if (!plan.ok()) return GoalError(plan.status(), "stroke_for_rate");
       FillServoPlan(*plan, out);
       FillMaxTrajectory(stage, *prepared.envelope, options, request, plan->cycle_hz, out);
-      if (detail != PlanDetail::kPaperOnly) {
-        const AnswerContext answer{stage, *prepared.envelope, options, reports};
-        RecommendServoPlan(answer, *plan, *out.mutable_recommendation());
+      if (recommend) {
+        RecommendServoPlan({stage, *prepared.envelope, options, reports}, *plan,
+                           *out.mutable_recommendation());
       }
       if (full) {
         AddServoReports(stage, *prepared.envelope, {}, options, reports, plan->stroke_m,
@@ -324,10 +341,9 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
         out.add_warnings("the torque envelope cannot follow the commanded acceleration at speed: "
                          "the axis lags the command");
       }
-      if (detail != PlanDetail::kPaperOnly && prepared.envelope.ok()) {
-        const AnswerContext answer{stage, *prepared.envelope, options, reports};
-        FillRecommendation(answer, vs, *p, "predict", p->binding,
-                           "the settings given, as the motor runs them",
+      if (recommend && prepared.envelope.ok()) {
+        FillRecommendation({stage, *prepared.envelope, options, reports}, vs, *p, "predict",
+                           p->binding, "the settings given, as the motor runs them",
                            *out.mutable_recommendation());
       }
       if (full && prepared.envelope.ok()) {

@@ -34,6 +34,7 @@ absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire
 // How much a plan reports beside its result.
 enum class PlanDetail {
   kFull,       // with the beyond-the-paper reports (beyond_paper.h) and the recommendation
+  kReports,    // the reports without the recommendation: plan-only sweeps' columns
   kAnswer,     // the result and its recommendation (recommendation.h): what Execute runs
   kPaperOnly,  // the result alone (a fixed rate without its settings): fast sweeps
 };

@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "conversion.h"
+#include "grpc_status.h"
 #include "shuttle/planner/duty.h"
 #include "shuttle/planner/feasible_settings.h"
 #include "shuttle/planner/full_planner.h"
@@ -41,11 +42,16 @@ planner::VendorPrediction Predict(const AnswerContext& c, const planner::VendorS
 // stroke (the full planner's real-torque branch) [Hz], by bisection below
 // its rate.
 double ProfileMaxRateHz(const planner::StageModel& stage, planner::FixedRateRequest request) {
-  double lo = request.cycle_hz * 1e-3, hi = request.cycle_hz;
-  for (int i = 0; i < 40 && hi / lo - 1.0 > 1e-4; ++i) {
-    request.cycle_hz = std::sqrt(lo * hi);
+  double lo = std::max(planner::kMinCycleHz, request.cycle_hz * 1e-3), hi = request.cycle_hz;
+  const auto keeps = [&](double cycle_hz) {
+    request.cycle_hz = cycle_hz;
     absl::StatusOr<planner::FixedRatePlan> plan = planner::PlanFixedRate(stage, request);
-    (plan.ok() && plan->branch == planner::Branch::kRealTorque ? lo : hi) = request.cycle_hz;
+    return plan.ok() && plan->branch == planner::Branch::kRealTorque;
+  };
+  if (!keeps(lo)) return 0.0;
+  for (int i = 0; i < 40 && hi / lo - 1.0 > 1e-4; ++i) {
+    const double mid = std::sqrt(lo * hi);
+    (keeps(mid) ? lo : hi) = mid;
   }
   return lo;
 }
@@ -142,7 +148,7 @@ void RecommendServoPlan(const AnswerContext& c, const planner::ServoPlan& plan,
     return planner::RoundForDrive(s, c.stage.motor);
   };
   double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 30; ++i) {
+  for (int i = 0; i < 20; ++i) {  // lambda to 1e-6
     const double mid = 0.5 * (lo + hi);
     const planner::VendorSettings s = between(mid);
     (LagCounts(c, s, Predict(c, s)) <= limit ? lo : hi) = mid;
@@ -177,18 +183,26 @@ absl::StatusOr<double> MaxProgrammableStrokeM(const AnswerContext& c, double cyc
   // the drive's overhead and the dwell.
   absl::StatusOr<planner::ServoPlan> longest =
       planner::PlanStrokeForRate(c.stage, c.envelope, cycle_hz, c.options);
-  if (!longest.ok()) return 0.0;
-  double hi = longest->stroke_m;
-  if (c.stage.travel_m > 0.0) hi = std::min(hi, c.stage.travel_m);
+  double hi = 0.0;
+  if (longest.ok()) {
+    hi = longest->stroke_m;
+  } else if (longest.status().code() == absl::StatusCode::kOutOfRange && c.stage.travel_m > 0.0) {
+    hi = c.stage.travel_m;  // the max trajectory at the rate runs past the travel
+  } else {
+    return 0.0;
+  }
   const auto reaches = [&](double stroke_m) {
     absl::StatusOr<double> hz = MaxProgrammableRateHz(c, stroke_m);
-    return hz.ok() && *hz >= cycle_hz;
+    // A stroke so short that its max rate is past the planner's bound
+    // reaches any rate the planner takes.
+    if (!hz.ok()) return hz.status().code() == absl::StatusCode::kInvalidArgument;
+    return *hz >= cycle_hz;
   };
   if (reaches(hi)) return hi;
   // Two encoder counts: the shortest stroke worth a plan.
   double lo = std::max(planner::kMinStrokeM, 2.0 * planner::CountsToStroke(c.stage, 1));
   if (lo >= hi || !reaches(lo)) return 0.0;
-  for (int i = 0; i < 60 && hi - lo > 1e-9 * hi; ++i) {
+  for (int i = 0; i < 60 && hi - lo > 1e-6 * hi; ++i) {
     const double mid = 0.5 * (lo + hi);
     (reaches(mid) ? lo : hi) = mid;
   }
@@ -254,20 +268,37 @@ absl::Status AnswerFixedRate(const AnswerContext& a, const v1::FixedRateGoal& go
   const auto settings_for = [&]() -> absl::StatusOr<planner::RateSettings> {
     absl::StatusOr<double> max_hz = MaxProgrammableRateHz(a, r.stroke_m);
     if (max_hz.ok() && rate_hz > *max_hz * (1.0 + planner::kRateTolerance)) {
-      return absl::OutOfRangeError("above the max-rate plan's prediction");
+      return absl::OutOfRangeError(absl::StrFormat(
+          "cycle_hz = %g: above the %.4g Hz the max-rate settings predict at %.4g m (the move, "
+          "the drive's per-move overhead and the dwell)",
+          rate_hz, *max_hz, r.stroke_m));
     }
     return planner::PlanSettingsForRate(a.stage, a.envelope, r);
   };
+  // The planner's reason, without its "cycle_hz = ...: " lead.
+  const auto reason_of = [](const absl::Status& status) {
+    const std::string message(status.message());
+    const size_t colon = message.find(": ");
+    return colon == std::string::npos ? message : message.substr(colon + 2);
+  };
   absl::StatusOr<planner::RateSettings> settings = settings_for();
   if (!settings.ok() && settings.status().code() == absl::StatusCode::kOutOfRange) {
-    constexpr const char* kTooFast =
-        "vendor settings: the move, the drive's per-move overhead and the dwell take longer than "
-        "the period";
-    if (!goal.allow_shorter_stroke()) return refuse(kTooFast);
+    const std::string why_not = reason_of(settings.status());
+    if (!goal.allow_shorter_stroke()) return refuse(why_not);
     absl::StatusOr<double> longest = MaxProgrammableStrokeM(a, rate_hz);
-    if (!longest.ok() || *longest <= 0.0) return refuse(kTooFast);
+    if (!longest.ok() || *longest <= 0.0) return refuse(why_not);
     r.stroke_m = *longest;
     settings = settings_for();
+  }
+  if (settings.ok()) {
+    // Settings that would trip the axis's tracking limit are no answer.
+    const double lag = LagCounts(a, settings->settings, settings->prediction);
+    if (lag > kTrackingLimitShare * a.reports.tracking_limit_counts) {
+      return refuse(absl::StrFormat(
+          "the settings that keep it lag the command by up to %.0f counts, past %.0f%% of the "
+          "tracking limit of %.0f counts",
+          lag, 100.0 * kTrackingLimitShare, a.reports.tracking_limit_counts));
+    }
   }
   if (!settings.ok()) return GoalError(settings.status(), "fixed_rate");
   FillPrediction(settings->settings, settings->prediction, out);
@@ -313,7 +344,9 @@ absl::Status AnswerDuty(const AnswerContext& a, const v1::Duty& duty,
   d.settings.timing = a.options.timing;
   d.thermal = a.reports.thermal;
   absl::StatusOr<planner::DutyPlan> held = planner::PlanForDuty(a.stage, a.envelope, d);
-  if (!held.ok()) return GoalError(held.status(), "max_rate.duty");
+  if (!held.ok()) {
+    return WithMessage(held.status(), absl::StrCat("max_rate.duty: ", held.status().message()));
+  }
   FillPrediction(held->settings.settings, held->settings.prediction, out);
   out.set_branch("duty");
   const std::string duty_text = duty.continuous()

@@ -343,7 +343,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
   }
 
   const PlanDetail detail =
-      request.paper_columns_only() ? PlanDetail::kPaperOnly : PlanDetail::kFull;
+      request.paper_columns_only() ? PlanDetail::kPaperOnly : PlanDetail::kReports;
   // Cell c of the grid (motors, loads, profiles in that order), made when a
   // point needs it: a chunk of points spans few cells, and no list of cells
   // grows with the grid.
@@ -391,10 +391,10 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       SweepCell& cell = cells.For(index);
       google::protobuf::Arena arena;
       // The recommendation is what runs, as an Execute of the same plan would.
-      v1::SweepPoint point =
-          PlanPoint(cell, (*strokes)[index % strokes_per_cell], index, fixed_rate,
-                    detail == PlanDetail::kPaperOnly ? PlanDetail::kAnswer : detail, arena,
-                    /*recommended=*/true);
+      v1::SweepPoint point = PlanPoint(
+          cell, (*strokes)[index % strokes_per_cell], index, fixed_rate,
+          detail == PlanDetail::kPaperOnly ? PlanDetail::kAnswer : PlanDetail::kFull, arena,
+          /*recommended=*/true);
       if (!point.error().empty()) {
         if (!emitter.Add(std::move(point))) return cancelled();
         continue;

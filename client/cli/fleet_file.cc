@@ -34,12 +34,16 @@ absl::StatusOr<std::vector<FleetStage>> ParseFleetStages(absl::string_view yaml)
         "fleet file: expected a map with 'stages:', a list of stages (target, stroke, rate, "
         "cycles, ...)");
   }
-  for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
-    if (key != "stages") {
-      return absl::InvalidArgumentError(
-          absl::StrCat("fleet file: unknown key '", key, "'; valid keys: stages"));
+  try {
+    for (const auto& entry : root) {
+      const std::string key = entry.first.as<std::string>();
+      if (key != "stages") {
+        return absl::InvalidArgumentError(
+            absl::StrCat("fleet file: unknown key '", key, "'; valid keys: stages"));
+      }
     }
+  } catch (const YAML::Exception& e) {
+    return absl::InvalidArgumentError(absl::StrCat("fleet file: ", e.what()));
   }
   std::vector<FleetStage> stages;
   size_t index = 0;

@@ -83,12 +83,18 @@ std::string FormatRpcError(const RpcError& error, const std::string& prefix) {
   }
   if (error.out_of_reach) {
     const v1::RateOutOfReach& r = *error.out_of_reach;
-    absl::StrAppend(
-        &text, absl::StrFormat("\n  max rate at %.4g m: %.4g Hz\n  max stroke at %.4g Hz: %.4g m"
-                               "\n  (or --allow-shorter-stroke to keep %.4g Hz on a shorter "
-                               "stroke)",
-                               r.stroke_m(), r.max_cycle_hz_at_stroke(), r.requested_cycle_hz(),
-                               r.max_stroke_m_at_rate(), r.requested_cycle_hz()));
+    absl::StrAppend(&text, absl::StrFormat("\n  max rate at %.4g m: %.4g Hz", r.stroke_m(),
+                                           r.max_cycle_hz_at_stroke()));
+    if (r.max_stroke_m_at_rate() > 0.0) {
+      absl::StrAppend(&text,
+                      absl::StrFormat("\n  max stroke at %.4g Hz: %.4g m\n  (or "
+                                      "--allow-shorter-stroke to keep %.4g Hz on a shorter stroke)",
+                                      r.requested_cycle_hz(), r.max_stroke_m_at_rate(),
+                                      r.requested_cycle_hz()));
+    } else {
+      absl::StrAppend(&text,
+                      absl::StrFormat("\n  no stroke reaches %.4g Hz", r.requested_cycle_hz()));
+    }
   }
   return text;
 }

@@ -180,6 +180,12 @@ absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
     // take the slowest that is fast enough and lengthen its dwell (whole ms,
     // as the drive takes it) by the time it is early.
     const double early_ms = 1e3 * (0.5 / request.cycle_hz - 0.5 / above_hz);
+    if (above.dwell_ms + std::round(early_ms) > kMaxDelayMs) {
+      return absl::OutOfRangeError(absl::StrFormat(
+          "cycle_hz = %g: slower than the drive's whole rpm and rpm/s can command at a stroke of "
+          "%g m, even with the longest dwell (%g ms)",
+          request.cycle_hz, request.stroke_m, kMaxDelayMs));
+    }
     above.dwell_ms += std::round(early_ms);
     best = above;
     best_hz = rate_of(above);

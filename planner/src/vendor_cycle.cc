@@ -17,7 +17,7 @@ struct MoveState {
 };
 
 // Samples of one move for the following error.
-constexpr int kFollowingSamples = 1000;
+constexpr int kFollowingSamples = 500;
 
 // The commanded trapezoid's angle [rad] at `t` [s] over `angle` at `v`, `a`.
 double CommandedAngle(double angle, double v, double a, double t) {

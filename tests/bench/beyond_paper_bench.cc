@@ -126,11 +126,45 @@ void PlanRpc(benchmark::State& state) {
   v1::PlanRequest request;
   request.mutable_max_rate()->set_stroke_m(kStrokeM);
   request.set_omit_trajectory(true);
-  const auto detail = state.range(0) == 0 ? server::PlanDetail::kPaperOnly
-                                          : server::PlanDetail::kFull;
+  constexpr server::PlanDetail kDetails[] = {
+      server::PlanDetail::kPaperOnly, server::PlanDetail::kFull, server::PlanDetail::kReports,
+      server::PlanDetail::kAnswer};
+  const server::PlanDetail detail = kDetails[state.range(0)];
   for (auto _ : state) benchmark::DoNotOptimize(server::RunPlan(Stage(), request, detail));
 }
-BENCHMARK(PlanRpc)->Name("plan_max_rate_rpc/paper_only_0_full_1")->Arg(0)->Arg(1);
+// 0 paper only (fast sweep point), 1 full (Plan), 2 reports without the
+// recommendation (sweep point), 3 result and recommendation (Execute).
+BENCHMARK(PlanRpc)
+    ->Name("plan_max_rate_rpc/paper_only_0_full_1_reports_2_answer_3")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3);
+
+// A fixed rate's Plan (the paper's full planner, then the settings that
+// keep the rate) and a continuous duty's (the rate search with a thermal
+// check per trial), both with every report.
+void PlanFixedRateRpc(benchmark::State& state) {
+  v1::PlanRequest request;
+  request.mutable_fixed_rate()->set_stroke_m(kStrokeM);
+  request.mutable_fixed_rate()->set_cycle_hz(2.0);
+  request.set_omit_trajectory(true);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(server::RunPlan(Stage(), request, server::PlanDetail::kFull));
+  }
+}
+BENCHMARK(PlanFixedRateRpc)->Name("plan_fixed_rate_2hz_rpc");
+
+void PlanDutyRpc(benchmark::State& state) {
+  v1::PlanRequest request;
+  request.mutable_max_rate()->set_stroke_m(kStrokeM);
+  request.mutable_max_rate()->mutable_duty()->set_continuous(true);
+  request.set_omit_trajectory(true);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(server::RunPlan(Stage(), request, server::PlanDetail::kFull));
+  }
+}
+BENCHMARK(PlanDutyRpc)->Name("plan_duty_continuous_rpc");
 
 }  // namespace
 }  // namespace shuttle::planner

@@ -304,6 +304,7 @@ TEST_F(CliTest, ABareNumberIsRefusedWithAHint) {
   const Outcome o = Shuttlectl({"--target", server_.target(), "plan", "--stroke", "4"});
   EXPECT_EQ(o.code, 2);
   EXPECT_THAT(o.err, HasSubstr("'4': no unit; did you mean 4cm or 4mm?"));
+  EXPECT_EQ(server_.service().last_plan().goal_case(), v1::PlanRequest::GOAL_NOT_SET);  // not sent
   EXPECT_EQ(
       Shuttlectl({"--target", server_.target(), "plan", "--stroke", "4cm", "--load", "40"}).code,
       2);

@@ -89,7 +89,7 @@ TEST_F(Fleet, AFleetFileRunsEachStageItsOwnRequest) {
   EXPECT_NE(json.find("rig-b@" + stages_[1].target()), std::string::npos) << json;
   EXPECT_NE(json.find("\"requested_cycles\": 4"), std::string::npos) << json;
   EXPECT_NE(json.find("\"requested_cycles\": 2"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"dwell_ms\": 5"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"dwell_ms\": 5,"), std::string::npos) << json;
 }
 
 // A stage that fails (an unreachable rate) never stops the others.

@@ -134,6 +134,47 @@ TEST_F(RecommendationTest, AnUnreachableRateIsRefusedWithWhatIsReachable) {
   EXPECT_EQ(Plan(triangular, &plan).error_code(), grpc::StatusCode::OUT_OF_RANGE);
 }
 
+// Execute refuses the same way, with the same detail, and nothing moves.
+TEST_F(RecommendationTest, ExecuteOfAnUnreachableRateIsRefusedWithTheDetail) {
+  v1::ExecuteRequest run;
+  *run.mutable_plan() = FixedRate(0.04, 3.0);
+  run.set_cycles(2);
+  v1::ExecuteSummary summary;
+  const grpc::Status status = ExecuteToEnd(*stub_, run, 30, &summary);
+  ASSERT_EQ(status.error_code(), grpc::StatusCode::OUT_OF_RANGE) << status.error_message();
+  EXPECT_EQ(BadRequestField(status), "plan.fixed_rate.cycle_hz");
+  v1::RateOutOfReach reach;
+  ASSERT_TRUE(OutOfReachOf(status, &reach));
+  EXPECT_GT(reach.max_cycle_hz_at_stroke(), 1.0);
+  EXPECT_TRUE(summary.run_id().empty());
+}
+
+// A fine encoder: the shortest strokes are past the planner's 1000 Hz bound,
+// which must count as reaching the rate, not as no stroke at all.
+TEST_F(RecommendationTest, TheLongestStrokeIsFoundWithAFineEncoder) {
+  v1::PlanRequest request = FixedRate(0.04, 3.0);
+  request.mutable_stage()->mutable_motor()->set_encoder_counts_per_rev(65536);
+  v1::PlanResponse plan;
+  const grpc::Status status = Plan(request, &plan);
+  ASSERT_EQ(status.error_code(), grpc::StatusCode::OUT_OF_RANGE) << status.error_message();
+  v1::RateOutOfReach reach;
+  ASSERT_TRUE(OutOfReachOf(status, &reach));
+  EXPECT_GT(reach.max_stroke_m_at_rate(), 0.005);
+  EXPECT_LT(reach.max_stroke_m_at_rate(), 0.04);
+}
+
+// A fixed rate whose settings would lag past the tracking limit is refused.
+TEST_F(RecommendationTest, AFixedRateThatWouldTripTheTrackingLimitIsRefused) {
+  v1::PlanRequest request = FixedRate(0.04, 2.3);
+  v1::PlanResponse plan;
+  ASSERT_TRUE(Plan(request, &plan).ok());
+  request.mutable_options()->set_tracking_limit_counts(50);
+  const grpc::Status status = Plan(request, &plan);
+  ASSERT_EQ(status.error_code(), grpc::StatusCode::OUT_OF_RANGE) << status.error_message();
+  EXPECT_NE(status.error_message().find("tracking limit of 50 counts"), std::string::npos)
+      << status.error_message();
+}
+
 TEST_F(RecommendationTest, AShorterStrokeOnlyWhenAsked) {
   v1::PlanResponse plan;
   ASSERT_TRUE(Plan(FixedRate(0.04, 3.0, /*allow_shorter=*/true), &plan).ok());
@@ -197,6 +238,9 @@ TEST_F(RecommendationTest, AContinuousDutyHoldsAndAFasterRateDoesNot) {
   EXPECT_EQ(r.kind(), "duty");
   EXPECT_TRUE(r.thermal_continuous());
   EXPECT_EQ(plan.binding().limit(), "thermal");
+  // The plan's own thermal report is of that cycle, not the max rate's.
+  EXPECT_TRUE(plan.thermal().continuous());
+  EXPECT_EQ(plan.vendor_settings().SerializeAsString(), r.vendor_settings().SerializeAsString());
   const double held_hz = r.predicted_cycle_hz();
 
   // 2 % faster, with the gentlest settings for that rate, is not continuous.

@@ -108,6 +108,11 @@ TEST(RateSettings, RefuseARateBeyondReachAndOneTooSlowToCommand) {
   EXPECT_LE(std::abs(s->rate_error), kRateTolerance);
   EXPECT_GT(s->settings.dwell_ms, kDefaultDwellMs);
   EXPECT_EQ(s->settings.dwell_ms, std::round(s->settings.dwell_ms));
+  // 1 mHz at 1 mm would need more than the longest dwell: refused, not an
+  // answer that Execute would refuse.
+  s = PlanSettingsForRate(stage, env, Request(0.001, 0.001));
+  EXPECT_EQ(s.status().code(), absl::StatusCode::kOutOfRange) << s.status();
+  EXPECT_TRUE(absl::StrContains(s.status().message(), "longest dwell")) << s.status();
   EXPECT_EQ(PlanSettingsForRate(stage, env, Request(-1.0, 2.0)).status().code(),
             absl::StatusCode::kInvalidArgument);
 }
@@ -133,8 +138,12 @@ TEST(RateSettingsProperty, KeepRatesBelowTheMaxOnRandomStages) {
     ASSERT_TRUE(s.ok()) << "case " << c << ": " << s.status() << "\n stroke " << stroke_m << " m, "
                         << rate_hz << " Hz on\n"
                         << testing::StageToCode(stage);
-    EXPECT_LE(std::abs(s->rate_error), kRateTolerance) << "case " << c;
-    EXPECT_LE(s->settings.vel_limit_rpm, stage.motor.max_speed_rpm) << "case " << c;
+    // What a drive would be given: valid settings whose own prediction
+    // (made again here, from the settings alone) keeps the rate.
+    EXPECT_TRUE(s->settings.Validate(stage.motor).ok())
+        << "case " << c << ": " << s->settings.Validate(stage.motor);
+    const VendorPrediction again = PredictVendorCycle(*env, AngleOf(stage, stroke_m), s->settings);
+    EXPECT_LE(std::abs(again.predicted_cycle_hz / rate_hz - 1.0), kRateTolerance) << "case " << c;
     ++checked;
   }
   EXPECT_GT(checked, testing::Properties().cases / 2);
@@ -213,6 +222,7 @@ TEST(Duty, TheContinuousRateHoldsAndOnePercentMoreDoesNot) {
   faster.settings.cycle_hz = 1.01 * held->settings.prediction.predicted_cycle_hz;
   const absl::StatusOr<DutyPlan> over = PlanForDuty(stage, env, faster);
   ASSERT_TRUE(over.ok());
+  EXPECT_FALSE(over->at_ceiling);  // the faster rate itself does not hold
   EXPECT_LT(over->settings.prediction.predicted_cycle_hz, faster.settings.cycle_hz * 0.999);
 
   d.duration_s = 0.0;
