@@ -253,9 +253,12 @@ absl::Status AnswerFixedRate(const AnswerContext& a, const v1::FixedRateGoal& go
   };
   const std::string profile = planner::ProfileShapeName(request.profile.shape);
   if (profile_gives_up && !goal.allow_shorter_stroke()) {
+    // The servo's own trapezoid may go faster than the profile: say so.
+    const double servo_hz = MaxProgrammableRateHz(a, requested_m).value_or(0.0);
     return refuse(absl::StrFormat(
-        "the %s profile peaks at %.0f rpm, past the %.0f rpm the motor reaches at that rate",
-        profile, plan.desired_peak_rpm, plan.max_trajectory_peak_rpm));
+        "the %s profile peaks at %.0f rpm, past the %.0f rpm the motor reaches at that rate; the "
+        "max-rate vendor settings alone reach %.4g Hz at that stroke (plan --stroke)",
+        profile, plan.desired_peak_rpm, plan.max_trajectory_peak_rpm, servo_hz));
   }
   planner::RateSettingsRequest r;
   r.stroke_m = profile_gives_up ? std::min(requested_m, plan.achieved_stroke_m) : requested_m;

@@ -12,8 +12,10 @@
 // oneof is named by its oneof's field (ExecuteEvent.event === 'summary').
 //
 // Errors reject (or throw from the async generators) as ShuttleError: the
-// gRPC code and its name, the status message and the google.rpc.BadRequest
-// field violations of grpc-status-details-bin.
+// gRPC code and its name, the status message, the google.rpc.BadRequest
+// field violations of grpc-status-details-bin and, for the OUT_OF_RANGE
+// refusal of a fixed rate the motor cannot reach, its shuttle.v1.RateOutOfReach
+// detail (outOfReach).
 //
 // Node 18 or later.
 
@@ -33,15 +35,26 @@ const LOADER_OPTIONS = {
 };
 const STATUS_DETAILS_KEY = 'grpc-status-details-bin';
 const BAD_REQUEST_TYPE = 'type.googleapis.com/google.rpc.BadRequest';
+const RATE_OUT_OF_REACH_TYPE = 'type.googleapis.com/shuttle.v1.RateOutOfReach';
 const CODE_NAMES = Object.fromEntries(Object.entries(grpc.status).map(([name, code]) => [code, name]));
 
+let packageDefinition = null;
 let motionService = null;
+
+// The package definition of motion.proto (and what it imports), loaded once:
+// besides the service, each message type's deserialize(bytes), which decodes
+// it as responses are (LOADER_OPTIONS), e.g. a status detail's Any value.
+function loadDefinition() {
+  if (packageDefinition === null) {
+    packageDefinition = protoLoader.loadSync('shuttle/v1/motion.proto', LOADER_OPTIONS);
+  }
+  return packageDefinition;
+}
 
 // The generated service constructor, loaded once.
 function loadMotion() {
   if (motionService === null) {
-    const definition = protoLoader.loadSync('shuttle/v1/motion.proto', LOADER_OPTIONS);
-    motionService = grpc.loadPackageDefinition(definition).shuttle.v1.Motion;
+    motionService = grpc.loadPackageDefinition(loadDefinition()).shuttle.v1.Motion;
   }
   return motionService;
 }
@@ -49,8 +62,10 @@ function loadMotion() {
 // --- google.rpc.Status in grpc-status-details-bin --------------------------
 // Status {1: code, 2: message, 3: repeated Any}, Any {1: type_url, 2: value},
 // BadRequest {1: repeated FieldViolation}, FieldViolation {1: field,
-// 2: description} (proto/google/rpc/error_details.proto). Only these fields
-// are read, by a minimal wire-format reader; anything else is skipped.
+// 2: description} (proto/google/rpc/error_details.proto). These fields are
+// read by a minimal wire-format reader; anything else is skipped. A
+// shuttle.v1.RateOutOfReach detail's value is decoded with the loaded protos
+// (its message type's deserialize in the package definition).
 
 function readVarint(buffer, at) {
   let value = 0;
@@ -96,13 +111,20 @@ function firstString(fields, number) {
   return fields[number] ? fields[number][0].toString('utf8') : '';
 }
 
+// The details of a serialized google.rpc.Status: [{typeUrl, value (Buffer)}].
+function statusDetails(statusBytes) {
+  return (lengthDelimitedFields(statusBytes)[3] || []).map((any) => {
+    const anyFields = lengthDelimitedFields(any);
+    return { typeUrl: firstString(anyFields, 1), value: anyFields[2] ? anyFields[2][0] : Buffer.alloc(0) };
+  });
+}
+
 // The BadRequest field violations of a serialized google.rpc.Status.
 function decodeViolations(statusBytes) {
   const violations = [];
-  for (const any of lengthDelimitedFields(statusBytes)[3] || []) {
-    const anyFields = lengthDelimitedFields(any);
-    if (firstString(anyFields, 1) !== BAD_REQUEST_TYPE || !anyFields[2]) continue;
-    for (const violation of lengthDelimitedFields(anyFields[2][0])[1] || []) {
+  for (const { typeUrl, value } of statusDetails(statusBytes)) {
+    if (typeUrl !== BAD_REQUEST_TYPE) continue;
+    for (const violation of lengthDelimitedFields(value)[1] || []) {
       const fields = lengthDelimitedFields(violation);
       violations.push({ field: firstString(fields, 1), description: firstString(fields, 2) });
     }
@@ -110,36 +132,68 @@ function decodeViolations(statusBytes) {
   return violations;
 }
 
+// The shuttle.v1.RateOutOfReach of a serialized google.rpc.Status, decoded
+// as responses are ({field, requested_cycle_hz, stroke_m,
+// max_cycle_hz_at_stroke, max_stroke_m_at_rate, reason}), or null.
+function decodeOutOfReach(statusBytes) {
+  for (const { typeUrl, value } of statusDetails(statusBytes)) {
+    if (typeUrl === RATE_OUT_OF_REACH_TYPE) {
+      return loadDefinition()['shuttle.v1.RateOutOfReach'].deserialize(value);
+    }
+  }
+  return null;
+}
+
+// %.4g of a number, as shuttlectl and the Python client print the limits.
+function fourDigits(value) {
+  return String(Number(value.toPrecision(4)));
+}
+
+/** The limits of a RateOutOfReach, two lines as shuttlectl prints them: the
+ * max rate at the requested stroke and the max stroke at the requested rate. */
+function formatOutOfReach(reach) {
+  return `max rate at ${fourDigits(reach.stroke_m)} m: ${fourDigits(reach.max_cycle_hz_at_stroke)} Hz\n` +
+    `max stroke at ${fourDigits(reach.requested_cycle_hz)} Hz: ${fourDigits(reach.max_stroke_m_at_rate)} m`;
+}
+
 /** A failed call: code (number), codeName ("INVALID_ARGUMENT"), details (the
- * status message), violations ([{field, description}]) and target. */
+ * status message), violations ([{field, description}]), outOfReach (the
+ * shuttle.v1.RateOutOfReach of an OUT_OF_RANGE refusal of a fixed rate the
+ * motor cannot reach, else null) and target. Its message: the code and
+ * status message, each violation, then outOfReach's limits (formatOutOfReach). */
 class ShuttleError extends Error {
-  constructor(code, details, violations = [], target = '') {
+  constructor(code, details, violations = [], target = '', outOfReach = null) {
     const codeName = CODE_NAMES[code] || 'UNKNOWN';
     const lines = [`${target ? target + ': ' : ''}${codeName}: ${details}`];
     for (const v of violations) lines.push(`  field ${v.field}: ${v.description}`);
+    if (outOfReach) lines.push(...formatOutOfReach(outOfReach).split('\n').map((line) => `  ${line}`));
     super(lines.join('\n'));
     this.name = 'ShuttleError';
     this.code = code;
     this.codeName = codeName;
     this.details = details;
     this.violations = violations;
+    this.outOfReach = outOfReach;
     this.target = target;
   }
 
-  /** From a grpc-js ServiceError, its BadRequest details unpacked. */
+  /** From a grpc-js ServiceError, its BadRequest and RateOutOfReach details unpacked. */
   static fromServiceError(error, target = '') {
     if (error instanceof ShuttleError) return error;
     const violations = [];
+    let outOfReach = null;
     const blobs = error.metadata ? error.metadata.get(STATUS_DETAILS_KEY) : [];
     for (const blob of blobs) {
       try {
-        violations.push(...decodeViolations(Buffer.from(blob)));
+        const bytes = Buffer.from(blob);
+        violations.push(...decodeViolations(bytes));
+        outOfReach = decodeOutOfReach(bytes) || outOfReach;
       } catch {
         // A malformed blob: keep the code and message.
       }
     }
     const code = typeof error.code === 'number' ? error.code : grpc.status.UNKNOWN;
-    return new ShuttleError(code, error.details || error.message || '', violations, target);
+    return new ShuttleError(code, error.details || error.message || '', violations, target, outOfReach);
   }
 }
 
@@ -256,4 +310,6 @@ module.exports = {
   PROTO_DIR,
   grpc,
   decodeViolations,
+  decodeOutOfReach,
+  formatOutOfReach,
 };

@@ -59,36 +59,40 @@ endif()
 
 # Node.js: the client of client/node (pure JavaScript over @grpc/grpc-js, the
 # protos loaded at run time from proto/; nothing to build) against a real
-# shuttled on the accelerated clock; label `node`.
-# SHUTTLE_NODE: node 18 or later; its packages are client/node/node_modules,
-# installed by `npm ci` from package-lock.json (deploy/install-deps.sh).
-set(shuttle_node_dir ${CMAKE_SOURCE_DIR}/client/node)
-find_program(SHUTTLE_NODE NAMES node nodejs DOC "node (18 or later) for client/node and its test")
-if(NOT SHUTTLE_NODE)
-  # deploy/install-deps.sh installs it: a test suite without it is incomplete.
-  message(FATAL_ERROR "client/node: no node on PATH: run deploy/install-deps.sh")
-endif()
-execute_process(COMMAND ${SHUTTLE_NODE} -p "process.versions.node.split('.')[0]"
-  OUTPUT_VARIABLE shuttle_node_major OUTPUT_STRIP_TRAILING_WHITESPACE
-  RESULT_VARIABLE shuttle_node_probe ERROR_QUIET)
-if(NOT shuttle_node_probe EQUAL 0 OR NOT shuttle_node_major MATCHES "^[0-9]+$"
-   OR shuttle_node_major LESS 18)
-  message(FATAL_ERROR "client/node: ${SHUTTLE_NODE} is not node 18 or later "
-                      "('${shuttle_node_major}'): run deploy/install-deps.sh")
-endif()
-set(shuttle_node_installed ${shuttle_node_dir}/node_modules/.package-lock.json)
-if(NOT EXISTS ${shuttle_node_dir}/node_modules/@grpc/grpc-js/package.json
-   OR NOT EXISTS ${shuttle_node_dir}/node_modules/@grpc/proto-loader/package.json)
-  message(FATAL_ERROR "client/node: no node_modules (npm ci in client/node): "
-                      "run deploy/install-deps.sh")
-endif()
-if(NOT ${shuttle_node_installed} IS_NEWER_THAN ${shuttle_node_dir}/package-lock.json)
-  message(WARNING "client/node: node_modules is older than package-lock.json: "
-                  "run deploy/install-deps.sh")
-endif()
+# shuttled on the accelerated clock; label `node`. SHUTTLE_NODE_TESTS=OFF
+# only where no host node can run it (deploy/arm64/cross-test.sh builds the
+# tests for arm64 and runs the C++ ones under qemu).
+if(SHUTTLE_NODE_TESTS)
+  # SHUTTLE_NODE: node 18 or later; its packages are client/node/node_modules,
+  # installed by `npm ci` from package-lock.json (deploy/install-deps.sh).
+  set(shuttle_node_dir ${CMAKE_SOURCE_DIR}/client/node)
+  find_program(SHUTTLE_NODE NAMES node nodejs DOC "node (18 or later) for client/node and its test")
+  if(NOT SHUTTLE_NODE)
+    # deploy/install-deps.sh installs it: a test suite without it is incomplete.
+    message(FATAL_ERROR "client/node: no node on PATH: run deploy/install-deps.sh")
+  endif()
+  execute_process(COMMAND ${SHUTTLE_NODE} -p "process.versions.node.split('.')[0]"
+    OUTPUT_VARIABLE shuttle_node_major OUTPUT_STRIP_TRAILING_WHITESPACE
+    RESULT_VARIABLE shuttle_node_probe ERROR_QUIET)
+  if(NOT shuttle_node_probe EQUAL 0 OR NOT shuttle_node_major MATCHES "^[0-9]+$"
+     OR shuttle_node_major LESS 18)
+    message(FATAL_ERROR "client/node: ${SHUTTLE_NODE} is not node 18 or later "
+                        "('${shuttle_node_major}'): run deploy/install-deps.sh")
+  endif()
+  set(shuttle_node_installed ${shuttle_node_dir}/node_modules/.package-lock.json)
+  if(NOT EXISTS ${shuttle_node_dir}/node_modules/@grpc/grpc-js/package.json
+     OR NOT EXISTS ${shuttle_node_dir}/node_modules/@grpc/proto-loader/package.json)
+    message(FATAL_ERROR "client/node: no node_modules (npm ci in client/node): "
+                        "run deploy/install-deps.sh")
+  endif()
+  if(NOT ${shuttle_node_installed} IS_NEWER_THAN ${shuttle_node_dir}/package-lock.json)
+    message(WARNING "client/node: node_modules is older than package-lock.json: "
+                    "run deploy/install-deps.sh")
+  endif()
 
-add_test(NAME client_node_real_server_test
-  COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/with_server.sh $<TARGET_FILE:shuttled>
-          --clock accelerated -- ${SHUTTLE_NODE} --test ${shuttle_node_dir}/test/client.test.js
-  WORKING_DIRECTORY ${shuttle_node_dir})
-set_tests_properties(client_node_real_server_test PROPERTIES LABELS node TIMEOUT 300)
+  add_test(NAME client_node_real_server_test
+    COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/with_server.sh $<TARGET_FILE:shuttled>
+            --clock accelerated -- ${SHUTTLE_NODE} --test ${shuttle_node_dir}/test/client.test.js
+    WORKING_DIRECTORY ${shuttle_node_dir})
+  set_tests_properties(client_node_real_server_test PROPERTIES LABELS node TIMEOUT 300)
+endif()

@@ -9,7 +9,9 @@
 
 const { describe, it, before, after } = require('node:test');
 const assert = require('node:assert/strict');
-const { connect, ShuttleError, decodeViolations, grpc } = require('../shuttle.js');
+const {
+  connect, ShuttleError, decodeViolations, decodeOutOfReach, formatOutOfReach, grpc,
+} = require('../shuttle.js');
 
 const TARGET = process.env.SHUTTLE_TARGET || '127.0.0.1:50051';
 let client;
@@ -78,6 +80,54 @@ describe('shuttle client against a real shuttled', () => {
     const error = await rejection(client.plan({ max_rate: { stroke_m: -0.04 } }));
     assert.equal(error.codeName, 'INVALID_ARGUMENT');
     assert.ok(error.violations.some((v) => v.field.includes('stroke_m')), JSON.stringify(error.violations));
+  });
+
+  it('plan: every response leads with a recommendation', async () => {
+    const plan = await client.plan({ max_rate: { stroke_m: 0.04 }, omit_trajectory: true });
+    const r = plan.recommendation;
+    assert.ok(r, 'recommendation');
+    assert.ok(['max_rate', 'tracking', 'feasible'].includes(r.kind), r.kind);
+    assert.ok(r.vendor_settings.distance_counts > 0);
+    assert.ok(r.predicted_cycle_hz > 0);
+    assert.ok(r.predicted_cycle_hz_low <= r.predicted_cycle_hz);
+    assert.ok(r.predicted_cycle_hz_high >= r.predicted_cycle_hz);
+    assert.equal(typeof r.followable, 'boolean');
+    assert.ok(r.binding && typeof r.binding.limit === 'string');
+    assert.ok(r.why.length > 0);
+    assert.equal(r.stroke_shortfall_m, 0);
+    const held = await client.plan({ max_rate: { stroke_m: 0.04, duty: { continuous: true } }, omit_trajectory: true });
+    assert.equal(held.recommendation.kind, 'duty');
+    assert.equal(held.recommendation.thermal_continuous, true);
+    assert.ok(held.recommendation.predicted_cycle_hz <= r.predicted_cycle_hz * (1 + 1e-9));
+  });
+
+  it('plan: 3 Hz at 0.04 m is OUT_OF_RANGE with a RateOutOfReach (err.outOfReach)', async () => {
+    const error = await rejection(client.plan({ fixed_rate: { stroke_m: 0.04, cycle_hz: 3 }, omit_trajectory: true }));
+    assert.ok(error instanceof ShuttleError, String(error));
+    assert.equal(error.code, grpc.status.OUT_OF_RANGE);
+    assert.equal(error.codeName, 'OUT_OF_RANGE');
+    assert.ok(error.violations.some((v) => v.field === 'fixed_rate.cycle_hz'), JSON.stringify(error.violations));
+    const reach = error.outOfReach;
+    assert.ok(reach, error.message);
+    assert.equal(reach.field, 'fixed_rate.cycle_hz');
+    assert.equal(reach.requested_cycle_hz, 3);
+    assert.equal(reach.stroke_m, 0.04);
+    assert.ok(reach.max_cycle_hz_at_stroke > 1 && reach.max_cycle_hz_at_stroke < 3,
+      `max_cycle_hz_at_stroke ${reach.max_cycle_hz_at_stroke}`);
+    assert.ok(reach.max_stroke_m_at_rate > 0 && reach.max_stroke_m_at_rate < 0.04,
+      `max_stroke_m_at_rate ${reach.max_stroke_m_at_rate}`);
+    assert.ok(reach.reason.length > 0);
+    assert.ok(error.message.includes(formatOutOfReach(reach).split('\n')[0]), error.message);
+    assert.match(error.message, /max stroke at 3 Hz: \S+ m/);
+    // Other errors carry none.
+    const invalid = await rejection(client.plan({ max_rate: { stroke_m: -0.04 } }));
+    assert.equal(invalid.outOfReach, null);
+    // allow_shorter_stroke keeps the rate on a shorter stroke instead.
+    const shorter = await client.plan({
+      fixed_rate: { stroke_m: 0.04, cycle_hz: 3, allow_shorter_stroke: true }, omit_trajectory: true,
+    });
+    assert.ok(shorter.stroke_shortfall_m > 0 && shorter.stroke_shortfall_m < 0.04);
+    assert.equal(shorter.recommendation.stroke_shortfall_m, shorter.stroke_shortfall_m);
   });
 
   async function collect(iterable) {
@@ -191,5 +241,35 @@ describe('shuttle client against a real shuttled', () => {
     const status = Buffer.concat([Buffer.from([0x08, 3]), text(2, 'bad'), field(3, any)]);
     assert.deepEqual(decodeViolations(status), [{ field: 'options.nodes', description: 'too few' }]);
     assert.throws(() => decodeViolations(Buffer.from([0x1a, 0x05, 0x00])));
+    assert.equal(decodeOutOfReach(status), null);
+  });
+
+  it('decodeOutOfReach: a RateOutOfReach beside a BadRequest', () => {
+    const field = (number, bytes) => Buffer.concat([Buffer.from([number * 8 + 2, bytes.length]), bytes]);
+    const text = (number, string) => field(number, Buffer.from(string));
+    const double = (number, value) => {
+      const bytes = Buffer.alloc(9);
+      bytes[0] = number * 8 + 1;
+      bytes.writeDoubleLE(value, 1);
+      return bytes;
+    };
+    const reach = Buffer.concat([text(1, 'fixed_rate.cycle_hz'), double(2, 3), double(3, 0.04),
+      double(4, 2.6123), double(5, 0.03123), text(6, 'torque')]);
+    const badRequest = field(1, Buffer.concat([text(1, 'fixed_rate.cycle_hz'), text(2, 'too fast')]));
+    const status = Buffer.concat([Buffer.from([0x08, 11]), text(2, 'too fast'),
+      field(3, Buffer.concat([text(1, 'type.googleapis.com/google.rpc.BadRequest'), field(2, badRequest)])),
+      field(3, Buffer.concat([text(1, 'type.googleapis.com/shuttle.v1.RateOutOfReach'), field(2, reach)]))]);
+    const decoded = decodeOutOfReach(status);
+    assert.deepEqual(decoded, {
+      field: 'fixed_rate.cycle_hz', requested_cycle_hz: 3, stroke_m: 0.04,
+      max_cycle_hz_at_stroke: 2.6123, max_stroke_m_at_rate: 0.03123, reason: 'torque',
+    });
+    assert.deepEqual(decodeViolations(status), [{ field: 'fixed_rate.cycle_hz', description: 'too fast' }]);
+    assert.equal(formatOutOfReach(decoded), 'max rate at 0.04 m: 2.612 Hz\nmax stroke at 3 Hz: 0.03123 m');
+    const metadata = new grpc.Metadata();
+    metadata.set('grpc-status-details-bin', status);
+    const error = ShuttleError.fromServiceError({ code: grpc.status.OUT_OF_RANGE, details: 'too fast', metadata });
+    assert.deepEqual(error.outOfReach, decoded);
+    assert.match(error.message, /^OUT_OF_RANGE: too fast\n {2}field fixed_rate.cycle_hz: too fast\n {2}max rate at 0.04 m: 2.612 Hz\n/);
   });
 });

@@ -3,6 +3,7 @@
     plot rate-vs-stroke --strokes 1.5cm:10cm:0.5cm --loads 0,40lb,80lb --out rate.png [--kind K]
     plot envelope --stroke 4cm --rate 2hz [--allow-shorter-stroke] --out env.png
     plot trajectory --stroke 4cm [--rate 2hz] [--allow-shorter-stroke] --out traj.png
+    plot trajectory --stroke 4cm [--duty continuous|2h] [--tracking-limit 3200] --out traj.png
     sweep --strokes 1cm:10cm:0.01cm [--loads 0,40lb] [--paper-columns-only] > rate.csv
     identify RUN_ID [--half-window 10] [--min-speed-fraction 0.05] [--min-speed 5rad/s]
 
@@ -10,7 +11,9 @@
 shuttlectl, except that a quantity needs its unit: a bare number other than 0
 is refused with a hint. A plot writes its PNG (its path on stderr); with
 nothing to draw it writes none. The envelope and trajectory plots print the
-plan's recommendation (what to program) on stdout. Exit codes as
+plan's recommendation (what to program) on stdout; with --rate max, --duty
+(continuous, or a run's length from cold, e.g. 2h) makes it the highest rate
+the motor holds that long (kind "duty"). Exit codes as
 shuttlectl's (EXIT_CODES); a fixed rate the motor cannot reach exits 31
 (OUT_OF_RANGE) naming the max rate at the stroke and the max stroke at the
 rate.
@@ -18,6 +21,7 @@ rate.
 
 import argparse
 import csv
+import math
 import os
 import sys
 
@@ -28,9 +32,10 @@ EXIT_USAGE = 2
 EXIT_POINTS_FAILED = 5
 EXIT_GRPC_BASE = 20
 
-UNITS_HELP = ("Strokes, loads, rates and speeds need a unit, any case: m cm mm um in; kg g lb; "
-              "hz khz cpm; rpm rps rad/s. A bare number other than 0 is refused (0.04 could be "
-              "meant as 4 cm); --deadline is a plain number of seconds.")
+UNITS_HELP = ("Strokes, loads, rates, speeds and durations need a unit, any case: m cm mm um "
+              "in; kg g lb; hz khz cpm; rpm rps rad/s; s ms min h. A bare number other than 0 "
+              "is refused (0.04 could be meant as 4 cm); --deadline is a plain number of "
+              "seconds (and a plot's --tracking-limit of counts).")
 EXIT_CODES = ("Exit codes: 0 ok; 2 usage (bad options or units; nothing sent); 5 points "
               "failed (sweep: some, see the error column; plot: nothing to draw, no file "
               "written); 20 + the gRPC code of a failed call (e.g. 23 INVALID_ARGUMENT, 31 "
@@ -123,6 +128,17 @@ def _parser():
                           help="a fixed --rate the motor cannot reach at --stroke: keep the "
                                "rate on a shorter stroke (the shortfall is printed) instead "
                                "of the OUT_OF_RANGE refusal")
+        kind.add_argument("--duty", metavar="DUTY",
+                          help="--rate max only: 'continuous' (RMS torque within the rated "
+                               "curve indefinitely) or a run's length from cold with its "
+                               "unit, e.g. 2h or 600s: the recommendation printed is the "
+                               "highest rate the motor holds that long (kind duty; the plot "
+                               "still draws the max trajectory); refused with a fixed --rate")
+        kind.add_argument("--tracking-limit", metavar="COUNTS",
+                          help="the axis's following-error limit [counts, a plain number] "
+                               "the recommendation keeps 80 %% clear of (server default "
+                               "3200, the virtual stage's); a fixed rate that needs more lag "
+                               "is refused")
         kind.add_argument("--axis", default="", help="envelope: the axis to describe")
 
     sweep = _subparser(commands, "sweep", "a plan-only sweep as CSV on stdout, each row "
@@ -155,6 +171,34 @@ def _plan_options(args):
         options["torque_level"] = args.torque_level
     if args.no_friction:
         options["friction"] = False
+    return options
+
+
+def _tracking_limit(text):
+    """--tracking-limit's counts: a plain number > 0 (ValueError: usage)."""
+    try:
+        counts = float(text)
+    except ValueError:
+        counts = math.nan
+    if not (math.isfinite(counts) and counts > 0.0):
+        raise ValueError(f"--tracking-limit '{text}': a plain number of counts > 0, e.g. 3200")
+    return counts
+
+
+def _goal_options(args, fixed_rate):
+    """The plot's --duty and --tracking-limit as plan_request arguments
+    (ValueError: usage, e.g. --duty with a fixed --rate)."""
+    options = {}
+    if args.tracking_limit is not None:
+        options["tracking_limit_counts"] = _tracking_limit(args.tracking_limit)
+    if args.duty is not None:
+        if fixed_rate:
+            raise ValueError("--duty is of --rate max (the default): a fixed --rate is the "
+                             "rate itself (its thermal check is in the recommendation)")
+        try:
+            options["duty"] = units.parse_duty(args.duty)
+        except ValueError as error:
+            raise ValueError(f"--duty: {error}") from None
     return options
 
 
@@ -363,6 +407,7 @@ def _run(args):
     if cycle_hz is None and args.allow_shorter_stroke:
         raise ValueError("--allow-shorter-stroke is of a fixed --rate (the max rate keeps the "
                          "stroke)")
+    options.update(_goal_options(args, fixed_rate=cycle_hz is not None))
     with _client(args) as client:
         if cycle_hz is None:
             plan = client.plan_max_rate(stroke_m, **stage, **options)

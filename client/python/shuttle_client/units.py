@@ -2,7 +2,7 @@
 "1.5cm:10cm:0.5cm" and lists "0,40lb,80lb". The same tables as
 client/cli/units.cc, but a bare number other than 0 is refused with a hint
 ("0.04: no unit; did you mean 0.04m or 4cm?") unless allow_bare=True, which
-reads it in the table's canonical unit (m, kg, Hz, rpm, rpm/s, ms): "0.04" is
+reads it in the table's canonical unit (m, kg, Hz, rpm, rpm/s, ms, s): "0.04" is
 too easily meant as 4 cm, or "4" as 4 cm. Zero is zero in any unit."""
 
 import math
@@ -16,10 +16,12 @@ RATE = {"": 1.0, "hz": 1.0, "khz": 1e3, "cpm": 1.0 / 60.0}
 SPEED = {"": 1.0, "rpm": 1.0, "rps": 60.0, "rad/s": 30.0 / _PI}
 ACCELERATION = {"": 1.0, "rpm/s": 1.0, "rps/s": 60.0, "rad/s^2": 30.0 / _PI, "rad/s2": 30.0 / _PI}
 TIME_MS = {"": 1.0, "ms": 1.0, "s": 1e3, "us": 1e-3}
+DURATION_S = {"": 1.0, "s": 1.0, "ms": 1e-3, "min": 60.0, "h": 3600.0}
 
 # (table, its canonical unit, the other unit a bare number's hint offers)
 _HINT_UNITS = ((LENGTH, "m", "cm"), (MASS, "kg", "lb"), (RATE, "hz", "cpm"),
-               (SPEED, "rpm", "rad/s"), (ACCELERATION, "rpm/s", "rps/s"), (TIME_MS, "ms", "s"))
+               (SPEED, "rpm", "rad/s"), (ACCELERATION, "rpm/s", "rps/s"), (TIME_MS, "ms", "s"),
+               (DURATION_S, "s", "min"))
 
 _NUMBER = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*?)\s*$")
 
@@ -85,3 +87,20 @@ def parse_rate(text, allow_bare=False):
     if text.strip().lower() == "max":
         return None
     return parse_quantity(text, RATE, allow_bare)
+
+
+def parse_duty(text, allow_bare=False):
+    """Parses a max rate's duty: "continuous" (any case; returned as is) or
+    a run's length from cold with its unit, "2h", "90min", "600s" (returned
+    in s, as parse_quantity with DURATION_S). ValueError for anything else,
+    or a length that is not > 0."""
+    if text.strip().lower() == "continuous":
+        return "continuous"
+    try:
+        seconds = parse_quantity(text, DURATION_S, allow_bare)
+    except ValueError as error:
+        raise ValueError(f"{error}; a duty is 'continuous' or a duration, e.g. 2h or 600s") \
+            from None
+    if not seconds > 0.0 or math.isinf(seconds):
+        raise ValueError(f"'{text}': a duty's duration must be > 0 (e.g. 2h or 600s)")
+    return seconds

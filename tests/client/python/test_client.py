@@ -462,6 +462,22 @@ class UnitsTest(unittest.TestCase):
                 help_text = " ".join(shown.stdout.split())  # argparse wraps it
                 self.assertIn("A bare number other than 0 is refused", help_text)
 
+    def test_a_duty_is_continuous_or_a_duration_with_its_unit(self):
+        from shuttle_client import units
+        self.assertEqual(units.parse_duty("continuous"), "continuous")
+        self.assertEqual(units.parse_duty(" Continuous "), "continuous")
+        self.assertEqual(units.parse_duty("2h"), 7200.0)
+        self.assertEqual(units.parse_duty("90min"), 5400.0)
+        self.assertEqual(units.parse_duty("600 S"), 600.0)
+        self.assertEqual(units.parse_duty("600", allow_bare=True), 600.0)
+        with self.assertRaisesRegex(ValueError, r"^600: no unit; did you mean 600s or 10min\?"):
+            units.parse_duty("600")
+        with self.assertRaisesRegex(ValueError, "'continuous' or a duration"):
+            units.parse_duty("forever")
+        for zero_or_less in ("0", "0s", "-5s"):
+            with self.assertRaisesRegex(ValueError, "must be > 0"):
+                units.parse_duty(zero_or_less)
+
     def test_kind_options_are_the_plotted_kinds(self):
         from shuttle_client import plots
         from shuttle_client.__main__ import RATE_KIND_OPTIONS
@@ -769,6 +785,51 @@ class PlotTest(unittest.TestCase):
         stderr = self.plot_nothing("max_short.png", "trajectory", "--stroke", "4cm",
                                    "--allow-shorter-stroke", code=EXIT_USAGE)
         self.assertIn("--allow-shorter-stroke is of a fixed --rate", stderr)
+
+    def test_duty_continuous_plots_the_max_rate_and_prints_the_duty_recommendation(self):
+        completed = self.plot("traj_duty.png", "trajectory", "--stroke", "4cm", "--rate", "max",
+                              "--duty", "continuous")
+        self.assertIn("recommendation (duty): ", completed.stdout)
+        self.assertIn(" counts, ", completed.stdout)
+        self.assertIn("thermal: continuous", completed.stdout)
+        self.assertRegex(completed.stdout, r"predicted \S+ Hz .*at a stroke of 0\.04 m")
+        self.assertIn("  why: ", completed.stdout)
+        # A run's length with its unit; the envelope plot takes it too.
+        timed = self.plot("env_duty.png", "envelope", "--stroke", "4cm", "--duty", "2h")
+        self.assertIn("recommendation (duty): ", timed.stdout)
+
+    def test_duty_is_refused_with_a_fixed_rate_or_without_its_unit(self):
+        for kind in ("trajectory", "envelope"):
+            stderr = self.plot_nothing(f"{kind}_duty_fixed.png", kind, "--stroke", "4cm",
+                                       "--rate", "2hz", "--duty", "continuous", code=EXIT_USAGE)
+            self.assertIn("--duty is of --rate max", stderr)
+        stderr = self.plot_nothing("duty_bare.png", "trajectory", "--stroke", "4cm", "--duty",
+                                   "600", code=EXIT_USAGE)
+        self.assertIn("--duty: 600: no unit; did you mean 600s or 10min?", stderr)
+        stderr = self.plot_nothing("duty_word.png", "trajectory", "--stroke", "4cm", "--duty",
+                                   "forever", code=EXIT_USAGE)
+        self.assertIn("'continuous' or a duration", stderr)
+        stderr = self.plot_nothing("duty_zero.png", "trajectory", "--stroke", "4cm",
+                                   "--duty=0s", code=EXIT_USAGE)
+        self.assertIn("must be > 0", stderr)
+
+    def test_tracking_limit_is_passed_to_the_plan(self):
+        completed = self.plot("traj_tracking.png", "trajectory", "--stroke", "4cm",
+                              "--tracking-limit", "3200")
+        self.assertIn("recommendation (", completed.stdout)
+        # The server's own range check shows that the option reached it.
+        stderr = self.plot_nothing("traj_tracking_huge.png", "trajectory", "--stroke", "4cm",
+                                   "--tracking-limit", "2e9",
+                                   code=20 + grpc.StatusCode.INVALID_ARGUMENT.value[0])
+        self.assertIn("options.tracking_limit_counts", stderr)
+        for bad in ("abc", "0", "-1"):
+            stderr = self.plot_nothing("traj_tracking_bad.png", "trajectory", "--stroke", "4cm",
+                                       f"--tracking-limit={bad}", code=EXIT_USAGE)
+            self.assertIn("--tracking-limit", stderr)
+        shown = run_cli("plot", "trajectory", "--help", directory=self.directory.name)
+        help_text = " ".join(shown.stdout.split())
+        self.assertIn("--duty DUTY", help_text)
+        self.assertIn("--tracking-limit COUNTS", help_text)
 
     def test_format_recommendation(self):
         from shuttle_client.__main__ import format_recommendation
