@@ -12,16 +12,11 @@
 #include "shuttle/planner/max_trajectory.h"
 #include "shuttle/planner/units.h"
 #include "shuttle/planner/vendor.h"
-#include "shuttle/planner/vendor_cycle.h"
 
 namespace shuttle::server {
 namespace {
 
-// Samples of a duty's cycle in its thermal and energy reports.
-constexpr int kReportSamples = 400;
-
 using planner::CurvePoint;
-
 
 // The request path of a field the planner names in a goal or option error.
 std::string PathOf(absl::string_view message, const std::string& goal) {
@@ -267,8 +262,10 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       FillServoPlan(*plan, out);
       FillMaxTrajectory(stage, *prepared.envelope, options, request, plan->cycle_hz, out);
       const AnswerContext answer{stage, *prepared.envelope, options, reports};
+      planner::SampledTrajectory duty_cycle;  // the duty's, as the axis runs it
       if (request.max_rate().has_duty()) {
-        SHUTTLE_RETURN_IF_ERROR(AnswerDuty(answer, request.max_rate().duty(), *plan, out));
+        SHUTTLE_RETURN_IF_ERROR(
+            AnswerDuty(answer, request.max_rate().duty(), *plan, out, duty_cycle));
       } else if (recommend) {
         RecommendServoPlan(answer, *plan, *out.mutable_recommendation());
       }
@@ -284,14 +281,8 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
         }
         if (request.max_rate().has_duty()) {
           // The result is the duty's settings: their cycle is what heats.
-          const planner::VendorSettings held = FromWire(out.vendor_settings());
-          const double angle =
-              planner::CountsToStroke(stage, held.distance_counts) / stage.MetresPerRadian();
-          const planner::SampledTrajectory cycle = planner::SampleVendorCycle(
-              *prepared.envelope, stage.MetresPerRadian(), angle, held,
-              planner::PredictVendorCycle(*prepared.envelope, angle, held), kReportSamples);
           AddServoReports(stage, *prepared.envelope, known, options, reports, plan->stroke_m,
-                          plan->cycle_hz, held, out, &cycle);
+                          plan->cycle_hz, FromWire(out.vendor_settings()), out, &duty_cycle);
         } else {
           AddServoReports(stage, *prepared.envelope, known, options, reports, plan->stroke_m,
                           plan->cycle_hz, plan->vendor_settings, out);

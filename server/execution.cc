@@ -458,7 +458,7 @@ absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteR
       absl::StatusOr<planner::StageModel> stage =
           ResolveStageOver(plan.stage(), context.catalog, axis->stage);
       if (!stage.ok()) {
-        return WithMessage(stage.status(), absl::StrCat("plan.", stage.status().message()));
+        return AtPath(stage.status(), "plan.");
       }
       v1::PlanRequest lean = plan;
       lean.set_omit_trajectory(true);
@@ -469,7 +469,7 @@ absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteR
       }
       absl::StatusOr<v1::PlanResponse> response = RunPlan(*stage, lean, PlanDetail::kAnswer);
       if (!response.ok()) {
-        return WithMessage(response.status(), absl::StrCat("plan.", response.status().message()));
+        return AtPath(response.status(), "plan.");
       }
       // The recommendation is what the plan says to program.
       const v1::VendorSettings& settings = response->has_recommendation()

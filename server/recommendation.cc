@@ -326,7 +326,8 @@ absl::Status AnswerFixedRate(const AnswerContext& a, const v1::FixedRateGoal& go
 // A max rate with a duty: the highest rate that holds it replaces the max
 // rate's settings.
 absl::Status AnswerDuty(const AnswerContext& a, const v1::Duty& duty,
-                        const planner::ServoPlan& plan, v1::PlanResponse& out) {
+                        const planner::ServoPlan& plan, v1::PlanResponse& out,
+                        planner::SampledTrajectory& cycle) {
   planner::DutyRequest d;
   if (duty.continuous() == (duty.duration_s() != 0.0)) {
     return absl::InvalidArgumentError(
@@ -375,6 +376,7 @@ absl::Status AnswerDuty(const AnswerContext& a, const v1::Duty& duty,
   FillBinding(binding, out.mutable_binding());
   FillRecommendation(a, held->settings.settings, held->settings.prediction, "duty", binding, why,
                      *out.mutable_recommendation());
+  cycle = std::move(held->cycle);
   return absl::OkStatus();
 }
 

@@ -65,8 +65,11 @@ absl::Status AnswerFixedRate(const AnswerContext& context, const v1::FixedRateGo
 
 // A max-rate goal with a duty: the highest rate that holds it replaces the
 // max-rate plan `plan`'s settings, as the response's and its recommendation.
+//
+// `cycle` gets that rate's cycle as the axis runs it (for the reports).
 absl::Status AnswerDuty(const AnswerContext& context, const v1::Duty& duty,
-                        const planner::ServoPlan& plan, v1::PlanResponse& out);
+                        const planner::ServoPlan& plan, v1::PlanResponse& out,
+                        planner::SampledTrajectory& cycle);
 
 // [Hz] The highest rate at `stroke_m` that settings can be programmed for:
 // the max-rate plan's predicted rate.

@@ -347,6 +347,9 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
   // Cell c of the grid (motors, loads, profiles in that order), made when a
   // point needs it: a chunk of points spans few cells, and no list of cells
   // grows with the grid.
+  // [counts] The executing axis's tracking limit (0: plan-only, or not known).
+  const double axis_tracking_limit =
+      axis != nullptr ? axis->axis->Describe().tracking_limit_counts : 0.0;
   const std::function<SweepCell(size_t)> make_cell = [&](size_t c) {
     SweepCell cell;
     cell.profile = profiles[c % profiles.size()];
@@ -361,10 +364,8 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
     if (!use_stage_load) plan.mutable_stage()->set_load_kg(cell.load_kg);
     *plan.mutable_options() = request.options();
     // Executed points keep their recommendation clear of the axis's limit.
-    if (axis != nullptr && !plan.options().has_tracking_limit_counts() &&
-        axis->axis->Describe().tracking_limit_counts > 0.0) {
-      plan.mutable_options()->set_tracking_limit_counts(
-          axis->axis->Describe().tracking_limit_counts);
+    if (axis_tracking_limit > 0.0 && !plan.options().has_tracking_limit_counts()) {
+      plan.mutable_options()->set_tracking_limit_counts(axis_tracking_limit);
     }
     plan.set_omit_trajectory(true);
     if (fixed_rate) {

@@ -430,8 +430,13 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
       return usage(absl::InvalidArgumentError(
           "fleet run takes its targets from FILE: no --target, --targets or --fleet"));
     }
-    absl::StatusOr<std::vector<FleetStage>> stages = ReadFleetStages(fleet_file);
-    if (!stages.ok()) return usage(stages.status());
+    absl::StatusOr<std::string> text = ReadFile("fleet run", fleet_file);
+    if (!text.ok()) return usage(text.status());
+    absl::StatusOr<std::vector<FleetStage>> stages = ParseFleetStages(*text);
+    if (!stages.ok()) {
+      return usage(absl::InvalidArgumentError(
+          absl::StrCat("'", fleet_file, "': ", stages.status().message())));
+    }
     fleet_stages = *std::move(stages);
     targets.emplace();
     for (const FleetStage& stage : fleet_stages) targets->push_back(stage.target);

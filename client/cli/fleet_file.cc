@@ -3,9 +3,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 
@@ -96,19 +93,6 @@ absl::StatusOr<std::vector<FleetStage>> ParseFleetStages(absl::string_view yaml)
     ++index;
   }
   if (stages.empty()) return absl::InvalidArgumentError("fleet file: no stages");
-  return stages;
-}
-
-absl::StatusOr<std::vector<FleetStage>> ReadFleetStages(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::InvalidArgumentError(absl::StrCat("fleet file '", path, "': cannot read"));
-  std::stringstream text;
-  text << in.rdbuf();
-  absl::StatusOr<std::vector<FleetStage>> stages = ParseFleetStages(text.str());
-  if (!stages.ok()) {
-    return absl::Status(stages.status().code(),
-                        absl::StrCat("'", path, "': ", stages.status().message()));
-  }
   return stages;
 }
 

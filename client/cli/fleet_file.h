@@ -34,7 +34,5 @@ struct FleetStage {
 
 // Parses a fleet file's YAML text; at least one stage.
 absl::StatusOr<std::vector<FleetStage>> ParseFleetStages(absl::string_view yaml);
-// Reads and parses the file at `path`.
-absl::StatusOr<std::vector<FleetStage>> ReadFleetStages(const std::string& path);
 
 }  // namespace shuttle::cli

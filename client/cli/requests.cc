@@ -2,6 +2,7 @@
 #include "cli/requests.h"
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,7 +56,7 @@ absl::Status ApplyStage(const StageFlags& flags, v1::StageModel* stage) {
   struct Override {
     const char* flag;
     const std::string& text;
-    Quantity quantity;
+    std::optional<Quantity> quantity;  // none: a plain number (a coefficient, counts)
     void (*set)(v1::StageModel*, double);
   };
   const Override overrides[] = {
@@ -71,26 +72,17 @@ absl::Status ApplyStage(const StageFlags& flags, v1::StageModel* stage) {
        [](v1::StageModel* s, double v) { s->set_travel_m(v); }},
       {"--max-speed", flags.max_speed, Quantity::kSpeed,
        [](v1::StageModel* s, double v) { s->mutable_motor()->set_max_speed_rpm(v); }},
+      {"--rail-friction", flags.rail_friction, std::nullopt,
+       [](v1::StageModel* s, double v) { s->set_rail_friction_coefficient(v); }},
+      {"--encoder-counts", flags.encoder_counts, std::nullopt,
+       [](v1::StageModel* s, double v) { s->mutable_motor()->set_encoder_counts_per_rev(v); }},
   };
   for (const Override& o : overrides) {
     if (o.text.empty()) continue;
-    absl::StatusOr<double> value = FlagQuantity(o.flag, o.text, o.quantity);
+    absl::StatusOr<double> value =
+        o.quantity ? FlagQuantity(o.flag, o.text, *o.quantity) : PlainNumber(o.flag, o.text);
     if (!value.ok()) return value.status();
     o.set(stage, *value);
-  }
-  const std::pair<const char*, const std::string*> plain[] = {
-      {"--rail-friction", &flags.rail_friction}, {"--encoder-counts", &flags.encoder_counts}};
-  for (const auto& [flag, text] : plain) {
-    if (text->empty()) continue;
-    double value = 0.0;
-    if (!absl::SimpleAtod(absl::StripAsciiWhitespace(*text), &value)) {
-      return FlagError(flag, absl::StrCat("'", *text, "': expected a number"));
-    }
-    if (text == &flags.rail_friction) {
-      stage->set_rail_friction_coefficient(value);
-    } else {
-      stage->mutable_motor()->set_encoder_counts_per_rev(value);
-    }
   }
   return absl::OkStatus();
 }

@@ -19,6 +19,7 @@ constexpr double kLowestOverCeiling = 0.1;
 
 struct Trial {
   RateSettings settings;
+  SampledTrajectory cycle;
   ThermalCheck thermal;
   bool holds = false;
 };
@@ -40,17 +41,16 @@ absl::StatusOr<DutyPlan> PlanForDuty(const StageModel& stage, const TorqueEnvelo
     r.cycle_hz = cycle_hz;
     Trial t;
     SHUTTLE_ASSIGN_OR_RETURN(t.settings, PlanSettingsForRate(stage, envelope, r));
-    const SampledTrajectory cycle =
-        SampleVendorCycle(envelope, stage.MetresPerRadian(), angle, t.settings.settings,
-                          t.settings.prediction, kDutySamples);
-    SHUTTLE_ASSIGN_OR_RETURN(t.thermal, CheckThermal(stage.motor, cycle, request.thermal));
+    t.cycle = SampleVendorCycle(envelope, stage.MetresPerRadian(), angle, t.settings.settings,
+                                t.settings.prediction, kDutySamples);
+    SHUTTLE_ASSIGN_OR_RETURN(t.thermal, CheckThermal(stage.motor, t.cycle, request.thermal));
     t.holds = t.thermal.continuous || t.thermal.time_allowed_s >= request.duration_s;
     return t;
   };
 
   const double ceiling = request.settings.cycle_hz;
   SHUTTLE_ASSIGN_OR_RETURN(Trial hi, trial(ceiling));
-  if (hi.holds) return DutyPlan{hi.settings, hi.thermal, true};
+  if (hi.holds) return DutyPlan{hi.settings, std::move(hi.cycle), hi.thermal, true};
   double lo_hz = ceiling * kLowestOverCeiling, hi_hz = ceiling;
   SHUTTLE_ASSIGN_OR_RETURN(Trial lo, trial(lo_hz));
   if (!lo.holds) {
@@ -69,7 +69,7 @@ absl::StatusOr<DutyPlan> PlanForDuty(const StageModel& stage, const TorqueEnvelo
       hi_hz = mid;
     }
   }
-  return DutyPlan{lo.settings, lo.thermal, false};
+  return DutyPlan{lo.settings, std::move(lo.cycle), lo.thermal, false};
 }
 
 }  // namespace shuttle::planner

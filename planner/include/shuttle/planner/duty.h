@@ -13,6 +13,7 @@
 #include "shuttle/planner/rate_settings.h"
 #include "shuttle/planner/stage.h"
 #include "shuttle/planner/thermal.h"
+#include "shuttle/planner/trajectory.h"
 
 namespace shuttle::planner {
 
@@ -29,7 +30,8 @@ struct DutyRequest {
 
 struct DutyPlan {
   RateSettings settings;    // at the highest rate that holds the duty
-  ThermalCheck thermal;     // of its cycle
+  SampledTrajectory cycle;  // that rate's cycle as the axis runs it (vendor_cycle.h)
+  ThermalCheck thermal;     // of `cycle`
   bool at_ceiling = false;  // the ceiling rate itself holds: heat does not bind
 };
 
