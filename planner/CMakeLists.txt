@@ -39,7 +39,6 @@ add_library(shuttle_planner STATIC
   src/planner_options.cc
   src/profile.cc
   src/rate_settings.cc
-  src/reference_integrator.cc
   src/reference_stage.cc
   src/root_finding.cc
   src/servo_planner.cc

@@ -1,4 +1,4 @@
-# shuttled: the gRPC service, run records, config; and the reference report.
+# shuttled: the gRPC service, run records, config.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
@@ -8,11 +8,10 @@ add_library(shuttle_server_core STATIC
   auth.cc
   axis_factory.cc
   axis_registry.cc
-  beyond_paper.cc
+  plan_reports.cc
   catalog.cc
   config.cc
   conversion.cc
-  cycle_tracker.cc
   execution.cc
   grpc_status.cc
   identify.cc
@@ -38,6 +37,3 @@ add_executable(shuttled main.cc)
 target_link_libraries(shuttled PRIVATE shuttle_server_core CLI11::CLI11 spdlog::spdlog ${CMAKE_DL_LIBS})
 target_compile_definitions(shuttled PRIVATE
   SHUTTLE_GRPC_REFLECTION_LIBRARY="$<TARGET_SONAME_FILE_NAME:gRPC::grpc++_reflection>")
-
-add_executable(shuttle-reference-report reference_report_main.cc)
-target_link_libraries(shuttle-reference-report PRIVATE shuttle::planner)

@@ -25,6 +25,10 @@ absl::StatusOr<std::unique_ptr<AxisEntry>> MakeAxis(const AxisConfig& config,
     SHUTTLE_ASSIGN_OR_RETURN(entry->axis, hal::virtual_stage::VirtualAxis::Create(vc));
   } else {
     hal::clearpath::ClearPathAxisConfig cc = config.clearpath_config;
+    // The stage model is the one source of the lead and the travel: the
+    // drive's counts become metres with the lead the planner plans with.
+    cc.lead_m = entry->stage.screw.lead_m;
+    cc.travel_m = entry->stage.travel_m;
     entry->default_telemetry_hz = cc.telemetry_rate_hz;
     SHUTTLE_ASSIGN_OR_RETURN(entry->axis, hal::clearpath::OpenClearPathAxis(cc));
   }

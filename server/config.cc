@@ -155,8 +155,16 @@ absl::Status ParseClearPath(const YAML::Node& node, const std::string& path,
   SHUTTLE_RETURN_IF_ERROR(r.Read("port_path", c.port_path));
   SHUTTLE_RETURN_IF_ERROR(r.Read("port_index", c.port_index));
   SHUTTLE_RETURN_IF_ERROR(r.Read("node_index", c.node_index));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("lead_m", c.lead_m));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("travel_m", c.travel_m));
+  // The lead and the travel are the stage's (one source of truth): say so
+  // rather than list them as unknown.
+  for (const char* key : {"lead_m", "travel_m"}) {
+    if (node[key]) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "config: ", r.Path(key), ": set on the axis's stage (stages: <name>: ",
+          std::string(key) == "lead_m" ? "screw: lead_m" : "travel_m",
+          "), not here: the stage model is the axis's one source of its lead and travel"));
+    }
+  }
   SHUTTLE_RETURN_IF_ERROR(r.Read("encoder_counts_per_rev", c.encoder_counts_per_rev));
   SHUTTLE_RETURN_IF_ERROR(r.Read("max_vel_limit_rpm", c.max_vel_limit_rpm));
   SHUTTLE_RETURN_IF_ERROR(r.Read("max_acc_limit_rpm_s", c.max_acc_limit_rpm_s));

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "beyond_paper.h"
 #include "catalog.h"
+#include "plan_reports.h"
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/stage.h"
 #include "shuttle/planner/trajectory.h"
@@ -33,7 +33,7 @@ absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire
 
 // How much a plan reports beside its result.
 enum class PlanDetail {
-  kFull,       // with the beyond-the-paper reports (beyond_paper.h) and the recommendation
+  kFull,       // with the plan's reports (plan_reports.h) and the recommendation
   kReports,    // the reports without the recommendation: plan-only sweeps' columns
   kAnswer,     // the result and its recommendation (recommendation.h): what Execute runs
   kPaperOnly,  // the result alone (a fixed rate without its settings): fast sweeps

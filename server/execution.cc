@@ -12,9 +12,9 @@
 #include "absl/time/clock.h"
 #include "calibrate.h"
 #include "conversion.h"
-#include "cycle_tracker.h"
 #include "grpc_status.h"
 #include "shuttle/base/status_macros.h"
+#include "shuttle/hal/cycle_meter.h"
 #include "shuttle/planner/vendor.h"
 #include "spdlog/spdlog.h"
 
@@ -259,7 +259,9 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   bool stream_alive = sink.Send(accepted);
 
   const double stroke_m = planner::CountsToStroke(stage, request.settings.distance_counts);
-  CycleTracker cycles(stroke_m);
+  // Every sample read counts, decimated or not: the meter sees the motion
+  // at the axis's own telemetry rate.
+  hal::CycleMeter cycles(status.last.position_m, stroke_m);
   const int decimate = request.telemetry_hz > 0.0
                            ? std::max(1, static_cast<int>(std::lround(axis_hz / request.telemetry_hz)))
                            : 1;
@@ -296,7 +298,12 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   };
   const auto stop_axis = [&](std::string reason, std::string detail) {
     if (stop.has_value()) return;
-    axis.Stop(hal::StopKind::kRamp).IgnoreError();
+    // A stop the axis refuses is said in the summary; the loop goes on
+    // reading until the axis reports it no longer moves.
+    if (absl::Status stopped = axis.Stop(hal::StopKind::kRamp); !stopped.ok()) {
+      spdlog::error("run {}: stopping the axis: {}", run_id, stopped.ToString());
+      absl::StrAppend(&detail, "; the stop failed: ", stopped.message());
+    }
     stop = StopOutcome{std::move(reason), std::move(detail)};
   };
 
@@ -326,14 +333,14 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
     for (const hal::AxisSample& s : samples) {
       max_error_m = std::max(max_error_m, std::fabs(s.commanded_position_m - s.position_m));
       peak_torque = std::max(peak_torque, std::fabs(s.torque_n_m));
-      if (seen++ % decimate != 0) continue;
-      batch.push_back(ToWire(s));
       if (auto period = cycles.Add(s); period.has_value() && stream_alive) {
         v1::ExecuteEvent e;
         e.mutable_cycle()->set_cycle(cycles.cycles());
         e.mutable_cycle()->set_period_s(*period);
         stream_alive = sink.Send(e);
       }
+      if (seen++ % decimate != 0) continue;
+      batch.push_back(ToWire(s));
     }
     if (!batch.empty()) {
       const int64_t first = sample_index;
@@ -382,7 +389,7 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
     outcome = {"error", status.fault.empty() ? "the axis stopped before its last cycle"
                                              : status.fault};
   }
-  summary.set_measured_cycle_hz(cycles.MeanRateHz());
+  summary.set_measured_cycle_hz(cycles.mean_rate_hz());
   if (summary.predicted_cycle_hz() > 0 && summary.measured_cycle_hz() > 0) {
     summary.set_rate_error((summary.measured_cycle_hz() - summary.predicted_cycle_hz()) /
                            summary.predicted_cycle_hz());

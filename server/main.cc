@@ -31,7 +31,9 @@ using shuttle::server::ServiceContext;
 void StopAllMotion(ServiceContext& context) {
   context.shutting_down.store(true);
   for (shuttle::server::AxisEntry* entry : context.axes.All()) {
-    entry->axis->Stop(shuttle::hal::StopKind::kRamp).IgnoreError();
+    if (absl::Status stopped = entry->axis->Stop(shuttle::hal::StopKind::kRamp); !stopped.ok()) {
+      spdlog::error("shutdown: stopping axis '{}': {}", entry->name, stopped.ToString());
+    }
   }
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   for (shuttle::server::AxisEntry* entry : context.axes.All()) {

@@ -19,7 +19,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "beyond_paper.h"
+#include "plan_reports.h"
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/envelope.h"
 #include "shuttle/planner/full_planner.h"

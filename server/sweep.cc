@@ -7,13 +7,13 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "beyond_paper.h"
 #include "conversion.h"
 #include "execution.h"
 #include "google/protobuf/arena.h"
 #include "google/protobuf/util/json_util.h"
 #include "grpc_status.h"
 #include "ordered_chunks.h"
+#include "plan_reports.h"
 #include "shuttle/base/status_macros.h"
 
 namespace shuttle::server {

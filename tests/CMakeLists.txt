@@ -9,6 +9,7 @@ function(shuttle_add_gtest name label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(support)
 add_subdirectory(planner)
 add_subdirectory(hal)
 add_subdirectory(server)

@@ -23,14 +23,13 @@ motor_files: []
 axes:
   - name: axis0
     backend: clearpath
-    stage: reference          # a catalogue stage: the planner's model of this axis
+    stage: reference          # a catalogue stage: the planner's model of this axis, and
+                              # its one source of the lead and travel
     load_kg: 0                # [kg] on the platform
     clearpath:
       port_path: /dev/ttyXRUSB0   # the SC4-HUB (Teknic's Exar driver); empty: port_index
       port_index: 0               # which hub among those found, when port_path is empty
       node_index: 0               # 0 = the motor closest to the hub, 0..15
-      lead_m: 0.005               # [m/rev] ball-screw lead
-      travel_m: 0.30              # [m] usable travel from home (0..travel)
       encoder_counts_per_rev: 0   # 0 = read it from the drive
       max_vel_limit_rpm: 3000     # [rpm] highest velocity limit a move may ask for
       max_acc_limit_rpm_s: 299880 # [rpm/s] highest acceleration limit
@@ -45,4 +44,4 @@ axes:
 #  - name: axis1
 #    backend: clearpath
 #    stage: reference
-#    clearpath: {port_path: /dev/ttyXRUSB0, node_index: 1, lead_m: 0.005, travel_m: 0.30}
+#    clearpath: {port_path: /dev/ttyXRUSB0, node_index: 1}

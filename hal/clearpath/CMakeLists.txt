@@ -14,7 +14,6 @@ add_library(shuttle_hal_clearpath STATIC
   src/drive_timing.cc
   src/fault_mapping.cc
   src/move_sequence.cc
-  src/telemetry_buffer.cc
   src/units.cc)
 add_library(shuttle::hal_clearpath ALIAS shuttle_hal_clearpath)
 target_include_directories(shuttle_hal_clearpath PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,12 +1,14 @@
-// The Axis front: state checks, limit checks and exception containment
-// around the backend's Do*() methods.
+// The Axis front: the state machine, the fault latch, the telemetry channel
+// and exception containment around the backend's Do*() hooks.
 #include "shuttle/hal/axis.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/status_macros.h"
 
 namespace shuttle::hal {
 namespace {
@@ -25,8 +27,8 @@ absl::Status Contain(const char* what, Fn&& fn) {
   }
 }
 
-absl::Status RefuseMotionIn(const AxisStatus& status) {
-  switch (status.state) {
+absl::Status RefuseMotionIn(AxisState state, const std::string& fault) {
+  switch (state) {
     case AxisState::kReady:
       return absl::OkStatus();
     case AxisState::kMoving:
@@ -35,10 +37,10 @@ absl::Status RefuseMotionIn(const AxisStatus& status) {
       return absl::FailedPreconditionError("the axis is disabled: enable it first");
     case AxisState::kFaulted:
       return absl::FailedPreconditionError(
-          absl::StrCat("the axis is faulted (", status.fault, "): clear it first"));
+          absl::StrCat("the axis is faulted (", fault, "): clear it first"));
     case AxisState::kEStopped:
       return absl::FailedPreconditionError(
-          absl::StrCat("the axis is e-stopped (", status.fault, "): clear the latch first"));
+          absl::StrCat("the axis is e-stopped (", fault, "): clear the latch first"));
   }
   return absl::InternalError("unknown axis state");
 }
@@ -46,14 +48,22 @@ absl::Status RefuseMotionIn(const AxisStatus& status) {
 }  // namespace
 
 namespace {
+
 int64_t SteadyNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
+
+// Returns `d` as a chrono duration, clamped to [0, 24 h].
+std::chrono::nanoseconds ToChrono(absl::Duration d) {
+  return absl::ToChronoNanoseconds(std::clamp(d, absl::ZeroDuration(), absl::Hours(24)));
+}
+
 }  // namespace
 
-Axis::Axis() : host_contact_ns_(SteadyNowNs()) {}
+Axis::Axis(const TelemetryChannelOptions& telemetry)
+    : host_contact_ns_(SteadyNowNs()), telemetry_(telemetry) {}
 
 void Axis::KeepAlive() { host_contact_ns_.store(SteadyNowNs(), std::memory_order_relaxed); }
 
@@ -63,99 +73,211 @@ absl::Duration Axis::SinceHostContact() const {
 
 AxisDescription Axis::Describe() const { return DoDescribe(); }
 
+AxisState Axis::state() const {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  return state_;
+}
+
 absl::Status Axis::Enable() {
-  std::lock_guard<std::mutex> lock(command_mutex_);
-  const AxisStatus status = DoReadStatus();
-  if (status.state == AxisState::kReady) return absl::OkStatus();
-  if (status.state != AxisState::kDisabled) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("cannot enable an axis that is ", AxisStateName(status.state),
-                     status.fault.empty() ? "" : absl::StrCat(" (", status.fault, ")")));
+  std::lock_guard<std::mutex> command(command_mutex_);
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (state_ == AxisState::kReady) return absl::OkStatus();
+    if (state_ != AxisState::kDisabled) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("cannot enable an axis that is ", AxisStateName(state_),
+                       fault_.empty() ? "" : absl::StrCat(" (", fault_, ")")));
+    }
   }
-  return Contain("enable", [&] { return DoEnable(); });
+  SHUTTLE_RETURN_IF_ERROR(Contain("enable", [&] { return DoEnable(); }));
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (state_ == AxisState::kDisabled) {
+    state_ = AxisState::kReady;
+    latched_alerts_ = kAlertNone;
+    fault_.clear();
+  }
+  return absl::OkStatus();
 }
 
 absl::Status Axis::Disable() {
-  std::lock_guard<std::mutex> lock(command_mutex_);
-  const AxisStatus status = DoReadStatus();
-  if (status.state == AxisState::kMoving) {
-    return absl::AbortedError("the axis is moving: stop it before disabling");
+  std::lock_guard<std::mutex> command(command_mutex_);
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (state_ == AxisState::kMoving) {
+      return absl::AbortedError("the axis is moving: stop it before disabling");
+    }
+    if (state_ != AxisState::kReady) return absl::OkStatus();
   }
-  if (status.state != AxisState::kReady) return absl::OkStatus();
-  return Contain("disable", [&] { return DoDisable(); });
+  SHUTTLE_RETURN_IF_ERROR(Contain("disable", [&] { return DoDisable(); }));
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (state_ == AxisState::kReady) state_ = AxisState::kDisabled;
+  return absl::OkStatus();
 }
 
 absl::Status Axis::StartMove(const VendorMove& move) {
-  std::lock_guard<std::mutex> lock(command_mutex_);
-  if (absl::Status s = ValidateVendorMove(DoDescribe(), move); !s.ok()) return s;
-  if (absl::Status s = RefuseMotionIn(DoReadStatus()); !s.ok()) return s;
+  std::lock_guard<std::mutex> command(command_mutex_);
+  SHUTTLE_RETURN_IF_ERROR(ValidateVendorMove(DoDescribe(), move));
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    SHUTTLE_RETURN_IF_ERROR(RefuseMotionIn(state_, fault_));
+    state_ = AxisState::kMoving;
+    latched_alerts_ = kAlertNone;
+    completed_cycles_ = 0;
+    motion_active_ = true;
+    waits_released_ = false;
+    telemetry_.Clear();
+  }
   KeepAlive();
-  return Contain("start move", [&] { return DoStartMove(move); });
-}
-
-absl::Status Axis::StartTrajectory(const TrajectoryMove& move) {
-  std::lock_guard<std::mutex> lock(command_mutex_);
-  const AxisDescription axis = DoDescribe();
-  if (!axis.capabilities.streamed_trajectories) {
-    return absl::UnimplementedError(
-        absl::StrCat("backend '", axis.backend, "' cannot follow streamed trajectories"));
+  absl::Status started = Contain("start move", [&] { return DoStartMove(move); });
+  if (!started.ok()) {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    motion_active_ = false;
+    if (state_ == AxisState::kMoving) state_ = AxisState::kReady;
   }
-  if (!(std::isfinite(move.sample_period_s) && move.sample_period_s > 0.0) ||
-      move.position_m.size() < 2 || move.cycles < 1) {
-    return absl::InvalidArgumentError(
-        "trajectory: needs a positive sample period, at least 2 positions and cycles >= 1");
-  }
-  for (size_t i = 0; i < move.position_m.size(); ++i) {
-    const double x = move.position_m[i];
-    if (!std::isfinite(x) || x < 0.0 || (axis.travel_m > 0.0 && x > axis.travel_m)) {
-      return absl::OutOfRangeError(absl::StrCat("trajectory.position_m[", i, "] = ", x,
-                                                ": outside the travel [0, ", axis.travel_m,
-                                                "] m"));
-    }
-  }
-  if (absl::Status s = RefuseMotionIn(DoReadStatus()); !s.ok()) return s;
-  KeepAlive();
-  return Contain("start trajectory", [&] { return DoStartTrajectory(move); });
+  samples_cv_.notify_all();
+  return started;
 }
 
 absl::Status Axis::Stop(StopKind kind) {
-  std::lock_guard<std::mutex> lock(command_mutex_);
-  return Contain("stop", [&] { return DoStop(kind); });
+  // A stop ends any backpressure wait at once, before it queues behind
+  // another command: a reader that never reads cannot hold a stop.
+  ReleaseTelemetryWaits();
+  std::lock_guard<std::mutex> command(command_mutex_);
+  if (kind == StopKind::kEStop) {
+    // Latched before the stop runs, so that the motion's end is read as
+    // the e-stop it is.
+    ReportFault({AxisState::kEStopped, kAlertEStop, "e-stop requested"});
+  }
+  ReleaseTelemetryWaits();
+  absl::Status stopped = Contain("stop", [&] { return DoStop(kind); });
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (kind == StopKind::kEStop && !stopped.ok() && state_ == AxisState::kEStopped) {
+    absl::StrAppend(&fault_, "; the drive did not confirm it: ", stopped.message());
+  }
+  if (state_ == AxisState::kMoving) state_ = AxisState::kReady;
+  return stopped;
 }
 
 absl::Status Axis::Clear() {
-  std::lock_guard<std::mutex> lock(command_mutex_);
-  const AxisStatus status = DoReadStatus();
-  if (status.state != AxisState::kFaulted && status.state != AxisState::kEStopped) {
-    return absl::OkStatus();
+  std::lock_guard<std::mutex> command(command_mutex_);
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (state_ != AxisState::kFaulted && state_ != AxisState::kEStopped) return absl::OkStatus();
   }
-  return Contain("clear", [&] { return DoClear(); });
+  SHUTTLE_RETURN_IF_ERROR(Contain("clear", [&] { return DoClear(); }));
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  state_ = AxisState::kDisabled;
+  latched_alerts_ = kAlertNone;
+  live_alerts_ = kAlertNone;
+  fault_.clear();
+  return absl::OkStatus();
 }
 
-AxisStatus Axis::ReadStatus() const {
-  try {
-    return DoReadStatus();
-  } catch (...) {
-    AxisStatus status;
-    status.state = AxisState::kFaulted;
-    status.alerts = kAlertLinkLost;
-    status.fault = "reading the axis status threw";
-    return status;
+AxisStatus Axis::ReadStatus() {
+  bool idle = false;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    idle = !motion_active_;
   }
+  if (idle) {
+    const absl::Status polled = Contain("read status", [&] {
+      DoPollIdle();
+      return absl::OkStatus();
+    });
+    if (!polled.ok()) {
+      ReportFault({AxisState::kFaulted, kAlertLinkLost, std::string(polled.message())});
+    }
+  }
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  AxisStatus status;
+  status.state = state_;
+  status.alerts = latched_alerts_ | live_alerts_;
+  status.fault = fault_;
+  status.last = last_;
+  status.completed_cycles = completed_cycles_;
+  status.telemetry_dropped = telemetry_.dropped();
+  return status;
 }
 
 size_t Axis::ReadTelemetry(std::vector<AxisSample>& out, size_t max_samples,
                            absl::Duration wait) {
   KeepAlive();
-  try {
-    return DoReadTelemetry(out, max_samples, wait);
-  } catch (...) {
-    return 0;
+  if (max_samples == 0) return 0;
+  size_t n = 0;
+  {
+    std::unique_lock<std::mutex> lock(state_mutex_);
+    samples_cv_.wait_for(lock, ToChrono(wait),
+                         [this] { return !telemetry_.empty() || !motion_active_; });
+    n = telemetry_.Drain(out, max_samples);
   }
+  if (n > 0) room_cv_.notify_all();
+  return n;
 }
 
-absl::Status Axis::DoStartTrajectory(const TrajectoryMove&) {
-  return absl::UnimplementedError("streamed trajectories are not supported by this backend");
+void Axis::ReportSamples(const AxisSample* samples, size_t count) {
+  if (count == 0) return;
+  {
+    std::unique_lock<std::mutex> lock(state_mutex_);
+    const bool backpressure = telemetry_.overflow() == TelemetryOverflow::kBackpressure;
+    for (size_t i = 0; i < count; ++i) {
+      if (backpressure && telemetry_.full() && !waits_released_) {
+        samples_cv_.notify_all();
+        room_cv_.wait(lock, [this] { return !telemetry_.full() || waits_released_; });
+      }
+      telemetry_.PushOverwrite(samples[i]);
+    }
+    last_ = samples[count - 1];
+    live_alerts_ = last_.alerts;
+  }
+  samples_cv_.notify_all();
+}
+
+void Axis::ReportReading(const AxisSample& sample) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  last_ = sample;
+  live_alerts_ = sample.alerts;
+}
+
+void Axis::ReportFault(const AxisFault& fault) {
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    latched_alerts_ |= fault.alerts;
+    if (state_ == AxisState::kEStopped && fault.state != AxisState::kEStopped) return;
+    if (state_ == fault.state) return;  // the first reason stays
+    state_ = fault.state;
+    fault_ = fault.reason;
+  }
+  samples_cv_.notify_all();
+}
+
+void Axis::ReplaceFault(const AxisFault& fault) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  state_ = fault.state;
+  latched_alerts_ = fault.alerts;
+  fault_ = fault.reason;
+}
+
+void Axis::ReportCompletedCycles(int completed) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  completed_cycles_ = completed;
+}
+
+void Axis::ReportMotionEnded() {
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    motion_active_ = false;
+    live_alerts_ &= ~static_cast<uint32_t>(kAlertTorqueSaturated);
+    if (state_ == AxisState::kMoving) state_ = AxisState::kReady;
+  }
+  samples_cv_.notify_all();
+}
+
+void Axis::ReleaseTelemetryWaits() {
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    waits_released_ = true;
+  }
+  room_cv_.notify_all();
 }
 
 const char* AxisStateName(AxisState state) {

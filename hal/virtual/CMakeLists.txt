@@ -11,7 +11,6 @@ add_library(shuttle_hal_virtual STATIC
   src/servo.cc
   src/speed_observer.cc
   src/stage_simulator.cc
-  src/telemetry_ring.cc
   src/virtual_axis.cc
   src/virtual_config.cc)
 add_library(shuttle::hal_virtual ALIAS shuttle_hal_virtual)

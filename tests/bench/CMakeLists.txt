@@ -1,16 +1,17 @@
 # Google Benchmark programs: speed is measured here, never asserted in tests.
 find_package(benchmark CONFIG REQUIRED)
 add_executable(planner_bench planner_bench.cc ratio_reporter.cc)
-target_link_libraries(planner_bench PRIVATE shuttle::planner benchmark::benchmark)
+target_link_libraries(planner_bench PRIVATE shuttle::planner shuttle_reference_integrator
+  benchmark::benchmark)
 
 # The load generator (run it against a local shuttled; see its file comment).
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(shuttle-load load_generator.cc)
 target_link_libraries(shuttle-load PRIVATE shuttle::proto gRPC::grpc++ CLI11::CLI11)
 
-# The beyond-the-paper reports, and a Plan with and without them.
-add_executable(beyond_paper_bench beyond_paper_bench.cc)
-target_link_libraries(beyond_paper_bench PRIVATE shuttle_server_core benchmark::benchmark)
+# The plan's reports, and a Plan with and without them.
+add_executable(plan_reports_bench plan_reports_bench.cc)
+target_link_libraries(plan_reports_bench PRIVATE shuttle_server_core benchmark::benchmark)
 
 # The end-to-end sweep: a real shuttled and shuttlectl per grid size (see its
 # file comment; the README's "Throughput" section).

@@ -12,11 +12,11 @@
 #include "ratio_reporter.h"
 #include "shuttle/planner/closed_form.h"
 #include "shuttle/planner/full_planner.h"
-#include "shuttle/planner/reference_integrator.h"
 #include "shuttle/planner/reference_stage.h"
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/units.h"
 #include "shuttle/planner/vendor.h"
+#include "shuttle/testing/reference_integrator.h"
 
 namespace shuttle::planner {
 namespace {

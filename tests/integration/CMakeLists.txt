@@ -33,7 +33,7 @@ target_compile_definitions(integration_recommendation_test PRIVATE
 shuttle_add_gtest(integration_identify_test integration SOURCES identify_test.cc
   LIBS shuttle_server_process GTest::gtest_main)
 
-shuttle_add_gtest(integration_beyond_paper_test integration SOURCES beyond_paper_test.cc
+shuttle_add_gtest(integration_plan_reports_test integration SOURCES plan_reports_test.cc
   LIBS shuttle_server_process GTest::gtest_main)
 
 shuttle_add_gtest(integration_refusal_test integration SOURCES refusal_test.cc

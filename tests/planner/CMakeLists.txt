@@ -1,7 +1,8 @@
 # Planner unit and property tests.
 add_library(shuttle_planner_test_support STATIC test_support.cc)
 target_include_directories(shuttle_planner_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shuttle_planner_test_support PUBLIC shuttle::planner GTest::gtest absl::strings
+target_link_libraries(shuttle_planner_test_support PUBLIC shuttle::planner shuttle_reference_integrator
+  GTest::gtest absl::strings
   absl::str_format)
 target_compile_definitions(shuttle_planner_test_support PUBLIC
   SHUTTLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -16,7 +17,7 @@ foreach(test_name
 endforeach()
 
 # Seeded randomized properties: cases and seed from argv (--cases=N --seed=S).
-shuttle_add_gtest(planner_property_test unit SOURCES property_test.cc beyond_paper_property_test.cc
+shuttle_add_gtest(planner_property_test unit SOURCES property_test.cc report_models_property_test.cc
   invalid_input_property_test.cc
   property_main.cc
   LIBS shuttle_planner_test_support)

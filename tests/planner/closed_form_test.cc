@@ -3,8 +3,8 @@
 #include "shuttle/planner/closed_form.h"
 
 #include "gtest/gtest.h"
-#include "shuttle/planner/reference_integrator.h"
 #include "shuttle/planner/reference_stage.h"
+#include "shuttle/testing/reference_integrator.h"
 #include "test_support.h"
 
 namespace shuttle::planner {

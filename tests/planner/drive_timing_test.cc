@@ -6,10 +6,10 @@
 #include <cstdio>
 
 #include "gtest/gtest.h"
-#include "shuttle/planner/reference_integrator.h"
 #include "shuttle/planner/reference_stage.h"
 #include "shuttle/planner/time_optimal.h"
 #include "shuttle/planner/vendor.h"
+#include "shuttle/testing/reference_integrator.h"
 #include "test_support.h"
 
 namespace shuttle::planner {

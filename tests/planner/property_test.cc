@@ -10,12 +10,12 @@
 #include "shuttle/planner/closed_form.h"
 #include "shuttle/planner/full_planner.h"
 #include "shuttle/planner/max_trajectory.h"
-#include "shuttle/planner/reference_integrator.h"
 #include "shuttle/planner/root_finding.h"
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/time_optimal.h"
 #include "shuttle/planner/units.h"
 #include "shuttle/planner/vendor.h"
+#include "shuttle/testing/reference_integrator.h"
 #include "test_support.h"
 
 namespace shuttle::planner {

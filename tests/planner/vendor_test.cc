@@ -2,9 +2,9 @@
 #include "shuttle/planner/vendor.h"
 
 #include "gtest/gtest.h"
-#include "shuttle/planner/reference_integrator.h"
 #include "shuttle/planner/reference_stage.h"
 #include "shuttle/planner/units.h"
+#include "shuttle/testing/reference_integrator.h"
 #include "test_support.h"
 
 namespace shuttle::planner {

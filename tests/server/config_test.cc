@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "shuttle/planner/reference_stage.h"
 
@@ -170,6 +172,23 @@ TEST(Config, UnknownKeysListTheValidOnes) {
            {"axes:\n  - name: a\n    clearpath: {node: 1}\n",
             "config: axes[0].clearpath: unknown key 'node'; valid keys: port_path,"}}) {
     EXPECT_EQ(message(yaml).rfind(where, 0), 0u) << message(yaml);
+  }
+}
+
+// A ClearPath axis takes its lead and travel from its stage: the config
+// refuses them under clearpath: and says where they belong.
+TEST(Config, TheLeadAndTravelOfAClearPathAxisAreItsStages) {
+  for (const auto& [key, where] : std::vector<std::pair<std::string, std::string>>{
+           {"lead_m", "screw: lead_m"}, {"travel_m", "stages: <name>: travel_m"}}) {
+    const auto config = ParseServerConfig(absl::StrCat(
+        "axes:\n  - name: a\n    backend: clearpath\n    clearpath: {", key, ": 0.01}\n"));
+    ASSERT_FALSE(config.ok());
+    EXPECT_TRUE(absl::IsInvalidArgument(config.status()));
+    EXPECT_THAT(std::string(config.status().message()),
+                ::testing::StartsWith(absl::StrCat("config: axes[0].clearpath.", key,
+                                                   ": set on the "
+                                                   "axis's stage")));
+    EXPECT_THAT(std::string(config.status().message()), ::testing::HasSubstr(where));
   }
 }
 

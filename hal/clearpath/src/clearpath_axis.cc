@@ -1,5 +1,6 @@
-// The ClearPath-SC axis: state machine, move sequencing on a worker thread,
-// telemetry polling, and the mapping of drive alerts and errors.
+// The ClearPath-SC axis: move sequencing on a worker thread, telemetry
+// polling, and the mapping of drive alerts and errors, reported to the Axis
+// state machine.
 #include "shuttle/hal/clearpath/clearpath_axis.h"
 
 #include <algorithm>
@@ -74,13 +75,13 @@ absl::StatusOr<std::unique_ptr<ClearPathAxis>> ClearPathAxis::Create(
 
 ClearPathAxis::ClearPathAxis(const ClearPathAxisConfig& config, std::unique_ptr<ClearPathNode> node,
                              double counts_per_rev)
-    : config_(config),
+    : Axis({config.telemetry_buffer_samples, TelemetryOverflow::kDropOldest}),
+      config_(config),
       units_(counts_per_rev, config.lead_m, config.peak_torque_n_m),
       sample_period_(PeriodOf(config.telemetry_rate_hz)),
       poll_period_(PeriodOf(config.move_done_poll_hz)),
       node_(std::move(node)),
       last_refresh_(Clock::now() - sample_period_),
-      telemetry_(config.telemetry_buffer_samples),
       motion_start_(Clock::now()),
       drive_timing_(ConfiguredDriveTiming(config)) {}
 
@@ -114,7 +115,6 @@ AxisDescription ClearPathAxis::DoDescribe() const {
   description.backend = kClearPathBackendName;
   description.stage = config_.stage_name;
   description.capabilities.vendor_moves = true;
-  description.capabilities.streamed_trajectories = false;
   description.encoder_counts_per_rev = units_.counts_per_rev();
   description.lead_m = config_.lead_m;
   description.travel_m = config_.travel_m;
@@ -133,8 +133,7 @@ absl::Status ClearPathAxis::DoEnable() {
     {
       std::lock_guard<std::mutex> node_lock(node_mutex_);
       if (std::optional<AxisFault> fault = FaultFromAlerts(node_->ReadAlerts())) {
-        std::lock_guard<std::mutex> lock(state_mutex_);
-        EnterFaultLocked(*fault);
+        ReportFault(*fault);
         return absl::FailedPreconditionError(absl::StrCat("cannot enable: ", fault->reason));
       }
       node_->SetEnableRequest(true);
@@ -153,8 +152,7 @@ absl::Status ClearPathAxis::DoEnable() {
       const ClearPathAlerts alerts = node_->ReadAlerts();
       node_->SetEnableRequest(false);
       if (std::optional<AxisFault> fault = FaultFromAlerts(alerts)) {
-        std::lock_guard<std::mutex> lock(state_mutex_);
-        EnterFaultLocked(*fault);
+        ReportFault(*fault);
         return absl::FailedPreconditionError(absl::StrCat("cannot enable: ", fault->reason));
       }
       return absl::DeadlineExceededError(
@@ -174,11 +172,8 @@ absl::Status ClearPathAxis::DoEnable() {
       drive_timing_ = ResolveDriveTiming(config_, *timing);
     }
     home_counts_ = config_.zero_at_enable ? reading.position_counts : 0.0;
-    state_ = AxisState::kReady;
-    alerts_ = kAlertNone;
-    fault_.clear();
-    last_ = ToSample(reading, kAlertNone, now);
     last_refresh_ = now;
+    ReportReading(ToSample(reading, kAlertNone, now));
     return absl::OkStatus();
   } catch (...) {
     const ErrorOutcome outcome = MapCurrentException("enable", false);
@@ -200,8 +195,6 @@ absl::Status ClearPathAxis::DoDisable() {
   } catch (...) {
     return Fail(MapCurrentException("disable", false));
   }
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  if (state_ == AxisState::kReady) state_ = AxisState::kDisabled;
   return absl::OkStatus();
 }
 
@@ -217,8 +210,7 @@ absl::Status ClearPathAxis::DoStartMove(const VendorMove& move) {
     std::lock_guard<std::mutex> node_lock(node_mutex_);
     const ClearPathAlerts alerts = node_->ReadAlerts();
     if (std::optional<AxisFault> fault = FaultFromAlerts(alerts)) {
-      std::lock_guard<std::mutex> lock(state_mutex_);
-      EnterFaultLocked(*fault);
+      ReportFault(*fault);
       return absl::FailedPreconditionError(absl::StrCat("cannot start the move: ", fault->reason));
     }
     const ClearPathReading reading = node_->Read();
@@ -244,14 +236,10 @@ absl::Status ClearPathAxis::DoStartMove(const VendorMove& move) {
                         config_.move_done_timeout_factor, config_.move_done_timeout_margin_ms);
     const Clock::time_point now = Clock::now();
     std::lock_guard<std::mutex> lock(state_mutex_);
-    state_ = AxisState::kMoving;
-    alerts_ = AlertBits(alerts);
-    completed_cycles_ = 0;
-    telemetry_.Clear();
     stop_requested_ = false;
     motion_active_ = true;
     motion_start_ = now;
-    last_ = ToSample(reading, alerts_, now);
+    ReportReading(ToSample(reading, AlertBits(alerts), now));
   } catch (...) {
     return Fail(MapCurrentException("start move", false));
   }
@@ -259,7 +247,6 @@ absl::Status ClearPathAxis::DoStartMove(const VendorMove& move) {
     worker_ = std::thread([this, plan] { RunMotion(plan); });
   } catch (const std::system_error& e) {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    state_ = AxisState::kReady;
     motion_active_ = false;
     return absl::ResourceExhaustedError(
         absl::StrCat("start move: cannot start the motion thread: ", e.what()));
@@ -285,20 +272,12 @@ absl::Status ClearPathAxis::DoStop(StopKind kind) {
     fault = std::move(outcome.fault);
   }
   JoinWorker();
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  stop_requested_ = false;
-  if (fault) EnterFaultLocked(*fault);
-  if (kind == StopKind::kEStop) {
-    AxisFault e_stop;
-    e_stop.state = AxisState::kEStopped;
-    e_stop.alerts = kAlertEStop;
-    e_stop.reason = status.ok() ? "e-stop requested"
-                                : absl::StrCat("e-stop requested; the drive did not confirm it: ",
-                                               status.message());
-    EnterFaultLocked(e_stop);
-  } else if (state_ == AxisState::kMoving) {
-    state_ = AxisState::kReady;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    stop_requested_ = false;
   }
+  // The e-stop latch (and what the drive did not confirm) is the Axis's.
+  if (fault) ReportFault(*fault);
   return status;
 }
 
@@ -316,40 +295,14 @@ absl::Status ClearPathAxis::DoClear() {
   } catch (...) {
     return Fail(MapCurrentException("clear", false));
   }
-  std::lock_guard<std::mutex> lock(state_mutex_);
   if (std::optional<AxisFault> fault = FaultFromAlerts(alerts)) {
-    state_ = fault->state;
-    alerts_ = fault->alerts;
-    fault_ = absl::StrCat("alerts remain after clear: ", fault->reason);
-    return absl::FailedPreconditionError(absl::StrCat("clear: ", fault_));
+    fault->reason = absl::StrCat("alerts remain after clear: ", fault->reason);
+    ReplaceFault(*fault);
+    return absl::FailedPreconditionError(absl::StrCat("clear: ", fault->reason));
   }
-  state_ = AxisState::kDisabled;
-  alerts_ = AlertBits(alerts);
-  fault_.clear();
+  std::lock_guard<std::mutex> lock(state_mutex_);
   stop_requested_ = false;
   return absl::OkStatus();
-}
-
-AxisStatus ClearPathAxis::DoReadStatus() const {
-  RefreshIfIdle();
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  AxisStatus status;
-  status.state = state_;
-  status.alerts = alerts_;
-  status.fault = fault_;
-  status.last = last_;
-  status.completed_cycles = completed_cycles_;
-  status.telemetry_dropped = telemetry_.dropped();
-  return status;
-}
-
-size_t ClearPathAxis::DoReadTelemetry(std::vector<AxisSample>& out, size_t max_samples,
-                                      absl::Duration wait) {
-  if (max_samples == 0) return 0;
-  std::unique_lock<std::mutex> lock(state_mutex_);
-  telemetry_cv_.wait_for(lock, ToClock(wait),
-                         [this] { return !telemetry_.empty() || !motion_active_; });
-  return telemetry_.Drain(out, max_samples);
 }
 
 void ClearPathAxis::RunMotion(const MotionPlan& plan) {
@@ -367,10 +320,7 @@ void ClearPathAxis::RunMotion(const MotionPlan& plan) {
       case MoveEnd::kFaulted:
         return;
     }
-    if (move.ends_cycle) {
-      std::lock_guard<std::mutex> lock(state_mutex_);
-      completed_cycles_ = move.cycle + 1;
-    }
+    if (move.ends_cycle) ReportCompletedCycles(move.cycle + 1);
   }
   FinishMotion();
 }
@@ -451,28 +401,32 @@ ClearPathAxis::MoveEnd ClearPathAxis::WaitForMoveDone(const PlannedMove& move, i
   }
 }
 
-std::optional<AxisFault> ClearPathAxis::SampleLocked(bool to_telemetry) const {
+std::optional<AxisFault> ClearPathAxis::SampleLocked(bool to_telemetry) {
   const ClearPathReading reading = node_->Read();
   const ClearPathAlerts alerts = node_->ReadAlerts();
   const Clock::time_point now = Clock::now();
+  AxisSample sample;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    const uint32_t bits = AlertBits(alerts);
-    // A fault entered meanwhile keeps its alert bits.
-    alerts_ = IsIdle(state_) || state_ == AxisState::kMoving ? bits : alerts_ | bits;
-    last_ = ToSample(reading, bits, now);
+    sample = ToSample(reading, AlertBits(alerts), now);
     last_refresh_ = now;
-    if (to_telemetry) telemetry_.Push(last_);
   }
-  if (to_telemetry) telemetry_cv_.notify_all();
+  // A fault entered meanwhile keeps its alert bits: the Axis latches them.
+  if (to_telemetry) {
+    ReportSample(sample);
+  } else {
+    ReportReading(sample);
+  }
   return FaultFromAlerts(alerts);
 }
 
-void ClearPathAxis::RefreshIfIdle() const {
+void ClearPathAxis::DoPollIdle() {
+  // A faulted or e-stopped axis keeps what it latched until Clear().
+  if (!IsIdle(state())) return;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     const Clock::time_point now = Clock::now();
-    if (motion_active_ || !IsIdle(state_) || now - last_refresh_ < sample_period_) return;
+    if (motion_active_ || now - last_refresh_ < sample_period_) return;
     last_refresh_ = now;
   }
   std::optional<AxisFault> fault;
@@ -483,18 +437,19 @@ void ClearPathAxis::RefreshIfIdle() const {
     fault = MapCurrentException("read status", false).fault;
   }
   if (!fault) return;
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  // A motion that started meanwhile sees the fault itself.
-  if (!motion_active_ && IsIdle(state_)) EnterFaultLocked(*fault);
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (motion_active_) return;  // a motion that started meanwhile sees the fault itself
+  }
+  if (IsIdle(state())) ReportFault(*fault);
 }
 
 void ClearPathAxis::FinishMotion() {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    if (state_ == AxisState::kMoving) state_ = AxisState::kReady;
     motion_active_ = false;
   }
-  telemetry_cv_.notify_all();
+  ReportMotionEnded();
 }
 
 bool ClearPathAxis::HostSilent() const {
@@ -514,12 +469,8 @@ void ClearPathAxis::RampOnHostWatchdog() {
   silent.reason = absl::StrCat("host watchdog: no telemetry read for ",
                                absl::ToInt64Milliseconds(SinceHostContact()), " ms (limit ",
                                config_.host_watchdog_ms, " ms), so the axis ramped to a stop");
-  {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    EnterFaultLocked(silent);
-    motion_active_ = false;
-  }
-  telemetry_cv_.notify_all();
+  ReportFault(silent);
+  FinishMotion();
 }
 
 void ClearPathAxis::FaultMotion(const AxisFault& fault) {
@@ -533,27 +484,12 @@ void ClearPathAxis::FaultMotion(const AxisFault& fault) {
       // Best effort: the fault is what gets reported.
     }
   }
-  {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    EnterFaultLocked(fault);
-    motion_active_ = false;
-  }
-  telemetry_cv_.notify_all();
-}
-
-void ClearPathAxis::EnterFaultLocked(const AxisFault& fault) const {
-  alerts_ |= fault.alerts;
-  if (state_ == AxisState::kEStopped && fault.state != AxisState::kEStopped) return;
-  if (state_ == fault.state) return;  // the first reason stays
-  state_ = fault.state;
-  fault_ = fault.reason;
+  ReportFault(fault);
+  FinishMotion();
 }
 
 absl::Status ClearPathAxis::Fail(const ErrorOutcome& outcome) {
-  if (outcome.fault) {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    EnterFaultLocked(*outcome.fault);
-  }
+  if (outcome.fault) ReportFault(*outcome.fault);
   return outcome.status;
 }
 

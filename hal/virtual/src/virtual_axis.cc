@@ -1,5 +1,5 @@
-// The virtual axis: the state machine, the simulation thread and its clock,
-// and the telemetry ring with its two full-ring policies.
+// The virtual axis: the simulation thread and its clock, reporting to the
+// Axis state machine.
 #include "shuttle/hal/virtual/virtual_axis.h"
 
 #include <algorithm>
@@ -29,6 +29,12 @@ Clock::duration ToClock(absl::Duration d) {
   return std::chrono::duration_cast<Clock::duration>(absl::ToChronoNanoseconds(clamped));
 }
 
+TelemetryChannelOptions TelemetryFor(const VirtualAxisConfig& config) {
+  return {config.telemetry_buffer_samples, config.clock == ClockMode::kAccelerated
+                                               ? TelemetryOverflow::kBackpressure
+                                               : TelemetryOverflow::kDropOldest};
+}
+
 int TicksPerChunk(const VirtualAxisConfig& config) {
   const double chunk_s =
       config.clock == ClockMode::kRealTime ? kRealTimeChunkS : kAcceleratedChunkS;
@@ -50,12 +56,13 @@ absl::StatusOr<std::unique_ptr<VirtualAxis>> VirtualAxis::Create(const VirtualAx
 }
 
 VirtualAxis::VirtualAxis(const VirtualAxisConfig& config, std::unique_ptr<StageSimulator> sim)
-    : config_(config),
+    : Axis(TelemetryFor(config)),
+      config_(config),
       sim_(std::move(sim)),
       ticks_per_chunk_(TicksPerChunk(config)),
-      staged_(static_cast<size_t>(ticks_per_chunk_) + 1),
-      last_(sim_->sample()),
-      ring_(config.telemetry_buffer_samples) {}
+      staged_(static_cast<size_t>(ticks_per_chunk_) + 1) {
+  ReportReading(sim_->sample());
+}
 
 VirtualAxis::~VirtualAxis() {
   {
@@ -67,6 +74,7 @@ VirtualAxis::~VirtualAxis() {
     }
   }
   wake_sim_.notify_all();
+  ReleaseTelemetryWaits();
   if (thread_.joinable()) thread_.join();
 }
 
@@ -81,7 +89,6 @@ AxisDescription VirtualAxis::DoDescribe() const {
   d.backend = kVirtualBackendName;
   d.stage = config_.stage.name;
   d.capabilities.vendor_moves = true;
-  d.capabilities.streamed_trajectories = false;
   d.capabilities.paced_by_reader = config_.clock == ClockMode::kAccelerated;
   d.encoder_counts_per_rev = config_.stage.motor.encoder_counts_per_rev;
   d.lead_m = config_.stage.screw.lead_m;
@@ -98,14 +105,7 @@ AxisDescription VirtualAxis::DoDescribe() const {
 absl::Status VirtualAxis::DoEnable() {
   std::unique_lock<std::mutex> lock(mutex_);
   idle_cv_.wait(lock, [this] { return !active_; });
-  if (state_ != AxisState::kDisabled) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("cannot enable an axis that is ", AxisStateName(state_)));
-  }
   sim_->Enable();
-  state_ = AxisState::kReady;
-  alerts_ = kAlertNone;
-  fault_.clear();
   return absl::OkStatus();
 }
 
@@ -113,27 +113,17 @@ absl::Status VirtualAxis::DoDisable() {
   std::unique_lock<std::mutex> lock(mutex_);
   idle_cv_.wait(lock, [this] { return !active_; });
   sim_->Disable();
-  if (state_ == AxisState::kReady) state_ = AxisState::kDisabled;
   return absl::OkStatus();
 }
 
 absl::Status VirtualAxis::DoStartMove(const VendorMove& move) {
   std::unique_lock<std::mutex> lock(mutex_);
-  if (active_ || state_ == AxisState::kMoving) {
-    return absl::AbortedError("the axis is busy: a motion is running");
-  }
-  if (state_ != AxisState::kReady) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("the axis is ", AxisStateName(state_), ": it cannot move"));
-  }
+  // A stop's coast or ramp may still run down: wait for rest first.
+  idle_cv_.wait(lock, [this] { return !active_; });
   SHUTTLE_RETURN_IF_ERROR(sim_->StartSequence(move));
-  ring_.Clear();
-  state_ = AxisState::kMoving;
-  alerts_ = kAlertNone;
-  completed_cycles_ = 0;
   stopping_ = false;
   stop_pending_.reset();
-  last_ = sim_->sample();
+  ReportReading(sim_->sample());
   active_ = true;
   wake_sim_.notify_all();
   return absl::OkStatus();
@@ -141,9 +131,6 @@ absl::Status VirtualAxis::DoStartMove(const VendorMove& move) {
 
 absl::Status VirtualAxis::DoStop(StopKind kind) {
   std::unique_lock<std::mutex> lock(mutex_);
-  if (kind == StopKind::kEStop) {
-    EnterFaultLocked(AxisState::kEStopped, kAlertEStop, "e-stop requested");
-  }
   if (active_) {
     stop_pending_ = kind;
     stopping_ = true;
@@ -153,42 +140,15 @@ absl::Status VirtualAxis::DoStop(StopKind kind) {
     sim_->Stop(kind);
     RunUntilIdleLocked(lock);
   }
-  if (state_ == AxisState::kMoving) state_ = AxisState::kReady;
   return absl::OkStatus();
 }
 
 absl::Status VirtualAxis::DoClear() {
   std::unique_lock<std::mutex> lock(mutex_);
   idle_cv_.wait(lock, [this] { return !active_; });
-  if (state_ != AxisState::kFaulted && state_ != AxisState::kEStopped) return absl::OkStatus();
   sim_->ClearFault();
   sim_->Disable();
-  state_ = AxisState::kDisabled;
-  alerts_ = kAlertNone;
-  fault_.clear();
   return absl::OkStatus();
-}
-
-AxisStatus VirtualAxis::DoReadStatus() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  AxisStatus status;
-  status.state = state_;
-  status.alerts = alerts_ | (active_ ? last_.alerts & kAlertTorqueSaturated : kAlertNone);
-  status.fault = fault_;
-  status.last = last_;
-  status.completed_cycles = completed_cycles_;
-  status.telemetry_dropped = ring_.dropped();
-  return status;
-}
-
-size_t VirtualAxis::DoReadTelemetry(std::vector<AxisSample>& out, size_t max_samples,
-                                    absl::Duration wait) {
-  if (max_samples == 0) return 0;
-  std::unique_lock<std::mutex> lock(mutex_);
-  telemetry_cv_.wait_for(lock, ToClock(wait), [this] { return !ring_.empty() || !active_; });
-  const size_t n = ring_.Drain(out, max_samples);
-  if (n > 0) wake_sim_.notify_all();
-  return n;
 }
 
 void VirtualAxis::RunUntilIdleLocked(std::unique_lock<std::mutex>& lock) {
@@ -199,47 +159,25 @@ void VirtualAxis::RunUntilIdleLocked(std::unique_lock<std::mutex>& lock) {
   idle_cv_.wait(lock, [this] { return !active_; });
 }
 
-void VirtualAxis::EnterFaultLocked(AxisState state, uint32_t alerts, const std::string& reason) {
-  alerts_ |= alerts;
-  if (state_ == AxisState::kEStopped && state != AxisState::kEStopped) return;
-  if (state_ == state) return;  // the first reason stays
-  state_ = state;
-  fault_ = reason;
-}
-
 void VirtualAxis::CheckHostWatchdogLocked() {
   if (config_.host_watchdog_ms <= 0.0 || stopping_ || stop_pending_.has_value()) return;
   const absl::Duration silent = SinceHostContact();
   if (silent <= absl::Milliseconds(config_.host_watchdog_ms)) return;
-  EnterFaultLocked(AxisState::kFaulted, kAlertHostWatchdog,
-                   absl::StrCat("host watchdog: no telemetry read for ",
-                                absl::ToInt64Milliseconds(silent), " ms (limit ",
-                                config_.host_watchdog_ms, " ms), so the axis ramped to a stop"));
+  ReportFault({AxisState::kFaulted, kAlertHostWatchdog,
+               absl::StrCat("host watchdog: no telemetry read for ",
+                            absl::ToInt64Milliseconds(silent), " ms (limit ",
+                            config_.host_watchdog_ms, " ms), so the axis ramped to a stop")});
   stop_pending_ = StopKind::kRamp;
   stopping_ = true;
+  ReleaseTelemetryWaits();
 }
 
 void VirtualAxis::TakeFaultLocked() {
   if (sim_->fault_count() == faults_seen_) return;
   faults_seen_ = sim_->fault_count();
   const SimFault& f = sim_->fault();
-  EnterFaultLocked(FaultState(f.kind), FaultAlert(f.kind),
-                   DescribeFault(f, config_.tracking_limit_counts, config_.stage.travel_m));
-}
-
-void VirtualAxis::PublishLocked(size_t n, std::unique_lock<std::mutex>& lock) {
-  const bool wait_for_reader = config_.clock == ClockMode::kAccelerated;
-  for (size_t i = 0; i < n; ++i) {
-    if (wait_for_reader && ring_.full() && !stopping_ && !shutdown_) {
-      telemetry_cv_.notify_all();
-      wake_sim_.wait(lock, [this] {
-        return !ring_.full() || stopping_ || shutdown_ || stop_pending_.has_value();
-      });
-    }
-    if (!ring_.Push(staged_[i])) ring_.PushOverwrite(staged_[i]);
-    last_ = staged_[i];
-  }
-  if (n > 0) telemetry_cv_.notify_all();
+  ReportFault({FaultState(f.kind), FaultAlert(f.kind),
+               DescribeFault(f, config_.tracking_limit_counts, config_.stage.travel_m)});
 }
 
 void VirtualAxis::Run() {
@@ -280,15 +218,18 @@ void VirtualAxis::Run() {
     ticks_since_origin += ticks;
     TakeFaultLocked();
     if (real_time) CheckHostWatchdogLocked();
-    PublishLocked(n, lock);
-    completed_cycles_ = sim_->completed_cycles();
+    // Published without the lock: a full channel may make this wait for the
+    // reader (kAccelerated), and commands must not wait behind it.
+    lock.unlock();
+    ReportSamples(staged_.data(), n);
+    ReportCompletedCycles(sim_->completed_cycles());
+    lock.lock();
     if (!sim_->busy()) {
       active_ = false;
       stopping_ = false;
       was_active = false;
-      if (state_ == AxisState::kMoving) state_ = AxisState::kReady;
-      if (n == 0) last_ = sim_->sample();
-      telemetry_cv_.notify_all();
+      if (n == 0) ReportReading(sim_->sample());
+      ReportMotionEnded();
       idle_cv_.notify_all();
       continue;
     }

@@ -606,7 +606,7 @@ class PlotTest(unittest.TestCase):
         self.assertEqual(axes.get_ylabel(), "cycle rate [Hz]")
         return curve_names(axes)
 
-    def test_rate_vs_stroke_draws_the_beyond_paper_curves(self):
+    def test_rate_vs_stroke_draws_the_report_curves(self):
         from shuttle_client import plots
         points = CLIENT.sweep([0.02, 0.04, 0.06], loads_kg=[0.0, 40 * LB])
         names = self.draw(points)
@@ -616,7 +616,7 @@ class PlotTest(unittest.TestCase):
         self.assertEqual(plots.rate_vs_stroke(points, out), out)
         self.assertTrue(out.read_bytes().startswith(PNG_SIGNATURE))
 
-    def test_rate_vs_stroke_without_the_beyond_paper_columns(self):
+    def test_rate_vs_stroke_without_the_report_columns(self):
         names = self.draw(CLIENT.sweep([0.02, 0.04], paper_columns_only=True))
         self.assertEqual(set(names), PAPER_CURVES)
 

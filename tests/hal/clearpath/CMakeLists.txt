@@ -1,5 +1,5 @@
 # ClearPath backend tests: the pure pieces (config, units, move sequence,
-# fault mapping, telemetry buffer) and ClearPathAxis driven through a fake
+# fault mapping) and ClearPathAxis driven through a fake
 # node. No SDK, no hardware.
 add_library(shuttle_clearpath_test_support STATIC fake_clearpath_node.cc axis_test_support.cc)
 target_include_directories(shuttle_clearpath_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -8,7 +8,7 @@ target_link_libraries(shuttle_clearpath_test_support PUBLIC shuttle::hal_clearpa
 
 shuttle_add_gtest(hal_clearpath_logic_test unit
   SOURCES clearpath_config_test.cc clearpath_units_test.cc clearpath_move_sequence_test.cc
-          clearpath_fault_mapping_test.cc clearpath_telemetry_buffer_test.cc
+          clearpath_fault_mapping_test.cc
           clearpath_drive_timing_test.cc
   LIBS shuttle::hal_clearpath GTest::gtest_main)
 

@@ -37,7 +37,7 @@ bool WaitUntil(const std::function<bool()>& condition) {
   return true;
 }
 
-bool WaitForMotionEnd(const Axis& axis) {
+bool WaitForMotionEnd(Axis& axis) {
   return WaitUntil([&] { return axis.ReadStatus().state != AxisState::kMoving; });
 }
 

@@ -29,7 +29,7 @@ std::unique_ptr<ClearPathAxis> MakeAxis(const std::shared_ptr<FakeDrive>& drive,
 bool WaitUntil(const std::function<bool()>& condition);
 
 // Waits until `axis` leaves kMoving; returns whether it did.
-bool WaitForMotionEnd(const Axis& axis);
+bool WaitForMotionEnd(Axis& axis);
 
 // Returns a reciprocating move of `cycles` cycles of 1000 counts.
 VendorMove TestMove(int cycles, double dwell_ms = 2.0);

@@ -25,7 +25,6 @@ TEST(ClearPathAxisCreateTest, ReadsTheResolutionAndDescribesTheAxis) {
   EXPECT_EQ(description.backend, "clearpath");
   EXPECT_EQ(description.stage, "reference");
   EXPECT_TRUE(description.capabilities.vendor_moves);
-  EXPECT_FALSE(description.capabilities.streamed_trajectories);
   EXPECT_EQ(description.encoder_counts_per_rev, 800.0);
   EXPECT_EQ(description.lead_m, 0.005);
   EXPECT_EQ(description.travel_m, 0.30);

@@ -1,7 +1,7 @@
-# Virtual-stage tests: the pieces (config, move generator, plant, servo,
-# telemetry ring), the cycle meter of the HAL core, and VirtualAxis on the
-# accelerated clock (rates against the commanded kinematics and the
-# planner's prediction, protective behaviour, injected faults).
+# Virtual-stage tests: the pieces (config, move generator, plant, servo)
+# and VirtualAxis on the accelerated clock (rates against the commanded
+# kinematics and the planner's prediction, protective behaviour, injected
+# faults).
 add_library(shuttle_virtual_test_support STATIC virtual_test_support.cc)
 target_include_directories(shuttle_virtual_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(shuttle_virtual_test_support PRIVATE -Wall -Wextra -Wpedantic)
@@ -12,8 +12,8 @@ shuttle_add_gtest(hal_virtual_rate_test unit
   LIBS shuttle_virtual_test_support GTest::gtest_main)
 
 shuttle_add_gtest(hal_virtual_logic_test unit
-  SOURCES cycle_meter_test.cc move_generator_test.cc plant_test.cc servo_test.cc
-          telemetry_ring_test.cc virtual_config_test.cc
+  SOURCES move_generator_test.cc plant_test.cc servo_test.cc
+          virtual_config_test.cc
   LIBS shuttle::hal_virtual GTest::gtest_main)
 
 shuttle_add_gtest(hal_virtual_axis_test unit

@@ -2,21 +2,31 @@
 // service sees it, whatever drives it (the virtual physics stage, a Teknic
 // ClearPath-SC through sFoundation, ...).
 //
-// State machine (every backend reports it the same way):
+// State machine, owned by this class (backends report events to it and
+// never keep a state of their own):
 //
-//   kDisabled --Enable()--> kReady --StartMove()/StartTrajectory()--> kMoving
+//   kDisabled --Enable()--> kReady --StartMove()--> kMoving
 //   kMoving --motion ends--> kReady          kMoving --Stop(kRamp|kAbrupt)--> kReady
 //   any --Stop(kEStop) or e-stop input--> kEStopped   (latched)
 //   any --backend fault (tracking error, lost link, travel, host watchdog)--> kFaulted
 //   kFaulted / kEStopped --Clear()--> kDisabled     kReady --Disable()--> kDisabled
 //
-//   kDisabled: no torque. Allows Describe, ReadState, Enable, Clear, Stop.
+//   kDisabled: no torque. Allows Describe, ReadStatus, Enable, Clear, Stop.
 //   kReady:    enabled and holding position. Allows everything but Clear (a no-op).
-//   kMoving:   a move or trajectory runs. StartMove/StartTrajectory give ABORTED
-//              (busy); Stop ends the motion; telemetry flows.
+//   kMoving:   a move runs. StartMove gives ABORTED (busy); Stop ends the
+//              motion; telemetry flows.
 //   kFaulted:  motion refused (FAILED_PRECONDITION) until Clear(); the fault
 //              is in AxisStatus::fault.
 //   kEStopped: motion refused (FAILED_PRECONDITION) until Clear().
+//
+// The fault latch: the first reason of a fault stays until Clear(); an
+// e-stop is never overridden by a plain fault (a fault after an e-stop only
+// adds its alert bits).
+//
+// Telemetry: one bounded channel per axis (telemetry_channel.h). The backend
+// says at construction what happens when it is full: backpressure (a
+// simulation waits for its reader; a Stop ends the wait) or drop-oldest
+// (hardware never waits; drops are counted in AxisStatus::telemetry_dropped).
 //
 // Host watchdog: the host (the server's motion loop) shows it still runs by
 // reading telemetry (or KeepAlive()). A moving axis whose host has been
@@ -24,12 +34,13 @@
 // itself and faults with kAlertHostWatchdog, whatever the host is doing.
 //
 // Public methods are non-virtual: they check the state machine and the
-// limits, time the call and turn any backend exception into an
-// absl::Status, then forward to the protected Do*() virtuals. No exception
-// crosses this interface.
+// limits, turn any backend exception into an absl::Status and forward to
+// the protected Do*() hooks; state-changing calls are serialised. No
+// exception crosses this interface.
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <mutex>
 #include <string>
@@ -38,6 +49,8 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "shuttle/hal/axis_sample.h"
+#include "shuttle/hal/telemetry_channel.h"
 
 namespace shuttle::hal {
 
@@ -50,8 +63,7 @@ enum class StopKind {
 };
 
 struct AxisCapabilities {
-  bool vendor_moves = true;            // StartMove: distance, limits, dwell, cycles
-  bool streamed_trajectories = false;  // StartTrajectory: sampled positions
+  bool vendor_moves = true;  // StartMove: distance, limits, dwell, cycles
   // The axis's clock waits for its telemetry reader (a simulation on an
   // accelerated clock): a slow reader slows the motion instead of losing it.
   bool paced_by_reader = false;
@@ -94,32 +106,12 @@ struct VendorMove {
   int cycles = 1;               // out-and-back repetitions, >= 1
 };
 
-// A sampled trajectory to follow (backends with streamed_trajectories).
-struct TrajectoryMove {
-  double sample_period_s = 0.0;      // [s] between positions
-  std::vector<double> position_m;    // [m] one cycle, starting and ending at 0
-  int cycles = 1;                    // repetitions, >= 1
-};
-
-// One telemetry sample.
-struct AxisSample {
-  double time_s = 0.0;                // [s] since the motion started (axis clock)
-  double position_m = 0.0;            // [m] measured (encoder), from home
-  double velocity_m_s = 0.0;          // [m/s] measured
-  double torque_n_m = 0.0;            // [N m] motor torque (commanded current, measured)
-  double commanded_position_m = 0.0;  // [m] the move generator's position
-  uint32_t alerts = 0;                // backend alert bits (AxisAlert)
-};
-
-// Alert bits in AxisSample::alerts and AxisStatus::alerts.
-enum AxisAlert : uint32_t {
-  kAlertNone = 0,
-  kAlertTrackingError = 1u << 0,  // following error past the limit: shutdown
-  kAlertTravelLimit = 1u << 1,    // position past the travel limits
-  kAlertLinkLost = 1u << 2,       // no answer from the drive
-  kAlertEStop = 1u << 3,          // e-stop input or request
-  kAlertTorqueSaturated = 1u << 4,  // torque at the envelope (warning, not a fault)
-  kAlertHostWatchdog = 1u << 5,   // the host was silent past the watchdog: ramped to a stop
+// A condition that takes the axis out of normal operation, as a backend
+// reports it.
+struct AxisFault {
+  AxisState state = AxisState::kFaulted;  // kFaulted or kEStopped
+  uint32_t alerts = 0;                    // AxisAlert bits
+  std::string reason;                     // for AxisStatus::fault
 };
 
 struct AxisStatus {
@@ -138,45 +130,98 @@ class Axis {
   Axis& operator=(const Axis&) = delete;
 
   AxisDescription Describe() const;
+  // kDisabled -> kReady; OK when already kReady; FAILED_PRECONDITION when
+  // faulted or e-stopped.
   absl::Status Enable();
+  // kReady -> kDisabled; ABORTED while kMoving; OK (nothing done) otherwise.
   absl::Status Disable();
   // Refuses (FAILED_PRECONDITION) unless kReady, ABORTED while kMoving,
   // INVALID_ARGUMENT for bad values, OUT_OF_RANGE past the travel; nothing
   // moves on refusal.
   absl::Status StartMove(const VendorMove& move);
-  absl::Status StartTrajectory(const TrajectoryMove& move);
+  // Ends a running motion and returns once the stage is at rest; kEStop
+  // latches kEStopped first. A stop is never refused for the state.
   absl::Status Stop(StopKind kind);
+  // kFaulted / kEStopped -> kDisabled; OK (nothing done) otherwise.
   absl::Status Clear();
-  AxisStatus ReadStatus() const;
+  // The state, the latched fault and the latest reading. While no motion
+  // runs the backend may poll its drive first (an e-stop input or a lost
+  // link shows without motion), hence not const.
+  AxisStatus ReadStatus();
   // Appends telemetry samples to `out` (at most `max_samples`), waiting up to
   // `wait` for the first; returns early when motion ends. Returns the number
-  // appended.
+  // appended. Reads the channel only: it never calls the backend.
   size_t ReadTelemetry(std::vector<AxisSample>& out, size_t max_samples, absl::Duration wait);
   // Tells the axis its host still runs (ReadTelemetry and StartMove do too).
   void KeepAlive();
 
  protected:
-  Axis();
+  // `telemetry`: the channel's capacity and its full-channel policy.
+  explicit Axis(const TelemetryChannelOptions& telemetry);
 
   // How long the host has been silent (since KeepAlive, ReadTelemetry or
   // StartMove): what a backend's own loop compares with its watchdog period.
   absl::Duration SinceHostContact() const;
 
+  // --- hooks, called with the state-changing calls serialised ---
   virtual AxisDescription DoDescribe() const = 0;
+  // Called in kDisabled; OK makes the axis kReady.
   virtual absl::Status DoEnable() = 0;
+  // Called in kReady; OK makes the axis kDisabled.
   virtual absl::Status DoDisable() = 0;
+  // Called once the axis is kMoving with an empty channel; an error puts it
+  // back to kReady (unless the backend reported a fault meanwhile). The
+  // backend reports samples, completed cycles and the end of the motion.
   virtual absl::Status DoStartMove(const VendorMove& move) = 0;
-  virtual absl::Status DoStartTrajectory(const TrajectoryMove& move);  // UNIMPLEMENTED
+  // Ends the motion; returns once the stage is at rest.
   virtual absl::Status DoStop(StopKind kind) = 0;
+  // Called in kFaulted / kEStopped; OK makes the axis kDisabled.
   virtual absl::Status DoClear() = 0;
-  virtual AxisStatus DoReadStatus() const = 0;
-  virtual size_t DoReadTelemetry(std::vector<AxisSample>& out, size_t max_samples,
-                                 absl::Duration wait) = 0;
+  // Called by ReadStatus while no motion runs: a backend with a drive to
+  // poll reports what it reads (ReportReading, ReportFault). Default: none.
+  virtual void DoPollIdle() {}
+
+  // --- events a backend reports, from any of its threads (never while
+  // --- holding a lock that one of its hooks takes: ReportSamples may wait)
+  // Samples of the running motion, in time order, into the channel (with its
+  // full-channel policy); the last becomes AxisStatus::last.
+  void ReportSamples(const AxisSample* samples, size_t count);
+  void ReportSample(const AxisSample& sample) { ReportSamples(&sample, 1); }
+  // A reading taken without motion: AxisStatus::last and its alerts only.
+  void ReportReading(const AxisSample& sample);
+  // Enters `fault` through the latch (see the file comment).
+  void ReportFault(const AxisFault& fault);
+  // Replaces the latched fault: what Clear() found still present.
+  void ReplaceFault(const AxisFault& fault);
+  // The cycles of the current motion completed so far.
+  void ReportCompletedCycles(int completed);
+  // The motion ended (done, stopped or after a fault, the stage at rest):
+  // kMoving becomes kReady and telemetry readers return.
+  void ReportMotionEnded();
+  // Ends any backpressure wait until the next StartMove (a stop the backend
+  // starts on its own, its destruction).
+  void ReleaseTelemetryWaits();
+  // The state as the machine holds it.
+  AxisState state() const;
 
  private:
   // Serialises the state-changing calls (enable, start, stop, clear).
-  mutable std::mutex command_mutex_;
+  std::mutex command_mutex_;
   std::atomic<int64_t> host_contact_ns_;  // [ns] steady clock of the last host contact
+
+  mutable std::mutex state_mutex_;
+  std::condition_variable samples_cv_;  // samples arrived or the motion ended
+  std::condition_variable room_cv_;     // room in the channel, or waits released
+  // Guarded by state_mutex_.
+  AxisState state_ = AxisState::kDisabled;
+  uint32_t latched_alerts_ = 0;  // of the latched fault
+  uint32_t live_alerts_ = 0;     // of the latest sample or reading
+  std::string fault_;
+  AxisSample last_;
+  int completed_cycles_ = 0;
+  bool motion_active_ = false;   // from StartMove until ReportMotionEnded
+  bool waits_released_ = false;  // no backpressure until the next StartMove
+  TelemetryChannel telemetry_;
 };
 
 const char* AxisStateName(AxisState state);

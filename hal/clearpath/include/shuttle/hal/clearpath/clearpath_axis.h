@@ -6,18 +6,19 @@
 // relative moves (+distance, -distance, each with the drive's dwell); each
 // must report done within a timeout derived from MovePosnDurationMsec. While
 // moving, the worker polls move-done at `move_done_poll_hz` and samples
-// position, velocity, torque and alerts at `telemetry_rate_hz` into a bounded
-// buffer that ReadTelemetry drains. While idle (ready or disabled),
-// ReadStatus refreshes the reading at most once per telemetry period, so an
-// e-stop input, a shutdown or a lost link shows up without motion.
+// position, velocity, torque and alerts at `telemetry_rate_hz` into the
+// axis's telemetry channel (drop-oldest: the motion never waits for its
+// reader). While idle (ready or disabled), ReadStatus polls the drive at
+// most once per telemetry period, so an e-stop input, a shutdown or a lost
+// link shows up without motion.
 //
-// States and faults (see axis.h for the machine):
+// Faults it reports to the Axis state machine (axis.h):
 //  - tracking-error shutdown, travel limit, any other drive alert, a move
 //    that never reports done, a lost link, an error while moving: kFaulted;
 //  - Stop(kEStop), an e-stop latched at the drive: kEStopped.
-// Both refuse motion (FAILED_PRECONDITION) until Clear(), which drops the
-// enable request and clears the drive's node stops and alerts; the axis then
-// is kDisabled (or stays faulted, with the reason, if the alerts persist).
+// Clear() drops the enable request and clears the drive's node stops and
+// alerts; the axis then is kDisabled (or stays faulted, with the reason, if
+// the alerts persist).
 // Stop() interrupts a running sequence promptly (it wakes the worker, issues
 // the node stop and joins the worker before returning). The destructor ramps
 // a running motion to a stop and joins the worker; it does not disable.
@@ -47,7 +48,6 @@
 #include "shuttle/hal/clearpath/drive_timing.h"
 #include "shuttle/hal/clearpath/fault_mapping.h"
 #include "shuttle/hal/clearpath/move_sequence.h"
-#include "shuttle/hal/clearpath/telemetry_buffer.h"
 #include "shuttle/hal/clearpath/units.h"
 
 namespace shuttle::hal::clearpath {
@@ -92,9 +92,9 @@ class ClearPathAxis final : public Axis {
   absl::Status DoStartMove(const VendorMove& move) override;
   absl::Status DoStop(StopKind kind) override;
   absl::Status DoClear() override;
-  AxisStatus DoReadStatus() const override;
-  size_t DoReadTelemetry(std::vector<AxisSample>& out, size_t max_samples,
-                         absl::Duration wait) override;
+  // Refreshes the reading and alerts when idle and one telemetry period has
+  // passed since the last refresh; reports the fault they show.
+  void DoPollIdle() override;
 
   // Runs `plan` on the worker thread until done, stopped or faulted.
   void RunMotion(const MotionPlan& plan);
@@ -105,25 +105,20 @@ class ClearPathAxis final : public Axis {
   // shows, or `timeout` passes (a fault).
   MoveEnd WaitForMoveDone(const PlannedMove& move, int64_t total_moves, absl::Duration timeout,
                           Clock::time_point& next_sample);
-  // Reads the node's state and alerts; pushes the sample to the telemetry
-  // buffer when `to_telemetry`. Returns the fault the alerts show, if any.
+  // Reads the node's state and alerts and reports them (into the telemetry
+  // channel when `to_telemetry`). Returns the fault the alerts show, if any.
   // Requires node_mutex_.
-  std::optional<AxisFault> SampleLocked(bool to_telemetry) const;
-  // Refreshes the reading and alerts when idle and one telemetry period has
-  // passed since the last refresh; enters the fault they show.
-  void RefreshIfIdle() const;
-  // Ends the motion: kMoving becomes kReady, telemetry readers wake.
+  std::optional<AxisFault> SampleLocked(bool to_telemetry);
+  // Ends the worker's motion and reports it.
   void FinishMotion();
   // True once a moving axis's host has been silent past the host watchdog.
   bool HostSilent() const;
   // Ramps the drive to a stop and faults with kAlertHostWatchdog.
   void RampOnHostWatchdog();
-  // Enters `fault` from the worker: flushes the drive's moves (except on a
+  // Reports `fault` from the worker: flushes the drive's moves (except on a
   // lost link or an e-stop) and ends the motion.
   void FaultMotion(const AxisFault& fault);
-  // Enters `fault` (e-stop wins over a plain fault). Requires state_mutex_.
-  void EnterFaultLocked(const AxisFault& fault) const;
-  // Applies a failed call's outcome and returns its status.
+  // Reports a failed call's fault, if any, and returns its status.
   absl::Status Fail(const ErrorOutcome& outcome);
   // Waits for the worker thread to end.
   void JoinWorker();
@@ -142,18 +137,12 @@ class ClearPathAxis final : public Axis {
   mutable std::mutex node_mutex_;
   const std::unique_ptr<ClearPathNode> node_;
 
+  // The worker's own state (the axis's state machine is Axis's).
   mutable std::mutex state_mutex_;
-  std::condition_variable wake_worker_;           // a stop was requested
-  mutable std::condition_variable telemetry_cv_;  // samples arrived or the motion ended
-  // Guarded by state_mutex_ (mutable: ReadStatus refreshes them when idle).
-  mutable AxisState state_ = AxisState::kDisabled;
-  mutable uint32_t alerts_ = 0;
-  mutable std::string fault_;
-  mutable AxisSample last_;
-  mutable Clock::time_point last_refresh_;
-  mutable TelemetryBuffer telemetry_;
-  int completed_cycles_ = 0;
-  bool motion_active_ = false;
+  std::condition_variable wake_worker_;  // a stop was requested
+  // Guarded by state_mutex_.
+  Clock::time_point last_refresh_;  // of the idle poll
+  bool motion_active_ = false;      // the worker runs a motion
   bool stop_requested_ = false;
   Clock::time_point motion_start_;
   double home_counts_ = 0.0;               // [counts] drive position of home

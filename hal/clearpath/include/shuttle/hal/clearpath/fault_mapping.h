@@ -14,13 +14,6 @@
 
 namespace shuttle::hal::clearpath {
 
-// A condition that takes the axis out of normal operation.
-struct AxisFault {
-  AxisState state = AxisState::kFaulted;  // kFaulted or kEStopped
-  uint32_t alerts = 0;                    // AxisAlert bits
-  std::string reason;                     // for AxisStatus::fault
-};
-
 // What a failed node call means: the status a command returns and, for
 // conditions that end normal operation, the fault the axis enters.
 struct ErrorOutcome {

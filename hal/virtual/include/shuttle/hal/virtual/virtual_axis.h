@@ -8,20 +8,21 @@
 // after a fault); an idle axis costs nothing and its clock stands still.
 //
 // Telemetry: one AxisSample per telemetry period of simulated time (from
-// the start of the motion) into a fixed ring that ReadTelemetry drains.
-// When the ring is full, kRealTime drops the oldest sample and counts it
-// (AxisStatus::telemetry_dropped); kAccelerated waits for the reader, so no
-// sample is lost (a stop request ends the wait: a reader that never reads
-// cannot block a stop). In kAccelerated a motion therefore advances only
-// as fast as someone drains its telemetry once the ring has filled.
+// the start of the motion) into the axis's channel (axis.h). kRealTime
+// drops the oldest sample of a full channel and counts it
+// (AxisStatus::telemetry_dropped); kAccelerated waits for the reader
+// (backpressure), so no sample is lost (a stop ends the wait: a reader that
+// never reads cannot block a stop). In kAccelerated a motion therefore
+// advances only as fast as someone drains its telemetry once the channel
+// has filled.
 //
-// States (axis.h): faults found by the simulated drive (tracking error,
-// travel limit, injected lost link / forced tracking shutdown) enter
-// kFaulted, the e-stop input and Stop(kEStop) enter kEStopped; both latch
-// until Clear(), which waits for the stage to come to rest and leaves the
-// axis kDisabled. Stop(kRamp | kAbrupt) returns once the stage is at rest
-// and in position, kReady. The destructor ramps a running motion to a stop
-// and joins the thread.
+// Events it reports to the Axis state machine: faults found by the
+// simulated drive (tracking error, travel limit, injected lost link /
+// forced tracking shutdown) and the e-stop input; the host watchdog; the
+// completed cycles; the end of the motion (the stage at rest). Clear()
+// waits for the stage to come to rest. Stop(kRamp | kAbrupt) returns once
+// the stage is at rest and in position. The destructor ramps a running
+// motion to a stop and joins the thread.
 #pragma once
 
 #include <chrono>
@@ -39,7 +40,6 @@
 #include "absl/time/time.h"
 #include "shuttle/hal/axis.h"
 #include "shuttle/hal/virtual/stage_simulator.h"
-#include "shuttle/hal/virtual/telemetry_ring.h"
 #include "shuttle/hal/virtual/virtual_config.h"
 
 namespace shuttle::hal::virtual_stage {
@@ -69,23 +69,14 @@ class VirtualAxis final : public Axis {
   absl::Status DoStartMove(const VendorMove& move) override;
   absl::Status DoStop(StopKind kind) override;
   absl::Status DoClear() override;
-  AxisStatus DoReadStatus() const override;
-  size_t DoReadTelemetry(std::vector<AxisSample>& out, size_t max_samples,
-                         absl::Duration wait) override;
 
   // The simulation thread: runs chunks of ticks while active_.
   void Run();
-  // Moves `n` staged samples into the ring (waiting for the reader in
-  // kAccelerated unless a stop is under way). Requires mutex_ held by `lock`.
-  void PublishLocked(size_t n, std::unique_lock<std::mutex>& lock);
   // Ramps to a stop and faults if the host has been silent past the
   // watchdog. Requires mutex_.
   void CheckHostWatchdogLocked();
-  // Takes up a new fault of the simulation. Requires mutex_.
+  // Reports a new fault of the simulation. Requires mutex_.
   void TakeFaultLocked();
-  // Enters `state` with `alerts` and `reason` (an e-stop is not overridden
-  // by a plain fault; the first reason stays). Requires mutex_.
-  void EnterFaultLocked(AxisState state, uint32_t alerts, const std::string& reason);
   // Lets the thread run the simulation until it is idle, if it needs to.
   // Requires mutex_ held by `lock`.
   void RunUntilIdleLocked(std::unique_lock<std::mutex>& lock);
@@ -96,18 +87,11 @@ class VirtualAxis final : public Axis {
   std::vector<AxisSample> staged_;  // the thread's per-chunk samples, allocated once
 
   mutable std::mutex mutex_;
-  std::condition_variable wake_sim_;              // work, a stop, or room in the ring
-  mutable std::condition_variable telemetry_cv_;  // samples arrived or the motion ended
-  std::condition_variable idle_cv_;               // the simulation went idle
+  std::condition_variable wake_sim_;  // work or a stop
+  std::condition_variable idle_cv_;   // the simulation went idle
   // Guarded by mutex_.
-  AxisState state_ = AxisState::kDisabled;
-  uint32_t alerts_ = 0;  // latched fault alerts
-  std::string fault_;
-  AxisSample last_;
-  int completed_cycles_ = 0;
-  TelemetryRing ring_;
   bool active_ = false;    // the thread is (or should be) ticking
-  bool stopping_ = false;  // a stop is under way: no backpressure
+  bool stopping_ = false;  // a stop is under way
   bool shutdown_ = false;
   std::optional<StopKind> stop_pending_;
   int64_t faults_seen_ = 0;

@@ -1,4 +1,4 @@
-// The beyond-the-paper reports end to end against a real shuttled
+// The plan's reports end to end against a real shuttled
 // (accelerated virtual clock): what Plan and Sweep carry beside their
 // results, that the feasible settings really are followed on the stage, and
 // that bad report options are refused naming the field.
@@ -15,7 +15,7 @@ namespace {
 
 using std::chrono::system_clock;
 
-class BeyondPaperTest : public ::testing::Test {
+class PlanReportsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { server_ = new ServerProcess(); }
   static void TearDownTestSuite() {
@@ -44,9 +44,9 @@ class BeyondPaperTest : public ::testing::Test {
   std::unique_ptr<v1::Motion::Stub> stub_;
 };
 
-ServerProcess* BeyondPaperTest::server_ = nullptr;
+ServerProcess* PlanReportsTest::server_ = nullptr;
 
-TEST_F(BeyondPaperTest, MaxRatePlanCarriesEveryReport) {
+TEST_F(PlanReportsTest, MaxRatePlanCarriesEveryReport) {
   v1::PlanResponse plan;
   ASSERT_TRUE(Plan(MaxRate(0.04), &plan).ok());
   ASSERT_TRUE(plan.has_time_optimal());
@@ -81,7 +81,7 @@ TEST_F(BeyondPaperTest, MaxRatePlanCarriesEveryReport) {
   EXPECT_LE(plan.energy().regenerated_share(), 1.0);
 }
 
-TEST_F(BeyondPaperTest, FixedRatePlanCarriesThePeriodicAlternative) {
+TEST_F(PlanReportsTest, FixedRatePlanCarriesThePeriodicAlternative) {
   v1::PlanRequest r;
   r.mutable_fixed_rate()->set_stroke_m(0.04);
   r.mutable_fixed_rate()->set_cycle_hz(2.0);
@@ -101,7 +101,7 @@ TEST_F(BeyondPaperTest, FixedRatePlanCarriesThePeriodicAlternative) {
 
 // The feasible settings are the ones the motor follows exactly: run on the
 // stage, the measured rate matches their prediction closely.
-TEST_F(BeyondPaperTest, FeasibleSettingsAreFollowedOnTheStage) {
+TEST_F(PlanReportsTest, FeasibleSettingsAreFollowedOnTheStage) {
   v1::PlanResponse plan;
   ASSERT_TRUE(Plan(MaxRate(0.04), &plan).ok());
   const v1::VendorSettings feasible = plan.feasible_settings().vendor_settings();
@@ -132,7 +132,7 @@ TEST_F(BeyondPaperTest, FeasibleSettingsAreFollowedOnTheStage) {
 // the paper's settings stays below the time-optimal rate for the same stroke
 // and dwell (the bound is the physics of the plant, checked on a simulation
 // that never calls the planner).
-TEST_F(BeyondPaperTest, NoMeasuredRateBeatsTheTimeOptimalRate) {
+TEST_F(PlanReportsTest, NoMeasuredRateBeatsTheTimeOptimalRate) {
   for (const double stroke_m : {0.015, 0.04, 0.1}) {
     v1::PlanResponse plan;
     ASSERT_TRUE(Plan(MaxRate(stroke_m), &plan).ok());
@@ -149,7 +149,7 @@ TEST_F(BeyondPaperTest, NoMeasuredRateBeatsTheTimeOptimalRate) {
   }
 }
 
-TEST_F(BeyondPaperTest, SweepColumnsAndPaperColumnsOnly) {
+TEST_F(PlanReportsTest, SweepColumnsAndPaperColumnsOnly) {
   for (const bool paper_only : {false, true}) {
     v1::SweepRequest request;
     for (double s : {0.015, 0.04, 0.1}) request.add_strokes_m(s);
@@ -186,7 +186,7 @@ TEST_F(BeyondPaperTest, SweepColumnsAndPaperColumnsOnly) {
   }
 }
 
-TEST_F(BeyondPaperTest, BadReportOptionsNameTheField) {
+TEST_F(PlanReportsTest, BadReportOptionsNameTheField) {
   struct Case {
     void (*set)(v1::PlanRequest&);
     const char* field;
@@ -213,7 +213,7 @@ TEST_F(BeyondPaperTest, BadReportOptionsNameTheField) {
   }
 }
 
-TEST_F(BeyondPaperTest, ASweepWithBadReportOptionsFailsAsAWhole) {
+TEST_F(PlanReportsTest, ASweepWithBadReportOptionsFailsAsAWhole) {
   v1::SweepRequest request;
   request.add_strokes_m(0.04);
   request.mutable_options()->set_regen_efficiency(1.5);
@@ -232,7 +232,7 @@ TEST_F(BeyondPaperTest, ASweepWithBadReportOptionsFailsAsAWhole) {
 
 // Beside a prediction, the time-optimal and feasible rates carry the
 // predicted settings' own dwell, not the options' default.
-TEST_F(BeyondPaperTest, PredictReportsUseTheSettingsOwnDwell) {
+TEST_F(PlanReportsTest, PredictReportsUseTheSettingsOwnDwell) {
   v1::PlanResponse max_rate;
   ASSERT_TRUE(Plan(MaxRate(0.04), &max_rate).ok());
   v1::PlanRequest predict;
@@ -248,7 +248,7 @@ TEST_F(BeyondPaperTest, PredictReportsUseTheSettingsOwnDwell) {
 }
 
 // A measured inertia replaces the geometry's and moves the plan.
-TEST_F(BeyondPaperTest, MeasuredStageValuesReplaceTheModels) {
+TEST_F(PlanReportsTest, MeasuredStageValuesReplaceTheModels) {
   v1::PlanResponse model;
   ASSERT_TRUE(Plan(MaxRate(0.04), &model).ok());
   v1::PlanRequest heavier = MaxRate(0.04);

@@ -1,5 +1,5 @@
-// Beyond-the-paper reports on the wire.
-#include "beyond_paper.h"
+// The plan's reports on the wire.
+#include "plan_reports.h"
 
 #include <cmath>
 #include <string>

@@ -1,9 +1,9 @@
-// Beyond-the-paper benchmarks: the planner calls behind the time-optimal,
+// Benchmarks of the plan's reports: the planner calls behind the time-optimal,
 // feasible-settings, periodic, thermal, energy and identification reports,
 // and a whole Plan with its reports against the same Plan without them
 // (PlanDetail), measured in the same process.
 //
-//   build/tests/bench/beyond_paper_bench --benchmark_repetitions=5 \
+//   build/tests/bench/plan_reports_bench --benchmark_repetitions=5 \
 //       --benchmark_report_aggregates_only=true
 #include <algorithm>
 #include <cmath>

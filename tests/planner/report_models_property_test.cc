@@ -16,12 +16,12 @@
 #include "shuttle/planner/feasible_settings.h"
 #include "shuttle/planner/identification.h"
 #include "shuttle/planner/periodic_plan.h"
-#include "shuttle/planner/reference_integrator.h"
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/thermal.h"
 #include "shuttle/planner/time_optimal.h"
 #include "shuttle/planner/units.h"
 #include "shuttle/planner/vendor.h"
+#include "shuttle/testing/reference_integrator.h"
 #include "test_support.h"
 
 namespace shuttle::planner {
@@ -159,7 +159,7 @@ double DynamicProgrammingMoveTime(const TorqueEnvelope& env, double theta, int n
   return cost[end];
 }
 
-TEST(BeyondPaperProperty, TimeOptimalBeatsEveryDiscretisedAdmissibleProfile) {
+TEST(ReportModelProperty, TimeOptimalBeatsEveryDiscretisedAdmissibleProfile) {
   // Two grids, the fine one's nodes and levels nested in the coarse one's:
   // 26 graded angle steps x 200 speed levels, and 52 x 800. The DP's best is
   // an upper bound (every path is admissible), so neither may beat the
@@ -207,7 +207,7 @@ TEST(BeyondPaperProperty, TimeOptimalBeatsEveryDiscretisedAdmissibleProfile) {
   EXPECT_LT(sum_gap, 0.8 * sum_coarse_gap);
 }
 
-TEST(BeyondPaperProperty, TimeOptimalIsNeverSlowerThanTheSymmetricMaxRate) {
+TEST(ReportModelProperty, TimeOptimalIsNeverSlowerThanTheSymmetricMaxRate) {
   int skipped_stiff = 0;
   ForRandomStages(103, [&](const StageModel& stage, std::mt19937_64& rng) {
     TimeOptimalRequest request;
@@ -254,7 +254,7 @@ TEST(BeyondPaperProperty, TimeOptimalIsNeverSlowerThanTheSymmetricMaxRate) {
   EXPECT_LE(skipped_stiff, Properties().cases / 10);
 }
 
-TEST(BeyondPaperProperty, SampledTimeOptimalCycleStaysOnTheEnvelope) {
+TEST(ReportModelProperty, SampledTimeOptimalCycleStaysOnTheEnvelope) {
   ForRandomStages(104, [](const StageModel& stage, std::mt19937_64& rng) {
     const auto env = TorqueEnvelope::Create(stage, {});
     ASSERT_TRUE(env.ok());
@@ -294,7 +294,7 @@ TEST(BeyondPaperProperty, SampledTimeOptimalCycleStaysOnTheEnvelope) {
   });
 }
 
-TEST(BeyondPaperProperty, FeasibleSettingsAreFollowedAndNoVelocityLimitDoesBetter) {
+TEST(ReportModelProperty, FeasibleSettingsAreFollowedAndNoVelocityLimitDoesBetter) {
   ForRandomStages(105, [](const StageModel& stage, std::mt19937_64& rng) {
     FeasibleSettingsRequest request;
     request.round_for_drive = false;  // the exact optimum, before the drive's rounding
@@ -346,7 +346,7 @@ TEST(BeyondPaperProperty, FeasibleSettingsAreFollowedAndNoVelocityLimitDoesBette
   });
 }
 
-TEST(BeyondPaperProperty, PeriodicPlanIsExactlyPeriodicFeasibleAndMaximal) {
+TEST(ReportModelProperty, PeriodicPlanIsExactlyPeriodicFeasibleAndMaximal) {
   ForRandomStages(106, [](const StageModel& stage, std::mt19937_64& rng) {
     std::uniform_int_distribution<int> shape(0, 4);
     PeriodicPlanRequest request;
@@ -393,7 +393,7 @@ TEST(BeyondPaperProperty, PeriodicPlanIsExactlyPeriodicFeasibleAndMaximal) {
   });
 }
 
-TEST(BeyondPaperProperty, IdentificationRecoversRandomDrives) {
+TEST(ReportModelProperty, IdentificationRecoversRandomDrives) {
   ForRandomStages(107, [](const StageModel& stage, std::mt19937_64& rng) {
     // The stage's own inertia and friction, a multi-sine near a tenth of its
     // speed cap, noise-free: recovered to the smoothing bias.

@@ -62,7 +62,7 @@ std::vector<AxisSample> Shuttle(double move_s, double v, double dwell_s, int cyc
 
 TEST(CycleMeter, SinusoidGivesItsFrequency) {
   const CycleMeasurement m = MeasureCycles(Sinusoid(0.04, 2.0, 5, 1000.0));
-  ASSERT_EQ(m.reversal_times_s.size(), 5u);
+  ASSERT_EQ(m.crossing_times_s.size(), 5u);
   ASSERT_EQ(m.periods_s.size(), 4u);  // the first partial cycle and the last return are skipped
   for (double p : m.periods_s) EXPECT_NEAR(p, 0.5, 1e-9);
   EXPECT_NEAR(m.mean_rate_hz, 2.0, 1e-9);
@@ -114,7 +114,7 @@ TEST(CycleMeter, ShortRecordsGiveNoRate) {
   std::vector<AxisSample> at_rest(100);
   for (size_t i = 0; i < at_rest.size(); ++i) at_rest[i].time_s = 1e-3 * i;
   const CycleMeasurement m = MeasureCycles(at_rest);
-  EXPECT_TRUE(m.reversal_times_s.empty());
+  EXPECT_TRUE(m.crossing_times_s.empty());
   EXPECT_EQ(m.mean_rate_hz, 0.0);
 }
 

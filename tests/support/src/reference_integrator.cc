@@ -1,5 +1,5 @@
 // Classical RK4 on dw/dt = a(w), dtheta/dt = w, with a speed cap.
-#include "shuttle/planner/reference_integrator.h"
+#include "shuttle/testing/reference_integrator.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// The beyond-the-paper reports (METHOD.md section 5) on the wire: the
+// The plan's reports (METHOD.md section 5, beyond the paper) on the wire: the
 // time-optimal stroke, the fastest followable vendor settings, whether given
 // settings can be followed, the exactly periodic fixed-rate plan, and the
 // thermal and energy checks of a cycle. Part of the conversion layer: it
