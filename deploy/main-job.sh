@@ -44,7 +44,8 @@ v = s.get("vendor_settings", {})
 print("%s: %s counts, %s rpm, %s rpm/s, %s ms dwell" % (sys.argv[1], v.get("distance_counts"),
       v.get("vel_limit_rpm"), v.get("acc_limit_rpm_s"), v.get("dwell_ms")))
 print("completed %d of %d cycles (%s), run %s"
-      % (s["completed_cycles"], s["requested_cycles"], s["stop_reason"], s["run_id"]))
+      % (s["completed_cycles"], s["requested_cycles"],
+         s["stop_reason"].replace("STOP_REASON_", "").lower(), s["run_id"]))
 print("predicted %.3f Hz   measured %.3f Hz   error %+.2f %%" % (p, m, 100 * (m - p) / p))
 print("  with the drive timing of the axis: %.2f ms per move (RAS delay, Move Done; "
       "the plan above gives the band when it is unknown)" % s.get("per_move_overhead_ms", 0.0))

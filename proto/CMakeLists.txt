@@ -12,8 +12,11 @@ set(SHUTTLE_PROTOS
 
 add_library(shuttle_proto STATIC)
 add_library(shuttle::proto ALIAS shuttle_proto)
-target_sources(shuttle_proto PRIVATE ${SHUTTLE_PROTOS})
-target_include_directories(shuttle_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_sources(shuttle_proto PRIVATE ${SHUTTLE_PROTOS} src/enum_label.cc)
+# The generated code, and shuttle/wire/: what every user of the wire shares
+# beside it (the enums' readable labels).
+target_include_directories(shuttle_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR}
+  ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(shuttle_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 protobuf_generate(TARGET shuttle_proto LANGUAGE cpp
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}

@@ -87,7 +87,7 @@ void FillMaxTrajectory(const planner::StageModel& stage, const planner::TorqueEn
 }
 
 void FillServoPlan(const planner::ServoPlan& plan, v1::PlanResponse& out) {
-  out.set_branch("max_trajectory");
+  out.set_branch(v1::BRANCH_MAX_TRAJECTORY);
   out.set_branch_reason(plan.reaches_speed_cap
                             ? "the max trajectory reaches the motor's speed limit"
                             : "the max trajectory accelerates on the envelope for a quarter period");
@@ -143,7 +143,7 @@ void FillTrajectory(const planner::SampledTrajectory& t, v1::Trajectory* out) {
 }
 
 void FillBinding(const planner::BindingConstraint& b, v1::Binding* out) {
-  out->set_limit(planner::LimitName(b.limit));
+  out->set_limit(ToWire(b.limit));
   out->set_at_speed_rpm(b.at_speed_rpm);
   out->set_detail(b.detail);
 }
@@ -247,7 +247,7 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
   const ReportOptions& reports = prepared.reports;
   const bool full = detail == PlanDetail::kFull || detail == PlanDetail::kReports;
   const bool recommend = detail == PlanDetail::kFull || detail == PlanDetail::kAnswer;
-  out.set_mode(planner::PlannerModeName(options.planner.mode));
+  out.set_mode(ToWire(options.planner.mode));
   out.set_effective_inertia_kg_m2(stage.EffectiveInertia());
   switch (request.goal_case()) {
     case v1::PlanRequest::kMaxRate: {
@@ -317,7 +317,7 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       vs.timing = vs.timing.Or(options.timing);  // the settings' own, else the options'
       auto p = planner::PredictVendorCycle(stage, options.planner.envelope(), vs);
       if (!p.ok()) return GoalError(p.status(), "predict");
-      out.set_branch("vendor_prediction");
+      out.set_branch(v1::BRANCH_VENDOR_PREDICTION);
       out.set_branch_reason(p->binding.detail);
       out.set_stroke_m(planner::CountsToStroke(stage, vs.distance_counts));
       out.set_cycle_hz(p->predicted_cycle_hz);
@@ -333,8 +333,9 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
                          "the axis lags the command");
       }
       if (recommend && prepared.envelope.ok()) {
-        FillRecommendation({stage, *prepared.envelope, options, reports}, vs, *p, "predict",
-                           p->binding, "the settings given, as the motor runs them",
+        FillRecommendation({stage, *prepared.envelope, options, reports}, vs, *p,
+                           v1::RECOMMENDATION_KIND_PREDICT, p->binding,
+                           "the settings given, as the motor runs them",
                            *out.mutable_recommendation());
       }
       if (full && prepared.envelope.ok()) {
@@ -354,7 +355,7 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       if (!plan.ok()) return GoalError(plan.status(), "fixed_rate");
       if (!prepared.envelope.ok()) return GoalError(prepared.envelope.status(), "fixed_rate");
       const AnswerContext answer{stage, *prepared.envelope, options, reports};
-      out.set_branch(planner::BranchName(plan->branch));
+      out.set_branch(ToWire(plan->branch));
       out.set_branch_reason(plan->branch_reason);
       out.set_stroke_m(plan->achieved_stroke_m);
       out.set_cycle_hz(g.cycle_hz());
@@ -417,6 +418,64 @@ v1::StageModel ToWire(const planner::StageModel& stage) {
   if (stage.measured_inertia_kg_m2) w.set_effective_inertia_kg_m2(*stage.measured_inertia_kg_m2);
   if (stage.measured_coulomb_n_m) w.set_coulomb_torque_n_m(*stage.measured_coulomb_n_m);
   return w;
+}
+
+v1::Limit ToWire(planner::Limit limit) {
+  switch (limit) {
+    case planner::Limit::kNone:
+      return v1::LIMIT_NONE;
+    case planner::Limit::kTorqueEnvelope:
+      return v1::LIMIT_TORQUE_ENVELOPE;
+    case planner::Limit::kTorqueFloor:
+      return v1::LIMIT_TORQUE_FLOOR;
+    case planner::Limit::kSpeedCap:
+      return v1::LIMIT_SPEED_CAP;
+    case planner::Limit::kAccelerationLimit:
+      return v1::LIMIT_ACCELERATION_LIMIT;
+    case planner::Limit::kVelocityLimit:
+      return v1::LIMIT_VELOCITY_LIMIT;
+    case planner::Limit::kThermal:
+      return v1::LIMIT_THERMAL;
+    case planner::Limit::kTravel:
+      return v1::LIMIT_TRAVEL;
+  }
+  return v1::LIMIT_UNSPECIFIED;
+}
+
+v1::Branch ToWire(planner::Branch branch) {
+  switch (branch) {
+    case planner::Branch::kRealTorque:
+      return v1::BRANCH_REAL_TORQUE;
+    case planner::Branch::kMaxToReal:
+      return v1::BRANCH_MAX_TO_REAL;
+  }
+  return v1::BRANCH_UNSPECIFIED;
+}
+
+v1::PlannerMode ToWire(planner::PlannerMode mode) {
+  switch (mode) {
+    case planner::PlannerMode::kPaper:
+      return v1::PLANNER_MODE_PAPER;
+    case planner::PlannerMode::kPhysical:
+      return v1::PLANNER_MODE_PHYSICAL;
+  }
+  return v1::PLANNER_MODE_UNSPECIFIED;
+}
+
+v1::AxisState ToWire(hal::AxisState state) {
+  switch (state) {
+    case hal::AxisState::kDisabled:
+      return v1::AXIS_STATE_DISABLED;
+    case hal::AxisState::kReady:
+      return v1::AXIS_STATE_READY;
+    case hal::AxisState::kMoving:
+      return v1::AXIS_STATE_MOVING;
+    case hal::AxisState::kFaulted:
+      return v1::AXIS_STATE_FAULTED;
+    case hal::AxisState::kEStopped:
+      return v1::AXIS_STATE_ESTOPPED;
+  }
+  return v1::AXIS_STATE_UNSPECIFIED;
 }
 
 v1::VendorSettings ToWire(const planner::VendorSettings& s) {

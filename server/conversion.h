@@ -9,9 +9,13 @@
 #include "absl/status/statusor.h"
 #include "catalog.h"
 #include "plan_reports.h"
+#include "shuttle/hal/axis.h"
+#include "shuttle/planner/binding.h"
+#include "shuttle/planner/full_planner.h"
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/stage.h"
 #include "shuttle/planner/trajectory.h"
+#include "shuttle/v1/execute.pb.h"
 #include "shuttle/v1/plan.pb.h"
 #include "shuttle/v1/stage.pb.h"
 
@@ -67,6 +71,12 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
 // The wire form of a resolved stage (for DescribeStage).
 v1::StageModel ToWire(const planner::StageModel& stage);
 v1::VendorSettings ToWire(const planner::VendorSettings& settings);
+// The planner's and the HAL's enums as the wire's (every value maps; a new
+// core value without a wire one is a compile warning in the switch).
+v1::Limit ToWire(planner::Limit limit);
+v1::Branch ToWire(planner::Branch branch);
+v1::PlannerMode ToWire(planner::PlannerMode mode);
+v1::AxisState ToWire(hal::AxisState state);
 planner::VendorSettings FromWire(const v1::VendorSettings& wire);
 // Prefixes a status's message (its field) with the request path `prefix`
 // it came from, e.g. "options."; OK stays OK.

@@ -54,12 +54,20 @@ v1::TelemetrySample ToWire(const hal::AxisSample& s) {
 }
 
 // The run state a stop reason is recorded as.
-const char* RunStateOf(const std::string& stop_reason) {
-  if (stop_reason == "completed") return "completed";
-  if (stop_reason == "deadline") return "deadline";
-  if (stop_reason == "stopped") return "stopped";
-  if (stop_reason == "cancelled" || stop_reason == "shutdown") return "cancelled";
-  return "failed";
+v1::RunState RunStateOf(v1::StopReason stop_reason) {
+  switch (stop_reason) {
+    case v1::STOP_REASON_COMPLETED:
+      return v1::RUN_STATE_COMPLETED;
+    case v1::STOP_REASON_DEADLINE:
+      return v1::RUN_STATE_DEADLINE;
+    case v1::STOP_REASON_STOPPED:
+      return v1::RUN_STATE_STOPPED;
+    case v1::STOP_REASON_CANCELLED:
+    case v1::STOP_REASON_SHUTDOWN:
+      return v1::RUN_STATE_CANCELLED;
+    default:
+      return v1::RUN_STATE_FAILED;
+  }
 }
 
 // Replays a recorded run for a repeated idempotency key, if the key was
@@ -85,7 +93,7 @@ absl::StatusOr<v1::ExecuteSummary> Replay(ServiceContext& context, const std::st
   *accepted.mutable_accepted()->mutable_vendor_settings() = run.summary().vendor_settings();
   accepted.mutable_accepted()->set_replayed(true);
   sink.Send(accepted);
-  if (run.state() == "running") {
+  if (run.state() == v1::RUN_STATE_RUNNING) {
     return absl::AlreadyExistsError(
         absl::StrCat("idempotency_key: run ", run_id, " with this key is still running"));
   }
@@ -127,7 +135,7 @@ absl::Status AtSettingsField(const absl::Status& status, const std::string& fiel
 // What ended a motion, from why the loop asked it to stop (if it did) and
 // the axis's state after it.
 struct StopOutcome {
-  std::string reason;
+  v1::StopReason reason = v1::STOP_REASON_UNSPECIFIED;
   std::string detail;
 };
 
@@ -236,9 +244,12 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                                "nothing moved")
           : axis.StartMove(move);
   if (!started.ok()) {
-    summary.set_stop_reason(absl::IsAborted(started) ? "stopped" : "error");
+    summary.set_stop_reason(absl::IsAborted(started) ? v1::STOP_REASON_STOPPED
+                                                     : v1::STOP_REASON_ERROR);
     summary.set_detail(std::string(started.message()));
-    summary.set_axis_state(hal::AxisStateName(axis.ReadStatus().state));
+    const hal::AxisStatus after = axis.ReadStatus();
+    summary.set_axis_state(ToWire(after.state));
+    summary.set_alerts(after.alerts);
     if (absl::Status closed = context.records->Close(recording, RunStateOf(summary.stop_reason()),
                                                      summary, absl::Seconds(kCloseWaitS));
         !closed.ok()) {
@@ -296,7 +307,7 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
       unstored.pop_front();
     }
   };
-  const auto stop_axis = [&](std::string reason, std::string detail) {
+  const auto stop_axis = [&](v1::StopReason reason, std::string detail) {
     if (stop.has_value()) return;
     // A stop the axis refuses is said in the summary; the loop goes on
     // reading until the axis reports it no longer moves.
@@ -304,19 +315,19 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
       spdlog::error("run {}: stopping the axis: {}", run_id, stopped.ToString());
       absl::StrAppend(&detail, "; the stop failed: ", stopped.message());
     }
-    stop = StopOutcome{std::move(reason), std::move(detail)};
+    stop = StopOutcome{reason, std::move(detail)};
   };
 
   while (true) {
     const int cause = stop_cause.load();
     if (cause == static_cast<int>(StopCause::kDeadline)) {
-      stop_axis("deadline", "the call's deadline passed");
+      stop_axis(v1::STOP_REASON_DEADLINE, "the call's deadline passed");
     } else if (cause == static_cast<int>(StopCause::kShutdown) || context.shutting_down.load()) {
-      stop_axis("shutdown", "the server is shutting down");
+      stop_axis(v1::STOP_REASON_SHUTDOWN, "the server is shutting down");
     } else if (cause != 0 || !stream_alive) {
-      stop_axis("cancelled", sink.ReaderStalled()
-                                 ? "the client stopped reading: its stream's buffer is full"
-                                 : "the client went away or cancelled");
+      stop_axis(v1::STOP_REASON_CANCELLED,
+                sink.ReaderStalled() ? "the client stopped reading: its stream's buffer is full"
+                                     : "the client went away or cancelled");
     }
     // One batch per ~20 ms of wall time (or 2000 samples): few, full
     // messages and transactions rather than one per sample. Reading
@@ -356,7 +367,7 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
       if (absl::Status queued =
               context.records->Append(recording, first, std::move(batch), wait_for_room);
           !queued.ok()) {
-        stop_axis("storage", std::string(queued.message()));
+        stop_axis(v1::STOP_REASON_STORAGE, std::string(queued.message()));
       }
       batch = {};
       // A healthy disk stores a batch in about a millisecond: give it that
@@ -375,19 +386,20 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   if (stop.has_value()) {
     outcome = *stop;
   } else if (status.state == hal::AxisState::kFaulted) {
-    outcome = {"fault", status.fault};
+    outcome = {v1::STOP_REASON_FAULT, status.fault};
   } else if (status.state == hal::AxisState::kEStopped) {
-    outcome = {"estop", status.fault};
+    outcome = {v1::STOP_REASON_ESTOP, status.fault};
   } else if (status.completed_cycles >= request.cycles) {
-    outcome = {"completed", ""};
+    outcome = {v1::STOP_REASON_COMPLETED, ""};
   } else if (operator_stopped) {
-    outcome = {"stopped", absl::StrCat("an operator's Stop after ", status.completed_cycles, " of ",
-                                       request.cycles, " cycles")};
+    outcome = {v1::STOP_REASON_STOPPED,
+               absl::StrCat("an operator's Stop after ", status.completed_cycles, " of ",
+                            request.cycles, " cycles")};
   } else if (context.shutting_down.load()) {
-    outcome = {"shutdown", "the server is shutting down"};
+    outcome = {v1::STOP_REASON_SHUTDOWN, "the server is shutting down"};
   } else {
-    outcome = {"error", status.fault.empty() ? "the axis stopped before its last cycle"
-                                             : status.fault};
+    outcome = {v1::STOP_REASON_ERROR,
+               status.fault.empty() ? "the axis stopped before its last cycle" : status.fault};
   }
   summary.set_measured_cycle_hz(cycles.mean_rate_hz());
   if (summary.predicted_cycle_hz() > 0 && summary.measured_cycle_hz() > 0) {
@@ -400,7 +412,8 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   summary.set_max_following_error_m(max_error_m);
   summary.set_peak_torque_n_m(peak_torque);
   summary.set_telemetry_dropped(status.telemetry_dropped);
-  summary.set_axis_state(hal::AxisStateName(status.state));
+  summary.set_axis_state(ToWire(status.state));
+  summary.set_alerts(status.alerts);
   if (absl::Status failed = recording->error(); !failed.ok()) {
     summary.set_record_error(std::string(failed.message()));
   }
@@ -423,31 +436,37 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
 }
 
 absl::Status StatusOfSummary(const v1::ExecuteSummary& summary) {
-  const std::string& reason = summary.stop_reason();
   const std::string& detail = summary.detail();
-  if (reason == "completed") {
-    if (!summary.record_error().empty()) {
+  switch (summary.stop_reason()) {
+    case v1::STOP_REASON_COMPLETED:
+      if (!summary.record_error().empty()) {
+        return absl::UnavailableError(absl::StrCat(
+            "the motion completed, but its run record is incomplete: ", summary.record_error()));
+      }
+      return absl::OkStatus();
+    case v1::STOP_REASON_CANCELLED:
+      return absl::CancelledError("the client cancelled; the axis ramped to a stop");
+    case v1::STOP_REASON_DEADLINE:
+      return absl::DeadlineExceededError("deadline passed; the axis ramped to a stop");
+    case v1::STOP_REASON_SHUTDOWN:
+      return absl::UnavailableError("the server is shutting down; motion stopped");
+    case v1::STOP_REASON_STOPPED:
+      return absl::AbortedError(absl::StrCat("stopped: ", detail));
+    case v1::STOP_REASON_STORAGE:
       return absl::UnavailableError(absl::StrCat(
-          "the motion completed, but its run record is incomplete: ", summary.record_error()));
-    }
-    return absl::OkStatus();
+          "the run record could not be written, so the axis ramped to a stop: ", detail));
+    case v1::STOP_REASON_ESTOP:
+      return absl::FailedPreconditionError(absl::StrCat("e-stop: ", detail));
+    case v1::STOP_REASON_FAULT:
+      // A drive that no longer answers is unavailable (retry once it is
+      // back); any other fault is the axis's state to clear.
+      if ((summary.alerts() & v1::ALERT_BIT_LINK_LOST) != 0) {
+        return absl::UnavailableError(absl::StrCat("axis fault: ", detail));
+      }
+      return absl::FailedPreconditionError(absl::StrCat("axis fault: ", detail));
+    default:
+      return absl::InternalError(absl::StrCat("motion ended early: ", detail));
   }
-  if (reason == "cancelled") return absl::CancelledError("the client cancelled; the axis ramped to a stop");
-  if (reason == "deadline") return absl::DeadlineExceededError("deadline passed; the axis ramped to a stop");
-  if (reason == "shutdown") return absl::UnavailableError("the server is shutting down; motion stopped");
-  if (reason == "stopped") return absl::AbortedError(absl::StrCat("stopped: ", detail));
-  if (reason == "storage") {
-    return absl::UnavailableError(
-        absl::StrCat("the run record could not be written, so the axis ramped to a stop: ", detail));
-  }
-  if (reason == "estop") return absl::FailedPreconditionError(absl::StrCat("e-stop: ", detail));
-  if (reason == "fault") {
-    if (summary.detail().find("link") != std::string::npos) {
-      return absl::UnavailableError(absl::StrCat("axis fault: ", detail));
-    }
-    return absl::FailedPreconditionError(absl::StrCat("axis fault: ", detail));
-  }
-  return absl::InternalError(absl::StrCat("motion ended early: ", detail));
 }
 
 absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteRequest& request) {

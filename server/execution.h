@@ -69,7 +69,7 @@ planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
 // the recorded run without moving; the same key with another axis or
 // request is refused (FAILED_PRECONDITION). If the record cannot be written
 // (a full or stalled disk), the axis ramps to a stop and the summary's
-// stop_reason is "storage".
+// stop_reason is STORAGE.
 absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                                                 const ExecutionRequest& request, EventSink& sink,
                                                 const std::atomic<int>& stop_cause);

@@ -189,7 +189,7 @@ grpc::ServerUnaryReactor* MotionService::DescribeStage(grpc::CallbackServerConte
   response->set_max_vel_limit_rpm(d.max_vel_limit_rpm);
   response->set_max_acc_limit_rpm_s(d.max_acc_limit_rpm_s);
   response->set_tracking_limit_counts(d.tracking_limit_counts);
-  response->set_axis_state(hal::AxisStateName(status.state));
+  response->set_axis_state(ToWire(status.state));
   response->set_fault(status.fault);
   response->set_busy(axis.owned.load());
   v1::AxisDriveTiming& timing = *response->mutable_drive_timing();
@@ -225,7 +225,7 @@ grpc::ServerUnaryReactor* MotionService::Stop(grpc::CallbackServerContext* call,
                                                                                  : hal::StopKind::kRamp;
     status = axis.Stop(kind);
   }
-  response->set_axis_state(hal::AxisStateName(axis.ReadStatus().state));
+  response->set_axis_state(ToWire(axis.ReadStatus().state));
   return Done(call, status);
 }
 

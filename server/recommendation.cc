@@ -59,7 +59,7 @@ double ProfileMaxRateHz(const planner::StageModel& stage, planner::FixedRateRequ
 }  // namespace
 
 void FillRecommendation(const AnswerContext& c, const planner::VendorSettings& settings,
-                        const planner::VendorPrediction& prediction, const std::string& kind,
+                        const planner::VendorPrediction& prediction, v1::RecommendationKind kind,
                         const planner::BindingConstraint& binding, const std::string& why,
                         v1::Recommendation& out) {
   *out.mutable_vendor_settings() = ToWire(settings);
@@ -103,7 +103,7 @@ void RecommendServoPlan(const AnswerContext& c, const planner::ServoPlan& plan,
   const planner::VendorSettings& max = plan.vendor_settings;
   const planner::Followability follow = planner::CheckFollowable(c.envelope, max);
   if (follow.followable) {
-    FillRecommendation(c, max, plan.prediction, "max_rate", plan.binding,
+    FillRecommendation(c, max, plan.prediction, v1::RECOMMENDATION_KIND_MAX_RATE, plan.binding,
                        "the max-rate plan's settings: the motor follows them at every speed", out);
     return;
   }
@@ -111,7 +111,7 @@ void RecommendServoPlan(const AnswerContext& c, const planner::ServoPlan& plan,
   const double max_lag = LagCounts(c, max, plan.prediction);
   if (max_lag <= limit) {
     FillRecommendation(
-        c, max, plan.prediction, "max_rate", plan.binding,
+        c, max, plan.prediction, v1::RECOMMENDATION_KIND_MAX_RATE, plan.binding,
         absl::StrFormat("the max-rate plan's settings: the motor cannot follow the commanded "
                         "acceleration above %.0f rpm and lags by up to %.0f counts, within "
                         "%.0f%% of the tracking limit of %.0f counts; the prediction includes "
@@ -132,7 +132,7 @@ void RecommendServoPlan(const AnswerContext& c, const planner::ServoPlan& plan,
       planner::PlanFeasibleSettings(c.stage, c.envelope, f);
   if (!feasible.ok()) {
     FillRecommendation(
-        c, max, plan.prediction, "max_rate", plan.binding,
+        c, max, plan.prediction, v1::RECOMMENDATION_KIND_MAX_RATE, plan.binding,
         absl::StrCat("the max-rate plan's settings, though they lag by ", max_lag,
                      " counts (no followable settings: ", feasible.status().message(), ")"),
         out);
@@ -160,7 +160,7 @@ void RecommendServoPlan(const AnswerContext& c, const planner::ServoPlan& plan,
       planner::Limit::kTorqueEnvelope, follow.first_failing_speed_rpm,
       "the tracking limit: a higher acceleration limit lags the command past it"};
   FillRecommendation(
-      c, chosen, prediction, "tracking", binding,
+      c, chosen, prediction, v1::RECOMMENDATION_KIND_TRACKING, binding,
       absl::StrFormat("the max-rate plan's settings would lag by up to %.0f counts, past %.0f%% "
                       "of the tracking limit of %.0f counts; these lag by %.0f and predict "
                       "%.4g Hz, against %.4g Hz for the max-rate settings and %.4g Hz for the "
@@ -317,8 +317,8 @@ absl::Status AnswerFixedRate(const AnswerContext& a, const v1::FixedRateGoal& go
           why;
   }
   v1::Recommendation& rec = *out.mutable_recommendation();
-  FillRecommendation(a, settings->settings, settings->prediction, "target_rate", settings->binding,
-                     why, rec);
+  FillRecommendation(a, settings->settings, settings->prediction,
+                     v1::RECOMMENDATION_KIND_TARGET_RATE, settings->binding, why, rec);
   rec.set_stroke_shortfall_m(shortfall_m);
   return absl::OkStatus();
 }
@@ -352,7 +352,7 @@ absl::Status AnswerDuty(const AnswerContext& a, const v1::Duty& duty,
     return WithMessage(held.status(), absl::StrCat("max_rate.duty: ", held.status().message()));
   }
   FillPrediction(held->settings.settings, held->settings.prediction, out);
-  out.set_branch("duty");
+  out.set_branch(v1::BRANCH_DUTY);
   const std::string duty_text = duty.continuous()
                                     ? std::string("continuously")
                                     : absl::StrFormat("for %g s from cold", duty.duration_s());
@@ -374,8 +374,8 @@ absl::Status AnswerDuty(const AnswerContext& a, const v1::Duty& duty,
           ? held->settings.binding
           : planner::BindingConstraint{planner::Limit::kThermal, held->thermal.rms_speed_rpm, why};
   FillBinding(binding, out.mutable_binding());
-  FillRecommendation(a, held->settings.settings, held->settings.prediction, "duty", binding, why,
-                     *out.mutable_recommendation());
+  FillRecommendation(a, held->settings.settings, held->settings.prediction,
+                     v1::RECOMMENDATION_KIND_DUTY, binding, why, *out.mutable_recommendation());
   cycle = std::move(held->cycle);
   return absl::OkStatus();
 }

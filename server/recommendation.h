@@ -46,7 +46,7 @@ struct AnswerContext {
 // Fills `out` with `settings` and their prediction, followability and
 // thermal check; `kind`, `binding` and `why` as given.
 void FillRecommendation(const AnswerContext& context, const planner::VendorSettings& settings,
-                        const planner::VendorPrediction& prediction, const std::string& kind,
+                        const planner::VendorPrediction& prediction, v1::RecommendationKind kind,
                         const planner::BindingConstraint& binding, const std::string& why,
                         v1::Recommendation& out);
 

@@ -82,9 +82,8 @@ absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, i
   return absl::OkStatus();
 }
 
-absl::Status RecordWriter::Close(const std::shared_ptr<Recording>& recording,
-                                 const std::string& state, v1::ExecuteSummary summary,
-                                 absl::Duration wait) {
+absl::Status RecordWriter::Close(const std::shared_ptr<Recording>& recording, v1::RunState state,
+                                 v1::ExecuteSummary summary, absl::Duration wait) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     Item item;

@@ -72,7 +72,7 @@ class RecordWriter {
   // it. Returns the close's outcome, or DEADLINE_EXCEEDED while it still
   // waits. A close that fails is retried in the background for about a
   // minute, so a disk that comes back still gets the record closed.
-  absl::Status Close(const std::shared_ptr<Recording>& recording, const std::string& state,
+  absl::Status Close(const std::shared_ptr<Recording>& recording, v1::RunState state,
                      v1::ExecuteSummary summary, absl::Duration wait);
 
  private:
@@ -81,7 +81,7 @@ class RecordWriter {
     int64_t first_index = 0;
     std::vector<v1::TelemetrySample> batch;
     bool close = false;
-    std::string state;
+    v1::RunState state = v1::RUN_STATE_UNSPECIFIED;
     v1::ExecuteSummary summary;
     int attempts = 0;
     std::chrono::steady_clock::time_point retry_at;  // a failed close's next attempt

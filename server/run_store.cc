@@ -54,7 +54,7 @@ v1::Run ReadRun(Statement& s) {
   v1::Run run;
   run.set_run_id(s.ColumnText(0));
   run.set_axis(s.ColumnText(1));
-  run.set_state(s.ColumnText(2));
+  run.set_state(RunStateFromText(s.ColumnText(2)));
   run.set_request_json(s.ColumnText(3));
   const std::string summary = s.ColumnBlob(4);
   if (!summary.empty()) run.mutable_summary()->ParseFromString(summary);
@@ -66,14 +66,41 @@ v1::Run ReadRun(Statement& s) {
 
 }  // namespace
 
-absl::Status ValidateRunStateFilter(const std::string& state) {
-  if (state.empty()) return absl::OkStatus();
-  for (const char* known : kRunStates) {
-    if (state == known) return absl::OkStatus();
+namespace {
+
+struct StoredRunState {
+  v1::RunState state;
+  const char* text;
+};
+constexpr StoredRunState kStoredRunStates[] = {
+    {v1::RUN_STATE_RUNNING, "running"},        {v1::RUN_STATE_COMPLETED, "completed"},
+    {v1::RUN_STATE_CANCELLED, "cancelled"},    {v1::RUN_STATE_DEADLINE, "deadline"},
+    {v1::RUN_STATE_STOPPED, "stopped"},        {v1::RUN_STATE_FAILED, "failed"},
+    {v1::RUN_STATE_INTERRUPTED, "interrupted"}};
+
+}  // namespace
+
+const char* RunStateText(v1::RunState state) {
+  for (const StoredRunState& s : kStoredRunStates) {
+    if (s.state == state) return s.text;
   }
-  return absl::InvalidArgumentError(absl::StrCat(
-      "state = '", state.substr(0, 64), "': not a run state; one of ",
-      absl::StrJoin(kRunStates, ", "), ", or empty for all"));
+  return "";
+}
+
+v1::RunState RunStateFromText(absl::string_view text) {
+  for (const StoredRunState& s : kStoredRunStates) {
+    if (text == s.text) return s.state;
+  }
+  return v1::RUN_STATE_UNSPECIFIED;
+}
+
+absl::Status ValidateRunStateFilter(int state) {
+  if (state == v1::RUN_STATE_UNSPECIFIED ||
+      (v1::RunState_IsValid(state) && *RunStateText(static_cast<v1::RunState>(state)) != '\0')) {
+    return absl::OkStatus();
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("state = ", state, ": not a RunState value; UNSPECIFIED (0) lists all"));
 }
 
 std::string NewRunId() {
@@ -210,12 +237,12 @@ absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_
   return absl::OkStatus();
 }
 
-absl::Status RunStore::FinishRun(const std::string& run_id, const std::string& state,
+absl::Status RunStore::FinishRun(const std::string& run_id, v1::RunState state,
                                  const v1::ExecuteSummary& summary) {
   std::lock_guard<std::mutex> lock(mutex_);
   Statement s(db_, "UPDATE runs SET state = ?, summary = ?, finished_at = ? WHERE run_id = ?");
   if (!s.ok()) return SqlError(db_, "prepare finish");
-  s.Text(1, state);
+  s.Text(1, RunStateText(state));
   s.Blob(2, summary.SerializeAsString());
   s.Text(3, Now());
   s.Text(4, run_id);
@@ -250,15 +277,16 @@ absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id, bool include
   return run;
 }
 
-absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, const std::string& state) {
+absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, v1::RunState state) {
   std::lock_guard<std::mutex> lock(read_mutex_);
   Statement s(read_db_, absl::StrCat("SELECT ", kRunColumns,
                                 " FROM runs WHERE (? = '' OR state = ?) ORDER BY created_at "
                                 "DESC, rowid DESC LIMIT ?")
                        .c_str());
   if (!s.ok()) return SqlError(read_db_, "prepare list");
-  s.Text(1, state);
-  s.Text(2, state);
+  const std::string text = RunStateText(state);
+  s.Text(1, text);
+  s.Text(2, text);
   sqlite3_bind_int(s.get(), 3, limit);
   std::vector<v1::Run> runs;
   while (sqlite3_step(s.get()) == SQLITE_ROW) runs.push_back(ReadRun(s));

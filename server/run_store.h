@@ -40,10 +40,11 @@ class RunStore {
   absl::Status AppendTelemetry(const std::string& run_id, int64_t first_index,
                                const std::vector<v1::TelemetrySample>& samples);
   // Closes a run with its final state and summary.
-  absl::Status FinishRun(const std::string& run_id, const std::string& state,
+  absl::Status FinishRun(const std::string& run_id, v1::RunState state,
                          const v1::ExecuteSummary& summary);
   absl::StatusOr<v1::Run> GetRun(const std::string& run_id, bool include_telemetry);
-  absl::StatusOr<std::vector<v1::Run>> ListRuns(int limit, const std::string& state);
+  // Newest first; `state` UNSPECIFIED lists every state.
+  absl::StatusOr<std::vector<v1::Run>> ListRuns(int limit, v1::RunState state);
   // The run's telemetry as the fit needs it (time, torque, velocity: 24
   // bytes a sample, not a message each), at most `max_samples`; CANCELLED
   // as soon as `cancelled()` says so (asked every few thousand rows).
@@ -70,11 +71,14 @@ class RunStore {
   sqlite3* read_db_ = nullptr;
 };
 
-// The states a run record can be in, and a ListRuns filter's check: empty
-// or one of them (INVALID_ARGUMENT naming `state` otherwise).
-inline constexpr const char* kRunStates[] = {"running", "completed", "cancelled", "deadline",
-                                             "stopped", "failed",    "interrupted"};
-absl::Status ValidateRunStateFilter(const std::string& state);
+// A ListRuns filter's check: UNSPECIFIED (all) or a RunState value
+// (INVALID_ARGUMENT naming `state` otherwise).
+absl::Status ValidateRunStateFilter(int state);
+
+// How a run state is stored (the runs table's text column, as earlier
+// versions wrote it), and back; text no version wrote reads as UNSPECIFIED.
+const char* RunStateText(v1::RunState state);
+v1::RunState RunStateFromText(absl::string_view text);
 
 // A new random run id (32 hex digits).
 std::string NewRunId();

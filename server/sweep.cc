@@ -15,6 +15,7 @@
 #include "ordered_chunks.h"
 #include "plan_reports.h"
 #include "shuttle/base/status_macros.h"
+#include "shuttle/wire/enum_label.h"
 
 namespace shuttle::server {
 namespace {
@@ -424,9 +425,9 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       point.set_per_move_overhead_ms(summary->per_move_overhead_ms());
       point.set_measured_cycle_hz(summary->measured_cycle_hz());
       point.set_run_id(summary->run_id());
-      if (summary->stop_reason() != "completed") {
-        point.set_error(
-            absl::StrCat("execution ended: ", summary->stop_reason(), " ", summary->detail()));
+      if (summary->stop_reason() != v1::STOP_REASON_COMPLETED) {
+        point.set_error(absl::StrCat("execution ended: ", wire::EnumLabel(summary->stop_reason()),
+                                     " ", summary->detail()));
         // A point that did not complete (an operator's Stop, a fault, an
         // e-stop, the disk) ends the sweep: the next point must not move
         // the axis again.

@@ -21,6 +21,7 @@
 #include "cli/sweep_writer.h"
 #include "cli/targets.h"
 #include "cli/units.h"
+#include "shuttle/wire/enum_label.h"
 
 namespace shuttle::cli {
 namespace {
@@ -358,7 +359,7 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
   CLI::App* runs_list = runs->add_subcommand("list", "runs, newest first");
   runs_list->add_option("--limit", list_limit, "at most this many (0: 50)");
   runs_list->add_option("--state", list_state,
-                        "running, completed, cancelled, failed or interrupted");
+                        absl::StrCat("one of ", wire::EnumLabels(v1::RunState_descriptor())));
   std::string run_id;
   bool run_telemetry = false;
   CLI::App* runs_get = runs->add_subcommand("get", "one run; --telemetry for its samples");
@@ -519,7 +520,16 @@ int RunShuttlectl(const std::vector<std::string>& args, const AppEnvironment& en
     };
   } else if (runs_list->parsed()) {
     list_request.set_limit(list_limit);
-    list_request.set_state(list_state);
+    if (!list_state.empty()) {
+      const google::protobuf::EnumValueDescriptor* state =
+          wire::EnumValueOfLabel(v1::RunState_descriptor(), list_state);
+      if (state == nullptr || state->number() == 0) {
+        return usage(absl::InvalidArgumentError(
+            absl::StrCat("--state '", list_state, "': not a run state; one of ",
+                         wire::EnumLabels(v1::RunState_descriptor()))));
+      }
+      list_request.set_state(static_cast<v1::RunState>(state->number()));
+    }
     call = [&](v1::Motion::StubInterface* stub, size_t) {
       return RunListRuns(stub, list_request, *options);
     };

@@ -13,6 +13,7 @@
 #include "cli/exit_codes.h"
 #include "cli/format.h"
 #include "cli/sweep_writer.h"
+#include "shuttle/wire/enum_label.h"
 
 namespace shuttle::cli {
 namespace {
@@ -51,7 +52,8 @@ std::optional<v1::ExecuteSummary> FetchSummaryAfterCancel(v1::Motion::StubInterf
   while (true) {
     v1::Run run;
     const grpc::Status status = CallGetRun(stub, request, options, &run);
-    if (status.ok() && run.state() != "running" && run.has_summary()) return run.summary();
+    if (status.ok() && run.state() != v1::RUN_STATE_RUNNING && run.has_summary())
+      return run.summary();
     if (std::chrono::steady_clock::now() >= until) return std::nullopt;
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
@@ -122,7 +124,7 @@ TargetResult RunExecute(v1::Motion::StubInterface* stub, const v1::ExecuteReques
                                       options.token);
     result.notes.push_back(summary.has_value()
                                ? absl::StrCat("interrupted: run ", accepted->run_id(), " ended '",
-                                              summary->stop_reason(), "' after ",
+                                              wire::EnumLabel(summary->stop_reason()), "' after ",
                                               summary->completed_cycles(), " cycles")
                                : absl::StrCat("interrupted: no summary of run ", accepted->run_id(),
                                               " yet; see `shuttlectl runs get ", accepted->run_id(),
@@ -136,12 +138,12 @@ TargetResult RunExecute(v1::Motion::StubInterface* stub, const v1::ExecuteReques
   if (summary.has_value()) {
     result.json = MessageJson(*summary);
     result.table = ExecuteSummaryTable(*summary);
-    if (result.exit_code == kExitOk && summary->stop_reason() != "completed") {
+    if (result.exit_code == kExitOk && summary->stop_reason() != v1::STOP_REASON_COMPLETED) {
       result.exit_code = kExitRunIncomplete;
-      result.notes.push_back(absl::StrCat("run ", summary->run_id(),
-                                          " stopped early: ", summary->stop_reason(),
-                                          summary->detail().empty() ? "" : " (", summary->detail(),
-                                          summary->detail().empty() ? "" : ")"));
+      result.notes.push_back(absl::StrCat(
+          "run ", summary->run_id(), " stopped early: ", wire::EnumLabel(summary->stop_reason()),
+          summary->detail().empty() ? "" : " (", summary->detail(),
+          summary->detail().empty() ? "" : ")"));
     }
   } else if (result.exit_code == kExitOk) {
     result.exit_code = kExitInternal;

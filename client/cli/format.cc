@@ -12,13 +12,16 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/strip.h"
+#include "shuttle/wire/enum_label.h"
 
 namespace shuttle::cli {
 namespace {
 
-bool IsFixedRateBranch(const std::string& branch) {
-  return branch == "real_torque" || branch == "max_to_real";
+bool IsFixedRateBranch(v1::Branch branch) {
+  return branch == v1::BRANCH_REAL_TORQUE || branch == v1::BRANCH_MAX_TO_REAL;
 }
+
+using wire::EnumLabel;
 
 }  // namespace
 
@@ -88,7 +91,7 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
     const v1::Recommendation& r = plan.recommendation();
     if (r.stroke_shortfall_m() > 0.0) add("stroke_shortfall_m", r.stroke_shortfall_m());
     const v1::VendorSettings& s = r.vendor_settings();
-    add("recommendation", r.kind());
+    add("recommendation", EnumLabel(r.kind()));
     add("recommended_stroke_m", r.stroke_m());
     add("recommended_distance_counts", s.distance_counts());
     add("recommended_vel_limit_rpm", s.vel_limit_rpm());
@@ -101,7 +104,7 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
     add("recommended_thermal_continuous", r.thermal_continuous());
     add("recommended_thermal_time_allowed_s",
         r.thermal_continuous() ? Cell() : Cell(r.thermal_time_allowed_s()));
-    add("recommended_binding", r.binding().limit());
+    add("recommended_binding", EnumLabel(r.binding().limit()));
     add("why", r.why());
     if (!details) {
       add("warnings", absl::StrJoin(plan.warnings(), "; "));
@@ -110,8 +113,8 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
     }
   }
   const v1::VendorSettings& vendor = plan.vendor_settings();
-  add("branch", plan.branch());
-  add("mode", plan.mode());
+  add("branch", EnumLabel(plan.branch()));
+  add("mode", EnumLabel(plan.mode()));
   add("stroke_m", plan.stroke_m());
   add("cycle_hz", plan.cycle_hz());
   add("predicted_cycle_hz", plan.predicted_cycle_hz());
@@ -125,7 +128,7 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
   add("vel_limit_rpm", vendor.vel_limit_rpm());
   add("acc_limit_rpm_s", vendor.acc_limit_rpm_s());
   add("dwell_ms", vendor.dwell_ms());
-  add("binding", plan.binding().limit());
+  add("binding", EnumLabel(plan.binding().limit()));
   add("binding_at_speed_rpm", plan.binding().at_speed_rpm());
   add("reaches_speed_cap", plan.reaches_speed_cap());
   add("leans_on_torque_floor", plan.leans_on_torque_floor());
@@ -140,7 +143,7 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
     add("rms_motor_torque_n_m", plan.rms_motor_torque_n_m());
     add("capped_nodes", plan.capped_nodes());
   }
-  if (plan.branch() == "vendor_prediction" || plan.move_time_s() != 0.0) {
+  if (plan.branch() == v1::BRANCH_VENDOR_PREDICTION || plan.move_time_s() != 0.0) {
     add("move_time_s", plan.move_time_s());
     add("commanded_move_time_s", plan.commanded_move_time_s());
   }
@@ -152,7 +155,7 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
     add("time_optimal_gain_over_symmetric", t.gain_over_symmetric());
     add("time_optimal_peak_rpm", t.peak_speed_rpm());
     add("time_optimal_switch_position_m", t.switch_position_m());
-    add("time_optimal_binding", t.binding().limit());
+    add("time_optimal_binding", EnumLabel(t.binding().limit()));
   }
   if (plan.has_feasible_settings()) {
     const v1::FeasibleSettings& f = plan.feasible_settings();
@@ -176,7 +179,7 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
     add("periodic_stroke_m", p.stroke_m());
     add("periodic_peak_rpm", p.peak_rpm());
     add("periodic_rms_motor_torque_n_m", p.rms_motor_torque_n_m());
-    add("periodic_binding", p.binding().limit());
+    add("periodic_binding", EnumLabel(p.binding().limit()));
   }
   if (plan.has_thermal()) {
     const v1::Thermal& t = plan.thermal();
@@ -253,13 +256,13 @@ Table ExecuteSummaryTable(const v1::ExecuteSummary& summary) {
                    "telemetry_dropped",
                    "axis_state",
                    "detail"};
-  table.AddRow({summary.run_id(), summary.axis(), summary.stop_reason(), summary.completed_cycles(),
-                summary.requested_cycles(), summary.measured_cycle_hz(),
+  table.AddRow({summary.run_id(), summary.axis(), EnumLabel(summary.stop_reason()),
+                summary.completed_cycles(), summary.requested_cycles(), summary.measured_cycle_hz(),
                 summary.predicted_cycle_hz(), summary.predicted_cycle_hz_low(),
                 summary.predicted_cycle_hz_high(), summary.per_move_overhead_ms(),
-                summary.rate_error(), summary.max_following_error_m(),
-                summary.peak_torque_n_m(), summary.telemetry_samples(), summary.telemetry_dropped(),
-                summary.axis_state(), summary.detail()});
+                summary.rate_error(), summary.max_following_error_m(), summary.peak_torque_n_m(),
+                summary.telemetry_samples(), summary.telemetry_dropped(),
+                EnumLabel(summary.axis_state()), summary.detail()});
   return table;
 }
 
@@ -359,7 +362,7 @@ Table StageTable(const v1::StageDescription& stage) {
   table.AddRow(
       {stage.axis(),
        stage.backend(),
-       stage.axis_state(),
+       EnumLabel(stage.axis_state()),
        stage.busy(),
        stage.fault(),
        model.stage_name(),
@@ -394,7 +397,7 @@ Table StageTable(const v1::StageDescription& stage) {
 Table StopTable(const v1::StopResponse& response) {
   Table table;
   table.columns = {"axis_state"};
-  table.AddRow({response.axis_state()});
+  table.AddRow({EnumLabel(response.axis_state())});
   return table;
 }
 
@@ -421,9 +424,9 @@ Table RunsTable(const std::vector<v1::Run>& runs) {
     const v1::VendorSettings& ran = summary.vendor_settings();
     const bool known = summary.has_vendor_settings();  // runs recorded before it was kept: none
     table.AddRow(
-        {run.run_id(), run.axis(), run.state(), run.created_at(), run.finished_at(),
+        {run.run_id(), run.axis(), EnumLabel(run.state()), run.created_at(), run.finished_at(),
          summary.completed_cycles(), summary.requested_cycles(), summary.measured_cycle_hz(),
-         summary.predicted_cycle_hz(), summary.stop_reason(), run.telemetry_samples(),
+         summary.predicted_cycle_hz(), EnumLabel(summary.stop_reason()), run.telemetry_samples(),
          known ? Cell(ran.distance_counts()) : Cell(), known ? Cell(ran.vel_limit_rpm()) : Cell(),
          known ? Cell(ran.acc_limit_rpm_s()) : Cell(), known ? Cell(ran.dwell_ms()) : Cell(),
          known ? Cell(summary.per_move_overhead_ms()) : Cell()});

@@ -11,6 +11,7 @@
 #include "absl/strings/string_view.h"
 #include "cli/table.h"
 #include "shuttle/v1/motion.pb.h"
+#include "shuttle/wire/enum_label.h"
 
 namespace shuttle::cli {
 
@@ -98,7 +99,8 @@ void VisitSweepRow(const v1::SweepPoint& point, const SweepColumns& layout, Visi
   cell(vendor.vel_limit_rpm());
   cell(vendor.acc_limit_rpm_s());
   cell(vendor.dwell_ms());
-  cell(absl::string_view(point.binding().limit()));
+  const std::string binding = wire::EnumLabel(point.binding().limit());
+  cell(absl::string_view(binding));
   if (layout.time_optimal) {
     cell(point.paper_method_cycle_hz());
     cell(point.symmetric_cycle_hz());

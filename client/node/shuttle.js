@@ -6,8 +6,11 @@
 //
 // Conventions of the decoded messages (the proto-loader options below):
 // unset scalars read as their proto3 defaults (0, "", false) and unset
-// messages as null; enums as their names ("PROFILE_SHAPE_TRAPEZOIDAL"; a
-// request may give the name or the number); 64-bit integers (SweepPoint.index,
+// messages as null; enums as their names ("PROFILE_SHAPE_TRAPEZOIDAL",
+// ExecuteSummary.stop_reason "STOP_REASON_COMPLETED", an unset one as its
+// *_UNSPECIFIED; a value the loaded protos do not name stays a number; a
+// request may give the name or the number; label(name) is a value for
+// display, "completed"); 64-bit integers (SweepPoint.index,
 // VendorSettings.distance_counts, sample counts) as JavaScript numbers; a set
 // oneof is named by its oneof's field (ExecuteEvent.event === 'summary').
 //
@@ -49,6 +52,50 @@ function loadDefinition() {
     packageDefinition = protoLoader.loadSync('shuttle/v1/motion.proto', LOADER_OPTIONS);
   }
   return packageDefinition;
+}
+
+// --- enums -----------------------------------------------------------------
+// Every enum of the loaded protos follows the proto style guide: its values
+// are prefixed with its type name in UPPER_SNAKE_CASE (StopReason:
+// STOP_REASON_COMPLETED, RecommendationKind: RECOMMENDATION_KIND_MAX_RATE).
+// Value names are unique within a proto package, so a name alone says which
+// enum it is of.
+
+let enumValues = null;
+
+// The UPPER_SNAKE_CASE of a type name and "_": StopReason -> STOP_REASON_.
+function enumPrefix(typeName) {
+  return typeName.replace(/([a-z0-9])([A-Z])/g, '$1_$2').toUpperCase() + '_';
+}
+
+// {value name: {type (full name, "shuttle.v1.StopReason"), prefix}} of
+// every enum in the package definition, built once.
+function loadEnumValues() {
+  if (enumValues === null) {
+    enumValues = new Map();
+    for (const [typeName, definition] of Object.entries(loadDefinition())) {
+      if (!definition.format || !definition.format.includes('EnumDescriptorProto')) continue;
+      const prefix = enumPrefix(definition.type.name);
+      for (const {name} of definition.type.value) {
+        if (!enumValues.has(name)) enumValues.set(name, {type: typeName, prefix});
+      }
+    }
+  }
+  return enumValues;
+}
+
+/**
+ * An enum value's name for display: without its enum's prefix (the enum's
+ * type name in UPPER_SNAKE_CASE and "_", from the loaded protos), lower case:
+ * STOP_REASON_COMPLETED -> 'completed', AXIS_STATE_ESTOPPED -> 'estopped',
+ * LIMIT_TORQUE_ENVELOPE -> 'torque_envelope'. Anything the loaded protos do
+ * not name as an enum value (a number a newer server sent, a plain string)
+ * comes back as String(value).
+ */
+function label(value) {
+  const known = typeof value === 'string' ? loadEnumValues().get(value) : undefined;
+  if (!known || !value.startsWith(known.prefix)) return String(value);
+  return value.slice(known.prefix.length).toLowerCase();
 }
 
 // The generated service constructor, loaded once.
@@ -281,8 +328,22 @@ class ShuttleClient {
     return this._unary('GetRun', { run_id: runId, include_telemetry: includeTelemetry }, timeoutMs);
   }
 
-  /** Motion.ListRuns: run records, newest first (limit 0: the server's 50). */
-  async listRuns({ limit = 0, state = '', timeoutMs } = {}) {
+  /**
+   * Motion.ListRuns: run records, newest first (limit 0: the server's 50),
+   * those in state only when given (a shuttle.v1.RunState name such as
+   * 'RUN_STATE_COMPLETED', or its number; RUN_STATE_UNSPECIFIED or '': all).
+   * Any other state rejects with a TypeError: the wire would drop it and
+   * list every run.
+   */
+  async listRuns({limit = 0, state = 'RUN_STATE_UNSPECIFIED', timeoutMs} = {}) {
+    const known = loadEnumValues().get(state);
+    if (state === '') {
+      state = 'RUN_STATE_UNSPECIFIED';
+    } else if (!(Number.isInteger(state) || (known && known.type === 'shuttle.v1.RunState'))) {
+      throw new TypeError(
+          `listRuns: state ${JSON.stringify(state)} is not a shuttle.v1.RunState ` +
+          'name (e.g. \'RUN_STATE_COMPLETED\') or number');
+    }
     const response = await this._unary('ListRuns', { limit, state }, timeoutMs);
     return response.runs;
   }
@@ -312,4 +373,5 @@ module.exports = {
   decodeViolations,
   decodeOutOfReach,
   formatOutOfReach,
+  label,
 };

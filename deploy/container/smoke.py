@@ -65,7 +65,7 @@ def main(target):
 
     description = stub.DescribeStage(motion_pb2.DescribeStageRequest(), timeout=10)
     print(f"smoke: DescribeStage: axis {description.axis} ({description.backend}), "
-          f"state {description.axis_state}, axes {list(description.axes)}")
+          f"state {execute_pb2.AxisState.Name(description.axis_state)}, axes {list(description.axes)}")
 
     plan_request = plan_pb2.PlanRequest(max_rate=plan_pb2.MaxRateGoal(stroke_m=STROKE_M),
                                         omit_trajectory=True)
@@ -74,7 +74,7 @@ def main(target):
     check(plan.cycle_hz > 0 and plan.vendor_settings.distance_counts > 0,
           f"Plan: a positive rate and distance ({plan.cycle_hz} Hz)")
     print(f"smoke: Plan max rate at {STROKE_M * 100:g} cm: {plan.cycle_hz:.3f} Hz, "
-          f"predicted {plan.predicted_cycle_hz:.3f} Hz, branch {plan.branch} "
+          f"predicted {plan.predicted_cycle_hz:.3f} Hz, branch {plan_pb2.Branch.Name(plan.branch)} "
           f"({time.monotonic() - t0:.2f} s)")
 
     key = f"smoke-{uuid.uuid4()}"
@@ -83,8 +83,8 @@ def main(target):
     accepted, summary, events = execute(stub, request)
     cycles = sum(1 for e in events if e.WhichOneof("event") == "cycle")
     check(not accepted.replayed, "Execute: a new key is not a replay")
-    check(summary.stop_reason == "completed" and summary.completed_cycles == CYCLES,
-          f"Execute: completed {CYCLES} cycles (got {summary.stop_reason}, "
+    check(summary.stop_reason == execute_pb2.STOP_REASON_COMPLETED and summary.completed_cycles == CYCLES,
+          f"Execute: completed {CYCLES} cycles (got {execute_pb2.StopReason.Name(summary.stop_reason)}, "
           f"{summary.completed_cycles}: {summary.detail})")
     print(f"smoke: Execute {CYCLES} cycles: run {summary.run_id}, measured "
           f"{summary.measured_cycle_hz:.3f} Hz vs predicted {summary.predicted_cycle_hz:.3f} Hz, "
@@ -99,10 +99,11 @@ def main(target):
     print(f"smoke: Execute replay by idempotency_key: run {again.run_id}, replayed")
 
     run = stub.GetRun(runs_pb2.GetRunRequest(run_id=accepted.run_id), timeout=10)
-    check(run.state == "completed", f"GetRun: state completed (got {run.state})")
+    check(run.state == runs_pb2.RUN_STATE_COMPLETED,
+          f"GetRun: state completed (got {runs_pb2.RunState.Name(run.state)})")
     runs = stub.ListRuns(runs_pb2.ListRunsRequest(limit=10), timeout=10)
     check(any(r.run_id == accepted.run_id for r in runs.runs), "ListRuns: lists the run")
-    print(f"smoke: GetRun {run.run_id}: {run.state}, created {run.created_at}; "
+    print(f"smoke: GetRun {run.run_id}: {runs_pb2.RunState.Name(run.state)}, created {run.created_at}; "
           f"ListRuns: {len(runs.runs)} run(s)")
     channel.close()
     print("smoke: OK")

@@ -38,7 +38,7 @@ TEST_F(CallsTest, PlanRoundTrip) {
   v1::PlanResponse response;
   const grpc::Status status = CallPlan(stub_.get(), request, options_, &response);
   ASSERT_TRUE(status.ok()) << status.error_message();
-  EXPECT_EQ(response.branch(), "max_trajectory");
+  EXPECT_EQ(response.branch(), v1::BRANCH_MAX_TRAJECTORY);
   EXPECT_DOUBLE_EQ(response.stroke_m(), 0.04);
   EXPECT_DOUBLE_EQ(response.cycle_hz(), testing::FakeMotionService::RateForStroke(0.04));
   EXPECT_DOUBLE_EQ(server_.service().last_plan().max_rate().stroke_m(), 0.04);
@@ -82,14 +82,14 @@ TEST_F(CallsTest, ExecuteStreamsEveryEventKind) {
 
 TEST_F(CallsTest, RunExecuteReportsAnEarlyStop) {
   FakeBehaviour behaviour;
-  behaviour.stop_reason = "fault";
+  behaviour.stop_reason = v1::STOP_REASON_FAULT;
   server_.service().set_behaviour(behaviour);
   v1::ExecuteRequest request;
   request.set_cycles(2);
   const TargetResult result = RunExecute(stub_.get(), request, options_, {});
   EXPECT_TRUE(result.status.ok());
   EXPECT_EQ(result.exit_code, kExitRunIncomplete);
-  EXPECT_THAT(result.json, HasSubstr("\"stop_reason\": \"fault\""));
+  EXPECT_THAT(result.json, HasSubstr("\"stop_reason\": \"STOP_REASON_FAULT\""));
   ASSERT_FALSE(result.notes.empty());
   EXPECT_THAT(result.notes[0], HasSubstr("stopped early: fault"));
 }
@@ -117,7 +117,7 @@ TEST_F(CallsTest, CtrlCCancelsExecuteAndTheSummaryComesFromGetRun) {
   const TargetResult outcome = result.get();
   EXPECT_EQ(outcome.status.error_code(), grpc::StatusCode::CANCELLED);
   EXPECT_EQ(outcome.exit_code, kExitInterrupted);
-  EXPECT_THAT(outcome.json, HasSubstr("\"stop_reason\": \"cancelled\""));
+  EXPECT_THAT(outcome.json, HasSubstr("\"stop_reason\": \"STOP_REASON_CANCELLED\""));
   ASSERT_FALSE(outcome.notes.empty());
   EXPECT_THAT(outcome.notes[0], HasSubstr("interrupted: run run-1 ended 'cancelled'"));
 }

@@ -86,8 +86,9 @@ TEST_F(CliTest, PlanFixedRateJsonHasTheTrajectory) {
   const Outcome o = Shuttlectl({"plan", "--target", server_.target(), "--rate", "2hz", "--stroke",
                                 "4cm", "--profile", "trapezoidal", "--mode", "paper", "--json"});
   ASSERT_EQ(o.code, 0) << o.err;
-  EXPECT_THAT(o.out, AllOf(HasSubstr("\"branch\": \"max_to_real\""), HasSubstr("\"peak_rpm\""),
-                           HasSubstr("\"trajectory\": {"), HasSubstr("\"position_m\": [")));
+  EXPECT_THAT(o.out,
+              AllOf(HasSubstr("\"branch\": \"BRANCH_MAX_TO_REAL\""), HasSubstr("\"peak_rpm\""),
+                    HasSubstr("\"trajectory\": {"), HasSubstr("\"position_m\": [")));
   EXPECT_EQ(server_.service().last_plan().goal_case(), v1::PlanRequest::kFixedRate);
 }
 
@@ -126,7 +127,7 @@ TEST_F(CliTest, ExecuteJsonPrintsTheSummary) {
   v1::ExecuteSummary summary;
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(o.out, &summary).ok()) << o.out;
   EXPECT_EQ(summary.completed_cycles(), 10);
-  EXPECT_EQ(summary.stop_reason(), "completed");
+  EXPECT_EQ(summary.stop_reason(), v1::STOP_REASON_COMPLETED);
   EXPECT_THAT(o.out,
               AllOf(HasSubstr("\"measured_cycle_hz\""), HasSubstr("\"predicted_cycle_hz\"")));
   EXPECT_THAT(o.err, HasSubstr("accepted on axis x"));
@@ -137,7 +138,7 @@ TEST_F(CliTest, ExecuteJsonPrintsTheSummary) {
 
 TEST_F(CliTest, ExecuteAPlanAndAnEarlyStop) {
   FakeBehaviour behaviour;
-  behaviour.stop_reason = "estop";
+  behaviour.stop_reason = v1::STOP_REASON_ESTOP;
   server_.service().set_behaviour(behaviour);
   const Outcome o = Shuttlectl({"--target", server_.target(), "execute", "--stroke", "4cm",
                                 "--rate", "max", "--cycles", "10"});
@@ -185,7 +186,7 @@ TEST_F(CliTest, DescribeStopRuns) {
 
   o = Shuttlectl({"--target", server_.target(), "stop", "--kind", "estop", "--axis", "axis0"});
   ASSERT_EQ(o.code, 0) << o.err;
-  EXPECT_THAT(o.out, HasSubstr("e-stopped"));
+  EXPECT_THAT(o.out, HasSubstr("estopped"));  // AXIS_STATE_ESTOPPED's label
   EXPECT_EQ(server_.service().last_stop().kind(), v1::StopRequest::KIND_ESTOP);
   o = Shuttlectl({"--target", server_.target(), "stop", "--clear"});
   ASSERT_EQ(o.code, 0) << o.err;

@@ -130,17 +130,19 @@ grpc::Status FakeMotionService::Plan(grpc::ServerContext* context, const v1::Pla
                               : std::string(found->second.data(), found->second.size());
   }
   if (grpc::Status status = Begin(); !status.ok()) return status;
-  response->set_mode(request->options().mode() == v1::PLANNER_MODE_PHYSICAL ? "physical" : "paper");
+  response->set_mode(request->options().mode() == v1::PLANNER_MODE_PHYSICAL
+                         ? v1::PLANNER_MODE_PHYSICAL
+                         : v1::PLANNER_MODE_PAPER);
   double stroke = 0.04;
   switch (request->goal_case()) {
     case v1::PlanRequest::kMaxRate:
       stroke = request->max_rate().stroke_m();
-      response->set_branch("max_trajectory");
+      response->set_branch(v1::BRANCH_MAX_TRAJECTORY);
       response->set_cycle_hz(RateForStroke(stroke));
       break;
     case v1::PlanRequest::kStrokeForRate:
       stroke = 0.1076 / request->stroke_for_rate().cycle_hz();
-      response->set_branch("max_trajectory");
+      response->set_branch(v1::BRANCH_MAX_TRAJECTORY);
       response->set_cycle_hz(request->stroke_for_rate().cycle_hz());
       break;
     case v1::PlanRequest::kFixedRate:
@@ -150,7 +152,7 @@ grpc::Status FakeMotionService::Plan(grpc::ServerContext* context, const v1::Pla
         return RateOutOfReach(request->fixed_rate());
       }
       stroke = request->fixed_rate().stroke_m() * 0.9;
-      response->set_branch("max_to_real");
+      response->set_branch(v1::BRANCH_MAX_TO_REAL);
       response->set_cycle_hz(request->fixed_rate().cycle_hz());
       response->set_peak_rpm(2900.0);
       for (int i = 0; i <= 4; ++i) {
@@ -161,7 +163,7 @@ grpc::Status FakeMotionService::Plan(grpc::ServerContext* context, const v1::Pla
       }
       break;
     case v1::PlanRequest::kPredict:
-      response->set_branch("vendor_prediction");
+      response->set_branch(v1::BRANCH_VENDOR_PREDICTION);
       *response->mutable_vendor_settings() = request->predict().vendor_settings();
       response->set_predicted_cycle_hz(
           2.5 * 19200.0 /
@@ -175,7 +177,7 @@ grpc::Status FakeMotionService::Plan(grpc::ServerContext* context, const v1::Pla
   response->set_stroke_m(stroke);
   *response->mutable_vendor_settings() = VendorFor(stroke);
   response->set_predicted_cycle_hz(response->cycle_hz() * 0.97);
-  response->mutable_binding()->set_limit("torque_envelope");
+  response->mutable_binding()->set_limit(v1::LIMIT_TORQUE_ENVELOPE);
   // Every plan leads with its recommendation (here, the plan's settings).
   v1::Recommendation& r = *response->mutable_recommendation();
   *r.mutable_vendor_settings() = response->vendor_settings();
@@ -183,9 +185,11 @@ grpc::Status FakeMotionService::Plan(grpc::ServerContext* context, const v1::Pla
   r.set_predicted_cycle_hz_low(response->predicted_cycle_hz() * 0.95);
   r.set_predicted_cycle_hz_high(response->predicted_cycle_hz() * 1.05);
   r.set_stroke_m(stroke);
-  r.set_kind(request->goal_case() == v1::PlanRequest::kFixedRate ? "target_rate" : "max_rate");
+  r.set_kind(request->goal_case() == v1::PlanRequest::kFixedRate
+                 ? v1::RECOMMENDATION_KIND_TARGET_RATE
+                 : v1::RECOMMENDATION_KIND_MAX_RATE);
   r.set_why("fake: the plan's settings");
-  r.mutable_binding()->set_limit("torque_envelope");
+  r.mutable_binding()->set_limit(v1::LIMIT_TORQUE_ENVELOPE);
   return grpc::Status::OK;
 }
 
@@ -220,9 +224,9 @@ grpc::Status FakeMotionService::Execute(grpc::ServerContext* context,
     execute_waiting_ = true;
     while (!context->IsCancelled()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     execute_waiting_ = false;
-    summary->set_stop_reason("cancelled");
+    summary->set_stop_reason(v1::STOP_REASON_CANCELLED);
     summary->set_completed_cycles(1);
-    run.set_state("cancelled");
+    run.set_state(v1::RUN_STATE_CANCELLED);
     std::lock_guard<std::mutex> lock(mutex_);
     runs_[run_id] = run;
     return grpc::Status::CANCELLED;
@@ -243,10 +247,11 @@ grpc::Status FakeMotionService::Execute(grpc::ServerContext* context,
   }
   summary->set_measured_cycle_hz(2.55);
   summary->set_rate_error((2.55 - 2.6) / 2.6);
-  summary->set_completed_cycles(b.stop_reason == "completed" ? request->cycles() : 0);
+  summary->set_completed_cycles(b.stop_reason == v1::STOP_REASON_COMPLETED ? request->cycles() : 0);
   summary->set_stop_reason(b.stop_reason);
-  summary->set_axis_state("ready");
-  run.set_state(b.stop_reason == "completed" ? "completed" : "failed");
+  summary->set_axis_state(v1::AXIS_STATE_READY);
+  run.set_state(b.stop_reason == v1::STOP_REASON_COMPLETED ? v1::RUN_STATE_COMPLETED
+                                                           : v1::RUN_STATE_FAILED);
   run.set_telemetry_samples(run.telemetry_size());
   event.Clear();
   *event.mutable_summary() = *summary;
@@ -323,7 +328,7 @@ grpc::Status FakeMotionService::DescribeStage(grpc::ServerContext*,
   if (grpc::Status status = Begin(); !status.ok()) return status;
   response->set_axis(request->axis().empty() ? "axis0" : request->axis());
   response->set_backend("virtual");
-  response->set_axis_state("ready");
+  response->set_axis_state(v1::AXIS_STATE_READY);
   response->mutable_stage()->set_stage_name("reference");
   response->mutable_stage()->mutable_motor()->set_catalog_name("fake-motor");
   response->mutable_stage()->set_load_kg(0.0);
@@ -341,7 +346,8 @@ grpc::Status FakeMotionService::Stop(grpc::ServerContext*, const v1::StopRequest
     last_stop_ = *request;
   }
   if (grpc::Status status = Begin(); !status.ok()) return status;
-  response->set_axis_state(request->kind() == v1::StopRequest::KIND_ESTOP ? "e-stopped" : "ready");
+  response->set_axis_state(request->kind() == v1::StopRequest::KIND_ESTOP ? v1::AXIS_STATE_ESTOPPED
+                                                                          : v1::AXIS_STATE_READY);
   return grpc::Status::OK;
 }
 

@@ -24,7 +24,7 @@ struct FakeBehaviour {
   std::string fail_field;        // empty: no BadRequest detail
   std::string fail_description;  // of the violation
   // Execute: the summary's stop_reason.
-  std::string stop_reason = "completed";
+  v1::StopReason stop_reason = v1::STOP_REASON_COMPLETED;
   // Execute: after Accepted, wait until the client cancels, then record the
   // run as cancelled (GetRun gives its summary).
   bool execute_blocks = false;

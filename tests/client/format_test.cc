@@ -72,8 +72,8 @@ TEST(Table, MergeTakesTheUnionOfColumns) {
 
 v1::PlanResponse MaxRatePlan() {
   v1::PlanResponse plan;
-  plan.set_branch("max_trajectory");
-  plan.set_mode("paper");
+  plan.set_branch(v1::BRANCH_MAX_TRAJECTORY);
+  plan.set_mode(v1::PLANNER_MODE_PAPER);
   plan.set_stroke_m(0.04);
   plan.set_cycle_hz(2.69);
   plan.set_predicted_cycle_hz(2.61);
@@ -121,7 +121,7 @@ TEST(PlanTable, FieldsPerBranch) {
   EXPECT_GE(table.ColumnIndex("distance_counts"), 0);
   EXPECT_LT(table.ColumnIndex("rms_motor_torque_n_m"), 0);  // fixed rate only
   v1::PlanResponse fixed = MaxRatePlan();
-  fixed.set_branch("max_to_real");
+  fixed.set_branch(v1::BRANCH_MAX_TO_REAL);
   table = PlanTable(fixed);
   EXPECT_GE(table.ColumnIndex("rms_motor_torque_n_m"), 0);
   EXPECT_GE(table.ColumnIndex("end_position_drift_m"), 0);
@@ -171,7 +171,7 @@ TEST(SweepRowWriter, CsvIsTheTablesCsvAndTextKeepsTheColumns) {
   points[0].set_stroke_m(0.1 + 0.2);  // shortest round trip: 0.30000000000000004
   points[0].set_cycle_hz(1.0 / 3.0);
   points[0].mutable_vendor_settings()->set_distance_counts(51200);
-  points[0].mutable_binding()->set_limit("speed_cap");
+  points[0].mutable_binding()->set_limit(v1::LIMIT_SPEED_CAP);
   points[0].set_thermal_continuous(true);
   points[1].set_index(1);
   points[1].set_error("say \"no\"\nand stop");
@@ -223,7 +223,7 @@ TEST(OtherTables, OneRowEach) {
   EXPECT_EQ(table.rows[0][table.ColumnIndex("load_kg")].Text(), "");  // unset optional
 
   v1::ExecuteSummary summary;
-  summary.set_stop_reason("completed");
+  summary.set_stop_reason(v1::STOP_REASON_COMPLETED);
   summary.set_measured_cycle_hz(2.5);
   table = ExecuteSummaryTable(summary);
   EXPECT_THAT(RenderCsv(table), HasSubstr("measured_cycle_hz,predicted_cycle_hz"));

@@ -152,11 +152,11 @@ TEST(Adversarial, StopIsAnsweredAtOnceWhileRequestWorkSaturatesTheServer) {
   EXPECT_LT(stop_s, kStopAnswerBoundS);
   // The operator's Stop is what ended the motion, and it says so.
   EXPECT_EQ(outcome.status.error_code(), grpc::ABORTED) << outcome.status.error_message();
-  EXPECT_EQ(outcome.summary.stop_reason(), "stopped");
+  EXPECT_EQ(outcome.summary.stop_reason(), v1::STOP_REASON_STOPPED);
   EXPECT_NE(outcome.summary.detail().find("operator"), std::string::npos);
   EXPECT_LT(outcome.summary.completed_cycles(), 1000);
   EXPECT_GT(refused_curves.load(), 0);
-  EXPECT_EQ(AxisState(*stub), "ready");
+  EXPECT_EQ(AxisState(*stub), v1::AXIS_STATE_READY);
 }
 
 // Item 2: streams past the cap are refused, never held as threads.
@@ -244,7 +244,7 @@ TEST(Adversarial, FullDiskStopsTheMotionAndRecordsOnlyWhatIsStored) {
   ASSERT_FALSE(run_id.empty());
   EXPECT_EQ(status.error_code(), grpc::UNAVAILABLE) << status.error_message();
   EXPECT_NE(status.error_message().find("run record"), std::string::npos) << status.error_message();
-  EXPECT_EQ(summary.stop_reason(), "storage");
+  EXPECT_EQ(summary.stop_reason(), v1::STOP_REASON_STORAGE);
   EXPECT_LT(summary.completed_cycles(), 500);
   // The count reported is the count stored, and nothing unstored was streamed.
   v1::GetRunRequest get;
@@ -259,7 +259,7 @@ TEST(Adversarial, FullDiskStopsTheMotionAndRecordsOnlyWhatIsStored) {
   std::ifstream log(server.log_path());
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("telemetry not recorded"), std::string::npos) << text;
-  EXPECT_EQ(AxisState(*stub), "ready");
+  EXPECT_EQ(AxisState(*stub), v1::AXIS_STATE_READY);
   std::printf("full disk: motion stopped after %d of 500 cycles; %lld samples stored, %lld streamed, "
               "summary says %lld; status %s\n",
               summary.completed_cycles(), static_cast<long long>(run.telemetry_size()),
@@ -323,7 +323,7 @@ TEST(Adversarial, StalledDiskNeitherDelaysStopNorLetsMotionRunUnrecorded) {
     stop_s = TimedStop(*stub, &stop_status);
     EXPECT_TRUE(stop_status.ok()) << stop_status.error_message();
     EXPECT_LT(stop_s, kStopAnswerBoundS);
-    EXPECT_EQ(AxisState(*stub), "ready");
+    EXPECT_EQ(AxisState(*stub), v1::AXIS_STATE_READY);
     execute.Join();
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -336,7 +336,7 @@ TEST(Adversarial, StalledDiskNeitherDelaysStopNorLetsMotionRunUnrecorded) {
   {
     WriteLockHolder stall(server.run_db(), 6.0);
     while (SecondsSince(stall_start) < 5.5) {
-      if (AxisState(*stub) != "moving") {
+      if (AxisState(*stub) != v1::AXIS_STATE_MOVING) {
         stopped_s = SecondsSince(stall_start);
         break;
       }
@@ -352,7 +352,7 @@ TEST(Adversarial, StalledDiskNeitherDelaysStopNorLetsMotionRunUnrecorded) {
               outcome.summary.detail().c_str());
   EXPECT_GE(stopped_s, 0.0) << "the axis kept moving through the stall";
   EXPECT_LT(stopped_s, kStorageStopBoundS);
-  EXPECT_EQ(outcome.summary.stop_reason(), "storage");
+  EXPECT_EQ(outcome.summary.stop_reason(), v1::STOP_REASON_STORAGE);
   EXPECT_EQ(outcome.status.error_code(), grpc::UNAVAILABLE);
   // The count reported is the count stored: the batches refused during the
   // stall left a gap, and nothing past it was written or counted.
@@ -364,10 +364,10 @@ TEST(Adversarial, StalledDiskNeitherDelaysStopNorLetsMotionRunUnrecorded) {
     grpc::ClientContext ctx;
     ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
     ASSERT_TRUE(stub->GetRun(&ctx, get, &run).ok());
-    if (run.state() != "running") break;
+    if (run.state() != v1::RUN_STATE_RUNNING) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  EXPECT_EQ(run.state(), "failed");
+  EXPECT_EQ(run.state(), v1::RUN_STATE_FAILED);
   EXPECT_EQ(run.telemetry_size(), outcome.summary.telemetry_samples());
   EXPECT_EQ(run.summary().telemetry_samples(), outcome.summary.telemetry_samples());
   for (int i = 0; i < run.telemetry_size(); ++i) {
@@ -407,7 +407,7 @@ TEST(Adversarial, OperatorStopEndsAnExecutedSweep) {
   EXPECT_EQ(status.error_code(), grpc::ABORTED) << status.error_message();
   EXPECT_EQ(points, 1);
   EXPECT_NE(last_error.find("stopped"), std::string::npos) << last_error;
-  EXPECT_EQ(AxisState(*stub), "ready");
+  EXPECT_EQ(AxisState(*stub), v1::AXIS_STATE_READY);
 }
 
 // Item 6: an idempotency key names one request on one axis.

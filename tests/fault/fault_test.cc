@@ -42,7 +42,7 @@ v1::Run WaitFinished(v1::Motion::Stub& stub, const std::string& run_id) {
   v1::Run run;
   for (int i = 0; i < 500; ++i) {
     run = GetRun(stub, run_id, false);
-    if (run.state() != "running") break;
+    if (run.state() != v1::RUN_STATE_RUNNING) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return run;
@@ -70,8 +70,8 @@ TEST(Fault, CancelledExecuteRampsToAStopWithinTheBound) {
   }
   EXPECT_EQ(reader->Finish().error_code(), grpc::CANCELLED);
   const v1::Run run = WaitFinished(*stub, run_id);
-  EXPECT_EQ(run.state(), "cancelled");
-  EXPECT_EQ(run.summary().stop_reason(), "cancelled");
+  EXPECT_EQ(run.state(), v1::RUN_STATE_CANCELLED);
+  EXPECT_EQ(run.summary().stop_reason(), v1::STOP_REASON_CANCELLED);
   const v1::Run full = GetRun(*stub, run_id, true);
   ASSERT_GT(full.telemetry_size(), 0);
   // The last sample in which the axis still moves, after the cancel.
@@ -83,7 +83,7 @@ TEST(Fault, CancelledExecuteRampsToAStopWithinTheBound) {
   std::printf("cancel -> stopped: %.1f ms of axis time (bound %.0f ms)\n", stop_s * 1e3,
               kCancelStopBoundS * 1e3);
   EXPECT_LE(stop_s, kCancelStopBoundS);
-  EXPECT_EQ(AxisState(*stub), "ready") << AxisFault(*stub);
+  EXPECT_EQ(AxisState(*stub), v1::AXIS_STATE_READY) << AxisFault(*stub);
 }
 
 TEST(Fault, PassedDeadlineRampsToAStopAndIsRecorded) {
@@ -103,10 +103,10 @@ TEST(Fault, PassedDeadlineRampsToAStopAndIsRecorded) {
   EXPECT_EQ(reader->Finish().error_code(), grpc::DEADLINE_EXCEEDED);
   ASSERT_FALSE(run_id.empty());
   const v1::Run run = WaitFinished(*stub, run_id);
-  EXPECT_EQ(run.state(), "deadline");  // recorded as what it was (issue 14, item 5)
-  EXPECT_EQ(run.summary().stop_reason(), "deadline");
+  EXPECT_EQ(run.state(), v1::RUN_STATE_DEADLINE);  // recorded as what it was (issue 14, item 5)
+  EXPECT_EQ(run.summary().stop_reason(), v1::STOP_REASON_DEADLINE);
   EXPECT_GT(run.telemetry_samples(), 0);
-  EXPECT_EQ(AxisState(*stub), "ready");
+  EXPECT_EQ(AxisState(*stub), v1::AXIS_STATE_READY);
 }
 
 TEST(Fault, OfConcurrentExecutesExactlyOneMoves) {
@@ -213,20 +213,21 @@ TEST(Fault, KilledClientStopsTheAxis) {
   ASSERT_EQ(run_id.rfind("accepted ", 0), 0u) << line;
   run_id = run_id.substr(9, run_id.find('\n') - 9);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  ASSERT_EQ(AxisState(*stub), "moving");
+  ASSERT_EQ(AxisState(*stub), v1::AXIS_STATE_MOVING);
   kill(client, SIGKILL);  // no cancel is ever sent
   waitpid(client, nullptr, 0);
   const auto killed = Clock::now();
-  while (AxisState(*stub) == "moving" &&
-         Clock::now() - killed < std::chrono::seconds(static_cast<int>(kKilledClientStopBoundS) + 5)) {
+  while (AxisState(*stub) == v1::AXIS_STATE_MOVING &&
+         Clock::now() - killed <
+             std::chrono::seconds(static_cast<int>(kKilledClientStopBoundS) + 5)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   const double stop_s = std::chrono::duration<double>(Clock::now() - killed).count();
   std::printf("client killed -> axis stopped: %.0f ms (bound %.0f s)\n", stop_s * 1e3,
               kKilledClientStopBoundS);
   EXPECT_LE(stop_s, kKilledClientStopBoundS);
-  EXPECT_EQ(AxisState(*stub), "ready");
-  EXPECT_EQ(WaitFinished(*stub, run_id).state(), "cancelled");
+  EXPECT_EQ(AxisState(*stub), v1::AXIS_STATE_READY);
+  EXPECT_EQ(WaitFinished(*stub, run_id).state(), v1::RUN_STATE_CANCELLED);
   std::fclose(stream);
 }
 
@@ -250,8 +251,8 @@ TEST(Fault, SigtermStopsMotionClosesRecordsAndExitsZero) {
   ServerProcess again({"--clock", "realtime"}, server.run_db());
   ASSERT_TRUE(again.started());
   const v1::Run run = GetRun(*again.Stub(), run_id, false);
-  EXPECT_EQ(run.state(), "cancelled");
-  EXPECT_EQ(run.summary().stop_reason(), "shutdown");
+  EXPECT_EQ(run.state(), v1::RUN_STATE_CANCELLED);
+  EXPECT_EQ(run.summary().stop_reason(), v1::STOP_REASON_SHUTDOWN);
 }
 
 TEST(Fault, SigkillLeavesAnInterruptedRunWithItsTelemetry) {
@@ -278,7 +279,7 @@ TEST(Fault, SigkillLeavesAnInterruptedRunWithItsTelemetry) {
   ServerProcess again({"--clock", "realtime"}, server.run_db());
   ASSERT_TRUE(again.started());
   const v1::Run run = GetRun(*again.Stub(), run_id, true);
-  EXPECT_EQ(run.state(), "interrupted");
+  EXPECT_EQ(run.state(), v1::RUN_STATE_INTERRUPTED);
   EXPECT_GE(run.telemetry_size(), acknowledged);
   std::printf("SIGKILL: %d samples on disk, %lld acknowledged to the client\n",
               run.telemetry_size(), static_cast<long long>(acknowledged));
@@ -296,7 +297,7 @@ TEST(Fault, SigkillLeavesAnInterruptedRunWithItsTelemetry) {
 // An injected backend fault ends the Execute with a clear status; the axis
 // refuses motion until cleared.
 void ExpectFaultThenRefusal(const std::string& faults_yaml, grpc::StatusCode end_code,
-                            const std::string& state) {
+                            v1::AxisState state) {
   const std::string config = WriteTempConfig(
       "axes:\n  - name: axis0\n    backend: virtual\n    virtual:\n      clock: accelerated\n"
       "      faults: {" + faults_yaml + "}\n");
@@ -328,15 +329,16 @@ void ExpectFaultThenRefusal(const std::string& faults_yaml, grpc::StatusCode end
 }
 
 TEST(Fault, LostLinkEndsTheExecuteAndFaultsTheAxis) {
-  ExpectFaultThenRefusal("lost_link_after_s: 1.0", grpc::UNAVAILABLE, "faulted");
+  ExpectFaultThenRefusal("lost_link_after_s: 1.0", grpc::UNAVAILABLE, v1::AXIS_STATE_FAULTED);
 }
 
 TEST(Fault, EStopInputLatches) {
-  ExpectFaultThenRefusal("e_stop_after_s: 1.0", grpc::FAILED_PRECONDITION, "e-stopped");
+  ExpectFaultThenRefusal("e_stop_after_s: 1.0", grpc::FAILED_PRECONDITION, v1::AXIS_STATE_ESTOPPED);
 }
 
 TEST(Fault, TrackingShutdownFaultsTheAxis) {
-  ExpectFaultThenRefusal("tracking_shutdown_after_s: 1.0", grpc::FAILED_PRECONDITION, "faulted");
+  ExpectFaultThenRefusal("tracking_shutdown_after_s: 1.0", grpc::FAILED_PRECONDITION,
+                         v1::AXIS_STATE_FAULTED);
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ v1::ExecuteSummary RunFiveCycles(v1::Motion::Stub& stub, const v1::VendorSetting
   v1::ExecuteSummary summary;
   const grpc::Status s = ExecuteToEnd(stub, r, 60, &summary);
   EXPECT_TRUE(s.ok()) << s.error_message();
-  EXPECT_EQ(summary.stop_reason(), "completed") << summary.detail();
+  EXPECT_EQ(summary.stop_reason(), v1::STOP_REASON_COMPLETED) << summary.detail();
   return summary;
 }
 

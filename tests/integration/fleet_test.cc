@@ -61,7 +61,7 @@ TEST_F(Fleet, ExecuteRunsOnEveryStageAndReportsEach) {
           &rc);
   EXPECT_EQ(rc, 0) << json;
   EXPECT_EQ(Count(json, "\"measured_cycle_hz\""), 3) << json;
-  EXPECT_EQ(Count(json, "\"completed\""), 3) << json;
+  EXPECT_EQ(Count(json, "\"STOP_REASON_COMPLETED\""), 3) << json;
 }
 
 // A fleet file gives each stage its own request: three stages, three
@@ -85,7 +85,7 @@ TEST_F(Fleet, AFleetFileRunsEachStageItsOwnRequest) {
   const std::string json =
       RunCommand(std::string(SHUTTLECTL_PATH) + " --json fleet run " + path + " 2>/dev/null", &rc);
   EXPECT_EQ(rc, 0) << json;
-  EXPECT_EQ(Count(json, "\"completed\""), 3) << json;
+  EXPECT_EQ(Count(json, "\"STOP_REASON_COMPLETED\""), 3) << json;
   EXPECT_NE(json.find("rig-b@" + stages_[1].target()), std::string::npos) << json;
   EXPECT_NE(json.find("\"requested_cycles\": 4"), std::string::npos) << json;
   EXPECT_NE(json.find("\"requested_cycles\": 2"), std::string::npos) << json;
@@ -109,7 +109,7 @@ TEST_F(Fleet, AFailingStageInAFleetFileStopsNoOther) {
   const std::string json =
       RunCommand(std::string(SHUTTLECTL_PATH) + " --json fleet run " + path + " 2>/dev/null", &rc);
   EXPECT_EQ(rc, 20 + static_cast<int>(grpc::StatusCode::OUT_OF_RANGE)) << json;
-  EXPECT_EQ(Count(json, "\"completed\""), 2) << json;
+  EXPECT_EQ(Count(json, "\"STOP_REASON_COMPLETED\""), 2) << json;
   EXPECT_NE(json.find("OUT_OF_RANGE"), std::string::npos) << json;
 
   // A misspelt key is refused before anything moves, naming the valid ones.

@@ -112,7 +112,7 @@ TEST_F(IdentifyTest, RecoversThePlantAndReplanningPredictsTheMeasuredRateBetter)
 
   // 1. The max-rate plan of the model, run on the heavier, stickier plant.
   const v1::ExecuteSummary first = Execute(MaxRate(0.04), 10);
-  ASSERT_EQ(first.stop_reason(), "completed") << first.detail();
+  ASSERT_EQ(first.stop_reason(), v1::STOP_REASON_COMPLETED) << first.detail();
 
   // 2. Identify from its telemetry.
   v1::IdentifyRequest request;
@@ -182,7 +182,7 @@ TEST_F(IdentifyTest, RecoversThePlantAndReplanningPredictsTheMeasuredRateBetter)
   }
   EXPECT_NEAR(planned.effective_inertia_kg_m2(), inertia, 1e-15);
   const v1::ExecuteSummary second = Execute(replan, 10);
-  ASSERT_EQ(second.stop_reason(), "completed") << second.detail();
+  ASSERT_EQ(second.stop_reason(), v1::STOP_REASON_COMPLETED) << second.detail();
   // Execute predicts with the plan's (identified) stage, as Plan did.
   EXPECT_NEAR(second.predicted_cycle_hz(), planned.predicted_cycle_hz(), 1e-9);
   const double replanned_error = second.measured_cycle_hz() / planned.predicted_cycle_hz() - 1.0;
@@ -199,7 +199,7 @@ TEST_F(IdentifyTest, RecoversThePlantAndReplanningPredictsTheMeasuredRateBetter)
 // by its cost (samples times window), naming the window.
 TEST_F(IdentifyTest, AWindowTooCostlyForTheRunIsRefused) {
   const v1::ExecuteSummary run = Execute(MaxRate(0.1), 150);  // about 125 s: 125,000 samples
-  ASSERT_EQ(run.stop_reason(), "completed") << run.detail();
+  ASSERT_EQ(run.stop_reason(), v1::STOP_REASON_COMPLETED) << run.detail();
   ASSERT_GT(run.telemetry_samples(), 100'000);
   v1::IdentifyRequest request;
   request.set_run_id(run.run_id());
@@ -227,7 +227,7 @@ TEST_F(IdentifyTest, PredictionsUseTheAxisStageWithItsLoad) {
     ASSERT_TRUE(stub_->Plan(&ctx, plan, &planned).ok());
   }
   const v1::ExecuteSummary run = Execute(MaxRate(0.03), 3);
-  ASSERT_EQ(run.stop_reason(), "completed") << run.detail();
+  ASSERT_EQ(run.stop_reason(), v1::STOP_REASON_COMPLETED) << run.detail();
   // Execute runs the plan's recommendation.
   EXPECT_NEAR(run.predicted_cycle_hz(), planned.recommendation().predicted_cycle_hz(), 1e-9);
 
@@ -284,7 +284,7 @@ TEST_F(IdentifyTest, BadRequestsNameTheFieldAndLeaveTheAxisReady) {
   request.clear_outlier_sigma();
 
   const v1::ExecuteSummary run = Execute(MaxRate(0.02), 2);
-  ASSERT_EQ(run.stop_reason(), "completed");
+  ASSERT_EQ(run.stop_reason(), v1::STOP_REASON_COMPLETED);
   request.set_run_id(run.run_id());
   request.set_half_window(1);
   status = identify(request);
@@ -304,7 +304,7 @@ TEST_F(IdentifyTest, BadRequestsNameTheFieldAndLeaveTheAxisReady) {
   grpc::ClientContext ctx;
   Deadline(ctx, 10);
   ASSERT_TRUE(stub_->DescribeStage(&ctx, v1::DescribeStageRequest(), &after).ok());
-  EXPECT_EQ(after.axis_state(), "ready");
+  EXPECT_EQ(after.axis_state(), v1::AXIS_STATE_READY);
   EXPECT_FALSE(after.busy());
 }
 

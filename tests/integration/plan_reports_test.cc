@@ -55,7 +55,7 @@ TEST_F(PlanReportsTest, MaxRatePlanCarriesEveryReport) {
   EXPECT_GT(t.paper_method_cycle_hz(), 0.0);
   EXPECT_NEAR(t.gain_over_symmetric(), t.cycle_hz() / t.symmetric_cycle_hz() - 1.0, 1e-12);
   EXPECT_DOUBLE_EQ(t.stroke_m(), 0.04);
-  EXPECT_FALSE(t.binding().limit().empty());
+  EXPECT_NE(t.binding().limit(), v1::LIMIT_UNSPECIFIED);
 
   ASSERT_TRUE(plan.has_feasible_settings());
   const v1::FeasibleSettings& f = plan.feasible_settings();
@@ -74,7 +74,7 @@ TEST_F(PlanReportsTest, MaxRatePlanCarriesEveryReport) {
   EXPECT_FALSE(plan.thermal().continuous());  // peak torque all the time
   EXPECT_GT(plan.thermal().rms_torque_n_m(), plan.thermal().rated_torque_n_m());
   EXPECT_GT(plan.thermal().time_allowed_s(), 0.0);
-  EXPECT_EQ(plan.thermal().binding().limit(), "thermal");
+  EXPECT_EQ(plan.thermal().binding().limit(), v1::LIMIT_THERMAL);
   ASSERT_TRUE(plan.has_energy());
   EXPECT_GT(plan.energy().motoring_work_j(), 0.0);
   EXPECT_GE(plan.energy().regenerated_share(), 0.0);
@@ -119,7 +119,7 @@ TEST_F(PlanReportsTest, FeasibleSettingsAreFollowedOnTheStage) {
   run.set_cycles(6);
   v1::ExecuteSummary summary;
   ASSERT_TRUE(ExecuteToEnd(*stub_, run, 60, &summary).ok());
-  ASSERT_EQ(summary.stop_reason(), "completed") << summary.detail();
+  ASSERT_EQ(summary.stop_reason(), v1::STOP_REASON_COMPLETED) << summary.detail();
   std::printf("feasible settings %.1f rpm, %.0f rpm/s: measured %.4f Hz, predicted %.4f Hz "
               "(%+.3f %%), commanded trapezoid %.4f Hz\n",
               feasible.vel_limit_rpm(), feasible.acc_limit_rpm_s(), summary.measured_cycle_hz(),
@@ -141,7 +141,7 @@ TEST_F(PlanReportsTest, NoMeasuredRateBeatsTheTimeOptimalRate) {
     run.set_cycles(4);
     v1::ExecuteSummary summary;
     ASSERT_TRUE(ExecuteToEnd(*stub_, run, 60, &summary).ok());
-    ASSERT_EQ(summary.stop_reason(), "completed") << summary.detail();
+    ASSERT_EQ(summary.stop_reason(), v1::STOP_REASON_COMPLETED) << summary.detail();
     std::printf("%.1f cm: measured %.4f Hz, time-optimal %.4f Hz (%.2f %% below it)\n",
                 100.0 * stroke_m, summary.measured_cycle_hz(), plan.time_optimal().cycle_hz(),
                 100.0 * (1.0 - summary.measured_cycle_hz() / plan.time_optimal().cycle_hz()));

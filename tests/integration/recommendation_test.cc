@@ -66,7 +66,7 @@ TEST_F(RecommendationTest, FixedRateGivesSettingsThatKeepTheRate) {
   ASSERT_TRUE(Plan(FixedRate(0.04, 2.0), &plan).ok());
   ASSERT_TRUE(plan.has_recommendation());
   const v1::Recommendation& r = plan.recommendation();
-  EXPECT_EQ(r.kind(), "target_rate");
+  EXPECT_EQ(r.kind(), v1::RECOMMENDATION_KIND_TARGET_RATE);
   const v1::VendorSettings& s = r.vendor_settings();
   EXPECT_EQ(s.distance_counts(), 51200);
   EXPECT_GT(s.vel_limit_rpm(), 0.0);
@@ -97,7 +97,7 @@ TEST_F(RecommendationTest, AFixedRateExecutesAtTheRate) {
   run.set_cycles(10);
   v1::ExecuteSummary summary;
   ASSERT_TRUE(ExecuteToEnd(*stub_, run, 120, &summary).ok());
-  ASSERT_EQ(summary.stop_reason(), "completed") << summary.detail();
+  ASSERT_EQ(summary.stop_reason(), v1::STOP_REASON_COMPLETED) << summary.detail();
   std::printf("2 Hz at 4 cm: measured %.4f Hz, predicted %.4f Hz (%+.3f %%)\n",
               summary.measured_cycle_hz(), summary.predicted_cycle_hz(),
               100.0 * summary.rate_error());
@@ -195,7 +195,7 @@ TEST_F(RecommendationTest, EveryGoalLeadsWithARecommendation) {
   ASSERT_TRUE(plan.has_recommendation());
   // The reference settings lag the command (METHOD.md) but stay within the
   // tracking limit: they are the answer, and what the main job executes.
-  EXPECT_EQ(plan.recommendation().kind(), "max_rate");
+  EXPECT_EQ(plan.recommendation().kind(), v1::RECOMMENDATION_KIND_MAX_RATE);
   EXPECT_EQ(plan.recommendation().vendor_settings().SerializeAsString(),
             plan.vendor_settings().SerializeAsString());
   EXPECT_FALSE(plan.recommendation().followable());
@@ -205,7 +205,8 @@ TEST_F(RecommendationTest, EveryGoalLeadsWithARecommendation) {
   max_rate.mutable_options()->set_tracking_limit_counts(1500);
   v1::PlanResponse tight;
   ASSERT_TRUE(Plan(max_rate, &tight).ok());
-  EXPECT_EQ(tight.recommendation().kind(), "tracking") << tight.recommendation().why();
+  EXPECT_EQ(tight.recommendation().kind(), v1::RECOMMENDATION_KIND_TRACKING)
+      << tight.recommendation().why();
   EXPECT_LT(tight.recommendation().predicted_cycle_hz(),
             plan.recommendation().predicted_cycle_hz());
   EXPECT_GE(tight.recommendation().predicted_cycle_hz(),
@@ -221,7 +222,7 @@ TEST_F(RecommendationTest, EveryGoalLeadsWithARecommendation) {
   *predict.mutable_predict()->mutable_vendor_settings() =
       ReferenceSettingsMove(1).vendor_settings();
   ASSERT_TRUE(Plan(predict, &plan).ok());
-  EXPECT_EQ(plan.recommendation().kind(), "predict");
+  EXPECT_EQ(plan.recommendation().kind(), v1::RECOMMENDATION_KIND_PREDICT);
 
   max_rate.mutable_options()->set_tracking_limit_counts(-1);
   EXPECT_EQ(BadRequestField(Plan(max_rate, &plan)), "options.tracking_limit_counts");
@@ -235,9 +236,9 @@ TEST_F(RecommendationTest, AContinuousDutyHoldsAndAFasterRateDoesNot) {
   v1::PlanResponse plan;
   ASSERT_TRUE(Plan(duty, &plan).ok());
   const v1::Recommendation& r = plan.recommendation();
-  EXPECT_EQ(r.kind(), "duty");
+  EXPECT_EQ(r.kind(), v1::RECOMMENDATION_KIND_DUTY);
   EXPECT_TRUE(r.thermal_continuous());
-  EXPECT_EQ(plan.binding().limit(), "thermal");
+  EXPECT_EQ(plan.binding().limit(), v1::LIMIT_THERMAL);
   // The plan's own thermal report is of that cycle, not the max rate's.
   EXPECT_TRUE(plan.thermal().continuous());
   EXPECT_EQ(plan.vendor_settings().SerializeAsString(), r.vendor_settings().SerializeAsString());
@@ -291,7 +292,7 @@ TEST(CustomStage, TheExampleConfigPlansAndRunsAtItsMotorsSpeed) {
   run.set_cycles(3);
   v1::ExecuteSummary summary;
   ASSERT_TRUE(ExecuteToEnd(*stub, run, 60, &summary).ok());
-  ASSERT_EQ(summary.stop_reason(), "completed") << summary.detail();
+  ASSERT_EQ(summary.stop_reason(), v1::STOP_REASON_COMPLETED) << summary.detail();
   EXPECT_GT(summary.vendor_settings().vel_limit_rpm(), 3000.0);
   std::printf(
       "custom stage, 10 cm at the max rate: measured %.4f Hz, predicted %.4f Hz "

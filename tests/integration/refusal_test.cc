@@ -219,7 +219,7 @@ TEST(Refusal, ExecuteAndSweepValuesAreRefusedNotCoerced) {
   // ListRuns: only the run states.
   grpc::ClientContext ctx;
   v1::ListRunsRequest list;
-  list.set_state("no-such-state");
+  list.set_state(static_cast<v1::RunState>(99));  // no such value
   v1::ListRunsResponse runs;
   const grpc::Status s = stub->ListRuns(&ctx, list, &runs);
   EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);

@@ -127,9 +127,9 @@ std::optional<v1::StageDescription> DescribeFirstAxis(v1::Motion::Stub& stub) {
 
 }  // namespace
 
-std::string AxisState(v1::Motion::Stub& stub) {
+v1::AxisState AxisState(v1::Motion::Stub& stub) {
   const std::optional<v1::StageDescription> d = DescribeFirstAxis(stub);
-  return d ? d->axis_state() : "unreachable";
+  return d ? d->axis_state() : v1::AXIS_STATE_UNSPECIFIED;
 }
 
 std::string AxisFault(v1::Motion::Stub& stub) {

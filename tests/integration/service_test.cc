@@ -66,7 +66,7 @@ TEST_F(ServiceTest, PlanMaxRateOverTheWireEqualsThePlanner) {
   const auto local = planner::PlanMaxRate(planner::ReferenceStage(), 0.015, {});
   ASSERT_TRUE(local.ok());
   EXPECT_DOUBLE_EQ(response.cycle_hz(), local->cycle_hz);
-  EXPECT_EQ(response.branch(), "max_trajectory");
+  EXPECT_EQ(response.branch(), v1::BRANCH_MAX_TRAJECTORY);
   EXPECT_EQ(response.vendor_settings().distance_counts(), 19200);
   EXPECT_DOUBLE_EQ(response.predicted_cycle_hz(), local->prediction.predicted_cycle_hz);
 }
@@ -79,7 +79,7 @@ TEST_F(ServiceTest, FixedRatePlanReturnsTheTrajectory) {
   grpc::ClientContext ctx;
   Deadline(ctx);
   ASSERT_TRUE(stub_->Plan(&ctx, request, &response).ok());
-  EXPECT_EQ(response.branch(), "real_torque");
+  EXPECT_EQ(response.branch(), v1::BRANCH_REAL_TORQUE);
   EXPECT_EQ(response.trajectory().time_s_size(), 201);
   EXPECT_NEAR(response.desired_peak_rpm(), 2560.0, 1e-6);
 }
@@ -133,7 +133,7 @@ TEST_F(ServiceTest, ExecuteStreamsTelemetryAndRecordsTheRun) {
   ASSERT_TRUE(events.back().has_summary());
   const v1::ExecuteSummary& summary = events.back().summary();
   EXPECT_EQ(summary.completed_cycles(), 4);
-  EXPECT_EQ(summary.stop_reason(), "completed");
+  EXPECT_EQ(summary.stop_reason(), v1::STOP_REASON_COMPLETED);
   EXPECT_GT(summary.measured_cycle_hz(), 0.0);
   std::cout << "4 cm reference settings: measured " << summary.measured_cycle_hz()
             << " Hz, predicted " << summary.predicted_cycle_hz() << " Hz\n";
@@ -157,7 +157,7 @@ TEST_F(ServiceTest, ExecuteStreamsTelemetryAndRecordsTheRun) {
   grpc::ClientContext ctx;
   Deadline(ctx);
   ASSERT_TRUE(stub_->GetRun(&ctx, get, &run).ok());
-  EXPECT_EQ(run.state(), "completed");
+  EXPECT_EQ(run.state(), v1::RUN_STATE_COMPLETED);
   EXPECT_EQ(run.telemetry_size(), streamed);
   EXPECT_EQ(run.summary().completed_cycles(), 4);
 }
@@ -198,17 +198,17 @@ TEST_F(ServiceTest, CancelledExecuteStopsTheAxisAndIsRecorded) {
     v1::GetRunRequest get;
     get.set_run_id(run_id);
     ASSERT_TRUE(stub_->GetRun(&get_ctx, get, &run).ok());
-    if (run.state() != "running") break;
+    if (run.state() != v1::RUN_STATE_RUNNING) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  EXPECT_EQ(run.state(), "cancelled");
-  EXPECT_EQ(run.summary().stop_reason(), "cancelled");
+  EXPECT_EQ(run.state(), v1::RUN_STATE_CANCELLED);
+  EXPECT_EQ(run.summary().stop_reason(), v1::STOP_REASON_CANCELLED);
   EXPECT_LT(run.summary().completed_cycles(), 500);
   EXPECT_GT(run.telemetry_samples(), 0);
   v1::StageDescription d;
   grpc::ClientContext dctx;
   ASSERT_TRUE(stub_->DescribeStage(&dctx, v1::DescribeStageRequest(), &d).ok());
-  EXPECT_EQ(d.axis_state(), "ready") << d.fault();
+  EXPECT_EQ(d.axis_state(), v1::AXIS_STATE_READY) << d.fault();
 }
 
 TEST_F(ServiceTest, EStopLatchesUntilCleared) {
@@ -218,7 +218,7 @@ TEST_F(ServiceTest, EStopLatchesUntilCleared) {
   {
     grpc::ClientContext ctx;
     ASSERT_TRUE(stub_->Stop(&ctx, stop, &response).ok());
-    EXPECT_EQ(response.axis_state(), "e-stopped");
+    EXPECT_EQ(response.axis_state(), v1::AXIS_STATE_ESTOPPED);
   }
   std::vector<v1::ExecuteEvent> events;
   EXPECT_EQ(Execute(ReferenceSettingsMove(1, 19200), &events).error_code(), grpc::FAILED_PRECONDITION);

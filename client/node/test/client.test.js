@@ -9,8 +9,16 @@
 
 const { describe, it, before, after } = require('node:test');
 const assert = require('node:assert/strict');
+const protoLoader = require('@grpc/proto-loader');
 const {
-  connect, ShuttleError, decodeViolations, decodeOutOfReach, formatOutOfReach, grpc,
+  connect,
+  ShuttleError,
+  decodeViolations,
+  decodeOutOfReach,
+  formatOutOfReach,
+  grpc,
+  label,
+  PROTO_DIR,
 } = require('../shuttle.js');
 
 const TARGET = process.env.SHUTTLE_TARGET || '127.0.0.1:50051';
@@ -42,7 +50,7 @@ describe('shuttle client against a real shuttled', () => {
 
   it('plan: the max rate at a 4 cm stroke', async () => {
     const plan = await client.plan({ max_rate: { stroke_m: 0.04 }, omit_trajectory: true });
-    assert.equal(plan.branch, 'max_trajectory');
+    assert.equal(plan.branch, 'BRANCH_MAX_TRAJECTORY');
     assert.ok(Math.abs(plan.stroke_m - 0.04) < 1e-12, `stroke_m ${plan.stroke_m}`);
     assert.ok(plan.cycle_hz > 0, `cycle_hz ${plan.cycle_hz}`);
     assert.ok(plan.predicted_cycle_hz > 0, `predicted_cycle_hz ${plan.predicted_cycle_hz}`);
@@ -58,7 +66,7 @@ describe('shuttle client against a real shuttled', () => {
       fixed_rate: { stroke_m: 0.04, cycle_hz: 2, profile: 'PROFILE_SHAPE_TRAPEZOIDAL' },
       options: { mode: 'PLANNER_MODE_PAPER' },
     });
-    assert.equal(plan.mode, 'paper');
+    assert.equal(plan.mode, 'PLANNER_MODE_PAPER');
     assert.ok(plan.cycle_hz > 0);
     assert.equal(plan.trajectory.time_s.length, plan.trajectory.position_m.length);
     assert.ok(plan.trajectory.time_s.length > 2);
@@ -86,17 +94,20 @@ describe('shuttle client against a real shuttled', () => {
     const plan = await client.plan({ max_rate: { stroke_m: 0.04 }, omit_trajectory: true });
     const r = plan.recommendation;
     assert.ok(r, 'recommendation');
-    assert.ok(['max_rate', 'tracking', 'feasible'].includes(r.kind), r.kind);
+    assert.ok(
+        ['RECOMMENDATION_KIND_MAX_RATE', 'RECOMMENDATION_KIND_TRACKING'].includes(r.kind), r.kind);
     assert.ok(r.vendor_settings.distance_counts > 0);
     assert.ok(r.predicted_cycle_hz > 0);
     assert.ok(r.predicted_cycle_hz_low <= r.predicted_cycle_hz);
     assert.ok(r.predicted_cycle_hz_high >= r.predicted_cycle_hz);
     assert.equal(typeof r.followable, 'boolean');
     assert.ok(r.binding && typeof r.binding.limit === 'string');
+    assert.match(r.binding.limit, /^LIMIT_/);
+    assert.notEqual(r.binding.limit, 'LIMIT_UNSPECIFIED');
     assert.ok(r.why.length > 0);
     assert.equal(r.stroke_shortfall_m, 0);
     const held = await client.plan({ max_rate: { stroke_m: 0.04, duty: { continuous: true } }, omit_trajectory: true });
-    assert.equal(held.recommendation.kind, 'duty');
+    assert.equal(held.recommendation.kind, 'RECOMMENDATION_KIND_DUTY');
     assert.equal(held.recommendation.thermal_continuous, true);
     assert.ok(held.recommendation.predicted_cycle_hz <= r.predicted_cycle_hz * (1 + 1e-9));
   });
@@ -201,13 +212,18 @@ describe('shuttle client against a real shuttled', () => {
     const summaries = events.filter((e) => e.event === 'summary').map((e) => e.summary);
     assert.equal(summaries.length, 1);
     assert.equal(summaries[0].run_id, runId);
-    assert.equal(summaries[0].stop_reason, 'completed');
+    assert.equal(summaries[0].stop_reason, 'STOP_REASON_COMPLETED');
+    assert.match(summaries[0].axis_state, /^AXIS_STATE_/);
+    assert.notEqual(summaries[0].axis_state, 'AXIS_STATE_UNSPECIFIED');
+    assert.ok(
+        Number.isInteger(summaries[0].alerts) && summaries[0].alerts >= 0,
+        String(summaries[0].alerts));
     assert.equal(summaries[0].completed_cycles, 3);
     assert.ok(summaries[0].measured_cycle_hz > 0);
 
     const run = await client.getRun(runId);
     assert.equal(run.run_id, runId);
-    assert.equal(run.state, 'completed');
+    assert.equal(run.state, 'RUN_STATE_COMPLETED');
     assert.equal(run.summary.completed_cycles, 3);
     assert.ok(run.telemetry_samples > 0);
     assert.deepEqual(run.telemetry, []);
@@ -216,8 +232,11 @@ describe('shuttle client against a real shuttled', () => {
 
     const runs = await client.listRuns();
     assert.ok(runs.some((r) => r.run_id === runId));
-    const completed = await client.listRuns({ limit: 1, state: 'completed' });
+    const completed = await client.listRuns({limit: 1, state: 'RUN_STATE_COMPLETED'});
     assert.equal(completed.length, 1);
+    assert.equal(completed[0].state, 'RUN_STATE_COMPLETED');
+    // A state that is no RunState name (the wire would drop it: no filter) is refused.
+    await assert.rejects(client.listRuns({limit: 1, state: 'completed'}), TypeError);
   });
 
   it('getRun: an unknown run is NOT_FOUND', async () => {
@@ -230,6 +249,36 @@ describe('shuttle client against a real shuttled', () => {
     const description = await client.describeStage();
     assert.ok(description.axis.length > 0);
     assert.ok(description.axes.includes(description.axis));
+    assert.match(description.axis_state, /^AXIS_STATE_/);
+    assert.notEqual(description.axis_state, 'AXIS_STATE_UNSPECIFIED');
+  });
+
+  it('label: an enum value without its prefix, lower case', () => {
+    assert.equal(label('STOP_REASON_COMPLETED'), 'completed');
+    assert.equal(label('AXIS_STATE_ESTOPPED'), 'estopped');
+    assert.equal(label('LIMIT_TORQUE_ENVELOPE'), 'torque_envelope');
+    assert.equal(label('RECOMMENDATION_KIND_MAX_RATE'), 'max_rate');
+    assert.equal(label('BRANCH_MAX_TO_REAL'), 'max_to_real');
+    assert.equal(label('PLANNER_MODE_PAPER'), 'paper');
+    assert.equal(label('RUN_STATE_INTERRUPTED'), 'interrupted');
+    assert.equal(label('ALERT_BIT_E_STOP'), 'e_stop');
+    // What the protos do not name as an enum value, as String(value).
+    assert.equal(label(7), '7');
+    assert.equal(label('completed'), 'completed');
+    assert.equal(label('toString'), 'toString');
+    // Every enum of the protos: each value's prefix is stripped (its type
+    // name in UPPER_SNAKE_CASE), leaving the rest of its name.
+    const definition = protoLoader.loadSync('shuttle/v1/motion.proto', {includeDirs: [PROTO_DIR]});
+    const enums = Object.values(definition)
+                      .filter((d) => d.format && d.format.includes('EnumDescriptorProto'));
+    assert.ok(enums.length >= 10, `${enums.length} enums`);
+    for (const {type} of enums) {
+      const prefix = type.name.replace(/([a-z0-9])([A-Z])/g, '$1_$2').toUpperCase() + '_';
+      for (const {name} of type.value) {
+        assert.ok(name.startsWith(prefix), `${type.name}.${name}: not prefixed ${prefix}`);
+        assert.equal(label(name), name.slice(prefix.length).toLowerCase());
+      }
+    }
   });
 
   it('decodeViolations: a hand-built google.rpc.Status', () => {

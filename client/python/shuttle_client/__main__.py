@@ -13,7 +13,7 @@ is refused with a hint. A plot writes its PNG (its path on stderr); with
 nothing to draw it writes none. The envelope and trajectory plots print the
 plan's recommendation (what to program) on stdout; with --rate max, --duty
 (continuous, or a run's length from cold, e.g. 2h) makes it the highest rate
-the motor holds that long (kind "duty"). Exit codes as
+the motor holds that long (kind duty). Exit codes as
 shuttlectl's (EXIT_CODES); a fixed rate the motor cannot reach exits 31
 (OUT_OF_RANGE) naming the max rate at the stroke and the max stroke at the
 rate.
@@ -26,7 +26,9 @@ import os
 import sys
 
 from . import units
+from ._stubs import plan_pb2
 from .client import DEFAULT_TARGET, ShuttleClient, ShuttleError
+from .labels import label
 
 EXIT_USAGE = 2
 EXIT_POINTS_FAILED = 5
@@ -293,7 +295,7 @@ def format_recommendation(plan, requested_stroke_m=None):
     band = ""
     if r.predicted_cycle_hz_low > 0 and r.predicted_cycle_hz_high > 0:
         band = f" (band {r.predicted_cycle_hz_low:.4g} to {r.predicted_cycle_hz_high:.4g} Hz)"
-    lines = [f"recommendation ({r.kind or 'unnamed'}): {settings}",
+    lines = [f"recommendation ({label(plan_pb2.RecommendationKind, r.kind)}): {settings}",
              f"  predicted {r.predicted_cycle_hz:.4g} Hz{band} at a stroke of {r.stroke_m:.4g} m"]
     shortfall = r.stroke_shortfall_m or plan.stroke_shortfall_m
     if shortfall > 0:
@@ -303,7 +305,7 @@ def format_recommendation(plan, requested_stroke_m=None):
     thermal = ("continuous" if r.thermal_continuous
                else f"{r.thermal_time_allowed_s:.4g} s from cold")
     lines.append(f"  followable: {_yes_no(r.followable)}; thermal: {thermal}; binding: "
-                 f"{r.binding.limit or 'none'}")
+                 f"{label(plan_pb2.Limit, r.binding.limit)}")
     if r.why:
         lines.append(f"  why: {r.why}")
     return "\n".join(lines)

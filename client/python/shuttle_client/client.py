@@ -6,6 +6,7 @@ the motor cannot reach, the shuttle.v1.RateOutOfReach detail."""
 import grpc
 
 from . import _stubs  # noqa: F401  (puts the generated stubs on sys.path)
+from . import labels
 from google.rpc import error_details_pb2
 from shuttle.v1 import calibrate_pb2, execute_pb2, identify_pb2, motion_pb2, motion_pb2_grpc
 from shuttle.v1 import plan_pb2, runs_pb2
@@ -96,6 +97,22 @@ class ShuttleError(Exception):
                 elif detail.Is(reach.DESCRIPTOR) and detail.Unpack(reach):
                     out_of_reach = reach
         return cls(error.code(), error.details() or "", violations, target, out_of_reach)
+
+
+def run_state(state):
+    """The runs_pb2.RunState of a run-state filter: a label ("completed",
+    any case), a RunState value, or None / "" for every run
+    (RUN_STATE_UNSPECIFIED). ValueError naming the valid labels for
+    anything else."""
+    if state is None or (isinstance(state, str) and not state.strip()):
+        return runs_pb2.RUN_STATE_UNSPECIFIED
+    if isinstance(state, str):
+        return labels.value_of(runs_pb2.RunState, state, "state")
+    if isinstance(state, bool) or not isinstance(state, int) or \
+            state not in runs_pb2.RunState.values():
+        raise ValueError(f"state {state!r}: expected one of "
+                         f"{', '.join(labels.labels(runs_pb2.RunState))} (or a RunState value)")
+    return state
 
 
 def _stage(stage=None, motor=None, load_kg=None, effective_inertia_kg_m2=None,
@@ -324,8 +341,9 @@ class ShuttleClient:
     def plan_max_rate(self, stroke_m, duty=None, **options):
         """The max cycle rate for a one-way stroke [m]; with `duty`
         ("continuous", or a run's length [s] from cold) the highest rate the
-        motor holds that long (recommendation.kind "duty"). The response
-        carries the sampled max trajectory unless omit_trajectory."""
+        motor holds that long (recommendation.kind
+        RECOMMENDATION_KIND_DUTY). The response carries the sampled max
+        trajectory unless omit_trajectory."""
         return self.plan(plan_request(stroke_m=stroke_m, duty=duty, **options))
 
     def plan_fixed_rate(self, stroke_m, cycle_hz, profile="trapezoidal",
@@ -487,11 +505,15 @@ class ShuttleClient:
                                calibrate_pb2.ListCalibrationsRequest(axis=axis))
         return list(response.calibrations)
 
-    def runs(self, limit=0, state=""):
-        """Run records, newest first."""
-        response = self._unary(self._stub.ListRuns, runs_pb2.ListRunsRequest(limit=limit,
-                                                                              state=state))
-        return list(response.runs)
+    def runs(self, limit=0, state=None):
+        """Run records, newest first (at most `limit`; 0: the server's 50).
+        `state` filters them: a run state's label ("completed", "failed",
+        ...; labels.labels(runs_pb2.RunState) lists them) or a
+        runs_pb2.RunState value; None, "" or RUN_STATE_UNSPECIFIED: every
+        run. ValueError (nothing sent) for an unknown state, naming the
+        valid ones."""
+        request = runs_pb2.ListRunsRequest(limit=int(limit), state=run_state(state))
+        return list(self._unary(self._stub.ListRuns, request).runs)
 
     def get_run(self, run_id, include_telemetry=False):
         """One run record, with its telemetry when asked."""

@@ -15,6 +15,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
+from ._stubs import plan_pb2  # noqa: E402
+from .labels import label as enum_label  # noqa: E402  ("label" is a plot's word here)
+
 _RPM_TO_RAD_S = 2.0 * math.pi / 60.0
 _DPI = 120
 
@@ -341,7 +344,8 @@ def envelope(description, plan, out, torque_level="peak", friction=True, title=N
     axes.set_xlim(0, cap * 1.05)
     axes.set_ylim(bottom=0)
     axes.set_title(title or f"Torque-speed envelope ({description.axis or 'stage'}): "
-                            f"{plan.branch}, {plan.stroke_m * 100:.3g} cm at {plan.cycle_hz:.3g} Hz")
+                            f"{enum_label(plan_pb2.Branch, plan.branch)}, "
+                            f"{plan.stroke_m * 100:.3g} cm at {plan.cycle_hz:.3g} Hz")
     axes.grid(True, alpha=0.3)
     axes.legend(fontsize="small")
     return _save(figure, out)
@@ -382,6 +386,7 @@ def trajectory(plan, out, title=None):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="small", loc="upper right")
     axes[-1].set_xlabel("time [s]")
-    axes[0].set_title(title or f"One cycle: {plan.branch}, {plan.stroke_m * 100:.3g} cm at "
-                               f"{plan.cycle_hz:.3g} Hz ({plan.mode})")
+    axes[0].set_title(title or f"One cycle: {enum_label(plan_pb2.Branch, plan.branch)}, "
+                               f"{plan.stroke_m * 100:.3g} cm at {plan.cycle_hz:.3g} Hz "
+                               f"({enum_label(plan_pb2.PlannerMode, plan.mode)})")
     return _save(figure, out)

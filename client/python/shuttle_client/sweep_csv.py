@@ -1,10 +1,14 @@
 """A sweep's points as CSV, written row by row as they arrive (nothing held).
 The columns are fixed, whatever the sweep: the point, its rates (measured
-only on executed sweeps), the vendor settings and binding, three of the
-beyond-the-paper rates (0 under paper_columns_only), the error. shuttlectl's
-CSV chooses its columns by request and carries more of them."""
+only on executed sweeps), the vendor settings and binding (the limit's
+label, e.g. torque_envelope), three of the beyond-the-paper rates (0 under
+paper_columns_only), the error. shuttlectl's CSV chooses its columns by
+request and carries more of them."""
 
 import csv
+
+from ._stubs import plan_pb2
+from .labels import label
 
 # (column, value of a SweepPoint)
 COLUMNS = (
@@ -23,7 +27,7 @@ COLUMNS = (
     ("vel_limit_rpm", lambda p: p.vendor_settings.vel_limit_rpm),
     ("acc_limit_rpm_s", lambda p: p.vendor_settings.acc_limit_rpm_s),
     ("dwell_ms", lambda p: p.vendor_settings.dwell_ms),
-    ("binding", lambda p: p.binding.limit),
+    ("binding", lambda p: label(plan_pb2.Limit, p.binding.limit)),
     ("paper_method_cycle_hz", lambda p: p.paper_method_cycle_hz),
     ("time_optimal_cycle_hz", lambda p: p.time_optimal_cycle_hz),
     ("feasible_cycle_hz", lambda p: p.feasible_cycle_hz),

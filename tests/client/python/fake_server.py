@@ -8,8 +8,10 @@ motor cannot reach (above REACH_SHARE of the fake's max rate: about 2.8 Hz
 at 4 cm) with a shuttle.v1.RateOutOfReach detail beside the BadRequest, and
 that rate kept on a shorter stroke with allow_shorter_stroke (the shortfall
 in stroke_shortfall_m), made-up beyond-the-paper reports (time-optimal >=
-symmetric >= feasible settings, paper-compatible near symmetric) and a
-made-up Identify fit.
+symmetric >= feasible settings, paper-compatible near symmetric), a
+made-up Identify fit, the outputs' enums as shuttled sets them (branch,
+mode, kind, limit, stop reason, axis and run states) and ListRuns' state
+filter.
 
     python3 fake_server.py [--port 0]   # prints "127.0.0.1:<port>", serves until killed
 
@@ -124,9 +126,10 @@ def _refuse_rate(context, goal, load_kg):
 
 
 def _recommend(out, settings, predicted_hz, stroke_m, kind, why, thermal, shortfall_m=0.0,
-               binding="torque_envelope"):
+               binding=plan_pb2.LIMIT_TORQUE_ENVELOPE):
     """Fills a Recommendation like shuttled's: the settings, their prediction
-    with a +-2 % band, followable, the thermal check and why."""
+    with a +-2 % band, followable, the thermal check, the binding limit (a
+    plan_pb2.Limit), the kind (a plan_pb2.RecommendationKind) and why."""
     out.vendor_settings.CopyFrom(settings)
     out.predicted_cycle_hz = predicted_hz
     out.predicted_cycle_hz_low = predicted_hz * 0.98
@@ -188,7 +191,7 @@ def _thermal(options, load_kg, out):
         out.thermal_load / (out.thermal_load - 1.0))
     out.time_constant_s = tau
     if not out.continuous:
-        out.binding.limit = "thermal"
+        out.binding.limit = plan_pb2.LIMIT_THERMAL
 
 
 def _energy(options, out):
@@ -219,7 +222,7 @@ def _time_optimal(stroke_m, load_kg, out):
     out.brake_time_s = out.move_time_s * 0.45
     out.peak_speed_rpm = 3000.0
     out.switch_position_m = stroke_m * 0.6
-    out.binding.limit = "torque_envelope"
+    out.binding.limit = plan_pb2.LIMIT_TORQUE_ENVELOPE
 
 
 def _feasible(stroke_m, load_kg, out):
@@ -232,7 +235,7 @@ def _feasible(stroke_m, load_kg, out):
     out.shortfall = 1.0 - feasible / time_optimal
     out.move_time_s = 1.0 / (2.0 * feasible) - DWELL_S
     out.peak_speed_rpm = 2800.0
-    out.binding.limit = "torque_envelope"
+    out.binding.limit = plan_pb2.LIMIT_TORQUE_ENVELOPE
 
 
 def _trapezoid(stroke_m, cycle_hz, nodes=200, ramp=0.125):
@@ -283,6 +286,7 @@ def _sweep_point(request, index, stroke_m, load_kg):
     point.cycle_hz = _rate(stroke_m, load_kg)
     point.vendor_settings.CopyFrom(_vendor(stroke_m))
     point.predicted_cycle_hz = point.cycle_hz * 0.97
+    point.binding.limit = plan_pb2.LIMIT_TORQUE_ENVELOPE
     if not request.paper_columns_only:
         (point.time_optimal_cycle_hz, point.symmetric_cycle_hz,
          point.paper_method_cycle_hz, point.feasible_cycle_hz) = _rates(stroke_m, load_kg)
@@ -307,9 +311,10 @@ def _sweep_point(request, index, stroke_m, load_kg):
 
 def _answer_duty(context, request, response):
     """A max rate with a duty, as shuttled answers it: the highest rate the
-    duty holds (made up: the RMS torque scales with the rate), branch "duty",
-    recommendation kind "duty"; INVALID_ARGUMENT for a duty that is neither
-    continuous nor a duration > 0, or both."""
+    duty holds (made up: the RMS torque scales with the rate), branch
+    BRANCH_DUTY, recommendation kind RECOMMENDATION_KIND_DUTY;
+    INVALID_ARGUMENT for a duty that is neither continuous nor a duration
+    > 0, or both."""
     duty = request.max_rate.duty
     if duty.continuous == (duty.duration_s != 0.0):
         message = (f"max_rate.duty.duration_s = {duty.duration_s:g}: give continuous or a "
@@ -333,7 +338,7 @@ def _answer_duty(context, request, response):
     settings.CopyFrom(response.vendor_settings)
     settings.vel_limit_rpm *= share
     settings.acc_limit_rpm_s *= share * share
-    response.branch = "duty"
+    response.branch = plan_pb2.BRANCH_DUTY
     response.vendor_settings.CopyFrom(settings)
     response.predicted_cycle_hz *= share
     text = "continuously" if duty.continuous else f"for {duty.duration_s:g} s from cold"
@@ -342,8 +347,8 @@ def _answer_duty(context, request, response):
            "max rate")
     response.branch_reason = why
     _recommend(response.recommendation, settings, response.predicted_cycle_hz,
-               response.stroke_m, "duty", why, held,
-               binding="thermal" if share < 1.0 else "torque_envelope")
+               response.stroke_m, plan_pb2.RECOMMENDATION_KIND_DUTY, why, held,
+               binding=plan_pb2.LIMIT_THERMAL if share < 1.0 else plan_pb2.LIMIT_TORQUE_ENVELOPE)
 
 
 class FakeMotion(motion_pb2_grpc.MotionServicer):
@@ -354,14 +359,17 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
         load = request.stage.load_kg if request.stage.HasField("load_kg") else 0.0
         goal = request.WhichOneof("goal")
         _check_models(context, request.stage, request.options)
-        response = plan_pb2.PlanResponse(mode="physical" if request.options.mode == 2 else "paper")
+        response = plan_pb2.PlanResponse(
+            mode=plan_pb2.PLANNER_MODE_PHYSICAL
+            if request.options.mode == plan_pb2.PLANNER_MODE_PHYSICAL
+            else plan_pb2.PLANNER_MODE_PAPER)
         response.effective_inertia_kg_m2 = (request.stage.effective_inertia_kg_m2
                                             if request.stage.HasField("effective_inertia_kg_m2")
                                             else INERTIA)
         if goal == "max_rate":
             stroke = request.max_rate.stroke_m
             _check_stroke(context, stroke, "max_rate.stroke_m")
-            response.branch = "max_trajectory"
+            response.branch = plan_pb2.BRANCH_MAX_TRAJECTORY
             response.cycle_hz = _rate(stroke, load)
         elif goal == "fixed_rate":
             fixed = request.fixed_rate
@@ -373,10 +381,10 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
             response.cycle_hz = fixed.cycle_hz
             if fixed.cycle_hz <= _max_reach_hz(fixed.stroke_m, load):
                 stroke = fixed.stroke_m
-                response.branch = "real_torque"
+                response.branch = plan_pb2.BRANCH_REAL_TORQUE
             elif fixed.allow_shorter_stroke:  # keep the time, give up stroke
                 stroke = _max_reach_stroke_m(fixed.cycle_hz, load)
-                response.branch = "max_to_real"
+                response.branch = plan_pb2.BRANCH_MAX_TO_REAL
                 response.stroke_shortfall_m = fixed.stroke_m - stroke
             else:
                 _refuse_rate(context, fixed, load)
@@ -384,10 +392,10 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
                 response.desired.CopyFrom(_trapezoid(fixed.stroke_m, response.cycle_hz))
         elif goal == "stroke_for_rate":
             stroke = 0.1076 / request.stroke_for_rate.cycle_hz
-            response.branch = "max_trajectory"
+            response.branch = plan_pb2.BRANCH_MAX_TRAJECTORY
             response.cycle_hz = request.stroke_for_rate.cycle_hz
         elif goal == "predict":
-            response.branch = "vendor_prediction"
+            response.branch = plan_pb2.BRANCH_VENDOR_PREDICTION
             response.vendor_settings.CopyFrom(request.predict.vendor_settings)
             response.predicted_cycle_hz = 2.6
             stroke = request.predict.vendor_settings.distance_counts / COUNTS_PER_REV * LEAD_M
@@ -399,7 +407,8 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
             thermal = plan_pb2.Thermal()
             _thermal(request.options, load, thermal)
             _recommend(response.recommendation, response.vendor_settings,
-                       response.predicted_cycle_hz, stroke, "predict",
+                       response.predicted_cycle_hz, stroke,
+                       plan_pb2.RECOMMENDATION_KIND_PREDICT,
                        "the settings given, as the motor runs them", thermal)
             return response
         else:
@@ -417,7 +426,7 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
             periodic.speed_cap_stroke_m = request.fixed_rate.stroke_m * 1.2
             periodic.peak_rpm = 2900.0
             periodic.torque_utilisation = 1.0
-            periodic.binding.limit = "torque_envelope"
+            periodic.binding.limit = plan_pb2.LIMIT_TORQUE_ENVELOPE
         else:
             _time_optimal(stroke, load, response.time_optimal)
             _feasible(stroke, load, response.feasible_settings)
@@ -435,13 +444,14 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
                 why = (f"stroke shortfall: {response.stroke_shortfall_m:.4g} m, "
                        f"{100.0 * response.stroke_shortfall_m / requested:.1f}% short of the "
                        f"{requested:.4g} m requested (allow_shorter_stroke); " + why)
-            _recommend(response.recommendation, gentle, response.cycle_hz, stroke, "target_rate",
-                       why, response.thermal, response.stroke_shortfall_m)
+            _recommend(response.recommendation, gentle, response.cycle_hz, stroke,
+                       plan_pb2.RECOMMENDATION_KIND_TARGET_RATE, why, response.thermal,
+                       response.stroke_shortfall_m)
         elif goal == "max_rate" and request.max_rate.HasField("duty"):
             _answer_duty(context, request, response)
         else:
             _recommend(response.recommendation, response.vendor_settings,
-                       response.predicted_cycle_hz, stroke, "max_rate",
+                       response.predicted_cycle_hz, stroke, plan_pb2.RECOMMENDATION_KIND_MAX_RATE,
                        "the max-rate plan's settings: the motor follows them", response.thermal)
         return response
 
@@ -478,7 +488,8 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
         return motion_pb2.StageDescription(
             axis=request.axis or "axis0", backend="virtual", stage=stage,
             effective_inertia_kg_m2=INERTIA, coulomb_torque_n_m=COULOMB, travel_m=0.3,
-            max_vel_limit_rpm=4000.0, max_acc_limit_rpm_s=500000.0, axis_state="ready",
+            max_vel_limit_rpm=4000.0, max_acc_limit_rpm_s=500000.0,
+            axis_state=execute_pb2.AXIS_STATE_READY,
             axes=["axis0"], motors=["fake-motor"], stages=["reference"])
 
     def Execute(self, request, context):
@@ -491,13 +502,14 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
         summary = execute_pb2.ExecuteSummary(
             run_id=run_id, axis=request.axis or "axis0", measured_cycle_hz=2.56,
             predicted_cycle_hz=2.6, completed_cycles=request.cycles,
-            requested_cycles=request.cycles, stop_reason="completed", axis_state="ready")
-        self.runs[run_id] = runs_pb2.Run(run_id=run_id, axis=summary.axis, state="completed",
-                                         summary=summary)
+            requested_cycles=request.cycles, stop_reason=execute_pb2.STOP_REASON_COMPLETED,
+            axis_state=execute_pb2.AXIS_STATE_READY, alerts=0)
+        self.runs[run_id] = runs_pb2.Run(run_id=run_id, axis=summary.axis,
+                                         state=runs_pb2.RUN_STATE_COMPLETED, summary=summary)
         yield execute_pb2.ExecuteEvent(summary=summary)
 
     def Stop(self, request, context):
-        return motion_pb2.StopResponse(axis_state="ready")
+        return motion_pb2.StopResponse(axis_state=execute_pb2.AXIS_STATE_READY)
 
     def GetRun(self, request, context):
         if request.run_id not in self.runs:
@@ -505,7 +517,11 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
         return self.runs[request.run_id]
 
     def ListRuns(self, request, context):
-        return runs_pb2.ListRunsResponse(runs=list(self.runs.values()))
+        """As shuttled: newest first, at most `limit` (0: 50), of request.state
+        only unless RUN_STATE_UNSPECIFIED."""
+        runs = [run for run in reversed(self.runs.values())
+                if request.state in (runs_pb2.RUN_STATE_UNSPECIFIED, run.state)]
+        return runs_pb2.ListRunsResponse(runs=runs[:request.limit or 50])
 
     def Identify(self, request, context):
         """A made-up fit near the fake's model, with the real server's errors:

@@ -25,7 +25,8 @@ sys.path.insert(0, str(CLIENT_PY))
 
 import grpc  # noqa: E402
 
-from shuttle_client import ShuttleClient, ShuttleError  # noqa: E402
+from shuttle_client import ShuttleClient, ShuttleError, labels  # noqa: E402
+from shuttle.v1 import execute_pb2, plan_pb2, runs_pb2  # noqa: E402  (after shuttle_client)
 
 TARGET = os.environ.get("SHUTTLE_TARGET", "127.0.0.1:50051")
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -87,7 +88,7 @@ def tearDownModule():
 class PlanTest(unittest.TestCase):
     def test_max_rate_for_4cm(self):
         plan = CLIENT.plan_max_rate(0.04)
-        self.assertEqual(plan.branch, "max_trajectory")
+        self.assertEqual(plan.branch, plan_pb2.BRANCH_MAX_TRAJECTORY)
         self.assertAlmostEqual(plan.stroke_m, 0.04, places=12)
         self.assertGreater(plan.cycle_hz, 0.0)
         self.assertGreater(plan.predicted_cycle_hz, 0.0)
@@ -104,7 +105,7 @@ class PlanTest(unittest.TestCase):
 
     def test_fixed_rate_has_result_and_desired_trajectories(self):
         plan = CLIENT.plan_fixed_rate(0.04, 2.0, profile="trapezoidal", mode="paper")
-        self.assertIn(plan.branch, ("real_torque", "max_to_real"))
+        self.assertIn(plan.branch, (plan_pb2.BRANCH_REAL_TORQUE, plan_pb2.BRANCH_MAX_TO_REAL))
         self.assertAlmostEqual(plan.cycle_hz, 2.0, places=9)
         self.assertGreater(plan.stroke_m, 0.0)  # achieved; real_torque may overshoot a little
         self.assertGreater(len(plan.trajectory.time_s), 8)
@@ -162,6 +163,7 @@ class RecommendationTest(unittest.TestCase):
     reach is refused with a RateOutOfReach unless allow_shorter_stroke."""
 
     def assert_recommends(self, plan, kind):
+        """`kind`: a plan_pb2.RecommendationKind, or a tuple of them."""
         r = plan.recommendation
         self.assertTrue(plan.HasField("recommendation"), plan)
         self.assertIn(r.kind, kind if isinstance(kind, tuple) else (kind,))
@@ -176,16 +178,18 @@ class RecommendationTest(unittest.TestCase):
         return r
 
     def test_every_goal_leads_with_a_recommendation(self):
-        self.assert_recommends(CLIENT.plan_max_rate(0.04, omit_trajectory=True),
-                               ("max_rate", "tracking", "feasible"))
+        max_rate_kinds = (plan_pb2.RECOMMENDATION_KIND_MAX_RATE,
+                          plan_pb2.RECOMMENDATION_KIND_TRACKING)
+        self.assert_recommends(CLIENT.plan_max_rate(0.04, omit_trajectory=True), max_rate_kinds)
         self.assert_recommends(CLIENT.plan_stroke_for_rate(2.0, omit_trajectory=True),
-                               ("max_rate", "tracking", "feasible"))
+                               max_rate_kinds)
         fixed = CLIENT.plan_fixed_rate(0.04, 2.0, omit_trajectory=True)
-        r = self.assert_recommends(fixed, "target_rate")
+        r = self.assert_recommends(fixed, plan_pb2.RECOMMENDATION_KIND_TARGET_RATE)
         self.assertAlmostEqual(r.predicted_cycle_hz / 2.0, 1.0, delta=0.005)
         self.assertEqual(r.stroke_shortfall_m, 0.0)
         self.assertEqual(fixed.stroke_shortfall_m, 0.0)
-        self.assert_recommends(CLIENT.predict(25600, 3000, 299880), "predict")
+        self.assert_recommends(CLIENT.predict(25600, 3000, 299880),
+                               plan_pb2.RECOMMENDATION_KIND_PREDICT)
 
     def test_an_unreachable_fixed_rate_is_out_of_reach(self):
         with self.assertRaises(ShuttleError) as caught:
@@ -220,7 +224,7 @@ class RecommendationTest(unittest.TestCase):
                                       omit_trajectory=True)
         self.assertGreater(plan.stroke_shortfall_m, 0.0)
         self.assertLess(plan.stroke_shortfall_m, 0.04)
-        r = self.assert_recommends(plan, "target_rate")
+        r = self.assert_recommends(plan, plan_pb2.RECOMMENDATION_KIND_TARGET_RATE)
         self.assertEqual(r.stroke_shortfall_m, plan.stroke_shortfall_m)
         self.assertAlmostEqual(r.stroke_m + r.stroke_shortfall_m, 0.04, delta=1e-6)
         self.assertTrue(r.why.startswith("stroke shortfall"), r.why)
@@ -232,7 +236,7 @@ class RecommendationTest(unittest.TestCase):
     def test_a_continuous_duty_is_no_faster_than_the_max_rate(self):
         fastest = CLIENT.plan_max_rate(0.04, omit_trajectory=True)
         held = CLIENT.plan_max_rate(0.04, duty="continuous", omit_trajectory=True)
-        r = self.assert_recommends(held, "duty")
+        r = self.assert_recommends(held, plan_pb2.RECOMMENDATION_KIND_DUTY)
         self.assertTrue(r.thermal_continuous, r)
         self.assertLessEqual(r.predicted_cycle_hz,
                              fastest.recommendation.predicted_cycle_hz * (1 + 1e-9))
@@ -294,7 +298,8 @@ class ErrorDecodingTest(unittest.TestCase):
         status.details.add().Pack(plan_pb2.RateOutOfReach(
             field="fixed_rate.cycle_hz", requested_cycle_hz=3.0, stroke_m=0.04,
             max_cycle_hz_at_stroke=2.61234, max_stroke_m_at_rate=0.0312345, reason="torque"))
-        status.details.add().Pack(plan_pb2.Binding(limit="not a detail the client decodes"))
+        status.details.add().Pack(plan_pb2.Binding(limit=plan_pb2.LIMIT_THERMAL,
+                                                   detail="not a detail the client decodes"))
         error = ShuttleError.from_rpc_error(_RpcError(
             grpc.StatusCode.OUT_OF_RANGE, "too fast",
             (("other", "x"), ("grpc-status-details-bin", status.SerializeToString()))), "t:1")
@@ -379,6 +384,10 @@ class SweepTest(unittest.TestCase):
         self.assertEqual(len(lines), 3, done.stdout)
         self.assertTrue(lines[0].startswith("index,motor,profile,stroke_m,load_kg,cycle_hz"))
         self.assertTrue(lines[2].startswith("1,"), lines[2])
+        rows = csv_rows(done.stdout)
+        binding = rows[0].index("binding")
+        for row in rows[1:]:  # the limit's label, not its number
+            self.assertIn(row[binding], labels.labels(plan_pb2.Limit), row)
 
     def test_sweep_command_with_a_failed_point_exits_5(self):
         with tempfile.TemporaryDirectory() as directory:
@@ -484,6 +493,108 @@ class UnitsTest(unittest.TestCase):
         self.assertEqual(RATE_KIND_OPTIONS, tuple(k.replace(" ", "-") for k in plots.RATE_KINDS))
 
 
+class LabelsTest(unittest.TestCase):
+    """The enums' readable labels (labels.label) and the run-state filter."""
+
+    def test_a_value_of_each_enum_and_unspecified(self):
+        label = labels.label
+        cases = (
+            (execute_pb2.StopReason, execute_pb2.STOP_REASON_COMPLETED, "completed"),
+            (execute_pb2.StopReason, execute_pb2.STOP_REASON_ESTOP, "estop"),
+            (execute_pb2.AxisState, execute_pb2.AXIS_STATE_ESTOPPED, "estopped"),
+            (execute_pb2.AxisState, execute_pb2.AXIS_STATE_READY, "ready"),
+            (runs_pb2.RunState, runs_pb2.RUN_STATE_INTERRUPTED, "interrupted"),
+            (plan_pb2.Limit, plan_pb2.LIMIT_TORQUE_ENVELOPE, "torque_envelope"),
+            (plan_pb2.Limit, plan_pb2.LIMIT_NONE, "none"),
+            (plan_pb2.Branch, plan_pb2.BRANCH_VENDOR_PREDICTION, "vendor_prediction"),
+            (plan_pb2.PlannerMode, plan_pb2.PLANNER_MODE_PAPER, "paper"),
+            (plan_pb2.RecommendationKind, plan_pb2.RECOMMENDATION_KIND_TARGET_RATE,
+             "target_rate"),
+        )
+        for enum, value, expected in cases:
+            self.assertEqual(label(enum, value), expected, enum.DESCRIPTOR.name)
+        prefixes = {execute_pb2.StopReason: "STOP_REASON_", execute_pb2.AxisState: "AXIS_STATE_",
+                    runs_pb2.RunState: "RUN_STATE_", plan_pb2.Limit: "LIMIT_",
+                    plan_pb2.Branch: "BRANCH_", plan_pb2.PlannerMode: "PLANNER_MODE_",
+                    plan_pb2.RecommendationKind: "RECOMMENDATION_KIND_"}
+        for enum, prefix in prefixes.items():
+            self.assertEqual(label(enum, 0), "unspecified", enum.DESCRIPTOR.name)
+            for name, number in enum.items():  # every value: its name, prefix off, lower case
+                self.assertTrue(name.startswith(prefix), name)
+                self.assertEqual(label(enum, number), name[len(prefix):].lower(), name)
+        self.assertEqual(labels.labels(runs_pb2.RunState),
+                         ["running", "completed", "cancelled", "deadline", "stopped", "failed",
+                          "interrupted"])
+
+    def test_a_field_descriptor_and_an_unknown_number(self):
+        field = execute_pb2.ExecuteSummary.DESCRIPTOR.fields_by_name["stop_reason"]
+        self.assertEqual(labels.label(field.enum_type, execute_pb2.STOP_REASON_DEADLINE),
+                         "deadline")
+        self.assertEqual(labels.label(plan_pb2.Branch, 999), "999")  # a newer server's value
+        with self.assertRaises(TypeError):
+            labels.label(execute_pb2.ExecuteSummary.DESCRIPTOR, 1)  # a message, not an enum
+
+    def test_value_of_is_the_inverse_and_refuses_the_rest(self):
+        for name, number in plan_pb2.Limit.items():
+            if number:
+                self.assertEqual(labels.value_of(plan_pb2.Limit, labels.label(plan_pb2.Limit,
+                                                                              number)), number)
+        self.assertEqual(labels.value_of(plan_pb2.PlannerMode, " Physical "),
+                         plan_pb2.PLANNER_MODE_PHYSICAL)
+        for bad in ("unspecified", "e-stopped", "", "LIMIT_THERMAL"):
+            with self.assertRaisesRegex(ValueError, "expected one of none, torque_envelope, "):
+                labels.value_of(plan_pb2.Limit, bad)
+
+    def test_the_run_state_filter(self):
+        from shuttle_client import run_state
+        self.assertEqual(run_state("completed"), runs_pb2.RUN_STATE_COMPLETED)
+        self.assertEqual(run_state("Interrupted"), runs_pb2.RUN_STATE_INTERRUPTED)
+        self.assertEqual(run_state(runs_pb2.RUN_STATE_FAILED), runs_pb2.RUN_STATE_FAILED)
+        for every in (None, "", runs_pb2.RUN_STATE_UNSPECIFIED):
+            self.assertEqual(run_state(every), runs_pb2.RUN_STATE_UNSPECIFIED)
+        valid = "running, completed, cancelled, deadline, stopped, failed, interrupted"
+        for bad in ("done", "unspecified", "STOP_REASON_COMPLETED", 99, -1, True, 2.0):
+            with self.assertRaises(ValueError) as caught:
+                run_state(bad)
+            self.assertIn(valid, str(caught.exception))
+            self.assertIn("state", str(caught.exception))
+        # The client refuses it before sending anything.
+        with self.assertRaisesRegex(ValueError, r"^state 'done': expected one of " + valid + "$"):
+            CLIENT.runs(state="done")
+
+
+class RunsTest(unittest.TestCase):
+    """An Execute's summary and its run record, with their enums."""
+
+    @classmethod
+    def setUpClass(cls):
+        events = list(CLIENT.execute(2, stroke_m=0.04, telemetry_hz=0.0))
+        summaries = [e.summary for e in events if e.HasField("summary")]
+        assert len(summaries) == 1, summaries
+        cls.summary = summaries[0]
+
+    def test_the_summary_says_how_the_run_ended(self):
+        summary = self.summary
+        self.assertEqual(summary.stop_reason, execute_pb2.STOP_REASON_COMPLETED, summary)
+        self.assertEqual(labels.label(execute_pb2.StopReason, summary.stop_reason), "completed")
+        self.assertEqual(summary.axis_state, execute_pb2.AXIS_STATE_READY, summary)
+        self.assertEqual(labels.label(execute_pb2.AxisState, summary.axis_state), "ready")
+        self.assertEqual(summary.completed_cycles, 2)
+
+    def test_the_run_record_and_the_state_filter(self):
+        run_id = self.summary.run_id
+        run = CLIENT.get_run(run_id)
+        self.assertEqual(run.state, runs_pb2.RUN_STATE_COMPLETED, run)
+        self.assertEqual(run.summary.stop_reason, execute_pb2.STOP_REASON_COMPLETED)
+        for state in ("completed", "COMPLETED", runs_pb2.RUN_STATE_COMPLETED):
+            completed = CLIENT.runs(limit=1000, state=state)
+            self.assertIn(run_id, [r.run_id for r in completed], state)
+            self.assertTrue(all(r.state == runs_pb2.RUN_STATE_COMPLETED for r in completed),
+                            [labels.label(runs_pb2.RunState, r.state) for r in completed])
+        self.assertNotIn(run_id, [r.run_id for r in CLIENT.runs(limit=1000, state="failed")])
+        self.assertIn(run_id, [r.run_id for r in CLIENT.runs(limit=1000)])  # every state
+
+
 class IdentifyTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -568,7 +679,9 @@ class DescribeTest(unittest.TestCase):
         self.assertIn(description.axis, list(description.axes))
         self.assertIn(description.backend, ("virtual", "clearpath"))
         self.assertIn(description.axis_state,
-                      ("disabled", "ready", "moving", "faulted", "e-stopped"))
+                      (execute_pb2.AXIS_STATE_DISABLED, execute_pb2.AXIS_STATE_READY,
+                       execute_pb2.AXIS_STATE_MOVING, execute_pb2.AXIS_STATE_FAULTED,
+                       execute_pb2.AXIS_STATE_ESTOPPED))
         self.assertGreaterEqual(len(description.stage.motor.peak), 2)
         self.assertGreater(description.effective_inertia_kg_m2, 0.0)
 
@@ -842,15 +955,22 @@ class PlotTest(unittest.TestCase):
         r.vendor_settings.acc_limit_rpm_s = 150000.0
         r.vendor_settings.dwell_ms = 1.0
         r.predicted_cycle_hz, r.predicted_cycle_hz_low, r.predicted_cycle_hz_high = 3.0, 2.9, 3.1
-        r.stroke_m, r.stroke_shortfall_m, r.kind, r.why = 0.03, 0.01, "target_rate", "because"
+        r.stroke_m, r.stroke_shortfall_m, r.why = 0.03, 0.01, "because"
+        r.kind = plan_pb2.RECOMMENDATION_KIND_TARGET_RATE
         r.thermal_time_allowed_s = 120.0
-        r.binding.limit = "torque_envelope"
+        r.binding.limit = plan_pb2.LIMIT_TORQUE_ENVELOPE
         self.assertEqual(format_recommendation(plan, requested_stroke_m=0.04).splitlines(), [
             "recommendation (target_rate): 19200 counts, 2500 rpm, 150000 rpm/s, dwell 1 ms",
             "  predicted 3 Hz (band 2.9 to 3.1 Hz) at a stroke of 0.03 m",
             "  stroke shortfall: 0.01 m, 25.0 % short of the 0.04 m requested",
             "  followable: no; thermal: 120 s from cold; binding: torque_envelope",
             "  why: because"])
+        # Unset enums read as "unspecified", not as a number.
+        r.ClearField("kind")
+        r.binding.ClearField("limit")
+        lines = format_recommendation(plan).splitlines()
+        self.assertTrue(lines[0].startswith("recommendation (unspecified): "), lines[0])
+        self.assertTrue(lines[3].endswith("binding: unspecified"), lines[3])
 
 
 if __name__ == "__main__":
