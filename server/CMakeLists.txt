@@ -17,6 +17,7 @@ add_library(shuttle_server_core STATIC
   identify.cc
   calibrate.cc
   motion_service.cc
+  motor_files.cc
   recommendation.cc
   record_writer.cc
   request_pool.cc

@@ -13,6 +13,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/strip.h"
 #include "shuttle/base/status_macros.h"
+#include "motor_files.h"
 #include "shuttle/planner/motor_catalog.h"
 #include "shuttle/planner/reference_stage.h"
 
@@ -308,7 +309,7 @@ absl::StatusOr<planner::MotorModel> CatalogueMotor(const std::string& name,
       known.push_back(std::string(stem));
       continue;
     }
-    absl::StatusOr<planner::MotorModel> motor = planner::LoadMotorFile(*file);
+    absl::StatusOr<planner::MotorModel> motor = LoadMotorFile(*file);
     if (!motor.ok()) {
       return absl::InvalidArgumentError(
           absl::StrCat("config: ", path, ": ", motor.status().message()));

@@ -19,6 +19,7 @@
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
 #include "motion_service.h"
+#include "motor_files.h"
 #include "shuttle/planner/motor_catalog.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
@@ -135,7 +136,7 @@ int main(int argc, char** argv) {
   context.authorizer = shuttle::server::Authorizer(config->auth);
   context.catalog = shuttle::server::Catalog::Embedded();
   for (const std::string& file : config->motor_files) {
-    absl::StatusOr<shuttle::planner::MotorModel> motor = shuttle::planner::LoadMotorFile(file);
+    absl::StatusOr<shuttle::planner::MotorModel> motor = shuttle::server::LoadMotorFile(file);
     if (!motor.ok()) return Fail(motor.status());
     context.catalog.AddMotor(*std::move(motor));
   }

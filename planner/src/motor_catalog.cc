@@ -2,8 +2,6 @@
 #include "shuttle/planner/motor_catalog.h"
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
@@ -110,19 +108,6 @@ absl::StatusOr<MotorModel> ParseMotorCsv(absl::string_view name, absl::string_vi
   if (!header_seen) return LineError(name, line_no, "no curve header found");
   SHUTTLE_RETURN_IF_ERROR(motor.Validate());
   return motor;
-}
-
-absl::StatusOr<MotorModel> LoadMotorFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("motor file '", path, "' cannot be read"));
-  std::stringstream text;
-  text << in.rdbuf();
-  absl::string_view name = path;
-  if (const size_t slash = name.rfind('/'); slash != absl::string_view::npos) {
-    name.remove_prefix(slash + 1);
-  }
-  absl::ConsumeSuffix(&name, ".csv");
-  return ParseMotorCsv(name, text.str());
 }
 
 std::vector<std::string> EmbeddedMotorNames() {

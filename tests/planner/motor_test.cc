@@ -90,20 +90,5 @@ TEST(MotorCatalog, ThermalConstantsAreFactsOrUnknown) {
             absl::string_view::npos);
 }
 
-TEST(MotorCatalog, LoadsFromAFile) {
-  const std::string path = ::testing::TempDir() + "/my-motor.csv";
-  {
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    ASSERT_NE(f, nullptr);
-    std::fputs("# test motor\n#@ max_speed_rpm = 4000\nrpm,peak_nm,rated_nm\n0,3,1\n4000,1,0.5\n", f);
-    std::fclose(f);
-  }
-  const absl::StatusOr<MotorModel> m = LoadMotorFile(path);
-  ASSERT_TRUE(m.ok()) << m.status();
-  EXPECT_EQ(m->name, "my-motor");
-  EXPECT_DOUBLE_EQ(m->max_speed_rpm, 4000);
-  EXPECT_EQ(LoadMotorFile("/nonexistent/x.csv").status().code(), absl::StatusCode::kNotFound);
-}
-
 }  // namespace
 }  // namespace shuttle::planner

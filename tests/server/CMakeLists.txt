@@ -11,3 +11,6 @@ shuttle_add_gtest(server_ordered_chunks_test unit SOURCES ordered_chunks_test.cc
 
 shuttle_add_gtest(server_wire_enums_test unit SOURCES wire_enums_test.cc
   LIBS shuttle_server_core GTest::gtest_main)
+
+shuttle_add_gtest(server_motor_files_test unit SOURCES motor_files_test.cc
+  LIBS shuttle_server_core GTest::gtest_main)

@@ -1,5 +1,7 @@
 // The motor catalogue: motors parsed from the CSV format of planner/motors/
-// (see its README). The files in planner/motors/ are embedded at build time.
+// (see its README). The files in planner/motors/ are embedded at build time;
+// reading other files is the server's (server/motor_files.h): the planner
+// does no file I/O.
 #pragma once
 
 #include <string>
@@ -14,9 +16,6 @@ namespace shuttle::planner {
 // Parses one motor file's text; `name` becomes the motor's name. Errors name
 // the line.
 absl::StatusOr<MotorModel> ParseMotorCsv(absl::string_view name, absl::string_view text);
-
-// Reads and parses a motor file; the name is the file name without ".csv".
-absl::StatusOr<MotorModel> LoadMotorFile(const std::string& path);
 
 // The names of the embedded motors, sorted.
 std::vector<std::string> EmbeddedMotorNames();
