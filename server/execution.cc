@@ -12,6 +12,7 @@
 #include "absl/time/clock.h"
 #include "calibrate.h"
 #include "conversion.h"
+#include "execution_steps.h"
 #include "grpc_status.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/hal/cycle_meter.h"
@@ -132,13 +133,6 @@ absl::Status AtSettingsField(const absl::Status& status, const std::string& fiel
   return absl::Status(status.code(), absl::StrCat(field, ": the planned settings: ", message));
 }
 
-// What ended a motion, from why the loop asked it to stop (if it did) and
-// the axis's state after it.
-struct StopOutcome {
-  v1::StopReason reason = v1::STOP_REASON_UNSPECIFIED;
-  std::string detail;
-};
-
 }  // namespace
 
 planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
@@ -157,125 +151,71 @@ planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
   return out;
 }
 
-absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
-                                                const ExecutionRequest& request, EventSink& sink,
-                                                const std::atomic<int>& stop_cause) {
-  if (request.idempotency_key.size() > kMaxIdempotencyKeyBytes) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "idempotency_key = '", Quote(request.idempotency_key), "': ",
-        request.idempotency_key.size(), " bytes, more than ", kMaxIdempotencyKeyBytes));
-  }
-  if (!request.idempotency_key.empty()) {
-    if (auto run_id = context.runs->RunForKey(request.idempotency_key); run_id.has_value()) {
-      return Replay(context, *run_id, request, sink);
-    }
-  }
+absl::StatusOr<PreparedMotion> PrepareMotion(ServiceContext& context,
+                                             const ExecutionRequest& request) {
   SHUTTLE_ASSIGN_OR_RETURN(const AxisEntry* entry, context.axes.Find(request.axis));
   const double axis_hz = entry->default_telemetry_hz > 0 ? entry->default_telemetry_hz : 1000.0;
   SHUTTLE_RETURN_IF_ERROR(ValidateExecution(request, axis_hz));
   if (context.shutting_down.load()) return absl::UnavailableError("the server is shutting down");
   SHUTTLE_ASSIGN_OR_RETURN(AxisLease lease, context.axes.Acquire(request.axis));
+  PreparedMotion m(std::move(lease));
+  m.axis_hz = axis_hz;
   // An operator's Stop from here on stops this motion, even one that comes
   // before it has started.
-  const int64_t operator_stops_before = lease->operator_stops.load();
-  hal::Axis& axis = *lease->axis;
-  const planner::StageModel& stage = lease->stage;
+  m.operator_stops_before = m.lease->operator_stops.load();
+  hal::Axis& axis = *m.lease->axis;
+  const planner::StageModel& stage = m.lease->stage;
 
   // Bad settings are refused here, before a record or any motion, naming
   // the request field they came from.
   SHUTTLE_RETURN_IF_ERROR(AtSettingsField(
       planner::VendorSettings(request.settings).Validate(stage.motor), request.settings_field));
-  const hal::VendorMove move{request.settings.distance_counts, request.settings.vel_limit_rpm,
-                             request.settings.acc_limit_rpm_s, request.settings.dwell_ms,
-                             request.cycles};
+  m.move =
+      hal::VendorMove{request.settings.distance_counts, request.settings.vel_limit_rpm,
+                      request.settings.acc_limit_rpm_s, request.settings.dwell_ms, request.cycles};
   SHUTTLE_RETURN_IF_ERROR(
-      AtSettingsField(hal::ValidateVendorMove(axis.Describe(), move), request.settings_field));
-  hal::AxisStatus status = axis.ReadStatus();
-  if (status.state == hal::AxisState::kDisabled) {
+      AtSettingsField(hal::ValidateVendorMove(axis.Describe(), m.move), request.settings_field));
+  m.before = axis.ReadStatus();
+  if (m.before.state == hal::AxisState::kDisabled) {
     SHUTTLE_RETURN_IF_ERROR(axis.Enable());
-    status = axis.ReadStatus();
+    m.before = axis.ReadStatus();
   }
-  if (status.state != hal::AxisState::kReady) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "axis '", lease->name, "' is ", hal::AxisStateName(status.state),
-        status.fault.empty() ? "" : absl::StrCat(" (", status.fault, ")"),
-        ": clear it (Stop with clear) before moving"));
+  if (m.before.state != hal::AxisState::kReady) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("axis '", m.lease->name, "' is ", hal::AxisStateName(m.before.state),
+                     m.before.fault.empty() ? "" : absl::StrCat(" (", m.before.fault, ")"),
+                     ": clear it (Stop with clear) before moving"));
   }
 
   // The drive's timing: the request's values, else the axis's own (read
   // from the drive at the enable above, or configured), with its saved
   // calibration.
   std::optional<double> correction_ms;
-  if (std::optional<v1::Calibration> c = LatestCalibration(context, lease->name)) {
+  if (std::optional<v1::Calibration> c = LatestCalibration(context, m.lease->name)) {
     correction_ms = c->overhead_correction_ms();
   }
-  const planner::VendorSettings predicted_settings =
-      WithAxisTiming(request.settings, axis.Describe(), correction_ms);
-  SHUTTLE_ASSIGN_OR_RETURN(const planner::VendorPrediction prediction,
-                           planner::PredictVendorCycle(request.model.value_or(stage), {},
-                                                       predicted_settings));
+  m.predicted_settings = WithAxisTiming(request.settings, axis.Describe(), correction_ms);
+  SHUTTLE_ASSIGN_OR_RETURN(m.prediction, planner::PredictVendorCycle(request.model.value_or(stage),
+                                                                     {}, m.predicted_settings));
+  return m;
+}
 
-  // The record exists before anything moves.
-  const std::string run_id = NewRunId();
-  absl::Status created =
-      context.runs->CreateRun(run_id, lease->name, request.request_json, request.idempotency_key);
-  if (absl::IsAlreadyExists(created)) {  // a concurrent retry with the same key won the race
-    if (auto other = context.runs->RunForKey(request.idempotency_key)) {
-      return Replay(context, *other, request, sink);
-    }
-  }
-  SHUTTLE_RETURN_IF_ERROR(created);
-  const std::shared_ptr<RecordWriter::Recording> recording = context.records->Begin(run_id);
-
-  v1::ExecuteSummary summary;
-  summary.set_run_id(run_id);
-  summary.set_axis(lease->name);
-  summary.set_predicted_cycle_hz(prediction.predicted_cycle_hz);
-  summary.set_predicted_cycle_hz_low(prediction.predicted_cycle_hz_low);
-  summary.set_predicted_cycle_hz_high(prediction.predicted_cycle_hz_high);
-  summary.set_per_move_overhead_ms(prediction.per_move_overhead_ms);
-  summary.set_requested_cycles(request.cycles);
-  // Resolved, with the timing predicted with: what the run record keeps.
-  *summary.mutable_vendor_settings() = server::ToWire(predicted_settings);
-
-  absl::Status started =
-      lease->operator_stops.load() != operator_stops_before
-          ? absl::AbortedError("an operator's Stop came while the motion was being prepared; "
-                               "nothing moved")
-          : axis.StartMove(move);
-  if (!started.ok()) {
-    summary.set_stop_reason(absl::IsAborted(started) ? v1::STOP_REASON_STOPPED
-                                                     : v1::STOP_REASON_ERROR);
-    summary.set_detail(std::string(started.message()));
-    const hal::AxisStatus after = axis.ReadStatus();
-    summary.set_axis_state(ToWire(after.state));
-    summary.set_alerts(after.alerts);
-    if (absl::Status closed = context.records->Close(recording, RunStateOf(summary.stop_reason()),
-                                                     summary, absl::Seconds(kCloseWaitS));
-        !closed.ok()) {
-      spdlog::error("run {}: {}", run_id, std::string(closed.message()));
-    }
-    return started;
-  }
-
-  v1::ExecuteEvent accepted;
-  accepted.mutable_accepted()->set_run_id(run_id);
-  accepted.mutable_accepted()->set_axis(lease->name);
-  accepted.mutable_accepted()->set_predicted_cycle_hz(prediction.predicted_cycle_hz);
-  accepted.mutable_accepted()->set_predicted_cycle_hz_low(prediction.predicted_cycle_hz_low);
-  accepted.mutable_accepted()->set_predicted_cycle_hz_high(prediction.predicted_cycle_hz_high);
-  accepted.mutable_accepted()->set_per_move_overhead_ms(prediction.per_move_overhead_ms);
-  // The settings with the drive timing they were predicted with.
-  *accepted.mutable_accepted()->mutable_vendor_settings() = server::ToWire(predicted_settings);
-  bool stream_alive = sink.Send(accepted);
-
-  const double stroke_m = planner::CountsToStroke(stage, request.settings.distance_counts);
+MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& request,
+                         PreparedMotion& motion,
+                         const std::shared_ptr<RecordWriter::Recording>& recording, EventSink& sink,
+                         const std::atomic<int>& stop_cause, bool stream_alive) {
+  hal::Axis& axis = *motion.lease->axis;
+  const planner::StageModel& stage = motion.lease->stage;
+  const std::string& run_id = recording->run_id();
   // Every sample read counts, decimated or not: the meter sees the motion
   // at the axis's own telemetry rate.
-  hal::CycleMeter cycles(status.last.position_m, stroke_m);
-  const int decimate = request.telemetry_hz > 0.0
-                           ? std::max(1, static_cast<int>(std::lround(axis_hz / request.telemetry_hz)))
-                           : 1;
+  MotionTrace trace(motion.before.last.position_m,
+                    planner::CountsToStroke(stage, request.settings.distance_counts));
+  trace.stream_alive = stream_alive;
+  const int decimate =
+      request.telemetry_hz > 0.0
+          ? std::max(1, static_cast<int>(std::lround(motion.axis_hz / request.telemetry_hz)))
+          : 1;
   // An axis paced by its reader (a simulation) waits for a slow disk; real
   // motion never does.
   const absl::Duration wait_for_room = axis.Describe().capabilities.paced_by_reader
@@ -285,37 +225,16 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   std::vector<v1::TelemetrySample> batch;
   int64_t sample_index = 0;  // samples kept (queued for the record, and streamed)
   int64_t seen = 0;          // samples read from the axis
-  int64_t not_streamed = 0;  // kept, but left out of a stream that fell behind
-  double max_error_m = 0.0, peak_torque = 0.0;
-  std::optional<StopOutcome> stop;  // set once the loop has asked the axis to stop
-  // Telemetry is streamed once it is on disk, so a streamed sample is a
-  // recorded one even if the process dies the next moment. At most the
-  // record queue's worth of batches wait here.
-  std::deque<v1::ExecuteEvent> unstored;
-  const auto stream_stored = [&] {
-    const int64_t stored = recording->stored_samples();
-    while (!unstored.empty()) {
-      const v1::TelemetryBatch& t = unstored.front().telemetry();
-      const int64_t end = static_cast<int64_t>(t.first_index()) + t.samples_size();
-      if (end > stored) break;
-      if (stream_alive) {
-        bool dropped = false;
-        const int samples = t.samples_size();
-        stream_alive = sink.TrySend(std::move(unstored.front()), dropped);
-        if (dropped) not_streamed += samples;
-      }
-      unstored.pop_front();
-    }
-  };
+  const auto stream_stored = [&] { StreamStored(*recording, sink, trace); };
   const auto stop_axis = [&](v1::StopReason reason, std::string detail) {
-    if (stop.has_value()) return;
+    if (trace.stop.has_value()) return;
     // A stop the axis refuses is said in the summary; the loop goes on
     // reading until the axis reports it no longer moves.
     if (absl::Status stopped = axis.Stop(hal::StopKind::kRamp); !stopped.ok()) {
       spdlog::error("run {}: stopping the axis: {}", run_id, stopped.ToString());
       absl::StrAppend(&detail, "; the stop failed: ", stopped.message());
     }
-    stop = StopOutcome{reason, std::move(detail)};
+    trace.stop = StopOutcome{reason, std::move(detail)};
   };
 
   while (true) {
@@ -324,7 +243,7 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
       stop_axis(v1::STOP_REASON_DEADLINE, "the call's deadline passed");
     } else if (cause == static_cast<int>(StopCause::kShutdown) || context.shutting_down.load()) {
       stop_axis(v1::STOP_REASON_SHUTDOWN, "the server is shutting down");
-    } else if (cause != 0 || !stream_alive) {
+    } else if (cause != 0 || !trace.stream_alive) {
       stop_axis(v1::STOP_REASON_CANCELLED,
                 sink.ReaderStalled() ? "the client stopped reading: its stream's buffer is full"
                                      : "the client went away or cancelled");
@@ -342,13 +261,14 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
     }
     batch.clear();
     for (const hal::AxisSample& s : samples) {
-      max_error_m = std::max(max_error_m, std::fabs(s.commanded_position_m - s.position_m));
-      peak_torque = std::max(peak_torque, std::fabs(s.torque_n_m));
-      if (auto period = cycles.Add(s); period.has_value() && stream_alive) {
+      trace.max_following_error_m =
+          std::max(trace.max_following_error_m, std::fabs(s.commanded_position_m - s.position_m));
+      trace.peak_torque_n_m = std::max(trace.peak_torque_n_m, std::fabs(s.torque_n_m));
+      if (auto period = trace.cycles.Add(s); period.has_value() && trace.stream_alive) {
         v1::ExecuteEvent e;
-        e.mutable_cycle()->set_cycle(cycles.cycles());
+        e.mutable_cycle()->set_cycle(trace.cycles.cycles());
         e.mutable_cycle()->set_period_s(*period);
-        stream_alive = sink.Send(e);
+        trace.stream_alive = sink.Send(e);
       }
       if (seen++ % decimate != 0) continue;
       batch.push_back(ToWire(s));
@@ -356,11 +276,11 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
     if (!batch.empty()) {
       const int64_t first = sample_index;
       sample_index += static_cast<int64_t>(batch.size());
-      if (request.stream_telemetry && stream_alive) {
+      if (request.stream_telemetry && trace.stream_alive) {
         v1::ExecuteEvent e;
         e.mutable_telemetry()->set_first_index(static_cast<uint64_t>(first));
         for (const v1::TelemetrySample& t : batch) *e.mutable_telemetry()->add_samples() = t;
-        unstored.push_back(std::move(e));
+        trace.unstored.push_back(std::move(e));
       }
       // Queued for the record; a write that cannot keep up or fails stops
       // the motion: no motion goes on unrecorded.
@@ -375,45 +295,147 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
       recording->WaitStored(sample_index, kStoreWait);
     }
     stream_stored();
-    status = axis.ReadStatus();
-    if (status.state != hal::AxisState::kMoving && samples.empty()) break;
+    trace.final_status = axis.ReadStatus();
+    if (trace.final_status.state != hal::AxisState::kMoving && samples.empty()) break;
   }
+  return trace;
+}
 
-  // Why it ended: the loop's own reason first; then the axis's fault or
-  // e-stop; then all cycles done; then an operator's Stop or the shutdown.
-  const bool operator_stopped = lease->operator_stops.load() != operator_stops_before;
-  StopOutcome outcome;
-  if (stop.has_value()) {
-    outcome = *stop;
-  } else if (status.state == hal::AxisState::kFaulted) {
-    outcome = {v1::STOP_REASON_FAULT, status.fault};
-  } else if (status.state == hal::AxisState::kEStopped) {
-    outcome = {v1::STOP_REASON_ESTOP, status.fault};
-  } else if (status.completed_cycles >= request.cycles) {
-    outcome = {v1::STOP_REASON_COMPLETED, ""};
-  } else if (operator_stopped) {
-    outcome = {v1::STOP_REASON_STOPPED,
-               absl::StrCat("an operator's Stop after ", status.completed_cycles, " of ",
-                            request.cycles, " cycles")};
-  } else if (context.shutting_down.load()) {
-    outcome = {v1::STOP_REASON_SHUTDOWN, "the server is shutting down"};
-  } else {
-    outcome = {v1::STOP_REASON_ERROR,
-               status.fault.empty() ? "the axis stopped before its last cycle" : status.fault};
+void StreamStored(const RecordWriter::Recording& recording, EventSink& sink, MotionTrace& trace) {
+  const int64_t stored = recording.stored_samples();
+  while (!trace.unstored.empty()) {
+    const v1::TelemetryBatch& t = trace.unstored.front().telemetry();
+    const int64_t end = static_cast<int64_t>(t.first_index()) + t.samples_size();
+    if (end > stored) break;
+    if (trace.stream_alive) {
+      bool dropped = false;
+      const int count = t.samples_size();
+      trace.stream_alive = sink.TrySend(std::move(trace.unstored.front()), dropped);
+      if (dropped) trace.not_streamed += count;
+    }
+    trace.unstored.pop_front();
   }
-  summary.set_measured_cycle_hz(cycles.mean_rate_hz());
+}
+
+StopOutcome EndOfMotion(const std::optional<StopOutcome>& loop_stop,
+                        const hal::AxisStatus& final_status, int requested_cycles,
+                        bool operator_stopped, bool shutting_down) {
+  if (loop_stop.has_value()) return *loop_stop;
+  if (final_status.state == hal::AxisState::kFaulted) {
+    return {v1::STOP_REASON_FAULT, final_status.fault};
+  }
+  if (final_status.state == hal::AxisState::kEStopped) {
+    return {v1::STOP_REASON_ESTOP, final_status.fault};
+  }
+  if (final_status.completed_cycles >= requested_cycles) return {v1::STOP_REASON_COMPLETED, ""};
+  if (operator_stopped) {
+    return {v1::STOP_REASON_STOPPED,
+            absl::StrCat("an operator's Stop after ", final_status.completed_cycles, " of ",
+                         requested_cycles, " cycles")};
+  }
+  if (shutting_down) return {v1::STOP_REASON_SHUTDOWN, "the server is shutting down"};
+  return {v1::STOP_REASON_ERROR, final_status.fault.empty()
+                                     ? "the axis stopped before its last cycle"
+                                     : final_status.fault};
+}
+
+void FinishSummary(const MotionTrace& trace, const StopOutcome& outcome,
+                   v1::ExecuteSummary& summary) {
+  summary.set_measured_cycle_hz(trace.cycles.mean_rate_hz());
   if (summary.predicted_cycle_hz() > 0 && summary.measured_cycle_hz() > 0) {
     summary.set_rate_error((summary.measured_cycle_hz() - summary.predicted_cycle_hz()) /
                            summary.predicted_cycle_hz());
   }
+  const hal::AxisStatus& status = trace.final_status;
   summary.set_completed_cycles(status.completed_cycles);
   summary.set_stop_reason(outcome.reason);
   summary.set_detail(outcome.detail);
-  summary.set_max_following_error_m(max_error_m);
-  summary.set_peak_torque_n_m(peak_torque);
+  summary.set_max_following_error_m(trace.max_following_error_m);
+  summary.set_peak_torque_n_m(trace.peak_torque_n_m);
   summary.set_telemetry_dropped(status.telemetry_dropped);
   summary.set_axis_state(ToWire(status.state));
   summary.set_alerts(status.alerts);
+}
+
+absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
+                                                const ExecutionRequest& request, EventSink& sink,
+                                                const std::atomic<int>& stop_cause) {
+  if (request.idempotency_key.size() > kMaxIdempotencyKeyBytes) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "idempotency_key = '", Quote(request.idempotency_key),
+        "': ", request.idempotency_key.size(), " bytes, more than ", kMaxIdempotencyKeyBytes));
+  }
+  if (!request.idempotency_key.empty()) {
+    if (auto run_id = context.runs->RunForKey(request.idempotency_key); run_id.has_value()) {
+      return Replay(context, *run_id, request, sink);
+    }
+  }
+  SHUTTLE_ASSIGN_OR_RETURN(PreparedMotion motion, PrepareMotion(context, request));
+  hal::Axis& axis = *motion.lease->axis;
+  const planner::VendorPrediction& prediction = motion.prediction;
+
+  // The record exists before anything moves.
+  const std::string run_id = NewRunId();
+  absl::Status created = context.runs->CreateRun(run_id, motion.lease->name, request.request_json,
+                                                 request.idempotency_key);
+  if (absl::IsAlreadyExists(created)) {  // a concurrent retry with the same key won the race
+    if (auto other = context.runs->RunForKey(request.idempotency_key)) {
+      return Replay(context, *other, request, sink);
+    }
+  }
+  SHUTTLE_RETURN_IF_ERROR(created);
+  const std::shared_ptr<RecordWriter::Recording> recording = context.records->Begin(run_id);
+
+  v1::ExecuteSummary summary;
+  summary.set_run_id(run_id);
+  summary.set_axis(motion.lease->name);
+  summary.set_predicted_cycle_hz(prediction.predicted_cycle_hz);
+  summary.set_predicted_cycle_hz_low(prediction.predicted_cycle_hz_low);
+  summary.set_predicted_cycle_hz_high(prediction.predicted_cycle_hz_high);
+  summary.set_per_move_overhead_ms(prediction.per_move_overhead_ms);
+  summary.set_requested_cycles(request.cycles);
+  // Resolved, with the timing predicted with: what the run record keeps.
+  *summary.mutable_vendor_settings() = server::ToWire(motion.predicted_settings);
+
+  absl::Status started = motion.lease->operator_stops.load() != motion.operator_stops_before
+                             ? absl::AbortedError(
+                                   "an operator's Stop came while the motion was being prepared; "
+                                   "nothing moved")
+                             : axis.StartMove(motion.move);
+  if (!started.ok()) {
+    summary.set_stop_reason(absl::IsAborted(started) ? v1::STOP_REASON_STOPPED
+                                                     : v1::STOP_REASON_ERROR);
+    summary.set_detail(std::string(started.message()));
+    const hal::AxisStatus after = axis.ReadStatus();
+    summary.set_axis_state(ToWire(after.state));
+    summary.set_alerts(after.alerts);
+    if (absl::Status closed = context.records->Close(recording, RunStateOf(summary.stop_reason()),
+                                                     summary, absl::Seconds(kCloseWaitS));
+        !closed.ok()) {
+      spdlog::error("run {}: {}", run_id, std::string(closed.message()));
+    }
+    return started;
+  }
+
+  v1::ExecuteEvent accepted;
+  accepted.mutable_accepted()->set_run_id(run_id);
+  accepted.mutable_accepted()->set_axis(motion.lease->name);
+  accepted.mutable_accepted()->set_predicted_cycle_hz(prediction.predicted_cycle_hz);
+  accepted.mutable_accepted()->set_predicted_cycle_hz_low(prediction.predicted_cycle_hz_low);
+  accepted.mutable_accepted()->set_predicted_cycle_hz_high(prediction.predicted_cycle_hz_high);
+  accepted.mutable_accepted()->set_per_move_overhead_ms(prediction.per_move_overhead_ms);
+  // The settings with the drive timing they were predicted with.
+  *accepted.mutable_accepted()->mutable_vendor_settings() =
+      server::ToWire(motion.predicted_settings);
+  const bool stream_alive = sink.Send(accepted);
+
+  MotionTrace trace =
+      StreamMotion(context, request, motion, recording, sink, stop_cause, stream_alive);
+  const StopOutcome outcome =
+      EndOfMotion(trace.stop, trace.final_status, request.cycles,
+                  motion.lease->operator_stops.load() != motion.operator_stops_before,
+                  context.shutting_down.load());
+  FinishSummary(trace, outcome, summary);
   if (absl::Status failed = recording->error(); !failed.ok()) {
     summary.set_record_error(std::string(failed.message()));
   }
@@ -421,13 +443,13 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                                                      absl::Seconds(kCloseWaitS));
   // What is on disk, not what was read: the record is the truth.
   summary.set_telemetry_samples(recording->stored_samples());
-  stream_stored();  // batches never stored are never streamed
-  summary.set_telemetry_not_streamed(not_streamed);
+  StreamStored(*recording, sink, trace);  // batches never stored are never streamed
+  summary.set_telemetry_not_streamed(trace.not_streamed);
   if (!closed.ok()) spdlog::error("run {}: {}", run_id, std::string(closed.message()));
   if (absl::Status failed = !closed.ok() ? closed : recording->error(); !failed.ok()) {
     summary.set_record_error(std::string(failed.message()));
   }
-  if (stream_alive) {
+  if (trace.stream_alive) {
     v1::ExecuteEvent e;
     *e.mutable_summary() = summary;
     sink.Send(e);

@@ -139,16 +139,12 @@ absl::Status Axis::StartMove(const VendorMove& move) {
 }
 
 absl::Status Axis::Stop(StopKind kind) {
-  // A stop ends any backpressure wait at once, before it queues behind
-  // another command: a reader that never reads cannot hold a stop.
-  ReleaseTelemetryWaits();
   std::lock_guard<std::mutex> command(command_mutex_);
   if (kind == StopKind::kEStop) {
     // Latched before the stop runs, so that the motion's end is read as
     // the e-stop it is.
     ReportFault({AxisState::kEStopped, kAlertEStop, "e-stop requested"});
   }
-  ReleaseTelemetryWaits();
   absl::Status stopped = Contain("stop", [&] { return DoStop(kind); });
   std::lock_guard<std::mutex> lock(state_mutex_);
   if (kind == StopKind::kEStop && !stopped.ok() && state_ == AxisState::kEStopped) {

@@ -72,6 +72,7 @@ class ScriptedAxis final : public Axis {
   absl::Status DoStop(StopKind) override {
     ++stops;
     state_seen_by_stop = state();
+    ReleaseTelemetryWaits();  // as a backpressure backend does once its stop is under way
     ReportMotionEnded();  // at rest once it returns, as every backend is
     return stop_result;
   }

@@ -89,8 +89,8 @@ axes:
   EXPECT_DOUBLE_EQ(v.travel_margin_m, 0.002);
   EXPECT_DOUBLE_EQ(v.max_vel_limit_rpm, 2500);
   EXPECT_DOUBLE_EQ(v.faults.extra_inertia_kg_m2, 6.0e-5);
-  const auto bad = ParseServerConfig(
-      "axes:\n  - name: a\n    virtual: {faults: {extra_inertia_kg_m2: -1}}\n");
+  const auto bad =
+      ParseServerConfig("axes:\n  - name: a\n    virtual: {faults: {extra_inertia_kg_m2: -1}}\n");
   ASSERT_TRUE(bad.ok()) << bad.status();  // parsed; the axis refuses it when it is made
   const absl::Status refused = bad->axes[0].virtual_config.Validate();
   EXPECT_NE(refused.message().find("faults.extra_inertia_kg_m2"), std::string::npos) << refused;
@@ -106,7 +106,8 @@ TEST(Config, ErrorsNameTheKey) {
   expect("listne: 1\n", "top level: unknown key 'listne'");
   expect("axes:\n  - name: a\n    virtual: {servo_rate: 1}\n",
          "axes[0].virtual: unknown key 'servo_rate'");
-  expect("axes:\n  - name: a\n    virtual: {servo_rate_hz: fast}\n", "axes[0].virtual.servo_rate_hz");
+  expect("axes:\n  - name: a\n    virtual: {servo_rate_hz: fast}\n",
+         "axes[0].virtual.servo_rate_hz");
   expect("axes:\n  - name: a\n    backend: steam\n", "axes[0].backend");
   expect("axes:\n  - name: a\n  - name: a\n", "axes[1].name");
   expect("auth:\n  tokens: [{role: admin, token: 0123456789abcdef}]\n", "auth.tokens[0].role");

@@ -15,7 +15,8 @@ TEST(MotorFiles, LoadsFromAFile) {
   {
     std::FILE* f = std::fopen(path.c_str(), "w");
     ASSERT_NE(f, nullptr);
-    std::fputs("# test motor\n#@ max_speed_rpm = 4000\nrpm,peak_nm,rated_nm\n0,3,1\n4000,1,0.5\n", f);
+    std::fputs("# test motor\n#@ max_speed_rpm = 4000\nrpm,peak_nm,rated_nm\n0,3,1\n4000,1,0.5\n",
+               f);
     std::fclose(f);
   }
   const absl::StatusOr<planner::MotorModel> m = LoadMotorFile(path);

@@ -52,9 +52,9 @@ TEST(WireEnums, EveryValueHasItsTypesPrefixAndALabelThatFindsItAgain) {
 }
 
 TEST(WireEnums, EveryCoreValueMapsToAWireValue) {
-  for (hal::AxisState s : {hal::AxisState::kDisabled, hal::AxisState::kReady,
-                           hal::AxisState::kMoving, hal::AxisState::kFaulted,
-                           hal::AxisState::kEStopped}) {
+  for (hal::AxisState s :
+       {hal::AxisState::kDisabled, hal::AxisState::kReady, hal::AxisState::kMoving,
+        hal::AxisState::kFaulted, hal::AxisState::kEStopped}) {
     EXPECT_NE(ToWire(s), v1::AXIS_STATE_UNSPECIFIED) << hal::AxisStateName(s);
   }
   EXPECT_EQ(ToWire(hal::AxisState::kEStopped), v1::AXIS_STATE_ESTOPPED);

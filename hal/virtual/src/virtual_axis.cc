@@ -135,6 +135,7 @@ absl::Status VirtualAxis::DoStop(StopKind kind) {
     stop_pending_ = kind;
     stopping_ = true;
     wake_sim_.notify_all();
+    ReleaseTelemetryWaits();  // the stop is pending: the rest runs down the ramp
     idle_cv_.wait(lock, [this] { return !active_; });
   } else {
     sim_->Stop(kind);

@@ -173,7 +173,11 @@ class Axis {
   // back to kReady (unless the backend reported a fault meanwhile). The
   // backend reports samples, completed cycles and the end of the motion.
   virtual absl::Status DoStartMove(const VendorMove& move) = 0;
-  // Ends the motion; returns once the stage is at rest.
+  // Ends the motion; returns once the stage is at rest. A backend whose
+  // channel applies backpressure calls ReleaseTelemetryWaits() once its
+  // stop is under way (not before: released early, a simulation would run
+  // on unthrottled until the stop reached it), so that a reader that never
+  // reads cannot hold the stop.
   virtual absl::Status DoStop(StopKind kind) = 0;
   // Called in kFaulted / kEStopped; OK makes the axis kDisabled.
   virtual absl::Status DoClear() = 0;

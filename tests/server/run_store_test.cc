@@ -1,0 +1,112 @@
+// The run store on a real SQLite file: a run from created to finished, the
+// idempotency key, the state filter, telemetry in order, and a run left
+// running by a process that died read back as interrupted.
+#include "run_store.h"
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+
+namespace shuttle::server {
+namespace {
+
+class RunStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = ::testing::TempDir() + "run_store_test_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".db";
+    Remove();
+    store_ = Open();
+  }
+  void TearDown() override {
+    store_.reset();
+    Remove();
+  }
+  std::unique_ptr<RunStore> Open() {
+    absl::StatusOr<std::unique_ptr<RunStore>> store = RunStore::Open(path_);
+    EXPECT_TRUE(store.ok()) << store.status();
+    return store.ok() ? *std::move(store) : nullptr;
+  }
+  void Remove() {
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
+      std::remove((path_ + suffix).c_str());
+    }
+  }
+  std::string path_;
+  std::unique_ptr<RunStore> store_;
+};
+
+TEST_F(RunStoreTest, ARunGoesFromRunningToItsFinalStateWithItsSummary) {
+  ASSERT_TRUE(store_->CreateRun("r1", "axis0", "{\"cycles\":2}", "").ok());
+  absl::StatusOr<v1::Run> run = store_->GetRun("r1", false);
+  ASSERT_TRUE(run.ok()) << run.status();
+  EXPECT_EQ(run->state(), v1::RUN_STATE_RUNNING);
+  EXPECT_EQ(run->axis(), "axis0");
+  EXPECT_EQ(run->request_json(), "{\"cycles\":2}");
+  EXPECT_FALSE(run->created_at().empty());
+
+  std::vector<v1::TelemetrySample> samples(3);
+  for (int i = 0; i < 3; ++i) samples[i].set_time_s(0.001 * i);
+  ASSERT_TRUE(store_->AppendTelemetry("r1", 0, samples).ok());
+  v1::ExecuteSummary summary;
+  summary.set_stop_reason(v1::STOP_REASON_COMPLETED);
+  summary.set_completed_cycles(2);
+  ASSERT_TRUE(store_->FinishRun("r1", v1::RUN_STATE_COMPLETED, summary).ok());
+
+  run = store_->GetRun("r1", true);
+  ASSERT_TRUE(run.ok()) << run.status();
+  EXPECT_EQ(run->state(), v1::RUN_STATE_COMPLETED);
+  EXPECT_EQ(run->summary().stop_reason(), v1::STOP_REASON_COMPLETED);
+  EXPECT_EQ(run->summary().completed_cycles(), 2);
+  EXPECT_FALSE(run->finished_at().empty());
+  ASSERT_EQ(run->telemetry_size(), 3);
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(run->telemetry(i).time_s(), 0.001 * i);
+  EXPECT_TRUE(absl::IsNotFound(store_->GetRun("nope", false).status()));
+}
+
+TEST_F(RunStoreTest, AnIdempotencyKeyNamesOneRun) {
+  ASSERT_TRUE(store_->CreateRun("r1", "axis0", "{}", "key-1").ok());
+  EXPECT_TRUE(absl::IsAlreadyExists(store_->CreateRun("r2", "axis0", "{}", "key-1")));
+  ASSERT_TRUE(store_->RunForKey("key-1").has_value());
+  EXPECT_EQ(*store_->RunForKey("key-1"), "r1");
+  EXPECT_FALSE(store_->RunForKey("key-2").has_value());
+  EXPECT_TRUE(absl::IsNotFound(store_->GetRun("r2", false).status()));  // nothing written
+}
+
+TEST_F(RunStoreTest, ListRunsFiltersByStateNewestFirst) {
+  for (const char* id : {"a", "b", "c"}) ASSERT_TRUE(store_->CreateRun(id, "axis0", "{}", "").ok());
+  ASSERT_TRUE(store_->FinishRun("a", v1::RUN_STATE_COMPLETED, {}).ok());
+  ASSERT_TRUE(store_->FinishRun("b", v1::RUN_STATE_FAILED, {}).ok());
+  absl::StatusOr<std::vector<v1::Run>> all = store_->ListRuns(10, v1::RUN_STATE_UNSPECIFIED);
+  ASSERT_TRUE(all.ok());
+  ASSERT_EQ(all->size(), 3u);
+  EXPECT_EQ(all->front().run_id(), "c");
+  EXPECT_EQ(all->back().run_id(), "a");
+  absl::StatusOr<std::vector<v1::Run>> failed = store_->ListRuns(10, v1::RUN_STATE_FAILED);
+  ASSERT_TRUE(failed.ok());
+  ASSERT_EQ(failed->size(), 1u);
+  EXPECT_EQ(failed->front().run_id(), "b");
+  absl::StatusOr<std::vector<v1::Run>> one = store_->ListRuns(1, v1::RUN_STATE_UNSPECIFIED);
+  ASSERT_TRUE(one.ok());
+  EXPECT_EQ(one->size(), 1u);
+}
+
+TEST_F(RunStoreTest, ARunLeftRunningReadsAsInterruptedAfterARestart) {
+  ASSERT_TRUE(store_->CreateRun("r1", "axis0", "{}", "").ok());
+  ASSERT_TRUE(store_->CreateRun("r2", "axis0", "{}", "").ok());
+  ASSERT_TRUE(store_->FinishRun("r2", v1::RUN_STATE_STOPPED, {}).ok());
+  store_.reset();  // the process "dies" with r1 running
+  store_ = Open();
+  ASSERT_NE(store_, nullptr);
+  EXPECT_EQ(store_->GetRun("r1", false)->state(), v1::RUN_STATE_INTERRUPTED);
+  EXPECT_EQ(store_->GetRun("r2", false)->state(), v1::RUN_STATE_STOPPED);
+  const absl::StatusOr<std::string> integrity = store_->IntegrityCheck();
+  ASSERT_TRUE(integrity.ok());
+  EXPECT_EQ(*integrity, "ok");
+}
+
+}  // namespace
+}  // namespace shuttle::server
