@@ -40,6 +40,7 @@ add_library(shuttle_planner STATIC
   src/profile.cc
   src/rate_settings.cc
   src/reference_stage.cc
+  src/request_code.cc
   src/root_finding.cc
   src/servo_planner.cc
   src/stage.cc

@@ -127,8 +127,7 @@ void AddStrokeReports(const planner::StageModel& stage, const planner::TorqueEnv
   t.stroke_m = stroke_m;
   // Both per-move overheads, as the feasible settings' time-optimal rate counts them.
   t.dwell_ms = dwell_ms + move_done_delay_ms;
-  t.torque_level = options.planner.torque_level;
-  t.friction = options.planner.friction;
+  t.envelope = options.planner.envelope();
   absl::StatusOr<planner::TimeOptimalPlan> optimal =
       planner::PlanTimeOptimal(stage, envelope, t, known);
   if (optimal.ok()) {
@@ -141,8 +140,7 @@ void AddStrokeReports(const planner::StageModel& stage, const planner::TorqueEnv
   f.dwell_ms = dwell_ms;
   f.move_done_delay_ms = move_done_delay_ms;
   f.timing = timing;
-  f.torque_level = options.planner.torque_level;
-  f.friction = options.planner.friction;
+  f.envelope = options.planner.envelope();
   absl::StatusOr<planner::FeasibleSettings> feasible =
       planner::PlanFeasibleSettings(stage, envelope, f);
   if (feasible.ok()) {
@@ -243,8 +241,7 @@ void AddFixedRateReports(const planner::StageModel& stage, const planner::FixedR
   p.profile = request.profile;
   p.cycle_hz = request.cycle_hz;
   p.nodes = request.options.nodes;
-  p.torque_level = request.options.torque_level;
-  p.friction = request.options.friction;
+  p.envelope = request.options.envelope();
   absl::StatusOr<planner::PeriodicPlan> periodic = planner::PlanPeriodic(stage, p);
   if (periodic.ok()) {
     v1::PeriodicPlan* w = out.mutable_periodic();

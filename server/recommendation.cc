@@ -126,8 +126,7 @@ void RecommendServoPlan(const AnswerContext& c, const planner::ServoPlan& plan,
   f.dwell_ms = c.options.dwell_ms;
   f.move_done_delay_ms = c.options.move_done_delay_ms;
   f.timing = c.options.timing;
-  f.torque_level = c.options.planner.torque_level;
-  f.friction = c.options.planner.friction;
+  f.envelope = c.options.planner.envelope();
   absl::StatusOr<planner::FeasibleSettings> feasible =
       planner::PlanFeasibleSettings(c.stage, c.envelope, f);
   if (!feasible.ok()) {

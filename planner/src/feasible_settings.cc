@@ -165,7 +165,7 @@ absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
   SHUTTLE_RETURN_IF_ERROR(stage.Validate());
   SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
-                           TorqueEnvelope::Create(stage, {request.torque_level, request.friction}));
+                           TorqueEnvelope::Create(stage, request.envelope));
   return PlanFeasibleSettings(stage, env, request);
 }
 

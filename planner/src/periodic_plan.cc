@@ -63,11 +63,7 @@ void FillTorques(const TorqueEnvelope& env, double metres_per_rad, SampledTrajec
 absl::Status PeriodicPlanRequest::Validate() const {
   SHUTTLE_RETURN_IF_ERROR(profile.Validate());
   SHUTTLE_RETURN_IF_ERROR(ValidateCycleRate(cycle_hz, "cycle_hz"));
-  if (nodes < kMinNodes || nodes > kMaxNodes) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("nodes = ", nodes, ": must be in [", kMinNodes, ", ", kMaxNodes, "]"));
-  }
-  return absl::OkStatus();
+  return ValidateNodes(nodes, /*paper_steps=*/false);
 }
 
 absl::StatusOr<PeriodicPlan> PlanPeriodic(const StageModel& stage,
@@ -75,7 +71,7 @@ absl::StatusOr<PeriodicPlan> PlanPeriodic(const StageModel& stage,
   SHUTTLE_RETURN_IF_ERROR(stage.Validate());
   SHUTTLE_RETURN_IF_ERROR(request.Validate());
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
-                           TorqueEnvelope::Create(stage, {request.torque_level, request.friction}));
+                           TorqueEnvelope::Create(stage, request.envelope));
   const double r = stage.MetresPerRadian();
 
   SampledTrajectory unit_samples;

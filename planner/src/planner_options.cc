@@ -5,16 +5,21 @@
 
 namespace shuttle::planner {
 
-absl::Status PlannerOptions::Validate() const {
+absl::Status ValidateNodes(int nodes, bool paper_steps, absl::string_view field) {
   if (nodes < kMinNodes || nodes > kMaxNodes) {
     return absl::InvalidArgumentError(
-        absl::StrCat("nodes = ", nodes, ": must be in [", kMinNodes, ", ", kMaxNodes, "]"));
+        absl::StrCat(field, " = ", nodes, ": must be in [", kMinNodes, ", ", kMaxNodes, "]"));
   }
-  if (mode == PlannerMode::kPaper && nodes % 4 != 0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "nodes = ", nodes, ": paper mode steps a quarter period, so nodes must be a multiple of 4"));
+  if (paper_steps && nodes % 4 != 0) {
+    return absl::InvalidArgumentError(absl::StrCat(field, " = ", nodes,
+                                                   ": paper mode steps a quarter period, so ",
+                                                   field, " must be a multiple of 4"));
   }
   return absl::OkStatus();
+}
+
+absl::Status PlannerOptions::Validate() const {
+  return ValidateNodes(nodes, mode == PlannerMode::kPaper);
 }
 
 const char* PlannerModeName(PlannerMode mode) {

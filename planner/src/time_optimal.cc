@@ -181,19 +181,14 @@ void SampleTimeOptimalCycle(const TorqueEnvelope& envelope, double metres_per_ra
 absl::Status TimeOptimalRequest::Validate(const StageModel& stage) const {
   SHUTTLE_RETURN_IF_ERROR(ValidateStroke(stage, stroke_m, "stroke_m"));
   SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
-  if (paper_nodes < kMinNodes || paper_nodes > kMaxNodes || paper_nodes % 4 != 0) {
-    return absl::InvalidArgumentError(absl::StrCat("paper_nodes = ", paper_nodes,
-                                                   ": must be a multiple of 4 in [", kMinNodes,
-                                                   ", ", kMaxNodes, "]"));
-  }
-  return absl::OkStatus();
+  return ValidateNodes(paper_nodes, /*paper_steps=*/true, "paper_nodes");
 }
 
 absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage,
                                                 const TimeOptimalRequest& request) {
   SHUTTLE_RETURN_IF_ERROR(stage.Validate());
   SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
-  const EnvelopeOptions envelope_options{request.torque_level, request.friction};
+  const EnvelopeOptions& envelope_options = request.envelope;
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
                            TorqueEnvelope::Create(stage, envelope_options));
   return PlanTimeOptimal(stage, env, request);
@@ -230,8 +225,8 @@ absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage, const T
   // with the same per-move dwell: like with like.
   const auto with_dwell = [dwell_s](double hz) { return 1.0 / (1.0 / hz + 2.0 * dwell_s); };
   PlannerOptions rates;
-  rates.torque_level = request.torque_level;
-  rates.friction = request.friction;
+  rates.torque_level = request.envelope.level;
+  rates.friction = request.envelope.friction;
   rates.mode = PlannerMode::kPhysical;
   double symmetric_hz = 0.0, paper_hz = 0.0;
   // A known rate past the planner's bound fails as solving it would.

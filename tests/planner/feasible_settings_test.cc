@@ -32,7 +32,7 @@ TEST(FeasibleSettings, ConstantAccelerationGivesTheTimeOptimalMove) {
     FeasibleSettingsRequest request;
     request.round_for_drive = false;  // the exact optimum, before the drive's rounding
     request.stroke_m = stroke;
-    request.friction = false;
+    request.envelope.friction = false;
     request.dwell_ms = 0.0;
     const auto fs = PlanFeasibleSettings(stage, request);
     ASSERT_TRUE(fs.ok()) << fs.status();

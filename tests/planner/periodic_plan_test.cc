@@ -31,7 +31,7 @@ StageModel FlatCurveStage(double torque, double b) {
 // Asserts the plan is the profile itself, periodic, inside the effective curve.
 void ExpectPeriodicAndFeasible(const StageModel& stage, const PeriodicPlanRequest& request,
                                const PeriodicPlan& plan) {
-  const auto env = TorqueEnvelope::Create(stage, {request.torque_level, request.friction});
+  const auto env = TorqueEnvelope::Create(stage, request.envelope);
   ASSERT_TRUE(env.ok());
   const SampledTrajectory& t = plan.trajectory;
   const Eigen::Index last = t.size() - 1;
@@ -56,7 +56,7 @@ TEST(PeriodicPlan, SinusoidWithoutFrictionScalesToTheStandstillTorque) {
   PeriodicPlanRequest request;
   request.profile.shape = ProfileShape::kSinusoidal;
   request.cycle_hz = 5.0;
-  request.friction = false;
+  request.envelope.friction = false;
   const auto plan = PlanPeriodic(stage, request);
   ASSERT_TRUE(plan.ok()) << plan.status();
   const double wf = kTwoPi * 5.0;

@@ -213,8 +213,9 @@ TEST(ReportModelProperty, TimeOptimalIsNeverSlowerThanTheSymmetricMaxRate) {
     TimeOptimalRequest request;
     request.stroke_m = RandomStroke(stage, rng);
     request.dwell_ms = rng() % 2 ? 0.0 : 2.0;
-    request.torque_level = rng() % 4 == 0 ? TorqueLevel::kRated : TorqueLevel::kPeak;
-    request.friction = rng() % 5 != 0;
+    request.envelope.level = rng() % 4 == 0 ? TorqueLevel::kRated : TorqueLevel::kPeak;
+    request.envelope.friction = rng() % 5 != 0;
+    SCOPED_TRACE(request.ToString());  // the request's reproducer, beside the stage's
     const auto plan = PlanTimeOptimal(stage, request);
     if (!plan.ok() &&
         plan.status().message().find("past the planner's bound") != absl::string_view::npos) {
@@ -231,7 +232,7 @@ TEST(ReportModelProperty, TimeOptimalIsNeverSlowerThanTheSymmetricMaxRate) {
     EXPECT_LE(plan->peak_speed_rpm, stage.motor.max_speed_rpm * (1 + 1e-12));
     // The bang-bang move time by fixed RK4 steps (the vendor reference, no
     // acceleration limit); too stiff cases are counted, not checked.
-    const auto env = TorqueEnvelope::Create(stage, {request.torque_level, request.friction});
+    const auto env = TorqueEnvelope::Create(stage, request.envelope);
     ASSERT_TRUE(env.ok());
     double stiffest = 0.0;
     for (const auto* pieces : {&env->drive_acceleration(), &env->brake_acceleration()}) {
@@ -358,6 +359,7 @@ TEST(ReportModelProperty, PeriodicPlanIsExactlyPeriodicFeasibleAndMaximal) {
     ASSERT_TRUE(rate.ok()) << rate.status();
     std::uniform_real_distribution<double> factor(0.2, 3.0);
     request.cycle_hz = std::min(rate->cycle_hz * factor(rng), kMaxCycleHz);
+    SCOPED_TRACE(request.ToString());
     const auto plan = PlanPeriodic(stage, request);
     if (!plan.ok() &&
         plan.status().message().find("below the planner's bound") != absl::string_view::npos) {

@@ -38,7 +38,7 @@ TEST(TimeOptimal, ConstantAccelerationIsTheBangBangTriangleOrTrapezoid) {
   const double cap = RpmToRadPerS(3000.0);
   const double r = stage.MetresPerRadian();
   TimeOptimalRequest request;
-  request.friction = false;
+  request.envelope.friction = false;
   request.stroke_m = 0.005;  // sqrt(theta a) = 251 rad/s < the 314 rad/s cap
   auto plan = PlanTimeOptimal(stage, request);
   ASSERT_TRUE(plan.ok()) << plan.status();
@@ -220,7 +220,7 @@ TEST(TimeOptimal, RejectsBadRequests) {
   request.paper_nodes = 202;
   EXPECT_EQ(PlanTimeOptimal(stage, request).status().code(), absl::StatusCode::kInvalidArgument);
   request.paper_nodes = 200;
-  request.torque_level = TorqueLevel::kRated;
+  request.envelope.level = TorqueLevel::kRated;
   EXPECT_TRUE(PlanTimeOptimal(stage, request).ok());
 }
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <limits>
+#include <string>
 
 #include "absl/status/statusor.h"
 #include "shuttle/planner/envelope.h"
@@ -26,6 +27,9 @@ struct DutyRequest {
   RateSettingsRequest settings;
   double duration_s = kContinuousDuty;  // [s] > 0 from cold, or kContinuousDuty
   ThermalOptions thermal;
+
+  // The C++ that rebuilds this request, to paste into a test (request_code.h).
+  std::string ToString() const;
 };
 
 struct DutyPlan {

@@ -13,6 +13,8 @@
 // closed-form trapezoid move time.
 #pragma once
 
+#include <string>
+
 #include "absl/status/statusor.h"
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/envelope.h"
@@ -31,14 +33,15 @@ struct FeasibleSettingsRequest {
   double dwell_ms = kDefaultDwellMs;                    // [ms] in [0, 60000], after each move
   double move_done_delay_ms = kDefaultMoveDoneDelayMs;  // [ms] in [0, 60000], the vendor's
   DriveTimingSettings timing;  // the drive's per-move timing, for the prediction
-  TorqueLevel torque_level = TorqueLevel::kPeak;  // which manufacturer curve bounds the torque
-  bool friction = true;  // false: no Coulomb or viscous friction in the model
+  EnvelopeOptions envelope;    // which manufacturer curve bounds the torque; friction or not
   // Round the limits down to what the drive takes (RoundForDrive, vendor.h)
   // and report the rates of those; false: the exact optimum (to check it).
   bool round_for_drive = true;
 
   // Checks every field against `stage`; messages name the field and value.
   absl::Status Validate(const StageModel& stage) const;
+  // The C++ that rebuilds this request, to paste into a test (request_code.h).
+  std::string ToString() const;
 };
 
 struct FeasibleSettings {

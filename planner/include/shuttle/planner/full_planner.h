@@ -25,6 +25,8 @@ struct FixedRateRequest {
   PlannerOptions options;
 
   absl::Status Validate(const StageModel& stage) const;
+  // The C++ that rebuilds this request, to paste into a test (request_code.h).
+  std::string ToString() const;
 };
 
 enum class Branch {

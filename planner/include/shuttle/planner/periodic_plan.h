@@ -11,8 +11,11 @@
 // stage travel.
 #pragma once
 
+#include <string>
+
 #include "absl/status/statusor.h"
 #include "shuttle/planner/binding.h"
+#include "shuttle/planner/envelope.h"
 #include "shuttle/planner/motor.h"
 #include "shuttle/planner/profile.h"
 #include "shuttle/planner/stage.h"
@@ -24,11 +27,12 @@ struct PeriodicPlanRequest {
   ProfileSpec profile;    // the shape whose period is kept
   double cycle_hz = 2.0;  // [Hz] in [kMinCycleHz, kMaxCycleHz], kept
   int nodes = 200;        // [-] samples per cycle, in [kMinNodes, kMaxNodes]
-  TorqueLevel torque_level = TorqueLevel::kPeak;  // which manufacturer curve bounds the torque
-  bool friction = true;  // false: no Coulomb or viscous friction in the model
+  EnvelopeOptions envelope;  // which manufacturer curve bounds the torque; friction or not
 
   // Checks every field; messages name the field and value.
   absl::Status Validate() const;
+  // The C++ that rebuilds this request, to paste into a test (request_code.h).
+  std::string ToString() const;
 };
 
 struct PeriodicPlan {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "absl/status/status.h"
+#include "absl/strings/string_view.h"
 #include "shuttle/planner/envelope.h"
 
 namespace shuttle::planner {
@@ -20,6 +21,11 @@ enum class PlannerMode {
 // of a second (the README's "Limits").
 inline constexpr int kMinNodes = 8;
 inline constexpr int kMaxNodes = 20000;
+
+// The one check of a node count (samples per cycle): in [kMinNodes,
+// kMaxNodes], and a multiple of 4 where the paper's method steps it a
+// quarter period at a time (`paper_steps`). The message names `field`.
+absl::Status ValidateNodes(int nodes, bool paper_steps, absl::string_view field = "nodes");
 
 struct PlannerOptions {
   PlannerMode mode = PlannerMode::kPaper;

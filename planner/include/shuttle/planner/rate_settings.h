@@ -16,6 +16,8 @@
 // kRateTolerance.
 #pragma once
 
+#include <string>
+
 #include "absl/status/statusor.h"
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/envelope.h"
@@ -36,6 +38,8 @@ struct RateSettingsRequest {
 
   // Checks every field against `stage`; messages name the field and value.
   absl::Status Validate(const StageModel& stage) const;
+  // The C++ that rebuilds this request, to paste into a test (request_code.h).
+  std::string ToString() const;
 };
 
 struct RateSettings {

@@ -3,6 +3,8 @@
 // settings to program and the rate the motor will really achieve with them.
 #pragma once
 
+#include <string>
+
 #include "absl/status/statusor.h"
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/envelope.h"
@@ -19,6 +21,8 @@ struct ServoOptions {
   DriveTimingSettings timing;  // the drive's per-move timing (drive_timing.h)
 
   absl::Status Validate() const;
+  // The C++ that rebuilds this request, to paste into a test (request_code.h).
+  std::string ToString() const;
 };
 
 struct ServoPlan {

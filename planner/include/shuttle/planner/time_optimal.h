@@ -13,6 +13,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 
 #include "absl/status/statusor.h"
 #include "shuttle/planner/binding.h"
@@ -51,12 +52,13 @@ void SampleTimeOptimalCycle(const TorqueEnvelope& envelope, double metres_per_ra
 struct TimeOptimalRequest {
   double stroke_m = 0.04;  // [m] one way, in [kMinStrokeM, kMaxStrokeM] and within the travel
   double dwell_ms = 0.0;   // [ms] in [0, 60000]: rest at each end of the stroke
-  TorqueLevel torque_level = TorqueLevel::kPeak;  // which manufacturer curve bounds the torque
-  bool friction = true;   // false: no Coulomb or viscous friction in the model
+  EnvelopeOptions envelope;  // which manufacturer curve bounds the torque; friction or not
   int paper_nodes = 200;  // [-] nodes per cycle of the paper-mode comparison, a multiple of 4
 
   // Checks every field against `stage`; messages name the field and value.
   absl::Status Validate(const StageModel& stage) const;
+  // The C++ that rebuilds this request, to paste into a test (request_code.h).
+  std::string ToString() const;
 };
 
 struct TimeOptimalPlan {

@@ -1,0 +1,166 @@
+// Requests printed as the C++ that rebuilds them.
+#include "shuttle/planner/request_code.h"
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "shuttle/planner/duty.h"
+#include "shuttle/planner/feasible_settings.h"
+#include "shuttle/planner/full_planner.h"
+#include "shuttle/planner/periodic_plan.h"
+#include "shuttle/planner/rate_settings.h"
+#include "shuttle/planner/servo_planner.h"
+#include "shuttle/planner/time_optimal.h"
+
+namespace shuttle::planner {
+namespace {
+
+const char* ShapeCode(ProfileShape shape) {
+  switch (shape) {
+    case ProfileShape::kTrapezoidal:
+      return "planner::ProfileShape::kTrapezoidal";
+    case ProfileShape::kTriangular:
+      return "planner::ProfileShape::kTriangular";
+    case ProfileShape::kQuintic:
+      return "planner::ProfileShape::kQuintic";
+    case ProfileShape::kSinusoidal:
+      return "planner::ProfileShape::kSinusoidal";
+    case ProfileShape::kCycloidal:
+      return "planner::ProfileShape::kCycloidal";
+  }
+  return "planner::ProfileShape::kTrapezoidal";
+}
+
+const char* LevelCode(TorqueLevel level) {
+  return level == TorqueLevel::kRated ? "planner::TorqueLevel::kRated"
+                                      : "planner::TorqueLevel::kPeak";
+}
+
+const char* ModeCode(PlannerMode mode) {
+  return mode == PlannerMode::kPhysical ? "planner::PlannerMode::kPhysical"
+                                        : "planner::PlannerMode::kPaper";
+}
+
+std::string Join(absl::string_view field, absl::string_view member) {
+  return absl::StrCat(field, field.empty() ? "" : ".", member);
+}
+
+}  // namespace
+
+RequestCode::RequestCode(absl::string_view type, absl::string_view variable)
+    : variable_(variable), code_(absl::StrCat("planner::", type, " ", variable, ";\n")) {}
+
+void RequestCode::Set(absl::string_view field, double value) {
+  absl::StrAppendFormat(&code_, "%s.%s = %.17g;\n", variable_, field, value);
+}
+
+void RequestCode::Set(absl::string_view field, int value) {
+  absl::StrAppendFormat(&code_, "%s.%s = %d;\n", variable_, field, value);
+}
+
+void RequestCode::Set(absl::string_view field, bool value) {
+  absl::StrAppendFormat(&code_, "%s.%s = %s;\n", variable_, field, value ? "true" : "false");
+}
+
+void RequestCode::Set(absl::string_view field, const std::optional<double>& value) {
+  if (value.has_value()) Set(field, *value);
+}
+
+void RequestCode::SetCode(absl::string_view field, absl::string_view code) {
+  absl::StrAppendFormat(&code_, "%s.%s = %s;\n", variable_, field, code);
+}
+
+void RequestCode::SetProfile(absl::string_view field, const ProfileSpec& profile) {
+  SetCode(Join(field, "shape"), ShapeCode(profile.shape));
+  Set(Join(field, "ramp_fraction"), profile.ramp_fraction);
+}
+
+void RequestCode::SetEnvelope(absl::string_view field, const EnvelopeOptions& envelope) {
+  SetCode(Join(field, "level"), LevelCode(envelope.level));
+  Set(Join(field, "friction"), envelope.friction);
+}
+
+void RequestCode::SetPlannerOptions(absl::string_view field, const PlannerOptions& options) {
+  SetCode(Join(field, "mode"), ModeCode(options.mode));
+  SetCode(Join(field, "torque_level"), LevelCode(options.torque_level));
+  Set(Join(field, "friction"), options.friction);
+  Set(Join(field, "nodes"), options.nodes);
+}
+
+void RequestCode::SetTiming(absl::string_view field, const DriveTimingSettings& timing) {
+  Set(Join(field, "ras_delay_ms"), timing.ras_delay_ms);
+  Set(Join(field, "move_done_verify_ms"), timing.move_done_verify_ms);
+  Set(Join(field, "in_range_window_counts"), timing.in_range_window_counts);
+  Set(Join(field, "per_move_overhead_ms"), timing.per_move_overhead_ms);
+  Set(Join(field, "overhead_correction_ms"), timing.overhead_correction_ms);
+}
+
+std::string FixedRateRequest::ToString() const {
+  RequestCode code("FixedRateRequest");
+  code.SetProfile("profile", profile);
+  code.Set("stroke_m", stroke_m);
+  code.Set("cycle_hz", cycle_hz);
+  code.SetPlannerOptions("options", options);
+  return code.str();
+}
+
+std::string ServoOptions::ToString() const {
+  RequestCode code("ServoOptions", "options");
+  code.SetPlannerOptions("planner", planner);
+  code.Set("dwell_ms", dwell_ms);
+  code.Set("move_done_delay_ms", move_done_delay_ms);
+  code.SetTiming("timing", timing);
+  return code.str();
+}
+
+std::string PeriodicPlanRequest::ToString() const {
+  RequestCode code("PeriodicPlanRequest");
+  code.SetProfile("profile", profile);
+  code.Set("cycle_hz", cycle_hz);
+  code.Set("nodes", nodes);
+  code.SetEnvelope("envelope", envelope);
+  return code.str();
+}
+
+std::string TimeOptimalRequest::ToString() const {
+  RequestCode code("TimeOptimalRequest");
+  code.Set("stroke_m", stroke_m);
+  code.Set("dwell_ms", dwell_ms);
+  code.SetEnvelope("envelope", envelope);
+  code.Set("paper_nodes", paper_nodes);
+  return code.str();
+}
+
+std::string FeasibleSettingsRequest::ToString() const {
+  RequestCode code("FeasibleSettingsRequest");
+  code.Set("stroke_m", stroke_m);
+  code.Set("dwell_ms", dwell_ms);
+  code.Set("move_done_delay_ms", move_done_delay_ms);
+  code.SetTiming("timing", timing);
+  code.SetEnvelope("envelope", envelope);
+  code.Set("round_for_drive", round_for_drive);
+  return code.str();
+}
+
+std::string RateSettingsRequest::ToString() const {
+  RequestCode code("RateSettingsRequest");
+  code.Set("stroke_m", stroke_m);
+  code.Set("cycle_hz", cycle_hz);
+  code.Set("dwell_ms", dwell_ms);
+  code.Set("move_done_delay_ms", move_done_delay_ms);
+  code.SetTiming("timing", timing);
+  return code.str();
+}
+
+std::string DutyRequest::ToString() const {
+  RequestCode code("DutyRequest");
+  code.Set("settings.stroke_m", settings.stroke_m);
+  code.Set("settings.cycle_hz", settings.cycle_hz);
+  code.Set("settings.dwell_ms", settings.dwell_ms);
+  code.Set("settings.move_done_delay_ms", settings.move_done_delay_ms);
+  code.SetTiming("settings.timing", settings.timing);
+  code.Set("duration_s", duration_s);
+  code.Set("thermal.time_constant_s", thermal.time_constant_s);
+  return code.str();
+}
+
+}  // namespace shuttle::planner

@@ -1,0 +1,112 @@
+// Requests printed as C++ (request_code.h): the text compiles back to the
+// same request (the pasted blocks below are ToString's own output), doubles
+// read back bit for bit, optionals appear only when set.
+#include "shuttle/planner/request_code.h"
+
+#include <string>
+#include <vector>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "shuttle/planner/duty.h"
+#include "shuttle/planner/feasible_settings.h"
+#include "shuttle/planner/full_planner.h"
+#include "shuttle/planner/periodic_plan.h"
+#include "shuttle/planner/rate_settings.h"
+#include "shuttle/planner/servo_planner.h"
+#include "shuttle/planner/time_optimal.h"
+
+namespace shuttle {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+using ::testing::StartsWith;
+
+TEST(RequestCode, AFixedRateRequestPrintsTheCodeThatRebuildsIt) {
+  planner::FixedRateRequest original;
+  original.profile.shape = planner::ProfileShape::kQuintic;
+  original.stroke_m = 0.1 + 0.2;  // not a short decimal
+  original.cycle_hz = 3.0;
+  original.options.mode = planner::PlannerMode::kPhysical;
+  original.options.nodes = 400;
+  // What ToString printed for `original`, pasted:
+  planner::FixedRateRequest request;
+  request.profile.shape = planner::ProfileShape::kQuintic;
+  request.profile.ramp_fraction = 0.125;
+  request.stroke_m = 0.30000000000000004;
+  request.cycle_hz = 3;
+  request.options.mode = planner::PlannerMode::kPhysical;
+  request.options.torque_level = planner::TorqueLevel::kPeak;
+  request.options.friction = true;
+  request.options.nodes = 400;
+  EXPECT_EQ(request.ToString(), original.ToString());
+  EXPECT_EQ(request.stroke_m, original.stroke_m);  // bit for bit
+  EXPECT_THAT(original.ToString(), StartsWith("planner::FixedRateRequest request;\n"));
+}
+
+TEST(RequestCode, AFeasibleSettingsRequestPrintsItsSetTimingOnly) {
+  planner::FeasibleSettingsRequest original;
+  original.timing.ras_delay_ms = 5.5;
+  original.envelope.level = planner::TorqueLevel::kRated;
+  original.round_for_drive = false;
+  const std::string text = original.ToString();
+  EXPECT_THAT(text, HasSubstr("request.timing.ras_delay_ms = 5.5;\n"));
+  EXPECT_THAT(text, Not(HasSubstr("move_done_verify_ms")));  // unset: not printed
+  EXPECT_THAT(text, HasSubstr("request.envelope.level = planner::TorqueLevel::kRated;\n"));
+  EXPECT_THAT(text, HasSubstr("request.round_for_drive = false;\n"));
+  // Pasted:
+  planner::FeasibleSettingsRequest request;
+  request.stroke_m = 0.040000000000000001;
+  request.dwell_ms = 1;
+  request.move_done_delay_ms = 0;
+  request.timing.ras_delay_ms = 5.5;
+  request.envelope.level = planner::TorqueLevel::kRated;
+  request.envelope.friction = true;
+  request.round_for_drive = false;
+  EXPECT_EQ(request.ToString(), text);
+}
+
+// Every printed double reads back as the value printed, for every request.
+TEST(RequestCode, EveryRequestPrintsOneAssignmentPerLineThatReadsBack) {
+  planner::RateSettingsRequest rate;
+  rate.cycle_hz = 1.0 / 3.0;
+  planner::DutyRequest duty;
+  duty.settings.stroke_m = 0.07;
+  planner::ServoOptions servo;
+  servo.timing.per_move_overhead_ms = 2.25;
+  const std::vector<std::string> texts = {planner::FixedRateRequest().ToString(),
+                                          planner::PeriodicPlanRequest().ToString(),
+                                          planner::TimeOptimalRequest().ToString(),
+                                          planner::FeasibleSettingsRequest().ToString(),
+                                          rate.ToString(),
+                                          duty.ToString(),
+                                          servo.ToString()};
+  for (const std::string& text : texts) {
+    const std::vector<std::string> lines = absl::StrSplit(text, '\n', absl::SkipEmpty());
+    ASSERT_GE(lines.size(), 3u) << text;
+    EXPECT_THAT(lines[0], StartsWith("planner::")) << text;
+    for (size_t i = 1; i < lines.size(); ++i) {
+      const std::string& line = lines[i];
+      ASSERT_THAT(line, testing::EndsWith(";")) << line;
+      const size_t eq = line.find(" = ");
+      ASSERT_NE(eq, std::string::npos) << line;
+      const std::string value = line.substr(eq + 3, line.size() - eq - 4);
+      double parsed = 0.0;
+      if (absl::SimpleAtod(value, &parsed)) {
+        EXPECT_EQ(absl::StrFormat("%.17g", parsed), value) << line;  // printed exactly
+      } else {
+        EXPECT_THAT(value, testing::AnyOf(StartsWith("planner::"), "true", "false")) << line;
+      }
+    }
+  }
+  EXPECT_THAT(rate.ToString(), HasSubstr("request.cycle_hz = 0.33333333333333331;\n"));
+  EXPECT_THAT(servo.ToString(), StartsWith("planner::ServoOptions options;\n"));
+  EXPECT_THAT(servo.ToString(), HasSubstr("options.timing.per_move_overhead_ms = 2.25;\n"));
+}
+
+}  // namespace
+}  // namespace shuttle
