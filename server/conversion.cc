@@ -378,7 +378,10 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       if (detail != PlanDetail::kPaperOnly) {
         SHUTTLE_RETURN_IF_ERROR(AnswerFixedRate(answer, g, r, *plan, out));
       }
-      if (full) AddFixedRateReports(stage, r, reports, plan->real, !request.omit_trajectory(), out);
+      if (full) {
+        AddFixedRateReports(stage, *prepared.envelope, r, reports, plan->real,
+                            !request.omit_trajectory(), out);
+      }
       break;
     }
     case v1::PlanRequest::GOAL_NOT_SET:

@@ -234,15 +234,16 @@ void AddPredictReports(const planner::StageModel& stage, const planner::TorqueEn
   AddFollowability(stage, envelope, settings, out);
 }
 
-void AddFixedRateReports(const planner::StageModel& stage, const planner::FixedRateRequest& request,
-                         const ReportOptions& reports, const planner::SampledTrajectory& real,
-                         bool include_trajectory, v1::PlanResponse& out) {
+void AddFixedRateReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
+                         const planner::FixedRateRequest& request, const ReportOptions& reports,
+                         const planner::SampledTrajectory& real, bool include_trajectory,
+                         v1::PlanResponse& out) {
   planner::PeriodicPlanRequest p;
   p.profile = request.profile;
   p.cycle_hz = request.cycle_hz;
   p.nodes = request.options.nodes;
   p.envelope = request.options.envelope();
-  absl::StatusOr<planner::PeriodicPlan> periodic = planner::PlanPeriodic(stage, p);
+  absl::StatusOr<planner::PeriodicPlan> periodic = planner::PlanPeriodic(stage, envelope, p);
   if (periodic.ok()) {
     v1::PeriodicPlan* w = out.mutable_periodic();
     w->set_stroke_m(periodic->stroke_m);

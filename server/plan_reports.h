@@ -64,9 +64,10 @@ void AddPredictReports(const planner::StageModel& stage, const planner::TorqueEn
 
 // Adds the periodic alternative and the thermal and energy checks of the
 // fixed-rate result `real` beside a fixed-rate plan.
-void AddFixedRateReports(const planner::StageModel& stage, const planner::FixedRateRequest& request,
-                         const ReportOptions& reports, const planner::SampledTrajectory& real,
-                         bool include_trajectory, v1::PlanResponse& out);
+void AddFixedRateReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
+                         const planner::FixedRateRequest& request, const ReportOptions& reports,
+                         const planner::SampledTrajectory& real, bool include_trajectory,
+                         v1::PlanResponse& out);
 
 // Copies a plan's reports into the sweep point's columns.
 void FillSweepColumns(const v1::PlanResponse& plan, v1::SweepPoint& point);

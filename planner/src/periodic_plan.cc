@@ -69,9 +69,15 @@ absl::Status PeriodicPlanRequest::Validate() const {
 absl::StatusOr<PeriodicPlan> PlanPeriodic(const StageModel& stage,
                                           const PeriodicPlanRequest& request) {
   SHUTTLE_RETURN_IF_ERROR(stage.Validate());
-  SHUTTLE_RETURN_IF_ERROR(request.Validate());
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
                            TorqueEnvelope::Create(stage, request.envelope));
+  return PlanPeriodic(stage, env, request);
+}
+
+absl::StatusOr<PeriodicPlan> PlanPeriodic(const StageModel& stage, const TorqueEnvelope& env,
+                                          const PeriodicPlanRequest& request) {
+  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
+  SHUTTLE_RETURN_IF_ERROR(request.Validate());
   const double r = stage.MetresPerRadian();
 
   SampledTrajectory unit_samples;

@@ -89,6 +89,22 @@ TEST(PeriodicPlan, TrapezoidWithViscousFrictionBindsAtTheEndOfTheRamp) {
   ExpectPeriodicAndFeasible(stage, request, *plan);
 }
 
+// On an envelope the caller built (a Plan's, shared by its reports) the plan
+// is the one the stage-only call makes.
+TEST(PeriodicPlan, OnABuiltEnvelopeIsTheSamePlan) {
+  const StageModel stage = ReferenceStage();
+  PeriodicPlanRequest request;
+  request.envelope.level = TorqueLevel::kRated;
+  const auto env = TorqueEnvelope::Create(stage, request.envelope);
+  ASSERT_TRUE(env.ok());
+  const auto own = PlanPeriodic(stage, request);
+  const auto shared = PlanPeriodic(stage, *env, request);
+  ASSERT_TRUE(own.ok() && shared.ok());
+  EXPECT_EQ(shared->stroke_m, own->stroke_m);
+  EXPECT_EQ(shared->binding_node, own->binding_node);
+  EXPECT_EQ(shared->peak_motor_torque_n_m, own->peak_motor_torque_n_m);
+}
+
 TEST(PeriodicPlan, ReferenceFourCmTwoHzBesideThePapersRealTorqueResult) {
   const StageModel stage = ReferenceStage();
   PeriodicPlanRequest request;  // trapezoid, 0.125 ramps, 2 Hz, 200 nodes, peak, friction

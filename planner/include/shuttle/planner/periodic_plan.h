@@ -58,5 +58,9 @@ struct PeriodicPlan {
 // guards against a feasible set with gaps.
 absl::StatusOr<PeriodicPlan> PlanPeriodic(const StageModel& stage,
                                           const PeriodicPlanRequest& request);
+// The same on an envelope already built for `stage` with request.envelope
+// (a Plan builds its envelope once and passes it to every report).
+absl::StatusOr<PeriodicPlan> PlanPeriodic(const StageModel& stage, const TorqueEnvelope& envelope,
+                                          const PeriodicPlanRequest& request);
 
 }  // namespace shuttle::planner
