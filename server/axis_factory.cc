@@ -12,13 +12,13 @@ absl::StatusOr<std::unique_ptr<AxisEntry>> MakeAxis(const AxisConfig& config,
                                                     const Catalog& catalog) {
   auto entry = std::make_unique<AxisEntry>();
   entry->name = config.name;
-  entry->backend = config.backend;
+  entry->backend = AxisBackendName(config.backend);
   SHUTTLE_ASSIGN_OR_RETURN(entry->stage, catalog.Stage(config.stage));
   if (config.load_kg.has_value()) entry->stage.load_mass_kg = *config.load_kg;
   if (absl::Status s = entry->stage.Validate(); !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("config: axis '", config.name, "': ", s.message()));
   }
-  if (config.backend == "virtual") {
+  if (config.backend == AxisBackend::kVirtual) {
     hal::virtual_stage::VirtualAxisConfig vc = config.virtual_config;
     vc.stage = entry->stage;
     entry->default_telemetry_hz = vc.telemetry_rate_hz;

@@ -186,12 +186,17 @@ absl::Status ParseAxis(const YAML::Node& node, const std::string& path, AxisConf
   MapReader r(node, path);
   SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
   SHUTTLE_RETURN_IF_ERROR(r.Read("name", axis.name));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("backend", axis.backend));
+  std::string backend = AxisBackendName(axis.backend);
+  SHUTTLE_RETURN_IF_ERROR(r.Read("backend", backend));
   SHUTTLE_RETURN_IF_ERROR(r.Read("stage", axis.stage));
   SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("load_kg", axis.load_kg));
-  if (axis.backend != "virtual" && axis.backend != "clearpath") {
-    return absl::InvalidArgumentError(absl::StrCat("config: ", r.Path("backend"), ": '",
-                                                   axis.backend,
+  // The config's text becomes the enum here, once.
+  if (backend == AxisBackendName(AxisBackend::kVirtual)) {
+    axis.backend = AxisBackend::kVirtual;
+  } else if (backend == AxisBackendName(AxisBackend::kClearPath)) {
+    axis.backend = AxisBackend::kClearPath;
+  } else {
+    return absl::InvalidArgumentError(absl::StrCat("config: ", r.Path("backend"), ": '", backend,
                                                    "' is not one of virtual, clearpath"));
   }
   if (const YAML::Node v = r.Child("virtual")) {
@@ -593,6 +598,10 @@ absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   return ParseServerConfig(text.str());
+}
+
+const char* AxisBackendName(AxisBackend backend) {
+  return backend == AxisBackend::kClearPath ? "clearpath" : "virtual";
 }
 
 }  // namespace shuttle::server

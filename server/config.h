@@ -45,9 +45,14 @@
 
 namespace shuttle::server {
 
+// Which HAL backend drives an axis.
+enum class AxisBackend { kVirtual, kClearPath };
+// "virtual" | "clearpath", as the config and DescribeStage spell it.
+const char* AxisBackendName(AxisBackend backend);
+
 struct AxisConfig {
   std::string name = "axis0";
-  std::string backend = "virtual";  // virtual | clearpath
+  AxisBackend backend = AxisBackend::kVirtual;
   std::string stage = "reference";  // "reference" or the name of one of ServerConfig::stages
   std::optional<double> load_kg;    // [kg]
   hal::virtual_stage::VirtualAxisConfig virtual_config;  // backend: virtual

@@ -145,8 +145,8 @@ int main(int argc, char** argv) {
   for (const auto& axis_config : config->axes) {
     auto axis = shuttle::server::MakeAxis(axis_config, context.catalog);
     if (!axis.ok()) return Fail(axis.status());
-    spdlog::info("axis {}: {} backend, stage {}", axis_config.name, axis_config.backend,
-                 axis_config.stage);
+    spdlog::info("axis {}: {} backend, stage {}", axis_config.name,
+                 shuttle::server::AxisBackendName(axis_config.backend), axis_config.stage);
     context.axes.Add(*std::move(axis));
   }
   absl::StatusOr<std::unique_ptr<shuttle::server::RunStore>> runs =

@@ -23,7 +23,7 @@ TEST(Config, EmptyMeansTheEmbeddedDefault) {
   EXPECT_EQ(config->listen, "127.0.0.1:50051");
   ASSERT_EQ(config->axes.size(), 1u);
   EXPECT_EQ(config->axes[0].name, "axis0");
-  EXPECT_EQ(config->axes[0].backend, "virtual");
+  EXPECT_EQ(config->axes[0].backend, AxisBackend::kVirtual);
   EXPECT_EQ(config->axes[0].virtual_config.clock, hal::virtual_stage::ClockMode::kRealTime);
 }
 
@@ -52,6 +52,7 @@ axes:
   EXPECT_DOUBLE_EQ(config->axes[0].virtual_config.faults.extra_coulomb_n_m, 0.05);
   EXPECT_DOUBLE_EQ(*config->axes[0].virtual_config.faults.lost_link_after_s, 2.0);
   EXPECT_TRUE(config->axes[0].virtual_config.servo_tuned_to_plant);  // the default
+  EXPECT_EQ(config->axes[1].backend, AxisBackend::kClearPath);
   EXPECT_EQ(config->axes[1].clearpath_config.node_index, 1);
   EXPECT_EQ(config->axes[1].clearpath_config.axis_name, "right");
   EXPECT_EQ(config->tls.client_ca_file, "ca.pem");
@@ -254,7 +255,7 @@ TEST(Config, CustomStageExampleIsAccepted) {
   EXPECT_DOUBLE_EQ(stage.motor.peak.points.back().speed_rpm, 4000);
   EXPECT_DOUBLE_EQ(stage.motor.rated.points.front().torque_n_m, 1.6);
   ASSERT_EQ(config->axes.size(), 1u);
-  EXPECT_EQ(config->axes[0].backend, "virtual");
+  EXPECT_EQ(config->axes[0].backend, AxisBackend::kVirtual);
   EXPECT_EQ(config->axes[0].stage, "custom-10mm");
   hal::virtual_stage::VirtualAxisConfig axis = config->axes[0].virtual_config;
   axis.stage = stage;

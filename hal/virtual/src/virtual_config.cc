@@ -5,116 +5,121 @@
 
 #include "absl/strings/str_cat.h"
 #include "shuttle/base/status_macros.h"
+#include "shuttle/hal/config_fields.h"
 
 namespace shuttle::hal::virtual_stage {
 namespace {
 
-// Returns an INVALID_ARGUMENT naming `field`, its `value` and the rule.
-template <typename T>
-absl::Status Bad(const char* field, const T& value, const char* rule) {
-  return absl::InvalidArgumentError(
-      absl::StrCat("virtual axis config: ", field, " = ", value, ": ", rule));
-}
-
-bool Finite(double x) { return std::isfinite(x); }
+constexpr ConfigFields kFields("virtual axis config");
 
 // Checks an optional fault time [s].
 absl::Status CheckFaultTime(const char* field, const std::optional<double>& t) {
-  if (t.has_value() && !(Finite(*t) && *t >= 0.0)) return Bad(field, *t, "must be >= 0 s");
+  if (t.has_value() && !(std::isfinite(*t) && *t >= 0.0))
+    return kFields.Bad(field, *t, "must be >= 0 s");
   return absl::OkStatus();
 }
 
 }  // namespace
 
 absl::Status VirtualAxisConfig::Validate() const {
-  if (axis_name.empty()) return Bad("axis_name", "\"\"", "must not be empty");
+  if (axis_name.empty()) return kFields.Bad("axis_name", "\"\"", "must not be empty");
   SHUTTLE_RETURN_IF_ERROR(stage.Validate());
   if (stage.motor.Curve(torque_level).empty()) {
-    return Bad("torque_level", planner::TorqueLevelName(torque_level),
-               "the stage's motor has no such curve");
+    return kFields.Bad("torque_level", planner::TorqueLevelName(torque_level),
+                       "the stage's motor has no such curve");
   }
-  if (!(Finite(servo_rate_hz) && servo_rate_hz >= 1000.0 && servo_rate_hz <= 100000.0)) {
-    return Bad("servo_rate_hz", servo_rate_hz, "must be in [1000, 100000] Hz");
+  if (!(std::isfinite(servo_rate_hz) && servo_rate_hz >= 1000.0 && servo_rate_hz <= 100000.0)) {
+    return kFields.Bad("servo_rate_hz", servo_rate_hz, "must be in [1000, 100000] Hz");
   }
-  if (!(Finite(telemetry_rate_hz) && telemetry_rate_hz > 0.0 &&
+  if (!(std::isfinite(telemetry_rate_hz) && telemetry_rate_hz > 0.0 &&
         telemetry_rate_hz <= servo_rate_hz)) {
-    return Bad("telemetry_rate_hz", telemetry_rate_hz, "must be in (0, servo_rate_hz] Hz");
+    return kFields.Bad("telemetry_rate_hz", telemetry_rate_hz, "must be in (0, servo_rate_hz] Hz");
   }
   if (telemetry_buffer_samples < 16 || telemetry_buffer_samples > 10000000) {
-    return Bad("telemetry_buffer_samples", telemetry_buffer_samples, "must be in [16, 10000000]");
+    return kFields.Bad("telemetry_buffer_samples", telemetry_buffer_samples,
+                       "must be in [16, 10000000]");
   }
-  if (!(Finite(servo_bandwidth_hz) && servo_bandwidth_hz > 0.0 &&
+  if (!(std::isfinite(servo_bandwidth_hz) && servo_bandwidth_hz > 0.0 &&
         servo_bandwidth_hz <= servo_rate_hz / 20.0)) {
-    return Bad("servo_bandwidth_hz", servo_bandwidth_hz, "must be in (0, servo_rate_hz / 20] Hz");
+    return kFields.Bad("servo_bandwidth_hz", servo_bandwidth_hz,
+                       "must be in (0, servo_rate_hz / 20] Hz");
   }
-  if (!(Finite(observer_bandwidth_hz) && observer_bandwidth_hz >= servo_bandwidth_hz &&
+  if (!(std::isfinite(observer_bandwidth_hz) && observer_bandwidth_hz >= servo_bandwidth_hz &&
         observer_bandwidth_hz <= servo_rate_hz / 4.0)) {
-    return Bad("observer_bandwidth_hz", observer_bandwidth_hz,
-               "must be in [servo_bandwidth_hz, servo_rate_hz / 4] Hz");
+    return kFields.Bad("observer_bandwidth_hz", observer_bandwidth_hz,
+                       "must be in [servo_bandwidth_hz, servo_rate_hz / 4] Hz");
   }
-  if (!(Finite(catch_up_brake_fraction) && catch_up_brake_fraction > 0.0 &&
+  if (!(std::isfinite(catch_up_brake_fraction) && catch_up_brake_fraction > 0.0 &&
         catch_up_brake_fraction <= 1.0)) {
-    return Bad("catch_up_brake_fraction", catch_up_brake_fraction, "must be in (0, 1]");
+    return kFields.Bad("catch_up_brake_fraction", catch_up_brake_fraction, "must be in (0, 1]");
   }
-  if (!(Finite(move_done_delay_ms) && move_done_delay_ms >= 0.0 && move_done_delay_ms <= 60000.0)) {
-    return Bad("move_done_delay_ms", move_done_delay_ms, "must be in [0, 60000] ms");
+  if (!(std::isfinite(move_done_delay_ms) && move_done_delay_ms >= 0.0 &&
+        move_done_delay_ms <= 60000.0)) {
+    return kFields.Bad("move_done_delay_ms", move_done_delay_ms, "must be in [0, 60000] ms");
   }
-  if (!(Finite(ras_delay_ms) && ras_delay_ms >= 0.0 && ras_delay_ms <= planner::kMaxRasDelayMs)) {
-    return Bad("ras_delay_ms", ras_delay_ms, "must be in [0, 60] ms");
+  if (!(std::isfinite(ras_delay_ms) && ras_delay_ms >= 0.0 &&
+        ras_delay_ms <= planner::kMaxRasDelayMs)) {
+    return kFields.Bad("ras_delay_ms", ras_delay_ms, "must be in [0, 60] ms");
   }
-  if (!(Finite(move_done_verify_ms) && move_done_verify_ms >= 0.0 &&
+  if (!(std::isfinite(move_done_verify_ms) && move_done_verify_ms >= 0.0 &&
         move_done_verify_ms <= planner::kMaxMoveDoneVerifyMs)) {
-    return Bad("move_done_verify_ms", move_done_verify_ms, "must be in [0, 1000] ms");
+    return kFields.Bad("move_done_verify_ms", move_done_verify_ms, "must be in [0, 1000] ms");
   }
-  if (!(Finite(in_range_window_counts) && in_range_window_counts >= 1.0 &&
+  if (!(std::isfinite(in_range_window_counts) && in_range_window_counts >= 1.0 &&
         in_range_window_counts <= planner::kMaxInRangeWindowCounts)) {
-    return Bad("in_range_window_counts", in_range_window_counts, "must be in [1, 100000] counts");
+    return kFields.Bad("in_range_window_counts", in_range_window_counts,
+                       "must be in [1, 100000] counts");
   }
-  if (!(Finite(in_position_window_counts) && in_position_window_counts > 0.0)) {
-    return Bad("in_position_window_counts", in_position_window_counts, "must be > 0 counts");
+  if (!(std::isfinite(in_position_window_counts) && in_position_window_counts > 0.0)) {
+    return kFields.Bad("in_position_window_counts", in_position_window_counts,
+                       "must be > 0 counts");
   }
-  if (!(Finite(in_position_speed_rpm) && in_position_speed_rpm > 0.0)) {
-    return Bad("in_position_speed_rpm", in_position_speed_rpm, "must be > 0 rpm");
+  if (!(std::isfinite(in_position_speed_rpm) && in_position_speed_rpm > 0.0)) {
+    return kFields.Bad("in_position_speed_rpm", in_position_speed_rpm, "must be > 0 rpm");
   }
-  if (!(Finite(tracking_limit_counts) && tracking_limit_counts > 0.0)) {
-    return Bad("tracking_limit_counts", tracking_limit_counts, "must be > 0 counts");
+  if (!(std::isfinite(tracking_limit_counts) && tracking_limit_counts > 0.0)) {
+    return kFields.Bad("tracking_limit_counts", tracking_limit_counts, "must be > 0 counts");
   }
-  if (!(host_watchdog_ms == 0.0 ||
-        (Finite(host_watchdog_ms) && host_watchdog_ms >= 20.0 && host_watchdog_ms <= 60000.0))) {
-    return Bad("host_watchdog_ms", host_watchdog_ms, "must be 0 (off) or in [20, 60000] ms");
+  if (!(host_watchdog_ms == 0.0 || (std::isfinite(host_watchdog_ms) && host_watchdog_ms >= 20.0 &&
+                                    host_watchdog_ms <= 60000.0))) {
+    return kFields.Bad("host_watchdog_ms", host_watchdog_ms,
+                       "must be 0 (off) or in [20, 60000] ms");
   }
-  if (!(Finite(stop_decel_rpm_s) && stop_decel_rpm_s > 0.0)) {
-    return Bad("stop_decel_rpm_s", stop_decel_rpm_s, "must be > 0 rpm/s");
+  if (!(std::isfinite(stop_decel_rpm_s) && stop_decel_rpm_s > 0.0)) {
+    return kFields.Bad("stop_decel_rpm_s", stop_decel_rpm_s, "must be > 0 rpm/s");
   }
-  if (!(Finite(travel_margin_m) && travel_margin_m >= 0.0)) {
-    return Bad("travel_margin_m", travel_margin_m, "must be >= 0 m");
+  if (!(std::isfinite(travel_margin_m) && travel_margin_m >= 0.0)) {
+    return kFields.Bad("travel_margin_m", travel_margin_m, "must be >= 0 m");
   }
-  if (!(Finite(max_vel_limit_rpm) && max_vel_limit_rpm >= 0.0 &&
+  if (!(std::isfinite(max_vel_limit_rpm) && max_vel_limit_rpm >= 0.0 &&
         max_vel_limit_rpm <= stage.motor.max_speed_rpm)) {
-    return Bad("max_vel_limit_rpm", max_vel_limit_rpm,
-               "must be in [0, the motor's max_speed_rpm] rpm (0 = that speed)");
+    return kFields.Bad("max_vel_limit_rpm", max_vel_limit_rpm,
+                       "must be in [0, the motor's max_speed_rpm] rpm (0 = that speed)");
   }
-  if (!(Finite(max_acc_limit_rpm_s) && max_acc_limit_rpm_s >= 0.0)) {
-    return Bad("max_acc_limit_rpm_s", max_acc_limit_rpm_s, "must be >= 0 rpm/s (0 = default)");
+  if (!(std::isfinite(max_acc_limit_rpm_s) && max_acc_limit_rpm_s >= 0.0)) {
+    return kFields.Bad("max_acc_limit_rpm_s", max_acc_limit_rpm_s,
+                       "must be >= 0 rpm/s (0 = default)");
   }
   SHUTTLE_RETURN_IF_ERROR(CheckFaultTime("faults.lost_link_after_s", faults.lost_link_after_s));
   SHUTTLE_RETURN_IF_ERROR(CheckFaultTime("faults.e_stop_after_s", faults.e_stop_after_s));
   SHUTTLE_RETURN_IF_ERROR(
       CheckFaultTime("faults.tracking_shutdown_after_s", faults.tracking_shutdown_after_s));
-  if (!(Finite(faults.extra_coulomb_n_m) && faults.extra_coulomb_n_m >= 0.0)) {
-    return Bad("faults.extra_coulomb_n_m", faults.extra_coulomb_n_m, "must be >= 0 N m");
+  if (!(std::isfinite(faults.extra_coulomb_n_m) && faults.extra_coulomb_n_m >= 0.0)) {
+    return kFields.Bad("faults.extra_coulomb_n_m", faults.extra_coulomb_n_m, "must be >= 0 N m");
   }
-  if (!(Finite(faults.extra_viscous_n_m_s_per_rad) && faults.extra_viscous_n_m_s_per_rad >= 0.0)) {
-    return Bad("faults.extra_viscous_n_m_s_per_rad", faults.extra_viscous_n_m_s_per_rad,
-               "must be >= 0 N m s/rad");
+  if (!(std::isfinite(faults.extra_viscous_n_m_s_per_rad) &&
+        faults.extra_viscous_n_m_s_per_rad >= 0.0)) {
+    return kFields.Bad("faults.extra_viscous_n_m_s_per_rad", faults.extra_viscous_n_m_s_per_rad,
+                       "must be >= 0 N m s/rad");
   }
-  if (!(Finite(faults.extra_inertia_kg_m2) && faults.extra_inertia_kg_m2 >= 0.0 &&
+  if (!(std::isfinite(faults.extra_inertia_kg_m2) && faults.extra_inertia_kg_m2 >= 0.0 &&
         faults.extra_inertia_kg_m2 <= 1e3)) {
-    return Bad("faults.extra_inertia_kg_m2", faults.extra_inertia_kg_m2,
-               "must be in [0, 1000] kg m^2");
+    return kFields.Bad("faults.extra_inertia_kg_m2", faults.extra_inertia_kg_m2,
+                       "must be in [0, 1000] kg m^2");
   }
-  if (!(Finite(faults.position_noise_counts) && faults.position_noise_counts >= 0.0)) {
-    return Bad("faults.position_noise_counts", faults.position_noise_counts, "must be >= 0 counts");
+  if (!(std::isfinite(faults.position_noise_counts) && faults.position_noise_counts >= 0.0)) {
+    return kFields.Bad("faults.position_noise_counts", faults.position_noise_counts,
+                       "must be >= 0 counts");
   }
   return absl::OkStatus();
 }
