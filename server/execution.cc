@@ -257,7 +257,7 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
       const absl::Duration left = batch_end - absl::Now();
       if (left <= absl::ZeroDuration()) break;
       const size_t got = axis.ReadTelemetry(samples, kMaxBatchSamples - samples.size(), left);
-      if (got == 0 && axis.ReadStatus().state != hal::AxisState::kMoving) break;
+      if (got == 0 && !axis.ReadStatus().motion_running) break;
     }
     batch.clear();
     for (const hal::AxisSample& s : samples) {
@@ -296,7 +296,10 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
     }
     stream_stored();
     trace.final_status = axis.ReadStatus();
-    if (trace.final_status.state != hal::AxisState::kMoving && samples.empty()) break;
+    // Until the backend says the motion ended, not merely that the state
+    // left kMoving: an e-stop or a fault latches while the stage still
+    // brakes, and its last samples and cycles belong to the record.
+    if (!trace.final_status.motion_running && samples.empty()) break;
   }
   return trace;
 }

@@ -60,7 +60,7 @@ struct MotionTrace {
   // A motion out from `start_m` [m] by `stroke_m` [m] and back.
   MotionTrace(double start_m, double stroke_m) : cycles(start_m, stroke_m) {}
   std::optional<StopOutcome> stop;  // set when the loop asked the axis to stop
-  hal::AxisStatus final_status;     // the axis once it no longer moved
+  hal::AxisStatus final_status;     // the axis once its motion ended
   hal::CycleMeter cycles;
   double max_following_error_m = 0.0;  // [m] |commanded - measured|
   double peak_torque_n_m = 0.0;        // [N m]
@@ -71,7 +71,7 @@ struct MotionTrace {
   std::deque<v1::ExecuteEvent> unstored;
 };
 
-// Runs the loop of a started motion until the axis no longer moves.
+// Runs the loop of a started motion until the axis reports its end.
 MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& request,
                          PreparedMotion& motion,
                          const std::shared_ptr<RecordWriter::Recording>& recording, EventSink& sink,
@@ -89,8 +89,8 @@ StopOutcome EndOfMotion(const std::optional<StopOutcome>& loop_stop,
                         bool operator_stopped, bool shutting_down);
 
 // Fills the measured fields of `summary` from the trace and its outcome
-// (all but telemetry_samples and telemetry_not_streamed, known once the
-// record is closed).
+// (all but record_error, telemetry_samples and telemetry_not_streamed,
+// which RunExecution sets around the record's close).
 void FinishSummary(const MotionTrace& trace, const StopOutcome& outcome,
                    v1::ExecuteSummary& summary);
 

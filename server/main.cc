@@ -38,8 +38,7 @@ void StopAllMotion(ServiceContext& context) {
   }
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   for (shuttle::server::AxisEntry* entry : context.axes.All()) {
-    while (entry->axis->ReadStatus().state == shuttle::hal::AxisState::kMoving &&
-           std::chrono::steady_clock::now() < give_up) {
+    while (entry->axis->ReadStatus().motion_running && std::chrono::steady_clock::now() < give_up) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   }

@@ -10,6 +10,8 @@
 #include "absl/strings/str_join.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "google/protobuf/unknown_field_set.h"
+#include "shuttle/wire/enum_label.h"
 
 namespace shuttle::server {
 namespace {
@@ -50,6 +52,30 @@ std::string Now() { return absl::FormatTime("%Y-%m-%dT%H:%M:%E3SZ", absl::Now(),
 constexpr char kRunColumns[] =
     "run_id, axis, state, request_json, summary, created_at, finished_at, telemetry_samples";
 
+// Summaries written before the output enums had stop_reason and
+// axis_state as strings (fields 8 and 14, reserved now): they read back
+// mapped onto the enums, so an old run keeps how it ended (and a replayed
+// old idempotency key its status).
+void UpgradeLegacySummary(v1::ExecuteSummary& summary) {
+  const google::protobuf::UnknownFieldSet& unknown =
+      summary.GetReflection()->GetUnknownFields(summary);
+  for (int i = 0; i < unknown.field_count(); ++i) {
+    const google::protobuf::UnknownField& field = unknown.field(i);
+    if (field.type() != google::protobuf::UnknownField::TYPE_LENGTH_DELIMITED) continue;
+    std::string text = field.length_delimited();
+    if (field.number() == 8 && summary.stop_reason() == v1::STOP_REASON_UNSPECIFIED) {
+      if (const auto* value = wire::EnumValueOfLabel(v1::StopReason_descriptor(), text)) {
+        summary.set_stop_reason(static_cast<v1::StopReason>(value->number()));
+      }
+    } else if (field.number() == 14 && summary.axis_state() == v1::AXIS_STATE_UNSPECIFIED) {
+      if (text == "e-stopped") text = "estopped";  // hal::AxisStateName's spelling
+      if (const auto* value = wire::EnumValueOfLabel(v1::AxisState_descriptor(), text)) {
+        summary.set_axis_state(static_cast<v1::AxisState>(value->number()));
+      }
+    }
+  }
+}
+
 v1::Run ReadRun(Statement& s) {
   v1::Run run;
   run.set_run_id(s.ColumnText(0));
@@ -57,7 +83,9 @@ v1::Run ReadRun(Statement& s) {
   run.set_state(RunStateFromText(s.ColumnText(2)));
   run.set_request_json(s.ColumnText(3));
   const std::string summary = s.ColumnBlob(4);
-  if (!summary.empty()) run.mutable_summary()->ParseFromString(summary);
+  if (!summary.empty() && run.mutable_summary()->ParseFromString(summary)) {
+    UpgradeLegacySummary(*run.mutable_summary());
+  }
   run.set_created_at(s.ColumnText(5));
   run.set_finished_at(s.ColumnText(6));
   run.set_telemetry_samples(sqlite3_column_int64(s.get(), 7));

@@ -191,6 +191,7 @@ AxisStatus Axis::ReadStatus() {
   status.fault = fault_;
   status.last = last_;
   status.completed_cycles = completed_cycles_;
+  status.motion_running = motion_active_;
   status.telemetry_dropped = telemetry_.dropped();
   return status;
 }
@@ -244,6 +245,20 @@ void Axis::ReportFault(const AxisFault& fault) {
     fault_ = fault.reason;
   }
   samples_cv_.notify_all();
+}
+
+bool Axis::ReportFaultIfIdle(const AxisFault& fault) {
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (motion_active_ || (state_ != AxisState::kReady && state_ != AxisState::kDisabled)) {
+      return false;
+    }
+    latched_alerts_ |= fault.alerts;
+    state_ = fault.state;
+    fault_ = fault.reason;
+  }
+  samples_cv_.notify_all();
+  return true;
 }
 
 void Axis::ReplaceFault(const AxisFault& fault) {

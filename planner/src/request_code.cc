@@ -1,6 +1,8 @@
 // Requests printed as the C++ that rebuilds them.
 #include "shuttle/planner/request_code.h"
 
+#include <cmath>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "shuttle/planner/duty.h"
@@ -50,7 +52,14 @@ RequestCode::RequestCode(absl::string_view type, absl::string_view variable)
     : variable_(variable), code_(absl::StrCat("planner::", type, " ", variable, ";\n")) {}
 
 void RequestCode::Set(absl::string_view field, double value) {
-  absl::StrAppendFormat(&code_, "%s.%s = %.17g;\n", variable_, field, value);
+  if (std::isnan(value)) {
+    SetCode(field, "std::numeric_limits<double>::quiet_NaN()");
+  } else if (std::isinf(value)) {
+    SetCode(field, value > 0 ? "std::numeric_limits<double>::infinity()"
+                             : "-std::numeric_limits<double>::infinity()");
+  } else {
+    absl::StrAppendFormat(&code_, "%s.%s = %.17g;\n", variable_, field, value);
+  }
 }
 
 void RequestCode::Set(absl::string_view field, int value) {

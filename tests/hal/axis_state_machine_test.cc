@@ -28,6 +28,7 @@ class ScriptedAxis final : public Axis {
 
   using Axis::ReportCompletedCycles;
   using Axis::ReportFault;
+  using Axis::ReportFaultIfIdle;
   using Axis::ReportMotionEnded;
   using Axis::ReportReading;
   using Axis::ReportSample;
@@ -171,6 +172,22 @@ TEST(AxisStateMachine, TheFirstFaultReasonStaysAndAlertsAccumulate) {
   EXPECT_EQ(axis.clears, 1);
 }
 
+// A fault latches at once; the motion still runs until the backend reports
+// its end (the stage braking to rest), which is what a reader waits for.
+TEST(AxisStateMachine, TheMotionOutlastsTheFaultUntilItsEndIsReported) {
+  ScriptedAxis axis;
+  ASSERT_TRUE(axis.Enable().ok());
+  EXPECT_FALSE(axis.ReadStatus().motion_running);
+  ASSERT_TRUE(axis.StartMove(AMove()).ok());
+  EXPECT_TRUE(axis.ReadStatus().motion_running);
+  axis.ReportFault({AxisState::kFaulted, kAlertTrackingError, "tracking"});
+  AxisStatus status = axis.ReadStatus();
+  EXPECT_EQ(status.state, AxisState::kFaulted);
+  EXPECT_TRUE(status.motion_running);
+  axis.ReportMotionEnded();
+  EXPECT_FALSE(axis.ReadStatus().motion_running);
+}
+
 TEST(AxisStateMachine, AnEStopIsNeverOverriddenByAPlainFault) {
   ScriptedAxis axis;
   ASSERT_TRUE(axis.Enable().ok());
@@ -274,6 +291,20 @@ TEST(AxisStateMachine, BackendExceptionsBecomeStatuses) {
   EXPECT_EQ(status.state, AxisState::kFaulted);
   EXPECT_NE(status.alerts & kAlertLinkLost, 0u);
   EXPECT_THAT(status.fault, HasSubstr("the link is down"));
+}
+
+TEST(AxisStateMachine, AnIdlePollsFaultIsNotTakenForARunningMotions) {
+  ScriptedAxis axis;
+  ASSERT_TRUE(axis.Enable().ok());
+  ASSERT_TRUE(axis.StartMove(AMove()).ok());
+  EXPECT_FALSE(axis.ReportFaultIfIdle({AxisState::kFaulted, kAlertLinkLost, "poll"}));
+  EXPECT_EQ(axis.ReadStatus().state, AxisState::kMoving);
+  axis.ReportMotionEnded();
+  EXPECT_TRUE(axis.ReportFaultIfIdle({AxisState::kFaulted, kAlertLinkLost, "poll"}));
+  EXPECT_EQ(axis.ReadStatus().state, AxisState::kFaulted);
+  // Faulted already: not idle, so a second poll's fault does not enter.
+  EXPECT_FALSE(axis.ReportFaultIfIdle({AxisState::kEStopped, kAlertEStop, "poll 2"}));
+  EXPECT_EQ(axis.ReadStatus().fault, "poll");
 }
 
 TEST(AxisStateMachine, TheIdlePollRunsOnlyWithoutMotion) {

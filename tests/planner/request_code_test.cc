@@ -3,6 +3,7 @@
 // read back bit for bit, optionals appear only when set.
 #include "shuttle/planner/request_code.h"
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,19 @@ TEST(RequestCode, AFeasibleSettingsRequestPrintsItsSetTimingOnly) {
   EXPECT_EQ(request.ToString(), text);
 }
 
+TEST(RequestCode, AContinuousDutyPastesToo) {
+  const planner::DutyRequest original;  // continuous: an infinite duration
+  // What ToString printed for `original`, pasted:
+  planner::DutyRequest request;
+  request.settings.stroke_m = 0.040000000000000001;
+  request.settings.cycle_hz = 2;
+  request.settings.dwell_ms = 1;
+  request.settings.move_done_delay_ms = 0;
+  request.duration_s = std::numeric_limits<double>::infinity();
+  request.thermal.time_constant_s = 600;
+  EXPECT_EQ(request.ToString(), original.ToString());
+}
+
 // Every printed double reads back as the value printed, for every request.
 TEST(RequestCode, EveryRequestPrintsOneAssignmentPerLineThatReadsBack) {
   planner::RateSettingsRequest rate;
@@ -99,11 +113,16 @@ TEST(RequestCode, EveryRequestPrintsOneAssignmentPerLineThatReadsBack) {
       if (absl::SimpleAtod(value, &parsed)) {
         EXPECT_EQ(absl::StrFormat("%.17g", parsed), value) << line;  // printed exactly
       } else {
-        EXPECT_THAT(value, testing::AnyOf(StartsWith("planner::"), "true", "false")) << line;
+        EXPECT_THAT(value, testing::AnyOf(StartsWith("planner::"), "true", "false",
+                                          StartsWith("std::numeric_limits<double>::")))
+            << line;
       }
     }
   }
   EXPECT_THAT(rate.ToString(), HasSubstr("request.cycle_hz = 0.33333333333333331;\n"));
+  // A continuous duty's duration is infinite: printed as code that compiles.
+  EXPECT_THAT(duty.ToString(),
+              HasSubstr("request.duration_s = std::numeric_limits<double>::infinity();\n"));
   EXPECT_THAT(servo.ToString(), StartsWith("planner::ServoOptions options;\n"));
   EXPECT_THAT(servo.ToString(), HasSubstr("options.timing.per_move_overhead_ms = 2.25;\n"));
 }

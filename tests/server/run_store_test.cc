@@ -94,6 +94,31 @@ TEST_F(RunStoreTest, ListRunsFiltersByStateNewestFirst) {
   EXPECT_EQ(one->size(), 1u);
 }
 
+// A summary as versions before the output enums wrote it: stop_reason and
+// axis_state were strings (fields 8 and 14). It reads back on the enums.
+TEST_F(RunStoreTest, ASummaryOfAnEarlierVersionKeepsHowItsRunEnded) {
+  v1::ExecuteSummary now;
+  now.set_run_id("old");
+  now.set_completed_cycles(3);
+  std::string legacy = now.SerializeAsString();
+  const auto append_string = [&legacy](int field, const std::string& text) {
+    legacy += static_cast<char>((field << 3) | 2);  // length-delimited
+    legacy += static_cast<char>(text.size());
+    legacy += text;
+  };
+  append_string(8, "completed");
+  append_string(14, "e-stopped");
+  v1::ExecuteSummary parsed;
+  ASSERT_TRUE(parsed.ParseFromString(legacy));  // the old fields stay unknown fields
+  ASSERT_TRUE(store_->CreateRun("old", "axis0", "{}", "").ok());
+  ASSERT_TRUE(store_->FinishRun("old", v1::RUN_STATE_COMPLETED, parsed).ok());
+  const absl::StatusOr<v1::Run> run = store_->GetRun("old", false);
+  ASSERT_TRUE(run.ok()) << run.status();
+  EXPECT_EQ(run->summary().stop_reason(), v1::STOP_REASON_COMPLETED);
+  EXPECT_EQ(run->summary().axis_state(), v1::AXIS_STATE_ESTOPPED);
+  EXPECT_EQ(run->summary().completed_cycles(), 3);
+}
+
 TEST_F(RunStoreTest, ARunLeftRunningReadsAsInterruptedAfterARestart) {
   ASSERT_TRUE(store_->CreateRun("r1", "axis0", "{}", "").ok());
   ASSERT_TRUE(store_->CreateRun("r2", "axis0", "{}", "").ok());

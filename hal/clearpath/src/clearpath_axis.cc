@@ -436,12 +436,8 @@ void ClearPathAxis::DoPollIdle() {
   } catch (...) {
     fault = MapCurrentException("read status", false).fault;
   }
-  if (!fault) return;
-  {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    if (motion_active_) return;  // a motion that started meanwhile sees the fault itself
-  }
-  if (IsIdle(state())) ReportFault(*fault);
+  // A motion that started meanwhile reads the drive itself.
+  if (fault) ReportFaultIfIdle(*fault);
 }
 
 void ClearPathAxis::FinishMotion() {

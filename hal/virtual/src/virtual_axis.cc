@@ -157,6 +157,9 @@ void VirtualAxis::RunUntilIdleLocked(std::unique_lock<std::mutex>& lock) {
   stopping_ = true;
   active_ = true;
   wake_sim_.notify_all();
+  // A stop from rest publishes a few samples nobody may read (no motion is
+  // running): they must never wait for room.
+  ReleaseTelemetryWaits();
   idle_cv_.wait(lock, [this] { return !active_; });
 }
 

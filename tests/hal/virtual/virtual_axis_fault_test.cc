@@ -255,6 +255,24 @@ TEST(VirtualAxis, StopRampTakesTheConfiguredDeceleration) {
   EXPECT_EQ(axis->ReadStatus().state, AxisState::kReady);
 }
 
+// Stops at rest, with nobody reading telemetry, on the accelerated clock
+// whose full channel makes a running motion wait for its reader: each stop
+// returns (a hang here is the defect: the test then times out).
+TEST(VirtualAxis, StopsAtRestNeverWaitForAReader) {
+  VirtualAxisConfig config = AcceleratedConfig();
+  config.telemetry_buffer_samples = 16;  // the smallest channel the config takes
+  auto axis = MakeEnabledAxis(config);
+  ASSERT_NE(axis, nullptr);
+  ASSERT_TRUE(axis->StartMove(ReferenceMove(config, 0.02, 1)).ok());
+  ASSERT_TRUE(DrainUntilEnd(*axis).ended);
+  for (int i = 0; i < 100; ++i) {
+    ASSERT_TRUE(axis->Stop(i % 2 ? StopKind::kRamp : StopKind::kAbrupt).ok()) << i;
+  }
+  EXPECT_EQ(axis->ReadStatus().state, AxisState::kReady);
+  ASSERT_TRUE(axis->StartMove(ReferenceMove(config, 0.02, 1)).ok());  // and moves again
+  EXPECT_TRUE(DrainUntilEnd(*axis).ended);
+}
+
 TEST(VirtualAxis, StopEStopLatches) {
   VirtualAxisConfig config = AcceleratedConfig();
   config.telemetry_buffer_samples = 64;

@@ -120,6 +120,10 @@ struct AxisStatus {
   std::string fault;             // why kFaulted / kEStopped, empty otherwise
   AxisSample last;               // the latest sample
   int completed_cycles = 0;      // of the current or last motion
+  // A motion runs: from StartMove until the backend reports its end (the
+  // stage at rest, its last sample in the channel). It outlasts kMoving
+  // when a fault or an e-stop latches while the stage still brakes.
+  bool motion_running = false;
   int64_t telemetry_dropped = 0; // samples dropped because the reader fell behind
 };
 
@@ -195,6 +199,11 @@ class Axis {
   void ReportReading(const AxisSample& sample);
   // Enters `fault` through the latch (see the file comment).
   void ReportFault(const AxisFault& fault);
+  // The same, but only while no motion runs and the axis is kReady or
+  // kDisabled, checked under the same lock StartMove takes: what an idle
+  // poll found is not taken for the fault of a motion that started meanwhile
+  // (that motion reads the drive itself). Returns whether it was entered.
+  bool ReportFaultIfIdle(const AxisFault& fault);
   // Replaces the latched fault: what Clear() found still present.
   void ReplaceFault(const AxisFault& fault);
   // The cycles of the current motion completed so far.

@@ -9,7 +9,8 @@
 //
 // Every field is printed (defaults too, so a later change of a default
 // cannot change a pasted case), doubles to 17 significant digits (they read
-// back bit for bit), optionals only when set.
+// back bit for bit; infinities and NaN as std::numeric_limits, so a
+// continuous duty's infinite duration pastes too), optionals only when set.
 #pragma once
 
 #include <optional>
