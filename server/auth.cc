@@ -21,12 +21,29 @@ bool ConstantTimeEquals(const std::string& a, const std::string& b) {
 
 absl::Status Authorizer::Check(const grpc::CallbackServerContext& call, Role needed) const {
   if (!config_.enabled()) return absl::OkStatus();
-  int best = 0;
-  bool presented = false;
+  std::vector<std::string> authorization;
   const auto& metadata = call.client_metadata();
   for (auto it = metadata.lower_bound("authorization"); it != metadata.upper_bound("authorization");
        ++it) {
-    const std::string value(it->second.data(), it->second.size());
+    authorization.emplace_back(it->second.data(), it->second.size());
+  }
+  std::vector<std::string> names;
+  if (const std::shared_ptr<const grpc::AuthContext> auth = call.auth_context();
+      auth != nullptr && auth->IsPeerAuthenticated()) {
+    for (const grpc::string_ref& cn : auth->FindPropertyValues("x509_common_name")) {
+      names.emplace_back(cn.data(), cn.size());
+    }
+  }
+  return CheckCredentials(authorization, names, needed);
+}
+
+absl::Status Authorizer::CheckCredentials(const std::vector<std::string>& authorization,
+                                          const std::vector<std::string>& certificate_names,
+                                          Role needed) const {
+  if (!config_.enabled()) return absl::OkStatus();
+  int best = 0;
+  bool presented = false;
+  for (const std::string& value : authorization) {
     // RFC 6750 / RFC 7235: the scheme is case-insensitive.
     if (value.size() < 7 || !absl::EqualsIgnoreCase(value.substr(0, 7), "Bearer ")) continue;
     presented = true;
@@ -35,13 +52,10 @@ absl::Status Authorizer::Check(const grpc::CallbackServerContext& call, Role nee
       if (ConstantTimeEquals(token, known)) best = std::max(best, static_cast<int>(role));
     }
   }
-  if (const std::shared_ptr<const grpc::AuthContext> auth = call.auth_context();
-      auth != nullptr && auth->IsPeerAuthenticated()) {
-    for (const grpc::string_ref& cn : auth->FindPropertyValues("x509_common_name")) {
-      presented = true;
-      const auto it = config_.client_identities.find(std::string(cn.data(), cn.size()));
-      if (it != config_.client_identities.end()) best = std::max(best, static_cast<int>(it->second));
-    }
+  for (const std::string& cn : certificate_names) {
+    presented = true;
+    const auto it = config_.client_identities.find(cn);
+    if (it != config_.client_identities.end()) best = std::max(best, static_cast<int>(it->second));
   }
   if (!presented) {
     return absl::UnauthenticatedError(

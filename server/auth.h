@@ -13,6 +13,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "grpcpp/server_context.h"
@@ -32,6 +33,12 @@ class Authorizer {
   explicit Authorizer(AuthConfig config) : config_(std::move(config)) {}
   // OK if the caller holds `needed` (or a higher role).
   absl::Status Check(const grpc::CallbackServerContext& call, Role needed) const;
+  // The same from what a call presents: its "authorization" metadata values
+  // and the common names of its verified client certificate (empty without
+  // mTLS). Check reads these off the call; tests give them directly.
+  absl::Status CheckCredentials(const std::vector<std::string>& authorization,
+                                const std::vector<std::string>& certificate_names,
+                                Role needed) const;
 
  private:
   AuthConfig config_;

@@ -1,9 +1,10 @@
 # Server unit tests, one program (one link against the server core): config,
 # conversion, the ordered parallel chunks, the wire enums, motor files, gRPC
-# statuses, the run store on a real SQLite file, and the steps of an Execute
-# in-process (a virtual axis, a SQLite file).
+# statuses, auth on the credentials a call presents, the run store on a real
+# SQLite file, and the steps of an Execute in-process (a virtual axis, a
+# SQLite file).
 shuttle_add_gtest(server_unit_test unit
   SOURCES config_test.cc conversion_test.cc ordered_chunks_test.cc wire_enums_test.cc
-          motor_files_test.cc grpc_status_test.cc run_store_test.cc execution_test.cc
+          motor_files_test.cc grpc_status_test.cc run_store_test.cc execution_test.cc auth_test.cc
   LIBS shuttle_server_core GTest::gtest_main)
 target_compile_definitions(server_unit_test PRIVATE SHUTTLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
