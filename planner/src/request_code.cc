@@ -46,6 +46,17 @@ std::string Join(absl::string_view field, absl::string_view member) {
   return absl::StrCat(field, field.empty() ? "" : ".", member);
 }
 
+// A rate-settings request's fields under `field` ("" at the top): shared by
+// RateSettingsRequest and the duty request that embeds one.
+void SetRateSettings(RequestCode& code, absl::string_view field,
+                     const RateSettingsRequest& request) {
+  code.Set(Join(field, "stroke_m"), request.stroke_m);
+  code.Set(Join(field, "cycle_hz"), request.cycle_hz);
+  code.Set(Join(field, "dwell_ms"), request.dwell_ms);
+  code.Set(Join(field, "move_done_delay_ms"), request.move_done_delay_ms);
+  code.SetTiming(Join(field, "timing"), request.timing);
+}
+
 }  // namespace
 
 RequestCode::RequestCode(absl::string_view type, absl::string_view variable)
@@ -152,21 +163,13 @@ std::string FeasibleSettingsRequest::ToString() const {
 
 std::string RateSettingsRequest::ToString() const {
   RequestCode code("RateSettingsRequest");
-  code.Set("stroke_m", stroke_m);
-  code.Set("cycle_hz", cycle_hz);
-  code.Set("dwell_ms", dwell_ms);
-  code.Set("move_done_delay_ms", move_done_delay_ms);
-  code.SetTiming("timing", timing);
+  SetRateSettings(code, "", *this);
   return code.str();
 }
 
 std::string DutyRequest::ToString() const {
   RequestCode code("DutyRequest");
-  code.Set("settings.stroke_m", settings.stroke_m);
-  code.Set("settings.cycle_hz", settings.cycle_hz);
-  code.Set("settings.dwell_ms", settings.dwell_ms);
-  code.Set("settings.move_done_delay_ms", settings.move_done_delay_ms);
-  code.SetTiming("settings.timing", settings.timing);
+  SetRateSettings(code, "settings", settings);
   code.Set("duration_s", duration_s);
   code.Set("thermal.time_constant_s", thermal.time_constant_s);
   return code.str();
