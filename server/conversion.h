@@ -77,6 +77,8 @@ v1::Limit ToWire(planner::Limit limit);
 v1::Branch ToWire(planner::Branch branch);
 v1::PlannerMode ToWire(planner::PlannerMode mode);
 v1::AxisState ToWire(hal::AxisState state);
+// A telemetry sample; its alert bits are the wire's AlertBit values.
+v1::TelemetrySample ToWire(const hal::AxisSample& sample);
 planner::VendorSettings FromWire(const v1::VendorSettings& wire);
 // Prefixes a status's message (its field) with the request path `prefix`
 // it came from, e.g. "options."; OK stays OK.

@@ -29,31 +29,6 @@ constexpr absl::Duration kStoreWait = absl::Milliseconds(3);
 // queue before the disk counts as stalled.
 constexpr double kPacedRecordWaitS = 10.0;
 
-// The wire's alert bits are the HAL's (execute.proto AlertBit).
-static_assert(static_cast<uint32_t>(hal::kAlertTrackingError) ==
-              static_cast<uint32_t>(v1::ALERT_BIT_TRACKING_ERROR));
-static_assert(static_cast<uint32_t>(hal::kAlertTravelLimit) ==
-              static_cast<uint32_t>(v1::ALERT_BIT_TRAVEL_LIMIT));
-static_assert(static_cast<uint32_t>(hal::kAlertLinkLost) ==
-              static_cast<uint32_t>(v1::ALERT_BIT_LINK_LOST));
-static_assert(static_cast<uint32_t>(hal::kAlertEStop) ==
-              static_cast<uint32_t>(v1::ALERT_BIT_E_STOP));
-static_assert(static_cast<uint32_t>(hal::kAlertTorqueSaturated) ==
-              static_cast<uint32_t>(v1::ALERT_BIT_TORQUE_SATURATED));
-static_assert(static_cast<uint32_t>(hal::kAlertHostWatchdog) ==
-              static_cast<uint32_t>(v1::ALERT_BIT_HOST_WATCHDOG));
-
-v1::TelemetrySample ToWire(const hal::AxisSample& s) {
-  v1::TelemetrySample w;
-  w.set_time_s(s.time_s);
-  w.set_position_m(s.position_m);
-  w.set_velocity_m_s(s.velocity_m_s);
-  w.set_torque_n_m(s.torque_n_m);
-  w.set_commanded_position_m(s.commanded_position_m);
-  w.set_alerts(s.alerts);
-  return w;
-}
-
 // The run state a stop reason is recorded as.
 v1::RunState RunStateOf(v1::StopReason stop_reason) {
   switch (stop_reason) {
