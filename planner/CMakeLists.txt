@@ -1,13 +1,5 @@
 # The pure numerical core: Eigen and abseil, nothing else of the project.
 
-# shuttle::base: the status macros every module shares (header only).
-add_library(shuttle_base INTERFACE)
-add_library(shuttle::base ALIAS shuttle_base)
-target_include_directories(shuttle_base INTERFACE
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/base/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(shuttle_base INTERFACE absl::status absl::statusor)
-
 # Embed every motor file of planner/motors/ into the library.
 file(GLOB SHUTTLE_MOTOR_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/motors/*.csv)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SHUTTLE_MOTOR_FILES})
@@ -61,7 +53,6 @@ target_link_libraries(shuttle_planner
   PUBLIC shuttle::base Eigen3::Eigen absl::status absl::statusor absl::inlined_vector
          absl::function_ref
   PRIVATE absl::strings absl::str_format)
-set_target_properties(shuttle_base PROPERTIES EXPORT_NAME base)
 
 # find_package(shuttle) gives shuttle::planner to other projects.
 include(GNUInstallDirs)

@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "conversion.h"
 #include "execution.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/time_optimal.h"
 #include "shuttle/planner/vendor.h"
@@ -21,6 +22,10 @@ constexpr double kReferenceStrokesM[] = {0.015, 0.02, 0.03, 0.04, 0.05, 0.075, 0
 constexpr double kMaxMeasuredHz = 1000.0;  // [Hz]
 constexpr int kMaxStrokes = 1000;
 constexpr int kMaxListed = 1000;
+
+// The settings' fields as the request holds them (VendorSettings holds the
+// drive timing flat).
+constexpr FieldOrigin kSettingsOrigins[] = {{"", "vendor_settings"}, {"timing", "vendor_settings"}};
 
 }  // namespace
 
@@ -48,24 +53,24 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
                                                    const v1::CalibrateRequest& request) {
   const double measured_hz = request.measured_cycle_hz();
   if (!(std::isfinite(measured_hz) && measured_hz > 0.0 && measured_hz <= kMaxMeasuredHz)) {
-    return absl::InvalidArgumentError(absl::StrCat("measured_cycle_hz = ", measured_hz,
-                                                   ": must be in (0, ", kMaxMeasuredHz, "] Hz"));
+    return base::InvalidField("measured_cycle_hz", measured_hz,
+                              absl::StrCat("must be in (0, ", kMaxMeasuredHz, "] Hz"));
   }
   if (request.strokes_m_size() > kMaxStrokes) {
-    return absl::InvalidArgumentError(absl::StrCat("strokes_m: ", request.strokes_m_size(),
-                                                   " strokes, more than ", kMaxStrokes));
+    return base::InvalidField(
+        "strokes_m", absl::StrCat(request.strokes_m_size(), " strokes, more than ", kMaxStrokes));
   }
   if (request.save() && request.axis().empty()) {
-    return absl::InvalidArgumentError(
-        "axis = '': saving (save = true) needs the axis the settings ran on");
+    return base::InvalidField("axis", "''",
+                              "saving (save = true) needs the axis the settings ran on");
   }
   if (!request.axis().empty() && request.has_stage()) {
     // A calibration saved for an axis must be fitted on the axis's own
     // stage, or it would absorb the difference (as an executed sweep refuses
     // a load the axis does not carry).
-    return absl::InvalidArgumentError(
-        "stage: give no stage with an axis; the axis's own stage (load and motor included) "
-        "predicts the settings that ran on it");
+    return base::InvalidField("stage",
+                              "give no stage with an axis; the axis's own stage (load and motor "
+                              "included) predicts the settings that ran on it");
   }
   // The stage and drive timing the settings ran with: the axis's, or the request's stage.
   const AxisEntry* axis = nullptr;
@@ -85,14 +90,22 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
     settings = WithAxisTiming(settings, described);
     const hal::VendorMove move{settings.distance_counts, settings.vel_limit_rpm,
                                settings.acc_limit_rpm_s, settings.dwell_ms, 1};
-    SHUTTLE_RETURN_IF_ERROR(AtPath(hal::ValidateVendorMove(described, move), "vendor_settings."));
+    SHUTTLE_RETURN_IF_ERROR(
+        FromRequest(hal::ValidateVendorMove(described, move), kSettingsOrigins));
   }
   // The modelled overhead, uncorrected: this is what is fitted.
   settings.timing.per_move_overhead_ms.reset();
   settings.timing.overhead_correction_ms.reset();
-  SHUTTLE_RETURN_IF_ERROR(settings.Validate(stage.motor));
-  SHUTTLE_ASSIGN_OR_RETURN(const planner::VendorPrediction modelled,
-                           planner::PredictVendorCycle(stage, options.planner.envelope(), settings));
+  SHUTTLE_RETURN_IF_ERROR(FromRequest(settings.Validate(stage.motor), kSettingsOrigins));
+  absl::StatusOr<planner::VendorPrediction> predicted =
+      planner::PredictVendorCycle(stage, options.planner.envelope(), settings);
+  if (!predicted.ok()) {
+    return FromRequest(predicted.status(), {{"stage", "stage"},
+                                            {"torque_level", "options.torque_level"},
+                                            {"vendor_settings", "vendor_settings"},
+                                            {"vendor_settings.timing", "vendor_settings"}});
+  }
+  const planner::VendorPrediction& modelled = *predicted;
   SHUTTLE_ASSIGN_OR_RETURN(const planner::TorqueEnvelope envelope,
                            planner::TorqueEnvelope::Create(stage, options.planner.envelope()));
 
@@ -105,23 +118,28 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
   const double time_optimal_hz = planner::CycleHzOf(
       planner::SolveTimeOptimalMove(envelope, stroke_rad).move_time_s, 0.0, dwell_s);
   if (measured_hz > time_optimal_hz) {
-    return absl::OutOfRangeError(absl::StrCat(
-        "measured_cycle_hz = ", measured_hz, ": above ", time_optimal_hz,
-        " Hz, the time-optimal rate of a ", settings.distance_counts, "-count stroke with a ",
-        settings.dwell_ms, " ms dwell on this stage: no motor with this curve can run it"));
+    return base::FieldOutOfRange(
+        "measured_cycle_hz", measured_hz,
+        absl::StrCat("above ", time_optimal_hz, " Hz, the time-optimal rate of a ",
+                     settings.distance_counts, "-count stroke with a ", settings.dwell_ms,
+                     " ms dwell on this stage: no motor with this curve can run it"));
   }
   if (measured_hz > zero_overhead_hz) {
-    return absl::OutOfRangeError(absl::StrCat(
-        "measured_cycle_hz = ", measured_hz, ": above ", zero_overhead_hz,
-        " Hz, what these settings give under the motor model with no drive overhead at all (the "
-        "time-optimal bound is ", time_optimal_hz,
-        " Hz): the motor or the stage is stronger than its model; identify a recorded run first"));
+    return base::FieldOutOfRange(
+        "measured_cycle_hz", measured_hz,
+        absl::StrCat("above ", zero_overhead_hz,
+                     " Hz, what these settings give under the motor model with no drive overhead "
+                     "at all (the time-optimal bound is ",
+                     time_optimal_hz,
+                     " Hz): the motor or the stage is stronger than its model; identify a "
+                     "recorded run first"));
   }
   const double overhead_ms = 1e3 * (0.5 / measured_hz - modelled.move_time_s - dwell_s);
   if (overhead_ms > planner::kMaxPerMoveOverheadMs) {
-    return absl::OutOfRangeError(absl::StrCat(
-        "measured_cycle_hz = ", measured_hz, ": implies ", overhead_ms,
-        " ms per move, more than the bound of ", planner::kMaxPerMoveOverheadMs, " ms"));
+    return base::FieldOutOfRange(
+        "measured_cycle_hz", measured_hz,
+        absl::StrCat("implies ", overhead_ms, " ms per move, more than the bound of ",
+                     planner::kMaxPerMoveOverheadMs, " ms"));
   }
 
   v1::CalibrateResponse out;
@@ -140,8 +158,7 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
     planner::VendorSettings family = settings;
     family.distance_counts = planner::StrokeToCounts(stage, strokes[i]);
     if (family.distance_counts < 1) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, " = ", strokes[i], ": shorter than one encoder count"));
+      return base::InvalidField(field, strokes[i], "shorter than one encoder count");
     }
     const double angle = planner::CountsToStroke(stage, family.distance_counts) /
                          stage.MetresPerRadian();

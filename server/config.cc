@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -12,10 +13,12 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/strip.h"
-#include "shuttle/base/status_macros.h"
 #include "motor_files.h"
+#include "shuttle/base/field_error.h"
+#include "shuttle/base/status_macros.h"
 #include "shuttle/planner/motor_catalog.h"
 #include "shuttle/planner/reference_stage.h"
+#include "wire_paths.h"
 
 namespace shuttle::server {
 namespace {
@@ -398,22 +401,16 @@ absl::Status ParseScrew(const YAML::Node& node, const std::string& path,
 }
 
 // The planner's stage check, its field named by the config key under
-// `path` (load_kg, motor.peak[i], ...).
+// `path`: a stage's keys are spelled as the wire spells them (load_kg,
+// motor.peak[i], ...).
 absl::Status StageError(const absl::Status& status, const std::string& path) {
   if (status.ok()) return status;
-  std::string message(status.message());
-  for (const char* curve : {"motor.peak", "motor.rated"}) {
-    const std::string points = absl::StrCat(curve, ".points[");
-    if (absl::StartsWith(message, points)) {
-      message = absl::StrCat(curve, "[", message.substr(points.size()));
-    }
-  }
-  if (absl::StartsWith(message, "load_mass_kg")) {
-    message = absl::StrCat("load_kg", message.substr(std::string("load_mass_kg").size()));
+  if (std::optional<base::FieldError> field = base::FieldErrorOf(status)) {
+    field->path = WireFieldPath(field->path);
+    return absl::InvalidArgumentError(absl::StrCat("config: ", path, ".", field->Message()));
   }
   // "effective inertia = ...": the sum of several keys, not one of them.
-  const char* joint = absl::StartsWith(message, "effective inertia") ? ": " : ".";
-  return absl::InvalidArgumentError(absl::StrCat("config: ", path, joint, message));
+  return absl::InvalidArgumentError(absl::StrCat("config: ", path, ": ", status.message()));
 }
 
 // One stage: the reference stage with every key given here set over it;

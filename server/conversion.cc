@@ -7,28 +7,18 @@
 #include "grpc_status.h"
 #include "plan_reports.h"
 #include "recommendation.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/full_planner.h"
 #include "shuttle/planner/max_trajectory.h"
 #include "shuttle/planner/units.h"
 #include "shuttle/planner/vendor.h"
+#include "wire_paths.h"
 
 namespace shuttle::server {
 namespace {
 
 using planner::CurvePoint;
-
-// The request path of a field the planner names in a goal or option error.
-std::string PathOf(absl::string_view message, const std::string& goal) {
-  for (const char* option : {"nodes", "dwell_ms", "move_done_delay_ms", "torque_level",
-                             "ras_delay_ms", "move_done_verify_ms", "in_range_window_counts",
-                             "per_move_overhead_ms"}) {
-    if (absl::StartsWith(message, option)) return "options.";
-  }
-  if (absl::StartsWith(message, "motor.")) return "stage.";
-  if (absl::StartsWith(message, "vendor_settings.")) return goal + ".";
-  return goal.empty() ? "" : goal + ".";
-}
 
 void CopyCurve(const google::protobuf::RepeatedPtrField<v1::CurvePoint>& wire,
                planner::TorqueSpeedCurve& curve) {
@@ -109,10 +99,6 @@ void FillServoPlan(const planner::ServoPlan& plan, v1::PlanResponse& out) {
 
 }  // namespace
 
-absl::Status GoalError(const absl::Status& status, const std::string& goal) {
-  return AtPath(status, PathOf(status.message(), goal));
-}
-
 void FillPrediction(const planner::VendorSettings& settings,
                     const planner::VendorPrediction& prediction, v1::PlanResponse& out) {
   *out.mutable_vendor_settings() = ToWire(settings);
@@ -120,12 +106,6 @@ void FillPrediction(const planner::VendorSettings& settings,
   out.set_move_time_s(prediction.move_time_s);
   out.set_commanded_move_time_s(prediction.commanded_move_time_s);
   FillDriveOverhead(prediction, TimingSource(settings.timing), out);
-}
-
-// Prefixes a planner status's field with the request path it came from.
-absl::Status AtPath(const absl::Status& status, const std::string& prefix) {
-  if (status.ok()) return status;
-  return WithMessage(status, absl::StrCat(prefix, status.message()));
 }
 
 void FillTrajectory(const planner::SampledTrajectory& t, v1::Trajectory* out) {
@@ -196,9 +176,7 @@ absl::StatusOr<planner::StageModel> ResolveStageOver(const v1::StageModel& wire,
     stage.measured_inertia_kg_m2 = wire.effective_inertia_kg_m2();
   }
   if (wire.has_coulomb_torque_n_m()) stage.measured_coulomb_n_m = wire.coulomb_torque_n_m();
-  // Planner messages name "motor.x" and plain stage fields; the wire path
-  // adds "stage." (and "screw." stays under it).
-  SHUTTLE_RETURN_IF_ERROR(AtPath(stage.Validate(), "stage."));
+  SHUTTLE_RETURN_IF_ERROR(FromRequest(stage.Validate(), {{"", "stage"}}));
   return stage;
 }
 
@@ -214,7 +192,9 @@ absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire
   if (wire.has_dwell_ms()) o.dwell_ms = wire.dwell_ms();
   if (wire.has_move_done_delay_ms()) o.move_done_delay_ms = wire.move_done_delay_ms();
   o.timing = TimingFromWire(wire);
-  SHUTTLE_RETURN_IF_ERROR(AtPath(o.Validate(), "options."));
+  // PlanOptions holds the planner's options and the drive timing flat.
+  SHUTTLE_RETURN_IF_ERROR(
+      FromRequest(o.Validate(), {{"", "options"}, {"planner", "options"}, {"timing", "options"}}));
   return o;
 }
 
@@ -254,11 +234,11 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       const double stroke_m = request.max_rate().stroke_m();
       // The planner's order of checks: the stroke, then the envelope.
       if (absl::Status s = planner::ValidateStroke(stage, stroke_m, "stroke_m"); !s.ok()) {
-        return GoalError(s, "max_rate");
+        return AtGoal(s, "max_rate");
       }
-      if (!prepared.envelope.ok()) return GoalError(prepared.envelope.status(), "max_rate");
+      if (!prepared.envelope.ok()) return AtGoal(prepared.envelope.status(), "max_rate");
       auto plan = planner::PlanMaxRate(stage, *prepared.envelope, stroke_m, options);
-      if (!plan.ok()) return GoalError(plan.status(), "max_rate");
+      if (!plan.ok()) return AtGoal(plan.status(), "max_rate");
       FillServoPlan(*plan, out);
       FillMaxTrajectory(stage, *prepared.envelope, options, request, plan->cycle_hz, out);
       const AnswerContext answer{stage, *prepared.envelope, options, reports};
@@ -293,13 +273,13 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
     case v1::PlanRequest::kStrokeForRate: {
       const double cycle_hz = request.stroke_for_rate().cycle_hz();
       if (absl::Status s = planner::ValidateCycleRate(cycle_hz, "cycle_hz"); !s.ok()) {
-        return GoalError(s, "stroke_for_rate");
+        return AtGoal(s, "stroke_for_rate");
       }
       if (!prepared.envelope.ok()) {
-        return GoalError(prepared.envelope.status(), "stroke_for_rate");
+        return AtGoal(prepared.envelope.status(), "stroke_for_rate");
       }
       auto plan = planner::PlanStrokeForRate(stage, *prepared.envelope, cycle_hz, options);
-      if (!plan.ok()) return GoalError(plan.status(), "stroke_for_rate");
+      if (!plan.ok()) return AtGoal(plan.status(), "stroke_for_rate");
       FillServoPlan(*plan, out);
       FillMaxTrajectory(stage, *prepared.envelope, options, request, plan->cycle_hz, out);
       if (recommend) {
@@ -316,7 +296,12 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       planner::VendorSettings vs = FromWire(request.predict().vendor_settings());
       vs.timing = vs.timing.Or(options.timing);  // the settings' own, else the options'
       auto p = planner::PredictVendorCycle(stage, options.planner.envelope(), vs);
-      if (!p.ok()) return GoalError(p.status(), "predict");
+      if (!p.ok()) {
+        std::vector<FieldOrigin> origins = PlanGoalOrigins("predict");
+        origins.push_back({"vendor_settings", "predict.vendor_settings"});
+        origins.push_back({"vendor_settings.timing", "predict.vendor_settings"});
+        return FromRequest(p.status(), origins);
+      }
       out.set_branch(v1::BRANCH_VENDOR_PREDICTION);
       out.set_branch_reason(p->binding.detail);
       out.set_stroke_m(planner::CountsToStroke(stage, vs.distance_counts));
@@ -352,8 +337,12 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       r.cycle_hz = g.cycle_hz();
       r.options = options.planner;
       auto plan = planner::PlanFixedRate(stage, r);
-      if (!plan.ok()) return GoalError(plan.status(), "fixed_rate");
-      if (!prepared.envelope.ok()) return GoalError(prepared.envelope.status(), "fixed_rate");
+      if (!plan.ok()) {
+        std::vector<FieldOrigin> origins = PlanGoalOrigins("fixed_rate");
+        origins.push_back({"profile", "fixed_rate"});  // FixedRateGoal holds the profile flat
+        return FromRequest(plan.status(), origins);
+      }
+      if (!prepared.envelope.ok()) return AtGoal(prepared.envelope.status(), "fixed_rate");
       const AnswerContext answer{stage, *prepared.envelope, options, reports};
       out.set_branch(ToWire(plan->branch));
       out.set_branch_reason(plan->branch_reason);
@@ -385,8 +374,8 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       break;
     }
     case v1::PlanRequest::GOAL_NOT_SET:
-      return absl::InvalidArgumentError(
-          "goal: not set; give one of fixed_rate, max_rate, stroke_for_rate, predict");
+      return base::InvalidField(
+          "goal", "not set; give one of fixed_rate, max_rate, stroke_for_rate, predict");
   }
   return absl::OkStatus();
 }

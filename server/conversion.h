@@ -18,6 +18,7 @@
 #include "shuttle/v1/execute.pb.h"
 #include "shuttle/v1/plan.pb.h"
 #include "shuttle/v1/stage.pb.h"
+#include "wire_paths.h"
 
 namespace shuttle::server {
 
@@ -80,14 +81,6 @@ v1::AxisState ToWire(hal::AxisState state);
 // A telemetry sample; its alert bits are the wire's AlertBit values.
 v1::TelemetrySample ToWire(const hal::AxisSample& sample);
 planner::VendorSettings FromWire(const v1::VendorSettings& wire);
-// Prefixes a status's message (its field) with the request path `prefix`
-// it came from, e.g. "options."; OK stays OK.
-absl::Status AtPath(const absl::Status& status, const std::string& prefix);
-
-// Prefixes a planner status's field with the path of the goal it came from
-// (e.g. "fixed_rate"), as the wire names it.
-absl::Status GoalError(const absl::Status& status, const std::string& goal);
-
 // Sets `settings` and their prediction (rate, move times, band, overhead)
 // as the response's own.
 void FillPrediction(const planner::VendorSettings& settings,

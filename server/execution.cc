@@ -14,6 +14,7 @@
 #include "conversion.h"
 #include "execution_steps.h"
 #include "grpc_status.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/hal/cycle_meter.h"
 #include "shuttle/planner/vendor.h"
@@ -83,14 +84,13 @@ absl::StatusOr<v1::ExecuteSummary> Replay(ServiceContext& context, const std::st
 
 absl::Status ValidateExecution(const ExecutionRequest& request, double axis_hz) {
   if (request.cycles < 1 || request.cycles > 1000000) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("cycles = ", request.cycles, ": must be in [1, 1000000]"));
+    return base::InvalidField("cycles", request.cycles, "must be in [1, 1000000]");
   }
   if (!(request.telemetry_hz == 0.0 ||
         (request.telemetry_hz >= 1.0 && request.telemetry_hz <= axis_hz))) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "telemetry_hz = ", request.telemetry_hz, ": must be 0 (the axis rate) or in [1, ", axis_hz,
-        "] Hz, the axis's telemetry rate"));
+    return base::InvalidField("telemetry_hz", request.telemetry_hz,
+                              absl::StrCat("must be 0 (the axis rate) or in [1, ", axis_hz,
+                                           "] Hz, the axis's telemetry rate"));
   }
   return absl::OkStatus();
 }
@@ -100,12 +100,12 @@ absl::Status ValidateExecution(const ExecutionRequest& request, double axis_hz) 
 // settings were planned.
 absl::Status AtSettingsField(const absl::Status& status, const std::string& field) {
   if (status.ok()) return status;
-  const std::string message(status.message());
   if (field == "vendor_settings") {
-    if (absl::StartsWith(message, "vendor_settings.")) return status;
-    return absl::Status(status.code(), absl::StrCat("vendor_settings.", message));
+    // VendorSettings on the wire holds the drive timing flat.
+    return FromRequest(status, {{"", "vendor_settings"}, {"timing", "vendor_settings"}});
   }
-  return absl::Status(status.code(), absl::StrCat(field, ": the planned settings: ", message));
+  return base::FieldStatus(status.code(),
+                           {field, "", absl::StrCat("the planned settings: ", status.message())});
 }
 
 }  // namespace
@@ -339,9 +339,10 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                                                 const ExecutionRequest& request, EventSink& sink,
                                                 const std::atomic<int>& stop_cause) {
   if (request.idempotency_key.size() > kMaxIdempotencyKeyBytes) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "idempotency_key = '", Quote(request.idempotency_key),
-        "': ", request.idempotency_key.size(), " bytes, more than ", kMaxIdempotencyKeyBytes));
+    return base::InvalidField("idempotency_key",
+                              absl::StrCat("'", Quote(request.idempotency_key), "'"),
+                              absl::StrCat(request.idempotency_key.size(), " bytes, more than ",
+                                           kMaxIdempotencyKeyBytes));
   }
   if (!request.idempotency_key.empty()) {
     if (auto run_id = context.runs->RunForKey(request.idempotency_key); run_id.has_value()) {
@@ -476,15 +477,15 @@ absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteR
     case v1::ExecuteRequest::kPlan: {
       const v1::PlanRequest& plan = request.plan();
       if (plan.goal_case() == v1::PlanRequest::GOAL_NOT_SET) {
-        return absl::InvalidArgumentError(
-            "plan.goal: not set; give fixed_rate, max_rate, stroke_for_rate or predict");
+        return base::InvalidField("plan.goal",
+                                  "not set; give fixed_rate, max_rate, stroke_for_rate or predict");
       }
       SHUTTLE_ASSIGN_OR_RETURN(AxisEntry * axis, context.axes.Find(request.axis()));
       // Over the axis's own stage (its configured load included).
       absl::StatusOr<planner::StageModel> stage =
           ResolveStageOver(plan.stage(), context.catalog, axis->stage);
       if (!stage.ok()) {
-        return AtPath(stage.status(), "plan.");
+        return FromRequest(stage.status(), {{"", "plan"}});
       }
       v1::PlanRequest lean = plan;
       lean.set_omit_trajectory(true);
@@ -495,7 +496,7 @@ absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteR
       }
       absl::StatusOr<v1::PlanResponse> response = RunPlan(*stage, lean, PlanDetail::kAnswer);
       if (!response.ok()) {
-        return AtPath(response.status(), "plan.");
+        return FromRequest(response.status(), {{"", "plan"}});
       }
       // The recommendation is what the plan says to program.
       const v1::VendorSettings& settings = response->has_recommendation()
@@ -506,7 +507,7 @@ absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteR
     case v1::ExecuteRequest::MOTION_NOT_SET:
       break;
   }
-  return absl::InvalidArgumentError("motion: not set; give vendor_settings or plan");
+  return base::InvalidField("motion", "not set; give vendor_settings or plan");
 }
 
 }  // namespace shuttle::server

@@ -10,11 +10,12 @@
 namespace shuttle::server {
 
 // Maps the code one to one and, for INVALID_ARGUMENT and OUT_OF_RANGE,
-// attaches a BadRequest field violation. The field is the message's text
-// before " = " or ": " (the planner's and HAL's "field = value: why"
-// convention), prefixed with `field_prefix` (e.g. "max_rate.") unless it
-// already starts with it.
-grpc::Status ToGrpcStatus(const absl::Status& status, const std::string& field_prefix = "");
+// attaches a BadRequest field violation. The field is the status's
+// base::FieldError path (re-rooted at the request by the conversion layer,
+// wire_paths.h), spelled as the wire does; the message is rebuilt from the
+// field error in that spelling. A status without a field error gets a
+// violation with no field and keeps its message.
+grpc::Status ToGrpcStatus(const absl::Status& status);
 
 // Returns `value` fit to quote in an error message: a value of more than
 // 64 bytes is cut there and its length said, so no request string can make
@@ -23,11 +24,5 @@ std::string Quote(const std::string& value);
 
 // [bytes] The longest status message sent; a longer one is cut.
 inline constexpr size_t kMaxStatusMessageBytes = 2048;
-
-// Returns `status` with `message` instead of its own, its payloads kept.
-absl::Status WithMessage(const absl::Status& status, absl::string_view message);
-
-// The field a status message names, or "" if it names none.
-std::string FieldOf(const absl::Status& status);
 
 }  // namespace shuttle::server

@@ -8,6 +8,7 @@
 #include "conversion.h"
 #include "execution.h"
 #include "google/protobuf/util/json_util.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/identification.h"
 #include "shuttle/planner/vendor.h"
@@ -50,7 +51,7 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
                                                  const v1::IdentifyRequest& request,
                                                  const std::function<bool()>& cancelled) {
   if (request.run_id().empty()) {
-    return absl::InvalidArgumentError("run_id = \"\": give the id of a recorded run");
+    return base::InvalidField("run_id", "\"\"", "give the id of a recorded run");
   }
   // Bad options are refused before any record is read.
   SHUTTLE_ASSIGN_OR_RETURN(planner::IdentificationOptions options, ToOptions(request));
@@ -67,10 +68,11 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
   }
   const int64_t window = 2 * static_cast<int64_t>(options.half_window) + 1;
   if (record.telemetry_samples() * window > kMaxSmoothingWork) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "half_window = ", options.half_window, ": smoothing the run's ",
-        record.telemetry_samples(), " samples over ", window, " each exceeds the bound of ",
-        kMaxSmoothingWork, " sample-windows; use a smaller half window or a shorter run"));
+    return base::InvalidField(
+        "half_window", options.half_window,
+        absl::StrCat("smoothing the run's ", record.telemetry_samples(), " samples over ", window,
+                     " each exceeds the bound of ", kMaxSmoothingWork,
+                     " sample-windows; use a smaller half window or a shorter run"));
   }
   absl::StatusOr<AxisEntry*> axis = context.axes.Find(record.axis());
   if (!axis.ok()) {

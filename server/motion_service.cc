@@ -9,6 +9,7 @@
 #include "google/protobuf/util/json_util.h"
 #include "grpc_status.h"
 #include "identify.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/envelope.h"
 #include "streaming_reactor.h"
@@ -246,8 +247,7 @@ grpc::ServerUnaryReactor* MotionService::ListRuns(grpc::CallbackServerContext* c
                                                   v1::ListRunsResponse* response) {
   return Offload(call, Role::kObserve, [this, request, response]() -> absl::Status {
     if (request->limit() < 0 || request->limit() > 1000) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("limit = ", request->limit(), ": must be in [0, 1000]"));
+      return base::InvalidField("limit", request->limit(), "must be in [0, 1000]");
     }
     SHUTTLE_RETURN_IF_ERROR(ValidateRunStateFilter(request->state()));
     absl::StatusOr<std::vector<v1::Run>> runs =

@@ -6,6 +6,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "conversion.h"
+#include "shuttle/base/field_error.h"
+#include "shuttle/base/status_macros.h"
 #include "shuttle/planner/envelope.h"
 #include "shuttle/planner/feasible_settings.h"
 #include "shuttle/planner/max_trajectory.h"
@@ -191,17 +193,14 @@ absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
   if (wire.has_tracking_limit_counts()) {
     r.tracking_limit_counts = wire.tracking_limit_counts();
     if (!(r.tracking_limit_counts > 0.0 && r.tracking_limit_counts <= 1e9)) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "options.tracking_limit_counts = ", r.tracking_limit_counts, ": must be in (0, 1e9]"));
+      return base::InvalidField("options.tracking_limit_counts", r.tracking_limit_counts,
+                                "must be in (0, 1e9]");
     }
   }
-  // The planner names "time_constant_s"; the wire field is thermal_time_constant_s.
-  if (absl::Status s = r.thermal.Validate(); !s.ok()) {
-    return absl::Status(s.code(), absl::StrCat("options.thermal_", s.message()));
-  }
-  if (absl::Status s = r.energy.Validate(); !s.ok()) {
-    return absl::Status(s.code(), absl::StrCat("options.", s.message()));
-  }
+  // PlanOptions holds both models' fields flat, the thermal one prefixed.
+  SHUTTLE_RETURN_IF_ERROR(
+      FromRequest(r.thermal.Validate(), {{"time_constant_s", "options.thermal_time_constant_s"}}));
+  SHUTTLE_RETURN_IF_ERROR(FromRequest(r.energy.Validate(), {{"", "options"}}));
   return r;
 }
 

@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "absl/strings/cord.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "conversion.h"
 #include "grpc_status.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/planner/duty.h"
 #include "shuttle/planner/feasible_settings.h"
 #include "shuttle/planner/full_planner.h"
@@ -222,11 +224,12 @@ absl::Status RateOutOfReachError(const std::string& field, double requested_hz, 
   detail.set_max_cycle_hz_at_stroke(max_cycle_hz_at_stroke);
   detail.set_max_stroke_m_at_rate(max_stroke_m_at_rate);
   detail.set_reason(reason);
-  absl::Status status = absl::OutOfRangeError(absl::StrFormat(
-      "%s = %g: the motor cannot keep %g Hz at a stroke of %g m (%s); at most %.4g Hz at that "
-      "stroke, or at most %.4g m at that rate",
-      field, requested_hz, requested_hz, stroke_m, reason, max_cycle_hz_at_stroke,
-      max_stroke_m_at_rate));
+  absl::Status status = base::FieldOutOfRange(
+      field, absl::StrFormat("%g", requested_hz),
+      absl::StrFormat("the motor cannot keep %g Hz at a stroke of %g m (%s); at most %.4g Hz at "
+                      "that stroke, or at most %.4g m at that rate",
+                      requested_hz, stroke_m, reason, max_cycle_hz_at_stroke,
+                      max_stroke_m_at_rate));
   status.SetPayload(RateOutOfReachTypeUrl(), absl::Cord(detail.SerializeAsString()));
   return status;
 }
@@ -270,18 +273,18 @@ absl::Status AnswerFixedRate(const AnswerContext& a, const v1::FixedRateGoal& go
   const auto settings_for = [&]() -> absl::StatusOr<planner::RateSettings> {
     absl::StatusOr<double> max_hz = MaxProgrammableRateHz(a, r.stroke_m);
     if (max_hz.ok() && rate_hz > *max_hz * (1.0 + planner::kRateTolerance)) {
-      return absl::OutOfRangeError(absl::StrFormat(
-          "cycle_hz = %g: above the %.4g Hz the max-rate settings predict at %.4g m (the move, "
-          "the drive's per-move overhead and the dwell)",
-          rate_hz, *max_hz, r.stroke_m));
+      return base::FieldOutOfRange(
+          "cycle_hz", absl::StrFormat("%g", rate_hz),
+          absl::StrFormat("above the %.4g Hz the max-rate settings predict at %.4g m (the move, "
+                          "the drive's per-move overhead and the dwell)",
+                          *max_hz, r.stroke_m));
     }
     return planner::PlanSettingsForRate(a.stage, a.envelope, r);
   };
-  // The planner's reason, without its "cycle_hz = ...: " lead.
+  // The planner's reason: the rule its field error breaks.
   const auto reason_of = [](const absl::Status& status) {
-    const std::string message(status.message());
-    const size_t colon = message.find(": ");
-    return colon == std::string::npos ? message : message.substr(colon + 2);
+    const std::optional<base::FieldError> field = base::FieldErrorOf(status);
+    return field ? field->rule : std::string(status.message());
   };
   absl::StatusOr<planner::RateSettings> settings = settings_for();
   if (!settings.ok() && settings.status().code() == absl::StatusCode::kOutOfRange) {
@@ -302,7 +305,15 @@ absl::Status AnswerFixedRate(const AnswerContext& a, const v1::FixedRateGoal& go
           lag, 100.0 * kTrackingLimitShare, a.reports.tracking_limit_counts));
     }
   }
-  if (!settings.ok()) return GoalError(settings.status(), "fixed_rate");
+  if (!settings.ok()) {
+    // The request was built from the goal (stroke, rate) and the options
+    // (dwell, delay, timing).
+    return FromRequest(settings.status(), {{"", "fixed_rate"},
+                                           {"dwell_ms", "options.dwell_ms"},
+                                           {"move_done_delay_ms", "options.move_done_delay_ms"},
+                                           {"timing", "options"},
+                                           {"stage", "stage"}});
+  }
   FillPrediction(settings->settings, settings->prediction, out);
   const double shortfall_m = std::max(0.0, requested_m - r.stroke_m);
   out.set_stroke_shortfall_m(shortfall_m);
@@ -329,14 +340,12 @@ absl::Status AnswerDuty(const AnswerContext& a, const v1::Duty& duty,
                         planner::SampledTrajectory& cycle) {
   planner::DutyRequest d;
   if (duty.continuous() == (duty.duration_s() != 0.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_rate.duty.duration_s = ", duty.duration_s(),
-                     ": give continuous or a duration_s > 0, not both or neither"));
+    return base::InvalidField("max_rate.duty.duration_s", duty.duration_s(),
+                              "give continuous or a duration_s > 0, not both or neither");
   }
   if (!duty.continuous()) {
     if (!(std::isfinite(duty.duration_s()) && duty.duration_s() > 0.0)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("max_rate.duty.duration_s = ", duty.duration_s(), ": must be > 0 s"));
+      return base::InvalidField("max_rate.duty.duration_s", duty.duration_s(), "must be > 0 s");
     }
     d.duration_s = duty.duration_s();
   }
@@ -348,7 +357,19 @@ absl::Status AnswerDuty(const AnswerContext& a, const v1::Duty& duty,
   d.thermal = a.reports.thermal;
   absl::StatusOr<planner::DutyPlan> held = planner::PlanForDuty(a.stage, a.envelope, d);
   if (!held.ok()) {
-    return WithMessage(held.status(), absl::StrCat("max_rate.duty: ", held.status().message()));
+    // The duty's own fields are on the goal's Duty; the rate settings and
+    // the thermal model it was given come from the plan and the options.
+    if (base::FieldErrorOf(held.status())) {
+      return FromRequest(held.status(),
+                         {{"duration_s", "max_rate.duty.duration_s"},
+                          {"thermal.time_constant_s", "options.thermal_time_constant_s"},
+                          {"settings.dwell_ms", "options.dwell_ms"},
+                          {"settings.move_done_delay_ms", "options.move_done_delay_ms"},
+                          {"settings.timing", "options"},
+                          {"settings", "max_rate"}});
+    }
+    return absl::Status(held.status().code(),
+                        absl::StrCat("max_rate.duty: ", held.status().message()));
   }
   FillPrediction(held->settings.settings, held->settings.prediction, out);
   out.set_branch(v1::BRANCH_DUTY);

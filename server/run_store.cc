@@ -11,6 +11,7 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "google/protobuf/unknown_field_set.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/wire/enum_label.h"
 
 namespace shuttle::server {
@@ -127,8 +128,7 @@ absl::Status ValidateRunStateFilter(int state) {
       (v1::RunState_IsValid(state) && *RunStateText(static_cast<v1::RunState>(state)) != '\0')) {
     return absl::OkStatus();
   }
-  return absl::InvalidArgumentError(
-      absl::StrCat("state = ", state, ": not a RunState value; UNSPECIFIED (0) lists all"));
+  return base::InvalidField("state", state, "not a RunState value; UNSPECIFIED (0) lists all");
 }
 
 std::string NewRunId() {

@@ -14,6 +14,7 @@
 #include "grpc_status.h"
 #include "ordered_chunks.h"
 #include "plan_reports.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/wire/enum_label.h"
 
@@ -52,27 +53,28 @@ absl::StatusOr<std::vector<double>> Strokes(const v1::SweepRequest& r) {
     const v1::Range& range = r.stroke_range();
     if (!(std::isfinite(range.start()) && std::isfinite(range.stop()) &&
           std::isfinite(range.step()) && range.step() > 0 && range.stop() >= range.start())) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "stroke_range = [", range.start(), ", ", range.stop(), ", step ", range.step(),
-          "]: needs finite start <= stop and step > 0"));
+      return base::InvalidField(
+          "stroke_range",
+          absl::StrCat("[", range.start(), ", ", range.stop(), ", step ", range.step(), "]"),
+          "needs finite start <= stop and step > 0");
     }
     const double count = std::floor((range.stop() - range.start()) / range.step() + 1e-9) + 1;
     if (count > kMaxSweepAxisValues) {
-      return absl::InvalidArgumentError(absl::StrCat("stroke_range: ", count,
-                                                     " strokes, more than the bound of ",
-                                                     kMaxSweepAxisValues));
+      return base::InvalidField(
+          "stroke_range",
+          absl::StrCat(count, " strokes, more than the bound of ", kMaxSweepAxisValues));
     }
     for (int i = 0; i < static_cast<int>(count); ++i) {
       strokes.push_back(range.start() + i * range.step());
     }
   }
   if (strokes.empty()) {
-    return absl::InvalidArgumentError("strokes_m: empty; give strokes_m or stroke_range");
+    return base::InvalidField("strokes_m", "empty; give strokes_m or stroke_range");
   }
   if (strokes.size() > static_cast<size_t>(kMaxSweepAxisValues)) {
-    return absl::InvalidArgumentError(absl::StrCat("strokes_m: ", strokes.size(),
-                                                   " strokes, more than the bound of ",
-                                                   kMaxSweepAxisValues));
+    return base::InvalidField(
+        "strokes_m",
+        absl::StrCat(strokes.size(), " strokes, more than the bound of ", kMaxSweepAxisValues));
   }
   return strokes;
 }
@@ -249,9 +251,9 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
   std::vector<std::string> motors(request.motors().begin(), request.motors().end());
   for (size_t i = 0; i < motors.size(); ++i) {
     if (motors[i].size() > kMaxNameBytes) {
-      return ToGrpcStatus(absl::InvalidArgumentError(
-          absl::StrCat("motors[", i, "] = '", Quote(motors[i]), "': ", motors[i].size(),
-                       " bytes, more than a name's ", kMaxNameBytes)));
+      return ToGrpcStatus(base::InvalidField(
+          absl::StrCat("motors[", i, "]"), absl::StrCat("'", Quote(motors[i]), "'"),
+          absl::StrCat(motors[i].size(), " bytes, more than a name's ", kMaxNameBytes)));
     }
   }
   if (motors.empty()) motors.push_back("");
@@ -261,13 +263,13 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
   // 0 = max-rate points; anything else must be a rate.
   if (!(request.cycle_hz() == 0.0 ||
         (std::isfinite(request.cycle_hz()) && request.cycle_hz() > 0.0))) {
-    return ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
-        "cycle_hz = ", request.cycle_hz(), ": must be 0 (max-rate points) or a rate > 0 Hz")));
+    return ToGrpcStatus(base::InvalidField("cycle_hz", request.cycle_hz(),
+                                           "must be 0 (max-rate points) or a rate > 0 Hz"));
   }
   // 0 = the default of 3 cycles per executed point.
   if (request.cycles() < 0 || request.cycles() > 1000000) {
-    return ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
-        "cycles = ", request.cycles(), ": must be 0 (3 per point) or in [1, 1000000]")));
+    return ToGrpcStatus(base::InvalidField("cycles", request.cycles(),
+                                           "must be 0 (3 per point) or in [1, 1000000]"));
   }
   const bool fixed_rate = request.cycle_hz() > 0.0;
   std::vector<v1::ProfileShape> profiles;
@@ -275,15 +277,15 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
   if (profiles.empty() || !fixed_rate) profiles.assign(1, v1::PROFILE_SHAPE_TRAPEZOIDAL);
   for (size_t i = 0; i < loads.size(); ++i) {
     if (!(std::isfinite(loads[i]) && loads[i] >= 0)) {
-      return ToGrpcStatus(absl::InvalidArgumentError(
-          absl::StrCat("loads_kg[", i, "] = ", loads[i], ": must be finite and >= 0")));
+      return ToGrpcStatus(base::InvalidField(absl::StrCat("loads_kg[", i, "]"), loads[i],
+                                             "must be finite and >= 0"));
     }
   }
   size_t batch_bytes = 65536;
   if (request.batch_bytes() != 0) {
     if (request.batch_bytes() < 1024 || request.batch_bytes() > 1048576) {
-      return ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
-          "batch_bytes = ", request.batch_bytes(), ": must be 0 (65536) or in [1024, 1048576]")));
+      return ToGrpcStatus(base::InvalidField("batch_bytes", request.batch_bytes(),
+                                             "must be 0 (65536) or in [1024, 1048576]"));
     }
     batch_bytes = request.batch_bytes();
   }
@@ -293,8 +295,8 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
         "sweep grid: ", total, " points, more than the bound of ", kMaxSweepPoints)));
   }
   if (request.execute() && fixed_rate) {
-    return ToGrpcStatus(absl::InvalidArgumentError(
-        "execute: executed sweeps run vendor moves; leave cycle_hz at 0 (max-rate points)"));
+    return ToGrpcStatus(base::InvalidField(
+        "execute", "executed sweeps run vendor moves; leave cycle_hz at 0 (max-rate points)"));
   }
   const AxisEntry* axis = nullptr;
   if (request.execute()) {

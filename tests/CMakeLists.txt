@@ -10,6 +10,7 @@ function(shuttle_add_gtest name label)
 endfunction()
 
 add_subdirectory(support)
+add_subdirectory(base)
 add_subdirectory(planner)
 add_subdirectory(hal)
 add_subdirectory(server)

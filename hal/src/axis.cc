@@ -8,6 +8,7 @@
 #include <exception>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 
 namespace shuttle::hal {
@@ -313,35 +314,30 @@ const char* StopKindName(StopKind kind) {
 
 absl::Status ValidateVendorMove(const AxisDescription& axis, const VendorMove& move) {
   if (move.distance_counts <= 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("distance_counts = ", move.distance_counts, ": must be > 0"));
+    return base::InvalidField("distance_counts", move.distance_counts, "must be > 0");
   }
   if (!(std::isfinite(move.vel_limit_rpm) && move.vel_limit_rpm > 0.0 &&
         move.vel_limit_rpm <= axis.max_vel_limit_rpm)) {
-    return absl::InvalidArgumentError(absl::StrCat("vel_limit_rpm = ", move.vel_limit_rpm,
-                                                   ": must be in (0, ", axis.max_vel_limit_rpm,
-                                                   "] rpm"));
+    return base::InvalidField("vel_limit_rpm", move.vel_limit_rpm,
+                              absl::StrCat("must be in (0, ", axis.max_vel_limit_rpm, "] rpm"));
   }
   if (!(std::isfinite(move.acc_limit_rpm_s) && move.acc_limit_rpm_s > 0.0 &&
         move.acc_limit_rpm_s <= axis.max_acc_limit_rpm_s)) {
-    return absl::InvalidArgumentError(absl::StrCat("acc_limit_rpm_s = ", move.acc_limit_rpm_s,
-                                                   ": must be in (0, ", axis.max_acc_limit_rpm_s,
-                                                   "] rpm/s"));
+    return base::InvalidField("acc_limit_rpm_s", move.acc_limit_rpm_s,
+                              absl::StrCat("must be in (0, ", axis.max_acc_limit_rpm_s, "] rpm/s"));
   }
   if (!(std::isfinite(move.dwell_ms) && move.dwell_ms >= 0.0 && move.dwell_ms <= 60000.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("dwell_ms = ", move.dwell_ms, ": must be in [0, 60000] ms"));
+    return base::InvalidField("dwell_ms", move.dwell_ms, "must be in [0, 60000] ms");
   }
   if (move.cycles < 1 || move.cycles > 1000000) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("cycles = ", move.cycles, ": must be in [1, 1000000]"));
+    return base::InvalidField("cycles", move.cycles, "must be in [1, 1000000]");
   }
   const double stroke_m =
       static_cast<double>(move.distance_counts) * axis.lead_m / axis.encoder_counts_per_rev;
   if (axis.travel_m > 0.0 && stroke_m > axis.travel_m) {
-    return absl::OutOfRangeError(absl::StrCat("distance_counts = ", move.distance_counts,
-                                              ": a stroke of ", stroke_m,
-                                              " m is past the travel of ", axis.travel_m, " m"));
+    return base::FieldOutOfRange(
+        "distance_counts", move.distance_counts,
+        absl::StrCat("a stroke of ", stroke_m, " m is past the travel of ", axis.travel_m, " m"));
   }
   return absl::OkStatus();
 }

@@ -5,34 +5,32 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 
 namespace shuttle::planner {
 namespace {
 
-absl::Status CheckRange(const char* prefix, const char* field,
-                        const std::optional<double>& value, double lo, double hi,
+absl::Status CheckRange(const char* field, const std::optional<double>& value, double lo, double hi,
                         const char* unit) {
   if (!value || (std::isfinite(*value) && *value >= lo && *value <= hi)) {
     return absl::OkStatus();
   }
-  return absl::InvalidArgumentError(
-      absl::StrCat(prefix, field, " = ", *value, ": must be in [", lo, ", ", hi, "] ", unit));
+  return base::InvalidField(field, *value, absl::StrCat("must be in [", lo, ", ", hi, "] ", unit));
 }
 
 }  // namespace
 
-absl::Status DriveTimingSettings::Validate(const char* prefix) const {
+absl::Status DriveTimingSettings::Validate() const {
+  SHUTTLE_RETURN_IF_ERROR(CheckRange("ras_delay_ms", ras_delay_ms, 0.0, kMaxRasDelayMs, "ms"));
   SHUTTLE_RETURN_IF_ERROR(
-      CheckRange(prefix, "ras_delay_ms", ras_delay_ms, 0.0, kMaxRasDelayMs, "ms"));
-  SHUTTLE_RETURN_IF_ERROR(CheckRange(prefix, "move_done_verify_ms", move_done_verify_ms, 0.0,
-                                     kMaxMoveDoneVerifyMs, "ms"));
-  SHUTTLE_RETURN_IF_ERROR(CheckRange(prefix, "in_range_window_counts", in_range_window_counts,
-                                     1.0, kMaxInRangeWindowCounts, "counts"));
-  SHUTTLE_RETURN_IF_ERROR(CheckRange(prefix, "per_move_overhead_ms", per_move_overhead_ms, 0.0,
-                                     kMaxPerMoveOverheadMs, "ms"));
-  return CheckRange(prefix, "overhead_correction_ms", overhead_correction_ms,
-                    -kMaxPerMoveOverheadMs, kMaxPerMoveOverheadMs, "ms");
+      CheckRange("move_done_verify_ms", move_done_verify_ms, 0.0, kMaxMoveDoneVerifyMs, "ms"));
+  SHUTTLE_RETURN_IF_ERROR(CheckRange("in_range_window_counts", in_range_window_counts, 1.0,
+                                     kMaxInRangeWindowCounts, "counts"));
+  SHUTTLE_RETURN_IF_ERROR(
+      CheckRange("per_move_overhead_ms", per_move_overhead_ms, 0.0, kMaxPerMoveOverheadMs, "ms"));
+  return CheckRange("overhead_correction_ms", overhead_correction_ms, -kMaxPerMoveOverheadMs,
+                    kMaxPerMoveOverheadMs, "ms");
 }
 
 DriveTimingSettings DriveTimingSettings::Or(const DriveTimingSettings& fallback) const {

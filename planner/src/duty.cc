@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/vendor_cycle.h"
 
@@ -29,11 +30,10 @@ struct Trial {
 absl::StatusOr<DutyPlan> PlanForDuty(const StageModel& stage, const TorqueEnvelope& envelope,
                                      const DutyRequest& request) {
   if (!(request.duration_s > 0.0)) {  // NaN too
-    return absl::InvalidArgumentError(
-        absl::StrCat("duration_s = ", request.duration_s, ": must be > 0 (or continuous)"));
+    return base::InvalidField("duration_s", request.duration_s, "must be > 0 (or continuous)");
   }
-  SHUTTLE_RETURN_IF_ERROR(request.settings.Validate(stage));
-  SHUTTLE_RETURN_IF_ERROR(request.thermal.Validate());
+  SHUTTLE_RETURN_IF_ERROR(base::InField("settings", request.settings.Validate(stage)));
+  SHUTTLE_RETURN_IF_ERROR(base::InField("thermal", request.thermal.Validate()));
   const double angle = CountsToStroke(stage, StrokeToCounts(stage, request.settings.stroke_m)) /
                        stage.MetresPerRadian();
   const auto trial = [&](double cycle_hz) -> absl::StatusOr<Trial> {

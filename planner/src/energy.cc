@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/cycle_samples.h"
 #include "shuttle/planner/units.h"
@@ -32,13 +33,11 @@ Parts SplitLinear(double p0, double p1, double dt) {
 absl::Status EnergyOptions::Validate() const {
   if (!(std::isfinite(motor_constant_n_m_per_sqrt_w) && motor_constant_n_m_per_sqrt_w >= 1e-6 &&
         motor_constant_n_m_per_sqrt_w <= 1e6)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("motor_constant_n_m_per_sqrt_w = ", motor_constant_n_m_per_sqrt_w,
-                     ": must be in [1e-6, 1e6] N m/sqrt(W)"));
+    return base::InvalidField("motor_constant_n_m_per_sqrt_w", motor_constant_n_m_per_sqrt_w,
+                              "must be in [1e-6, 1e6] N m/sqrt(W)");
   }
   if (!(std::isfinite(regen_efficiency) && regen_efficiency >= 0.0 && regen_efficiency <= 1.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("regen_efficiency = ", regen_efficiency, ": must be in [0, 1]"));
+    return base::InvalidField("regen_efficiency", regen_efficiency, "must be in [0, 1]");
   }
   return absl::OkStatus();
 }

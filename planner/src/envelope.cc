@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/planner/units.h"
 
 namespace shuttle::planner {
@@ -22,9 +23,9 @@ absl::StatusOr<TorqueEnvelope> TorqueEnvelope::Create(const StageModel& stage,
                                                       const EnvelopeOptions& options) {
   const TorqueSpeedCurve& curve = stage.motor.Curve(options.level);
   if (curve.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "torque_level = ", TorqueLevelName(options.level), ": motor '", stage.motor.name,
-        "' has no ", TorqueLevelName(options.level), " curve"));
+    return base::InvalidField("torque_level", TorqueLevelName(options.level),
+                              absl::StrCat("motor '", stage.motor.name, "' has no ",
+                                           TorqueLevelName(options.level), " curve"));
   }
   TorqueEnvelope env;
   env.inertia_kg_m2_ = stage.EffectiveInertia();
@@ -70,10 +71,11 @@ absl::StatusOr<TorqueEnvelope> TorqueEnvelope::Create(const StageModel& stage,
   // The motor must break away on its own: the floor is a model of the
   // envelope at speed, not a torque that moves a stage the motor cannot.
   if (!(env.motor_.front().At(0.0) - tc > 0.0)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "motor.", TorqueLevelName(options.level), ".points[0].torque_n_m = ",
-        curve.points.front().torque_n_m, ": does not overcome the Coulomb friction of ", tc,
-        " N m at standstill, so no stroke can be reached at any rate"));
+    return base::InvalidField(
+        absl::StrCat("stage.motor.", TorqueLevelName(options.level), ".points[0].torque_n_m"),
+        curve.points.front().torque_n_m,
+        absl::StrCat("does not overcome the Coulomb friction of ", tc,
+                     " N m at standstill, so no stroke can be reached at any rate"));
   }
   return env;
 }

@@ -9,6 +9,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/time_optimal.h"
@@ -157,12 +158,12 @@ absl::Status FeasibleSettingsRequest::Validate(const StageModel& stage) const {
   SHUTTLE_RETURN_IF_ERROR(ValidateStroke(stage, stroke_m, "stroke_m"));
   SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
   SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("move_done_delay_ms", move_done_delay_ms));
-  return timing.Validate();
+  return base::InField("timing", timing.Validate());
 }
 
 absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
                                                       const FeasibleSettingsRequest& request) {
-  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
+  SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
   SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
                            TorqueEnvelope::Create(stage, request.envelope));
@@ -177,8 +178,7 @@ absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
   VendorSettings& vs = out.settings;
   vs.distance_counts = StrokeToCounts(stage, request.stroke_m);
   if (vs.distance_counts < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("stroke_m = ", request.stroke_m, ": shorter than one encoder count"));
+    return base::InvalidField("stroke_m", request.stroke_m, "shorter than one encoder count");
   }
   const double angle = CountsToStroke(stage, vs.distance_counts) / stage.MetresPerRadian();
   const double v_best = BestVelocityLimit(env, angle);
@@ -190,7 +190,7 @@ absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
   vs.timing = request.timing;
   // As the drive takes them; down keeps them followable.
   if (request.round_for_drive) vs = RoundForDrive(vs, stage.motor);
-  SHUTTLE_RETURN_IF_ERROR(vs.Validate(stage.motor));
+  SHUTTLE_RETURN_IF_ERROR(base::InField("settings", vs.Validate(stage.motor)));
 
   const double v_cmd = std::min(RpmToRadPerS(vs.vel_limit_rpm), env.speed_cap_rad_s());
   const double a_cmd = RpmPerSToRadPerS2(vs.acc_limit_rpm_s);
@@ -260,8 +260,8 @@ Followability CheckFollowable(const TorqueEnvelope& envelope, const VendorSettin
 absl::StatusOr<Followability> CheckFollowable(const StageModel& stage,
                                               const EnvelopeOptions& envelope_options,
                                               const VendorSettings& settings) {
-  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
-  SHUTTLE_RETURN_IF_ERROR(settings.Validate(stage.motor));
+  SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
+  SHUTTLE_RETURN_IF_ERROR(base::InField("vendor_settings", settings.Validate(stage.motor)));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope envelope,
                            TorqueEnvelope::Create(stage, envelope_options));
   return CheckFollowable(envelope, settings);

@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/envelope.h"
 #include "shuttle/planner/max_trajectory.h"
@@ -82,15 +83,15 @@ double CycleRms(const Eigen::ArrayXd& column) {
 }  // namespace
 
 absl::Status FixedRateRequest::Validate(const StageModel& stage) const {
-  SHUTTLE_RETURN_IF_ERROR(profile.Validate());
-  SHUTTLE_RETURN_IF_ERROR(options.Validate());
+  SHUTTLE_RETURN_IF_ERROR(base::InField("profile", profile.Validate()));
+  SHUTTLE_RETURN_IF_ERROR(base::InField("options", options.Validate()));
   SHUTTLE_RETURN_IF_ERROR(ValidateStroke(stage, stroke_m, "stroke_m"));
   return ValidateCycleRate(cycle_hz, "cycle_hz");
 }
 
 absl::StatusOr<FixedRatePlan> PlanFixedRate(const StageModel& stage,
                                             const FixedRateRequest& request) {
-  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
+  SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
   SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
                            TorqueEnvelope::Create(stage, request.options.envelope()));

@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/units.h"
 
@@ -83,26 +84,23 @@ double StudentT975(int dof) {
 absl::Status IdentificationOptions::Validate() const {
   if (velocity_unit == VelocityUnit::kMetresPerS &&
       !(std::isfinite(lead_m) && lead_m >= 1e-6 && lead_m <= 10.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("lead_m = ", lead_m, ": must be in [1e-6, 10] m/rev with velocities in m/s"));
+    return base::InvalidField("lead_m", lead_m,
+                              "must be in [1e-6, 10] m/rev with velocities in m/s");
   }
   if (half_window < 2 || half_window > 1000) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("half_window = ", half_window, ": must be in [2, 1000] samples"));
+    return base::InvalidField("half_window", half_window, "must be in [2, 1000] samples");
   }
   if (!(std::isfinite(min_speed_fraction) && min_speed_fraction >= 0.0 &&
         min_speed_fraction < 1.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("min_speed_fraction = ", min_speed_fraction, ": must be in [0, 1)"));
+    return base::InvalidField("min_speed_fraction", min_speed_fraction, "must be in [0, 1)");
   }
   if (!(std::isfinite(outlier_sigma) && (outlier_sigma == 0.0 ||
                                           (outlier_sigma >= 1.0 && outlier_sigma <= 100.0)))) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "outlier_sigma = ", outlier_sigma, ": must be 0 (no trimming) or in [1, 100]"));
+    return base::InvalidField("outlier_sigma", outlier_sigma,
+                              "must be 0 (no trimming) or in [1, 100]");
   }
   if (!(std::isfinite(min_speed_rad_s) && min_speed_rad_s >= 0.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("min_speed_rad_s = ", min_speed_rad_s, ": must be finite and >= 0"));
+    return base::InvalidField("min_speed_rad_s", min_speed_rad_s, "must be finite and >= 0");
   }
   return absl::OkStatus();
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/planner/units.h"
 
 namespace shuttle::planner {
@@ -41,41 +42,41 @@ double TorqueSpeedCurve::LastSpeedRadPerS() const {
 
 absl::Status TorqueSpeedCurve::Validate(const std::string& field) const {
   if (points.size() < 2) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        field, ": the curve has ", points.size(),
-        " point(s); it needs at least two (0 rpm and the speed where it ends)"));
+    return base::InvalidField(
+        field,
+        absl::StrCat("the curve has ", points.size(),
+                     " point(s); it needs at least two (0 rpm and the speed where it ends)"));
   }
   if (points.size() > kMaxCurvePoints) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        field, ": the curve has ", points.size(), " points, more than the bound of ",
-        kMaxCurvePoints, " (a manufacturer's curve has a few dozen)"));
+    return base::InvalidField(
+        field, absl::StrCat("the curve has ", points.size(), " points, more than the bound of ",
+                            kMaxCurvePoints, " (a manufacturer's curve has a few dozen)"));
   }
   if (points.front().speed_rpm != 0.0) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ".points[0].speed_rpm = ",
-                                                   points.front().speed_rpm,
-                                                   ": the curve must start at 0 rpm"));
+    return base::InvalidField(absl::StrCat(field, ".points[0].speed_rpm"), points.front().speed_rpm,
+                              "the curve must start at 0 rpm");
   }
   for (size_t i = 0; i < points.size(); ++i) {
     const CurvePoint& p = points[i];
     const auto at = [&] { return absl::StrCat(field, ".points[", i, "]"); };
     if (!InCurveRange(p.speed_rpm)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(at(), ".speed_rpm = ", p.speed_rpm, ": must be 0 or in [1e-12, 1e6]"));
+      return base::InvalidField(absl::StrCat(at(), ".speed_rpm"), p.speed_rpm,
+                                "must be 0 or in [1e-12, 1e6]");
     }
     if (!InCurveRange(p.torque_n_m)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(at(), ".torque_n_m = ", p.torque_n_m, ": must be 0 or in [1e-12, 1e6]"));
+      return base::InvalidField(absl::StrCat(at(), ".torque_n_m"), p.torque_n_m,
+                                "must be 0 or in [1e-12, 1e6]");
     }
     if (i > 0 && !(p.speed_rpm >= points[i - 1].speed_rpm + kMinSpeedStepRpm)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(at(), ".speed_rpm = ", p.speed_rpm, ": speeds must increase by at least ",
-                       kMinSpeedStepRpm, " rpm (previous ", points[i - 1].speed_rpm, ")"));
+      return base::InvalidField(absl::StrCat(at(), ".speed_rpm"), p.speed_rpm,
+                                absl::StrCat("speeds must increase by at least ", kMinSpeedStepRpm,
+                                             " rpm (previous ", points[i - 1].speed_rpm, ")"));
     }
   }
   if (!(points.front().torque_n_m > 0.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, ".points[0].torque_n_m = ", points.front().torque_n_m,
-                     ": the motor must give torque at standstill"));
+    return base::InvalidField(absl::StrCat(field, ".points[0].torque_n_m"),
+                              points.front().torque_n_m,
+                              "the motor must give torque at standstill");
   }
   return absl::OkStatus();
 }
@@ -85,22 +86,20 @@ const TorqueSpeedCurve& MotorModel::Curve(TorqueLevel level) const {
 }
 
 absl::Status MotorModel::Validate() const {
-  if (absl::Status s = peak.Validate("motor.peak"); !s.ok()) return s;
+  if (absl::Status s = peak.Validate("peak"); !s.ok()) return s;
   if (!rated.empty()) {
-    if (absl::Status s = rated.Validate("motor.rated"); !s.ok()) return s;
+    if (absl::Status s = rated.Validate("rated"); !s.ok()) return s;
   }
   if (!(IsFiniteNonNegative(rotor_inertia_kg_m2) && rotor_inertia_kg_m2 <= 1e3)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "motor.rotor_inertia_kg_m2 = ", rotor_inertia_kg_m2, ": must be in [0, 1000]"));
+    return base::InvalidField("rotor_inertia_kg_m2", rotor_inertia_kg_m2, "must be in [0, 1000]");
   }
   if (!(std::isfinite(max_speed_rpm) && max_speed_rpm >= 1.0 && max_speed_rpm <= kMaxCurveValue)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("motor.max_speed_rpm = ", max_speed_rpm, ": must be in [1, 1e6]"));
+    return base::InvalidField("max_speed_rpm", max_speed_rpm, "must be in [1, 1e6]");
   }
   if (!(std::isfinite(encoder_counts_per_rev) && encoder_counts_per_rev >= 1.0 &&
         encoder_counts_per_rev <= 1e9)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "motor.encoder_counts_per_rev = ", encoder_counts_per_rev, ": must be in [1, 1e9]"));
+    return base::InvalidField("encoder_counts_per_rev", encoder_counts_per_rev,
+                              "must be in [1, 1e9]");
   }
   return absl::OkStatus();
 }

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/envelope.h"
 #include "shuttle/planner/planner_options.h"
@@ -61,14 +62,14 @@ void FillTorques(const TorqueEnvelope& env, double metres_per_rad, SampledTrajec
 }  // namespace
 
 absl::Status PeriodicPlanRequest::Validate() const {
-  SHUTTLE_RETURN_IF_ERROR(profile.Validate());
+  SHUTTLE_RETURN_IF_ERROR(base::InField("profile", profile.Validate()));
   SHUTTLE_RETURN_IF_ERROR(ValidateCycleRate(cycle_hz, "cycle_hz"));
   return ValidateNodes(nodes, /*paper_steps=*/false);
 }
 
 absl::StatusOr<PeriodicPlan> PlanPeriodic(const StageModel& stage,
                                           const PeriodicPlanRequest& request) {
-  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
+  SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
                            TorqueEnvelope::Create(stage, request.envelope));
   return PlanPeriodic(stage, env, request);
@@ -76,7 +77,7 @@ absl::StatusOr<PeriodicPlan> PlanPeriodic(const StageModel& stage,
 
 absl::StatusOr<PeriodicPlan> PlanPeriodic(const StageModel& stage, const TorqueEnvelope& env,
                                           const PeriodicPlanRequest& request) {
-  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
+  SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
   SHUTTLE_RETURN_IF_ERROR(request.Validate());
   const double r = stage.MetresPerRadian();
 
@@ -119,10 +120,11 @@ absl::StatusOr<PeriodicPlan> PlanPeriodic(const StageModel& stage, const TorqueE
     first_infeasible = hi;
   }
   if (!(stroke >= kMinStrokeM)) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "cycle_hz = %g: the largest feasible stroke of this profile at this rate is %.3g m, "
-        "below the planner's bound of %g m",
-        request.cycle_hz, stroke, kMinStrokeM));
+    return base::InvalidField(
+        "cycle_hz", absl::StrFormat("%g", request.cycle_hz),
+        absl::StrFormat("the largest feasible stroke of this profile at this rate is %.3g m, "
+                        "below the planner's bound of %g m",
+                        stroke, kMinStrokeM));
   }
   plan.stroke_m = stroke;
   SampleProfile(request.profile, stroke, request.cycle_hz, request.nodes, plan.trajectory);

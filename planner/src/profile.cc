@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/planner/units.h"
 
 namespace shuttle::planner {
@@ -70,8 +71,8 @@ absl::Status ProfileSpec::Validate() const {
   if (shape == ProfileShape::kTrapezoidal &&
       !(std::isfinite(ramp_fraction) && ramp_fraction >= kMinRampFraction &&
         ramp_fraction <= 0.25)) {
-    return absl::InvalidArgumentError(absl::StrCat("profile.ramp_fraction = ", ramp_fraction,
-                                                   ": must be in [", kMinRampFraction, ", 0.25]"));
+    return base::InvalidField("ramp_fraction", ramp_fraction,
+                              absl::StrCat("must be in [", kMinRampFraction, ", 0.25]"));
   }
   return absl::OkStatus();
 }

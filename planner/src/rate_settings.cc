@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/feasible_settings.h"
 #include "shuttle/planner/servo_planner.h"
@@ -96,7 +97,7 @@ absl::Status RateSettingsRequest::Validate(const StageModel& stage) const {
   SHUTTLE_RETURN_IF_ERROR(ValidateCycleRate(cycle_hz, "cycle_hz"));
   SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
   SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("move_done_delay_ms", move_done_delay_ms));
-  return timing.Validate();
+  return base::InField("timing", timing.Validate());
 }
 
 absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
@@ -105,8 +106,7 @@ absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
   SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
   const int64_t counts = StrokeToCounts(stage, request.stroke_m);
   if (counts < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("stroke_m = ", request.stroke_m, ": less than one encoder count"));
+    return base::InvalidField("stroke_m", request.stroke_m, "less than one encoder count");
   }
   const double angle = CountsToStroke(stage, counts) / stage.MetresPerRadian();  // [rad]
   const double cap = envelope.speed_cap_rad_s();
@@ -135,10 +135,11 @@ absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
     return PredictVendorCycle(envelope, angle, s).predicted_cycle_hz;
   };
   const auto too_fast = [&](double best_hz) {
-    return absl::OutOfRangeError(absl::StrFormat(
-        "cycle_hz = %g: vendor settings reach at most %.4g Hz at a stroke of %g m (the move, the "
-        "drive's per-move overhead and the dwell of %g ms)",
-        request.cycle_hz, best_hz, request.stroke_m, request.dwell_ms));
+    return base::FieldOutOfRange(
+        "cycle_hz", absl::StrFormat("%g", request.cycle_hz),
+        absl::StrFormat("vendor settings reach at most %.4g Hz at a stroke of %g m (the move, the "
+                        "drive's per-move overhead and the dwell of %g ms)",
+                        best_hz, request.stroke_m, request.dwell_ms));
   };
   if (!(t_max > t_min)) {
     Command c;
@@ -181,10 +182,11 @@ absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
     // as the drive takes it) by the time it is early.
     const double early_ms = 1e3 * (0.5 / request.cycle_hz - 0.5 / above_hz);
     if (above.dwell_ms + std::round(early_ms) > kMaxDelayMs) {
-      return absl::OutOfRangeError(absl::StrFormat(
-          "cycle_hz = %g: slower than the drive's whole rpm and rpm/s can command at a stroke of "
-          "%g m, even with the longest dwell (%g ms)",
-          request.cycle_hz, request.stroke_m, kMaxDelayMs));
+      return base::FieldOutOfRange(
+          "cycle_hz", absl::StrFormat("%g", request.cycle_hz),
+          absl::StrFormat("slower than the drive's whole rpm and rpm/s can command at a stroke of "
+                          "%g m, even with the longest dwell (%g ms)",
+                          request.stroke_m, kMaxDelayMs));
     }
     above.dwell_ms += std::round(early_ms);
     best = above;
@@ -201,10 +203,11 @@ absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
   out.rate_error = out.prediction.predicted_cycle_hz / request.cycle_hz - 1.0;
   if (out.rate_error > kRateTolerance) {
     // Whole rpm/s cannot command a move this slow (the gentlest is faster).
-    return absl::OutOfRangeError(absl::StrFormat(
-        "cycle_hz = %g: slower than the gentlest settings the drive takes (whole rpm and rpm/s) "
-        "give at a stroke of %g m, %.4g Hz; add dwell to slow them",
-        request.cycle_hz, request.stroke_m, best_hz));
+    return base::FieldOutOfRange(
+        "cycle_hz", absl::StrFormat("%g", request.cycle_hz),
+        absl::StrFormat("slower than the gentlest settings the drive takes (whole rpm and rpm/s) "
+                        "give at a stroke of %g m, %.4g Hz; add dwell to slow them",
+                        request.stroke_m, best_hz));
   }
   if (out.rate_error < -kRateTolerance) return too_fast(best_hz);
   out.followable = CheckFollowable(envelope, best).followable;

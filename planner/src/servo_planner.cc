@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/closed_form.h"
 #include "shuttle/planner/max_trajectory.h"
@@ -45,8 +46,7 @@ double QuarterStrokeM(const StageModel& stage, const QuarterResult& q) {
 absl::StatusOr<int64_t> CountsOf(const StageModel& stage, double stroke_m) {
   const int64_t counts = StrokeToCounts(stage, stroke_m);
   if (counts < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("stroke_m = ", stroke_m, ": shorter than one encoder count"));
+    return base::InvalidField("stroke_m", stroke_m, "shorter than one encoder count");
   }
   return counts;
 }
@@ -79,20 +79,20 @@ absl::StatusOr<ServoPlan> Finish(const StageModel& stage, const TorqueEnvelope& 
 }  // namespace
 
 absl::Status ServoOptions::Validate() const {
-  SHUTTLE_RETURN_IF_ERROR(planner.Validate());
+  SHUTTLE_RETURN_IF_ERROR(base::InField("planner", planner.Validate()));
   SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
   SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("move_done_delay_ms", move_done_delay_ms));
-  return timing.Validate();
+  return base::InField("timing", timing.Validate());
 }
 
 absl::Status ValidateStroke(const StageModel& stage, double stroke_m, const char* field) {
   if (!(std::isfinite(stroke_m) && stroke_m >= kMinStrokeM && stroke_m <= kMaxStrokeM)) {
-    return absl::InvalidArgumentError(absl::StrCat(field, " = ", stroke_m, ": must be in [",
-                                                   kMinStrokeM, ", ", kMaxStrokeM, "] m"));
+    return base::InvalidField(field, stroke_m,
+                              absl::StrCat("must be in [", kMinStrokeM, ", ", kMaxStrokeM, "] m"));
   }
   if (stage.travel_m > 0.0 && stroke_m > stage.travel_m) {
-    return absl::OutOfRangeError(absl::StrCat(field, " = ", stroke_m,
-                                              ": past the stage travel of ", stage.travel_m, " m"));
+    return base::FieldOutOfRange(field, stroke_m,
+                                 absl::StrCat("past the stage travel of ", stage.travel_m, " m"));
   }
   return absl::OkStatus();
 }
@@ -101,8 +101,8 @@ absl::Status ValidateCycleRate(double cycle_hz, const char* field) {
   if (std::isfinite(cycle_hz) && cycle_hz >= kMinCycleHz && cycle_hz <= kMaxCycleHz) {
     return absl::OkStatus();
   }
-  return absl::InvalidArgumentError(absl::StrCat(field, " = ", cycle_hz, ": must be in [",
-                                                 kMinCycleHz, ", ", kMaxCycleHz, "] Hz"));
+  return base::InvalidField(field, cycle_hz,
+                            absl::StrCat("must be in [", kMinCycleHz, ", ", kMaxCycleHz, "] Hz"));
 }
 
 namespace {
@@ -169,9 +169,10 @@ absl::StatusOr<MaxRate> SolveMaxRate(const StageModel& stage, const TorqueEnvelo
   MaxRate out;
   out.exact_hz = 0.25 / profile.TimeToAngle(half_angle);
   if (!(std::isfinite(out.exact_hz) && out.exact_hz > 0.0)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "stroke_m = ", stroke_m, ": no finite max rate on this stage (the drive envelope gives ",
-        env.DriveTorque(0.0), " N m at standstill)"));
+    return base::InvalidField(
+        "stroke_m", stroke_m,
+        absl::StrCat("no finite max rate on this stage (the drive envelope gives ",
+                     env.DriveTorque(0.0), " N m at standstill)"));
   }
   out.cycle_hz = out.exact_hz;
   if (options.mode == PlannerMode::kPaper) {
@@ -183,8 +184,9 @@ absl::StatusOr<MaxRate> SolveMaxRate(const StageModel& stage, const TorqueEnvelo
     out.quarter = ExactQuarter(env, profile, 0.25 / out.cycle_hz);
   }
   if (!(out.cycle_hz <= kMaxCycleHz)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("stroke_m = ", stroke_m, ": so short that its max rate ", out.cycle_hz,
+    return base::InvalidField(
+        "stroke_m", stroke_m,
+        absl::StrCat("so short that its max rate ", out.cycle_hz,
                      " Hz is past the planner's bound of ", kMaxCycleHz, " Hz"));
   }
   return out;
@@ -213,8 +215,8 @@ absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, const TorqueEnvel
 
 absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, double stroke_m,
                                       const ServoOptions& options) {
-  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
-  SHUTTLE_RETURN_IF_ERROR(options.Validate());
+  SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
+  SHUTTLE_RETURN_IF_ERROR(base::InField("options", options.Validate()));
   SHUTTLE_RETURN_IF_ERROR(ValidateStroke(stage, stroke_m, "stroke_m"));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
                            TorqueEnvelope::Create(stage, options.planner.envelope()));
@@ -228,17 +230,18 @@ absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, const Torqu
   const QuarterResult q = Quarter(env, profile, options.planner, cycle_hz);
   const double stroke_m = QuarterStrokeM(stage, q);
   if (stage.travel_m > 0.0 && stroke_m > stage.travel_m) {
-    return absl::OutOfRangeError(absl::StrCat("cycle_hz = ", cycle_hz, ": its max stroke of ",
-                                              stroke_m, " m is past the stage travel of ",
-                                              stage.travel_m, " m"));
+    return base::FieldOutOfRange(
+        "cycle_hz", cycle_hz,
+        absl::StrCat("its max stroke of ", stroke_m, " m is past the stage travel of ",
+                     stage.travel_m, " m"));
   }
   return Finish(stage, env, options, cycle_hz, q);
 }
 
 absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, double cycle_hz,
                                             const ServoOptions& options) {
-  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
-  SHUTTLE_RETURN_IF_ERROR(options.Validate());
+  SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
+  SHUTTLE_RETURN_IF_ERROR(base::InField("options", options.Validate()));
   SHUTTLE_RETURN_IF_ERROR(ValidateCycleRate(cycle_hz, "cycle_hz"));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
                            TorqueEnvelope::Create(stage, options.planner.envelope()));

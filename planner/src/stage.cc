@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/planner/units.h"
 
 namespace shuttle::planner {
@@ -17,16 +18,16 @@ absl::Status RequirePositive(const char* field, double value) {
   if (std::isfinite(value) && value >= kMinPositive && value <= kMaxMagnitude) {
     return absl::OkStatus();
   }
-  return absl::InvalidArgumentError(absl::StrCat(field, " = ", value, ": must be in [",
-                                                 kMinPositive, ", ", kMaxMagnitude, "]"));
+  return base::InvalidField(field, value,
+                            absl::StrCat("must be in [", kMinPositive, ", ", kMaxMagnitude, "]"));
 }
 
 absl::Status RequireNonNegative(const char* field, double value) {
   if (std::isfinite(value) && (value == 0.0 || (value >= kMinPositive && value <= kMaxMagnitude))) {
     return absl::OkStatus();
   }
-  return absl::InvalidArgumentError(absl::StrCat(field, " = ", value, ": must be 0 or in [",
-                                                 kMinPositive, ", ", kMaxMagnitude, "]"));
+  return base::InvalidField(
+      field, value, absl::StrCat("must be 0 or in [", kMinPositive, ", ", kMaxMagnitude, "]"));
 }
 
 }  // namespace
@@ -57,7 +58,7 @@ double StageModel::CoulombTorque() const {
 }
 
 absl::Status StageModel::Validate() const {
-  if (absl::Status s = motor.Validate(); !s.ok()) return s;
+  if (absl::Status s = motor.Validate(); !s.ok()) return base::InField("motor", s);
   if (screw.inertia_kg_m2.has_value()) {
     if (absl::Status s = RequireNonNegative("screw.inertia_kg_m2", *screw.inertia_kg_m2);
         !s.ok()) {
@@ -71,14 +72,12 @@ absl::Status StageModel::Validate() const {
     }
   }
   if (!(std::isfinite(screw.lead_m) && screw.lead_m >= 1e-6 && screw.lead_m <= 10.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("screw.lead_m = ", screw.lead_m, ": must be in [1e-6, 10] m"));
+    return base::InvalidField("screw.lead_m", screw.lead_m, "must be in [1e-6, 10] m");
   }
   // Below 1 % no screw drives anything (lead screws run 20-80 %, ball
   // screws 90 %+); a subnormal one would make the friction infinite.
   if (!(std::isfinite(screw.efficiency) && screw.efficiency >= 0.01 && screw.efficiency <= 1.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("screw.efficiency = ", screw.efficiency, ": must be in [0.01, 1]"));
+    return base::InvalidField("screw.efficiency", screw.efficiency, "must be in [0.01, 1]");
   }
   for (auto [field, value] :
        {std::pair{"coupling_inertia_kg_m2", coupling_inertia_kg_m2},
@@ -90,13 +89,13 @@ absl::Status StageModel::Validate() const {
     if (absl::Status s = RequireNonNegative(field, value); !s.ok()) return s;
   }
   if (measured_inertia_kg_m2.has_value()) {
-    if (absl::Status s = RequirePositive("effective_inertia_kg_m2", *measured_inertia_kg_m2);
+    if (absl::Status s = RequirePositive("measured_inertia_kg_m2", *measured_inertia_kg_m2);
         !s.ok()) {
       return s;
     }
   }
   if (measured_coulomb_n_m.has_value()) {
-    if (absl::Status s = RequireNonNegative("coulomb_torque_n_m", *measured_coulomb_n_m);
+    if (absl::Status s = RequireNonNegative("measured_coulomb_n_m", *measured_coulomb_n_m);
         !s.ok()) {
       return s;
     }

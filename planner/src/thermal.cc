@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/cycle_samples.h"
 #include "shuttle/planner/units.h"
@@ -14,8 +15,7 @@ namespace shuttle::planner {
 
 absl::Status ThermalOptions::Validate() const {
   if (!(std::isfinite(time_constant_s) && time_constant_s >= 1e-3 && time_constant_s <= 1e7)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("time_constant_s = ", time_constant_s, ": must be in [1e-3, 1e7] s"));
+    return base::InvalidField("time_constant_s", time_constant_s, "must be in [1e-3, 1e7] s");
   }
   return absl::OkStatus();
 }

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/closed_form.h"
 #include "shuttle/planner/planner_options.h"
@@ -186,7 +187,7 @@ absl::Status TimeOptimalRequest::Validate(const StageModel& stage) const {
 
 absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage,
                                                 const TimeOptimalRequest& request) {
-  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
+  SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
   SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
   const EnvelopeOptions& envelope_options = request.envelope;
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
@@ -205,9 +206,10 @@ absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage, const T
   TimeOptimalPlan plan;
   plan.cycle_hz = 1.0 / (2.0 * (m.move_time_s + dwell_s));
   if (!(plan.cycle_hz <= kMaxCycleHz)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("stroke_m = ", request.stroke_m, ": so short that its time-optimal rate ",
-                     plan.cycle_hz, " Hz is past the planner's bound of ", kMaxCycleHz, " Hz"));
+    return base::InvalidField(
+        "stroke_m", request.stroke_m,
+        absl::StrCat("so short that its time-optimal rate ", plan.cycle_hz,
+                     " Hz is past the planner's bound of ", kMaxCycleHz, " Hz"));
   }
   plan.stroke_m = request.stroke_m;
   plan.dwell_ms = request.dwell_ms;
@@ -232,9 +234,10 @@ absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage, const T
   // A known rate past the planner's bound fails as solving it would.
   for (const std::optional<double>& hz : {known.symmetric_hz, known.paper_hz}) {
     if (hz.has_value() && !(*hz <= kMaxCycleHz)) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "stroke_m = ", request.stroke_m, ": so short that its max rate ", *hz,
-          " Hz is past the planner's bound of ", kMaxCycleHz, " Hz"));
+      return base::InvalidField(
+          "stroke_m", request.stroke_m,
+          absl::StrCat("so short that its max rate ", *hz, " Hz is past the planner's bound of ",
+                       kMaxCycleHz, " Hz"));
     }
   }
   if (known.symmetric_hz.has_value()) {

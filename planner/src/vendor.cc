@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/closed_form.h"
 #include "shuttle/planner/root_finding.h"
@@ -35,29 +36,25 @@ double TrapezoidMoveTime(double angle, double v_max, double a_max) {
 
 absl::Status ValidateDelayMs(const char* field, double ms) {
   if (std::isfinite(ms) && ms >= 0.0 && ms <= kMaxDelayMs) return absl::OkStatus();
-  return absl::InvalidArgumentError(
-      absl::StrCat(field, " = ", ms, ": must be in [0, ", kMaxDelayMs, "] ms"));
+  return base::InvalidField(field, ms, absl::StrCat("must be in [0, ", kMaxDelayMs, "] ms"));
 }
 
 absl::Status VendorSettings::Validate(const MotorModel& motor) const {
   if (distance_counts <= 0 || distance_counts > INT32_MAX) {
-    return absl::InvalidArgumentError(absl::StrCat("vendor_settings.distance_counts = ",
-                                                   distance_counts, ": must be in [1, 2^31 - 1]"));
+    return base::InvalidField("distance_counts", distance_counts, "must be in [1, 2^31 - 1]");
   }
   if (!(std::isfinite(vel_limit_rpm) && vel_limit_rpm >= 0.01 &&
         vel_limit_rpm <= motor.max_speed_rpm)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("vendor_settings.vel_limit_rpm = ", vel_limit_rpm,
-                     ": must be >= 0.01 and <= the motor's speed limit of ", motor.max_speed_rpm,
-                     " rpm"));
+    return base::InvalidField("vel_limit_rpm", vel_limit_rpm,
+                              absl::StrCat("must be >= 0.01 and <= the motor's speed limit of ",
+                                           motor.max_speed_rpm, " rpm"));
   }
   if (!(std::isfinite(acc_limit_rpm_s) && acc_limit_rpm_s >= 0.01 && acc_limit_rpm_s <= 1e12)) {
-    return absl::InvalidArgumentError(absl::StrCat("vendor_settings.acc_limit_rpm_s = ",
-                                                   acc_limit_rpm_s, ": must be in [0.01, 1e12]"));
+    return base::InvalidField("acc_limit_rpm_s", acc_limit_rpm_s, "must be in [0.01, 1e12]");
   }
-  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("vendor_settings.dwell_ms", dwell_ms));
-  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("vendor_settings.move_done_delay_ms", move_done_delay_ms));
-  return timing.Validate("vendor_settings.");
+  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
+  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("move_done_delay_ms", move_done_delay_ms));
+  return base::InField("timing", timing.Validate());
 }
 
 VendorSettings RoundForDrive(VendorSettings s, const MotorModel& motor) {
@@ -168,14 +165,14 @@ VendorPrediction PredictVendorCycle(const TorqueEnvelope& envelope, double strok
 absl::StatusOr<VendorPrediction> PredictVendorCycle(const StageModel& stage,
                                                     const EnvelopeOptions& envelope_options,
                                                     const VendorSettings& settings) {
-  SHUTTLE_RETURN_IF_ERROR(stage.Validate());
-  SHUTTLE_RETURN_IF_ERROR(settings.Validate(stage.motor));
+  SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
+  SHUTTLE_RETURN_IF_ERROR(base::InField("vendor_settings", settings.Validate(stage.motor)));
   const double stroke_m = CountsToStroke(stage, settings.distance_counts);
   if (stage.travel_m > 0.0 && stroke_m > stage.travel_m) {
-    return absl::OutOfRangeError(absl::StrCat("vendor_settings.distance_counts = ",
-                                              settings.distance_counts, ": a stroke of ", stroke_m,
-                                              " m is past the stage travel of ", stage.travel_m,
-                                              " m"));
+    return base::FieldOutOfRange(
+        "vendor_settings.distance_counts", settings.distance_counts,
+        absl::StrCat("a stroke of ", stroke_m, " m is past the stage travel of ", stage.travel_m,
+                     " m"));
   }
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope envelope,
                            TorqueEnvelope::Create(stage, envelope_options));

@@ -118,6 +118,8 @@ TEST(Refusal, EveryBadPlanNamesItsWireField) {
     const std::string field = BadRequestField(s);
     EXPECT_TRUE(IsWirePath(v1::PlanRequest::descriptor(), field)) << s.error_message();
     EXPECT_EQ(field, c.field) << s.error_message();
+    // The message leads with the same path: both come from the typed field error.
+    EXPECT_EQ(s.error_message().substr(0, field.size()), field) << s.error_message();
   }
 }
 
@@ -163,6 +165,28 @@ TEST(Refusal, ExecuteAndSweepValuesAreRefusedNotCoerced) {
     r.set_cycles(1);
     const grpc::Status s = ExecuteToEnd(*stub, r, 30, nullptr);
     EXPECT_EQ(BadRequestField(s), "vendor_settings.distance_counts") << s.error_message();
+  }
+  // A planned motion's bad field is named under plan, however deep it sits.
+  for (const auto& [field, spoil] :
+       std::vector<std::pair<std::string, std::function<void(v1::PlanRequest&)>>>{
+           {"plan.stage.load_kg", [](v1::PlanRequest& p) { p.mutable_stage()->set_load_kg(-5); }},
+           {"plan.options.nodes", [](v1::PlanRequest& p) { p.mutable_options()->set_nodes(3); }},
+           {"plan.options.ras_delay_ms",
+            [](v1::PlanRequest& p) { p.mutable_options()->set_ras_delay_ms(61); }},
+           {"plan.max_rate.stroke_m",
+            [](v1::PlanRequest& p) { p.mutable_max_rate()->set_stroke_m(-1); }},
+       }) {
+    v1::ExecuteRequest r;
+    r.mutable_plan()->mutable_max_rate()->set_stroke_m(0.04);
+    spoil(*r.mutable_plan());
+    r.set_cycles(1);
+    std::vector<v1::ExecuteEvent> events;
+    const grpc::Status s = ExecuteToEnd(*stub, r, 30, nullptr, &events);
+    EXPECT_TRUE(events.empty()) << field;
+    EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT) << field << " " << s.error_message();
+    EXPECT_EQ(BadRequestField(s), field) << s.error_message();
+    EXPECT_TRUE(IsWirePath(v1::ExecuteRequest::descriptor(), BadRequestField(s)));
+    EXPECT_EQ(s.error_message().substr(0, field.size()), field) << s.error_message();
   }
 
   const auto sweep = [&](const std::function<void(v1::SweepRequest&)>& spoil) {

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "gtest/gtest.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/planner/reference_stage.h"
 #include "shuttle/planner/time_optimal.h"
 #include "shuttle/planner/vendor.h"
@@ -148,16 +149,17 @@ TEST(DriveTiming, OutOfRangeValuesNameTheField) {
   window.in_range_window_counts = 0.5;
   overhead.per_move_overhead_ms = 1e9;
   nan.ras_delay_ms = std::nan("");
-  for (const Case& c : {Case{"vendor_settings.ras_delay_ms", ras},
-                        Case{"vendor_settings.move_done_verify_ms", verify},
-                        Case{"vendor_settings.in_range_window_counts", window},
-                        Case{"vendor_settings.per_move_overhead_ms", overhead},
-                        Case{"vendor_settings.ras_delay_ms", nan}}) {
+  for (const Case& c :
+       {Case{"timing.ras_delay_ms", ras}, Case{"timing.move_done_verify_ms", verify},
+        Case{"timing.in_range_window_counts", window},
+        Case{"timing.per_move_overhead_ms", overhead}, Case{"timing.ras_delay_ms", nan}}) {
     VendorSettings vs = Settings(51200, 3000, 299880);
     vs.timing = c.timing;
     const absl::Status s = vs.Validate(motor);
     EXPECT_TRUE(absl::IsInvalidArgument(s)) << c.field;
     EXPECT_EQ(s.message().substr(0, std::string(c.field).size()), c.field) << s.message();
+    // VendorSettings names its own member; the server maps it to the wire.
+    EXPECT_EQ(base::FieldErrorOf(s)->path, c.field) << s.message();
   }
 }
 

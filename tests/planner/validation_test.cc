@@ -3,9 +3,11 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "gtest/gtest.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/planner/full_planner.h"
 #include "shuttle/planner/reference_stage.h"
 #include "shuttle/planner/servo_planner.h"
@@ -29,9 +31,18 @@ TEST_P(InvalidStage, IsRefusedNamingTheField) {
   const absl::Status s = stage.Validate();
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
   EXPECT_NE(s.message().find(GetParam().field), absl::string_view::npos) << s;
-  // The planners refuse it the same way, without planning anything.
-  EXPECT_EQ(PlanMaxRate(stage, 0.04, {}).status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(PlanFixedRate(stage, {}).status().code(), absl::StatusCode::kInvalidArgument);
+  // The field is typed: its C++ path, not a sentence to parse.
+  const std::optional<base::FieldError> field = base::FieldErrorOf(s);
+  ASSERT_TRUE(field.has_value()) << s;
+  EXPECT_EQ(field->path, GetParam().field);
+  // The planners refuse it the same way, without planning anything, naming
+  // the stage they were given.
+  const absl::Status max_rate = PlanMaxRate(stage, 0.04, {}).status();
+  EXPECT_EQ(max_rate.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(base::FieldErrorOf(max_rate)->path, "stage." + GetParam().field);
+  const absl::Status fixed_rate = PlanFixedRate(stage, {}).status();
+  EXPECT_EQ(fixed_rate.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(base::FieldErrorOf(fixed_rate)->path, "stage." + GetParam().field);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -72,9 +83,13 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(Validation, RequestFieldsAreNamed) {
   const StageModel stage = ReferenceStage();
-  const auto expect = [](const absl::Status& s, absl::StatusCode code, const char* field) {
+  // `field` is the typed path, from the arguments the planner was given.
+  const auto expect = [](const absl::Status& s, absl::StatusCode code, const std::string& field) {
     EXPECT_EQ(s.code(), code) << s;
     EXPECT_NE(s.message().find(field), absl::string_view::npos) << s;
+    const std::optional<base::FieldError> typed = base::FieldErrorOf(s);
+    ASSERT_TRUE(typed.has_value()) << s;
+    EXPECT_EQ(typed->path, field) << s;
   };
   expect(PlanMaxRate(stage, -0.01, {}).status(), absl::StatusCode::kInvalidArgument, "stroke_m");
   expect(PlanMaxRate(stage, kNaN, {}).status(), absl::StatusCode::kInvalidArgument, "stroke_m");
@@ -83,13 +98,19 @@ TEST(Validation, RequestFieldsAreNamed) {
          "cycle_hz");
   ServoOptions options;
   options.planner.nodes = 202;
-  expect(PlanMaxRate(stage, 0.04, options).status(), absl::StatusCode::kInvalidArgument, "nodes");
+  expect(PlanMaxRate(stage, 0.04, options).status(), absl::StatusCode::kInvalidArgument,
+         "options.planner.nodes");
   options.planner.nodes = 10'000'000;
-  expect(PlanMaxRate(stage, 0.04, options).status(), absl::StatusCode::kInvalidArgument, "nodes");
+  expect(PlanMaxRate(stage, 0.04, options).status(), absl::StatusCode::kInvalidArgument,
+         "options.planner.nodes");
   options = {};
   options.dwell_ms = -1;
   expect(PlanMaxRate(stage, 0.04, options).status(), absl::StatusCode::kInvalidArgument,
-         "dwell_ms");
+         "options.dwell_ms");
+  options = {};
+  options.timing.ras_delay_ms = 61;
+  expect(PlanMaxRate(stage, 0.04, options).status(), absl::StatusCode::kInvalidArgument,
+         "options.timing.ras_delay_ms");
 
   FixedRateRequest request;
   request.profile.ramp_fraction = 0.3;
@@ -122,6 +143,7 @@ TEST(Validation, AMotorThatCannotOvercomeFrictionReachesNoStroke) {
   const absl::Status s = PlanMaxRate(stage, 0.04, {}).status();
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
   EXPECT_NE(s.message().find("no stroke can be reached"), absl::string_view::npos) << s;
+  EXPECT_EQ(base::FieldErrorOf(s)->path, "stage.motor.peak.points[0].torque_n_m");
 }
 
 TEST(Validation, RatedLevelNeedsARatedCurve) {
@@ -132,6 +154,7 @@ TEST(Validation, RatedLevelNeedsARatedCurve) {
   const absl::Status s = PlanMaxRate(stage, 0.04, options).status();
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_NE(s.message().find("torque_level"), absl::string_view::npos) << s;
+  EXPECT_EQ(base::FieldErrorOf(s)->path, "torque_level");
 }
 
 }  // namespace

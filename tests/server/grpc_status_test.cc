@@ -3,13 +3,17 @@
 // the core's typed details passed on and nothing else.
 #include "grpc_status.h"
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "absl/strings/cord.h"
 #include "gmock/gmock.h"
 #include "google/rpc/error_details.pb.h"
 #include "gtest/gtest.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/v1/plan.pb.h"
+#include "wire_paths.h"
 
 namespace shuttle::server {
 namespace {
@@ -44,20 +48,28 @@ TEST(GrpcStatus, OkAndCodesWithoutAFieldPassThrough) {
             grpc::FAILED_PRECONDITION);
 }
 
-TEST(GrpcStatus, AFieldErrorNamesTheWireFieldWithThePrefix) {
-  const grpc::Status s =
-      ToGrpcStatus(absl::InvalidArgumentError("load_mass_kg = -1: must be >= 0"), "stage.");
+TEST(GrpcStatus, AFieldErrorNamesTheWireFieldInTheViolationAndTheMessage) {
+  const absl::Status planner_error = base::InvalidField("load_mass_kg", -1, "must be >= 0");
+  const grpc::Status s = ToGrpcStatus(FromRequest(planner_error, {{"", "stage"}}));
   EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);
   EXPECT_EQ(ViolationField(s), "stage.load_kg");
-  // The message keeps the field as the core named it, in the wire's spelling
-  // (the prefix is the violation's alone).
-  EXPECT_EQ(s.error_message(), "load_kg = -1: must be >= 0");
-  // Already prefixed: not prefixed twice.
-  const grpc::Status again =
-      ToGrpcStatus(absl::OutOfRangeError("max_rate.stroke_m = 9: past the travel"), "max_rate.");
-  EXPECT_EQ(again.error_code(), grpc::OUT_OF_RANGE);
-  EXPECT_EQ(ViolationField(again), "max_rate.stroke_m");
-  EXPECT_EQ(FieldOf(absl::InvalidArgumentError("a sentence = with spaces: no field")), "");
+  // The message is rebuilt from the field error: the same path as the
+  // violation, in the wire's spelling.
+  EXPECT_EQ(s.error_message(), "stage.load_kg = -1: must be >= 0");
+  const grpc::Status out_of_range =
+      ToGrpcStatus(base::FieldOutOfRange("max_rate.stroke_m", 9, "past the travel"));
+  EXPECT_EQ(out_of_range.error_code(), grpc::OUT_OF_RANGE);
+  EXPECT_EQ(ViolationField(out_of_range), "max_rate.stroke_m");
+}
+
+TEST(GrpcStatus, AMessageIsNeverParsedForAField) {
+  // Text that reads like a field error names none: only the payload does.
+  for (const char* text : {"max_rate.stroke_m = 9: past the travel", "strokes_m: empty",
+                           "a sentence = with spaces: no field"}) {
+    const grpc::Status s = ToGrpcStatus(absl::InvalidArgumentError(text));
+    EXPECT_EQ(ViolationField(s), "") << text;
+    EXPECT_EQ(s.error_message(), text);
+  }
 }
 
 TEST(GrpcStatus, LongMessagesAreCutOnACharacterBoundary) {
@@ -73,16 +85,16 @@ TEST(GrpcStatus, LongMessagesAreCutOnACharacterBoundary) {
   EXPECT_EQ(Quote("short"), "short");
 }
 
-TEST(GrpcStatus, TheCoresTypedDetailsGoBesideTheBadRequestAndKeepThroughWithMessage) {
+TEST(GrpcStatus, TheCoresTypedDetailsGoBesideTheBadRequestAndKeepThroughReRooting) {
   v1::RateOutOfReach reach;
   reach.set_field("fixed_rate.cycle_hz");
   reach.set_max_cycle_hz_at_stroke(2.344);
-  absl::Status status = absl::OutOfRangeError("fixed_rate.cycle_hz = 3: out of reach");
+  absl::Status status = base::FieldOutOfRange("fixed_rate.cycle_hz", 3, "out of reach");
   status.SetPayload("type.googleapis.com/shuttle.v1.RateOutOfReach",
                     absl::Cord(reach.SerializeAsString()));
   status.SetPayload("internal/not-for-the-wire", absl::Cord("x"));
-  const absl::Status renamed = WithMessage(status, "plan.fixed_rate.cycle_hz = 3: out of reach");
-  const grpc::Status s = ToGrpcStatus(renamed);
+  const absl::Status rooted = FromRequest(status, {{"", "plan"}});
+  const grpc::Status s = ToGrpcStatus(rooted);
   int typed = 0, bad_requests = 0;
   const google::rpc::Status rich = Details(s);
   for (const google::protobuf::Any& any : rich.details()) {
@@ -100,6 +112,33 @@ TEST(GrpcStatus, TheCoresTypedDetailsGoBesideTheBadRequestAndKeepThroughWithMess
   EXPECT_EQ(typed, 1);
   EXPECT_EQ(bad_requests, 1);
   EXPECT_EQ(ViolationField(s), "plan.fixed_rate.cycle_hz");
+  EXPECT_EQ(s.error_message(), "plan.fixed_rate.cycle_hz = 3: out of reach");
+}
+
+TEST(WirePaths, TheLongestOriginReRootsAndTheWireSpellsTheRest) {
+  const std::vector<FieldOrigin> origins = PlanGoalOrigins("max_rate");
+  const auto rooted = [&](const absl::Status& status) {
+    const std::optional<base::FieldError> field = base::FieldErrorOf(FromRequest(status, origins));
+    return field ? WireFieldPath(field->path) : std::string("<none>");
+  };
+  EXPECT_EQ(rooted(base::InvalidField("stroke_m", 0, "must be > 0")), "max_rate.stroke_m");
+  EXPECT_EQ(rooted(base::InvalidField("options.planner.nodes", 3, "too few")), "options.nodes");
+  EXPECT_EQ(rooted(base::InvalidField("options.timing.ras_delay_ms", 99, "too long")),
+            "options.ras_delay_ms");
+  EXPECT_EQ(rooted(base::InvalidField("torque_level", "rated", "no curve")),
+            "options.torque_level");
+  EXPECT_EQ(rooted(base::InvalidField("stage.motor.peak.points[1].speed_rpm", 0, "increase")),
+            "stage.motor.peak[1].speed_rpm");
+  // A prefix matches whole segments only: "stage_x" is no field of "stage".
+  EXPECT_EQ(rooted(base::InvalidField("stage_x", 1, "x")), "max_rate.stage_x");
+  // An origin to "" drops the prefix; no origin leaves the status as it is.
+  const absl::Status dropped =
+      FromRequest(base::InvalidField("timing.ras_delay_ms", 99, "too long"), {{"timing", ""}});
+  EXPECT_EQ(base::FieldErrorOf(dropped)->path, "ras_delay_ms");
+  const absl::Status kept = FromRequest(base::InvalidField("x", 1, "r"), {{"y", "z"}});
+  EXPECT_EQ(base::FieldErrorOf(kept)->path, "x");
+  const absl::Status plain = absl::InvalidArgumentError("no field");
+  EXPECT_EQ(FromRequest(plain, origins), plain);
 }
 
 }  // namespace

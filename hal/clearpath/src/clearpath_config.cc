@@ -9,7 +9,7 @@
 namespace shuttle::hal::clearpath {
 namespace {
 
-constexpr ConfigFields kFields("clearpath config");
+constexpr ConfigFields kFields("clearpath");
 
 }  // namespace
 

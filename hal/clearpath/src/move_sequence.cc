@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/field_error.h"
 
 namespace shuttle::hal::clearpath {
 namespace {
@@ -31,9 +32,10 @@ PlannedMove PlannedMoveAt(const VendorMove& move, int64_t index) {
 
 absl::Status ValidateForDrive(const VendorMove& move) {
   if (move.distance_counts > std::numeric_limits<int32_t>::max()) {
-    return absl::OutOfRangeError(
-        absl::StrCat("distance_counts = ", move.distance_counts, ": the drive takes at most ",
-                     std::numeric_limits<int32_t>::max(), " counts per move"));
+    return base::FieldOutOfRange(
+        "distance_counts", move.distance_counts,
+        absl::StrCat("the drive takes at most ", std::numeric_limits<int32_t>::max(),
+                     " counts per move"));
   }
   return absl::OkStatus();
 }

@@ -10,7 +10,7 @@
 namespace shuttle::hal::virtual_stage {
 namespace {
 
-constexpr ConfigFields kFields("virtual axis config");
+constexpr ConfigFields kFields("virtual");
 
 // Checks an optional fault time [s].
 absl::Status CheckFaultTime(const char* field, const std::optional<double>& t) {

@@ -101,9 +101,9 @@ struct DriveTimingSettings {
   // per_move_overhead_ms is given.
   std::optional<double> overhead_correction_ms;
 
-  // Checks every value given; the message names the field (after
-  // `field_prefix`, e.g. "vendor_settings.") and its value.
-  absl::Status Validate(const char* field_prefix = "") const;
+  // Checks every value given; a field error names the field ("ras_delay_ms")
+  // and its value.
+  absl::Status Validate() const;
   // Returns `this` with every unset value taken from `fallback`.
   DriveTimingSettings Or(const DriveTimingSettings& fallback) const;
 };

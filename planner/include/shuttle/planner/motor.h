@@ -39,7 +39,8 @@ struct TorqueSpeedCurve {
   double LastSpeedRadPerS() const;
   bool empty() const { return points.empty(); }
 
-  // Checks the curve; `field` names it in messages ("motor.peak").
+  // Checks the curve; `field` is its path in the caller's struct ("peak"),
+  // the start of every field error's path.
   absl::Status Validate(const std::string& field) const;
 };
 

@@ -1,0 +1,77 @@
+// The field error's payload: three length-prefixed strings, so a path or a
+// value may hold any byte.
+#include "shuttle/base/field_error.h"
+
+#include <utility>
+
+#include "absl/strings/cord.h"
+#include "absl/strings/numbers.h"
+
+namespace shuttle::base {
+namespace {
+
+constexpr absl::string_view kPayloadUrl = "shuttle.base.FieldError";
+
+void Append(std::string& out, absl::string_view part) {
+  absl::StrAppend(&out, part.size(), ":", part);
+}
+
+// Reads one "<size>:<bytes>" part off the front of `in`.
+bool Take(absl::string_view& in, std::string& part) {
+  const size_t colon = in.find(':');
+  size_t size = 0;
+  if (colon == absl::string_view::npos || !absl::SimpleAtoi(in.substr(0, colon), &size) ||
+      size > in.size() - colon - 1) {
+    return false;
+  }
+  part = std::string(in.substr(colon + 1, size));
+  in.remove_prefix(colon + 1 + size);
+  return true;
+}
+
+}  // namespace
+
+std::string FieldError::Message() const {
+  return value.empty() ? absl::StrCat(path, ": ", rule)
+                       : absl::StrCat(path, " = ", value, ": ", rule);
+}
+
+absl::Status FieldStatus(absl::StatusCode code, FieldError error) {
+  absl::Status status(code, error.Message());
+  std::string payload;
+  Append(payload, error.path);
+  Append(payload, error.value);
+  Append(payload, error.rule);
+  status.SetPayload(kPayloadUrl, absl::Cord(std::move(payload)));
+  return status;
+}
+
+std::optional<FieldError> FieldErrorOf(const absl::Status& status) {
+  const auto payload = status.GetPayload(kPayloadUrl);  // absl::optional<absl::Cord>
+  if (!payload) return std::nullopt;
+  const std::string flat(*payload);
+  absl::string_view in = flat;
+  FieldError error;
+  if (!Take(in, error.path) || !Take(in, error.value) || !Take(in, error.rule) || !in.empty()) {
+    return std::nullopt;
+  }
+  return error;
+}
+
+absl::Status InField(absl::string_view parent, const absl::Status& status) {
+  std::optional<FieldError> error = FieldErrorOf(status);
+  if (!error) return status;
+  error->path = error->path.empty() ? std::string(parent) : absl::StrCat(parent, ".", error->path);
+  absl::Status nested = FieldStatus(status.code(), *std::move(error));
+  status.ForEachPayload([&nested](absl::string_view url, const absl::Cord& payload) {
+    if (url != kPayloadUrl) nested.SetPayload(url, payload);
+  });
+  return nested;
+}
+
+absl::Status InvalidField(absl::string_view path, absl::string_view rule) {
+  return FieldStatus(absl::StatusCode::kInvalidArgument,
+                     {std::string(path), std::string(), std::string(rule)});
+}
+
+}  // namespace shuttle::base
