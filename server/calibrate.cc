@@ -98,7 +98,7 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
   settings.timing.overhead_correction_ms.reset();
   SHUTTLE_RETURN_IF_ERROR(FromRequest(settings.Validate(stage.motor), kSettingsOrigins));
   absl::StatusOr<planner::VendorPrediction> predicted =
-      planner::PredictVendorCycle(stage, options.planner.envelope(), settings);
+      planner::PredictVendorCycle(stage, options.planner.envelope, settings);
   if (!predicted.ok()) {
     return FromRequest(predicted.status(), {{"stage", "stage"},
                                             {"torque_level", "options.torque_level"},
@@ -107,7 +107,7 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
   }
   const planner::VendorPrediction& modelled = *predicted;
   SHUTTLE_ASSIGN_OR_RETURN(const planner::TorqueEnvelope envelope,
-                           planner::TorqueEnvelope::Create(stage, options.planner.envelope()));
+                           planner::TorqueEnvelope::Create(stage, options.planner.envelope));
 
   // The bounds: these settings with no drive overhead, and the stroke's
   // time-optimal move, both with the programmed dwell.

@@ -184,10 +184,10 @@ absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire
   planner::ServoOptions o;
   o.planner.mode = wire.mode() == v1::PLANNER_MODE_PHYSICAL ? planner::PlannerMode::kPhysical
                                                             : planner::PlannerMode::kPaper;
-  o.planner.torque_level = wire.torque_level() == v1::TORQUE_LEVEL_RATED
-                               ? planner::TorqueLevel::kRated
-                               : planner::TorqueLevel::kPeak;
-  o.planner.friction = wire.has_friction() ? wire.friction() : true;
+  o.planner.envelope.level = wire.torque_level() == v1::TORQUE_LEVEL_RATED
+                                 ? planner::TorqueLevel::kRated
+                                 : planner::TorqueLevel::kPeak;
+  o.planner.envelope.friction = wire.has_friction() ? wire.friction() : true;
   o.planner.nodes = wire.nodes() == 0 ? 200 : wire.nodes();
   if (wire.has_dwell_ms()) o.dwell_ms = wire.dwell_ms();
   if (wire.has_move_done_delay_ms()) o.move_done_delay_ms = wire.move_done_delay_ms();
@@ -203,7 +203,7 @@ absl::StatusOr<PreparedPlan> PreparePlan(const planner::StageModel& stage,
   PreparedPlan prepared;
   SHUTTLE_ASSIGN_OR_RETURN(prepared.options, ToServoOptions(options));
   SHUTTLE_ASSIGN_OR_RETURN(prepared.reports, ToReportOptions(options, &stage.motor));
-  prepared.envelope = planner::TorqueEnvelope::Create(stage, prepared.options.planner.envelope());
+  prepared.envelope = planner::TorqueEnvelope::Create(stage, prepared.options.planner.envelope);
   return prepared;
 }
 
@@ -237,7 +237,7 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
         return AtGoal(s, "max_rate");
       }
       if (!prepared.envelope.ok()) return AtGoal(prepared.envelope.status(), "max_rate");
-      auto plan = planner::PlanMaxRate(stage, *prepared.envelope, stroke_m, options);
+      auto plan = planner::PlanMaxRate(stage, *prepared.envelope, {stroke_m, options});
       if (!plan.ok()) return AtGoal(plan.status(), "max_rate");
       FillServoPlan(*plan, out);
       FillMaxTrajectory(stage, *prepared.envelope, options, request, plan->cycle_hz, out);
@@ -278,7 +278,7 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       if (!prepared.envelope.ok()) {
         return AtGoal(prepared.envelope.status(), "stroke_for_rate");
       }
-      auto plan = planner::PlanStrokeForRate(stage, *prepared.envelope, cycle_hz, options);
+      auto plan = planner::PlanStrokeForRate(stage, *prepared.envelope, {cycle_hz, options});
       if (!plan.ok()) return AtGoal(plan.status(), "stroke_for_rate");
       FillServoPlan(*plan, out);
       FillMaxTrajectory(stage, *prepared.envelope, options, request, plan->cycle_hz, out);
@@ -295,7 +295,7 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
     case v1::PlanRequest::kPredict: {
       planner::VendorSettings vs = FromWire(request.predict().vendor_settings());
       vs.timing = vs.timing.Or(options.timing);  // the settings' own, else the options'
-      auto p = planner::PredictVendorCycle(stage, options.planner.envelope(), vs);
+      auto p = planner::PredictVendorCycle(stage, options.planner.envelope, vs);
       if (!p.ok()) {
         std::vector<FieldOrigin> origins = PlanGoalOrigins("predict");
         origins.push_back({"vendor_settings", "predict.vendor_settings"});
@@ -336,13 +336,13 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       r.stroke_m = g.stroke_m();
       r.cycle_hz = g.cycle_hz();
       r.options = options.planner;
-      auto plan = planner::PlanFixedRate(stage, r);
-      if (!plan.ok()) {
-        std::vector<FieldOrigin> origins = PlanGoalOrigins("fixed_rate");
-        origins.push_back({"profile", "fixed_rate"});  // FixedRateGoal holds the profile flat
-        return FromRequest(plan.status(), origins);
-      }
+      std::vector<FieldOrigin> origins = PlanGoalOrigins("fixed_rate");
+      origins.push_back({"profile", "fixed_rate"});  // FixedRateGoal holds the profile flat
+      // The planner's order of checks: the request, then the envelope.
+      if (absl::Status s = r.Validate(stage); !s.ok()) return FromRequest(s, origins);
       if (!prepared.envelope.ok()) return AtGoal(prepared.envelope.status(), "fixed_rate");
+      auto plan = planner::PlanFixedRate(stage, *prepared.envelope, r);
+      if (!plan.ok()) return FromRequest(plan.status(), origins);
       const AnswerContext answer{stage, *prepared.envelope, options, reports};
       out.set_branch(ToWire(plan->branch));
       out.set_branch_reason(plan->branch_reason);

@@ -129,7 +129,7 @@ void AddStrokeReports(const planner::StageModel& stage, const planner::TorqueEnv
   t.stroke_m = stroke_m;
   // Both per-move overheads, as the feasible settings' time-optimal rate counts them.
   t.dwell_ms = dwell_ms + move_done_delay_ms;
-  t.envelope = options.planner.envelope();
+  t.envelope = options.planner.envelope;
   absl::StatusOr<planner::TimeOptimalPlan> optimal =
       planner::PlanTimeOptimal(stage, envelope, t, known);
   if (optimal.ok()) {
@@ -142,7 +142,7 @@ void AddStrokeReports(const planner::StageModel& stage, const planner::TorqueEnv
   f.dwell_ms = dwell_ms;
   f.move_done_delay_ms = move_done_delay_ms;
   f.timing = timing;
-  f.envelope = options.planner.envelope();
+  f.envelope = options.planner.envelope;
   absl::StatusOr<planner::FeasibleSettings> feasible =
       planner::PlanFeasibleSettings(stage, envelope, f);
   if (feasible.ok()) {
@@ -241,7 +241,7 @@ void AddFixedRateReports(const planner::StageModel& stage, const planner::Torque
   p.profile = request.profile;
   p.cycle_hz = request.cycle_hz;
   p.nodes = request.options.nodes;
-  p.envelope = request.options.envelope();
+  p.envelope = request.options.envelope;
   absl::StatusOr<planner::PeriodicPlan> periodic = planner::PlanPeriodic(stage, envelope, p);
   if (periodic.ok()) {
     v1::PeriodicPlan* w = out.mutable_periodic();

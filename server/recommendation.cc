@@ -128,7 +128,7 @@ void RecommendServoPlan(const AnswerContext& c, const planner::ServoPlan& plan,
   f.dwell_ms = c.options.dwell_ms;
   f.move_done_delay_ms = c.options.move_done_delay_ms;
   f.timing = c.options.timing;
-  f.envelope = c.options.planner.envelope();
+  f.envelope = c.options.planner.envelope;
   absl::StatusOr<planner::FeasibleSettings> feasible =
       planner::PlanFeasibleSettings(c.stage, c.envelope, f);
   if (!feasible.ok()) {
@@ -174,7 +174,7 @@ void RecommendServoPlan(const AnswerContext& c, const planner::ServoPlan& plan,
 
 absl::StatusOr<double> MaxProgrammableRateHz(const AnswerContext& c, double stroke_m) {
   absl::StatusOr<planner::ServoPlan> plan =
-      planner::PlanMaxRate(c.stage, c.envelope, stroke_m, c.options);
+      planner::PlanMaxRate(c.stage, c.envelope, {stroke_m, c.options});
   if (!plan.ok()) return plan.status();
   return plan->prediction.predicted_cycle_hz;
 }
@@ -183,7 +183,7 @@ absl::StatusOr<double> MaxProgrammableStrokeM(const AnswerContext& c, double cyc
   // The max trajectory's stroke at the rate bounds it: its prediction adds
   // the drive's overhead and the dwell.
   absl::StatusOr<planner::ServoPlan> longest =
-      planner::PlanStrokeForRate(c.stage, c.envelope, cycle_hz, c.options);
+      planner::PlanStrokeForRate(c.stage, c.envelope, {cycle_hz, c.options});
   double hi = 0.0;
   if (longest.ok()) {
     hi = longest->stroke_m;

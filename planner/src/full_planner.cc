@@ -94,7 +94,13 @@ absl::StatusOr<FixedRatePlan> PlanFixedRate(const StageModel& stage,
   SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
   SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
-                           TorqueEnvelope::Create(stage, request.options.envelope()));
+                           TorqueEnvelope::Create(stage, request.options.envelope));
+  return PlanFixedRate(stage, env, request);
+}
+
+absl::StatusOr<FixedRatePlan> PlanFixedRate(const StageModel& stage, const TorqueEnvelope& env,
+                                            const FixedRateRequest& request) {
+  SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
   const double r = stage.MetresPerRadian();
   const PlannerOptions& opt = request.options;
 

@@ -57,6 +57,14 @@ void SetRateSettings(RequestCode& code, absl::string_view field,
   code.SetTiming(Join(field, "timing"), request.timing);
 }
 
+// A servo request's options under `field` ("" at the top).
+void SetServoOptions(RequestCode& code, absl::string_view field, const ServoOptions& options) {
+  code.SetPlannerOptions(Join(field, "planner"), options.planner);
+  code.Set(Join(field, "dwell_ms"), options.dwell_ms);
+  code.Set(Join(field, "move_done_delay_ms"), options.move_done_delay_ms);
+  code.SetTiming(Join(field, "timing"), options.timing);
+}
+
 }  // namespace
 
 RequestCode::RequestCode(absl::string_view type, absl::string_view variable)
@@ -101,8 +109,7 @@ void RequestCode::SetEnvelope(absl::string_view field, const EnvelopeOptions& en
 
 void RequestCode::SetPlannerOptions(absl::string_view field, const PlannerOptions& options) {
   SetCode(Join(field, "mode"), ModeCode(options.mode));
-  SetCode(Join(field, "torque_level"), LevelCode(options.torque_level));
-  Set(Join(field, "friction"), options.friction);
+  SetEnvelope(Join(field, "envelope"), options.envelope);
   Set(Join(field, "nodes"), options.nodes);
 }
 
@@ -125,10 +132,21 @@ std::string FixedRateRequest::ToString() const {
 
 std::string ServoOptions::ToString() const {
   RequestCode code("ServoOptions", "options");
-  code.SetPlannerOptions("planner", planner);
-  code.Set("dwell_ms", dwell_ms);
-  code.Set("move_done_delay_ms", move_done_delay_ms);
-  code.SetTiming("timing", timing);
+  SetServoOptions(code, "", *this);
+  return code.str();
+}
+
+std::string MaxRateRequest::ToString() const {
+  RequestCode code("MaxRateRequest");
+  code.Set("stroke_m", stroke_m);
+  SetServoOptions(code, "options", options);
+  return code.str();
+}
+
+std::string StrokeForRateRequest::ToString() const {
+  RequestCode code("StrokeForRateRequest");
+  code.Set("cycle_hz", cycle_hz);
+  SetServoOptions(code, "options", options);
   return code.str();
 }
 

@@ -203,28 +203,38 @@ absl::StatusOr<double> MaxRateHz(const StageModel& stage, const TorqueEnvelope& 
   return rate.cycle_hz;
 }
 
+absl::Status MaxRateRequest::Validate(const StageModel& stage) const {
+  SHUTTLE_RETURN_IF_ERROR(base::InField("options", options.Validate()));
+  return ValidateStroke(stage, stroke_m, "stroke_m");
+}
+
+absl::Status StrokeForRateRequest::Validate() const {
+  SHUTTLE_RETURN_IF_ERROR(base::InField("options", options.Validate()));
+  return ValidateCycleRate(cycle_hz, "cycle_hz");
+}
+
 absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, const TorqueEnvelope& envelope,
-                                      double stroke_m, const ServoOptions& options) {
-  SHUTTLE_ASSIGN_OR_RETURN(const MaxRate rate,
-                           SolveMaxRate(stage, envelope, stroke_m, options.planner));
+                                      const MaxRateRequest& request) {
+  SHUTTLE_ASSIGN_OR_RETURN(
+      const MaxRate rate, SolveMaxRate(stage, envelope, request.stroke_m, request.options.planner));
   SHUTTLE_ASSIGN_OR_RETURN(ServoPlan plan,
-                           Finish(stage, envelope, options, rate.cycle_hz, rate.quarter));
+                           Finish(stage, envelope, request.options, rate.cycle_hz, rate.quarter));
   plan.exact_cycle_hz = rate.exact_hz;
   return plan;
 }
 
-absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, double stroke_m,
-                                      const ServoOptions& options) {
+absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, const MaxRateRequest& request) {
   SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
-  SHUTTLE_RETURN_IF_ERROR(base::InField("options", options.Validate()));
-  SHUTTLE_RETURN_IF_ERROR(ValidateStroke(stage, stroke_m, "stroke_m"));
+  SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
-                           TorqueEnvelope::Create(stage, options.planner.envelope()));
-  return PlanMaxRate(stage, env, stroke_m, options);
+                           TorqueEnvelope::Create(stage, request.options.planner.envelope));
+  return PlanMaxRate(stage, env, request);
 }
 
 absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, const TorqueEnvelope& env,
-                                            double cycle_hz, const ServoOptions& options) {
+                                            const StrokeForRateRequest& request) {
+  const double cycle_hz = request.cycle_hz;
+  const ServoOptions& options = request.options;
   SHUTTLE_RETURN_IF_ERROR(ValidateCycleRate(cycle_hz, "cycle_hz"));
   const AccelerationProfile profile(env.drive_acceleration(), env.speed_cap_rad_s());
   const QuarterResult q = Quarter(env, profile, options.planner, cycle_hz);
@@ -238,14 +248,13 @@ absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, const Torqu
   return Finish(stage, env, options, cycle_hz, q);
 }
 
-absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, double cycle_hz,
-                                            const ServoOptions& options) {
+absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage,
+                                            const StrokeForRateRequest& request) {
   SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
-  SHUTTLE_RETURN_IF_ERROR(base::InField("options", options.Validate()));
-  SHUTTLE_RETURN_IF_ERROR(ValidateCycleRate(cycle_hz, "cycle_hz"));
+  SHUTTLE_RETURN_IF_ERROR(request.Validate());
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
-                           TorqueEnvelope::Create(stage, options.planner.envelope()));
-  return PlanStrokeForRate(stage, env, cycle_hz, options);
+                           TorqueEnvelope::Create(stage, request.options.planner.envelope));
+  return PlanStrokeForRate(stage, env, request);
 }
 
 }  // namespace shuttle::planner

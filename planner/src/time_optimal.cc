@@ -227,8 +227,7 @@ absl::StatusOr<TimeOptimalPlan> PlanTimeOptimal(const StageModel& stage, const T
   // with the same per-move dwell: like with like.
   const auto with_dwell = [dwell_s](double hz) { return 1.0 / (1.0 / hz + 2.0 * dwell_s); };
   PlannerOptions rates;
-  rates.torque_level = request.envelope.level;
-  rates.friction = request.envelope.friction;
+  rates.envelope = request.envelope;
   rates.mode = PlannerMode::kPhysical;
   double symmetric_hz = 0.0, paper_hz = 0.0;
   // A known rate past the planner's bound fails as solving it would.

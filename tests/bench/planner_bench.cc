@@ -41,7 +41,7 @@ ServoOptions Physical() {
 void MaxRateClosedForm(benchmark::State& state) {
   const ServoOptions options = Physical();
   for (auto _ : state) {
-    auto plan = PlanMaxRate(Stage(), kStrokeM, options);
+    auto plan = PlanMaxRate(Stage(), {kStrokeM, options});
     benchmark::DoNotOptimize(plan);
   }
   state.SetItemsProcessed(state.iterations());
@@ -52,9 +52,9 @@ BENCHMARK(MaxRateClosedForm)->Name("max_rate/closed_form");
 // grid cell share it): vendor settings and their prediction included.
 void MaxRateOnBuiltEnvelope(benchmark::State& state) {
   const ServoOptions options = Physical();
-  const auto env = TorqueEnvelope::Create(Stage(), options.planner.envelope());
+  const auto env = TorqueEnvelope::Create(Stage(), options.planner.envelope);
   for (auto _ : state) {
-    auto plan = PlanMaxRate(Stage(), *env, kStrokeM, options);
+    auto plan = PlanMaxRate(Stage(), *env, {kStrokeM, options});
     benchmark::DoNotOptimize(plan);
   }
   state.SetItemsProcessed(state.iterations());
@@ -89,7 +89,7 @@ void MaxRateSolveReference(benchmark::State& state) { MaxRateReference(state); }
 void MaxRateReference(benchmark::State& state) {
   const auto env = TorqueEnvelope::Create(Stage(), {});
   const double stroke_rad = kStrokeM / Stage().MetresPerRadian();
-  const double exact = PlanMaxRate(Stage(), kStrokeM, Physical())->cycle_hz;
+  const double exact = PlanMaxRate(Stage(), {kStrokeM, Physical()})->cycle_hz;
   double rate = 0.0;
   for (auto _ : state) {
     rate = ReferenceMaxRate(*env, stroke_rad, kReferenceDtS);
@@ -105,7 +105,7 @@ BENCHMARK(MaxRateSolveReference)->Name("max_rate_solve/reference");
 void MaxRatePaper(benchmark::State& state) {
   const ServoOptions options;
   for (auto _ : state) {
-    auto plan = PlanMaxRate(Stage(), kStrokeM, options);
+    auto plan = PlanMaxRate(Stage(), {kStrokeM, options});
     benchmark::DoNotOptimize(plan);
   }
   state.SetItemsProcessed(state.iterations());
@@ -212,7 +212,7 @@ void SweepClosedForm(benchmark::State& state) {
     double sum = 0.0;
     for (const StageModel& stage : stages) {
       for (int i = 0; i < 1000; ++i) {
-        sum += PlanMaxRate(stage, 0.005 + 0.0001 * i, options)->cycle_hz;
+        sum += PlanMaxRate(stage, {0.005 + 0.0001 * i, options})->cycle_hz;
       }
     }
     benchmark::DoNotOptimize(sum);

@@ -63,7 +63,7 @@ TEST_F(ServiceTest, PlanMaxRateOverTheWireEqualsThePlanner) {
   grpc::ClientContext ctx;
   Deadline(ctx);
   ASSERT_TRUE(stub_->Plan(&ctx, request, &response).ok());
-  const auto local = planner::PlanMaxRate(planner::ReferenceStage(), 0.015, {});
+  const auto local = planner::PlanMaxRate(planner::ReferenceStage(), {0.015, {}});
   ASSERT_TRUE(local.ok());
   EXPECT_DOUBLE_EQ(response.cycle_hz(), local->cycle_hz);
   EXPECT_EQ(response.branch(), v1::BRANCH_MAX_TRAJECTORY);

@@ -99,7 +99,7 @@ TEST(Energy, ReferenceFourCmMaxRatePlans) {
     ServoOptions options;
     options.planner.mode = mode;
     options.planner.nodes = mode == PlannerMode::kPaper ? 200 : 4000;
-    const auto plan = PlanMaxRate(stage, 0.04, options);
+    const auto plan = PlanMaxRate(stage, {0.04, options});
     ASSERT_TRUE(plan.ok());
     SampledTrajectory cycle;
     SampleMaxTrajectory(*env, r, plan->cycle_hz, options.planner, cycle);

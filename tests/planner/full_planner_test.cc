@@ -26,7 +26,7 @@ TEST(FullPlanner, FastDesiredProfileFallsBackToTheMaxTrajectory) {
   EXPECT_NEAR(plan->end_position_drift_m, 0.0, 1e-12);
   EXPECT_NEAR(plan->end_velocity_drift_m_s, 0.0, 1e-12);
   // ... and it is the stroke the servo planner gives for this rate.
-  const auto servo = PlanStrokeForRate(stage, 3.0, {});
+  const auto servo = PlanStrokeForRate(stage, {3.0, {}});
   ASSERT_TRUE(servo.ok());
   EXPECT_TRUE(NearRelative(plan->achieved_stroke_m, servo->stroke_m, 1e-12));
 }

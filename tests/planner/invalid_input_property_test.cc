@@ -90,13 +90,13 @@ TEST(InvalidInputProperty, BadStagesAndRequestsFailCleanlyOrGiveFiniteResults) {
     const double stroke = Nasty(rng) > 1.0 ? 0.04 : Nasty(rng);
     const double rate = Nasty(rng) > 1.0 ? 2.0 : Nasty(rng);
 
-    const auto max_rate = PlanMaxRate(stage, stroke, {});
+    const auto max_rate = PlanMaxRate(stage, {stroke, {}});
     ExpectCleanFailureOrFinite(max_rate.status(),
                                max_rate.ok() ? std::initializer_list<double>{
                                                    max_rate->cycle_hz, max_rate->stroke_m,
                                                    max_rate->prediction.predicted_cycle_hz}
                                              : std::initializer_list<double>{});
-    const auto for_rate = PlanStrokeForRate(stage, rate, {});
+    const auto for_rate = PlanStrokeForRate(stage, {rate, {}});
     ExpectCleanFailureOrFinite(for_rate.status(),
                                for_rate.ok() ? std::initializer_list<double>{for_rate->stroke_m}
                                              : std::initializer_list<double>{});

@@ -63,13 +63,13 @@ TEST(Property, TorqueNeverLeavesTheEnvelope) {
     request.options.mode = rng() % 2 ? PlannerMode::kPaper : PlannerMode::kPhysical;
     ServoOptions servo;
     servo.planner = request.options;
-    const auto rate = PlanMaxRate(stage, request.stroke_m, servo);
+    const auto rate = PlanMaxRate(stage, {request.stroke_m, servo});
     ASSERT_TRUE(rate.ok()) << rate.status();
     std::uniform_real_distribution<double> factor(0.3, 3.0);
     request.cycle_hz = std::min(rate->cycle_hz * factor(rng), kMaxCycleHz);
     const auto plan = PlanFixedRate(stage, request);
     ASSERT_TRUE(plan.ok()) << plan.status();
-    const auto env = TorqueEnvelope::Create(stage, request.options.envelope());
+    const auto env = TorqueEnvelope::Create(stage, request.options.envelope);
     ASSERT_TRUE(env.ok());
     const double r = stage.MetresPerRadian();
     for (Eigen::Index k = 0; k < plan->real.size(); ++k) {
@@ -105,11 +105,11 @@ TEST(Property, MaxRateFallsAsStrokeGrowsAndAsLoadGrows) {
     ServoOptions options;
     options.planner.mode = rng() % 2 ? PlannerMode::kPaper : PlannerMode::kPhysical;
     const double stroke = RandomStroke(stage, rng);
-    const auto a = PlanMaxRate(stage, stroke, options);
-    const auto b = PlanMaxRate(stage, stroke * 1.1, options);
+    const auto a = PlanMaxRate(stage, {stroke, options});
+    const auto b = PlanMaxRate(stage, {stroke * 1.1, options});
     StageModel heavier = stage;
     heavier.load_mass_kg += 5.0 + stage.load_mass_kg;
-    const auto c = PlanMaxRate(heavier, stroke, options);
+    const auto c = PlanMaxRate(heavier, {stroke, options});
     ASSERT_TRUE(a.ok() && b.ok() && c.ok()) << a.status() << b.status() << c.status();
     if (options.planner.mode == PlannerMode::kPhysical) {
       EXPECT_LT(b->cycle_hz, a->cycle_hz);
@@ -125,7 +125,7 @@ TEST(Property, MaxRateFallsAsStrokeGrowsAndAsLoadGrows) {
       if (!HasCliff(stage)) EXPECT_LE(c->cycle_hz, a->cycle_hz * (1 + 1e-10));
     }
     // Strokes shrink as rates grow (not in paper mode over a cliff, as above).
-    const auto s1 = PlanStrokeForRate(stage, a->cycle_hz * 1.2, options);
+    const auto s1 = PlanStrokeForRate(stage, {a->cycle_hz * 1.2, options});
     ASSERT_TRUE(s1.ok());
     if (options.planner.mode == PlannerMode::kPhysical || !HasCliff(stage)) {
       EXPECT_LT(s1->stroke_m, stroke);
@@ -245,16 +245,15 @@ TEST(Property, PaperQuarterIsTheEnvelopesSchemeBitForBit) {
 TEST(Property, PaperRateIsTheBracketedSolvesRoot) {
   ForRandomStages(37, [](const StageModel& stage, std::mt19937_64& rng) {
     ServoOptions options;
-    options.planner.friction = rng() % 4 != 0;
+    options.planner.envelope.friction = rng() % 4 != 0;
     const int node_choices[] = {8, 40, 200, 1000};
     options.planner.nodes = node_choices[rng() % 4];
     const double stroke_m = RandomStroke(stage, rng);
-    SCOPED_TRACE(::testing::Message()
-                 << "stroke_m " << stroke_m << ", nodes " << options.planner.nodes << ", friction "
-                 << options.planner.friction);
-    const absl::StatusOr<ServoPlan> plan = PlanMaxRate(stage, stroke_m, options);
+    const MaxRateRequest request{stroke_m, options};
+    SCOPED_TRACE(request.ToString());  // the failing request, as C++ to paste
+    const absl::StatusOr<ServoPlan> plan = PlanMaxRate(stage, request);
     const absl::StatusOr<TorqueEnvelope> env =
-        TorqueEnvelope::Create(stage, options.planner.envelope());
+        TorqueEnvelope::Create(stage, options.planner.envelope);
     ASSERT_TRUE(env.ok()) << env.status();
     // The former solve: Brent on [exact / 1.25, exact * 1.25], widened.
     const AccelerationProfile profile(env->drive_acceleration(), env->speed_cap_rad_s());

@@ -21,7 +21,7 @@ namespace shuttle::planner {
 namespace {
 
 TorqueEnvelope EnvelopeOf(const StageModel& stage) {
-  return *TorqueEnvelope::Create(stage, PlannerOptions().envelope());
+  return *TorqueEnvelope::Create(stage, PlannerOptions().envelope);
 }
 
 double AngleOf(const StageModel& stage, double stroke_m) {
@@ -127,10 +127,10 @@ TEST(RateSettingsProperty, KeepRatesBelowTheMaxOnRandomStages) {
     const StageModel stage = testing::RandomStage(rng);
     const double stroke_m = 0.002 + 0.1 * unit(rng);
     const double share = 0.2 + 0.7 * unit(rng);
-    const absl::StatusOr<ServoPlan> max = PlanMaxRate(stage, stroke_m, ServoOptions());
+    const absl::StatusOr<ServoPlan> max = PlanMaxRate(stage, {stroke_m, ServoOptions()});
     if (!max.ok()) continue;
     const absl::StatusOr<TorqueEnvelope> env =
-        TorqueEnvelope::Create(stage, PlannerOptions().envelope());
+        TorqueEnvelope::Create(stage, PlannerOptions().envelope);
     ASSERT_TRUE(env.ok());
     const double rate_hz = share * max->prediction.predicted_cycle_hz;
     const absl::StatusOr<RateSettings> s =
@@ -155,7 +155,7 @@ TEST(VendorCycle, IntegratesToItsPositionsAndStaysInTheEnvelope) {
   const StageModel stage = ReferenceStage();
   const TorqueEnvelope env = EnvelopeOf(stage);
   const double angle = AngleOf(stage, 0.04);
-  const absl::StatusOr<ServoPlan> max = PlanMaxRate(stage, 0.04, ServoOptions());
+  const absl::StatusOr<ServoPlan> max = PlanMaxRate(stage, {0.04, ServoOptions()});
   ASSERT_TRUE(max.ok());
   const absl::StatusOr<RateSettings> gentle = PlanSettingsForRate(stage, env, Request(0.04, 1.5));
   ASSERT_TRUE(gentle.ok());
@@ -191,7 +191,7 @@ TEST(VendorCycle, FollowingErrorIsZeroWhenFollowedAndGrowsWithTheCommand) {
   const StageModel stage = ReferenceStage();
   const TorqueEnvelope env = EnvelopeOf(stage);
   const double angle = AngleOf(stage, 0.04);
-  const absl::StatusOr<ServoPlan> max = PlanMaxRate(stage, 0.04, ServoOptions());
+  const absl::StatusOr<ServoPlan> max = PlanMaxRate(stage, {0.04, ServoOptions()});
   ASSERT_TRUE(max.ok());
   FeasibleSettingsRequest f;
   f.stroke_m = 0.04;
@@ -210,7 +210,7 @@ TEST(VendorCycle, FollowingErrorIsZeroWhenFollowedAndGrowsWithTheCommand) {
 TEST(Duty, TheContinuousRateHoldsAndOnePercentMoreDoesNot) {
   const StageModel stage = ReferenceStage();
   const TorqueEnvelope env = EnvelopeOf(stage);
-  const absl::StatusOr<ServoPlan> max = PlanMaxRate(stage, 0.04, ServoOptions());
+  const absl::StatusOr<ServoPlan> max = PlanMaxRate(stage, {0.04, ServoOptions()});
   ASSERT_TRUE(max.ok());
   DutyRequest d;
   d.settings = Request(0.04, max->prediction.predicted_cycle_hz);

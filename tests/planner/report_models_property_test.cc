@@ -355,7 +355,7 @@ TEST(ReportModelProperty, PeriodicPlanIsExactlyPeriodicFeasibleAndMaximal) {
     request.nodes = 200;
     ServoOptions servo;
     servo.planner.mode = PlannerMode::kPhysical;
-    const auto rate = PlanMaxRate(stage, RandomStroke(stage, rng), servo);
+    const auto rate = PlanMaxRate(stage, {RandomStroke(stage, rng), servo});
     ASSERT_TRUE(rate.ok()) << rate.status();
     std::uniform_real_distribution<double> factor(0.2, 3.0);
     request.cycle_hz = std::min(rate->cycle_hz * factor(rng), kMaxCycleHz);

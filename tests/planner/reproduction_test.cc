@@ -58,7 +58,7 @@ TEST(Reproduction, PaperModeReproducesEveryRowOfTable2) {
   const StageModel stage = ReferenceStage();
   ServoOptions options;  // paper mode, 200 nodes, peak torque, friction on
   for (const Table2Row& row : rows) {
-    const absl::StatusOr<ServoPlan> plan = PlanMaxRate(stage, row.stroke_cm / 100.0, options);
+    const absl::StatusOr<ServoPlan> plan = PlanMaxRate(stage, {row.stroke_cm / 100.0, options});
     ASSERT_TRUE(plan.ok()) << plan.status();
     EXPECT_TRUE(NearRelative(plan->cycle_hz, row.simulated_hz, 0.02))
         << "stroke " << row.stroke_cm << " cm";
@@ -83,7 +83,7 @@ TEST(Reproduction, FourCmTwoHzTrapezoidTakesTheRealTorqueBranch) {
   // The real torque stays inside the symmetric envelope at every node.
   const double inertia = stage.EffectiveInertia();
   (void)inertia;
-  const auto envelope = TorqueEnvelope::Create(stage, request.options.envelope());
+  const auto envelope = TorqueEnvelope::Create(stage, request.options.envelope);
   ASSERT_TRUE(envelope.ok());
   for (Eigen::Index k = 0; k < plan->real.size(); ++k) {
     const double w = plan->desired.velocity_m_s[k] / stage.MetresPerRadian();

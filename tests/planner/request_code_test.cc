@@ -17,6 +17,7 @@
 #include "shuttle/planner/full_planner.h"
 #include "shuttle/planner/periodic_plan.h"
 #include "shuttle/planner/rate_settings.h"
+#include "shuttle/planner/reference_stage.h"
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/time_optimal.h"
 
@@ -41,8 +42,8 @@ TEST(RequestCode, AFixedRateRequestPrintsTheCodeThatRebuildsIt) {
   request.stroke_m = 0.30000000000000004;
   request.cycle_hz = 3;
   request.options.mode = planner::PlannerMode::kPhysical;
-  request.options.torque_level = planner::TorqueLevel::kPeak;
-  request.options.friction = true;
+  request.options.envelope.level = planner::TorqueLevel::kPeak;
+  request.options.envelope.friction = true;
   request.options.nodes = 400;
   EXPECT_EQ(request.ToString(), original.ToString());
   EXPECT_EQ(request.stroke_m, original.stroke_m);  // bit for bit
@@ -69,6 +70,45 @@ TEST(RequestCode, AFeasibleSettingsRequestPrintsItsSetTimingOnly) {
   request.envelope.friction = true;
   request.round_for_drive = false;
   EXPECT_EQ(request.ToString(), text);
+}
+
+TEST(RequestCode, AMaxRateRequestPrintsTheCodeThatRebuildsItAndPlansTheSame) {
+  planner::MaxRateRequest original;
+  original.stroke_m = 0.03;
+  original.options.planner.mode = planner::PlannerMode::kPhysical;
+  original.options.timing.ras_delay_ms = 4.5;
+  // What ToString printed for `original`, pasted:
+  planner::MaxRateRequest request;
+  request.stroke_m = 0.029999999999999999;
+  request.options.planner.mode = planner::PlannerMode::kPhysical;
+  request.options.planner.envelope.level = planner::TorqueLevel::kPeak;
+  request.options.planner.envelope.friction = true;
+  request.options.planner.nodes = 200;
+  request.options.dwell_ms = 1;
+  request.options.move_done_delay_ms = 0;
+  request.options.timing.ras_delay_ms = 4.5;
+  EXPECT_EQ(request.ToString(), original.ToString());
+  const planner::StageModel stage = planner::ReferenceStage();
+  const auto a = planner::PlanMaxRate(stage, original);
+  const auto b = planner::PlanMaxRate(stage, request);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->prediction.predicted_cycle_hz, b->prediction.predicted_cycle_hz);  // bit for bit
+}
+
+TEST(RequestCode, AStrokeForRateRequestPastesToo) {
+  planner::StrokeForRateRequest original;
+  original.cycle_hz = 2.5;
+  original.options.planner.envelope.level = planner::TorqueLevel::kRated;
+  // What ToString printed for `original`, pasted:
+  planner::StrokeForRateRequest request;
+  request.cycle_hz = 2.5;
+  request.options.planner.mode = planner::PlannerMode::kPaper;
+  request.options.planner.envelope.level = planner::TorqueLevel::kRated;
+  request.options.planner.envelope.friction = true;
+  request.options.planner.nodes = 200;
+  request.options.dwell_ms = 1;
+  request.options.move_done_delay_ms = 0;
+  EXPECT_EQ(request.ToString(), original.ToString());
 }
 
 TEST(RequestCode, AContinuousDutyPastesToo) {
@@ -98,7 +138,9 @@ TEST(RequestCode, EveryRequestPrintsOneAssignmentPerLineThatReadsBack) {
                                           planner::FeasibleSettingsRequest().ToString(),
                                           rate.ToString(),
                                           duty.ToString(),
-                                          servo.ToString()};
+                                          servo.ToString(),
+                                          planner::MaxRateRequest().ToString(),
+                                          planner::StrokeForRateRequest().ToString()};
   for (const std::string& text : texts) {
     const std::vector<std::string> lines = absl::StrSplit(text, '\n', absl::SkipEmpty());
     ASSERT_GE(lines.size(), 3u) << text;

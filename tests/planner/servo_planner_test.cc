@@ -20,10 +20,10 @@ TEST_P(BothModes, MaxRateAndStrokeForRateAreInverses) {
   ServoOptions options;
   options.planner.mode = GetParam();
   for (double stroke : {0.002, 0.015, 0.04, 0.1, 0.25}) {
-    const auto rate = PlanMaxRate(stage, stroke, options);
+    const auto rate = PlanMaxRate(stage, {stroke, options});
     ASSERT_TRUE(rate.ok()) << rate.status();
     EXPECT_TRUE(NearRelative(rate->stroke_m, stroke, 1e-10)) << stroke;
-    const auto back = PlanStrokeForRate(stage, rate->cycle_hz, options);
+    const auto back = PlanStrokeForRate(stage, {rate->cycle_hz, options});
     ASSERT_TRUE(back.ok());
     EXPECT_TRUE(NearRelative(back->stroke_m, stroke, 1e-10)) << stroke;
   }
@@ -40,7 +40,7 @@ TEST(ServoPlanner, PhysicalMaxRateMatchesTheReferenceIntegrator) {
   ServoOptions options;
   options.planner.mode = PlannerMode::kPhysical;
   for (double stroke : {0.015, 0.04, 0.1}) {
-    const auto plan = PlanMaxRate(stage, stroke, options);
+    const auto plan = PlanMaxRate(stage, {stroke, options});
     ASSERT_TRUE(plan.ok());
     const double ref = ReferenceMaxRate(*env, stroke / stage.MetresPerRadian(), 1e-6);
     EXPECT_TRUE(NearRelative(plan->cycle_hz, ref, 1e-7)) << stroke;
@@ -52,8 +52,8 @@ TEST(ServoPlanner, PaperSteppingStaysWithinAFewPercentOfExact) {
   ServoOptions paper, physical;
   physical.planner.mode = PlannerMode::kPhysical;
   for (double stroke : {0.015, 0.04, 0.1}) {
-    const auto a = PlanMaxRate(stage, stroke, paper);
-    const auto b = PlanMaxRate(stage, stroke, physical);
+    const auto a = PlanMaxRate(stage, {stroke, paper});
+    const auto b = PlanMaxRate(stage, {stroke, physical});
     ASSERT_TRUE(a.ok() && b.ok());
     EXPECT_TRUE(NearRelative(a->cycle_hz, b->cycle_hz, 0.05)) << stroke;
   }
@@ -61,7 +61,7 @@ TEST(ServoPlanner, PaperSteppingStaysWithinAFewPercentOfExact) {
 
 TEST(ServoPlanner, VendorSettingsFollowThePaper) {
   const StageModel stage = ReferenceStage();
-  const auto plan = PlanMaxRate(stage, 0.015, {});
+  const auto plan = PlanMaxRate(stage, {0.015, {}});
   ASSERT_TRUE(plan.ok());
   EXPECT_EQ(plan->vendor_settings.distance_counts, 19200);
   EXPECT_EQ(plan->vendor_settings.vel_limit_rpm, 3000);
@@ -75,15 +75,15 @@ TEST(ServoPlanner, LongStrokesReachTheSpeedCapAndLeanOnTheFloor) {
   // Physical mode: the paper's 50 coarse steps can jump over the floor region.
   ServoOptions physical;
   physical.planner.mode = PlannerMode::kPhysical;
-  const auto plan = PlanMaxRate(ReferenceStage(), 0.25, physical);
+  const auto plan = PlanMaxRate(ReferenceStage(), {0.25, physical});
   ASSERT_TRUE(plan.ok());
   EXPECT_TRUE(plan->reaches_speed_cap);
   EXPECT_TRUE(plan->leans_on_torque_floor);
   EXPECT_EQ(plan->binding.limit, Limit::kSpeedCap);
-  const auto paper = PlanMaxRate(ReferenceStage(), 0.25, {});
+  const auto paper = PlanMaxRate(ReferenceStage(), {0.25, {}});
   ASSERT_TRUE(paper.ok());
   EXPECT_TRUE(paper->reaches_speed_cap);
-  const auto short_plan = PlanMaxRate(ReferenceStage(), 0.005, physical);
+  const auto short_plan = PlanMaxRate(ReferenceStage(), {0.005, physical});
   ASSERT_TRUE(short_plan.ok());
   EXPECT_FALSE(short_plan->reaches_speed_cap);
   EXPECT_FALSE(short_plan->leans_on_torque_floor);
@@ -94,7 +94,7 @@ TEST(ServoPlanner, LoadLowersTheRate) {
   ServoOptions options;
   double previous = 1e9;
   for (double lb : {0.0, 40.0, 80.0}) {
-    const auto plan = PlanMaxRate(ReferenceStage(LbToKg(lb)), 0.04, options);
+    const auto plan = PlanMaxRate(ReferenceStage(LbToKg(lb)), {0.04, options});
     ASSERT_TRUE(plan.ok());
     EXPECT_LT(plan->cycle_hz, previous) << lb << " lb";
     previous = plan->cycle_hz;
@@ -140,7 +140,7 @@ TEST(ServoPlanner, PaperModeMaxRateKeepsItsNumbers) {
   for (const Golden& g : table) {
     StageModel stage = ReferenceStage();
     stage.load_mass_kg = g.load_kg;
-    const absl::StatusOr<ServoPlan> plan = PlanMaxRate(stage, g.stroke_m, ServoOptions());
+    const absl::StatusOr<ServoPlan> plan = PlanMaxRate(stage, {g.stroke_m, ServoOptions()});
     ASSERT_TRUE(plan.ok()) << plan.status();
     EXPECT_TRUE(NearRelative(plan->cycle_hz, g.cycle_hz, 1e-12))
         << g.load_kg << " kg, " << g.stroke_m << " m: " << plan->cycle_hz;

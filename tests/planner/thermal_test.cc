@@ -81,7 +81,7 @@ TEST(Thermal, ReferenceFourCmMaxRatePlans) {
   for (PlannerMode mode : {PlannerMode::kPaper, PlannerMode::kPhysical}) {
     ServoOptions options;
     options.planner.mode = mode;
-    const auto plan = PlanMaxRate(stage, 0.04, options);
+    const auto plan = PlanMaxRate(stage, {0.04, options});
     ASSERT_TRUE(plan.ok());
     SampledTrajectory cycle;
     SampleMaxTrajectory(*env, r, plan->cycle_hz, options.planner, cycle);

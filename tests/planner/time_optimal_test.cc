@@ -114,7 +114,7 @@ TEST(TimeOptimal, ReferenceStrokesBesideTheSymmetricAndPaperRates) {
     request.stroke_m = cm / 100.0;
     const auto plan = PlanTimeOptimal(stage, request);
     ASSERT_TRUE(plan.ok()) << plan.status();
-    const auto symmetric = PlanMaxRate(stage, request.stroke_m, physical);
+    const auto symmetric = PlanMaxRate(stage, {request.stroke_m, physical});
     ASSERT_TRUE(symmetric.ok());
     EXPECT_TRUE(NearRelative(plan->symmetric_cycle_hz, symmetric->cycle_hz, 1e-15)) << cm;
     EXPECT_GE(plan->cycle_hz, plan->symmetric_cycle_hz) << cm;

@@ -37,7 +37,7 @@ TEST_P(InvalidStage, IsRefusedNamingTheField) {
   EXPECT_EQ(field->path, GetParam().field);
   // The planners refuse it the same way, without planning anything, naming
   // the stage they were given.
-  const absl::Status max_rate = PlanMaxRate(stage, 0.04, {}).status();
+  const absl::Status max_rate = PlanMaxRate(stage, {0.04, {}}).status();
   EXPECT_EQ(max_rate.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(base::FieldErrorOf(max_rate)->path, "stage." + GetParam().field);
   const absl::Status fixed_rate = PlanFixedRate(stage, {}).status();
@@ -91,25 +91,25 @@ TEST(Validation, RequestFieldsAreNamed) {
     ASSERT_TRUE(typed.has_value()) << s;
     EXPECT_EQ(typed->path, field) << s;
   };
-  expect(PlanMaxRate(stage, -0.01, {}).status(), absl::StatusCode::kInvalidArgument, "stroke_m");
-  expect(PlanMaxRate(stage, kNaN, {}).status(), absl::StatusCode::kInvalidArgument, "stroke_m");
-  expect(PlanMaxRate(stage, 0.5, {}).status(), absl::StatusCode::kOutOfRange, "stroke_m");
-  expect(PlanStrokeForRate(stage, 0, {}).status(), absl::StatusCode::kInvalidArgument,
+  expect(PlanMaxRate(stage, {-0.01, {}}).status(), absl::StatusCode::kInvalidArgument, "stroke_m");
+  expect(PlanMaxRate(stage, {kNaN, {}}).status(), absl::StatusCode::kInvalidArgument, "stroke_m");
+  expect(PlanMaxRate(stage, {0.5, {}}).status(), absl::StatusCode::kOutOfRange, "stroke_m");
+  expect(PlanStrokeForRate(stage, {0, {}}).status(), absl::StatusCode::kInvalidArgument,
          "cycle_hz");
   ServoOptions options;
   options.planner.nodes = 202;
-  expect(PlanMaxRate(stage, 0.04, options).status(), absl::StatusCode::kInvalidArgument,
+  expect(PlanMaxRate(stage, {0.04, options}).status(), absl::StatusCode::kInvalidArgument,
          "options.planner.nodes");
   options.planner.nodes = 10'000'000;
-  expect(PlanMaxRate(stage, 0.04, options).status(), absl::StatusCode::kInvalidArgument,
+  expect(PlanMaxRate(stage, {0.04, options}).status(), absl::StatusCode::kInvalidArgument,
          "options.planner.nodes");
   options = {};
   options.dwell_ms = -1;
-  expect(PlanMaxRate(stage, 0.04, options).status(), absl::StatusCode::kInvalidArgument,
+  expect(PlanMaxRate(stage, {0.04, options}).status(), absl::StatusCode::kInvalidArgument,
          "options.dwell_ms");
   options = {};
   options.timing.ras_delay_ms = 61;
-  expect(PlanMaxRate(stage, 0.04, options).status(), absl::StatusCode::kInvalidArgument,
+  expect(PlanMaxRate(stage, {0.04, options}).status(), absl::StatusCode::kInvalidArgument,
          "options.timing.ras_delay_ms");
 
   FixedRateRequest request;
@@ -140,7 +140,7 @@ TEST(Validation, AMotorThatCannotOvercomeFrictionReachesNoStroke) {
   stage.torque_floor_n_m = 0.0;
   stage.rail_friction_coefficient = 0.5;
   stage.load_mass_kg = 100000;  // Coulomb torque far above the 5.65 N m peak
-  const absl::Status s = PlanMaxRate(stage, 0.04, {}).status();
+  const absl::Status s = PlanMaxRate(stage, {0.04, {}}).status();
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
   EXPECT_NE(s.message().find("no stroke can be reached"), absl::string_view::npos) << s;
   EXPECT_EQ(base::FieldErrorOf(s)->path, "stage.motor.peak.points[0].torque_n_m");
@@ -150,8 +150,8 @@ TEST(Validation, RatedLevelNeedsARatedCurve) {
   StageModel stage = ReferenceStage();
   stage.motor.rated.points.clear();
   ServoOptions options;
-  options.planner.torque_level = TorqueLevel::kRated;
-  const absl::Status s = PlanMaxRate(stage, 0.04, options).status();
+  options.planner.envelope.level = TorqueLevel::kRated;
+  const absl::Status s = PlanMaxRate(stage, {0.04, options}).status();
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_NE(s.message().find("torque_level"), absl::string_view::npos) << s;
   EXPECT_EQ(base::FieldErrorOf(s)->path, "torque_level");

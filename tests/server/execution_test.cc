@@ -79,7 +79,7 @@ class ExecutionTest : public ::testing::Test {
   // The reference case's max-rate settings at 4 cm, `cycles` times.
   ExecutionRequest Request(int cycles) const {
     const absl::StatusOr<planner::ServoPlan> plan =
-        planner::PlanMaxRate(axis_->stage, 0.04, planner::ServoOptions{});
+        planner::PlanMaxRate(axis_->stage, {0.04, planner::ServoOptions{}});
     EXPECT_TRUE(plan.ok()) << plan.status();
     ExecutionRequest request;
     request.axis = "axis0";

@@ -59,6 +59,12 @@ struct FixedRatePlan {
 absl::StatusOr<FixedRatePlan> PlanFixedRate(const StageModel& stage,
                                             const FixedRateRequest& request);
 
+// The same on an envelope already built for `stage` with
+// `request.options.envelope` (one envelope per Plan, shared by its
+// reports). Preconditions: `stage` is valid; the request is checked here.
+absl::StatusOr<FixedRatePlan> PlanFixedRate(const StageModel& stage, const TorqueEnvelope& env,
+                                            const FixedRateRequest& request);
+
 const char* BranchName(Branch branch);
 
 }  // namespace shuttle::planner

@@ -29,11 +29,9 @@ absl::Status ValidateNodes(int nodes, bool paper_steps, absl::string_view field 
 
 struct PlannerOptions {
   PlannerMode mode = PlannerMode::kPaper;
-  TorqueLevel torque_level = TorqueLevel::kPeak;
-  bool friction = true;
+  EnvelopeOptions envelope;  // which torque curve, and friction: the shared envelope options
   int nodes = 200;  // samples per cycle, in [kMinNodes, kMaxNodes]; a multiple of 4 in paper mode
 
-  EnvelopeOptions envelope() const { return {torque_level, friction}; }
   absl::Status Validate() const;
 };
 

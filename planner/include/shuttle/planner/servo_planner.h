@@ -37,24 +37,43 @@ struct ServoPlan {
   VendorPrediction prediction;     // what the motor will do with those settings
 };
 
-// The highest cycle rate [Hz] at which the max trajectory covers `stroke_m`:
-// the root of D_max(f) = D, bracketed (paper mode) or inverted in closed form
-// (physical mode).
-absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, double stroke_m,
-                                      const ServoOptions& options);
+// Keep the stroke, find the max rate.
+struct MaxRateRequest {
+  double stroke_m = 0.04;  // [m] one way
+  ServoOptions options;
 
-// The max-trajectory stroke D_max(f) [m] at `cycle_hz`.
-absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, double cycle_hz,
-                                            const ServoOptions& options);
+  // The options, then the stroke against its bounds and the travel.
+  absl::Status Validate(const StageModel& stage) const;
+  // The C++ that rebuilds this request, to paste into a test (request_code.h).
+  std::string ToString() const;
+};
+
+// The longest stroke at a rate.
+struct StrokeForRateRequest {
+  double cycle_hz = 2.0;  // [Hz]
+  ServoOptions options;
+
+  absl::Status Validate() const;
+  std::string ToString() const;
+};
+
+// The highest cycle rate [Hz] at which the max trajectory covers the
+// request's stroke: the root of D_max(f) = D, bracketed (paper mode) or
+// inverted in closed form (physical mode).
+absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, const MaxRateRequest& request);
+
+// The max-trajectory stroke D_max(f) [m] at the request's rate.
+absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage,
+                                            const StrokeForRateRequest& request);
 
 // The same on an envelope already built for `stage` with
-// `options.planner.envelope()` (one envelope per Plan, shared by its
-// reports). Preconditions: `stage` and `options` are valid (the overloads
-// above check them); the stroke or rate is checked here.
+// `request.options.planner.envelope` (one envelope per Plan, shared by its
+// reports). Preconditions: `stage` and the request's options are valid (the
+// overloads above check them); the stroke or rate is checked here.
 absl::StatusOr<ServoPlan> PlanMaxRate(const StageModel& stage, const TorqueEnvelope& envelope,
-                                      double stroke_m, const ServoOptions& options);
+                                      const MaxRateRequest& request);
 absl::StatusOr<ServoPlan> PlanStrokeForRate(const StageModel& stage, const TorqueEnvelope& envelope,
-                                            double cycle_hz, const ServoOptions& options);
+                                            const StrokeForRateRequest& request);
 
 // The max cycle rate [Hz] alone (no vendor settings, no prediction) for
 // `stroke_m` on `envelope`, in the mode and nodes of `options`; the errors
