@@ -12,6 +12,7 @@ add_library(shuttle_server_core STATIC
   catalog.cc
   config.cc
   conversion.cc
+  conversion_execution.cc
   execution.cc
   grpc_status.cc
   identify.cc

@@ -4,10 +4,13 @@
 // request field path (e.g. "max_rate.stroke_m = -1: ...").
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "catalog.h"
+#include "execution_types.h"
 #include "plan_reports.h"
 #include "shuttle/hal/axis.h"
 #include "shuttle/planner/binding.h"
@@ -17,6 +20,7 @@
 #include "shuttle/planner/trajectory.h"
 #include "shuttle/v1/execute.pb.h"
 #include "shuttle/v1/plan.pb.h"
+#include "shuttle/v1/runs.pb.h"
 #include "shuttle/v1/stage.pb.h"
 #include "wire_paths.h"
 
@@ -81,6 +85,18 @@ v1::AxisState ToWire(hal::AxisState state);
 // A telemetry sample; its alert bits are the wire's AlertBit values.
 v1::TelemetrySample ToWire(const hal::AxisSample& sample);
 planner::VendorSettings FromWire(const v1::VendorSettings& wire);
+
+// One motion (execution_types.h), in conversion_execution.cc. FromWire reads
+// a recorded summary back (a replayed idempotency key).
+v1::StopReason ToWire(StopReason reason);
+StopReason FromWire(v1::StopReason reason);
+std::optional<hal::AxisState> FromWire(v1::AxisState state);  // unset: UNSPECIFIED
+v1::ExecuteSummary ToWire(const ExecutionSummary& summary);
+ExecutionSummary FromWire(const v1::ExecuteSummary& wire);
+v1::ExecuteEvent ToWire(const ExecutionEvent& event);
+std::vector<v1::TelemetrySample> ToWire(const std::vector<hal::AxisSample>& samples);
+// The run state a stop reason is recorded as.
+v1::RunState RunStateOf(StopReason reason);
 // Sets `settings` and their prediction (rate, move times, band, overhead)
 // as the response's own.
 void FillPrediction(const planner::VendorSettings& settings,

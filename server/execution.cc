@@ -30,27 +30,24 @@ constexpr absl::Duration kStoreWait = absl::Milliseconds(3);
 // queue before the disk counts as stalled.
 constexpr double kPacedRecordWaitS = 10.0;
 
-// The run state a stop reason is recorded as.
-v1::RunState RunStateOf(v1::StopReason stop_reason) {
-  switch (stop_reason) {
-    case v1::STOP_REASON_COMPLETED:
-      return v1::RUN_STATE_COMPLETED;
-    case v1::STOP_REASON_DEADLINE:
-      return v1::RUN_STATE_DEADLINE;
-    case v1::STOP_REASON_STOPPED:
-      return v1::RUN_STATE_STOPPED;
-    case v1::STOP_REASON_CANCELLED:
-    case v1::STOP_REASON_SHUTDOWN:
-      return v1::RUN_STATE_CANCELLED;
-    default:
-      return v1::RUN_STATE_FAILED;
-  }
+// The accepted event of a motion whose summary holds its prediction and
+// settings (with the drive timing they were predicted with).
+AcceptedMotion AcceptedFrom(const ExecutionSummary& summary) {
+  AcceptedMotion accepted;
+  accepted.run_id = summary.run_id;
+  accepted.axis = summary.axis;
+  accepted.predicted_cycle_hz = summary.predicted_cycle_hz;
+  accepted.predicted_cycle_hz_low = summary.predicted_cycle_hz_low;
+  accepted.predicted_cycle_hz_high = summary.predicted_cycle_hz_high;
+  accepted.per_move_overhead_ms = summary.per_move_overhead_ms;
+  accepted.vendor_settings = summary.vendor_settings;
+  return accepted;
 }
 
 // Replays a recorded run for a repeated idempotency key, if the key was
 // given for this same axis and request.
-absl::StatusOr<v1::ExecuteSummary> Replay(ServiceContext& context, const std::string& run_id,
-                                          const ExecutionRequest& request, EventSink& sink) {
+absl::StatusOr<ExecutionSummary> Replay(ServiceContext& context, const std::string& run_id,
+                                        const ExecutionRequest& request, EventSink& sink) {
   SHUTTLE_ASSIGN_OR_RETURN(const v1::Run run, context.runs->GetRun(run_id, false));
   SHUTTLE_ASSIGN_OR_RETURN(const AxisEntry* axis, context.axes.Find(request.axis));
   if (run.axis() != axis->name || run.request_json() != request.request_json) {
@@ -60,25 +57,17 @@ absl::StatusOr<v1::ExecuteSummary> Replay(ServiceContext& context, const std::st
         run.axis() != axis->name ? "another axis" : "another request",
         "; a key names one request: use a new key"));
   }
-  v1::ExecuteEvent accepted;
-  accepted.mutable_accepted()->set_run_id(run_id);
-  accepted.mutable_accepted()->set_axis(run.axis());
-  accepted.mutable_accepted()->set_predicted_cycle_hz(run.summary().predicted_cycle_hz());
-  accepted.mutable_accepted()->set_predicted_cycle_hz_low(run.summary().predicted_cycle_hz_low());
-  accepted.mutable_accepted()->set_predicted_cycle_hz_high(run.summary().predicted_cycle_hz_high());
-  accepted.mutable_accepted()->set_per_move_overhead_ms(run.summary().per_move_overhead_ms());
-  *accepted.mutable_accepted()->mutable_vendor_settings() = run.summary().vendor_settings();
-  accepted.mutable_accepted()->set_replayed(true);
-  sink.Send(accepted);
+  ExecutionSummary summary = FromWire(run.summary());
+  summary.run_id = run_id;
+  summary.axis = run.axis();
+  AcceptedMotion accepted = AcceptedFrom(summary);
+  accepted.replayed = true;
+  sink.Send(std::move(accepted));
   if (run.state() == v1::RUN_STATE_RUNNING) {
     return absl::AlreadyExistsError(
         absl::StrCat("idempotency_key: run ", run_id, " with this key is still running"));
   }
-  v1::ExecuteSummary summary = run.summary();
-  summary.set_run_id(run_id);
-  v1::ExecuteEvent done;
-  *done.mutable_summary() = summary;
-  sink.Send(done);
+  sink.Send(summary);
   return summary;
 }
 
@@ -197,11 +186,11 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
                                            ? absl::Seconds(kPacedRecordWaitS)
                                            : absl::ZeroDuration();
   std::vector<hal::AxisSample> samples;
-  std::vector<v1::TelemetrySample> batch;
+  std::vector<hal::AxisSample> batch;  // the kept (decimated) samples of one read
   int64_t sample_index = 0;  // samples kept (queued for the record, and streamed)
   int64_t seen = 0;          // samples read from the axis
   const auto stream_stored = [&] { StreamStored(*recording, sink, trace); };
-  const auto stop_axis = [&](v1::StopReason reason, std::string detail) {
+  const auto stop_axis = [&](StopReason reason, std::string detail) {
     if (trace.stop.has_value()) return;
     // A stop the axis refuses is said in the summary; the loop goes on
     // reading until the axis reports it no longer moves.
@@ -215,11 +204,11 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
   while (true) {
     const int cause = stop_cause.load();
     if (cause == static_cast<int>(StopCause::kDeadline)) {
-      stop_axis(v1::STOP_REASON_DEADLINE, "the call's deadline passed");
+      stop_axis(StopReason::kDeadline, "the call's deadline passed");
     } else if (cause == static_cast<int>(StopCause::kShutdown) || context.shutting_down.load()) {
-      stop_axis(v1::STOP_REASON_SHUTDOWN, "the server is shutting down");
+      stop_axis(StopReason::kShutdown, "the server is shutting down");
     } else if (cause != 0 || !trace.stream_alive) {
-      stop_axis(v1::STOP_REASON_CANCELLED,
+      stop_axis(StopReason::kCancelled,
                 sink.ReaderStalled() ? "the client stopped reading: its stream's buffer is full"
                                      : "the client went away or cancelled");
     }
@@ -240,29 +229,24 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
           std::max(trace.max_following_error_m, std::fabs(s.commanded_position_m - s.position_m));
       trace.peak_torque_n_m = std::max(trace.peak_torque_n_m, std::fabs(s.torque_n_m));
       if (auto period = trace.cycles.Add(s); period.has_value() && trace.stream_alive) {
-        v1::ExecuteEvent e;
-        e.mutable_cycle()->set_cycle(trace.cycles.cycles());
-        e.mutable_cycle()->set_period_s(*period);
-        trace.stream_alive = sink.Send(e);
+        trace.stream_alive = sink.Send(CycleCompleted{trace.cycles.cycles(), *period});
       }
       if (seen++ % decimate != 0) continue;
-      batch.push_back(ToWire(s));
+      batch.push_back(s);
     }
     if (!batch.empty()) {
       const int64_t first = sample_index;
       sample_index += static_cast<int64_t>(batch.size());
-      if (request.stream_telemetry && trace.stream_alive) {
-        v1::ExecuteEvent e;
-        e.mutable_telemetry()->set_first_index(static_cast<uint64_t>(first));
-        for (const v1::TelemetrySample& t : batch) *e.mutable_telemetry()->add_samples() = t;
-        trace.unstored.push_back(std::move(e));
-      }
-      // Queued for the record; a write that cannot keep up or fails stops
-      // the motion: no motion goes on unrecorded.
+      // Queued for the record (in the record's own, wire, form); a write
+      // that cannot keep up or fails stops the motion: no motion goes on
+      // unrecorded.
       if (absl::Status queued =
-              context.records->Append(recording, first, std::move(batch), wait_for_room);
+              context.records->Append(recording, first, ToWire(batch), wait_for_room);
           !queued.ok()) {
-        stop_axis(v1::STOP_REASON_STORAGE, std::string(queued.message()));
+        stop_axis(StopReason::kStorage, std::string(queued.message()));
+      }
+      if (request.stream_telemetry && trace.stream_alive) {
+        trace.unstored.push_back(TelemetryBatch{first, std::move(batch)});
       }
       batch = {};
       // A healthy disk stores a batch in about a millisecond: give it that
@@ -282,12 +266,11 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
 void StreamStored(const RecordWriter::Recording& recording, EventSink& sink, MotionTrace& trace) {
   const int64_t stored = recording.stored_samples();
   while (!trace.unstored.empty()) {
-    const v1::TelemetryBatch& t = trace.unstored.front().telemetry();
-    const int64_t end = static_cast<int64_t>(t.first_index()) + t.samples_size();
-    if (end > stored) break;
+    const TelemetryBatch& t = trace.unstored.front();
+    const int64_t count = static_cast<int64_t>(t.samples.size());
+    if (t.first_index + count > stored) break;
     if (trace.stream_alive) {
       bool dropped = false;
-      const int count = t.samples_size();
       trace.stream_alive = sink.TrySend(std::move(trace.unstored.front()), dropped);
       if (dropped) trace.not_streamed += count;
     }
@@ -300,44 +283,43 @@ StopOutcome EndOfMotion(const std::optional<StopOutcome>& loop_stop,
                         bool operator_stopped, bool shutting_down) {
   if (loop_stop.has_value()) return *loop_stop;
   if (final_status.state == hal::AxisState::kFaulted) {
-    return {v1::STOP_REASON_FAULT, final_status.fault};
+    return {StopReason::kFault, final_status.fault};
   }
   if (final_status.state == hal::AxisState::kEStopped) {
-    return {v1::STOP_REASON_ESTOP, final_status.fault};
+    return {StopReason::kEStop, final_status.fault};
   }
-  if (final_status.completed_cycles >= requested_cycles) return {v1::STOP_REASON_COMPLETED, ""};
+  if (final_status.completed_cycles >= requested_cycles) return {StopReason::kCompleted, ""};
   if (operator_stopped) {
-    return {v1::STOP_REASON_STOPPED,
+    return {StopReason::kStopped,
             absl::StrCat("an operator's Stop after ", final_status.completed_cycles, " of ",
                          requested_cycles, " cycles")};
   }
-  if (shutting_down) return {v1::STOP_REASON_SHUTDOWN, "the server is shutting down"};
-  return {v1::STOP_REASON_ERROR, final_status.fault.empty()
-                                     ? "the axis stopped before its last cycle"
-                                     : final_status.fault};
+  if (shutting_down) return {StopReason::kShutdown, "the server is shutting down"};
+  return {StopReason::kError, final_status.fault.empty() ? "the axis stopped before its last cycle"
+                                                         : final_status.fault};
 }
 
 void FinishSummary(const MotionTrace& trace, const StopOutcome& outcome,
-                   v1::ExecuteSummary& summary) {
-  summary.set_measured_cycle_hz(trace.cycles.mean_rate_hz());
-  if (summary.predicted_cycle_hz() > 0 && summary.measured_cycle_hz() > 0) {
-    summary.set_rate_error((summary.measured_cycle_hz() - summary.predicted_cycle_hz()) /
-                           summary.predicted_cycle_hz());
+                   ExecutionSummary& summary) {
+  summary.measured_cycle_hz = trace.cycles.mean_rate_hz();
+  if (summary.predicted_cycle_hz > 0 && summary.measured_cycle_hz > 0) {
+    summary.rate_error =
+        (summary.measured_cycle_hz - summary.predicted_cycle_hz) / summary.predicted_cycle_hz;
   }
   const hal::AxisStatus& status = trace.final_status;
-  summary.set_completed_cycles(status.completed_cycles);
-  summary.set_stop_reason(outcome.reason);
-  summary.set_detail(outcome.detail);
-  summary.set_max_following_error_m(trace.max_following_error_m);
-  summary.set_peak_torque_n_m(trace.peak_torque_n_m);
-  summary.set_telemetry_dropped(status.telemetry_dropped);
-  summary.set_axis_state(ToWire(status.state));
-  summary.set_alerts(status.alerts);
+  summary.completed_cycles = status.completed_cycles;
+  summary.stop_reason = outcome.reason;
+  summary.detail = outcome.detail;
+  summary.max_following_error_m = trace.max_following_error_m;
+  summary.peak_torque_n_m = trace.peak_torque_n_m;
+  summary.telemetry_dropped = status.telemetry_dropped;
+  summary.axis_state = status.state;
+  summary.alerts = status.alerts;
 }
 
-absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
-                                                const ExecutionRequest& request, EventSink& sink,
-                                                const std::atomic<int>& stop_cause) {
+absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
+                                              const ExecutionRequest& request, EventSink& sink,
+                                              const std::atomic<int>& stop_cause) {
   if (request.idempotency_key.size() > kMaxIdempotencyKeyBytes) {
     return base::InvalidField("idempotency_key",
                               absl::StrCat("'", Quote(request.idempotency_key), "'"),
@@ -365,16 +347,16 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
   SHUTTLE_RETURN_IF_ERROR(created);
   const std::shared_ptr<RecordWriter::Recording> recording = context.records->Begin(run_id);
 
-  v1::ExecuteSummary summary;
-  summary.set_run_id(run_id);
-  summary.set_axis(motion.lease->name);
-  summary.set_predicted_cycle_hz(prediction.predicted_cycle_hz);
-  summary.set_predicted_cycle_hz_low(prediction.predicted_cycle_hz_low);
-  summary.set_predicted_cycle_hz_high(prediction.predicted_cycle_hz_high);
-  summary.set_per_move_overhead_ms(prediction.per_move_overhead_ms);
-  summary.set_requested_cycles(request.cycles);
+  ExecutionSummary summary;
+  summary.run_id = run_id;
+  summary.axis = motion.lease->name;
+  summary.predicted_cycle_hz = prediction.predicted_cycle_hz;
+  summary.predicted_cycle_hz_low = prediction.predicted_cycle_hz_low;
+  summary.predicted_cycle_hz_high = prediction.predicted_cycle_hz_high;
+  summary.per_move_overhead_ms = prediction.per_move_overhead_ms;
+  summary.requested_cycles = request.cycles;
   // Resolved, with the timing predicted with: what the run record keeps.
-  *summary.mutable_vendor_settings() = server::ToWire(motion.predicted_settings);
+  summary.vendor_settings = motion.predicted_settings;
 
   absl::Status started = motion.lease->operator_stops.load() != motion.operator_stops_before
                              ? absl::AbortedError(
@@ -382,31 +364,20 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                                    "nothing moved")
                              : axis.StartMove(motion.move);
   if (!started.ok()) {
-    summary.set_stop_reason(absl::IsAborted(started) ? v1::STOP_REASON_STOPPED
-                                                     : v1::STOP_REASON_ERROR);
-    summary.set_detail(std::string(started.message()));
+    summary.stop_reason = absl::IsAborted(started) ? StopReason::kStopped : StopReason::kError;
+    summary.detail = std::string(started.message());
     const hal::AxisStatus after = axis.ReadStatus();
-    summary.set_axis_state(ToWire(after.state));
-    summary.set_alerts(after.alerts);
-    if (absl::Status closed = context.records->Close(recording, RunStateOf(summary.stop_reason()),
-                                                     summary, absl::Seconds(kCloseWaitS));
+    summary.axis_state = after.state;
+    summary.alerts = after.alerts;
+    if (absl::Status closed = context.records->Close(recording, RunStateOf(summary.stop_reason),
+                                                     ToWire(summary), absl::Seconds(kCloseWaitS));
         !closed.ok()) {
       spdlog::error("run {}: {}", run_id, std::string(closed.message()));
     }
     return started;
   }
 
-  v1::ExecuteEvent accepted;
-  accepted.mutable_accepted()->set_run_id(run_id);
-  accepted.mutable_accepted()->set_axis(motion.lease->name);
-  accepted.mutable_accepted()->set_predicted_cycle_hz(prediction.predicted_cycle_hz);
-  accepted.mutable_accepted()->set_predicted_cycle_hz_low(prediction.predicted_cycle_hz_low);
-  accepted.mutable_accepted()->set_predicted_cycle_hz_high(prediction.predicted_cycle_hz_high);
-  accepted.mutable_accepted()->set_per_move_overhead_ms(prediction.per_move_overhead_ms);
-  // The settings with the drive timing they were predicted with.
-  *accepted.mutable_accepted()->mutable_vendor_settings() =
-      server::ToWire(motion.predicted_settings);
-  const bool stream_alive = sink.Send(accepted);
+  const bool stream_alive = sink.Send(AcceptedFrom(summary));
 
   MotionTrace trace =
       StreamMotion(context, request, motion, recording, sink, stop_cause, stream_alive);
@@ -416,52 +387,48 @@ absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
                   context.shutting_down.load());
   FinishSummary(trace, outcome, summary);
   if (absl::Status failed = recording->error(); !failed.ok()) {
-    summary.set_record_error(std::string(failed.message()));
+    summary.record_error = std::string(failed.message());
   }
-  const absl::Status closed = context.records->Close(recording, RunStateOf(outcome.reason), summary,
-                                                     absl::Seconds(kCloseWaitS));
+  const absl::Status closed = context.records->Close(recording, RunStateOf(outcome.reason),
+                                                     ToWire(summary), absl::Seconds(kCloseWaitS));
   // What is on disk, not what was read: the record is the truth.
-  summary.set_telemetry_samples(recording->stored_samples());
+  summary.telemetry_samples = recording->stored_samples();
   StreamStored(*recording, sink, trace);  // batches never stored are never streamed
-  summary.set_telemetry_not_streamed(trace.not_streamed);
+  summary.telemetry_not_streamed = trace.not_streamed;
   if (!closed.ok()) spdlog::error("run {}: {}", run_id, std::string(closed.message()));
   if (absl::Status failed = !closed.ok() ? closed : recording->error(); !failed.ok()) {
-    summary.set_record_error(std::string(failed.message()));
+    summary.record_error = std::string(failed.message());
   }
-  if (trace.stream_alive) {
-    v1::ExecuteEvent e;
-    *e.mutable_summary() = summary;
-    sink.Send(e);
-  }
+  if (trace.stream_alive) sink.Send(summary);
   return summary;
 }
 
-absl::Status StatusOfSummary(const v1::ExecuteSummary& summary) {
-  const std::string& detail = summary.detail();
-  switch (summary.stop_reason()) {
-    case v1::STOP_REASON_COMPLETED:
-      if (!summary.record_error().empty()) {
+absl::Status StatusOfSummary(const ExecutionSummary& summary) {
+  const std::string& detail = summary.detail;
+  switch (summary.stop_reason) {
+    case StopReason::kCompleted:
+      if (!summary.record_error.empty()) {
         return absl::UnavailableError(absl::StrCat(
-            "the motion completed, but its run record is incomplete: ", summary.record_error()));
+            "the motion completed, but its run record is incomplete: ", summary.record_error));
       }
       return absl::OkStatus();
-    case v1::STOP_REASON_CANCELLED:
+    case StopReason::kCancelled:
       return absl::CancelledError("the client cancelled; the axis ramped to a stop");
-    case v1::STOP_REASON_DEADLINE:
+    case StopReason::kDeadline:
       return absl::DeadlineExceededError("deadline passed; the axis ramped to a stop");
-    case v1::STOP_REASON_SHUTDOWN:
+    case StopReason::kShutdown:
       return absl::UnavailableError("the server is shutting down; motion stopped");
-    case v1::STOP_REASON_STOPPED:
+    case StopReason::kStopped:
       return absl::AbortedError(absl::StrCat("stopped: ", detail));
-    case v1::STOP_REASON_STORAGE:
+    case StopReason::kStorage:
       return absl::UnavailableError(absl::StrCat(
           "the run record could not be written, so the axis ramped to a stop: ", detail));
-    case v1::STOP_REASON_ESTOP:
+    case StopReason::kEStop:
       return absl::FailedPreconditionError(absl::StrCat("e-stop: ", detail));
-    case v1::STOP_REASON_FAULT:
+    case StopReason::kFault:
       // A drive that no longer answers is unavailable (retry once it is
       // back); any other fault is the axis's state to clear.
-      if ((summary.alerts() & v1::ALERT_BIT_LINK_LOST) != 0) {
+      if ((summary.alerts & hal::kAlertLinkLost) != 0) {
         return absl::UnavailableError(absl::StrCat("axis fault: ", detail));
       }
       return absl::FailedPreconditionError(absl::StrCat("axis fault: ", detail));

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "execution_types.h"
 #include "service_context.h"
 #include "shuttle/planner/vendor.h"
 #include "shuttle/v1/execute.pb.h"
@@ -21,9 +22,9 @@ namespace shuttle::server {
 class EventSink {
  public:
   virtual ~EventSink() = default;
-  virtual bool Send(v1::ExecuteEvent event) = 0;
+  virtual bool Send(ExecutionEvent event) = 0;
   // False: gone. `dropped` is set when the batch was left out.
-  virtual bool TrySend(v1::ExecuteEvent event, bool& dropped) = 0;
+  virtual bool TrySend(ExecutionEvent event, bool& dropped) = 0;
   // True once Send failed because the client stopped reading (it is still
   // connected), rather than because it went away.
   virtual bool ReaderStalled() const { return false; }
@@ -70,9 +71,9 @@ planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
 // request is refused (FAILED_PRECONDITION). If the record cannot be written
 // (a full or stalled disk), the axis ramps to a stop and the summary's
 // stop_reason is STORAGE.
-absl::StatusOr<v1::ExecuteSummary> RunExecution(ServiceContext& context,
-                                                const ExecutionRequest& request, EventSink& sink,
-                                                const std::atomic<int>& stop_cause);
+absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
+                                              const ExecutionRequest& request, EventSink& sink,
+                                              const std::atomic<int>& stop_cause);
 
 // What an ExecuteRequest asks for: its vendor settings, given or planned
 // (max_rate, stroke_for_rate, predict), and the stage model they were
@@ -87,6 +88,6 @@ struct MotionSpec {
 absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteRequest& request);
 
 // The status an Execute call ends with, given its summary.
-absl::Status StatusOfSummary(const v1::ExecuteSummary& summary);
+absl::Status StatusOfSummary(const ExecutionSummary& summary);
 
 }  // namespace shuttle::server

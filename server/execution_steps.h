@@ -21,12 +21,12 @@
 
 #include "absl/status/statusor.h"
 #include "execution.h"
+#include "execution_types.h"
 #include "record_writer.h"
 #include "service_context.h"
 #include "shuttle/hal/axis.h"
 #include "shuttle/hal/cycle_meter.h"
 #include "shuttle/planner/vendor.h"
-#include "shuttle/v1/execute.pb.h"
 
 namespace shuttle::server {
 
@@ -51,7 +51,7 @@ absl::StatusOr<PreparedMotion> PrepareMotion(ServiceContext& context,
 
 // Why a motion ended, and the words for it.
 struct StopOutcome {
-  v1::StopReason reason = v1::STOP_REASON_UNSPECIFIED;
+  StopReason reason = StopReason::kUnspecified;
   std::string detail;
 };
 
@@ -68,7 +68,7 @@ struct MotionTrace {
   bool stream_alive = true;            // the client still reads
   // Telemetry events waiting for their samples to be on disk: a streamed
   // sample is a recorded one even if the process dies the next moment.
-  std::deque<v1::ExecuteEvent> unstored;
+  std::deque<TelemetryBatch> unstored;
 };
 
 // Runs the loop of a started motion until the axis reports its end.
@@ -91,7 +91,6 @@ StopOutcome EndOfMotion(const std::optional<StopOutcome>& loop_stop,
 // Fills the measured fields of `summary` from the trace and its outcome
 // (all but record_error, telemetry_samples and telemetry_not_streamed,
 // which RunExecution sets around the record's close).
-void FinishSummary(const MotionTrace& trace, const StopOutcome& outcome,
-                   v1::ExecuteSummary& summary);
+void FinishSummary(const MotionTrace& trace, const StopOutcome& outcome, ExecutionSummary& summary);
 
 }  // namespace shuttle::server

@@ -40,14 +40,14 @@ class ExecuteSink final : public EventSink {
  public:
   static constexpr size_t kMustArriveBudgets = 4;
   explicit ExecuteSink(StreamingReactor<v1::ExecuteEvent>& reactor) : reactor_(reactor) {}
-  bool Send(v1::ExecuteEvent event) override {
-    const SendResult result = reactor_.TrySend(std::move(event), kMustArriveBudgets);
+  bool Send(ExecutionEvent event) override {
+    const SendResult result = reactor_.TrySend(ToWire(event), kMustArriveBudgets);
     if (result == SendResult::kFull) stalled_ = true;
     return result == SendResult::kQueued;
   }
   bool ReaderStalled() const override { return stalled_; }
-  bool TrySend(v1::ExecuteEvent event, bool& dropped) override {
-    const SendResult result = reactor_.TrySend(std::move(event));
+  bool TrySend(ExecutionEvent event, bool& dropped) override {
+    const SendResult result = reactor_.TrySend(ToWire(event));
     dropped = result == SendResult::kFull;
     return result != SendResult::kBroken;
   }
@@ -138,7 +138,7 @@ grpc::ServerWriteReactor<v1::ExecuteEvent>* MotionService::Execute(
         run.idempotency_key = copy.idempotency_key();
         run.settings_field = copy.has_plan() ? "plan" : "vendor_settings";
         ExecuteSink sink(reactor);
-        absl::StatusOr<v1::ExecuteSummary> summary =
+        absl::StatusOr<ExecutionSummary> summary =
             RunExecution(context, run, sink, reactor.stop_cause());
         if (!summary.ok()) {
           return ToGrpcStatus(summary.status());

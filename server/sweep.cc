@@ -24,8 +24,8 @@ namespace {
 // Discards a sweep point's motion events; only its summary matters.
 class NullSink final : public EventSink {
  public:
-  bool Send(v1::ExecuteEvent) override { return true; }
-  bool TrySend(v1::ExecuteEvent, bool& dropped) override {
+  bool Send(ExecutionEvent) override { return true; }
+  bool TrySend(ExecutionEvent, bool& dropped) override {
     dropped = false;
     return true;
   }
@@ -412,7 +412,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       run.settings_field = "plan";
       run.request_json = RunRecordJson(run, cell.plan.stage());
       NullSink sink;
-      absl::StatusOr<v1::ExecuteSummary> summary = RunExecution(context, run, sink, stop_cause);
+      absl::StatusOr<ExecutionSummary> summary = RunExecution(context, run, sink, stop_cause);
       point.set_executed(summary.ok());
       if (!summary.ok()) {
         point.set_error(std::string(summary.status().message()));
@@ -421,15 +421,16 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       }
       // The execution's own prediction: with the axis's drive timing (read
       // at its enable) and its calibration.
-      point.set_predicted_cycle_hz(summary->predicted_cycle_hz());
-      point.set_predicted_cycle_hz_low(summary->predicted_cycle_hz_low());
-      point.set_predicted_cycle_hz_high(summary->predicted_cycle_hz_high());
-      point.set_per_move_overhead_ms(summary->per_move_overhead_ms());
-      point.set_measured_cycle_hz(summary->measured_cycle_hz());
-      point.set_run_id(summary->run_id());
-      if (summary->stop_reason() != v1::STOP_REASON_COMPLETED) {
-        point.set_error(absl::StrCat("execution ended: ", wire::EnumLabel(summary->stop_reason()),
-                                     " ", summary->detail()));
+      point.set_predicted_cycle_hz(summary->predicted_cycle_hz);
+      point.set_predicted_cycle_hz_low(summary->predicted_cycle_hz_low);
+      point.set_predicted_cycle_hz_high(summary->predicted_cycle_hz_high);
+      point.set_per_move_overhead_ms(summary->per_move_overhead_ms);
+      point.set_measured_cycle_hz(summary->measured_cycle_hz);
+      point.set_run_id(summary->run_id);
+      if (summary->stop_reason != StopReason::kCompleted) {
+        point.set_error(
+            absl::StrCat("execution ended: ", wire::EnumLabel(ToWire(summary->stop_reason)), " ",
+                         summary->detail));
         // A point that did not complete (an operator's Stop, a fault, an
         // e-stop, the disk) ends the sweep: the next point must not move
         // the axis again.

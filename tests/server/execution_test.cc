@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "execution_steps.h"
@@ -24,24 +25,24 @@ using ::testing::HasSubstr;
 // Keeps every event; can play a client that has gone away.
 class RecordingSink final : public EventSink {
  public:
-  bool Send(v1::ExecuteEvent event) override {
+  bool Send(ExecutionEvent event) override {
     std::lock_guard<std::mutex> lock(mutex_);
     events_.push_back(std::move(event));
     return !gone_;
   }
-  bool TrySend(v1::ExecuteEvent event, bool& dropped) override {
+  bool TrySend(ExecutionEvent event, bool& dropped) override {
     dropped = false;
     return Send(std::move(event));
   }
   void GoAway() { gone_ = true; }
-  std::vector<v1::ExecuteEvent> events() const {
+  std::vector<ExecutionEvent> events() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return events_;
   }
 
  private:
   mutable std::mutex mutex_;
-  std::vector<v1::ExecuteEvent> events_;
+  std::vector<ExecutionEvent> events_;
   std::atomic<bool> gone_{false};
 };
 
@@ -97,35 +98,35 @@ class ExecutionTest : public ::testing::Test {
 TEST_F(ExecutionTest, RunsRecordsAndSummarisesAMotion) {
   RecordingSink sink;
   std::atomic<int> no_stop{0};
-  const absl::StatusOr<v1::ExecuteSummary> summary =
+  const absl::StatusOr<ExecutionSummary> summary =
       RunExecution(context_, Request(4), sink, no_stop);
   ASSERT_TRUE(summary.ok()) << summary.status();
-  EXPECT_EQ(summary->stop_reason(), v1::STOP_REASON_COMPLETED) << summary->detail();
-  EXPECT_EQ(summary->completed_cycles(), 4);
-  EXPECT_EQ(summary->axis_state(), v1::AXIS_STATE_READY);
+  EXPECT_EQ(summary->stop_reason, StopReason::kCompleted) << summary->detail;
+  EXPECT_EQ(summary->completed_cycles, 4);
+  EXPECT_EQ(summary->axis_state, hal::AxisState::kReady);
   // Four cycles give three crossing-to-crossing periods, close to the prediction.
-  EXPECT_GT(summary->measured_cycle_hz(), 0.0);
-  EXPECT_NEAR(summary->rate_error(), 0.0, 0.05);
-  const std::vector<v1::ExecuteEvent> events = sink.events();
+  EXPECT_GT(summary->measured_cycle_hz, 0.0);
+  EXPECT_NEAR(summary->rate_error, 0.0, 0.05);
+  const std::vector<ExecutionEvent> events = sink.events();
   ASSERT_GE(events.size(), 3u);
-  EXPECT_TRUE(events.front().has_accepted());
-  EXPECT_TRUE(events.back().has_summary());
+  EXPECT_TRUE(std::holds_alternative<AcceptedMotion>(events.front()));
+  EXPECT_TRUE(std::holds_alternative<ExecutionSummary>(events.back()));
   int cycles = 0;
   int64_t next_index = 0;
-  for (const v1::ExecuteEvent& e : events) {
-    if (e.has_cycle()) EXPECT_EQ(e.cycle().cycle(), ++cycles);
-    if (e.has_telemetry()) {
-      EXPECT_EQ(static_cast<int64_t>(e.telemetry().first_index()), next_index);  // no gap
-      next_index += e.telemetry().samples_size();
+  for (const ExecutionEvent& e : events) {
+    if (const auto* cycle = std::get_if<CycleCompleted>(&e)) EXPECT_EQ(cycle->cycle, ++cycles);
+    if (const auto* batch = std::get_if<TelemetryBatch>(&e)) {
+      EXPECT_EQ(batch->first_index, next_index);  // no gap
+      next_index += static_cast<int64_t>(batch->samples.size());
     }
   }
   EXPECT_EQ(cycles, 3);
-  EXPECT_EQ(next_index, summary->telemetry_samples());  // every recorded sample streamed
-  const absl::StatusOr<v1::Run> run = context_.runs->GetRun(summary->run_id(), false);
+  EXPECT_EQ(next_index, summary->telemetry_samples);  // every recorded sample streamed
+  const absl::StatusOr<v1::Run> run = context_.runs->GetRun(summary->run_id, false);
   ASSERT_TRUE(run.ok()) << run.status();
   EXPECT_EQ(run->state(), v1::RUN_STATE_COMPLETED);
   EXPECT_EQ(run->summary().stop_reason(), v1::STOP_REASON_COMPLETED);
-  EXPECT_EQ(run->telemetry_samples(), summary->telemetry_samples());
+  EXPECT_EQ(run->telemetry_samples(), summary->telemetry_samples);
 }
 
 TEST_F(ExecutionTest, PrepareRefusesBadSettingsBeforeARecordOrMotion) {
@@ -158,13 +159,13 @@ TEST_F(ExecutionTest, AClientThatGoesAwayStopsTheMotionAsCancelled) {
   RecordingSink sink;
   sink.GoAway();  // the accepted event is the last it takes
   std::atomic<int> no_stop{0};
-  const absl::StatusOr<v1::ExecuteSummary> summary =
+  const absl::StatusOr<ExecutionSummary> summary =
       RunExecution(context_, Request(200), sink, no_stop);
   ASSERT_TRUE(summary.ok()) << summary.status();
-  EXPECT_EQ(summary->stop_reason(), v1::STOP_REASON_CANCELLED);
-  EXPECT_LT(summary->completed_cycles(), 200);
+  EXPECT_EQ(summary->stop_reason, StopReason::kCancelled);
+  EXPECT_LT(summary->completed_cycles, 200);
   EXPECT_EQ(axis_->axis->ReadStatus().state, hal::AxisState::kReady);  // ramped, not faulted
-  const absl::StatusOr<v1::Run> run = context_.runs->GetRun(summary->run_id(), false);
+  const absl::StatusOr<v1::Run> run = context_.runs->GetRun(summary->run_id, false);
   ASSERT_TRUE(run.ok());
   EXPECT_EQ(run->state(), v1::RUN_STATE_CANCELLED);
 }
@@ -172,10 +173,10 @@ TEST_F(ExecutionTest, AClientThatGoesAwayStopsTheMotionAsCancelled) {
 TEST_F(ExecutionTest, AStopCauseSetBeforeTheLoopEndsItWithThatReason) {
   RecordingSink sink;
   std::atomic<int> deadline{static_cast<int>(StopCause::kDeadline)};
-  const absl::StatusOr<v1::ExecuteSummary> summary =
+  const absl::StatusOr<ExecutionSummary> summary =
       RunExecution(context_, Request(200), sink, deadline);
   ASSERT_TRUE(summary.ok()) << summary.status();
-  EXPECT_EQ(summary->stop_reason(), v1::STOP_REASON_DEADLINE);
+  EXPECT_EQ(summary->stop_reason, StopReason::kDeadline);
   EXPECT_TRUE(absl::IsDeadlineExceeded(StatusOfSummary(*summary)));
 }
 
@@ -185,22 +186,22 @@ TEST(EndOfMotion, TakesTheLoopsReasonThenTheAxisThenTheCycles) {
   status.state = hal::AxisState::kFaulted;
   status.fault = "tracking";
   status.completed_cycles = 5;
-  const StopOutcome storage{v1::STOP_REASON_STORAGE, "disk full"};
-  EXPECT_EQ(EndOfMotion(storage, status, 5, true, true).reason, v1::STOP_REASON_STORAGE);
-  EXPECT_EQ(EndOfMotion(std::nullopt, status, 5, true, true).reason, v1::STOP_REASON_FAULT);
+  const StopOutcome storage{StopReason::kStorage, "disk full"};
+  EXPECT_EQ(EndOfMotion(storage, status, 5, true, true).reason, StopReason::kStorage);
+  EXPECT_EQ(EndOfMotion(std::nullopt, status, 5, true, true).reason, StopReason::kFault);
   EXPECT_EQ(EndOfMotion(std::nullopt, status, 5, true, true).detail, "tracking");
   status.state = hal::AxisState::kEStopped;
-  EXPECT_EQ(EndOfMotion(std::nullopt, status, 5, true, true).reason, v1::STOP_REASON_ESTOP);
+  EXPECT_EQ(EndOfMotion(std::nullopt, status, 5, true, true).reason, StopReason::kEStop);
   status.state = hal::AxisState::kReady;
-  EXPECT_EQ(EndOfMotion(std::nullopt, status, 5, true, true).reason, v1::STOP_REASON_COMPLETED);
+  EXPECT_EQ(EndOfMotion(std::nullopt, status, 5, true, true).reason, StopReason::kCompleted);
   const StopOutcome stopped = EndOfMotion(std::nullopt, status, 6, true, true);
-  EXPECT_EQ(stopped.reason, v1::STOP_REASON_STOPPED);
+  EXPECT_EQ(stopped.reason, StopReason::kStopped);
   EXPECT_EQ(stopped.detail, "an operator's Stop after 5 of 6 cycles");
-  EXPECT_EQ(EndOfMotion(std::nullopt, status, 6, false, true).reason, v1::STOP_REASON_SHUTDOWN);
+  EXPECT_EQ(EndOfMotion(std::nullopt, status, 6, false, true).reason, StopReason::kShutdown);
   EXPECT_EQ(EndOfMotion(std::nullopt, status, 6, false, false).detail, "tracking");  // its fault
   status.fault.clear();
   const StopOutcome error = EndOfMotion(std::nullopt, status, 6, false, false);
-  EXPECT_EQ(error.reason, v1::STOP_REASON_ERROR);
+  EXPECT_EQ(error.reason, StopReason::kError);
   EXPECT_EQ(error.detail, "the axis stopped before its last cycle");
 }
 

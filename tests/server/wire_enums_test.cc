@@ -3,6 +3,7 @@
 // gRPC status (from the alert bits, not the fault's text), and the run
 // states' stored text.
 #include <cctype>
+#include <set>
 #include <string>
 
 #include "conversion.h"
@@ -71,20 +72,71 @@ TEST(WireEnums, EveryCoreValueMapsToAWireValue) {
 }
 
 TEST(WireEnums, ALinkLostFaultIsUnavailableByItsAlertBitWhateverItsText) {
-  v1::ExecuteSummary summary;
-  summary.set_stop_reason(v1::STOP_REASON_FAULT);
-  summary.set_detail("the drive stopped answering");  // no "link" in it
-  summary.set_alerts(v1::ALERT_BIT_LINK_LOST);
+  ExecutionSummary summary;
+  summary.stop_reason = StopReason::kFault;
+  summary.detail = "the drive stopped answering";  // no "link" in it
+  summary.alerts = hal::kAlertLinkLost;
   EXPECT_TRUE(absl::IsUnavailable(StatusOfSummary(summary)));
-  summary.set_detail("link budget exceeded");  // "link", but a tracking fault
-  summary.set_alerts(v1::ALERT_BIT_TRACKING_ERROR);
+  summary.detail = "link budget exceeded";  // "link", but a tracking fault
+  summary.alerts = hal::kAlertTrackingError;
   EXPECT_TRUE(absl::IsFailedPrecondition(StatusOfSummary(summary)));
-  summary.set_stop_reason(v1::STOP_REASON_COMPLETED);
+  summary.stop_reason = StopReason::kCompleted;
   EXPECT_TRUE(StatusOfSummary(summary).ok());
-  summary.set_record_error("disk full");
+  summary.record_error = "disk full";
   EXPECT_TRUE(absl::IsUnavailable(StatusOfSummary(summary)));
-  summary.set_stop_reason(v1::STOP_REASON_UNSPECIFIED);
+  summary.stop_reason = StopReason::kUnspecified;
   EXPECT_TRUE(absl::IsInternal(StatusOfSummary(summary)));
+}
+
+TEST(WireEnums, EveryStopReasonCrossesTheWireAndBackAsItself) {
+  for (int n = 0; n <= static_cast<int>(StopReason::kError); ++n) {
+    const auto reason = static_cast<StopReason>(n);
+    EXPECT_EQ(FromWire(ToWire(reason)), reason) << n;
+  }
+  // The wire's values are distinct: no two core reasons share one.
+  std::set<int> wire;
+  for (int n = 0; n <= static_cast<int>(StopReason::kError); ++n) {
+    wire.insert(ToWire(static_cast<StopReason>(n)));
+  }
+  EXPECT_EQ(wire.size(), static_cast<size_t>(static_cast<int>(StopReason::kError) + 1));
+  EXPECT_EQ(RunStateOf(StopReason::kShutdown), v1::RUN_STATE_CANCELLED);
+  EXPECT_EQ(RunStateOf(StopReason::kStorage), v1::RUN_STATE_FAILED);
+}
+
+TEST(WireEnums, ASummaryReadsBackFromItsRecordFieldForField) {
+  ExecutionSummary s;
+  s.run_id = "r1";
+  s.axis = "axis0";
+  s.measured_cycle_hz = 1.99;
+  s.predicted_cycle_hz = 2.0;
+  s.predicted_cycle_hz_low = 1.9;
+  s.predicted_cycle_hz_high = 2.1;
+  s.per_move_overhead_ms = 12.5;
+  s.rate_error = -0.005;
+  s.completed_cycles = 3;
+  s.requested_cycles = 4;
+  s.stop_reason = StopReason::kEStop;
+  s.detail = "e-stop pressed";
+  s.max_following_error_m = 1e-4;
+  s.peak_torque_n_m = 3.5;
+  s.telemetry_samples = 900;
+  s.telemetry_dropped = 2;
+  s.telemetry_not_streamed = 7;
+  s.axis_state = hal::AxisState::kEStopped;
+  s.alerts = hal::kAlertEStop;
+  s.record_error = "disk full";
+  s.vendor_settings.distance_counts = 51200;
+  s.vendor_settings.vel_limit_rpm = 2394;
+  s.vendor_settings.acc_limit_rpm_s = 67435;
+  const v1::ExecuteSummary wire = ToWire(s);
+  const ExecutionSummary back = FromWire(wire);
+  EXPECT_EQ(ToWire(back).SerializeAsString(), wire.SerializeAsString());
+  EXPECT_EQ(back.axis_state, hal::AxisState::kEStopped);
+  EXPECT_EQ(back.telemetry_not_streamed, 7);
+  // A record that does not say the axis state reads back as unset.
+  v1::ExecuteSummary old = wire;
+  old.set_axis_state(v1::AXIS_STATE_UNSPECIFIED);
+  EXPECT_FALSE(FromWire(old).axis_state.has_value());
 }
 
 TEST(WireEnums, RunStatesAreStoredAsTheTextEarlierVersionsWrote) {

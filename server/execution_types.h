@@ -1,0 +1,85 @@
+// The core's words for one motion: what it reports while it runs and how it
+// ended. The execution steps speak only these; the wire's (execute.proto)
+// are made from them in the conversion layer (conversion.h) alone.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "shuttle/hal/axis.h"
+#include "shuttle/hal/axis_sample.h"
+#include "shuttle/planner/vendor.h"
+
+namespace shuttle::server {
+
+// Why a motion ended.
+enum class StopReason {
+  kUnspecified,  // a record that does not say (written before stop reasons)
+  kCompleted,
+  kCancelled,  // the client cancelled or went away
+  kDeadline,   // the call's deadline passed
+  kStopped,    // an operator's Stop
+  kFault,      // the axis faulted (its alerts say how)
+  kEStop,
+  kShutdown,  // the server shut down
+  kStorage,   // the run record could not be written
+  kError,     // anything else (the detail says what)
+};
+
+// The motion was accepted: what runs, and the rate predicted for it.
+struct AcceptedMotion {
+  std::string run_id;
+  std::string axis;
+  double predicted_cycle_hz = 0.0;          // [Hz]
+  double predicted_cycle_hz_low = 0.0;      // [Hz] the prediction's band
+  double predicted_cycle_hz_high = 0.0;     // [Hz]
+  double per_move_overhead_ms = 0.0;        // [ms] the drive's, in the prediction
+  planner::VendorSettings vendor_settings;  // with the drive timing predicted with
+  bool replayed = false;                    // an earlier run with the same idempotency key
+};
+
+// Samples numbered from `first_index` in the run (decimated as asked).
+struct TelemetryBatch {
+  int64_t first_index = 0;
+  std::vector<hal::AxisSample> samples;
+};
+
+struct CycleCompleted {
+  int cycle = 0;          // 1-based
+  double period_s = 0.0;  // [s] outward mid-stroke crossing to the next
+};
+
+// How a motion went: predicted against measured, and how it ended.
+struct ExecutionSummary {
+  std::string run_id;
+  std::string axis;
+  double measured_cycle_hz = 0.0;        // [Hz] from telemetry
+  double predicted_cycle_hz = 0.0;       // [Hz]
+  double predicted_cycle_hz_low = 0.0;   // [Hz]
+  double predicted_cycle_hz_high = 0.0;  // [Hz]
+  double per_move_overhead_ms = 0.0;     // [ms]
+  double rate_error = 0.0;               // (measured - predicted) / predicted; 0 unmeasured
+  int completed_cycles = 0;
+  int requested_cycles = 0;
+  StopReason stop_reason = StopReason::kUnspecified;
+  std::string detail;
+  double max_following_error_m = 0.0;        // [m] |commanded - measured|
+  double peak_torque_n_m = 0.0;              // [N m]
+  int64_t telemetry_samples = 0;             // stored in the record
+  int64_t telemetry_dropped = 0;             // lost by the axis's channel
+  int64_t telemetry_not_streamed = 0;        // stored, but left out of a slow client's stream
+  std::optional<hal::AxisState> axis_state;  // after the run; unset: the record does not say
+  uint32_t alerts = 0;                       // hal::AxisAlert bits, after the run
+  std::string record_error;                  // set when the record could not be written in full
+  planner::VendorSettings vendor_settings;   // what ran, with the timing predicted with
+};
+
+// One event of a running motion, in the order a client sees them: accepted,
+// then telemetry and cycles, then the summary.
+using ExecutionEvent =
+    std::variant<AcceptedMotion, TelemetryBatch, CycleCompleted, ExecutionSummary>;
+
+}  // namespace shuttle::server
