@@ -295,7 +295,11 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
     case v1::PlanRequest::kPredict: {
       planner::VendorSettings vs = FromWire(request.predict().vendor_settings());
       vs.timing = vs.timing.Or(options.timing);  // the settings' own, else the options'
-      auto p = planner::PredictVendorCycle(stage, options.planner.envelope, vs);
+      // On the Plan's envelope; without one, the path that builds it says
+      // why there is none (after any error in the settings).
+      auto p = prepared.envelope.ok()
+                   ? planner::PredictVendorCycle(stage, *prepared.envelope, vs)
+                   : planner::PredictVendorCycle(stage, options.planner.envelope, vs);
       if (!p.ok()) {
         std::vector<FieldOrigin> origins = PlanGoalOrigins("predict");
         origins.push_back({"vendor_settings", "predict.vendor_settings"});

@@ -159,8 +159,9 @@ absl::StatusOr<PreparedMotion> PrepareMotion(ServiceContext& context,
     correction_ms = c->overhead_correction_ms();
   }
   m.predicted_settings = WithAxisTiming(request.settings, axis.Describe(), correction_ms);
-  SHUTTLE_ASSIGN_OR_RETURN(m.prediction, planner::PredictVendorCycle(request.model.value_or(stage),
-                                                                     {}, m.predicted_settings));
+  SHUTTLE_ASSIGN_OR_RETURN(
+      m.prediction, planner::PredictVendorCycle(request.model.value_or(stage),
+                                                planner::EnvelopeOptions{}, m.predicted_settings));
   return m;
 }
 

@@ -149,9 +149,9 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
   planner::VendorSettings settings = motion->settings;
   settings.timing.per_move_overhead_ms = run.summary().per_move_overhead_ms();
   absl::StatusOr<planner::VendorPrediction> before =
-      planner::PredictVendorCycle(model, {}, settings);
+      planner::PredictVendorCycle(model, planner::EnvelopeOptions{}, settings);
   absl::StatusOr<planner::VendorPrediction> after =
-      planner::PredictVendorCycle(identified, {}, settings);
+      planner::PredictVendorCycle(identified, planner::EnvelopeOptions{}, settings);
   const double measured = run.summary().measured_cycle_hz();
   out.set_measured_cycle_hz(measured);
   if (before.ok()) {

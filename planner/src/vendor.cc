@@ -162,10 +162,10 @@ VendorPrediction PredictVendorCycle(const TorqueEnvelope& envelope, double strok
   return p;
 }
 
-absl::StatusOr<VendorPrediction> PredictVendorCycle(const StageModel& stage,
-                                                    const EnvelopeOptions& envelope_options,
-                                                    const VendorSettings& settings) {
-  SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
+namespace {
+
+// The settings' own check, then their stroke against the stage's travel.
+absl::Status CheckSettingsOnStage(const StageModel& stage, const VendorSettings& settings) {
   SHUTTLE_RETURN_IF_ERROR(base::InField("vendor_settings", settings.Validate(stage.motor)));
   const double stroke_m = CountsToStroke(stage, settings.distance_counts);
   if (stage.travel_m > 0.0 && stroke_m > stage.travel_m) {
@@ -174,9 +174,30 @@ absl::StatusOr<VendorPrediction> PredictVendorCycle(const StageModel& stage,
         absl::StrCat("a stroke of ", stroke_m, " m is past the stage travel of ", stage.travel_m,
                      " m"));
   }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<VendorPrediction> PredictVendorCycle(const StageModel& stage,
+                                                    const EnvelopeOptions& envelope_options,
+                                                    const VendorSettings& settings) {
+  SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
+  SHUTTLE_RETURN_IF_ERROR(CheckSettingsOnStage(stage, settings));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope envelope,
                            TorqueEnvelope::Create(stage, envelope_options));
-  return PredictVendorCycle(envelope, stroke_m / stage.MetresPerRadian(), settings);
+  return PredictVendorCycle(
+      envelope, CountsToStroke(stage, settings.distance_counts) / stage.MetresPerRadian(),
+      settings);
+}
+
+absl::StatusOr<VendorPrediction> PredictVendorCycle(const StageModel& stage,
+                                                    const TorqueEnvelope& envelope,
+                                                    const VendorSettings& settings) {
+  SHUTTLE_RETURN_IF_ERROR(CheckSettingsOnStage(stage, settings));
+  return PredictVendorCycle(
+      envelope, CountsToStroke(stage, settings.distance_counts) / stage.MetresPerRadian(),
+      settings);
 }
 
 }  // namespace shuttle::planner

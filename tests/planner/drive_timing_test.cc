@@ -67,7 +67,7 @@ TEST(DriveTiming, FollowedCommandAddsTheRasDelayAndTheVerifyTime) {
   VendorSettings vs = Settings(51200, 1000, 20000);
   vs.timing.ras_delay_ms = 5.0;
   vs.timing.move_done_verify_ms = 7.0;
-  const auto p = PredictVendorCycle(stage, {}, vs);
+  const auto p = PredictVendorCycle(stage, EnvelopeOptions{}, vs);
   ASSERT_TRUE(p.ok()) << p.status();
   EXPECT_NEAR(p->per_move_overhead_ms, 12.0, 1e-9);
   EXPECT_TRUE(NearRelative(p->predicted_cycle_hz,
@@ -78,7 +78,7 @@ TEST(DriveTiming, BandHoldsThePointAndNarrowsToWhatIsGiven) {
   const StageModel stage = ReferenceStage();
   for (const int64_t counts : {19200, 51200, 128000}) {
     const VendorSettings open = Settings(counts, 3000, 299880);
-    const auto p = PredictVendorCycle(stage, {}, open);
+    const auto p = PredictVendorCycle(stage, EnvelopeOptions{}, open);
     ASSERT_TRUE(p.ok());
     EXPECT_LT(p->predicted_cycle_hz_low, p->predicted_cycle_hz);
     EXPECT_GT(p->predicted_cycle_hz_high, p->predicted_cycle_hz);
@@ -95,9 +95,9 @@ TEST(DriveTiming, BandHoldsThePointAndNarrowsToWhatIsGiven) {
     fast.timing.move_done_verify_ms = kMoveDoneVerifyBandLowMs;
     slow.timing.ras_delay_ms = kRasDelayBandHighMs;
     slow.timing.move_done_verify_ms = kMoveDoneVerifyBandHighMs;
-    EXPECT_DOUBLE_EQ(PredictVendorCycle(stage, {}, fast)->predicted_cycle_hz,
+    EXPECT_DOUBLE_EQ(PredictVendorCycle(stage, EnvelopeOptions{}, fast)->predicted_cycle_hz,
                      p->predicted_cycle_hz_high);
-    EXPECT_DOUBLE_EQ(PredictVendorCycle(stage, {}, slow)->predicted_cycle_hz,
+    EXPECT_DOUBLE_EQ(PredictVendorCycle(stage, EnvelopeOptions{}, slow)->predicted_cycle_hz,
                      p->predicted_cycle_hz_low);
     std::printf("%6lld counts: band %.4f .. %.4f Hz around %.4f Hz (%.1f %% wide), overhead %.2f ms\n",
                 static_cast<long long>(counts), p->predicted_cycle_hz_low,
@@ -109,14 +109,14 @@ TEST(DriveTiming, BandHoldsThePointAndNarrowsToWhatIsGiven) {
     VendorSettings given = open;
     given.timing.ras_delay_ms = 4.0;
     given.timing.move_done_verify_ms = 12.0;
-    const auto g = PredictVendorCycle(stage, {}, given);
+    const auto g = PredictVendorCycle(stage, EnvelopeOptions{}, given);
     ASSERT_TRUE(g.ok());
     EXPECT_DOUBLE_EQ(g->predicted_cycle_hz_low, g->predicted_cycle_hz);
     EXPECT_DOUBLE_EQ(g->predicted_cycle_hz_high, g->predicted_cycle_hz);
     // One given: narrower than none.
     VendorSettings one = open;
     one.timing.ras_delay_ms = 3.0;
-    const auto o = PredictVendorCycle(stage, {}, one);
+    const auto o = PredictVendorCycle(stage, EnvelopeOptions{}, one);
     EXPECT_GT(o->predicted_cycle_hz_low, p->predicted_cycle_hz_low);
     EXPECT_LT(o->predicted_cycle_hz_high, p->predicted_cycle_hz_high);
   }
@@ -127,7 +127,7 @@ TEST(DriveTiming, AGivenOverheadReplacesTheModel) {
   VendorSettings vs = Settings(51200, 3000, 299880);
   vs.timing.per_move_overhead_ms = 6.5;
   vs.timing.ras_delay_ms = 40.0;  // ignored: the overhead is given as a whole
-  const auto p = PredictVendorCycle(stage, {}, vs);
+  const auto p = PredictVendorCycle(stage, EnvelopeOptions{}, vs);
   ASSERT_TRUE(p.ok());
   EXPECT_TRUE(p->overhead_given);
   EXPECT_DOUBLE_EQ(p->per_move_overhead_ms, 6.5);

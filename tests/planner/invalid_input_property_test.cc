@@ -113,7 +113,7 @@ TEST(InvalidInputProperty, BadStagesAndRequestsFailCleanlyOrGiveFiniteResults) {
     }
     VendorSettings vs{static_cast<int64_t>(Nasty(rng) > 1 ? 19200 : -5), 3000 * std::fabs(std::sin(i)) + Nasty(rng),
                       Nasty(rng), 1.0, 0.0};
-    const auto predicted = PredictVendorCycle(stage, {}, vs);
+    const auto predicted = PredictVendorCycle(stage, EnvelopeOptions{}, vs);
     ExpectCleanFailureOrFinite(predicted.status(),
                                predicted.ok() ? std::initializer_list<double>{
                                                     predicted->predicted_cycle_hz,

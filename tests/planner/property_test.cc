@@ -162,7 +162,7 @@ TEST(Property, VendorPredictionAgreesWithFixedStepping) {
     vs.distance_counts = std::max<int64_t>(1, StrokeToCounts(stage, RandomStroke(stage, rng)));
     vs.vel_limit_rpm = stage.motor.max_speed_rpm * std::min(1.0, u(rng));
     vs.acc_limit_rpm_s = u(rng) * RadPerS2ToRpmPerS(env->DriveTorque(0) / env->inertia_kg_m2());
-    const auto p = PredictVendorCycle(stage, {}, vs);
+    const auto p = PredictVendorCycle(stage, EnvelopeOptions{}, vs);
     ASSERT_TRUE(p.ok()) << p.status();
     ASSERT_TRUE(std::isfinite(p->predicted_cycle_hz) && p->predicted_cycle_hz > 0);
     EXPECT_GE(p->move_time_s, p->commanded_move_time_s * (1 - 1e-12));

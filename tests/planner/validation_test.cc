@@ -122,16 +122,16 @@ TEST(Validation, RequestFieldsAreNamed) {
 
   VendorSettings vs{19200, 3000, 299880, 1, 0};
   vs.vel_limit_rpm = 5000;
-  expect(PredictVendorCycle(stage, {}, vs).status(), absl::StatusCode::kInvalidArgument,
-         "vendor_settings.vel_limit_rpm");
+  expect(PredictVendorCycle(stage, EnvelopeOptions{}, vs).status(),
+         absl::StatusCode::kInvalidArgument, "vendor_settings.vel_limit_rpm");
   vs = {0, 3000, 299880, 1, 0};
-  expect(PredictVendorCycle(stage, {}, vs).status(), absl::StatusCode::kInvalidArgument,
-         "vendor_settings.distance_counts");
+  expect(PredictVendorCycle(stage, EnvelopeOptions{}, vs).status(),
+         absl::StatusCode::kInvalidArgument, "vendor_settings.distance_counts");
   vs = {19200, 3000, kNaN, 1, 0};
-  expect(PredictVendorCycle(stage, {}, vs).status(), absl::StatusCode::kInvalidArgument,
-         "vendor_settings.acc_limit_rpm_s");
+  expect(PredictVendorCycle(stage, EnvelopeOptions{}, vs).status(),
+         absl::StatusCode::kInvalidArgument, "vendor_settings.acc_limit_rpm_s");
   vs = {19200 * 100, 3000, 299880, 1, 0};
-  expect(PredictVendorCycle(stage, {}, vs).status(), absl::StatusCode::kOutOfRange,
+  expect(PredictVendorCycle(stage, EnvelopeOptions{}, vs).status(), absl::StatusCode::kOutOfRange,
          "vendor_settings.distance_counts");
 }
 

@@ -86,7 +86,12 @@ double CycleHzOf(double move_time_s, double overhead_s, double dwell_s);
 absl::StatusOr<VendorPrediction> PredictVendorCycle(const StageModel& stage,
                                                     const EnvelopeOptions& envelope_options,
                                                     const VendorSettings& settings);
-// The same on a prebuilt envelope of that stage.
+// The same on an envelope already built for `stage` (one per Plan): the
+// settings and the travel are checked, the stage is taken as valid.
+absl::StatusOr<VendorPrediction> PredictVendorCycle(const StageModel& stage,
+                                                    const TorqueEnvelope& envelope,
+                                                    const VendorSettings& settings);
+// The same for a stroke already checked [rad], on a prebuilt envelope.
 VendorPrediction PredictVendorCycle(const TorqueEnvelope& envelope, double stroke_rad,
                                     const VendorSettings& settings);
 
