@@ -4,17 +4,19 @@
 // telemetry, then a re-plan with the identified stage executed on the same
 // axis. The fit must recover the plant within the stated tolerances and the
 // identified model must predict the measured rate better than the model.
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "absl/strings/str_join.h"
 #include "gtest/gtest.h"
 #include "server_process.h"
+#include "shared_server_test.h"
 
 namespace shuttle::testing {
 namespace {
@@ -59,19 +61,13 @@ std::string WriteConfig() {
   return path;
 }
 
-class IdentifyTest : public ::testing::Test {
+class IdentifyTest : public SharedServerTest<IdentifyTest> {
+ public:
+  static std::vector<std::string> ServerArgs() { return {"--config", WriteConfig()}; }
+
  protected:
-  static void SetUpTestSuite() { server_ = new ServerProcess({"--config", WriteConfig()}); }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
-  void SetUp() override {
-    ASSERT_TRUE(server_->started()) << "shuttled did not start";
-    stub_ = server_->Stub();
-  }
   static void Deadline(grpc::ClientContext& ctx, int seconds = 120) {
-    ctx.set_deadline(system_clock::now() + std::chrono::seconds(seconds));
+    SharedServerTest::Deadline(ctx, seconds);
   }
 
   // Executes a plan request on axis0; returns the summary.
@@ -91,12 +87,7 @@ class IdentifyTest : public ::testing::Test {
     plan.mutable_options()->set_ras_delay_ms(kRasDelayMs);  // the axis's
     return plan;
   }
-
-  static ServerProcess* server_;
-  std::unique_ptr<v1::Motion::Stub> stub_;
 };
-
-ServerProcess* IdentifyTest::server_ = nullptr;
 
 TEST_F(IdentifyTest, RecoversThePlantAndReplanningPredictsTheMeasuredRateBetter) {
   v1::StageDescription model;

@@ -9,42 +9,22 @@
 
 #include "gtest/gtest.h"
 #include "server_process.h"
+#include "shared_server_test.h"
 
 namespace shuttle::testing {
 namespace {
 
 using std::chrono::system_clock;
 
-class PlanReportsTest : public ::testing::Test {
+class PlanReportsTest : public SharedServerTest<PlanReportsTest> {
  protected:
-  static void SetUpTestSuite() { server_ = new ServerProcess(); }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
-  void SetUp() override {
-    ASSERT_TRUE(server_->started()) << "shuttled did not start";
-    stub_ = server_->Stub();
-  }
-
-  grpc::Status Plan(const v1::PlanRequest& request, v1::PlanResponse* response) {
-    grpc::ClientContext ctx;
-    ctx.set_deadline(system_clock::now() + std::chrono::seconds(30));
-    return stub_->Plan(&ctx, request, response);
-  }
-
   static v1::PlanRequest MaxRate(double stroke_m) {
     v1::PlanRequest r;
     r.mutable_max_rate()->set_stroke_m(stroke_m);
     r.set_omit_trajectory(true);
     return r;
   }
-
-  static ServerProcess* server_;
-  std::unique_ptr<v1::Motion::Stub> stub_;
 };
-
-ServerProcess* PlanReportsTest::server_ = nullptr;
 
 TEST_F(PlanReportsTest, MaxRatePlanCarriesEveryReport) {
   v1::PlanResponse plan;

@@ -12,30 +12,15 @@
 #include "google/rpc/error_details.pb.h"
 #include "gtest/gtest.h"
 #include "server_process.h"
+#include "shared_server_test.h"
 
 namespace shuttle::testing {
 namespace {
 
 using std::chrono::system_clock;
 
-class RecommendationTest : public ::testing::Test {
+class RecommendationTest : public SharedServerTest<RecommendationTest> {
  protected:
-  static void SetUpTestSuite() { server_ = new ServerProcess(); }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
-  void SetUp() override {
-    ASSERT_TRUE(server_->started()) << "shuttled did not start";
-    stub_ = server_->Stub();
-  }
-
-  grpc::Status Plan(const v1::PlanRequest& request, v1::PlanResponse* response) {
-    grpc::ClientContext ctx;
-    ctx.set_deadline(system_clock::now() + std::chrono::seconds(30));
-    return stub_->Plan(&ctx, request, response);
-  }
-
   static v1::PlanRequest FixedRate(double stroke_m, double cycle_hz, bool allow_shorter = false) {
     v1::PlanRequest r;
     r.mutable_fixed_rate()->set_stroke_m(stroke_m);
@@ -44,12 +29,7 @@ class RecommendationTest : public ::testing::Test {
     r.set_omit_trajectory(true);
     return r;
   }
-
-  static ServerProcess* server_;
-  std::unique_ptr<v1::Motion::Stub> stub_;
 };
-
-ServerProcess* RecommendationTest::server_ = nullptr;
 
 // The RateOutOfReach detail of a status, or false.
 bool OutOfReachOf(const grpc::Status& status, v1::RateOutOfReach* out) {

@@ -7,6 +7,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "gtest/gtest.h"
 #include "server_process.h"
+#include "shared_server_test.h"
 #include "shuttle/planner/reference_stage.h"
 #include "shuttle/planner/servo_planner.h"
 
@@ -15,16 +16,11 @@ namespace {
 
 using std::chrono::system_clock;
 
-class ServiceTest : public ::testing::Test {
+class ServiceTest : public SharedServerTest<ServiceTest> {
  protected:
-  static void SetUpTestSuite() { server_ = new ServerProcess(); }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
   void SetUp() override {
-    ASSERT_TRUE(server_->started()) << "shuttled did not start";
-    stub_ = server_->Stub();
+    SharedServerTest::SetUp();
+    if (HasFatalFailure()) return;
     WaitUntilFree();
   }
 
@@ -42,19 +38,14 @@ class ServiceTest : public ::testing::Test {
   }
 
   static void Deadline(grpc::ClientContext& ctx, int seconds = 60) {
-    ctx.set_deadline(system_clock::now() + std::chrono::seconds(seconds));
+    SharedServerTest::Deadline(ctx, seconds);
   }
 
   // Runs an Execute to its end; returns the final status and fills events.
   grpc::Status Execute(const v1::ExecuteRequest& request, std::vector<v1::ExecuteEvent>* events) {
     return ExecuteToEnd(*stub_, request, 60, nullptr, events);
   }
-
-  static ServerProcess* server_;
-  std::unique_ptr<v1::Motion::Stub> stub_;
 };
-
-ServerProcess* ServiceTest::server_ = nullptr;
 
 TEST_F(ServiceTest, PlanMaxRateOverTheWireEqualsThePlanner) {
   v1::PlanRequest request;
