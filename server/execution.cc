@@ -87,14 +87,14 @@ absl::Status ValidateExecution(const ExecutionRequest& request, double axis_hz) 
 // Names the request field a settings error belongs to: raw settings' own
 // field under "vendor_settings.", or the plan as a whole ("plan") when the
 // settings were planned.
-absl::Status AtSettingsField(const absl::Status& status, const std::string& field) {
+absl::Status AtSettingsField(const absl::Status& status, SettingsOrigin origin) {
   if (status.ok()) return status;
-  if (field == "vendor_settings") {
+  if (origin == SettingsOrigin::kVendorSettings) {
     // VendorSettings on the wire holds the drive timing flat.
     return FromRequest(status, {{"", "vendor_settings"}, {"timing", "vendor_settings"}});
   }
   return base::FieldStatus(status.code(),
-                           {field, "", absl::StrCat("the planned settings: ", status.message())});
+                           {"plan", "", absl::StrCat("the planned settings: ", status.message())});
 }
 
 }  // namespace
@@ -133,12 +133,12 @@ absl::StatusOr<PreparedMotion> PrepareMotion(ServiceContext& context,
   // Bad settings are refused here, before a record or any motion, naming
   // the request field they came from.
   SHUTTLE_RETURN_IF_ERROR(AtSettingsField(
-      planner::VendorSettings(request.settings).Validate(stage.motor), request.settings_field));
+      planner::VendorSettings(request.settings).Validate(stage.motor), request.settings_from));
   m.move =
       hal::VendorMove{request.settings.distance_counts, request.settings.vel_limit_rpm,
                       request.settings.acc_limit_rpm_s, request.settings.dwell_ms, request.cycles};
   SHUTTLE_RETURN_IF_ERROR(
-      AtSettingsField(hal::ValidateVendorMove(axis.Describe(), m.move), request.settings_field));
+      AtSettingsField(hal::ValidateVendorMove(axis.Describe(), m.move), request.settings_from));
   m.before = axis.ReadStatus();
   if (m.before.state == hal::AxisState::kDisabled) {
     SHUTTLE_RETURN_IF_ERROR(axis.Enable());

@@ -39,6 +39,12 @@ inline constexpr size_t kMaxIdempotencyKeyBytes = 256;
 // [s] How long a motion waits, after it has ended, for its record to close.
 inline constexpr double kCloseWaitS = 2.0;
 
+// The request field a motion's settings came from.
+enum class SettingsOrigin {
+  kVendorSettings,  // given: ExecuteRequest.vendor_settings
+  kPlan,            // planned: ExecuteRequest.plan (or a sweep's point)
+};
+
 struct ExecutionRequest {
   std::string axis;
   planner::VendorSettings settings;
@@ -46,9 +52,8 @@ struct ExecutionRequest {
   double telemetry_hz = 0.0;      // [Hz] 0 = the axis rate
   std::string request_json;       // for the run record
   std::string idempotency_key;
-  // The request field the settings came from: "vendor_settings" (given) or
-  // "plan" (planned); a settings error names it.
-  std::string settings_field = "vendor_settings";
+  // Where the settings came from; a settings error names that request field.
+  SettingsOrigin settings_from = SettingsOrigin::kVendorSettings;
   bool stream_telemetry = true;   // false: summary and cycles only (sweeps)
   // The stage model that predicts the rate; unset: the axis's. The axis's
   // own limits (motor, travel) bound the settings either way.

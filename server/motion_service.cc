@@ -136,7 +136,8 @@ grpc::ServerWriteReactor<v1::ExecuteEvent>* MotionService::Execute(
         run.telemetry_hz = copy.telemetry_hz();
         run.request_json = ToJson(copy);
         run.idempotency_key = copy.idempotency_key();
-        run.settings_field = copy.has_plan() ? "plan" : "vendor_settings";
+        run.settings_from =
+            copy.has_plan() ? SettingsOrigin::kPlan : SettingsOrigin::kVendorSettings;
         ExecuteSink sink(reactor);
         absl::StatusOr<ExecutionSummary> summary =
             RunExecution(context, run, sink, reactor.stop_cause());

@@ -409,7 +409,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       run.model = *cell.stage;  // the point's motor and load predict its rate
       run.cycles = request.cycles() > 0 ? request.cycles() : 3;
       run.stream_telemetry = false;
-      run.settings_field = "plan";
+      run.settings_from = SettingsOrigin::kPlan;
       run.request_json = RunRecordJson(run, cell.plan.stage());
       NullSink sink;
       absl::StatusOr<ExecutionSummary> summary = RunExecution(context, run, sink, stop_cause);
