@@ -4,7 +4,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "grpc_status.h"
-#include "grpc_status.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/planner/motor_catalog.h"
 #include "shuttle/planner/reference_stage.h"
 
@@ -32,17 +32,19 @@ void Catalog::AddStage(planner::StageModel stage) {
 absl::StatusOr<planner::MotorModel> Catalog::Motor(const std::string& name) const {
   const auto it = motors_.find(name);
   if (it != motors_.end()) return it->second;
-  return absl::NotFoundError(absl::StrCat("stage.motor.catalog_name = '", Quote(name),
-                                          "': not in the catalogue (known: ",
-                                          absl::StrJoin(MotorNames(), ", "), ")"));
+  return base::FieldStatus(
+      absl::StatusCode::kNotFound,
+      {"catalog_name", absl::StrCat("'", Quote(name), "'"),
+       absl::StrCat("not in the catalogue (known: ", absl::StrJoin(MotorNames(), ", "), ")")});
 }
 
 absl::StatusOr<planner::StageModel> Catalog::Stage(const std::string& name) const {
   const auto it = stages_.find(name);
   if (it != stages_.end()) return it->second;
-  return absl::NotFoundError(absl::StrCat("stage.stage_name = '", Quote(name),
-                                          "': not configured (known: ",
-                                          absl::StrJoin(StageNames(), ", "), ")"));
+  return base::FieldStatus(
+      absl::StatusCode::kNotFound,
+      {"stage_name", absl::StrCat("'", Quote(name), "'"),
+       absl::StrCat("not configured (known: ", absl::StrJoin(StageNames(), ", "), ")")});
 }
 
 std::vector<std::string> Catalog::MotorNames() const {

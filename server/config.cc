@@ -407,9 +407,10 @@ absl::Status StageError(const absl::Status& status, const std::string& path) {
   if (status.ok()) return status;
   if (std::optional<base::FieldError> field = base::FieldErrorOf(status)) {
     field->path = WireFieldPath(field->path);
-    return absl::InvalidArgumentError(absl::StrCat("config: ", path, ".", field->Message()));
+    // "effective inertia = ...": the sum of several keys (no path), not one of them.
+    const char* joint = field->path.empty() ? ": " : ".";
+    return absl::InvalidArgumentError(absl::StrCat("config: ", path, joint, field->Message()));
   }
-  // "effective inertia = ...": the sum of several keys, not one of them.
   return absl::InvalidArgumentError(absl::StrCat("config: ", path, ": ", status.message()));
 }
 

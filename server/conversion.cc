@@ -130,10 +130,10 @@ void FillBinding(const planner::BindingConstraint& b, v1::Binding* out) {
 
 absl::StatusOr<planner::StageModel> ResolveStage(const v1::StageModel& wire, const Catalog& catalog,
                                                  const std::string& default_stage) {
-  SHUTTLE_ASSIGN_OR_RETURN(
-      planner::StageModel base,
-      catalog.Stage(wire.stage_name().empty() ? default_stage : wire.stage_name()));
-  return ResolveStageOver(wire, catalog, base);
+  absl::StatusOr<planner::StageModel> base =
+      catalog.Stage(wire.stage_name().empty() ? default_stage : wire.stage_name());
+  if (!base.ok()) return FromRequest(base.status(), {{"", "stage"}});
+  return ResolveStageOver(wire, catalog, *base);
 }
 
 absl::StatusOr<planner::StageModel> ResolveStageOver(const v1::StageModel& wire,
@@ -141,11 +141,15 @@ absl::StatusOr<planner::StageModel> ResolveStageOver(const v1::StageModel& wire,
                                                      const planner::StageModel& base) {
   planner::StageModel stage = base;
   if (!wire.stage_name().empty()) {
-    SHUTTLE_ASSIGN_OR_RETURN(stage, catalog.Stage(wire.stage_name()));
+    absl::StatusOr<planner::StageModel> named = catalog.Stage(wire.stage_name());
+    if (!named.ok()) return FromRequest(named.status(), {{"", "stage"}});
+    stage = *std::move(named);
   }
   const v1::Motor& m = wire.motor();
   if (!m.catalog_name().empty()) {
-    SHUTTLE_ASSIGN_OR_RETURN(stage.motor, catalog.Motor(m.catalog_name()));
+    absl::StatusOr<planner::MotorModel> motor = catalog.Motor(m.catalog_name());
+    if (!motor.ok()) return FromRequest(motor.status(), {{"", "stage.motor"}});
+    stage.motor = *std::move(motor);
   }
   if (!m.peak().empty() || !m.rated().empty()) stage.motor.name = "inline";
   CopyCurve(m.peak(), stage.motor.peak);

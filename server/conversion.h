@@ -1,7 +1,8 @@
-// The one conversion layer between the wire (shuttle.v1) and the planner:
-// stage resolution with overrides, options, goals, and results. Every
-// planner error comes back as an absl::Status whose message starts with the
-// request field path (e.g. "max_rate.stroke_m = -1: ...").
+// The one conversion layer between the wire (shuttle.v1) and the core:
+// stage resolution with overrides, options, goals, and results; one motion's
+// events and summary (conversion_execution.cc). A planner field error comes
+// back with its base::FieldError re-rooted at the request field it came from
+// (wire_paths.h), e.g. "max_rate.stroke_m"; ToGrpcStatus spells it.
 #pragma once
 
 #include <optional>

@@ -93,8 +93,10 @@ absl::Status AtSettingsField(const absl::Status& status, SettingsOrigin origin) 
     // VendorSettings on the wire holds the drive timing flat.
     return FromRequest(status, {{"", "vendor_settings"}, {"timing", "vendor_settings"}});
   }
-  return base::FieldStatus(status.code(),
-                           {"plan", "", absl::StrCat("the planned settings: ", status.message())});
+  // The plan as a whole, its message saying which setting.
+  return base::OnField(
+      "plan", FromRequest(status, {{"", "vendor_settings"}, {"timing", "vendor_settings"}}),
+      "the planned settings: ");
 }
 
 }  // namespace
@@ -159,9 +161,14 @@ absl::StatusOr<PreparedMotion> PrepareMotion(ServiceContext& context,
     correction_ms = c->overhead_correction_ms();
   }
   m.predicted_settings = WithAxisTiming(request.settings, axis.Describe(), correction_ms);
-  SHUTTLE_ASSIGN_OR_RETURN(
-      m.prediction, planner::PredictVendorCycle(request.model.value_or(stage),
-                                                planner::EnvelopeOptions{}, m.predicted_settings));
+  absl::StatusOr<planner::VendorPrediction> prediction = planner::PredictVendorCycle(
+      request.model.value_or(stage), planner::EnvelopeOptions{}, m.predicted_settings);
+  // With the axis's timing merged in, a timing value out of range may be
+  // the axis's (or its calibration's); it is named where the settings hold it.
+  if (!prediction.ok()) {
+    return FromRequest(prediction.status(), {{"vendor_settings.timing", "vendor_settings"}});
+  }
+  m.prediction = *std::move(prediction);
   return m;
 }
 

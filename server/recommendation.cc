@@ -357,19 +357,8 @@ absl::Status AnswerDuty(const AnswerContext& a, const v1::Duty& duty,
   d.thermal = a.reports.thermal;
   absl::StatusOr<planner::DutyPlan> held = planner::PlanForDuty(a.stage, a.envelope, d);
   if (!held.ok()) {
-    // The duty's own fields are on the goal's Duty; the rate settings and
-    // the thermal model it was given come from the plan and the options.
-    if (base::FieldErrorOf(held.status())) {
-      return FromRequest(held.status(),
-                         {{"duration_s", "max_rate.duty.duration_s"},
-                          {"thermal.time_constant_s", "options.thermal_time_constant_s"},
-                          {"settings.dwell_ms", "options.dwell_ms"},
-                          {"settings.move_done_delay_ms", "options.move_done_delay_ms"},
-                          {"settings.timing", "options"},
-                          {"settings", "max_rate"}});
-    }
-    return absl::Status(held.status().code(),
-                        absl::StrCat("max_rate.duty: ", held.status().message()));
+    // The duty as a whole: its search plans the rates it tries itself.
+    return base::OnField("max_rate.duty", held.status());
   }
   FillPrediction(held->settings.settings, held->settings.prediction, out);
   out.set_branch(v1::BRANCH_DUTY);

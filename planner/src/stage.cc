@@ -102,9 +102,11 @@ absl::Status StageModel::Validate() const {
   }
   const double inertia = EffectiveInertia();
   if (!(std::isfinite(inertia) && inertia > 0.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("effective inertia = ", inertia,
-                     " kg m^2: the parts must add up to a finite, positive inertia"));
+    // The sum of several fields, not one of them: an error on the stage as
+    // a whole (its holder names it).
+    return base::InvalidField("", absl::StrCat("effective inertia = ", inertia,
+                                               " kg m^2: the parts must add up to a finite, "
+                                               "positive inertia"));
   }
   return absl::OkStatus();
 }

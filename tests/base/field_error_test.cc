@@ -46,6 +46,30 @@ TEST(FieldError, NestingPrefixesThePathRebuildsTheMessageAndKeepsOtherPayloads) 
   EXPECT_TRUE(InField("stage", absl::OkStatus()).ok());
 }
 
+TEST(FieldError, AnErrorOnAWholeIsNamedByItsHolder) {
+  // No path: the rule alone, until the struct that holds it nests it.
+  const absl::Status sum = InvalidField("", "effective inertia = 0 kg m^2: must be > 0");
+  EXPECT_EQ(sum.message(), "effective inertia = 0 kg m^2: must be > 0");
+  const absl::Status held = InField("stage", sum);
+  EXPECT_EQ(FieldErrorOf(held)->path, "stage");
+  EXPECT_EQ(held.message(), "stage: effective inertia = 0 kg m^2: must be > 0");
+}
+
+TEST(FieldError, OnFieldPinsAWholeStatusOnAFieldAndKeepsItsOtherPayloads) {
+  absl::Status inner = absl::FailedPreconditionError("even at 0.1 Hz the RMS torque is too high");
+  inner.SetPayload("type.googleapis.com/shuttle.v1.Other", absl::Cord("kept"));
+  const absl::Status pinned = OnField("max_rate.duty", inner, "duty: ");
+  EXPECT_EQ(pinned.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(pinned.message(), "max_rate.duty: duty: even at 0.1 Hz the RMS torque is too high");
+  EXPECT_EQ(FieldErrorOf(pinned)->path, "max_rate.duty");
+  EXPECT_EQ(pinned.GetPayload("type.googleapis.com/shuttle.v1.Other").value(), "kept");
+  // A field error pinned on its holder: the holder's path, the inner message kept whole.
+  const absl::Status field = OnField("plan", InvalidField("vel_limit_rpm", 1e9, "too fast"));
+  EXPECT_EQ(FieldErrorOf(field)->path, "plan");
+  EXPECT_EQ(field.message(), "plan: vel_limit_rpm = 1e+09: too fast");
+  EXPECT_TRUE(OnField("plan", absl::OkStatus()).ok());
+}
+
 TEST(FieldError, TextAloneIsNoFieldError) {
   const absl::Status text = absl::InvalidArgumentError("load_mass_kg = -1: must be >= 0");
   EXPECT_FALSE(FieldErrorOf(text).has_value());

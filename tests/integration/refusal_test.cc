@@ -64,13 +64,19 @@ TEST(Refusal, EveryBadPlanNamesItsWireField) {
   ASSERT_TRUE(server.started());
   auto stub = server.Stub();
   const std::vector<PlanCase> cases = {
-      {"fixed_rate.ramp_fraction", [](v1::PlanRequest& r) { r.mutable_fixed_rate()->set_ramp_fraction(1e-310); }},
-      {"fixed_rate.ramp_fraction", [](v1::PlanRequest& r) { r.mutable_fixed_rate()->set_ramp_fraction(5e-324); }},
-      {"fixed_rate.ramp_fraction", [](v1::PlanRequest& r) { r.mutable_fixed_rate()->set_ramp_fraction(0.3); }},
+      {"fixed_rate.ramp_fraction",
+       [](v1::PlanRequest& r) { r.mutable_fixed_rate()->set_ramp_fraction(1e-310); }},
+      {"fixed_rate.ramp_fraction",
+       [](v1::PlanRequest& r) { r.mutable_fixed_rate()->set_ramp_fraction(5e-324); }},
+      {"fixed_rate.ramp_fraction",
+       [](v1::PlanRequest& r) { r.mutable_fixed_rate()->set_ramp_fraction(0.3); }},
       {"stage.load_kg", [](v1::PlanRequest& r) { r.mutable_stage()->set_load_kg(-5); }},
-      {"stage.screw.efficiency", [](v1::PlanRequest& r) { r.mutable_stage()->mutable_screw()->set_efficiency(1e-310); }},
-      {"stage.screw.efficiency", [](v1::PlanRequest& r) { r.mutable_stage()->mutable_screw()->set_efficiency(1.5); }},
-      {"stage.platform_mass_kg", [](v1::PlanRequest& r) { r.mutable_stage()->set_platform_mass_kg(std::nan("")); }},
+      {"stage.screw.efficiency",
+       [](v1::PlanRequest& r) { r.mutable_stage()->mutable_screw()->set_efficiency(1e-310); }},
+      {"stage.screw.efficiency",
+       [](v1::PlanRequest& r) { r.mutable_stage()->mutable_screw()->set_efficiency(1.5); }},
+      {"stage.platform_mass_kg",
+       [](v1::PlanRequest& r) { r.mutable_stage()->set_platform_mass_kg(std::nan("")); }},
       {"stage.motor.peak[1].torque_n_m",
        [](v1::PlanRequest& r) {
          auto* m = r.mutable_stage()->mutable_motor();
@@ -90,13 +96,29 @@ TEST(Refusal, EveryBadPlanNamesItsWireField) {
          }
        }},
       {"options.nodes", [](v1::PlanRequest& r) { r.mutable_options()->set_nodes(100000); }},
-      {"stage.effective_inertia_kg_m2", [](v1::PlanRequest& r) { r.mutable_stage()->set_effective_inertia_kg_m2(-1); }},
-      {"stage.coulomb_torque_n_m", [](v1::PlanRequest& r) { r.mutable_stage()->set_coulomb_torque_n_m(-1); }},
+      // Parts that add up to no inertia: the stage as a whole.
+      {"stage",
+       [](v1::PlanRequest& r) {
+         v1::StageModel* s = r.mutable_stage();
+         s->mutable_motor()->set_rotor_inertia_kg_m2(0);
+         s->mutable_screw()->set_inertia_kg_m2(0);
+         s->set_coupling_inertia_kg_m2(0);
+         s->set_platform_mass_kg(0);
+         s->set_load_kg(0);
+       }},
+      {"stage.effective_inertia_kg_m2",
+       [](v1::PlanRequest& r) { r.mutable_stage()->set_effective_inertia_kg_m2(-1); }},
+      {"stage.coulomb_torque_n_m",
+       [](v1::PlanRequest& r) { r.mutable_stage()->set_coulomb_torque_n_m(-1); }},
       // The drive's timing (issue 11).
-      {"options.ras_delay_ms", [](v1::PlanRequest& r) { r.mutable_options()->set_ras_delay_ms(61); }},
-      {"options.move_done_verify_ms", [](v1::PlanRequest& r) { r.mutable_options()->set_move_done_verify_ms(-1); }},
-      {"options.in_range_window_counts", [](v1::PlanRequest& r) { r.mutable_options()->set_in_range_window_counts(0); }},
-      {"options.per_move_overhead_ms", [](v1::PlanRequest& r) { r.mutable_options()->set_per_move_overhead_ms(std::nan("")); }},
+      {"options.ras_delay_ms",
+       [](v1::PlanRequest& r) { r.mutable_options()->set_ras_delay_ms(61); }},
+      {"options.move_done_verify_ms",
+       [](v1::PlanRequest& r) { r.mutable_options()->set_move_done_verify_ms(-1); }},
+      {"options.in_range_window_counts",
+       [](v1::PlanRequest& r) { r.mutable_options()->set_in_range_window_counts(0); }},
+      {"options.per_move_overhead_ms",
+       [](v1::PlanRequest& r) { r.mutable_options()->set_per_move_overhead_ms(std::nan("")); }},
       {"predict.vendor_settings.ras_delay_ms",
        [](v1::PlanRequest& r) {
          auto* vs = r.mutable_predict()->mutable_vendor_settings();
@@ -118,7 +140,8 @@ TEST(Refusal, EveryBadPlanNamesItsWireField) {
     const std::string field = BadRequestField(s);
     EXPECT_TRUE(IsWirePath(v1::PlanRequest::descriptor(), field)) << s.error_message();
     EXPECT_EQ(field, c.field) << s.error_message();
-    // The message leads with the same path: both come from the typed field error.
+    // The message leads with the same path: both come from the typed field
+    // error (a stage that is wrong as a whole: "stage: effective inertia ...").
     EXPECT_EQ(s.error_message().substr(0, field.size()), field) << s.error_message();
   }
 }
@@ -165,6 +188,19 @@ TEST(Refusal, ExecuteAndSweepValuesAreRefusedNotCoerced) {
     r.set_cycles(1);
     const grpc::Status s = ExecuteToEnd(*stub, r, 30, nullptr);
     EXPECT_EQ(BadRequestField(s), "vendor_settings.distance_counts") << s.error_message();
+  }
+  // An unknown catalogue motor in a plan: NOT_FOUND, named under plan too.
+  {
+    v1::ExecuteRequest r;
+    r.mutable_plan()->mutable_max_rate()->set_stroke_m(0.04);
+    r.mutable_plan()->mutable_stage()->mutable_motor()->set_catalog_name("no-such-motor");
+    r.set_cycles(1);
+    std::vector<v1::ExecuteEvent> events;
+    const grpc::Status s = ExecuteToEnd(*stub, r, 30, nullptr, &events);
+    EXPECT_TRUE(events.empty());
+    EXPECT_EQ(s.error_code(), grpc::NOT_FOUND) << s.error_message();
+    EXPECT_EQ(s.error_message().rfind("plan.stage.motor.catalog_name = 'no-such-motor'", 0), 0u)
+        << s.error_message();
   }
   // A planned motion's bad field is named under plan, however deep it sits.
   for (const auto& [field, spoil] :

@@ -8,6 +8,7 @@
 
 #include "conversion.h"
 #include "execution.h"
+#include "google/protobuf/descriptor.h"
 #include "gtest/gtest.h"
 #include "run_store.h"
 #include "shuttle/v1/execute.pb.h"
@@ -129,6 +130,14 @@ TEST(WireEnums, ASummaryReadsBackFromItsRecordFieldForField) {
   s.vendor_settings.vel_limit_rpm = 2394;
   s.vendor_settings.acc_limit_rpm_s = 67435;
   const v1::ExecuteSummary wire = ToWire(s);
+  // Every field of the wire's summary is set from the core's (all of `s` is
+  // non-default): a field ToWire left out would stay at its default here.
+  const google::protobuf::Reflection* reflection = wire.GetReflection();
+  const google::protobuf::Descriptor* descriptor = wire.GetDescriptor();
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const google::protobuf::FieldDescriptor* field = descriptor->field(i);
+    EXPECT_TRUE(reflection->HasField(wire, field)) << field->name() << " was not filled";
+  }
   const ExecutionSummary back = FromWire(wire);
   EXPECT_EQ(ToWire(back).SerializeAsString(), wire.SerializeAsString());
   EXPECT_EQ(back.axis_state, hal::AxisState::kEStopped);

@@ -32,6 +32,7 @@ bool Take(absl::string_view& in, std::string& part) {
 }  // namespace
 
 std::string FieldError::Message() const {
+  if (path.empty()) return value.empty() ? rule : absl::StrCat(value, ": ", rule);
   return value.empty() ? absl::StrCat(path, ": ", rule)
                        : absl::StrCat(path, " = ", value, ": ", rule);
 }
@@ -67,6 +68,16 @@ absl::Status InField(absl::string_view parent, const absl::Status& status) {
     if (url != kPayloadUrl) nested.SetPayload(url, payload);
   });
   return nested;
+}
+
+absl::Status OnField(absl::string_view path, const absl::Status& status, absl::string_view lead) {
+  if (status.ok()) return status;
+  absl::Status pinned = FieldStatus(
+      status.code(), {std::string(path), std::string(), absl::StrCat(lead, status.message())});
+  status.ForEachPayload([&pinned](absl::string_view url, const absl::Cord& payload) {
+    if (url != kPayloadUrl) pinned.SetPayload(url, payload);
+  });
+  return pinned;
 }
 
 absl::Status InvalidField(absl::string_view path, absl::string_view rule) {

@@ -22,7 +22,9 @@ struct FieldError {
   std::string value;  // the value as printed, "" when the rule is on the whole field
   std::string rule;   // what the value breaks: "must be in [0, 1]"
 
-  // "path = value: rule", or "path: rule" when there is no value.
+  // "path = value: rule", or "path: rule" when there is no value; the rule
+  // alone when there is no path (an error on the whole of what was checked,
+  // which its holder's InField names).
   std::string Message() const;
 };
 
@@ -36,6 +38,13 @@ std::optional<FieldError> FieldErrorOf(const absl::Status& status);
 // "motor.peak") and its message rebuilt from the payload. A status without
 // a field error, or OK, is returned as it is.
 absl::Status InField(absl::string_view parent, const absl::Status& status);
+
+// `status` as a whole, as the rule broken at `path`: its message becomes
+// "path: <lead><message>", its other payloads stay. For an error that can
+// only be pinned on the field holding what failed (e.g. "the planned
+// settings: ..." on a plan).
+absl::Status OnField(absl::string_view path, const absl::Status& status,
+                     absl::string_view lead = "");
 
 // How a value prints in a field error (absl::StrCat's spelling: 6 digits).
 template <typename T>
