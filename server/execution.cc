@@ -245,16 +245,16 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
     if (!batch.empty()) {
       const int64_t first = sample_index;
       sample_index += static_cast<int64_t>(batch.size());
-      // Queued for the record (in the record's own, wire, form); a write
-      // that cannot keep up or fails stops the motion: no motion goes on
-      // unrecorded.
+      if (request.stream_telemetry && trace.stream_alive) {
+        trace.unstored.push_back(TelemetryBatch{first, batch});  // the record takes `batch`
+      }
+      // Queued for the record (the writer's thread puts it in the record's
+      // wire form); a write that cannot keep up or fails stops the motion:
+      // no motion goes on unrecorded.
       if (absl::Status queued =
-              context.records->Append(recording, first, ToWire(batch), wait_for_room);
+              context.records->Append(recording, first, std::move(batch), wait_for_room);
           !queued.ok()) {
         stop_axis(StopReason::kStorage, std::string(queued.message()));
-      }
-      if (request.stream_telemetry && trace.stream_alive) {
-        trace.unstored.push_back(TelemetryBatch{first, std::move(batch)});
       }
       batch = {};
       // A healthy disk stores a batch in about a millisecond: give it that

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "conversion.h"
 #include "spdlog/spdlog.h"
 
 namespace shuttle::server {
@@ -51,7 +52,7 @@ std::shared_ptr<RecordWriter::Recording> RecordWriter::Begin(const std::string& 
 }
 
 absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, int64_t first_index,
-                                  std::vector<v1::TelemetrySample> batch,
+                                  std::vector<hal::AxisSample> batch,
                                   absl::Duration wait_for_room) {
   if (absl::Status failed = recording->error(); !failed.ok()) return failed;
   {
@@ -112,7 +113,7 @@ void RecordWriter::Write(Item& item) {
       std::lock_guard<std::mutex> lock(r.mutex_);
       if (r.write_failed_ || item.first_index >= r.first_refused_) return;  // past a gap
     }
-    absl::Status written = store_.AppendTelemetry(r.run_id(), item.first_index, item.batch);
+    absl::Status written = store_.AppendTelemetry(r.run_id(), item.first_index, ToWire(item.batch));
     std::lock_guard<std::mutex> lock(r.mutex_);
     if (written.ok()) {
       r.stored_samples_ = item.first_index + static_cast<int64_t>(item.batch.size());

@@ -7,8 +7,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
-#include <limits>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -19,6 +19,7 @@
 #include "absl/status/status.h"
 #include "absl/time/time.h"
 #include "run_store.h"
+#include "shuttle/hal/axis_sample.h"
 #include "shuttle/v1/execute.pb.h"
 
 namespace shuttle::server {
@@ -64,7 +65,7 @@ class RecordWriter {
   // when an earlier write of this run failed (that error) or the queue is
   // still full (UNAVAILABLE): the motion must then stop.
   absl::Status Append(const std::shared_ptr<Recording>& recording, int64_t first_index,
-                      std::vector<v1::TelemetrySample> batch,
+                      std::vector<hal::AxisSample> batch,
                       absl::Duration wait_for_room = absl::ZeroDuration());
 
   // Queues the run's close after its batches (the summary's
@@ -79,7 +80,7 @@ class RecordWriter {
   struct Item {
     std::shared_ptr<Recording> recording;
     int64_t first_index = 0;
-    std::vector<v1::TelemetrySample> batch;
+    std::vector<hal::AxisSample> batch;  // put in the record's wire form by Write
     bool close = false;
     v1::RunState state = v1::RUN_STATE_UNSPECIFIED;
     v1::ExecuteSummary summary;
