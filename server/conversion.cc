@@ -305,10 +305,9 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
                    ? planner::PredictVendorCycle(stage, *prepared.envelope, vs)
                    : planner::PredictVendorCycle(stage, options.planner.envelope, vs);
       if (!p.ok()) {
-        std::vector<FieldOrigin> origins = PlanGoalOrigins("predict");
-        origins.push_back({"vendor_settings", "predict.vendor_settings"});
-        origins.push_back({"vendor_settings.timing", "predict.vendor_settings"});
-        return FromRequest(p.status(), origins);
+        return AtGoal(p.status(), "predict",
+                      {{"vendor_settings", "predict.vendor_settings"},
+                       {"vendor_settings.timing", "predict.vendor_settings"}});
       }
       out.set_branch(v1::BRANCH_VENDOR_PREDICTION);
       out.set_branch_reason(p->binding.detail);
@@ -344,13 +343,13 @@ absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepa
       r.stroke_m = g.stroke_m();
       r.cycle_hz = g.cycle_hz();
       r.options = options.planner;
-      std::vector<FieldOrigin> origins = PlanGoalOrigins("fixed_rate");
-      origins.push_back({"profile", "fixed_rate"});  // FixedRateGoal holds the profile flat
+      // FixedRateGoal holds the profile flat.
+      static constexpr FieldOrigin kProfileFlat[] = {{"profile", "fixed_rate"}};
       // The planner's order of checks: the request, then the envelope.
-      if (absl::Status s = r.Validate(stage); !s.ok()) return FromRequest(s, origins);
+      if (absl::Status s = r.Validate(stage); !s.ok()) return AtGoal(s, "fixed_rate", kProfileFlat);
       if (!prepared.envelope.ok()) return AtGoal(prepared.envelope.status(), "fixed_rate");
       auto plan = planner::PlanFixedRate(stage, *prepared.envelope, r);
-      if (!plan.ok()) return FromRequest(plan.status(), origins);
+      if (!plan.ok()) return AtGoal(plan.status(), "fixed_rate", kProfileFlat);
       const AnswerContext answer{stage, *prepared.envelope, options, reports};
       out.set_branch(ToWire(plan->branch));
       out.set_branch_reason(plan->branch_reason);

@@ -73,8 +73,12 @@ std::vector<FieldOrigin> PlanGoalOrigins(absl::string_view goal) {
           {"", goal}};
 }
 
-absl::Status AtGoal(const absl::Status& status, absl::string_view goal) {
-  return FromRequest(status, PlanGoalOrigins(goal));
+absl::Status AtGoal(const absl::Status& status, absl::string_view goal,
+                    absl::Span<const FieldOrigin> extra) {
+  if (status.ok()) return status;
+  std::vector<FieldOrigin> origins = PlanGoalOrigins(goal);
+  origins.insert(origins.end(), extra.begin(), extra.end());
+  return FromRequest(status, origins);
 }
 
 }  // namespace shuttle::server

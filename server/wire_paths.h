@@ -37,7 +37,9 @@ absl::Status FromRequest(const absl::Status& status, absl::Span<const FieldOrigi
 // fields in the goal's message.
 std::vector<FieldOrigin> PlanGoalOrigins(absl::string_view goal);
 
-// FromRequest(status, PlanGoalOrigins(goal)).
-absl::Status AtGoal(const absl::Status& status, absl::string_view goal);
+// FromRequest(status, PlanGoalOrigins(goal) and `extra`): `extra` for a
+// goal that holds a planner struct flat (e.g. {"profile", "fixed_rate"}).
+absl::Status AtGoal(const absl::Status& status, absl::string_view goal,
+                    absl::Span<const FieldOrigin> extra = {});
 
 }  // namespace shuttle::server
