@@ -21,6 +21,7 @@ add_library(shuttle_server_core STATIC
   motor_files.cc
   recommendation.cc
   record_writer.cc
+  request_bytes.cc
   request_pool.cc
   run_store.cc
   sweep.cc

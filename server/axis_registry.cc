@@ -4,6 +4,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "grpc_status.h"
+#include "shuttle/base/quote.h"
 
 namespace shuttle::server {
 
@@ -16,7 +17,7 @@ absl::StatusOr<AxisEntry*> AxisRegistry::Find(const std::string& name) const {
     if (e->name == name) return e.get();
   }
   return absl::NotFoundError(
-      absl::StrCat("axis = '", Quote(name), "': no such axis (known: ", absl::StrJoin(Names(), ", "), ")"));
+      absl::StrCat("axis = '", base::Quote(name), "': no such axis (known: ", absl::StrJoin(Names(), ", "), ")"));
 }
 
 absl::StatusOr<AxisLease> AxisRegistry::Acquire(const std::string& name) const {
@@ -34,6 +35,12 @@ std::vector<std::string> AxisRegistry::Names() const {
   std::vector<std::string> names;
   for (const auto& e : entries_) names.push_back(e->name);
   return names;
+}
+
+StopSnapshot AxisRegistry::Stops() const {
+  StopSnapshot snapshot;
+  for (const auto& e : entries_) snapshot.counts_.emplace_back(e.get(), e->axis->stop_count());
+  return snapshot;
 }
 
 std::vector<AxisEntry*> AxisRegistry::All() const {

@@ -5,6 +5,8 @@
 #include <atomic>
 #include <map>
 #include <memory>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -42,6 +44,24 @@ class AxisLease {
   AxisEntry* entry_;
 };
 
+// Every axis's Stop count (hal::Axis::stop_count) at one instant, a
+// request's arrival: the motion it asks for is refused, without moving, if
+// its axis has been stopped since.
+class StopSnapshot {
+ public:
+  // The count `axis` had then; nullopt for an axis not taken (no check).
+  std::optional<uint64_t> For(const AxisEntry& axis) const {
+    for (const auto& [entry, count] : counts_) {
+      if (entry == &axis) return count;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  friend class AxisRegistry;
+  std::vector<std::pair<const AxisEntry*, uint64_t>> counts_;
+};
+
 class AxisRegistry {
  public:
   void Add(std::unique_ptr<AxisEntry> entry);
@@ -50,6 +70,8 @@ class AxisRegistry {
   // Takes the axis for a motion, or ABORTED if another motion holds it.
   absl::StatusOr<AxisLease> Acquire(const std::string& name) const;
   std::vector<std::string> Names() const;
+  // The Stop count of every axis, now.
+  StopSnapshot Stops() const;
   std::vector<AxisEntry*> All() const;
 
  private:

@@ -29,24 +29,27 @@ constexpr FieldOrigin kSettingsOrigins[] = {{"", "vendor_settings"}, {"timing", 
 
 }  // namespace
 
-std::optional<v1::Calibration> LatestCalibration(ServiceContext& context, const std::string& axis) {
-  {
-    std::lock_guard<std::mutex> lock(context.calibrations_mutex);
-    if (auto it = context.latest_calibrations.find(axis); it != context.latest_calibrations.end()) {
-      return it->second;
+void LoadLatestCalibrations(ServiceContext& context) {
+  for (const std::string& axis : context.axes.Names()) {
+    absl::StatusOr<std::vector<v1::Calibration>> latest = context.runs->ListCalibrations(axis, 1);
+    std::optional<v1::Calibration> found;
+    if (!latest.ok()) {
+      spdlog::warn("axis {}: its saved calibration cannot be read ({}); predicting without it",
+                   axis, std::string(latest.status().message()));
+    } else if (!latest->empty()) {
+      found = latest->front();
     }
+    std::lock_guard<std::mutex> lock(context.calibrations_mutex);
+    context.latest_calibrations[axis] = std::move(found);
   }
-  absl::StatusOr<std::vector<v1::Calibration>> latest = context.runs->ListCalibrations(axis, 1);
-  if (!latest.ok()) {
-    // Not cached: the next call asks the store again.
-    spdlog::warn("axis {}: its saved calibration cannot be read ({}); predicting without it",
-                 axis, std::string(latest.status().message()));
-    return std::nullopt;
-  }
-  std::optional<v1::Calibration> found;
-  if (!latest->empty()) found = latest->front();
+}
+
+std::optional<v1::Calibration> LatestCalibration(ServiceContext& context, const std::string& axis) {
   std::lock_guard<std::mutex> lock(context.calibrations_mutex);
-  return context.latest_calibrations.emplace(axis, found).first->second;
+  if (auto it = context.latest_calibrations.find(axis); it != context.latest_calibrations.end()) {
+    return it->second;
+  }
+  return std::nullopt;
 }
 
 absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,

@@ -24,7 +24,12 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
 absl::StatusOr<v1::ListCalibrationsResponse> RunListCalibrations(
     ServiceContext& context, const v1::ListCalibrationsRequest& request);
 
-// The latest saved calibration of `axis`, if any (a store error counts as none).
+// Reads every axis's latest saved calibration into the context, once, at
+// start-up (a store error counts as none, and is logged).
+void LoadLatestCalibrations(ServiceContext& context);
+
+// The latest saved calibration of `axis`, if any: from memory, never the
+// disk (a Stop must never wait behind a call that waits for the disk).
 std::optional<v1::Calibration> LatestCalibration(ServiceContext& context, const std::string& axis);
 
 }  // namespace shuttle::server

@@ -34,7 +34,7 @@ absl::StatusOr<planner::MotorModel> Catalog::Motor(const std::string& name) cons
   if (it != motors_.end()) return it->second;
   return base::FieldStatus(
       absl::StatusCode::kNotFound,
-      {"catalog_name", absl::StrCat("'", Quote(name), "'"),
+      {"catalog_name", absl::StrCat("'", name, "'"),
        absl::StrCat("not in the catalogue (known: ", absl::StrJoin(MotorNames(), ", "), ")")});
 }
 
@@ -43,7 +43,7 @@ absl::StatusOr<planner::StageModel> Catalog::Stage(const std::string& name) cons
   if (it != stages_.end()) return it->second;
   return base::FieldStatus(
       absl::StatusCode::kNotFound,
-      {"stage_name", absl::StrCat("'", Quote(name), "'"),
+      {"stage_name", absl::StrCat("'", name, "'"),
        absl::StrCat("not configured (known: ", absl::StrJoin(StageNames(), ", "), ")")});
 }
 

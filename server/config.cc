@@ -15,6 +15,7 @@
 #include "absl/strings/strip.h"
 #include "motor_files.h"
 #include "shuttle/base/field_error.h"
+#include "shuttle/base/bounded_file.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/motor_catalog.h"
 #include "shuttle/planner/reference_stage.h"
@@ -282,12 +283,19 @@ absl::Status ParseLimits(const YAML::Node& node, ServerLimits& l) {
   MapReader r(node, "limits");
   SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
   SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "max_streams", l.max_streams, 1, 4096));
+  if (!node["motion_stream_reserve"] && l.motion_stream_reserve >= l.max_streams) {
+    l.motion_stream_reserve = l.max_streams / 4;  // a small max_streams keeps its share
+  }
+  SHUTTLE_RETURN_IF_ERROR(
+      ReadInRange(r, "motion_stream_reserve", l.motion_stream_reserve, 0, l.max_streams - 1));
   SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "request_threads", l.request_threads, 0, 256));
+  SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "record_threads", l.record_threads, 1, 64));
   SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "max_queued_requests", l.max_queued_requests, 1, 100000));
   SHUTTLE_RETURN_IF_ERROR(ReadInRange<int64_t>(r, "stream_buffer_bytes", l.stream_buffer_bytes,
                                                65536, int64_t{1} << 30));
   SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "max_message_bytes", l.max_message_bytes, 65536, 64 << 20));
   SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "record_queue_batches", l.record_queue_batches, 4, 100000));
+  SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "record_max_lag_ms", l.record_max_lag_ms, 100, 60000));
   return r.CheckNoUnknownKeys();
 }
 
@@ -476,11 +484,12 @@ absl::StatusOr<ServerConfig> ParseServerConfigOrThrow(const std::string& yaml_te
 }  // namespace
 
 absl::StatusOr<std::string> ReadTokenFile(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
-  std::string token;
-  if (!in || !std::getline(in, token)) {
+  SHUTTLE_ASSIGN_OR_RETURN(const std::string text,
+                           base::ReadBoundedFile(path, kMaxTokenFileBytes, absl::StrCat("config: ", what, ":")));
+  const std::string token = text.substr(0, text.find('\n'));
+  if (token.empty()) {
     return absl::InvalidArgumentError(
-        absl::StrCat("config: ", what, ": '", path, "' cannot be read"));
+        absl::StrCat("config: ", what, ": '", path, "' holds no token on its first line"));
   }
   return token;
 }
@@ -591,11 +600,9 @@ absl::StatusOr<ServerConfig> ParseServerConfigOrThrow(const std::string& yaml_te
 }  // namespace
 
 absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("config file '", path, "' cannot be read"));
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseServerConfig(text.str());
+  SHUTTLE_ASSIGN_OR_RETURN(const std::string text,
+                           base::ReadBoundedFile(path, kMaxConfigFileBytes, "config file"));
+  return ParseServerConfig(text);
 }
 
 const char* AxisBackendName(AxisBackend backend) {

@@ -27,9 +27,10 @@
 //     "..."}] client_identities: [{common_name: operator, role: operate}]
 //   allow_insecure_remote: false   # a non-loopback listen address needs tls unless true
 //   reflection: auto               # auto (served unless auth is on) | on | off
-//   limits: {max_streams: 32, request_threads: 0, max_queued_requests: 64,
+//   limits: {max_streams: 32, motion_stream_reserve: 8, request_threads: 0,
+//            record_threads: 2, max_queued_requests: 64,
 //            stream_buffer_bytes: 1048576, max_message_bytes: 2097152,
-//            record_queue_batches: 64}
+//            record_queue_batches: 64, record_max_lag_ms: 2000}
 //   keepalive: {time_ms: 5000, timeout_ms: 5000, min_client_ping_interval_ms: 1000}
 #pragma once
 
@@ -70,9 +71,15 @@ struct TlsConfig {
 struct ServerLimits {
   /// Concurrent Execute and Sweep streams; past it RESOURCE_EXHAUSTED. [1, 4096]
   int max_streams = 32;
+  /// Of max_streams, the slots only motion (Execute, executed sweeps) takes:
+  /// plan-only sweeps get at most max_streams - this. [0, max_streams - 1]
+  int motion_stream_reserve = 8;
   /// Threads for request work (Plan, Identify, run reads); 0: one per core. [0, 256]
   int request_threads = 0;
-  /// Unary requests waiting for a request thread; past it RESOURCE_EXHAUSTED. [1, 100000]
+  /// Threads for work on the run database (GetRun, ListRuns, Identify,
+  /// Calibrate, ListCalibrations), apart from the request threads. [1, 64]
+  int record_threads = 2;
+  /// Unary requests waiting for a thread, per pool; past it RESOURCE_EXHAUSTED. [1, 100000]
   int max_queued_requests = 64;
   /// [bytes] Serialized messages one stream may hold unsent. [65536, 1073741824]
   int64_t stream_buffer_bytes = 1 << 20;
@@ -80,6 +87,9 @@ struct ServerLimits {
   int max_message_bytes = 2 << 20;
   /// Telemetry batches (about 20 ms each) waiting for the disk; full: motion stops. [4, 100000]
   int record_queue_batches = 64;
+  /// [ms] The longest a batch may wait unwritten, whatever the queue holds:
+  /// past it the motion stops (it would run unrecorded). [100, 60000]
+  int record_max_lag_ms = 2000;
 };
 
 // HTTP/2 keepalive. While calls are in flight the server pings every
@@ -114,12 +124,18 @@ struct ServerConfig {
   ReflectionMode reflection = ReflectionMode::kAuto;
 };
 
+// [bytes] The largest files the server reads: its config, a motor file, a
+// token file, a TLS certificate, key or CA bundle.
+inline constexpr size_t kMaxConfigFileBytes = 1 << 20;
+inline constexpr size_t kMaxTokenFileBytes = 4096;
+
 // Parses YAML text. Unknown keys are errors, so a typo never goes unnoticed:
 // "config: stages.my-stage: unknown key 'leed_m'; valid keys: motor, screw, ...".
 absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text);
-// Reads and parses a file.
+// Reads (a regular file of at most kMaxConfigFileBytes) and parses a file.
 absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path);
-// Reads a token from the first line of `path`; `what` names it in errors.
+// Reads a token from the first line of `path` (a regular file of at most
+// kMaxTokenFileBytes); `what` names it in errors.
 absl::StatusOr<std::string> ReadTokenFile(const std::string& path, const std::string& what);
 // Adds the token of "ROLE=FILE" (shuttled's --token-file) to `auth`.
 absl::Status AddTokenFile(const std::string& role_equals_path, AuthConfig& auth);

@@ -330,7 +330,7 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
                                               const std::atomic<int>& stop_cause) {
   if (request.idempotency_key.size() > kMaxIdempotencyKeyBytes) {
     return base::InvalidField("idempotency_key",
-                              absl::StrCat("'", Quote(request.idempotency_key), "'"),
+                              absl::StrCat("'", request.idempotency_key, "'"),
                               absl::StrCat(request.idempotency_key.size(), " bytes, more than ",
                                            kMaxIdempotencyKeyBytes));
   }
@@ -366,11 +366,13 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
   // Resolved, with the timing predicted with: what the run record keeps.
   summary.vendor_settings = motion.predicted_settings;
 
-  absl::Status started = motion.lease->operator_stops.load() != motion.operator_stops_before
-                             ? absl::AbortedError(
-                                   "an operator's Stop came while the motion was being prepared; "
-                                   "nothing moved")
-                             : axis.StartMove(motion.move);
+  // A Stop since the request arrived (or since it was prepared) refuses it
+  // here, atomically with the start (hal::Axis::StartMove).
+  absl::Status started =
+      motion.lease->operator_stops.load() != motion.operator_stops_before
+          ? absl::AbortedError(
+                "an operator's Stop came while the motion was being prepared; nothing moved")
+          : axis.StartMove(motion.move, request.stops_at_arrival.For(*motion.lease));
   if (!started.ok()) {
     summary.stop_reason = absl::IsAborted(started) ? StopReason::kStopped : StopReason::kError;
     summary.detail = std::string(started.message());

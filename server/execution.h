@@ -58,6 +58,9 @@ struct ExecutionRequest {
   // The stage model that predicts the rate; unset: the axis's. The axis's
   // own limits (motor, travel) bound the settings either way.
   std::optional<planner::StageModel> model;
+  // The axes' Stop counts when the request arrived: a Stop since then
+  // refuses the motion before it moves (it ends STOPPED).
+  StopSnapshot stops_at_arrival;
 };
 
 // Returns `settings` with the drive timing they leave unset taken from the

@@ -6,31 +6,17 @@
 #include "absl/strings/match.h"
 #include "google/rpc/error_details.pb.h"
 #include "shuttle/base/field_error.h"
+#include "shuttle/base/quote.h"
 #include "wire_paths.h"
 
 namespace shuttle::server {
-
-// The longest prefix of `text` of at most `max` bytes that ends on a UTF-8
-// character boundary (a proto3 string must stay valid UTF-8).
-std::string CutAt(const std::string& text, size_t max) {
-  if (text.size() <= max) return text;
-  size_t end = max;
-  while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end;
-  return text.substr(0, end);
-}
-
-std::string Quote(const std::string& value) {
-  constexpr size_t kMaxQuoted = 64;
-  if (value.size() <= kMaxQuoted) return value;
-  return CutAt(value, kMaxQuoted) + "... (" + std::to_string(value.size()) + " bytes)";
-}
 
 // The message sent: the field error's, in the wire's spelling, or the
 // status's own; cut past kMaxStatusMessageBytes.
 std::string WireMessage(const absl::Status& status, const std::optional<base::FieldError>& field) {
   std::string message = field ? field->Message() : std::string(status.message());
   if (message.size() > kMaxStatusMessageBytes) {
-    message = CutAt(message, kMaxStatusMessageBytes) + "... (cut)";
+    message = base::CutAt(message, kMaxStatusMessageBytes) + "... (cut)";
   }
   return message;
 }

@@ -17,11 +17,6 @@ namespace shuttle::server {
 // violation with no field and keeps its message.
 grpc::Status ToGrpcStatus(const absl::Status& status);
 
-// Returns `value` fit to quote in an error message: a value of more than
-// 64 bytes is cut there and its length said, so no request string can make
-// a status too large for its trailers.
-std::string Quote(const std::string& value);
-
 // [bytes] The longest status message sent; a longer one is cut.
 inline constexpr size_t kMaxStatusMessageBytes = 2048;
 

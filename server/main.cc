@@ -15,11 +15,13 @@
 
 #include "CLI/CLI.hpp"
 #include "axis_factory.h"
+#include "calibrate.h"
 #include "config.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
 #include "motion_service.h"
 #include "motor_files.h"
+#include "shuttle/base/bounded_file.h"
 #include "shuttle/planner/motor_catalog.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
@@ -44,13 +46,11 @@ void StopAllMotion(ServiceContext& context) {
   }
 }
 
-// Reads a whole file, or fails naming the config key.
+// Reads a whole PEM file (a regular file, at most kMaxConfigFileBytes), or
+// fails naming the config key.
 absl::StatusOr<std::string> ReadPem(const std::string& path, const char* key) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(std::string("config: ") + key + ": '" + path + "' cannot be read");
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return shuttle::base::ReadBoundedFile(path, shuttle::server::kMaxConfigFileBytes,
+                                        std::string("config: ") + key + ":");
 }
 
 // Plaintext without a certificate; TLS with one; mutual TLS with a client CA.
@@ -153,14 +153,22 @@ int main(int argc, char** argv) {
   if (!runs.ok()) return Fail(runs.status());
   context.runs = *std::move(runs);
   context.records = std::make_unique<shuttle::server::RecordWriter>(
-      *context.runs, static_cast<size_t>(config->limits.record_queue_batches));
+      *context.runs, static_cast<size_t>(config->limits.record_queue_batches),
+      absl::Milliseconds(config->limits.record_max_lag_ms));
   const int request_threads =
       config->limits.request_threads > 0
           ? config->limits.request_threads
           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   context.requests = std::make_unique<shuttle::server::RequestPool>(
       request_threads, static_cast<size_t>(config->limits.max_queued_requests));
-  context.streams = std::make_unique<shuttle::server::StreamSlots>(config->limits.max_streams);
+  context.record_requests = std::make_unique<shuttle::server::RequestPool>(
+      config->limits.record_threads, static_cast<size_t>(config->limits.max_queued_requests));
+  context.identify_requests = std::make_unique<shuttle::server::RequestPool>(
+      1, static_cast<size_t>(shuttle::server::kMaxQueuedIdentify));
+  context.streams = std::make_unique<shuttle::server::StreamSlots>(
+      config->limits.max_streams, config->limits.motion_stream_reserve);
+  // Read once, here: DescribeStage and Execute never read the disk for them.
+  shuttle::server::LoadLatestCalibrations(context);
   context.stream_buffer_bytes = static_cast<size_t>(config->limits.stream_buffer_bytes);
 
   // Block the stop signals in every thread; one thread waits for them.

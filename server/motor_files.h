@@ -3,6 +3,7 @@
 // itself does no file I/O.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "absl/status/statusor.h"
@@ -10,9 +11,13 @@
 
 namespace shuttle::server {
 
+// [bytes] The largest motor file read (a curve of 256 points is a few kB).
+inline constexpr size_t kMaxMotorFileBytes = 1 << 20;
+
 // Reads and parses a motor file; the motor's name is the file name without
-// ".csv". NOT_FOUND when the file cannot be read; the parser's errors name
-// the line.
+// ".csv". NOT_FOUND when the file cannot be read, FAILED_PRECONDITION when it
+// is not a regular file, OUT_OF_RANGE past kMaxMotorFileBytes; the parser's
+// errors name the line.
 absl::StatusOr<planner::MotorModel> LoadMotorFile(const std::string& path);
 
 }  // namespace shuttle::server

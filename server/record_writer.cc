@@ -35,8 +35,17 @@ bool RecordWriter::Recording::WaitStored(int64_t samples, absl::Duration max_wai
 }
 
 
-RecordWriter::RecordWriter(RunStore& store, size_t max_queued_batches)
-    : store_(store), max_queued_batches_(max_queued_batches), worker_([this] { Work(); }) {}
+RecordWriter::RecordWriter(RunStore& store, size_t max_queued_batches, absl::Duration max_lag)
+    : store_(store),
+      max_queued_batches_(max_queued_batches),
+      max_lag_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          absl::ToChronoNanoseconds(max_lag))),
+      worker_([this] { Work(); }) {}
+
+bool RecordWriter::HasRoom(std::chrono::steady_clock::time_point now) const {
+  return queued_batches_ < max_queued_batches_ &&
+         (batch_times_.empty() || now - batch_times_.front() < max_lag_);
+}
 
 RecordWriter::~RecordWriter() {
   {
@@ -58,11 +67,19 @@ absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, i
   {
     std::unique_lock<std::mutex> lock(mutex_);
     room_.wait_for(lock, absl::ToChronoNanoseconds(wait_for_room),
-                   [this] { return queued_batches_ < max_queued_batches_; });
-    if (queued_batches_ >= max_queued_batches_) {
-      const absl::Status behind = absl::UnavailableError(absl::StrCat(
-          "run store: the disk has fallen behind (", queued_batches_,
-          " telemetry batches wait to be written, limits.record_queue_batches)"));
+                   [this] { return HasRoom(std::chrono::steady_clock::now()); });
+    const auto now = std::chrono::steady_clock::now();
+    if (!HasRoom(now)) {
+      const double waited_s =
+          batch_times_.empty() ? 0.0
+                               : std::chrono::duration<double>(now - batch_times_.front()).count();
+      const absl::Status behind = absl::UnavailableError(
+          queued_batches_ >= max_queued_batches_
+              ? absl::StrCat("run store: the disk has fallen behind (", queued_batches_,
+                             " telemetry batches wait to be written, limits.record_queue_batches)")
+              : absl::StrCat("run store: the disk has fallen behind (a telemetry batch has "
+                             "waited ", absl::SixDigits(waited_s),
+                             " s to be written, limits.record_max_lag_ms)"));
       // The record now has a gap: what is queued before it is still
       // written, nothing after it, so the stored count is of a record
       // without holes.
@@ -78,6 +95,7 @@ absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, i
     item.batch = std::move(batch);
     queue_.push_back(std::move(item));
     ++queued_batches_;
+    batch_times_.push_back(now);
   }
   wake_.notify_one();
   return absl::OkStatus();
@@ -182,6 +200,7 @@ void RecordWriter::Work() {
       // Counted until written: a batch being written still holds the disk's attention.
       std::lock_guard<std::mutex> lock(mutex_);
       --queued_batches_;
+      batch_times_.pop_front();
       room_.notify_all();
     }
   }

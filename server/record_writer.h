@@ -52,8 +52,10 @@ class RecordWriter {
     std::optional<absl::Status> closed_;  // the close's outcome, once written or failed
   };
 
-  // `max_queued_batches`: telemetry batches that may wait for the disk.
-  RecordWriter(RunStore& store, size_t max_queued_batches);
+  // `max_queued_batches`: telemetry batches that may wait for the disk;
+  // `max_lag`: the longest one may wait unwritten, however few wait.
+  RecordWriter(RunStore& store, size_t max_queued_batches,
+               absl::Duration max_lag = absl::Seconds(2));
   ~RecordWriter();  // writes what is queued, then joins
   RecordWriter(const RecordWriter&) = delete;
   RecordWriter& operator=(const RecordWriter&) = delete;
@@ -61,9 +63,11 @@ class RecordWriter {
   std::shared_ptr<Recording> Begin(const std::string& run_id);
 
   // Queues a batch of samples numbered from `first_index`, waiting up to
-  // `wait_for_room` while the queue is full. Not OK, with nothing queued,
-  // when an earlier write of this run failed (that error) or the queue is
-  // still full (UNAVAILABLE): the motion must then stop.
+  // `wait_for_room` while the queue is full or its oldest batch has waited
+  // `max_lag`. Not OK, with nothing queued, when an earlier write of this
+  // run failed (that error) or there is still no room (UNAVAILABLE): the
+  // motion must then stop. So a motion runs unrecorded for at most about
+  // `max_lag`, whatever the queue's size.
   absl::Status Append(const std::shared_ptr<Recording>& recording, int64_t first_index,
                       std::vector<hal::AxisSample> batch,
                       absl::Duration wait_for_room = absl::ZeroDuration());
@@ -90,13 +94,20 @@ class RecordWriter {
   void Work();
   void Write(Item& item);
 
+  // True when a batch may be queued: room in the queue, and none waiting
+  // since `max_lag_`. Holds mutex_.
+  bool HasRoom(std::chrono::steady_clock::time_point now) const;
+
   RunStore& store_;
   const size_t max_queued_batches_;
+  const std::chrono::steady_clock::duration max_lag_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable room_;  // a batch left the queue
   std::deque<Item> queue_;
-  size_t queued_batches_ = 0;
+  size_t queued_batches_ = 0;  // queued or being written
+  // When each of those batches was queued, oldest first (written in order).
+  std::deque<std::chrono::steady_clock::time_point> batch_times_;
   std::deque<Item> retries_;  // closes that failed, retried once a second (at most 64 wait)
   bool stopping_ = false;
   std::thread worker_;

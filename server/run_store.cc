@@ -12,6 +12,7 @@
 #include "absl/time/time.h"
 #include "google/protobuf/unknown_field_set.h"
 #include "shuttle/base/field_error.h"
+#include "shuttle/base/quote.h"
 #include "shuttle/wire/enum_label.h"
 
 namespace shuttle::server {
@@ -284,7 +285,7 @@ absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id, bool include
   if (!s.ok()) return SqlError(read_db_, "prepare get");
   s.Text(1, run_id);
   if (sqlite3_step(s.get()) != SQLITE_ROW) {
-    return absl::NotFoundError(absl::StrCat("run_id = '", run_id, "': no such run"));
+    return absl::NotFoundError(absl::StrCat("run_id = '", base::Quote(run_id), "': no such run"));
   }
   v1::Run run = ReadRun(s);
   if (include_telemetry) {

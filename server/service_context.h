@@ -20,6 +20,9 @@
 
 namespace shuttle::server {
 
+// Identify requests that may wait for the one Identify thread.
+inline constexpr int kMaxQueuedIdentify = 8;
+
 struct ServiceContext {
   Catalog catalog;
   AxisRegistry axes;
@@ -27,13 +30,21 @@ struct ServiceContext {
   // Writes each motion's telemetry and close off the motion's thread.
   std::unique_ptr<RecordWriter> records;
   Authorizer authorizer{AuthConfig{}};
-  // Request work (Plan, Identify, run reads), apart from gRPC's threads.
+  // Compute work (Plan, a plan-only sweep's helpers), apart from gRPC's
+  // threads.
   std::unique_ptr<RequestPool> requests;
-  std::unique_ptr<StreamSlots> streams = std::make_unique<StreamSlots>(32);
+  // Work on the run database (GetRun, ListRuns, Identify, Calibrate,
+  // ListCalibrations): a disk that stalls fills this pool, not the other.
+  std::unique_ptr<RequestPool> record_requests;
+  std::unique_ptr<StreamSlots> streams = std::make_unique<StreamSlots>(32, 8);
+  // Identify, one at a time (each holds its run's telemetry and the fit's
+  // arrays, README "Limits"); the next ones wait in its queue.
+  std::unique_ptr<RequestPool> identify_requests;
   size_t stream_buffer_bytes = 1 << 20;  // [bytes] per stream
   std::atomic<bool> shutting_down{false};  // set first on SIGTERM: motions stop
-  // Each axis's latest saved calibration, once read from the run store
-  // (nullopt: it has none), so DescribeStage and Execute read no SQLite.
+  // Each axis's latest saved calibration (nullopt: it has none), read from
+  // the run store at start-up and kept by every save, so DescribeStage and
+  // Execute read no SQLite.
   std::mutex calibrations_mutex;
   std::map<std::string, std::optional<v1::Calibration>> latest_calibrations;
 };

@@ -1,5 +1,7 @@
 // A server-streaming reactor whose messages come from a worker thread: the
-// one place where the callback API's self-owned reactor lives and dies.
+// one place where the callback API's self-owned reactor lives and dies. It
+// writes raw bytes (the methods are raw, request_bytes.h): each message is
+// serialized by the worker that sends it, never on gRPC's threads.
 //
 // The worker calls Send() for each message (it blocks while the queue holds
 // more than its byte budget: bounded memory however slow the reader) or
@@ -26,6 +28,7 @@
 
 #include "execution.h"
 #include "grpcpp/grpcpp.h"
+#include "request_bytes.h"
 #include "request_pool.h"
 #include "stream_slots.h"
 
@@ -40,7 +43,7 @@ struct StreamOptions {
 };
 
 template <typename Message>
-class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
+class StreamingReactor final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
  public:
   using Work = std::function<grpc::Status(StreamingReactor&)>;
 
@@ -53,18 +56,20 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
     return reactor;
   }
 
-  // Starts `work` on its own thread. The reactor deletes itself in OnDone.
+  // Starts `work` on its own thread, holding a stream slot of `kind`. The
+  // call's initial metadata goes out at once: a client that has it knows
+  // the server holds its call (a Stop from then on applies to it). The
+  // reactor deletes itself in OnDone.
   static StreamingReactor* Start(grpc::CallbackServerContext* context, StreamSlots& slots,
-                                 const StreamOptions& options, Work work) {
+                                 StreamKind kind, const StreamOptions& options, Work work) {
     auto* reactor = new StreamingReactor(context, options);
-    if (!slots.TryTake()) {
-      reactor->Refuse(grpc::Status(
-          grpc::RESOURCE_EXHAUSTED,
-          "the server already serves its limit of " + std::to_string(slots.max()) +
-              " streams (limits.max_streams); retry when one has ended"));
+    if (!slots.TryTake(kind)) {
+      reactor->Refuse(grpc::Status(grpc::RESOURCE_EXHAUSTED, slots.RefusalMessage(kind)));
       return reactor;
     }
     reactor->slots_ = &slots;
+    reactor->kind_ = kind;
+    reactor->StartSendInitialMetadata();
     // The worker waits for mu_ until worker_ is assigned: OnDone joins it.
     std::lock_guard<std::mutex> lock(reactor->mu_);
     try {
@@ -87,24 +92,36 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
 
   // Queues a message, waiting while the queue is over its byte budget;
   // false once the stream is cancelled or broken.
-  bool Send(Message message) {
-    const size_t bytes = message.ByteSizeLong();
+  bool Send(const Message& message) {
+    grpc::ByteBuffer bytes = ToByteBuffer(message);
+    const size_t size = bytes.Length();
     std::unique_lock<std::mutex> lock(mu_);
-    cv_.wait(lock, [&] { return broken_ || Fits(bytes); });
+    cv_.wait(lock, [&] { return broken_ || Fits(size); });
     if (broken_) return false;
-    Push(std::move(message), bytes);
+    Push(std::move(bytes), size);
     return true;
   }
 
   // Queues a message unless the queue would then hold more than
   // `budget_factor` times its byte budget.
-  SendResult TrySend(Message message, size_t budget_factor = 1) {
-    const size_t bytes = message.ByteSizeLong();
+  SendResult TrySend(const Message& message, size_t budget_factor = 1) {
+    grpc::ByteBuffer bytes = ToByteBuffer(message);
+    const size_t size = bytes.Length();
     std::lock_guard<std::mutex> lock(mu_);
     if (broken_) return SendResult::kBroken;
-    if (!Fits(bytes, budget_factor)) return SendResult::kFull;
-    Push(std::move(message), bytes);
+    if (!Fits(size, budget_factor)) return SendResult::kFull;
+    Push(std::move(bytes), size);
     return SendResult::kQueued;
+  }
+
+  // Moves this stream's slot to `kind` (e.g. a sweep found to be plan-only
+  // once its request was read); false, keeping the slot as it was, when
+  // `kind`'s share is full.
+  bool Reclassify(StreamKind kind) {
+    if (kind == kind_ || slots_ == nullptr) return true;
+    if (!slots_->TryMove(kind_, kind)) return false;
+    kind_ = kind;
+    return true;
   }
 
   const std::atomic<int>& stop_cause() const { return stop_cause_; }
@@ -136,7 +153,7 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
 
   void OnDone() override {
     if (worker_.joinable()) worker_.join();
-    if (slots_ != nullptr) slots_->Give();
+    if (slots_ != nullptr) slots_->Give(kind_);
     delete this;
   }
 
@@ -168,7 +185,7 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
     return queue_.empty() || queued_bytes_ + bytes <= budget_factor * options_.max_queued_bytes;
   }
 
-  void Push(Message message, size_t bytes) {
+  void Push(grpc::ByteBuffer message, size_t bytes) {
     queue_.emplace_back(std::move(message), bytes);
     queued_bytes_ += bytes;
     StartNextWrite();
@@ -198,9 +215,10 @@ class StreamingReactor final : public grpc::ServerWriteReactor<Message> {
   const StreamOptions options_;
   const std::chrono::system_clock::time_point started_;  // when the call arrived
   StreamSlots* slots_ = nullptr;
+  StreamKind kind_ = StreamKind::kMotion;  // the slot's kind, while slots_ is set
   std::mutex mu_;
   std::condition_variable cv_;
-  std::deque<std::pair<Message, size_t>> queue_;  // message, its serialized size [bytes]
+  std::deque<std::pair<grpc::ByteBuffer, size_t>> queue_;  // message, its size [bytes]
   size_t queued_bytes_ = 0;
   bool writing_ = false;
   bool broken_ = false;

@@ -12,6 +12,7 @@
 #include "google/protobuf/arena.h"
 #include "google/protobuf/util/json_util.h"
 #include "grpc_status.h"
+#include "shuttle/base/quote.h"
 #include "ordered_chunks.h"
 #include "plan_reports.h"
 #include "shuttle/base/field_error.h"
@@ -174,7 +175,7 @@ v1::SweepPoint PlanPoint(SweepCell& cell, double stroke_m, uint64_t index, bool 
 // or after every point when `flush_each`.
 class SweepEmitter {
  public:
-  SweepEmitter(const std::function<bool(v1::SweepEvent)>& send, uint64_t total, bool per_point,
+  SweepEmitter(const std::function<bool(const v1::SweepEvent&)>& send, uint64_t total, bool per_point,
                size_t batch_bytes, bool flush_each)
       : send_(send),
         total_(total),
@@ -224,7 +225,7 @@ class SweepEmitter {
     return send_(std::move(event));
   }
 
-  const std::function<bool(v1::SweepEvent)>& send_;
+  const std::function<bool(const v1::SweepEvent&)>& send_;
   const uint64_t total_;
   const bool per_point_;
   const size_t batch_bytes_;
@@ -244,7 +245,8 @@ constexpr size_t kChunksInFlightPerWorker = 4;
 }  // namespace
 
 grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
-                      const std::function<bool(v1::SweepEvent)>& send,
+                      const StopSnapshot& stops_at_arrival,
+                      const std::function<bool(const v1::SweepEvent&)>& send,
                       const std::atomic<int>& stop_cause) {
   const absl::StatusOr<std::vector<double>> strokes = Strokes(request);
   if (!strokes.ok()) return ToGrpcStatus(strokes.status());
@@ -252,7 +254,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
   for (size_t i = 0; i < motors.size(); ++i) {
     if (motors[i].size() > kMaxNameBytes) {
       return ToGrpcStatus(base::InvalidField(
-          absl::StrCat("motors[", i, "]"), absl::StrCat("'", Quote(motors[i]), "'"),
+          absl::StrCat("motors[", i, "]"), absl::StrCat("'", motors[i], "'"),
           absl::StrCat(motors[i].size(), " bytes, more than a name's ", kMaxNameBytes)));
     }
   }
@@ -324,7 +326,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
     for (size_t i = 0; i < motors.size(); ++i) {
       if (!motors[i].empty() && motors[i] != axis->stage.motor.name) {
         return ToGrpcStatus(absl::FailedPreconditionError(absl::StrCat(
-            "motors[", i, "] = '", Quote(motors[i]), "': an executed sweep runs on the axis's own "
+            "motors[", i, "] = '", base::Quote(motors[i]), "': an executed sweep runs on the axis's own "
             "motor ('", axis->stage.motor.name, "' on '", axis->name,
             "'); plan the motor sweep without execute")));
       }
@@ -411,6 +413,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       run.stream_telemetry = false;
       run.settings_from = SettingsOrigin::kPlan;
       run.request_json = RunRecordJson(run, cell.plan.stage());
+      run.stops_at_arrival = stops_at_arrival;
       NullSink sink;
       absl::StatusOr<ExecutionSummary> summary = RunExecution(context, run, sink, stop_cause);
       point.set_executed(summary.ok());

@@ -22,8 +22,11 @@ inline constexpr size_t kMaxNameBytes = 256;           // a motor, stage or axis
 // the request pool and this thread, a bounded window of chunks ahead of the
 // stream; executed points run one by one. A failing point carries its error
 // and the sweep goes on.
+// `stops_at_arrival`: a Stop on the axis after the sweep arrived ends it
+// before its next point moves.
 grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
-                      const std::function<bool(v1::SweepEvent)>& send,
+                      const StopSnapshot& stops_at_arrival,
+                      const std::function<bool(const v1::SweepEvent&)>& send,
                       const std::atomic<int>& stop_cause);
 
 }  // namespace shuttle::server

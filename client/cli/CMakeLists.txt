@@ -28,7 +28,7 @@ add_library(shuttle::cli ALIAS shuttle_cli)
 target_include_directories(shuttle_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_options(shuttle_cli PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(shuttle_cli
-  PUBLIC shuttle::cli_units shuttle::proto absl::status absl::statusor absl::strings
+  PUBLIC shuttle::cli_units shuttle::proto shuttle::base absl::status absl::statusor absl::strings
          Threads::Threads
   PRIVATE CLI11::CLI11 absl::str_format yaml-cpp)
 

@@ -21,6 +21,7 @@
 #include "cli/sweep_writer.h"
 #include "cli/targets.h"
 #include "cli/units.h"
+#include "shuttle/base/bounded_file.h"
 #include "shuttle/wire/enum_label.h"
 
 namespace shuttle::cli {
@@ -45,12 +46,11 @@ struct GlobalFlags {
   std::string tls_server_name;
 };
 
+// [bytes] The largest file a flag names (a certificate, a key, a fleet file).
+constexpr size_t kMaxFlagFileBytes = 1 << 20;
+
 absl::StatusOr<std::string> ReadFile(const char* flag, const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return absl::NotFoundError(absl::StrCat(flag, ": cannot read '", path, "'"));
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
+  return base::ReadBoundedFile(path, kMaxFlagFileBytes, absl::StrCat(flag, ":"));
 }
 
 // Returns the stub factory of the flags: TLS when any --tls* flag is given,

@@ -5,6 +5,8 @@
 #include <grpcpp/security/credentials.h>
 #include <grpcpp/support/channel_arguments.h>
 
+#include <algorithm>
+#include <atomic>
 #include <memory>
 #include <string>
 #include <thread>
@@ -57,10 +59,16 @@ std::vector<TargetResult> FanOut(const std::vector<std::string>& targets,
     results[0] = RunOne(targets[0], 0, factory, call);
     return results;
   }
+  std::atomic<size_t> next{0};
   std::vector<std::thread> threads;
-  threads.reserve(targets.size());
-  for (size_t i = 0; i < targets.size(); ++i) {
-    threads.emplace_back([&, i] { results[i] = RunOne(targets[i], i, factory, call); });
+  const size_t workers = std::min(targets.size(), kMaxFanOutThreads);
+  threads.reserve(workers);
+  for (size_t w = 0; w < workers; ++w) {
+    threads.emplace_back([&] {
+      for (size_t i = next.fetch_add(1); i < targets.size(); i = next.fetch_add(1)) {
+        results[i] = RunOne(targets[i], i, factory, call);
+      }
+    });
   }
   for (std::thread& thread : threads) thread.join();
   return results;

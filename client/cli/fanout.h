@@ -1,5 +1,6 @@
-// One call on several stages at once: a thread per target, each with its own
-// channel and stub; results in the order of the targets.
+// One call on several stages at once: a bounded pool of threads (at most
+// kMaxFanOutThreads), each target with its own channel and stub; results in
+// the order of the targets.
 #pragma once
 
 #include <functional>
@@ -35,8 +36,12 @@ StubFactory TlsStubFactory(const TlsOptions& tls);
 // Runs the command of one target, `slot` being its index in the target list.
 using TargetCall = std::function<TargetResult(v1::Motion::StubInterface* stub, size_t slot)>;
 
-// Runs `call` for every target concurrently (in the calling thread when there
-// is one target) and returns one result per target, `target` filled in.
+// The most targets called at once; past it a target waits for a thread.
+inline constexpr size_t kMaxFanOutThreads = 64;
+
+// Runs `call` for every target, at most kMaxFanOutThreads at once (in the
+// calling thread when there is one target), and returns one result per
+// target, `target` filled in.
 std::vector<TargetResult> FanOut(const std::vector<std::string>& targets,
                                  const StubFactory& factory, const TargetCall& call);
 

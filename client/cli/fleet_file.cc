@@ -1,6 +1,8 @@
 // The fleet file of `shuttlectl fleet run` (fleet_file.h), read with yaml-cpp.
 #include "cli/fleet_file.h"
 
+#include "cli/targets.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include "absl/strings/str_cat.h"
@@ -41,6 +43,11 @@ absl::StatusOr<std::vector<FleetStage>> ParseFleetStages(absl::string_view yaml)
     }
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat("fleet file: ", e.what()));
+  }
+  if (root["stages"].size() > kMaxTargets) {
+    return absl::InvalidArgumentError(absl::StrCat("fleet file: ", root["stages"].size(),
+                                                   " stages, more than the ", kMaxTargets,
+                                                   " one command goes to"));
   }
   std::vector<FleetStage> stages;
   size_t index = 0;

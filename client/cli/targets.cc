@@ -1,9 +1,7 @@
 // Target lists from flags and fleet files.
 #include "cli/targets.h"
 
-#include <algorithm>
-#include <fstream>
-#include <sstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -11,38 +9,54 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "shuttle/base/bounded_file.h"
 
 namespace shuttle::cli {
 namespace {
 
-void AddUnique(std::vector<std::string>* targets, absl::string_view target) {
-  const std::string name(absl::StripAsciiWhitespace(target));
-  if (name.empty()) return;
-  if (std::find(targets->begin(), targets->end(), name) == targets->end()) {
-    targets->push_back(name);
+// The targets in their order, each once.
+class UniqueTargets {
+ public:
+  void Add(absl::string_view target) {
+    std::string name(absl::StripAsciiWhitespace(target));
+    if (name.empty() || !seen_.insert(name).second) return;
+    list_.push_back(std::move(name));
   }
+  std::vector<std::string> Take() { return std::move(list_); }
+  size_t size() const { return list_.size(); }
+
+ private:
+  std::set<std::string> seen_;
+  std::vector<std::string> list_;
+};
+
+absl::Status CheckCount(size_t count, absl::string_view where) {
+  if (count <= kMaxTargets) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat(where, ": ", count, " targets, more than the ",
+                                                 kMaxTargets, " one command goes to"));
 }
 
 }  // namespace
 
 std::vector<std::string> ParseFleet(absl::string_view text) {
-  std::vector<std::string> targets;
+  UniqueTargets targets;
   for (absl::string_view line : absl::StrSplit(text, '\n')) {
     const size_t hash = line.find('#');
     if (hash != absl::string_view::npos) line = line.substr(0, hash);
-    AddUnique(&targets, line);
+    targets.Add(line);
   }
-  return targets;
+  return targets.Take();
 }
 
 absl::StatusOr<std::vector<std::string>> ReadFleetFile(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) return absl::NotFoundError(absl::StrCat("--fleet: cannot read '", path, "'"));
-  std::stringstream text;
-  text << file.rdbuf();
-  std::vector<std::string> targets = ParseFleet(text.str());
+  absl::StatusOr<std::string> text = base::ReadBoundedFile(path, kMaxFleetFileBytes, "--fleet:");
+  if (!text.ok()) return text.status();
+  std::vector<std::string> targets = ParseFleet(*text);
   if (targets.empty()) {
     return absl::InvalidArgumentError(absl::StrCat("--fleet: '", path, "' names no target"));
+  }
+  if (absl::Status s = CheckCount(targets.size(), absl::StrCat("--fleet '", path, "'")); !s.ok()) {
+    return s;
   }
   return targets;
 }
@@ -51,18 +65,19 @@ absl::StatusOr<std::vector<std::string>> ResolveTargets(const std::string& targe
                                                         bool target_given,
                                                         const std::string& targets_flag,
                                                         const std::string& fleet_path) {
-  std::vector<std::string> targets;
-  for (absl::string_view name : absl::StrSplit(targets_flag, ',')) AddUnique(&targets, name);
+  UniqueTargets unique;
+  for (absl::string_view name : absl::StrSplit(targets_flag, ',')) unique.Add(name);
   if (!fleet_path.empty()) {
     absl::StatusOr<std::vector<std::string>> fleet = ReadFleetFile(fleet_path);
     if (!fleet.ok()) return fleet.status();
-    for (const std::string& name : *fleet) AddUnique(&targets, name);
+    for (const std::string& name : *fleet) unique.Add(name);
   }
-  if (!targets.empty()) {
+  if (unique.size() > 0) {
     if (target_given) {
       return absl::InvalidArgumentError("--target cannot be combined with --targets or --fleet");
     }
-    return targets;
+    if (absl::Status s = CheckCount(unique.size(), "--targets and --fleet"); !s.ok()) return s;
+    return unique.Take();
   }
   if (!targets_flag.empty()) return absl::InvalidArgumentError("--targets: no target named");
   const std::string single(absl::StripAsciiWhitespace(target));

@@ -115,8 +115,14 @@ absl::Status Axis::Disable() {
   return absl::OkStatus();
 }
 
-absl::Status Axis::StartMove(const VendorMove& move) {
+absl::Status Axis::StartMove(const VendorMove& move, std::optional<uint64_t> stops_seen) {
   std::lock_guard<std::mutex> command(command_mutex_);
+  // Under the command lock: a Stop counted before this point is seen here;
+  // one counted after it waits for the lock and then stops this motion.
+  if (stops_seen.has_value() && stops_.load() != *stops_seen) {
+    return absl::AbortedError(
+        "a Stop came after this motion was accepted and before it started; nothing moved");
+  }
   SHUTTLE_RETURN_IF_ERROR(ValidateVendorMove(DoDescribe(), move));
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
@@ -140,6 +146,7 @@ absl::Status Axis::StartMove(const VendorMove& move) {
 }
 
 absl::Status Axis::Stop(StopKind kind) {
+  stops_.fetch_add(1);  // before the lock: a motion about to start sees it
   std::lock_guard<std::mutex> command(command_mutex_);
   if (kind == StopKind::kEStop) {
     // Latched before the stop runs, so that the motion's end is read as

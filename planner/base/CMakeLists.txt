@@ -1,8 +1,9 @@
 # shuttle::base: what every module shares, the planner, the HAL and the
-# server alike: the status macros and the field error. It depends on abseil
+# server alike: the status macros, the field error, quoting request text in
+# errors and the bounded file reader. It depends on abseil
 # only. (It lives under planner/ because the top level is fixed; the planner
 # links it like any other user.)
-add_library(shuttle_base STATIC src/field_error.cc)
+add_library(shuttle_base STATIC src/field_error.cc src/quote.cc src/bounded_file.cc)
 add_library(shuttle::base ALIAS shuttle_base)
 set_target_properties(shuttle_base PROPERTIES EXPORT_NAME base POSITION_INDEPENDENT_CODE ON)
 target_include_directories(shuttle_base PUBLIC

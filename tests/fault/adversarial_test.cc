@@ -161,7 +161,9 @@ TEST(Adversarial, StopIsAnsweredAtOnceWhileRequestWorkSaturatesTheServer) {
 
 // Item 2: streams past the cap are refused, never held as threads.
 TEST(Adversarial, StreamsPastTheCapAreRefusedWithResourceExhausted) {
-  const std::string config = WriteTempConfig("limits: {max_streams: 4}\n");
+  // No slot kept for motion: four plan-only sweeps may take all four.
+  const std::string config =
+      WriteTempConfig("limits: {max_streams: 4, motion_stream_reserve: 0}\n");
   ServerProcess server({"--clock", "accelerated", "--config", config});
   ASSERT_TRUE(server.started());
   const long rss_before_kb = server.ResidentKb();

@@ -15,6 +15,7 @@
 #include "calibrate.h"
 #include "config.h"
 #include "conversion.h"
+#include "request_bytes.h"
 #include "service_context.h"
 #include "google/protobuf/message.h"
 #include "shuttle/v1/plan.pb.h"
@@ -74,11 +75,20 @@ ServiceContext& Context() {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   const std::string payload(reinterpret_cast<const char*>(data) + 1, size - 1);
+  // As the server gets a request: bytes, sized, then parsed and checked for
+  // unknown enum values (request_bytes.h).
+  grpc::Slice slice(payload);
+  const grpc::ByteBuffer bytes(&slice, 1);
+  const auto parse = [&bytes](google::protobuf::Message& request,
+                              const shuttle::server::RequestBound& bound) {
+    return shuttle::server::CheckRequestSize(bytes, bound).ok() &&
+           shuttle::server::ParseRequest(bytes, request).ok();
+  };
   ServiceContext& context = Context();
   switch (data[0] % 4) {
     case 0: {
       shuttle::v1::PlanRequest request;
-      if (!request.ParseFromString(payload)) return 0;
+      if (!parse(request, shuttle::server::kPlanBound)) return 0;
       auto stage = shuttle::server::ResolveStage(request.stage(), context.catalog, "reference");
       if (!stage.ok()) return 0;
       auto response = shuttle::server::RunPlan(*stage, request);
@@ -87,13 +97,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     case 1: {
       shuttle::v1::SweepRequest request;
-      if (!request.ParseFromString(payload)) return 0;
+      if (!parse(request, shuttle::server::kSweepBound)) return 0;
       request.set_execute(false);  // no axes here: plan-only
       int points = 0;
       std::atomic<int> stop{0};
       shuttle::server::RunSweep(
-          context, request,
-          [&points](shuttle::v1::SweepEvent e) {
+          context, request, shuttle::server::StopSnapshot(),
+          [&points](const shuttle::v1::SweepEvent& e) {
             if (e.point().error().empty()) RequireFiniteMessage(e.point());
             for (const shuttle::v1::SweepPoint& p : e.points()) {
               if (p.error().empty()) RequireFiniteMessage(p);
@@ -106,7 +116,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     case 3: {
       shuttle::v1::CalibrateRequest request;
-      if (!request.ParseFromString(payload)) return 0;
+      if (!parse(request, shuttle::server::kCalibrateBound)) return 0;
       request.set_save(false);  // no run store here
       auto response = shuttle::server::RunCalibrate(context, request);
       if (response.ok()) RequireFiniteMessage(*response);

@@ -301,8 +301,20 @@ TEST(Refusal, LongUnknownNamesAreNotFoundWithAShortMessage) {
     EXPECT_LT(s.error_message().size(), 1024u);
   }
   {
+    // An axis name of 256 bytes at most: a 20,000-byte DescribeStage is
+    // larger than any valid one, refused by its size before it is read.
     v1::DescribeStageRequest r;
     r.set_axis(name);
+    grpc::ClientContext ctx;
+    v1::StageDescription d;
+    const grpc::Status s = stub->DescribeStage(&ctx, r, &d);
+    EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT) << s.error_message().substr(0, 200);
+    EXPECT_NE(s.error_message().find("holds at most"), std::string::npos) << s.error_message();
+    EXPECT_LT(s.error_message().size(), 1024u);
+  }
+  {
+    v1::DescribeStageRequest r;
+    r.set_axis(std::string(200, 'x'));
     grpc::ClientContext ctx;
     v1::StageDescription d;
     const grpc::Status s = stub->DescribeStage(&ctx, r, &d);

@@ -12,6 +12,7 @@
 #include "google/rpc/error_details.pb.h"
 #include "gtest/gtest.h"
 #include "shuttle/base/field_error.h"
+#include "shuttle/base/quote.h"
 #include "shuttle/v1/plan.pb.h"
 #include "wire_paths.h"
 
@@ -81,8 +82,8 @@ TEST(GrpcStatus, LongMessagesAreCutOnACharacterBoundary) {
   const std::string kept = s.error_message().substr(0, s.error_message().find("... (cut)"));
   ASSERT_FALSE(kept.empty());
   EXPECT_NE(static_cast<unsigned char>(kept.back()), 0xC3);  // no half character left
-  EXPECT_THAT(Quote(std::string(100, 'a')), StartsWith(std::string(64, 'a') + "... (100 bytes)"));
-  EXPECT_EQ(Quote("short"), "short");
+  EXPECT_THAT(base::Quote(std::string(100, 'a')), StartsWith(std::string(64, 'a') + "... (100 bytes)"));
+  EXPECT_EQ(base::Quote("short"), "short");
 }
 
 TEST(GrpcStatus, TheCoresTypedDetailsGoBesideTheBadRequestAndKeepThroughReRooting) {

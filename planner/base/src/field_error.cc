@@ -6,6 +6,7 @@
 
 #include "absl/strings/cord.h"
 #include "absl/strings/numbers.h"
+#include "shuttle/base/quote.h"
 
 namespace shuttle::base {
 namespace {
@@ -37,7 +38,10 @@ std::string FieldError::Message() const {
                        : absl::StrCat(path, " = ", value, ": ", rule);
 }
 
-absl::Status FieldStatus(absl::StatusCode code, FieldError error) {
+namespace {
+
+// The status of `error` as it is (its value already quoted).
+absl::Status StatusOf(absl::StatusCode code, const FieldError& error) {
   absl::Status status(code, error.Message());
   std::string payload;
   Append(payload, error.path);
@@ -45,6 +49,13 @@ absl::Status FieldStatus(absl::StatusCode code, FieldError error) {
   Append(payload, error.rule);
   status.SetPayload(kPayloadUrl, absl::Cord(std::move(payload)));
   return status;
+}
+
+}  // namespace
+
+absl::Status FieldStatus(absl::StatusCode code, FieldError error) {
+  error.value = Quote(error.value);
+  return StatusOf(code, error);
 }
 
 std::optional<FieldError> FieldErrorOf(const absl::Status& status) {
@@ -63,7 +74,7 @@ absl::Status InField(absl::string_view parent, const absl::Status& status) {
   std::optional<FieldError> error = FieldErrorOf(status);
   if (!error) return status;
   error->path = error->path.empty() ? std::string(parent) : absl::StrCat(parent, ".", error->path);
-  absl::Status nested = FieldStatus(status.code(), *std::move(error));
+  absl::Status nested = StatusOf(status.code(), *error);
   status.ForEachPayload([&nested](absl::string_view url, const absl::Cord& payload) {
     if (url != kPayloadUrl) nested.SetPayload(url, payload);
   });
@@ -72,7 +83,7 @@ absl::Status InField(absl::string_view parent, const absl::Status& status) {
 
 absl::Status OnField(absl::string_view path, const absl::Status& status, absl::string_view lead) {
   if (status.ok()) return status;
-  absl::Status pinned = FieldStatus(
+  absl::Status pinned = StatusOf(
       status.code(), {std::string(path), std::string(), absl::StrCat(lead, status.message())});
   status.ForEachPayload([&pinned](absl::string_view url, const absl::Cord& payload) {
     if (url != kPayloadUrl) pinned.SetPayload(url, payload);

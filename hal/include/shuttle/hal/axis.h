@@ -43,6 +43,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -141,11 +142,18 @@ class Axis {
   absl::Status Disable();
   // Refuses (FAILED_PRECONDITION) unless kReady, ABORTED while kMoving,
   // INVALID_ARGUMENT for bad values, OUT_OF_RANGE past the travel; nothing
-  // moves on refusal.
-  absl::Status StartMove(const VendorMove& move);
+  // moves on refusal. With `stops_seen` (the stop_count() the caller read
+  // when it accepted the motion), also ABORTED when a Stop has come since:
+  // a Stop applies to every motion accepted before it, even one that had
+  // not started yet.
+  absl::Status StartMove(const VendorMove& move,
+                         std::optional<uint64_t> stops_seen = std::nullopt);
   // Ends a running motion and returns once the stage is at rest; kEStop
-  // latches kEStopped first. A stop is never refused for the state.
+  // latches kEStopped first. A stop is never refused for the state. It
+  // counts (stop_count) before it waits for anything.
   absl::Status Stop(StopKind kind);
+  // Stop() calls so far, of any kind.
+  uint64_t stop_count() const { return stops_.load(); }
   // kFaulted / kEStopped -> kDisabled; OK (nothing done) otherwise.
   absl::Status Clear();
   // The state, the latched fault and the latest reading. While no motion
@@ -221,6 +229,7 @@ class Axis {
   // Serialises the state-changing calls (enable, start, stop, clear).
   std::mutex command_mutex_;
   std::atomic<int64_t> host_contact_ns_;  // [ns] steady clock of the last host contact
+  std::atomic<uint64_t> stops_{0};        // Stop() calls, counted on entry
 
   mutable std::mutex state_mutex_;
   std::condition_variable samples_cv_;  // samples arrived or the motion ended

@@ -28,7 +28,9 @@ struct FieldError {
   std::string Message() const;
 };
 
-// A status of `code` carrying `error`; its message is error.Message().
+// A status of `code` carrying `error`; its message is error.Message(). A
+// value of more than 64 bytes is cut there and says its length (quote.h), so
+// a request's string is never quoted whole.
 absl::Status FieldStatus(absl::StatusCode code, FieldError error);
 
 // The field error a status carries, if any.
