@@ -44,6 +44,8 @@ v1::StopReason ToWire(StopReason reason) {
       return v1::STOP_REASON_STORAGE;
     case StopReason::kError:
       return v1::STOP_REASON_ERROR;
+    case StopReason::kInterrupted:
+      return v1::STOP_REASON_INTERRUPTED;
   }
   return v1::STOP_REASON_UNSPECIFIED;
 }
@@ -68,6 +70,8 @@ StopReason FromWire(v1::StopReason reason) {
       return StopReason::kStorage;
     case v1::STOP_REASON_ERROR:
       return StopReason::kError;
+    case v1::STOP_REASON_INTERRUPTED:
+      return StopReason::kInterrupted;
     default:
       return StopReason::kUnspecified;
   }
@@ -101,6 +105,8 @@ v1::RunState RunStateOf(StopReason reason) {
     case StopReason::kCancelled:
     case StopReason::kShutdown:
       return v1::RUN_STATE_CANCELLED;
+    case StopReason::kInterrupted:
+      return v1::RUN_STATE_INTERRUPTED;
     default:
       return v1::RUN_STATE_FAILED;
   }

@@ -48,7 +48,7 @@ AcceptedMotion AcceptedFrom(const ExecutionSummary& summary) {
 // given for this same axis and request.
 absl::StatusOr<ExecutionSummary> Replay(ServiceContext& context, const std::string& run_id,
                                         const ExecutionRequest& request, EventSink& sink) {
-  SHUTTLE_ASSIGN_OR_RETURN(const v1::Run run, context.runs->GetRun(run_id, false));
+  SHUTTLE_ASSIGN_OR_RETURN(const v1::Run run, context.runs->GetRun(run_id));
   SHUTTLE_ASSIGN_OR_RETURN(const AxisEntry* axis, context.axes.Find(request.axis));
   if (run.axis() != axis->name || run.request_json() != request.request_json) {
     return absl::FailedPreconditionError(absl::StrCat(
@@ -67,8 +67,30 @@ absl::StatusOr<ExecutionSummary> Replay(ServiceContext& context, const std::stri
     return absl::AlreadyExistsError(
         absl::StrCat("idempotency_key: run ", run_id, " with this key is still running"));
   }
+  if (run.state() == v1::RUN_STATE_INTERRUPTED) {
+    // The record as the server left it when it stopped: what it predicted
+    // and the samples it stored. It never moves again by itself.
+    summary.stop_reason = StopReason::kInterrupted;
+    summary.telemetry_samples = run.telemetry_samples();
+    summary.detail = absl::StrCat(
+        "the server stopped while run ", run_id, " moved (killed, crashed or lost power); its "
+        "record keeps the ", run.telemetry_samples(), " samples stored by then; nothing moved "
+        "again: use a new key to run it again");
+  }
   sink.Send(summary);
   return summary;
+}
+
+// UNAVAILABLE when the run database's disk has less than kMinFreeRecordBytes
+// free: a record that cannot grow would stop the motion at once, or let it
+// run unrecorded.
+absl::Status CheckRoomForRecord(RunStore& runs) {
+  SHUTTLE_ASSIGN_OR_RETURN(const uint64_t free_bytes, runs.FreeBytes());
+  if (free_bytes >= kMinFreeRecordBytes) return absl::OkStatus();
+  return absl::UnavailableError(absl::StrCat(
+      "storage: the run database's disk (", runs.directory(), ") has ", free_bytes,
+      " bytes free, less than the ", kMinFreeRecordBytes,
+      " a run needs to start; nothing moves until it has room"));
 }
 
 absl::Status ValidateExecution(const ExecutionRequest& request, double axis_hz) {
@@ -334,6 +356,9 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
                               absl::StrCat(request.idempotency_key.size(), " bytes, more than ",
                                            kMaxIdempotencyKeyBytes));
   }
+  // Requests with one key pass one at a time until the first has its
+  // record: a concurrent retry waits for it, then replays it.
+  IdempotencyKeys::Hold key_held = context.idempotency_keys.Take(request.idempotency_key);
   if (!request.idempotency_key.empty()) {
     if (auto run_id = context.runs->RunForKey(request.idempotency_key); run_id.has_value()) {
       return Replay(context, *run_id, request, sink);
@@ -342,19 +367,10 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
   SHUTTLE_ASSIGN_OR_RETURN(PreparedMotion motion, PrepareMotion(context, request));
   hal::Axis& axis = *motion.lease->axis;
   const planner::VendorPrediction& prediction = motion.prediction;
+  // Nothing moves that its record cannot follow.
+  SHUTTLE_RETURN_IF_ERROR(CheckRoomForRecord(*context.runs));
 
-  // The record exists before anything moves.
   const std::string run_id = NewRunId();
-  absl::Status created = context.runs->CreateRun(run_id, motion.lease->name, request.request_json,
-                                                 request.idempotency_key);
-  if (absl::IsAlreadyExists(created)) {  // a concurrent retry with the same key won the race
-    if (auto other = context.runs->RunForKey(request.idempotency_key)) {
-      return Replay(context, *other, request, sink);
-    }
-  }
-  SHUTTLE_RETURN_IF_ERROR(created);
-  const std::shared_ptr<RecordWriter::Recording> recording = context.records->Begin(run_id);
-
   ExecutionSummary summary;
   summary.run_id = run_id;
   summary.axis = motion.lease->name;
@@ -365,6 +381,21 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
   summary.requested_cycles = request.cycles;
   // Resolved, with the timing predicted with: what the run record keeps.
   summary.vendor_settings = motion.predicted_settings;
+
+  // The record exists, with what is known of the run, before anything moves.
+  absl::Status created = context.runs->CreateRun(run_id, motion.lease->name, request.request_json,
+                                                 request.idempotency_key, ToWire(summary));
+  key_held.Release();
+  if (absl::IsAlreadyExists(created)) {  // another server process's retry won the race
+    if (auto other = context.runs->RunForKey(request.idempotency_key)) {
+      return Replay(context, *other, request, sink);
+    }
+  }
+  if (!created.ok()) {
+    return absl::Status(created.code(), absl::StrCat("the run's record cannot be created, so "
+                                                     "nothing moves: ", created.message()));
+  }
+  const std::shared_ptr<RecordWriter::Recording> recording = context.records->Begin(run_id);
 
   // A Stop since the request arrived (or since it was prepared) refuses it
   // here, atomically with the start (hal::Axis::StartMove).
@@ -435,6 +466,8 @@ absl::Status StatusOfSummary(const ExecutionSummary& summary) {
           "the run record could not be written, so the axis ramped to a stop: ", detail));
     case StopReason::kEStop:
       return absl::FailedPreconditionError(absl::StrCat("e-stop: ", detail));
+    case StopReason::kInterrupted:
+      return absl::AbortedError(absl::StrCat("interrupted: ", detail));
     case StopReason::kFault:
       // A drive that no longer answers is unavailable (retry once it is
       // back); any other fault is the axis's state to clear.

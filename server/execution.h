@@ -39,6 +39,9 @@ inline constexpr size_t kMaxIdempotencyKeyBytes = 256;
 // [s] How long a motion waits, after it has ended, for its record to close.
 inline constexpr double kCloseWaitS = 2.0;
 
+// [bytes] Free space the run database's disk must have for a run to start.
+inline constexpr uint64_t kMinFreeRecordBytes = 256 * 1024;
+
 // The request field a motion's settings came from.
 enum class SettingsOrigin {
   kVendorSettings,  // given: ExecuteRequest.vendor_settings
@@ -72,11 +75,14 @@ planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
                                        std::optional<double> correction_ms = std::nullopt);
 
 // Runs the motion: refuses (ABORTED busy, FAILED_PRECONDITION faulted or
-// e-stopped, INVALID_ARGUMENT / OUT_OF_RANGE bad settings) before anything
+// e-stopped, INVALID_ARGUMENT / OUT_OF_RANGE bad settings, UNAVAILABLE when
+// the record cannot be created or its disk is nearly full) before anything
 // moves; otherwise records the run, moves, streams, and returns the summary,
 // recorded too, however the motion ends. A replayed idempotency key returns
-// the recorded run without moving; the same key with another axis or
-// request is refused (FAILED_PRECONDITION). If the record cannot be written
+// the recorded run without moving (an interrupted one with stop reason
+// INTERRUPTED, ABORTED); the same key with another axis or request is
+// refused (FAILED_PRECONDITION); concurrent requests with one key wait for
+// the first's record, then replay it. If the record cannot be written
 // (a full or stalled disk), the axis ramps to a stop and the summary's
 // stop_reason is STORAGE.
 absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,

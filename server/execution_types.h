@@ -27,6 +27,7 @@ enum class StopReason {
   kShutdown,  // the server shut down
   kStorage,   // the run record could not be written
   kError,     // anything else (the detail says what)
+  kInterrupted,  // the server stopped while it ran (found in its record)
 };
 
 // The motion was accepted: what runs, and the rate predicted for it.

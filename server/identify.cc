@@ -55,7 +55,7 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
   }
   // Bad options are refused before any record is read.
   SHUTTLE_ASSIGN_OR_RETURN(planner::IdentificationOptions options, ToOptions(request));
-  SHUTTLE_ASSIGN_OR_RETURN(const v1::Run record, context.runs->GetRun(request.run_id(), false));
+  SHUTTLE_ASSIGN_OR_RETURN(const v1::Run record, context.runs->GetRun(request.run_id()));
   if (record.state() == v1::RUN_STATE_RUNNING) {
     return absl::FailedPreconditionError(
         absl::StrCat("run_id = ", request.run_id(), ": the run is still running"));

@@ -289,7 +289,23 @@ MotionService::Unary* MotionService::GetRun(Call* call, const Bytes* request, By
   return Serve<v1::GetRunRequest, v1::Run>(
       call, request, response, Role::kObserve, Lane::kRecords, kSmallRequestBound,
       [this](const v1::GetRunRequest& r, v1::Run& out) -> absl::Status {
-        SHUTTLE_ASSIGN_OR_RETURN(out, context_.runs->GetRun(r.run_id(), r.include_telemetry()));
+        std::optional<TelemetryPage> page;
+        if (r.include_telemetry()) {
+          if (r.telemetry_start_index() < 0) {
+            return base::InvalidField("telemetry_start_index", r.telemetry_start_index(),
+                                      "must be >= 0");
+          }
+          if (r.telemetry_page_size() < 0 || r.telemetry_page_size() > kMaxTelemetryPage) {
+            return base::InvalidField(
+                "telemetry_page_size", r.telemetry_page_size(),
+                absl::StrCat("must be 0 (", kMaxTelemetryPage, ") or in [1, ", kMaxTelemetryPage,
+                             "]"));
+          }
+          page = TelemetryPage{r.telemetry_start_index(), r.telemetry_page_size() == 0
+                                                              ? kMaxTelemetryPage
+                                                              : r.telemetry_page_size()};
+        }
+        SHUTTLE_ASSIGN_OR_RETURN(out, context_.runs->GetRun(r.run_id(), page));
         return absl::OkStatus();
       });
 }

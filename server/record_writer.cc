@@ -117,6 +117,10 @@ absl::Status RecordWriter::Close(const std::shared_ptr<Recording>& recording, v1
   recording->closed_cv_.wait_for(lock, absl::ToChronoNanoseconds(wait),
                                  [&] { return recording->closed_.has_value(); });
   if (!recording->closed_.has_value()) {
+    // Cut the record at what is stored now: the batches still queued are
+    // not written, and the close, once the disk takes it, leaves exactly
+    // this count, so the summary given now and the record agree.
+    recording->first_refused_ = std::min(recording->first_refused_, recording->stored_samples_);
     return absl::DeadlineExceededError(absl::StrCat(
         "run store: closing run ", recording->run_id(), " still waits for the disk after ",
         absl::FormatDuration(wait)));
@@ -134,7 +138,11 @@ void RecordWriter::Write(Item& item) {
     absl::Status written = store_.AppendTelemetry(r.run_id(), item.first_index, ToWire(item.batch));
     std::lock_guard<std::mutex> lock(r.mutex_);
     if (written.ok()) {
-      r.stored_samples_ = item.first_index + static_cast<int64_t>(item.batch.size());
+      // A batch the record was cut before while it was being written does
+      // not count (the close removes its rows).
+      if (item.first_index < r.first_refused_) {
+        r.stored_samples_ = item.first_index + static_cast<int64_t>(item.batch.size());
+      }
     } else {
       r.write_failed_ = true;
       if (r.error_.ok()) {
@@ -147,7 +155,8 @@ void RecordWriter::Write(Item& item) {
     return;
   }
   item.summary.set_telemetry_samples(r.stored_samples());
-  absl::Status closed = store_.FinishRun(r.run_id(), item.state, item.summary);
+  absl::Status closed = store_.FinishRun(r.run_id(), item.state, item.summary,
+                                         item.summary.telemetry_samples());
   ++item.attempts;
   if (!closed.ok()) {
     spdlog::error("run {}: closing the record failed (attempt {} of {}): {}", r.run_id(),

@@ -75,8 +75,11 @@ class RecordWriter {
   // Queues the run's close after its batches (the summary's
   // telemetry_samples becomes the stored count) and waits up to `wait` for
   // it. Returns the close's outcome, or DEADLINE_EXCEEDED while it still
-  // waits. A close that fails is retried in the background for about a
-  // minute, so a disk that comes back still gets the record closed.
+  // waits: the record is then cut at the samples stored by then (the
+  // batches still queued are dropped), so the count the caller reports is
+  // the count the record will hold. A close that fails is retried in the
+  // background for about a minute, so a disk that comes back still gets
+  // the record closed.
   absl::Status Close(const std::shared_ptr<Recording>& recording, v1::RunState state,
                      v1::ExecuteSummary summary, absl::Duration wait);
 

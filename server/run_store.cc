@@ -3,8 +3,15 @@
 
 #include <sqlite3.h>
 
-#include <random>
+#include <sys/random.h>
+#include <sys/statvfs.h>
 
+#include <cerrno>
+#include <cstring>
+
+#include <set>
+
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
@@ -13,6 +20,7 @@
 #include "google/protobuf/unknown_field_set.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/quote.h"
+#include "shuttle/base/status_macros.h"
 #include "shuttle/wire/enum_label.h"
 
 namespace shuttle::server {
@@ -45,8 +53,26 @@ class Statement {
   int rc_ = SQLITE_ERROR;
 };
 
+// The error of the last call on `db`: a disk that is full, failing, locked
+// or read-only is UNAVAILABLE (motion waits for it to come back), a
+// damaged file DATA_LOSS, anything else INTERNAL.
 absl::Status SqlError(sqlite3* db, const char* what) {
-  return absl::InternalError(absl::StrCat("run store: ", what, ": ", sqlite3_errmsg(db)));
+  const std::string message = absl::StrCat("run store: ", what, ": ", sqlite3_errmsg(db));
+  switch (sqlite3_extended_errcode(db) & 0xff) {
+    case SQLITE_FULL:
+    case SQLITE_IOERR:
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+    case SQLITE_READONLY:
+    case SQLITE_CANTOPEN:
+    case SQLITE_NOMEM:
+      return absl::UnavailableError(message);
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+      return absl::DataLossError(message);
+    default:
+      return absl::InternalError(message);
+  }
 }
 
 std::string Now() { return absl::FormatTime("%Y-%m-%dT%H:%M:%E3SZ", absl::Now(), absl::UTCTimeZone()); }
@@ -78,11 +104,16 @@ void UpgradeLegacySummary(v1::ExecuteSummary& summary) {
   }
 }
 
-v1::Run ReadRun(Statement& s) {
+v1::Run ReadRun(Statement& s, const std::set<std::string>& active) {
   v1::Run run;
   run.set_run_id(s.ColumnText(0));
   run.set_axis(s.ColumnText(1));
   run.set_state(RunStateFromText(s.ColumnText(2)));
+  // "running" that no motion of this process writes: one the start-up could
+  // not mark (a full disk), left by an earlier process.
+  if (run.state() == v1::RUN_STATE_RUNNING && active.count(run.run_id()) == 0) {
+    run.set_state(v1::RUN_STATE_INTERRUPTED);
+  }
   run.set_request_json(s.ColumnText(3));
   const std::string summary = s.ColumnBlob(4);
   if (!summary.empty() && run.mutable_summary()->ParseFromString(summary)) {
@@ -133,8 +164,23 @@ absl::Status ValidateRunStateFilter(int state) {
 }
 
 std::string NewRunId() {
-  static thread_local std::mt19937_64 rng(std::random_device{}());
-  return absl::StrFormat("%016x%016x", rng(), rng());
+  // 128 bits from the kernel's CSPRNG each time: no per-thread seed, so
+  // ids collide only at the 2^64 birthday bound.
+  unsigned char bytes[16];
+  size_t got = 0;
+  while (got < sizeof bytes) {
+    const ssize_t n = getrandom(bytes + got, sizeof bytes - got, 0);
+    if (n > 0) got += static_cast<size_t>(n);
+    // EINTR: again. getrandom(2) blocks only before the pool is first
+    // seeded at boot; it has no other failure with these arguments.
+  }
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string id(32, '0');
+  for (size_t i = 0; i < sizeof bytes; ++i) {
+    id[2 * i] = kHex[bytes[i] >> 4];
+    id[2 * i + 1] = kHex[bytes[i] & 0xF];
+  }
+  return id;
 }
 
 absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path) {
@@ -146,6 +192,8 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
     return absl::UnavailableError(absl::StrCat("run store '", path, "': ", why));
   }
   std::unique_ptr<RunStore> store(new RunStore(db));
+  const size_t slash = path.rfind('/');
+  store->directory_ = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
   sqlite3_busy_timeout(db, 5000);
   // WAL: a committed transaction survives a killed process.
   for (const char* sql : {
@@ -161,9 +209,15 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
            "commanded_position_m REAL, alerts INTEGER, PRIMARY KEY (run_id, idx)) WITHOUT ROWID",
            "CREATE TABLE IF NOT EXISTS calibrations (id INTEGER PRIMARY KEY, axis TEXT NOT NULL, "
            "created_at TEXT NOT NULL, calibration BLOB NOT NULL)",
-           "UPDATE runs SET state = 'interrupted' WHERE state = 'running'",
        }) {
     if (absl::Status s = store->Exec(sql); !s.ok()) return s;
+  }
+  // Runs an earlier process left running were interrupted. On a full disk
+  // this write fails; the store still opens (they read as interrupted, and
+  // no motion starts until the disk has room).
+  if (absl::Status s = store->Exec("UPDATE runs SET state = 'interrupted' WHERE state = 'running'");
+      !s.ok()) {
+    store->open_warning_ = std::string(s.message());
   }
   if (sqlite3_open_v2(path.c_str(), &store->read_db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_FULLMUTEX,
                       nullptr) != SQLITE_OK) {
@@ -179,6 +233,20 @@ RunStore::~RunStore() {
   sqlite3_close(db_);
 }
 
+absl::StatusOr<uint64_t> RunStore::FreeBytes() const {
+  struct statvfs fs {};
+  if (statvfs(directory_.c_str(), &fs) != 0) {
+    return absl::UnavailableError(absl::StrCat("run store: the free space of '", directory_,
+                                               "' cannot be read: ", std::strerror(errno)));
+  }
+  return static_cast<uint64_t>(fs.f_bavail) * fs.f_frsize;
+}
+
+std::set<std::string> RunStore::Active() {
+  std::lock_guard<std::mutex> lock(active_mutex_);
+  return active_;
+}
+
 absl::Status RunStore::Exec(const char* sql) {
   char* error = nullptr;
   if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
@@ -191,27 +259,35 @@ absl::Status RunStore::Exec(const char* sql) {
 
 absl::Status RunStore::CreateRun(const std::string& run_id, const std::string& axis,
                                  const std::string& request_json,
-                                 const std::string& idempotency_key) {
+                                 const std::string& idempotency_key,
+                                 const v1::ExecuteSummary& accepted) {
   std::lock_guard<std::mutex> lock(mutex_);
   Statement s(db_,
-              "INSERT INTO runs (run_id, axis, state, request_json, created_at, idempotency_key) "
-              "VALUES (?, ?, 'running', ?, ?, ?)");
+              "INSERT INTO runs (run_id, axis, state, request_json, summary, created_at, "
+              "idempotency_key) VALUES (?, ?, 'running', ?, ?, ?, ?)");
   if (!s.ok()) return SqlError(db_, "prepare insert");
   s.Text(1, run_id);
   s.Text(2, axis);
   s.Text(3, request_json);
-  s.Text(4, Now());
+  s.Blob(4, accepted.SerializeAsString());
+  s.Text(5, Now());
   if (idempotency_key.empty()) {
-    sqlite3_bind_null(s.get(), 5);
+    sqlite3_bind_null(s.get(), 6);
   } else {
-    s.Text(5, idempotency_key);
+    s.Text(6, idempotency_key);
   }
   const int rc = sqlite3_step(s.get());
   if (rc == SQLITE_CONSTRAINT) {
-    return absl::AlreadyExistsError(
-        absl::StrCat("idempotency_key = '", idempotency_key, "': already used"));
+    // The key, or (at the 2^64 birthday bound) the id: say which.
+    if (absl::StrContains(sqlite3_errmsg(db_), "idempotency_key")) {
+      return absl::AlreadyExistsError(
+          absl::StrCat("idempotency_key = '", base::Quote(idempotency_key), "': already used"));
+    }
+    return absl::InternalError(absl::StrCat("run store: run id ", run_id, " already exists"));
   }
   if (rc != SQLITE_DONE) return SqlError(db_, "insert run");
+  std::lock_guard<std::mutex> active(active_mutex_);
+  active_.insert(run_id);
   return absl::OkStatus();
 }
 
@@ -267,19 +343,49 @@ absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_
 }
 
 absl::Status RunStore::FinishRun(const std::string& run_id, v1::RunState state,
-                                 const v1::ExecuteSummary& summary) {
+                                 const v1::ExecuteSummary& summary,
+                                 std::optional<int64_t> samples_kept) {
   std::lock_guard<std::mutex> lock(mutex_);
-  Statement s(db_, "UPDATE runs SET state = ?, summary = ?, finished_at = ? WHERE run_id = ?");
-  if (!s.ok()) return SqlError(db_, "prepare finish");
-  s.Text(1, RunStateText(state));
-  s.Blob(2, summary.SerializeAsString());
-  s.Text(3, Now());
-  s.Text(4, run_id);
-  if (sqlite3_step(s.get()) != SQLITE_DONE) return SqlError(db_, "finish run");
+  SHUTTLE_RETURN_IF_ERROR(Exec("BEGIN"));
+  const auto fail = [this](const char* what) {
+    const absl::Status failed = SqlError(db_, what);
+    Exec("ROLLBACK").IgnoreError();  // the first error is the one returned
+    return failed;
+  };
+  {
+    // The record holds exactly the samples its summary counts: a batch
+    // that reached the disk after the run was cut at its close is dropped.
+    if (samples_kept.has_value()) {
+      Statement trim(db_, "DELETE FROM telemetry WHERE run_id = ? AND idx >= ?");
+      if (!trim.ok()) return fail("prepare trim");
+      trim.Text(1, run_id);
+      sqlite3_bind_int64(trim.get(), 2, *samples_kept);
+      if (sqlite3_step(trim.get()) != SQLITE_DONE) return fail("trim telemetry");
+      Statement count(db_, "UPDATE runs SET telemetry_samples = ? WHERE run_id = ?");
+      if (!count.ok()) return fail("prepare count");
+      sqlite3_bind_int64(count.get(), 1, *samples_kept);
+      count.Text(2, run_id);
+      if (sqlite3_step(count.get()) != SQLITE_DONE) return fail("count telemetry");
+    }
+    Statement s(db_, "UPDATE runs SET state = ?, summary = ?, finished_at = ? WHERE run_id = ?");
+    if (!s.ok()) return fail("prepare finish");
+    s.Text(1, RunStateText(state));
+    s.Blob(2, summary.SerializeAsString());
+    s.Text(3, Now());
+    s.Text(4, run_id);
+    if (sqlite3_step(s.get()) != SQLITE_DONE) return fail("finish run");
+  }
+  if (absl::Status committed = Exec("COMMIT"); !committed.ok()) {
+    Exec("ROLLBACK").IgnoreError();
+    return committed;
+  }
+  std::lock_guard<std::mutex> active(active_mutex_);
+  active_.erase(run_id);
   return absl::OkStatus();
 }
 
-absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id, bool include_telemetry) {
+absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id,
+                                         std::optional<TelemetryPage> page) {
   std::lock_guard<std::mutex> lock(read_mutex_);
   Statement s(read_db_, absl::StrCat("SELECT ", kRunColumns, " FROM runs WHERE run_id = ?").c_str());
   if (!s.ok()) return SqlError(read_db_, "prepare get");
@@ -287,12 +393,18 @@ absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id, bool include
   if (sqlite3_step(s.get()) != SQLITE_ROW) {
     return absl::NotFoundError(absl::StrCat("run_id = '", base::Quote(run_id), "': no such run"));
   }
-  v1::Run run = ReadRun(s);
-  if (include_telemetry) {
+  v1::Run run = ReadRun(s, Active());
+  if (page.has_value()) {
+    // The record's own count bounds the page: rows past it (a batch
+    // written after the run was closed without it) are not the record's.
     Statement t(read_db_,
                 "SELECT time_s, position_m, velocity_m_s, torque_n_m, commanded_position_m, "
-                "alerts FROM telemetry WHERE run_id = ? ORDER BY idx");
+                "alerts FROM telemetry WHERE run_id = ? AND idx >= ? AND idx < ? ORDER BY idx "
+                "LIMIT ?");
     t.Text(1, run_id);
+    sqlite3_bind_int64(t.get(), 2, page->start_index);
+    sqlite3_bind_int64(t.get(), 3, run.telemetry_samples());
+    sqlite3_bind_int(t.get(), 4, page->size);
     while (sqlite3_step(t.get()) == SQLITE_ROW) {
       v1::TelemetrySample* sample = run.add_telemetry();
       sample->set_time_s(sqlite3_column_double(t.get(), 0));
@@ -302,6 +414,8 @@ absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id, bool include
       sample->set_commanded_position_m(sqlite3_column_double(t.get(), 4));
       sample->set_alerts(static_cast<uint32_t>(sqlite3_column_int64(t.get(), 5)));
     }
+    run.set_telemetry_next_index(
+        std::min(run.telemetry_samples(), std::max<int64_t>(page->start_index, 0) + run.telemetry_size()));
   }
   return run;
 }
@@ -318,7 +432,8 @@ absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, v1::RunState 
   s.Text(2, text);
   sqlite3_bind_int(s.get(), 3, limit);
   std::vector<v1::Run> runs;
-  while (sqlite3_step(s.get()) == SQLITE_ROW) runs.push_back(ReadRun(s));
+  const std::set<std::string> active = Active();
+  while (sqlite3_step(s.get()) == SQLITE_ROW) runs.push_back(ReadRun(s, active));
   return runs;
 }
 

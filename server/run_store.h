@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,16 @@ struct sqlite3;
 
 namespace shuttle::server {
 
+// [samples] The largest page of telemetry GetRun returns (about 2.5 MB on
+// the wire, under a client's default 4 MB limit; a few MB in memory).
+inline constexpr int kMaxTelemetryPage = 50000;
+
+// A page of a run's telemetry: samples [start_index, start_index + size).
+struct TelemetryPage {
+  int64_t start_index = 0;
+  int size = kMaxTelemetryPage;
+};
+
 class RunStore {
  public:
   // Opens (creating if needed) the database at `path` and marks every run
@@ -30,19 +41,28 @@ class RunStore {
   RunStore(const RunStore&) = delete;
   RunStore& operator=(const RunStore&) = delete;
 
-  // Records a new running run. With a non-empty idempotency key already
-  // used, returns ALREADY_EXISTS and writes nothing.
+  // Records a new running run with what is known of it before it moves
+  // (`accepted`: its prediction, settings and requested cycles). With a
+  // non-empty idempotency key already used, returns ALREADY_EXISTS and
+  // writes nothing; a disk that cannot take it is UNAVAILABLE.
   absl::Status CreateRun(const std::string& run_id, const std::string& axis,
-                         const std::string& request_json, const std::string& idempotency_key);
+                         const std::string& request_json, const std::string& idempotency_key,
+                         const v1::ExecuteSummary& accepted = {});
   // The run id recorded under an idempotency key, if any.
   std::optional<std::string> RunForKey(const std::string& idempotency_key);
   // Appends telemetry samples (durable when this returns).
   absl::Status AppendTelemetry(const std::string& run_id, int64_t first_index,
                                const std::vector<v1::TelemetrySample>& samples);
-  // Closes a run with its final state and summary.
+  // Closes a run with its final state and summary. With `samples_kept`, the
+  // record then holds exactly that many samples (any past them, written
+  // after the record was cut, are removed).
   absl::Status FinishRun(const std::string& run_id, v1::RunState state,
-                         const v1::ExecuteSummary& summary);
-  absl::StatusOr<v1::Run> GetRun(const std::string& run_id, bool include_telemetry);
+                         const v1::ExecuteSummary& summary,
+                         std::optional<int64_t> samples_kept = std::nullopt);
+  // The run; with `page`, also that page of its samples (and
+  // telemetry_next_index).
+  absl::StatusOr<v1::Run> GetRun(const std::string& run_id,
+                                 std::optional<TelemetryPage> page = std::nullopt);
   // Newest first; `state` UNSPECIFIED lists every state.
   absl::StatusOr<std::vector<v1::Run>> ListRuns(int limit, v1::RunState state);
   // The run's telemetry as the fit needs it (time, torque, velocity: 24
@@ -57,10 +77,19 @@ class RunStore {
   absl::StatusOr<std::vector<v1::Calibration>> ListCalibrations(const std::string& axis, int limit);
   // PRAGMA integrity_check: "ok" when the file is sound.
   absl::StatusOr<std::string> IntegrityCheck();
+  // What Open could not write (marking earlier runs interrupted on a full
+  // disk), empty when all went well.
+  const std::string& open_warning() const { return open_warning_; }
+  // The directory the database file is in: its disk's free space decides
+  // whether a run may start.
+  const std::string& directory() const { return directory_; }
+  // [bytes] Free to an unprivileged writer on that disk.
+  absl::StatusOr<uint64_t> FreeBytes() const;
 
  private:
   explicit RunStore(sqlite3* db) : db_(db) {}
   absl::Status Exec(const char* sql);
+  std::set<std::string> Active();
 
   // Writes go through db_; reads through their own connection (WAL lets
   // them run beside a write), so no read, however long, holds up the
@@ -69,6 +98,12 @@ class RunStore {
   sqlite3* db_;
   std::mutex read_mutex_;  // read_db_
   sqlite3* read_db_ = nullptr;
+  std::string open_warning_;
+  std::string directory_;
+  // Runs this process created and has not finished: a "running" record not
+  // among them was left by an earlier process.
+  std::mutex active_mutex_;
+  std::set<std::string> active_;
 };
 
 // A ListRuns filter's check: UNSPECIFIED (all) or a RunState value
@@ -80,7 +115,7 @@ absl::Status ValidateRunStateFilter(int state);
 const char* RunStateText(v1::RunState state);
 v1::RunState RunStateFromText(absl::string_view text);
 
-// A new random run id (32 hex digits).
+// A new random run id: 32 hex digits of 128 bits from the OS (getrandom).
 std::string NewRunId();
 
 }  // namespace shuttle::server

@@ -13,6 +13,7 @@
 #include "auth.h"
 #include "axis_registry.h"
 #include "catalog.h"
+#include "idempotency_keys.h"
 #include "record_writer.h"
 #include "request_pool.h"
 #include "run_store.h"
@@ -42,6 +43,7 @@ struct ServiceContext {
   std::unique_ptr<RequestPool> identify_requests;
   size_t stream_buffer_bytes = 1 << 20;  // [bytes] per stream
   std::atomic<bool> shutting_down{false};  // set first on SIGTERM: motions stop
+  IdempotencyKeys idempotency_keys;
   // Each axis's latest saved calibration (nullopt: it has none), read from
   // the run store at start-up and kept by every save, so DescribeStage and
   // Execute read no SQLite.

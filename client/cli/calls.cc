@@ -83,10 +83,25 @@ grpc::Status CallStop(v1::Motion::StubInterface* stub, const v1::StopRequest& re
 
 grpc::Status CallGetRun(v1::Motion::StubInterface* stub, const v1::GetRunRequest& request,
                         const CallOptions& options, v1::Run* response) {
-  return Unary(options, request, response,
-               [stub](grpc::ClientContext* c, const v1::GetRunRequest& q, v1::Run* r) {
-                 return stub->GetRun(c, q, r);
-               });
+  const auto get = [stub](grpc::ClientContext* c, const v1::GetRunRequest& q, v1::Run* r) {
+    return stub->GetRun(c, q, r);
+  };
+  grpc::Status status = Unary(options, request, response, get);
+  // The telemetry comes a page at a time: ask for the rest until the last.
+  v1::GetRunRequest next = request;
+  while (status.ok() && request.include_telemetry() &&
+         response->telemetry_next_index() < response->telemetry_samples() &&
+         response->telemetry_next_index() > next.telemetry_start_index()) {
+    next.set_telemetry_start_index(response->telemetry_next_index());
+    v1::Run page;
+    status = Unary(options, next, &page, get);
+    if (!status.ok()) break;
+    for (v1::TelemetrySample& sample : *page.mutable_telemetry()) {
+      *response->add_telemetry() = std::move(sample);
+    }
+    response->set_telemetry_next_index(page.telemetry_next_index());
+  }
+  return status;
 }
 
 grpc::Status CallListRuns(v1::Motion::StubInterface* stub, const v1::ListRunsRequest& request,

@@ -48,6 +48,8 @@ grpc::Status CallDescribeStage(v1::Motion::StubInterface* stub,
 grpc::Status CallStop(v1::Motion::StubInterface* stub, const v1::StopRequest& request,
                       const CallOptions& options, v1::StopResponse* response);
 
+// With include_telemetry, follows the pages to the last (Run.telemetry
+// holds every sample from the request's start index).
 grpc::Status CallGetRun(v1::Motion::StubInterface* stub, const v1::GetRunRequest& request,
                         const CallOptions& options, v1::Run* response);
 

@@ -323,9 +323,22 @@ class ShuttleClient {
     return this._stream('Execute', request, timeoutMs);
   }
 
-  /** Motion.GetRun: one run record, with its telemetry when asked. */
-  getRun(runId, { includeTelemetry = false, timeoutMs } = {}) {
-    return this._unary('GetRun', { run_id: runId, include_telemetry: includeTelemetry }, timeoutMs);
+  /**
+   * Motion.GetRun: one run record, with its telemetry when asked (every
+   * sample: the server sends it a page at a time, and this follows the pages).
+   */
+  async getRun(runId, { includeTelemetry = false, timeoutMs } = {}) {
+    const request = { run_id: runId, include_telemetry: includeTelemetry };
+    const run = await this._unary('GetRun', request, timeoutMs);
+    const next = (r) => Number(r.telemetry_next_index || 0);
+    while (includeTelemetry && next(run) < Number(run.telemetry_samples || 0) &&
+           next(run) > Number(request.telemetry_start_index || 0)) {
+      request.telemetry_start_index = next(run);
+      const page = await this._unary('GetRun', request, timeoutMs);
+      run.telemetry.push(...page.telemetry);
+      run.telemetry_next_index = page.telemetry_next_index;
+    }
+    return run;
   }
 
   /**

@@ -49,7 +49,8 @@ struct LocalFit {
   double value;  // [rad/s]
   double slope;  // [rad/s^2]
 };
-LocalFit FitQuadratic(const std::vector<double>& t, const Eigen::ArrayXd& w, int i, int h) {
+LocalFit FitQuadratic(const std::vector<double>& t, const Eigen::Map<const Eigen::ArrayXd>& w,
+                      int i, int h) {
   const double scale = t[i + h] - t[i - h];  // times scaled to O(1) for conditioning
   Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
   Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
@@ -105,6 +106,54 @@ absl::Status IdentificationOptions::Validate() const {
   return absl::OkStatus();
 }
 
+namespace {
+
+// The regression row of smoothed sample k: torque = I*accel + b*speed +
+// tau_c*sign(speed).
+struct Row {
+  double accel, speed, sign, torque;
+};
+
+// The least-squares sums over the rows in use: the 3x3 normal matrix A^T A,
+// A^T y, and the count. With three parameters they hold everything the fit
+// needs, so no row-by-parameter matrix is ever built (a 2M-sample run holds
+// its smoothed speed and acceleration, 32 MB, and nothing the size of A).
+struct NormalSums {
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d aty = Eigen::Vector3d::Zero();
+  int rows = 0;
+  void Add(const Row& r) {
+    const Eigen::Vector3d a(r.accel, r.speed, r.sign);
+    ata.noalias() += a * a.transpose();
+    aty += a * r.torque;
+    ++rows;
+  }
+};
+
+// The parameters of the scaled problem (columns of unit norm, D = their
+// norms): S = A D^-1, solve S^T S x = S^T y; beta = D^-1 x.
+struct ScaledFit {
+  Eigen::Vector3d norms;     // column norms of A
+  Eigen::Matrix3d normal;    // S^T S
+  Eigen::Vector3d beta;      // the parameters, unscaled
+};
+
+ScaledFit Solve(const NormalSums& sums) {
+  ScaledFit fit;
+  fit.norms = sums.ata.diagonal().cwiseSqrt();
+  const Eigen::Vector3d inv = fit.norms.cwiseInverse();
+  fit.normal = inv.asDiagonal() * sums.ata * inv.asDiagonal();
+  const Eigen::Vector3d x = fit.normal.ldlt().solve(inv.asDiagonal() * sums.aty);
+  fit.beta = x.cwiseProduct(inv);
+  return fit;
+}
+
+double Residual(const Row& r, const Eigen::Vector3d& beta) {
+  return r.torque - (beta[0] * r.accel + beta[1] * r.speed + beta[2] * r.sign);
+}
+
+}  // namespace
+
 absl::StatusOr<IdentificationResult> IdentifyDrive(const Telemetry& telemetry,
                                                    const IdentificationOptions& options) {
   SHUTTLE_RETURN_IF_ERROR(options.Validate());
@@ -118,106 +167,119 @@ absl::StatusOr<IdentificationResult> IdentifyDrive(const Telemetry& telemetry,
   }
   const double to_rad =
       options.velocity_unit == VelocityUnit::kMetresPerS ? kTwoPi / options.lead_m : 1.0;
-  const Eigen::ArrayXd w = Eigen::Map<const Eigen::ArrayXd>(telemetry.velocity.data(), n) * to_rad;
+  const Eigen::Map<const Eigen::ArrayXd> velocity(telemetry.velocity.data(), n);
 
-  // Smoothed speed and its derivative at every sample with a full window.
+  // Smoothed speed and its derivative at every sample with a full window
+  // (the window's fit is linear in w, so the unit is applied after it).
   const int inner = n - 2 * h;
-  Eigen::ArrayXd speed(inner), accel(inner), torque(inner);
+  Eigen::ArrayXd speed(inner), accel(inner);
   constexpr int kSamplesPerCancelCheck = 1 << 15;
   const auto cancelled = [&] { return options.cancelled && options.cancelled(); };
   for (int i = h; i < n - h; ++i) {
     if ((i - h) % kSamplesPerCancelCheck == 0 && cancelled()) {
       return absl::CancelledError("identification: cancelled while smoothing");
     }
-    const LocalFit fit = FitQuadratic(telemetry.time_s, w, i, h);
-    speed[i - h] = fit.value;
-    accel[i - h] = fit.slope;
-    torque[i - h] = telemetry.torque_n_m[i];
+    const LocalFit fit = FitQuadratic(telemetry.time_s, velocity, i, h);
+    speed[i - h] = fit.value * to_rad;
+    accel[i - h] = fit.slope * to_rad;
   }
+  const auto row = [&](int k) {
+    return Row{accel[k], speed[k], speed[k] > 0.0 ? 1.0 : -1.0, telemetry.torque_n_m[k + h]};
+  };
   IdentificationResult result;
   result.speed_threshold_rad_s =
       std::max(options.min_speed_rad_s, options.min_speed_fraction * speed.abs().maxCoeff());
-  std::vector<int> rows;
+  // in_use[k]: sample k is a row of the regression.
+  std::vector<bool> in_use(inner, false);
+  int m = 0;
   for (int k = 0; k < inner; ++k) {
     if (std::fabs(speed[k]) >= result.speed_threshold_rad_s && speed[k] != 0.0) {
-      rows.push_back(k);
+      in_use[k] = true;
+      ++m;
     } else {
       ++result.samples_below_speed;
     }
   }
-  const int m = static_cast<int>(rows.size());
   if (m < kMinRows) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "telemetry: only %d samples at or above the speed threshold of %.4g rad/s, at least %d "
         "needed",
         m, result.speed_threshold_rad_s, kMinRows));
   }
-  Eigen::MatrixXd a(m, 3);
-  Eigen::VectorXd y(m);
-  for (int r = 0; r < m; ++r) {
-    const int k = rows[r];
-    a(r, 0) = accel[k];
-    a(r, 1) = speed[k];
-    a(r, 2) = speed[k] > 0.0 ? 1.0 : -1.0;
-    y[r] = torque[k];
-  }
+  const auto sums_in_use = [&] {
+    NormalSums sums;
+    for (int k = 0; k < inner; ++k) {
+      if (in_use[k]) sums.Add(row(k));
+    }
+    return sums;
+  };
+  NormalSums sums = sums_in_use();
   // Scale columns to unit norm so the conditioning reflects excitation, not units.
-  const Eigen::Vector3d norms = a.colwise().norm().transpose();
-  if (!(norms.minCoeff() > 0.0)) {
+  if (!(sums.ata.diagonal().minCoeff() > 0.0)) {
     return absl::FailedPreconditionError(
         "telemetry: the acceleration is zero at every usable sample, so the inertia cannot be "
         "told apart; run a motion that accelerates");
   }
-  Eigen::MatrixXd scaled = a * norms.cwiseInverse().asDiagonal();
+  // The column scale stays that of the untrimmed rows, as the fit reports it.
+  const Eigen::Vector3d norms = sums.ata.diagonal().cwiseSqrt();
   // Trimmed least squares: samples whose residual exceeds outlier_sigma
   // times the RMS (the instants where the torque switches faster than the
   // smoothing window can follow) are dropped and the fit repeated.
   if (options.outlier_sigma > 0.0) {
     for (int pass = 0; pass < kTrimPasses; ++pass) {
-      const Eigen::Vector3d x0 = scaled.colPivHouseholderQr().solve(y);
-      const Eigen::VectorXd r0 = y - scaled * x0;
-      const double limit = options.outlier_sigma * std::sqrt(r0.squaredNorm() / r0.size());
-      std::vector<int> keep;
-      for (int r = 0; r < r0.size(); ++r) {
-        if (std::fabs(r0[r]) <= limit) keep.push_back(r);
+      const Eigen::Vector3d beta = Solve(sums).beta;
+      double rss = 0.0;
+      for (int k = 0; k < inner; ++k) {
+        if (in_use[k]) rss += std::pow(Residual(row(k), beta), 2);
       }
-      if (static_cast<int>(keep.size()) == r0.size() || static_cast<int>(keep.size()) < kMinRows) {
-        break;
+      const double limit = options.outlier_sigma * std::sqrt(rss / sums.rows);
+      int kept = 0;
+      for (int k = 0; k < inner; ++k) {
+        if (in_use[k] && std::fabs(Residual(row(k), beta)) <= limit) ++kept;
       }
-      result.samples_trimmed += static_cast<int>(r0.size() - keep.size());
-      Eigen::MatrixXd kept_a(keep.size(), 3);
-      Eigen::VectorXd kept_y(keep.size());
-      for (size_t r = 0; r < keep.size(); ++r) {
-        kept_a.row(r) = a.row(keep[r]);
-        kept_y[r] = y[keep[r]];
+      if (kept == sums.rows || kept < kMinRows) break;
+      result.samples_trimmed += sums.rows - kept;
+      for (int k = 0; k < inner; ++k) {
+        if (in_use[k] && !(std::fabs(Residual(row(k), beta)) <= limit)) in_use[k] = false;
       }
-      a = std::move(kept_a);
-      y = std::move(kept_y);
-      scaled = a * norms.cwiseInverse().asDiagonal();
+      sums = sums_in_use();
     }
   }
   if (cancelled()) return absl::CancelledError("identification: cancelled before the fit");
-  const int used = static_cast<int>(y.size());
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled);
-  const Eigen::VectorXd sv = svd.singularValues();
-  result.condition_number = sv[0] / sv[2];
+  const int used = sums.rows;
+  // The regressors scaled by the untrimmed rows' column norms.
+  const Eigen::Vector3d inv = norms.cwiseInverse();
+  const Eigen::Matrix3d scaled_normal = inv.asDiagonal() * sums.ata * inv.asDiagonal();
+  // Singular values of S are the square roots of the eigenvalues of S^T S.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scaled_normal);
+  const Eigen::Vector3d ev = eigen.eigenvalues().cwiseMax(0.0);  // ascending
+  result.condition_number = std::sqrt(ev[2] / ev[0]);
   if (!(result.condition_number <= kMaxConditionNumber)) {
     return absl::FailedPreconditionError(absl::StrFormat(
         "telemetry: the regressors (acceleration, speed, sign of speed) are nearly collinear "
         "(condition number %.3g): the run does not excite the three terms apart",
         result.condition_number));
   }
-  const Eigen::Vector3d x = scaled.colPivHouseholderQr().solve(y);
-  const Eigen::Vector3d beta = x.cwiseQuotient(norms);
-  const Eigen::VectorXd residual = y - a * beta;
-  const double rss = residual.squaredNorm();
-  const double tss = (y.array() - y.mean()).square().sum();
+  const Eigen::Vector3d x = scaled_normal.ldlt().solve(inv.asDiagonal() * sums.aty);
+  const Eigen::Vector3d beta = x.cwiseProduct(inv);
+  double y_sum = 0.0;
+  for (int k = 0; k < inner; ++k) {
+    if (in_use[k]) y_sum += row(k).torque;
+  }
+  const double y_mean = y_sum / used;
+  double rss = 0.0, tss = 0.0;
+  for (int k = 0; k < inner; ++k) {
+    if (!in_use[k]) continue;
+    const Row r = row(k);
+    rss += std::pow(Residual(r, beta), 2);
+    tss += std::pow(r.torque - y_mean, 2);
+  }
   result.residual_rms_n_m = std::sqrt(rss / used);
   result.r_squared = tss > 0.0 ? 1.0 - rss / tss : (rss == 0.0 ? 1.0 : 0.0);
   result.samples_used = used;
   // Covariance sigma^2 (A^T A)^-1 = sigma^2 D^-1 (S^T S)^-1 D^-1 with S = A D^-1.
   const double sigma2 = rss / (used - 3);
-  const Eigen::Matrix3d inv_normal = (scaled.transpose() * scaled).inverse();
+  const Eigen::Matrix3d inv_normal = scaled_normal.inverse();
   const double t975 = StudentT975(used - 3);
   ParameterEstimate* estimates[] = {&result.inertia, &result.viscous, &result.coulomb};
   for (int p = 0; p < 3; ++p) {

@@ -122,7 +122,7 @@ TEST_F(ExecutionTest, RunsRecordsAndSummarisesAMotion) {
   }
   EXPECT_EQ(cycles, 3);
   EXPECT_EQ(next_index, summary->telemetry_samples);  // every recorded sample streamed
-  const absl::StatusOr<v1::Run> run = context_.runs->GetRun(summary->run_id, false);
+  const absl::StatusOr<v1::Run> run = context_.runs->GetRun(summary->run_id);
   ASSERT_TRUE(run.ok()) << run.status();
   EXPECT_EQ(run->state(), v1::RUN_STATE_COMPLETED);
   EXPECT_EQ(run->summary().stop_reason(), v1::STOP_REASON_COMPLETED);
@@ -165,7 +165,7 @@ TEST_F(ExecutionTest, AClientThatGoesAwayStopsTheMotionAsCancelled) {
   EXPECT_EQ(summary->stop_reason, StopReason::kCancelled);
   EXPECT_LT(summary->completed_cycles, 200);
   EXPECT_EQ(axis_->axis->ReadStatus().state, hal::AxisState::kReady);  // ramped, not faulted
-  const absl::StatusOr<v1::Run> run = context_.runs->GetRun(summary->run_id, false);
+  const absl::StatusOr<v1::Run> run = context_.runs->GetRun(summary->run_id);
   ASSERT_TRUE(run.ok());
   EXPECT_EQ(run->state(), v1::RUN_STATE_CANCELLED);
 }

@@ -41,7 +41,7 @@ class RunStoreTest : public ::testing::Test {
 
 TEST_F(RunStoreTest, ARunGoesFromRunningToItsFinalStateWithItsSummary) {
   ASSERT_TRUE(store_->CreateRun("r1", "axis0", "{\"cycles\":2}", "").ok());
-  absl::StatusOr<v1::Run> run = store_->GetRun("r1", false);
+  absl::StatusOr<v1::Run> run = store_->GetRun("r1");
   ASSERT_TRUE(run.ok()) << run.status();
   EXPECT_EQ(run->state(), v1::RUN_STATE_RUNNING);
   EXPECT_EQ(run->axis(), "axis0");
@@ -56,7 +56,7 @@ TEST_F(RunStoreTest, ARunGoesFromRunningToItsFinalStateWithItsSummary) {
   summary.set_completed_cycles(2);
   ASSERT_TRUE(store_->FinishRun("r1", v1::RUN_STATE_COMPLETED, summary).ok());
 
-  run = store_->GetRun("r1", true);
+  run = store_->GetRun("r1", TelemetryPage{});
   ASSERT_TRUE(run.ok()) << run.status();
   EXPECT_EQ(run->state(), v1::RUN_STATE_COMPLETED);
   EXPECT_EQ(run->summary().stop_reason(), v1::STOP_REASON_COMPLETED);
@@ -64,7 +64,7 @@ TEST_F(RunStoreTest, ARunGoesFromRunningToItsFinalStateWithItsSummary) {
   EXPECT_FALSE(run->finished_at().empty());
   ASSERT_EQ(run->telemetry_size(), 3);
   for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(run->telemetry(i).time_s(), 0.001 * i);
-  EXPECT_TRUE(absl::IsNotFound(store_->GetRun("nope", false).status()));
+  EXPECT_TRUE(absl::IsNotFound(store_->GetRun("nope").status()));
 }
 
 TEST_F(RunStoreTest, AnIdempotencyKeyNamesOneRun) {
@@ -73,7 +73,7 @@ TEST_F(RunStoreTest, AnIdempotencyKeyNamesOneRun) {
   ASSERT_TRUE(store_->RunForKey("key-1").has_value());
   EXPECT_EQ(*store_->RunForKey("key-1"), "r1");
   EXPECT_FALSE(store_->RunForKey("key-2").has_value());
-  EXPECT_TRUE(absl::IsNotFound(store_->GetRun("r2", false).status()));  // nothing written
+  EXPECT_TRUE(absl::IsNotFound(store_->GetRun("r2").status()));  // nothing written
 }
 
 TEST_F(RunStoreTest, ListRunsFiltersByStateNewestFirst) {
@@ -112,7 +112,7 @@ TEST_F(RunStoreTest, ASummaryOfAnEarlierVersionKeepsHowItsRunEnded) {
   ASSERT_TRUE(parsed.ParseFromString(legacy));  // the old fields stay unknown fields
   ASSERT_TRUE(store_->CreateRun("old", "axis0", "{}", "").ok());
   ASSERT_TRUE(store_->FinishRun("old", v1::RUN_STATE_COMPLETED, parsed).ok());
-  const absl::StatusOr<v1::Run> run = store_->GetRun("old", false);
+  const absl::StatusOr<v1::Run> run = store_->GetRun("old");
   ASSERT_TRUE(run.ok()) << run.status();
   EXPECT_EQ(run->summary().stop_reason(), v1::STOP_REASON_COMPLETED);
   EXPECT_EQ(run->summary().axis_state(), v1::AXIS_STATE_ESTOPPED);
@@ -126,8 +126,8 @@ TEST_F(RunStoreTest, ARunLeftRunningReadsAsInterruptedAfterARestart) {
   store_.reset();  // the process "dies" with r1 running
   store_ = Open();
   ASSERT_NE(store_, nullptr);
-  EXPECT_EQ(store_->GetRun("r1", false)->state(), v1::RUN_STATE_INTERRUPTED);
-  EXPECT_EQ(store_->GetRun("r2", false)->state(), v1::RUN_STATE_STOPPED);
+  EXPECT_EQ(store_->GetRun("r1")->state(), v1::RUN_STATE_INTERRUPTED);
+  EXPECT_EQ(store_->GetRun("r2")->state(), v1::RUN_STATE_STOPPED);
   const absl::StatusOr<std::string> integrity = store_->IntegrityCheck();
   ASSERT_TRUE(integrity.ok());
   EXPECT_EQ(*integrity, "ok");

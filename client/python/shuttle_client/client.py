@@ -516,6 +516,14 @@ class ShuttleClient:
         return list(self._unary(self._stub.ListRuns, request).runs)
 
     def get_run(self, run_id, include_telemetry=False):
-        """One run record, with its telemetry when asked."""
-        return self._unary(self._stub.GetRun, runs_pb2.GetRunRequest(
-            run_id=run_id, include_telemetry=include_telemetry))
+        """One run record, with its telemetry when asked (every sample: the
+        server sends it a page at a time, and this follows the pages)."""
+        request = runs_pb2.GetRunRequest(run_id=run_id, include_telemetry=include_telemetry)
+        run = self._unary(self._stub.GetRun, request)
+        while (include_telemetry and run.telemetry_next_index < run.telemetry_samples
+               and run.telemetry_next_index > request.telemetry_start_index):
+            request.telemetry_start_index = run.telemetry_next_index
+            page = self._unary(self._stub.GetRun, request)
+            run.telemetry.extend(page.telemetry)
+            run.telemetry_next_index = page.telemetry_next_index
+        return run
