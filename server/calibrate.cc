@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "conversion.h"
 #include "execution.h"
+#include "plan_reports.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/time_optimal.h"
@@ -85,7 +86,9 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
       const planner::StageModel stage,
       axis != nullptr ? ResolveStageOver(request.stage(), context.catalog, axis->stage)
                       : ResolveStage(request.stage(), context.catalog, DefaultStageName(context)));
+  // The options as a Plan checks them, report models included.
   SHUTTLE_ASSIGN_OR_RETURN(const planner::ServoOptions options, ToServoOptions(request.options()));
+  SHUTTLE_RETURN_IF_ERROR(ToReportOptions(request.options(), &stage.motor).status());
   planner::VendorSettings settings = FromWire(request.vendor_settings());
   settings.timing = settings.timing.Or(options.timing);
   if (axis != nullptr) {
@@ -138,11 +141,16 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
                      "recorded run first"));
   }
   const double overhead_ms = 1e3 * (0.5 / measured_hz - modelled.move_time_s - dwell_s);
-  if (overhead_ms > planner::kMaxPerMoveOverheadMs) {
+  if (overhead_ms > planner::kMaxCalibratedOverheadMs) {
+    const double slowest_hz =
+        planner::CycleHzOf(modelled.move_time_s, 1e-3 * planner::kMaxCalibratedOverheadMs, dwell_s);
     return base::FieldOutOfRange(
         "measured_cycle_hz", measured_hz,
-        absl::StrCat("implies ", overhead_ms, " ms per move, more than the bound of ",
-                     planner::kMaxPerMoveOverheadMs, " ms"));
+        absl::StrCat("implies ", overhead_ms, " ms per move; a drive adds [0, ",
+                     planner::kMaxCalibratedOverheadMs, "] ms (its top RAS delay and verify "
+                     "time), so these settings run in [", slowest_hz, ", ", zero_overhead_hz,
+                     "] Hz: the rate measured was held up by something else (a stall, a paused "
+                     "host, a mistyped rate)"));
   }
 
   v1::CalibrateResponse out;
@@ -182,7 +190,8 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
     c.set_source(absl::StrCat("measured rate ", measured_hz, " Hz"));
     *c.mutable_vendor_settings() = ToWire(settings);
     c.set_measured_cycle_hz(measured_hz);
-    SHUTTLE_ASSIGN_OR_RETURN(*out.mutable_saved(), context.runs->SaveCalibration(std::move(c)));
+    SHUTTLE_ASSIGN_OR_RETURN(*out.mutable_saved(),
+                             context.runs->SaveCalibration(std::move(c), kMaxSavedCalibrations));
     std::lock_guard<std::mutex> lock(context.calibrations_mutex);
     context.latest_calibrations[axis->name] = out.saved();
   }

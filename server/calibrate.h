@@ -13,6 +13,9 @@
 
 namespace shuttle::server {
 
+// Saved calibrations kept per axis: a save past it removes the oldest.
+inline constexpr int kMaxSavedCalibrations = 100;
+
 // The fit, the bounds and the re-predictions. INVALID_ARGUMENT /
 // OUT_OF_RANGE name the request field: a measured rate above the
 // time-optimal bound, or above what the settings give with no drive

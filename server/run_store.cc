@@ -437,15 +437,35 @@ absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, v1::RunState 
   return runs;
 }
 
-absl::StatusOr<v1::Calibration> RunStore::SaveCalibration(v1::Calibration calibration) {
+absl::StatusOr<v1::Calibration> RunStore::SaveCalibration(v1::Calibration calibration,
+                                                          int keep_per_axis) {
   calibration.set_created_at(Now());
   std::lock_guard<std::mutex> lock(mutex_);
-  Statement s(db_, "INSERT INTO calibrations (axis, created_at, calibration) VALUES (?, ?, ?)");
-  if (!s.ok()) return SqlError(db_, "prepare calibration insert");
-  s.Text(1, calibration.axis());
-  s.Text(2, calibration.created_at());
-  s.Blob(3, calibration.SerializeAsString());
-  if (sqlite3_step(s.get()) != SQLITE_DONE) return SqlError(db_, "insert calibration");
+  SHUTTLE_RETURN_IF_ERROR(Exec("BEGIN"));
+  const auto fail = [this](const char* what) {
+    const absl::Status failed = SqlError(db_, what);
+    Exec("ROLLBACK").IgnoreError();  // the first error is the one returned
+    return failed;
+  };
+  {
+    Statement s(db_, "INSERT INTO calibrations (axis, created_at, calibration) VALUES (?, ?, ?)");
+    if (!s.ok()) return fail("prepare calibration insert");
+    s.Text(1, calibration.axis());
+    s.Text(2, calibration.created_at());
+    s.Blob(3, calibration.SerializeAsString());
+    if (sqlite3_step(s.get()) != SQLITE_DONE) return fail("insert calibration");
+    Statement prune(db_,
+                    "DELETE FROM calibrations WHERE axis = ?1 AND id NOT IN (SELECT id FROM "
+                    "calibrations WHERE axis = ?1 ORDER BY id DESC LIMIT ?2)");
+    if (!prune.ok()) return fail("prepare calibration prune");
+    prune.Text(1, calibration.axis());
+    sqlite3_bind_int(prune.get(), 2, keep_per_axis);
+    if (sqlite3_step(prune.get()) != SQLITE_DONE) return fail("prune calibrations");
+  }
+  if (absl::Status committed = Exec("COMMIT"); !committed.ok()) {
+    Exec("ROLLBACK").IgnoreError();
+    return committed;
+  }
   return calibration;
 }
 

@@ -71,8 +71,10 @@ class RunStore {
   absl::StatusOr<planner::Telemetry> ReadFitTelemetry(const std::string& run_id,
                                                       int64_t max_samples,
                                                       const std::function<bool()>& cancelled);
-  // Saves a calibration (its created_at is set here) and returns it.
-  absl::StatusOr<v1::Calibration> SaveCalibration(v1::Calibration calibration);
+  // Saves a calibration (its created_at is set here) and returns it; the
+  // axis keeps its newest `keep_per_axis`, the older ones are removed.
+  absl::StatusOr<v1::Calibration> SaveCalibration(v1::Calibration calibration,
+                                                  int keep_per_axis = 100);
   // The calibrations of `axis` (empty: every axis), newest first, at most `limit`.
   absl::StatusOr<std::vector<v1::Calibration>> ListCalibrations(const std::string& axis, int limit);
   // PRAGMA integrity_check: "ok" when the file is sound.

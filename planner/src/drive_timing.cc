@@ -29,8 +29,8 @@ absl::Status DriveTimingSettings::Validate() const {
                                      kMaxInRangeWindowCounts, "counts"));
   SHUTTLE_RETURN_IF_ERROR(
       CheckRange("per_move_overhead_ms", per_move_overhead_ms, 0.0, kMaxPerMoveOverheadMs, "ms"));
-  return CheckRange("overhead_correction_ms", overhead_correction_ms, -kMaxPerMoveOverheadMs,
-                    kMaxPerMoveOverheadMs, "ms");
+  return CheckRange("overhead_correction_ms", overhead_correction_ms, -kMaxCalibratedOverheadMs,
+                    kMaxCalibratedOverheadMs, "ms");
 }
 
 DriveTimingSettings DriveTimingSettings::Or(const DriveTimingSettings& fallback) const {

@@ -54,7 +54,20 @@ absl::Status VendorSettings::Validate(const MotorModel& motor) const {
   }
   SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
   SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("move_done_delay_ms", move_done_delay_ms));
-  return base::InField("timing", timing.Validate());
+  SHUTTLE_RETURN_IF_ERROR(base::InField("timing", timing.Validate()));
+  // The whole per-move overhead stays within its bound: the extra delay,
+  // with the drive's own at most and a calibration's correction added.
+  const double most_ms = move_done_delay_ms + kMaxRasDelayMs + kMaxMoveDoneVerifyMs +
+                         std::max(0.0, timing.overhead_correction_ms.value_or(0.0));
+  if (!timing.per_move_overhead_ms && most_ms > kMaxPerMoveOverheadMs) {
+    return base::FieldOutOfRange(
+        "move_done_delay_ms", move_done_delay_ms,
+        absl::StrCat("with the drive's own delays (up to ", kMaxRasDelayMs + kMaxMoveDoneVerifyMs,
+                     " ms) and a calibration correction of ",
+                     timing.overhead_correction_ms.value_or(0.0), " ms, a move's overhead could "
+                     "reach ", most_ms, " ms, past the bound of ", kMaxPerMoveOverheadMs, " ms"));
+  }
+  return absl::OkStatus();
 }
 
 VendorSettings RoundForDrive(VendorSettings s, const MotorModel& motor) {

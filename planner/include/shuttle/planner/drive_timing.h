@@ -84,6 +84,12 @@ inline constexpr double kMaxInRangeWindowCounts = 100000.0;
 
 // [ms] Highest per-move overhead accepted as an override.
 inline constexpr double kMaxPerMoveOverheadMs = 60000.0;
+// [ms] The most a drive can plausibly add to a move by itself: the top RAS
+// delay and the longest verify time, with 40 ms for the servo to settle. A
+// calibration (a measured rate fitted as the drive's overhead) outside
+// [0, this] measured something else (a stall, a paused host), and its
+// correction lies within +-this.
+inline constexpr double kMaxCalibratedOverheadMs = kMaxRasDelayMs + kMaxMoveDoneVerifyMs + 40.0;
 
 // The drive timing of a request: each value unset = not known (the default
 // for the point prediction, the band's range for its low and high).
@@ -96,8 +102,8 @@ struct DriveTimingSettings {
   std::optional<double> per_move_overhead_ms;
   // [ms] Added to the modelled overhead (a calibration's fitted minus
   // modelled value: it corrects the model rather than freezing one value,
-  // so settings with another lag keep theirs), in [-kMaxPerMoveOverheadMs,
-  // kMaxPerMoveOverheadMs]; the total is kept >= 0. Ignored when
+  // so settings with another lag keep theirs), in [-kMaxCalibratedOverheadMs,
+  // kMaxCalibratedOverheadMs]; the total is kept >= 0. Ignored when
   // per_move_overhead_ms is given.
   std::optional<double> overhead_correction_ms;
 
