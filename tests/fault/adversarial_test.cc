@@ -14,22 +14,13 @@
 #include <thread>
 #include <vector>
 
+#include "attack_support.h"
 #include "gtest/gtest.h"
 #include "server_process.h"
 #include "shuttle/v1/motion.grpc.pb.h"
 
 namespace shuttle::testing {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-// Stated bounds (README, "Limits"), checked here.
-constexpr double kStopAnswerBoundS = 0.25;    // Stop answered, whatever else runs
-constexpr double kStorageStopBoundS = 3.0;    // a stalled disk stops the motion by itself
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // The heaviest Plan the bounds allow: a 256-point inline curve, fixed rate,
 // 20,000 nodes, every report (about 0.2 s of one core).
@@ -44,64 +35,6 @@ v1::PlanRequest HeavyPlan() {
   r.mutable_fixed_rate()->set_cycle_hz(2.0);
   r.mutable_options()->set_nodes(20000);
   return r;
-}
-
-// What an Execute read to its end in the background saw.
-struct ExecuteOutcome {
-  grpc::Status status;
-  v1::ExecuteSummary summary;
-  std::string run_id;
-};
-
-// Reads an Execute to its end on its own thread.
-class BackgroundExecute {
- public:
-  BackgroundExecute(v1::Motion::Stub& stub, v1::ExecuteRequest request) {
-    thread_ = std::thread([this, &stub, request] {
-      grpc::ClientContext ctx;
-      ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-      auto reader = stub.Execute(&ctx, request);
-      v1::ExecuteEvent e;
-      while (reader->Read(&e)) {
-        if (e.has_accepted()) {
-          outcome_.run_id = e.accepted().run_id();
-          accepted_.store(true);
-        }
-        if (e.has_summary()) outcome_.summary = e.summary();
-      }
-      outcome_.status = reader->Finish();
-    });
-  }
-  ~BackgroundExecute() {
-    if (thread_.joinable()) thread_.join();
-  }
-  bool WaitAccepted(double seconds) {
-    const auto start = Clock::now();
-    while (!accepted_.load() && SecondsSince(start) < seconds) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return accepted_.load();
-  }
-  const ExecuteOutcome& Join() {
-    thread_.join();
-    return outcome_;
-  }
-
- private:
-  std::atomic<bool> accepted_{false};
-  ExecuteOutcome outcome_;
-  std::thread thread_;
-};
-
-// Sends Stop and returns how long it took to be answered [s].
-double TimedStop(v1::Motion::Stub& stub, grpc::Status* status) {
-  v1::StopRequest request;
-  v1::StopResponse response;
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
-  const auto start = Clock::now();
-  *status = stub.Stop(&ctx, request, &response);
-  return SecondsSince(start);
 }
 
 // Item 1: observe-role work that would fill every thread, then an operator's Stop.

@@ -21,7 +21,7 @@
 namespace shuttle::testing {
 
 ServerProcess::ServerProcess(std::vector<std::string> args, std::string run_db,
-                             std::vector<std::string> launcher) {
+                             std::vector<std::string> launcher, std::string log_path) {
   if (run_db.empty()) {
     std::random_device rd;
     run_db = ::testing::TempDir() + "shuttle-test-" + std::to_string(rd()) + ".db";
@@ -29,7 +29,9 @@ ServerProcess::ServerProcess(std::vector<std::string> args, std::string run_db,
   run_db_ = run_db;
   int out[2];
   if (pipe(out) != 0) return;
-  log_path_ = run_db_ + ".log";
+  log_path_ = log_path.empty() ? run_db_ + ".log" : log_path;
+  const char* binary = std::getenv("SHUTTLE_TEST_SHUTTLED");
+  if (binary == nullptr || *binary == '\0') binary = SHUTTLED_PATH;
   pid_ = fork();
   if (pid_ == 0) {
     dup2(out[1], STDOUT_FILENO);
@@ -37,7 +39,7 @@ ServerProcess::ServerProcess(std::vector<std::string> args, std::string run_db,
     close(out[0]);
     close(out[1]);
     std::vector<std::string> all = launcher;
-    for (const char* a : {SHUTTLED_PATH, "--listen", "127.0.0.1:0", "--run-db"}) all.push_back(a);
+    for (const char* a : {binary, "--listen", "127.0.0.1:0", "--run-db"}) all.push_back(a);
     all.push_back(run_db_);
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;

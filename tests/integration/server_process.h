@@ -19,9 +19,12 @@ class ServerProcess {
   // --run-db in a temp dir unless given) and waits until it listens.
   // A non-empty `launcher` runs shuttled under it (e.g. {"unshare", "-m",
   // "sh", "-c", "mount ... && exec \"$0\" \"$@\""}): the server's command
-  // line follows the launcher's words.
+  // line follows the launcher's words. The log goes to `log_path`, or
+  // beside the run DB. SHUTTLE_TEST_SHUTTLED, when set, names the binary
+  // instead of the build's (to measure another build with the same tests).
   explicit ServerProcess(std::vector<std::string> args = {"--clock", "accelerated"},
-                         std::string run_db = "", std::vector<std::string> launcher = {});
+                         std::string run_db = "", std::vector<std::string> launcher = {},
+                         std::string log_path = "");
   ~ServerProcess();
 
   bool started() const { return port_ > 0; }
