@@ -255,7 +255,7 @@ MotionService::Unary* MotionService::DescribeStage(Call* call, const Bytes* requ
                                                    Bytes* response) {
   // Memory only (the calibrations are read at start-up): inline.
   return Serve<v1::DescribeStageRequest, v1::StageDescription>(
-      call, request, response, Role::kObserve, Lane::kInline, kSmallRequestBound,
+      call, request, response, Role::kObserve, Lane::kInline, kDescribeStageBound,
       [this](const v1::DescribeStageRequest& r, v1::StageDescription& out) {
         return DescribeStageNow(r, out);
       });
@@ -281,13 +281,13 @@ absl::Status MotionService::StopNow(const v1::StopRequest& request, v1::StopResp
 MotionService::Unary* MotionService::Stop(Call* call, const Bytes* request, Bytes* response) {
   // On gRPC's thread, at once: no pool, no disk, a request of a few bytes.
   return Serve<v1::StopRequest, v1::StopResponse>(
-      call, request, response, Role::kOperate, Lane::kInline, kSmallRequestBound,
+      call, request, response, Role::kOperate, Lane::kInline, kStopBound,
       [this](const v1::StopRequest& r, v1::StopResponse& out) { return StopNow(r, out); });
 }
 
 MotionService::Unary* MotionService::GetRun(Call* call, const Bytes* request, Bytes* response) {
   return Serve<v1::GetRunRequest, v1::Run>(
-      call, request, response, Role::kObserve, Lane::kRecords, kSmallRequestBound,
+      call, request, response, Role::kObserve, Lane::kRecords, kGetRunBound,
       [this](const v1::GetRunRequest& r, v1::Run& out) -> absl::Status {
         std::optional<TelemetryPage> page;
         if (r.include_telemetry()) {
@@ -312,7 +312,7 @@ MotionService::Unary* MotionService::GetRun(Call* call, const Bytes* request, By
 
 MotionService::Unary* MotionService::ListRuns(Call* call, const Bytes* request, Bytes* response) {
   return Serve<v1::ListRunsRequest, v1::ListRunsResponse>(
-      call, request, response, Role::kObserve, Lane::kRecords, kSmallRequestBound,
+      call, request, response, Role::kObserve, Lane::kRecords, kListRunsBound,
       [this](const v1::ListRunsRequest& r, v1::ListRunsResponse& out) -> absl::Status {
         if (r.limit() < 0 || r.limit() > 1000) {
           return base::InvalidField("limit", r.limit(), "must be in [0, 1000]");
@@ -339,7 +339,7 @@ MotionService::Unary* MotionService::Calibrate(Call* call, const Bytes* request,
 MotionService::Unary* MotionService::ListCalibrations(Call* call, const Bytes* request,
                                                       Bytes* response) {
   return Serve<v1::ListCalibrationsRequest, v1::ListCalibrationsResponse>(
-      call, request, response, Role::kObserve, Lane::kRecords, kSmallRequestBound,
+      call, request, response, Role::kObserve, Lane::kRecords, kListCalibrationsBound,
       [this](const v1::ListCalibrationsRequest& r,
              v1::ListCalibrationsResponse& out) -> absl::Status {
         SHUTTLE_ASSIGN_OR_RETURN(out, RunListCalibrations(context_, r));
@@ -349,7 +349,7 @@ MotionService::Unary* MotionService::ListCalibrations(Call* call, const Bytes* r
 
 MotionService::Unary* MotionService::Identify(Call* call, const Bytes* request, Bytes* response) {
   return Serve<v1::IdentifyRequest, v1::IdentifyResponse>(
-      call, request, response, Role::kObserve, Lane::kIdentify, kSmallRequestBound,
+      call, request, response, Role::kObserve, Lane::kIdentify, kIdentifyBound,
       [this, call](const v1::IdentifyRequest& r, v1::IdentifyResponse& out) -> absl::Status {
         absl::StatusOr<v1::IdentifyResponse> result =
             RunIdentify(context_, r, [this, call] { return Cancelled(call); });

@@ -29,8 +29,14 @@ const RequestBound kExecuteBound{"Execute", kStageBytes + 32 * 1024};
 const RequestBound kSweepBound{"Sweep", 2 * 100000 * 8 + kStageBytes + 256 * 1024};
 // A Calibrate: settings, a measured rate, up to 1,000 strokes and a stage.
 const RequestBound kCalibrateBound{"Calibrate", kStageBytes + 32 * 1024};
-// The rest name an axis or a run and a few options.
-const RequestBound kSmallRequestBound{"request", 8 * 1024};
+// The rest name an axis or a run (256 bytes at most) and a few options.
+constexpr size_t kSmallRequestBytes = 8 * 1024;
+const RequestBound kStopBound{"Stop", kSmallRequestBytes};
+const RequestBound kDescribeStageBound{"DescribeStage", kSmallRequestBytes};
+const RequestBound kGetRunBound{"GetRun", kSmallRequestBytes};
+const RequestBound kListRunsBound{"ListRuns", kSmallRequestBytes};
+const RequestBound kIdentifyBound{"Identify", kSmallRequestBytes};
+const RequestBound kListCalibrationsBound{"ListCalibrations", kSmallRequestBytes};
 
 absl::Status CheckRequestSize(const grpc::ByteBuffer& request, const RequestBound& bound) {
   const size_t bytes = request.Length();

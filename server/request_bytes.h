@@ -25,7 +25,13 @@ extern const RequestBound kPlanBound;
 extern const RequestBound kExecuteBound;
 extern const RequestBound kSweepBound;
 extern const RequestBound kCalibrateBound;
-extern const RequestBound kSmallRequestBound;  // Stop, DescribeStage, GetRun, ListRuns, ...
+// The rest name an axis or a run and a few options.
+extern const RequestBound kStopBound;
+extern const RequestBound kDescribeStageBound;
+extern const RequestBound kGetRunBound;
+extern const RequestBound kListRunsBound;
+extern const RequestBound kIdentifyBound;
+extern const RequestBound kListCalibrationsBound;
 
 // INVALID_ARGUMENT when `request` holds more bytes than any valid request
 // of the method can (a request that large cannot be right, whatever its

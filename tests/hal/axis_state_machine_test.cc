@@ -119,6 +119,26 @@ TEST(AxisStateMachine, RunsTheLifecycle) {
   EXPECT_EQ(axis.disables, 1);
 }
 
+// A Stop counted after a motion was accepted (its stop_count read) refuses
+// that motion's start, without calling the backend; one counted before it
+// does not, and a Stop while it runs stops it.
+TEST(AxisStateMachine, AStopAfterAMotionWasAcceptedRefusesItsStart) {
+  ScriptedAxis axis;
+  ASSERT_TRUE(axis.Enable().ok());
+  const uint64_t accepted = axis.stop_count();
+  ASSERT_TRUE(axis.Stop(StopKind::kRamp).ok());  // nothing moves: counted all the same
+  EXPECT_EQ(axis.stop_count(), accepted + 1);
+  const absl::Status refused = axis.StartMove(AMove(), accepted);
+  EXPECT_TRUE(absl::IsAborted(refused)) << refused;
+  EXPECT_THAT(std::string(refused.message()), HasSubstr("nothing moved"));
+  EXPECT_EQ(axis.starts, 0);
+  EXPECT_EQ(axis.ReadStatus().state, AxisState::kReady);
+  ASSERT_TRUE(axis.StartMove(AMove(), axis.stop_count()).ok());  // accepted after the Stop
+  EXPECT_EQ(axis.starts, 1);
+  ASSERT_TRUE(axis.Stop(StopKind::kRamp).ok());
+  EXPECT_EQ(axis.ReadStatus().state, AxisState::kReady);
+}
+
 TEST(AxisStateMachine, RefusesMotionOutsideReadyWithoutCallingTheBackend) {
   ScriptedAxis axis;
   EXPECT_TRUE(absl::IsFailedPrecondition(axis.StartMove(AMove())));  // disabled
