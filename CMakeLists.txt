@@ -16,6 +16,16 @@ option(SHUTTLE_FUZZ "Build the libFuzzer targets only (needs clang)" OFF)
 option(SHUTTLE_NODE_TESTS "Register the Node.js client's test (needs node and client/node/node_modules)" ON)
 option(SHUTTLE_WITH_SFOUNDATION "Build the ClearPath adapter against Teknic's sFoundation SDK" OFF)
 set(SHUTTLE_SANITIZE "" CACHE STRING "Sanitizers for every target: '', 'address,undefined' or 'thread'")
+option(SHUTTLE_WERROR "Treat warnings as errors (the presets, hence CI, turn it on)" OFF)
+
+# One warning set for every target of the project (not for generated code).
+# Structs with default member initializers are meant to be brace-initialized
+# in part ({counts, rpm, rpm/s} leaving the rest at their defaults), which
+# -Wextra's missing-field-initializers would flag everywhere.
+set(SHUTTLE_WARNINGS -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(SHUTTLE_WERROR)
+  list(APPEND SHUTTLE_WARNINGS -Werror)
+endif()
 
 if(SHUTTLE_SANITIZE)
   add_compile_options(-fsanitize=${SHUTTLE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -48,7 +48,7 @@ set_target_properties(shuttle_planner PROPERTIES EXPORT_NAME planner POSITION_IN
 target_include_directories(shuttle_planner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_options(shuttle_planner PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(shuttle_planner PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttle_planner
   PUBLIC shuttle::base Eigen3::Eigen absl::status absl::statusor absl::inlined_vector
          absl::function_ref

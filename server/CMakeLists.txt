@@ -1,39 +1,53 @@
-# shuttled: the gRPC service, run records, config.
+# shuttled: the gRPC service and what it runs, in rooms (README, "Layout"):
+#   service/  the handlers, reactors, pools, stream slots, auth, status mapping
+#   wire/     proto <-> core conversion and wire paths, nothing else
+#   plan/     the use cases on core types: Plan, Sweep, Calibrate, Identify
+#   motion/   one motion from its record to its summary; the axes
+#   records/  SQLite: runs, telemetry, calibrations; the writer thread
+#   config/   the YAML config, the catalogue, motor files
+# Headers are included as "shuttle/server/<room>/<name>.h": the build tree's
+# include/shuttle/server is this directory.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
 
+set(SHUTTLE_SERVER_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${SHUTTLE_SERVER_INCLUDE}/shuttle)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${SHUTTLE_SERVER_INCLUDE}/shuttle/server SYMBOLIC)
+
 add_library(shuttle_server_core STATIC
-  auth.cc
-  axis_factory.cc
-  axis_registry.cc
-  plan_reports.cc
-  catalog.cc
-  config.cc
-  conversion.cc
-  conversion_execution.cc
-  execution.cc
-  grpc_status.cc
-  identify.cc
-  calibrate.cc
-  motion_service.cc
-  motor_files.cc
-  recommendation.cc
-  record_writer.cc
-  request_bytes.cc
-  request_pool.cc
-  run_store.cc
-  sweep.cc
-  wire_paths.cc)
-target_include_directories(shuttle_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(shuttle_server_core PRIVATE -Wall -Wextra)
+  config/catalog.cc
+  config/config.cc
+  config/motor_files.cc
+  motion/axis_factory.cc
+  motion/axis_registry.cc
+  motion/execution.cc
+  plan/calibrate.cc
+  plan/identify.cc
+  plan/plan_reports.cc
+  plan/recommendation.cc
+  plan/sweep.cc
+  records/record_writer.cc
+  records/run_store.cc
+  service/auth.cc
+  service/grpc_status.cc
+  service/motion_service.cc
+  service/request_bytes.cc
+  service/request_pool.cc
+  wire/conversion.cc
+  wire/conversion_execution.cc
+  wire/wire_paths.cc)
+add_library(shuttle::server_core ALIAS shuttle_server_core)
+target_include_directories(shuttle_server_core PUBLIC ${SHUTTLE_SERVER_INCLUDE})
+target_compile_options(shuttle_server_core PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttle_server_core
   PUBLIC shuttle::proto shuttle::planner shuttle::hal shuttle::hal_virtual shuttle::hal_clearpath
          gRPC::grpc++ absl::status absl::statusor absl::strings absl::time
   PRIVATE yaml-cpp SQLite::SQLite3 absl::str_format spdlog::spdlog)
 
 add_executable(shuttled main.cc)
+target_compile_options(shuttled PRIVATE ${SHUTTLE_WARNINGS})
 # Server reflection is loaded only when the config serves it: linking gRPC's
 # reflection library would register it in every server by a static
 # initializer, whatever the config says.

@@ -14,13 +14,13 @@
 #include <vector>
 
 #include "CLI/CLI.hpp"
-#include "axis_factory.h"
-#include "calibrate.h"
-#include "config.h"
+#include "shuttle/server/motion/axis_factory.h"
+#include "shuttle/server/plan/calibrate.h"
+#include "shuttle/server/config/config.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
-#include "motion_service.h"
-#include "motor_files.h"
+#include "shuttle/server/service/motion_service.h"
+#include "shuttle/server/config/motor_files.h"
 #include "shuttle/base/bounded_file.h"
 #include "shuttle/planner/motor_catalog.h"
 #include "spdlog/sinks/stdout_color_sinks.h"

@@ -5,7 +5,7 @@
 add_library(shuttle_cli_units STATIC units.cc)
 add_library(shuttle::cli_units ALIAS shuttle_cli_units)
 target_include_directories(shuttle_cli_units PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_compile_options(shuttle_cli_units PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(shuttle_cli_units PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttle_cli_units PUBLIC absl::status absl::statusor absl::strings)
 
 add_library(shuttle_cli STATIC
@@ -26,14 +26,14 @@ add_library(shuttle_cli STATIC
   targets.cc)
 add_library(shuttle::cli ALIAS shuttle_cli)
 target_include_directories(shuttle_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_compile_options(shuttle_cli PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(shuttle_cli PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttle_cli
   PUBLIC shuttle::cli_units shuttle::proto shuttle::base absl::status absl::statusor absl::strings
          Threads::Threads
   PRIVATE CLI11::CLI11 absl::str_format yaml-cpp)
 
 add_executable(shuttlectl main.cc)
-target_compile_options(shuttlectl PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(shuttlectl PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttlectl PRIVATE shuttle::cli)
 
 include(GNUInstallDirs)

@@ -17,7 +17,7 @@ add_library(shuttle_hal_clearpath STATIC
   src/units.cc)
 add_library(shuttle::hal_clearpath ALIAS shuttle_hal_clearpath)
 target_include_directories(shuttle_hal_clearpath PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_options(shuttle_hal_clearpath PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(shuttle_hal_clearpath PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttle_hal_clearpath
   PUBLIC shuttle::hal shuttle::base Threads::Threads absl::status absl::statusor absl::time
          absl::strings
@@ -75,5 +75,5 @@ endif()
 # an OBJECT library whose objects nothing consumes). Part of `all`.
 add_library(shuttle_hal_clearpath_sdk_check OBJECT src/sfoundation_node.cc)
 target_include_directories(shuttle_hal_clearpath_sdk_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sdk_double)
-target_compile_options(shuttle_hal_clearpath_sdk_check PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(shuttle_hal_clearpath_sdk_check PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttle_hal_clearpath_sdk_check PRIVATE shuttle_hal_clearpath absl::str_format)

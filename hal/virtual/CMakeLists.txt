@@ -15,7 +15,7 @@ add_library(shuttle_hal_virtual STATIC
   src/virtual_config.cc)
 add_library(shuttle::hal_virtual ALIAS shuttle_hal_virtual)
 target_include_directories(shuttle_hal_virtual PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_options(shuttle_hal_virtual PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(shuttle_hal_virtual PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttle_hal_virtual
   PUBLIC shuttle::hal shuttle::planner shuttle::base Threads::Threads absl::status
          absl::statusor absl::time

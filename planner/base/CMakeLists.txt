@@ -9,5 +9,5 @@ set_target_properties(shuttle_base PROPERTIES EXPORT_NAME base POSITION_INDEPEND
 target_include_directories(shuttle_base PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_options(shuttle_base PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(shuttle_base PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttle_base PUBLIC absl::status absl::statusor absl::strings)

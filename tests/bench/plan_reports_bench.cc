@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "benchmark/benchmark.h"
-#include "conversion.h"
+#include "shuttle/server/wire/conversion.h"
 #include "shuttle/planner/closed_form.h"
 #include "shuttle/planner/energy.h"
 #include "shuttle/planner/feasible_settings.h"

@@ -52,7 +52,7 @@ struct StopFigure {
 
 // An Execute moves; `callers` send junk Plans without pause from their own
 // connections; then an operator's Stop.
-StopFigure StopUnderJunk(const ServerProcess& server, int callers,
+StopFigure StopUnderJunk(int callers,
                          const std::function<std::shared_ptr<grpc::Channel>()>& channel,
                          const std::string& operate_token, const std::string& junk_token) {
   static const std::string junk = JunkPlanBytes();
@@ -92,7 +92,7 @@ TEST(StopPath, JunkRequestsHoldUpNoStop) {
   ASSERT_TRUE(server.started());
   for (int callers : {2, 4, 8, 16}) {
     const StopFigure f =
-        StopUnderJunk(server, callers, [&] { return server.Channel(); }, "", "");
+        StopUnderJunk(callers, [&] { return server.Channel(); }, "", "");
     std::printf("junk Plans (1,000,000 empty curve points, 2 MB) from %2d callers: Stop answered in "
                 "%6.1f ms (bound %.0f), axis at rest %6.1f ms later (bound %.0f); %d junk calls\n",
                 callers, f.answered_s * 1e3, kStopAnswerBoundS * 1e3, f.at_rest_s * 1e3,
@@ -113,7 +113,7 @@ TEST(StopPath, UnauthenticatedJunkOverTlsHoldsUpNoStop) {
   ASSERT_TRUE(server.started());
   for (int callers : {4, 8, 16}) {
     const StopFigure f = StopUnderJunk(
-        server, callers, [&] { return tls.Channel(server); }, TlsServer::kOperateToken, "");
+        callers, [&] { return tls.Channel(server); }, TlsServer::kOperateToken, "");
     std::printf("TLS, junk Plans with no token from %2d callers: Stop answered in %6.1f ms (bound "
                 "%.0f), axis at rest %6.1f ms later (bound %.0f); %d junk calls\n",
                 callers, f.answered_s * 1e3, kStopAnswerBoundS * 1e3, f.at_rest_s * 1e3,
@@ -125,23 +125,22 @@ TEST(StopPath, UnauthenticatedJunkOverTlsHoldsUpNoStop) {
   }
 }
 
-// 300 rounds of an Execute and a Stop 0-3 ms after it. Once the server has
-// the Execute (its initial metadata has come), a Stop answered before the
-// motion is accepted must end it without moving: no such run completes.
-// Half the Executes carry a plan (the server plans before it moves), half
-// vendor settings. Sent without waiting for the server, the Stop may even
+// 300 rounds of an Execute and a Stop 0-3 ms after it. Once the server
+// holds the Execute (its initial metadata has come), the Stop applies to
+// it: it is refused at its start with nothing moved, or stopped while it
+// moves; it never completes (a run of 1,000 cycles outlasts the Stop's
+// way). Half the Executes carry a plan (the server plans before it moves),
+// half vendor settings. Sent without waiting for the server, the Stop may
 // leave before the Execute does (the Execute starts on another thread):
-// then it stops nothing, and the run may rightly complete; those rounds
-// are only counted.
+// then it stops nothing, and those rounds are only counted.
 TEST(StopPath, AStopAnsweredBeforeTheMotionStartsIsObeyed) {
   std::mt19937 rng(29);
   std::uniform_int_distribution<int> delay_us(0, 3000);
   v1::ExecuteRequest planned;
   planned.mutable_plan()->mutable_max_rate()->set_stroke_m(0.01);
-  planned.mutable_plan()->mutable_options()->set_nodes(20000);  // a few ms of planning
-  planned.set_cycles(20);
+  planned.set_cycles(1000);
   for (const bool wait_held : {false, true}) {
-    int stop_first = 0, completed_after_stop = 0, unmoved = 0, stopped = 0;
+    int completed = 0, unmoved = 0, stopped_moving = 0;
     std::unique_ptr<ServerProcess> server;
     std::unique_ptr<v1::Motion::Stub> stub;
     for (int round = 0; round < 300; ++round) {
@@ -154,40 +153,39 @@ TEST(StopPath, AStopAnsweredBeforeTheMotionStartsIsObeyed) {
         ASSERT_TRUE(server->started());
         stub = server->Stub();
       }
-      BackgroundExecute execute(*stub, round % 2 == 0 ? ReferenceSettingsMove(20, 12800) : planned,
-                                "", 30);
-      if (wait_held) ASSERT_TRUE(execute.WaitHeld(10.0));
+      BackgroundExecute execute(*stub, round % 2 == 0 ? ReferenceSettingsMove(1000, 12800) : planned,
+                                "", 60);
+      if (wait_held) {
+        ASSERT_TRUE(execute.WaitHeld(10.0));
+      }
       std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
       grpc::Status stop_status;
       TimedStop(*stub, &stop_status);
-      const auto answered_at = Clock::now();
       const ExecuteOutcome& out = execute.Join();
       ASSERT_TRUE(stop_status.ok()) << stop_status.error_message();
-      if (out.status.error_code() == grpc::ABORTED) ++stopped;
-      // Refused at its start: it says so, and nothing of it moved.
-      if (out.status.error_message().find("nothing moved") != std::string::npos) {
+      if (out.status.ok()) {
+        ++completed;
+        if (wait_held) ADD_FAILURE() << "round " << round << ": the run completed after a Stop";
+      } else if (out.status.error_message().find("nothing moved") != std::string::npos) {
+        // Refused at its start: it says so, and nothing of it moved.
         ++unmoved;
         EXPECT_EQ(out.summary.completed_cycles(), 0) << "round " << round;
         EXPECT_EQ(out.telemetry_samples, 0) << "round " << round;
-      }
-      const bool before_accepted = !out.accepted || answered_at < out.accepted_at;
-      if (!before_accepted) continue;  // the motion had begun: it may even have completed
-      ++stop_first;
-      if (out.status.ok()) {
-        ++completed_after_stop;
-        if (wait_held) {
-          ADD_FAILURE() << "round " << round << ": a Stop answered before the motion was "
-                        << "accepted, and the run completed";
-        }
+      } else if (out.summary.stop_reason() == v1::STOP_REASON_STOPPED) {
+        ++stopped_moving;
+      } else if (wait_held) {
+        ADD_FAILURE() << "round " << round << ": " << out.status.error_code() << " "
+                      << out.status.error_message();
       }
     }
-    std::printf("%s: of 300 rounds, the Stop was answered before Accepted in %d, of which %d "
-                "completed; %d refused at their start with nothing moved; %d ended ABORTED\n",
-                wait_held ? "Stop once the server holds the Execute"
+    std::printf("%s: of 300 rounds, %d refused at their start with nothing moved, %d stopped "
+                "while they moved, %d completed\n",
+                wait_held ? "Stop 0-3 ms after the server holds the Execute"
                           : "Stop 0-3 ms after starting the Execute's thread, not waiting",
-                stop_first, completed_after_stop, unmoved, stopped);
+                unmoved, stopped_moving, completed);
     if (wait_held) {
-      EXPECT_EQ(completed_after_stop, 0);
+      EXPECT_EQ(completed, 0);
+      EXPECT_EQ(unmoved + stopped_moving, 300);
       EXPECT_GT(unmoved, 0) << "no round tested a Stop before the motion began";
     }
   }

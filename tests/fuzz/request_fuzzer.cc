@@ -12,15 +12,15 @@
 #include <string>
 #include <vector>
 
-#include "calibrate.h"
-#include "config.h"
-#include "conversion.h"
-#include "request_bytes.h"
-#include "service_context.h"
+#include "shuttle/server/plan/calibrate.h"
+#include "shuttle/server/config/config.h"
+#include "shuttle/server/wire/conversion.h"
+#include "shuttle/server/service/request_bytes.h"
+#include "shuttle/server/service/service_context.h"
 #include "google/protobuf/message.h"
 #include "shuttle/v1/plan.pb.h"
 #include "shuttle/v1/sweep.pb.h"
-#include "sweep.h"
+#include "shuttle/server/plan/sweep.h"
 
 namespace {
 

@@ -36,7 +36,9 @@ TEST(Envelope, SegmentsAgreeWithPointEvaluation) {
   EXPECT_EQ(drive.front().speed_lo, 0.0);
   EXPECT_NEAR(drive.back().speed_hi, env->speed_cap_rad_s(), 1e-12);
   for (size_t i = 0; i < drive.size(); ++i) {
-    if (i > 0) EXPECT_EQ(drive[i].speed_lo, drive[i - 1].speed_hi) << "contiguous";
+    if (i > 0) {
+      EXPECT_EQ(drive[i].speed_lo, drive[i - 1].speed_hi) << "contiguous";
+    }
     for (double u : {0.0, 0.3, 0.7, 1.0}) {
       const double w = drive[i].speed_lo + u * (drive[i].speed_hi - drive[i].speed_lo);
       EXPECT_NEAR(drive[i].At(w) * env->inertia_kg_m2(), env->DriveTorque(w), 1e-9);

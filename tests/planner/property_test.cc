@@ -122,7 +122,9 @@ TEST(Property, MaxRateFallsAsStrokeGrowsAndAsLoadGrows) {
       // at its last point, below the cap) a step overshoots the cliff by an
       // amount that depends on the inertia, and the scheme is not monotone
       // in load at all: no check there (physical mode is checked above).
-      if (!HasCliff(stage)) EXPECT_LE(c->cycle_hz, a->cycle_hz * (1 + 1e-10));
+      if (!HasCliff(stage)) {
+        EXPECT_LE(c->cycle_hz, a->cycle_hz * (1 + 1e-10));
+      }
     }
     // Strokes shrink as rates grow (not in paper mode over a cliff, as above).
     const auto s1 = PlanStrokeForRate(stage, {a->cycle_hz * 1.2, options});

@@ -189,7 +189,9 @@ TEST(ReportModelProperty, TimeOptimalBeatsEveryDiscretisedAdmissibleProfile) {
     ASSERT_TRUE(std::isfinite(coarse) && std::isfinite(fine));
     EXPECT_GE(coarse, m.move_time_s * (1.0 - 1e-12)) << "the DP found a faster admissible motion";
     EXPECT_GE(fine, m.move_time_s * (1.0 - 1e-12)) << "the DP found a faster admissible motion";
-    if (u_top < cap2) EXPECT_FALSE(top_fine) << "the speed grid's top limited the search";
+    if (u_top < cap2) {
+      EXPECT_FALSE(top_fine) << "the speed grid's top limited the search";
+    }
     const double gap = fine / m.move_time_s - 1.0;
     const double coarse_gap = coarse / m.move_time_s - 1.0;
     EXPECT_LT(gap, 0.08) << "the DP search did not come near the optimum";
@@ -334,7 +336,9 @@ TEST(ReportModelProperty, FeasibleSettingsAreFollowedAndNoVelocityLimitDoesBette
       const double w = v_lim * i / 1000.0;
       fails |= env->DriveTorque(w) / env->inertia_kg_m2() < a_cmd * (1 - 1e-9);
     }
-    if (fails) EXPECT_FALSE(g.followable);
+    if (fails) {
+      EXPECT_FALSE(g.followable);
+    }
     if (!g.followable) {
       const double w0 = RpmToRadPerS(g.first_failing_speed_rpm);
       const double w1 = RpmToRadPerS(g.failing_until_rpm);

@@ -199,7 +199,9 @@ TEST(TimeOptimal, SampledCycleReachesTheStrokeOnTheEnvelope) {
     for (Eigen::Index k = 0; k + 1 < cycle.size(); ++k) {
       x += 0.5 * (cycle.velocity_m_s[k] + cycle.velocity_m_s[k + 1]) *
            (cycle.time_s[k + 1] - cycle.time_s[k]);
-      if (k + 1 == 1000) EXPECT_NEAR(x, stroke, 2e-3 * stroke);
+      if (k + 1 == 1000) {
+        EXPECT_NEAR(x, stroke, 2e-3 * stroke);
+      }
     }
   }
 }

@@ -1,7 +1,7 @@
 // Who may call what (auth.h), on the credentials a call presents: bearer
 // tokens per role, mTLS certificate names per role, the scheme's case, the
 // two refusals. (Over real sockets, with TLS: tests/security.)
-#include "auth.h"
+#include "shuttle/server/service/auth.h"
 
 #include <string>
 #include <vector>

@@ -1,7 +1,7 @@
 // The server config: defaults, typed parsing, the config's own stages,
 // errors that name the key (and list the valid ones), the example in
 // deploy/examples, and no crash on malformed YAML (a fuzzer finding).
-#include "config.h"
+#include "shuttle/server/config/config.h"
 
 #include <cstdio>
 #include <fstream>

@@ -1,6 +1,6 @@
 // The conversion layer's edge cases: stages that must survive the round trip
 // to the wire, and reports that must stay finite.
-#include "conversion.h"
+#include "shuttle/server/wire/conversion.h"
 
 #include <cmath>
 

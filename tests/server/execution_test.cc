@@ -10,7 +10,7 @@
 #include <variant>
 #include <vector>
 
-#include "execution_steps.h"
+#include "shuttle/server/motion/execution_steps.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "shuttle/hal/virtual/virtual_axis.h"
@@ -114,7 +114,9 @@ TEST_F(ExecutionTest, RunsRecordsAndSummarisesAMotion) {
   int cycles = 0;
   int64_t next_index = 0;
   for (const ExecutionEvent& e : events) {
-    if (const auto* cycle = std::get_if<CycleCompleted>(&e)) EXPECT_EQ(cycle->cycle, ++cycles);
+    if (const auto* cycle = std::get_if<CycleCompleted>(&e)) {
+      EXPECT_EQ(cycle->cycle, ++cycles);
+    }
     if (const auto* batch = std::get_if<TelemetryBatch>(&e)) {
       EXPECT_EQ(batch->first_index, next_index);  // no gap
       next_index += static_cast<int64_t>(batch->samples.size());

@@ -1,7 +1,7 @@
 // absl::Status -> grpc::Status: codes one to one, the BadRequest violation
 // naming the field in the wire's spelling, cut messages that stay UTF-8,
 // the core's typed details passed on and nothing else.
-#include "grpc_status.h"
+#include "shuttle/server/service/grpc_status.h"
 
 #include <optional>
 #include <string>
@@ -14,7 +14,7 @@
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/quote.h"
 #include "shuttle/v1/plan.pb.h"
-#include "wire_paths.h"
+#include "shuttle/server/wire/wire_paths.h"
 
 namespace shuttle::server {
 namespace {

@@ -1,6 +1,6 @@
 // Motor files of the server's config: read from disk, parsed with the
 // planner's catalogue format.
-#include "motor_files.h"
+#include "shuttle/server/config/motor_files.h"
 
 #include <cstdio>
 #include <string>

@@ -1,6 +1,6 @@
 // RunOrderedChunks: every chunk once, consumed in index order, never more
 // than the window computed ahead, an early stop waits for running work.
-#include "ordered_chunks.h"
+#include "shuttle/server/plan/ordered_chunks.h"
 
 #include <atomic>
 #include <chrono>

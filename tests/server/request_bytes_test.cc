@@ -1,21 +1,21 @@
 // Raw requests: sized before they are read, parsed where the work runs, and
 // refused for an enum value their schema does not define; the stream slots'
 // two kinds; the per-key gate; run ids.
-#include "request_bytes.h"
+#include "shuttle/server/service/request_bytes.h"
 
 #include <thread>
 #include <unordered_set>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "idempotency_keys.h"
-#include "run_store.h"
+#include "shuttle/server/motion/idempotency_keys.h"
+#include "shuttle/server/records/run_store.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/v1/execute.pb.h"
 #include "shuttle/v1/motion.pb.h"
 #include "shuttle/v1/plan.pb.h"
 #include "shuttle/v1/sweep.pb.h"
-#include "stream_slots.h"
+#include "shuttle/server/service/stream_slots.h"
 
 namespace shuttle::server {
 namespace {

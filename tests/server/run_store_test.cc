@@ -1,7 +1,7 @@
 // The run store on a real SQLite file: a run from created to finished, the
 // idempotency key, the state filter, telemetry in order, and a run left
 // running by a process that died read back as interrupted.
-#include "run_store.h"
+#include "shuttle/server/records/run_store.h"
 
 #include <cstdio>
 #include <memory>

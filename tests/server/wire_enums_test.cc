@@ -6,11 +6,11 @@
 #include <set>
 #include <string>
 
-#include "conversion.h"
-#include "execution.h"
+#include "shuttle/server/wire/conversion.h"
+#include "shuttle/server/motion/execution.h"
 #include "google/protobuf/descriptor.h"
 #include "gtest/gtest.h"
-#include "run_store.h"
+#include "shuttle/server/records/run_store.h"
 #include "shuttle/v1/execute.pb.h"
 #include "shuttle/v1/runs.pb.h"
 #include "shuttle/wire/enum_label.h"

@@ -23,12 +23,6 @@ constexpr double kAcceleratedChunkS = 10e-3;
 // catching up and re-bases its origin.
 constexpr Clock::duration kMaxLag = std::chrono::milliseconds(50);
 
-// Returns `d` as a chrono duration, clamped to [0, 24 h].
-Clock::duration ToClock(absl::Duration d) {
-  const absl::Duration clamped = std::clamp(d, absl::ZeroDuration(), absl::Hours(24));
-  return std::chrono::duration_cast<Clock::duration>(absl::ToChronoNanoseconds(clamped));
-}
-
 TelemetryChannelOptions TelemetryFor(const VirtualAxisConfig& config) {
   return {config.telemetry_buffer_samples, config.clock == ClockMode::kAccelerated
                                                ? TelemetryOverflow::kBackpressure

@@ -3,7 +3,7 @@
 # node. No SDK, no hardware.
 add_library(shuttle_clearpath_test_support STATIC fake_clearpath_node.cc axis_test_support.cc)
 target_include_directories(shuttle_clearpath_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(shuttle_clearpath_test_support PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(shuttle_clearpath_test_support PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttle_clearpath_test_support PUBLIC shuttle::hal_clearpath GTest::gtest)
 
 shuttle_add_gtest(hal_clearpath_logic_test unit

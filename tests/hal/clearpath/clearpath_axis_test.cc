@@ -201,7 +201,9 @@ TEST(ClearPathAxisTelemetryTest, SamplesFlowInSiUnitsAndDrainWhenMotionEnds) {
     const AxisSample& sample = samples[i];
     EXPECT_GE(sample.position_m, -1e-12) << i;
     EXPECT_LE(sample.position_m, stroke_m + 1e-12) << i;
-    if (i > 0) EXPECT_GE(sample.time_s, samples[i - 1].time_s) << i;
+    if (i > 0) {
+      EXPECT_GE(sample.time_s, samples[i - 1].time_s) << i;
+    }
     if (sample.velocity_m_s != 0.0) {
       saw_motion = true;
       // The fake runs 1000 counts in 20 ms: 1000/6400 rev / 0.02 s * 5 mm.

@@ -4,7 +4,7 @@
 # faults).
 add_library(shuttle_virtual_test_support STATIC virtual_test_support.cc)
 target_include_directories(shuttle_virtual_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(shuttle_virtual_test_support PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(shuttle_virtual_test_support PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttle_virtual_test_support PUBLIC shuttle::hal_virtual GTest::gtest)
 
 shuttle_add_gtest(hal_virtual_rate_test unit

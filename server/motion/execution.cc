@@ -1,0 +1,523 @@
+// The motion runner: lease, record, start, stream, stop, summarise.
+#include "shuttle/server/motion/execution.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "shuttle/server/plan/calibrate.h"
+#include "shuttle/server/wire/conversion.h"
+#include "shuttle/server/motion/execution_steps.h"
+#include "shuttle/server/service/grpc_status.h"
+#include "shuttle/base/field_error.h"
+#include "shuttle/base/status_macros.h"
+#include "shuttle/hal/cycle_meter.h"
+#include "shuttle/planner/vendor.h"
+#include "spdlog/spdlog.h"
+
+namespace shuttle::server {
+namespace {
+
+constexpr absl::Duration kBatchPeriod = absl::Milliseconds(20);
+constexpr size_t kMaxBatchSamples = 2000;
+constexpr absl::Duration kStoreWait = absl::Milliseconds(3);
+// [s] How long a simulation paced by its reader waits for room in the record
+// queue before the disk counts as stalled.
+constexpr double kPacedRecordWaitS = 10.0;
+
+// The accepted event of a motion whose summary holds its prediction and
+// settings (with the drive timing they were predicted with).
+AcceptedMotion AcceptedFrom(const ExecutionSummary& summary) {
+  AcceptedMotion accepted;
+  accepted.run_id = summary.run_id;
+  accepted.axis = summary.axis;
+  accepted.predicted_cycle_hz = summary.predicted_cycle_hz;
+  accepted.predicted_cycle_hz_low = summary.predicted_cycle_hz_low;
+  accepted.predicted_cycle_hz_high = summary.predicted_cycle_hz_high;
+  accepted.per_move_overhead_ms = summary.per_move_overhead_ms;
+  accepted.vendor_settings = summary.vendor_settings;
+  return accepted;
+}
+
+// Replays a recorded run for a repeated idempotency key, if the key was
+// given for this same axis and request.
+absl::StatusOr<ExecutionSummary> Replay(ServiceContext& context, const std::string& run_id,
+                                        const ExecutionRequest& request, EventSink& sink) {
+  SHUTTLE_ASSIGN_OR_RETURN(const v1::Run run, context.runs->GetRun(run_id));
+  SHUTTLE_ASSIGN_OR_RETURN(const AxisEntry* axis, context.axes.Find(request.axis));
+  if (run.axis() != axis->name || run.request_json() != request.request_json) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "idempotency_key = '", request.idempotency_key, "': already used by run ", run_id,
+        " on axis '", run.axis(), "' with ",
+        run.axis() != axis->name ? "another axis" : "another request",
+        "; a key names one request: use a new key"));
+  }
+  ExecutionSummary summary = FromWire(run.summary());
+  summary.run_id = run_id;
+  summary.axis = run.axis();
+  AcceptedMotion accepted = AcceptedFrom(summary);
+  accepted.replayed = true;
+  sink.Send(std::move(accepted));
+  if (run.state() == v1::RUN_STATE_RUNNING) {
+    return absl::AlreadyExistsError(
+        absl::StrCat("idempotency_key: run ", run_id, " with this key is still running"));
+  }
+  if (run.state() == v1::RUN_STATE_INTERRUPTED) {
+    // The record as the server left it when it stopped: what it predicted
+    // and the samples it stored. It never moves again by itself.
+    summary.stop_reason = StopReason::kInterrupted;
+    summary.telemetry_samples = run.telemetry_samples();
+    summary.detail = absl::StrCat(
+        "the server stopped while run ", run_id, " moved (killed, crashed or lost power); its "
+        "record keeps the ", run.telemetry_samples(), " samples stored by then; nothing moved "
+        "again: use a new key to run it again");
+  }
+  sink.Send(summary);
+  return summary;
+}
+
+// UNAVAILABLE when the run database's disk has less than kMinFreeRecordBytes
+// free: a record that cannot grow would stop the motion at once, or let it
+// run unrecorded.
+absl::Status CheckRoomForRecord(RunStore& runs) {
+  SHUTTLE_ASSIGN_OR_RETURN(const uint64_t free_bytes, runs.FreeBytes());
+  if (free_bytes >= kMinFreeRecordBytes) return absl::OkStatus();
+  return absl::UnavailableError(absl::StrCat(
+      "storage: the run database's disk (", runs.directory(), ") has ", free_bytes,
+      " bytes free, less than the ", kMinFreeRecordBytes,
+      " a run needs to start; nothing moves until it has room"));
+}
+
+absl::Status ValidateExecution(const ExecutionRequest& request, double axis_hz) {
+  if (request.cycles < 1 || request.cycles > 1000000) {
+    return base::InvalidField("cycles", request.cycles, "must be in [1, 1000000]");
+  }
+  if (!(request.telemetry_hz == 0.0 ||
+        (request.telemetry_hz >= 1.0 && request.telemetry_hz <= axis_hz))) {
+    return base::InvalidField("telemetry_hz", request.telemetry_hz,
+                              absl::StrCat("must be 0 (the axis rate) or in [1, ", axis_hz,
+                                           "] Hz, the axis's telemetry rate"));
+  }
+  return absl::OkStatus();
+}
+
+// Names the request field a settings error belongs to: raw settings' own
+// field under "vendor_settings.", or the plan as a whole ("plan") when the
+// settings were planned.
+absl::Status AtSettingsField(const absl::Status& status, SettingsOrigin origin) {
+  if (status.ok()) return status;
+  if (origin == SettingsOrigin::kVendorSettings) {
+    // VendorSettings on the wire holds the drive timing flat.
+    return FromRequest(status, {{"", "vendor_settings"}, {"timing", "vendor_settings"}});
+  }
+  // The plan as a whole, its message saying which setting.
+  return base::OnField(
+      "plan", FromRequest(status, {{"", "vendor_settings"}, {"timing", "vendor_settings"}}),
+      "the planned settings: ");
+}
+
+}  // namespace
+
+planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
+                                       const hal::AxisDescription& axis,
+                                       std::optional<double> correction_ms) {
+  planner::VendorSettings out = settings;
+  planner::DriveTimingSettings known;
+  known.overhead_correction_ms = correction_ms;
+  const hal::DriveTiming& t = axis.drive_timing;
+  if (!t.source.empty()) {  // else the backend does not say: the defaults and band
+    known.ras_delay_ms = t.ras_delay_ms;
+    known.move_done_verify_ms = t.move_done_verify_ms;
+    known.in_range_window_counts = t.in_range_window_counts;
+  }
+  out.timing = settings.timing.Or(known);
+  return out;
+}
+
+absl::StatusOr<PreparedMotion> PrepareMotion(ServiceContext& context,
+                                             const ExecutionRequest& request) {
+  SHUTTLE_ASSIGN_OR_RETURN(const AxisEntry* entry, context.axes.Find(request.axis));
+  const double axis_hz = entry->default_telemetry_hz > 0 ? entry->default_telemetry_hz : 1000.0;
+  SHUTTLE_RETURN_IF_ERROR(ValidateExecution(request, axis_hz));
+  if (context.shutting_down.load()) return absl::UnavailableError("the server is shutting down");
+  SHUTTLE_ASSIGN_OR_RETURN(AxisLease lease, context.axes.Acquire(request.axis));
+  PreparedMotion m(std::move(lease));
+  m.axis_hz = axis_hz;
+  // An operator's Stop from here on stops this motion, even one that comes
+  // before it has started.
+  m.operator_stops_before = m.lease->operator_stops.load();
+  hal::Axis& axis = *m.lease->axis;
+  const planner::StageModel& stage = m.lease->stage;
+
+  // Bad settings are refused here, before a record or any motion, naming
+  // the request field they came from.
+  SHUTTLE_RETURN_IF_ERROR(AtSettingsField(
+      planner::VendorSettings(request.settings).Validate(stage.motor), request.settings_from));
+  m.move =
+      hal::VendorMove{request.settings.distance_counts, request.settings.vel_limit_rpm,
+                      request.settings.acc_limit_rpm_s, request.settings.dwell_ms, request.cycles};
+  SHUTTLE_RETURN_IF_ERROR(
+      AtSettingsField(hal::ValidateVendorMove(axis.Describe(), m.move), request.settings_from));
+  m.before = axis.ReadStatus();
+  if (m.before.state == hal::AxisState::kDisabled) {
+    SHUTTLE_RETURN_IF_ERROR(axis.Enable());
+    m.before = axis.ReadStatus();
+  }
+  if (m.before.state != hal::AxisState::kReady) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("axis '", m.lease->name, "' is ", hal::AxisStateName(m.before.state),
+                     m.before.fault.empty() ? "" : absl::StrCat(" (", m.before.fault, ")"),
+                     ": clear it (Stop with clear) before moving"));
+  }
+
+  // The drive's timing: the request's values, else the axis's own (read
+  // from the drive at the enable above, or configured), with its saved
+  // calibration.
+  std::optional<double> correction_ms;
+  if (std::optional<v1::Calibration> c = LatestCalibration(context, m.lease->name)) {
+    correction_ms = c->overhead_correction_ms();
+  }
+  m.predicted_settings = WithAxisTiming(request.settings, axis.Describe(), correction_ms);
+  absl::StatusOr<planner::VendorPrediction> prediction = planner::PredictVendorCycle(
+      request.model.value_or(stage), planner::EnvelopeOptions{}, m.predicted_settings);
+  // With the axis's timing merged in, a timing value out of range may be
+  // the axis's (or its calibration's); it is named where the settings hold it.
+  if (!prediction.ok()) {
+    return FromRequest(prediction.status(), {{"vendor_settings.timing", "vendor_settings"}});
+  }
+  m.prediction = *std::move(prediction);
+  return m;
+}
+
+MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& request,
+                         PreparedMotion& motion,
+                         const std::shared_ptr<RecordWriter::Recording>& recording, EventSink& sink,
+                         const std::atomic<int>& stop_cause, bool stream_alive) {
+  hal::Axis& axis = *motion.lease->axis;
+  const planner::StageModel& stage = motion.lease->stage;
+  const std::string& run_id = recording->run_id();
+  // Every sample read counts, decimated or not: the meter sees the motion
+  // at the axis's own telemetry rate.
+  MotionTrace trace(motion.before.last.position_m,
+                    planner::CountsToStroke(stage, request.settings.distance_counts));
+  trace.stream_alive = stream_alive;
+  const int decimate =
+      request.telemetry_hz > 0.0
+          ? std::max(1, static_cast<int>(std::lround(motion.axis_hz / request.telemetry_hz)))
+          : 1;
+  // An axis paced by its reader (a simulation) waits for a slow disk; real
+  // motion never does.
+  const absl::Duration wait_for_room = axis.Describe().capabilities.paced_by_reader
+                                           ? absl::Seconds(kPacedRecordWaitS)
+                                           : absl::ZeroDuration();
+  std::vector<hal::AxisSample> samples;
+  std::vector<hal::AxisSample> batch;  // the kept (decimated) samples of one read
+  int64_t sample_index = 0;  // samples kept (queued for the record, and streamed)
+  int64_t seen = 0;          // samples read from the axis
+  const auto stream_stored = [&] { StreamStored(*recording, sink, trace); };
+  const auto stop_axis = [&](StopReason reason, std::string detail) {
+    if (trace.stop.has_value()) return;
+    // A stop the axis refuses is said in the summary; the loop goes on
+    // reading until the axis reports it no longer moves.
+    if (absl::Status stopped = axis.Stop(hal::StopKind::kRamp); !stopped.ok()) {
+      spdlog::error("run {}: stopping the axis: {}", run_id, stopped.ToString());
+      absl::StrAppend(&detail, "; the stop failed: ", stopped.message());
+    }
+    trace.stop = StopOutcome{reason, std::move(detail)};
+  };
+
+  while (true) {
+    const int cause = stop_cause.load();
+    if (cause == static_cast<int>(StopCause::kDeadline)) {
+      stop_axis(StopReason::kDeadline, "the call's deadline passed");
+    } else if (cause == static_cast<int>(StopCause::kShutdown) || context.shutting_down.load()) {
+      stop_axis(StopReason::kShutdown, "the server is shutting down");
+    } else if (cause != 0 || !trace.stream_alive) {
+      stop_axis(StopReason::kCancelled,
+                sink.ReaderStalled() ? "the client stopped reading: its stream's buffer is full"
+                                     : "the client went away or cancelled");
+    }
+    // One batch per ~20 ms of wall time (or 2000 samples): few, full
+    // messages and transactions rather than one per sample. Reading
+    // telemetry is also what keeps the axis's host watchdog fed.
+    samples.clear();
+    const absl::Time batch_end = absl::Now() + kBatchPeriod;
+    while (samples.size() < kMaxBatchSamples) {
+      const absl::Duration left = batch_end - absl::Now();
+      if (left <= absl::ZeroDuration()) break;
+      const size_t got = axis.ReadTelemetry(samples, kMaxBatchSamples - samples.size(), left);
+      if (got == 0 && !axis.ReadStatus().motion_running) break;
+    }
+    batch.clear();
+    for (const hal::AxisSample& s : samples) {
+      trace.max_following_error_m =
+          std::max(trace.max_following_error_m, std::fabs(s.commanded_position_m - s.position_m));
+      trace.peak_torque_n_m = std::max(trace.peak_torque_n_m, std::fabs(s.torque_n_m));
+      if (auto period = trace.cycles.Add(s); period.has_value() && trace.stream_alive) {
+        trace.stream_alive = sink.Send(CycleCompleted{trace.cycles.cycles(), *period});
+      }
+      if (seen++ % decimate != 0) continue;
+      batch.push_back(s);
+    }
+    if (!batch.empty()) {
+      const int64_t first = sample_index;
+      sample_index += static_cast<int64_t>(batch.size());
+      if (request.stream_telemetry && trace.stream_alive) {
+        trace.unstored.push_back(TelemetryBatch{first, batch});  // the record takes `batch`
+      }
+      // Queued for the record (the writer's thread puts it in the record's
+      // wire form); a write that cannot keep up or fails stops the motion:
+      // no motion goes on unrecorded.
+      if (absl::Status queued =
+              context.records->Append(recording, first, std::move(batch), wait_for_room);
+          !queued.ok()) {
+        stop_axis(StopReason::kStorage, std::string(queued.message()));
+      }
+      batch = {};
+      // A healthy disk stores a batch in about a millisecond: give it that
+      // long, so the stream lags the axis by no more than it must.
+      recording->WaitStored(sample_index, kStoreWait);
+    }
+    stream_stored();
+    trace.final_status = axis.ReadStatus();
+    // Until the backend says the motion ended, not merely that the state
+    // left kMoving: an e-stop or a fault latches while the stage still
+    // brakes, and its last samples and cycles belong to the record.
+    if (!trace.final_status.motion_running && samples.empty()) break;
+  }
+  return trace;
+}
+
+void StreamStored(const RecordWriter::Recording& recording, EventSink& sink, MotionTrace& trace) {
+  const int64_t stored = recording.stored_samples();
+  while (!trace.unstored.empty()) {
+    const TelemetryBatch& t = trace.unstored.front();
+    const int64_t count = static_cast<int64_t>(t.samples.size());
+    if (t.first_index + count > stored) break;
+    if (trace.stream_alive) {
+      bool dropped = false;
+      trace.stream_alive = sink.TrySend(std::move(trace.unstored.front()), dropped);
+      if (dropped) trace.not_streamed += count;
+    }
+    trace.unstored.pop_front();
+  }
+}
+
+StopOutcome EndOfMotion(const std::optional<StopOutcome>& loop_stop,
+                        const hal::AxisStatus& final_status, int requested_cycles,
+                        bool operator_stopped, bool shutting_down) {
+  if (loop_stop.has_value()) return *loop_stop;
+  if (final_status.state == hal::AxisState::kFaulted) {
+    return {StopReason::kFault, final_status.fault};
+  }
+  if (final_status.state == hal::AxisState::kEStopped) {
+    return {StopReason::kEStop, final_status.fault};
+  }
+  if (final_status.completed_cycles >= requested_cycles) return {StopReason::kCompleted, ""};
+  if (operator_stopped) {
+    return {StopReason::kStopped,
+            absl::StrCat("an operator's Stop after ", final_status.completed_cycles, " of ",
+                         requested_cycles, " cycles")};
+  }
+  if (shutting_down) return {StopReason::kShutdown, "the server is shutting down"};
+  return {StopReason::kError, final_status.fault.empty() ? "the axis stopped before its last cycle"
+                                                         : final_status.fault};
+}
+
+void FinishSummary(const MotionTrace& trace, const StopOutcome& outcome,
+                   ExecutionSummary& summary) {
+  summary.measured_cycle_hz = trace.cycles.mean_rate_hz();
+  if (summary.predicted_cycle_hz > 0 && summary.measured_cycle_hz > 0) {
+    summary.rate_error =
+        (summary.measured_cycle_hz - summary.predicted_cycle_hz) / summary.predicted_cycle_hz;
+  }
+  const hal::AxisStatus& status = trace.final_status;
+  summary.completed_cycles = status.completed_cycles;
+  summary.stop_reason = outcome.reason;
+  summary.detail = outcome.detail;
+  summary.max_following_error_m = trace.max_following_error_m;
+  summary.peak_torque_n_m = trace.peak_torque_n_m;
+  summary.telemetry_dropped = status.telemetry_dropped;
+  summary.axis_state = status.state;
+  summary.alerts = status.alerts;
+}
+
+absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
+                                              const ExecutionRequest& request, EventSink& sink,
+                                              const std::atomic<int>& stop_cause) {
+  if (request.idempotency_key.size() > kMaxIdempotencyKeyBytes) {
+    return base::InvalidField("idempotency_key",
+                              absl::StrCat("'", request.idempotency_key, "'"),
+                              absl::StrCat(request.idempotency_key.size(), " bytes, more than ",
+                                           kMaxIdempotencyKeyBytes));
+  }
+  // Requests with one key pass one at a time until the first has its
+  // record: a concurrent retry waits for it, then replays it.
+  IdempotencyKeys::Hold key_held = context.idempotency_keys.Take(request.idempotency_key);
+  if (!request.idempotency_key.empty()) {
+    if (auto run_id = context.runs->RunForKey(request.idempotency_key); run_id.has_value()) {
+      return Replay(context, *run_id, request, sink);
+    }
+  }
+  SHUTTLE_ASSIGN_OR_RETURN(PreparedMotion motion, PrepareMotion(context, request));
+  hal::Axis& axis = *motion.lease->axis;
+  const planner::VendorPrediction& prediction = motion.prediction;
+  // Nothing moves that its record cannot follow.
+  SHUTTLE_RETURN_IF_ERROR(CheckRoomForRecord(*context.runs));
+
+  const std::string run_id = NewRunId();
+  ExecutionSummary summary;
+  summary.run_id = run_id;
+  summary.axis = motion.lease->name;
+  summary.predicted_cycle_hz = prediction.predicted_cycle_hz;
+  summary.predicted_cycle_hz_low = prediction.predicted_cycle_hz_low;
+  summary.predicted_cycle_hz_high = prediction.predicted_cycle_hz_high;
+  summary.per_move_overhead_ms = prediction.per_move_overhead_ms;
+  summary.requested_cycles = request.cycles;
+  // Resolved, with the timing predicted with: what the run record keeps.
+  summary.vendor_settings = motion.predicted_settings;
+
+  // The record exists, with what is known of the run, before anything moves.
+  absl::Status created = context.runs->CreateRun(run_id, motion.lease->name, request.request_json,
+                                                 request.idempotency_key, ToWire(summary));
+  key_held.Release();
+  if (absl::IsAlreadyExists(created)) {  // another server process's retry won the race
+    if (auto other = context.runs->RunForKey(request.idempotency_key)) {
+      return Replay(context, *other, request, sink);
+    }
+  }
+  if (!created.ok()) {
+    return absl::Status(created.code(), absl::StrCat("the run's record cannot be created, so "
+                                                     "nothing moves: ", created.message()));
+  }
+  const std::shared_ptr<RecordWriter::Recording> recording = context.records->Begin(run_id);
+
+  // A Stop since the request arrived (or since it was prepared) refuses it
+  // here, atomically with the start (hal::Axis::StartMove).
+  absl::Status started =
+      motion.lease->operator_stops.load() != motion.operator_stops_before
+          ? absl::AbortedError(
+                "an operator's Stop came while the motion was being prepared; nothing moved")
+          : axis.StartMove(motion.move, request.stops_at_arrival.For(*motion.lease));
+  if (!started.ok()) {
+    summary.stop_reason = absl::IsAborted(started) ? StopReason::kStopped : StopReason::kError;
+    summary.detail = std::string(started.message());
+    const hal::AxisStatus after = axis.ReadStatus();
+    summary.axis_state = after.state;
+    summary.alerts = after.alerts;
+    if (absl::Status closed = context.records->Close(recording, RunStateOf(summary.stop_reason),
+                                                     ToWire(summary), absl::Seconds(kCloseWaitS));
+        !closed.ok()) {
+      spdlog::error("run {}: {}", run_id, std::string(closed.message()));
+    }
+    return started;
+  }
+
+  const bool stream_alive = sink.Send(AcceptedFrom(summary));
+
+  MotionTrace trace =
+      StreamMotion(context, request, motion, recording, sink, stop_cause, stream_alive);
+  const StopOutcome outcome =
+      EndOfMotion(trace.stop, trace.final_status, request.cycles,
+                  motion.lease->operator_stops.load() != motion.operator_stops_before,
+                  context.shutting_down.load());
+  FinishSummary(trace, outcome, summary);
+  if (absl::Status failed = recording->error(); !failed.ok()) {
+    summary.record_error = std::string(failed.message());
+  }
+  const absl::Status closed = context.records->Close(recording, RunStateOf(outcome.reason),
+                                                     ToWire(summary), absl::Seconds(kCloseWaitS));
+  // What is on disk, not what was read: the record is the truth.
+  summary.telemetry_samples = recording->stored_samples();
+  StreamStored(*recording, sink, trace);  // batches never stored are never streamed
+  summary.telemetry_not_streamed = trace.not_streamed;
+  if (!closed.ok()) spdlog::error("run {}: {}", run_id, std::string(closed.message()));
+  if (absl::Status failed = !closed.ok() ? closed : recording->error(); !failed.ok()) {
+    summary.record_error = std::string(failed.message());
+  }
+  if (trace.stream_alive) sink.Send(summary);
+  return summary;
+}
+
+absl::Status StatusOfSummary(const ExecutionSummary& summary) {
+  const std::string& detail = summary.detail;
+  switch (summary.stop_reason) {
+    case StopReason::kCompleted:
+      if (!summary.record_error.empty()) {
+        return absl::UnavailableError(absl::StrCat(
+            "the motion completed, but its run record is incomplete: ", summary.record_error));
+      }
+      return absl::OkStatus();
+    case StopReason::kCancelled:
+      return absl::CancelledError("the client cancelled; the axis ramped to a stop");
+    case StopReason::kDeadline:
+      return absl::DeadlineExceededError("deadline passed; the axis ramped to a stop");
+    case StopReason::kShutdown:
+      return absl::UnavailableError("the server is shutting down; motion stopped");
+    case StopReason::kStopped:
+      return absl::AbortedError(absl::StrCat("stopped: ", detail));
+    case StopReason::kStorage:
+      return absl::UnavailableError(absl::StrCat(
+          "the run record could not be written, so the axis ramped to a stop: ", detail));
+    case StopReason::kEStop:
+      return absl::FailedPreconditionError(absl::StrCat("e-stop: ", detail));
+    case StopReason::kInterrupted:
+      return absl::AbortedError(absl::StrCat("interrupted: ", detail));
+    case StopReason::kFault:
+      // A drive that no longer answers is unavailable (retry once it is
+      // back); any other fault is the axis's state to clear.
+      if ((summary.alerts & hal::kAlertLinkLost) != 0) {
+        return absl::UnavailableError(absl::StrCat("axis fault: ", detail));
+      }
+      return absl::FailedPreconditionError(absl::StrCat("axis fault: ", detail));
+    default:
+      return absl::InternalError(absl::StrCat("motion ended early: ", detail));
+  }
+}
+
+absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteRequest& request) {
+  switch (request.motion_case()) {
+    case v1::ExecuteRequest::kVendorSettings:
+      return MotionSpec{FromWire(request.vendor_settings()), std::nullopt};
+    case v1::ExecuteRequest::kPlan: {
+      const v1::PlanRequest& plan = request.plan();
+      if (plan.goal_case() == v1::PlanRequest::GOAL_NOT_SET) {
+        return base::InvalidField("plan.goal",
+                                  "not set; give fixed_rate, max_rate, stroke_for_rate or predict");
+      }
+      SHUTTLE_ASSIGN_OR_RETURN(AxisEntry * axis, context.axes.Find(request.axis()));
+      // Over the axis's own stage (its configured load included).
+      absl::StatusOr<planner::StageModel> stage =
+          ResolveStageOver(plan.stage(), context.catalog, axis->stage);
+      if (!stage.ok()) {
+        return FromRequest(stage.status(), {{"", "plan"}});
+      }
+      v1::PlanRequest lean = plan;
+      lean.set_omit_trajectory(true);
+      // The recommendation keeps clear of this axis's own tracking limit.
+      const double tracking_limit = axis->axis->Describe().tracking_limit_counts;
+      if (!lean.options().has_tracking_limit_counts() && tracking_limit > 0.0) {
+        lean.mutable_options()->set_tracking_limit_counts(tracking_limit);
+      }
+      absl::StatusOr<v1::PlanResponse> response = RunPlan(*stage, lean, PlanDetail::kAnswer);
+      if (!response.ok()) {
+        return FromRequest(response.status(), {{"", "plan"}});
+      }
+      // The recommendation is what the plan says to program.
+      const v1::VendorSettings& settings = response->has_recommendation()
+                                               ? response->recommendation().vendor_settings()
+                                               : response->vendor_settings();
+      return MotionSpec{FromWire(settings), *std::move(stage)};
+    }
+    case v1::ExecuteRequest::MOTION_NOT_SET:
+      break;
+  }
+  return base::InvalidField("motion", "not set; give vendor_settings or plan");
+}
+
+}  // namespace shuttle::server

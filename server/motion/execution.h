@@ -1,0 +1,107 @@
+// One motion on one axis, from the run record to the summary: shared by
+// Execute and by executed Sweep points.
+#pragma once
+
+#include <atomic>
+#include <optional>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "shuttle/server/motion/execution_types.h"
+#include "shuttle/server/service/service_context.h"
+#include "shuttle/planner/vendor.h"
+#include "shuttle/v1/execute.pb.h"
+
+namespace shuttle::server {
+
+// Where a motion's events go. Neither call blocks the motion's loop:
+// Send queues an event that must arrive (accepted, cycle, summary), TrySend
+// drops a telemetry batch while the client is behind (it stays recorded).
+// Both return false once the stream is gone (the motion then stops), and
+// Send also once the client has stopped reading altogether.
+class EventSink {
+ public:
+  virtual ~EventSink() = default;
+  virtual bool Send(ExecutionEvent event) = 0;
+  // False: gone. `dropped` is set when the batch was left out.
+  virtual bool TrySend(ExecutionEvent event, bool& dropped) = 0;
+  // True once Send failed because the client stopped reading (it is still
+  // connected), rather than because it went away.
+  virtual bool ReaderStalled() const { return false; }
+};
+
+// Why a motion should stop early; set from another thread.
+enum class StopCause : int { kNone = 0, kCancelled, kDeadline, kShutdown };
+
+// [bytes] The longest idempotency key accepted.
+inline constexpr size_t kMaxIdempotencyKeyBytes = 256;
+
+// [s] How long a motion waits, after it has ended, for its record to close.
+inline constexpr double kCloseWaitS = 2.0;
+
+// [bytes] Free space the run database's disk must have for a run to start.
+inline constexpr uint64_t kMinFreeRecordBytes = 256 * 1024;
+
+// The request field a motion's settings came from.
+enum class SettingsOrigin {
+  kVendorSettings,  // given: ExecuteRequest.vendor_settings
+  kPlan,            // planned: ExecuteRequest.plan (or a sweep's point)
+};
+
+struct ExecutionRequest {
+  std::string axis;
+  planner::VendorSettings settings;
+  int cycles = 1;
+  double telemetry_hz = 0.0;      // [Hz] 0 = the axis rate
+  std::string request_json;       // for the run record
+  std::string idempotency_key;
+  // Where the settings came from; a settings error names that request field.
+  SettingsOrigin settings_from = SettingsOrigin::kVendorSettings;
+  bool stream_telemetry = true;   // false: summary and cycles only (sweeps)
+  // The stage model that predicts the rate; unset: the axis's. The axis's
+  // own limits (motor, travel) bound the settings either way.
+  std::optional<planner::StageModel> model;
+  // The axes' Stop counts when the request arrived: a Stop since then
+  // refuses the motion before it moves (it ends STOPPED).
+  StopSnapshot stops_at_arrival;
+};
+
+// Returns `settings` with the drive timing they leave unset taken from the
+// axis (read from its drive or configured) and, when given, the axis's
+// calibration correction [ms] (Calibration.overhead_correction_ms), as
+// every prediction for a motion on that axis uses them.
+planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
+                                       const hal::AxisDescription& axis,
+                                       std::optional<double> correction_ms = std::nullopt);
+
+// Runs the motion: refuses (ABORTED busy, FAILED_PRECONDITION faulted or
+// e-stopped, INVALID_ARGUMENT / OUT_OF_RANGE bad settings, UNAVAILABLE when
+// the record cannot be created or its disk is nearly full) before anything
+// moves; otherwise records the run, moves, streams, and returns the summary,
+// recorded too, however the motion ends. A replayed idempotency key returns
+// the recorded run without moving (an interrupted one with stop reason
+// INTERRUPTED, ABORTED); the same key with another axis or request is
+// refused (FAILED_PRECONDITION); concurrent requests with one key wait for
+// the first's record, then replay it. If the record cannot be written
+// (a full or stalled disk), the axis ramps to a stop and the summary's
+// stop_reason is STORAGE.
+absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
+                                              const ExecutionRequest& request, EventSink& sink,
+                                              const std::atomic<int>& stop_cause);
+
+// What an ExecuteRequest asks for: its vendor settings, given or planned
+// (max_rate, stroke_for_rate, predict), and the stage model they were
+// planned with.
+struct MotionSpec {
+  planner::VendorSettings settings;
+  // The plan's stage with its overrides (e.g. identified values); unset for
+  // raw vendor settings: the axis's stage predicts them.
+  std::optional<planner::StageModel> model;
+};
+// Errors name the request field.
+absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteRequest& request);
+
+// The status an Execute call ends with, given its summary.
+absl::Status StatusOfSummary(const ExecutionSummary& summary);
+
+}  // namespace shuttle::server

@@ -1,0 +1,119 @@
+// Writes motions' run records off the motion's thread. Telemetry batches and
+// each run's close go through one bounded queue to one writer thread, so a
+// slow, stalled or full disk never holds a moving axis: a motion learns of
+// a full queue or a failed write at its next Append, and then stops.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/time/time.h"
+#include "shuttle/server/records/run_store.h"
+#include "shuttle/hal/axis_sample.h"
+#include "shuttle/v1/execute.pb.h"
+
+namespace shuttle::server {
+
+class RecordWriter {
+ public:
+  // What has become of one run's record.
+  class Recording {
+   public:
+    explicit Recording(std::string run_id) : run_id_(std::move(run_id)) {}
+    const std::string& run_id() const { return run_id_; }
+    // Samples on disk so far.
+    int64_t stored_samples() const;
+    // The first failed write of this run (telemetry or close); OK if none.
+    absl::Status error() const;
+    // Waits up to `max_wait` until `samples` are stored (or a write failed);
+    // true if they are.
+    bool WaitStored(int64_t samples, absl::Duration max_wait) const;
+
+   private:
+    friend class RecordWriter;
+    const std::string run_id_;
+    mutable std::mutex mutex_;
+    std::condition_variable closed_cv_;
+    mutable std::condition_variable stored_cv_;
+    int64_t stored_samples_ = 0;
+    absl::Status error_;
+    bool write_failed_ = false;  // nothing more of the run is written
+    int64_t first_refused_ = INT64_MAX;  // batches from here on were refused: a gap
+    std::optional<absl::Status> closed_;  // the close's outcome, once written or failed
+  };
+
+  // `max_queued_batches`: telemetry batches that may wait for the disk;
+  // `max_lag`: the longest one may wait unwritten, however few wait.
+  RecordWriter(RunStore& store, size_t max_queued_batches,
+               absl::Duration max_lag = absl::Seconds(2));
+  ~RecordWriter();  // writes what is queued, then joins
+  RecordWriter(const RecordWriter&) = delete;
+  RecordWriter& operator=(const RecordWriter&) = delete;
+
+  std::shared_ptr<Recording> Begin(const std::string& run_id);
+
+  // Queues a batch of samples numbered from `first_index`, waiting up to
+  // `wait_for_room` while the queue is full or its oldest batch has waited
+  // `max_lag`. Not OK, with nothing queued, when an earlier write of this
+  // run failed (that error) or there is still no room (UNAVAILABLE): the
+  // motion must then stop. So a motion runs unrecorded for at most about
+  // `max_lag`, whatever the queue's size.
+  absl::Status Append(const std::shared_ptr<Recording>& recording, int64_t first_index,
+                      std::vector<hal::AxisSample> batch,
+                      absl::Duration wait_for_room = absl::ZeroDuration());
+
+  // Queues the run's close after its batches (the summary's
+  // telemetry_samples becomes the stored count) and waits up to `wait` for
+  // it. Returns the close's outcome, or DEADLINE_EXCEEDED while it still
+  // waits: the record is then cut at the samples stored by then (the
+  // batches still queued are dropped), so the count the caller reports is
+  // the count the record will hold. A close that fails is retried in the
+  // background for about a minute, so a disk that comes back still gets
+  // the record closed.
+  absl::Status Close(const std::shared_ptr<Recording>& recording, v1::RunState state,
+                     v1::ExecuteSummary summary, absl::Duration wait);
+
+ private:
+  struct Item {
+    std::shared_ptr<Recording> recording;
+    int64_t first_index = 0;
+    std::vector<hal::AxisSample> batch;  // put in the record's wire form by Write
+    bool close = false;
+    v1::RunState state = v1::RUN_STATE_UNSPECIFIED;
+    v1::ExecuteSummary summary;
+    int attempts = 0;
+    std::chrono::steady_clock::time_point retry_at;  // a failed close's next attempt
+  };
+  void Work();
+  void Write(Item& item);
+
+  // True when a batch may be queued: room in the queue, and none waiting
+  // since `max_lag_`. Holds mutex_.
+  bool HasRoom(std::chrono::steady_clock::time_point now) const;
+
+  RunStore& store_;
+  const size_t max_queued_batches_;
+  const std::chrono::steady_clock::duration max_lag_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::condition_variable room_;  // a batch left the queue
+  std::deque<Item> queue_;
+  size_t queued_batches_ = 0;  // queued or being written
+  // When each of those batches was queued, oldest first (written in order).
+  std::deque<std::chrono::steady_clock::time_point> batch_times_;
+  std::deque<Item> retries_;  // closes that failed, retried once a second (at most 64 wait)
+  bool stopping_ = false;
+  std::thread worker_;
+};
+
+}  // namespace shuttle::server

@@ -1,0 +1,526 @@
+// SQLite-backed run records.
+#include "shuttle/server/records/run_store.h"
+
+#include <sqlite3.h>
+
+#include <sys/random.h>
+#include <sys/statvfs.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include <set>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
+#include "google/protobuf/unknown_field_set.h"
+#include "shuttle/base/field_error.h"
+#include "shuttle/base/quote.h"
+#include "shuttle/base/status_macros.h"
+#include "shuttle/wire/enum_label.h"
+
+namespace shuttle::server {
+namespace {
+
+// A prepared statement that finalizes itself.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql) { rc_ = sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr); }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  bool ok() const { return rc_ == SQLITE_OK; }
+  sqlite3_stmt* get() { return stmt_; }
+  void Text(int i, const std::string& s) {
+    sqlite3_bind_text(stmt_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT);
+  }
+  void Blob(int i, const std::string& s) {
+    sqlite3_bind_blob(stmt_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT);
+  }
+  std::string ColumnText(int i) {
+    const unsigned char* p = sqlite3_column_text(stmt_, i);
+    return p == nullptr ? "" : reinterpret_cast<const char*>(p);
+  }
+  std::string ColumnBlob(int i) {
+    const void* p = sqlite3_column_blob(stmt_, i);
+    return p == nullptr ? "" : std::string(static_cast<const char*>(p), sqlite3_column_bytes(stmt_, i));
+  }
+
+ private:
+  sqlite3_stmt* stmt_ = nullptr;
+  int rc_ = SQLITE_ERROR;
+};
+
+// The error of the last call on `db`: a disk that is full, failing, locked
+// or read-only is UNAVAILABLE (motion waits for it to come back), a
+// damaged file DATA_LOSS, anything else INTERNAL.
+absl::Status SqlError(sqlite3* db, const char* what) {
+  const std::string message = absl::StrCat("run store: ", what, ": ", sqlite3_errmsg(db));
+  switch (sqlite3_extended_errcode(db) & 0xff) {
+    case SQLITE_FULL:
+    case SQLITE_IOERR:
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+    case SQLITE_READONLY:
+    case SQLITE_CANTOPEN:
+    case SQLITE_NOMEM:
+      return absl::UnavailableError(message);
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+      return absl::DataLossError(message);
+    default:
+      return absl::InternalError(message);
+  }
+}
+
+std::string Now() { return absl::FormatTime("%Y-%m-%dT%H:%M:%E3SZ", absl::Now(), absl::UTCTimeZone()); }
+
+constexpr char kRunColumns[] =
+    "run_id, axis, state, request_json, summary, created_at, finished_at, telemetry_samples";
+
+// Summaries written before the output enums had stop_reason and
+// axis_state as strings (fields 8 and 14, reserved now): they read back
+// mapped onto the enums, so an old run keeps how it ended (and a replayed
+// old idempotency key its status).
+void UpgradeLegacySummary(v1::ExecuteSummary& summary) {
+  const google::protobuf::UnknownFieldSet& unknown =
+      summary.GetReflection()->GetUnknownFields(summary);
+  for (int i = 0; i < unknown.field_count(); ++i) {
+    const google::protobuf::UnknownField& field = unknown.field(i);
+    if (field.type() != google::protobuf::UnknownField::TYPE_LENGTH_DELIMITED) continue;
+    std::string text = field.length_delimited();
+    if (field.number() == 8 && summary.stop_reason() == v1::STOP_REASON_UNSPECIFIED) {
+      if (const auto* value = wire::EnumValueOfLabel(v1::StopReason_descriptor(), text)) {
+        summary.set_stop_reason(static_cast<v1::StopReason>(value->number()));
+      }
+    } else if (field.number() == 14 && summary.axis_state() == v1::AXIS_STATE_UNSPECIFIED) {
+      if (text == "e-stopped") text = "estopped";  // hal::AxisStateName's spelling
+      if (const auto* value = wire::EnumValueOfLabel(v1::AxisState_descriptor(), text)) {
+        summary.set_axis_state(static_cast<v1::AxisState>(value->number()));
+      }
+    }
+  }
+}
+
+v1::Run ReadRun(Statement& s, const std::set<std::string>& active) {
+  v1::Run run;
+  run.set_run_id(s.ColumnText(0));
+  run.set_axis(s.ColumnText(1));
+  run.set_state(RunStateFromText(s.ColumnText(2)));
+  // "running" that no motion of this process writes: one the start-up could
+  // not mark (a full disk), left by an earlier process.
+  if (run.state() == v1::RUN_STATE_RUNNING && active.count(run.run_id()) == 0) {
+    run.set_state(v1::RUN_STATE_INTERRUPTED);
+  }
+  run.set_request_json(s.ColumnText(3));
+  const std::string summary = s.ColumnBlob(4);
+  if (!summary.empty() && run.mutable_summary()->ParseFromString(summary)) {
+    UpgradeLegacySummary(*run.mutable_summary());
+  }
+  run.set_created_at(s.ColumnText(5));
+  run.set_finished_at(s.ColumnText(6));
+  run.set_telemetry_samples(sqlite3_column_int64(s.get(), 7));
+  return run;
+}
+
+}  // namespace
+
+namespace {
+
+struct StoredRunState {
+  v1::RunState state;
+  const char* text;
+};
+constexpr StoredRunState kStoredRunStates[] = {
+    {v1::RUN_STATE_RUNNING, "running"},        {v1::RUN_STATE_COMPLETED, "completed"},
+    {v1::RUN_STATE_CANCELLED, "cancelled"},    {v1::RUN_STATE_DEADLINE, "deadline"},
+    {v1::RUN_STATE_STOPPED, "stopped"},        {v1::RUN_STATE_FAILED, "failed"},
+    {v1::RUN_STATE_INTERRUPTED, "interrupted"}};
+
+}  // namespace
+
+const char* RunStateText(v1::RunState state) {
+  for (const StoredRunState& s : kStoredRunStates) {
+    if (s.state == state) return s.text;
+  }
+  return "";
+}
+
+v1::RunState RunStateFromText(absl::string_view text) {
+  for (const StoredRunState& s : kStoredRunStates) {
+    if (text == s.text) return s.state;
+  }
+  return v1::RUN_STATE_UNSPECIFIED;
+}
+
+absl::Status ValidateRunStateFilter(int state) {
+  if (state == v1::RUN_STATE_UNSPECIFIED ||
+      (v1::RunState_IsValid(state) && *RunStateText(static_cast<v1::RunState>(state)) != '\0')) {
+    return absl::OkStatus();
+  }
+  return base::InvalidField("state", state, "not a RunState value; UNSPECIFIED (0) lists all");
+}
+
+std::string NewRunId() {
+  // 128 bits from the kernel's CSPRNG each time: no per-thread seed, so
+  // ids collide only at the 2^64 birthday bound.
+  unsigned char bytes[16];
+  size_t got = 0;
+  while (got < sizeof bytes) {
+    const ssize_t n = getrandom(bytes + got, sizeof bytes - got, 0);
+    if (n > 0) got += static_cast<size_t>(n);
+    // EINTR: again. getrandom(2) blocks only before the pool is first
+    // seeded at boot; it has no other failure with these arguments.
+  }
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string id(32, '0');
+  for (size_t i = 0; i < sizeof bytes; ++i) {
+    id[2 * i] = kHex[bytes[i] >> 4];
+    id[2 * i + 1] = kHex[bytes[i] & 0xF];
+  }
+  return id;
+}
+
+absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+                      nullptr) != SQLITE_OK) {
+    const std::string why = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    return absl::UnavailableError(absl::StrCat("run store '", path, "': ", why));
+  }
+  std::unique_ptr<RunStore> store(new RunStore(db));
+  const size_t slash = path.rfind('/');
+  store->directory_ = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+  sqlite3_busy_timeout(db, 5000);
+  // WAL: a committed transaction survives a killed process.
+  for (const char* sql : {
+           "PRAGMA journal_mode=WAL",
+           "PRAGMA synchronous=NORMAL",
+           "CREATE TABLE IF NOT EXISTS runs (run_id TEXT PRIMARY KEY, axis TEXT NOT NULL, "
+           "state TEXT NOT NULL, request_json TEXT NOT NULL, summary BLOB, created_at TEXT NOT "
+           "NULL, finished_at TEXT, idempotency_key TEXT UNIQUE, telemetry_samples INTEGER NOT "
+           "NULL DEFAULT 0)",
+           "CREATE INDEX IF NOT EXISTS runs_by_time ON runs(created_at)",
+           "CREATE TABLE IF NOT EXISTS telemetry (run_id TEXT NOT NULL, idx INTEGER NOT NULL, "
+           "time_s REAL, position_m REAL, velocity_m_s REAL, torque_n_m REAL, "
+           "commanded_position_m REAL, alerts INTEGER, PRIMARY KEY (run_id, idx)) WITHOUT ROWID",
+           "CREATE TABLE IF NOT EXISTS calibrations (id INTEGER PRIMARY KEY, axis TEXT NOT NULL, "
+           "created_at TEXT NOT NULL, calibration BLOB NOT NULL)",
+       }) {
+    if (absl::Status s = store->Exec(sql); !s.ok()) return s;
+  }
+  // Runs an earlier process left running were interrupted. On a full disk
+  // this write fails; the store still opens (they read as interrupted, and
+  // no motion starts until the disk has room).
+  if (absl::Status s = store->Exec("UPDATE runs SET state = 'interrupted' WHERE state = 'running'");
+      !s.ok()) {
+    store->open_warning_ = std::string(s.message());
+  }
+  if (sqlite3_open_v2(path.c_str(), &store->read_db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_FULLMUTEX,
+                      nullptr) != SQLITE_OK) {
+    return absl::UnavailableError(
+        absl::StrCat("run store '", path, "': read connection: ", sqlite3_errmsg(store->read_db_)));
+  }
+  sqlite3_busy_timeout(store->read_db_, 5000);
+  return store;
+}
+
+RunStore::~RunStore() {
+  sqlite3_close(read_db_);
+  sqlite3_close(db_);
+}
+
+absl::StatusOr<uint64_t> RunStore::FreeBytes() const {
+  struct statvfs fs {};
+  if (statvfs(directory_.c_str(), &fs) != 0) {
+    return absl::UnavailableError(absl::StrCat("run store: the free space of '", directory_,
+                                               "' cannot be read: ", std::strerror(errno)));
+  }
+  return static_cast<uint64_t>(fs.f_bavail) * fs.f_frsize;
+}
+
+std::set<std::string> RunStore::Active() {
+  std::lock_guard<std::mutex> lock(active_mutex_);
+  return active_;
+}
+
+absl::Status RunStore::Exec(const char* sql) {
+  char* error = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+    const std::string why = error ? error : "unknown";
+    sqlite3_free(error);
+    return absl::InternalError(absl::StrCat("run store: ", why, " in: ", sql));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status RunStore::CreateRun(const std::string& run_id, const std::string& axis,
+                                 const std::string& request_json,
+                                 const std::string& idempotency_key,
+                                 const v1::ExecuteSummary& accepted) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Statement s(db_,
+              "INSERT INTO runs (run_id, axis, state, request_json, summary, created_at, "
+              "idempotency_key) VALUES (?, ?, 'running', ?, ?, ?, ?)");
+  if (!s.ok()) return SqlError(db_, "prepare insert");
+  s.Text(1, run_id);
+  s.Text(2, axis);
+  s.Text(3, request_json);
+  s.Blob(4, accepted.SerializeAsString());
+  s.Text(5, Now());
+  if (idempotency_key.empty()) {
+    sqlite3_bind_null(s.get(), 6);
+  } else {
+    s.Text(6, idempotency_key);
+  }
+  const int rc = sqlite3_step(s.get());
+  if (rc == SQLITE_CONSTRAINT) {
+    // The key, or (at the 2^64 birthday bound) the id: say which.
+    if (absl::StrContains(sqlite3_errmsg(db_), "idempotency_key")) {
+      return absl::AlreadyExistsError(
+          absl::StrCat("idempotency_key = '", base::Quote(idempotency_key), "': already used"));
+    }
+    return absl::InternalError(absl::StrCat("run store: run id ", run_id, " already exists"));
+  }
+  if (rc != SQLITE_DONE) return SqlError(db_, "insert run");
+  std::lock_guard<std::mutex> active(active_mutex_);
+  active_.insert(run_id);
+  return absl::OkStatus();
+}
+
+std::optional<std::string> RunStore::RunForKey(const std::string& idempotency_key) {
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement s(read_db_, "SELECT run_id FROM runs WHERE idempotency_key = ?");
+  if (!s.ok()) return std::nullopt;
+  s.Text(1, idempotency_key);
+  if (sqlite3_step(s.get()) != SQLITE_ROW) return std::nullopt;
+  return s.ColumnText(0);
+}
+
+absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_index,
+                                       const std::vector<v1::TelemetrySample>& samples) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (absl::Status st = Exec("BEGIN"); !st.ok()) return st;
+  {
+    Statement s(db_, "INSERT OR REPLACE INTO telemetry VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    if (!s.ok()) {
+      Exec("ROLLBACK").IgnoreError();
+      return SqlError(db_, "prepare telemetry");
+    }
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const v1::TelemetrySample& t = samples[i];
+      sqlite3_reset(s.get());
+      s.Text(1, run_id);
+      sqlite3_bind_int64(s.get(), 2, first_index + static_cast<int64_t>(i));
+      sqlite3_bind_double(s.get(), 3, t.time_s());
+      sqlite3_bind_double(s.get(), 4, t.position_m());
+      sqlite3_bind_double(s.get(), 5, t.velocity_m_s());
+      sqlite3_bind_double(s.get(), 6, t.torque_n_m());
+      sqlite3_bind_double(s.get(), 7, t.commanded_position_m());
+      sqlite3_bind_int64(s.get(), 8, t.alerts());
+      if (sqlite3_step(s.get()) != SQLITE_DONE) {
+        Exec("ROLLBACK").IgnoreError();
+        return SqlError(db_, "insert telemetry");
+      }
+    }
+    Statement count(db_, "UPDATE runs SET telemetry_samples = ? WHERE run_id = ?");
+    sqlite3_bind_int64(count.get(), 1, first_index + static_cast<int64_t>(samples.size()));
+    count.Text(2, run_id);
+    if (sqlite3_step(count.get()) != SQLITE_DONE) {
+      const absl::Status failed = SqlError(db_, "count telemetry");
+      Exec("ROLLBACK").IgnoreError();
+      return failed;
+    }
+  }
+  if (absl::Status committed = Exec("COMMIT"); !committed.ok()) {
+    Exec("ROLLBACK").IgnoreError();  // a failed COMMIT can leave the transaction open
+    return committed;
+  }
+  return absl::OkStatus();
+}
+
+absl::Status RunStore::FinishRun(const std::string& run_id, v1::RunState state,
+                                 const v1::ExecuteSummary& summary,
+                                 std::optional<int64_t> samples_kept) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  SHUTTLE_RETURN_IF_ERROR(Exec("BEGIN"));
+  const auto fail = [this](const char* what) {
+    const absl::Status failed = SqlError(db_, what);
+    Exec("ROLLBACK").IgnoreError();  // the first error is the one returned
+    return failed;
+  };
+  {
+    // The record holds exactly the samples its summary counts: a batch
+    // that reached the disk after the run was cut at its close is dropped.
+    if (samples_kept.has_value()) {
+      Statement trim(db_, "DELETE FROM telemetry WHERE run_id = ? AND idx >= ?");
+      if (!trim.ok()) return fail("prepare trim");
+      trim.Text(1, run_id);
+      sqlite3_bind_int64(trim.get(), 2, *samples_kept);
+      if (sqlite3_step(trim.get()) != SQLITE_DONE) return fail("trim telemetry");
+      Statement count(db_, "UPDATE runs SET telemetry_samples = ? WHERE run_id = ?");
+      if (!count.ok()) return fail("prepare count");
+      sqlite3_bind_int64(count.get(), 1, *samples_kept);
+      count.Text(2, run_id);
+      if (sqlite3_step(count.get()) != SQLITE_DONE) return fail("count telemetry");
+    }
+    Statement s(db_, "UPDATE runs SET state = ?, summary = ?, finished_at = ? WHERE run_id = ?");
+    if (!s.ok()) return fail("prepare finish");
+    s.Text(1, RunStateText(state));
+    s.Blob(2, summary.SerializeAsString());
+    s.Text(3, Now());
+    s.Text(4, run_id);
+    if (sqlite3_step(s.get()) != SQLITE_DONE) return fail("finish run");
+  }
+  if (absl::Status committed = Exec("COMMIT"); !committed.ok()) {
+    Exec("ROLLBACK").IgnoreError();
+    return committed;
+  }
+  std::lock_guard<std::mutex> active(active_mutex_);
+  active_.erase(run_id);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id,
+                                         std::optional<TelemetryPage> page) {
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement s(read_db_, absl::StrCat("SELECT ", kRunColumns, " FROM runs WHERE run_id = ?").c_str());
+  if (!s.ok()) return SqlError(read_db_, "prepare get");
+  s.Text(1, run_id);
+  if (sqlite3_step(s.get()) != SQLITE_ROW) {
+    return absl::NotFoundError(absl::StrCat("run_id = '", base::Quote(run_id), "': no such run"));
+  }
+  v1::Run run = ReadRun(s, Active());
+  if (page.has_value()) {
+    // The record's own count bounds the page: rows past it (a batch
+    // written after the run was closed without it) are not the record's.
+    Statement t(read_db_,
+                "SELECT time_s, position_m, velocity_m_s, torque_n_m, commanded_position_m, "
+                "alerts FROM telemetry WHERE run_id = ? AND idx >= ? AND idx < ? ORDER BY idx "
+                "LIMIT ?");
+    t.Text(1, run_id);
+    sqlite3_bind_int64(t.get(), 2, page->start_index);
+    sqlite3_bind_int64(t.get(), 3, run.telemetry_samples());
+    sqlite3_bind_int(t.get(), 4, page->size);
+    while (sqlite3_step(t.get()) == SQLITE_ROW) {
+      v1::TelemetrySample* sample = run.add_telemetry();
+      sample->set_time_s(sqlite3_column_double(t.get(), 0));
+      sample->set_position_m(sqlite3_column_double(t.get(), 1));
+      sample->set_velocity_m_s(sqlite3_column_double(t.get(), 2));
+      sample->set_torque_n_m(sqlite3_column_double(t.get(), 3));
+      sample->set_commanded_position_m(sqlite3_column_double(t.get(), 4));
+      sample->set_alerts(static_cast<uint32_t>(sqlite3_column_int64(t.get(), 5)));
+    }
+    run.set_telemetry_next_index(
+        std::min(run.telemetry_samples(), std::max<int64_t>(page->start_index, 0) + run.telemetry_size()));
+  }
+  return run;
+}
+
+absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, v1::RunState state) {
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement s(read_db_, absl::StrCat("SELECT ", kRunColumns,
+                                " FROM runs WHERE (? = '' OR state = ?) ORDER BY created_at "
+                                "DESC, rowid DESC LIMIT ?")
+                       .c_str());
+  if (!s.ok()) return SqlError(read_db_, "prepare list");
+  const std::string text = RunStateText(state);
+  s.Text(1, text);
+  s.Text(2, text);
+  sqlite3_bind_int(s.get(), 3, limit);
+  std::vector<v1::Run> runs;
+  const std::set<std::string> active = Active();
+  while (sqlite3_step(s.get()) == SQLITE_ROW) runs.push_back(ReadRun(s, active));
+  return runs;
+}
+
+absl::StatusOr<v1::Calibration> RunStore::SaveCalibration(v1::Calibration calibration,
+                                                          int keep_per_axis) {
+  calibration.set_created_at(Now());
+  std::lock_guard<std::mutex> lock(mutex_);
+  SHUTTLE_RETURN_IF_ERROR(Exec("BEGIN"));
+  const auto fail = [this](const char* what) {
+    const absl::Status failed = SqlError(db_, what);
+    Exec("ROLLBACK").IgnoreError();  // the first error is the one returned
+    return failed;
+  };
+  {
+    Statement s(db_, "INSERT INTO calibrations (axis, created_at, calibration) VALUES (?, ?, ?)");
+    if (!s.ok()) return fail("prepare calibration insert");
+    s.Text(1, calibration.axis());
+    s.Text(2, calibration.created_at());
+    s.Blob(3, calibration.SerializeAsString());
+    if (sqlite3_step(s.get()) != SQLITE_DONE) return fail("insert calibration");
+    Statement prune(db_,
+                    "DELETE FROM calibrations WHERE axis = ?1 AND id NOT IN (SELECT id FROM "
+                    "calibrations WHERE axis = ?1 ORDER BY id DESC LIMIT ?2)");
+    if (!prune.ok()) return fail("prepare calibration prune");
+    prune.Text(1, calibration.axis());
+    sqlite3_bind_int(prune.get(), 2, keep_per_axis);
+    if (sqlite3_step(prune.get()) != SQLITE_DONE) return fail("prune calibrations");
+  }
+  if (absl::Status committed = Exec("COMMIT"); !committed.ok()) {
+    Exec("ROLLBACK").IgnoreError();
+    return committed;
+  }
+  return calibration;
+}
+
+absl::StatusOr<std::vector<v1::Calibration>> RunStore::ListCalibrations(const std::string& axis,
+                                                                        int limit) {
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement s(read_db_,
+              "SELECT calibration FROM calibrations WHERE (? = '' OR axis = ?) ORDER BY id DESC "
+              "LIMIT ?");
+  if (!s.ok()) return SqlError(read_db_, "prepare calibration list");
+  s.Text(1, axis);
+  s.Text(2, axis);
+  sqlite3_bind_int(s.get(), 3, limit);
+  std::vector<v1::Calibration> out;
+  int rc;
+  while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) {
+    v1::Calibration c;
+    if (!c.ParseFromString(s.ColumnBlob(0))) {
+      return absl::DataLossError("run store: a stored calibration does not parse");
+    }
+    out.push_back(std::move(c));
+  }
+  if (rc != SQLITE_DONE) return SqlError(read_db_, "list calibrations");
+  return out;
+}
+
+absl::StatusOr<planner::Telemetry> RunStore::ReadFitTelemetry(
+    const std::string& run_id, int64_t max_samples, const std::function<bool()>& cancelled) {
+  constexpr int kRowsPerCheck = 4096;
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement t(read_db_,
+              "SELECT time_s, torque_n_m, velocity_m_s FROM telemetry WHERE run_id = ? "
+              "ORDER BY idx LIMIT ?");
+  if (!t.ok()) return SqlError(read_db_, "prepare telemetry read");
+  t.Text(1, run_id);
+  sqlite3_bind_int64(t.get(), 2, max_samples);
+  planner::Telemetry out;
+  int rc;
+  while ((rc = sqlite3_step(t.get())) == SQLITE_ROW) {
+    out.time_s.push_back(sqlite3_column_double(t.get(), 0));
+    out.torque_n_m.push_back(sqlite3_column_double(t.get(), 1));
+    out.velocity.push_back(sqlite3_column_double(t.get(), 2));
+    if (out.time_s.size() % kRowsPerCheck == 0 && cancelled()) {
+      return absl::CancelledError("reading the run's telemetry: the call was cancelled");
+    }
+  }
+  if (rc != SQLITE_DONE) return SqlError(read_db_, "read telemetry");
+  return out;
+}
+
+absl::StatusOr<std::string> RunStore::IntegrityCheck() {
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement s(read_db_, "PRAGMA integrity_check");
+  if (!s.ok() || sqlite3_step(s.get()) != SQLITE_ROW) return SqlError(read_db_, "integrity_check");
+  return s.ColumnText(0);
+}
+
+}  // namespace shuttle::server
