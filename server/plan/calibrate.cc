@@ -68,7 +68,9 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
     return base::InvalidField("axis", "''",
                               "saving (save = true) needs the axis the settings ran on");
   }
-  if (!request.axis().empty() && request.has_stage()) {
+  // An empty stage message is no stage (the clients send one unset).
+  const bool stage_given = request.has_stage() && request.stage().ByteSizeLong() > 0;
+  if (!request.axis().empty() && stage_given) {
     // A calibration saved for an axis must be fitted on the axis's own
     // stage, or it would absorb the difference (as an executed sweep refuses
     // a load the axis does not carry).

@@ -41,6 +41,8 @@ shuttle_add_gtest(integration_refusal_test integration SOURCES refusal_test.cc
 
 shuttle_add_gtest(integration_calibrate_test integration SOURCES calibrate_test.cc
   LIBS shuttle_server_process GTest::gtest_main)
+target_compile_definitions(integration_calibrate_test PRIVATE SHUTTLECTL_PATH="$<TARGET_FILE:shuttlectl>")
+add_dependencies(integration_calibrate_test shuttlectl)
 
 # Issue 29, item 4: unknown enum values, Calibrate's options, quoted values.
 shuttle_add_gtest(integration_refused_values_test integration SOURCES refused_values_test.cc

@@ -178,5 +178,30 @@ TEST(Calibrate, ARateAboveTheBoundIsRefusedWithTheBound) {
   EXPECT_EQ(list.calibrations_size(), 0);
 }
 
+// As a user does it: shuttlectl calibrate --axis axis0 --save, then
+// shuttlectl calibrations lists the saved calibration.
+TEST(CalibrateCli, SavesForAnAxisAndListsIt) {
+  ServerProcess server({"--config", Config()});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  int code = -1;
+  const std::string saved = RunCommand(
+      cli + " calibrate --counts 38400 --vel-limit 3000rpm --acc-limit 299880rpm/s --dwell 1ms "
+            "--measured-rate 3.05hz --axis axis0 --save --json 2>&1",
+      &code);
+  EXPECT_EQ(code, 0) << saved;
+  EXPECT_NE(saved.find("\"saved\""), std::string::npos) << saved;
+  const std::string listed = RunCommand(cli + " calibrations --json 2>&1", &code);
+  EXPECT_EQ(code, 0) << listed;
+  EXPECT_NE(listed.find("measured rate 3.05 Hz"), std::string::npos) << listed;
+  // A rate no drive can explain is refused, with the range, from the CLI too.
+  const std::string refused = RunCommand(
+      cli + " calibrate --counts 38400 --vel-limit 3000rpm --acc-limit 299880rpm/s --dwell 1ms "
+            "--measured-rate 0.0083hz --axis axis0 --save 2>&1",
+      &code);
+  EXPECT_EQ(code, 31) << refused;  // 20 + OUT_OF_RANGE
+  EXPECT_NE(refused.find("a drive adds [0, 1100] ms"), std::string::npos) << refused;
+}
+
 }  // namespace
 }  // namespace shuttle::testing

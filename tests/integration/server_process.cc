@@ -149,6 +149,17 @@ v1::ExecuteRequest ReferenceSettingsMove(int cycles, int64_t counts) {
   return r;
 }
 
+std::string RunCommand(const std::string& command, int* exit_code) {
+  FILE* p = popen(command.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int status = pclose(p);
+  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
+}
+
 std::string WriteTempConfig(const std::string& yaml) {
   static std::atomic<int> serial{0};
   const std::string path = ::testing::TempDir() + "shuttle-config-" + std::to_string(getpid()) +

@@ -65,6 +65,9 @@ std::string AxisFault(v1::Motion::Stub& stub);
 // 1 ms dwell) over `counts` (51,200 = 4 cm on the reference stage).
 v1::ExecuteRequest ReferenceSettingsMove(int cycles, int64_t counts = 51200);
 
+// Runs a shell command; returns its stdout and sets *exit_code.
+std::string RunCommand(const std::string& command, int* exit_code);
+
 // Writes `yaml` to a new file in the test's temp dir; returns its path.
 std::string WriteTempConfig(const std::string& yaml);
 

@@ -99,6 +99,17 @@ class ShuttleError(Exception):
         return cls(error.code(), error.details() or "", violations, target, out_of_reach)
 
 
+def _choice(table, value, what):
+    """The enum value `value` names in `table` (a label, any case, or one of
+    its values); ValueError naming the valid labels for anything else, so an
+    unknown value is refused here rather than sent."""
+    if isinstance(value, str) and value.strip().lower() in table:
+        return table[value.strip().lower()]
+    if isinstance(value, int) and not isinstance(value, bool) and value in table.values():
+        return value
+    raise ValueError(f"{what} {value!r}: expected one of {', '.join(table)}")
+
+
 def run_state(state):
     """The runs_pb2.RunState of a run-state filter: a label ("completed",
     any case), a RunState value, or None / "" for every run
@@ -162,9 +173,9 @@ def _options(mode=None, torque_level=None, friction=None, nodes=0, dwell_ms=None
                               in_range_window_counts=in_range_window_counts,
                               per_move_overhead_ms=per_move_overhead_ms))
     if mode:
-        options.mode = _MODES[mode]
+        options.mode = _choice(_MODES, mode, "mode")
     if torque_level:
-        options.torque_level = _TORQUE_LEVELS[torque_level]
+        options.torque_level = _choice(_TORQUE_LEVELS, torque_level, "torque_level")
     if friction is not None:
         options.friction = bool(friction)
     if dwell_ms is not None:
@@ -233,7 +244,7 @@ def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.
     elif stroke_m is not None and cycle_hz is not None:
         request.fixed_rate.stroke_m = float(stroke_m)
         request.fixed_rate.cycle_hz = float(cycle_hz)
-        request.fixed_rate.profile = _PROFILES[profile or "trapezoidal"]
+        request.fixed_rate.profile = _choice(_PROFILES, profile or "trapezoidal", "profile")
         request.fixed_rate.ramp_fraction = float(ramp_fraction)
         request.fixed_rate.allow_shorter_stroke = bool(allow_shorter_stroke)
     elif stroke_m is not None:
@@ -413,7 +424,7 @@ class ShuttleClient:
             stage=_stage(stage, motor, load_kg, effective_inertia_kg_m2, coulomb_torque_n_m),
             options=_options(**options), strokes_m=list(strokes_m or ()),
             loads_kg=list(loads_kg), motors=list(motors),
-            profiles=[_PROFILES[p] for p in profiles], cycle_hz=float(cycle_hz),
+            profiles=[_choice(_PROFILES, p, "profile") for p in profiles], cycle_hz=float(cycle_hz),
             execute=bool(execute), cycles=int(cycles), axis=axis,
             paper_columns_only=bool(paper_columns_only),
             per_point_events=bool(per_point_events), batch_bytes=int(batch_bytes))
@@ -474,7 +485,7 @@ class ShuttleClient:
         """Stops an axis (ramp, abrupt, estop) or clears its latch; returns StopResponse."""
         request = motion_pb2.StopRequest(axis=axis, clear=clear)
         if not clear:
-            request.kind = _STOP_KINDS[kind]
+            request.kind = _choice(_STOP_KINDS, kind, "kind")
         return self._unary(self._stub.Stop, request)
 
     def calibrate(self, distance_counts, vel_limit_rpm, acc_limit_rpm_s, measured_cycle_hz,

@@ -255,6 +255,21 @@ class RecommendationTest(unittest.TestCase):
         self.assertIn("options.tracking_limit_counts",
                       [v.field for v in caught.exception.violations])
 
+    def test_an_unknown_choice_is_refused_before_it_is_sent(self):
+        from shuttle_client import plan_request
+        from shuttle.v1 import plan_pb2
+        with self.assertRaisesRegex(ValueError, r"mode 99: expected one of paper, physical"):
+            plan_request(stroke_m=0.04, mode=99)
+        with self.assertRaisesRegex(ValueError, r"profile 'spiral': expected one of trapezoidal"):
+            plan_request(stroke_m=0.04, cycle_hz=2.0, profile="spiral")
+        with self.assertRaisesRegex(ValueError, "torque_level 'max'"):
+            plan_request(stroke_m=0.04, torque_level="max")
+        # Labels in any case, and the enum's own values, are taken.
+        self.assertEqual(plan_request(stroke_m=0.04, mode="PHYSICAL").options.mode,
+                         plan_pb2.PLANNER_MODE_PHYSICAL)
+        self.assertEqual(plan_request(stroke_m=0.04, mode=plan_pb2.PLANNER_MODE_PHYSICAL)
+                         .options.mode, plan_pb2.PLANNER_MODE_PHYSICAL)
+
     def test_the_goal_options_need_their_goal(self):
         from shuttle_client import make_duty, plan_request
         with self.assertRaisesRegex(ValueError, "allow_shorter_stroke"):
