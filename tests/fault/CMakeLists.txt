@@ -1,6 +1,10 @@
 # Fault tests: real processes killed, signalled and faulted (label: fault).
 add_executable(shuttle_execute_client execute_client.cc)
 target_link_libraries(shuttle_execute_client PRIVATE shuttle::proto gRPC::grpc++)
+# The junk-request attacker, a process of its own (as an attacker is).
+add_executable(shuttle_junk_client junk_client.cc)
+target_compile_options(shuttle_junk_client PRIVATE ${SHUTTLE_WARNINGS})
+target_link_libraries(shuttle_junk_client PRIVATE shuttle::proto gRPC::grpc++)
 
 # What the attacks share: a background Execute, a timed Stop, raw calls, a
 # freezable disk, a small disk, a memory cgroup, a TLS server with tokens.
@@ -23,6 +27,9 @@ shuttle_add_gtest(fault_adversarial_test fault SOURCES adversarial_test.cc
 # Issue 29: Stop's path, exhaustion by any role, records that tell the truth.
 shuttle_add_gtest(fault_stop_path_test fault SERIAL SOURCES stop_path_test.cc
   LIBS shuttle_attack_support GTest::gtest_main)
+target_compile_definitions(fault_stop_path_test PRIVATE
+  JUNK_CLIENT_PATH="$<TARGET_FILE:shuttle_junk_client>")
+add_dependencies(fault_stop_path_test shuttle_junk_client)
 shuttle_add_gtest(fault_exhaustion_test fault SERIAL SOURCES exhaustion_test.cc
   LIBS shuttle_attack_support GTest::gtest_main)
 shuttle_add_gtest(fault_records_truth_test fault SOURCES records_truth_test.cc

@@ -99,6 +99,53 @@ ProgramRun RunProgram(const std::vector<std::string>& argv, double timeout_s,
   return run;
 }
 
+Spawned::Spawned(const std::vector<std::string>& argv) {
+  int fds[2];
+  if (pipe(fds) != 0) return;
+  pid_ = fork();
+  if (pid_ == 0) {
+    dup2(fds[1], STDOUT_FILENO);
+    close(fds[0]);
+    close(fds[1]);
+    std::vector<std::string> all = argv;
+    std::vector<char*> args;
+    for (std::string& a : all) args.push_back(a.data());
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    _exit(127);
+  }
+  close(fds[1]);
+  out_ = fdopen(fds[0], "r");
+}
+
+Spawned::~Spawned() {
+  if (pid_ > 0 && !reaped_) {
+    kill(pid_, SIGKILL);
+    Wait();
+  }
+  if (out_ != nullptr) std::fclose(out_);
+}
+
+std::string Spawned::ReadLine() {
+  char line[512];
+  if (out_ == nullptr || std::fgets(line, sizeof line, out_) == nullptr) return "";
+  std::string text(line);
+  if (!text.empty() && text.back() == '\n') text.pop_back();
+  return text;
+}
+
+void Spawned::Signal(int signal_number) {
+  if (pid_ > 0 && !reaped_) kill(pid_, signal_number);
+}
+
+int Spawned::Wait() {
+  if (pid_ <= 0 || reaped_) return -1;
+  int status = 0;
+  waitpid(pid_, &status, 0);
+  reaped_ = true;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 std::string ShuttledPath() {
   const char* p = std::getenv("SHUTTLE_TEST_SHUTTLED");
   return p != nullptr && *p != '\0' ? p : SHUTTLED_PATH;
@@ -350,7 +397,8 @@ TlsServer::TlsServer(const std::string& extra_yaml) {
       "2>/dev/null; openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial "
       "-out server.pem -days 1 -extfile san.ext 2>/dev/null");
   EXPECT_EQ(made, 0) << "openssl failed";
-  ca_pem = ReadAll(d + "/ca.pem");
+  ca_file = d + "/ca.pem";
+  ca_pem = ReadAll(ca_file);
   config_path = d + "/tls.yaml";
   std::ofstream(config_path) << "tls:\n  cert_file: " << d << "/server.pem\n  key_file: " << d
                              << "/server.key\nauth:\n  tokens:\n    - {role: observe, token: "

@@ -85,6 +85,23 @@ struct ProgramRun {
 ProgramRun RunProgram(const std::vector<std::string>& argv, double timeout_s,
                       const std::vector<std::string>& launcher = {});
 
+// A program running beside the test, its stdout read line by line; killed
+// (SIGKILL) when destroyed if it still runs.
+class Spawned {
+ public:
+  explicit Spawned(const std::vector<std::string>& argv);
+  ~Spawned();
+  // The next line it prints ("" at its end).
+  std::string ReadLine();
+  void Signal(int signal_number);
+  int Wait();  // exit status, -1 if killed by a signal
+
+ private:
+  pid_t pid_ = -1;
+  FILE* out_ = nullptr;
+  bool reaped_ = false;
+};
+
 // The shuttled and shuttlectl a test runs: the build's, or the ones named
 // by SHUTTLE_TEST_SHUTTLED / SHUTTLE_TEST_SHUTTLECTL.
 std::string ShuttledPath();
@@ -150,6 +167,7 @@ struct TlsServer {
   static bool Possible(std::string* why);  // openssl
   explicit TlsServer(const std::string& extra_yaml = "");
   std::string config_path;
+  std::string ca_file;
   std::string ca_pem;
   std::shared_ptr<grpc::Channel> Channel(const ServerProcess& server) const;
   static constexpr const char* kObserveToken = "observe-token-1b2c3d4e5f60718293a4";

@@ -1,7 +1,10 @@
 // Issue 29, item 1: a Stop that nothing delays, and that applies to every
 // motion accepted before its answer. Each attack runs against a real
 // shuttled and prints its figure beside the bound it checks.
+#include <signal.h>
 #include <unistd.h>
+
+#include <cstdlib>
 
 #include <atomic>
 #include <cstdio>
@@ -14,16 +17,6 @@
 
 namespace shuttle::testing {
 namespace {
-
-// A valid PlanRequest of 1,000,000 empty curve points: 2 MB, under the
-// transport's limit, that costs a parser a million allocations.
-std::string JunkPlanBytes() {
-  v1::PlanRequest junk;
-  v1::Motor* motor = junk.mutable_stage()->mutable_motor();
-  for (int i = 0; i < 1000000; ++i) motor->add_peak();
-  junk.mutable_max_rate()->set_stroke_m(0.04);
-  return junk.SerializeAsString();
-}
 
 // Seconds from now until DescribeStage says the axis is no longer moving.
 double SecondsUntilAtRest(v1::Motion::Stub& stub, const std::string& token, double give_up_s) {
@@ -50,37 +43,30 @@ struct StopFigure {
   v1::StopReason ended = v1::STOP_REASON_UNSPECIFIED;
 };
 
-// An Execute moves; `callers` send junk Plans without pause from their own
-// connections; then an operator's Stop.
-StopFigure StopUnderJunk(int callers,
-                         const std::function<std::shared_ptr<grpc::Channel>()>& channel,
-                         const std::string& operate_token, const std::string& junk_token) {
-  static const std::string junk = JunkPlanBytes();
-  auto stub = v1::Motion::NewStub(channel());
+// An Execute moves; an attacker process (tests/fault/junk_client.cc) sends
+// junk Plans without pause from `callers` connections (TLS with `ca_file`);
+// then an operator's Stop.
+StopFigure StopUnderJunk(int callers, const std::shared_ptr<grpc::Channel>& channel,
+                         const std::string& target, const std::string& operate_token,
+                         const std::string& ca_file) {
+  auto stub = v1::Motion::NewStub(channel);
   BackgroundExecute execute(*stub, ReferenceSettingsMove(1000), operate_token);
   StopFigure figure;
   if (!execute.WaitAccepted(10.0)) {
     ADD_FAILURE() << "the Execute was not accepted";
     return figure;
   }
-  std::atomic<bool> done{false};
-  std::atomic<int> calls{0};
-  std::vector<std::thread> attackers;
-  for (int i = 0; i < callers; ++i) {
-    attackers.emplace_back([&] {
-      const std::shared_ptr<grpc::Channel> own = channel();
-      while (!done.load()) {
-        RawUnary(own, "/shuttle.v1.Motion/Plan", junk, 20.0, junk_token);
-        ++calls;
-      }
-    });
-  }
+  std::vector<std::string> argv = {JUNK_CLIENT_PATH, target, std::to_string(callers)};
+  if (!ca_file.empty()) argv.push_back(ca_file);
+  Spawned attacker(argv);
+  EXPECT_EQ(attacker.ReadLine(), "started " + std::to_string(callers));
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   figure.answered_s = TimedStop(*stub, &figure.status, "", operate_token);
   figure.at_rest_s = SecondsUntilAtRest(*stub, operate_token, 30.0);
-  done.store(true);
-  for (std::thread& t : attackers) t.join();
-  figure.junk_calls = calls.load();
+  attacker.Signal(SIGTERM);
+  const std::string calls = attacker.ReadLine();
+  attacker.Wait();
+  figure.junk_calls = calls.rfind("calls ", 0) == 0 ? std::atoi(calls.c_str() + 6) : -1;
   figure.ended = execute.Join().summary.stop_reason();
   return figure;
 }
@@ -91,8 +77,7 @@ TEST(StopPath, JunkRequestsHoldUpNoStop) {
   ServerProcess server({"--clock", "realtime"});
   ASSERT_TRUE(server.started());
   for (int callers : {2, 4, 8, 16}) {
-    const StopFigure f =
-        StopUnderJunk(callers, [&] { return server.Channel(); }, "", "");
+    const StopFigure f = StopUnderJunk(callers, server.Channel(), server.target(), "", "");
     std::printf("junk Plans (1,000,000 empty curve points, 2 MB) from %2d callers: Stop answered in "
                 "%6.1f ms (bound %.0f), axis at rest %6.1f ms later (bound %.0f); %d junk calls\n",
                 callers, f.answered_s * 1e3, kStopAnswerBoundS * 1e3, f.at_rest_s * 1e3,
@@ -112,8 +97,8 @@ TEST(StopPath, UnauthenticatedJunkOverTlsHoldsUpNoStop) {
   ServerProcess server({"--config", tls.config_path});
   ASSERT_TRUE(server.started());
   for (int callers : {4, 8, 16}) {
-    const StopFigure f = StopUnderJunk(
-        callers, [&] { return tls.Channel(server); }, TlsServer::kOperateToken, "");
+    const StopFigure f = StopUnderJunk(callers, tls.Channel(server), server.target(),
+                                       TlsServer::kOperateToken, tls.ca_file);
     std::printf("TLS, junk Plans with no token from %2d callers: Stop answered in %6.1f ms (bound "
                 "%.0f), axis at rest %6.1f ms later (bound %.0f); %d junk calls\n",
                 callers, f.answered_s * 1e3, kStopAnswerBoundS * 1e3, f.at_rest_s * 1e3,
