@@ -72,7 +72,24 @@ absl::Duration Axis::SinceHostContact() const {
   return absl::Nanoseconds(SteadyNowNs() - host_contact_ns_.load(std::memory_order_relaxed));
 }
 
-AxisDescription Axis::Describe() const { return DoDescribe(); }
+absl::StatusOr<AxisDescription> Axis::TryDescribe() const {
+  AxisDescription description;
+  SHUTTLE_RETURN_IF_ERROR(Contain("describe", [&] {
+    description = DoDescribe();
+    return absl::OkStatus();
+  }));
+  return description;
+}
+
+AxisDescription Axis::Describe() const {
+  absl::StatusOr<AxisDescription> described = TryDescribe();
+  if (described.ok()) return *std::move(described);
+  // No limits known: every move is refused against it, and it says why.
+  AxisDescription unknown;
+  unknown.name = "(unknown)";
+  unknown.backend = std::string(described.status().message());
+  return unknown;
+}
 
 AxisState Axis::state() const {
   std::lock_guard<std::mutex> lock(state_mutex_);
@@ -123,7 +140,8 @@ absl::Status Axis::StartMove(const VendorMove& move, std::optional<uint64_t> sto
     return absl::AbortedError(
         "a Stop came after this motion was accepted and before it started; nothing moved");
   }
-  SHUTTLE_RETURN_IF_ERROR(ValidateVendorMove(DoDescribe(), move));
+  SHUTTLE_ASSIGN_OR_RETURN(const AxisDescription described, TryDescribe());
+  SHUTTLE_RETURN_IF_ERROR(ValidateVendorMove(described, move));
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     SHUTTLE_RETURN_IF_ERROR(RefuseMotionIn(state_, fault_));
@@ -154,11 +172,20 @@ absl::Status Axis::Stop(StopKind kind) {
     ReportFault({AxisState::kEStopped, kAlertEStop, "e-stop requested"});
   }
   absl::Status stopped = Contain("stop", [&] { return DoStop(kind); });
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  if (kind == StopKind::kEStop && !stopped.ok() && state_ == AxisState::kEStopped) {
-    absl::StrAppend(&fault_, "; the drive did not confirm it: ", stopped.message());
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (kind == StopKind::kEStop && !stopped.ok() && state_ == AxisState::kEStopped) {
+      absl::StrAppend(&fault_, "; the drive did not confirm it: ", stopped.message());
+    }
+    if (stopped.ok() && state_ == AxisState::kMoving) state_ = AxisState::kReady;
   }
-  if (state_ == AxisState::kMoving) state_ = AxisState::kReady;
+  // A stop the backend could not carry out leaves an axis nobody may trust
+  // to be at rest: it faults (as ros2_control's error()), and only Clear(),
+  // which asks the backend again, makes it usable.
+  if (!stopped.ok()) {
+    ReportFault({AxisState::kFaulted, kAlertNone,
+                 absl::StrCat(StopKindName(kind), " stop failed: ", stopped.message())});
+  }
   return stopped;
 }
 

@@ -39,6 +39,8 @@ class ScriptedAxis final : public Axis {
   absl::Status stop_result = absl::OkStatus();
   bool enable_throws = false;
   bool poll_throws = false;
+  bool describe_throws = false;
+  bool stop_throws = false;
   // Reported by DoStartMove before it returns start_result.
   std::optional<AxisFault> fault_at_start;
   int enables = 0, disables = 0, starts = 0, stops = 0, clears = 0, polls = 0;
@@ -46,6 +48,7 @@ class ScriptedAxis final : public Axis {
 
  private:
   AxisDescription DoDescribe() const override {
+    if (describe_throws) throw std::runtime_error("no answer to describe");
     AxisDescription d;
     d.name = "scripted";
     d.backend = "scripted";
@@ -73,6 +76,7 @@ class ScriptedAxis final : public Axis {
   absl::Status DoStop(StopKind) override {
     ++stops;
     state_seen_by_stop = state();
+    if (stop_throws) throw std::runtime_error("the drive is gone");
     ReleaseTelemetryWaits();  // as a backpressure backend does once its stop is under way
     ReportMotionEnded();  // at rest once it returns, as every backend is
     return stop_result;
@@ -136,6 +140,43 @@ TEST(AxisStateMachine, AStopAfterAMotionWasAcceptedRefusesItsStart) {
   ASSERT_TRUE(axis.StartMove(AMove(), axis.stop_count()).ok());  // accepted after the Stop
   EXPECT_EQ(axis.starts, 1);
   ASSERT_TRUE(axis.Stop(StopKind::kRamp).ok());
+  EXPECT_EQ(axis.ReadStatus().state, AxisState::kReady);
+}
+
+// A stop the backend fails leaves an axis nobody may trust to be at rest:
+// it faults, refuses motion, and Clear() asks the backend again.
+TEST(AxisStateMachine, AFailedStopFaultsTheAxis) {
+  for (const bool throws : {false, true}) {
+    ScriptedAxis axis;
+    ASSERT_TRUE(axis.Enable().ok());
+    ASSERT_TRUE(axis.StartMove(AMove()).ok());
+    if (throws) {
+      axis.stop_throws = true;
+    } else {
+      axis.stop_result = absl::UnavailableError("no answer");
+    }
+    EXPECT_FALSE(axis.Stop(StopKind::kRamp).ok());
+    const AxisStatus status = axis.ReadStatus();
+    EXPECT_EQ(status.state, AxisState::kFaulted) << throws;
+    EXPECT_THAT(status.fault, HasSubstr("ramp stop failed")) << status.fault;
+    EXPECT_TRUE(absl::IsFailedPrecondition(axis.StartMove(AMove())));
+    axis.stop_throws = false;
+    ASSERT_TRUE(axis.Clear().ok());
+    EXPECT_EQ(axis.ReadStatus().state, AxisState::kDisabled);
+  }
+}
+
+// Describe's exception is contained: the description says so, and a move
+// is refused rather than started on limits nobody read.
+TEST(AxisStateMachine, ADescribeThatThrowsIsContained) {
+  ScriptedAxis axis;
+  ASSERT_TRUE(axis.Enable().ok());
+  axis.describe_throws = true;
+  EXPECT_FALSE(axis.TryDescribe().ok());
+  EXPECT_THAT(axis.Describe().backend, HasSubstr("no answer to describe"));
+  const absl::Status refused = axis.StartMove(AMove());
+  EXPECT_TRUE(absl::IsInternal(refused)) << refused;
+  EXPECT_EQ(axis.starts, 0);
   EXPECT_EQ(axis.ReadStatus().state, AxisState::kReady);
 }
 

@@ -7,6 +7,7 @@
 //
 //   kDisabled --Enable()--> kReady --StartMove()--> kMoving
 //   kMoving --motion ends--> kReady          kMoving --Stop(kRamp|kAbrupt)--> kReady
+//   any --a Stop the backend fails--> kFaulted
 //   any --Stop(kEStop) or e-stop input--> kEStopped   (latched)
 //   any --backend fault (tracking error, lost link, travel, host watchdog)--> kFaulted
 //   kFaulted / kEStopped --Clear()--> kDisabled     kReady --Disable()--> kDisabled
@@ -134,7 +135,11 @@ class Axis {
   Axis(const Axis&) = delete;
   Axis& operator=(const Axis&) = delete;
 
+  // The backend's description; one that throws is described as unknown
+  // (no limits: every move is refused), its error in `backend`.
   AxisDescription Describe() const;
+  // The same, or the backend's error.
+  absl::StatusOr<AxisDescription> TryDescribe() const;
   // kDisabled -> kReady; OK when already kReady; FAILED_PRECONDITION when
   // faulted or e-stopped.
   absl::Status Enable();
@@ -150,7 +155,9 @@ class Axis {
                          std::optional<uint64_t> stops_seen = std::nullopt);
   // Ends a running motion and returns once the stage is at rest; kEStop
   // latches kEStopped first. A stop is never refused for the state. It
-  // counts (stop_count) before it waits for anything.
+  // counts (stop_count) before it waits for anything. A stop the backend
+  // fails (an error or an exception) faults the axis (an e-stop stays
+  // e-stopped): its state is not known to be at rest.
   absl::Status Stop(StopKind kind);
   // Stop() calls so far, of any kind.
   uint64_t stop_count() const { return stops_.load(); }
