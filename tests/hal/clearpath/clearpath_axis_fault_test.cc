@@ -207,9 +207,13 @@ TEST_P(ThrowTest, CommandsReturnAStatus) {
   EXPECT_EQ(drive_->move_count(), 0u);
   EXPECT_EQ(axis_->ReadStatus().state, AxisState::kReady);
 
+  // A stop that failed faults the axis (issue 23: it is not known to be at
+  // rest); Clear asks the drive again.
   drive_->ThrowOnNext(NodeMethod::kStop, GetParam().what);
   EXPECT_FALSE(axis_->Stop(StopKind::kRamp).ok());
-  EXPECT_EQ(axis_->ReadStatus().state, AxisState::kReady);
+  EXPECT_EQ(axis_->ReadStatus().state, AxisState::kFaulted);
+  ASSERT_TRUE(axis_->Clear().ok());
+  ASSERT_TRUE(axis_->Enable().ok());
 
   drive_->ThrowOnNext(NodeMethod::kSetEnableRequest, GetParam().what);
   EXPECT_FALSE(axis_->Disable().ok());
