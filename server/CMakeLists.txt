@@ -42,7 +42,7 @@ add_library(shuttle::server_core ALIAS shuttle_server_core)
 target_include_directories(shuttle_server_core PUBLIC ${SHUTTLE_SERVER_INCLUDE})
 target_compile_options(shuttle_server_core PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttle_server_core
-  PUBLIC shuttle::proto shuttle::planner shuttle::hal shuttle::hal_virtual shuttle::hal_clearpath
+  PUBLIC shuttle::proto shuttle::planner shuttle::hal shuttle::hal_backends
          gRPC::grpc++ absl::status absl::statusor absl::strings absl::time
   PRIVATE yaml-cpp SQLite::SQLite3 absl::str_format spdlog::spdlog)
 

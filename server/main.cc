@@ -126,10 +126,6 @@ int main(int argc, char** argv) {
         "listen = " + config->listen +
         ": a non-loopback address needs tls (or --allow-insecure-remote to accept plaintext)"));
   }
-  for (auto& axis : config->axes) {
-    if (clock == "accelerated") axis.virtual_config.clock = shuttle::hal::virtual_stage::ClockMode::kAccelerated;
-    if (clock == "realtime") axis.virtual_config.clock = shuttle::hal::virtual_stage::ClockMode::kRealTime;
-  }
 
   ServiceContext context;
   context.authorizer = shuttle::server::Authorizer(config->auth);
@@ -142,10 +138,12 @@ int main(int argc, char** argv) {
   // The config's own stages (validated while parsing), after its motors.
   for (const auto& stage : config->stages) context.catalog.AddStage(stage);
   for (const auto& axis_config : config->axes) {
-    auto axis = shuttle::server::MakeAxis(axis_config, context.catalog);
+    auto axis = shuttle::server::MakeAxis(
+        axis_config, context.catalog,
+        clock.empty() ? std::nullopt : std::optional<std::string>(clock));
     if (!axis.ok()) return Fail(axis.status());
-    spdlog::info("axis {}: {} backend, stage {}", axis_config.name,
-                 shuttle::server::AxisBackendName(axis_config.backend), axis_config.stage);
+    spdlog::info("axis {}: {} backend, stage {}", axis_config.name, axis_config.backend,
+                 axis_config.stage);
     context.axes.Add(*std::move(axis));
   }
   absl::StatusOr<std::unique_ptr<shuttle::server::RunStore>> runs =

@@ -10,6 +10,7 @@ find_package(Threads REQUIRED)
 
 add_library(shuttle_hal_clearpath STATIC
   src/clearpath_axis.cc
+  src/clearpath_backend.cc
   src/clearpath_config.cc
   src/drive_timing.cc
   src/fault_mapping.cc

@@ -12,6 +12,7 @@ add_library(shuttle_hal_virtual STATIC
   src/speed_observer.cc
   src/stage_simulator.cc
   src/virtual_axis.cc
+  src/virtual_backend.cc
   src/virtual_config.cc)
 add_library(shuttle::hal_virtual ALIAS shuttle_hal_virtual)
 target_include_directories(shuttle_hal_virtual PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

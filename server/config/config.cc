@@ -17,6 +17,7 @@
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/bounded_file.h"
 #include "shuttle/base/status_macros.h"
+#include "shuttle/hal/backends.h"
 #include "shuttle/planner/motor_catalog.h"
 #include "shuttle/planner/reference_stage.h"
 #include "shuttle/server/wire/wire_paths.h"
@@ -87,6 +88,9 @@ class MapReader {
     return key.empty() ? path_ : (path_.empty() ? key : absl::StrCat(path_, ".", key));
   }
 
+  // Whether the map has `key` (it is not counted as read).
+  bool Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+
  private:
   void Use(const std::string& key) {
     if (used_.insert(key).second) keys_.push_back(key);
@@ -98,120 +102,64 @@ class MapReader {
   std::vector<std::string> keys_;  // used_ in the order first read
 };
 
-absl::Status ParseFaults(const YAML::Node& node, const std::string& path,
-                         hal::virtual_stage::VirtualFaults& f) {
-  MapReader r(node, path);
-  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
-  SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("lost_link_after_s", f.lost_link_after_s));
-  SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("e_stop_after_s", f.e_stop_after_s));
-  SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("tracking_shutdown_after_s", f.tracking_shutdown_after_s));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("extra_coulomb_n_m", f.extra_coulomb_n_m));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("extra_viscous_n_m_s_per_rad", f.extra_viscous_n_m_s_per_rad));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("extra_inertia_kg_m2", f.extra_inertia_kg_m2));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("position_noise_counts", f.position_noise_counts));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("seed", f.seed));
-  return r.CheckNoUnknownKeys();
-}
+// A backend's section of an axis entry, read through a MapReader: what the
+// HAL's ConfigSection asks, over YAML.
+class YamlSection final : public hal::ConfigSection {
+ public:
+  YamlSection(const YAML::Node& node, std::string path) : reader_(node, std::move(path)) {}
+  absl::Status CheckIsMap() const { return reader_.CheckIsMap(); }
+  absl::Status Read(const std::string& key, double& out) override { return reader_.Read(key, out); }
+  absl::Status Read(const std::string& key, int& out) override { return reader_.Read(key, out); }
+  absl::Status Read(const std::string& key, uint64_t& out) override {
+    return reader_.Read(key, out);
+  }
+  absl::Status Read(const std::string& key, bool& out) override { return reader_.Read(key, out); }
+  absl::Status Read(const std::string& key, std::string& out) override {
+    return reader_.Read(key, out);
+  }
+  absl::Status Read(const std::string& key, std::optional<double>& out) override {
+    return reader_.ReadOptional(key, out);
+  }
+  absl::StatusOr<std::unique_ptr<hal::ConfigSection>> Child(const std::string& key) override {
+    const YAML::Node child = reader_.Child(key);
+    if (!child) return std::unique_ptr<hal::ConfigSection>();
+    auto section = std::make_unique<YamlSection>(child, reader_.Path(key));
+    SHUTTLE_RETURN_IF_ERROR(section->CheckIsMap());
+    return std::unique_ptr<hal::ConfigSection>(std::move(section));
+  }
+  bool Has(const std::string& key) const override { return reader_.Has(key); }
+  std::string Path(const std::string& key) const override { return reader_.Path(key); }
+  absl::Status CheckNoUnknownKeys() const override { return reader_.CheckNoUnknownKeys(); }
 
-absl::Status ParseVirtual(const YAML::Node& node, const std::string& path,
-                          hal::virtual_stage::VirtualAxisConfig& c) {
-  MapReader r(node, path);
-  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
-  std::string clock = "realtime";
-  SHUTTLE_RETURN_IF_ERROR(r.Read("clock", clock));
-  if (clock == "realtime") {
-    c.clock = hal::virtual_stage::ClockMode::kRealTime;
-  } else if (clock == "accelerated") {
-    c.clock = hal::virtual_stage::ClockMode::kAccelerated;
-  } else {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "config: ", r.Path("clock"), ": '", clock, "' is not one of realtime, accelerated"));
-  }
-  SHUTTLE_RETURN_IF_ERROR(r.Read("servo_rate_hz", c.servo_rate_hz));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("telemetry_rate_hz", c.telemetry_rate_hz));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("telemetry_buffer_samples", c.telemetry_buffer_samples));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("servo_bandwidth_hz", c.servo_bandwidth_hz));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("observer_bandwidth_hz", c.observer_bandwidth_hz));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("catch_up_brake_fraction", c.catch_up_brake_fraction));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("time_optimal_catch_up", c.time_optimal_catch_up));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("servo_tuned_to_plant", c.servo_tuned_to_plant));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("move_done_delay_ms", c.move_done_delay_ms));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("ras_delay_ms", c.ras_delay_ms));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("move_done_verify_ms", c.move_done_verify_ms));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("in_range_window_counts", c.in_range_window_counts));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("in_position_window_counts", c.in_position_window_counts));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("in_position_speed_rpm", c.in_position_speed_rpm));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("tracking_limit_counts", c.tracking_limit_counts));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("stop_decel_rpm_s", c.stop_decel_rpm_s));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("host_watchdog_ms", c.host_watchdog_ms));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("travel_margin_m", c.travel_margin_m));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("max_vel_limit_rpm", c.max_vel_limit_rpm));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("max_acc_limit_rpm_s", c.max_acc_limit_rpm_s));
-  if (const YAML::Node faults = r.Child("faults")) {
-    SHUTTLE_RETURN_IF_ERROR(ParseFaults(faults, r.Path("faults"), c.faults));
-  }
-  return r.CheckNoUnknownKeys();
-}
-
-absl::Status ParseClearPath(const YAML::Node& node, const std::string& path,
-                            hal::clearpath::ClearPathAxisConfig& c) {
-  MapReader r(node, path);
-  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
-  SHUTTLE_RETURN_IF_ERROR(r.Read("port_path", c.port_path));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("port_index", c.port_index));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("node_index", c.node_index));
-  // The lead and the travel are the stage's (one source of truth): say so
-  // rather than list them as unknown.
-  for (const char* key : {"lead_m", "travel_m"}) {
-    if (node[key]) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "config: ", r.Path(key), ": set on the axis's stage (stages: <name>: ",
-          std::string(key) == "lead_m" ? "screw: lead_m" : "travel_m",
-          "), not here: the stage model is the axis's one source of its lead and travel"));
-    }
-  }
-  SHUTTLE_RETURN_IF_ERROR(r.Read("encoder_counts_per_rev", c.encoder_counts_per_rev));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("max_vel_limit_rpm", c.max_vel_limit_rpm));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("max_acc_limit_rpm_s", c.max_acc_limit_rpm_s));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("peak_torque_n_m", c.peak_torque_n_m));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("telemetry_rate_hz", c.telemetry_rate_hz));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("move_done_delay_ms", c.move_done_delay_ms));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("ras_delay_ms", c.ras_delay_ms));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("move_done_verify_ms", c.move_done_verify_ms));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("in_range_window_counts", c.in_range_window_counts));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("read_jerk_limit_delay", c.read_jerk_limit_delay));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("enable_timeout_ms", c.enable_timeout_ms));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("zero_at_enable", c.zero_at_enable));
-  SHUTTLE_RETURN_IF_ERROR(r.Read("host_watchdog_ms", c.host_watchdog_ms));
-  return r.CheckNoUnknownKeys();
-}
+ private:
+  MapReader reader_;
+};
 
 absl::Status ParseAxis(const YAML::Node& node, const std::string& path, AxisConfig& axis) {
   MapReader r(node, path);
   SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
   SHUTTLE_RETURN_IF_ERROR(r.Read("name", axis.name));
-  std::string backend = AxisBackendName(axis.backend);
-  SHUTTLE_RETURN_IF_ERROR(r.Read("backend", backend));
+  axis.backend = hal::Backends().front().name;
+  SHUTTLE_RETURN_IF_ERROR(r.Read("backend", axis.backend));
   SHUTTLE_RETURN_IF_ERROR(r.Read("stage", axis.stage));
   SHUTTLE_RETURN_IF_ERROR(r.ReadOptional("load_kg", axis.load_kg));
-  // The config's text becomes the enum here, once.
-  if (backend == AxisBackendName(AxisBackend::kVirtual)) {
-    axis.backend = AxisBackend::kVirtual;
-  } else if (backend == AxisBackendName(AxisBackend::kClearPath)) {
-    axis.backend = AxisBackend::kClearPath;
-  } else {
-    return absl::InvalidArgumentError(absl::StrCat("config: ", r.Path("backend"), ": '", backend,
-                                                   "' is not one of virtual, clearpath"));
+  if (hal::FindBackend(axis.backend) == nullptr) {
+    return absl::InvalidArgumentError(absl::StrCat("config: ", r.Path("backend"), ": '",
+                                                   axis.backend, "' is not one of ",
+                                                   hal::BackendNames()));
   }
-  if (const YAML::Node v = r.Child("virtual")) {
-    SHUTTLE_RETURN_IF_ERROR(ParseVirtual(v, r.Path("virtual"), axis.virtual_config));
+  // Each backend's section is its own to read; the axis keeps its backend's.
+  for (const hal::Backend& backend : hal::Backends()) {
+    std::unique_ptr<YamlSection> section;
+    if (const YAML::Node node = r.Child(backend.name)) {
+      section = std::make_unique<YamlSection>(node, r.Path(backend.name));
+      SHUTTLE_RETURN_IF_ERROR(section->CheckIsMap());
+    }
+    if (section == nullptr && backend.name != axis.backend) continue;
+    SHUTTLE_ASSIGN_OR_RETURN(std::unique_ptr<hal::BackendConfig> parsed,
+                             backend.parse_config(section.get()));
+    if (backend.name == axis.backend) axis.backend_config = std::move(parsed);
   }
-  if (const YAML::Node c = r.Child("clearpath")) {
-    SHUTTLE_RETURN_IF_ERROR(ParseClearPath(c, r.Path("clearpath"), axis.clearpath_config));
-  }
-  axis.virtual_config.axis_name = axis.name;
-  axis.clearpath_config.axis_name = axis.name;
-  axis.clearpath_config.stage_name = axis.stage;
   return r.CheckNoUnknownKeys();
 }
 
@@ -508,9 +456,23 @@ absl::Status AddTokenFile(const std::string& role_equals_path, AuthConfig& auth)
   return absl::OkStatus();
 }
 
+namespace {
+
+// axis0 on the first registered backend (virtual), with its defaults.
+AxisConfig DefaultAxis() {
+  AxisConfig axis;
+  const hal::Backend& backend = hal::Backends().front();
+  axis.backend = backend.name;
+  absl::StatusOr<std::unique_ptr<hal::BackendConfig>> defaults = backend.parse_config(nullptr);
+  if (defaults.ok()) axis.backend_config = *std::move(defaults);
+  return axis;
+}
+
+}  // namespace
+
 ServerConfig DefaultServerConfig() {
   ServerConfig config;
-  config.axes.emplace_back();
+  config.axes.push_back(DefaultAxis());
   return config;
 }
 
@@ -593,7 +555,7 @@ absl::StatusOr<ServerConfig> ParseServerConfigOrThrow(const std::string& yaml_te
     }
   }
   SHUTTLE_RETURN_IF_ERROR(r.CheckNoUnknownKeys());
-  if (config.axes.empty()) config.axes.emplace_back();
+  if (config.axes.empty()) config.axes.push_back(DefaultAxis());
   return config;
 }
 
@@ -603,10 +565,6 @@ absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path) {
   SHUTTLE_ASSIGN_OR_RETURN(const std::string text,
                            base::ReadBoundedFile(path, kMaxConfigFileBytes, "config file"));
   return ParseServerConfig(text);
-}
-
-const char* AxisBackendName(AxisBackend backend) {
-  return backend == AxisBackend::kClearPath ? "clearpath" : "virtual";
 }
 
 }  // namespace shuttle::server

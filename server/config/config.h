@@ -34,30 +34,29 @@
 //   keepalive: {time_ms: 5000, timeout_ms: 5000, min_client_ping_interval_ms: 1000}
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
 #include "shuttle/server/service/auth.h"
-#include "shuttle/hal/clearpath/clearpath_config.h"
-#include "shuttle/hal/virtual/virtual_config.h"
+#include "shuttle/hal/backend.h"
 #include "shuttle/planner/stage.h"
 
 namespace shuttle::server {
 
-// Which HAL backend drives an axis.
-enum class AxisBackend { kVirtual, kClearPath };
-// "virtual" | "clearpath", as the config and DescribeStage spell it.
-const char* AxisBackendName(AxisBackend backend);
-
 struct AxisConfig {
   std::string name = "axis0";
-  AxisBackend backend = AxisBackend::kVirtual;
+  // A registered backend (hal/backends.h): its name; the first registered
+  // one (virtual) when the entry names none.
+  std::string backend;
   std::string stage = "reference";  // "reference" or the name of one of ServerConfig::stages
   std::optional<double> load_kg;    // [kg]
-  hal::virtual_stage::VirtualAxisConfig virtual_config;  // backend: virtual
-  hal::clearpath::ClearPathAxisConfig clearpath_config;  // backend: clearpath
+  // The backend's own section of the entry (`virtual:`, `clearpath:`),
+  // parsed by the backend; the server keeps it for the backend to open the
+  // axis with.
+  std::shared_ptr<const hal::BackendConfig> backend_config;
 };
 
 struct TlsConfig {

@@ -1,37 +1,32 @@
-// Backend selection: the virtual physics stage or a ClearPath-SC drive.
+// An axis opened by its backend, found by name in the HAL's list.
 #include "shuttle/server/motion/axis_factory.h"
 
 #include "absl/strings/str_cat.h"
 #include "shuttle/base/status_macros.h"
-#include "shuttle/hal/clearpath/clearpath_factory.h"
-#include "shuttle/hal/virtual/virtual_axis.h"
+#include "shuttle/hal/backends.h"
 
 namespace shuttle::server {
 
 absl::StatusOr<std::unique_ptr<AxisEntry>> MakeAxis(const AxisConfig& config,
-                                                    const Catalog& catalog) {
+                                                    const Catalog& catalog,
+                                                    std::optional<std::string> clock) {
   auto entry = std::make_unique<AxisEntry>();
   entry->name = config.name;
-  entry->backend = AxisBackendName(config.backend);
+  entry->backend = config.backend;
   SHUTTLE_ASSIGN_OR_RETURN(entry->stage, catalog.Stage(config.stage));
   if (config.load_kg.has_value()) entry->stage.load_mass_kg = *config.load_kg;
   if (absl::Status s = entry->stage.Validate(); !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("config: axis '", config.name, "': ", s.message()));
   }
-  if (config.backend == AxisBackend::kVirtual) {
-    hal::virtual_stage::VirtualAxisConfig vc = config.virtual_config;
-    vc.stage = entry->stage;
-    entry->default_telemetry_hz = vc.telemetry_rate_hz;
-    SHUTTLE_ASSIGN_OR_RETURN(entry->axis, hal::virtual_stage::VirtualAxis::Create(vc));
-  } else {
-    hal::clearpath::ClearPathAxisConfig cc = config.clearpath_config;
-    // The stage model is the one source of the lead and the travel: the
-    // drive's counts become metres with the lead the planner plans with.
-    cc.lead_m = entry->stage.screw.lead_m;
-    cc.travel_m = entry->stage.travel_m;
-    entry->default_telemetry_hz = cc.telemetry_rate_hz;
-    SHUTTLE_ASSIGN_OR_RETURN(entry->axis, hal::clearpath::OpenClearPathAxis(cc));
+  const hal::Backend* backend = hal::FindBackend(config.backend);
+  if (backend == nullptr || config.backend_config == nullptr) {
+    return absl::InvalidArgumentError(absl::StrCat("config: axis '", config.name, "': backend '",
+                                                   config.backend, "' is not one of ",
+                                                   hal::BackendNames()));
   }
+  entry->default_telemetry_hz = config.backend_config->telemetry_rate_hz();
+  const hal::AxisSite site{config.name, config.stage, entry->stage, std::move(clock)};
+  SHUTTLE_ASSIGN_OR_RETURN(entry->axis, backend->open_axis(*config.backend_config, site));
   return entry;
 }
 

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "absl/status/statusor.h"
 #include "shuttle/server/motion/axis_registry.h"
@@ -10,8 +12,11 @@
 
 namespace shuttle::server {
 
-// The axis of one config entry, with its resolved stage model.
+// The axis of one config entry, with its resolved stage model, opened by
+// its backend (hal/backends.h). `clock`: shuttled's --clock, for the
+// backends that have a clock of their own.
 absl::StatusOr<std::unique_ptr<AxisEntry>> MakeAxis(const AxisConfig& config,
-                                                    const Catalog& catalog);
+                                                    const Catalog& catalog,
+                                                    std::optional<std::string> clock = std::nullopt);
 
 }  // namespace shuttle::server

@@ -12,10 +12,22 @@
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "shuttle/hal/clearpath/clearpath_backend.h"
+#include "shuttle/hal/virtual/virtual_backend.h"
 #include "shuttle/planner/reference_stage.h"
 
 namespace shuttle::server {
 namespace {
+
+// The virtual and ClearPath sections an axis entry's backend parsed.
+const hal::virtual_stage::VirtualAxisConfig& Virtual(const AxisConfig& axis) {
+  return dynamic_cast<const hal::virtual_stage::VirtualBackendConfig&>(*axis.backend_config)
+      .config();
+}
+const hal::clearpath::ClearPathAxisConfig& ClearPath(const AxisConfig& axis) {
+  return dynamic_cast<const hal::clearpath::ClearPathBackendConfig&>(*axis.backend_config)
+      .config();
+}
 
 TEST(Config, EmptyMeansTheEmbeddedDefault) {
   const auto config = ParseServerConfig("");
@@ -23,8 +35,8 @@ TEST(Config, EmptyMeansTheEmbeddedDefault) {
   EXPECT_EQ(config->listen, "127.0.0.1:50051");
   ASSERT_EQ(config->axes.size(), 1u);
   EXPECT_EQ(config->axes[0].name, "axis0");
-  EXPECT_EQ(config->axes[0].backend, AxisBackend::kVirtual);
-  EXPECT_EQ(config->axes[0].virtual_config.clock, hal::virtual_stage::ClockMode::kRealTime);
+  EXPECT_EQ(config->axes[0].backend, "virtual");
+  EXPECT_EQ(Virtual(config->axes[0]).clock, hal::virtual_stage::ClockMode::kRealTime);
 }
 
 TEST(Config, ParsesAxesFaultsTlsAndAuth) {
@@ -47,14 +59,14 @@ axes:
   ASSERT_TRUE(config.ok()) << config.status();
   ASSERT_EQ(config->axes.size(), 2u);
   EXPECT_DOUBLE_EQ(*config->axes[0].load_kg, 18.1);
-  EXPECT_EQ(config->axes[0].virtual_config.clock, hal::virtual_stage::ClockMode::kAccelerated);
-  EXPECT_DOUBLE_EQ(config->axes[0].virtual_config.servo_rate_hz, 20000);
-  EXPECT_DOUBLE_EQ(config->axes[0].virtual_config.faults.extra_coulomb_n_m, 0.05);
-  EXPECT_DOUBLE_EQ(*config->axes[0].virtual_config.faults.lost_link_after_s, 2.0);
-  EXPECT_TRUE(config->axes[0].virtual_config.servo_tuned_to_plant);  // the default
-  EXPECT_EQ(config->axes[1].backend, AxisBackend::kClearPath);
-  EXPECT_EQ(config->axes[1].clearpath_config.node_index, 1);
-  EXPECT_EQ(config->axes[1].clearpath_config.axis_name, "right");
+  EXPECT_EQ(Virtual(config->axes[0]).clock, hal::virtual_stage::ClockMode::kAccelerated);
+  EXPECT_DOUBLE_EQ(Virtual(config->axes[0]).servo_rate_hz, 20000);
+  EXPECT_DOUBLE_EQ(Virtual(config->axes[0]).faults.extra_coulomb_n_m, 0.05);
+  EXPECT_DOUBLE_EQ(*Virtual(config->axes[0]).faults.lost_link_after_s, 2.0);
+  EXPECT_TRUE(Virtual(config->axes[0]).servo_tuned_to_plant);  // the default
+  EXPECT_EQ(config->axes[1].backend, "clearpath");
+  EXPECT_EQ(ClearPath(config->axes[1]).node_index, 1);
+  EXPECT_EQ(config->axes[1].name, "right");  // the backend gets it when it opens the axis
   EXPECT_EQ(config->tls.client_ca_file, "ca.pem");
   EXPECT_EQ(config->auth.tokens.size(), 1u);
   EXPECT_EQ(config->auth.client_identities.at("bench-7"), Role::kObserve);
@@ -79,7 +91,7 @@ axes:
       faults: {extra_inertia_kg_m2: 6.0e-5}
 )");
   ASSERT_TRUE(config.ok()) << config.status();
-  const hal::virtual_stage::VirtualAxisConfig& v = config->axes[0].virtual_config;
+  const hal::virtual_stage::VirtualAxisConfig& v = Virtual(config->axes[0]);
   EXPECT_DOUBLE_EQ(v.observer_bandwidth_hz, 500);
   EXPECT_DOUBLE_EQ(v.catch_up_brake_fraction, 0.9);
   EXPECT_FALSE(v.time_optimal_catch_up);
@@ -93,7 +105,7 @@ axes:
   const auto bad =
       ParseServerConfig("axes:\n  - name: a\n    virtual: {faults: {extra_inertia_kg_m2: -1}}\n");
   ASSERT_TRUE(bad.ok()) << bad.status();  // parsed; the axis refuses it when it is made
-  const absl::Status refused = bad->axes[0].virtual_config.Validate();
+  const absl::Status refused = Virtual(bad->axes[0]).Validate();
   EXPECT_NE(refused.message().find("faults.extra_inertia_kg_m2"), std::string::npos) << refused;
 }
 
@@ -255,9 +267,9 @@ TEST(Config, CustomStageExampleIsAccepted) {
   EXPECT_DOUBLE_EQ(stage.motor.peak.points.back().speed_rpm, 4000);
   EXPECT_DOUBLE_EQ(stage.motor.rated.points.front().torque_n_m, 1.6);
   ASSERT_EQ(config->axes.size(), 1u);
-  EXPECT_EQ(config->axes[0].backend, AxisBackend::kVirtual);
+  EXPECT_EQ(config->axes[0].backend, "virtual");
   EXPECT_EQ(config->axes[0].stage, "custom-10mm");
-  hal::virtual_stage::VirtualAxisConfig axis = config->axes[0].virtual_config;
+  hal::virtual_stage::VirtualAxisConfig axis = Virtual(config->axes[0]);
   axis.stage = stage;
   const absl::Status valid = axis.Validate();
   EXPECT_TRUE(valid.ok()) << valid;

@@ -1,0 +1,67 @@
+// The ClearPath backend's config section and its factory.
+#include "shuttle/hal/clearpath/clearpath_backend.h"
+
+#include "absl/strings/str_cat.h"
+#include "shuttle/base/status_macros.h"
+#include "shuttle/hal/clearpath/clearpath_factory.h"
+
+namespace shuttle::hal::clearpath {
+
+absl::StatusOr<ClearPathAxisConfig> ParseClearPathSection(ConfigSection* section) {
+  ClearPathAxisConfig c;
+  if (section == nullptr) return c;
+  ConfigSection& s = *section;
+  SHUTTLE_RETURN_IF_ERROR(s.Read("port_path", c.port_path));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("port_index", c.port_index));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("node_index", c.node_index));
+  // The lead and the travel are the stage's (one source of truth): say so
+  // rather than list them as unknown.
+  for (const char* key : {"lead_m", "travel_m"}) {
+    if (s.Has(key)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "config: ", s.Path(key), ": set on the axis's stage (stages: <name>: ",
+          std::string(key) == "lead_m" ? "screw: lead_m" : "travel_m",
+          "), not here: the stage model is the axis's one source of its lead and travel"));
+    }
+  }
+  SHUTTLE_RETURN_IF_ERROR(s.Read("encoder_counts_per_rev", c.encoder_counts_per_rev));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("max_vel_limit_rpm", c.max_vel_limit_rpm));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("max_acc_limit_rpm_s", c.max_acc_limit_rpm_s));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("peak_torque_n_m", c.peak_torque_n_m));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("telemetry_rate_hz", c.telemetry_rate_hz));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("move_done_delay_ms", c.move_done_delay_ms));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("ras_delay_ms", c.ras_delay_ms));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("move_done_verify_ms", c.move_done_verify_ms));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("in_range_window_counts", c.in_range_window_counts));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("read_jerk_limit_delay", c.read_jerk_limit_delay));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("enable_timeout_ms", c.enable_timeout_ms));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("zero_at_enable", c.zero_at_enable));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("host_watchdog_ms", c.host_watchdog_ms));
+  SHUTTLE_RETURN_IF_ERROR(s.CheckNoUnknownKeys());
+  return c;
+}
+
+const hal::Backend& Backend() {
+  static const hal::Backend* const backend = new hal::Backend{
+      "clearpath",
+      [](ConfigSection* section) -> absl::StatusOr<std::unique_ptr<BackendConfig>> {
+        SHUTTLE_ASSIGN_OR_RETURN(ClearPathAxisConfig config, ParseClearPathSection(section));
+        return std::make_unique<ClearPathBackendConfig>(std::move(config));
+      },
+      [](const BackendConfig& parsed,
+         const AxisSite& site) -> absl::StatusOr<std::unique_ptr<Axis>> {
+        const auto* own = dynamic_cast<const ClearPathBackendConfig*>(&parsed);
+        if (own == nullptr) return absl::InternalError("clearpath: not a clearpath axis's config");
+        ClearPathAxisConfig config = own->config();
+        config.axis_name = site.axis_name;
+        config.stage_name = site.stage_name;
+        // The stage model is the one source of the lead and the travel: the
+        // drive's counts become metres with the lead the planner plans with.
+        config.lead_m = site.stage.screw.lead_m;
+        config.travel_m = site.stage.travel_m;
+        return OpenClearPathAxis(config);
+      }};
+  return *backend;
+}
+
+}  // namespace shuttle::hal::clearpath
