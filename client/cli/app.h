@@ -1,5 +1,6 @@
-// shuttlectl's command line: flags and subcommands (CLI11), request building,
-// fan-out over targets and the report. main() only adds signal handling.
+// shuttlectl's command line: the global flags, the verbs (cli/verbs/, one
+// file each), fan-out over targets and the report. main() only adds signal
+// handling.
 #pragma once
 
 #include <iostream>
@@ -8,8 +9,8 @@
 #include <vector>
 
 #include "cli/cancel.h"
-#include "cli/commands.h"
 #include "cli/fanout.h"
+#include "cli/verbs/verbs.h"
 
 namespace shuttle::cli {
 

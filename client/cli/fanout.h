@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/commands.h"
+#include "cli/target_result.h"
 #include "shuttle/v1/motion.grpc.pb.h"
 
 namespace shuttle::cli {

@@ -5,11 +5,9 @@
 #include <ostream>
 #include <vector>
 
-#include "cli/commands.h"
+#include "cli/target_result.h"
 
 namespace shuttle::cli {
-
-enum class OutputFormat { kText, kJson, kCsv };
 
 // Writes `results` and returns the combined exit code (CombineExitCodes).
 //

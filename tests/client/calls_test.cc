@@ -10,7 +10,7 @@
 #include <future>
 #include <thread>
 
-#include "cli/commands.h"
+#include "cli/verbs/verbs.h"
 #include "cli/exit_codes.h"
 #include "cli/fanout.h"
 #include "cli/rpc_error.h"
@@ -86,7 +86,8 @@ TEST_F(CallsTest, RunExecuteReportsAnEarlyStop) {
   server_.service().set_behaviour(behaviour);
   v1::ExecuteRequest request;
   request.set_cycles(2);
-  const TargetResult result = RunExecute(stub_.get(), request, options_, {});
+  const TargetResult result =
+      RunExecute(stub_.get(), request, options_, TargetOutput{OutputFormat::kJson});
   EXPECT_TRUE(result.status.ok());
   EXPECT_EQ(result.exit_code, kExitRunIncomplete);
   EXPECT_THAT(result.json, HasSubstr("\"stop_reason\": \"STOP_REASON_FAULT\""));
@@ -110,7 +111,8 @@ TEST_F(CallsTest, CtrlCCancelsExecuteAndTheSummaryComesFromGetRun) {
     if (event.has_accepted()) accepted.set_value();
   };
   std::future<TargetResult> result = std::async(std::launch::async, [&] {
-    return RunExecute(stub_.get(), request, options, {}, execute_options);
+    return RunExecute(stub_.get(), request, options, TargetOutput{OutputFormat::kJson},
+                      execute_options);
   });
   ASSERT_EQ(accepted.get_future().wait_for(std::chrono::seconds(10)), std::future_status::ready);
   cancel.CancelAll();  // what the SIGINT thread does
