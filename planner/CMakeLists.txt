@@ -23,6 +23,7 @@ add_library(shuttle_planner STATIC
   src/envelope.cc
   src/feasible_settings.cc
   src/full_planner.cc
+  src/programmable.cc
   src/identification.cc
   src/max_trajectory.cc
   src/motor.cc

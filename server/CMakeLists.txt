@@ -25,7 +25,9 @@ add_library(shuttle_server_core STATIC
   motion/execution.cc
   plan/calibrate.cc
   plan/identify.cc
+  plan/plan.cc
   plan/plan_reports.cc
+  plan/rate_out_of_reach.cc
   plan/recommendation.cc
   plan/sweep.cc
   records/record_writer.cc
@@ -37,6 +39,7 @@ add_library(shuttle_server_core STATIC
   service/request_pool.cc
   wire/conversion.cc
   wire/conversion_execution.cc
+  wire/plan_wire.cc
   wire/wire_paths.cc)
 add_library(shuttle::server_core ALIAS shuttle_server_core)
 target_include_directories(shuttle_server_core PUBLIC ${SHUTTLE_SERVER_INCLUDE})

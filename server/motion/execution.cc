@@ -11,7 +11,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "shuttle/server/plan/calibrate.h"
+#include "shuttle/server/plan/plan.h"
 #include "shuttle/server/wire/conversion.h"
+#include "shuttle/server/wire/plan_wire.h"
 #include "shuttle/server/motion/execution_steps.h"
 #include "shuttle/server/service/grpc_status.h"
 #include "shuttle/base/field_error.h"
@@ -504,15 +506,18 @@ absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteR
       if (!lean.options().has_tracking_limit_counts() && tracking_limit > 0.0) {
         lean.mutable_options()->set_tracking_limit_counts(tracking_limit);
       }
-      absl::StatusOr<v1::PlanResponse> response = RunPlan(*stage, lean, PlanDetail::kAnswer);
-      if (!response.ok()) {
-        return FromRequest(response.status(), {{"", "plan"}});
+      absl::StatusOr<PreparedPlan> prepared = PrepareFromWire(*stage, lean.options());
+      absl::StatusOr<PlanResult> result =
+          prepared.ok() ? RunPlan(*stage, *prepared, FromWire(lean, PlanDetail::kAnswer))
+                        : absl::StatusOr<PlanResult>(prepared.status());
+      if (!result.ok()) {
+        return FromRequest(result.status(), {{"", "plan"}});
       }
       // The recommendation is what the plan says to program.
-      const v1::VendorSettings& settings = response->has_recommendation()
-                                               ? response->recommendation().vendor_settings()
-                                               : response->vendor_settings();
-      return MotionSpec{FromWire(settings), *std::move(stage)};
+      const planner::VendorSettings settings = result->recommendation.has_value()
+                                                   ? result->recommendation->settings
+                                                   : result->settings->settings;
+      return MotionSpec{settings, *std::move(stage)};
     }
     case v1::ExecuteRequest::MOTION_NOT_SET:
       break;

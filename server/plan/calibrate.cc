@@ -7,7 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "shuttle/server/wire/conversion.h"
 #include "shuttle/server/motion/execution.h"
-#include "shuttle/server/plan/plan_reports.h"
+#include "shuttle/server/wire/plan_wire.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/time_optimal.h"

@@ -1,8 +1,7 @@
-// The plan's reports (METHOD.md section 5, beyond the paper) on the wire: the
-// time-optimal stroke, the fastest followable vendor settings, whether given
-// settings can be followed, the exactly periodic fixed-rate plan, and the
-// thermal and energy checks of a cycle. Part of the conversion layer: it
-// calls the planner and fills shuttle.v1 messages, nothing else.
+// The plan's reports (METHOD.md section 5, beyond the paper), into a
+// PlanResult: the time-optimal stroke, the fastest followable vendor
+// settings, whether given settings can be followed, the exactly periodic
+// fixed-rate plan, and the thermal and energy checks of a cycle.
 //
 // A report that cannot be made for a result (say, a motor without a rated
 // curve has no thermal check) leaves its message unset and adds a warning;
@@ -17,30 +16,9 @@
 #include "shuttle/planner/thermal.h"
 #include "shuttle/planner/time_optimal.h"
 #include "shuttle/planner/vendor_cycle.h"
-#include "shuttle/v1/plan.pb.h"
-#include "shuttle/v1/sweep.pb.h"
+#include "shuttle/server/plan/plan_types.h"
 
 namespace shuttle::server {
-
-// The models of the thermal and energy reports, from PlanOptions.
-struct ReportOptions {
-  planner::ThermalOptions thermal;
-  planner::EnergyOptions energy;
-  // [counts] The axis's following-error limit the recommendation keeps its
-  // lag within (recommendation.h), > 0.
-  double tracking_limit_counts = planner::kDefaultTrackingLimitCounts;
-  // Where the thermal time constant and the motor constant came from:
-  // "request", "motor catalogue (<motor>)", or a placeholder said as such.
-  std::string thermal_source;
-  std::string energy_source;
-  bool thermal_placeholder = false;  // the time constant is the planner's placeholder
-};
-
-// Reads and validates the report options; errors name "options.<field>".
-// Values the request leaves unset come from `motor`'s facts when it has
-// them, else the planner's placeholders.
-absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
-                                              const planner::MotorModel* motor = nullptr);
 
 // Adds the reports beside a max-rate or stroke-for-rate plan of `stroke_m`
 // [m] whose max trajectory runs at `cycle_hz` [Hz] with `settings`, on the
@@ -51,7 +29,7 @@ absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
 void AddServoReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
                      const planner::KnownMaxRates& known, const planner::ServoOptions& options,
                      const ReportOptions& reports, double stroke_m, double cycle_hz,
-                     const planner::VendorSettings& settings, v1::PlanResponse& out,
+                     const planner::VendorSettings& settings, PlanResult& out,
                      const planner::SampledTrajectory* result_cycle = nullptr);
 
 // Adds the reports beside a prediction of given `settings`: the time-optimal
@@ -60,16 +38,13 @@ void AddServoReports(const planner::StageModel& stage, const planner::TorqueEnve
 // vendor cycle.
 void AddPredictReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
                        const planner::ServoOptions& options,
-                       const planner::VendorSettings& settings, v1::PlanResponse& out);
+                       const planner::VendorSettings& settings, PlanResult& out);
 
 // Adds the periodic alternative and the thermal and energy checks of the
 // fixed-rate result `real` beside a fixed-rate plan.
 void AddFixedRateReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
                          const planner::FixedRateRequest& request, const ReportOptions& reports,
                          const planner::SampledTrajectory& real, bool include_trajectory,
-                         v1::PlanResponse& out);
-
-// Copies a plan's reports into the sweep point's columns.
-void FillSweepColumns(const v1::PlanResponse& plan, v1::SweepPoint& point);
+                         PlanResult& out);
 
 }  // namespace shuttle::server

@@ -1,6 +1,6 @@
-// The one answer a Plan leads with (v1::Recommendation), and the refusal of
-// a rate the motor cannot reach (v1::RateOutOfReach). Part of the
-// conversion layer: it calls the planner and fills shuttle.v1 messages.
+// The one answer a Plan leads with (Recommendation, plan_types.h), and the
+// refusal of a rate the motor cannot reach (rate_out_of_reach.h). Core
+// types only; the searches are the planner's (planner/programmable.h).
 //
 // What is recommended, by goal:
 //  - max rate, stroke for rate: the plan's settings when the motor follows
@@ -19,14 +19,13 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "shuttle/server/plan/plan_reports.h"
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/envelope.h"
 #include "shuttle/planner/full_planner.h"
 #include "shuttle/planner/servo_planner.h"
 #include "shuttle/planner/stage.h"
 #include "shuttle/planner/vendor.h"
-#include "shuttle/v1/plan.pb.h"
+#include "shuttle/server/plan/plan_types.h"
 
 namespace shuttle::server {
 
@@ -43,48 +42,31 @@ struct AnswerContext {
   const ReportOptions& reports;
 };
 
-// Fills `out` with `settings` and their prediction, followability and
-// thermal check; `kind`, `binding` and `why` as given.
-void FillRecommendation(const AnswerContext& context, const planner::VendorSettings& settings,
-                        const planner::VendorPrediction& prediction, v1::RecommendationKind kind,
-                        const planner::BindingConstraint& binding, const std::string& why,
-                        v1::Recommendation& out);
+// `settings` and their prediction, followability and thermal check; `kind`,
+// `binding` and `why` as given.
+Recommendation MakeRecommendation(const AnswerContext& context,
+                                  const planner::VendorSettings& settings,
+                                  const planner::VendorPrediction& prediction,
+                                  RecommendationKind kind, const planner::BindingConstraint& binding,
+                                  const std::string& why);
 
 // The recommendation beside a max-rate or stroke-for-rate plan whose
 // settings are `plan.vendor_settings` (see the header comment).
-void RecommendServoPlan(const AnswerContext& context, const planner::ServoPlan& plan,
-                        v1::Recommendation& out);
+Recommendation RecommendServoPlan(const AnswerContext& context, const planner::ServoPlan& plan);
 
 // A fixed-rate goal's answer on `request`'s plan `plan`: refused with
 // RateOutOfReachError when the motor cannot keep the rate at the stroke and
 // profile (unless allow_shorter_stroke), else the gentlest settings that keep
-// it, as the response's settings and its recommendation.
-absl::Status AnswerFixedRate(const AnswerContext& context, const v1::FixedRateGoal& goal,
+// it, as the result's settings and its recommendation.
+absl::Status AnswerFixedRate(const AnswerContext& context, const FixedRateGoal& goal,
                              const planner::FixedRateRequest& request,
-                             const planner::FixedRatePlan& plan, v1::PlanResponse& out);
+                             const planner::FixedRatePlan& plan, PlanResult& out);
 
 // A max-rate goal with a duty: the highest rate that holds it replaces the
-// max-rate plan `plan`'s settings, as the response's and its recommendation.
-//
+// max-rate plan `plan`'s settings, as the result's and its recommendation.
 // `cycle` gets that rate's cycle as the axis runs it (for the reports).
-absl::Status AnswerDuty(const AnswerContext& context, const v1::Duty& duty,
-                        const planner::ServoPlan& plan, v1::PlanResponse& out,
+absl::Status AnswerDuty(const AnswerContext& context, const Duty& duty,
+                        const planner::ServoPlan& plan, PlanResult& out,
                         planner::SampledTrajectory& cycle);
-
-// [Hz] The highest rate at `stroke_m` that settings can be programmed for:
-// the max-rate plan's predicted rate.
-absl::StatusOr<double> MaxProgrammableRateHz(const AnswerContext& context, double stroke_m);
-// [m] The longest stroke whose max-rate plan predicts at least `cycle_hz`
-// (0 when none does).
-absl::StatusOr<double> MaxProgrammableStrokeM(const AnswerContext& context, double cycle_hz);
-
-// OUT_OF_RANGE naming `field`, with a v1::RateOutOfReach payload (carried
-// into the google.rpc.Status details by ToGrpcStatus).
-absl::Status RateOutOfReachError(const std::string& field, double requested_hz, double stroke_m,
-                                 double max_cycle_hz_at_stroke, double max_stroke_m_at_rate,
-                                 const std::string& reason);
-
-// The type URL of a v1::RateOutOfReach payload.
-std::string RateOutOfReachTypeUrl();
 
 }  // namespace shuttle::server

@@ -9,12 +9,12 @@
 #include "absl/strings/str_cat.h"
 #include "shuttle/server/wire/conversion.h"
 #include "shuttle/server/motion/execution.h"
-#include "google/protobuf/arena.h"
 #include "google/protobuf/util/json_util.h"
 #include "shuttle/server/service/grpc_status.h"
 #include "shuttle/base/quote.h"
 #include "shuttle/server/plan/ordered_chunks.h"
-#include "shuttle/server/plan/plan_reports.h"
+#include "shuttle/server/plan/plan.h"
+#include "shuttle/server/wire/plan_wire.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/wire/enum_label.h"
@@ -81,15 +81,16 @@ absl::StatusOr<std::vector<double>> Strokes(const v1::SweepRequest& r) {
 }
 
 // One (motor, load, profile) of the grid: its stage, resolved once, and the
-// plan request its strokes share.
+// Plan call its strokes share.
 struct SweepCell {
   size_t motor_index = 0;
   double load_kg = 0.0;  // [kg] as requested (the stage's when not swept)
   v1::ProfileShape profile = v1::PROFILE_SHAPE_TRAPEZOIDAL;
+  v1::StageModel stage_request;  // the request's stage with the cell's motor and load
   absl::StatusOr<planner::StageModel> stage = absl::UnknownError("unresolved");
   // Its options and envelope, made once for all its strokes (with the stage).
   absl::StatusOr<PreparedPlan> prepared = absl::UnknownError("unresolved");
-  v1::PlanRequest plan;  // the goal's stroke set by each point in turn
+  PlanCall call;  // the goal's stroke set by each point in turn
 };
 
 // The cell of each point, made when a point's cell is not the previous
@@ -116,23 +117,21 @@ class CellCursor {
   size_t cell_ = 0;
 };
 
-// Plans one point of `cell` at `stroke_m` (set in the cell's request);
-// `arena` holds the plan's response while the point is made (one arena per
-// chunk: a response's many small allocations go at once).
+// Plans one point of `cell` at `stroke_m` (set in the cell's call).
 //
 // With `recommended` (executed points) the point carries the plan's
 // recommendation, the settings Execute would run, instead of the plan's own.
 v1::SweepPoint PlanPoint(SweepCell& cell, double stroke_m, uint64_t index, bool fixed_rate,
-                         PlanDetail detail, google::protobuf::Arena& arena,
-                         bool recommended = false) {
-  v1::PlanRequest& plan = cell.plan;
+                         PlanDetail detail, bool recommended = false) {
+  PlanCall& call = cell.call;
+  call.detail = detail;
   v1::SweepPoint point;
   point.set_index(index);
-  if (fixed_rate) {
-    plan.mutable_fixed_rate()->set_stroke_m(stroke_m);
+  if (auto* g = std::get_if<FixedRateGoal>(&call.goal)) {
+    g->stroke_m = stroke_m;
     point.set_profile(ProfileName(cell.profile));
-  } else {
-    plan.mutable_max_rate()->set_stroke_m(stroke_m);
+  } else if (auto* g = std::get_if<MaxRateGoal>(&call.goal)) {
+    g->stroke_m = stroke_m;
     point.set_profile("vendor_trapezoid");
   }
   // The resolved motor's name; an unresolved one is named by its index in
@@ -141,31 +140,15 @@ v1::SweepPoint PlanPoint(SweepCell& cell, double stroke_m, uint64_t index, bool 
                                   : absl::StrCat("motors[", cell.motor_index, "]"));
   point.set_load_kg(cell.stage.ok() ? cell.stage->load_mass_kg : cell.load_kg);
   point.set_stroke_m(stroke_m);
-  v1::PlanResponse* result = google::protobuf::Arena::CreateMessage<v1::PlanResponse>(&arena);
-  const absl::Status status = !cell.stage.ok()      ? cell.stage.status()
-                              : !cell.prepared.ok() ? cell.prepared.status()
-                                                    : RunPlan(*cell.stage, *cell.prepared, plan,
-                                                              detail, *result);
-  if (!status.ok()) {
-    point.set_error(std::string(status.message()));
+  absl::StatusOr<PlanResult> result =
+      !cell.stage.ok()      ? absl::StatusOr<PlanResult>(cell.stage.status())
+      : !cell.prepared.ok() ? absl::StatusOr<PlanResult>(cell.prepared.status())
+                            : RunPlan(*cell.stage, *cell.prepared, call);
+  if (!result.ok()) {
+    point.set_error(std::string(result.status().message()));
     return point;
   }
-  if (fixed_rate) point.set_stroke_m(result->stroke_m());
-  point.set_cycle_hz(result->cycle_hz());
-  point.set_predicted_cycle_hz(result->predicted_cycle_hz());
-  point.set_predicted_cycle_hz_low(result->predicted_cycle_hz_low());
-  point.set_predicted_cycle_hz_high(result->predicted_cycle_hz_high());
-  point.set_per_move_overhead_ms(result->per_move_overhead_ms());
-  *point.mutable_vendor_settings() = result->vendor_settings();
-  *point.mutable_binding() = result->binding();
-  if (recommended && result->has_recommendation()) {
-    const v1::Recommendation& r = result->recommendation();
-    point.set_predicted_cycle_hz(r.predicted_cycle_hz());
-    point.set_predicted_cycle_hz_low(r.predicted_cycle_hz_low());
-    point.set_predicted_cycle_hz_high(r.predicted_cycle_hz_high());
-    *point.mutable_vendor_settings() = r.vendor_settings();
-  }
-  FillSweepColumns(*result, point);
+  FillSweepPoint(*result, fixed_rate, recommended, point);
   return point;
 }
 
@@ -355,34 +338,36 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
   // [counts] The executing axis's tracking limit (0: plan-only, or not known).
   const double axis_tracking_limit =
       axis != nullptr ? axis->axis->Describe().tracking_limit_counts : 0.0;
+  // The options of every cell: executed points keep their recommendation
+  // clear of the axis's limit.
+  v1::PlanOptions cell_options = request.options();
+  if (axis_tracking_limit > 0.0 && !cell_options.has_tracking_limit_counts()) {
+    cell_options.set_tracking_limit_counts(axis_tracking_limit);
+  }
   const std::function<SweepCell(size_t)> make_cell = [&](size_t c) {
     SweepCell cell;
     cell.profile = profiles[c % profiles.size()];
     c /= profiles.size();
     cell.load_kg = loads[c % loads.size()];
     cell.motor_index = c / loads.size();
-    v1::PlanRequest& plan = cell.plan;
-    *plan.mutable_stage() = request.stage();
+    cell.stage_request = request.stage();
     if (!motors[cell.motor_index].empty()) {
-      plan.mutable_stage()->mutable_motor()->set_catalog_name(motors[cell.motor_index]);
+      cell.stage_request.mutable_motor()->set_catalog_name(motors[cell.motor_index]);
     }
-    if (!use_stage_load) plan.mutable_stage()->set_load_kg(cell.load_kg);
-    *plan.mutable_options() = request.options();
-    // Executed points keep their recommendation clear of the axis's limit.
-    if (axis_tracking_limit > 0.0 && !plan.options().has_tracking_limit_counts()) {
-      plan.mutable_options()->set_tracking_limit_counts(axis_tracking_limit);
-    }
-    plan.set_omit_trajectory(true);
+    if (!use_stage_load) cell.stage_request.set_load_kg(cell.load_kg);
+    cell.call.omit_trajectory = true;
     if (fixed_rate) {
-      plan.mutable_fixed_rate()->set_profile(cell.profile);
-      plan.mutable_fixed_rate()->set_cycle_hz(request.cycle_hz());
+      FixedRateGoal goal;
+      goal.shape = ToShape(cell.profile);
+      goal.cycle_hz = request.cycle_hz();
       // A fixed-rate sweep is the paper's "keep the time, give up stroke" curve.
-      plan.mutable_fixed_rate()->set_allow_shorter_stroke(true);
+      goal.allow_shorter_stroke = true;
+      cell.call.goal = goal;
     } else {
-      plan.mutable_max_rate();
+      cell.call.goal = MaxRateGoal{};
     }
-    cell.stage = resolve(plan.stage());
-    if (cell.stage.ok()) cell.prepared = PreparePlan(*cell.stage, plan.options());
+    cell.stage = resolve(cell.stage_request);
+    if (cell.stage.ok()) cell.prepared = PrepareFromWire(*cell.stage, cell_options);
     return cell;
   };
   const size_t strokes_per_cell = strokes->size();
@@ -395,11 +380,10 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
     for (uint64_t index = 0; index < total; ++index) {
       if (stop_cause.load() != 0) return cancelled();
       SweepCell& cell = cells.For(index);
-      google::protobuf::Arena arena;
       // The recommendation is what runs, as an Execute of the same plan would.
       v1::SweepPoint point = PlanPoint(
           cell, (*strokes)[index % strokes_per_cell], index, fixed_rate,
-          detail == PlanDetail::kPaperOnly ? PlanDetail::kAnswer : PlanDetail::kFull, arena,
+          detail == PlanDetail::kPaperOnly ? PlanDetail::kAnswer : PlanDetail::kFull,
           /*recommended=*/true);
       if (!point.error().empty()) {
         if (!emitter.Add(std::move(point))) return cancelled();
@@ -412,7 +396,7 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
       run.cycles = request.cycles() > 0 ? request.cycles() : 3;
       run.stream_telemetry = false;
       run.settings_from = SettingsOrigin::kPlan;
-      run.request_json = RunRecordJson(run, cell.plan.stage());
+      run.request_json = RunRecordJson(run, cell.stage_request);
       run.stops_at_arrival = stops_at_arrival;
       NullSink sink;
       absl::StatusOr<ExecutionSummary> summary = RunExecution(context, run, sink, stop_cause);
@@ -462,15 +446,10 @@ grpc::Status RunSweep(ServiceContext& context, const v1::SweepRequest& request,
         const uint64_t end = std::min<uint64_t>(total, first + kPointsPerChunk);
         points.reserve(end - first);
         CellCursor cells(make_cell, strokes_per_cell);
-        google::protobuf::ArenaOptions arena_options;
-        arena_options.start_block_size = 64 * 1024;
-        arena_options.max_block_size = 64 * 1024;
-        google::protobuf::Arena arena(arena_options);
         for (uint64_t index = first; index < end; ++index) {
           if (stop_cause.load() != 0) break;  // the consumer ends the sweep
           points.push_back(PlanPoint(cells.For(index), (*strokes)[index % strokes_per_cell], index,
-                                     fixed_rate, detail, arena));
-          if (arena.SpaceUsed() > 256 * 1024) arena.Reset();  // the responses made so far
+                                     fixed_rate, detail));
         }
         return points;
       },

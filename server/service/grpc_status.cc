@@ -7,6 +7,7 @@
 #include "google/rpc/error_details.pb.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/quote.h"
+#include "shuttle/server/wire/plan_wire.h"
 #include "shuttle/server/wire/wire_paths.h"
 
 namespace shuttle::server {
@@ -39,13 +40,8 @@ grpc::Status ToGrpcStatus(const absl::Status& status) {
   rich.set_code(static_cast<int>(code));
   rich.set_message(message);
   rich.add_details()->PackFrom(bad_request);
-  // Typed details the core attached (e.g. shuttle.v1.RateOutOfReach) go beside it.
-  status.ForEachPayload([&rich](absl::string_view type_url, const absl::Cord& payload) {
-    if (!absl::StartsWith(type_url, "type.googleapis.com/shuttle.")) return;
-    google::protobuf::Any* any = rich.add_details();
-    any->set_type_url(std::string(type_url));
-    any->set_value(std::string(payload));
-  });
+  // A refusal the core made with what is reachable goes beside it.
+  AddRateOutOfReachDetail(status, rich);
   return grpc::Status(code, message, rich.SerializeAsString());
 }
 

@@ -6,7 +6,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "shuttle/server/plan/calibrate.h"
+#include "shuttle/server/plan/plan.h"
 #include "shuttle/server/wire/conversion.h"
+#include "shuttle/server/wire/plan_wire.h"
 #include "shuttle/server/motion/execution.h"
 #include "google/protobuf/util/json_util.h"
 #include "shuttle/server/service/grpc_status.h"
@@ -128,7 +130,10 @@ MotionService::Unary* MotionService::Plan(Call* call, const Bytes* request, Byte
         SHUTTLE_ASSIGN_OR_RETURN(
             const planner::StageModel stage,
             ResolveStage(plan.stage(), context_.catalog, DefaultStageName(context_)));
-        SHUTTLE_ASSIGN_OR_RETURN(out, RunPlan(stage, plan));
+        SHUTTLE_ASSIGN_OR_RETURN(const PreparedPlan prepared, PrepareFromWire(stage, plan.options()));
+        SHUTTLE_ASSIGN_OR_RETURN(const PlanResult result,
+                                 RunPlan(stage, prepared, FromWire(plan, PlanDetail::kFull)));
+        ToWire(result, out);
         return absl::OkStatus();
       });
 }

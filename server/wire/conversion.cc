@@ -1,12 +1,10 @@
-// proto <-> planner conversion and the Plan computation.
+// proto <-> core conversion: stages, options, settings, enums, samples.
 #include "shuttle/server/wire/conversion.h"
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "shuttle/server/service/grpc_status.h"
-#include "shuttle/server/plan/plan_reports.h"
-#include "shuttle/server/plan/recommendation.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/full_planner.h"
@@ -36,6 +34,8 @@ void CopyCurve(const planner::TorqueSpeedCurve& curve,
   }
 }
 
+}  // namespace
+
 planner::ProfileShape ToShape(v1::ProfileShape shape) {
   switch (shape) {
     case v1::PROFILE_SHAPE_TRIANGULAR: return planner::ProfileShape::kTriangular;
@@ -45,6 +45,8 @@ planner::ProfileShape ToShape(v1::ProfileShape shape) {
     default: return planner::ProfileShape::kTrapezoidal;
   }
 }
+
+namespace {
 
 // The drive timing a PlanOptions or VendorSettings message gives (the two
 // carry the same optional fields).
@@ -58,55 +60,7 @@ planner::DriveTimingSettings TimingFromWire(const Wire& w) {
   return t;
 }
 
-// Where a prediction's drive timing came from, when the request gave it.
-const char* TimingSource(const planner::DriveTimingSettings& t) {
-  if (t.per_move_overhead_ms) return "request (per_move_overhead_ms)";
-  if (t.ras_delay_ms || t.move_done_verify_ms || t.in_range_window_counts) return "request";
-  return "defaults";
-}
-
-// The max trajectory of a max-rate or stroke-for-rate plan, sampled at the
-// options' nodes (what `plot trajectory` draws), unless omitted.
-void FillMaxTrajectory(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
-                       const planner::ServoOptions& options, const v1::PlanRequest& request,
-                       double cycle_hz, v1::PlanResponse& out) {
-  if (request.omit_trajectory()) return;
-  planner::SampledTrajectory cycle;
-  planner::SampleMaxTrajectory(envelope, stage.MetresPerRadian(), cycle_hz, options.planner, cycle);
-  FillTrajectory(cycle, out.mutable_trajectory());
-}
-
-void FillServoPlan(const planner::ServoPlan& plan, v1::PlanResponse& out) {
-  out.set_branch(v1::BRANCH_MAX_TRAJECTORY);
-  out.set_branch_reason(plan.reaches_speed_cap
-                            ? "the max trajectory reaches the motor's speed limit"
-                            : "the max trajectory accelerates on the envelope for a quarter period");
-  out.set_stroke_m(plan.stroke_m);
-  out.set_cycle_hz(plan.cycle_hz);
-  out.set_peak_rpm(plan.peak_speed_rpm);
-  out.set_predicted_cycle_hz(plan.prediction.predicted_cycle_hz);
-  *out.mutable_vendor_settings() = ToWire(plan.vendor_settings);
-  FillBinding(plan.binding, out.mutable_binding());
-  out.set_reaches_speed_cap(plan.reaches_speed_cap);
-  out.set_leans_on_torque_floor(plan.leans_on_torque_floor);
-  out.set_move_time_s(plan.prediction.move_time_s);
-  out.set_commanded_move_time_s(plan.prediction.commanded_move_time_s);
-  FillDriveOverhead(plan.prediction, TimingSource(plan.vendor_settings.timing), out);
-  if (plan.leans_on_torque_floor) {
-    out.add_warnings("the result leans on the model's torque floor at speed");
-  }
-}
-
 }  // namespace
-
-void FillPrediction(const planner::VendorSettings& settings,
-                    const planner::VendorPrediction& prediction, v1::PlanResponse& out) {
-  *out.mutable_vendor_settings() = ToWire(settings);
-  out.set_predicted_cycle_hz(prediction.predicted_cycle_hz);
-  out.set_move_time_s(prediction.move_time_s);
-  out.set_commanded_move_time_s(prediction.commanded_move_time_s);
-  FillDriveOverhead(prediction, TimingSource(settings.timing), out);
-}
 
 void FillTrajectory(const planner::SampledTrajectory& t, v1::Trajectory* out) {
   const auto copy = [](const Eigen::ArrayXd& column, google::protobuf::RepeatedField<double>* f) {
@@ -200,191 +154,6 @@ absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire
   SHUTTLE_RETURN_IF_ERROR(
       FromRequest(o.Validate(), {{"", "options"}, {"planner", "options"}, {"timing", "options"}}));
   return o;
-}
-
-absl::StatusOr<PreparedPlan> PreparePlan(const planner::StageModel& stage,
-                                         const v1::PlanOptions& options) {
-  PreparedPlan prepared;
-  SHUTTLE_ASSIGN_OR_RETURN(prepared.options, ToServoOptions(options));
-  SHUTTLE_ASSIGN_OR_RETURN(prepared.reports, ToReportOptions(options, &stage.motor));
-  prepared.envelope = planner::TorqueEnvelope::Create(stage, prepared.options.planner.envelope);
-  return prepared;
-}
-
-absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
-                                         const v1::PlanRequest& request, PlanDetail detail) {
-  SHUTTLE_ASSIGN_OR_RETURN(const PreparedPlan prepared, PreparePlan(stage, request.options()));
-  return RunPlan(stage, prepared, request, detail);
-}
-
-absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
-                                         const PreparedPlan& prepared,
-                                         const v1::PlanRequest& request, PlanDetail detail) {
-  v1::PlanResponse out;
-  SHUTTLE_RETURN_IF_ERROR(RunPlan(stage, prepared, request, detail, out));
-  return out;
-}
-
-absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepared,
-                     const v1::PlanRequest& request, PlanDetail detail, v1::PlanResponse& out) {
-  const planner::ServoOptions& options = prepared.options;
-  const ReportOptions& reports = prepared.reports;
-  const bool full = detail == PlanDetail::kFull || detail == PlanDetail::kReports;
-  const bool recommend = detail == PlanDetail::kFull || detail == PlanDetail::kAnswer;
-  out.set_mode(ToWire(options.planner.mode));
-  out.set_effective_inertia_kg_m2(stage.EffectiveInertia());
-  switch (request.goal_case()) {
-    case v1::PlanRequest::kMaxRate: {
-      const double stroke_m = request.max_rate().stroke_m();
-      // The planner's order of checks: the stroke, then the envelope.
-      if (absl::Status s = planner::ValidateStroke(stage, stroke_m, "stroke_m"); !s.ok()) {
-        return AtGoal(s, "max_rate");
-      }
-      if (!prepared.envelope.ok()) return AtGoal(prepared.envelope.status(), "max_rate");
-      auto plan = planner::PlanMaxRate(stage, *prepared.envelope, {stroke_m, options});
-      if (!plan.ok()) return AtGoal(plan.status(), "max_rate");
-      FillServoPlan(*plan, out);
-      FillMaxTrajectory(stage, *prepared.envelope, options, request, plan->cycle_hz, out);
-      const AnswerContext answer{stage, *prepared.envelope, options, reports};
-      planner::SampledTrajectory duty_cycle;  // the duty's, as the axis runs it
-      if (request.max_rate().has_duty()) {
-        SHUTTLE_RETURN_IF_ERROR(
-            AnswerDuty(answer, request.max_rate().duty(), *plan, out, duty_cycle));
-      } else if (recommend) {
-        RecommendServoPlan(answer, *plan, *out.mutable_recommendation());
-      }
-      if (full) {
-        // The plan's own rates, so the time-optimal report does not solve
-        // them again: the symmetric (physical) one always, the paper one
-        // when the plan is the report's paper comparison (200 nodes).
-        planner::KnownMaxRates known;
-        known.symmetric_hz = plan->exact_cycle_hz;
-        if (options.planner.mode == planner::PlannerMode::kPaper &&
-            options.planner.nodes == planner::TimeOptimalRequest().paper_nodes) {
-          known.paper_hz = plan->cycle_hz;
-        }
-        if (request.max_rate().has_duty()) {
-          // The result is the duty's settings: their cycle is what heats.
-          AddServoReports(stage, *prepared.envelope, known, options, reports, plan->stroke_m,
-                          plan->cycle_hz, FromWire(out.vendor_settings()), out, &duty_cycle);
-        } else {
-          AddServoReports(stage, *prepared.envelope, known, options, reports, plan->stroke_m,
-                          plan->cycle_hz, plan->vendor_settings, out);
-        }
-      }
-      break;
-    }
-    case v1::PlanRequest::kStrokeForRate: {
-      const double cycle_hz = request.stroke_for_rate().cycle_hz();
-      if (absl::Status s = planner::ValidateCycleRate(cycle_hz, "cycle_hz"); !s.ok()) {
-        return AtGoal(s, "stroke_for_rate");
-      }
-      if (!prepared.envelope.ok()) {
-        return AtGoal(prepared.envelope.status(), "stroke_for_rate");
-      }
-      auto plan = planner::PlanStrokeForRate(stage, *prepared.envelope, {cycle_hz, options});
-      if (!plan.ok()) return AtGoal(plan.status(), "stroke_for_rate");
-      FillServoPlan(*plan, out);
-      FillMaxTrajectory(stage, *prepared.envelope, options, request, plan->cycle_hz, out);
-      if (recommend) {
-        RecommendServoPlan({stage, *prepared.envelope, options, reports}, *plan,
-                           *out.mutable_recommendation());
-      }
-      if (full) {
-        AddServoReports(stage, *prepared.envelope, {}, options, reports, plan->stroke_m,
-                        plan->cycle_hz, plan->vendor_settings, out);
-      }
-      break;
-    }
-    case v1::PlanRequest::kPredict: {
-      planner::VendorSettings vs = FromWire(request.predict().vendor_settings());
-      vs.timing = vs.timing.Or(options.timing);  // the settings' own, else the options'
-      // On the Plan's envelope; without one, the path that builds it says
-      // why there is none (after any error in the settings).
-      auto p = prepared.envelope.ok()
-                   ? planner::PredictVendorCycle(stage, *prepared.envelope, vs)
-                   : planner::PredictVendorCycle(stage, options.planner.envelope, vs);
-      if (!p.ok()) {
-        return AtGoal(p.status(), "predict",
-                      {{"vendor_settings", "predict.vendor_settings"},
-                       {"vendor_settings.timing", "predict.vendor_settings"}});
-      }
-      out.set_branch(v1::BRANCH_VENDOR_PREDICTION);
-      out.set_branch_reason(p->binding.detail);
-      out.set_stroke_m(planner::CountsToStroke(stage, vs.distance_counts));
-      out.set_cycle_hz(p->predicted_cycle_hz);
-      out.set_predicted_cycle_hz(p->predicted_cycle_hz);
-      out.set_peak_rpm(p->peak_speed_rpm);
-      *out.mutable_vendor_settings() = ToWire(vs);
-      FillBinding(p->binding, out.mutable_binding());
-      out.set_move_time_s(p->move_time_s);
-      out.set_commanded_move_time_s(p->commanded_move_time_s);
-      FillDriveOverhead(*p, TimingSource(vs.timing), out);
-      if (p->envelope_limits_acceleration) {
-        out.add_warnings("the torque envelope cannot follow the commanded acceleration at speed: "
-                         "the axis lags the command");
-      }
-      if (recommend && prepared.envelope.ok()) {
-        FillRecommendation({stage, *prepared.envelope, options, reports}, vs, *p,
-                           v1::RECOMMENDATION_KIND_PREDICT, p->binding,
-                           "the settings given, as the motor runs them",
-                           *out.mutable_recommendation());
-      }
-      if (full && prepared.envelope.ok()) {
-        AddPredictReports(stage, *prepared.envelope, options, vs, out);
-      }
-      break;
-    }
-    case v1::PlanRequest::kFixedRate: {
-      const v1::FixedRateGoal& g = request.fixed_rate();
-      planner::FixedRateRequest r;
-      r.profile.shape = ToShape(g.profile());
-      if (g.ramp_fraction() != 0.0) r.profile.ramp_fraction = g.ramp_fraction();
-      r.stroke_m = g.stroke_m();
-      r.cycle_hz = g.cycle_hz();
-      r.options = options.planner;
-      // FixedRateGoal holds the profile flat.
-      static constexpr FieldOrigin kProfileFlat[] = {{"profile", "fixed_rate"}};
-      // The planner's order of checks: the request, then the envelope.
-      if (absl::Status s = r.Validate(stage); !s.ok()) return AtGoal(s, "fixed_rate", kProfileFlat);
-      if (!prepared.envelope.ok()) return AtGoal(prepared.envelope.status(), "fixed_rate");
-      auto plan = planner::PlanFixedRate(stage, *prepared.envelope, r);
-      if (!plan.ok()) return AtGoal(plan.status(), "fixed_rate", kProfileFlat);
-      const AnswerContext answer{stage, *prepared.envelope, options, reports};
-      out.set_branch(ToWire(plan->branch));
-      out.set_branch_reason(plan->branch_reason);
-      out.set_stroke_m(plan->achieved_stroke_m);
-      out.set_cycle_hz(g.cycle_hz());
-      out.set_peak_rpm(plan->peak_rpm);
-      FillBinding(plan->binding, out.mutable_binding());
-      for (const std::string& w : plan->warnings) out.add_warnings(w);
-      out.set_leans_on_torque_floor(plan->leans_on_torque_floor);
-      out.set_desired_peak_rpm(plan->desired_peak_rpm);
-      out.set_max_trajectory_peak_rpm(plan->max_trajectory_peak_rpm);
-      out.set_max_trajectory_stroke_m(plan->max_trajectory_stroke_m);
-      out.set_end_position_drift_m(plan->end_position_drift_m);
-      out.set_end_velocity_drift_m_s(plan->end_velocity_drift_m_s);
-      out.set_peak_motor_torque_n_m(plan->peak_motor_torque_n_m);
-      out.set_rms_motor_torque_n_m(plan->rms_motor_torque_n_m);
-      out.set_capped_nodes(plan->capped_nodes);
-      if (!request.omit_trajectory()) {
-        FillTrajectory(plan->real, out.mutable_trajectory());
-        FillTrajectory(plan->desired, out.mutable_desired());
-      }
-      if (detail != PlanDetail::kPaperOnly) {
-        SHUTTLE_RETURN_IF_ERROR(AnswerFixedRate(answer, g, r, *plan, out));
-      }
-      if (full) {
-        AddFixedRateReports(stage, *prepared.envelope, r, reports, plan->real,
-                            !request.omit_trajectory(), out);
-      }
-      break;
-    }
-    case v1::PlanRequest::GOAL_NOT_SET:
-      return base::InvalidField(
-          "goal", "not set; give one of fixed_rate, max_rate, stroke_for_rate, predict");
-  }
-  return absl::OkStatus();
 }
 
 v1::StageModel ToWire(const planner::StageModel& stage) {

@@ -1,6 +1,7 @@
 // The one conversion layer between the wire (shuttle.v1) and the core:
-// stage resolution with overrides, options, goals, and results; one motion's
-// events and summary (conversion_execution.cc). A planner field error comes
+// stage resolution with overrides, options, settings, enums and samples; a
+// Plan's request and result (plan_wire.h); one motion's events and summary
+// (conversion_execution.cc). A planner field error comes
 // back with its base::FieldError re-rooted at the request field it came from
 // (wire_paths.h), e.g. "max_rate.stroke_m"; ToGrpcStatus spells it.
 #pragma once
@@ -12,7 +13,6 @@
 #include "absl/status/statusor.h"
 #include "shuttle/server/config/catalog.h"
 #include "shuttle/server/motion/execution_types.h"
-#include "shuttle/server/plan/plan_reports.h"
 #include "shuttle/hal/axis.h"
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/full_planner.h"
@@ -41,39 +41,6 @@ absl::StatusOr<planner::StageModel> ResolveStageOver(const v1::StageModel& wire,
 // The planner options of a request; validated.
 absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire);
 
-// How much a plan reports beside its result.
-enum class PlanDetail {
-  kFull,       // with the plan's reports (plan_reports.h) and the recommendation
-  kReports,    // the reports without the recommendation: plan-only sweeps' columns
-  kAnswer,     // the result and its recommendation (recommendation.h): what Execute runs
-  kPaperOnly,  // the result alone (a fixed rate without its settings): fast sweeps
-};
-
-// What a Plan needs beside its goal, made once: the options, converted and
-// validated, and the torque envelope that the plan and every report share.
-// A sweep makes one per grid cell (stage and options), not per point.
-struct PreparedPlan {
-  planner::ServoOptions options;
-  ReportOptions reports;
-  // The envelope of the options on the stage, or why there is none (the
-  // goal reports it, as the planner would have).
-  absl::StatusOr<planner::TorqueEnvelope> envelope = absl::UnknownError("not prepared");
-};
-absl::StatusOr<PreparedPlan> PreparePlan(const planner::StageModel& stage,
-                                         const v1::PlanOptions& options);
-
-// Runs a PlanRequest on a resolved stage.
-absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
-                                         const v1::PlanRequest& request,
-                                         PlanDetail detail = PlanDetail::kFull);
-// The same with its options prepared (`prepared` from request.options()).
-absl::StatusOr<v1::PlanResponse> RunPlan(const planner::StageModel& stage,
-                                         const PreparedPlan& prepared,
-                                         const v1::PlanRequest& request, PlanDetail detail);
-// The same into `out` (cleared by the caller; it may live on an arena).
-absl::Status RunPlan(const planner::StageModel& stage, const PreparedPlan& prepared,
-                     const v1::PlanRequest& request, PlanDetail detail, v1::PlanResponse& out);
-
 // The wire form of a resolved stage (for DescribeStage).
 v1::StageModel ToWire(const planner::StageModel& stage);
 v1::VendorSettings ToWire(const planner::VendorSettings& settings);
@@ -98,17 +65,13 @@ v1::ExecuteEvent ToWire(const ExecutionEvent& event);
 std::vector<v1::TelemetrySample> ToWire(const std::vector<hal::AxisSample>& samples);
 // The run state a stop reason is recorded as.
 v1::RunState RunStateOf(StopReason reason);
-// Sets `settings` and their prediction (rate, move times, band, overhead)
-// as the response's own.
-void FillPrediction(const planner::VendorSettings& settings,
-                    const planner::VendorPrediction& prediction, v1::PlanResponse& out);
-
 // Sets the prediction's band, per-move overhead and drive timing on `out`;
 // `source` says where the timing came from.
 void FillDriveOverhead(const planner::VendorPrediction& prediction, const std::string& source,
                        v1::PlanResponse& out);
 
 const char* ProfileName(v1::ProfileShape shape);
+planner::ProfileShape ToShape(v1::ProfileShape shape);
 
 void FillTrajectory(const planner::SampledTrajectory& trajectory, v1::Trajectory* out);
 void FillBinding(const planner::BindingConstraint& binding, v1::Binding* out);

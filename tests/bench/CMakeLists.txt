@@ -12,6 +12,7 @@ target_link_libraries(shuttle-load PRIVATE shuttle::proto gRPC::grpc++ CLI11::CL
 # The plan's reports, and a Plan with and without them.
 add_executable(plan_reports_bench plan_reports_bench.cc)
 target_link_libraries(plan_reports_bench PRIVATE shuttle_server_core benchmark::benchmark)
+target_include_directories(plan_reports_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support/include)
 
 # The end-to-end sweep: a real shuttled and shuttlectl per grid size (see its
 # file comment; the README's "Throughput" section).

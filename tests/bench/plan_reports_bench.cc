@@ -11,6 +11,7 @@
 
 #include "benchmark/benchmark.h"
 #include "shuttle/server/wire/conversion.h"
+#include "shuttle/testing/plan_on_wire.h"
 #include "shuttle/planner/closed_form.h"
 #include "shuttle/planner/energy.h"
 #include "shuttle/planner/feasible_settings.h"
@@ -130,7 +131,7 @@ void PlanRpc(benchmark::State& state) {
       server::PlanDetail::kPaperOnly, server::PlanDetail::kFull, server::PlanDetail::kReports,
       server::PlanDetail::kAnswer};
   const server::PlanDetail detail = kDetails[state.range(0)];
-  for (auto _ : state) benchmark::DoNotOptimize(server::RunPlan(Stage(), request, detail));
+  for (auto _ : state) benchmark::DoNotOptimize(testing::PlanOnWire(Stage(), request, detail));
 }
 // 0 paper only (fast sweep point), 1 full (Plan), 2 reports without the
 // recommendation (sweep point), 3 result and recommendation (Execute).
@@ -150,7 +151,7 @@ void PlanFixedRateRpc(benchmark::State& state) {
   request.mutable_fixed_rate()->set_cycle_hz(2.0);
   request.set_omit_trajectory(true);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(server::RunPlan(Stage(), request, server::PlanDetail::kFull));
+    benchmark::DoNotOptimize(testing::PlanOnWire(Stage(), request, server::PlanDetail::kFull));
   }
 }
 BENCHMARK(PlanFixedRateRpc)->Name("plan_fixed_rate_2hz_rpc");
@@ -161,7 +162,7 @@ void PlanDutyRpc(benchmark::State& state) {
   request.mutable_max_rate()->mutable_duty()->set_continuous(true);
   request.set_omit_trajectory(true);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(server::RunPlan(Stage(), request, server::PlanDetail::kFull));
+    benchmark::DoNotOptimize(testing::PlanOnWire(Stage(), request, server::PlanDetail::kFull));
   }
 }
 BENCHMARK(PlanDutyRpc)->Name("plan_duty_continuous_rpc");

@@ -5,6 +5,7 @@ if(SHUTTLE_FUZZ)
   target_compile_options(request_fuzzer PRIVATE -fsanitize=fuzzer)
   target_link_options(request_fuzzer PRIVATE -fsanitize=fuzzer)
   target_link_libraries(request_fuzzer PRIVATE shuttle_server_core)
+  target_include_directories(request_fuzzer PRIVATE ${CMAKE_SOURCE_DIR}/tests/support/include)
 else()
   # A short fuzz run inside the test command: builds the clang tree (once) and
   # runs the fuzzer from the seed corpus for a bounded time.

@@ -15,6 +15,7 @@
 #include "shuttle/server/plan/calibrate.h"
 #include "shuttle/server/config/config.h"
 #include "shuttle/server/wire/conversion.h"
+#include "shuttle/testing/plan_on_wire.h"
 #include "shuttle/server/service/request_bytes.h"
 #include "shuttle/server/service/service_context.h"
 #include "google/protobuf/message.h"
@@ -91,7 +92,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!parse(request, shuttle::server::kPlanBound)) return 0;
       auto stage = shuttle::server::ResolveStage(request.stage(), context.catalog, "reference");
       if (!stage.ok()) return 0;
-      auto response = shuttle::server::RunPlan(*stage, request);
+      auto response = shuttle::testing::PlanOnWire(*stage, request);
       if (response.ok()) RequireFiniteMessage(*response);
       return 0;
     }

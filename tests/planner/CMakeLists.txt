@@ -11,7 +11,8 @@ foreach(test_name
     motor_test stage_test envelope_test closed_form_test profile_test full_planner_test
     servo_planner_test vendor_test reproduction_test validation_test
     time_optimal_test feasible_settings_test periodic_plan_test thermal_test energy_test
-    identification_test drive_timing_test rate_settings_test request_code_test)
+    identification_test drive_timing_test rate_settings_test request_code_test
+    programmable_test)
   shuttle_add_gtest(planner_${test_name} unit SOURCES ${test_name}.cc
     LIBS shuttle_planner_test_support GTest::gtest_main)
 endforeach()

@@ -9,3 +9,4 @@ shuttle_add_gtest(server_unit_test unit
           request_bytes_test.cc
   LIBS shuttle_server_core shuttle::hal_virtual shuttle::hal_clearpath GTest::gtest_main)
 target_compile_definitions(server_unit_test PRIVATE SHUTTLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_include_directories(server_unit_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/support/include)

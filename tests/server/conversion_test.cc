@@ -1,6 +1,7 @@
 // The conversion layer's edge cases: stages that must survive the round trip
 // to the wire, and reports that must stay finite.
 #include "shuttle/server/wire/conversion.h"
+#include "shuttle/testing/plan_on_wire.h"
 
 #include <cmath>
 
@@ -38,7 +39,7 @@ TEST(Conversion, ThermalReportStaysFiniteWhereTheRatedCurveHasEnded) {
   v1::PlanRequest request;
   request.mutable_max_rate()->set_stroke_m(0.04);
   request.set_omit_trajectory(true);
-  const absl::StatusOr<v1::PlanResponse> plan = RunPlan(stage, request);
+  const absl::StatusOr<v1::PlanResponse> plan = testing::PlanOnWire(stage, request);
   ASSERT_TRUE(plan.ok()) << plan.status();
   ASSERT_TRUE(plan->has_thermal());
   const v1::Thermal& t = plan->thermal();

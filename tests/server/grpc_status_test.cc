@@ -13,6 +13,7 @@
 #include "gtest/gtest.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/quote.h"
+#include "shuttle/server/plan/rate_out_of_reach.h"
 #include "shuttle/v1/plan.pb.h"
 #include "shuttle/server/wire/wire_paths.h"
 
@@ -87,12 +88,13 @@ TEST(GrpcStatus, LongMessagesAreCutOnACharacterBoundary) {
 }
 
 TEST(GrpcStatus, TheCoresTypedDetailsGoBesideTheBadRequestAndKeepThroughReRooting) {
-  v1::RateOutOfReach reach;
-  reach.set_field("fixed_rate.cycle_hz");
-  reach.set_max_cycle_hz_at_stroke(2.344);
-  absl::Status status = base::FieldOutOfRange("fixed_rate.cycle_hz", 3, "out of reach");
-  status.SetPayload("type.googleapis.com/shuttle.v1.RateOutOfReach",
-                    absl::Cord(reach.SerializeAsString()));
+  RateOutOfReach reach;
+  reach.field = "fixed_rate.cycle_hz";
+  reach.requested_cycle_hz = 3;
+  reach.stroke_m = 0.04;
+  reach.max_cycle_hz_at_stroke = 2.344;
+  reach.reason = "out of reach";
+  absl::Status status = RateOutOfReachError(reach);
   status.SetPayload("internal/not-for-the-wire", absl::Cord("x"));
   const absl::Status rooted = FromRequest(status, {{"", "plan"}});
   const grpc::Status s = ToGrpcStatus(rooted);
@@ -113,7 +115,9 @@ TEST(GrpcStatus, TheCoresTypedDetailsGoBesideTheBadRequestAndKeepThroughReRootin
   EXPECT_EQ(typed, 1);
   EXPECT_EQ(bad_requests, 1);
   EXPECT_EQ(ViolationField(s), "plan.fixed_rate.cycle_hz");
-  EXPECT_EQ(s.error_message(), "plan.fixed_rate.cycle_hz = 3: out of reach");
+  EXPECT_EQ(s.error_message(),
+            "plan.fixed_rate.cycle_hz = 3: the motor cannot keep 3 Hz at a stroke of 0.04 m (out "
+            "of reach); at most 2.344 Hz at that stroke, or at most 0 m at that rate");
 }
 
 TEST(WirePaths, TheLongestOriginReRootsAndTheWireSpellsTheRest) {

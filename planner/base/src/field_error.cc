@@ -6,6 +6,7 @@
 
 #include "absl/strings/cord.h"
 #include "absl/strings/numbers.h"
+#include "shuttle/base/length_prefixed.h"
 #include "shuttle/base/quote.h"
 
 namespace shuttle::base {
@@ -13,12 +14,13 @@ namespace {
 
 constexpr absl::string_view kPayloadUrl = "shuttle.base.FieldError";
 
-void Append(std::string& out, absl::string_view part) {
+}  // namespace
+
+void AppendLengthPrefixed(std::string& out, absl::string_view part) {
   absl::StrAppend(&out, part.size(), ":", part);
 }
 
-// Reads one "<size>:<bytes>" part off the front of `in`.
-bool Take(absl::string_view& in, std::string& part) {
+bool TakeLengthPrefixed(absl::string_view& in, std::string& part) {
   const size_t colon = in.find(':');
   size_t size = 0;
   if (colon == absl::string_view::npos || !absl::SimpleAtoi(in.substr(0, colon), &size) ||
@@ -29,8 +31,6 @@ bool Take(absl::string_view& in, std::string& part) {
   in.remove_prefix(colon + 1 + size);
   return true;
 }
-
-}  // namespace
 
 std::string FieldError::Message() const {
   if (path.empty()) return value.empty() ? rule : absl::StrCat(value, ": ", rule);
@@ -44,9 +44,9 @@ namespace {
 absl::Status StatusOf(absl::StatusCode code, const FieldError& error) {
   absl::Status status(code, error.Message());
   std::string payload;
-  Append(payload, error.path);
-  Append(payload, error.value);
-  Append(payload, error.rule);
+  AppendLengthPrefixed(payload, error.path);
+  AppendLengthPrefixed(payload, error.value);
+  AppendLengthPrefixed(payload, error.rule);
   status.SetPayload(kPayloadUrl, absl::Cord(std::move(payload)));
   return status;
 }
@@ -64,7 +64,8 @@ std::optional<FieldError> FieldErrorOf(const absl::Status& status) {
   const std::string flat(*payload);
   absl::string_view in = flat;
   FieldError error;
-  if (!Take(in, error.path) || !Take(in, error.value) || !Take(in, error.rule) || !in.empty()) {
+  if (!TakeLengthPrefixed(in, error.path) || !TakeLengthPrefixed(in, error.value) ||
+      !TakeLengthPrefixed(in, error.rule) || !in.empty()) {
     return std::nullopt;
   }
   return error;

@@ -1,0 +1,231 @@
+// The Plan use case: goal by goal, the planner's plan, the reports and the
+// recommendation, into a PlanResult.
+#include "shuttle/server/plan/plan.h"
+
+#include <variant>
+
+#include "shuttle/base/field_error.h"
+#include "shuttle/base/status_macros.h"
+#include "shuttle/planner/max_trajectory.h"
+#include "shuttle/planner/units.h"
+#include "shuttle/server/plan/plan_reports.h"
+#include "shuttle/server/plan/recommendation.h"
+#include "shuttle/server/wire/wire_paths.h"
+
+namespace shuttle::server {
+namespace {
+
+// The max trajectory of a max-rate or stroke-for-rate plan, sampled at the
+// options' nodes (what `plot trajectory` draws), unless omitted.
+void SampleMaxTrajectory(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
+                         const planner::ServoOptions& options, const PlanCall& call,
+                         double cycle_hz, PlanResult& out) {
+  if (call.omit_trajectory) return;
+  planner::SampledTrajectory cycle;
+  planner::SampleMaxTrajectory(envelope, stage.MetresPerRadian(), cycle_hz, options.planner, cycle);
+  out.trajectory = std::move(cycle);
+}
+
+void TakeServoPlan(const planner::ServoPlan& plan, PlanResult& out) {
+  out.branch = PlanBranch::kMaxTrajectory;
+  out.branch_reason = plan.reaches_speed_cap
+                          ? "the max trajectory reaches the motor's speed limit"
+                          : "the max trajectory accelerates on the envelope for a quarter period";
+  out.stroke_m = plan.stroke_m;
+  out.cycle_hz = plan.cycle_hz;
+  out.peak_rpm = plan.peak_speed_rpm;
+  out.settings = PredictedSettings{plan.vendor_settings, plan.prediction,
+                                   TimingSource(plan.vendor_settings.timing)};
+  out.binding = plan.binding;
+  out.reaches_speed_cap = plan.reaches_speed_cap;
+  out.leans_on_torque_floor = plan.leans_on_torque_floor;
+  if (plan.leans_on_torque_floor) {
+    out.warnings.push_back("the result leans on the model's torque floor at speed");
+  }
+}
+
+absl::Status PlanMaxRateGoal(const planner::StageModel& stage, const PreparedPlan& prepared,
+                             const PlanCall& call, const MaxRateGoal& goal, PlanResult& out) {
+  const planner::ServoOptions& options = prepared.options;
+  const bool full = call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports;
+  const bool recommend = call.detail == PlanDetail::kFull || call.detail == PlanDetail::kAnswer;
+  // The planner's order of checks: the stroke, then the envelope.
+  if (absl::Status s = planner::ValidateStroke(stage, goal.stroke_m, "stroke_m"); !s.ok()) {
+    return AtGoal(s, "max_rate");
+  }
+  if (!prepared.envelope.ok()) return AtGoal(prepared.envelope.status(), "max_rate");
+  auto plan = planner::PlanMaxRate(stage, *prepared.envelope, {goal.stroke_m, options});
+  if (!plan.ok()) return AtGoal(plan.status(), "max_rate");
+  TakeServoPlan(*plan, out);
+  SampleMaxTrajectory(stage, *prepared.envelope, options, call, plan->cycle_hz, out);
+  const AnswerContext answer{stage, *prepared.envelope, options, prepared.reports};
+  planner::SampledTrajectory duty_cycle;  // the duty's, as the axis runs it
+  if (goal.duty.has_value()) {
+    SHUTTLE_RETURN_IF_ERROR(AnswerDuty(answer, *goal.duty, *plan, out, duty_cycle));
+  } else if (recommend) {
+    out.recommendation = RecommendServoPlan(answer, *plan);
+  }
+  if (full) {
+    // The plan's own rates, so the time-optimal report does not solve
+    // them again: the symmetric (physical) one always, the paper one
+    // when the plan is the report's paper comparison (200 nodes).
+    planner::KnownMaxRates known;
+    known.symmetric_hz = plan->exact_cycle_hz;
+    if (options.planner.mode == planner::PlannerMode::kPaper &&
+        options.planner.nodes == planner::TimeOptimalRequest().paper_nodes) {
+      known.paper_hz = plan->cycle_hz;
+    }
+    // With a duty, the result is the duty's settings: their cycle is what heats.
+    AddServoReports(stage, *prepared.envelope, known, options, prepared.reports, plan->stroke_m,
+                    plan->cycle_hz, out.settings->settings, out,
+                    goal.duty.has_value() ? &duty_cycle : nullptr);
+  }
+  return absl::OkStatus();
+}
+
+absl::Status PlanStrokeForRateGoal(const planner::StageModel& stage, const PreparedPlan& prepared,
+                                   const PlanCall& call, const StrokeForRateGoal& goal,
+                                   PlanResult& out) {
+  const planner::ServoOptions& options = prepared.options;
+  if (absl::Status s = planner::ValidateCycleRate(goal.cycle_hz, "cycle_hz"); !s.ok()) {
+    return AtGoal(s, "stroke_for_rate");
+  }
+  if (!prepared.envelope.ok()) return AtGoal(prepared.envelope.status(), "stroke_for_rate");
+  auto plan = planner::PlanStrokeForRate(stage, *prepared.envelope, {goal.cycle_hz, options});
+  if (!plan.ok()) return AtGoal(plan.status(), "stroke_for_rate");
+  TakeServoPlan(*plan, out);
+  SampleMaxTrajectory(stage, *prepared.envelope, options, call, plan->cycle_hz, out);
+  if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kAnswer) {
+    out.recommendation =
+        RecommendServoPlan({stage, *prepared.envelope, options, prepared.reports}, *plan);
+  }
+  if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports) {
+    AddServoReports(stage, *prepared.envelope, {}, options, prepared.reports, plan->stroke_m,
+                    plan->cycle_hz, plan->vendor_settings, out);
+  }
+  return absl::OkStatus();
+}
+
+absl::Status PlanPredictGoal(const planner::StageModel& stage, const PreparedPlan& prepared,
+                             const PlanCall& call, const PredictGoal& goal, PlanResult& out) {
+  const planner::ServoOptions& options = prepared.options;
+  planner::VendorSettings vs = goal.settings;
+  vs.timing = vs.timing.Or(options.timing);  // the settings' own, else the options'
+  // On the Plan's envelope; without one, the path that builds it says
+  // why there is none (after any error in the settings).
+  auto p = prepared.envelope.ok()
+               ? planner::PredictVendorCycle(stage, *prepared.envelope, vs)
+               : planner::PredictVendorCycle(stage, options.planner.envelope, vs);
+  if (!p.ok()) {
+    return AtGoal(p.status(), "predict",
+                  {{"vendor_settings", "predict.vendor_settings"},
+                   {"vendor_settings.timing", "predict.vendor_settings"}});
+  }
+  out.branch = PlanBranch::kVendorPrediction;
+  out.branch_reason = p->binding.detail;
+  out.stroke_m = planner::CountsToStroke(stage, vs.distance_counts);
+  out.cycle_hz = p->predicted_cycle_hz;
+  out.peak_rpm = p->peak_speed_rpm;
+  out.settings = PredictedSettings{vs, *p, TimingSource(vs.timing)};
+  out.binding = p->binding;
+  if (p->envelope_limits_acceleration) {
+    out.warnings.push_back(
+        "the torque envelope cannot follow the commanded acceleration at speed: the axis lags "
+        "the command");
+  }
+  const bool recommend = call.detail == PlanDetail::kFull || call.detail == PlanDetail::kAnswer;
+  if (recommend && prepared.envelope.ok()) {
+    out.recommendation = MakeRecommendation({stage, *prepared.envelope, options, prepared.reports},
+                                            vs, *p, RecommendationKind::kPredict, p->binding,
+                                            "the settings given, as the motor runs them");
+  }
+  if ((call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports) &&
+      prepared.envelope.ok()) {
+    AddPredictReports(stage, *prepared.envelope, options, vs, out);
+  }
+  return absl::OkStatus();
+}
+
+absl::Status PlanFixedRateGoal(const planner::StageModel& stage, const PreparedPlan& prepared,
+                               const PlanCall& call, const FixedRateGoal& goal, PlanResult& out) {
+  planner::FixedRateRequest r;
+  r.profile.shape = goal.shape;
+  if (goal.ramp_fraction != 0.0) r.profile.ramp_fraction = goal.ramp_fraction;
+  r.stroke_m = goal.stroke_m;
+  r.cycle_hz = goal.cycle_hz;
+  r.options = prepared.options.planner;
+  // FixedRateGoal holds the profile flat.
+  static constexpr FieldOrigin kProfileFlat[] = {{"profile", "fixed_rate"}};
+  // The planner's order of checks: the request, then the envelope.
+  if (absl::Status s = r.Validate(stage); !s.ok()) return AtGoal(s, "fixed_rate", kProfileFlat);
+  if (!prepared.envelope.ok()) return AtGoal(prepared.envelope.status(), "fixed_rate");
+  auto plan = planner::PlanFixedRate(stage, *prepared.envelope, r);
+  if (!plan.ok()) return AtGoal(plan.status(), "fixed_rate", kProfileFlat);
+  out.branch = plan->branch == planner::Branch::kRealTorque ? PlanBranch::kRealTorque
+                                                            : PlanBranch::kMaxToReal;
+  out.branch_reason = plan->branch_reason;
+  out.stroke_m = plan->achieved_stroke_m;
+  out.cycle_hz = goal.cycle_hz;
+  out.peak_rpm = plan->peak_rpm;
+  out.binding = plan->binding;
+  for (const std::string& w : plan->warnings) out.warnings.push_back(w);
+  out.leans_on_torque_floor = plan->leans_on_torque_floor;
+  out.fixed_rate = FixedRateFigures{plan->desired_peak_rpm,        plan->max_trajectory_peak_rpm,
+                                    plan->max_trajectory_stroke_m, plan->end_position_drift_m,
+                                    plan->end_velocity_drift_m_s,  plan->peak_motor_torque_n_m,
+                                    plan->rms_motor_torque_n_m,    plan->capped_nodes};
+  if (!call.omit_trajectory) {
+    out.trajectory = plan->real;
+    out.desired = plan->desired;
+  }
+  const AnswerContext answer{stage, *prepared.envelope, prepared.options, prepared.reports};
+  if (call.detail != PlanDetail::kPaperOnly) {
+    SHUTTLE_RETURN_IF_ERROR(AnswerFixedRate(answer, goal, r, *plan, out));
+  }
+  if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports) {
+    AddFixedRateReports(stage, *prepared.envelope, r, prepared.reports, plan->real,
+                        !call.omit_trajectory, out);
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+const char* TimingSource(const planner::DriveTimingSettings& t) {
+  if (t.per_move_overhead_ms) return "request (per_move_overhead_ms)";
+  if (t.ras_delay_ms || t.move_done_verify_ms || t.in_range_window_counts) return "request";
+  return "defaults";
+}
+
+PreparedPlan PreparePlan(const planner::StageModel& stage, const planner::ServoOptions& options,
+                         const ReportOptions& reports) {
+  PreparedPlan prepared;
+  prepared.options = options;
+  prepared.reports = reports;
+  prepared.envelope = planner::TorqueEnvelope::Create(stage, options.planner.envelope);
+  return prepared;
+}
+
+absl::StatusOr<PlanResult> RunPlan(const planner::StageModel& stage, const PreparedPlan& prepared,
+                                   const PlanCall& call) {
+  PlanResult out;
+  out.mode = prepared.options.planner.mode;
+  out.effective_inertia_kg_m2 = stage.EffectiveInertia();
+  absl::Status planned;
+  if (const auto* g = std::get_if<MaxRateGoal>(&call.goal)) {
+    planned = PlanMaxRateGoal(stage, prepared, call, *g, out);
+  } else if (const auto* g = std::get_if<StrokeForRateGoal>(&call.goal)) {
+    planned = PlanStrokeForRateGoal(stage, prepared, call, *g, out);
+  } else if (const auto* g = std::get_if<PredictGoal>(&call.goal)) {
+    planned = PlanPredictGoal(stage, prepared, call, *g, out);
+  } else if (const auto* g = std::get_if<FixedRateGoal>(&call.goal)) {
+    planned = PlanFixedRateGoal(stage, prepared, call, *g, out);
+  } else {
+    return base::InvalidField(
+        "goal", "not set; give one of fixed_rate, max_rate, stroke_for_rate, predict");
+  }
+  SHUTTLE_RETURN_IF_ERROR(planned);
+  return out;
+}
+
+}  // namespace shuttle::server

@@ -1,0 +1,49 @@
+// A Plan on the wire and in the core: the request's goal and options into a
+// PlanCall and the report models, a PlanResult (and its recommendation and
+// reports) into a PlanResponse, and the core's rate-out-of-reach refusal
+// into its shuttle.v1.RateOutOfReach detail. Conversions only.
+#pragma once
+
+#include "absl/status/statusor.h"
+#include "google/rpc/error_details.pb.h"
+#include "shuttle/planner/motor.h"
+#include "shuttle/server/plan/plan_types.h"
+#include "shuttle/v1/plan.pb.h"
+#include "shuttle/v1/sweep.pb.h"
+
+namespace shuttle::server {
+
+// The request's goal (and what it asks to omit), with `detail`. A goal not
+// set is the use case's to refuse (std::monostate).
+PlanCall FromWire(const v1::PlanRequest& request, PlanDetail detail);
+
+// Reads and validates the report options; errors name "options.<field>".
+// Values the request leaves unset come from `motor`'s facts when it has
+// them, else the planner's placeholders.
+absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
+                                              const planner::MotorModel* motor = nullptr);
+
+// The Plan's options from the wire (validated), with the envelope on
+// `stage` (plan.h PreparePlan).
+absl::StatusOr<PreparedPlan> PrepareFromWire(const planner::StageModel& stage,
+                                             const v1::PlanOptions& options);
+
+// Puts `result` in `out` (cleared by the caller; it may live on an arena).
+void ToWire(const PlanResult& result, v1::PlanResponse& out);
+v1::PlanResponse ToWire(const PlanResult& result);
+void ToWire(const Recommendation& recommendation, v1::Recommendation& out);
+
+// A sweep point's columns from its plan: the settings and their prediction
+// (with `recommended`, the recommendation's: an executed point runs them),
+// the stroke a fixed rate achieved, and the reports' rates and checks.
+void FillSweepPoint(const PlanResult& plan, bool fixed_rate, bool recommended,
+                    v1::SweepPoint& point);
+
+// The shuttle.v1.RateOutOfReach detail of a status the core refused with
+// RateOutOfReachError (plan/rate_out_of_reach.h), added to `rich`.
+void AddRateOutOfReachDetail(const absl::Status& status, google::rpc::Status& rich);
+
+// The type URL of a v1::RateOutOfReach detail.
+std::string RateOutOfReachTypeUrl();
+
+}  // namespace shuttle::server
