@@ -8,7 +8,7 @@
 
 #include "absl/status/statusor.h"
 #include "shuttle/server/motion/execution_types.h"
-#include "shuttle/server/service/service_context.h"
+#include "shuttle/server/service_context.h"
 #include "shuttle/planner/vendor.h"
 #include "shuttle/v1/execute.pb.h"
 

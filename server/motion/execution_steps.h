@@ -23,7 +23,7 @@
 #include "shuttle/server/motion/execution.h"
 #include "shuttle/server/motion/execution_types.h"
 #include "shuttle/server/records/record_writer.h"
-#include "shuttle/server/service/service_context.h"
+#include "shuttle/server/service_context.h"
 #include "shuttle/hal/axis.h"
 #include "shuttle/hal/cycle_meter.h"
 #include "shuttle/planner/vendor.h"

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "shuttle/server/service/service_context.h"
+#include "shuttle/server/service_context.h"
 #include "shuttle/v1/calibrate.pb.h"
 
 namespace shuttle::server {

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "grpcpp/support/status.h"
-#include "shuttle/server/service/service_context.h"
+#include "shuttle/server/service_context.h"
 #include "shuttle/v1/sweep.pb.h"
 
 namespace shuttle::server {

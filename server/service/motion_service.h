@@ -17,7 +17,7 @@
 
 #include "absl/status/status.h"
 #include "shuttle/server/service/request_bytes.h"
-#include "shuttle/server/service/service_context.h"
+#include "shuttle/server/service_context.h"
 #include "shuttle/v1/motion.grpc.pb.h"
 
 namespace shuttle::server {

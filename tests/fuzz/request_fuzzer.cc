@@ -17,7 +17,7 @@
 #include "shuttle/server/wire/conversion.h"
 #include "shuttle/testing/plan_on_wire.h"
 #include "shuttle/server/service/request_bytes.h"
-#include "shuttle/server/service/service_context.h"
+#include "shuttle/server/service_context.h"
 #include "google/protobuf/message.h"
 #include "shuttle/v1/plan.pb.h"
 #include "shuttle/v1/sweep.pb.h"
