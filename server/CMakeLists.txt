@@ -23,6 +23,7 @@ add_library(shuttle_server_core STATIC
   motion/axis_factory.cc
   motion/axis_registry.cc
   motion/execution.cc
+  motion/execution_policy.cc
   plan/calibrate.cc
   plan/identify.cc
   plan/plan.cc
@@ -33,6 +34,7 @@ add_library(shuttle_server_core STATIC
   records/record_writer.cc
   records/run_store.cc
   service/auth.cc
+  service/execute_motion.cc
   service/grpc_status.cc
   service/motion_service.cc
   service/request_bytes.cc

@@ -11,11 +11,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "shuttle/server/plan/calibrate.h"
-#include "shuttle/server/plan/plan.h"
-#include "shuttle/server/wire/conversion.h"
-#include "shuttle/server/wire/plan_wire.h"
 #include "shuttle/server/motion/execution_steps.h"
-#include "shuttle/server/service/grpc_status.h"
+#include "shuttle/server/wire/wire_paths.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/hal/cycle_meter.h"
@@ -50,33 +47,31 @@ AcceptedMotion AcceptedFrom(const ExecutionSummary& summary) {
 // given for this same axis and request.
 absl::StatusOr<ExecutionSummary> Replay(ServiceContext& context, const std::string& run_id,
                                         const ExecutionRequest& request, EventSink& sink) {
-  SHUTTLE_ASSIGN_OR_RETURN(const v1::Run run, context.runs->GetRun(run_id));
+  SHUTTLE_ASSIGN_OR_RETURN(const RecordedRun run, context.runs->GetRecordedRun(run_id));
   SHUTTLE_ASSIGN_OR_RETURN(const AxisEntry* axis, context.axes.Find(request.axis));
-  if (run.axis() != axis->name || run.request_json() != request.request_json) {
+  if (run.axis != axis->name || run.request_json != request.request_json) {
     return absl::FailedPreconditionError(absl::StrCat(
         "idempotency_key = '", request.idempotency_key, "': already used by run ", run_id,
-        " on axis '", run.axis(), "' with ",
-        run.axis() != axis->name ? "another axis" : "another request",
+        " on axis '", run.axis, "' with ",
+        run.axis != axis->name ? "another axis" : "another request",
         "; a key names one request: use a new key"));
   }
-  ExecutionSummary summary = FromWire(run.summary());
-  summary.run_id = run_id;
-  summary.axis = run.axis();
+  ExecutionSummary summary = run.summary;
   AcceptedMotion accepted = AcceptedFrom(summary);
   accepted.replayed = true;
   sink.Send(std::move(accepted));
-  if (run.state() == v1::RUN_STATE_RUNNING) {
+  if (run.state == RecordedRun::State::kRunning) {
     return absl::AlreadyExistsError(
         absl::StrCat("idempotency_key: run ", run_id, " with this key is still running"));
   }
-  if (run.state() == v1::RUN_STATE_INTERRUPTED) {
+  if (run.state == RecordedRun::State::kInterrupted) {
     // The record as the server left it when it stopped: what it predicted
     // and the samples it stored. It never moves again by itself.
     summary.stop_reason = StopReason::kInterrupted;
-    summary.telemetry_samples = run.telemetry_samples();
+    summary.telemetry_samples = run.telemetry_samples;
     summary.detail = absl::StrCat(
         "the server stopped while run ", run_id, " moved (killed, crashed or lost power); its "
-        "record keeps the ", run.telemetry_samples(), " samples stored by then; nothing moved "
+        "record keeps the ", run.telemetry_samples, " samples stored by then; nothing moved "
         "again: use a new key to run it again");
   }
   sink.Send(summary);
@@ -180,11 +175,8 @@ absl::StatusOr<PreparedMotion> PrepareMotion(ServiceContext& context,
   // The drive's timing: the request's values, else the axis's own (read
   // from the drive at the enable above, or configured), with its saved
   // calibration.
-  std::optional<double> correction_ms;
-  if (std::optional<v1::Calibration> c = LatestCalibration(context, m.lease->name)) {
-    correction_ms = c->overhead_correction_ms();
-  }
-  m.predicted_settings = WithAxisTiming(request.settings, axis.Describe(), correction_ms);
+  m.predicted_settings = WithAxisTiming(request.settings, axis.Describe(),
+                                        CalibrationCorrectionMs(context, m.lease->name));
   absl::StatusOr<planner::VendorPrediction> prediction = planner::PredictVendorCycle(
       request.model.value_or(stage), planner::EnvelopeOptions{}, m.predicted_settings);
   // With the axis's timing merged in, a timing value out of range may be
@@ -386,7 +378,7 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
 
   // The record exists, with what is known of the run, before anything moves.
   absl::Status created = context.runs->CreateRun(run_id, motion.lease->name, request.request_json,
-                                                 request.idempotency_key, ToWire(summary));
+                                                 request.idempotency_key, summary);
   key_held.Release();
   if (absl::IsAlreadyExists(created)) {  // another server process's retry won the race
     if (auto other = context.runs->RunForKey(request.idempotency_key)) {
@@ -412,8 +404,8 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
     const hal::AxisStatus after = axis.ReadStatus();
     summary.axis_state = after.state;
     summary.alerts = after.alerts;
-    if (absl::Status closed = context.records->Close(recording, RunStateOf(summary.stop_reason),
-                                                     ToWire(summary), absl::Seconds(kCloseWaitS));
+    if (absl::Status closed =
+            context.records->Close(recording, summary, absl::Seconds(kCloseWaitS));
         !closed.ok()) {
       spdlog::error("run {}: {}", run_id, std::string(closed.message()));
     }
@@ -432,8 +424,8 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
   if (absl::Status failed = recording->error(); !failed.ok()) {
     summary.record_error = std::string(failed.message());
   }
-  const absl::Status closed = context.records->Close(recording, RunStateOf(outcome.reason),
-                                                     ToWire(summary), absl::Seconds(kCloseWaitS));
+  const absl::Status closed =
+      context.records->Close(recording, summary, absl::Seconds(kCloseWaitS));
   // What is on disk, not what was read: the record is the truth.
   summary.telemetry_samples = recording->stored_samples();
   StreamStored(*recording, sink, trace);  // batches never stored are never streamed
@@ -480,49 +472,6 @@ absl::Status StatusOfSummary(const ExecutionSummary& summary) {
     default:
       return absl::InternalError(absl::StrCat("motion ended early: ", detail));
   }
-}
-
-absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteRequest& request) {
-  switch (request.motion_case()) {
-    case v1::ExecuteRequest::kVendorSettings:
-      return MotionSpec{FromWire(request.vendor_settings()), std::nullopt};
-    case v1::ExecuteRequest::kPlan: {
-      const v1::PlanRequest& plan = request.plan();
-      if (plan.goal_case() == v1::PlanRequest::GOAL_NOT_SET) {
-        return base::InvalidField("plan.goal",
-                                  "not set; give fixed_rate, max_rate, stroke_for_rate or predict");
-      }
-      SHUTTLE_ASSIGN_OR_RETURN(AxisEntry * axis, context.axes.Find(request.axis()));
-      // Over the axis's own stage (its configured load included).
-      absl::StatusOr<planner::StageModel> stage =
-          ResolveStageOver(plan.stage(), context.catalog, axis->stage);
-      if (!stage.ok()) {
-        return FromRequest(stage.status(), {{"", "plan"}});
-      }
-      v1::PlanRequest lean = plan;
-      lean.set_omit_trajectory(true);
-      // The recommendation keeps clear of this axis's own tracking limit.
-      const double tracking_limit = axis->axis->Describe().tracking_limit_counts;
-      if (!lean.options().has_tracking_limit_counts() && tracking_limit > 0.0) {
-        lean.mutable_options()->set_tracking_limit_counts(tracking_limit);
-      }
-      absl::StatusOr<PreparedPlan> prepared = PrepareFromWire(*stage, lean.options());
-      absl::StatusOr<PlanResult> result =
-          prepared.ok() ? RunPlan(*stage, *prepared, FromWire(lean, PlanDetail::kAnswer))
-                        : absl::StatusOr<PlanResult>(prepared.status());
-      if (!result.ok()) {
-        return FromRequest(result.status(), {{"", "plan"}});
-      }
-      // The recommendation is what the plan says to program.
-      const planner::VendorSettings settings = result->recommendation.has_value()
-                                                   ? result->recommendation->settings
-                                                   : result->settings->settings;
-      return MotionSpec{settings, *std::move(stage)};
-    }
-    case v1::ExecuteRequest::MOTION_NOT_SET:
-      break;
-  }
-  return base::InvalidField("motion", "not set; give vendor_settings or plan");
 }
 
 }  // namespace shuttle::server

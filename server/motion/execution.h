@@ -10,7 +10,6 @@
 #include "shuttle/server/motion/execution_types.h"
 #include "shuttle/server/service_context.h"
 #include "shuttle/planner/vendor.h"
-#include "shuttle/v1/execute.pb.h"
 
 namespace shuttle::server {
 
@@ -88,18 +87,6 @@ planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
 absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
                                               const ExecutionRequest& request, EventSink& sink,
                                               const std::atomic<int>& stop_cause);
-
-// What an ExecuteRequest asks for: its vendor settings, given or planned
-// (max_rate, stroke_for_rate, predict), and the stage model they were
-// planned with.
-struct MotionSpec {
-  planner::VendorSettings settings;
-  // The plan's stage with its overrides (e.g. identified values); unset for
-  // raw vendor settings: the axis's stage predicts them.
-  std::optional<planner::StageModel> model;
-};
-// Errors name the request field.
-absl::StatusOr<MotionSpec> MotionFor(ServiceContext& context, const v1::ExecuteRequest& request);
 
 // The status an Execute call ends with, given its summary.
 absl::Status StatusOfSummary(const ExecutionSummary& summary);

@@ -53,6 +53,12 @@ std::optional<v1::Calibration> LatestCalibration(ServiceContext& context, const 
   return std::nullopt;
 }
 
+std::optional<double> CalibrationCorrectionMs(ServiceContext& context, const std::string& axis) {
+  const std::optional<v1::Calibration> latest = LatestCalibration(context, axis);
+  if (!latest.has_value()) return std::nullopt;
+  return latest->overhead_correction_ms();
+}
+
 absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
                                                    const v1::CalibrateRequest& request) {
   const double measured_hz = request.measured_cycle_hz();

@@ -34,5 +34,8 @@ void LoadLatestCalibrations(ServiceContext& context);
 // The latest saved calibration of `axis`, if any: from memory, never the
 // disk (a Stop must never wait behind a call that waits for the disk).
 std::optional<v1::Calibration> LatestCalibration(ServiceContext& context, const std::string& axis);
+// [ms] Its overhead correction (Calibration.overhead_correction_ms), which
+// every prediction of a motion on the axis adds; unset: no calibration.
+std::optional<double> CalibrationCorrectionMs(ServiceContext& context, const std::string& axis);
 
 }  // namespace shuttle::server

@@ -6,7 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "shuttle/server/wire/conversion.h"
-#include "shuttle/server/motion/execution.h"
+#include "shuttle/server/service/execute_motion.h"
 #include "google/protobuf/util/json_util.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
@@ -93,7 +93,7 @@ absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
   const bool readable =
       google::protobuf::util::JsonStringToMessage(run.request_json(), &executed, parse).ok();
   absl::StatusOr<MotionSpec> motion =
-      readable ? MotionFor(context, executed)
+      readable ? MotionOf(context, executed)
                : absl::StatusOr<MotionSpec>(absl::DataLossError("the run's request is unreadable"));
   const planner::StageModel model =
       motion.ok() && motion->model.has_value() ? *motion->model : (*axis)->stage;

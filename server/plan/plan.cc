@@ -228,4 +228,14 @@ absl::StatusOr<PlanResult> RunPlan(const planner::StageModel& stage, const Prepa
   return out;
 }
 
+std::optional<SettingsToProgram> ToProgram(const PlanResult& result) {
+  if (result.recommendation.has_value()) {
+    return SettingsToProgram{result.recommendation->settings, result.recommendation->prediction};
+  }
+  if (result.settings.has_value()) {
+    return SettingsToProgram{result.settings->settings, result.settings->prediction};
+  }
+  return std::nullopt;
+}
+
 }  // namespace shuttle::server

@@ -4,6 +4,8 @@
 // (wire_paths.h: a path mapping, no proto).
 #pragma once
 
+#include <optional>
+
 #include "absl/status/statusor.h"
 #include "shuttle/planner/stage.h"
 #include "shuttle/server/plan/plan_types.h"
@@ -18,6 +20,15 @@ PreparedPlan PreparePlan(const planner::StageModel& stage, const planner::ServoO
 // Plans `call` on `stage` with `prepared` (from PreparePlan on that stage).
 absl::StatusOr<PlanResult> RunPlan(const planner::StageModel& stage, const PreparedPlan& prepared,
                                    const PlanCall& call);
+
+// What to program from a plan, with its prediction.
+struct SettingsToProgram {
+  planner::VendorSettings settings;
+  planner::VendorPrediction prediction;
+};
+// The plan's recommendation when it made one, else its own settings; unset
+// when it has neither (a paper-columns-only fixed rate).
+std::optional<SettingsToProgram> ToProgram(const PlanResult& result);
 
 // Where a prediction's drive timing came from, when the request gave it.
 const char* TimingSource(const planner::DriveTimingSettings& timing);

@@ -61,12 +61,16 @@ struct ReportOptions {
   // [counts] The axis's following-error limit the recommendation keeps its
   // lag within (recommendation.h), > 0.
   double tracking_limit_counts = planner::kDefaultTrackingLimitCounts;
+  bool tracking_limit_from_request = false;  // else an axis may set its own
   // Where the thermal time constant and the motor constant came from:
   // "request", "motor catalogue (<motor>)", or a placeholder said as such.
   std::string thermal_source;
   std::string energy_source;
   bool thermal_placeholder = false;  // the time constant is the planner's placeholder
 };
+
+// [counts] The largest tracking limit a request may give.
+inline constexpr double kMaxTrackingLimitCounts = 1e9;
 
 // How much a plan reports beside its result.
 enum class PlanDetail {

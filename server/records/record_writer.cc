@@ -101,14 +101,13 @@ absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, i
   return absl::OkStatus();
 }
 
-absl::Status RecordWriter::Close(const std::shared_ptr<Recording>& recording, v1::RunState state,
-                                 v1::ExecuteSummary summary, absl::Duration wait) {
+absl::Status RecordWriter::Close(const std::shared_ptr<Recording>& recording,
+                                 ExecutionSummary summary, absl::Duration wait) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     Item item;
     item.recording = recording;
     item.close = true;
-    item.state = state;
     item.summary = std::move(summary);
     queue_.push_back(std::move(item));  // a close is never refused: it is small and once per run
   }
@@ -135,7 +134,7 @@ void RecordWriter::Write(Item& item) {
       std::lock_guard<std::mutex> lock(r.mutex_);
       if (r.write_failed_ || item.first_index >= r.first_refused_) return;  // past a gap
     }
-    absl::Status written = store_.AppendTelemetry(r.run_id(), item.first_index, ToWire(item.batch));
+    absl::Status written = store_.AppendTelemetry(r.run_id(), item.first_index, item.batch);
     std::lock_guard<std::mutex> lock(r.mutex_);
     if (written.ok()) {
       // A batch the record was cut before while it was being written does
@@ -154,9 +153,9 @@ void RecordWriter::Write(Item& item) {
     r.stored_cv_.notify_all();
     return;
   }
-  item.summary.set_telemetry_samples(r.stored_samples());
-  absl::Status closed = store_.FinishRun(r.run_id(), item.state, item.summary,
-                                         item.summary.telemetry_samples());
+  item.summary.telemetry_samples = r.stored_samples();
+  absl::Status closed = store_.FinishRun(r.run_id(), RunStateOf(item.summary.stop_reason),
+                                         ToWire(item.summary), item.summary.telemetry_samples);
   ++item.attempts;
   if (!closed.ok()) {
     spdlog::error("run {}: closing the record failed (attempt {} of {}): {}", r.run_id(),

@@ -20,7 +20,7 @@
 #include "absl/time/time.h"
 #include "shuttle/server/records/run_store.h"
 #include "shuttle/hal/axis_sample.h"
-#include "shuttle/v1/execute.pb.h"
+#include "shuttle/server/motion/execution_types.h"
 
 namespace shuttle::server {
 
@@ -73,24 +73,24 @@ class RecordWriter {
                       absl::Duration wait_for_room = absl::ZeroDuration());
 
   // Queues the run's close after its batches (the summary's
-  // telemetry_samples becomes the stored count) and waits up to `wait` for
+  // telemetry_samples becomes the stored count; the run's state follows its
+  // stop reason; the writer's thread puts it in the record's wire form) and waits up to `wait` for
   // it. Returns the close's outcome, or DEADLINE_EXCEEDED while it still
   // waits: the record is then cut at the samples stored by then (the
   // batches still queued are dropped), so the count the caller reports is
   // the count the record will hold. A close that fails is retried in the
   // background for about a minute, so a disk that comes back still gets
   // the record closed.
-  absl::Status Close(const std::shared_ptr<Recording>& recording, v1::RunState state,
-                     v1::ExecuteSummary summary, absl::Duration wait);
+  absl::Status Close(const std::shared_ptr<Recording>& recording, ExecutionSummary summary,
+                     absl::Duration wait);
 
  private:
   struct Item {
     std::shared_ptr<Recording> recording;
     int64_t first_index = 0;
-    std::vector<hal::AxisSample> batch;  // put in the record's wire form by Write
+    std::vector<hal::AxisSample> batch;  // stored column by column
     bool close = false;
-    v1::RunState state = v1::RUN_STATE_UNSPECIFIED;
-    v1::ExecuteSummary summary;
+    ExecutionSummary summary;
     int attempts = 0;
     std::chrono::steady_clock::time_point retry_at;  // a failed close's next attempt
   };

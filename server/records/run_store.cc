@@ -21,6 +21,7 @@
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/quote.h"
 #include "shuttle/base/status_macros.h"
+#include "shuttle/server/wire/conversion.h"
 #include "shuttle/wire/enum_label.h"
 
 namespace shuttle::server {
@@ -291,6 +292,28 @@ absl::Status RunStore::CreateRun(const std::string& run_id, const std::string& a
   return absl::OkStatus();
 }
 
+absl::Status RunStore::CreateRun(const std::string& run_id, const std::string& axis,
+                                 const std::string& request_json,
+                                 const std::string& idempotency_key,
+                                 const ExecutionSummary& accepted) {
+  return CreateRun(run_id, axis, request_json, idempotency_key, ToWire(accepted));
+}
+
+absl::StatusOr<RecordedRun> RunStore::GetRecordedRun(const std::string& run_id) {
+  SHUTTLE_ASSIGN_OR_RETURN(const v1::Run run, GetRun(run_id));
+  RecordedRun recorded;
+  recorded.axis = run.axis();
+  recorded.request_json = run.request_json();
+  recorded.state = run.state() == v1::RUN_STATE_RUNNING       ? RecordedRun::State::kRunning
+                   : run.state() == v1::RUN_STATE_INTERRUPTED ? RecordedRun::State::kInterrupted
+                                                              : RecordedRun::State::kEnded;
+  recorded.summary = FromWire(run.summary());
+  recorded.summary.run_id = run.run_id();
+  recorded.summary.axis = run.axis();
+  recorded.telemetry_samples = run.telemetry_samples();
+  return recorded;
+}
+
 std::optional<std::string> RunStore::RunForKey(const std::string& idempotency_key) {
   std::lock_guard<std::mutex> lock(read_mutex_);
   Statement s(read_db_, "SELECT run_id FROM runs WHERE idempotency_key = ?");
@@ -301,7 +324,7 @@ std::optional<std::string> RunStore::RunForKey(const std::string& idempotency_ke
 }
 
 absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_index,
-                                       const std::vector<v1::TelemetrySample>& samples) {
+                                       const std::vector<hal::AxisSample>& samples) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (absl::Status st = Exec("BEGIN"); !st.ok()) return st;
   {
@@ -311,16 +334,16 @@ absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_
       return SqlError(db_, "prepare telemetry");
     }
     for (size_t i = 0; i < samples.size(); ++i) {
-      const v1::TelemetrySample& t = samples[i];
+      const hal::AxisSample& t = samples[i];
       sqlite3_reset(s.get());
       s.Text(1, run_id);
       sqlite3_bind_int64(s.get(), 2, first_index + static_cast<int64_t>(i));
-      sqlite3_bind_double(s.get(), 3, t.time_s());
-      sqlite3_bind_double(s.get(), 4, t.position_m());
-      sqlite3_bind_double(s.get(), 5, t.velocity_m_s());
-      sqlite3_bind_double(s.get(), 6, t.torque_n_m());
-      sqlite3_bind_double(s.get(), 7, t.commanded_position_m());
-      sqlite3_bind_int64(s.get(), 8, t.alerts());
+      sqlite3_bind_double(s.get(), 3, t.time_s);
+      sqlite3_bind_double(s.get(), 4, t.position_m);
+      sqlite3_bind_double(s.get(), 5, t.velocity_m_s);
+      sqlite3_bind_double(s.get(), 6, t.torque_n_m);
+      sqlite3_bind_double(s.get(), 7, t.commanded_position_m);
+      sqlite3_bind_int64(s.get(), 8, t.alerts);
       if (sqlite3_step(s.get()) != SQLITE_DONE) {
         Exec("ROLLBACK").IgnoreError();
         return SqlError(db_, "insert telemetry");

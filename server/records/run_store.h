@@ -14,6 +14,8 @@
 #include <functional>
 
 #include "absl/status/statusor.h"
+#include "shuttle/hal/axis_sample.h"
+#include "shuttle/server/motion/execution_types.h"
 #include "shuttle/planner/identification.h"
 #include "shuttle/v1/calibrate.pb.h"
 #include "shuttle/v1/runs.pb.h"
@@ -25,6 +27,17 @@ namespace shuttle::server {
 // [samples] The largest page of telemetry GetRun returns (about 2.5 MB on
 // the wire, under a client's default 4 MB limit; a few MB in memory).
 inline constexpr int kMaxTelemetryPage = 50000;
+
+// A run as a motion reads it back (a replay of its idempotency key), in
+// core types.
+struct RecordedRun {
+  enum class State { kRunning, kInterrupted, kEnded };
+  std::string axis;
+  std::string request_json;
+  State state = State::kEnded;
+  ExecutionSummary summary;       // as stored (its run_id and axis set)
+  int64_t telemetry_samples = 0;  // stored in the record
+};
 
 // A page of a run's telemetry: samples [start_index, start_index + size).
 struct TelemetryPage {
@@ -48,11 +61,16 @@ class RunStore {
   absl::Status CreateRun(const std::string& run_id, const std::string& axis,
                          const std::string& request_json, const std::string& idempotency_key,
                          const v1::ExecuteSummary& accepted = {});
+  // The same with the motion core's summary, stored in its wire form.
+  absl::Status CreateRun(const std::string& run_id, const std::string& axis,
+                         const std::string& request_json, const std::string& idempotency_key,
+                         const ExecutionSummary& accepted);
   // The run id recorded under an idempotency key, if any.
   std::optional<std::string> RunForKey(const std::string& idempotency_key);
-  // Appends telemetry samples (durable when this returns).
+  // Appends telemetry samples, each field straight into its column
+  // (durable when this returns).
   absl::Status AppendTelemetry(const std::string& run_id, int64_t first_index,
-                               const std::vector<v1::TelemetrySample>& samples);
+                               const std::vector<hal::AxisSample>& samples);
   // Closes a run with its final state and summary. With `samples_kept`, the
   // record then holds exactly that many samples (any past them, written
   // after the record was cut, are removed).
@@ -63,6 +81,8 @@ class RunStore {
   // telemetry_next_index).
   absl::StatusOr<v1::Run> GetRun(const std::string& run_id,
                                  std::optional<TelemetryPage> page = std::nullopt);
+  // The run in core types, without telemetry.
+  absl::StatusOr<RecordedRun> GetRecordedRun(const std::string& run_id);
   // Newest first; `state` UNSPECIFIED lists every state.
   absl::StatusOr<std::vector<v1::Run>> ListRuns(int limit, v1::RunState state);
   // The run's telemetry as the fit needs it (time, torque, velocity: 24

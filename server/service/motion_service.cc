@@ -10,6 +10,7 @@
 #include "shuttle/server/wire/conversion.h"
 #include "shuttle/server/wire/plan_wire.h"
 #include "shuttle/server/motion/execution.h"
+#include "shuttle/server/service/execute_motion.h"
 #include "google/protobuf/util/json_util.h"
 #include "shuttle/server/service/grpc_status.h"
 #include "shuttle/server/plan/identify.h"
@@ -159,19 +160,12 @@ grpc::ServerWriteReactor<MotionService::Bytes>* MotionService::Execute(Call* cal
         if (absl::Status parsed = ParseRequest(bytes, copy); !parsed.ok()) {
           return ToGrpcStatus(parsed);
         }
-        absl::StatusOr<MotionSpec> motion = MotionFor(context, copy);
+        absl::StatusOr<MotionSpec> motion = MotionOf(context, copy);
         if (!motion.ok()) return ToGrpcStatus(motion.status());
-        ExecutionRequest run;
-        run.axis = copy.axis();
-        run.settings = motion->settings;
-        run.model = std::move(motion->model);
-        run.cycles = copy.cycles();
+        ExecutionRequest run = MotionRequest(copy.axis(), *std::move(motion), copy.cycles(), stops);
         run.telemetry_hz = copy.telemetry_hz();
         run.request_json = ToJson(copy);
         run.idempotency_key = copy.idempotency_key();
-        run.settings_from =
-            copy.has_plan() ? SettingsOrigin::kPlan : SettingsOrigin::kVendorSettings;
-        run.stops_at_arrival = stops;
         ExecuteSink sink(reactor);
         absl::StatusOr<ExecutionSummary> summary =
             RunExecution(context, run, sink, reactor.stop_cause());

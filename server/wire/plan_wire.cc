@@ -198,7 +198,8 @@ absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
   if (wire.has_regen_efficiency()) r.energy.regen_efficiency = wire.regen_efficiency();
   if (wire.has_tracking_limit_counts()) {
     r.tracking_limit_counts = wire.tracking_limit_counts();
-    if (!(r.tracking_limit_counts > 0.0 && r.tracking_limit_counts <= 1e9)) {
+    r.tracking_limit_from_request = true;
+    if (!(r.tracking_limit_counts > 0.0 && r.tracking_limit_counts <= kMaxTrackingLimitCounts)) {
       return base::InvalidField("options.tracking_limit_counts", r.tracking_limit_counts,
                                 "must be in (0, 1e9]");
     }

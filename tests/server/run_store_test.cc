@@ -48,8 +48,8 @@ TEST_F(RunStoreTest, ARunGoesFromRunningToItsFinalStateWithItsSummary) {
   EXPECT_EQ(run->request_json(), "{\"cycles\":2}");
   EXPECT_FALSE(run->created_at().empty());
 
-  std::vector<v1::TelemetrySample> samples(3);
-  for (int i = 0; i < 3; ++i) samples[i].set_time_s(0.001 * i);
+  std::vector<hal::AxisSample> samples(3);
+  for (int i = 0; i < 3; ++i) samples[i].time_s = 0.001 * i;
   ASSERT_TRUE(store_->AppendTelemetry("r1", 0, samples).ok());
   v1::ExecuteSummary summary;
   summary.set_stop_reason(v1::STOP_REASON_COMPLETED);
