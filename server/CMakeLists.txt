@@ -39,9 +39,11 @@ add_library(shuttle_server_core STATIC
   service/motion_service.cc
   service/request_bytes.cc
   service/request_pool.cc
+  service/sweep_stream.cc
   wire/conversion.cc
   wire/conversion_execution.cc
   wire/plan_wire.cc
+  wire/sweep_wire.cc
   wire/wire_paths.cc)
 add_library(shuttle::server_core ALIAS shuttle_server_core)
 target_include_directories(shuttle_server_core PUBLIC ${SHUTTLE_SERVER_INCLUDE})

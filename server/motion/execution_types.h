@@ -30,6 +30,25 @@ enum class StopReason {
   kInterrupted,  // the server stopped while it ran (found in its record)
 };
 
+// The reason's label, as the wire's StopReason labels it (enum_label.h):
+// "completed", "estop", ...
+inline const char* StopReasonLabel(StopReason reason) {
+  switch (reason) {
+    case StopReason::kUnspecified: return "unspecified";
+    case StopReason::kCompleted: return "completed";
+    case StopReason::kCancelled: return "cancelled";
+    case StopReason::kDeadline: return "deadline";
+    case StopReason::kStopped: return "stopped";
+    case StopReason::kFault: return "fault";
+    case StopReason::kEStop: return "estop";
+    case StopReason::kShutdown: return "shutdown";
+    case StopReason::kStorage: return "storage";
+    case StopReason::kError: return "error";
+    case StopReason::kInterrupted: return "interrupted";
+  }
+  return "unspecified";
+}
+
 // The motion was accepted: what runs, and the rate predicted for it.
 struct AcceptedMotion {
   std::string run_id;

@@ -4,6 +4,7 @@
 
 #include <variant>
 
+#include "absl/strings/str_cat.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/max_trajectory.h"
@@ -226,6 +227,48 @@ absl::StatusOr<PlanResult> RunPlan(const planner::StageModel& stage, const Prepa
   }
   SHUTTLE_RETURN_IF_ERROR(planned);
   return out;
+}
+
+absl::StatusOr<ReportOptions> ReportOptionsFor(const ReportRequest& request,
+                                               const planner::MotorModel* motor) {
+  ReportOptions r;
+  const std::string catalogue =
+      motor != nullptr ? absl::StrCat("motor catalogue (", motor->name, ")") : "";
+  if (request.thermal_time_constant_s.has_value()) {
+    r.thermal.time_constant_s = *request.thermal_time_constant_s;
+    r.thermal_source = "request";
+  } else if (motor != nullptr && motor->thermal_time_constant_s) {
+    r.thermal.time_constant_s = *motor->thermal_time_constant_s;
+    r.thermal_source = catalogue;
+  } else {
+    r.thermal_source = absl::StrCat("placeholder (", r.thermal.time_constant_s,
+                                    " s): set the motor's thermal_time_constant_s");
+    r.thermal_placeholder = true;
+  }
+  if (request.motor_constant_n_m_per_sqrt_w.has_value()) {
+    r.energy.motor_constant_n_m_per_sqrt_w = *request.motor_constant_n_m_per_sqrt_w;
+    r.energy_source = "request";
+  } else if (motor != nullptr && motor->motor_constant_n_m_per_sqrt_w) {
+    r.energy.motor_constant_n_m_per_sqrt_w = *motor->motor_constant_n_m_per_sqrt_w;
+    r.energy_source = catalogue;
+  } else {
+    r.energy_source = absl::StrCat("placeholder (", r.energy.motor_constant_n_m_per_sqrt_w,
+                                   " N m/sqrt(W)): set the motor's motor_constant_n_m_per_sqrt_w");
+  }
+  if (request.regen_efficiency.has_value()) r.energy.regen_efficiency = *request.regen_efficiency;
+  if (request.tracking_limit_counts.has_value()) {
+    r.tracking_limit_counts = *request.tracking_limit_counts;
+    r.tracking_limit_from_request = true;
+    if (!(r.tracking_limit_counts > 0.0 && r.tracking_limit_counts <= kMaxTrackingLimitCounts)) {
+      return base::InvalidField("options.tracking_limit_counts", r.tracking_limit_counts,
+                                "must be in (0, 1e9]");
+    }
+  }
+  // PlanOptions holds both models' fields flat, the thermal one prefixed.
+  SHUTTLE_RETURN_IF_ERROR(
+      FromRequest(r.thermal.Validate(), {{"time_constant_s", "options.thermal_time_constant_s"}}));
+  SHUTTLE_RETURN_IF_ERROR(FromRequest(r.energy.Validate(), {{"", "options"}}));
+  return r;
 }
 
 std::optional<SettingsToProgram> ToProgram(const PlanResult& result) {

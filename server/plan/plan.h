@@ -17,6 +17,13 @@ namespace shuttle::server {
 PreparedPlan PreparePlan(const planner::StageModel& stage, const planner::ServoOptions& options,
                          const ReportOptions& reports);
 
+// The report models of `request`: what it leaves unset comes from `motor`'s
+// facts when it has them (and `motor` is given), else the planner's
+// placeholders, each said in the source strings. Errors name
+// "options.<field>".
+absl::StatusOr<ReportOptions> ReportOptionsFor(const ReportRequest& request,
+                                               const planner::MotorModel* motor);
+
 // Plans `call` on `stage` with `prepared` (from PreparePlan on that stage).
 absl::StatusOr<PlanResult> RunPlan(const planner::StageModel& stage, const PreparedPlan& prepared,
                                    const PlanCall& call);

@@ -69,6 +69,14 @@ struct ReportOptions {
   bool thermal_placeholder = false;  // the time constant is the planner's placeholder
 };
 
+// The report models as a request gives them (ReportOptionsFor completes them).
+struct ReportRequest {
+  std::optional<double> thermal_time_constant_s;        // [s]
+  std::optional<double> motor_constant_n_m_per_sqrt_w;  // [N m/sqrt(W)]
+  std::optional<double> regen_efficiency;               // [-]
+  std::optional<double> tracking_limit_counts;          // [counts]
+};
+
 // [counts] The largest tracking limit a request may give.
 inline constexpr double kMaxTrackingLimitCounts = 1e9;
 

@@ -20,6 +20,8 @@
 #include "shuttle/planner/envelope.h"
 #include "shuttle/server/service/streaming_reactor.h"
 #include "shuttle/server/plan/sweep.h"
+#include "shuttle/server/service/sweep_stream.h"
+#include "shuttle/server/wire/sweep_wire.h"
 
 namespace shuttle::server {
 namespace {
@@ -211,10 +213,14 @@ grpc::ServerWriteReactor<MotionService::Bytes>* MotionService::Sweep(Call* call,
           }
           LowerThisThreadPriority(kRequestThreadNiceness);
         }
-        return RunSweep(
-            context, copy, stops,
-            [&reactor](const v1::SweepEvent& e) { return reactor.Send(e); },
-            reactor.stop_cause());
+        absl::StatusOr<SweepCall> sweep =
+            SweepCallFromWire(copy, context.catalog, DefaultStageName(context));
+        if (!sweep.ok()) return ToGrpcStatus(sweep.status());
+        const std::function<bool(const v1::SweepEvent&)> send =
+            [&reactor](const v1::SweepEvent& e) { return reactor.Send(e); };
+        SweepStream stream(send, sweep->total_points(), copy.per_point_events(),
+                           SweepBatchBytes(copy), sweep->execute);
+        return ToGrpcStatus(RunSweep(context, *sweep, stops, stream, reactor.stop_cause()));
       });
 }
 

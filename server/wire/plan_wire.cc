@@ -169,46 +169,20 @@ PlanCall FromWire(const v1::PlanRequest& request, PlanDetail detail) {
   return call;
 }
 
+ReportRequest ReportRequestFromWire(const v1::PlanOptions& wire) {
+  ReportRequest r;
+  if (wire.has_thermal_time_constant_s()) r.thermal_time_constant_s = wire.thermal_time_constant_s();
+  if (wire.has_motor_constant_n_m_per_sqrt_w()) {
+    r.motor_constant_n_m_per_sqrt_w = wire.motor_constant_n_m_per_sqrt_w();
+  }
+  if (wire.has_regen_efficiency()) r.regen_efficiency = wire.regen_efficiency();
+  if (wire.has_tracking_limit_counts()) r.tracking_limit_counts = wire.tracking_limit_counts();
+  return r;
+}
+
 absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
                                               const planner::MotorModel* motor) {
-  ReportOptions r;
-  const std::string catalogue =
-      motor != nullptr ? absl::StrCat("motor catalogue (", motor->name, ")") : "";
-  if (wire.has_thermal_time_constant_s()) {
-    r.thermal.time_constant_s = wire.thermal_time_constant_s();
-    r.thermal_source = "request";
-  } else if (motor != nullptr && motor->thermal_time_constant_s) {
-    r.thermal.time_constant_s = *motor->thermal_time_constant_s;
-    r.thermal_source = catalogue;
-  } else {
-    r.thermal_source = absl::StrCat("placeholder (", r.thermal.time_constant_s,
-                                    " s): set the motor's thermal_time_constant_s");
-    r.thermal_placeholder = true;
-  }
-  if (wire.has_motor_constant_n_m_per_sqrt_w()) {
-    r.energy.motor_constant_n_m_per_sqrt_w = wire.motor_constant_n_m_per_sqrt_w();
-    r.energy_source = "request";
-  } else if (motor != nullptr && motor->motor_constant_n_m_per_sqrt_w) {
-    r.energy.motor_constant_n_m_per_sqrt_w = *motor->motor_constant_n_m_per_sqrt_w;
-    r.energy_source = catalogue;
-  } else {
-    r.energy_source = absl::StrCat("placeholder (", r.energy.motor_constant_n_m_per_sqrt_w,
-                                   " N m/sqrt(W)): set the motor's motor_constant_n_m_per_sqrt_w");
-  }
-  if (wire.has_regen_efficiency()) r.energy.regen_efficiency = wire.regen_efficiency();
-  if (wire.has_tracking_limit_counts()) {
-    r.tracking_limit_counts = wire.tracking_limit_counts();
-    r.tracking_limit_from_request = true;
-    if (!(r.tracking_limit_counts > 0.0 && r.tracking_limit_counts <= kMaxTrackingLimitCounts)) {
-      return base::InvalidField("options.tracking_limit_counts", r.tracking_limit_counts,
-                                "must be in (0, 1e9]");
-    }
-  }
-  // PlanOptions holds both models' fields flat, the thermal one prefixed.
-  SHUTTLE_RETURN_IF_ERROR(
-      FromRequest(r.thermal.Validate(), {{"time_constant_s", "options.thermal_time_constant_s"}}));
-  SHUTTLE_RETURN_IF_ERROR(FromRequest(r.energy.Validate(), {{"", "options"}}));
-  return r;
+  return ReportOptionsFor(ReportRequestFromWire(wire), motor);
 }
 
 absl::StatusOr<PreparedPlan> PrepareFromWire(const planner::StageModel& stage,
@@ -276,50 +250,6 @@ v1::PlanResponse ToWire(const PlanResult& result) {
   v1::PlanResponse out;
   ToWire(result, out);
   return out;
-}
-
-void FillSweepPoint(const PlanResult& r, bool fixed_rate, bool recommended,
-                    v1::SweepPoint& point) {
-  if (fixed_rate) point.set_stroke_m(r.stroke_m);
-  point.set_cycle_hz(r.cycle_hz);
-  if (r.settings.has_value()) {
-    const planner::VendorPrediction& p = r.settings->prediction;
-    point.set_predicted_cycle_hz(p.predicted_cycle_hz);
-    point.set_predicted_cycle_hz_low(p.predicted_cycle_hz_low);
-    point.set_predicted_cycle_hz_high(p.predicted_cycle_hz_high);
-    point.set_per_move_overhead_ms(p.per_move_overhead_ms);
-    *point.mutable_vendor_settings() = ToWire(r.settings->settings);
-  }
-  FillBinding(r.binding, point.mutable_binding());
-  if (recommended && r.recommendation.has_value()) {
-    const Recommendation& rec = *r.recommendation;
-    point.set_predicted_cycle_hz(rec.prediction.predicted_cycle_hz);
-    point.set_predicted_cycle_hz_low(rec.prediction.predicted_cycle_hz_low);
-    point.set_predicted_cycle_hz_high(rec.prediction.predicted_cycle_hz_high);
-    *point.mutable_vendor_settings() = ToWire(rec.settings);
-  }
-  const PlanReports& reports = r.reports;
-  if (reports.time_optimal.has_value()) {
-    point.set_time_optimal_cycle_hz(reports.time_optimal->cycle_hz);
-    point.set_symmetric_cycle_hz(reports.time_optimal->symmetric_cycle_hz);
-    point.set_paper_method_cycle_hz(reports.time_optimal->paper_method_cycle_hz);
-  }
-  if (reports.feasible.has_value()) {
-    point.set_feasible_cycle_hz(reports.feasible->cycle_hz);
-    *point.mutable_feasible_settings() = ToWire(reports.feasible->settings);
-  }
-  if (reports.periodic.has_value()) point.set_periodic_stroke_m(reports.periodic->stroke_m);
-  if (reports.thermal.has_value()) {
-    const planner::ThermalCheck& t = *reports.thermal;
-    point.set_rms_torque_n_m(t.rms_torque_n_m);
-    point.set_rated_torque_n_m(t.rated_torque_n_m);
-    point.set_thermal_continuous(t.continuous);
-    point.set_thermal_time_allowed_s(std::isfinite(t.time_allowed_s) ? t.time_allowed_s : 0.0);
-  }
-  if (reports.energy.has_value()) {
-    point.set_energy_per_cycle_j(reports.energy->net_electrical_j);
-    point.set_regenerated_share(reports.energy->regenerated_share);
-  }
 }
 
 std::string RateOutOfReachTypeUrl() {

@@ -9,13 +9,15 @@
 #include "shuttle/planner/motor.h"
 #include "shuttle/server/plan/plan_types.h"
 #include "shuttle/v1/plan.pb.h"
-#include "shuttle/v1/sweep.pb.h"
 
 namespace shuttle::server {
 
 // The request's goal (and what it asks to omit), with `detail`. A goal not
 // set is the use case's to refuse (std::monostate).
 PlanCall FromWire(const v1::PlanRequest& request, PlanDetail detail);
+
+// The report models as the request gives them (unvalidated).
+ReportRequest ReportRequestFromWire(const v1::PlanOptions& wire);
 
 // Reads and validates the report options; errors name "options.<field>".
 // Values the request leaves unset come from `motor`'s facts when it has
@@ -32,12 +34,6 @@ absl::StatusOr<PreparedPlan> PrepareFromWire(const planner::StageModel& stage,
 void ToWire(const PlanResult& result, v1::PlanResponse& out);
 v1::PlanResponse ToWire(const PlanResult& result);
 void ToWire(const Recommendation& recommendation, v1::Recommendation& out);
-
-// A sweep point's columns from its plan: the settings and their prediction
-// (with `recommended`, the recommendation's: an executed point runs them),
-// the stroke a fixed rate achieved, and the reports' rates and checks.
-void FillSweepPoint(const PlanResult& plan, bool fixed_rate, bool recommended,
-                    v1::SweepPoint& point);
 
 // The shuttle.v1.RateOutOfReach detail of a status the core refused with
 // RateOutOfReachError (plan/rate_out_of_reach.h), added to `rich`.

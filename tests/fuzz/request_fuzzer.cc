@@ -16,6 +16,7 @@
 #include "shuttle/server/config/config.h"
 #include "shuttle/server/wire/conversion.h"
 #include "shuttle/testing/plan_on_wire.h"
+#include "shuttle/testing/sweep_on_wire.h"
 #include "shuttle/server/service/request_bytes.h"
 #include "shuttle/server/service_context.h"
 #include "google/protobuf/message.h"
@@ -102,8 +103,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       request.set_execute(false);  // no axes here: plan-only
       int points = 0;
       std::atomic<int> stop{0};
-      shuttle::server::RunSweep(
-          context, request, shuttle::server::StopSnapshot(),
+      (void)shuttle::testing::SweepOnWire(
+          context, request,
           [&points](const shuttle::v1::SweepEvent& e) {
             if (e.point().error().empty()) RequireFiniteMessage(e.point());
             for (const shuttle::v1::SweepPoint& p : e.points()) {

@@ -53,6 +53,13 @@ TEST(WireEnums, EveryValueHasItsTypesPrefixAndALabelThatFindsItAgain) {
   EXPECT_EQ(wire::EnumLabels(v1::PlannerMode_descriptor()), "paper, physical");
 }
 
+TEST(WireEnums, TheCoreStopReasonLabelIsTheWiresLabel) {
+  for (int i = 0; i <= static_cast<int>(StopReason::kInterrupted); ++i) {
+    const StopReason reason = static_cast<StopReason>(i);
+    EXPECT_EQ(StopReasonLabel(reason), EnumLabel(ToWire(reason))) << i;
+  }
+}
+
 TEST(WireEnums, EveryCoreValueMapsToAWireValue) {
   for (hal::AxisState s :
        {hal::AxisState::kDisabled, hal::AxisState::kReady, hal::AxisState::kMoving,
