@@ -40,8 +40,10 @@ add_library(shuttle_server_core STATIC
   service/request_bytes.cc
   service/request_pool.cc
   service/sweep_stream.cc
+  wire/calibrate_wire.cc
   wire/conversion.cc
   wire/conversion_execution.cc
+  wire/identify_wire.cc
   wire/plan_wire.cc
   wire/sweep_wire.cc
   wire/wire_paths.cc)

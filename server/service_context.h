@@ -14,6 +14,7 @@
 #include "shuttle/server/motion/axis_registry.h"
 #include "shuttle/server/config/catalog.h"
 #include "shuttle/server/motion/idempotency_keys.h"
+#include "shuttle/server/records/calibration_record.h"
 #include "shuttle/server/records/record_writer.h"
 #include "shuttle/server/service/request_pool.h"
 #include "shuttle/server/records/run_store.h"
@@ -48,7 +49,7 @@ struct ServiceContext {
   // the run store at start-up and kept by every save, so DescribeStage and
   // Execute read no SQLite.
   std::mutex calibrations_mutex;
-  std::map<std::string, std::optional<v1::Calibration>> latest_calibrations;
+  std::map<std::string, std::optional<CalibrationRecord>> latest_calibrations;
 };
 
 // The stage name plans use when a request names none: the first axis's.

@@ -5,9 +5,9 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "shuttle/server/wire/conversion.h"
 #include "shuttle/server/motion/execution.h"
-#include "shuttle/server/wire/plan_wire.h"
+#include "shuttle/server/plan/plan.h"
+#include "shuttle/server/wire/wire_paths.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/time_optimal.h"
@@ -19,9 +19,7 @@ namespace {
 
 // [m] The paper's reference strokes: the default re-predictions.
 constexpr double kReferenceStrokesM[] = {0.015, 0.02, 0.03, 0.04, 0.05, 0.075, 0.10};
-// Bounds of a request.
-constexpr double kMaxMeasuredHz = 1000.0;  // [Hz]
-constexpr int kMaxStrokes = 1000;
+// The most calibrations listed.
 constexpr int kMaxListed = 1000;
 
 // The settings' fields as the request holds them (VendorSettings holds the
@@ -32,8 +30,9 @@ constexpr FieldOrigin kSettingsOrigins[] = {{"", "vendor_settings"}, {"timing", 
 
 void LoadLatestCalibrations(ServiceContext& context) {
   for (const std::string& axis : context.axes.Names()) {
-    absl::StatusOr<std::vector<v1::Calibration>> latest = context.runs->ListCalibrations(axis, 1);
-    std::optional<v1::Calibration> found;
+    absl::StatusOr<std::vector<CalibrationRecord>> latest =
+        context.runs->ListCalibrationRecords(axis, 1);
+    std::optional<CalibrationRecord> found;
     if (!latest.ok()) {
       spdlog::warn("axis {}: its saved calibration cannot be read ({}); predicting without it",
                    axis, std::string(latest.status().message()));
@@ -45,7 +44,8 @@ void LoadLatestCalibrations(ServiceContext& context) {
   }
 }
 
-std::optional<v1::Calibration> LatestCalibration(ServiceContext& context, const std::string& axis) {
+std::optional<CalibrationRecord> LatestCalibration(ServiceContext& context,
+                                                   const std::string& axis) {
   std::lock_guard<std::mutex> lock(context.calibrations_mutex);
   if (auto it = context.latest_calibrations.find(axis); it != context.latest_calibrations.end()) {
     return it->second;
@@ -54,50 +54,25 @@ std::optional<v1::Calibration> LatestCalibration(ServiceContext& context, const 
 }
 
 std::optional<double> CalibrationCorrectionMs(ServiceContext& context, const std::string& axis) {
-  const std::optional<v1::Calibration> latest = LatestCalibration(context, axis);
+  const std::optional<CalibrationRecord> latest = LatestCalibration(context, axis);
   if (!latest.has_value()) return std::nullopt;
-  return latest->overhead_correction_ms();
+  return latest->overhead_correction_ms;
 }
 
-absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
-                                                   const v1::CalibrateRequest& request) {
-  const double measured_hz = request.measured_cycle_hz();
-  if (!(std::isfinite(measured_hz) && measured_hz > 0.0 && measured_hz <= kMaxMeasuredHz)) {
-    return base::InvalidField("measured_cycle_hz", measured_hz,
-                              absl::StrCat("must be in (0, ", kMaxMeasuredHz, "] Hz"));
-  }
-  if (request.strokes_m_size() > kMaxStrokes) {
-    return base::InvalidField(
-        "strokes_m", absl::StrCat(request.strokes_m_size(), " strokes, more than ", kMaxStrokes));
-  }
-  if (request.save() && request.axis().empty()) {
-    return base::InvalidField("axis", "''",
-                              "saving (save = true) needs the axis the settings ran on");
-  }
-  // An empty stage message is no stage (the clients send one unset).
-  const bool stage_given = request.has_stage() && request.stage().ByteSizeLong() > 0;
-  if (!request.axis().empty() && stage_given) {
-    // A calibration saved for an axis must be fitted on the axis's own
-    // stage, or it would absorb the difference (as an executed sweep refuses
-    // a load the axis does not carry).
-    return base::InvalidField("stage",
-                              "give no stage with an axis; the axis's own stage (load and motor "
-                              "included) predicts the settings that ran on it");
-  }
+absl::StatusOr<CalibrateResult> RunCalibrate(ServiceContext& context, const CalibrateCall& call) {
+  const double measured_hz = call.measured_cycle_hz;
   // The stage and drive timing the settings ran with: the axis's, or the request's stage.
   const AxisEntry* axis = nullptr;
-  if (!request.axis().empty()) {
-    SHUTTLE_ASSIGN_OR_RETURN(AxisEntry* found, context.axes.Find(request.axis()));
+  if (!call.axis.empty()) {
+    SHUTTLE_ASSIGN_OR_RETURN(AxisEntry* found, context.axes.Find(call.axis));
     axis = found;
   }
-  SHUTTLE_ASSIGN_OR_RETURN(
-      const planner::StageModel stage,
-      axis != nullptr ? ResolveStageOver(request.stage(), context.catalog, axis->stage)
-                      : ResolveStage(request.stage(), context.catalog, DefaultStageName(context)));
+  SHUTTLE_ASSIGN_OR_RETURN(const planner::StageModel stage,
+                           call.stage(axis != nullptr ? &axis->stage : nullptr));
   // The options as a Plan checks them, report models included.
-  SHUTTLE_ASSIGN_OR_RETURN(const planner::ServoOptions options, ToServoOptions(request.options()));
-  SHUTTLE_RETURN_IF_ERROR(ToReportOptions(request.options(), &stage.motor).status());
-  planner::VendorSettings settings = FromWire(request.vendor_settings());
+  const planner::ServoOptions& options = call.servo;
+  SHUTTLE_RETURN_IF_ERROR(ReportOptionsFor(call.reports, &stage.motor).status());
+  planner::VendorSettings settings = call.settings;
   settings.timing = settings.timing.Or(options.timing);
   if (axis != nullptr) {
     const hal::AxisDescription described = axis->axis->Describe();
@@ -161,15 +136,15 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
                      "host, a mistyped rate)"));
   }
 
-  v1::CalibrateResponse out;
+  CalibrateResult out;
   const double correction_ms = overhead_ms - modelled.per_move_overhead_ms;
-  out.set_per_move_overhead_ms(overhead_ms);
-  out.set_modelled_overhead_ms(modelled.per_move_overhead_ms);
-  out.set_overhead_correction_ms(correction_ms);
-  out.set_modelled_cycle_hz(modelled.predicted_cycle_hz);
-  out.set_zero_overhead_cycle_hz(zero_overhead_hz);
-  out.set_time_optimal_cycle_hz(time_optimal_hz);
-  std::vector<double> strokes(request.strokes_m().begin(), request.strokes_m().end());
+  out.per_move_overhead_ms = overhead_ms;
+  out.modelled_overhead_ms = modelled.per_move_overhead_ms;
+  out.overhead_correction_ms = correction_ms;
+  out.modelled_cycle_hz = modelled.predicted_cycle_hz;
+  out.zero_overhead_cycle_hz = zero_overhead_hz;
+  out.time_optimal_cycle_hz = time_optimal_hz;
+  std::vector<double> strokes = call.strokes_m;
   if (strokes.empty()) strokes.assign(std::begin(kReferenceStrokesM), std::end(kReferenceStrokesM));
   for (size_t i = 0; i < strokes.size(); ++i) {
     const std::string field = absl::StrCat("strokes_m[", i, "]");
@@ -184,36 +159,30 @@ absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
     const planner::VendorPrediction before = planner::PredictVendorCycle(envelope, angle, family);
     family.timing.overhead_correction_ms = correction_ms;
     const planner::VendorPrediction after = planner::PredictVendorCycle(envelope, angle, family);
-    v1::StrokePrediction* p = out.add_predictions();
-    p->set_stroke_m(strokes[i]);
-    p->set_distance_counts(family.distance_counts);
-    p->set_predicted_cycle_hz(after.predicted_cycle_hz);
-    p->set_modelled_cycle_hz(before.predicted_cycle_hz);
+    out.predictions.push_back(StrokePrediction{strokes[i], family.distance_counts,
+                                               after.predicted_cycle_hz,
+                                               before.predicted_cycle_hz});
   }
-  if (request.save()) {
-    v1::Calibration c;
-    c.set_axis(axis->name);
-    c.set_per_move_overhead_ms(overhead_ms);
-    c.set_overhead_correction_ms(correction_ms);
-    c.set_source(absl::StrCat("measured rate ", measured_hz, " Hz"));
-    *c.mutable_vendor_settings() = ToWire(settings);
-    c.set_measured_cycle_hz(measured_hz);
-    SHUTTLE_ASSIGN_OR_RETURN(*out.mutable_saved(),
-                             context.runs->SaveCalibration(std::move(c), kMaxSavedCalibrations));
+  if (call.save && axis != nullptr) {
+    CalibrationRecord c;
+    c.axis = axis->name;
+    c.per_move_overhead_ms = overhead_ms;
+    c.overhead_correction_ms = correction_ms;
+    c.source = absl::StrCat("measured rate ", measured_hz, " Hz");
+    c.vendor_settings = settings;
+    c.measured_cycle_hz = measured_hz;
+    SHUTTLE_ASSIGN_OR_RETURN(out.saved, context.runs->SaveCalibrationRecord(
+                                            std::move(c), kMaxSavedCalibrations));
     std::lock_guard<std::mutex> lock(context.calibrations_mutex);
-    context.latest_calibrations[axis->name] = out.saved();
+    context.latest_calibrations[axis->name] = out.saved;
   }
   return out;
 }
 
-absl::StatusOr<v1::ListCalibrationsResponse> RunListCalibrations(
-    ServiceContext& context, const v1::ListCalibrationsRequest& request) {
-  if (!request.axis().empty()) SHUTTLE_RETURN_IF_ERROR(context.axes.Find(request.axis()).status());
-  SHUTTLE_ASSIGN_OR_RETURN(std::vector<v1::Calibration> all,
-                           context.runs->ListCalibrations(request.axis(), kMaxListed));
-  v1::ListCalibrationsResponse out;
-  for (v1::Calibration& c : all) *out.add_calibrations() = std::move(c);
-  return out;
+absl::StatusOr<std::vector<CalibrationRecord>> RunListCalibrations(ServiceContext& context,
+                                                                   const std::string& axis) {
+  if (!axis.empty()) SHUTTLE_RETURN_IF_ERROR(context.axes.Find(axis).status());
+  return context.runs->ListCalibrationRecords(axis, kMaxListed);
 }
 
 }  // namespace shuttle::server

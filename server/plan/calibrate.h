@@ -6,10 +6,11 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
+#include "shuttle/server/plan/calibrate_types.h"
 #include "shuttle/server/service_context.h"
-#include "shuttle/v1/calibrate.pb.h"
 
 namespace shuttle::server {
 
@@ -21,11 +22,11 @@ inline constexpr int kMaxSavedCalibrations = 100;
 // time-optimal bound, or above what the settings give with no drive
 // overhead at all, is OUT_OF_RANGE measured_cycle_hz with the bound.
 // Saving needs `axis`; the caller checks the operate role for it.
-absl::StatusOr<v1::CalibrateResponse> RunCalibrate(ServiceContext& context,
-                                                   const v1::CalibrateRequest& request);
+absl::StatusOr<CalibrateResult> RunCalibrate(ServiceContext& context, const CalibrateCall& call);
 
-absl::StatusOr<v1::ListCalibrationsResponse> RunListCalibrations(
-    ServiceContext& context, const v1::ListCalibrationsRequest& request);
+// The saved calibrations of `axis` (empty: every axis), newest first.
+absl::StatusOr<std::vector<CalibrationRecord>> RunListCalibrations(ServiceContext& context,
+                                                                   const std::string& axis);
 
 // Reads every axis's latest saved calibration into the context, once, at
 // start-up (a store error counts as none, and is logged).
@@ -33,9 +34,10 @@ void LoadLatestCalibrations(ServiceContext& context);
 
 // The latest saved calibration of `axis`, if any: from memory, never the
 // disk (a Stop must never wait behind a call that waits for the disk).
-std::optional<v1::Calibration> LatestCalibration(ServiceContext& context, const std::string& axis);
-// [ms] Its overhead correction (Calibration.overhead_correction_ms), which
-// every prediction of a motion on the axis adds; unset: no calibration.
+std::optional<CalibrationRecord> LatestCalibration(ServiceContext& context,
+                                                   const std::string& axis);
+// [ms] Its overhead correction, which every prediction of a motion on the
+// axis adds; unset: no calibration.
 std::optional<double> CalibrationCorrectionMs(ServiceContext& context, const std::string& axis);
 
 }  // namespace shuttle::server

@@ -6,17 +6,17 @@
 #include <functional>
 
 #include "absl/status/statusor.h"
+#include "shuttle/server/plan/identify_types.h"
 #include "shuttle/server/service_context.h"
-#include "shuttle/v1/identify.pb.h"
 
 namespace shuttle::server {
 
-// Errors: INVALID_ARGUMENT for bad options (naming the field), NOT_FOUND for
-// an unknown run or an axis no longer served, FAILED_PRECONDITION for a run
-// still running, without telemetry, or whose fit is not physical;
-// CANCELLED once `cancelled()` says so while the telemetry is read.
-absl::StatusOr<v1::IdentifyResponse> RunIdentify(ServiceContext& context,
-                                                 const v1::IdentifyRequest& request,
-                                                 const std::function<bool()>& cancelled);
+// Errors: NOT_FOUND for an unknown run or an axis no longer served,
+// FAILED_PRECONDITION for a run still running, without telemetry, or whose
+// fit is not physical, INVALID_ARGUMENT half_window when its smoothing of
+// the run would cost too much; CANCELLED once `cancelled()` says so while
+// the telemetry is read.
+absl::StatusOr<IdentifyResult> RunIdentify(ServiceContext& context, const IdentifyCall& call,
+                                           const std::function<bool()>& cancelled);
 
 }  // namespace shuttle::server

@@ -21,6 +21,7 @@
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/quote.h"
 #include "shuttle/base/status_macros.h"
+#include "shuttle/server/wire/calibrate_wire.h"
 #include "shuttle/server/wire/conversion.h"
 #include "shuttle/wire/enum_label.h"
 
@@ -544,6 +545,23 @@ absl::StatusOr<std::string> RunStore::IntegrityCheck() {
   Statement s(read_db_, "PRAGMA integrity_check");
   if (!s.ok() || sqlite3_step(s.get()) != SQLITE_ROW) return SqlError(read_db_, "integrity_check");
   return s.ColumnText(0);
+}
+
+absl::StatusOr<CalibrationRecord> RunStore::SaveCalibrationRecord(
+    const CalibrationRecord& calibration, int keep_per_axis) {
+  SHUTTLE_ASSIGN_OR_RETURN(const v1::Calibration saved,
+                           SaveCalibration(ToWire(calibration), keep_per_axis));
+  return FromWire(saved);
+}
+
+absl::StatusOr<std::vector<CalibrationRecord>> RunStore::ListCalibrationRecords(
+    const std::string& axis, int limit) {
+  SHUTTLE_ASSIGN_OR_RETURN(const std::vector<v1::Calibration> listed,
+                           ListCalibrations(axis, limit));
+  std::vector<CalibrationRecord> records;
+  records.reserve(listed.size());
+  for (const v1::Calibration& c : listed) records.push_back(FromWire(c));
+  return records;
 }
 
 }  // namespace shuttle::server

@@ -16,6 +16,7 @@
 #include "absl/status/statusor.h"
 #include "shuttle/hal/axis_sample.h"
 #include "shuttle/server/motion/execution_types.h"
+#include "shuttle/server/records/calibration_record.h"
 #include "shuttle/planner/identification.h"
 #include "shuttle/v1/calibrate.pb.h"
 #include "shuttle/v1/runs.pb.h"
@@ -97,6 +98,11 @@ class RunStore {
                                                   int keep_per_axis = 100);
   // The calibrations of `axis` (empty: every axis), newest first, at most `limit`.
   absl::StatusOr<std::vector<v1::Calibration>> ListCalibrations(const std::string& axis, int limit);
+  // The same two in core types, stored in their wire form.
+  absl::StatusOr<CalibrationRecord> SaveCalibrationRecord(const CalibrationRecord& calibration,
+                                                          int keep_per_axis = 100);
+  absl::StatusOr<std::vector<CalibrationRecord>> ListCalibrationRecords(const std::string& axis,
+                                                                        int limit);
   // PRAGMA integrity_check: "ok" when the file is sound.
   absl::StatusOr<std::string> IntegrityCheck();
   // What Open could not write (marking earlier runs interrupted on a full

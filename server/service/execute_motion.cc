@@ -1,6 +1,7 @@
 // An ExecuteRequest's motion: convert, then the execution policy.
 #include "shuttle/server/service/execute_motion.h"
 
+#include "google/protobuf/util/json_util.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/server/wire/conversion.h"
@@ -36,6 +37,17 @@ absl::StatusOr<MotionSpec> MotionOf(ServiceContext& context, const v1::ExecuteRe
       break;
   }
   return base::InvalidField("motion", "not set; give vendor_settings or plan");
+}
+
+absl::StatusOr<MotionSpec> MotionOfRecordedRequest(ServiceContext& context,
+                                                   const std::string& request_json) {
+  v1::ExecuteRequest executed;
+  google::protobuf::util::JsonParseOptions parse;
+  parse.ignore_unknown_fields = true;
+  if (!google::protobuf::util::JsonStringToMessage(request_json, &executed, parse).ok()) {
+    return absl::DataLossError("the run's request is unreadable");
+  }
+  return MotionOf(context, executed);
 }
 
 }  // namespace shuttle::server

@@ -3,6 +3,8 @@
 // planned over the axis's stage by the execution policy.
 #pragma once
 
+#include <string>
+
 #include "absl/status/statusor.h"
 #include "shuttle/server/motion/execution_policy.h"
 #include "shuttle/server/service_context.h"
@@ -12,5 +14,11 @@ namespace shuttle::server {
 
 // Errors name the request field ("plan...", "vendor_settings...", "motion").
 absl::StatusOr<MotionSpec> MotionOf(ServiceContext& context, const v1::ExecuteRequest& request);
+
+// What a recorded run ran, from the ExecuteRequest its record keeps as
+// JSON (plan/identify_types.h RecordedMotion); DATA_LOSS when it cannot be
+// read.
+absl::StatusOr<MotionSpec> MotionOfRecordedRequest(ServiceContext& context,
+                                                   const std::string& request_json);
 
 }  // namespace shuttle::server

@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "shuttle/server/plan/calibrate.h"
+#include "shuttle/server/wire/calibrate_wire.h"
 #include "shuttle/server/plan/plan.h"
 #include "shuttle/server/wire/conversion.h"
 #include "shuttle/server/wire/plan_wire.h"
@@ -14,6 +15,7 @@
 #include "google/protobuf/util/json_util.h"
 #include "shuttle/server/service/grpc_status.h"
 #include "shuttle/server/plan/identify.h"
+#include "shuttle/server/wire/identify_wire.h"
 #include "shuttle/server/service/request_bytes.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
@@ -247,8 +249,8 @@ absl::Status MotionService::DescribeStageNow(const v1::DescribeStageRequest& req
   timing.set_move_done_verify_ms(d.drive_timing.move_done_verify_ms);
   timing.set_in_range_window_counts(d.drive_timing.in_range_window_counts);
   timing.set_source(d.drive_timing.source);
-  if (std::optional<v1::Calibration> c = LatestCalibration(context_, axis.name)) {
-    *response.mutable_calibration() = *std::move(c);
+  if (std::optional<CalibrationRecord> c = LatestCalibration(context_, axis.name)) {
+    *response.mutable_calibration() = ToWire(*c);
   }
   for (const std::string& name : context_.axes.Names()) response.add_axes(name);
   for (const std::string& name : context_.catalog.MotorNames()) response.add_motors(name);
@@ -336,7 +338,11 @@ MotionService::Unary* MotionService::Calibrate(Call* call, const Bytes* request,
       [this, call](const v1::CalibrateRequest& r, v1::CalibrateResponse& out) -> absl::Status {
         // Saving changes what later motions on the axis predict: operate.
         if (r.save()) SHUTTLE_RETURN_IF_ERROR(context_.authorizer.Check(*call, Role::kOperate));
-        SHUTTLE_ASSIGN_OR_RETURN(out, RunCalibrate(context_, r));
+        SHUTTLE_ASSIGN_OR_RETURN(
+            const CalibrateCall calibrate,
+            CalibrateCallFromWire(r, context_.catalog, DefaultStageName(context_)));
+        SHUTTLE_ASSIGN_OR_RETURN(const CalibrateResult result, RunCalibrate(context_, calibrate));
+        ToWire(result, out);
         return absl::OkStatus();
       });
 }
@@ -347,7 +353,9 @@ MotionService::Unary* MotionService::ListCalibrations(Call* call, const Bytes* r
       call, request, response, Role::kObserve, Lane::kRecords, kListCalibrationsBound,
       [this](const v1::ListCalibrationsRequest& r,
              v1::ListCalibrationsResponse& out) -> absl::Status {
-        SHUTTLE_ASSIGN_OR_RETURN(out, RunListCalibrations(context_, r));
+        SHUTTLE_ASSIGN_OR_RETURN(const std::vector<CalibrationRecord> listed,
+                                 RunListCalibrations(context_, r.axis()));
+        for (const CalibrationRecord& c : listed) *out.add_calibrations() = ToWire(c);
         return absl::OkStatus();
       });
 }
@@ -356,10 +364,16 @@ MotionService::Unary* MotionService::Identify(Call* call, const Bytes* request, 
   return Serve<v1::IdentifyRequest, v1::IdentifyResponse>(
       call, request, response, Role::kObserve, Lane::kIdentify, kIdentifyBound,
       [this, call](const v1::IdentifyRequest& r, v1::IdentifyResponse& out) -> absl::Status {
-        absl::StatusOr<v1::IdentifyResponse> result =
-            RunIdentify(context_, r, [this, call] { return Cancelled(call); });
+        SHUTTLE_ASSIGN_OR_RETURN(
+            const IdentifyCall identify,
+            IdentifyCallFromWire(r, [this](const std::string& request_json) {
+              return MotionOfRecordedRequest(context_, request_json);
+            }));
+        absl::StatusOr<IdentifyResult> result =
+            RunIdentify(context_, identify, [this, call] { return Cancelled(call); });
         malloc_trim(0);  // the fit's arrays go back to the system, not only to malloc
-        SHUTTLE_ASSIGN_OR_RETURN(out, std::move(result));
+        if (!result.ok()) return result.status();
+        ToWire(*result, out);
         return absl::OkStatus();
       });
 }

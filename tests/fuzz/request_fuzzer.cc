@@ -16,6 +16,7 @@
 #include "shuttle/server/config/config.h"
 #include "shuttle/server/wire/conversion.h"
 #include "shuttle/testing/plan_on_wire.h"
+#include "shuttle/testing/calibrate_on_wire.h"
 #include "shuttle/testing/sweep_on_wire.h"
 #include "shuttle/server/service/request_bytes.h"
 #include "shuttle/server/service_context.h"
@@ -120,7 +121,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       shuttle::v1::CalibrateRequest request;
       if (!parse(request, shuttle::server::kCalibrateBound)) return 0;
       request.set_save(false);  // no run store here
-      auto response = shuttle::server::RunCalibrate(context, request);
+      auto response = shuttle::testing::CalibrateOnWire(context, request);
       if (response.ok()) RequireFiniteMessage(*response);
       return 0;
     }
