@@ -26,6 +26,11 @@ add_subdirectory(fault)
 add_subdirectory(security)
 add_subdirectory(fuzz)
 
+# The server's rooms keep their rules (README "Layout"), and the check
+# catches a breach planted in a copy of the tree.
+add_test(NAME layout_rooms COMMAND ${CMAKE_SOURCE_DIR}/tests/layout/check_rooms_test.sh)
+set_tests_properties(layout_rooms PROPERTIES LABELS unit TIMEOUT 60)
+
 # The container test's fast part: the smoke client against a host-built shuttled.
 add_test(NAME deploy_container_smoke
   COMMAND ${CMAKE_SOURCE_DIR}/deploy/container/smoke-host.sh $<TARGET_FILE:shuttled>)

@@ -16,6 +16,9 @@ namespace shuttle::server {
 // validated).
 PreparedPlan PreparePlan(const planner::StageModel& stage, const planner::ServoOptions& options,
                          const ReportOptions& reports);
+inline PreparedPlan PreparePlan(const planner::StageModel& stage, const PlanOptions& options) {
+  return PreparePlan(stage, options.servo, options.reports);
+}
 
 // The report models of `request`: what it leaves unset comes from `motor`'s
 // facts when it has them (and `motor` is given), else the planner's

@@ -88,6 +88,12 @@ enum class PlanDetail {
   kPaperOnly,  // the result alone (a fixed rate without its settings): fast sweeps
 };
 
+// A Plan's options as its request gives them, validated.
+struct PlanOptions {
+  planner::ServoOptions servo;
+  ReportOptions reports;
+};
+
 // What a Plan needs beside its goal, made once: the options and the torque
 // envelope that the plan and every report share. A sweep makes one per
 // grid cell (stage and options), not per point.

@@ -4,6 +4,7 @@
 #include "google/protobuf/util/json_util.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
+#include "shuttle/server/plan/plan.h"
 #include "shuttle/server/wire/conversion.h"
 #include "shuttle/server/wire/plan_wire.h"
 
@@ -23,13 +24,13 @@ absl::StatusOr<MotionSpec> MotionOf(ServiceContext& context, const v1::ExecuteRe
       // Over the axis's own stage (its configured load included).
       absl::StatusOr<planner::StageModel> stage =
           ResolveStageOver(plan.stage(), context.catalog, axis->stage);
-      absl::StatusOr<PreparedPlan> prepared =
-          stage.ok() ? PrepareFromWire(*stage, plan.options())
-                     : absl::StatusOr<PreparedPlan>(stage.status());
+      absl::StatusOr<PlanOptions> options =
+          stage.ok() ? PlanOptionsFromWire(plan.options(), stage->motor)
+                     : absl::StatusOr<PlanOptions>(stage.status());
       absl::StatusOr<MotionSpec> motion =
-          prepared.ok() ? PlannedMotion(*axis, *stage, *std::move(prepared),
-                                        FromWire(plan, PlanDetail::kAnswer))
-                        : absl::StatusOr<MotionSpec>(prepared.status());
+          options.ok() ? PlannedMotion(*axis, *stage, PreparePlan(*stage, *options),
+                                       FromWire(plan, PlanDetail::kAnswer))
+                       : absl::StatusOr<MotionSpec>(options.status());
       if (!motion.ok()) return FromRequest(motion.status(), {{"", "plan"}});
       return motion;
     }

@@ -135,9 +135,11 @@ MotionService::Unary* MotionService::Plan(Call* call, const Bytes* request, Byte
         SHUTTLE_ASSIGN_OR_RETURN(
             const planner::StageModel stage,
             ResolveStage(plan.stage(), context_.catalog, DefaultStageName(context_)));
-        SHUTTLE_ASSIGN_OR_RETURN(const PreparedPlan prepared, PrepareFromWire(stage, plan.options()));
-        SHUTTLE_ASSIGN_OR_RETURN(const PlanResult result,
-                                 RunPlan(stage, prepared, FromWire(plan, PlanDetail::kFull)));
+        SHUTTLE_ASSIGN_OR_RETURN(const PlanOptions options,
+                                 PlanOptionsFromWire(plan.options(), stage.motor));
+        SHUTTLE_ASSIGN_OR_RETURN(
+            const PlanResult result,
+            RunPlan(stage, PreparePlan(stage, options), FromWire(plan, PlanDetail::kFull)));
         ToWire(result, out);
         return absl::OkStatus();
       });

@@ -185,11 +185,12 @@ absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
   return ReportOptionsFor(ReportRequestFromWire(wire), motor);
 }
 
-absl::StatusOr<PreparedPlan> PrepareFromWire(const planner::StageModel& stage,
-                                             const v1::PlanOptions& options) {
-  SHUTTLE_ASSIGN_OR_RETURN(const planner::ServoOptions servo, ToServoOptions(options));
-  SHUTTLE_ASSIGN_OR_RETURN(const ReportOptions reports, ToReportOptions(options, &stage.motor));
-  return PreparePlan(stage, servo, reports);
+absl::StatusOr<PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& options,
+                                                const planner::MotorModel& motor) {
+  PlanOptions out;
+  SHUTTLE_ASSIGN_OR_RETURN(out.servo, ToServoOptions(options));
+  SHUTTLE_ASSIGN_OR_RETURN(out.reports, ToReportOptions(options, &motor));
+  return out;
 }
 
 void ToWire(const Recommendation& r, v1::Recommendation& out) {

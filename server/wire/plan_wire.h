@@ -25,10 +25,10 @@ ReportRequest ReportRequestFromWire(const v1::PlanOptions& wire);
 absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
                                               const planner::MotorModel* motor = nullptr);
 
-// The Plan's options from the wire (validated), with the envelope on
-// `stage` (plan.h PreparePlan).
-absl::StatusOr<PreparedPlan> PrepareFromWire(const planner::StageModel& stage,
-                                             const v1::PlanOptions& options);
+// The Plan's options from the wire, validated; report models the request
+// leaves unset come from `motor`'s facts (the plan's stage's motor).
+absl::StatusOr<PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& options,
+                                                const planner::MotorModel& motor);
 
 // Puts `result` in `out` (cleared by the caller; it may live on an arena).
 void ToWire(const PlanResult& result, v1::PlanResponse& out);

@@ -11,11 +11,11 @@ namespace shuttle::testing {
 inline absl::StatusOr<v1::PlanResponse> PlanOnWire(
     const planner::StageModel& stage, const v1::PlanRequest& request,
     server::PlanDetail detail = server::PlanDetail::kFull) {
-  absl::StatusOr<server::PreparedPlan> prepared =
-      server::PrepareFromWire(stage, request.options());
-  if (!prepared.ok()) return prepared.status();
-  absl::StatusOr<server::PlanResult> result =
-      server::RunPlan(stage, *prepared, server::FromWire(request, detail));
+  absl::StatusOr<server::PlanOptions> options =
+      server::PlanOptionsFromWire(request.options(), stage.motor);
+  if (!options.ok()) return options.status();
+  absl::StatusOr<server::PlanResult> result = server::RunPlan(
+      stage, server::PreparePlan(stage, *options), server::FromWire(request, detail));
   if (!result.ok()) return result.status();
   return server::ToWire(*result);
 }
