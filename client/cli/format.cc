@@ -73,13 +73,6 @@ std::string JsonString(absl::string_view text) {
   return out;
 }
 
-std::string ProfileName(v1::ProfileShape profile) {
-  const std::string full = v1::ProfileShape_Name(profile);
-  absl::string_view name = full;
-  absl::ConsumePrefix(&name, "PROFILE_SHAPE_");
-  return absl::AsciiStrToLower(name);
-}
-
 Table PlanTable(const v1::PlanResponse& plan, bool details) {
   Table table;
   std::vector<Cell> row;

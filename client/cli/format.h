@@ -73,8 +73,6 @@ Table IdentifyTable(const v1::IdentifyResponse& fit);
 Table CalibrateTable(const v1::CalibrateResponse& calibration);
 Table CalibrationsTable(const v1::ListCalibrationsResponse& list);
 
-// Returns the lower-case names used on the command line and in tables.
-std::string ProfileName(v1::ProfileShape profile);
 
 template <typename Visit>
 void VisitSweepRow(const v1::SweepPoint& point, const SweepColumns& layout, Visit&& cell) {

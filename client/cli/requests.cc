@@ -13,12 +13,10 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "cli/units.h"
+#include "shuttle/base/vendor_defaults.h"
 
 namespace shuttle::cli {
 namespace {
-
-// The vendor dwell when --dwell is not given: PlanOptions' documented default.
-constexpr double kDefaultDwellMs = 1.0;
 
 absl::Status FlagError(absl::string_view flag, absl::string_view message) {
   return absl::InvalidArgumentError(absl::StrCat(flag, ": ", message));
@@ -181,9 +179,10 @@ absl::StatusOr<v1::VendorSettings> BuildVendorSettings(const GoalFlags& goal,
   absl::StatusOr<double> acc = FlagQuantity("--acc-limit", goal.acc_limit, Quantity::kAcceleration);
   if (!acc.ok()) return acc.status();
   vendor.set_acc_limit_rpm_s(*acc);
-  vendor.set_dwell_ms(options.has_dwell_ms() ? options.dwell_ms() : kDefaultDwellMs);
+  // The vendor move's defaults when --dwell or --move-done-delay is not given.
+  vendor.set_dwell_ms(options.has_dwell_ms() ? options.dwell_ms() : base::kDefaultDwellMs);
   vendor.set_move_done_delay_ms(options.has_move_done_delay_ms() ? options.move_done_delay_ms()
-                                                                 : 0.0);
+                                                                 : base::kDefaultMoveDoneDelayMs);
   if (options.has_ras_delay_ms()) vendor.set_ras_delay_ms(options.ras_delay_ms());
   if (options.has_move_done_verify_ms()) vendor.set_move_done_verify_ms(options.move_done_verify_ms());
   if (options.has_in_range_window_counts()) {

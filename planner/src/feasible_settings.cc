@@ -156,9 +156,7 @@ double FollowableAcceleration(const TorqueEnvelope& envelope, double speed_rad_s
 
 absl::Status FeasibleSettingsRequest::Validate(const StageModel& stage) const {
   SHUTTLE_RETURN_IF_ERROR(ValidateStroke(stage, stroke_m, "stroke_m"));
-  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
-  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("move_done_delay_ms", move_done_delay_ms));
-  return base::InField("timing", timing.Validate());
+  return base::InField("options", options.Validate());
 }
 
 absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
@@ -166,7 +164,7 @@ absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
   SHUTTLE_RETURN_IF_ERROR(base::InField("stage", stage.Validate()));
   SHUTTLE_RETURN_IF_ERROR(request.Validate(stage));
   SHUTTLE_ASSIGN_OR_RETURN(const TorqueEnvelope env,
-                           TorqueEnvelope::Create(stage, request.envelope));
+                           TorqueEnvelope::Create(stage, request.options.planner.envelope));
   return PlanFeasibleSettings(stage, env, request);
 }
 
@@ -185,9 +183,9 @@ absl::StatusOr<FeasibleSettings> PlanFeasibleSettings(const StageModel& stage,
   const Lowest lowest = LowestOver(env.drive_acceleration(), v_best);
   vs.vel_limit_rpm = std::min(RadPerSToRpm(v_best), stage.motor.max_speed_rpm);
   vs.acc_limit_rpm_s = RadPerS2ToRpmPerS(lowest.value * (1.0 - kFollowableMargin));
-  vs.dwell_ms = request.dwell_ms;
-  vs.move_done_delay_ms = request.move_done_delay_ms;
-  vs.timing = request.timing;
+  vs.dwell_ms = request.options.dwell_ms;
+  vs.move_done_delay_ms = request.options.move_done_delay_ms;
+  vs.timing = request.options.timing;
   // As the drive takes them; down keeps them followable.
   if (request.round_for_drive) vs = RoundForDrive(vs, stage.motor);
   SHUTTLE_RETURN_IF_ERROR(base::InField("settings", vs.Validate(stage.motor)));

@@ -95,9 +95,7 @@ Command GentlestCommand(const TorqueEnvelope& env, double angle, double t) {
 absl::Status RateSettingsRequest::Validate(const StageModel& stage) const {
   SHUTTLE_RETURN_IF_ERROR(ValidateStroke(stage, stroke_m, "stroke_m"));
   SHUTTLE_RETURN_IF_ERROR(ValidateCycleRate(cycle_hz, "cycle_hz"));
-  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("dwell_ms", dwell_ms));
-  SHUTTLE_RETURN_IF_ERROR(ValidateDelayMs("move_done_delay_ms", move_done_delay_ms));
-  return base::InField("timing", timing.Validate());
+  return base::InField("options", options.Validate());
 }
 
 absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
@@ -113,7 +111,7 @@ absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
   // [s] the longest move: the half period less the dwell and extra delay
   // (the drive's own overhead is >= 0).
   const double t_max =
-      0.5 / request.cycle_hz - 1e-3 * (request.dwell_ms + request.move_done_delay_ms);
+      0.5 / request.cycle_hz - 1e-3 * (request.options.dwell_ms + request.options.move_done_delay_ms);
   // [s] the shortest move worth commanding: its gentlest acceleration at the cap.
   const double a_cap =
       kMaxAccelerationOverDrive * envelope.DriveTorque(0.0) / envelope.inertia_kg_m2();
@@ -126,9 +124,9 @@ absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
     s.distance_counts = counts;
     s.vel_limit_rpm = RadPerSToRpm(command->speed_rad_s);
     s.acc_limit_rpm_s = RadPerS2ToRpmPerS(command->accel_rad_s2);
-    s.dwell_ms = request.dwell_ms;
-    s.move_done_delay_ms = request.move_done_delay_ms;
-    s.timing = request.timing;
+    s.dwell_ms = request.options.dwell_ms;
+    s.move_done_delay_ms = request.options.move_done_delay_ms;
+    s.timing = request.options.timing;
     return RoundForDrive(s, stage.motor);
   };
   const auto rate_of = [&](const VendorSettings& s) {
@@ -139,7 +137,7 @@ absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
         "cycle_hz", absl::StrFormat("%g", request.cycle_hz),
         absl::StrFormat("vendor settings reach at most %.4g Hz at a stroke of %g m (the move, the "
                         "drive's per-move overhead and the dwell of %g ms)",
-                        best_hz, request.stroke_m, request.dwell_ms));
+                        best_hz, request.stroke_m, request.options.dwell_ms));
   };
   if (!(t_max > t_min)) {
     Command c;

@@ -46,23 +46,21 @@ std::string Join(absl::string_view field, absl::string_view member) {
   return absl::StrCat(field, field.empty() ? "" : ".", member);
 }
 
-// A rate-settings request's fields under `field` ("" at the top): shared by
-// RateSettingsRequest and the duty request that embeds one.
-void SetRateSettings(RequestCode& code, absl::string_view field,
-                     const RateSettingsRequest& request) {
-  code.Set(Join(field, "stroke_m"), request.stroke_m);
-  code.Set(Join(field, "cycle_hz"), request.cycle_hz);
-  code.Set(Join(field, "dwell_ms"), request.dwell_ms);
-  code.Set(Join(field, "move_done_delay_ms"), request.move_done_delay_ms);
-  code.SetTiming(Join(field, "timing"), request.timing);
-}
-
 // A servo request's options under `field` ("" at the top).
 void SetServoOptions(RequestCode& code, absl::string_view field, const ServoOptions& options) {
   code.SetPlannerOptions(Join(field, "planner"), options.planner);
   code.Set(Join(field, "dwell_ms"), options.dwell_ms);
   code.Set(Join(field, "move_done_delay_ms"), options.move_done_delay_ms);
   code.SetTiming(Join(field, "timing"), options.timing);
+}
+
+// A rate-settings request's fields under `field` ("" at the top): shared by
+// RateSettingsRequest and the duty request that embeds one.
+void SetRateSettings(RequestCode& code, absl::string_view field,
+                     const RateSettingsRequest& request) {
+  code.Set(Join(field, "stroke_m"), request.stroke_m);
+  code.Set(Join(field, "cycle_hz"), request.cycle_hz);
+  SetServoOptions(code, Join(field, "options"), request.options);
 }
 
 }  // namespace
@@ -171,10 +169,7 @@ std::string TimeOptimalRequest::ToString() const {
 std::string FeasibleSettingsRequest::ToString() const {
   RequestCode code("FeasibleSettingsRequest");
   code.Set("stroke_m", stroke_m);
-  code.Set("dwell_ms", dwell_ms);
-  code.Set("move_done_delay_ms", move_done_delay_ms);
-  code.SetTiming("timing", timing);
-  code.SetEnvelope("envelope", envelope);
+  SetServoOptions(code, "options", options);
   code.Set("round_for_drive", round_for_drive);
   return code.str();
 }

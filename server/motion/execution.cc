@@ -35,10 +35,7 @@ AcceptedMotion AcceptedFrom(const ExecutionSummary& summary) {
   AcceptedMotion accepted;
   accepted.run_id = summary.run_id;
   accepted.axis = summary.axis;
-  accepted.predicted_cycle_hz = summary.predicted_cycle_hz;
-  accepted.predicted_cycle_hz_low = summary.predicted_cycle_hz_low;
-  accepted.predicted_cycle_hz_high = summary.predicted_cycle_hz_high;
-  accepted.per_move_overhead_ms = summary.per_move_overhead_ms;
+  CopyPredictedRate(summary, accepted);
   accepted.vendor_settings = summary.vendor_settings;
   return accepted;
 }
@@ -368,10 +365,7 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
   ExecutionSummary summary;
   summary.run_id = run_id;
   summary.axis = motion.lease->name;
-  summary.predicted_cycle_hz = prediction.predicted_cycle_hz;
-  summary.predicted_cycle_hz_low = prediction.predicted_cycle_hz_low;
-  summary.predicted_cycle_hz_high = prediction.predicted_cycle_hz_high;
-  summary.per_move_overhead_ms = prediction.per_move_overhead_ms;
+  CopyPredictedRate(prediction, summary);
   summary.requested_cycles = request.cycles;
   // Resolved, with the timing predicted with: what the run record keeps.
   summary.vendor_settings = motion.predicted_settings;

@@ -49,6 +49,18 @@ inline const char* StopReasonLabel(StopReason reason) {
   return "unspecified";
 }
 
+// Copies the rate a motion is predicted to run at [Hz], its band [Hz] and
+// the drive overhead in it [ms] between the types that carry them and name
+// them alike: planner::VendorPrediction, AcceptedMotion, ExecutionSummary,
+// a sweep's SweepPoint.
+template <typename From, typename To>
+void CopyPredictedRate(const From& from, To& to) {
+  to.predicted_cycle_hz = from.predicted_cycle_hz;
+  to.predicted_cycle_hz_low = from.predicted_cycle_hz_low;
+  to.predicted_cycle_hz_high = from.predicted_cycle_hz_high;
+  to.per_move_overhead_ms = from.per_move_overhead_ms;
+}
+
 // The motion was accepted: what runs, and the rate predicted for it.
 struct AcceptedMotion {
   std::string run_id;

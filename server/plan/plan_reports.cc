@@ -70,10 +70,10 @@ void AddStrokeReports(const planner::StageModel& stage, const planner::TorqueEnv
   }
   planner::FeasibleSettingsRequest f;
   f.stroke_m = stroke_m;
-  f.dwell_ms = dwell_ms;
-  f.move_done_delay_ms = move_done_delay_ms;
-  f.timing = timing;
-  f.envelope = options.planner.envelope;
+  f.options = options;  // its envelope; the move's own overheads and timing:
+  f.options.dwell_ms = dwell_ms;
+  f.options.move_done_delay_ms = move_done_delay_ms;
+  f.options.timing = timing;
   absl::StatusOr<planner::FeasibleSettings> feasible =
       planner::PlanFeasibleSettings(stage, envelope, f);
   if (feasible.ok()) {

@@ -113,10 +113,7 @@ Recommendation RecommendServoPlan(const AnswerContext& c, const planner::ServoPl
   }
   planner::FeasibleSettingsRequest f;
   f.stroke_m = plan.stroke_m;
-  f.dwell_ms = c.options.dwell_ms;
-  f.move_done_delay_ms = c.options.move_done_delay_ms;
-  f.timing = c.options.timing;
-  f.envelope = c.options.planner.envelope;
+  f.options = c.options;
   absl::StatusOr<planner::FeasibleSettings> feasible =
       planner::PlanFeasibleSettings(c.stage, c.envelope, f);
   if (!feasible.ok()) {
@@ -177,9 +174,7 @@ absl::Status AnswerFixedRate(const AnswerContext& a, const FixedRateGoal& goal,
   planner::RateSettingsRequest r;
   r.stroke_m = profile_gives_up ? std::min(requested_m, plan.achieved_stroke_m) : requested_m;
   r.cycle_hz = rate_hz;
-  r.dwell_ms = a.options.dwell_ms;
-  r.move_done_delay_ms = a.options.move_done_delay_ms;
-  r.timing = a.options.timing;
+  r.options = a.options;
   // Above what the max-rate plan predicts for the stroke (within the
   // tolerance) no settings worth programming keep the rate.
   const auto settings_for = [&]() -> absl::StatusOr<planner::RateSettings> {
@@ -219,11 +214,11 @@ absl::Status AnswerFixedRate(const AnswerContext& a, const FixedRateGoal& goal,
   }
   if (!settings.ok()) {
     // The request was built from the goal (stroke, rate) and the options
-    // (dwell, delay, timing).
+    // (PlanOptions holds the planner's and the drive timing's fields flat).
     return FromRequest(settings.status(), {{"", "fixed_rate"},
-                                           {"dwell_ms", "options.dwell_ms"},
-                                           {"move_done_delay_ms", "options.move_done_delay_ms"},
-                                           {"timing", "options"},
+                                           {"options", "options"},
+                                           {"options.planner", "options"},
+                                           {"options.timing", "options"},
                                            {"stage", "stage"}});
   }
   TakeSettings(settings->settings, settings->prediction, out);
@@ -261,9 +256,7 @@ absl::Status AnswerDuty(const AnswerContext& a, const Duty& duty, const planner:
   }
   d.settings.stroke_m = plan.stroke_m;
   d.settings.cycle_hz = plan.prediction.predicted_cycle_hz;
-  d.settings.dwell_ms = a.options.dwell_ms;
-  d.settings.move_done_delay_ms = a.options.move_done_delay_ms;
-  d.settings.timing = a.options.timing;
+  d.settings.options = a.options;
   d.thermal = a.reports.thermal;
   absl::StatusOr<planner::DutyPlan> held = planner::PlanForDuty(a.stage, a.envelope, d);
   if (!held.ok()) {

@@ -70,19 +70,13 @@ void FillFromPlan(const PlanResult& r, bool fixed_rate, bool recommended, SweepP
   if (fixed_rate) point.stroke_m = r.stroke_m;
   point.cycle_hz = r.cycle_hz;
   if (r.settings.has_value()) {
-    const planner::VendorPrediction& p = r.settings->prediction;
-    point.predicted_cycle_hz = p.predicted_cycle_hz;
-    point.predicted_cycle_hz_low = p.predicted_cycle_hz_low;
-    point.predicted_cycle_hz_high = p.predicted_cycle_hz_high;
-    point.per_move_overhead_ms = p.per_move_overhead_ms;
+    CopyPredictedRate(r.settings->prediction, point);
     point.vendor_settings = r.settings->settings;
   }
   point.binding = r.binding;
   if (recommended) {
     if (std::optional<SettingsToProgram> program = ToProgram(r)) {
-      point.predicted_cycle_hz = program->prediction.predicted_cycle_hz;
-      point.predicted_cycle_hz_low = program->prediction.predicted_cycle_hz_low;
-      point.predicted_cycle_hz_high = program->prediction.predicted_cycle_hz_high;
+      CopyPredictedRate(program->prediction, point);
       point.vendor_settings = std::move(program->settings);
     }
   }
@@ -281,10 +275,7 @@ absl::Status RunSweep(ServiceContext& context, const SweepCall& call,
       }
       // The execution's own prediction: with the axis's drive timing (read
       // at its enable) and its calibration.
-      point.predicted_cycle_hz = summary->predicted_cycle_hz;
-      point.predicted_cycle_hz_low = summary->predicted_cycle_hz_low;
-      point.predicted_cycle_hz_high = summary->predicted_cycle_hz_high;
-      point.per_move_overhead_ms = summary->per_move_overhead_ms;
+      CopyPredictedRate(*summary, point);
       point.measured_cycle_hz = summary->measured_cycle_hz;
       point.run_id = summary->run_id;
       if (summary->stop_reason != StopReason::kCompleted) {

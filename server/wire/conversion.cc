@@ -312,8 +312,4 @@ void FillDriveOverhead(const planner::VendorPrediction& p, const std::string& so
   d.set_source(source);
 }
 
-const char* ProfileName(v1::ProfileShape shape) {
-  return planner::ProfileShapeName(ToShape(shape));
-}
-
 }  // namespace shuttle::server

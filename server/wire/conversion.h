@@ -70,7 +70,6 @@ v1::RunState RunStateOf(StopReason reason);
 void FillDriveOverhead(const planner::VendorPrediction& prediction, const std::string& source,
                        v1::PlanResponse& out);
 
-const char* ProfileName(v1::ProfileShape shape);
 planner::ProfileShape ToShape(v1::ProfileShape shape);
 
 void FillTrajectory(const planner::SampledTrajectory& trajectory, v1::Trajectory* out);

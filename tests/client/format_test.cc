@@ -233,7 +233,6 @@ TEST(OtherTables, OneRowEach) {
   run.add_telemetry()->set_time_s(0.5);
   EXPECT_EQ(RunsTable({run}).rows.size(), 1u);
   EXPECT_EQ(TelemetryTable(run).rows.size(), 1u);
-  EXPECT_EQ(ProfileName(v1::PROFILE_SHAPE_TRAPEZOIDAL), "trapezoidal");
 }
 
 }  // namespace

@@ -32,8 +32,8 @@ TEST(FeasibleSettings, ConstantAccelerationGivesTheTimeOptimalMove) {
     FeasibleSettingsRequest request;
     request.round_for_drive = false;  // the exact optimum, before the drive's rounding
     request.stroke_m = stroke;
-    request.envelope.friction = false;
-    request.dwell_ms = 0.0;
+    request.options.planner.envelope.friction = false;
+    request.options.dwell_ms = 0.0;
     const auto fs = PlanFeasibleSettings(stage, request);
     ASSERT_TRUE(fs.ok()) << fs.status();
     const double a = 1.8 / stage.EffectiveInertia();
@@ -178,10 +178,10 @@ TEST(FeasibleSettings, RejectsBadRequests) {
   EXPECT_EQ(PlanFeasibleSettings(stage, request).status().code(),
             absl::StatusCode::kInvalidArgument);
   request.stroke_m = 0.04;
-  request.move_done_delay_ms = NAN;
+  request.options.move_done_delay_ms = NAN;
   EXPECT_EQ(PlanFeasibleSettings(stage, request).status().code(),
             absl::StatusCode::kInvalidArgument);
-  request.move_done_delay_ms = 0.0;
+  request.options.move_done_delay_ms = 0.0;
   request.stroke_m = 1e-6;  // rounds to one encoder count (0.78 um)
   EXPECT_TRUE(PlanFeasibleSettings(stage, request).ok());
 }

@@ -302,7 +302,7 @@ TEST(ReportModelProperty, FeasibleSettingsAreFollowedAndNoVelocityLimitDoesBette
     FeasibleSettingsRequest request;
     request.round_for_drive = false;  // the exact optimum, before the drive's rounding
     request.stroke_m = RandomStroke(stage, rng);
-    request.dwell_ms = 0.0;
+    request.options.dwell_ms = 0.0;
     const auto fs = PlanFeasibleSettings(stage, request);
     ASSERT_TRUE(fs.ok()) << fs.status();
     const auto env = TorqueEnvelope::Create(stage, {});

@@ -52,22 +52,25 @@ TEST(RequestCode, AFixedRateRequestPrintsTheCodeThatRebuildsIt) {
 
 TEST(RequestCode, AFeasibleSettingsRequestPrintsItsSetTimingOnly) {
   planner::FeasibleSettingsRequest original;
-  original.timing.ras_delay_ms = 5.5;
-  original.envelope.level = planner::TorqueLevel::kRated;
+  original.options.timing.ras_delay_ms = 5.5;
+  original.options.planner.envelope.level = planner::TorqueLevel::kRated;
   original.round_for_drive = false;
   const std::string text = original.ToString();
-  EXPECT_THAT(text, HasSubstr("request.timing.ras_delay_ms = 5.5;\n"));
+  EXPECT_THAT(text, HasSubstr("request.options.timing.ras_delay_ms = 5.5;\n"));
   EXPECT_THAT(text, Not(HasSubstr("move_done_verify_ms")));  // unset: not printed
-  EXPECT_THAT(text, HasSubstr("request.envelope.level = planner::TorqueLevel::kRated;\n"));
+  EXPECT_THAT(text,
+              HasSubstr("request.options.planner.envelope.level = planner::TorqueLevel::kRated;\n"));
   EXPECT_THAT(text, HasSubstr("request.round_for_drive = false;\n"));
   // Pasted:
   planner::FeasibleSettingsRequest request;
   request.stroke_m = 0.040000000000000001;
-  request.dwell_ms = 1;
-  request.move_done_delay_ms = 0;
-  request.timing.ras_delay_ms = 5.5;
-  request.envelope.level = planner::TorqueLevel::kRated;
-  request.envelope.friction = true;
+  request.options.planner.mode = planner::PlannerMode::kPaper;
+  request.options.planner.envelope.level = planner::TorqueLevel::kRated;
+  request.options.planner.envelope.friction = true;
+  request.options.planner.nodes = 200;
+  request.options.dwell_ms = 1;
+  request.options.move_done_delay_ms = 0;
+  request.options.timing.ras_delay_ms = 5.5;
   request.round_for_drive = false;
   EXPECT_EQ(request.ToString(), text);
 }
@@ -117,8 +120,8 @@ TEST(RequestCode, AContinuousDutyPastesToo) {
   planner::DutyRequest request;
   request.settings.stroke_m = 0.040000000000000001;
   request.settings.cycle_hz = 2;
-  request.settings.dwell_ms = 1;
-  request.settings.move_done_delay_ms = 0;
+  request.settings.options.dwell_ms = 1;
+  request.settings.options.move_done_delay_ms = 0;
   request.duration_s = std::numeric_limits<double>::infinity();
   request.thermal.time_constant_s = 600;
   EXPECT_EQ(request.ToString(), original.ToString());

@@ -60,6 +60,15 @@ TEST(WireEnums, TheCoreStopReasonLabelIsTheWiresLabel) {
   }
 }
 
+TEST(WireEnums, ThePlannersProfileNamesAreTheWiresLabels) {
+  // A sweep point names its profile with the planner's name; clients read
+  // it as the wire enum's label.
+  for (int i = 1; i < v1::ProfileShape_descriptor()->value_count(); ++i) {
+    const auto shape = static_cast<v1::ProfileShape>(v1::ProfileShape_descriptor()->value(i)->number());
+    EXPECT_EQ(planner::ProfileShapeName(ToShape(shape)), EnumLabel(shape)) << i;
+  }
+}
+
 TEST(WireEnums, EveryCoreValueMapsToAWireValue) {
   for (hal::AxisState s :
        {hal::AxisState::kDisabled, hal::AxisState::kReady, hal::AxisState::kMoving,

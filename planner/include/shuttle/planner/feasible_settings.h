@@ -19,6 +19,7 @@
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/envelope.h"
 #include "shuttle/planner/motor.h"
+#include "shuttle/planner/servo_options.h"
 #include "shuttle/planner/stage.h"
 #include "shuttle/planner/vendor.h"
 
@@ -30,10 +31,9 @@ inline constexpr double kFollowableMargin = 1e-9;
 
 struct FeasibleSettingsRequest {
   double stroke_m = 0.04;  // [m] one way, in [kMinStrokeM, kMaxStrokeM] and within the travel
-  double dwell_ms = kDefaultDwellMs;                    // [ms] in [0, 60000], after each move
-  double move_done_delay_ms = kDefaultMoveDoneDelayMs;  // [ms] in [0, 60000], the vendor's
-  DriveTimingSettings timing;  // the drive's per-move timing, for the prediction
-  EnvelopeOptions envelope;    // which manufacturer curve bounds the torque; friction or not
+  // The dwell, delay and drive timing the settings run with, and the
+  // envelope's options (which manufacturer curve, friction or not).
+  ServoOptions options;
   // Round the limits down to what the drive takes (RoundForDrive, vendor.h)
   // and report the rates of those; false: the exact optimum (to check it).
   bool round_for_drive = true;

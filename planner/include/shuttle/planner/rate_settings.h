@@ -21,6 +21,7 @@
 #include "absl/status/statusor.h"
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/envelope.h"
+#include "shuttle/planner/servo_options.h"
 #include "shuttle/planner/stage.h"
 #include "shuttle/planner/vendor.h"
 
@@ -32,9 +33,9 @@ inline constexpr double kRateTolerance = 0.005;
 struct RateSettingsRequest {
   double stroke_m = 0.04;                               // [m] one way
   double cycle_hz = 2.0;                                // [Hz] the rate to keep
-  double dwell_ms = kDefaultDwellMs;                    // [ms] after each move
-  double move_done_delay_ms = kDefaultMoveDoneDelayMs;  // [ms] extra per move
-  DriveTimingSettings timing;  // the drive's per-move timing, for the prediction
+  // The dwell, delay and drive timing the settings run with (the envelope
+  // is the caller's).
+  ServoOptions options;
 
   // Checks every field against `stage`; messages name the field and value.
   absl::Status Validate(const StageModel& stage) const;

@@ -9,21 +9,11 @@
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/envelope.h"
 #include "shuttle/planner/planner_options.h"
+#include "shuttle/planner/servo_options.h"
 #include "shuttle/planner/stage.h"
 #include "shuttle/planner/vendor.h"
 
 namespace shuttle::planner {
-
-struct ServoOptions {
-  PlannerOptions planner;
-  double dwell_ms = kDefaultDwellMs;                    // [ms] programmed after each move
-  double move_done_delay_ms = kDefaultMoveDoneDelayMs;  // [ms] extra per-move delay
-  DriveTimingSettings timing;  // the drive's per-move timing (drive_timing.h)
-
-  absl::Status Validate() const;
-  // The C++ that rebuilds this request, to paste into a test (request_code.h).
-  std::string ToString() const;
-};
 
 struct ServoPlan {
   double cycle_hz = 0.0;          // [Hz] the max-trajectory rate for the stroke

@@ -17,16 +17,16 @@
 #include "absl/status/statusor.h"
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/drive_timing.h"
+#include "shuttle/base/vendor_defaults.h"
 #include "shuttle/planner/envelope.h"
 #include "shuttle/planner/stage.h"
 
 namespace shuttle::planner {
 
-// Default extra delay [ms] per move, on top of the drive's modelled timing
-// (drive_timing.h): none.
-inline constexpr double kDefaultMoveDoneDelayMs = 0.0;
-// Default dwell [ms] after each move: the reference hardware runs used 1 ms.
-inline constexpr double kDefaultDwellMs = 1.0;
+// The defaults of a vendor move's dwell and extra delay [ms]
+// (shuttle/base/vendor_defaults.h: the clients fill them too).
+inline constexpr double kDefaultMoveDoneDelayMs = base::kDefaultMoveDoneDelayMs;
+inline constexpr double kDefaultDwellMs = base::kDefaultDwellMs;
 
 // Bound on a dwell or per-move delay [ms].
 inline constexpr double kMaxDelayMs = 60000.0;
