@@ -50,11 +50,14 @@ absl::Status PlanMaxRateGoal(const planner::StageModel& stage, const PreparedPla
   const planner::ServoOptions& options = prepared.options;
   const bool full = call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports;
   const bool recommend = call.detail == PlanDetail::kFull || call.detail == PlanDetail::kAnswer;
-  // The planner's order of checks: the stroke, then the envelope.
-  if (absl::Status s = planner::ValidateStroke(stage, goal.stroke_m, "stroke_m"); !s.ok()) {
-    return AtGoal(s, "max_rate");
+  // The planner checks the stroke (once, in PlanMaxRate); without an
+  // envelope, its order of checks still holds: the stroke first.
+  if (!prepared.envelope.ok()) {
+    if (absl::Status s = planner::ValidateStroke(stage, goal.stroke_m, "stroke_m"); !s.ok()) {
+      return AtGoal(s, "max_rate");
+    }
+    return AtGoal(prepared.envelope.status(), "max_rate");
   }
-  if (!prepared.envelope.ok()) return AtGoal(prepared.envelope.status(), "max_rate");
   auto plan = planner::PlanMaxRate(stage, *prepared.envelope, {goal.stroke_m, options});
   if (!plan.ok()) return AtGoal(plan.status(), "max_rate");
   TakeServoPlan(*plan, out);
@@ -157,9 +160,12 @@ absl::Status PlanFixedRateGoal(const planner::StageModel& stage, const PreparedP
   r.options = prepared.options.planner;
   // FixedRateGoal holds the profile flat.
   static constexpr FieldOrigin kProfileFlat[] = {{"profile", "fixed_rate"}};
-  // The planner's order of checks: the request, then the envelope.
-  if (absl::Status s = r.Validate(stage); !s.ok()) return AtGoal(s, "fixed_rate", kProfileFlat);
-  if (!prepared.envelope.ok()) return AtGoal(prepared.envelope.status(), "fixed_rate");
+  // The planner checks the request (once, in PlanFixedRate); without an
+  // envelope, its order of checks still holds: the request first.
+  if (!prepared.envelope.ok()) {
+    if (absl::Status s = r.Validate(stage); !s.ok()) return AtGoal(s, "fixed_rate", kProfileFlat);
+    return AtGoal(prepared.envelope.status(), "fixed_rate");
+  }
   auto plan = planner::PlanFixedRate(stage, *prepared.envelope, r);
   if (!plan.ok()) return AtGoal(plan.status(), "fixed_rate", kProfileFlat);
   out.branch = plan->branch == planner::Branch::kRealTorque ? PlanBranch::kRealTorque
