@@ -8,35 +8,8 @@
 #include "grpcpp/support/proto_buffer_reader.h"
 #include "grpcpp/support/proto_buffer_writer.h"
 #include "shuttle/base/field_error.h"
-#include "shuttle/planner/motor.h"
 
 namespace shuttle::server {
-namespace {
-
-// [bytes] A stage at its bounds: two curves of kMaxCurvePoints points (two
-// doubles and their tags, 20 bytes a point with its framing), names of
-// 256 bytes, a dozen scalars; with room for the motor's notes text.
-constexpr size_t kStageBytes = 2 * planner::kMaxCurvePoints * 20 + 16 * 1024;
-
-}  // namespace
-
-// A plan: its stage, goal and options, with room to spare.
-const RequestBound kPlanBound{"Plan", kStageBytes + 16 * 1024};
-// An Execute: a plan, or vendor settings, and a 256-byte idempotency key.
-const RequestBound kExecuteBound{"Execute", kStageBytes + 32 * 1024};
-// A Sweep: 100,000 strokes and 100,000 loads (8 bytes each, packed) beside
-// a stage, some motor names and its options (sweep.h's bounds).
-const RequestBound kSweepBound{"Sweep", 2 * 100000 * 8 + kStageBytes + 256 * 1024};
-// A Calibrate: settings, a measured rate, up to 1,000 strokes and a stage.
-const RequestBound kCalibrateBound{"Calibrate", kStageBytes + 32 * 1024};
-// The rest name an axis or a run (256 bytes at most) and a few options.
-constexpr size_t kSmallRequestBytes = 8 * 1024;
-const RequestBound kStopBound{"Stop", kSmallRequestBytes};
-const RequestBound kDescribeStageBound{"DescribeStage", kSmallRequestBytes};
-const RequestBound kGetRunBound{"GetRun", kSmallRequestBytes};
-const RequestBound kListRunsBound{"ListRuns", kSmallRequestBytes};
-const RequestBound kIdentifyBound{"Identify", kSmallRequestBytes};
-const RequestBound kListCalibrationsBound{"ListCalibrations", kSmallRequestBytes};
 
 absl::Status CheckRequestSize(const grpc::ByteBuffer& request, const RequestBound& bound) {
   const size_t bytes = request.Length();

@@ -11,6 +11,7 @@
 #include "absl/status/status.h"
 #include "google/protobuf/message.h"
 #include "grpcpp/support/byte_buffer.h"
+#include "shuttle/planner/motor.h"
 
 namespace shuttle::server {
 
@@ -20,18 +21,30 @@ struct RequestBound {
   size_t max_bytes;        // [bytes]
 };
 
-// The bounds of the methods (request_bytes.cc says what each allows).
-extern const RequestBound kPlanBound;
-extern const RequestBound kExecuteBound;
-extern const RequestBound kSweepBound;
-extern const RequestBound kCalibrateBound;
-// The rest name an axis or a run and a few options.
-extern const RequestBound kStopBound;
-extern const RequestBound kDescribeStageBound;
-extern const RequestBound kGetRunBound;
-extern const RequestBound kListRunsBound;
-extern const RequestBound kIdentifyBound;
-extern const RequestBound kListCalibrationsBound;
+// [bytes] A stage at its bounds: two curves of kMaxCurvePoints points (two
+// doubles and their tags, 20 bytes a point with its framing), names of
+// 256 bytes, a dozen scalars; with room for the motor's notes text.
+inline constexpr size_t kStageBytes = 2 * planner::kMaxCurvePoints * 20 + 16 * 1024;
+// [bytes] A request that names an axis or a run (256 bytes at most) and a
+// few options.
+inline constexpr size_t kSmallRequestBytes = 8 * 1024;
+
+// The bounds of the methods: a new method adds its line here.
+// A plan: its stage, goal and options, with room to spare.
+inline constexpr RequestBound kPlanBound{"Plan", kStageBytes + 16 * 1024};
+// An Execute: a plan, or vendor settings, and a 256-byte idempotency key.
+inline constexpr RequestBound kExecuteBound{"Execute", kStageBytes + 32 * 1024};
+// A Sweep: 100,000 strokes and 100,000 loads (8 bytes each, packed) beside
+// a stage, some motor names and its options (plan/sweep_types.h's bounds).
+inline constexpr RequestBound kSweepBound{"Sweep", 2 * 100000 * 8 + kStageBytes + 256 * 1024};
+// A Calibrate: settings, a measured rate, up to 1,000 strokes and a stage.
+inline constexpr RequestBound kCalibrateBound{"Calibrate", kStageBytes + 32 * 1024};
+inline constexpr RequestBound kStopBound{"Stop", kSmallRequestBytes};
+inline constexpr RequestBound kDescribeStageBound{"DescribeStage", kSmallRequestBytes};
+inline constexpr RequestBound kGetRunBound{"GetRun", kSmallRequestBytes};
+inline constexpr RequestBound kListRunsBound{"ListRuns", kSmallRequestBytes};
+inline constexpr RequestBound kIdentifyBound{"Identify", kSmallRequestBytes};
+inline constexpr RequestBound kListCalibrationsBound{"ListCalibrations", kSmallRequestBytes};
 
 // INVALID_ARGUMENT when `request` holds more bytes than any valid request
 // of the method can (a request that large cannot be right, whatever its

@@ -40,6 +40,18 @@ for f in "$server"/*; do
   esac
 done
 
+# The README's "Where to add" table names files that exist (new ones are
+# written with a <placeholder> and left out).
+readme="$root/README.md"
+if [ -f "$readme" ]; then
+  table="$(sed -n '/^### Where to add/,/^## /p' "$readme")"
+  [ -n "$table" ] || breach "README.md has no \"Where to add\" section"
+  while IFS= read -r path; do
+    case "$path" in *'<'* | *'{'*) continue ;; esac
+    [ -e "$root/$path" ] || breach "README.md \"Where to add\" names $path, which is not in the tree"
+  done < <(grep -o '`[a-z_./-]*/[a-z_./-]*`' <<< "$table" | tr -d '`' | sort -u)
+fi
+
 if [ "$breaches" -ne 0 ]; then
   echo "check_rooms: $breaches breach(es)"
   exit 1
