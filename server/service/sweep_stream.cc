@@ -11,11 +11,11 @@ bool SweepStream::Add(SweepPoint&& point) {
   ++done_;
   if (per_point_) {
     v1::SweepEvent event;
-    ToWire(point, *event.mutable_point());
+    ToWire(std::move(point), *event.mutable_point());
     return SendEvent(std::move(event));
   }
   v1::SweepPoint* wire = batch_.add_points();
-  ToWire(point, *wire);
+  ToWire(std::move(point), *wire);
   bytes_ += wire->ByteSizeLong();
   if (flush_each_ || bytes_ >= batch_bytes_ || Due()) return Flush();
   return true;

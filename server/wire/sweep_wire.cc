@@ -150,11 +150,11 @@ size_t SweepBatchBytes(const v1::SweepRequest& request) {
   return request.batch_bytes() != 0 ? request.batch_bytes() : 65536;
 }
 
-void ToWire(const SweepPoint& p, v1::SweepPoint& out) {
+void ToWire(SweepPoint&& p, v1::SweepPoint& out) {
   out.set_index(p.index);
-  out.set_motor(p.motor);
+  out.set_motor(std::move(p.motor));
   out.set_load_kg(p.load_kg);
-  out.set_profile(p.profile);
+  out.set_profile(std::move(p.profile));
   out.set_stroke_m(p.stroke_m);
   out.set_cycle_hz(p.cycle_hz);
   out.set_predicted_cycle_hz(p.predicted_cycle_hz);
@@ -163,10 +163,15 @@ void ToWire(const SweepPoint& p, v1::SweepPoint& out) {
   out.set_per_move_overhead_ms(p.per_move_overhead_ms);
   out.set_measured_cycle_hz(p.measured_cycle_hz);
   out.set_executed(p.executed);
-  out.set_run_id(p.run_id);
+  out.set_run_id(std::move(p.run_id));
   if (p.vendor_settings.has_value()) *out.mutable_vendor_settings() = ToWire(*p.vendor_settings);
-  if (p.binding.has_value()) FillBinding(*p.binding, out.mutable_binding());
-  out.set_error(p.error);
+  if (p.binding.has_value()) {
+    v1::Binding& binding = *out.mutable_binding();
+    binding.set_limit(ToWire(p.binding->limit));
+    binding.set_at_speed_rpm(p.binding->at_speed_rpm);
+    binding.set_detail(std::move(p.binding->detail));
+  }
+  out.set_error(std::move(p.error));
   out.set_time_optimal_cycle_hz(p.time_optimal_cycle_hz);
   out.set_symmetric_cycle_hz(p.symmetric_cycle_hz);
   out.set_paper_method_cycle_hz(p.paper_method_cycle_hz);

@@ -24,6 +24,7 @@ absl::StatusOr<SweepCall> SweepCallFromWire(const v1::SweepRequest& request,
 // The batch size of a request's events [bytes]: 0 = 65536.
 size_t SweepBatchBytes(const v1::SweepRequest& request);
 
-void ToWire(const SweepPoint& point, v1::SweepPoint& out);
+// Moves the point's text into `out`.
+void ToWire(SweepPoint&& point, v1::SweepPoint& out);
 
 }  // namespace shuttle::server
