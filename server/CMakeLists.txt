@@ -20,11 +20,12 @@ add_library(shuttle_server_core STATIC
   config/catalog.cc
   config/config.cc
   config/motor_files.cc
+  motion/axis_calibration.cc
   motion/axis_factory.cc
   motion/axis_registry.cc
   motion/execution.cc
-  motion/execution_policy.cc
   plan/calibrate.cc
+  plan/execution_policy.cc
   plan/identify.cc
   plan/plan.cc
   plan/plan_reports.cc

@@ -128,7 +128,6 @@ int main(int argc, char** argv) {
   }
 
   ServiceContext context;
-  context.authorizer = shuttle::server::Authorizer(config->auth);
   context.catalog = shuttle::server::Catalog::Embedded();
   for (const std::string& file : config->motor_files) {
     absl::StatusOr<shuttle::planner::MotorModel> motor = shuttle::server::LoadMotorFile(file);
@@ -189,7 +188,7 @@ int main(int argc, char** argv) {
     spdlog::info("server reflection is off (reflection: {})",
                  config->auth.enabled() ? "auto, auth is on" : "off");
   }
-  shuttle::server::MotionService service(context);
+  shuttle::server::MotionService service(context, shuttle::server::Authorizer(config->auth));
   grpc::ServerBuilder builder;
   int port = 0;
   absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =

@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "shuttle/server/service/auth.h"
 #include "shuttle/server/motion/axis_registry.h"
 #include "shuttle/server/config/catalog.h"
 #include "shuttle/server/motion/idempotency_keys.h"
@@ -31,11 +30,10 @@ struct ServiceContext {
   std::unique_ptr<RunStore> runs;
   // Writes each motion's telemetry and close off the motion's thread.
   std::unique_ptr<RecordWriter> records;
-  Authorizer authorizer{AuthConfig{}};
   // Compute work (Plan, a plan-only sweep's helpers), apart from gRPC's
   // threads.
   std::unique_ptr<RequestPool> requests;
-  // Work on the run database (GetRun, ListRuns, Identify, Calibrate,
+  // Work on the run database (GetRun, ListRuns, Calibrate,
   // ListCalibrations): a disk that stalls fills this pool, not the other.
   std::unique_ptr<RequestPool> record_requests;
   std::unique_ptr<StreamSlots> streams = std::make_unique<StreamSlots>(32, 8);

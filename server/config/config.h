@@ -40,7 +40,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "shuttle/server/service/auth.h"
+#include "shuttle/server/config/auth_config.h"
 #include "shuttle/hal/backend.h"
 #include "shuttle/planner/stage.h"
 
@@ -73,10 +73,11 @@ struct ServerLimits {
   /// Of max_streams, the slots only motion (Execute, executed sweeps) takes:
   /// plan-only sweeps get at most max_streams - this. [0, max_streams - 1]
   int motion_stream_reserve = 8;
-  /// Threads for request work (Plan, Identify, run reads); 0: one per core. [0, 256]
+  /// Threads for compute work (Plan, a plan-only Sweep's points); 0: one per core. [0, 256]
   int request_threads = 0;
-  /// Threads for work on the run database (GetRun, ListRuns, Identify,
-  /// Calibrate, ListCalibrations), apart from the request threads. [1, 64]
+  /// Threads for work on the run database (GetRun, ListRuns, Calibrate,
+  /// ListCalibrations), apart from the request threads; Identify has its
+  /// own one thread. [1, 64]
   int record_threads = 2;
   /// Unary requests waiting for a thread, per pool; past it RESOURCE_EXHAUSTED. [1, 100000]
   int max_queued_requests = 64;

@@ -10,7 +10,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
-#include "shuttle/server/plan/calibrate.h"
+#include "shuttle/server/motion/axis_calibration.h"
 #include "shuttle/server/motion/execution_steps.h"
 #include "shuttle/server/wire/wire_paths.h"
 #include "shuttle/base/field_error.h"

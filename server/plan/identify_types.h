@@ -10,7 +10,7 @@
 #include "absl/status/statusor.h"
 #include "shuttle/planner/identification.h"
 #include "shuttle/planner/stage.h"
-#include "shuttle/server/motion/execution_policy.h"
+#include "shuttle/server/plan/execution_policy.h"
 
 namespace shuttle::server {
 

@@ -10,7 +10,7 @@
 #include "shuttle/base/quote.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/server/motion/execution.h"
-#include "shuttle/server/motion/execution_policy.h"
+#include "shuttle/server/plan/execution_policy.h"
 #include "shuttle/server/plan/ordered_chunks.h"
 #include "shuttle/server/plan/plan.h"
 

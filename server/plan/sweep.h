@@ -14,7 +14,7 @@ namespace shuttle::server {
 // (motors, loads, profiles, strokes innermost). Plan-only points are
 // planned in chunks on the request pool and this thread, a bounded window
 // of chunks ahead of the sink; executed points run one by one, each as an
-// Execute of its plan would (motion/execution_policy.h). A failing point
+// Execute of its plan would (plan/execution_policy.h). A failing point
 // carries its error and the sweep goes on; an executed point that does not
 // complete ends it with the status its Execute would end with.
 // `stops_at_arrival`: a Stop on the axis after the sweep arrived ends it

@@ -17,16 +17,9 @@
 
 #include "absl/status/status.h"
 #include "grpcpp/server_context.h"
+#include "shuttle/server/config/auth_config.h"
 
 namespace shuttle::server {
-
-enum class Role { kObserve = 1, kOperate = 2 };
-
-struct AuthConfig {
-  std::map<std::string, Role> tokens;            // bearer token -> role
-  std::map<std::string, Role> client_identities; // mTLS certificate common name -> role
-  bool enabled() const { return !tokens.empty() || !client_identities.empty(); }
-};
 
 class Authorizer {
  public:
@@ -43,7 +36,5 @@ class Authorizer {
  private:
   AuthConfig config_;
 };
-
-const char* RoleName(Role role);
 
 }  // namespace shuttle::server

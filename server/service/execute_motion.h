@@ -6,7 +6,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "shuttle/server/motion/execution_policy.h"
+#include "shuttle/server/plan/execution_policy.h"
 #include "shuttle/server/service_context.h"
 #include "shuttle/v1/execute.pb.h"
 

@@ -68,7 +68,7 @@ MotionService::Unary* MotionService::Serve(
     Call* call, const Bytes* request, Bytes* response, Role role, Lane lane,
     const RequestBound& bound, std::function<absl::Status(const Request&, Response&)> work) {
   Unary* reactor = call->DefaultReactor();
-  absl::Status admitted = context_.authorizer.Check(*call, role);
+  absl::Status admitted = authorizer_.Check(*call, role);
   if (admitted.ok()) admitted = CheckRequestSize(*request, bound);
   if (!admitted.ok()) {
     reactor->Finish(ToGrpcStatus(admitted));
@@ -147,7 +147,7 @@ MotionService::Unary* MotionService::Plan(Call* call, const Bytes* request, Byte
 
 grpc::ServerWriteReactor<MotionService::Bytes>* MotionService::Execute(Call* call,
                                                                        const Bytes* request) {
-  absl::Status admitted = context_.authorizer.Check(*call, Role::kOperate);
+  absl::Status admitted = authorizer_.Check(*call, Role::kOperate);
   if (admitted.ok()) admitted = CheckRequestSize(*request, kExecuteBound);
   if (!admitted.ok()) {
     return StreamingReactor<v1::ExecuteEvent>::Refused(call, ToGrpcStatus(admitted));
@@ -186,14 +186,14 @@ grpc::ServerWriteReactor<MotionService::Bytes>* MotionService::Sweep(Call* call,
                                                                      const Bytes* request) {
   // Plan-only sweeps are observe work, executed ones operate; which one it
   // is shows once the request is read, on the stream's thread.
-  absl::Status admitted = context_.authorizer.Check(*call, Role::kObserve);
+  absl::Status admitted = authorizer_.Check(*call, Role::kObserve);
   if (admitted.ok()) admitted = CheckRequestSize(*request, kSweepBound);
   if (!admitted.ok()) {
     return StreamingReactor<v1::SweepEvent>::Refused(call, ToGrpcStatus(admitted));
   }
   // A caller who may operate is admitted as a motion stream (it may be
   // one); an observe-only caller never takes a slot kept for motion.
-  const absl::Status may_operate = context_.authorizer.Check(*call, Role::kOperate);
+  const absl::Status may_operate = authorizer_.Check(*call, Role::kOperate);
   const StopSnapshot stops = context_.axes.Stops();
   ServiceContext& context = context_;
   const grpc::ByteBuffer bytes(*request);
@@ -339,7 +339,7 @@ MotionService::Unary* MotionService::Calibrate(Call* call, const Bytes* request,
       call, request, response, Role::kObserve, Lane::kRecords, kCalibrateBound,
       [this, call](const v1::CalibrateRequest& r, v1::CalibrateResponse& out) -> absl::Status {
         // Saving changes what later motions on the axis predict: operate.
-        if (r.save()) SHUTTLE_RETURN_IF_ERROR(context_.authorizer.Check(*call, Role::kOperate));
+        if (r.save()) SHUTTLE_RETURN_IF_ERROR(authorizer_.Check(*call, Role::kOperate));
         SHUTTLE_ASSIGN_OR_RETURN(
             const CalibrateCall calibrate,
             CalibrateCallFromWire(r, context_.catalog, DefaultStageName(context_)));

@@ -14,8 +14,10 @@
 #pragma once
 
 #include <functional>
+#include <utility>
 
 #include "absl/status/status.h"
+#include "shuttle/server/service/auth.h"
 #include "shuttle/server/service/request_bytes.h"
 #include "shuttle/server/service_context.h"
 #include "shuttle/v1/motion.grpc.pb.h"
@@ -35,7 +37,8 @@ using RawMotionService = Motion::WithRawCallbackMethod_Plan<
 
 class MotionService final : public motion_internal::RawMotionService {
  public:
-  explicit MotionService(ServiceContext& context) : context_(context) {}
+  MotionService(ServiceContext& context, Authorizer authorizer)
+      : context_(context), authorizer_(std::move(authorizer)) {}
 
   using Unary = grpc::ServerUnaryReactor;
   using Bytes = grpc::ByteBuffer;
@@ -71,6 +74,7 @@ class MotionService final : public motion_internal::RawMotionService {
   absl::Status StopNow(const v1::StopRequest& request, v1::StopResponse& response);
 
   ServiceContext& context_;
+  const Authorizer authorizer_;  // who may call what
 };
 
 }  // namespace shuttle::server

@@ -2,8 +2,11 @@
 # The server's rooms keep their rules (README, "Layout"): the use cases
 # (plan/) and the motion core (motion/) include no proto, no gRPC and no
 # wire conversion (the proto-free field paths, wire/wire_paths.h, aside),
-# and nothing of the service but its thread pool; wire/ calls no use case
-# and no planner solver; every file of server/ sits in a room. Prints each
+# and nothing of the service but its thread pool (direct includes: the
+# composition root, service_context.h, still carries RunStore's header and
+# its wire-typed reads into them, README "Layout"); rooms include only the
+# rooms below them; wire/ calls no use case; every file of server/ but
+# main.cc and service_context.h sits in a room. Prints each
 # breach and exits 1 if there is one. Usage: check_rooms.sh [SOURCE_DIR]
 set -u
 root="${1:-$(cd "$(dirname "$0")/../.." && pwd)}"
@@ -25,6 +28,37 @@ for room in plan motion; do
   if grep -Hn 'v1::' "$server/$room"/*.h "$server/$room"/*.cc; then
     breach "$room/: names a v1:: (wire) type"
   fi
+done
+
+# Which room may include which (README, "Layout": dependencies point down,
+# service > wire > plan > motion > records > config; the two marked edges
+# are the declared exceptions). A room's own headers and the top level's
+# service_context.h (the composition root) are always allowed.
+allowed_rooms() {
+  case "$1" in
+    service) echo "wire plan motion records config" ;;
+    wire) echo "plan motion records config" ;;
+    plan) echo "motion records config wire/wire_paths.h service/request_pool.h" ;;
+    motion) echo "records config wire/wire_paths.h" ;;
+    # declared: the record keeps the motion's core types in the wire's form
+    records) echo "motion/execution_types.h wire/conversion.h wire/calibrate_wire.h" ;;
+    config) echo "wire/wire_paths.h" ;;
+  esac
+}
+for room in service wire plan motion records config; do
+  allowed="$(allowed_rooms "$room")"
+  while IFS= read -r line; do
+    file="${line%%:*}"
+    target="$(sed -n 's|.*#include "shuttle/server/\([a-z_]*/[a-z_]*\.h\)".*|\1|p' <<< "$line")"
+    [ -n "$target" ] || continue
+    target_room="${target%%/*}"
+    [ "$target_room" = "$room" ] && continue
+    ok=0
+    for a in $allowed; do
+      if [ "$a" = "$target_room" ] || [ "$a" = "$target" ]; then ok=1; fi
+    done
+    [ "$ok" -eq 1 ] || breach "${file#"$root"/}: $room/ includes $target (not below it)"
+  done < <(grep -H '^#include "shuttle/server/' "$server/$room"/*.h "$server/$room"/*.cc)
 done
 
 # The conversion layer converts: no plan, no sweep, no execution.

@@ -1,5 +1,5 @@
 // The execution policy shared by Execute and executed Sweep points.
-#include "shuttle/server/motion/execution_policy.h"
+#include "shuttle/server/plan/execution_policy.h"
 
 #include <utility>
 
