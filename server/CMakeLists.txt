@@ -23,6 +23,7 @@ add_library(shuttle_server_core STATIC
   motion/axis_calibration.cc
   motion/axis_factory.cc
   motion/axis_registry.cc
+  motion/cycle_reducer.cc
   motion/execution.cc
   plan/calibrate.cc
   plan/execution_policy.cc

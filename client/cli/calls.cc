@@ -104,6 +104,23 @@ grpc::Status CallGetRun(v1::Motion::StubInterface* stub, const v1::GetRunRequest
   return status;
 }
 
+grpc::Status CallListCycles(v1::Motion::StubInterface* stub, const v1::ListCyclesRequest& request,
+                            const CallOptions& options, v1::ListCyclesResponse* response) {
+  const auto list = [stub](grpc::ClientContext* c, const v1::ListCyclesRequest& q,
+                           v1::ListCyclesResponse* r) { return stub->ListCycles(c, q, r); };
+  grpc::Status status = Unary(options, request, response, list);
+  v1::ListCyclesRequest next = request;
+  while (status.ok() && response->next_cycle() > next.start_cycle()) {
+    next.set_start_cycle(response->next_cycle());
+    v1::ListCyclesResponse page;
+    status = Unary(options, next, &page, list);
+    if (!status.ok()) break;
+    for (v1::CycleCompleted& c : *page.mutable_cycles()) *response->add_cycles() = std::move(c);
+    response->set_next_cycle(page.next_cycle());
+  }
+  return status;
+}
+
 grpc::Status CallListRuns(v1::Motion::StubInterface* stub, const v1::ListRunsRequest& request,
                           const CallOptions& options, v1::ListRunsResponse* response) {
   return Unary(options, request, response,

@@ -62,6 +62,10 @@ grpc::Status CallListCalibrations(v1::Motion::StubInterface* stub,
 grpc::Status CallIdentify(v1::Motion::StubInterface* stub, const v1::IdentifyRequest& request,
                           const CallOptions& options, v1::IdentifyResponse* response);
 
+// Follows the pages from the request's start_cycle to the last.
+grpc::Status CallListCycles(v1::Motion::StubInterface* stub, const v1::ListCyclesRequest& request,
+                            const CallOptions& options, v1::ListCyclesResponse* response);
+
 grpc::Status CallListRuns(v1::Motion::StubInterface* stub, const v1::ListRunsRequest& request,
                           const CallOptions& options, v1::ListRunsResponse* response);
 

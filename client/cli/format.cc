@@ -411,18 +411,40 @@ Table RunsTable(const std::vector<v1::Run>& runs) {
                    "vel_limit_rpm",
                    "acc_limit_rpm_s",
                    "dwell_ms",
-                   "per_move_overhead_ms"};
+                   "per_move_overhead_ms",
+                   "recent_cycle_hz",
+                   "elapsed_s",
+                   "remaining_s"};
   for (const v1::Run& run : runs) {
     const v1::ExecuteSummary& summary = run.summary();
+    // A running run's summary is the accepted one: its progress is live.
+    const v1::RunProgress& progress = run.progress();
+    const bool running = run.state() == v1::RUN_STATE_RUNNING;
     const v1::VendorSettings& ran = summary.vendor_settings();
     const bool known = summary.has_vendor_settings();  // runs recorded before it was kept: none
     table.AddRow(
         {run.run_id(), run.axis(), EnumLabel(run.state()), run.created_at(), run.finished_at(),
-         summary.completed_cycles(), summary.requested_cycles(), summary.measured_cycle_hz(),
+         running ? Cell(progress.completed_cycles()) : Cell(summary.completed_cycles()),
+         summary.requested_cycles(),
+         running ? Cell(progress.measured_cycle_hz()) : Cell(summary.measured_cycle_hz()),
          summary.predicted_cycle_hz(), EnumLabel(summary.stop_reason()), run.telemetry_samples(),
          known ? Cell(ran.distance_counts()) : Cell(), known ? Cell(ran.vel_limit_rpm()) : Cell(),
          known ? Cell(ran.acc_limit_rpm_s()) : Cell(), known ? Cell(ran.dwell_ms()) : Cell(),
-         known ? Cell(summary.per_move_overhead_ms()) : Cell()});
+         known ? Cell(summary.per_move_overhead_ms()) : Cell(), progress.recent_cycle_hz(),
+         progress.elapsed_s(), progress.remaining_s()});
+  }
+  return table;
+}
+
+Table CyclesTable(const std::vector<v1::CycleCompleted>& cycles) {
+  Table table;
+  table.columns = {"cycle",          "start_time_s",    "period_s",       "min_position_m",
+                   "max_position_m", "peak_speed_m_s",  "peak_torque_n_m", "rms_torque_n_m",
+                   "max_following_error_m", "alerts"};
+  for (const v1::CycleCompleted& c : cycles) {
+    table.AddRow({c.cycle(), c.start_time_s(), c.period_s(), c.min_position_m(),
+                  c.max_position_m(), c.peak_speed_m_s(), c.peak_torque_n_m(), c.rms_torque_n_m(),
+                  c.max_following_error_m(), AlertNames(c.alerts())});
   }
   return table;
 }

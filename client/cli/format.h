@@ -66,6 +66,8 @@ Table RunsTable(const std::vector<v1::Run>& runs);
 std::string AlertNames(uint32_t alerts);
 // One row per telemetry sample of a run.
 Table TelemetryTable(const v1::Run& run);
+// A run's cycle rows (ListCycles).
+Table CyclesTable(const std::vector<v1::CycleCompleted>& cycles);
 // One row: the fitted parameters with their 95 % intervals beside the model's,
 // and the two predicted rates against the measured.
 Table IdentifyTable(const v1::IdentifyResponse& fit);

@@ -9,7 +9,8 @@ namespace shuttle::hal {
 CycleMeter::CycleMeter(double start_position_m, double stroke_m, const CycleMeterOptions& options)
     : mid_m_(start_position_m + 0.5 * stroke_m),
       hysteresis_m_(std::clamp(options.hysteresis_fraction, 1e-6, 0.5 - 1e-6) *
-                    std::fabs(stroke_m)) {}
+                    std::fabs(stroke_m)),
+      keep_history_(options.keep_history) {}
 
 std::optional<double> CycleMeter::Add(const AxisSample& sample) {
   std::optional<double> period;
@@ -23,15 +24,19 @@ std::optional<double> CycleMeter::Add(const AxisSample& sample) {
   if (have_previous_ && armed_ && previous_.position_m < mid_m_ && sample.position_m >= mid_m_) {
     const double w = (mid_m_ - previous_.position_m) / (sample.position_m - previous_.position_m);
     const double t = previous_.time_s + w * (sample.time_s - previous_.time_s);
-    if (!m_.crossing_times_s.empty()) {
-      m_.periods_s.push_back(t - m_.crossing_times_s.back());
-      period = m_.periods_s.back();
+    if (m_.crossings > 0) {
+      period = t - m_.last_crossing_s;
+      if (keep_history_) m_.periods_s.push_back(*period);
+    } else {
+      m_.first_crossing_s = t;
     }
-    m_.crossing_times_s.push_back(t);
+    if (keep_history_) m_.crossing_times_s.push_back(t);
+    m_.last_crossing_s = t;
+    ++m_.crossings;
     armed_ = false;
-    if (!m_.periods_s.empty()) {
-      m_.mean_period_s = (m_.crossing_times_s.back() - m_.crossing_times_s.front()) /
-                         static_cast<double>(m_.periods_s.size());
+    if (m_.crossings > 1) {
+      m_.mean_period_s =
+          (m_.last_crossing_s - m_.first_crossing_s) / static_cast<double>(m_.crossings - 1);
       m_.mean_rate_hz = m_.mean_period_s > 0.0 ? 1.0 / m_.mean_period_s : 0.0;
     }
   }

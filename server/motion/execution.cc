@@ -208,6 +208,7 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
                                            : absl::ZeroDuration();
   std::vector<hal::AxisSample> samples;
   std::vector<hal::AxisSample> batch;  // the kept (decimated) samples of one read
+  std::vector<CycleCompleted> rows;    // the cycles that one read closed
   int64_t sample_index = 0;  // samples kept (queued for the record, and streamed)
   int64_t seen = 0;          // samples read from the axis
   const auto stream_stored = [&] { StreamStored(*recording, sink, trace); };
@@ -249,13 +250,14 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
       trace.max_following_error_m =
           std::max(trace.max_following_error_m, std::fabs(s.commanded_position_m - s.position_m));
       trace.peak_torque_n_m = std::max(trace.peak_torque_n_m, std::fabs(s.torque_n_m));
-      if (auto period = trace.cycles.Add(s); period.has_value() && trace.stream_alive) {
-        trace.stream_alive = sink.Send(CycleCompleted{trace.cycles.cycles(), *period});
+      if (std::optional<CycleCompleted> row = trace.cycles.Add(s); row.has_value()) {
+        if (trace.stream_alive) trace.stream_alive = sink.Send(*row);
+        rows.push_back(*row);
       }
       if (seen++ % decimate != 0) continue;
       batch.push_back(s);
     }
-    if (!batch.empty()) {
+    if (!batch.empty() || !rows.empty()) {
       const int64_t first = sample_index;
       sample_index += static_cast<int64_t>(batch.size());
       if (request.stream_telemetry && trace.stream_alive) {
@@ -264,12 +266,13 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
       // Queued for the record (the writer's thread puts it in the record's
       // wire form); a write that cannot keep up or fails stops the motion:
       // no motion goes on unrecorded.
-      if (absl::Status queued =
-              context.records->Append(recording, first, std::move(batch), wait_for_room);
+      if (absl::Status queued = context.records->Append(recording, first, std::move(batch),
+                                                         std::move(rows), wait_for_room);
           !queued.ok()) {
         stop_axis(StopReason::kStorage, std::string(queued.message()));
       }
       batch = {};
+      rows = {};
       // A healthy disk stores a batch in about a millisecond: give it that
       // long, so the stream lags the axis by no more than it must.
       recording->WaitStored(sample_index, kStoreWait);
@@ -280,6 +283,16 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
     // left kMoving: an e-stop or a fault latches while the stage still
     // brakes, and its last samples and cycles belong to the record.
     if (!trace.final_status.motion_running && samples.empty()) break;
+  }
+  // The last cycle, closed by the motion's end once the axis counts it.
+  if (std::optional<CycleCompleted> last =
+          trace.cycles.Finish(trace.final_status.completed_cycles)) {
+    if (trace.stream_alive) trace.stream_alive = sink.Send(*last);
+    if (absl::Status queued =
+            context.records->Append(recording, sample_index, {}, {*last}, wait_for_room);
+        !queued.ok()) {
+      spdlog::error("run {}: the last cycle's row: {}", run_id, std::string(queued.message()));
+    }
   }
   return trace;
 }

@@ -20,12 +20,12 @@
 #include <utility>
 
 #include "absl/status/statusor.h"
+#include "shuttle/server/motion/cycle_reducer.h"
 #include "shuttle/server/motion/execution.h"
 #include "shuttle/server/motion/execution_types.h"
 #include "shuttle/server/records/record_writer.h"
 #include "shuttle/server/service_context.h"
 #include "shuttle/hal/axis.h"
-#include "shuttle/hal/cycle_meter.h"
 #include "shuttle/planner/vendor.h"
 
 namespace shuttle::server {
@@ -61,7 +61,7 @@ struct MotionTrace {
   MotionTrace(double start_m, double stroke_m) : cycles(start_m, stroke_m) {}
   std::optional<StopOutcome> stop;  // set when the loop asked the axis to stop
   hal::AxisStatus final_status;     // the axis once its motion ended
-  hal::CycleMeter cycles;
+  CycleReducer cycles;  // the cycles' rows, streamed and recorded as they close
   double max_following_error_m = 0.0;  // [m] |commanded - measured|
   double peak_torque_n_m = 0.0;        // [N m]
   int64_t not_streamed = 0;            // recorded samples left out of the stream

@@ -79,9 +79,23 @@ struct TelemetryBatch {
   std::vector<hal::AxisSample> samples;
 };
 
+// One cycle of a motion, reduced to what a wear test watches (one row of
+// the record's cycle table, tens of bytes, beside the sparse raw
+// telemetry). Cycle k runs from its outward mid-stroke crossing (in the
+// middle of its outward move) to the next one, so it holds the cycle's far
+// turning point and its return (hal/cycle_meter.h); the motion's last
+// cycle is closed by the motion's end instead.
 struct CycleCompleted {
-  int cycle = 0;          // 1-based
-  double period_s = 0.0;  // [s] outward mid-stroke crossing to the next
+  int cycle = 0;                       // 1-based
+  double period_s = 0.0;               // [s] crossing to the next; 0: closed by the motion's end
+  double start_time_s = 0.0;           // [s] its outward mid-stroke crossing, axis clock
+  double min_position_m = 0.0;         // [m] the turning points: the return's end
+  double max_position_m = 0.0;         // [m] the outward move's end
+  double peak_speed_m_s = 0.0;         // [m/s] the largest |velocity|
+  double peak_torque_n_m = 0.0;        // [N m] the largest |torque|
+  double rms_torque_n_m = 0.0;         // [N m] over the cycle's samples
+  double max_following_error_m = 0.0;  // [m] the largest |commanded - measured|
+  uint32_t alerts = 0;                 // hal::AxisAlert bits seen in the cycle
 };
 
 // How a motion went: predicted against measured, and how it ended.

@@ -22,6 +22,11 @@ int64_t RecordWriter::Recording::stored_samples() const {
   return stored_samples_;
 }
 
+int64_t RecordWriter::Recording::stored_cycles() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stored_cycles_;
+}
+
 absl::Status RecordWriter::Recording::error() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return error_;
@@ -62,6 +67,7 @@ std::shared_ptr<RecordWriter::Recording> RecordWriter::Begin(const std::string& 
 
 absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, int64_t first_index,
                                   std::vector<hal::AxisSample> batch,
+                                  std::vector<CycleCompleted> cycles,
                                   absl::Duration wait_for_room) {
   if (absl::Status failed = recording->error(); !failed.ok()) return failed;
   {
@@ -93,6 +99,7 @@ absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, i
     item.recording = recording;
     item.first_index = first_index;
     item.batch = std::move(batch);
+    item.cycles = std::move(cycles);
     queue_.push_back(std::move(item));
     ++queued_batches_;
     batch_times_.push_back(now);
@@ -134,13 +141,15 @@ void RecordWriter::Write(Item& item) {
       std::lock_guard<std::mutex> lock(r.mutex_);
       if (r.write_failed_ || item.first_index >= r.first_refused_) return;  // past a gap
     }
-    absl::Status written = store_.AppendTelemetry(r.run_id(), item.first_index, item.batch);
+    absl::Status written =
+        store_.AppendTelemetry(r.run_id(), item.first_index, item.batch, item.cycles);
     std::lock_guard<std::mutex> lock(r.mutex_);
     if (written.ok()) {
       // A batch the record was cut before while it was being written does
       // not count (the close removes its rows).
       if (item.first_index < r.first_refused_) {
         r.stored_samples_ = item.first_index + static_cast<int64_t>(item.batch.size());
+        if (!item.cycles.empty()) r.stored_cycles_ = item.cycles.back().cycle;
       }
     } else {
       r.write_failed_ = true;
@@ -155,7 +164,8 @@ void RecordWriter::Write(Item& item) {
   }
   item.summary.telemetry_samples = r.stored_samples();
   absl::Status closed = store_.FinishRun(r.run_id(), RunStateOf(item.summary.stop_reason),
-                                         ToWire(item.summary), item.summary.telemetry_samples);
+                                         ToWire(item.summary), item.summary.telemetry_samples,
+                                         r.stored_cycles());
   ++item.attempts;
   if (!closed.ok()) {
     spdlog::error("run {}: closing the record failed (attempt {} of {}): {}", r.run_id(),

@@ -33,6 +33,8 @@ class RecordWriter {
     const std::string& run_id() const { return run_id_; }
     // Samples on disk so far.
     int64_t stored_samples() const;
+    // Cycle rows on disk so far.
+    int64_t stored_cycles() const;
     // The first failed write of this run (telemetry or close); OK if none.
     absl::Status error() const;
     // Waits up to `max_wait` until `samples` are stored (or a write failed);
@@ -46,6 +48,7 @@ class RecordWriter {
     std::condition_variable closed_cv_;
     mutable std::condition_variable stored_cv_;
     int64_t stored_samples_ = 0;
+    int64_t stored_cycles_ = 0;
     absl::Status error_;
     bool write_failed_ = false;  // nothing more of the run is written
     int64_t first_refused_ = INT64_MAX;  // batches from here on were refused: a gap
@@ -62,18 +65,19 @@ class RecordWriter {
 
   std::shared_ptr<Recording> Begin(const std::string& run_id);
 
-  // Queues a batch of samples numbered from `first_index`, waiting up to
+  // Queues a batch of samples numbered from `first_index`, and the rows of
+  // the cycles they closed (in one transaction), waiting up to
   // `wait_for_room` while the queue is full or its oldest batch has waited
   // `max_lag`. Not OK, with nothing queued, when an earlier write of this
   // run failed (that error) or there is still no room (UNAVAILABLE): the
   // motion must then stop. So a motion runs unrecorded for at most about
   // `max_lag`, whatever the queue's size.
   absl::Status Append(const std::shared_ptr<Recording>& recording, int64_t first_index,
-                      std::vector<hal::AxisSample> batch,
+                      std::vector<hal::AxisSample> batch, std::vector<CycleCompleted> cycles,
                       absl::Duration wait_for_room = absl::ZeroDuration());
 
   // Queues the run's close after its batches (the summary's
-  // telemetry_samples becomes the stored count; the run's state follows its
+  // telemetry_samples becomes the stored count, the cycle rows the stored ones; the run's state follows its
   // stop reason; the writer's thread puts it in the record's wire form) and waits up to `wait` for
   // it. Returns the close's outcome, or DEADLINE_EXCEEDED while it still
   // waits: the record is then cut at the samples stored by then (the
@@ -89,6 +93,7 @@ class RecordWriter {
     std::shared_ptr<Recording> recording;
     int64_t first_index = 0;
     std::vector<hal::AxisSample> batch;  // stored column by column
+    std::vector<CycleCompleted> cycles;  // a row each
     bool close = false;
     ExecutionSummary summary;
     int attempts = 0;

@@ -6,6 +6,7 @@
 #include <sys/random.h>
 #include <sys/statvfs.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -80,7 +81,39 @@ absl::Status SqlError(sqlite3* db, const char* what) {
 std::string Now() { return absl::FormatTime("%Y-%m-%dT%H:%M:%E3SZ", absl::Now(), absl::UTCTimeZone()); }
 
 constexpr char kRunColumns[] =
-    "run_id, axis, state, request_json, summary, created_at, finished_at, telemetry_samples";
+    "run_id, axis, state, request_json, summary, created_at, finished_at, telemetry_samples, "
+    "completed_cycles, period_sum_s, periods, rowid";
+
+// The columns of a cycle row, in CycleCompleted's order.
+constexpr char kCycleColumns[] =
+    "cycle, period_s, start_time_s, min_position_m, max_position_m, peak_speed_m_s, "
+    "peak_torque_n_m, rms_torque_n_m, max_following_error_m, alerts";
+
+CycleCompleted ReadCycle(sqlite3_stmt* s) {
+  CycleCompleted c;
+  c.cycle = static_cast<int>(sqlite3_column_int64(s, 0));
+  c.period_s = sqlite3_column_double(s, 1);
+  c.start_time_s = sqlite3_column_double(s, 2);
+  c.min_position_m = sqlite3_column_double(s, 3);
+  c.max_position_m = sqlite3_column_double(s, 4);
+  c.peak_speed_m_s = sqlite3_column_double(s, 5);
+  c.peak_torque_n_m = sqlite3_column_double(s, 6);
+  c.rms_torque_n_m = sqlite3_column_double(s, 7);
+  c.max_following_error_m = sqlite3_column_double(s, 8);
+  c.alerts = static_cast<uint32_t>(sqlite3_column_int64(s, 9));
+  return c;
+}
+
+// [s] Between two of the store's times (Now()'s format); 0 if either is not one.
+double SecondsBetween(const std::string& from, const std::string& to) {
+  absl::Time a, b;
+  std::string error;
+  if (!absl::ParseTime(absl::RFC3339_full, from, &a, &error) ||
+      !absl::ParseTime(absl::RFC3339_full, to, &b, &error)) {
+    return 0.0;
+  }
+  return std::max(0.0, absl::ToDoubleSeconds(b - a));
+}
 
 // Summaries written before the output enums had stop_reason and
 // axis_state as strings (fields 8 and 14, reserved now): they read back
@@ -124,6 +157,19 @@ v1::Run ReadRun(Statement& s, const std::set<std::string>& active) {
   run.set_created_at(s.ColumnText(5));
   run.set_finished_at(s.ColumnText(6));
   run.set_telemetry_samples(sqlite3_column_int64(s.get(), 7));
+  // The progress the columns hold; the recent rows are the caller's
+  // (RunStore::FillProgress).
+  v1::RunProgress& progress = *run.mutable_progress();
+  progress.set_completed_cycles(sqlite3_column_int64(s.get(), 8));
+  const double period_sum_s = sqlite3_column_double(s.get(), 9);
+  const int64_t periods = sqlite3_column_int64(s.get(), 10);
+  if (periods > 0 && period_sum_s > 0) progress.set_measured_cycle_hz(periods / period_sum_s);
+  progress.set_requested_cycles(run.summary().requested_cycles());
+  progress.set_predicted_cycle_hz(run.summary().predicted_cycle_hz());
+  progress.set_predicted_cycle_hz_low(run.summary().predicted_cycle_hz_low());
+  progress.set_predicted_cycle_hz_high(run.summary().predicted_cycle_hz_high());
+  progress.set_elapsed_s(SecondsBetween(
+      run.created_at(), run.finished_at().empty() ? Now() : run.finished_at()));
   return run;
 }
 
@@ -211,8 +257,28 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
            "commanded_position_m REAL, alerts INTEGER, PRIMARY KEY (run_id, idx)) WITHOUT ROWID",
            "CREATE TABLE IF NOT EXISTS calibrations (id INTEGER PRIMARY KEY, axis TEXT NOT NULL, "
            "created_at TEXT NOT NULL, calibration BLOB NOT NULL)",
+           // One row a cycle, keyed by the run's rowid (a few bytes, not its
+           // 32-digit id: the table grows by 10^6 rows a test).
+           "CREATE TABLE IF NOT EXISTS cycles (run INTEGER NOT NULL, cycle INTEGER NOT NULL, "
+           "period_s REAL, start_time_s REAL, min_position_m REAL, max_position_m REAL, "
+           "peak_speed_m_s REAL, peak_torque_n_m REAL, rms_torque_n_m REAL, "
+           "max_following_error_m REAL, alerts INTEGER, PRIMARY KEY (run, cycle)) WITHOUT ROWID",
        }) {
     if (absl::Status s = store->Exec(sql); !s.ok()) return s;
+  }
+  // A database from before the cycle rows gets the runs' progress columns.
+  for (const char* column :
+       {"completed_cycles INTEGER NOT NULL DEFAULT 0", "period_sum_s REAL NOT NULL DEFAULT 0",
+        "periods INTEGER NOT NULL DEFAULT 0"}) {
+    const std::string name(column, std::strchr(column, ' ') - column);
+    Statement has(db, "SELECT 1 FROM pragma_table_info('runs') WHERE name = ?");
+    has.Text(1, name);
+    if (has.ok() && sqlite3_step(has.get()) == SQLITE_ROW) continue;
+    if (absl::Status s =
+            store->Exec(absl::StrCat("ALTER TABLE runs ADD COLUMN ", column).c_str());
+        !s.ok()) {
+      return s;
+    }
   }
   // Runs an earlier process left running were interrupted. On a full disk
   // this write fails; the store still opens (they read as interrupted, and
@@ -325,7 +391,8 @@ std::optional<std::string> RunStore::RunForKey(const std::string& idempotency_ke
 }
 
 absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_index,
-                                       const std::vector<hal::AxisSample>& samples) {
+                                       const std::vector<hal::AxisSample>& samples,
+                                       const std::vector<CycleCompleted>& cycles) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (absl::Status st = Exec("BEGIN"); !st.ok()) return st;
   {
@@ -350,9 +417,44 @@ absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_
         return SqlError(db_, "insert telemetry");
       }
     }
-    Statement count(db_, "UPDATE runs SET telemetry_samples = ? WHERE run_id = ?");
+    if (!cycles.empty()) {
+      Statement row(db_, absl::StrCat("INSERT OR REPLACE INTO cycles (run, ", kCycleColumns,
+                                      ") VALUES ((SELECT rowid FROM runs WHERE run_id = ?), "
+                                      "?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+                             .c_str());
+      if (!row.ok()) {
+        Exec("ROLLBACK").IgnoreError();
+        return SqlError(db_, "prepare cycles");
+      }
+      for (const CycleCompleted& c : cycles) {
+        sqlite3_reset(row.get());
+        row.Text(1, run_id);
+        sqlite3_bind_int64(row.get(), 2, c.cycle);
+        const double values[] = {c.period_s,       c.start_time_s,    c.min_position_m,
+                                 c.max_position_m, c.peak_speed_m_s,  c.peak_torque_n_m,
+                                 c.rms_torque_n_m, c.max_following_error_m};
+        for (int i = 0; i < 8; ++i) sqlite3_bind_double(row.get(), 3 + i, values[i]);
+        sqlite3_bind_int64(row.get(), 11, c.alerts);
+        if (sqlite3_step(row.get()) != SQLITE_DONE) {
+          Exec("ROLLBACK").IgnoreError();
+          return SqlError(db_, "insert cycle");
+        }
+      }
+    }
+    double period_sum_s = 0.0;
+    int64_t periods = 0;
+    for (const CycleCompleted& c : cycles) {
+      if (c.period_s > 0) period_sum_s += c.period_s, ++periods;
+    }
+    Statement count(db_,
+                    "UPDATE runs SET telemetry_samples = ?, completed_cycles = "
+                    "max(completed_cycles, ?), period_sum_s = period_sum_s + ?, periods = "
+                    "periods + ? WHERE run_id = ?");
     sqlite3_bind_int64(count.get(), 1, first_index + static_cast<int64_t>(samples.size()));
-    count.Text(2, run_id);
+    sqlite3_bind_int64(count.get(), 2, cycles.empty() ? 0 : cycles.back().cycle);
+    sqlite3_bind_double(count.get(), 3, period_sum_s);
+    sqlite3_bind_int64(count.get(), 4, periods);
+    count.Text(5, run_id);
     if (sqlite3_step(count.get()) != SQLITE_DONE) {
       const absl::Status failed = SqlError(db_, "count telemetry");
       Exec("ROLLBACK").IgnoreError();
@@ -368,7 +470,8 @@ absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_
 
 absl::Status RunStore::FinishRun(const std::string& run_id, v1::RunState state,
                                  const v1::ExecuteSummary& summary,
-                                 std::optional<int64_t> samples_kept) {
+                                 std::optional<int64_t> samples_kept,
+                                 std::optional<int64_t> cycles_kept) {
   std::lock_guard<std::mutex> lock(mutex_);
   SHUTTLE_RETURN_IF_ERROR(Exec("BEGIN"));
   const auto fail = [this](const char* what) {
@@ -390,6 +493,25 @@ absl::Status RunStore::FinishRun(const std::string& run_id, v1::RunState state,
       sqlite3_bind_int64(count.get(), 1, *samples_kept);
       count.Text(2, run_id);
       if (sqlite3_step(count.get()) != SQLITE_DONE) return fail("count telemetry");
+    }
+    if (cycles_kept.has_value()) {
+      Statement trim(db_,
+                     "DELETE FROM cycles WHERE run = (SELECT rowid FROM runs WHERE run_id = ?) "
+                     "AND cycle > ?");
+      if (!trim.ok()) return fail("prepare trim cycles");
+      trim.Text(1, run_id);
+      sqlite3_bind_int64(trim.get(), 2, *cycles_kept);
+      if (sqlite3_step(trim.get()) != SQLITE_DONE) return fail("trim cycles");
+      if (sqlite3_changes(db_) > 0) {  // the progress columns follow the rows kept
+        Statement count(db_,
+                        "UPDATE runs SET completed_cycles = ?, (period_sum_s, periods) = (SELECT "
+                        "COALESCE(SUM(period_s), 0), COUNT(*) FROM cycles WHERE run = runs.rowid "
+                        "AND period_s > 0) WHERE run_id = ?");
+        if (!count.ok()) return fail("prepare count cycles");
+        sqlite3_bind_int64(count.get(), 1, *cycles_kept);
+        count.Text(2, run_id);
+        if (sqlite3_step(count.get()) != SQLITE_DONE) return fail("count cycles");
+      }
     }
     Statement s(db_, "UPDATE runs SET state = ?, summary = ?, finished_at = ? WHERE run_id = ?");
     if (!s.ok()) return fail("prepare finish");
@@ -418,6 +540,7 @@ absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id,
     return absl::NotFoundError(absl::StrCat("run_id = '", base::Quote(run_id), "': no such run"));
   }
   v1::Run run = ReadRun(s, Active());
+  FillProgress(sqlite3_column_int64(s.get(), 11), run);
   if (page.has_value()) {
     // The record's own count bounds the page: rows past it (a batch
     // written after the run was closed without it) are not the record's.
@@ -457,8 +580,62 @@ absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, v1::RunState 
   sqlite3_bind_int(s.get(), 3, limit);
   std::vector<v1::Run> runs;
   const std::set<std::string> active = Active();
-  while (sqlite3_step(s.get()) == SQLITE_ROW) runs.push_back(ReadRun(s, active));
+  while (sqlite3_step(s.get()) == SQLITE_ROW) {
+    runs.push_back(ReadRun(s, active));
+    FillProgress(sqlite3_column_int64(s.get(), 11), runs.back());
+  }
   return runs;
+}
+
+void RunStore::FillProgress(int64_t run_rowid, v1::Run& run) {
+  // The last kRecentCycles rows, newest first: the latest row and the
+  // recent rate.
+  Statement s(read_db_, absl::StrCat("SELECT ", kCycleColumns,
+                                     " FROM cycles WHERE run = ? ORDER BY cycle DESC LIMIT ?")
+                            .c_str());
+  if (!s.ok()) return;
+  sqlite3_bind_int64(s.get(), 1, run_rowid);
+  sqlite3_bind_int(s.get(), 2, kRecentCycles);
+  v1::RunProgress& progress = *run.mutable_progress();
+  double period_sum_s = 0.0;
+  int periods = 0;
+  bool first = true;
+  while (sqlite3_step(s.get()) == SQLITE_ROW) {
+    const CycleCompleted c = ReadCycle(s.get());
+    if (first) *progress.mutable_last_cycle() = ToWire(c);
+    first = false;
+    if (c.period_s > 0) period_sum_s += c.period_s, ++periods;
+  }
+  if (periods > 0 && period_sum_s > 0) progress.set_recent_cycle_hz(periods / period_sum_s);
+  if (run.state() == v1::RUN_STATE_RUNNING) {
+    const double rate_hz = progress.recent_cycle_hz() > 0 ? progress.recent_cycle_hz()
+                                                          : progress.predicted_cycle_hz();
+    const int64_t left = progress.requested_cycles() - progress.completed_cycles();
+    if (rate_hz > 0 && left > 0) progress.set_remaining_s(left / rate_hz);
+  }
+}
+
+absl::StatusOr<std::vector<CycleCompleted>> RunStore::ListCycles(const std::string& run_id,
+                                                                 int64_t first_cycle, int limit) {
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement id(read_db_, "SELECT rowid FROM runs WHERE run_id = ?");
+  if (!id.ok()) return SqlError(read_db_, "prepare cycles");
+  id.Text(1, run_id);
+  if (sqlite3_step(id.get()) != SQLITE_ROW) {
+    return absl::NotFoundError(absl::StrCat("run_id = '", base::Quote(run_id), "': no such run"));
+  }
+  const int64_t rowid = sqlite3_column_int64(id.get(), 0);
+  Statement s(read_db_, absl::StrCat("SELECT ", kCycleColumns,
+                                     " FROM cycles WHERE run = ? AND cycle >= ? ORDER BY cycle "
+                                     "LIMIT ?")
+                            .c_str());
+  if (!s.ok()) return SqlError(read_db_, "prepare cycles");
+  sqlite3_bind_int64(s.get(), 1, rowid);
+  sqlite3_bind_int64(s.get(), 2, first_cycle);
+  sqlite3_bind_int(s.get(), 3, limit);
+  std::vector<CycleCompleted> rows;
+  while (sqlite3_step(s.get()) == SQLITE_ROW) rows.push_back(ReadCycle(s.get()));
+  return rows;
 }
 
 absl::StatusOr<v1::Calibration> RunStore::SaveCalibration(v1::Calibration calibration,

@@ -28,6 +28,12 @@ namespace shuttle::server {
 // [samples] The largest page of telemetry GetRun returns (about 2.5 MB on
 // the wire, under a client's default 4 MB limit; a few MB in memory).
 inline constexpr int kMaxTelemetryPage = 50000;
+// [rows] The largest page of cycle rows ListCycles returns (about 3.3 MB on
+// the wire, under a client's default 4 MB limit), and the default one.
+inline constexpr int kMaxCyclePage = 40000;
+inline constexpr int kDefaultCyclePage = 10000;
+// [cycles] The closed cycles the recent measured rate is over.
+inline constexpr int kRecentCycles = 100;
 
 // A run as a motion reads it back (a replay of its idempotency key), in
 // core types.
@@ -68,16 +74,25 @@ class RunStore {
                          const ExecutionSummary& accepted);
   // The run id recorded under an idempotency key, if any.
   std::optional<std::string> RunForKey(const std::string& idempotency_key);
-  // Appends telemetry samples, each field straight into its column
-  // (durable when this returns).
+  // Appends telemetry samples, each field straight into its column, and
+  // the rows of the cycles they closed, in one transaction (durable when
+  // this returns); the run's live progress (cycles done, their periods)
+  // moves with them.
   absl::Status AppendTelemetry(const std::string& run_id, int64_t first_index,
-                               const std::vector<hal::AxisSample>& samples);
-  // Closes a run with its final state and summary. With `samples_kept`, the
-  // record then holds exactly that many samples (any past them, written
-  // after the record was cut, are removed).
+                               const std::vector<hal::AxisSample>& samples,
+                               const std::vector<CycleCompleted>& cycles = {});
+  // Closes a run with its final state and summary. With `samples_kept`
+  // (`cycles_kept`), the record then holds exactly that many samples
+  // (cycle rows): any past them, written after the record was cut, are
+  // removed.
   absl::Status FinishRun(const std::string& run_id, v1::RunState state,
                          const v1::ExecuteSummary& summary,
-                         std::optional<int64_t> samples_kept = std::nullopt);
+                         std::optional<int64_t> samples_kept = std::nullopt,
+                         std::optional<int64_t> cycles_kept = std::nullopt);
+  // The run's cycle rows from `first_cycle` (1-based), at most `limit`, in
+  // order; NOT_FOUND for an unknown run.
+  absl::StatusOr<std::vector<CycleCompleted>> ListCycles(const std::string& run_id,
+                                                         int64_t first_cycle, int limit);
   // The run; with `page`, also that page of its samples (and
   // telemetry_next_index).
   absl::StatusOr<v1::Run> GetRun(const std::string& run_id,
@@ -117,6 +132,9 @@ class RunStore {
  private:
   explicit RunStore(sqlite3* db) : db_(db) {}
   absl::Status Exec(const char* sql);
+  // The latest cycle row, the recent rate and the time left, from the
+  // cycles table (read_db_, read_mutex_ held).
+  void FillProgress(int64_t run_rowid, v1::Run& run);
   std::set<std::string> Active();
 
   // Writes go through db_; reads through their own connection (WAL lets

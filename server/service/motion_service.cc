@@ -334,6 +334,30 @@ MotionService::Unary* MotionService::ListRuns(Call* call, const Bytes* request, 
       });
 }
 
+MotionService::Unary* MotionService::ListCycles(Call* call, const Bytes* request,
+                                                Bytes* response) {
+  return Serve<v1::ListCyclesRequest, v1::ListCyclesResponse>(
+      call, request, response, Role::kObserve, Lane::kRecords, kListCyclesBound,
+      [this](const v1::ListCyclesRequest& r, v1::ListCyclesResponse& out) -> absl::Status {
+        if (r.start_cycle() < 0) {
+          return base::InvalidField("start_cycle", r.start_cycle(), "must be >= 0 (0: the first)");
+        }
+        if (r.page_size() < 0 || r.page_size() > kMaxCyclePage) {
+          return base::InvalidField("page_size", r.page_size(),
+                                    absl::StrCat("must be 0 (", kDefaultCyclePage,
+                                                 ") or in [1, ", kMaxCyclePage, "]"));
+        }
+        const int64_t first = std::max<int64_t>(1, r.start_cycle());
+        const int size = r.page_size() == 0 ? kDefaultCyclePage : r.page_size();
+        SHUTTLE_ASSIGN_OR_RETURN(const std::vector<CycleCompleted> rows,
+                                 context_.runs->ListCycles(r.run_id(), first, size + 1));
+        const size_t shown = std::min(rows.size(), static_cast<size_t>(size));
+        for (size_t i = 0; i < shown; ++i) *out.add_cycles() = ToWire(rows[i]);
+        if (rows.size() > shown) out.set_next_cycle(rows[shown].cycle);
+        return absl::OkStatus();
+      });
+}
+
 MotionService::Unary* MotionService::Calibrate(Call* call, const Bytes* request, Bytes* response) {
   return Serve<v1::CalibrateRequest, v1::CalibrateResponse>(
       call, request, response, Role::kObserve, Lane::kRecords, kCalibrateBound,

@@ -6,7 +6,7 @@
 //     (tiny requests, memory only). Nothing there parses a large message,
 //     touches the disk or waits for other work.
 //   the compute pool (ServiceContext::requests): Plan.
-//   the records pool (ServiceContext::record_requests): GetRun, ListRuns,
+//   the records pool (ServiceContext::record_requests): GetRun, ListRuns, ListCycles,
 //     Calibrate, ListCalibrations, which read or write SQLite.
 //   the Identify pool (one thread): Identify, one fit at a time.
 //   a thread per stream (within StreamSlots): Execute and Sweep.
@@ -31,8 +31,9 @@ using RawMotionService = Motion::WithRawCallbackMethod_Plan<
     Motion::WithRawCallbackMethod_Execute<Motion::WithRawCallbackMethod_Sweep<
         Motion::WithRawCallbackMethod_DescribeStage<Motion::WithRawCallbackMethod_Stop<
             Motion::WithRawCallbackMethod_GetRun<Motion::WithRawCallbackMethod_ListRuns<
-                Motion::WithRawCallbackMethod_Identify<Motion::WithRawCallbackMethod_Calibrate<
-                    Motion::WithRawCallbackMethod_ListCalibrations<Motion::Service>>>>>>>>>>;
+                Motion::WithRawCallbackMethod_ListCycles<Motion::WithRawCallbackMethod_Identify<
+                    Motion::WithRawCallbackMethod_Calibrate<
+                        Motion::WithRawCallbackMethod_ListCalibrations<Motion::Service>>>>>>>>>>>;
 }  // namespace motion_internal
 
 class MotionService final : public motion_internal::RawMotionService {
@@ -51,6 +52,7 @@ class MotionService final : public motion_internal::RawMotionService {
   Unary* Stop(Call* call, const Bytes* request, Bytes* response) override;
   Unary* GetRun(Call* call, const Bytes* request, Bytes* response) override;
   Unary* ListRuns(Call* call, const Bytes* request, Bytes* response) override;
+  Unary* ListCycles(Call* call, const Bytes* request, Bytes* response) override;
   Unary* Identify(Call* call, const Bytes* request, Bytes* response) override;
   Unary* Calibrate(Call* call, const Bytes* request, Bytes* response) override;
   Unary* ListCalibrations(Call* call, const Bytes* request, Bytes* response) override;

@@ -43,6 +43,7 @@ inline constexpr RequestBound kStopBound{"Stop", kSmallRequestBytes};
 inline constexpr RequestBound kDescribeStageBound{"DescribeStage", kSmallRequestBytes};
 inline constexpr RequestBound kGetRunBound{"GetRun", kSmallRequestBytes};
 inline constexpr RequestBound kListRunsBound{"ListRuns", kSmallRequestBytes};
+inline constexpr RequestBound kListCyclesBound{"ListCycles", kSmallRequestBytes};
 inline constexpr RequestBound kIdentifyBound{"Identify", kSmallRequestBytes};
 inline constexpr RequestBound kListCalibrationsBound{"ListCalibrations", kSmallRequestBytes};
 

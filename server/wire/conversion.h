@@ -62,6 +62,7 @@ std::optional<hal::AxisState> FromWire(v1::AxisState state);  // unset: UNSPECIF
 v1::ExecuteSummary ToWire(const ExecutionSummary& summary);
 ExecutionSummary FromWire(const v1::ExecuteSummary& wire);
 v1::ExecuteEvent ToWire(const ExecutionEvent& event);
+v1::CycleCompleted ToWire(const CycleCompleted& cycle);
 std::vector<v1::TelemetrySample> ToWire(const std::vector<hal::AxisSample>& samples);
 // The run state a stop reason is recorded as.
 v1::RunState RunStateOf(StopReason reason);

@@ -171,6 +171,21 @@ std::vector<v1::TelemetrySample> ToWire(const std::vector<hal::AxisSample>& samp
   return out;
 }
 
+v1::CycleCompleted ToWire(const CycleCompleted& c) {
+  v1::CycleCompleted w;
+  w.set_cycle(c.cycle);
+  w.set_period_s(c.period_s);
+  w.set_start_time_s(c.start_time_s);
+  w.set_min_position_m(c.min_position_m);
+  w.set_max_position_m(c.max_position_m);
+  w.set_peak_speed_m_s(c.peak_speed_m_s);
+  w.set_peak_torque_n_m(c.peak_torque_n_m);
+  w.set_rms_torque_n_m(c.rms_torque_n_m);
+  w.set_max_following_error_m(c.max_following_error_m);
+  w.set_alerts(c.alerts);
+  return w;
+}
+
 v1::ExecuteEvent ToWire(const ExecutionEvent& event) {
   v1::ExecuteEvent w;
   std::visit(
@@ -184,8 +199,7 @@ v1::ExecuteEvent ToWire(const ExecutionEvent& event) {
           batch->mutable_samples()->Reserve(static_cast<int>(e.samples.size()));
           for (const hal::AxisSample& s : e.samples) *batch->add_samples() = ToWire(s);
         } else if constexpr (std::is_same_v<Event, CycleCompleted>) {
-          w.mutable_cycle()->set_cycle(e.cycle);
-          w.mutable_cycle()->set_period_s(e.period_s);
+          *w.mutable_cycle() = ToWire(e);
         } else {
           *w.mutable_summary() = ToWire(e);
         }

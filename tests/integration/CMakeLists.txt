@@ -47,3 +47,8 @@ add_dependencies(integration_calibrate_test shuttlectl)
 # Issue 29, item 4: unknown enum values, Calibrate's options, quoted values.
 shuttle_add_gtest(integration_refused_values_test integration SOURCES refused_values_test.cc
   LIBS shuttle_server_process GTest::gtest_main)
+
+shuttle_add_gtest(integration_cycle_rows_test integration SOURCES cycle_rows_test.cc
+  LIBS shuttle_server_process absl::strings GTest::gtest_main)
+target_compile_definitions(integration_cycle_rows_test PRIVATE SHUTTLECTL_PATH="$<TARGET_FILE:shuttlectl>")
+add_dependencies(integration_cycle_rows_test shuttlectl)

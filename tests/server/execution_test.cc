@@ -116,19 +116,44 @@ TEST_F(ExecutionTest, RunsRecordsAndSummarisesAMotion) {
   for (const ExecutionEvent& e : events) {
     if (const auto* cycle = std::get_if<CycleCompleted>(&e)) {
       EXPECT_EQ(cycle->cycle, ++cycles);
+      // Closed by the next crossing, but the last, closed by the motion's end.
+      if (cycle->cycle < 4) {
+        EXPECT_GT(cycle->period_s, 0.0);
+      } else {
+        EXPECT_EQ(cycle->period_s, 0.0);
+      }
+      EXPECT_GT(cycle->max_position_m - cycle->min_position_m, 0.0);
+      EXPECT_GT(cycle->peak_torque_n_m, 0.0);
+      EXPECT_GT(cycle->rms_torque_n_m, 0.0);
+      EXPECT_LE(cycle->rms_torque_n_m, cycle->peak_torque_n_m);
+      EXPECT_LE(cycle->max_following_error_m, summary->max_following_error_m);
     }
     if (const auto* batch = std::get_if<TelemetryBatch>(&e)) {
       EXPECT_EQ(batch->first_index, next_index);  // no gap
       next_index += static_cast<int64_t>(batch->samples.size());
     }
   }
-  EXPECT_EQ(cycles, 3);
+  EXPECT_EQ(cycles, 4);  // one row a cycle
   EXPECT_EQ(next_index, summary->telemetry_samples);  // every recorded sample streamed
   const absl::StatusOr<v1::Run> run = context_.runs->GetRun(summary->run_id);
   ASSERT_TRUE(run.ok()) << run.status();
   EXPECT_EQ(run->state(), v1::RUN_STATE_COMPLETED);
   EXPECT_EQ(run->summary().stop_reason(), v1::STOP_REASON_COMPLETED);
   EXPECT_EQ(run->telemetry_samples(), summary->telemetry_samples);
+  // The record has the same rows, and its progress is of them.
+  const absl::StatusOr<std::vector<CycleCompleted>> rows =
+      context_.runs->ListCycles(summary->run_id, 1, 100);
+  ASSERT_TRUE(rows.ok()) << rows.status();
+  ASSERT_EQ(rows->size(), 4u);
+  EXPECT_EQ(rows->back().cycle, 4);
+  EXPECT_EQ(run->progress().completed_cycles(), 4);
+  EXPECT_EQ(run->progress().requested_cycles(), 4);
+  EXPECT_EQ(run->progress().last_cycle().cycle(), 4);
+  EXPECT_EQ(run->progress().remaining_s(), 0.0);
+  // Three closed periods, the same rate the summary measured.
+  EXPECT_NEAR(run->progress().measured_cycle_hz(), summary->measured_cycle_hz, 1e-9);
+  EXPECT_NEAR(run->progress().recent_cycle_hz(), summary->measured_cycle_hz, 1e-9);
+  EXPECT_GT(run->progress().elapsed_s(), 0.0);
 }
 
 TEST_F(ExecutionTest, PrepareRefusesBadSettingsBeforeARecordOrMotion) {

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <sqlite3.h>
+
 #include "gtest/gtest.h"
 
 namespace shuttle::server {
@@ -131,6 +133,86 @@ TEST_F(RunStoreTest, ARunLeftRunningReadsAsInterruptedAfterARestart) {
   const absl::StatusOr<std::string> integrity = store_->IntegrityCheck();
   ASSERT_TRUE(integrity.ok());
   EXPECT_EQ(*integrity, "ok");
+}
+
+}  // namespace
+}  // namespace shuttle::server
+
+namespace shuttle::server {
+namespace {
+
+CycleCompleted Row(int cycle, double period_s) {
+  CycleCompleted c;
+  c.cycle = cycle;
+  c.period_s = period_s;
+  c.start_time_s = 0.5 * cycle;
+  c.max_position_m = 0.04;
+  c.peak_torque_n_m = 1.0 + 0.01 * cycle;
+  return c;
+}
+
+TEST_F(RunStoreTest, CycleRowsMoveTheLiveProgressAndACutRecordKeepsOnlyItsRows) {
+  ExecutionSummary accepted;
+  accepted.requested_cycles = 10;
+  accepted.predicted_cycle_hz = 2.0;
+  ASSERT_TRUE(store_->CreateRun("r1", "axis0", "{}", "", accepted).ok());
+  ASSERT_TRUE(store_->AppendTelemetry("r1", 0, {}, {Row(1, 0.5), Row(2, 0.5)}).ok());
+  ASSERT_TRUE(store_->AppendTelemetry("r1", 0, {}, {Row(3, 0.25)}).ok());
+  absl::StatusOr<v1::Run> run = store_->GetRun("r1");
+  ASSERT_TRUE(run.ok()) << run.status();
+  EXPECT_EQ(run->state(), v1::RUN_STATE_RUNNING);
+  EXPECT_EQ(run->progress().completed_cycles(), 3);
+  EXPECT_EQ(run->progress().requested_cycles(), 10);
+  EXPECT_DOUBLE_EQ(run->progress().measured_cycle_hz(), 3 / 1.25);
+  EXPECT_DOUBLE_EQ(run->progress().recent_cycle_hz(), 3 / 1.25);
+  EXPECT_EQ(run->progress().last_cycle().cycle(), 3);
+  EXPECT_DOUBLE_EQ(run->progress().last_cycle().peak_torque_n_m(), 1.03);
+  EXPECT_NEAR(run->progress().remaining_s(), 7 / 2.4, 1e-9);  // at the recent rate
+
+  // The close cut the record at 2 rows: the third, written after, goes.
+  v1::ExecuteSummary summary;
+  summary.set_stop_reason(v1::STOP_REASON_STORAGE);
+  ASSERT_TRUE(store_->FinishRun("r1", v1::RUN_STATE_FAILED, summary, 0, 2).ok());
+  run = store_->GetRun("r1");
+  ASSERT_TRUE(run.ok()) << run.status();
+  EXPECT_EQ(run->progress().completed_cycles(), 2);
+  EXPECT_DOUBLE_EQ(run->progress().measured_cycle_hz(), 2 / 1.0);
+  EXPECT_EQ(run->progress().remaining_s(), 0.0);
+  absl::StatusOr<std::vector<CycleCompleted>> rows = store_->ListCycles("r1", 1, 100);
+  ASSERT_TRUE(rows.ok()) << rows.status();
+  ASSERT_EQ(rows->size(), 2u);
+  EXPECT_EQ(rows->back().cycle, 2);
+  EXPECT_EQ(store_->ListCycles("nope", 1, 10).status().code(), absl::StatusCode::kNotFound);
+}
+
+TEST_F(RunStoreTest, ADatabaseFromBeforeTheCycleRowsOpensWithItsRunsKept) {
+  store_.reset();
+  Remove();
+  // The runs table as the last version wrote it: no progress columns.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db,
+                         "CREATE TABLE runs (run_id TEXT PRIMARY KEY, axis TEXT NOT NULL, state "
+                         "TEXT NOT NULL, request_json TEXT NOT NULL, summary BLOB, created_at "
+                         "TEXT NOT NULL, finished_at TEXT, idempotency_key TEXT UNIQUE, "
+                         "telemetry_samples INTEGER NOT NULL DEFAULT 0);"
+                         "INSERT INTO runs (run_id, axis, state, request_json, created_at) VALUES "
+                         "('old', 'axis0', 'completed', '{}', '2026-01-01T00:00:00.000Z');",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  store_ = Open();
+  ASSERT_NE(store_, nullptr);
+  absl::StatusOr<v1::Run> run = store_->GetRun("old");
+  ASSERT_TRUE(run.ok()) << run.status();
+  EXPECT_EQ(run->state(), v1::RUN_STATE_COMPLETED);
+  EXPECT_EQ(run->progress().completed_cycles(), 0);
+  // And it takes rows now; a second open finds the columns there.
+  ASSERT_TRUE(store_->CreateRun("new", "axis0", "{}", "").ok());
+  ASSERT_TRUE(store_->AppendTelemetry("new", 0, {}, {Row(1, 0.5)}).ok());
+  store_ = Open();
+  ASSERT_NE(store_, nullptr);
+  EXPECT_EQ(store_->GetRun("new")->progress().completed_cycles(), 1);
 }
 
 }  // namespace

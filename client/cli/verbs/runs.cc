@@ -1,4 +1,4 @@
-// shuttlectl runs list | get: the run records.
+// shuttlectl runs list | get | cycles: the run records.
 #include "absl/strings/str_cat.h"
 #include "cli/format.h"
 #include "cli/verbs/verbs.h"
@@ -19,10 +19,30 @@ class RunsVerb final : public Verb {
     get_ = runs->add_subcommand("get", "one run; --telemetry for its samples");
     get_->add_option("ID", run_id_, "run id")->required();
     get_->add_flag("--telemetry", telemetry_, "print the run's telemetry samples");
+    cycles_ = runs->add_subcommand("cycles", "one run's cycle rows (live while it runs)");
+    cycles_->add_option("ID", run_id_, "run id")->required();
+    cycles_->add_option("--from-cycle", from_cycle_, "the first row, 1-based")
+        ->check(CLI::PositiveNumber);
   }
-  bool Chosen() const override { return list_->parsed() || get_->parsed(); }
+  bool Chosen() const override { return list_->parsed() || get_->parsed() || cycles_->parsed(); }
 
   absl::StatusOr<TargetCall> Prepare(const VerbContext& context) override {
+    if (cycles_->parsed()) {
+      v1::ListCyclesRequest request;
+      request.set_run_id(run_id_);
+      request.set_start_cycle(from_cycle_);
+      return TargetCall([this, &context, request](v1::Motion::StubInterface* stub, size_t slot) {
+        return UnaryResult<v1::ListCyclesResponse>(
+            context.options, context.Output(slot, Label(slot, context.targets)), false,
+            [&](v1::ListCyclesResponse* r) {
+              return CallListCycles(stub, request, context.options, r);
+            },
+            [](const v1::ListCyclesResponse& r) {
+              return CyclesTable(
+                  std::vector<v1::CycleCompleted>(r.cycles().begin(), r.cycles().end()));
+            });
+      });
+    }
     if (get_->parsed()) {
       v1::GetRunRequest request;
       request.set_run_id(run_id_);
@@ -62,6 +82,8 @@ class RunsVerb final : public Verb {
  private:
   CLI::App* list_ = nullptr;
   CLI::App* get_ = nullptr;
+  CLI::App* cycles_ = nullptr;
+  int64_t from_cycle_ = 1;
   int limit_ = 0;
   std::string state_;
   std::string run_id_;

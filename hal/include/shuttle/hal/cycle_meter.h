@@ -17,6 +17,7 @@
 // closes). A record of N full cycles therefore yields N - 1 periods.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -27,11 +28,18 @@ namespace shuttle::hal {
 struct CycleMeterOptions {
   /// [-] Trigger hysteresis as a share of the stroke, in (0, 0.5).
   double hysteresis_fraction = 0.1;
+  /// Keep every crossing and period in the measurement (a record's
+  /// analysis); false keeps the counts, the mean and the last crossing only,
+  /// in constant memory (a run of 10^9 cycles).
+  bool keep_history = true;
 };
 
 struct CycleMeasurement {
-  std::vector<double> crossing_times_s;  // [s] outward mid-stroke crossings, axis clock
-  std::vector<double> periods_s;         // [s] one per pair of successive crossings
+  std::vector<double> crossing_times_s;  // [s] outward mid-stroke crossings, axis clock (kept history)
+  std::vector<double> periods_s;         // [s] one per pair of successive crossings (kept history)
+  int64_t crossings = 0;                 // outward mid-stroke crossings, kept or not
+  double first_crossing_s = 0.0;         // [s] the first one, axis clock
+  double last_crossing_s = 0.0;          // [s] the latest one
   double mean_period_s = 0.0;            // [s] mean of periods_s; 0 when there is none
   double mean_rate_hz = 0.0;             // [Hz] 1 / mean_period_s; 0 when there is no period
   double peak_speed_m_s = 0.0;           // [m/s] the largest |velocity| seen
@@ -47,12 +55,14 @@ class CycleMeter {
   std::optional<double> Add(const AxisSample& sample);
 
   const CycleMeasurement& measurement() const { return m_; }
-  int cycles() const { return static_cast<int>(m_.periods_s.size()); }  // periods measured
+  // Periods measured (crossings after the first).
+  int64_t cycles() const { return m_.crossings > 0 ? m_.crossings - 1 : 0; }
   double mean_rate_hz() const { return m_.mean_rate_hz; }
 
  private:
   double mid_m_;         // [m] the trigger level
   double hysteresis_m_;  // [m] below mid by this much re-arms the trigger
+  bool keep_history_;
   bool armed_ = false;
   bool have_previous_ = false;
   AxisSample previous_;
