@@ -30,7 +30,6 @@ class CycleReducer {
 
   int64_t rows() const { return rows_; }  // rows returned so far
   double mean_rate_hz() const { return meter_.mean_rate_hz(); }  // [Hz] over closed cycles
-  const hal::CycleMeter& meter() const { return meter_; }
 
  private:
   void Fold(const hal::AxisSample& sample);

@@ -104,6 +104,10 @@ CycleCompleted ReadCycle(sqlite3_stmt* s) {
   return c;
 }
 
+absl::Status NoSuchRun(const std::string& run_id) {
+  return absl::NotFoundError(absl::StrCat("run_id = '", base::Quote(run_id), "': no such run"));
+}
+
 // [s] Between two of the store's times (Now()'s format); 0 if either is not one.
 double SecondsBetween(const std::string& from, const std::string& to) {
   absl::Time a, b;
@@ -417,6 +421,8 @@ absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_
         return SqlError(db_, "insert telemetry");
       }
     }
+    double period_sum_s = 0.0;  // of the rows' closed periods, for the run's live rate
+    int64_t periods = 0;
     if (!cycles.empty()) {
       Statement row(db_, absl::StrCat("INSERT OR REPLACE INTO cycles (run, ", kCycleColumns,
                                       ") VALUES ((SELECT rowid FROM runs WHERE run_id = ?), "
@@ -439,12 +445,8 @@ absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_
           Exec("ROLLBACK").IgnoreError();
           return SqlError(db_, "insert cycle");
         }
+        if (c.period_s > 0) period_sum_s += c.period_s, ++periods;
       }
-    }
-    double period_sum_s = 0.0;
-    int64_t periods = 0;
-    for (const CycleCompleted& c : cycles) {
-      if (c.period_s > 0) period_sum_s += c.period_s, ++periods;
     }
     Statement count(db_,
                     "UPDATE runs SET telemetry_samples = ?, completed_cycles = "
@@ -537,7 +539,7 @@ absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id,
   if (!s.ok()) return SqlError(read_db_, "prepare get");
   s.Text(1, run_id);
   if (sqlite3_step(s.get()) != SQLITE_ROW) {
-    return absl::NotFoundError(absl::StrCat("run_id = '", base::Quote(run_id), "': no such run"));
+    return NoSuchRun(run_id);
   }
   v1::Run run = ReadRun(s, Active());
   FillProgress(sqlite3_column_int64(s.get(), 11), run);
@@ -622,7 +624,7 @@ absl::StatusOr<std::vector<CycleCompleted>> RunStore::ListCycles(const std::stri
   if (!id.ok()) return SqlError(read_db_, "prepare cycles");
   id.Text(1, run_id);
   if (sqlite3_step(id.get()) != SQLITE_ROW) {
-    return absl::NotFoundError(absl::StrCat("run_id = '", base::Quote(run_id), "': no such run"));
+    return NoSuchRun(run_id);
   }
   const int64_t rowid = sqlite3_column_int64(id.get(), 0);
   Statement s(read_db_, absl::StrCat("SELECT ", kCycleColumns,

@@ -18,6 +18,7 @@ target_include_directories(plan_reports_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/
 # file comment; the README's "Throughput" section).
 add_executable(shuttle-sweep-bench sweep_bench.cc)
 target_link_libraries(shuttle-sweep-bench PRIVATE CLI11::CLI11)
+target_include_directories(shuttle-sweep-bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support/include)
 # Its fast part runs in the test command (so it cannot rot): a 2,000-point
 # grid both ways, every row counted; the figures are not checked.
 add_test(NAME sweep_bench_smoke

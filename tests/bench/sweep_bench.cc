@@ -21,11 +21,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include "CLI/CLI.hpp"
+#include "shuttle/testing/process_memory.h"
 
 namespace {
 
@@ -64,19 +64,6 @@ Server StartServer(const std::string& shuttled, const std::string& run_db) {
   return server;
 }
 
-// The peak resident memory of a live process [kB] (VmHWM).
-long PeakKb(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string key;
-  while (in >> key) {
-    if (key == "VmHWM:") {
-      long kb = 0;
-      in >> kb;
-      return kb;
-    }
-  }
-  return -1;
-}
 
 struct Run {
   bool ok = false;
@@ -148,7 +135,7 @@ Run Measure(const std::string& shuttled, const std::string& shuttlectl, long poi
   if (paper_columns_only) args.push_back("--paper-columns-only");
   if (per_point) args.push_back("--per-point-events");
   run = RunClient(shuttlectl, args);
-  run.server_peak_kb = PeakKb(server.pid);
+  run.server_peak_kb = shuttle::testing::PeakResidentKb(server.pid);
   kill(server.pid, SIGKILL);
   waitpid(server.pid, nullptr, 0);
   for (const char* suffix : {"", "-wal", "-shm"}) std::remove((run_db + suffix).c_str());

@@ -241,19 +241,6 @@ grpc::Status RawUnary(const std::shared_ptr<grpc::Channel>& channel, const std::
   return done.get_future().get();
 }
 
-long PeakResidentKb(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string key;
-  while (in >> key) {
-    if (key == "VmHWM:") {
-      long kb = 0;
-      in >> kb;
-      return kb;
-    }
-  }
-  return -1;
-}
-
 // --- FreezableDisk ---
 
 bool FreezableDisk::Possible(std::string* why) {

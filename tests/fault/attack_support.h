@@ -16,6 +16,7 @@
 
 #include "grpcpp/grpcpp.h"
 #include "server_process.h"
+#include "shuttle/testing/process_memory.h"
 #include "shuttle/v1/motion.grpc.pb.h"
 
 namespace shuttle::testing {
@@ -66,9 +67,6 @@ double TimedStop(v1::Motion::Stub& stub, grpc::Status* status, const std::string
 // Calls `method` ("/shuttle.v1.Motion/Plan") with `bytes` as the request.
 grpc::Status RawUnary(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
                       const std::string& bytes, double deadline_s, const std::string& token = "");
-
-// [kB] The peak resident memory of a process so far (VmHWM).
-long PeakResidentKb(pid_t pid);
 
 // Runs `command` with /bin/sh; its exit status.
 int Shell(const std::string& command);

@@ -71,21 +71,27 @@ StopFigure StopUnderJunk(int callers, const std::shared_ptr<grpc::Channel>& chan
   return figure;
 }
 
+// Prints `what`'s figure and checks it: the Stop answered OK within its
+// bound, the axis at rest within its own, the run ended STOPPED.
+void ReportAndCheck(const char* what, int callers, const StopFigure& f) {
+  std::printf("%s from %2d callers: Stop answered in %6.1f ms (bound %.0f), axis at rest %6.1f "
+              "ms later (bound %.0f); %d junk calls\n",
+              what, callers, f.answered_s * 1e3, kStopAnswerBoundS * 1e3, f.at_rest_s * 1e3,
+              kAtRestBoundS * 1e3, f.junk_calls);
+  EXPECT_TRUE(f.status.ok()) << f.status.error_message();
+  EXPECT_LT(f.answered_s, kStopAnswerBoundS) << callers << " callers";
+  EXPECT_LT(f.at_rest_s, kAtRestBoundS) << callers << " callers";
+  EXPECT_EQ(f.ended, v1::STOP_REASON_STOPPED);
+}
+
 // Junk requests (valid protobuf, 2 MB each) from 2 to 16 callers: the Stop
 // is answered and obeyed within its bounds.
 TEST(StopPath, JunkRequestsHoldUpNoStop) {
   ServerProcess server({"--clock", "realtime"});
   ASSERT_TRUE(server.started());
   for (int callers : {2, 4, 8, 16}) {
-    const StopFigure f = StopUnderJunk(callers, server.Channel(), server.target(), "", "");
-    std::printf("junk Plans (1,000,000 empty curve points, 2 MB) from %2d callers: Stop answered in "
-                "%6.1f ms (bound %.0f), axis at rest %6.1f ms later (bound %.0f); %d junk calls\n",
-                callers, f.answered_s * 1e3, kStopAnswerBoundS * 1e3, f.at_rest_s * 1e3,
-                kAtRestBoundS * 1e3, f.junk_calls);
-    EXPECT_TRUE(f.status.ok()) << f.status.error_message();
-    EXPECT_LT(f.answered_s, kStopAnswerBoundS) << callers << " callers";
-    EXPECT_LT(f.at_rest_s, kAtRestBoundS) << callers << " callers";
-    EXPECT_EQ(f.ended, v1::STOP_REASON_STOPPED);
+    ReportAndCheck("junk Plans (1,000,000 empty curve points, 2 MB)", callers,
+                   StopUnderJunk(callers, server.Channel(), server.target(), "", ""));
   }
 }
 
@@ -97,16 +103,9 @@ TEST(StopPath, UnauthenticatedJunkOverTlsHoldsUpNoStop) {
   ServerProcess server({"--config", tls.config_path});
   ASSERT_TRUE(server.started());
   for (int callers : {4, 8, 16}) {
-    const StopFigure f = StopUnderJunk(callers, tls.Channel(server), server.target(),
-                                       TlsServer::kOperateToken, tls.ca_file);
-    std::printf("TLS, junk Plans with no token from %2d callers: Stop answered in %6.1f ms (bound "
-                "%.0f), axis at rest %6.1f ms later (bound %.0f); %d junk calls\n",
-                callers, f.answered_s * 1e3, kStopAnswerBoundS * 1e3, f.at_rest_s * 1e3,
-                kAtRestBoundS * 1e3, f.junk_calls);
-    EXPECT_TRUE(f.status.ok()) << f.status.error_message();
-    EXPECT_LT(f.answered_s, kStopAnswerBoundS) << callers << " callers";
-    EXPECT_LT(f.at_rest_s, kAtRestBoundS) << callers << " callers";
-    EXPECT_EQ(f.ended, v1::STOP_REASON_STOPPED);
+    ReportAndCheck("TLS, junk Plans with no token", callers,
+                   StopUnderJunk(callers, tls.Channel(server), server.target(),
+                                 TlsServer::kOperateToken, tls.ca_file));
   }
 }
 

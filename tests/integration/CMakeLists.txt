@@ -10,7 +10,8 @@ protobuf_generate(TARGET shuttle_test_protos LANGUAGE grpc
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 
 add_library(shuttle_server_process STATIC server_process.cc)
-target_include_directories(shuttle_server_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(shuttle_server_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_SOURCE_DIR}/tests/support/include)
 target_link_libraries(shuttle_server_process PUBLIC shuttle::proto gRPC::grpc++ GTest::gtest)
 target_compile_definitions(shuttle_server_process PRIVATE SHUTTLED_PATH="$<TARGET_FILE:shuttled>")
 add_dependencies(shuttle_server_process shuttled)

@@ -9,12 +9,12 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <random>
 #include <sstream>
 #include <thread>
 
 #include "gtest/gtest.h"
+#include "shuttle/testing/process_memory.h"
 
 #include "google/rpc/error_details.pb.h"
 
@@ -103,18 +103,7 @@ std::vector<v1::SweepPoint> PointsOf(const v1::SweepEvent& event) {
   return points;
 }
 
-long ServerProcess::ResidentKb() const {
-  std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
-  std::string key;
-  while (in >> key) {
-    if (key == "VmRSS:") {
-      long kb = 0;
-      in >> kb;
-      return kb;
-    }
-  }
-  return -1;
-}
+long ServerProcess::ResidentKb() const { return shuttle::testing::ResidentKb(pid_); }
 
 namespace {
 
