@@ -25,6 +25,8 @@ add_library(shuttle_server_core STATIC
   motion/axis_registry.cc
   motion/cycle_reducer.cc
   motion/execution.cc
+  motion/record_policy.cc
+  motion/stop_conditions.cc
   plan/calibrate.cc
   plan/execution_policy.cc
   plan/identify.cc

@@ -248,6 +248,8 @@ Table ExecuteSummaryTable(const v1::ExecuteSummary& summary) {
                    "telemetry_samples",
                    "telemetry_dropped",
                    "axis_state",
+                   "limit",
+                   "limit_cycle",
                    "detail"};
   table.AddRow({summary.run_id(), summary.axis(), EnumLabel(summary.stop_reason()),
                 summary.completed_cycles(), summary.requested_cycles(), summary.measured_cycle_hz(),
@@ -255,7 +257,9 @@ Table ExecuteSummaryTable(const v1::ExecuteSummary& summary) {
                 summary.predicted_cycle_hz_high(), summary.per_move_overhead_ms(),
                 summary.rate_error(), summary.max_following_error_m(), summary.peak_torque_n_m(),
                 summary.telemetry_samples(), summary.telemetry_dropped(),
-                EnumLabel(summary.axis_state()), summary.detail()});
+                EnumLabel(summary.axis_state()), summary.limit().limit(),
+                summary.has_limit() ? std::to_string(summary.limit().cycle()) : std::string(),
+                summary.detail()});
   return table;
 }
 
@@ -351,7 +355,9 @@ Table StageTable(const v1::StageDescription& stage) {
                    "drive_timing_source",
                    "calibrated_overhead_ms",
                    "calibrated_at",
-                   "calibration_source"};
+                   "calibration_source",
+                   "record_free_bytes",
+                   "record_free_hours"};
   table.AddRow(
       {stage.axis(),
        stage.backend(),
@@ -383,7 +389,9 @@ Table StageTable(const v1::StageDescription& stage) {
        stage.drive_timing().source(),
        stage.has_calibration() ? Cell(stage.calibration().per_move_overhead_ms()) : Cell(),
        stage.calibration().created_at(),
-       stage.calibration().source()});
+       stage.calibration().source(),
+       static_cast<int64_t>(stage.record_free_bytes()),
+       stage.record_free_hours()});
   return table;
 }
 

@@ -316,6 +316,36 @@ absl::StatusOr<v1::ExecuteRequest> BuildExecuteRequest(const ExecuteFlags& flags
   request.set_cycles(flags.cycles);
   request.set_axis(flags.axis);
   request.set_idempotency_key(flags.idempotency_key);
+  v1::StopConditions& stop_if = *request.mutable_stop_if();
+  const struct {
+    const char* flag;
+    const std::string& text;
+    Quantity quantity;
+    void (v1::StopConditions::*set)(double);
+  } limits[] = {
+      {"--stop-if-rate-drift", flags.stop_if_rate_drift, Quantity::kFraction,
+       &v1::StopConditions::set_rate_drift_fraction},
+      {"--stop-if-following-error", flags.stop_if_following_error, Quantity::kLength,
+       &v1::StopConditions::set_max_following_error_m},
+      {"--stop-if-peak-torque", flags.stop_if_peak_torque, Quantity::kTorque,
+       &v1::StopConditions::set_max_peak_torque_n_m},
+      {"--max-duration", flags.max_duration, Quantity::kDurationS,
+       &v1::StopConditions::set_max_duration_s},
+  };
+  for (const auto& limit : limits) {
+    if (limit.text.empty()) continue;
+    absl::StatusOr<double> value = FlagQuantity(limit.flag, limit.text, limit.quantity);
+    if (!value.ok()) return value.status();
+    (stop_if.*limit.set)(*value);
+  }
+  if (flags.drift_baseline < 0) return FlagError("--drift-baseline", ">= 1 cycles");
+  if (flags.drift_baseline > 0 && flags.stop_if_rate_drift.empty()) {
+    return FlagError("--drift-baseline", "only with --stop-if-rate-drift");
+  }
+  stop_if.set_drift_baseline_cycles(static_cast<uint32_t>(flags.drift_baseline));
+  if (flags.full_rate_cycles < 0) return FlagError("--full-rate-cycles", ">= 1 cycles");
+  request.mutable_record()->set_keep_all_telemetry(flags.keep_all_telemetry);
+  request.mutable_record()->set_full_rate_cycles(static_cast<uint32_t>(flags.full_rate_cycles));
   if (!flags.telemetry_rate.empty()) {
     absl::StatusOr<double> hz =
         FlagQuantity("--telemetry-rate", flags.telemetry_rate, Quantity::kRate);

@@ -73,6 +73,15 @@ struct ExecuteFlags {
   int cycles = 0;               // --cycles, required
   std::string telemetry_rate;   // --telemetry-rate, e.g. 100hz
   std::string idempotency_key;  // --idempotency-key
+  // Stop conditions (ExecuteRequest.stop_if), empty: not checked.
+  std::string stop_if_rate_drift;       // --stop-if-rate-drift, e.g. 5%
+  int drift_baseline = 0;               // --drift-baseline [cycles], 0: the server's 100
+  std::string stop_if_following_error;  // --stop-if-following-error, e.g. 1mm
+  std::string stop_if_peak_torque;      // --stop-if-peak-torque, e.g. 3Nm
+  std::string max_duration;             // --max-duration, e.g. 72h
+  // The record policy (ExecuteRequest.record).
+  bool keep_all_telemetry = false;  // --keep-all-telemetry
+  int full_rate_cycles = 0;         // --full-rate-cycles, 0: the server's 100
 };
 
 struct SweepFlags {

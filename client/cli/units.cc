@@ -49,7 +49,12 @@ const QuantityInfo& Info(Quantity quantity) {
       {{"rpm/s", 1.0}, {"rps/s", 60.0}, {"rad/s^2", 30.0 / kPi}, {"rad/s2", 30.0 / kPi}}};
   static const QuantityInfo kTimeMs{"ms", "ms, s, us", {{"ms", 1.0}, {"s", 1e3}, {"us", 1e-3}}};
   static const QuantityInfo kDurationS{
-      "s", "s, ms, min, h", {{"s", 1.0}, {"ms", 1e-3}, {"min", 60.0}, {"h", 3600.0}}};
+      "s",
+      "s, ms, min, h, d",
+      {{"s", 1.0}, {"ms", 1e-3}, {"min", 60.0}, {"h", 3600.0}, {"d", 86400.0}}};
+  static const QuantityInfo kTorque{
+      "N m", "Nm, N m, mNm", {{"nm", 1.0}, {"n m", 1.0}, {"n*m", 1.0}, {"mnm", 1e-3}}};
+  static const QuantityInfo kFraction{"(a fraction)", "%", {{"%", 1e-2}}};
   switch (quantity) {
     case Quantity::kLength:
       return kLength;
@@ -65,6 +70,10 @@ const QuantityInfo& Info(Quantity quantity) {
       return kTimeMs;
     case Quantity::kDurationS:
       return kDurationS;
+    case Quantity::kTorque:
+      return kTorque;
+    case Quantity::kFraction:
+      return kFraction;
   }
   return kLength;  // unreachable: every enumerator is handled above
 }
@@ -119,6 +128,10 @@ std::string BareHint(absl::string_view number, Quantity quantity) {
       return absl::StrCat(number, "rpm/s");
     case Quantity::kTimeMs:
       return absl::StrCat(number, "ms");
+    case Quantity::kTorque:
+      return absl::StrCat(number, "Nm");
+    case Quantity::kFraction:
+      return absl::StrCat(number, "%");
     case Quantity::kDurationS:
       break;
   }
@@ -140,8 +153,10 @@ absl::StatusOr<double> ParseQuantity(absl::string_view text, Quantity quantity) 
       absl::AsciiStrToLower(absl::StripAsciiWhitespace(trimmed.substr(length)));
   if (unit.empty()) {
     // A bare number is ambiguous ("--stroke 4" is 4 m, "--load 40" may be
-    // pounds): only 0 and seconds, the SI durations, go without a unit.
-    if (number == 0.0 || quantity == Quantity::kDurationS) return number;
+    // pounds): only 0, seconds (the SI durations) and fractions go without a unit.
+    if (number == 0.0 || quantity == Quantity::kDurationS || quantity == Quantity::kFraction) {
+      return number;
+    }
     return absl::InvalidArgumentError(absl::StrCat("'", text, "': no unit; did you mean ",
                                                    BareHint(trimmed, quantity),
                                                    "? (units: ", info.accepted, ")"));

@@ -22,7 +22,9 @@ enum class Quantity {
   kSpeed,         // [rpm]: rpm, rps, rad/s
   kAcceleration,  // [rpm/s]: rpm/s, rps/s, rad/s^2, rad/s2
   kTimeMs,        // [ms]: ms, s, us
-  kDurationS,     // [s]: s, ms, min, h
+  kDurationS,     // [s]: s, ms, min, h, d
+  kTorque,        // [N m]: Nm, N m, mNm
+  kFraction,      // [-]: %, or a bare fraction (0.05 is 5 %)
 };
 
 // Returns the canonical unit of `quantity` ("m", "kg", "Hz", ...).

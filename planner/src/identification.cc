@@ -173,11 +173,26 @@ absl::StatusOr<IdentificationResult> IdentifyDrive(const Telemetry& telemetry,
   // (the window's fit is linear in w, so the unit is applied after it).
   const int inner = n - 2 * h;
   Eigen::ArrayXd speed(inner), accel(inner);
+  // The sampling step [s]: the median of up to 4096 steps spread over the
+  // run. A window whose span is more than 1.5 times its samples' worth of
+  // steps spans a gap, and is left out.
+  std::vector<double> steps;
+  const int stride = std::max(1, (n - 1) / 4096);
+  for (int i = 1; i < n; i += stride) steps.push_back(telemetry.time_s[i] - telemetry.time_s[i - 1]);
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  const double max_window_span_s = 1.5 * 2 * h * steps[steps.size() / 2];
+  std::vector<bool> across_gap(inner, false);
   constexpr int kSamplesPerCancelCheck = 1 << 15;
   const auto cancelled = [&] { return options.cancelled && options.cancelled(); };
   for (int i = h; i < n - h; ++i) {
     if ((i - h) % kSamplesPerCancelCheck == 0 && cancelled()) {
       return absl::CancelledError("identification: cancelled while smoothing");
+    }
+    if (telemetry.time_s[i + h] - telemetry.time_s[i - h] > max_window_span_s) {
+      across_gap[i - h] = true;
+      speed[i - h] = 0.0;
+      accel[i - h] = 0.0;
+      continue;
     }
     const LocalFit fit = FitQuadratic(telemetry.time_s, velocity, i, h);
     speed[i - h] = fit.value * to_rad;
@@ -193,7 +208,9 @@ absl::StatusOr<IdentificationResult> IdentifyDrive(const Telemetry& telemetry,
   std::vector<bool> in_use(inner, false);
   int m = 0;
   for (int k = 0; k < inner; ++k) {
-    if (std::fabs(speed[k]) >= result.speed_threshold_rad_s && speed[k] != 0.0) {
+    if (across_gap[k]) {
+      ++result.samples_across_gaps;
+    } else if (std::fabs(speed[k]) >= result.speed_threshold_rad_s && speed[k] != 0.0) {
       in_use[k] = true;
       ++m;
     } else {

@@ -9,6 +9,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "shuttle/server/motion/axis_calibration.h"
 #include "shuttle/server/motion/execution_steps.h"
@@ -25,6 +26,11 @@ namespace {
 constexpr absl::Duration kBatchPeriod = absl::Milliseconds(20);
 constexpr size_t kMaxBatchSamples = 2000;
 constexpr absl::Duration kStoreWait = absl::Milliseconds(3);
+// A motion that closes no cycle in kStallPeriods predicted periods (and at
+// least kMinStallS [s]) of motion is stopped as stalled.
+constexpr double kStallPeriods = 20.0;
+constexpr double kMinStallS = 10.0;
+constexpr absl::Duration kStopEscalation = absl::Seconds(5);
 // [s] How long a simulation paced by its reader waits for room in the record
 // queue before the disk counts as stalled.
 constexpr double kPacedRecordWaitS = 10.0;
@@ -75,22 +81,58 @@ absl::StatusOr<ExecutionSummary> Replay(ServiceContext& context, const std::stri
   return summary;
 }
 
+// The decimation of the axis's samples to the request's telemetry rate.
+int DecimationOf(const ExecutionRequest& request, double axis_hz) {
+  return request.telemetry_hz > 0.0
+             ? std::max(1, static_cast<int>(std::lround(axis_hz / request.telemetry_hz)))
+             : 1;
+}
+
 // UNAVAILABLE when the run database's disk has less than kMinFreeRecordBytes
 // free: a record that cannot grow would stop the motion at once, or let it
-// run unrecorded.
-absl::Status CheckRoomForRecord(RunStore& runs) {
+// run unrecorded. FAILED_PRECONDITION, naming both numbers, when the record
+// the run would write (its cycles, or as many as its duration limit allows
+// at the prediction's upper band, under its record policy) does not fit in
+// what is free less that reserve.
+absl::Status CheckRoomForRecord(RunStore& runs, const ExecutionRequest& request,
+                                const PreparedMotion& motion) {
   SHUTTLE_ASSIGN_OR_RETURN(const uint64_t free_bytes, runs.FreeBytes());
-  if (free_bytes >= kMinFreeRecordBytes) return absl::OkStatus();
-  return absl::UnavailableError(absl::StrCat(
-      "storage: the run database's disk (", runs.directory(), ") has ", free_bytes,
-      " bytes free, less than the ", kMinFreeRecordBytes,
-      " a run needs to start; nothing moves until it has room"));
+  if (free_bytes < kMinFreeRecordBytes) {
+    return absl::UnavailableError(absl::StrCat(
+        "storage: the run database's disk (", runs.directory(), ") has ", free_bytes,
+        " bytes free, less than the ", kMinFreeRecordBytes,
+        " a run needs to start; nothing moves until it has room"));
+  }
+  const double rate_hz = std::max(motion.prediction.predicted_cycle_hz_high,
+                                  motion.prediction.predicted_cycle_hz);
+  if (!(rate_hz > 0.0)) return absl::OkStatus();
+  int64_t cycles = request.cycles;
+  if (request.stop_if.max_duration_s > 0.0) {
+    cycles = std::min<int64_t>(
+        cycles, static_cast<int64_t>(std::ceil(request.stop_if.max_duration_s * rate_hz)) + 1);
+  }
+  const double sample_hz = motion.axis_hz / DecimationOf(request, motion.axis_hz);
+  const double needed_bytes =
+      EstimateRecordBytes(request.record, cycles, sample_hz / rate_hz, sample_hz);
+  const double room_bytes = static_cast<double>(free_bytes - kMinFreeRecordBytes);
+  if (needed_bytes <= room_bytes) return absl::OkStatus();
+  return absl::FailedPreconditionError(absl::StrFormat(
+      "cycles = %d: the record of %d cycles at %.4g Hz needs about %.4g MB (%.0f B a cycle "
+      "row, %.0f B a kept sample, record policy %s), and the run database's disk (%s) has "
+      "%.4g MB free past the %.4g MB reserve; that fits about %.4g hours: free space, run "
+      "fewer cycles or set stop_if.max_duration_s",
+      request.cycles, cycles, rate_hz, needed_bytes / 1e6, kCycleRowBytes, kSampleBytes,
+      request.record.keep_all_telemetry ? "keep_all_telemetry" : "sparse",
+      runs.directory(), room_bytes / 1e6, kMinFreeRecordBytes / 1e6,
+      HoursOfRecording(request.record, room_bytes, rate_hz, sample_hz)));
 }
 
 absl::Status ValidateExecution(const ExecutionRequest& request, double axis_hz) {
-  if (request.cycles < 1 || request.cycles > 1000000) {
-    return base::InvalidField("cycles", request.cycles, "must be in [1, 1000000]");
+  if (request.cycles < 1 || request.cycles > kMaxCycles) {
+    return base::InvalidField("cycles", request.cycles,
+                              absl::StrCat("must be in [1, ", kMaxCycles, "]"));
   }
+  SHUTTLE_RETURN_IF_ERROR(ValidateRecordPolicy(request.record));
   if (!(request.telemetry_hz == 0.0 ||
         (request.telemetry_hz >= 1.0 && request.telemetry_hz <= axis_hz))) {
     return base::InvalidField("telemetry_hz", request.telemetry_hz,
@@ -182,6 +224,8 @@ absl::StatusOr<PreparedMotion> PrepareMotion(ServiceContext& context,
     return FromRequest(prediction.status(), {{"vendor_settings.timing", "vendor_settings"}});
   }
   m.prediction = *std::move(prediction);
+  SHUTTLE_RETURN_IF_ERROR(ValidateStopConditions(
+      request.stop_if, axis_hz / DecimationOf(request, axis_hz), m.prediction.predicted_cycle_hz));
   return m;
 }
 
@@ -197,23 +241,37 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
   MotionTrace trace(motion.before.last.position_m,
                     planner::CountsToStroke(stage, request.settings.distance_counts));
   trace.stream_alive = stream_alive;
-  const int decimate =
-      request.telemetry_hz > 0.0
-          ? std::max(1, static_cast<int>(std::lround(motion.axis_hz / request.telemetry_hz)))
-          : 1;
+  const int decimate = DecimationOf(request, motion.axis_hz);
+  // The record keeps what its policy says of the decimated samples; the
+  // stream carries them all.
+  TelemetryKeeper keeper(request.record, motion.axis_hz / decimate);
+  StopConditionWatch limits(request.stop_if);
+  // [s] Motion time with no cycle closed after which the axis counts as
+  // stalled (a worn stage whose servo cannot reach its target's window
+  // never reports the move done): always checked, as no one may watch.
+  const double predicted_period_s =
+      motion.prediction.predicted_cycle_hz > 0 ? 1.0 / motion.prediction.predicted_cycle_hz : 1.0;
+  const double stall_s = std::max(kMinStallS, kStallPeriods * predicted_period_s);
+  double last_cycle_end_s = 0.0;  // [s] motion time of the last cycle closed
   // An axis paced by its reader (a simulation) waits for a slow disk; real
   // motion never does.
   const absl::Duration wait_for_room = axis.Describe().capabilities.paced_by_reader
                                            ? absl::Seconds(kPacedRecordWaitS)
                                            : absl::ZeroDuration();
   std::vector<hal::AxisSample> samples;
-  std::vector<hal::AxisSample> batch;  // the kept (decimated) samples of one read
+  std::vector<hal::AxisSample> batch;  // the decimated samples of one read: the stream's
+  std::vector<hal::AxisSample> kept;   // what the record keeps of them (and of its ring)
   std::vector<CycleCompleted> rows;    // the cycles that one read closed
-  int64_t sample_index = 0;  // samples kept (queued for the record, and streamed)
+  int64_t stream_index = 0;  // samples decimated (streamed)
+  int64_t record_index = 0;  // samples the record keeps
   int64_t seen = 0;          // samples read from the axis
   const auto stream_stored = [&] { StreamStored(*recording, sink, trace); };
+  absl::Time stop_asked_at = absl::InfiniteFuture();
+  hal::StopKind escalation = hal::StopKind::kRamp;
   const auto stop_axis = [&](StopReason reason, std::string detail) {
     if (trace.stop.has_value()) return;
+    // A stop is an event: the record keeps the window before and after it.
+    keeper.MarkEvent(kept);
     // A stop the axis refuses is said in the summary; the loop goes on
     // reading until the axis reports it no longer moves.
     if (absl::Status stopped = axis.Stop(hal::StopKind::kRamp); !stopped.ok()) {
@@ -221,6 +279,45 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
       absl::StrAppend(&detail, "; the stop failed: ", stopped.message());
     }
     trace.stop = StopOutcome{reason, std::move(detail)};
+    stop_asked_at = absl::Now();
+  };
+  // A stop the axis does not finish in kStopEscalation is made abrupt, and
+  // after twice that an e-stop: an unwatched run never hangs in its stop.
+  const auto escalate_stop = [&] {
+    if (!trace.stop.has_value() || escalation == hal::StopKind::kEStop) return;
+    const absl::Duration since = absl::Now() - stop_asked_at;
+    const hal::StopKind next = since > 2 * kStopEscalation ? hal::StopKind::kEStop
+                               : since > kStopEscalation   ? hal::StopKind::kAbrupt
+                                                           : escalation;
+    if (next == escalation) return;
+    escalation = next;
+    spdlog::warn("run {}: the axis has not stopped {} after the stop; stopping it {}", run_id,
+                 absl::FormatDuration(since),
+                 next == hal::StopKind::kEStop ? "with an e-stop" : "abruptly");
+    if (absl::Status stopped = axis.Stop(next); !stopped.ok()) {
+      spdlog::error("run {}: stopping the axis: {}", run_id, stopped.ToString());
+    }
+  };
+  const auto stop_at_limit = [&](const LimitCrossed& crossed) {
+    if (trace.stop.has_value()) return;
+    trace.limit = crossed;
+    stop_axis(StopReason::kLimit, DescribeLimit(crossed));
+  };
+  // Queues the record's part of the stream decided since the last call.
+  int64_t recorded_through = 0;  // the stream's samples before this are queued
+  const auto record = [&] {
+    const int64_t first = record_index;
+    record_index += static_cast<int64_t>(kept.size());
+    const RecordWriter::StreamSpan span{recorded_through, keeper.decided_through()};
+    recorded_through = span.end;
+    // Queued for the record (the writer's thread puts it in the record's
+    // wire form); a write that cannot keep up or fails stops the motion:
+    // no motion goes on unrecorded.
+    const absl::Status queued = context.records->Append(recording, first, std::move(kept),
+                                                        std::move(rows), span, wait_for_room);
+    kept = {};
+    rows = {};
+    return queued;
   };
 
   while (true) {
@@ -253,52 +350,68 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
       if (std::optional<CycleCompleted> row = trace.cycles.Add(s); row.has_value()) {
         if (trace.stream_alive) trace.stream_alive = sink.Send(*row);
         rows.push_back(*row);
+        last_cycle_end_s = s.time_s;
+        if (std::optional<LimitCrossed> crossed = limits.Check(*row)) stop_at_limit(*crossed);
       }
       if (seen++ % decimate != 0) continue;
+      keeper.Add(s, stream_index + static_cast<int64_t>(batch.size()), trace.cycles.rows() + 1,
+                 kept);
       batch.push_back(s);
     }
-    if (!batch.empty() || !rows.empty()) {
-      const int64_t first = sample_index;
-      sample_index += static_cast<int64_t>(batch.size());
-      if (request.stream_telemetry && trace.stream_alive) {
-        trace.unstored.push_back(TelemetryBatch{first, batch});  // the record takes `batch`
+    if (!samples.empty()) {
+      if (std::optional<LimitCrossed> crossed =
+              limits.CheckDuration(samples.back().time_s, trace.cycles.rows() + 1)) {
+        stop_at_limit(*crossed);
       }
-      // Queued for the record (the writer's thread puts it in the record's
-      // wire form); a write that cannot keep up or fails stops the motion:
-      // no motion goes on unrecorded.
-      if (absl::Status queued = context.records->Append(recording, first, std::move(batch),
-                                                         std::move(rows), wait_for_room);
-          !queued.ok()) {
-        stop_axis(StopReason::kStorage, std::string(queued.message()));
+      if (samples.back().time_s - last_cycle_end_s > stall_s) {
+        stop_axis(StopReason::kError,
+                  absl::StrFormat("the axis stalled: no cycle closed in %.3g s of motion after "
+                                  "cycle %d (%.3g s predicted a cycle)",
+                                  samples.back().time_s - last_cycle_end_s, trace.cycles.rows(),
+                                  predicted_period_s));
+      }
+    }
+    if (!batch.empty() || !rows.empty() || !kept.empty()) {
+      const int64_t first = stream_index;
+      stream_index += static_cast<int64_t>(batch.size());
+      if (request.stream_telemetry && trace.stream_alive && !batch.empty()) {
+        trace.unstored.push_back(TelemetryBatch{first, std::move(batch)});
       }
       batch = {};
-      rows = {};
+      if (absl::Status queued = record(); !queued.ok()) {
+        stop_axis(StopReason::kStorage, std::string(queued.message()));
+      }
       // A healthy disk stores a batch in about a millisecond: give it that
       // long, so the stream lags the axis by no more than it must.
-      recording->WaitStored(sample_index, kStoreWait);
+      recording->WaitStored(recorded_through, kStoreWait);
     }
     stream_stored();
+    escalate_stop();
     trace.final_status = axis.ReadStatus();
     // Until the backend says the motion ended, not merely that the state
     // left kMoving: an e-stop or a fault latches while the stage still
     // brakes, and its last samples and cycles belong to the record.
     if (!trace.final_status.motion_running && samples.empty()) break;
   }
-  // The last cycle, closed by the motion's end once the axis counts it.
+  // The motion's end is an event (the window before it is kept), and it
+  // closes the last cycle once the axis counts it.
+  keeper.MarkEvent(kept);
   if (std::optional<CycleCompleted> last =
           trace.cycles.Finish(trace.final_status.completed_cycles)) {
     if (trace.stream_alive) trace.stream_alive = sink.Send(*last);
-    if (absl::Status queued =
-            context.records->Append(recording, sample_index, {}, {*last}, wait_for_room);
-        !queued.ok()) {
-      spdlog::error("run {}: the last cycle's row: {}", run_id, std::string(queued.message()));
+    rows.push_back(*last);
+  }
+  trace.events = keeper.events();
+  if (!kept.empty() || !rows.empty() || recorded_through < keeper.decided_through()) {
+    if (absl::Status queued = record(); !queued.ok()) {
+      spdlog::error("run {}: the record's last part: {}", run_id, std::string(queued.message()));
     }
   }
   return trace;
 }
 
 void StreamStored(const RecordWriter::Recording& recording, EventSink& sink, MotionTrace& trace) {
-  const int64_t stored = recording.stored_samples();
+  const int64_t stored = recording.stored_stream();
   while (!trace.unstored.empty()) {
     const TelemetryBatch& t = trace.unstored.front();
     const int64_t count = static_cast<int64_t>(t.samples.size());
@@ -349,6 +462,7 @@ void FinishSummary(const MotionTrace& trace, const StopOutcome& outcome,
   summary.telemetry_dropped = status.telemetry_dropped;
   summary.axis_state = status.state;
   summary.alerts = status.alerts;
+  if (outcome.reason == StopReason::kLimit) summary.limit = trace.limit;
 }
 
 absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
@@ -372,7 +486,7 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
   hal::Axis& axis = *motion.lease->axis;
   const planner::VendorPrediction& prediction = motion.prediction;
   // Nothing moves that its record cannot follow.
-  SHUTTLE_RETURN_IF_ERROR(CheckRoomForRecord(*context.runs));
+  SHUTTLE_RETURN_IF_ERROR(CheckRoomForRecord(*context.runs, request, motion));
 
   const std::string run_id = NewRunId();
   ExecutionSummary summary;
@@ -469,6 +583,8 @@ absl::Status StatusOfSummary(const ExecutionSummary& summary) {
       return absl::FailedPreconditionError(absl::StrCat("e-stop: ", detail));
     case StopReason::kInterrupted:
       return absl::AbortedError(absl::StrCat("interrupted: ", detail));
+    case StopReason::kLimit:
+      return absl::AbortedError(absl::StrCat("stopped by a limit: ", detail));
     case StopReason::kFault:
       // A drive that no longer answers is unavailable (retry once it is
       // back); any other fault is the axis's state to clear.

@@ -8,6 +8,8 @@
 
 #include "absl/status/statusor.h"
 #include "shuttle/server/motion/execution_types.h"
+#include "shuttle/server/motion/record_policy.h"
+#include "shuttle/server/motion/stop_conditions.h"
 #include "shuttle/server/service_context.h"
 #include "shuttle/planner/vendor.h"
 
@@ -38,6 +40,10 @@ inline constexpr size_t kMaxIdempotencyKeyBytes = 256;
 // [s] How long a motion waits, after it has ended, for its record to close.
 inline constexpr double kCloseWaitS = 2.0;
 
+// The most cycles a run may ask for (a run may also be bounded by duration:
+// StopConditions::max_duration_s).
+inline constexpr int kMaxCycles = 1000000000;
+
 // [bytes] Free space the run database's disk must have for a run to start.
 inline constexpr uint64_t kMinFreeRecordBytes = 256 * 1024;
 
@@ -63,6 +69,8 @@ struct ExecutionRequest {
   // The axes' Stop counts when the request arrived: a Stop since then
   // refuses the motion before it moves (it ends STOPPED).
   StopSnapshot stops_at_arrival;
+  RecordPolicy record;      // the raw telemetry the record keeps
+  StopConditions stop_if;   // the limits checked at every cycle
 };
 
 // Returns `settings` with the drive timing they leave unset taken from the
@@ -74,8 +82,9 @@ planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
                                        std::optional<double> correction_ms = std::nullopt);
 
 // Runs the motion: refuses (ABORTED busy, FAILED_PRECONDITION faulted or
-// e-stopped, INVALID_ARGUMENT / OUT_OF_RANGE bad settings, UNAVAILABLE when
-// the record cannot be created or its disk is nearly full) before anything
+// e-stopped or a record that would not fit on its disk, INVALID_ARGUMENT /
+// OUT_OF_RANGE bad settings, record policy or stop conditions, UNAVAILABLE
+// when the record cannot be created or its disk is nearly full) before anything
 // moves; otherwise records the run, moves, streams, and returns the summary,
 // recorded too, however the motion ends. A replayed idempotency key returns
 // the recorded run without moving (an interrupted one with stop reason

@@ -4,9 +4,11 @@
 //   PrepareMotion   lease the axis, check the settings against it, enable
 //                   it, predict the rate: nothing is recorded or moves yet
 //   (the record)    RunExecution creates the run record, then starts the move
-//   StreamMotion    read telemetry until the axis stops: record every
-//                   batch, stream what is stored, meter the cycles, stop the
-//                   axis on a cancel, deadline, shutdown or a failing disk
+//   StreamMotion    read telemetry until the axis stops: record what the
+//                   record policy keeps and every cycle's row, stream what
+//                   is stored, check the stop conditions at every cycle,
+//                   stop the axis on a limit, cancel, deadline, shutdown or
+//                   a failing disk
 //   EndOfMotion     why it ended, from the loop's own reason and the axis
 //   FinishSummary   the measured half of the summary
 #pragma once
@@ -60,6 +62,8 @@ struct MotionTrace {
   // A motion out from `start_m` [m] by `stroke_m` [m] and back.
   MotionTrace(double start_m, double stroke_m) : cycles(start_m, stroke_m) {}
   std::optional<StopOutcome> stop;  // set when the loop asked the axis to stop
+  std::optional<LimitCrossed> limit;  // the stop condition that stopped it, if one did
+  int64_t events = 0;  // events whose windows the record kept (the end included)
   hal::AxisStatus final_status;     // the axis once its motion ended
   CycleReducer cycles;  // the cycles' rows, streamed and recorded as they close
   double max_following_error_m = 0.0;  // [m] |commanded - measured|

@@ -28,6 +28,7 @@ enum class StopReason {
   kStorage,   // the run record could not be written
   kError,     // anything else (the detail says what)
   kInterrupted,  // the server stopped while it ran (found in its record)
+  kLimit,        // a stop condition crossed (ExecutionSummary::limit)
 };
 
 // The reason's label, as the wire's StopReason labels it (enum_label.h):
@@ -45,6 +46,7 @@ inline const char* StopReasonLabel(StopReason reason) {
     case StopReason::kStorage: return "storage";
     case StopReason::kError: return "error";
     case StopReason::kInterrupted: return "interrupted";
+    case StopReason::kLimit: return "limit";
   }
   return "unspecified";
 }
@@ -98,6 +100,18 @@ struct CycleCompleted {
   uint32_t alerts = 0;                 // hal::AxisAlert bits seen in the cycle
 };
 
+// The stop condition that ended a motion (motion/stop_conditions.h).
+struct LimitCrossed {
+  std::string limit;  // the condition's field: "rate_drift_fraction", "max_duration_s", ...
+  double value = 0.0;  // what was measured, in the field's unit
+  double bound = 0.0;  // the condition's value
+  int64_t cycle = 0;   // the cycle whose row crossed it (the one in progress for a duration)
+  // For a rate drift: the two windows' mean rates [Hz] and their length.
+  double baseline_hz = 0.0;
+  double recent_hz = 0.0;
+  int64_t window_cycles = 0;
+};
+
 // How a motion went: predicted against measured, and how it ended.
 struct ExecutionSummary {
   std::string run_id;
@@ -121,6 +135,7 @@ struct ExecutionSummary {
   uint32_t alerts = 0;                       // hal::AxisAlert bits, after the run
   std::string record_error;                  // set when the record could not be written in full
   planner::VendorSettings vendor_settings;   // what ran, with the timing predicted with
+  std::optional<LimitCrossed> limit;          // set when stop_reason is kLimit
 };
 
 // One event of a running motion, in the order a client sees them: accepted,

@@ -27,16 +27,22 @@ int64_t RecordWriter::Recording::stored_cycles() const {
   return stored_cycles_;
 }
 
+int64_t RecordWriter::Recording::stored_stream() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stored_stream_;
+}
+
 absl::Status RecordWriter::Recording::error() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return error_;
 }
 
-bool RecordWriter::Recording::WaitStored(int64_t samples, absl::Duration max_wait) const {
+bool RecordWriter::Recording::WaitStored(int64_t stream_samples, absl::Duration max_wait) const {
   std::unique_lock<std::mutex> lock(mutex_);
-  stored_cv_.wait_for(lock, absl::ToChronoNanoseconds(max_wait),
-                      [&] { return stored_samples_ >= samples || write_failed_; });
-  return stored_samples_ >= samples;
+  stored_cv_.wait_for(lock, absl::ToChronoNanoseconds(max_wait), [&] {
+    return stored_stream_ >= stream_samples || write_failed_ || first_refused_ != INT64_MAX;
+  });
+  return stored_stream_ >= stream_samples;
 }
 
 
@@ -67,7 +73,7 @@ std::shared_ptr<RecordWriter::Recording> RecordWriter::Begin(const std::string& 
 
 absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, int64_t first_index,
                                   std::vector<hal::AxisSample> batch,
-                                  std::vector<CycleCompleted> cycles,
+                                  std::vector<CycleCompleted> cycles, StreamSpan stream,
                                   absl::Duration wait_for_room) {
   if (absl::Status failed = recording->error(); !failed.ok()) return failed;
   {
@@ -91,13 +97,14 @@ absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, i
       // without holes.
       std::lock_guard<std::mutex> record_lock(recording->mutex_);
       if (recording->error_.ok()) recording->error_ = behind;
-      recording->first_refused_ = std::min(recording->first_refused_, first_index);
+      recording->first_refused_ = std::min(recording->first_refused_, stream.first);
       recording->stored_cv_.notify_all();
       return behind;
     }
     Item item;
     item.recording = recording;
     item.first_index = first_index;
+    item.stream = stream;
     item.batch = std::move(batch);
     item.cycles = std::move(cycles);
     queue_.push_back(std::move(item));
@@ -126,7 +133,7 @@ absl::Status RecordWriter::Close(const std::shared_ptr<Recording>& recording,
     // Cut the record at what is stored now: the batches still queued are
     // not written, and the close, once the disk takes it, leaves exactly
     // this count, so the summary given now and the record agree.
-    recording->first_refused_ = std::min(recording->first_refused_, recording->stored_samples_);
+    recording->first_refused_ = std::min(recording->first_refused_, recording->stored_stream_);
     return absl::DeadlineExceededError(absl::StrCat(
         "run store: closing run ", recording->run_id(), " still waits for the disk after ",
         absl::FormatDuration(wait)));
@@ -139,16 +146,20 @@ void RecordWriter::Write(Item& item) {
   if (!item.close) {
     {
       std::lock_guard<std::mutex> lock(r.mutex_);
-      if (r.write_failed_ || item.first_index >= r.first_refused_) return;  // past a gap
+      if (r.write_failed_ || item.stream.first >= r.first_refused_) return;  // past a gap
     }
-    absl::Status written =
-        store_.AppendTelemetry(r.run_id(), item.first_index, item.batch, item.cycles);
+    // A part the policy kept nothing of, closing no cycle, needs no disk.
+    absl::Status written = item.batch.empty() && item.cycles.empty()
+                               ? absl::OkStatus()
+                               : store_.AppendTelemetry(r.run_id(), item.first_index, item.batch,
+                                                        item.cycles);
     std::lock_guard<std::mutex> lock(r.mutex_);
     if (written.ok()) {
       // A batch the record was cut before while it was being written does
       // not count (the close removes its rows).
-      if (item.first_index < r.first_refused_) {
+      if (item.stream.first < r.first_refused_) {
         r.stored_samples_ = item.first_index + static_cast<int64_t>(item.batch.size());
+        r.stored_stream_ = std::max(r.stored_stream_, item.stream.end);
         if (!item.cycles.empty()) r.stored_cycles_ = item.cycles.back().cycle;
       }
     } else {
@@ -192,7 +203,13 @@ void RecordWriter::Write(Item& item) {
 }
 
 void RecordWriter::Work() {
+  auto free_read_at = std::chrono::steady_clock::time_point{};
   while (true) {
+    // The disk's free space, for whoever asks without touching the disk.
+    if (const auto now = std::chrono::steady_clock::now(); now - free_read_at >= kCloseRetryPeriod) {
+      store_.FreeBytes().IgnoreError();
+      free_read_at = now;
+    }
     Item item;
     {
       std::unique_lock<std::mutex> lock(mutex_);

@@ -31,15 +31,18 @@ class RecordWriter {
    public:
     explicit Recording(std::string run_id) : run_id_(std::move(run_id)) {}
     const std::string& run_id() const { return run_id_; }
-    // Samples on disk so far.
+    // Samples on disk so far (the record's count: the ones its policy kept).
     int64_t stored_samples() const;
+    // The run's stream, in samples, through which every sample the policy
+    // kept is on disk: a stream shows no sample past it.
+    int64_t stored_stream() const;
     // Cycle rows on disk so far.
     int64_t stored_cycles() const;
     // The first failed write of this run (telemetry or close); OK if none.
     absl::Status error() const;
-    // Waits up to `max_wait` until `samples` are stored (or a write failed);
-    // true if they are.
-    bool WaitStored(int64_t samples, absl::Duration max_wait) const;
+    // Waits up to `max_wait` until the stream is stored through sample
+    // `stream_samples` (or a write failed); true if it is.
+    bool WaitStored(int64_t stream_samples, absl::Duration max_wait) const;
 
    private:
     friend class RecordWriter;
@@ -48,10 +51,12 @@ class RecordWriter {
     std::condition_variable closed_cv_;
     mutable std::condition_variable stored_cv_;
     int64_t stored_samples_ = 0;
+    int64_t stored_stream_ = 0;
     int64_t stored_cycles_ = 0;
     absl::Status error_;
     bool write_failed_ = false;  // nothing more of the run is written
-    int64_t first_refused_ = INT64_MAX;  // batches from here on were refused: a gap
+    // Stream samples from here on were refused or cut: nothing from there is written.
+    int64_t first_refused_ = INT64_MAX;
     std::optional<absl::Status> closed_;  // the close's outcome, once written or failed
   };
 
@@ -65,16 +70,22 @@ class RecordWriter {
 
   std::shared_ptr<Recording> Begin(const std::string& run_id);
 
-  // Queues a batch of samples numbered from `first_index`, and the rows of
-  // the cycles they closed (in one transaction), waiting up to
+  // Queues the record's part of the stream's samples [stream_first,
+  // stream_end): the `batch` its policy keeps, numbered in the record from
+  // `first_index`, and the rows of the cycles they closed (in one
+  // transaction; a part with neither only moves stored_stream), waiting up to
   // `wait_for_room` while the queue is full or its oldest batch has waited
   // `max_lag`. Not OK, with nothing queued, when an earlier write of this
   // run failed (that error) or there is still no room (UNAVAILABLE): the
   // motion must then stop. So a motion runs unrecorded for at most about
   // `max_lag`, whatever the queue's size.
+  struct StreamSpan {
+    int64_t first = 0;  // the stream's first sample in this part
+    int64_t end = 0;    // one past its last
+  };
   absl::Status Append(const std::shared_ptr<Recording>& recording, int64_t first_index,
                       std::vector<hal::AxisSample> batch, std::vector<CycleCompleted> cycles,
-                      absl::Duration wait_for_room = absl::ZeroDuration());
+                      StreamSpan stream, absl::Duration wait_for_room = absl::ZeroDuration());
 
   // Queues the run's close after its batches (the summary's
   // telemetry_samples becomes the stored count, the cycle rows the stored ones; the run's state follows its
@@ -91,7 +102,8 @@ class RecordWriter {
  private:
   struct Item {
     std::shared_ptr<Recording> recording;
-    int64_t first_index = 0;
+    int64_t first_index = 0;             // in the record
+    StreamSpan stream;                   // the stream's samples it accounts for
     std::vector<hal::AxisSample> batch;  // stored column by column
     std::vector<CycleCompleted> cycles;  // a row each
     bool close = false;

@@ -189,7 +189,7 @@ constexpr StoredRunState kStoredRunStates[] = {
     {v1::RUN_STATE_RUNNING, "running"},        {v1::RUN_STATE_COMPLETED, "completed"},
     {v1::RUN_STATE_CANCELLED, "cancelled"},    {v1::RUN_STATE_DEADLINE, "deadline"},
     {v1::RUN_STATE_STOPPED, "stopped"},        {v1::RUN_STATE_FAILED, "failed"},
-    {v1::RUN_STATE_INTERRUPTED, "interrupted"}};
+    {v1::RUN_STATE_INTERRUPTED, "interrupted"}, {v1::RUN_STATE_LIMIT, "limit"}};
 
 }  // namespace
 
@@ -297,6 +297,7 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
         absl::StrCat("run store '", path, "': read connection: ", sqlite3_errmsg(store->read_db_)));
   }
   sqlite3_busy_timeout(store->read_db_, 5000);
+  store->FreeBytes().IgnoreError();  // the first figure DescribeStage shows
   return store;
 }
 
@@ -311,7 +312,9 @@ absl::StatusOr<uint64_t> RunStore::FreeBytes() const {
     return absl::UnavailableError(absl::StrCat("run store: the free space of '", directory_,
                                                "' cannot be read: ", std::strerror(errno)));
   }
-  return static_cast<uint64_t>(fs.f_bavail) * fs.f_frsize;
+  const uint64_t free_bytes = static_cast<uint64_t>(fs.f_bavail) * fs.f_frsize;
+  last_free_bytes_.store(free_bytes);
+  return free_bytes;
 }
 
 std::set<std::string> RunStore::Active() {

@@ -3,6 +3,7 @@
 // crash leaves an "interrupted" record, never a hole.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -126,8 +127,12 @@ class RunStore {
   // The directory the database file is in: its disk's free space decides
   // whether a run may start.
   const std::string& directory() const { return directory_; }
-  // [bytes] Free to an unprivileged writer on that disk.
+  // [bytes] Free to an unprivileged writer on that disk (and kept as the
+  // last known figure).
   absl::StatusOr<uint64_t> FreeBytes() const;
+  // [bytes] The figure FreeBytes last read, with no call to the disk (the
+  // writer's thread reads it again every second or so).
+  uint64_t LastFreeBytes() const { return last_free_bytes_.load(); }
 
  private:
   explicit RunStore(sqlite3* db) : db_(db) {}
@@ -146,6 +151,7 @@ class RunStore {
   sqlite3* read_db_ = nullptr;
   std::string open_warning_;
   std::string directory_;
+  mutable std::atomic<uint64_t> last_free_bytes_{0};
   // Runs this process created and has not finished: a "running" record not
   // among them was left by an earlier process.
   std::mutex active_mutex_;

@@ -172,6 +172,8 @@ grpc::ServerWriteReactor<MotionService::Bytes>* MotionService::Execute(Call* cal
         run.telemetry_hz = copy.telemetry_hz();
         run.request_json = ToJson(copy);
         run.idempotency_key = copy.idempotency_key();
+        run.record = FromWire(copy.record());
+        run.stop_if = FromWire(copy.stop_if());
         ExecuteSink sink(reactor);
         absl::StatusOr<ExecutionSummary> summary =
             RunExecution(context, run, sink, reactor.stop_cause());
@@ -254,6 +256,16 @@ absl::Status MotionService::DescribeStageNow(const v1::DescribeStageRequest& req
   if (std::optional<CalibrationRecord> c = LatestCalibration(context_, axis.name)) {
     *response.mutable_calibration() = ToWire(*c);
   }
+  // Free disk as recording time: the default policy, 2 Hz cycles at the
+  // axis's telemetry rate (no disk call: the writer keeps the figure).
+  const uint64_t free_bytes = context_.runs->LastFreeBytes();
+  response.set_record_free_bytes(free_bytes);
+  response.set_record_free_hours(
+      free_bytes > kMinFreeRecordBytes
+          ? HoursOfRecording(RecordPolicy{}, static_cast<double>(free_bytes - kMinFreeRecordBytes),
+                             kReferenceCycleHz,
+                             axis.default_telemetry_hz > 0 ? axis.default_telemetry_hz : 1000.0)
+          : 0.0);
   for (const std::string& name : context_.axes.Names()) response.add_axes(name);
   for (const std::string& name : context_.catalog.MotorNames()) response.add_motors(name);
   for (const std::string& name : context_.catalog.StageNames()) response.add_stages(name);

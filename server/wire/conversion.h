@@ -13,6 +13,8 @@
 #include "absl/status/statusor.h"
 #include "shuttle/server/config/catalog.h"
 #include "shuttle/server/motion/execution_types.h"
+#include "shuttle/server/motion/record_policy.h"
+#include "shuttle/server/motion/stop_conditions.h"
 #include "shuttle/hal/axis.h"
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/full_planner.h"
@@ -64,6 +66,11 @@ ExecutionSummary FromWire(const v1::ExecuteSummary& wire);
 v1::ExecuteEvent ToWire(const ExecutionEvent& event);
 v1::CycleCompleted ToWire(const CycleCompleted& cycle);
 std::vector<v1::TelemetrySample> ToWire(const std::vector<hal::AxisSample>& samples);
+// An ExecuteRequest's record policy and stop conditions, 0 fields set to
+// their defaults (checked by the motion: ValidateRecordPolicy,
+// ValidateStopConditions).
+RecordPolicy FromWire(const v1::RecordPolicy& wire);
+StopConditions FromWire(const v1::StopConditions& wire);
 // The run state a stop reason is recorded as.
 v1::RunState RunStateOf(StopReason reason);
 // Sets the prediction's band, per-move overhead and drive timing on `out`;

@@ -46,6 +46,8 @@ v1::StopReason ToWire(StopReason reason) {
       return v1::STOP_REASON_ERROR;
     case StopReason::kInterrupted:
       return v1::STOP_REASON_INTERRUPTED;
+    case StopReason::kLimit:
+      return v1::STOP_REASON_LIMIT;
   }
   return v1::STOP_REASON_UNSPECIFIED;
 }
@@ -72,6 +74,8 @@ StopReason FromWire(v1::StopReason reason) {
       return StopReason::kError;
     case v1::STOP_REASON_INTERRUPTED:
       return StopReason::kInterrupted;
+    case v1::STOP_REASON_LIMIT:
+      return StopReason::kLimit;
     default:
       return StopReason::kUnspecified;
   }
@@ -107,6 +111,8 @@ v1::RunState RunStateOf(StopReason reason) {
       return v1::RUN_STATE_CANCELLED;
     case StopReason::kInterrupted:
       return v1::RUN_STATE_INTERRUPTED;
+    case StopReason::kLimit:
+      return v1::RUN_STATE_LIMIT;
     default:
       return v1::RUN_STATE_FAILED;
   }
@@ -135,6 +141,13 @@ v1::ExecuteSummary ToWire(const ExecutionSummary& s) {
   w.set_alerts(s.alerts);
   w.set_record_error(s.record_error);
   *w.mutable_vendor_settings() = ToWire(s.vendor_settings);
+  if (s.limit.has_value()) {
+    v1::LimitCrossed& limit = *w.mutable_limit();
+    limit.set_limit(s.limit->limit);
+    limit.set_value(s.limit->value);
+    limit.set_bound(s.limit->bound);
+    limit.set_cycle(static_cast<int32_t>(s.limit->cycle));
+  }
   return w;
 }
 
@@ -161,7 +174,30 @@ ExecutionSummary FromWire(const v1::ExecuteSummary& w) {
   s.alerts = w.alerts();
   s.record_error = w.record_error();
   s.vendor_settings = FromWire(w.vendor_settings());
+  if (w.has_limit()) {
+    s.limit = LimitCrossed{w.limit().limit(), w.limit().value(), w.limit().bound(),
+                           w.limit().cycle()};
+  }
   return s;
+}
+
+RecordPolicy FromWire(const v1::RecordPolicy& w) {
+  RecordPolicy p;
+  p.keep_all_telemetry = w.keep_all_telemetry();
+  p.full_rate_cycles = w.full_rate_cycles() == 0 ? kDefaultFullRateCycles : w.full_rate_cycles();
+  p.event_window_s = w.event_window_s() == 0.0 ? kDefaultEventWindowS : w.event_window_s();
+  return p;
+}
+
+StopConditions FromWire(const v1::StopConditions& w) {
+  StopConditions c;
+  c.max_duration_s = w.max_duration_s();
+  c.rate_drift_fraction = w.rate_drift_fraction();
+  c.drift_baseline_cycles =
+      w.drift_baseline_cycles() == 0 ? kDefaultDriftBaselineCycles : w.drift_baseline_cycles();
+  c.max_following_error_m = w.max_following_error_m();
+  c.max_peak_torque_n_m = w.max_peak_torque_n_m();
+  return c;
 }
 
 std::vector<v1::TelemetrySample> ToWire(const std::vector<hal::AxisSample>& samples) {

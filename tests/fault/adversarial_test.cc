@@ -162,14 +162,18 @@ TEST(Adversarial, FullDiskStopsTheMotionAndRecordsOnlyWhatIsStored) {
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
   // A private mount namespace: the 2 MB tmpfs exists only for this server.
   setenv("SHUTTLE_FULL_DIR", dir.c_str(), 1);
-  ServerProcess server({"--clock", "accelerated"}, dir + "/runs.db",
+  // The run's record fits the disk when it starts (the estimate lets it
+  // in); 2 s into it, a filler inside the namespace takes all that is left.
+  ServerProcess server({"--clock", "realtime"}, dir + "/runs.db",
                        {"unshare", "-m", "sh", "-c",
-                        "mount -t tmpfs -o size=2m tmpfs \"$SHUTTLE_FULL_DIR\" && exec \"$0\" \"$@\""});
+                        "mount -t tmpfs -o size=2m tmpfs \"$SHUTTLE_FULL_DIR\" && "
+                        "{ (sleep 2; cat /dev/zero > \"$SHUTTLE_FULL_DIR/filler\" 2>/dev/null) & } && "
+                        "exec \"$0\" \"$@\""});
   ASSERT_TRUE(server.started());
   auto stub = server.Stub();
   v1::ExecuteSummary summary;
   std::vector<v1::ExecuteEvent> events;
-  const grpc::Status status = ExecuteToEnd(*stub, ReferenceSettingsMove(500), 120, &summary, &events);
+  const grpc::Status status = ExecuteToEnd(*stub, ReferenceSettingsMove(25), 120, &summary, &events);
   std::string run_id;
   int64_t streamed = 0;
   for (const v1::ExecuteEvent& e : events) {
@@ -180,7 +184,7 @@ TEST(Adversarial, FullDiskStopsTheMotionAndRecordsOnlyWhatIsStored) {
   EXPECT_EQ(status.error_code(), grpc::UNAVAILABLE) << status.error_message();
   EXPECT_NE(status.error_message().find("run record"), std::string::npos) << status.error_message();
   EXPECT_EQ(summary.stop_reason(), v1::STOP_REASON_STORAGE);
-  EXPECT_LT(summary.completed_cycles(), 500);
+  EXPECT_LT(summary.completed_cycles(), 25);
   // The count reported is the count stored, and nothing unstored was streamed.
   v1::GetRunRequest get;
   get.set_run_id(run_id);
@@ -195,7 +199,7 @@ TEST(Adversarial, FullDiskStopsTheMotionAndRecordsOnlyWhatIsStored) {
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("telemetry not recorded"), std::string::npos) << text;
   EXPECT_EQ(AxisState(*stub), v1::AXIS_STATE_READY);
-  std::printf("full disk: motion stopped after %d of 500 cycles; %lld samples stored, %lld streamed, "
+  std::printf("full disk: motion stopped after %d of 25 cycles; %lld samples stored, %lld streamed, "
               "summary says %lld; status %s\n",
               summary.completed_cycles(), static_cast<long long>(run.telemetry_size()),
               static_cast<long long>(streamed), static_cast<long long>(summary.telemetry_samples()),
@@ -388,7 +392,9 @@ TEST(Adversarial, IdentifyStopsAtItsDeadline) {
   ASSERT_TRUE(server.started());
   auto stub = server.Stub();
   v1::ExecuteSummary summary;
-  ASSERT_TRUE(ExecuteToEnd(*stub, ReferenceSettingsMove(1500), 120, &summary).ok());
+  v1::ExecuteRequest long_run = ReferenceSettingsMove(1500);
+  long_run.mutable_record()->set_keep_all_telemetry(true);  // a large fit
+  ASSERT_TRUE(ExecuteToEnd(*stub, long_run, 120, &summary).ok());
   ASSERT_GT(summary.telemetry_samples(), 400000);
   v1::IdentifyRequest request;
   request.set_run_id(summary.run_id());

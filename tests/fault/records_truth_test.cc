@@ -67,20 +67,37 @@ TEST(RecordsTruth, AReplayAfterKill9ReturnsTheInterruptedRun) {
   EXPECT_EQ(AxisState(*stub), v1::AXIS_STATE_DISABLED) << "nothing moved again";
 }
 
-// The run database on a 2 MB disk. A run stops when it fills the disk; the
-// next are refused before they move.
+// The run database on a 2 MB disk. A run whose record would not fit is
+// refused before it moves, naming both sizes; a run that fits but whose
+// disk then fills (another writer takes the rest) stops when a write
+// fails; the next are refused before they move.
 TEST(RecordsTruth, AFullDiskMovesNothingUnrecorded) {
   std::string why;
   if (!SmallDisk::Possible(&why)) GTEST_SKIP() << why;
   SmallDisk disk(2048);
   ASSERT_TRUE(disk.ok());
   const std::string log = ::testing::TempDir() + "full-" + std::to_string(getpid()) + ".log";
-  ServerProcess server({"--clock", "accelerated"}, disk.dir() + "/runs.db", {}, log);
+  ServerProcess server({"--clock", "realtime"}, disk.dir() + "/runs.db", {}, log);
   ASSERT_TRUE(server.started());
   auto stub = server.Stub();
-  v1::ExecuteSummary summary;
-  const grpc::Status first = ExecuteToEnd(*stub, ReferenceSettingsMove(500), 120, &summary);
-  EXPECT_EQ(summary.stop_reason(), v1::STOP_REASON_STORAGE) << first.error_message();
+  std::vector<v1::ExecuteEvent> refused_events;
+  v1::ExecuteSummary refused_summary;
+  const grpc::Status too_big =
+      ExecuteToEnd(*stub, ReferenceSettingsMove(500), 60, &refused_summary, &refused_events);
+  EXPECT_EQ(too_big.error_code(), grpc::FAILED_PRECONDITION) << too_big.error_message();
+  EXPECT_NE(too_big.error_message().find("needs about"), std::string::npos) << too_big.error_message();
+  EXPECT_NE(too_big.error_message().find("MB free"), std::string::npos) << too_big.error_message();
+  EXPECT_TRUE(refused_events.empty()) << "nothing accepted, nothing moved";
+  std::printf("full disk: a 500-cycle run refused at acceptance: %s\n",
+              too_big.error_message().c_str());
+
+  BackgroundExecute execute(*stub, ReferenceSettingsMove(25));
+  ASSERT_TRUE(execute.WaitAccepted(10.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  // Another writer takes what is left of the disk.
+  ASSERT_EQ(std::system(("cat /dev/zero > '" + disk.dir() + "/filler' 2>/dev/null; true").c_str()), 0);
+  const v1::ExecuteSummary summary = execute.Join().summary;
+  EXPECT_EQ(summary.stop_reason(), v1::STOP_REASON_STORAGE) << summary.detail();
   int next_moved = 0;
   int64_t next_samples = 0;
   std::string next_status;
@@ -96,9 +113,9 @@ TEST(RecordsTruth, AFullDiskMovesNothingUnrecorded) {
     EXPECT_EQ(s.error_code(), grpc::UNAVAILABLE) << s.error_message();
     EXPECT_NE(s.error_message().find("storage"), std::string::npos) << s.error_message();
   }
-  std::printf("full disk: the first run stopped (%s) after %d cycles; the next two 5-cycle runs: "
+  std::printf("full disk: the 25-cycle run stopped (%s) after %d cycles; the next two 5-cycle runs: "
               "%d accepted, %lld samples recorded; last status: %s\n",
-              first.error_message().c_str(), summary.completed_cycles(), next_moved,
+              summary.detail().c_str(), summary.completed_cycles(), next_moved,
               static_cast<long long>(next_samples), next_status.c_str());
   EXPECT_EQ(next_moved, 0);
 }
@@ -118,7 +135,8 @@ TEST(RecordsTruth, AServerStartsOnAFullDiskAndRefusesMotion) {
     ServerProcess server({"--clock", "realtime"}, db, {}, log);
     ASSERT_TRUE(server.started());
     auto stub = server.Stub();
-    BackgroundExecute execute(*stub, ReferenceSettingsMove(1000));
+    // A run whose record fits the 2 MB disk (the estimate refuses more).
+    BackgroundExecute execute(*stub, ReferenceSettingsMove(5));
     ASSERT_TRUE(execute.WaitAccepted(10.0));
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     server.Signal(SIGKILL);

@@ -53,3 +53,8 @@ shuttle_add_gtest(integration_cycle_rows_test integration SOURCES cycle_rows_tes
   LIBS shuttle_server_process absl::strings GTest::gtest_main)
 target_compile_definitions(integration_cycle_rows_test PRIVATE SHUTTLECTL_PATH="$<TARGET_FILE:shuttlectl>")
 add_dependencies(integration_cycle_rows_test shuttlectl)
+
+shuttle_add_gtest(integration_long_run_test integration SOURCES long_run_test.cc
+  LIBS shuttle_server_process shuttle_server_core absl::strings GTest::gtest_main)
+target_compile_definitions(integration_long_run_test PRIVATE SHUTTLECTL_PATH="$<TARGET_FILE:shuttlectl>")
+add_dependencies(integration_long_run_test shuttlectl)

@@ -75,6 +75,8 @@ class IdentifyTest : public SharedServerTest<IdentifyTest> {
     v1::ExecuteRequest request;
     *request.mutable_plan() = plan;
     request.set_cycles(cycles);
+    // Identify fits raw samples: these runs keep all of theirs.
+    request.mutable_record()->set_keep_all_telemetry(true);
     v1::ExecuteSummary summary;
     const grpc::Status status = ExecuteToEnd(*stub_, request, 120, &summary);
     EXPECT_TRUE(status.ok()) << status.error_message();

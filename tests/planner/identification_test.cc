@@ -73,6 +73,32 @@ TEST(Identification, RecoversExactParametersWithoutNoise) {
   EXPECT_EQ(fit->samples_used + fit->samples_below_speed, 10000 - 2 * 5);
 }
 
+// A sparse record keeps some stretches of a run, not all: the windows that
+// span a gap between two kept stretches are left out, and the fit is the
+// one of the stretches alone. Without that, a window across the gap fits
+// one quadratic to two moments seconds apart and the fit is garbage.
+TEST(Identification, WindowsAcrossAGapInTheSamplesAreLeftOut) {
+  const TrueDrive d;
+  const Telemetry whole = MultiSine(d, 1000.0, 10.0, 0.0, 0.0, 1);
+  Telemetry sparse;
+  for (size_t i = 0; i < whole.time_s.size(); ++i) {
+    if (i >= 3000 && i < 7000) continue;  // 4 s missing
+    sparse.time_s.push_back(whole.time_s[i]);
+    sparse.torque_n_m.push_back(whole.torque_n_m[i]);
+    sparse.velocity.push_back(whole.velocity[i]);
+  }
+  IdentificationOptions options;
+  options.half_window = 5;
+  const auto fit = IdentifyDrive(sparse, options);
+  ASSERT_TRUE(fit.ok()) << fit.status();
+  EXPECT_EQ(fit->samples_across_gaps, 2 * 5);  // the 10 centres whose window spans it
+  EXPECT_TRUE(NearRelative(fit->inertia.value, d.inertia, 1.5e-3)) << fit->inertia.value;
+  EXPECT_TRUE(NearRelative(fit->viscous.value, d.viscous, 1e-4)) << fit->viscous.value;
+  EXPECT_TRUE(NearRelative(fit->coulomb.value, d.coulomb, 2e-3)) << fit->coulomb.value;
+  EXPECT_EQ(fit->samples_used + fit->samples_below_speed + fit->samples_across_gaps,
+            6000 - 2 * 5);
+}
+
 TEST(Identification, RecoversParametersFromNoisyTelemetryWithinItsIntervals) {
   // Torque noise 0.05 N m (1 % of peak), speed noise 0.2 rad/s, 1 kHz for
   // 10 s. A short window (h = 5) keeps the smoothing bias in alpha (7e-4 of

@@ -145,6 +145,7 @@ TEST(WireEnums, ASummaryReadsBackFromItsRecordFieldForField) {
   s.vendor_settings.distance_counts = 51200;
   s.vendor_settings.vel_limit_rpm = 2394;
   s.vendor_settings.acc_limit_rpm_s = 67435;
+  s.limit = LimitCrossed{"max_peak_torque_n_m", 3.5, 3.0, 3};
   const v1::ExecuteSummary wire = ToWire(s);
   // Every field of the wire's summary is set from the core's (all of `s` is
   // non-default): a field ToWire left out would stay at its default here.

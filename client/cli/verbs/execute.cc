@@ -54,6 +54,24 @@ class ExecuteVerb final : public Verb {
                          UnitHelp("telemetry rate, default the axis's", Quantity::kRate));
     command_->add_option("--idempotency-key", flags_.idempotency_key,
                          "a retry with the same key returns the same run");
+    command_->add_option("--stop-if-rate-drift", flags_.stop_if_rate_drift,
+                         "stop when the mean rate of the last --drift-baseline cycles drifts "
+                         "this far from that of the first ones (5% or 0.05)");
+    command_->add_option("--drift-baseline", flags_.drift_baseline,
+                         "cycles in the drift's two windows (default 100)");
+    command_->add_option("--stop-if-following-error", flags_.stop_if_following_error,
+                         UnitHelp("stop when a cycle's following error passes this",
+                                  Quantity::kLength));
+    command_->add_option("--stop-if-peak-torque", flags_.stop_if_peak_torque,
+                         UnitHelp("stop when a cycle's peak torque passes this",
+                                  Quantity::kTorque));
+    command_->add_option("--max-duration", flags_.max_duration,
+                         UnitHelp("stop after this much motion", Quantity::kDurationS));
+    command_->add_flag("--keep-all-telemetry", flags_.keep_all_telemetry,
+                       "record every sample of every cycle (default: the first 100 cycles, "
+                       "then about 90 a decade, and 2 s around every event)");
+    command_->add_option("--full-rate-cycles", flags_.full_rate_cycles,
+                         "cycles recorded whole from the first (default 100)");
   }
   bool Chosen() const override { return command_->parsed(); }
   bool Streaming() const override { return true; }

@@ -19,6 +19,8 @@ constexpr double kMaxCoastS = 10.0;
 // [s] Longest wait, after a motion ended, for the speed estimate to settle
 // before the final sample.
 constexpr double kFinalSampleWaitS = 0.1;
+// [s] Longest wait, after a stop, for the axis to come into position.
+constexpr double kMaxSettleS = 1.0;
 
 // Returns the least value of the envelope's braking acceleration [rad/s^2]
 // over [0, speed cap] (affine pieces: their ends).
@@ -209,6 +211,7 @@ absl::Status StageSimulator::StartSequence(const VendorMove& move) {
   servo_.SetCatchUpDeceleration(
       config_.time_optimal_catch_up ? std::min(s.acc_rad_s2, brake_decel_rad_s2_) : 0.0);
   generator_.Start(s);
+  sequence_cycles_seen_ = 0;
   mode_ = Mode::kSequence;
   final_sample_pending_ = false;
   motion_start_tick_ = ticks_;
@@ -352,6 +355,21 @@ void StageSimulator::Tick() {
   const bool arrived = std::fabs(generator_.target_rad() - measured_rad) <= window_rad_ &&
                        std::fabs(observer_.speed_rad_s()) <= window_rad_s_;
   if (servo_on) generator_.Step(in_range);
+  if (generator_.completed_cycles() < sequence_cycles_seen_) {
+    sequence_cycles_seen_ = generator_.completed_cycles();  // a new sequence or a stop
+  } else if (generator_.completed_cycles() > sequence_cycles_seen_) {
+    lifetime_cycles_ += generator_.completed_cycles() - sequence_cycles_seen_;
+    sequence_cycles_seen_ = generator_.completed_cycles();
+    const VirtualFaults& f = config_.faults;
+    if (f.wear_coulomb_n_m_per_1000_cycles > 0.0 ||
+        f.wear_viscous_n_m_s_per_rad_per_1000_cycles > 0.0) {
+      const double thousands = 1e-3 * static_cast<double>(lifetime_cycles_);
+      const PlantParameters fresh = PlantOf(config_);
+      plant_.SetFriction(fresh.coulomb_n_m + thousands * f.wear_coulomb_n_m_per_1000_cycles,
+                         fresh.viscous_n_m_s_per_rad +
+                             thousands * f.wear_viscous_n_m_s_per_rad_per_1000_cycles);
+    }
+  }
 
   // 4. The torque the drive asks for, saturated by the motor.
   const double w = plant_.speed_rad_s();
@@ -417,11 +435,15 @@ void StageSimulator::Tick() {
       if (generator_.finished()) mode_ = Mode::kSettling;
       break;
     case Mode::kSettling:
-      if (arrived) mode_ = Mode::kHold;
+      // Bounded: a stage that friction holds off its target (a worn one)
+      // stays where it sticks, held, as a drive's stop ends with its command.
+      settling_s_ += dt_s_;
+      if (arrived || settling_s_ > kMaxSettleS) mode_ = Mode::kHold;
       break;
     case Mode::kHold:
       break;
   }
+  if (mode_ != Mode::kSettling) settling_s_ = 0.0;
   if (was_busy && !ModeBusy()) {
     final_sample_pending_ = true;
     final_deadline_s_ = t_s + kFinalSampleWaitS;

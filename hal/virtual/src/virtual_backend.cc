@@ -15,6 +15,10 @@ absl::Status ParseFaults(ConfigSection& s, VirtualFaults& f) {
   SHUTTLE_RETURN_IF_ERROR(s.Read("extra_coulomb_n_m", f.extra_coulomb_n_m));
   SHUTTLE_RETURN_IF_ERROR(s.Read("extra_viscous_n_m_s_per_rad", f.extra_viscous_n_m_s_per_rad));
   SHUTTLE_RETURN_IF_ERROR(s.Read("extra_inertia_kg_m2", f.extra_inertia_kg_m2));
+  SHUTTLE_RETURN_IF_ERROR(
+      s.Read("wear_coulomb_n_m_per_1000_cycles", f.wear_coulomb_n_m_per_1000_cycles));
+  SHUTTLE_RETURN_IF_ERROR(s.Read("wear_viscous_n_m_s_per_rad_per_1000_cycles",
+                                 f.wear_viscous_n_m_s_per_rad_per_1000_cycles));
   SHUTTLE_RETURN_IF_ERROR(s.Read("position_noise_counts", f.position_noise_counts));
   SHUTTLE_RETURN_IF_ERROR(s.Read("seed", f.seed));
   return s.CheckNoUnknownKeys();

@@ -112,6 +112,19 @@ absl::Status VirtualAxisConfig::Validate() const {
     return kFields.Bad("faults.extra_viscous_n_m_s_per_rad", faults.extra_viscous_n_m_s_per_rad,
                        "must be >= 0 N m s/rad");
   }
+  if (!(std::isfinite(faults.wear_coulomb_n_m_per_1000_cycles) &&
+        faults.wear_coulomb_n_m_per_1000_cycles >= 0.0 &&
+        faults.wear_coulomb_n_m_per_1000_cycles <= 10.0)) {
+    return kFields.Bad("faults.wear_coulomb_n_m_per_1000_cycles",
+                       faults.wear_coulomb_n_m_per_1000_cycles, "must be in [0, 10] N m");
+  }
+  if (!(std::isfinite(faults.wear_viscous_n_m_s_per_rad_per_1000_cycles) &&
+        faults.wear_viscous_n_m_s_per_rad_per_1000_cycles >= 0.0 &&
+        faults.wear_viscous_n_m_s_per_rad_per_1000_cycles <= 1.0)) {
+    return kFields.Bad("faults.wear_viscous_n_m_s_per_rad_per_1000_cycles",
+                       faults.wear_viscous_n_m_s_per_rad_per_1000_cycles,
+                       "must be in [0, 1] N m s/rad");
+  }
   if (!(std::isfinite(faults.extra_inertia_kg_m2) && faults.extra_inertia_kg_m2 >= 0.0 &&
         faults.extra_inertia_kg_m2 <= 1e3)) {
     return kFields.Bad("faults.extra_inertia_kg_m2", faults.extra_inertia_kg_m2,

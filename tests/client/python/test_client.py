@@ -539,7 +539,7 @@ class LabelsTest(unittest.TestCase):
                 self.assertEqual(label(enum, number), name[len(prefix):].lower(), name)
         self.assertEqual(labels.labels(runs_pb2.RunState),
                          ["running", "completed", "cancelled", "deadline", "stopped", "failed",
-                          "interrupted"])
+                          "interrupted", "limit"])
 
     def test_a_field_descriptor_and_an_unknown_number(self):
         field = execute_pb2.ExecuteSummary.DESCRIPTOR.fields_by_name["stop_reason"]
@@ -567,7 +567,7 @@ class LabelsTest(unittest.TestCase):
         self.assertEqual(run_state(runs_pb2.RUN_STATE_FAILED), runs_pb2.RUN_STATE_FAILED)
         for every in (None, "", runs_pb2.RUN_STATE_UNSPECIFIED):
             self.assertEqual(run_state(every), runs_pb2.RUN_STATE_UNSPECIFIED)
-        valid = "running, completed, cancelled, deadline, stopped, failed, interrupted"
+        valid = "running, completed, cancelled, deadline, stopped, failed, interrupted, limit"
         for bad in ("done", "unspecified", "STOP_REASON_COMPLETED", 99, -1, True, 2.0):
             with self.assertRaises(ValueError) as caught:
                 run_state(bad)

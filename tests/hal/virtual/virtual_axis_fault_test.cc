@@ -1,6 +1,7 @@
 // VirtualAxis on the accelerated clock: the state machine, the drive's
 // protective behaviour (tracking-error shutdown, travel limits) and the
 // faults injected by configuration; stops; telemetry without gaps.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -397,6 +398,56 @@ TEST(VirtualAxis, HostWatchdogIsValidated) {
   EXPECT_EQ(VirtualAxis::Create(config).status().code(), absl::StatusCode::kInvalidArgument);
   config.host_watchdog_ms = 0.0;  // off
   EXPECT_TRUE(VirtualAxis::Create(config).ok());
+}
+
+}  // namespace
+}  // namespace shuttle::hal::virtual_stage
+
+namespace shuttle::hal::virtual_stage {
+namespace {
+
+// [N m] The mean |torque| of a motion's cruise (|velocity| above 90 % of its peak).
+double CruiseTorque(const testing::RunRecord& run) {
+  double peak = 0.0;
+  for (const AxisSample& s : run.samples) peak = std::max(peak, std::fabs(s.velocity_m_s));
+  double sum = 0.0;
+  int n = 0;
+  for (const AxisSample& s : run.samples) {
+    if (std::fabs(s.velocity_m_s) > 0.9 * peak) sum += std::fabs(s.torque_n_m), ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
+// A wearing stage (issue 24, item 4): its Coulomb friction rises by the
+// configured amount per 1,000 cycles over the axis's life, across motions,
+// and the torque the servo needs in the cruise rises with it (the settings
+// the CLI plans for 4 cm at 2 Hz).
+TEST(VirtualAxis, AWearingStageNeedsMoreTorqueAsItsCyclesAddUp) {
+  VirtualAxisConfig config = testing::AcceleratedConfig();
+  config.faults.wear_coulomb_n_m_per_1000_cycles = 1.0;
+  std::unique_ptr<VirtualAxis> axis = testing::MakeEnabledAxis(config);
+  const VendorMove one = testing::MoveOf(config, 0.04, 2394.0, 67435.0, 1.0, 1);
+  const double fresh = CruiseTorque(testing::RunMotion(*axis, one));
+  const testing::RunRecord worn_in =
+      testing::RunMotion(*axis, testing::MoveOf(config, 0.04, 2394.0, 67435.0, 1.0, 49));
+  ASSERT_EQ(worn_in.status.completed_cycles, 49) << worn_in.status.fault;
+  const double worn = CruiseTorque(testing::RunMotion(*axis, one));
+  std::printf("cruise torque: %.4f N m fresh, %.4f N m after 50 cycles (wear 1 N m per "
+              "1,000)\n", fresh, worn);
+  // Within 20 %: the servo supplies the new friction through a lag it
+  // builds over each cruise (no integral action), so its mean falls a little short.
+  EXPECT_NEAR(worn - fresh, 0.05, 0.01);
+}
+
+TEST(VirtualAxis, AWearRateOutOfRangeIsRefused) {
+  VirtualAxisConfig config = testing::AcceleratedConfig();
+  config.faults.wear_coulomb_n_m_per_1000_cycles = -0.1;
+  EXPECT_NE(config.Validate().message().find("faults.wear_coulomb_n_m_per_1000_cycles"),
+            std::string::npos)
+      << config.Validate();
+  config.faults.wear_coulomb_n_m_per_1000_cycles = 0.0;
+  config.faults.wear_viscous_n_m_s_per_rad_per_1000_cycles = NAN;
+  EXPECT_FALSE(config.Validate().ok());
 }
 
 }  // namespace

@@ -81,6 +81,10 @@ struct IdentificationResult {
   int samples_used = 0;                // [-] rows of the regression
   int samples_below_speed = 0;         // [-] left out near zero speed
   int samples_trimmed = 0;             // [-] left out as outliers (outlier_sigma)
+  // [-] left out because their smoothing window spans a gap in the samples
+  // (a sparse record keeps some cycles, not all: a window across the gap
+  // would fit two cycles as one).
+  int samples_across_gaps = 0;
   double speed_threshold_rad_s = 0.0;  // [rad/s] the threshold applied
   double condition_number = 0.0;       // [-] of the column-scaled regressor matrix
 };

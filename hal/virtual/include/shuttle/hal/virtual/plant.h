@@ -31,6 +31,12 @@ class Plant {
   // Advances `dt_s` [s] under the motor torque `torque_n_m` [N m].
   void Step(double torque_n_m, double dt_s);
 
+  // Sets the friction (a wearing stage's, which rises with its cycles).
+  void SetFriction(double coulomb_n_m, double viscous_n_m_s_per_rad) {
+    parameters_.coulomb_n_m = coulomb_n_m;
+    parameters_.viscous_n_m_s_per_rad = viscous_n_m_s_per_rad;
+  }
+
   double angle_rad() const { return angle_rad_; }
   double speed_rad_s() const { return speed_rad_s_; }
   const PlantParameters& parameters() const { return parameters_; }

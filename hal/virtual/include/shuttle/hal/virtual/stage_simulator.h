@@ -101,6 +101,8 @@ class StageSimulator {
   int64_t fault_count() const { return fault_count_; }
   Mode mode() const { return mode_; }
   int completed_cycles() const { return generator_.completed_cycles(); }
+  // Cycles completed over the axis's life (what a wearing stage wears by).
+  int64_t lifetime_cycles() const { return lifetime_cycles_; }
   double motion_time_s() const;          // [s] since StartSequence
   double dt_s() const { return dt_s_; }  // [s] servo period
 
@@ -157,7 +159,10 @@ class StageSimulator {
   int64_t counts_ = 0;            // [counts] last reading
   double last_torque_n_m_ = 0.0;  // [N m] applied over the last period
   double coast_s_ = 0.0;          // [s] coasting with the torque off
+  double settling_s_ = 0.0;       // [s] in kSettling so far
   bool sample_due_ = false;
+  int64_t lifetime_cycles_ = 0;  // completed over the axis's life
+  int sequence_cycles_seen_ = 0;  // of the running sequence, already in lifetime_cycles_
   bool final_sample_pending_ = false;  // the motion ended: one more sample at rest
   double final_deadline_s_ = 0.0;      // [s] motion time to give up waiting for it
   AxisSample sample_;

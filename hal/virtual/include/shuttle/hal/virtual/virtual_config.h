@@ -47,6 +47,12 @@ struct VirtualFaults {
   double extra_coulomb_n_m = 0.0;
   /// [N m s/rad] Viscous friction added to the simulated plant, >= 0.
   double extra_viscous_n_m_s_per_rad = 0.0;
+  /// [N m per 1000 cycles] Wear: Coulomb friction the simulated plant gains
+  /// every 1,000 cycles the axis completes (over its life, across motions;
+  /// the drive's tuning and the planner do not follow), >= 0.
+  double wear_coulomb_n_m_per_1000_cycles = 0.0;
+  /// [N m s/rad per 1000 cycles] Wear: viscous friction gained likewise, >= 0.
+  double wear_viscous_n_m_s_per_rad_per_1000_cycles = 0.0;
   /// [kg m^2] Inertia added to the simulated plant (an unmodelled coupling or
   /// load the planner does not know about), >= 0.
   double extra_inertia_kg_m2 = 0.0;
