@@ -3,8 +3,10 @@
 // crash, an unbounded loop (libFuzzer's -timeout) or a NaN or infinity in
 // any OK response (every double field, found by reflection).
 //
-// The first byte picks the input kind (mod 4): 0 PlanRequest, 1
-// SweepRequest, 2 server config YAML, 3 CalibrateRequest; the rest is the
+// The first byte picks the input kind (mod 5): 0 PlanRequest, 1
+// SweepRequest, 2 server config YAML, 3 CalibrateRequest, 4 ExecuteRequest
+// (its record policy and stop conditions: checked, then the record's size
+// estimate and a watch over rows made of the payload); the rest is the
 // payload.
 #include <cmath>
 #include <cstdint>
@@ -88,7 +90,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
            shuttle::server::ParseRequest(bytes, request).ok();
   };
   ServiceContext& context = Context();
-  switch (data[0] % 4) {
+  switch (data[0] % 5) {
     case 0: {
       shuttle::v1::PlanRequest request;
       if (!parse(request, shuttle::server::kPlanBound)) return 0;
@@ -123,6 +125,38 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       request.set_save(false);  // no run store here
       auto response = shuttle::testing::CalibrateOnWire(context, request);
       if (response.ok()) RequireFiniteMessage(*response);
+      return 0;
+    }
+    case 4: {
+      shuttle::v1::ExecuteRequest request;
+      if (!parse(request, shuttle::server::kExecuteBound)) return 0;
+      const shuttle::server::RecordPolicy policy = shuttle::server::FromWire(request.record());
+      const shuttle::server::StopConditions limits = shuttle::server::FromWire(request.stop_if());
+      const double sample_hz = request.telemetry_hz() >= 1.0 && request.telemetry_hz() <= 1e5
+                                   ? request.telemetry_hz()
+                                   : 1000.0;
+      if (!shuttle::server::ValidateRecordPolicy(policy).ok() ||
+          !shuttle::server::ValidateStopConditions(limits, sample_hz, 2.0).ok()) {
+        return 0;
+      }
+      const int64_t cycles = request.cycles() >= 1 ? request.cycles() : 1;
+      RequireFinite(shuttle::server::EstimateRecordBytes(policy, cycles, sample_hz / 2.0, sample_hz),
+                    "record estimate");
+      RequireFinite(shuttle::server::HoursOfRecording(policy, 1e9, 2.0, sample_hz),
+                    "recording hours");
+      shuttle::server::StopConditionWatch watch(limits);
+      for (size_t i = 0; i < payload.size() && i < 4096; ++i) {
+        shuttle::server::CycleCompleted row;
+        row.cycle = static_cast<int>(i + 1);
+        row.period_s = 0.5 * (1.0 + (static_cast<unsigned char>(payload[i]) - 128) / 1280.0);
+        row.max_following_error_m = 1e-6 * static_cast<unsigned char>(payload[i]);
+        row.peak_torque_n_m = 0.02 * static_cast<unsigned char>(payload[i]);
+        if (auto crossed = watch.Check(row)) {
+          RequireFinite(crossed->value, "limit value");
+          (void)shuttle::server::DescribeLimit(*crossed);
+          break;
+        }
+      }
       return 0;
     }
     default:

@@ -383,15 +383,29 @@ class ShuttleClient:
     # Execute ----------------------------------------------------------------
 
     def execute(self, cycles, *, vendor=None, plan=None, stroke_m=None, cycle_hz=None, axis="",
-                telemetry_hz=0.0, idempotency_key="", timeout=None, **options):
+                telemetry_hz=0.0, idempotency_key="", timeout=None, stop_if=None, record=None,
+                **options):
         """Runs a motion and yields its ExecuteEvents (accepted, telemetry,
         cycle, summary). The motion: `vendor` (VendorSettings), `plan` (a
         PlanRequest), or stroke_m (max rate) / cycle_hz (stroke for rate).
+        `stop_if`: limits the server checks at every cycle, a StopConditions
+        or a dict of its fields (rate_drift_fraction=0.05,
+        drift_baseline_cycles=100, max_following_error_m=1e-3,
+        max_peak_torque_n_m=3.0, max_duration_s=72 * 3600); a run stopped by
+        one ends with stop reason LIMIT and summary.limit. `record`: the raw
+        telemetry the record keeps, a RecordPolicy or a dict
+        (keep_all_telemetry=True, full_rate_cycles=..., event_window_s=...).
         Closing the iterator early cancels the call (the server ramps the
         axis to a stop)."""
         request = execute_pb2.ExecuteRequest(axis=axis, cycles=int(cycles),
                                              telemetry_hz=float(telemetry_hz),
                                              idempotency_key=idempotency_key)
+        for field, value, message in (("stop_if", stop_if, execute_pb2.StopConditions),
+                                      ("record", record, execute_pb2.RecordPolicy)):
+            if value is None:
+                continue
+            getattr(request, field).CopyFrom(value if isinstance(value, message)
+                                             else message(**value))
         if vendor is not None:
             request.vendor_settings.CopyFrom(vendor)
         elif plan is not None:

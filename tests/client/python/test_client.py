@@ -610,6 +610,37 @@ class RunsTest(unittest.TestCase):
         self.assertIn(run_id, [r.run_id for r in CLIENT.runs(limit=1000)])  # every state
 
 
+@unittest.skipIf(os.environ.get("SHUTTLE_FAKE_SERVER"),
+                 "the real server's stop conditions (client_python_real_server_test)")
+class StopConditionsTest(unittest.TestCase):
+    """Limits the server checks at every cycle (issue 24)."""
+
+    def test_a_peak_torque_limit_stops_the_run_at_its_cycle(self):
+        summaries = []
+        # The summary comes, then the call ends ABORTED ("stopped by a limit").
+        with self.assertRaises(ShuttleError) as caught:
+            for event in CLIENT.execute(50, stroke_m=0.04, stop_if={"max_peak_torque_n_m": 1.0},
+                                        record={"keep_all_telemetry": True}):
+                if event.HasField("summary"):
+                    summaries.append(event.summary)
+        self.assertEqual(caught.exception.code, grpc.StatusCode.ABORTED)
+        self.assertIn("stopped by a limit: stop_if.max_peak_torque_n_m", caught.exception.message)
+        self.assertEqual(len(summaries), 1)
+        summary = summaries[0]
+        self.assertEqual(labels.label(execute_pb2.StopReason, summary.stop_reason), "limit")
+        self.assertEqual(summary.limit.limit, "max_peak_torque_n_m")
+        self.assertEqual(summary.limit.cycle, 1)
+        self.assertGreater(summary.limit.value, summary.limit.bound)
+        self.assertLess(summary.completed_cycles, 50)
+        self.assertEqual(CLIENT.get_run(summary.run_id).state, runs_pb2.RUN_STATE_LIMIT)
+
+    def test_a_bad_limit_names_its_field_and_moves_nothing(self):
+        with self.assertRaises(ShuttleError) as caught:
+            list(CLIENT.execute(5, stroke_m=0.04, stop_if={"rate_drift_fraction": -0.05}))
+        self.assertEqual(caught.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn("stop_if.rate_drift_fraction = -0.05", caught.exception.message)
+
+
 class IdentifyTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
