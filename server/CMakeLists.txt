@@ -24,6 +24,7 @@ add_library(shuttle_server_core STATIC
   motion/axis_factory.cc
   motion/axis_registry.cc
   motion/cycle_reducer.cc
+  motion/detached_runs.cc
   motion/execution.cc
   motion/record_policy.cc
   motion/stop_conditions.cc
@@ -44,6 +45,7 @@ add_library(shuttle_server_core STATIC
   service/request_bytes.cc
   service/request_pool.cc
   service/sweep_stream.cc
+  service/watch_run.cc
   wire/calibrate_wire.cc
   wire/conversion.cc
   wire/conversion_execution.cc

@@ -15,6 +15,7 @@
 
 #include "CLI/CLI.hpp"
 #include "shuttle/server/motion/axis_factory.h"
+#include "shuttle/server/motion/detached_runs.h"
 #include "shuttle/server/plan/calibrate.h"
 #include "shuttle/server/config/config.h"
 #include "grpcpp/grpcpp.h"
@@ -167,6 +168,7 @@ int main(int argc, char** argv) {
   // Read once, here: DescribeStage and Execute never read the disk for them.
   shuttle::server::LoadLatestCalibrations(context);
   context.stream_buffer_bytes = static_cast<size_t>(config->limits.stream_buffer_bytes);
+  context.detached = std::make_shared<shuttle::server::DetachedRuns>();
 
   // Block the stop signals in every thread; one thread waits for them.
   sigset_t stop_signals;
@@ -230,6 +232,7 @@ int main(int argc, char** argv) {
   sigwait(&stop_signals, &signal_number);
   spdlog::info("signal {}: stopping motion, then the server", signal_number);
   StopAllMotion(context);
+  context.detached->JoinAll();  // their motions stopped above: their records close
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(5));
   spdlog::info("shuttled stopped");
   return 0;

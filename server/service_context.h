@@ -21,6 +21,8 @@
 
 namespace shuttle::server {
 
+class DetachedRuns;  // motion/detached_runs.h
+
 // Identify requests that may wait for the one Identify thread.
 inline constexpr int kMaxQueuedIdentify = 8;
 
@@ -48,6 +50,9 @@ struct ServiceContext {
   // Execute read no SQLite.
   std::mutex calibrations_mutex;
   std::map<std::string, std::optional<CalibrationRecord>> latest_calibrations;
+  // The runs the server owns (a detached Execute's); unset: none are taken.
+  // Last, so that it goes first: its runs use everything above.
+  std::shared_ptr<DetachedRuns> detached;
 };
 
 // The stage name plans use when a request names none: the first axis's.

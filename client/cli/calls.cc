@@ -58,6 +58,13 @@ grpc::Status CallExecute(v1::Motion::StubInterface* stub, const v1::ExecuteReque
       options, [&](grpc::ClientContext* c) { return stub->Execute(c, request); }, on_event);
 }
 
+grpc::Status CallWatchRun(v1::Motion::StubInterface* stub, const v1::WatchRunRequest& request,
+                          const CallOptions& options,
+                          const std::function<void(const v1::WatchRunEvent&)>& on_event) {
+  return Stream<v1::WatchRunEvent>(
+      options, [&](grpc::ClientContext* c) { return stub->WatchRun(c, request); }, on_event);
+}
+
 grpc::Status CallSweep(v1::Motion::StubInterface* stub, const v1::SweepRequest& request,
                        const CallOptions& options,
                        const std::function<void(const v1::SweepEvent&)>& on_event) {

@@ -45,6 +45,9 @@ grpc::Status CallDescribeStage(v1::Motion::StubInterface* stub,
                                const v1::DescribeStageRequest& request, const CallOptions& options,
                                v1::StageDescription* response);
 
+grpc::Status CallWatchRun(v1::Motion::StubInterface* stub, const v1::WatchRunRequest& request,
+                          const CallOptions& options,
+                          const std::function<void(const v1::WatchRunEvent&)>& on_event);
 grpc::Status CallStop(v1::Motion::StubInterface* stub, const v1::StopRequest& request,
                       const CallOptions& options, v1::StopResponse* response);
 

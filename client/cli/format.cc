@@ -263,6 +263,16 @@ Table ExecuteSummaryTable(const v1::ExecuteSummary& summary) {
   return table;
 }
 
+Table AcceptedTable(const v1::Accepted& accepted) {
+  Table table;
+  table.columns = {"run_id", "axis", "replayed", "predicted_cycle_hz", "predicted_cycle_hz_low",
+                   "predicted_cycle_hz_high"};
+  table.AddRow({accepted.run_id(), accepted.axis(), accepted.replayed(),
+                accepted.predicted_cycle_hz(), accepted.predicted_cycle_hz_low(),
+                accepted.predicted_cycle_hz_high()});
+  return table;
+}
+
 SweepColumns SweepColumnsFor(const v1::SweepRequest& request) {
   SweepColumns columns;
   const bool full = !request.paper_columns_only();

@@ -34,6 +34,8 @@ Table PlanTable(const v1::PlanResponse& plan, bool details = true);
 Table TrajectoryTable(const v1::PlanResponse& plan);
 // One row: an Execute's final summary.
 Table ExecuteSummaryTable(const v1::ExecuteSummary& summary);
+// A run accepted (a detached Execute's result): its id, axis and prediction.
+Table AcceptedTable(const v1::Accepted& accepted);
 // A sweep's columns, known from its request before any point arrives (so
 // rows can be written as they come).
 struct SweepColumns {

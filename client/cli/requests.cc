@@ -316,6 +316,7 @@ absl::StatusOr<v1::ExecuteRequest> BuildExecuteRequest(const ExecuteFlags& flags
   request.set_cycles(flags.cycles);
   request.set_axis(flags.axis);
   request.set_idempotency_key(flags.idempotency_key);
+  request.set_detach(flags.detach);
   v1::StopConditions& stop_if = *request.mutable_stop_if();
   const struct {
     const char* flag;

@@ -82,6 +82,7 @@ struct ExecuteFlags {
   // The record policy (ExecuteRequest.record).
   bool keep_all_telemetry = false;  // --keep-all-telemetry
   int full_rate_cycles = 0;         // --full-rate-cycles, 0: the server's 100
+  bool detach = false;              // --detach: the server owns the run
 };
 
 struct SweepFlags {

@@ -8,7 +8,7 @@
 // crossed, a stop, the motion's end; not torque saturation, a warning) from
 // an in-memory ring that the kept samples pass through. So a run's
 // raw telemetry grows with the logarithm of its cycles and its size is the
-// cycle rows': 10^6 cycles at 4 cm and 2 Hz is about 100 MB.
+// cycle rows': 10^6 cycles at 4 cm and 2 Hz is about 110 MB.
 #pragma once
 
 #include <cstdint>
@@ -40,7 +40,7 @@ int64_t KeptCycles(const RecordPolicy& policy, int64_t cycles);
 
 // [bytes] What a row and a raw sample take in the record (SQLite pages,
 // keys and indexes included), as measured on the reference run
-// (tests/integration/record_size_test.cc checks these against a real file).
+// (tests/integration/long_run_test.cc checks these against a real file).
 inline constexpr double kCycleRowBytes = 90.0;
 inline constexpr double kSampleBytes = 100.0;
 // [Hz] The rate free disk is shown as hours of (DescribeStage): the

@@ -1,6 +1,6 @@
 // Who may call what: per-role bearer tokens and mTLS client identities.
 //
-//   observe: Plan, Sweep (plan-only), DescribeStage, GetRun, ListRuns, ListCycles, Identify,
+//   observe: Plan, Sweep (plan-only), DescribeStage, GetRun, ListRuns, ListCycles, WatchRun, Identify,
 //            Calibrate (without save), ListCalibrations
 //   (Calibrate with save is operate: it changes what later motions predict)
 //   operate: all of observe, and Execute, executed Sweeps, Stop

@@ -23,6 +23,8 @@
 #include "shuttle/server/service/streaming_reactor.h"
 #include "shuttle/server/plan/sweep.h"
 #include "shuttle/server/service/sweep_stream.h"
+#include "shuttle/server/service/watch_run.h"
+#include "shuttle/server/motion/detached_runs.h"
 #include "shuttle/server/wire/sweep_wire.h"
 
 namespace shuttle::server {
@@ -174,6 +176,16 @@ grpc::ServerWriteReactor<MotionService::Bytes>* MotionService::Execute(Call* cal
         run.idempotency_key = copy.idempotency_key();
         run.record = FromWire(copy.record());
         run.stop_if = FromWire(copy.stop_if());
+        if (copy.detach()) {
+          // The server owns the run: the call ends once it is accepted.
+          if (context.detached == nullptr) {
+            return ToGrpcStatus(absl::UnimplementedError("detach: this server takes no detached runs"));
+          }
+          absl::StatusOr<AcceptedMotion> accepted = context.detached->Start(context, std::move(run));
+          if (!accepted.ok()) return ToGrpcStatus(accepted.status());
+          reactor.TrySend(ToWire(ExecutionEvent(*accepted)), ExecuteSink::kMustArriveBudgets);
+          return grpc::Status::OK;
+        }
         ExecuteSink sink(reactor);
         absl::StatusOr<ExecutionSummary> summary =
             RunExecution(context, run, sink, reactor.stop_cause());
@@ -367,6 +379,38 @@ MotionService::Unary* MotionService::ListCycles(Call* call, const Bytes* request
         for (size_t i = 0; i < shown; ++i) *out.add_cycles() = ToWire(rows[i]);
         if (rows.size() > shown) out.set_next_cycle(rows[shown].cycle);
         return absl::OkStatus();
+      });
+}
+
+grpc::ServerWriteReactor<MotionService::Bytes>* MotionService::WatchRun(Call* call,
+                                                                        const Bytes* request) {
+  absl::Status admitted = authorizer_.Check(*call, Role::kObserve);
+  if (admitted.ok()) admitted = CheckRequestSize(*request, kWatchRunBound);
+  if (!admitted.ok()) {
+    return StreamingReactor<v1::WatchRunEvent>::Refused(call, ToGrpcStatus(admitted));
+  }
+  ServiceContext& context = context_;
+  const grpc::ByteBuffer bytes(*request);
+  StreamOptions options;
+  options.max_queued_bytes = context_.stream_buffer_bytes;
+  return StreamingReactor<v1::WatchRunEvent>::Start(
+      call, *context_.streams, StreamKind::kObserve, options,
+      [&context, bytes](StreamingReactor<v1::WatchRunEvent>& reactor) {
+        v1::WatchRunRequest parsed;
+        if (absl::Status status = ParseRequest(bytes, parsed); !status.ok()) {
+          return ToGrpcStatus(status);
+        }
+        // Every row must arrive: a full stream waits (the watcher reads
+        // slowly; only this thread waits for it).
+        const auto send = [&reactor](const v1::WatchRunEvent& event) {
+          while (true) {
+            const SendResult sent = reactor.TrySend(event);
+            if (sent == SendResult::kQueued) return true;
+            if (sent == SendResult::kBroken || reactor.stop_cause().load() != 0) return false;
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+          }
+        };
+        return ToGrpcStatus(WatchRunRecord(*context.runs, parsed, send, reactor.stop_cause()));
       });
 }
 

@@ -9,7 +9,8 @@
 //   the records pool (ServiceContext::record_requests): GetRun, ListRuns, ListCycles,
 //     Calibrate, ListCalibrations, which read or write SQLite.
 //   the Identify pool (one thread): Identify, one fit at a time.
-//   a thread per stream (within StreamSlots): Execute and Sweep.
+//   a thread per stream (within StreamSlots): Execute, Sweep and WatchRun.
+//   a thread per detached run (ServiceContext::detached): its motion.
 // A request is parsed where its work runs.
 #pragma once
 
@@ -33,7 +34,8 @@ using RawMotionService = Motion::WithRawCallbackMethod_Plan<
             Motion::WithRawCallbackMethod_GetRun<Motion::WithRawCallbackMethod_ListRuns<
                 Motion::WithRawCallbackMethod_ListCycles<Motion::WithRawCallbackMethod_Identify<
                     Motion::WithRawCallbackMethod_Calibrate<
-                        Motion::WithRawCallbackMethod_ListCalibrations<Motion::Service>>>>>>>>>>>;
+                        Motion::WithRawCallbackMethod_ListCalibrations<
+                            Motion::WithRawCallbackMethod_WatchRun<Motion::Service>>>>>>>>>>>>;
 }  // namespace motion_internal
 
 class MotionService final : public motion_internal::RawMotionService {
@@ -56,6 +58,7 @@ class MotionService final : public motion_internal::RawMotionService {
   Unary* Identify(Call* call, const Bytes* request, Bytes* response) override;
   Unary* Calibrate(Call* call, const Bytes* request, Bytes* response) override;
   Unary* ListCalibrations(Call* call, const Bytes* request, Bytes* response) override;
+  grpc::ServerWriteReactor<Bytes>* WatchRun(Call* call, const Bytes* request) override;
 
  private:
   // Where a unary call's work runs.

@@ -44,6 +44,7 @@ inline constexpr RequestBound kDescribeStageBound{"DescribeStage", kSmallRequest
 inline constexpr RequestBound kGetRunBound{"GetRun", kSmallRequestBytes};
 inline constexpr RequestBound kListRunsBound{"ListRuns", kSmallRequestBytes};
 inline constexpr RequestBound kListCyclesBound{"ListCycles", kSmallRequestBytes};
+inline constexpr RequestBound kWatchRunBound{"WatchRun", kSmallRequestBytes};
 inline constexpr RequestBound kIdentifyBound{"Identify", kSmallRequestBytes};
 inline constexpr RequestBound kListCalibrationsBound{"ListCalibrations", kSmallRequestBytes};
 

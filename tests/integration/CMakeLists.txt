@@ -58,3 +58,8 @@ shuttle_add_gtest(integration_long_run_test integration SOURCES long_run_test.cc
   LIBS shuttle_server_process shuttle_server_core absl::strings GTest::gtest_main)
 target_compile_definitions(integration_long_run_test PRIVATE SHUTTLECTL_PATH="$<TARGET_FILE:shuttlectl>")
 add_dependencies(integration_long_run_test shuttlectl)
+
+shuttle_add_gtest(integration_detached_run_test integration SOURCES detached_run_test.cc
+  LIBS shuttle_server_process absl::strings GTest::gtest_main)
+target_compile_definitions(integration_detached_run_test PRIVATE SHUTTLECTL_PATH="$<TARGET_FILE:shuttlectl>")
+add_dependencies(integration_detached_run_test shuttlectl)

@@ -72,6 +72,9 @@ class ExecuteVerb final : public Verb {
                        "then about 90 a decade, and 2 s around every event)");
     command_->add_option("--full-rate-cycles", flags_.full_rate_cycles,
                          "cycles recorded whole from the first (default 100)");
+    command_->add_flag("--detach", flags_.detach,
+                       "the server owns the run: print its id and return (watch it with "
+                       "`runs watch ID`, stop it with `runs stop ID`)");
   }
   bool Chosen() const override { return command_->parsed(); }
   bool Streaming() const override { return true; }
@@ -143,6 +146,14 @@ TargetResult RunExecute(v1::Motion::StubInterface* stub, const v1::ExecuteReques
     result.notes.push_back(
         "interrupted before the server accepted the run; had it started, the server stopped it "
         "(see `shuttlectl runs list`)");
+  }
+  if (request.detach() && accepted.has_value() && result.exit_code == kExitOk) {
+    // The call ended once the server took the run: its Accepted is the result.
+    SetOutput(output, *accepted, AcceptedTable, result);
+    result.notes.push_back(absl::StrCat("run ", accepted->run_id(),
+                                        " runs on the server; follow it with `shuttlectl runs "
+                                        "watch ", accepted->run_id(), "`"));
+    return result;
   }
   if (summary.has_value()) {
     SetOutput(output, *summary, ExecuteSummaryTable, result);

@@ -1,11 +1,97 @@
-// shuttlectl runs list | get | cycles: the run records.
+// shuttlectl runs list | get | cycles | watch | stop: the run records, and
+// the runs the server owns.
+#include <algorithm>
+#include <cstdio>
+#include <optional>
+
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "cli/exit_codes.h"
 #include "cli/format.h"
 #include "cli/verbs/verbs.h"
 #include "shuttle/wire/enum_label.h"
 
 namespace shuttle::cli {
 namespace {
+
+// Follows a run to its end: each row (printed as a CSV line at once with
+// --csv, so a watcher killed mid-way has shown what it saw), the progress
+// bar, then the summary.
+TargetResult Watch(v1::Motion::StubInterface* stub, const v1::WatchRunRequest& request,
+                   const CallOptions& options, const TargetOutput& output) {
+  TargetResult result;
+  std::optional<v1::ExecuteSummary> summary;
+  uint64_t requested = 0;
+  const bool csv = output.format == OutputFormat::kCsv;
+  if (csv) {
+    std::fputs(RenderCsv(CyclesTable({})).c_str(), stdout);
+    std::fflush(stdout);
+    result.streamed = true;
+  }
+  result.status = CallWatchRun(stub, request, options, [&](const v1::WatchRunEvent& event) {
+    switch (event.event_case()) {
+      case v1::WatchRunEvent::kRun: {
+        const v1::RunProgress& progress = event.run().progress();
+        requested = static_cast<uint64_t>(std::max<int64_t>(0, progress.requested_cycles()));
+        Log(output, absl::StrFormat("run %s on axis %s: %s, %d of %d cycles", event.run().run_id(),
+                                    event.run().axis(), wire::EnumLabel(event.run().state()),
+                                    progress.completed_cycles(), progress.requested_cycles()));
+        break;
+      }
+      case v1::WatchRunEvent::kCycle:
+        if (csv) {
+          const std::string lines = RenderCsv(CyclesTable({event.cycle()}));
+          std::fputs(lines.substr(lines.find('\n') + 1).c_str(), stdout);
+          std::fflush(stdout);
+        }
+        if (output.progress != nullptr) {
+          output.progress->Update(output.slot, static_cast<uint64_t>(event.cycle().cycle()),
+                                  requested);
+        }
+        break;
+      case v1::WatchRunEvent::kSummary:
+        summary = event.summary();
+        break;
+      default:
+        break;
+    }
+  });
+  SetExitFromStatus(options, &result);
+  if (summary.has_value() && !csv) SetOutput(output, *summary, ExecuteSummaryTable, result);
+  if (summary.has_value() && result.exit_code == kExitOk &&
+      summary->stop_reason() != v1::STOP_REASON_COMPLETED) {
+    result.exit_code = kExitRunIncomplete;
+    result.notes.push_back(absl::StrCat("run ", summary->run_id(), " ended ",
+                                        wire::EnumLabel(summary->stop_reason()), ": ",
+                                        summary->detail()));
+  }
+  return result;
+}
+
+// Stops a run: a Stop (ramp) on the axis it runs on, if it is still running.
+TargetResult StopRun(v1::Motion::StubInterface* stub, const v1::GetRunRequest& request,
+                     const CallOptions& options, const TargetOutput& output) {
+  TargetResult result;
+  v1::Run run;
+  result.status = CallGetRun(stub, request, options, &run);
+  if (result.status.ok() && run.state() != v1::RUN_STATE_RUNNING) {
+    result.status = grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                                 absl::StrCat("run ", run.run_id(), " is not running (",
+                                              wire::EnumLabel(run.state()), "): nothing to stop"));
+  }
+  if (result.status.ok()) {
+    v1::StopRequest stop;
+    stop.set_axis(run.axis());
+    v1::StopResponse stopped;
+    result.status = CallStop(stub, stop, options, &stopped);
+    if (result.status.ok()) {
+      Log(output, absl::StrCat("run ", run.run_id(), ": axis ", run.axis(), " stopping"));
+      result.notes.push_back(absl::StrCat("stopped run ", run.run_id(), " on axis ", run.axis()));
+    }
+  }
+  SetExitFromStatus(options, &result);
+  return result;
+}
 
 class RunsVerb final : public Verb {
  public:
@@ -23,10 +109,40 @@ class RunsVerb final : public Verb {
     cycles_->add_option("ID", run_id_, "run id")->required();
     cycles_->add_option("--from-cycle", from_cycle_, "the first row, 1-based")
         ->check(CLI::PositiveNumber);
+    watch_ = runs->add_subcommand(
+        "watch", "follow a run: its rows as they come (--csv prints each), then its summary");
+    watch_->add_option("ID", run_id_, "run id")->required();
+    watch_->add_option("--from-cycle", from_cycle_,
+                       "the first row, 1-based (resume after the last one seen)")
+        ->check(CLI::PositiveNumber);
+    stop_ = runs->add_subcommand("stop", "stop a run, whoever started it (a Stop on its axis)");
+    stop_->add_option("ID", run_id_, "run id")->required();
   }
-  bool Chosen() const override { return list_->parsed() || get_->parsed() || cycles_->parsed(); }
+  bool Chosen() const override {
+    return list_->parsed() || get_->parsed() || cycles_->parsed() || watch_->parsed() ||
+           stop_->parsed();
+  }
+  bool Streaming() const override { return watch_->parsed(); }
+  const char* ProgressUnit() const override { return "cycles"; }
 
   absl::StatusOr<TargetCall> Prepare(const VerbContext& context) override {
+    if (watch_->parsed()) {
+      v1::WatchRunRequest request;
+      request.set_run_id(run_id_);
+      request.set_from_cycle(from_cycle_);
+      return TargetCall([this, &context, request](v1::Motion::StubInterface* stub, size_t slot) {
+        return Watch(stub, request, context.options,
+                     context.Output(slot, Label(slot, context.targets)));
+      });
+    }
+    if (stop_->parsed()) {
+      v1::GetRunRequest request;
+      request.set_run_id(run_id_);
+      return TargetCall([this, &context, request](v1::Motion::StubInterface* stub, size_t slot) {
+        return StopRun(stub, request, context.options,
+                       context.Output(slot, Label(slot, context.targets)));
+      });
+    }
     if (cycles_->parsed()) {
       v1::ListCyclesRequest request;
       request.set_run_id(run_id_);
@@ -83,6 +199,8 @@ class RunsVerb final : public Verb {
   CLI::App* list_ = nullptr;
   CLI::App* get_ = nullptr;
   CLI::App* cycles_ = nullptr;
+  CLI::App* watch_ = nullptr;
+  CLI::App* stop_ = nullptr;
   int64_t from_cycle_ = 1;
   int limit_ = 0;
   std::string state_;

@@ -1,0 +1,159 @@
+// Detached runs (issue 24, items 1 and 2) through the CLI against a real
+// server: `execute --detach` returns at once and the server owns the run;
+// watchers (`runs watch ID --csv`, real processes) are killed with SIGKILL
+// and stopped with SIGSTOP, reattach from the last cycle they printed, and
+// between them see every cycle; `runs stop` stops a run someone else
+// started; a watch of an unknown run is NOT_FOUND.
+#include <signal.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/strings/str_split.h"
+#include "gtest/gtest.h"
+#include "server_process.h"
+
+namespace shuttle::testing {
+namespace {
+
+std::string Config() {
+  return WriteTempConfig(
+      "axes:\n  - name: axis0\n    backend: virtual\n    virtual:\n      clock: accelerated\n");
+}
+
+// The value of "key": "..." in the CLI's --json output.
+std::string JsonText(const std::string& json, const std::string& key) {
+  const size_t at = json.find("\"" + key + "\"");
+  if (at == std::string::npos) return "";
+  const size_t open = json.find('"', json.find(':', at) + 1);
+  return json.substr(open + 1, json.find('"', open + 1) - open - 1);
+}
+
+// A `runs watch` process writing its CSV to a file.
+class Watcher {
+ public:
+  Watcher(const std::string& cli, const std::string& run_id, int64_t from_cycle,
+          const std::string& path)
+      : path_(path) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      const std::string command = cli + " runs watch " + run_id + " --from-cycle " +
+                                  std::to_string(from_cycle) + " --csv > '" + path + "' 2>/dev/null";
+      execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+  void Signal(int signal) { kill(pid_, signal); }
+  int Wait() {
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+  }
+  // The cycles of the complete rows it printed, in order.
+  std::vector<int64_t> Cycles() const {
+    std::ifstream in(path_);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string all = text.str();
+    std::vector<int64_t> cycles;
+    const std::vector<std::string> lines = absl::StrSplit(all, '\n');
+    // The last piece is a cut line (or empty): only lines ended by '\n' count.
+    for (size_t i = 1; i + 1 < lines.size(); ++i) {
+      cycles.push_back(std::stoll(lines[i].substr(0, lines[i].find(','))));
+    }
+    return cycles;
+  }
+
+ private:
+  std::string path_;
+  pid_t pid_ = -1;
+};
+
+void Sleep(double seconds) { std::this_thread::sleep_for(std::chrono::duration<double>(seconds)); }
+
+TEST(DetachedRun, WatchersKilledAndStoppedReattachAndSeeEveryCycle) {
+  ServerProcess server({"--config", Config()});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  int code = -1;
+  constexpr int64_t kCycles = 20000;  // about 10 s on the accelerated clock
+  const std::string started = RunCommand(
+      cli + " execute --stroke 4cm --rate 2hz --cycles " + std::to_string(kCycles) +
+          " --detach --json 2>/dev/null",
+      &code);
+  ASSERT_EQ(code, 0) << started;
+  const std::string run_id = JsonText(started, "run_id");
+  ASSERT_EQ(run_id.size(), 32u) << started;
+
+  std::vector<std::vector<int64_t>> seen;
+  int64_t next = 1;
+  const std::string dir = ::testing::TempDir() + "watch-" + std::to_string(getpid());
+  for (int round = 0; round < 3; ++round) {
+    Watcher watcher(cli, run_id, next, dir + "-" + std::to_string(round) + ".csv");
+    Sleep(0.4);
+    watcher.Signal(SIGSTOP);  // a laptop asleep: the run goes on
+    Sleep(1.0);
+    watcher.Signal(SIGCONT);
+    Sleep(0.3);
+    watcher.Signal(SIGKILL);
+    watcher.Wait();
+    seen.push_back(watcher.Cycles());
+    ASSERT_FALSE(seen.back().empty()) << "round " << round << " printed no row";
+    next = seen.back().back() + 1;
+  }
+  Watcher last(cli, run_id, next, dir + "-last.csv");
+  EXPECT_EQ(last.Wait(), 0);
+  seen.push_back(last.Cycles());
+
+  // Each watcher saw every cycle from where it attached, in order, and the
+  // last one saw the run to its end.
+  int64_t expected = 1;
+  for (size_t w = 0; w < seen.size(); ++w) {
+    for (int64_t cycle : seen[w]) {
+      ASSERT_EQ(cycle, expected) << "watcher " << w;
+      ++expected;
+    }
+    std::printf("watcher %zu: cycles %lld to %lld\n", w, static_cast<long long>(seen[w].front()),
+                static_cast<long long>(seen[w].back()));
+  }
+  EXPECT_EQ(expected, kCycles + 1);
+  const std::string rows = RunCommand(cli + " runs cycles " + run_id + " --csv 2>&1", &code);
+  ASSERT_EQ(code, 0);
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), kCycles + 1) << "the header and a row a cycle";
+  const std::string run = RunCommand(cli + " runs get " + run_id + " --json 2>&1", &code);
+  EXPECT_EQ(JsonText(run, "state"), "RUN_STATE_COMPLETED") << run;
+}
+
+TEST(DetachedRun, AnyOperatorStopsADetachedRunAndItsWatchSaysHowItEnded) {
+  ServerProcess server({"--config", Config()});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  int code = -1;
+  const std::string started = RunCommand(
+      cli + " execute --stroke 4cm --rate 2hz --cycles 1000000 --detach --json 2>/dev/null", &code);
+  ASSERT_EQ(code, 0) << started;
+  const std::string run_id = JsonText(started, "run_id");
+  Sleep(0.5);
+  const std::string stopped = RunCommand(cli + " runs stop " + run_id + " 2>&1", &code);
+  EXPECT_EQ(code, 0) << stopped;
+  const std::string watched = RunCommand(cli + " runs watch " + run_id + " --json 2>&1", &code);
+  EXPECT_EQ(code, 4) << watched;  // the run ended before its cycles
+  EXPECT_EQ(JsonText(watched, "stop_reason"), "STOP_REASON_STOPPED") << watched;
+  const std::string again = RunCommand(cli + " runs stop " + run_id + " 2>&1", &code);
+  EXPECT_EQ(code, 20 + 9) << again;  // FAILED_PRECONDITION: not running
+  const std::string unknown =
+      RunCommand(cli + " runs watch 0123456789abcdef0123456789abcdef 2>&1", &code);
+  EXPECT_EQ(code, 20 + 5) << unknown;  // NOT_FOUND
+  std::printf("stopped: %s\nwatch: exit 4\nstop again: %sunknown: %s", stopped.c_str(),
+              again.c_str(), unknown.c_str());
+}
+
+}  // namespace
+}  // namespace shuttle::testing
