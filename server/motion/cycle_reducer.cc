@@ -15,8 +15,8 @@ hal::CycleMeterOptions ConstantMemory() {
 
 }  // namespace
 
-CycleReducer::CycleReducer(double start_position_m, double stroke_m)
-    : meter_(start_position_m, stroke_m, ConstantMemory()) {}
+CycleReducer::CycleReducer(double start_position_m, double stroke_m, int64_t cycle_offset)
+    : meter_(start_position_m, stroke_m, ConstantMemory()), cycle_offset_(cycle_offset) {}
 
 void CycleReducer::Fold(const hal::AxisSample& s) {
   if (samples_ == 0) {
@@ -51,7 +51,7 @@ std::optional<CycleCompleted> CycleReducer::Add(const hal::AxisSample& sample) {
     if (open_ && period.has_value()) closed = Close(*period);
     open_ = true;
     row_ = CycleCompleted{};
-    row_.cycle = static_cast<int>(rows_ + 1);
+    row_.cycle = static_cast<int>(cycle_offset_ + rows_ + 1);
     row_.start_time_s = meter_.measurement().last_crossing_s;
     samples_ = 0;
   }

@@ -17,8 +17,9 @@ namespace shuttle::server {
 
 class CycleReducer {
  public:
-  // A motion out from `start_position_m` [m] by `stroke_m` [m] and back.
-  CycleReducer(double start_position_m, double stroke_m);
+  // A motion out from `start_position_m` [m] by `stroke_m` [m] and back;
+  // its rows are numbered from `cycle_offset` + 1 (a resumed run's).
+  CycleReducer(double start_position_m, double stroke_m, int64_t cycle_offset = 0);
 
   // Feeds one sample, in time order; returns the row of the cycle it
   // closed (the sample that crosses starts the next cycle).
@@ -28,7 +29,8 @@ class CycleReducer {
   // later call returns nothing.
   std::optional<CycleCompleted> Finish(int64_t completed_cycles);
 
-  int64_t rows() const { return rows_; }  // rows returned so far
+  int64_t rows() const { return rows_; }  // rows returned so far (this motion's)
+  int64_t cycle_offset() const { return cycle_offset_; }
   double mean_rate_hz() const { return meter_.mean_rate_hz(); }  // [Hz] over closed cycles
 
  private:
@@ -40,6 +42,7 @@ class CycleReducer {
   CycleCompleted row_;  // the open cycle so far (peaks; rms_torque_n_m holds the sum of squares)
   int64_t samples_ = 0;  // in the open cycle
   int64_t rows_ = 0;
+  int64_t cycle_offset_ = 0;
 };
 
 }  // namespace shuttle::server

@@ -238,14 +238,19 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
   const std::string& run_id = recording->run_id();
   // Every sample read counts, decimated or not: the meter sees the motion
   // at the axis's own telemetry rate.
+  const int64_t cycle_offset = request.resume ? request.resume->completed_cycles : 0;
   MotionTrace trace(motion.before.last.position_m,
-                    planner::CountsToStroke(stage, request.settings.distance_counts));
+                    planner::CountsToStroke(stage, request.settings.distance_counts), cycle_offset);
   trace.stream_alive = stream_alive;
   const int decimate = DecimationOf(request, motion.axis_hz);
   // The record keeps what its policy says of the decimated samples; the
   // stream carries them all.
   TelemetryKeeper keeper(request.record, motion.axis_hz / decimate);
   StopConditionWatch limits(request.stop_if);
+  // A resumed run's drift is against its own first cycles, as before.
+  if (request.resume) {
+    for (const CycleCompleted& row : request.resume->baseline_rows) (void)limits.Check(row);
+  }
   // [s] Motion time with no cycle closed after which the axis counts as
   // stalled (a worn stage whose servo cannot reach its target's window
   // never reports the move done): always checked, as no one may watch.
@@ -262,8 +267,10 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
   std::vector<hal::AxisSample> batch;  // the decimated samples of one read: the stream's
   std::vector<hal::AxisSample> kept;   // what the record keeps of them (and of its ring)
   std::vector<CycleCompleted> rows;    // the cycles that one read closed
+  // A resumed segment's start is an event: its first seconds are kept.
+  if (request.resume) keeper.MarkEvent(kept);
   int64_t stream_index = 0;  // samples decimated (streamed)
-  int64_t record_index = 0;  // samples the record keeps
+  int64_t record_index = recording->stored_samples();  // samples the record keeps
   int64_t seen = 0;          // samples read from the axis
   const auto stream_stored = [&] { StreamStored(*recording, sink, trace); };
   absl::Time stop_asked_at = absl::InfiniteFuture();
@@ -354,20 +361,21 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
         if (std::optional<LimitCrossed> crossed = limits.Check(*row)) stop_at_limit(*crossed);
       }
       if (seen++ % decimate != 0) continue;
-      keeper.Add(s, stream_index + static_cast<int64_t>(batch.size()), trace.cycles.rows() + 1,
-                 kept);
+      keeper.Add(s, stream_index + static_cast<int64_t>(batch.size()),
+                 cycle_offset + trace.cycles.rows() + 1, kept);
       batch.push_back(s);
     }
     if (!samples.empty()) {
       if (std::optional<LimitCrossed> crossed =
-              limits.CheckDuration(samples.back().time_s, trace.cycles.rows() + 1)) {
+              limits.CheckDuration(samples.back().time_s, cycle_offset + trace.cycles.rows() + 1)) {
         stop_at_limit(*crossed);
       }
       if (samples.back().time_s - last_cycle_end_s > stall_s) {
         stop_axis(StopReason::kError,
                   absl::StrFormat("the axis stalled: no cycle closed in %.3g s of motion after "
                                   "cycle %d (%.3g s predicted a cycle)",
-                                  samples.back().time_s - last_cycle_end_s, trace.cycles.rows(),
+                                  samples.back().time_s - last_cycle_end_s,
+                                  cycle_offset + trace.cycles.rows(),
                                   predicted_period_s));
       }
     }
@@ -454,7 +462,7 @@ void FinishSummary(const MotionTrace& trace, const StopOutcome& outcome,
         (summary.measured_cycle_hz - summary.predicted_cycle_hz) / summary.predicted_cycle_hz;
   }
   const hal::AxisStatus& status = trace.final_status;
-  summary.completed_cycles = status.completed_cycles;
+  summary.completed_cycles = static_cast<int>(trace.cycles.cycle_offset()) + status.completed_cycles;
   summary.stop_reason = outcome.reason;
   summary.detail = outcome.detail;
   summary.max_following_error_m = trace.max_following_error_m;
@@ -477,7 +485,7 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
   // Requests with one key pass one at a time until the first has its
   // record: a concurrent retry waits for it, then replays it.
   IdempotencyKeys::Hold key_held = context.idempotency_keys.Take(request.idempotency_key);
-  if (!request.idempotency_key.empty()) {
+  if (!request.idempotency_key.empty() && !request.resume) {
     if (auto run_id = context.runs->RunForKey(request.idempotency_key); run_id.has_value()) {
       return Replay(context, *run_id, request, sink);
     }
@@ -488,19 +496,23 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
   // Nothing moves that its record cannot follow.
   SHUTTLE_RETURN_IF_ERROR(CheckRoomForRecord(*context.runs, request, motion));
 
-  const std::string run_id = NewRunId();
+  const std::string run_id = request.resume ? request.resume->run_id : NewRunId();
   ExecutionSummary summary;
   summary.run_id = run_id;
   summary.axis = motion.lease->name;
   CopyPredictedRate(prediction, summary);
-  summary.requested_cycles = request.cycles;
+  summary.requested_cycles = request.resume ? request.resume->requested_cycles : request.cycles;
   // Resolved, with the timing predicted with: what the run record keeps.
   summary.vendor_settings = motion.predicted_settings;
 
-  // The record exists, with what is known of the run, before anything moves.
-  absl::Status created = context.runs->CreateRun(run_id, motion.lease->name, request.request_json,
-                                                 request.idempotency_key, summary);
+  // The record exists, with what is known of the run, before anything moves
+  // (a resumed run's: running again, in a new segment).
+  absl::Status created =
+      request.resume ? context.runs->ResumeRun(run_id).status()
+                     : context.runs->CreateRun(run_id, motion.lease->name, request.request_json,
+                                               request.idempotency_key, summary);
   key_held.Release();
+  if (request.resume && !created.ok()) return created;
   if (absl::IsAlreadyExists(created)) {  // another server process's retry won the race
     if (auto other = context.runs->RunForKey(request.idempotency_key)) {
       return Replay(context, *other, request, sink);
@@ -510,7 +522,10 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
     return absl::Status(created.code(), absl::StrCat("the run's record cannot be created, so "
                                                      "nothing moves: ", created.message()));
   }
-  const std::shared_ptr<RecordWriter::Recording> recording = context.records->Begin(run_id);
+  const std::shared_ptr<RecordWriter::Recording> recording =
+      request.resume ? context.records->Begin(run_id, request.resume->telemetry_samples,
+                                              request.resume->completed_cycles)
+                     : context.records->Begin(run_id);
 
   // A Stop since the request arrived (or since it was prepared) refuses it
   // here, atomically with the start (hal::Axis::StartMove).

@@ -71,6 +71,17 @@ struct ExecutionRequest {
   StopSnapshot stops_at_arrival;
   RecordPolicy record;      // the raw telemetry the record keeps
   StopConditions stop_if;   // the limits checked at every cycle
+  // Set to go on with an interrupted run: `cycles` are the ones it has left.
+  struct Resume {
+    std::string run_id;
+    int64_t completed_cycles = 0;   // rows on disk: the new ones follow
+    int64_t telemetry_samples = 0;  // samples on disk: the new ones follow
+    int requested_cycles = 0;       // the run's own
+    // Its rows that a rate drift is measured against: the first and the
+    // last drift_baseline_cycles (in order, none twice).
+    std::vector<CycleCompleted> baseline_rows;
+  };
+  std::optional<Resume> resume;
 };
 
 // Returns `settings` with the drive timing they leave unset taken from the

@@ -59,8 +59,10 @@ struct StopOutcome {
 
 // What the loop saw of a motion.
 struct MotionTrace {
-  // A motion out from `start_m` [m] by `stroke_m` [m] and back.
-  MotionTrace(double start_m, double stroke_m) : cycles(start_m, stroke_m) {}
+  // A motion out from `start_m` [m] by `stroke_m` [m] and back, its cycles
+  // numbered from `cycle_offset` + 1.
+  MotionTrace(double start_m, double stroke_m, int64_t cycle_offset = 0)
+      : cycles(start_m, stroke_m, cycle_offset) {}
   std::optional<StopOutcome> stop;  // set when the loop asked the axis to stop
   std::optional<LimitCrossed> limit;  // the stop condition that stopped it, if one did
   int64_t events = 0;  // events whose windows the record kept (the end included)

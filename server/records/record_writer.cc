@@ -67,8 +67,13 @@ RecordWriter::~RecordWriter() {
   worker_.join();
 }
 
-std::shared_ptr<RecordWriter::Recording> RecordWriter::Begin(const std::string& run_id) {
-  return std::make_shared<Recording>(run_id);
+std::shared_ptr<RecordWriter::Recording> RecordWriter::Begin(const std::string& run_id,
+                                                             int64_t stored_samples,
+                                                             int64_t stored_cycles) {
+  auto recording = std::make_shared<Recording>(run_id);
+  recording->stored_samples_ = stored_samples;
+  recording->stored_cycles_ = stored_cycles;
+  return recording;
 }
 
 absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, int64_t first_index,

@@ -68,7 +68,10 @@ class RecordWriter {
   RecordWriter(const RecordWriter&) = delete;
   RecordWriter& operator=(const RecordWriter&) = delete;
 
-  std::shared_ptr<Recording> Begin(const std::string& run_id);
+  // A run's recording; a resumed one's goes on after `stored_samples` and
+  // `stored_cycles` already on disk.
+  std::shared_ptr<Recording> Begin(const std::string& run_id, int64_t stored_samples = 0,
+                                   int64_t stored_cycles = 0);
 
   // Queues the record's part of the stream's samples [stream_first,
   // stream_end): the `batch` its policy keeps, numbered in the record from

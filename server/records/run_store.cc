@@ -267,6 +267,10 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
            "period_s REAL, start_time_s REAL, min_position_m REAL, max_position_m REAL, "
            "peak_speed_m_s REAL, peak_torque_n_m REAL, rms_torque_n_m REAL, "
            "max_following_error_m REAL, alerts INTEGER, PRIMARY KEY (run, cycle)) WITHOUT ROWID",
+           // A run's segments: its start, and each resume after an interruption.
+           "CREATE TABLE IF NOT EXISTS segments (run INTEGER NOT NULL, segment INTEGER NOT NULL, "
+           "first_cycle INTEGER NOT NULL, started_at TEXT NOT NULL, ended_at TEXT, end_state "
+           "TEXT, PRIMARY KEY (run, segment)) WITHOUT ROWID",
        }) {
     if (absl::Status s = store->Exec(sql); !s.ok()) return s;
   }
@@ -290,6 +294,10 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
   if (absl::Status s = store->Exec("UPDATE runs SET state = 'interrupted' WHERE state = 'running'");
       !s.ok()) {
     store->open_warning_ = std::string(s.message());
+  } else if (absl::Status seg = store->Exec(
+                 "UPDATE segments SET end_state = 'interrupted' WHERE end_state IS NULL");
+             !seg.ok()) {
+    store->open_warning_ = std::string(seg.message());
   }
   if (sqlite3_open_v2(path.c_str(), &store->read_db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_FULLMUTEX,
                       nullptr) != SQLITE_OK) {
@@ -361,9 +369,66 @@ absl::Status RunStore::CreateRun(const std::string& run_id, const std::string& a
     return absl::InternalError(absl::StrCat("run store: run id ", run_id, " already exists"));
   }
   if (rc != SQLITE_DONE) return SqlError(db_, "insert run");
+  {
+    Statement segment(db_,
+                      "INSERT INTO segments (run, segment, first_cycle, started_at) VALUES "
+                      "((SELECT rowid FROM runs WHERE run_id = ?), 1, 1, ?)");
+    segment.Text(1, run_id);
+    segment.Text(2, Now());
+    if (!segment.ok() || sqlite3_step(segment.get()) != SQLITE_DONE) {
+      return SqlError(db_, "insert segment");
+    }
+  }
   std::lock_guard<std::mutex> active(active_mutex_);
   active_.insert(run_id);
   return absl::OkStatus();
+}
+
+absl::StatusOr<int> RunStore::ResumeRun(const std::string& run_id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  {
+    std::lock_guard<std::mutex> active(active_mutex_);
+    if (active_.count(run_id) > 0) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("resume_run_id = '", base::Quote(run_id), "': the run is moving"));
+    }
+  }
+  SHUTTLE_RETURN_IF_ERROR(Exec("BEGIN"));
+  const auto fail = [this](absl::Status status) {
+    Exec("ROLLBACK").IgnoreError();
+    return status;
+  };
+  Statement s(db_,
+              "UPDATE runs SET state = 'running', finished_at = NULL WHERE run_id = ? AND state "
+              "IN ('interrupted', 'running')");
+  s.Text(1, run_id);
+  if (!s.ok() || sqlite3_step(s.get()) != SQLITE_DONE) return fail(SqlError(db_, "resume run"));
+  if (sqlite3_changes(db_) != 1) {
+    return fail(absl::FailedPreconditionError(absl::StrCat(
+        "resume_run_id = '", base::Quote(run_id), "': not an interrupted run: only a run the "
+        "server stopped while it moved resumes")));
+  }
+  Statement segment(db_,
+                    "INSERT INTO segments (run, segment, first_cycle, started_at) SELECT "
+                    "runs.rowid, COALESCE((SELECT MAX(segment) FROM segments WHERE run = "
+                    "runs.rowid), 0) + 1, runs.completed_cycles + 1, ? FROM runs WHERE run_id = ?");
+  segment.Text(1, Now());
+  segment.Text(2, run_id);
+  if (!segment.ok() || sqlite3_step(segment.get()) != SQLITE_DONE) {
+    return fail(SqlError(db_, "insert segment"));
+  }
+  Statement number(db_,
+                   "SELECT MAX(segment) FROM segments WHERE run = (SELECT rowid FROM runs WHERE "
+                   "run_id = ?)");
+  number.Text(1, run_id);
+  if (!number.ok() || sqlite3_step(number.get()) != SQLITE_ROW) {
+    return fail(SqlError(db_, "count segments"));
+  }
+  const int segments = sqlite3_column_int(number.get(), 0);
+  if (absl::Status committed = Exec("COMMIT"); !committed.ok()) return fail(committed);
+  std::lock_guard<std::mutex> active(active_mutex_);
+  active_.insert(run_id);
+  return segments;
 }
 
 absl::Status RunStore::CreateRun(const std::string& run_id, const std::string& axis,
@@ -385,6 +450,7 @@ absl::StatusOr<RecordedRun> RunStore::GetRecordedRun(const std::string& run_id) 
   recorded.summary.run_id = run.run_id();
   recorded.summary.axis = run.axis();
   recorded.telemetry_samples = run.telemetry_samples();
+  recorded.completed_cycles = run.progress().completed_cycles();
   return recorded;
 }
 
@@ -518,13 +584,22 @@ absl::Status RunStore::FinishRun(const std::string& run_id, v1::RunState state,
         if (sqlite3_step(count.get()) != SQLITE_DONE) return fail("count cycles");
       }
     }
+    const std::string now = Now();
     Statement s(db_, "UPDATE runs SET state = ?, summary = ?, finished_at = ? WHERE run_id = ?");
     if (!s.ok()) return fail("prepare finish");
     s.Text(1, RunStateText(state));
     s.Blob(2, summary.SerializeAsString());
-    s.Text(3, Now());
+    s.Text(3, now);
     s.Text(4, run_id);
     if (sqlite3_step(s.get()) != SQLITE_DONE) return fail("finish run");
+    Statement segment(db_,
+                      "UPDATE segments SET ended_at = ?, end_state = ? WHERE run = (SELECT rowid "
+                      "FROM runs WHERE run_id = ?) AND end_state IS NULL");
+    if (!segment.ok()) return fail("prepare finish segment");
+    segment.Text(1, now);
+    segment.Text(2, RunStateText(state));
+    segment.Text(3, run_id);
+    if (sqlite3_step(segment.get()) != SQLITE_DONE) return fail("finish segment");
   }
   if (absl::Status committed = Exec("COMMIT"); !committed.ok()) {
     Exec("ROLLBACK").IgnoreError();
@@ -546,6 +621,27 @@ absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id,
   }
   v1::Run run = ReadRun(s, Active());
   FillProgress(sqlite3_column_int64(s.get(), 11), run);
+  {
+    Statement seg(read_db_,
+                  "SELECT segment, first_cycle, started_at, ended_at, end_state FROM segments "
+                  "WHERE run = ? ORDER BY segment");
+    sqlite3_bind_int64(seg.get(), 1, sqlite3_column_int64(s.get(), 11));
+    while (seg.ok() && sqlite3_step(seg.get()) == SQLITE_ROW) {
+      v1::RunSegment* segment = run.add_segments();
+      segment->set_segment(sqlite3_column_int(seg.get(), 0));
+      segment->set_first_cycle(sqlite3_column_int64(seg.get(), 1));
+      segment->set_started_at(seg.ColumnText(2));
+      segment->set_ended_at(seg.ColumnText(3));
+      const std::string end_state = seg.ColumnText(4);
+      if (!end_state.empty()) segment->set_end_state(RunStateFromText(end_state));
+    }
+    // Each ends where the next begins; the last at the last row on disk.
+    for (int i = 0; i < run.segments_size(); ++i) {
+      run.mutable_segments(i)->set_last_cycle(i + 1 < run.segments_size()
+                                                  ? run.segments(i + 1).first_cycle() - 1
+                                                  : run.progress().completed_cycles());
+    }
+  }
   if (page.has_value()) {
     // The record's own count bounds the page: rows past it (a batch
     // written after the run was closed without it) are not the record's.

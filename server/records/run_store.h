@@ -45,6 +45,7 @@ struct RecordedRun {
   State state = State::kEnded;
   ExecutionSummary summary;       // as stored (its run_id and axis set)
   int64_t telemetry_samples = 0;  // stored in the record
+  int64_t completed_cycles = 0;   // cycle rows on disk
 };
 
 // A page of a run's telemetry: samples [start_index, start_index + size).
@@ -73,6 +74,11 @@ class RunStore {
   absl::Status CreateRun(const std::string& run_id, const std::string& axis,
                          const std::string& request_json, const std::string& idempotency_key,
                          const ExecutionSummary& accepted);
+  // Marks an interrupted run running again and opens its next segment
+  // (from the cycle after its last row); returns the segment's number.
+  // FAILED_PRECONDITION for a run that is not interrupted (or moves in this
+  // process).
+  absl::StatusOr<int> ResumeRun(const std::string& run_id);
   // The run id recorded under an idempotency key, if any.
   std::optional<std::string> RunForKey(const std::string& idempotency_key);
   // Appends telemetry samples, each field straight into its column, and

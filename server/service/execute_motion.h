@@ -15,6 +15,16 @@ namespace shuttle::server {
 // Errors name the request field ("plan...", "vendor_settings...", "motion").
 absl::StatusOr<MotionSpec> MotionOf(ServiceContext& context, const v1::ExecuteRequest& request);
 
+// The ExecutionRequest that goes on with an interrupted run
+// (ExecuteRequest.resume_run_id): its recorded settings (resolved, with
+// their drive timing), axis, telemetry rate, record policy and limits, for
+// the cycles it has left. NOT_FOUND for an unknown run; FAILED_PRECONDITION
+// for one that is not interrupted or has no cycle left; INVALID_ARGUMENT
+// when the request also gives a motion or cycles.
+absl::StatusOr<ExecutionRequest> ResumedExecution(ServiceContext& context,
+                                                  const v1::ExecuteRequest& request,
+                                                  const StopSnapshot& stops);
+
 // What a recorded run ran, from the ExecuteRequest its record keeps as
 // JSON (plan/identify_types.h RecordedMotion); DATA_LOSS when it cannot be
 // read.

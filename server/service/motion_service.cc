@@ -168,14 +168,21 @@ grpc::ServerWriteReactor<MotionService::Bytes>* MotionService::Execute(Call* cal
         if (absl::Status parsed = ParseRequest(bytes, copy); !parsed.ok()) {
           return ToGrpcStatus(parsed);
         }
-        absl::StatusOr<MotionSpec> motion = MotionOf(context, copy);
-        if (!motion.ok()) return ToGrpcStatus(motion.status());
-        ExecutionRequest run = MotionRequest(copy.axis(), *std::move(motion), copy.cycles(), stops);
-        run.telemetry_hz = copy.telemetry_hz();
-        run.request_json = ToJson(copy);
-        run.idempotency_key = copy.idempotency_key();
-        run.record = FromWire(copy.record());
-        run.stop_if = FromWire(copy.stop_if());
+        ExecutionRequest run;
+        if (!copy.resume_run_id().empty()) {
+          absl::StatusOr<ExecutionRequest> resumed = ResumedExecution(context, copy, stops);
+          if (!resumed.ok()) return ToGrpcStatus(resumed.status());
+          run = *std::move(resumed);
+        } else {
+          absl::StatusOr<MotionSpec> motion = MotionOf(context, copy);
+          if (!motion.ok()) return ToGrpcStatus(motion.status());
+          run = MotionRequest(copy.axis(), *std::move(motion), copy.cycles(), stops);
+          run.telemetry_hz = copy.telemetry_hz();
+          run.request_json = ToJson(copy);
+          run.idempotency_key = copy.idempotency_key();
+          run.record = FromWire(copy.record());
+          run.stop_if = FromWire(copy.stop_if());
+        }
         if (copy.detach()) {
           // The server owns the run: the call ends once it is accepted.
           if (context.detached == nullptr) {

@@ -25,3 +25,14 @@ add_test(NAME sweep_bench_smoke
   COMMAND shuttle-sweep-bench --shuttled $<TARGET_FILE:shuttled>
           --shuttlectl $<TARGET_FILE:shuttlectl> --points 2000 --baseline-max 2000)
 set_tests_properties(sweep_bench_smoke PROPERTIES LABELS integration TIMEOUT 120)
+
+# A long run's CPU and memory on the real-time clock (see its file comment;
+# the README's "Long runs"). Its fast part runs in the test command: 20 s in
+# 5 s intervals; the figures are not checked.
+add_executable(shuttle-long-run-bench long_run_bench.cc)
+target_link_libraries(shuttle-long-run-bench PRIVATE CLI11::CLI11)
+target_include_directories(shuttle-long-run-bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support/include)
+add_test(NAME long_run_bench_smoke
+  COMMAND shuttle-long-run-bench --shuttled $<TARGET_FILE:shuttled>
+          --shuttlectl $<TARGET_FILE:shuttlectl> --minutes 0.25 --interval 5)
+set_tests_properties(long_run_bench_smoke PROPERTIES LABELS integration TIMEOUT 120)

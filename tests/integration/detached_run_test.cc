@@ -3,13 +3,18 @@
 // watchers (`runs watch ID --csv`, real processes) are killed with SIGKILL
 // and stopped with SIGSTOP, reattach from the last cycle they printed, and
 // between them see every cycle; `runs stop` stops a run someone else
-// started; a watch of an unknown run is NOT_FOUND.
+// started; a watch of an unknown run is NOT_FOUND; a server killed with
+// SIGKILL mid-run leaves it interrupted at exactly the rows on disk, and
+// `runs resume` completes it in a second segment.
 #include <signal.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -153,6 +158,96 @@ TEST(DetachedRun, AnyOperatorStopsADetachedRunAndItsWatchSaysHowItEnded) {
   EXPECT_EQ(code, 20 + 5) << unknown;  // NOT_FOUND
   std::printf("stopped: %s\nwatch: exit 4\nstop again: %sunknown: %s", stopped.c_str(),
               again.c_str(), unknown.c_str());
+}
+
+
+// The value of "key" after the first "after" in the CLI's --json output, as
+// an integer (int64 fields are JSON strings).
+int64_t JsonInteger(const std::string& json, const std::string& key, const std::string& after) {
+  const size_t from = json.find("\"" + after + "\"");
+  if (from == std::string::npos) return -1;
+  const size_t at = json.find("\"" + key + "\"", from);
+  if (at == std::string::npos) return -1;
+  size_t value = json.find(':', at) + 1;
+  while (value < json.size() && (json[value] == ' ' || json[value] == '"')) ++value;
+  return std::atoll(json.c_str() + value);
+}
+
+// The cycles of a `runs cycles --csv` output, in order.
+std::vector<int64_t> CsvCycles(const std::string& csv) {
+  std::vector<int64_t> cycles;
+  const std::vector<std::string> lines = absl::StrSplit(csv, '\n', absl::SkipEmpty());
+  for (size_t i = 1; i < lines.size(); ++i) {
+    cycles.push_back(std::stoll(lines[i].substr(0, lines[i].find(','))));
+  }
+  return cycles;
+}
+
+TEST(DetachedRun, AServerKilledMidRunLeavesItInterruptedAtItsRowsAndResumeCompletesIt) {
+  const std::string db = ::testing::TempDir() + "resume-" + std::to_string(getpid()) + ".db";
+  std::remove(db.c_str());
+  const std::string config = Config();
+  constexpr int64_t kCycles = 20000;
+  std::string run_id;
+  int code = -1;
+  {
+    ServerProcess server({"--config", config}, db);
+    ASSERT_TRUE(server.started());
+    const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+    const std::string started = RunCommand(
+        cli + " execute --stroke 4cm --rate 2hz --cycles " + std::to_string(kCycles) +
+            " --detach --json 2>/dev/null",
+        &code);
+    ASSERT_EQ(code, 0) << started;
+    run_id = JsonText(started, "run_id");
+    int64_t done = 0;
+    for (int i = 0; i < 600 && done < 8000; ++i) {
+      Sleep(0.02);
+      done = JsonInteger(RunCommand(cli + " runs get " + run_id + " --json 2>/dev/null", &code),
+                         "completed_cycles", "progress");
+    }
+    ASSERT_GE(done, 8000);
+    server.Signal(SIGKILL);
+    server.Wait();
+  }
+  ServerProcess again({"--config", config}, db);
+  ASSERT_TRUE(again.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + again.target();
+  const std::string interrupted = RunCommand(cli + " runs get " + run_id + " --json 2>&1", &code);
+  EXPECT_EQ(JsonText(interrupted, "state"), "RUN_STATE_INTERRUPTED") << interrupted;
+  const int64_t on_disk = JsonInteger(interrupted, "completed_cycles", "progress");
+  const std::vector<int64_t> rows_before =
+      CsvCycles(RunCommand(cli + " runs cycles " + run_id + " --csv 2>/dev/null", &code));
+  ASSERT_EQ(static_cast<int64_t>(rows_before.size()), on_disk) << "the count is the rows on disk";
+  ASSERT_FALSE(rows_before.empty());
+  EXPECT_EQ(rows_before.back(), on_disk);
+  EXPECT_LT(on_disk, kCycles);
+
+  const std::string resumed = RunCommand(cli + " runs resume " + run_id + " --json 2>&1", &code);
+  EXPECT_EQ(code, 0) << resumed;
+  const std::vector<int64_t> rows =
+      CsvCycles(RunCommand(cli + " runs cycles " + run_id + " --csv 2>/dev/null", &code));
+  ASSERT_EQ(static_cast<int64_t>(rows.size()), kCycles);
+  for (int64_t k = 0; k < kCycles; ++k) ASSERT_EQ(rows[k], k + 1) << "row " << k;
+  const std::string run = RunCommand(cli + " runs get " + run_id + " --json 2>&1", &code);
+  EXPECT_EQ(JsonText(run, "state"), "RUN_STATE_COMPLETED") << run;
+  EXPECT_EQ(JsonInteger(run, "completed_cycles", "progress"), kCycles) << run;
+  // Two segments: the first interrupted, the second from the next cycle.
+  EXPECT_EQ(JsonInteger(run, "first_cycle", "segments"), 1) << run;
+  const size_t second = run.find("\"segment\": 2");
+  ASSERT_NE(second, std::string::npos) << run;
+  EXPECT_EQ(JsonInteger(run.substr(second), "first_cycle", "segment"), on_disk + 1) << run;
+  EXPECT_NE(run.find("RUN_STATE_INTERRUPTED"), std::string::npos) << "the first segment's end";
+  std::printf("killed at %lld cycles on disk; resumed from %lld; %lld rows in all, two segments\n",
+              static_cast<long long>(on_disk), static_cast<long long>(on_disk + 1),
+              static_cast<long long>(rows.size()));
+
+  const std::string finished = RunCommand(cli + " runs resume " + run_id + " 2>&1", &code);
+  EXPECT_EQ(code, 20 + 9) << finished;  // FAILED_PRECONDITION: it ended
+  EXPECT_NE(finished.find("only an interrupted run"), std::string::npos) << finished;
+  const std::string unknown =
+      RunCommand(cli + " runs resume 0123456789abcdef0123456789abcdef 2>&1", &code);
+  EXPECT_EQ(code, 20 + 5) << unknown;  // NOT_FOUND
 }
 
 }  // namespace

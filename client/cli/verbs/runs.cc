@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "cli/app.h"
 #include "cli/exit_codes.h"
 #include "cli/format.h"
 #include "cli/verbs/verbs.h"
@@ -117,12 +118,17 @@ class RunsVerb final : public Verb {
         ->check(CLI::PositiveNumber);
     stop_ = runs->add_subcommand("stop", "stop a run, whoever started it (a Stop on its axis)");
     stop_->add_option("ID", run_id_, "run id")->required();
+    resume_ = runs->add_subcommand(
+        "resume", "go on with an interrupted run (the server stopped while it moved): its "
+                  "settings, from the cycle after its last row, to its cycles");
+    resume_->add_option("ID", run_id_, "run id")->required();
+    resume_->add_flag("--detach", detach_, "the server owns it: print its id and return");
   }
   bool Chosen() const override {
     return list_->parsed() || get_->parsed() || cycles_->parsed() || watch_->parsed() ||
-           stop_->parsed();
+           stop_->parsed() || resume_->parsed();
   }
-  bool Streaming() const override { return watch_->parsed(); }
+  bool Streaming() const override { return watch_->parsed() || resume_->parsed(); }
   const char* ProgressUnit() const override { return "cycles"; }
 
   absl::StatusOr<TargetCall> Prepare(const VerbContext& context) override {
@@ -133,6 +139,16 @@ class RunsVerb final : public Verb {
       return TargetCall([this, &context, request](v1::Motion::StubInterface* stub, size_t slot) {
         return Watch(stub, request, context.options,
                      context.Output(slot, Label(slot, context.targets)));
+      });
+    }
+    if (resume_->parsed()) {
+      v1::ExecuteRequest request;
+      request.set_resume_run_id(run_id_);
+      request.set_detach(detach_);
+      return TargetCall([this, &context, request](v1::Motion::StubInterface* stub, size_t slot) {
+        return RunExecute(stub, request, context.options,
+                          context.Output(slot, Label(slot, context.targets)),
+                          context.env.execute_options);
       });
     }
     if (stop_->parsed()) {
@@ -201,6 +217,8 @@ class RunsVerb final : public Verb {
   CLI::App* cycles_ = nullptr;
   CLI::App* watch_ = nullptr;
   CLI::App* stop_ = nullptr;
+  CLI::App* resume_ = nullptr;
+  bool detach_ = false;
   int64_t from_cycle_ = 1;
   int limit_ = 0;
   std::string state_;
