@@ -150,6 +150,15 @@ int main(int argc, char** argv) {
       shuttle::server::RunStore::Open(config->run_db);
   if (!runs.ok()) return Fail(runs.status());
   context.runs = *std::move(runs);
+  if (const int interrupted = context.runs->interrupted_at_open(); interrupted > 0) {
+    spdlog::warn("run store: {} run(s) an earlier server left moving are interrupted, with the "
+                 "cycles on disk; nothing moves by itself: `shuttlectl runs list --state "
+                 "interrupted`, then `shuttlectl runs resume ID`",
+                 interrupted);
+  }
+  if (!context.runs->open_warning().empty()) {
+    spdlog::warn("run store: {}", context.runs->open_warning());
+  }
   context.records = std::make_unique<shuttle::server::RecordWriter>(
       *context.runs, static_cast<size_t>(config->limits.record_queue_batches),
       absl::Milliseconds(config->limits.record_max_lag_ms));

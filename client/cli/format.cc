@@ -432,7 +432,8 @@ Table RunsTable(const std::vector<v1::Run>& runs) {
                    "per_move_overhead_ms",
                    "recent_cycle_hz",
                    "elapsed_s",
-                   "remaining_s"};
+                   "remaining_s",
+                   "segments"};
   for (const v1::Run& run : runs) {
     const v1::ExecuteSummary& summary = run.summary();
     // A running run's summary is the accepted one: its progress is live.
@@ -449,7 +450,7 @@ Table RunsTable(const std::vector<v1::Run>& runs) {
          known ? Cell(ran.distance_counts()) : Cell(), known ? Cell(ran.vel_limit_rpm()) : Cell(),
          known ? Cell(ran.acc_limit_rpm_s()) : Cell(), known ? Cell(ran.dwell_ms()) : Cell(),
          known ? Cell(summary.per_move_overhead_ms()) : Cell(), progress.recent_cycle_hz(),
-         progress.elapsed_s(), progress.remaining_s()});
+         progress.elapsed_s(), progress.remaining_s(), run.segments_size()});
   }
   return table;
 }

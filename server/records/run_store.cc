@@ -108,17 +108,6 @@ absl::Status NoSuchRun(const std::string& run_id) {
   return absl::NotFoundError(absl::StrCat("run_id = '", base::Quote(run_id), "': no such run"));
 }
 
-// [s] Between two of the store's times (Now()'s format); 0 if either is not one.
-double SecondsBetween(const std::string& from, const std::string& to) {
-  absl::Time a, b;
-  std::string error;
-  if (!absl::ParseTime(absl::RFC3339_full, from, &a, &error) ||
-      !absl::ParseTime(absl::RFC3339_full, to, &b, &error)) {
-    return 0.0;
-  }
-  return std::max(0.0, absl::ToDoubleSeconds(b - a));
-}
-
 // Summaries written before the output enums had stop_reason and
 // axis_state as strings (fields 8 and 14, reserved now): they read back
 // mapped onto the enums, so an old run keeps how it ended (and a replayed
@@ -172,8 +161,21 @@ v1::Run ReadRun(Statement& s, const std::set<std::string>& active) {
   progress.set_predicted_cycle_hz(run.summary().predicted_cycle_hz());
   progress.set_predicted_cycle_hz_low(run.summary().predicted_cycle_hz_low());
   progress.set_predicted_cycle_hz_high(run.summary().predicted_cycle_hz_high());
-  progress.set_elapsed_s(SecondsBetween(
-      run.created_at(), run.finished_at().empty() ? Now() : run.finished_at()));
+  // Motion time, as time left is: on an accelerated clock wall time says nothing.
+  progress.set_elapsed_s(period_sum_s);
+  // An interrupted run's summary is the one it was accepted with: what its
+  // record holds is said here.
+  if (run.state() == v1::RUN_STATE_INTERRUPTED) {
+    v1::ExecuteSummary& summary = *run.mutable_summary();
+    summary.set_stop_reason(v1::STOP_REASON_INTERRUPTED);
+    summary.set_completed_cycles(static_cast<int32_t>(progress.completed_cycles()));
+    summary.set_measured_cycle_hz(progress.measured_cycle_hz());
+    summary.set_telemetry_samples(run.telemetry_samples());
+    summary.set_detail(absl::StrCat(
+        "the server stopped while the run moved (killed, crashed or lost power); its record "
+        "holds ", progress.completed_cycles(), " cycles; resume it (ExecuteRequest.resume_run_id, "
+        "shuttlectl runs resume ", run.run_id(), ")"));
+  }
   return run;
 }
 
@@ -294,10 +296,13 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
   if (absl::Status s = store->Exec("UPDATE runs SET state = 'interrupted' WHERE state = 'running'");
       !s.ok()) {
     store->open_warning_ = std::string(s.message());
-  } else if (absl::Status seg = store->Exec(
-                 "UPDATE segments SET end_state = 'interrupted' WHERE end_state IS NULL");
-             !seg.ok()) {
-    store->open_warning_ = std::string(seg.message());
+  } else {
+    store->interrupted_at_open_ = sqlite3_changes(db);
+    if (absl::Status seg = store->Exec(
+            "UPDATE segments SET end_state = 'interrupted' WHERE end_state IS NULL");
+        !seg.ok()) {
+      store->open_warning_ = std::string(seg.message());
+    }
   }
   if (sqlite3_open_v2(path.c_str(), &store->read_db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_FULLMUTEX,
                       nullptr) != SQLITE_OK) {

@@ -130,6 +130,8 @@ class RunStore {
   // What Open could not write (marking earlier runs interrupted on a full
   // disk), empty when all went well.
   const std::string& open_warning() const { return open_warning_; }
+  // Runs an earlier process left moving, marked interrupted by Open.
+  int interrupted_at_open() const { return interrupted_at_open_; }
   // The directory the database file is in: its disk's free space decides
   // whether a run may start.
   const std::string& directory() const { return directory_; }
@@ -156,6 +158,7 @@ class RunStore {
   std::mutex read_mutex_;  // read_db_
   sqlite3* read_db_ = nullptr;
   std::string open_warning_;
+  int interrupted_at_open_ = 0;
   std::string directory_;
   mutable std::atomic<uint64_t> last_free_bytes_{0};
   // Runs this process created and has not finished: a "running" record not

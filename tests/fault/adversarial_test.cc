@@ -92,6 +92,65 @@ TEST(Adversarial, StopIsAnsweredAtOnceWhileRequestWorkSaturatesTheServer) {
   EXPECT_EQ(AxisState(*stub), v1::AXIS_STATE_READY);
 }
 
+// Issue 24: a detached run (no client holds its stream) is stopped by any
+// operator within the same bound while 64 callers keep heavy Plans coming.
+TEST(Adversarial, ADetachedRunStopsAtOnceUnderSixtyFourPlanCallers) {
+  ServerProcess server({"--clock", "realtime"});
+  ASSERT_TRUE(server.started());
+  auto stub = server.Stub();
+  v1::ExecuteRequest request = ReferenceSettingsMove(1000);
+  request.set_detach(true);
+  std::vector<v1::ExecuteEvent> events;
+  v1::ExecuteSummary none;
+  ASSERT_TRUE(ExecuteToEnd(*stub, request, 10, &none, &events).ok());
+  ASSERT_FALSE(events.empty());
+  ASSERT_TRUE(events.front().has_accepted());
+  const std::string run_id = events.front().accepted().run_id();
+  std::atomic<bool> done{false};
+  std::atomic<int> plans{0}, exhausted{0};
+  std::vector<std::thread> callers;
+  for (int i = 0; i < 64; ++i) {
+    callers.emplace_back([&] {
+      auto own = server.Stub();
+      const v1::PlanRequest heavy = HeavyPlan();
+      while (!done.load()) {
+        grpc::ClientContext ctx;
+        ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
+        v1::PlanResponse response;
+        const grpc::Status s = own->Plan(&ctx, heavy, &response);
+        if (s.ok()) ++plans;
+        if (s.error_code() == grpc::RESOURCE_EXHAUSTED) ++exhausted;
+      }
+    });
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  grpc::Status stop_status;
+  const double stop_s = TimedStop(*stub, &stop_status);
+  // The run's record says how it ended once the axis is at rest.
+  v1::Run run;
+  const auto stopped_at = std::chrono::steady_clock::now();
+  for (int i = 0; i < 500; ++i) {
+    grpc::ClientContext ctx;
+    v1::GetRunRequest get;
+    get.set_run_id(run_id);
+    if (stub->GetRun(&ctx, get, &run).ok() && run.state() != v1::RUN_STATE_RUNNING) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const double ended_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped_at).count();
+  done.store(true);
+  for (std::thread& t : callers) t.join();
+  std::printf("detached run: Stop answered in %.1f ms (bound %.0f ms) with 64 callers of heavy "
+              "Plans (%d planned, %d RESOURCE_EXHAUSTED); its record closed %.0f ms later: %s\n",
+              stop_s * 1e3, kStopAnswerBoundS * 1e3, plans.load(), exhausted.load(),
+              ended_s * 1e3, run.summary().detail().c_str());
+  EXPECT_TRUE(stop_status.ok()) << stop_status.error_message();
+  EXPECT_LT(stop_s, kStopAnswerBoundS);
+  EXPECT_EQ(run.state(), v1::RUN_STATE_STOPPED);
+  EXPECT_EQ(run.summary().stop_reason(), v1::STOP_REASON_STOPPED);
+  EXPECT_LT(run.summary().completed_cycles(), 1000);
+}
+
 // Item 2: streams past the cap are refused, never held as threads.
 TEST(Adversarial, StreamsPastTheCapAreRefusedWithResourceExhausted) {
   // No slot kept for motion: four plan-only sweeps may take all four.

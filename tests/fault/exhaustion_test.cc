@@ -17,14 +17,17 @@
 namespace shuttle::testing {
 namespace {
 
-// A finished run of `cycles` reference moves of `counts` on the accelerated clock.
+// A finished run of `cycles` reference moves of `counts` on the accelerated
+// clock, every sample kept (these are the largest records a run can leave).
 std::string RecordRun(v1::Motion::Stub& stub, int cycles, int64_t counts, const std::string& token,
                       int64_t* samples) {
   v1::ExecuteSummary summary;
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(600));
   Authorize(ctx, token);
-  auto reader = stub.Execute(&ctx, ReferenceSettingsMove(cycles, counts));
+  v1::ExecuteRequest request = ReferenceSettingsMove(cycles, counts);
+  request.mutable_record()->set_keep_all_telemetry(true);
+  auto reader = stub.Execute(&ctx, request);
   v1::ExecuteEvent e;
   while (reader->Read(&e)) {
     if (e.has_summary()) summary = e.summary();

@@ -4,7 +4,7 @@
 // and stopped with SIGSTOP, reattach from the last cycle they printed, and
 // between them see every cycle; `runs stop` stops a run someone else
 // started; a watch of an unknown run is NOT_FOUND; a server killed with
-// SIGKILL mid-run leaves it interrupted at exactly the rows on disk, and
+// SIGKILL halfway through a run leaves it interrupted at exactly the rows on disk, and
 // `runs resume` completes it in a second segment.
 #include <signal.h>
 #include <sys/types.h>
@@ -83,12 +83,21 @@ class Watcher {
 
 void Sleep(double seconds) { std::this_thread::sleep_for(std::chrono::duration<double>(seconds)); }
 
+// A figure the environment may raise for the full-size run
+// (SHUTTLE_DETACHED_CYCLES=100000 SHUTTLE_WATCH_STOP_S=30, SHUTTLE_RESUME_CYCLES=100000).
+double FromEnv(const char* name, double fallback) {
+  const char* value = std::getenv(name);
+  return value != nullptr ? std::atof(value) : fallback;
+}
+
 TEST(DetachedRun, WatchersKilledAndStoppedReattachAndSeeEveryCycle) {
   ServerProcess server({"--config", Config()});
   ASSERT_TRUE(server.started());
   const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
   int code = -1;
-  constexpr int64_t kCycles = 20000;  // about 10 s on the accelerated clock
+  // About 10 s on the accelerated clock.
+  const int64_t kCycles = static_cast<int64_t>(FromEnv("SHUTTLE_DETACHED_CYCLES", 20000));
+  const double stop_s = FromEnv("SHUTTLE_WATCH_STOP_S", 1.0);
   const std::string started = RunCommand(
       cli + " execute --stroke 4cm --rate 2hz --cycles " + std::to_string(kCycles) +
           " --detach --json 2>/dev/null",
@@ -104,7 +113,7 @@ TEST(DetachedRun, WatchersKilledAndStoppedReattachAndSeeEveryCycle) {
     Watcher watcher(cli, run_id, next, dir + "-" + std::to_string(round) + ".csv");
     Sleep(0.4);
     watcher.Signal(SIGSTOP);  // a laptop asleep: the run goes on
-    Sleep(1.0);
+    Sleep(stop_s);
     watcher.Signal(SIGCONT);
     Sleep(0.3);
     watcher.Signal(SIGKILL);
@@ -187,7 +196,8 @@ TEST(DetachedRun, AServerKilledMidRunLeavesItInterruptedAtItsRowsAndResumeComple
   const std::string db = ::testing::TempDir() + "resume-" + std::to_string(getpid()) + ".db";
   std::remove(db.c_str());
   const std::string config = Config();
-  constexpr int64_t kCycles = 20000;
+  const int64_t kCycles = static_cast<int64_t>(FromEnv("SHUTTLE_RESUME_CYCLES", 20000));
+  const int64_t kill_at = kCycles / 2;
   std::string run_id;
   int code = -1;
   {
@@ -201,12 +211,12 @@ TEST(DetachedRun, AServerKilledMidRunLeavesItInterruptedAtItsRowsAndResumeComple
     ASSERT_EQ(code, 0) << started;
     run_id = JsonText(started, "run_id");
     int64_t done = 0;
-    for (int i = 0; i < 600 && done < 8000; ++i) {
+    for (int i = 0; i < 60000 && done < kill_at; ++i) {
       Sleep(0.02);
       done = JsonInteger(RunCommand(cli + " runs get " + run_id + " --json 2>/dev/null", &code),
                          "completed_cycles", "progress");
     }
-    ASSERT_GE(done, 8000);
+    ASSERT_GE(done, kill_at);
     server.Signal(SIGKILL);
     server.Wait();
   }
