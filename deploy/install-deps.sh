@@ -35,7 +35,7 @@ other_packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # Python client and plots
-  python3 python3-grpcio python3-protobuf python3-matplotlib python3-numpy
+  python3 python3-grpcio python3-protobuf python3-matplotlib python3-numpy python3-pandas
   # tests: certificates for TLS tests; clang's libFuzzer for the fuzz targets
   openssl clang libclang-rt-14-dev
   # deploy checks in the test command: the Kubernetes manifests (deploy/k8s/check.sh),

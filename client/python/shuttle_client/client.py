@@ -3,6 +3,8 @@ from keyword arguments in SI units, errors raised as ShuttleError with the
 gRPC code name, the google.rpc.BadRequest field violations and, for a rate
 the motor cannot reach, the shuttle.v1.RateOutOfReach detail."""
 
+import time
+
 import grpc
 
 from . import _stubs  # noqa: F401  (puts the generated stubs on sys.path)
@@ -384,7 +386,7 @@ class ShuttleClient:
 
     def execute(self, cycles, *, vendor=None, plan=None, stroke_m=None, cycle_hz=None, axis="",
                 telemetry_hz=0.0, idempotency_key="", timeout=None, stop_if=None, record=None,
-                **options):
+                detach=False, **options):
         """Runs a motion and yields its ExecuteEvents (accepted, telemetry,
         cycle, summary). The motion: `vendor` (VendorSettings), `plan` (a
         PlanRequest), or stroke_m (max rate) / cycle_hz (stroke for rate).
@@ -399,7 +401,7 @@ class ShuttleClient:
         axis to a stop)."""
         request = execute_pb2.ExecuteRequest(axis=axis, cycles=int(cycles),
                                              telemetry_hz=float(telemetry_hz),
-                                             idempotency_key=idempotency_key)
+                                             idempotency_key=idempotency_key, detach=bool(detach))
         for field, value, message in (("stop_if", stop_if, execute_pb2.StopConditions),
                                       ("record", record, execute_pb2.RecordPolicy)):
             if value is None:
@@ -418,6 +420,90 @@ class ShuttleClient:
         else:
             raise ValueError("execute needs vendor, plan, stroke_m or cycle_hz")
         return self._stream(self._stub.Execute(request, timeout=timeout, metadata=self._metadata))
+
+    # Long runs --------------------------------------------------------------
+
+    def start(self, cycles, **kwargs):
+        """Starts a run the server owns (execute(..., detach=True)) and
+        returns its Accepted at once (run_id, prediction); the motion goes on
+        without this client. Takes execute()'s arguments."""
+        for event in self.execute(cycles, detach=True, **kwargs):
+            if event.HasField("accepted"):
+                return event.accepted
+        raise ShuttleError(grpc.StatusCode.INTERNAL, "the server did not accept the run",
+                           target=self.target)
+
+    def resume(self, run_id, detach=False, timeout=None):
+        """Goes on with an interrupted run (the server stopped while it
+        moved) from the cycle after its last row; yields its ExecuteEvents as
+        execute() does (with detach, only the Accepted)."""
+        request = execute_pb2.ExecuteRequest(resume_run_id=run_id, detach=bool(detach))
+        return self._stream(self._stub.Execute(request, timeout=timeout, metadata=self._metadata))
+
+    def stop_run(self, run_id):
+        """Stops a run, whoever started it: a ramp Stop on its axis. Raises
+        ShuttleError (FAILED_PRECONDITION) when it is not running."""
+        run = self.get_run(run_id)
+        if run.state != runs_pb2.RUN_STATE_RUNNING:
+            raise ShuttleError(grpc.StatusCode.FAILED_PRECONDITION,
+                               f"run {run_id} is not running "
+                               f"({labels.label(runs_pb2.RunState, run.state)})",
+                               target=self.target)
+        return self.stop(axis=run.axis)
+
+    def watch(self, run_id, from_cycle=1, reconnect=True, retry_s=1.0, give_up_s=600.0):
+        """Follows a run: yields its WatchRunEvents (the run first, then each
+        cycle row in order, then the summary once it ended). With
+        `reconnect`, a dropped connection (the server restarting, the network
+        going away) is retried every `retry_s` for up to `give_up_s` from the
+        cycle after the last one yielded, so no row is missed or repeated;
+        each reconnection yields the run again. Other errors raise."""
+        next_cycle = max(1, int(from_cycle))
+        lost_since = None
+        transient = (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.DEADLINE_EXCEEDED,
+                     grpc.StatusCode.INTERNAL, grpc.StatusCode.UNKNOWN)
+        while True:
+            request = runs_pb2.WatchRunRequest(run_id=run_id, from_cycle=next_cycle)
+            try:
+                for event in self._stream(self._stub.WatchRun(request, metadata=self._metadata)):
+                    lost_since = None
+                    if event.HasField("cycle"):
+                        next_cycle = event.cycle.cycle + 1
+                    yield event
+                    if event.HasField("summary"):
+                        return
+                return
+            except ShuttleError as error:
+                if not reconnect or error.code not in transient:
+                    raise
+                lost_since = lost_since if lost_since is not None else time.monotonic()
+                if time.monotonic() - lost_since > give_up_s:
+                    raise
+                time.sleep(retry_s)
+
+    def cycles(self, run_id, from_cycle=1):
+        """A run's cycle rows (CycleCompleted) from `from_cycle`, every page."""
+        rows = []
+        request = runs_pb2.ListCyclesRequest(run_id=run_id, start_cycle=int(from_cycle))
+        while True:
+            page = self._unary(self._stub.ListCycles, request)
+            rows.extend(page.cycles)
+            if page.next_cycle == 0:
+                return rows
+            request.start_cycle = page.next_cycle
+
+    def cycles_frame(self, run_id, from_cycle=1):
+        """A run's cycle rows as a pandas DataFrame indexed by cycle, one
+        column per CycleCompleted field (SI units, as the fields say) plus
+        rate_hz (1 / period_s; NaN for the last row, closed by the motion's
+        end). Needs pandas (Debian's python3-pandas)."""
+        import pandas  # only this call needs it
+        columns = [f.name for f in execute_pb2.CycleCompleted.DESCRIPTOR.fields]
+        rows = self.cycles(run_id, from_cycle)
+        frame = pandas.DataFrame([[getattr(r, c) for c in columns] for r in rows],
+                                 columns=columns).set_index("cycle")
+        frame["rate_hz"] = (1.0 / frame["period_s"]).where(frame["period_s"] > 0)
+        return frame
 
     # Sweep ------------------------------------------------------------------
 

@@ -390,3 +390,20 @@ def trajectory(plan, out, title=None):
                                f"{plan.stroke_m * 100:.3g} cm at {plan.cycle_hz:.3g} Hz "
                                f"({enum_label(plan_pb2.PlannerMode, plan.mode)})")
     return _save(figure, out)
+
+
+def cycles(frame, out, title=None):
+    """A long run's rate [Hz] and max following error [mm] against cycle,
+    from ShuttleClient.cycles_frame(): what a wear test watches drift."""
+    if frame.empty:
+        raise NothingToPlot("the run has no cycle rows")
+    figure, (rate_axes, error_axes) = plt.subplots(2, 1, sharex=True, figsize=(8, 5.5))
+    rate_axes.plot(frame.index, frame["rate_hz"], lw=1.0)
+    rate_axes.set_ylabel("cycle rate [Hz]")
+    rate_axes.grid(True, alpha=0.3)
+    error_axes.plot(frame.index, frame["max_following_error_m"] * 1e3, lw=1.0, color="tab:red")
+    error_axes.set_ylabel("max following error [mm]")
+    error_axes.set_xlabel("cycle")
+    error_axes.grid(True, alpha=0.3)
+    rate_axes.set_title(title or "Rate and following error against cycle")
+    return _save(figure, out)

@@ -611,6 +611,47 @@ class RunsTest(unittest.TestCase):
 
 
 @unittest.skipIf(os.environ.get("SHUTTLE_FAKE_SERVER"),
+                 "the real server's detached runs (client_python_real_server_test)")
+class LongRunTest(unittest.TestCase):
+    """A run the server owns, watched, read as a DataFrame and plotted (issue 24)."""
+
+    def test_a_detached_run_is_watched_to_its_end_and_read_as_a_frame(self):
+        accepted = CLIENT.start(300, stroke_m=0.04)
+        self.assertEqual(len(accepted.run_id), 32)
+        events = list(CLIENT.watch(accepted.run_id))
+        self.assertTrue(events[0].HasField("run"), events[0])
+        cycles = [e.cycle.cycle for e in events if e.HasField("cycle")]
+        self.assertEqual(cycles, list(range(1, 301)))
+        self.assertTrue(events[-1].HasField("summary"))
+        summary = events[-1].summary
+        self.assertEqual(labels.label(execute_pb2.StopReason, summary.stop_reason), "completed")
+        # A watcher that comes back from cycle 290 gets 290..300 and the summary.
+        again = [e.cycle.cycle for e in CLIENT.watch(accepted.run_id, from_cycle=290)
+                 if e.HasField("cycle")]
+        self.assertEqual(again, list(range(290, 301)))
+
+        frame = CLIENT.cycles_frame(accepted.run_id)
+        self.assertEqual(len(frame), 300)
+        self.assertEqual(list(frame.index[:3]), [1, 2, 3])
+        self.assertAlmostEqual(frame["rate_hz"].iloc[:-1].mean(), summary.measured_cycle_hz,
+                               delta=0.01 * summary.measured_cycle_hz)
+        self.assertTrue(math.isnan(frame["rate_hz"].iloc[-1]))  # closed by the motion's end
+        from shuttle_client import plots
+        with tempfile.TemporaryDirectory(prefix="shuttle_cycles_") as directory:
+            png = plots.cycles(frame, os.path.join(directory, "cycles.png"))
+            self.assertGreater(os.path.getsize(png), 1000)
+
+        # A finished run neither stops nor resumes.
+        with self.assertRaises(ShuttleError) as caught:
+            CLIENT.stop_run(accepted.run_id)
+        self.assertEqual(caught.exception.code, grpc.StatusCode.FAILED_PRECONDITION)
+        with self.assertRaises(ShuttleError) as caught:
+            list(CLIENT.resume(accepted.run_id))
+        self.assertEqual(caught.exception.code, grpc.StatusCode.FAILED_PRECONDITION)
+        self.assertIn("only an interrupted run", caught.exception.message)
+
+
+@unittest.skipIf(os.environ.get("SHUTTLE_FAKE_SERVER"),
                  "the real server's stop conditions (client_python_real_server_test)")
 class StopConditionsTest(unittest.TestCase):
     """Limits the server checks at every cycle (issue 24)."""
