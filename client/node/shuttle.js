@@ -323,6 +323,45 @@ class ShuttleClient {
     return this._stream('Execute', request, timeoutMs);
   }
 
+  /** A run the server owns (Execute with detach): resolves to its Accepted
+   * once the server has taken it; the motion goes on without this client. */
+  async start(request, { timeoutMs } = {}) {
+    for await (const event of this.execute({ ...request, detach: true }, { timeoutMs })) {
+      if (event.accepted) return event.accepted;
+    }
+    throw new ShuttleError(grpc.status.INTERNAL, 'the server did not accept the run', [],
+                           this.target);
+  }
+
+  /**
+   * Motion.WatchRun: yields the run's WatchRunEvents (event.event is 'run'
+   * first, then 'cycle' for each row in order, then 'summary' once it
+   * ended). With reconnect (default true), a dropped connection is retried
+   * every retryMs for up to giveUpMs from the cycle after the last one
+   * yielded, so no row is missed or repeated.
+   */
+  async *watch(runId, { fromCycle = 1, reconnect = true, retryMs = 1000, giveUpMs = 600000 } = {}) {
+    let next = Math.max(1, fromCycle);
+    let lostSince = null;
+    const transient = new Set(['UNAVAILABLE', 'DEADLINE_EXCEEDED', 'INTERNAL', 'UNKNOWN']);
+    for (;;) {
+      try {
+        for await (const event of this._stream('WatchRun', { run_id: runId, from_cycle: next })) {
+          lostSince = null;
+          if (event.cycle) next = Number(event.cycle.cycle) + 1;
+          yield event;
+          if (event.summary) return;
+        }
+        return;
+      } catch (error) {
+        if (!reconnect || !transient.has(error.codeName)) throw error;
+        if (lostSince === null) lostSince = Date.now();
+        if (Date.now() - lostSince > giveUpMs) throw error;
+        await new Promise((resolve) => setTimeout(resolve, retryMs));
+      }
+    }
+  }
+
   /**
    * Motion.GetRun: one run record, with its telemetry when asked (every
    * sample: the server sends it a page at a time, and this follows the pages).

@@ -202,6 +202,26 @@ describe('shuttle client against a real shuttled', () => {
     assert.ok(error.violations.length > 0);
   });
 
+  it('start a detached run, watch it to its end, get it', async () => {
+    const accepted = await client.start({ plan: { max_rate: { stroke_m: 0.04 } }, cycles: 50 });
+    assert.equal(accepted.run_id.length, 32);
+    const events = await collect(client.watch(accepted.run_id));
+    assert.equal(events[0].event, 'run');
+    const cycles = events.filter((e) => e.event === 'cycle').map((e) => Number(e.cycle.cycle));
+    assert.deepEqual(cycles, Array.from({ length: 50 }, (_, k) => k + 1));
+    const last = events[events.length - 1];
+    assert.equal(last.event, 'summary');
+    assert.equal(last.summary.stop_reason, 'STOP_REASON_COMPLETED');
+    const again = await collect(client.watch(accepted.run_id, { fromCycle: 45 }));
+    assert.deepEqual(again.filter((e) => e.event === 'cycle').map((e) => Number(e.cycle.cycle)),
+                     [45, 46, 47, 48, 49, 50]);
+    const run = await client.getRun(accepted.run_id);
+    assert.equal(run.state, 'RUN_STATE_COMPLETED');
+    assert.equal(Number(run.progress.completed_cycles), 50);
+    const unknown = await rejection(collect(client.watch('0123456789abcdef0123456789abcdef')));
+    assert.equal(unknown.codeName, 'NOT_FOUND');
+  });
+
   it('execute a few cycles, then read its run record', async () => {
     const events = await collect(client.execute({
       plan: { max_rate: { stroke_m: 0.04 } }, cycles: 3, telemetry_hz: 0,
