@@ -13,7 +13,9 @@ namespace {
 
 constexpr const char* kStageKeys[] = {
     "name",   "target", "axis",  "stroke", "rate",
-    "cycles", "load",   "dwell", "duty",   "allow_shorter_stroke"};
+    "cycles", "load",   "dwell", "duty",   "allow_shorter_stroke",
+    "detach", "stop_if_rate_drift", "drift_baseline", "stop_if_following_error",
+    "stop_if_peak_torque", "max_duration"};
 
 absl::Status StageError(size_t index, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrCat("fleet file: stages[", index, "]: ", what));
@@ -80,6 +82,18 @@ absl::StatusOr<std::vector<FleetStage>> ParseFleetStages(absl::string_view yaml)
           f.plan.goal.duty = value;
         } else if (key == "allow_shorter_stroke") {
           f.plan.goal.allow_shorter_stroke = entry.second.as<bool>();
+        } else if (key == "detach") {
+          f.detach = entry.second.as<bool>();
+        } else if (key == "stop_if_rate_drift") {
+          f.stop_if_rate_drift = value;
+        } else if (key == "drift_baseline") {
+          f.drift_baseline = entry.second.as<int>();
+        } else if (key == "stop_if_following_error") {
+          f.stop_if_following_error = value;
+        } else if (key == "stop_if_peak_torque") {
+          f.stop_if_peak_torque = value;
+        } else if (key == "max_duration") {
+          f.max_duration = value;
         } else {
           return StageError(index, absl::StrCat("unknown key '", key, "'; valid keys: ",
                                                 absl::StrJoin(kStageKeys, ", ")));

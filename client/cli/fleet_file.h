@@ -12,6 +12,10 @@
 //       dwell: 5ms             # optional
 //       duty: continuous       # optional, max rate: or a run's length, e.g. 2h
 //       allow_shorter_stroke: false  # optional, fixed rate
+//       detach: true           # optional: the server owns the run (`fleet status FILE`)
+//       stop_if_rate_drift: 5%  # optional limits, as execute's --stop-if-* and
+//       drift_baseline: 100     #   --max-duration flags: stop_if_following_error,
+//       max_duration: 72h       #   stop_if_peak_torque
 //
 // Values take the units of the matching shuttlectl flags (--stroke, ...);
 // errors name the stage and key, and an unknown key lists the valid ones.

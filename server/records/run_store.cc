@@ -626,27 +626,7 @@ absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id,
   }
   v1::Run run = ReadRun(s, Active());
   FillProgress(sqlite3_column_int64(s.get(), 11), run);
-  {
-    Statement seg(read_db_,
-                  "SELECT segment, first_cycle, started_at, ended_at, end_state FROM segments "
-                  "WHERE run = ? ORDER BY segment");
-    sqlite3_bind_int64(seg.get(), 1, sqlite3_column_int64(s.get(), 11));
-    while (seg.ok() && sqlite3_step(seg.get()) == SQLITE_ROW) {
-      v1::RunSegment* segment = run.add_segments();
-      segment->set_segment(sqlite3_column_int(seg.get(), 0));
-      segment->set_first_cycle(sqlite3_column_int64(seg.get(), 1));
-      segment->set_started_at(seg.ColumnText(2));
-      segment->set_ended_at(seg.ColumnText(3));
-      const std::string end_state = seg.ColumnText(4);
-      if (!end_state.empty()) segment->set_end_state(RunStateFromText(end_state));
-    }
-    // Each ends where the next begins; the last at the last row on disk.
-    for (int i = 0; i < run.segments_size(); ++i) {
-      run.mutable_segments(i)->set_last_cycle(i + 1 < run.segments_size()
-                                                  ? run.segments(i + 1).first_cycle() - 1
-                                                  : run.progress().completed_cycles());
-    }
-  }
+  FillSegments(sqlite3_column_int64(s.get(), 11), run);
   if (page.has_value()) {
     // The record's own count bounds the page: rows past it (a batch
     // written after the run was closed without it) are not the record's.
@@ -689,8 +669,31 @@ absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, v1::RunState 
   while (sqlite3_step(s.get()) == SQLITE_ROW) {
     runs.push_back(ReadRun(s, active));
     FillProgress(sqlite3_column_int64(s.get(), 11), runs.back());
+    FillSegments(sqlite3_column_int64(s.get(), 11), runs.back());
   }
   return runs;
+}
+
+void RunStore::FillSegments(int64_t run_rowid, v1::Run& run) {
+  Statement seg(read_db_,
+                "SELECT segment, first_cycle, started_at, ended_at, end_state FROM segments "
+                "WHERE run = ? ORDER BY segment");
+  sqlite3_bind_int64(seg.get(), 1, run_rowid);
+  while (seg.ok() && sqlite3_step(seg.get()) == SQLITE_ROW) {
+    v1::RunSegment* segment = run.add_segments();
+    segment->set_segment(sqlite3_column_int(seg.get(), 0));
+    segment->set_first_cycle(sqlite3_column_int64(seg.get(), 1));
+    segment->set_started_at(seg.ColumnText(2));
+    segment->set_ended_at(seg.ColumnText(3));
+    const std::string end_state = seg.ColumnText(4);
+    if (!end_state.empty()) segment->set_end_state(RunStateFromText(end_state));
+  }
+  // Each ends where the next begins; the last at the last row on disk.
+  for (int i = 0; i < run.segments_size(); ++i) {
+    run.mutable_segments(i)->set_last_cycle(i + 1 < run.segments_size()
+                                                ? run.segments(i + 1).first_cycle() - 1
+                                                : run.progress().completed_cycles());
+  }
 }
 
 void RunStore::FillProgress(int64_t run_rowid, v1::Run& run) {

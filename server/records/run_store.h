@@ -148,6 +148,8 @@ class RunStore {
   // The latest cycle row, the recent rate and the time left, from the
   // cycles table (read_db_, read_mutex_ held).
   void FillProgress(int64_t run_rowid, v1::Run& run);
+  // Its segments, each with its first and last cycle (read_mutex_ held).
+  void FillSegments(int64_t run_rowid, v1::Run& run);
   std::set<std::string> Active();
 
   // Writes go through db_; reads through their own connection (WAL lets

@@ -80,6 +80,36 @@ TEST_F(Fleet, AFleetFileRunsEachStageItsOwnRequest) {
   EXPECT_NE(json.find("\"dwell_ms\": 5,"), std::string::npos) << json;
 }
 
+// A fleet file starts detached runs on every stage (issue 24) and `fleet
+// status` shows one table of their progress; a Stop ends them all.
+TEST_F(Fleet, AFleetFileStartsDetachedRunsAndFleetStatusShowsTheirProgress) {
+  std::string yaml = "stages:\n";
+  for (int i = 0; i < 3; ++i) {
+    yaml += "  - name: rig-" + std::to_string(i) + "\n    target: " + stages_[i].target() +
+            "\n    stroke: 4cm\n    rate: 2hz\n    cycles: 1000000\n    detach: true\n"
+            "    stop_if_rate_drift: 5%\n    max_duration: 72h\n";
+  }
+  const std::string path = WriteTempConfig(yaml);
+  int rc = 0;
+  const std::string started =
+      RunCommand(std::string(SHUTTLECTL_PATH) + " --json fleet run " + path + " 2>/dev/null", &rc);
+  EXPECT_EQ(rc, 0) << started;
+  EXPECT_EQ(Count(started, "\"run_id\""), 3) << started;
+  const std::string status =
+      RunCommand(std::string(SHUTTLECTL_PATH) + " fleet status " + path + " 2>&1", &rc);
+  EXPECT_EQ(rc, 0) << status;
+  EXPECT_EQ(Count(status, " running "), 3) << status;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NE(status.find("rig-" + std::to_string(i) + "@" + stages_[i].target()),
+              std::string::npos)
+        << status;
+  }
+  std::printf("%s", status.c_str());
+  const std::string stopped = RunCommand(
+      std::string(SHUTTLECTL_PATH) + " --targets " + targets_ + " stop 2>&1", &rc);
+  EXPECT_EQ(rc, 0) << stopped;
+}
+
 // A stage that fails (an unreachable rate) never stops the others.
 TEST_F(Fleet, AFailingStageInAFleetFileStopsNoOther) {
   const std::string path = WriteTempConfig(

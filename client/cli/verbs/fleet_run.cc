@@ -1,5 +1,6 @@
 // shuttlectl fleet run FILE: every stage of a fleet file executes its own
-// request, at once; one table, one exit code.
+// request, at once; one table, one exit code. shuttlectl fleet status FILE:
+// each stage's newest run on its axis, one table of their progress.
 #include "absl/strings/str_cat.h"
 #include "cli/app.h"
 #include "cli/fleet_file.h"
@@ -20,16 +21,21 @@ class FleetRunVerb final : public Verb {
         "target, axis, stroke, rate, cycles, load, dwell, duty, allow_shorter_stroke); progress "
         "per stage, one table, one exit code; a failing stage never stops the others");
     command_->add_option("FILE", file_, "the fleet file (client/cli/README.md)")->required();
+    status_ = fleet->add_subcommand(
+        "status", "each stage's newest run on its axis: one table of their state and progress "
+                  "(cycles done and requested, rates, time left)");
+    status_->add_option("FILE", file_, "the fleet file (client/cli/README.md)")->required();
   }
-  bool Chosen() const override { return command_->parsed(); }
-  bool Streaming() const override { return true; }
+  bool Chosen() const override { return command_->parsed() || status_->parsed(); }
+  bool Streaming() const override { return command_->parsed(); }
   const char* ProgressUnit() const override { return "cycles"; }
 
   std::optional<absl::StatusOr<std::vector<std::string>>> OwnTargets(
       const CLI::App& app, const GlobalFlags& global) override {
     if (app.count("--target") > 0 || !global.targets.empty() || !global.fleet.empty()) {
       return absl::StatusOr<std::vector<std::string>>(absl::InvalidArgumentError(
-          "fleet run takes its targets from FILE: no --target, --targets or --fleet"));
+          "fleet run and fleet status take their targets from FILE: no --target, --targets or "
+          "--fleet"));
     }
     absl::StatusOr<std::string> text = ReadFlagFile("fleet run", file_);
     if (!text.ok()) return absl::StatusOr<std::vector<std::string>>(text.status());
@@ -49,6 +55,23 @@ class FleetRunVerb final : public Verb {
   }
 
   absl::StatusOr<TargetCall> Prepare(const VerbContext& context) override {
+    if (status_->parsed()) {
+      return TargetCall([this, &context](v1::Motion::StubInterface* stub, size_t slot) {
+        v1::ListRunsRequest request;
+        request.set_limit(50);
+        const std::string axis = stages_[slot].flags.axis;
+        return UnaryResult<v1::ListRunsResponse>(
+            context.options, context.Output(slot, Label(slot, context.targets)), false,
+            [&](v1::ListRunsResponse* r) { return CallListRuns(stub, request, context.options, r); },
+            [axis](const v1::ListRunsResponse& r) {
+              // The newest run on the stage's axis (any, when it names none).
+              for (const v1::Run& run : r.runs()) {
+                if (axis.empty() || run.axis() == axis) return RunsTable({run});
+              }
+              return RunsTable({});
+            });
+      });
+    }
     std::vector<v1::ExecuteRequest> requests;
     for (size_t i = 0; i < stages_.size(); ++i) {
       absl::StatusOr<v1::ExecuteRequest> request = BuildExecuteRequest(stages_[i].flags);
@@ -77,6 +100,7 @@ class FleetRunVerb final : public Verb {
 
  private:
   CLI::App* command_ = nullptr;
+  CLI::App* status_ = nullptr;
   std::string file_;
   std::vector<FleetStage> stages_;
 };
