@@ -19,8 +19,16 @@ Progress::Progress(std::ostream* err, bool enabled, size_t slots, std::string un
 
 Progress::~Progress() { Finish(); }
 
+std::string Progress::Duration(double seconds) {
+  const int64_t s = static_cast<int64_t>(seconds + 0.5);
+  if (s < 60) return absl::StrCat(s, "s");
+  if (s < 3600) return absl::StrFormat("%dm%02ds", s / 60, s % 60);
+  if (s < 86400) return absl::StrFormat("%dh%02dm", s / 3600, s % 3600 / 60);
+  return absl::StrFormat("%dd%02dh", s / 86400, s % 86400 / 3600);
+}
+
 std::string Progress::Render(uint64_t done, uint64_t total, size_t width, const std::string& unit,
-                             size_t slots) {
+                             size_t slots, double eta_s) {
   const double fraction =
       total == 0 ? 0.0 : std::min(1.0, static_cast<double>(done) / static_cast<double>(total));
   const size_t filled = static_cast<size_t>(fraction * static_cast<double>(width) + 0.5);
@@ -28,6 +36,7 @@ std::string Progress::Render(uint64_t done, uint64_t total, size_t width, const 
       absl::StrCat("[", std::string(filled, '#'), std::string(width - filled, '-'), "] ", done, "/",
                    total, " ", unit, absl::StrFormat(" %3.0f%%", 100.0 * fraction));
   if (slots > 1) absl::StrAppend(&text, " (", slots, " targets)");
+  if (eta_s >= 0.0 && done < total) absl::StrAppend(&text, " ETA ", Duration(eta_s));
   return text;
 }
 
@@ -39,10 +48,21 @@ void Progress::Update(size_t slot, uint64_t done, uint64_t total) {
   const uint64_t all_done = std::accumulate(done_.begin(), done_.end(), uint64_t{0});
   const uint64_t all_total = std::accumulate(total_.begin(), total_.end(), uint64_t{0});
   const auto now = std::chrono::steady_clock::now();
+  if (!started_) {
+    started_ = true;
+    first_at_ = now;
+    first_done_ = all_done;
+  }
   if (drawn_ && all_done < all_total && now - last_draw_ < std::chrono::milliseconds(100)) return;
   last_draw_ = now;
   drawn_ = true;
-  last_bar_ = Render(all_done, all_total, 30, unit_, done_.size());
+  // Time left at the pace since the first update (none until a second of it).
+  const double spent_s = std::chrono::duration<double>(now - first_at_).count();
+  const double eta_s = all_done > first_done_ && spent_s >= 1.0
+                           ? static_cast<double>(all_total - std::min(all_total, all_done)) *
+                                 spent_s / static_cast<double>(all_done - first_done_)
+                           : -1.0;
+  last_bar_ = Render(all_done, all_total, 30, unit_, done_.size(), eta_s);
   *err_ << "\r" << last_bar_ << "\x1b[K" << std::flush;
 }
 

@@ -28,9 +28,12 @@ class Progress {
   // Clears the bar's line (idempotent; also done by the destructor).
   void Finish();
 
-  // Returns the bar for `done` of `total` in `width` characters: "[####----]  3/8 points".
+  // Returns the bar for `done` of `total` in `width` characters: "[####----]  3/8 points",
+  // and with `eta_s` [s] (the time left at the pace so far) " ETA 1h02m".
   static std::string Render(uint64_t done, uint64_t total, size_t width, const std::string& unit,
-                            size_t slots);
+                            size_t slots, double eta_s = -1.0);
+  // "45s", "12m05s", "3h07m", "2d04h": a time left [s] for a person.
+  static std::string Duration(double seconds);
 
  private:
   std::ostream* err_;
@@ -41,6 +44,10 @@ class Progress {
   std::vector<uint64_t> total_;  // guarded by mutex_
   std::string last_bar_;         // guarded by mutex_
   std::chrono::steady_clock::time_point last_draw_{};
+  // The first update (its time and count): the pace the ETA is made of.
+  std::chrono::steady_clock::time_point first_at_{};
+  uint64_t first_done_ = 0;
+  bool started_ = false;
   bool drawn_ = false;
 };
 

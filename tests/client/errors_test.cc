@@ -96,6 +96,12 @@ TEST(Targets, SingleAndConflicts) {
 TEST(Progress, RendersABar) {
   EXPECT_EQ(Progress::Render(3, 12, 8, "points", 1), "[##------] 3/12 points  25%");
   EXPECT_EQ(Progress::Render(0, 0, 4, "cycles", 3), "[----] 0/0 cycles   0% (3 targets)");
+  // The time left at the pace so far, for a person; none once done.
+  EXPECT_EQ(Progress::Render(50, 100, 4, "cycles", 1, 3725.0), "[##--] 50/100 cycles  50% ETA 1h02m");
+  EXPECT_EQ(Progress::Render(100, 100, 4, "cycles", 1, 0.0), "[####] 100/100 cycles 100%");
+  EXPECT_EQ(Progress::Duration(45.2), "45s");
+  EXPECT_EQ(Progress::Duration(725.0), "12m05s");
+  EXPECT_EQ(Progress::Duration(70.0 * 3600), "2d22h");
   std::ostringstream err;
   Progress disabled(&err, false, 1, "points");
   disabled.Update(0, 1, 2);
