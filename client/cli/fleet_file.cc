@@ -15,7 +15,7 @@ constexpr const char* kStageKeys[] = {
     "name",   "target", "axis",  "stroke", "rate",
     "cycles", "load",   "dwell", "duty",   "allow_shorter_stroke",
     "detach", "stop_if_rate_drift", "drift_baseline", "stop_if_following_error",
-    "stop_if_peak_torque", "max_duration"};
+    "stop_if_peak_torque", "max_duration", "stop_if_rms_over_rated"};
 
 absl::Status StageError(size_t index, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrCat("fleet file: stages[", index, "]: ", what));
@@ -94,6 +94,8 @@ absl::StatusOr<std::vector<FleetStage>> ParseFleetStages(absl::string_view yaml)
           f.stop_if_peak_torque = value;
         } else if (key == "max_duration") {
           f.max_duration = value;
+        } else if (key == "stop_if_rms_over_rated") {
+          f.stop_if_rms_over_rated = value;
         } else {
           return StageError(index, absl::StrCat("unknown key '", key, "'; valid keys: ",
                                                 absl::StrJoin(kStageKeys, ", ")));

@@ -459,11 +459,11 @@ Table CyclesTable(const std::vector<v1::CycleCompleted>& cycles) {
   Table table;
   table.columns = {"cycle",          "start_time_s",    "period_s",       "min_position_m",
                    "max_position_m", "peak_speed_m_s",  "peak_torque_n_m", "rms_torque_n_m",
-                   "max_following_error_m", "alerts"};
+                   "max_following_error_m", "alerts", "rms_speed_m_s"};
   for (const v1::CycleCompleted& c : cycles) {
     table.AddRow({c.cycle(), c.start_time_s(), c.period_s(), c.min_position_m(),
                   c.max_position_m(), c.peak_speed_m_s(), c.peak_torque_n_m(), c.rms_torque_n_m(),
-                  c.max_following_error_m(), AlertNames(c.alerts())});
+                  c.max_following_error_m(), AlertNames(c.alerts()), c.rms_speed_m_s()});
   }
   return table;
 }

@@ -332,6 +332,8 @@ absl::StatusOr<v1::ExecuteRequest> BuildExecuteRequest(const ExecuteFlags& flags
        &v1::StopConditions::set_max_peak_torque_n_m},
       {"--max-duration", flags.max_duration, Quantity::kDurationS,
        &v1::StopConditions::set_max_duration_s},
+      {"--stop-if-rms-over-rated", flags.stop_if_rms_over_rated, Quantity::kDurationS,
+       &v1::StopConditions::set_rms_over_rated_s},
   };
   for (const auto& limit : limits) {
     if (limit.text.empty()) continue;

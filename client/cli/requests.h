@@ -79,6 +79,7 @@ struct ExecuteFlags {
   std::string stop_if_following_error;  // --stop-if-following-error, e.g. 1mm
   std::string stop_if_peak_torque;      // --stop-if-peak-torque, e.g. 3Nm
   std::string max_duration;             // --max-duration, e.g. 72h
+  std::string stop_if_rms_over_rated;   // --stop-if-rms-over-rated, e.g. 10min
   // The record policy (ExecuteRequest.record).
   bool keep_all_telemetry = false;  // --keep-all-telemetry
   int full_rate_cycles = 0;         // --full-rate-cycles, 0: the server's 100

@@ -27,7 +27,8 @@ void CycleReducer::Fold(const hal::AxisSample& s) {
   row_.max_position_m = std::max(row_.max_position_m, s.position_m);
   row_.peak_speed_m_s = std::max(row_.peak_speed_m_s, std::fabs(s.velocity_m_s));
   row_.peak_torque_n_m = std::max(row_.peak_torque_n_m, std::fabs(s.torque_n_m));
-  row_.rms_torque_n_m += s.torque_n_m * s.torque_n_m;  // the sum, until Close
+  row_.rms_torque_n_m += s.torque_n_m * s.torque_n_m;  // the sums, until Close
+  row_.rms_speed_m_s += s.velocity_m_s * s.velocity_m_s;
   row_.max_following_error_m =
       std::max(row_.max_following_error_m, std::fabs(s.commanded_position_m - s.position_m));
   row_.alerts |= s.alerts;
@@ -38,6 +39,7 @@ CycleCompleted CycleReducer::Close(double period_s) {
   CycleCompleted row = row_;
   row.period_s = period_s;
   row.rms_torque_n_m = samples_ > 0 ? std::sqrt(row_.rms_torque_n_m / samples_) : 0.0;
+  row.rms_speed_m_s = samples_ > 0 ? std::sqrt(row_.rms_speed_m_s / samples_) : 0.0;
   open_ = false;
   ++rows_;
   return row;

@@ -39,7 +39,7 @@ class CycleReducer {
 
   hal::CycleMeter meter_;
   bool open_ = false;  // a cycle has begun (its crossing seen) and is not closed
-  CycleCompleted row_;  // the open cycle so far (peaks; rms_torque_n_m holds the sum of squares)
+  CycleCompleted row_;  // the open cycle so far (peaks; the rms_* fields hold sums of squares)
   int64_t samples_ = 0;  // in the open cycle
   int64_t rows_ = 0;
   int64_t cycle_offset_ = 0;

@@ -17,6 +17,7 @@
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/hal/cycle_meter.h"
+#include "shuttle/planner/units.h"
 #include "shuttle/planner/vendor.h"
 #include "spdlog/spdlog.h"
 
@@ -225,7 +226,8 @@ absl::StatusOr<PreparedMotion> PrepareMotion(ServiceContext& context,
   }
   m.prediction = *std::move(prediction);
   SHUTTLE_RETURN_IF_ERROR(ValidateStopConditions(
-      request.stop_if, axis_hz / DecimationOf(request, axis_hz), m.prediction.predicted_cycle_hz));
+      request.stop_if, axis_hz / DecimationOf(request, axis_hz), m.prediction.predicted_cycle_hz,
+      !stage.motor.rated.empty()));
   return m;
 }
 
@@ -246,7 +248,11 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
   // The record keeps what its policy says of the decimated samples; the
   // stream carries them all.
   TelemetryKeeper keeper(request.record, motion.axis_hz / decimate);
-  StopConditionWatch limits(request.stop_if);
+  // The motor's rated torque at a platform speed: its rated curve at the
+  // motor speed the screw's lead gives.
+  StopConditionWatch limits(request.stop_if, [&stage](double speed_m_s) {
+    return stage.motor.rated.TorqueAt(std::fabs(speed_m_s) * planner::kTwoPi / stage.screw.lead_m);
+  });
   // A resumed run's drift is against its own first cycles, as before.
   if (request.resume) {
     for (const CycleCompleted& row : request.resume->baseline_rows) (void)limits.Check(row);

@@ -96,6 +96,7 @@ struct CycleCompleted {
   double peak_speed_m_s = 0.0;         // [m/s] the largest |velocity|
   double peak_torque_n_m = 0.0;        // [N m] the largest |torque|
   double rms_torque_n_m = 0.0;         // [N m] over the cycle's samples
+  double rms_speed_m_s = 0.0;          // [m/s] RMS velocity over the cycle's samples
   double max_following_error_m = 0.0;  // [m] the largest |commanded - measured|
   uint32_t alerts = 0;                 // hal::AxisAlert bits seen in the cycle
 };
@@ -110,6 +111,9 @@ struct LimitCrossed {
   double baseline_hz = 0.0;
   double recent_hz = 0.0;
   int64_t window_cycles = 0;
+  // For an RMS torque over the rated one: the last cycle's [N m].
+  double rms_torque_n_m = 0.0;
+  double rated_torque_n_m = 0.0;
 };
 
 // How a motion went: predicted against measured, and how it ended.

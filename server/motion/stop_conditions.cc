@@ -20,7 +20,19 @@ absl::Status OffOrPositive(const char* field, double value, const char* unit) {
 }  // namespace
 
 absl::Status ValidateStopConditions(const StopConditions& c, double sample_hz,
-                                    double predicted_cycle_hz) {
+                                    double predicted_cycle_hz, bool has_rated_curve) {
+  if (absl::Status s = OffOrPositive("rms_over_rated_s", c.rms_over_rated_s, "number of seconds");
+      !s.ok()) {
+    return s;
+  }
+  if (c.rms_over_rated_s > kMaxRunDurationS) {
+    return base::InvalidField("stop_if.rms_over_rated_s", c.rms_over_rated_s,
+                              absl::StrCat("must be at most ", kMaxRunDurationS, " s (365 days)"));
+  }
+  if (c.rms_over_rated_s > 0.0 && !has_rated_curve) {
+    return base::InvalidField("stop_if.rms_over_rated_s", c.rms_over_rated_s,
+                              "needs the motor's rated curve, and the axis's motor has none");
+  }
   if (absl::Status s = OffOrPositive("max_duration_s", c.max_duration_s, "number of seconds");
       !s.ok()) {
     return s;
@@ -69,6 +81,17 @@ std::optional<LimitCrossed> StopConditionWatch::Check(const CycleCompleted& row)
   if (conditions_.max_peak_torque_n_m > 0.0 && row.peak_torque_n_m > conditions_.max_peak_torque_n_m) {
     return LimitCrossed{"max_peak_torque_n_m", row.peak_torque_n_m,
                         conditions_.max_peak_torque_n_m, row.cycle};
+  }
+  if (conditions_.rms_over_rated_s > 0.0 && rated_ && row.period_s > 0.0) {
+    const double rated_n_m = rated_(row.rms_speed_m_s);
+    over_rated_s_ = row.rms_torque_n_m > rated_n_m ? over_rated_s_ + row.period_s : 0.0;
+    if (over_rated_s_ >= conditions_.rms_over_rated_s) {
+      LimitCrossed crossed{"rms_over_rated_s", over_rated_s_, conditions_.rms_over_rated_s,
+                           row.cycle};
+      crossed.rms_torque_n_m = row.rms_torque_n_m;
+      crossed.rated_torque_n_m = rated_n_m;
+      return crossed;
+    }
   }
   if (conditions_.rate_drift_fraction <= 0.0 || !(row.period_s > 0.0)) return std::nullopt;
   const int64_t n = conditions_.drift_baseline_cycles;
@@ -129,6 +152,12 @@ std::string DescribeLimit(const LimitCrossed& l) {
         "stop_if.max_peak_torque_n_m: cycle %d's peak torque of %.4g N m is past the limit of "
         "%.4g N m",
         l.cycle, l.value, l.bound);
+  }
+  if (l.limit == "rms_over_rated_s") {
+    return absl::StrFormat(
+        "stop_if.rms_over_rated_s: cycles over the rated torque for %.4g s, past the limit of "
+        "%.4g s, at cycle %d (its RMS torque %.4g N m, rated %.4g N m at its RMS speed)",
+        l.value, l.bound, l.cycle, l.rms_torque_n_m, l.rated_torque_n_m);
   }
   return absl::StrFormat("stop_if.max_duration_s: %.6g s of motion reached the limit of %.6g s in "
                          "cycle %d",

@@ -87,7 +87,7 @@ constexpr char kRunColumns[] =
 // The columns of a cycle row, in CycleCompleted's order.
 constexpr char kCycleColumns[] =
     "cycle, period_s, start_time_s, min_position_m, max_position_m, peak_speed_m_s, "
-    "peak_torque_n_m, rms_torque_n_m, max_following_error_m, alerts";
+    "peak_torque_n_m, rms_torque_n_m, max_following_error_m, alerts, rms_speed_m_s";
 
 CycleCompleted ReadCycle(sqlite3_stmt* s) {
   CycleCompleted c;
@@ -101,6 +101,7 @@ CycleCompleted ReadCycle(sqlite3_stmt* s) {
   c.rms_torque_n_m = sqlite3_column_double(s, 7);
   c.max_following_error_m = sqlite3_column_double(s, 8);
   c.alerts = static_cast<uint32_t>(sqlite3_column_int64(s, 9));
+  c.rms_speed_m_s = sqlite3_column_double(s, 10);
   return c;
 }
 
@@ -268,13 +269,24 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
            "CREATE TABLE IF NOT EXISTS cycles (run INTEGER NOT NULL, cycle INTEGER NOT NULL, "
            "period_s REAL, start_time_s REAL, min_position_m REAL, max_position_m REAL, "
            "peak_speed_m_s REAL, peak_torque_n_m REAL, rms_torque_n_m REAL, "
-           "max_following_error_m REAL, alerts INTEGER, PRIMARY KEY (run, cycle)) WITHOUT ROWID",
+           "max_following_error_m REAL, alerts INTEGER, rms_speed_m_s REAL, PRIMARY KEY (run, "
+           "cycle)) WITHOUT ROWID",
            // A run's segments: its start, and each resume after an interruption.
            "CREATE TABLE IF NOT EXISTS segments (run INTEGER NOT NULL, segment INTEGER NOT NULL, "
            "first_cycle INTEGER NOT NULL, started_at TEXT NOT NULL, ended_at TEXT, end_state "
            "TEXT, PRIMARY KEY (run, segment)) WITHOUT ROWID",
        }) {
     if (absl::Status s = store->Exec(sql); !s.ok()) return s;
+  }
+  // A cycles table from before the RMS speed gets its column.
+  {
+    Statement has(db, "SELECT 1 FROM pragma_table_info('cycles') WHERE name = 'rms_speed_m_s'");
+    if (!(has.ok() && sqlite3_step(has.get()) == SQLITE_ROW)) {
+      if (absl::Status s = store->Exec("ALTER TABLE cycles ADD COLUMN rms_speed_m_s REAL");
+          !s.ok()) {
+        return s;
+      }
+    }
   }
   // A database from before the cycle rows gets the runs' progress columns.
   for (const char* column :
@@ -500,7 +512,7 @@ absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_
     if (!cycles.empty()) {
       Statement row(db_, absl::StrCat("INSERT OR REPLACE INTO cycles (run, ", kCycleColumns,
                                       ") VALUES ((SELECT rowid FROM runs WHERE run_id = ?), "
-                                      "?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+                                      "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
                              .c_str());
       if (!row.ok()) {
         Exec("ROLLBACK").IgnoreError();
@@ -515,6 +527,7 @@ absl::Status RunStore::AppendTelemetry(const std::string& run_id, int64_t first_
                                  c.rms_torque_n_m, c.max_following_error_m};
         for (int i = 0; i < 8; ++i) sqlite3_bind_double(row.get(), 3 + i, values[i]);
         sqlite3_bind_int64(row.get(), 11, c.alerts);
+        sqlite3_bind_double(row.get(), 12, c.rms_speed_m_s);
         if (sqlite3_step(row.get()) != SQLITE_DONE) {
           Exec("ROLLBACK").IgnoreError();
           return SqlError(db_, "insert cycle");

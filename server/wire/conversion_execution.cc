@@ -197,6 +197,7 @@ StopConditions FromWire(const v1::StopConditions& w) {
       w.drift_baseline_cycles() == 0 ? kDefaultDriftBaselineCycles : w.drift_baseline_cycles();
   c.max_following_error_m = w.max_following_error_m();
   c.max_peak_torque_n_m = w.max_peak_torque_n_m();
+  c.rms_over_rated_s = w.rms_over_rated_s();
   return c;
 }
 
@@ -219,6 +220,7 @@ v1::CycleCompleted ToWire(const CycleCompleted& c) {
   w.set_rms_torque_n_m(c.rms_torque_n_m);
   w.set_max_following_error_m(c.max_following_error_m);
   w.set_alerts(c.alerts);
+  w.set_rms_speed_m_s(c.rms_speed_m_s);
   return w;
 }
 

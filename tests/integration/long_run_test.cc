@@ -149,6 +149,29 @@ TEST(LongRun, AWearingStageIsStoppedByTheRateDriftLimit) {
   EXPECT_EQ(csv.find("\n" + std::to_string(cycle) + ","), csv.find('\n')) << csv.substr(0, 300);
 }
 
+// The reference motor's rated curve holds less than the 2 Hz trapezoid's
+// RMS torque at 4 cm (the planner's thermal report says so too): cycles over
+// it for 20 s stop the run at cycle 40 (0.5 s a cycle).
+TEST(LongRun, AnRmsTorqueOverTheRatedCurveStopsTheRun) {
+  ServerProcess server({"--config", Config()});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  int code = -1;
+  const std::string out = RunCommand(
+      cli + " execute --stroke 4cm --rate 2hz --cycles 1000 --stop-if-rms-over-rated 20s --json 2>&1",
+      &code);
+  EXPECT_EQ(code, 20 + 10) << out;
+  EXPECT_NE(out.find("\"limit\": \"rms_over_rated_s\""), std::string::npos) << out;
+  const int cycle = std::atoi(JsonValue(out, "cycle").c_str());
+  EXPECT_NEAR(cycle, 40, 1) << out;
+  std::printf("RMS over rated: %s\n", JsonValue(out, "detail").c_str());
+  // Within the rating (1 Hz at 2 cm) the same limit never trips.
+  const std::string within = RunCommand(
+      cli + " execute --stroke 2cm --rate 1hz --cycles 60 --stop-if-rms-over-rated 20s 2>&1",
+      &code);
+  EXPECT_EQ(code, 0) << within;
+}
+
 TEST(LongRun, BadLimitsAndARecordThatCannotFitMoveNothing) {
   ServerProcess server({"--config", Config()});
   ASSERT_TRUE(server.started());
@@ -162,6 +185,7 @@ TEST(LongRun, BadLimitsAndARecordThatCannotFitMoveNothing) {
       {"--cycles 1000 --stop-if-rate-drift 0.01%", "resolution"},
       {"--cycles 1000 --max-duration 400d", "stop_if.max_duration_s = 3.456e+07"},
       {"--cycles 1000 --stop-if-following-error -1mm", "stop_if.max_following_error_m = -0.001"},
+      {"--cycles 1000 --stop-if-rms-over-rated -5min", "stop_if.rms_over_rated_s = -300"},
       {"--cycles 1000 --stop-if-peak-torque 0.5nm --drift-baseline 20", "--drift-baseline"},
       {"--cycles 1000000000 --keep-all-telemetry", "needs about"},
       {"--cycles 2000000000", "cycles"},

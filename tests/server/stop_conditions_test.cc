@@ -114,3 +114,40 @@ TEST(StopConditions, FollowingErrorPeakTorqueAndDuration) {
 
 }  // namespace
 }  // namespace shuttle::server
+
+namespace shuttle::server {
+namespace {
+
+// Cycles over a rated torque of 2 N m (at any speed) for 3 s in a row stop
+// the run; one cycle within it starts the count again.
+TEST(StopConditions, AnRmsTorqueOverTheRatedCurveForTheSetTimeStops) {
+  StopConditions c;
+  c.rms_over_rated_s = 3.0;
+  StopConditionWatch watch(c, [](double) { return 2.0; });
+  int crossed_at = 0;
+  for (int k = 1; k <= 40 && crossed_at == 0; ++k) {
+    CycleCompleted row;
+    row.cycle = k;
+    row.period_s = 0.5;
+    row.rms_speed_m_s = 0.1;
+    row.rms_torque_n_m = k == 5 ? 1.9 : 2.2;  // cycle 5 is within the rating
+    if (std::optional<LimitCrossed> crossed = watch.Check(row)) {
+      EXPECT_EQ(crossed->limit, "rms_over_rated_s");
+      EXPECT_DOUBLE_EQ(crossed->rated_torque_n_m, 2.0);
+      EXPECT_NE(DescribeLimit(*crossed).find("RMS torque 2.2 N m, rated 2 N m"), std::string::npos)
+          << DescribeLimit(*crossed);
+      crossed_at = k;
+    }
+  }
+  EXPECT_EQ(crossed_at, 11);  // cycles 1-4 are 2 s; after cycle 5, 6-11 are 3 s
+  StopConditions bad;
+  bad.rms_over_rated_s = 10.0;
+  EXPECT_NE(ValidateStopConditions(bad, 1000.0, 2.0, false).message().find("rated curve"),
+            std::string::npos);
+  bad.rms_over_rated_s = -1.0;
+  EXPECT_NE(ValidateStopConditions(bad, 1000.0, 2.0).message().find("stop_if.rms_over_rated_s = -1"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace shuttle::server

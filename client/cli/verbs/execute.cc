@@ -67,6 +67,10 @@ class ExecuteVerb final : public Verb {
                                   Quantity::kTorque));
     command_->add_option("--max-duration", flags_.max_duration,
                          UnitHelp("stop after this much motion", Quantity::kDurationS));
+    command_->add_option("--stop-if-rms-over-rated", flags_.stop_if_rms_over_rated,
+                         UnitHelp("stop once cycles over the motor's rated torque (RMS, at their "
+                                  "RMS speed) have run this long in a row",
+                                  Quantity::kDurationS));
     command_->add_flag("--keep-all-telemetry", flags_.keep_all_telemetry,
                        "record every sample of every cycle (default: the first 100 cycles, "
                        "then about 90 a decade, and 2 s around every event)");

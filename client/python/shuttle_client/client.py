@@ -393,7 +393,8 @@ class ShuttleClient:
         `stop_if`: limits the server checks at every cycle, a StopConditions
         or a dict of its fields (rate_drift_fraction=0.05,
         drift_baseline_cycles=100, max_following_error_m=1e-3,
-        max_peak_torque_n_m=3.0, max_duration_s=72 * 3600); a run stopped by
+        max_peak_torque_n_m=3.0, rms_over_rated_s=600.0, max_duration_s=72 * 3600);
+        a run stopped by
         one ends with stop reason LIMIT and summary.limit. `record`: the raw
         telemetry the record keeps, a RecordPolicy or a dict
         (keep_all_telemetry=True, full_rate_cycles=..., event_window_s=...).
