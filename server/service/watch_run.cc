@@ -18,7 +18,38 @@ absl::Status WatchRunRecord(RunStore& runs, const v1::WatchRunRequest& request,
   if (request.from_cycle() < 0) {
     return base::InvalidField("from_cycle", request.from_cycle(), "must be >= 0 (0: the first)");
   }
+  if (!(request.telemetry_hz() >= 0.0 && request.telemetry_hz() <= kMaxWatchTelemetryHz)) {
+    return base::InvalidField("telemetry_hz", request.telemetry_hz(),
+                              absl::StrCat("must be 0 (none) or in (0, ", kMaxWatchTelemetryHz,
+                                           "] Hz"));
+  }
   SHUTTLE_ASSIGN_OR_RETURN(v1::Run run, runs.GetRun(request.run_id()));
+  // Telemetry from the attach on, thinned by time to the asked rate.
+  const double spacing_s = request.telemetry_hz() > 0.0 ? 1.0 / request.telemetry_hz() : 0.0;
+  int64_t next_sample = run.telemetry_samples();
+  double last_sent_s = -1e300;
+  const auto send_telemetry = [&]() -> absl::StatusOr<bool> {
+    if (spacing_s <= 0.0) return true;
+    while (true) {
+      SHUTTLE_ASSIGN_OR_RETURN(const v1::Run page,
+                               runs.GetRun(request.run_id(), TelemetryPage{next_sample, kWatchPage}));
+      if (page.telemetry_size() == 0) return true;
+      v1::WatchRunEvent batch;
+      v1::TelemetryBatch& out = *batch.mutable_telemetry();
+      for (int i = 0; i < page.telemetry_size(); ++i) {
+        const v1::TelemetrySample& sample = page.telemetry(i);
+        // A segment's clock starts again at 0: a step back is a new start.
+        if (sample.time_s() < last_sent_s) last_sent_s = -1e300;
+        if (sample.time_s() - last_sent_s + 1e-9 < spacing_s) continue;
+        if (out.samples_size() == 0) out.set_first_index(static_cast<uint64_t>(next_sample + i));
+        *out.add_samples() = sample;
+        last_sent_s = sample.time_s();
+      }
+      next_sample = page.telemetry_next_index();
+      if (out.samples_size() > 0 && !send(batch)) return false;
+      if (page.telemetry_size() < kWatchPage) return true;
+    }
+  };
   v1::WatchRunEvent event;
   *event.mutable_run() = run;
   if (!send(event)) return absl::CancelledError("the watcher went away");
@@ -34,6 +65,8 @@ absl::Status WatchRunRecord(RunStore& runs, const v1::WatchRunRequest& request,
       if (!send(event)) return absl::CancelledError("the watcher went away");
       next = row.cycle + 1;
     }
+    SHUTTLE_ASSIGN_OR_RETURN(const bool still_there, send_telemetry());
+    if (!still_there) return absl::CancelledError("the watcher went away");
     if (!rows.empty()) continue;
     // Every row is on disk before the run is closed: once it reads ended,
     // one more read has them all.

@@ -14,6 +14,9 @@ namespace shuttle::server {
 
 // [s] How often a running run's record is read again for new rows.
 inline constexpr double kWatchPollS = 0.1;
+// [Hz] The most telemetry a watcher may ask for; [samples] a telemetry read.
+inline constexpr double kMaxWatchTelemetryHz = 100000.0;
+inline constexpr int kWatchPage = 10000;
 
 // Sends the run, its rows from request.from_cycle, and once it has ended
 // its summary, through `send` (false: the stream is gone; the watch then

@@ -452,19 +452,23 @@ class ShuttleClient:
                                target=self.target)
         return self.stop(axis=run.axis)
 
-    def watch(self, run_id, from_cycle=1, reconnect=True, retry_s=1.0, give_up_s=600.0):
+    def watch(self, run_id, from_cycle=1, reconnect=True, retry_s=1.0, give_up_s=600.0,
+              telemetry_hz=0.0):
         """Follows a run: yields its WatchRunEvents (the run first, then each
         cycle row in order, then the summary once it ended). With
         `reconnect`, a dropped connection (the server restarting, the network
         going away) is retried every `retry_s` for up to `give_up_s` from the
         cycle after the last one yielded, so no row is missed or repeated;
-        each reconnection yields the run again. Other errors raise."""
+        each reconnection yields the run again. Other errors raise. With
+        `telemetry_hz`, also the telemetry the record keeps from the
+        attach on, thinned to at most that rate (event.telemetry)."""
         next_cycle = max(1, int(from_cycle))
         lost_since = None
         transient = (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.DEADLINE_EXCEEDED,
                      grpc.StatusCode.INTERNAL, grpc.StatusCode.UNKNOWN)
         while True:
-            request = runs_pb2.WatchRunRequest(run_id=run_id, from_cycle=next_cycle)
+            request = runs_pb2.WatchRunRequest(run_id=run_id, from_cycle=next_cycle,
+                                               telemetry_hz=float(telemetry_hz))
             try:
                 for event in self._stream(self._stub.WatchRun(request, metadata=self._metadata)):
                     lost_since = None

@@ -625,6 +625,15 @@ class LongRunTest(unittest.TestCase):
         self.assertTrue(events[-1].HasField("summary"))
         summary = events[-1].summary
         self.assertEqual(labels.label(execute_pb2.StopReason, summary.stop_reason), "completed")
+        # Telemetry from the record at 10 Hz at most: spaced by 0.1 s or more.
+        samples = [s for e in CLIENT.watch(accepted.run_id, from_cycle=300, telemetry_hz=10.0)
+                   if e.HasField("telemetry") for s in e.telemetry.samples]
+        self.assertEqual(samples, [], "attached after the end: no telemetry from then on")
+        live = CLIENT.start(200, stroke_m=0.04)
+        times = [s.time_s for e in CLIENT.watch(live.run_id, telemetry_hz=10.0)
+                 if e.HasField("telemetry") for s in e.telemetry.samples]
+        self.assertGreater(len(times), 10)
+        self.assertTrue(all(b - a >= 0.1 - 1e-9 for a, b in zip(times, times[1:])), times[:20])
         # A watcher that comes back from cycle 290 gets 290..300 and the summary.
         again = [e.cycle.cycle for e in CLIENT.watch(accepted.run_id, from_cycle=290)
                  if e.HasField("cycle")]
