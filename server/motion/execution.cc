@@ -241,6 +241,8 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
   // Every sample read counts, decimated or not: the meter sees the motion
   // at the axis's own telemetry rate.
   const int64_t cycle_offset = request.resume ? request.resume->completed_cycles : 0;
+  // [s] A resumed run's duration counts its earlier segments' motion too.
+  const double earlier_motion_s = request.resume ? request.resume->motion_s : 0.0;
   MotionTrace trace(motion.before.last.position_m,
                     planner::CountsToStroke(stage, request.settings.distance_counts), cycle_offset);
   trace.stream_alive = stream_alive;
@@ -373,7 +375,8 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
     }
     if (!samples.empty()) {
       if (std::optional<LimitCrossed> crossed =
-              limits.CheckDuration(samples.back().time_s, cycle_offset + trace.cycles.rows() + 1)) {
+              limits.CheckDuration(earlier_motion_s + samples.back().time_s,
+                                   cycle_offset + trace.cycles.rows() + 1)) {
         stop_at_limit(*crossed);
       }
       if (samples.back().time_s - last_cycle_end_s > stall_s) {

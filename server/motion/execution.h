@@ -77,6 +77,7 @@ struct ExecutionRequest {
     int64_t completed_cycles = 0;   // rows on disk: the new ones follow
     int64_t telemetry_samples = 0;  // samples on disk: the new ones follow
     int requested_cycles = 0;       // the run's own
+    double motion_s = 0.0;          // [s] of motion in its earlier segments (its closed periods)
     // Its rows that a rate drift is measured against: the first and the
     // last drift_baseline_cycles (in order, none twice).
     std::vector<CycleCompleted> baseline_rows;

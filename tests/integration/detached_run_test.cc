@@ -260,5 +260,51 @@ TEST(DetachedRun, AServerKilledMidRunLeavesItInterruptedAtItsRowsAndResumeComple
   EXPECT_EQ(code, 20 + 5) << unknown;  // NOT_FOUND
 }
 
+
+// A resumed run's duration limit counts the motion of its earlier segments:
+// 4,000 cycles at 2 Hz with --max-duration 1500s stop near cycle 3,000
+// whatever the cycle the server was killed at.
+TEST(DetachedRun, AResumedRunsDurationLimitCountsItsEarlierSegments) {
+  const std::string db = ::testing::TempDir() + "resume-duration-" + std::to_string(getpid()) + ".db";
+  std::remove(db.c_str());
+  const std::string config = Config();
+  std::string run_id;
+  int code = -1;
+  {
+    ServerProcess server({"--config", config}, db);
+    ASSERT_TRUE(server.started());
+    const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+    const std::string started = RunCommand(
+        cli + " execute --stroke 4cm --rate 2hz --cycles 4000 --max-duration 1500s --detach "
+              "--json 2>/dev/null",
+        &code);
+    ASSERT_EQ(code, 0) << started;
+    run_id = JsonText(started, "run_id");
+    int64_t done = 0;
+    for (int i = 0; i < 60000 && done < 1000; ++i) {
+      Sleep(0.02);
+      done = JsonInteger(RunCommand(cli + " runs get " + run_id + " --json 2>/dev/null", &code),
+                         "completed_cycles", "progress");
+    }
+    ASSERT_GE(done, 1000);
+    ASSERT_LT(done, 2900) << "killed too late to tell";
+    server.Signal(SIGKILL);
+    server.Wait();
+  }
+  ServerProcess again({"--config", config}, db);
+  ASSERT_TRUE(again.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + again.target();
+  const std::string resumed = RunCommand(cli + " runs resume " + run_id + " --json 2>&1", &code);
+  EXPECT_EQ(code, 20 + 10) << resumed;  // ABORTED: stopped by a limit
+  EXPECT_NE(resumed.find("\"limit\": \"max_duration_s\""), std::string::npos) << resumed;
+  const int64_t cycles = JsonInteger(resumed, "completed_cycles", "run_id");
+  // 1,500 s at 2 Hz; on the accelerated clock the stop may land up to about
+  // 200 cycles late (the simulation runs ahead of its reader).
+  EXPECT_GE(cycles, 2990) << resumed;
+  EXPECT_LE(cycles, 3300) << resumed;
+  std::printf("resumed with --max-duration 1500s: stopped after %lld of 4000 cycles\n",
+              static_cast<long long>(cycles));
+}
+
 }  // namespace
 }  // namespace shuttle::testing
