@@ -389,7 +389,8 @@ class ShuttleClient:
                 detach=False, **options):
         """Runs a motion and yields its ExecuteEvents (accepted, telemetry,
         cycle, summary). The motion: `vendor` (VendorSettings), `plan` (a
-        PlanRequest), or stroke_m (max rate) / cycle_hz (stroke for rate).
+        PlanRequest), or stroke_m (max rate) / cycle_hz (stroke for rate) /
+        both (the settings that keep that rate at that stroke).
         `stop_if`: limits the server checks at every cycle, a StopConditions
         or a dict of its fields (rate_drift_fraction=0.05,
         drift_baseline_cycles=100, max_following_error_m=1e-3,
@@ -414,9 +415,7 @@ class ShuttleClient:
         elif plan is not None:
             request.plan.CopyFrom(plan)
         elif stroke_m is not None or cycle_hz is not None:
-            if stroke_m is not None and cycle_hz is not None:
-                raise ValueError("execute: a fixed-rate plan is not executable; give stroke_m "
-                                 "or cycle_hz")
+            # Both: the fixed-rate plan's settings (as shuttlectl --stroke --rate HZ).
             request.plan.CopyFrom(plan_request(stroke_m=stroke_m, cycle_hz=cycle_hz, **options))
         else:
             raise ValueError("execute needs vendor, plan, stroke_m or cycle_hz")

@@ -398,8 +398,9 @@ def cycles(frame, out, title=None):
     if frame.empty:
         raise NothingToPlot("the run has no cycle rows")
     figure, (rate_axes, error_axes) = plt.subplots(2, 1, sharex=True, figsize=(8, 5.5))
-    rate_axes.plot(frame.index, frame["rate_hz"], lw=1.0)
+    rate_axes.plot(frame.index, frame["rate_hz"], lw=0.8)
     rate_axes.set_ylabel("cycle rate [Hz]")
+    rate_axes.ticklabel_format(axis="y", useOffset=False)  # Hz as they are, not 1e-5 + 1.999
     rate_axes.grid(True, alpha=0.3)
     error_axes.plot(frame.index, frame["max_following_error_m"] * 1e3, lw=1.0, color="tab:red")
     error_axes.set_ylabel("max following error [mm]")

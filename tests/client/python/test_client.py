@@ -650,6 +650,11 @@ class LongRunTest(unittest.TestCase):
             png = plots.cycles(frame, os.path.join(directory, "cycles.png"))
             self.assertGreater(os.path.getsize(png), 1000)
 
+        # 4 cm at 2 Hz: both give the fixed rate's settings, as shuttlectl does.
+        fixed = CLIENT.start(20, stroke_m=0.04, cycle_hz=2.0)
+        ended = [e.summary for e in CLIENT.watch(fixed.run_id) if e.HasField("summary")][0]
+        self.assertAlmostEqual(ended.measured_cycle_hz, 2.0, delta=0.01)
+
         # A finished run neither stops nor resumes.
         with self.assertRaises(ShuttleError) as caught:
             CLIENT.stop_run(accepted.run_id)
