@@ -192,34 +192,43 @@ std::vector<int64_t> CsvCycles(const std::string& csv) {
   return cycles;
 }
 
+// Starts `execute --stroke 4cm --rate 2hz <flags> --detach` on a server over
+// `db`, waits until `kill_at` cycles are on disk and kills the server with
+// SIGKILL. Returns the run's id and sets *on_disk to the cycles it saw (empty:
+// the test failed).
+std::string KillMidRun(const std::string& config, const std::string& db, const std::string& flags,
+                       int64_t kill_at, int64_t* on_disk) {
+  ServerProcess server({"--config", config}, db);
+  EXPECT_TRUE(server.started());
+  if (!server.started()) return "";
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  int code = -1;
+  const std::string started = RunCommand(
+      cli + " execute --stroke 4cm --rate 2hz " + flags + " --detach --json 2>/dev/null", &code);
+  EXPECT_EQ(code, 0) << started;
+  const std::string run_id = JsonText(started, "run_id");
+  *on_disk = 0;
+  for (int i = 0; i < 60000 && *on_disk < kill_at; ++i) {
+    Sleep(0.02);
+    *on_disk = JsonInteger(RunCommand(cli + " runs get " + run_id + " --json 2>/dev/null", &code),
+                           "completed_cycles", "progress");
+  }
+  server.Signal(SIGKILL);
+  server.Wait();
+  return *on_disk >= kill_at ? run_id : "";
+}
+
 TEST(DetachedRun, AServerKilledMidRunLeavesItInterruptedAtItsRowsAndResumeCompletesIt) {
   const std::string db = ::testing::TempDir() + "resume-" + std::to_string(getpid()) + ".db";
   std::remove(db.c_str());
   const std::string config = Config();
   const int64_t kCycles = static_cast<int64_t>(FromEnv("SHUTTLE_RESUME_CYCLES", 20000));
   const int64_t kill_at = kCycles / 2;
-  std::string run_id;
   int code = -1;
-  {
-    ServerProcess server({"--config", config}, db);
-    ASSERT_TRUE(server.started());
-    const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
-    const std::string started = RunCommand(
-        cli + " execute --stroke 4cm --rate 2hz --cycles " + std::to_string(kCycles) +
-            " --detach --json 2>/dev/null",
-        &code);
-    ASSERT_EQ(code, 0) << started;
-    run_id = JsonText(started, "run_id");
-    int64_t done = 0;
-    for (int i = 0; i < 60000 && done < kill_at; ++i) {
-      Sleep(0.02);
-      done = JsonInteger(RunCommand(cli + " runs get " + run_id + " --json 2>/dev/null", &code),
-                         "completed_cycles", "progress");
-    }
-    ASSERT_GE(done, kill_at);
-    server.Signal(SIGKILL);
-    server.Wait();
-  }
+  int64_t seen = 0;
+  const std::string run_id =
+      KillMidRun(config, db, "--cycles " + std::to_string(kCycles), kill_at, &seen);
+  ASSERT_FALSE(run_id.empty()) << "never reached cycle " << kill_at;
   ServerProcess again({"--config", config}, db);
   ASSERT_TRUE(again.started());
   const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + again.target();
@@ -268,29 +277,12 @@ TEST(DetachedRun, AResumedRunsDurationLimitCountsItsEarlierSegments) {
   const std::string db = ::testing::TempDir() + "resume-duration-" + std::to_string(getpid()) + ".db";
   std::remove(db.c_str());
   const std::string config = Config();
-  std::string run_id;
   int code = -1;
-  {
-    ServerProcess server({"--config", config}, db);
-    ASSERT_TRUE(server.started());
-    const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
-    const std::string started = RunCommand(
-        cli + " execute --stroke 4cm --rate 2hz --cycles 4000 --max-duration 1500s --detach "
-              "--json 2>/dev/null",
-        &code);
-    ASSERT_EQ(code, 0) << started;
-    run_id = JsonText(started, "run_id");
-    int64_t done = 0;
-    for (int i = 0; i < 60000 && done < 1000; ++i) {
-      Sleep(0.02);
-      done = JsonInteger(RunCommand(cli + " runs get " + run_id + " --json 2>/dev/null", &code),
-                         "completed_cycles", "progress");
-    }
-    ASSERT_GE(done, 1000);
-    ASSERT_LT(done, 2900) << "killed too late to tell";
-    server.Signal(SIGKILL);
-    server.Wait();
-  }
+  int64_t seen = 0;
+  const std::string run_id =
+      KillMidRun(config, db, "--cycles 4000 --max-duration 1500s", 1000, &seen);
+  ASSERT_FALSE(run_id.empty()) << "never reached cycle 1000";
+  ASSERT_LT(seen, 2900) << "killed too late to tell";
   ServerProcess again({"--config", config}, db);
   ASSERT_TRUE(again.started());
   const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + again.target();
