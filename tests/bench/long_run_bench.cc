@@ -75,21 +75,39 @@ int main(int argc, char** argv) {
   app.add_option("--interval", interval_s, "[s] between reports (the idle baseline is one)");
   CLI11_PARSE(app, argc, argv);
   const std::string db = "/tmp/shuttle-long-run-bench-" + std::to_string(getpid()) + ".db";
-  const int port = 50500 + getpid() % 1000;
-  const std::string target = "127.0.0.1:" + std::to_string(port);
+  // A free port: shuttled picks it (port 0) and says it on its first line.
+  int out[2];
+  if (pipe(out) != 0) return 1;
   const pid_t server = fork();
   if (server == 0) {
+    dup2(out[1], STDOUT_FILENO);
     const int null = open("/dev/null", O_WRONLY);
-    dup2(null, STDOUT_FILENO);
     dup2(null, STDERR_FILENO);
-    execl(shuttled.c_str(), shuttled.c_str(), "--listen", target.c_str(), "--run-db", db.c_str(),
+    close(out[0]);
+    close(out[1]);
+    execl(shuttled.c_str(), shuttled.c_str(), "--listen", "127.0.0.1:0", "--run-db", db.c_str(),
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  const std::string cli = shuttlectl + " --target " + target;
-  for (int i = 0; i < 100 && Output(cli + " describe --json 2>/dev/null").empty(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  close(out[1]);
+  std::string target;
+  if (FILE* stream = fdopen(out[0], "r")) {
+    char line[256];
+    while (std::fgets(line, sizeof line, stream) != nullptr) {
+      const char* colon = std::strrchr(line, ':');
+      if (std::strncmp(line, "shuttled listening on", 21) == 0 && colon != nullptr) {
+        target = "127.0.0.1:" + std::to_string(std::atoi(colon + 1));
+        break;
+      }
+    }
+    std::fclose(stream);
   }
+  if (target.empty()) {
+    std::fprintf(stderr, "shuttled did not start\n");
+    kill(server, SIGKILL);
+    return 1;
+  }
+  const std::string cli = shuttlectl + " --target " + target;
   const auto sleep_s = [](double s) {
     std::this_thread::sleep_for(std::chrono::duration<double>(s));
   };
