@@ -93,13 +93,6 @@ absl::StatusOr<AcceptedMotion> DetachedRuns::Start(ServiceContext& context,
   return handoff->Wait();
 }
 
-int DetachedRuns::running() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  int n = 0;
-  for (const auto& run : runs_) n += run->done.load() ? 0 : 1;
-  return n;
-}
-
 void DetachedRuns::JoinAll() {
   std::list<std::unique_ptr<Run>> runs;
   {

@@ -28,8 +28,6 @@ class DetachedRuns {
   // accepted (or replayed): its accepted event; or the refusal, with nothing
   // moved, as RunExecution gives it.
   absl::StatusOr<AcceptedMotion> Start(ServiceContext& context, ExecutionRequest request);
-  // Runs still moving.
-  int running() const;
   // Waits for every run to end (after the shutdown has stopped them).
   void JoinAll();
 
@@ -41,7 +39,7 @@ class DetachedRuns {
   };
   void ReapDone();  // joins the runs that ended (mutex_ held)
 
-  mutable std::mutex mutex_;
+  std::mutex mutex_;
   std::list<std::unique_ptr<Run>> runs_;
 };
 

@@ -468,6 +468,7 @@ absl::StatusOr<RecordedRun> RunStore::GetRecordedRun(const std::string& run_id) 
   recorded.summary.axis = run.axis();
   recorded.telemetry_samples = run.telemetry_samples();
   recorded.completed_cycles = run.progress().completed_cycles();
+  recorded.motion_s = run.progress().elapsed_s();
   return recorded;
 }
 

@@ -46,6 +46,7 @@ struct RecordedRun {
   ExecutionSummary summary;       // as stored (its run_id and axis set)
   int64_t telemetry_samples = 0;  // stored in the record
   int64_t completed_cycles = 0;   // cycle rows on disk
+  double motion_s = 0.0;          // [s] of motion: its closed cycles' periods on disk
 };
 
 // A page of a run's telemetry: samples [start_index, start_index + size).

@@ -85,8 +85,7 @@ absl::StatusOr<ExecutionRequest> ResumedExecution(ServiceContext& context,
   resume.completed_cycles = run.completed_cycles;
   resume.telemetry_samples = run.telemetry_samples;
   resume.requested_cycles = run.summary.requested_cycles;
-  SHUTTLE_ASSIGN_OR_RETURN(const v1::Run wire_run, context.runs->GetRun(run_id));
-  resume.motion_s = wire_run.progress().elapsed_s();
+  resume.motion_s = run.motion_s;
   if (resumed.stop_if.rate_drift_fraction > 0.0 && run.completed_cycles > 0) {
     const int64_t n = resumed.stop_if.drift_baseline_cycles;
     SHUTTLE_ASSIGN_OR_RETURN(resume.baseline_rows,

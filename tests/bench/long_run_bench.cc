@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "CLI/CLI.hpp"
+#include "shuttle/testing/bench_server.h"
 #include "shuttle/testing/process_memory.h"
 
 namespace {
@@ -76,32 +77,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const std::string db = "/tmp/shuttle-long-run-bench-" + std::to_string(getpid()) + ".db";
   // A free port: shuttled picks it (port 0) and says it on its first line.
-  int out[2];
-  if (pipe(out) != 0) return 1;
-  const pid_t server = fork();
-  if (server == 0) {
-    dup2(out[1], STDOUT_FILENO);
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, STDERR_FILENO);
-    close(out[0]);
-    close(out[1]);
-    execl(shuttled.c_str(), shuttled.c_str(), "--listen", "127.0.0.1:0", "--run-db", db.c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  close(out[1]);
-  std::string target;
-  if (FILE* stream = fdopen(out[0], "r")) {
-    char line[256];
-    while (std::fgets(line, sizeof line, stream) != nullptr) {
-      const char* colon = std::strrchr(line, ':');
-      if (std::strncmp(line, "shuttled listening on", 21) == 0 && colon != nullptr) {
-        target = "127.0.0.1:" + std::to_string(std::atoi(colon + 1));
-        break;
-      }
-    }
-    std::fclose(stream);
-  }
+  const shuttle::testing::BenchServer started_server = shuttle::testing::StartBenchServer(shuttled, db);
+  const pid_t server = started_server.pid;
+  const std::string target =
+      started_server.port > 0 ? "127.0.0.1:" + std::to_string(started_server.port) : "";
   if (target.empty()) {
     std::fprintf(stderr, "shuttled did not start\n");
     kill(server, SIGKILL);

@@ -25,45 +25,12 @@
 #include <vector>
 
 #include "CLI/CLI.hpp"
+#include "shuttle/testing/bench_server.h"
 #include "shuttle/testing/process_memory.h"
 
 namespace {
 
-struct Server {
-  pid_t pid = -1;
-  int port = 0;
-};
-
-// Starts shuttled on 127.0.0.1:0 and reads its port from its first line.
-Server StartServer(const std::string& shuttled, const std::string& run_db) {
-  int out[2];
-  Server server;
-  if (pipe(out) != 0) return server;
-  server.pid = fork();
-  if (server.pid == 0) {
-    dup2(out[1], STDOUT_FILENO);
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, STDERR_FILENO);
-    close(out[0]);
-    close(out[1]);
-    execl(shuttled.c_str(), shuttled.c_str(), "--listen", "127.0.0.1:0", "--run-db", run_db.c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  close(out[1]);
-  FILE* stream = fdopen(out[0], "r");
-  char line[256];
-  while (stream != nullptr && std::fgets(line, sizeof line, stream) != nullptr) {
-    const char* colon = std::strrchr(line, ':');
-    if (std::strncmp(line, "shuttled listening on", 21) == 0 && colon != nullptr) {
-      server.port = std::atoi(colon + 1);
-      break;
-    }
-  }
-  if (stream != nullptr) std::fclose(stream);  // it writes nothing more to stdout
-  return server;
-}
-
+using Server = shuttle::testing::BenchServer;
 
 struct Run {
   bool ok = false;
@@ -112,7 +79,7 @@ Run RunClient(const std::string& shuttlectl, const std::vector<std::string>& arg
 Run Measure(const std::string& shuttled, const std::string& shuttlectl, long points,
             bool paper_columns_only, bool per_point) {
   const std::string run_db = "/tmp/shuttle-sweep-bench-" + std::to_string(getpid()) + ".db";
-  const Server server = StartServer(shuttled, run_db);
+  const Server server = shuttle::testing::StartBenchServer(shuttled, run_db);
   Run run;
   if (server.port <= 0) {
     std::fprintf(stderr, "shuttled did not start\n");

@@ -28,14 +28,11 @@ TEST(CycleRows, TheCliRunsAMotionAndListsOneRowACycleFromTheRecord) {
             "--cycles 25 --json 2>&1",
       &code);
   ASSERT_EQ(code, 0) << executed;
-  const size_t at = executed.find("\"run_id\"");
-  ASSERT_NE(at, std::string::npos) << executed;
-  const size_t open = executed.find('"', executed.find(':', at) + 1);
-  const std::string run_id = executed.substr(open + 1, executed.find('"', open + 1) - open - 1);
+  const std::string run_id = JsonValue(executed, "run_id");
   ASSERT_EQ(run_id.size(), 32u) << executed;
-  const size_t rate_at = executed.find("\"measured_cycle_hz\"");
-  ASSERT_NE(rate_at, std::string::npos) << executed;
-  const double measured_hz = std::stod(executed.substr(executed.find(':', rate_at) + 1));
+  const std::string rate = JsonValue(executed, "measured_cycle_hz");
+  ASSERT_FALSE(rate.empty()) << executed;
+  const double measured_hz = std::stod(rate);
   ASSERT_GT(measured_hz, 5.0) << executed;  // 1.5 cm: about 5.6 Hz
 
   const std::string csv = RunCommand(cli + " runs cycles " + run_id + " --csv 2>&1", &code);

@@ -33,14 +33,6 @@ std::string Config() {
       "axes:\n  - name: axis0\n    backend: virtual\n    virtual:\n      clock: accelerated\n");
 }
 
-// The value of "key": "..." in the CLI's --json output.
-std::string JsonText(const std::string& json, const std::string& key) {
-  const size_t at = json.find("\"" + key + "\"");
-  if (at == std::string::npos) return "";
-  const size_t open = json.find('"', json.find(':', at) + 1);
-  return json.substr(open + 1, json.find('"', open + 1) - open - 1);
-}
-
 // A `runs watch` process writing its CSV to a file.
 class Watcher {
  public:
@@ -103,7 +95,7 @@ TEST(DetachedRun, WatchersKilledAndStoppedReattachAndSeeEveryCycle) {
           " --detach --json 2>/dev/null",
       &code);
   ASSERT_EQ(code, 0) << started;
-  const std::string run_id = JsonText(started, "run_id");
+  const std::string run_id = JsonValue(started, "run_id");
   ASSERT_EQ(run_id.size(), 32u) << started;
 
   std::vector<std::vector<int64_t>> seen;
@@ -142,7 +134,7 @@ TEST(DetachedRun, WatchersKilledAndStoppedReattachAndSeeEveryCycle) {
   ASSERT_EQ(code, 0);
   EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), kCycles + 1) << "the header and a row a cycle";
   const std::string run = RunCommand(cli + " runs get " + run_id + " --json 2>&1", &code);
-  EXPECT_EQ(JsonText(run, "state"), "RUN_STATE_COMPLETED") << run;
+  EXPECT_EQ(JsonValue(run, "state"), "RUN_STATE_COMPLETED") << run;
 }
 
 TEST(DetachedRun, AnyOperatorStopsADetachedRunAndItsWatchSaysHowItEnded) {
@@ -153,13 +145,13 @@ TEST(DetachedRun, AnyOperatorStopsADetachedRunAndItsWatchSaysHowItEnded) {
   const std::string started = RunCommand(
       cli + " execute --stroke 4cm --rate 2hz --cycles 1000000 --detach --json 2>/dev/null", &code);
   ASSERT_EQ(code, 0) << started;
-  const std::string run_id = JsonText(started, "run_id");
+  const std::string run_id = JsonValue(started, "run_id");
   Sleep(0.5);
   const std::string stopped = RunCommand(cli + " runs stop " + run_id + " 2>&1", &code);
   EXPECT_EQ(code, 0) << stopped;
   const std::string watched = RunCommand(cli + " runs watch " + run_id + " --json 2>&1", &code);
   EXPECT_EQ(code, 4) << watched;  // the run ended before its cycles
-  EXPECT_EQ(JsonText(watched, "stop_reason"), "STOP_REASON_STOPPED") << watched;
+  EXPECT_EQ(JsonValue(watched, "stop_reason"), "STOP_REASON_STOPPED") << watched;
   const std::string again = RunCommand(cli + " runs stop " + run_id + " 2>&1", &code);
   EXPECT_EQ(code, 20 + 9) << again;  // FAILED_PRECONDITION: not running
   const std::string unknown =
@@ -169,18 +161,6 @@ TEST(DetachedRun, AnyOperatorStopsADetachedRunAndItsWatchSaysHowItEnded) {
               again.c_str(), unknown.c_str());
 }
 
-
-// The value of "key" after the first "after" in the CLI's --json output, as
-// an integer (int64 fields are JSON strings).
-int64_t JsonInteger(const std::string& json, const std::string& key, const std::string& after) {
-  const size_t from = json.find("\"" + after + "\"");
-  if (from == std::string::npos) return -1;
-  const size_t at = json.find("\"" + key + "\"", from);
-  if (at == std::string::npos) return -1;
-  size_t value = json.find(':', at) + 1;
-  while (value < json.size() && (json[value] == ' ' || json[value] == '"')) ++value;
-  return std::atoll(json.c_str() + value);
-}
 
 // The cycles of a `runs cycles --csv` output, in order.
 std::vector<int64_t> CsvCycles(const std::string& csv) {
@@ -206,7 +186,7 @@ std::string KillMidRun(const std::string& config, const std::string& db, const s
   const std::string started = RunCommand(
       cli + " execute --stroke 4cm --rate 2hz " + flags + " --detach --json 2>/dev/null", &code);
   EXPECT_EQ(code, 0) << started;
-  const std::string run_id = JsonText(started, "run_id");
+  const std::string run_id = JsonValue(started, "run_id");
   *on_disk = 0;
   for (int i = 0; i < 60000 && *on_disk < kill_at; ++i) {
     Sleep(0.02);
@@ -233,7 +213,7 @@ TEST(DetachedRun, AServerKilledMidRunLeavesItInterruptedAtItsRowsAndResumeComple
   ASSERT_TRUE(again.started());
   const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + again.target();
   const std::string interrupted = RunCommand(cli + " runs get " + run_id + " --json 2>&1", &code);
-  EXPECT_EQ(JsonText(interrupted, "state"), "RUN_STATE_INTERRUPTED") << interrupted;
+  EXPECT_EQ(JsonValue(interrupted, "state"), "RUN_STATE_INTERRUPTED") << interrupted;
   const int64_t on_disk = JsonInteger(interrupted, "completed_cycles", "progress");
   const std::vector<int64_t> rows_before =
       CsvCycles(RunCommand(cli + " runs cycles " + run_id + " --csv 2>/dev/null", &code));
@@ -249,7 +229,7 @@ TEST(DetachedRun, AServerKilledMidRunLeavesItInterruptedAtItsRowsAndResumeComple
   ASSERT_EQ(static_cast<int64_t>(rows.size()), kCycles);
   for (int64_t k = 0; k < kCycles; ++k) ASSERT_EQ(rows[k], k + 1) << "row " << k;
   const std::string run = RunCommand(cli + " runs get " + run_id + " --json 2>&1", &code);
-  EXPECT_EQ(JsonText(run, "state"), "RUN_STATE_COMPLETED") << run;
+  EXPECT_EQ(JsonValue(run, "state"), "RUN_STATE_COMPLETED") << run;
   EXPECT_EQ(JsonInteger(run, "completed_cycles", "progress"), kCycles) << run;
   // Two segments: the first interrupted, the second from the next cycle.
   EXPECT_EQ(JsonInteger(run, "first_cycle", "segments"), 1) << run;

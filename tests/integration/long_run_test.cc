@@ -30,17 +30,6 @@ std::string Config(const std::string& faults = "") {
       (faults.empty() ? std::string() : "      faults: {" + faults + "}\n"));
 }
 
-// The value of `key` in the CLI's --json output (a number or a string).
-std::string JsonValue(const std::string& json, const std::string& key) {
-  const size_t at = json.find("\"" + key + "\"");
-  if (at == std::string::npos) return "";
-  size_t from = json.find(':', at) + 1;
-  while (from < json.size() && json[from] == ' ') ++from;
-  if (json[from] == '"') return json.substr(from + 1, json.find('"', from + 1) - from - 1);
-  const size_t end = json.find_first_of(",}\n", from);
-  return json.substr(from, end - from);
-}
-
 // One number from the sqlite3 CLI on the run database (read-only, beside
 // the server's connections).
 double Sql(const std::string& db, const std::string& query) {

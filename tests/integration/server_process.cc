@@ -183,4 +183,22 @@ grpc::Status ExecuteToEnd(v1::Motion::Stub& stub, const v1::ExecuteRequest& requ
   return reader->Finish();
 }
 
+std::string JsonValue(const std::string& json, const std::string& key, const std::string& after) {
+  const size_t from = after.empty() ? 0 : json.find("\"" + after + "\"");
+  if (from == std::string::npos) return "";
+  const size_t at = json.find("\"" + key + "\"", from);
+  if (at == std::string::npos) return "";
+  size_t value = json.find(':', at) + 1;
+  while (value < json.size() && json[value] == ' ') ++value;
+  if (value < json.size() && json[value] == '"') {
+    return json.substr(value + 1, json.find('"', value + 1) - value - 1);
+  }
+  return json.substr(value, json.find_first_of(",}\n", value) - value);
+}
+
+int64_t JsonInteger(const std::string& json, const std::string& key, const std::string& after) {
+  const std::string value = JsonValue(json, key, after);
+  return value.empty() ? -1 : std::atoll(value.c_str());
+}
+
 }  // namespace shuttle::testing

@@ -71,6 +71,15 @@ std::string RunCommand(const std::string& command, int* exit_code);
 // Writes `yaml` to a new file in the test's temp dir; returns its path.
 std::string WriteTempConfig(const std::string& yaml);
 
+// The value of "key" in the CLI's --json output, at its first occurrence
+// after the first "after" (empty: from the start), as text: a string's
+// characters, a number as written; empty when absent.
+std::string JsonValue(const std::string& json, const std::string& key,
+                      const std::string& after = "");
+// The same value as an integer (int64 fields are JSON strings); -1 when absent.
+int64_t JsonInteger(const std::string& json, const std::string& key,
+                    const std::string& after = "");
+
 // Runs an Execute on `stub` to its end within `deadline_s` [s] and returns
 // its final status; the summary, if one came, goes to `summary` and every
 // event to `events` (each may be null).
