@@ -29,6 +29,8 @@ server_packages=(
   libsqlite3-dev sqlite3
   # CLI parsing, config files, logging
   libcli11-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
+  # the Prometheus exposition (metrics on their own port)
+  prometheus-cpp-dev
 )
 # The rest of a developer's or CI's machine.
 other_packages=(
@@ -41,6 +43,8 @@ other_packages=(
   # deploy checks in the test command: the Kubernetes manifests (deploy/k8s/check.sh),
   # the systemd unit and sysusers file (deploy/systemd/check.sh: systemd-analyze)
   yamllint python3-yaml systemd
+  # the metrics test and alert rules: a real Prometheus server and promtool
+  prometheus
 )
 packages=("${server_packages[@]}")
 if [[ $profile == all ]]; then packages+=("${other_packages[@]}"); fi

@@ -5,12 +5,14 @@
 #   motion/   one motion from its record to its summary; the axes
 #   records/  SQLite: runs, telemetry, calibrations; the writer thread
 #   config/   the YAML config, the catalogue, motor files
+#   metrics/  the Prometheus exposition: counters, live figures, RPC counts
 # Headers are included as "shuttle/server/<room>/<name>.h": the build tree's
 # include/shuttle/server is this directory.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(prometheus-cpp CONFIG REQUIRED)
 
 set(SHUTTLE_SERVER_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/include)
 file(MAKE_DIRECTORY ${SHUTTLE_SERVER_INCLUDE}/shuttle)
@@ -20,6 +22,10 @@ add_library(shuttle_server_core STATIC
   config/catalog.cc
   config/config.cc
   config/motor_files.cc
+  metrics/live_collector.cc
+  metrics/metrics_endpoint.cc
+  metrics/rpc_metrics.cc
+  metrics/server_metrics.cc
   motion/axis_calibration.cc
   motion/axis_factory.cc
   motion/axis_registry.cc
@@ -59,7 +65,8 @@ target_compile_options(shuttle_server_core PRIVATE ${SHUTTLE_WARNINGS})
 target_link_libraries(shuttle_server_core
   PUBLIC shuttle::proto shuttle::planner shuttle::hal shuttle::hal_backends
          gRPC::grpc++ absl::status absl::statusor absl::strings absl::time
-  PRIVATE yaml-cpp SQLite::SQLite3 absl::str_format spdlog::spdlog)
+         prometheus-cpp::core
+  PRIVATE yaml-cpp SQLite::SQLite3 absl::str_format spdlog::spdlog prometheus-cpp::pull)
 
 add_executable(shuttled main.cc)
 target_compile_options(shuttled PRIVATE ${SHUTTLE_WARNINGS})

@@ -22,6 +22,8 @@
 #include "grpcpp/health_check_service_interface.h"
 #include "shuttle/server/service/motion_service.h"
 #include "shuttle/server/config/motor_files.h"
+#include "shuttle/server/metrics/metrics_endpoint.h"
+#include "shuttle/server/metrics/rpc_metrics.h"
 #include "shuttle/base/bounded_file.h"
 #include "shuttle/planner/motor_catalog.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
@@ -99,6 +101,10 @@ int main(int argc, char** argv) {
                  "PEM CA of client certificates: mutual TLS (overrides tls.client_ca_file)");
   app.add_option("--token-file", token_files,
                  "ROLE=FILE: a bearer token for observe or operate, first line of FILE (repeatable)");
+  std::string metrics_listen;
+  app.add_option("--metrics-listen", metrics_listen,
+                 "HOST:PORT to serve Prometheus metrics on (overrides metrics.listen; off unless "
+                 "set; port 0 picks one)");
   bool insecure_remote = false;
   app.add_flag("--allow-insecure-remote", insecure_remote,
                "allow a non-loopback listen address without TLS (e.g. inside a container)");
@@ -111,6 +117,13 @@ int main(int argc, char** argv) {
   if (!listen.empty()) config->listen = listen;
   if (!run_db.empty()) config->run_db = run_db;
   if (insecure_remote) config->allow_insecure_remote = true;
+  if (!metrics_listen.empty()) {
+    if (absl::Status valid = shuttle::server::ValidateMetricsListen("--metrics-listen", metrics_listen);
+        !valid.ok()) {
+      return Fail(valid);
+    }
+    config->metrics.listen = metrics_listen;
+  }
   if (!tls_cert.empty()) config->tls.cert_file = tls_cert;
   if (!tls_key.empty()) config->tls.key_file = tls_key;
   if (!tls_client_ca.empty()) config->tls.client_ca_file = tls_client_ca;
@@ -145,6 +158,7 @@ int main(int argc, char** argv) {
     spdlog::info("axis {}: {} backend, stage {}", axis_config.name, axis_config.backend,
                  axis_config.stage);
     context.axes.Add(*std::move(axis));
+    context.metrics->ForAxis(axis_config.name);  // its series from the start, at 0
   }
   absl::StatusOr<std::unique_ptr<shuttle::server::RunStore>> runs =
       shuttle::server::RunStore::Open(config->run_db);
@@ -199,6 +213,16 @@ int main(int argc, char** argv) {
     spdlog::info("server reflection is off (reflection: {})",
                  config->auth.enabled() ? "auto, auth is on" : "off");
   }
+  // The metrics' port before gRPC's: a server that cannot serve the
+  // metrics asked for does not start (never silently without them).
+  std::unique_ptr<shuttle::server::MetricsEndpoint> metrics;
+  if (!config->metrics.listen.empty()) {
+    absl::StatusOr<std::unique_ptr<shuttle::server::MetricsEndpoint>> started =
+        shuttle::server::MetricsEndpoint::Start(
+            {config->metrics.listen, config->metrics.timeout_ms}, context);
+    if (!started.ok()) return Fail(started.status());
+    metrics = *std::move(started);
+  }
   shuttle::server::MotionService service(context, shuttle::server::Authorizer(config->auth));
   grpc::ServerBuilder builder;
   int port = 0;
@@ -230,11 +254,22 @@ int main(int argc, char** argv) {
   // No SO_REUSEPORT: with it, a second server binding port 0 can be given
   // this server's port, and connections are then split between the two.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  if (metrics != nullptr) {
+    std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> counting;
+    counting.push_back(shuttle::server::MakeRpcMetricsInterceptor(
+        context.metrics, shuttle::server::ServedMethodNames()));
+    builder.experimental().SetInterceptorCreators(std::move(counting));
+  }
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (server == nullptr || port == 0) {
     return Fail(absl::UnavailableError("cannot listen on " + config->listen));
   }
   std::printf("shuttled listening on %s:%d\n", host.c_str(), port);
+  if (metrics != nullptr) {
+    const std::string& listen = config->metrics.listen;
+    std::printf("shuttled metrics on http://%s:%d/metrics\n",
+                listen.substr(0, listen.rfind(':')).c_str(), metrics->port());
+  }
   std::fflush(stdout);
 
   int signal_number = 0;
@@ -243,6 +278,7 @@ int main(int argc, char** argv) {
   StopAllMotion(context);
   context.detached->JoinAll();  // their motions stopped above: their records close
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  metrics.reset();  // before the context it reads
   spdlog::info("shuttled stopped");
   return 0;
 }

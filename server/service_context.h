@@ -12,6 +12,7 @@
 
 #include "shuttle/server/motion/axis_registry.h"
 #include "shuttle/server/config/catalog.h"
+#include "shuttle/server/metrics/server_metrics.h"
 #include "shuttle/server/motion/idempotency_keys.h"
 #include "shuttle/server/records/calibration_record.h"
 #include "shuttle/server/records/record_writer.h"
@@ -50,6 +51,8 @@ struct ServiceContext {
   // Execute read no SQLite.
   std::mutex calibrations_mutex;
   std::map<std::string, std::optional<CalibrationRecord>> latest_calibrations;
+  // What Prometheus scrapes (metrics/): counted whether or not it is served.
+  std::shared_ptr<ServerMetrics> metrics = std::make_shared<ServerMetrics>();
   // The runs the server owns (a detached Execute's); unset: none are taken.
   // Last, so that it goes first: its runs use everything above.
   std::shared_ptr<DetachedRuns> detached;

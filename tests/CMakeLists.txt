@@ -46,6 +46,10 @@ set_tests_properties(deploy_k8s_check PROPERTIES LABELS integration TIMEOUT 120)
 add_test(NAME deploy_systemd_check
   COMMAND ${CMAKE_SOURCE_DIR}/deploy/systemd/check.sh $<TARGET_FILE:shuttled>)
 set_tests_properties(deploy_systemd_check PROPERTIES LABELS integration TIMEOUT 120)
+# The Prometheus fleet config and alert rules: promtool check and test, and
+# a rule broken on purpose caught.
+add_test(NAME deploy_prometheus_check COMMAND ${CMAKE_SOURCE_DIR}/deploy/prometheus/check.sh)
+set_tests_properties(deploy_prometheus_check PROPERTIES LABELS unit TIMEOUT 60)
 if(SHUTTLE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -13,6 +13,7 @@
 #   SHUTTLE_TOKENS_DIR             a bearer token per role from the files observe and operate there
 #                                  (default /etc/shuttle/tokens)
 #   SHUTTLE_BINARY                 the shuttled to run (default /usr/local/bin/shuttled; tests)
+#   SHUTTLE_METRICS_LISTEN         --metrics-listen HOST:PORT: Prometheus metrics (default: none)
 #   SHUTTLE_ALLOW_INSECURE_REMOTE  1: plaintext on a non-loopback address (--allow-insecure-remote).
 #                                  Default 0: without TLS the server listens on the container's own
 #                                  loopback only, for a proxy beside it (README, "Container")
@@ -54,6 +55,9 @@ if [ -f "$config" ]; then
   set -- --config "$config" "$@"
 else
   echo "shuttled-entrypoint: no $config, using the built-in default (one virtual axis)" >&2
+fi
+if [ -n "${SHUTTLE_METRICS_LISTEN:-}" ]; then
+  set -- --metrics-listen "$SHUTTLE_METRICS_LISTEN" "$@"
 fi
 if [ -n "${SHUTTLE_CLOCK:-}" ]; then
   set -- --clock "$SHUTTLE_CLOCK" "$@"

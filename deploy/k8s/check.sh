@@ -52,6 +52,9 @@ mutations=(
   "statefulset.yaml|            name: shuttle-stage-config|            name: wrong-config"
   "statefulset.yaml|              mountPath: /etc/shuttle|              mountPath: /etc/other"
   "configmap.yaml|clock: realtime|clock: accelerated"
+  "statefulset.yaml|              value: \"0.0.0.0:9464\"|              value: \"127.0.0.1:9464\""
+  "statefulset.yaml|        prometheus.io/port: \"9464\"|        prometheus.io/port: \"9090\""
+  "networkpolicy.yaml|        - port: 9464|        - port: 9090"
   "statefulset.yaml|  volumeClaimTemplates:\n    - metadata:\n        name: runs|  volumeClaimTemplates:\n    - metadata:\n        name: other"
 )
 caught=0

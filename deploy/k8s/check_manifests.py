@@ -13,7 +13,10 @@ ConfigMap is mounted at /etc/shuttle, referenced by name, holds the file the
 container is told to read, and that file is a virtual axis with accelerated
 off; a volumeClaimTemplate is mounted at the run-record directory; the pod
 runs as non-root; the NetworkPolicy (if any) selects the stage pods and opens
-the gRPC port. Prints one line per failed check and exits 1, else "ok".
+the gRPC port; the metrics: SHUTTLE_METRICS_LISTEN on a wildcard address
+at the container's metrics port, the pod's prometheus.io annotations naming
+it, the Service and the NetworkPolicy opening it. Prints one line per failed
+check and exits 1, else "ok".
 """
 
 import pathlib
@@ -22,6 +25,7 @@ import sys
 import yaml
 
 GRPC_PORT = 50051
+METRICS_PORT = 9464
 CONFIG_DIR = "/etc/shuttle"
 RUNS_DIR = "/var/lib/shuttle"
 HEALTH_PROBE = "/usr/local/bin/shuttle-health"
@@ -129,6 +133,21 @@ def main(directory):
     check(listen.rsplit(":", 1)[-1] == str(GRPC_PORT) and listen.rsplit(":", 1)[0] in ("0.0.0.0", "[::]"),
           f"container: SHUTTLE_LISTEN {listen!r} must be a wildcard address on {GRPC_PORT} (probes and peers use the pod IP)")
 
+    # Prometheus scrapes the metrics port the server listens on.
+    metrics_listen = env.get("SHUTTLE_METRICS_LISTEN", "")
+    check(metrics_listen.rsplit(":", 1)[-1] == str(METRICS_PORT)
+          and metrics_listen.rsplit(":", 1)[0] in ("0.0.0.0", "[::]"),
+          f"container: SHUTTLE_METRICS_LISTEN {metrics_listen!r} must be a wildcard address on "
+          f"{METRICS_PORT}")
+    check(named.get("metrics") == METRICS_PORT, f"container: a port named metrics, {METRICS_PORT}")
+    annotations = template["metadata"].get("annotations", {})
+    check(annotations.get("prometheus.io/scrape") == "true"
+          and annotations.get("prometheus.io/port") == str(METRICS_PORT)
+          and annotations.get("prometheus.io/path", "/metrics") == "/metrics",
+          f"pod: prometheus.io annotations scrape port {METRICS_PORT} at /metrics")
+    check(any(p.get("port") == METRICS_PORT and p.get("targetPort") in ("metrics", METRICS_PORT)
+              for p in svc_ports), f"Service: port {METRICS_PORT} targets the metrics port")
+
     # Secure by default: TLS and tokens from Secrets, never plaintext on the pod IP.
     check(env.get("SHUTTLE_ALLOW_INSECURE_REMOTE", "0") == "0",
           "container: SHUTTLE_ALLOW_INSECURE_REMOTE must be 0 (TLS from the Secrets instead)")
@@ -203,6 +222,8 @@ def main(directory):
               f"NetworkPolicy {name}: podSelector selects the stage pods")
         opened = [p.get("port") for rule in policy["spec"].get("ingress", []) for p in rule.get("ports", [])]
         check(GRPC_PORT in opened or "grpc" in opened, f"NetworkPolicy {name}: opens {GRPC_PORT}")
+        check(METRICS_PORT in opened or "metrics" in opened,
+              f"NetworkPolicy {name}: opens the metrics port {METRICS_PORT} (to Prometheus)")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 # Only orchestrator pods (label shuttle.example/client: "true", in this
-# namespace) reach the stages' gRPC port. Kubelet probes come from the node
+# namespace) reach the stages' gRPC port; only Prometheus pods (label
+# app.kubernetes.io/name: prometheus, any namespace) the metrics port. Kubelet probes come from the node
 # and are not subject to it on common CNIs.
 apiVersion: networking.k8s.io/v1
 kind: NetworkPolicy
@@ -20,4 +21,12 @@ spec:
               shuttle.example/client: "true"
       ports:
         - port: 50051
+          protocol: TCP
+    - from:
+        - namespaceSelector: {}
+          podSelector:
+            matchLabels:
+              app.kubernetes.io/name: prometheus
+      ports:
+        - port: 9464
           protocol: TCP

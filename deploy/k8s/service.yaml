@@ -18,3 +18,7 @@ spec:
       targetPort: grpc
       protocol: TCP
       appProtocol: grpc
+    - name: metrics
+      port: 9464
+      targetPort: metrics
+      protocol: TCP

@@ -21,6 +21,12 @@ spec:
       labels:
         app.kubernetes.io/name: shuttle-stage
         app.kubernetes.io/part-of: shuttle
+      # Prometheus's Kubernetes pod discovery (the common relabelling of
+      # these annotations) scrapes each stage's metrics port.
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "9464"
+        prometheus.io/path: /metrics
     spec:
       # SIGTERM: shuttled ramps the axis to a stop (<= 10 s), then shuts down (<= 5 s).
       terminationGracePeriodSeconds: 30
@@ -52,9 +58,16 @@ spec:
               value: /etc/shuttle-tokens
             - name: SHUTTLE_ALLOW_INSECURE_REMOTE
               value: "0"
+            # Prometheus metrics (plaintext, no secrets in them), on their own
+            # port; the NetworkPolicy lets only Prometheus pods reach it.
+            - name: SHUTTLE_METRICS_LISTEN
+              value: "0.0.0.0:9464"
           ports:
             - name: grpc
               containerPort: 50051
+              protocol: TCP
+            - name: metrics
+              containerPort: 9464
               protocol: TCP
           # grpc.health.v1.Health/Check over TLS from inside the pod (native
           # grpc probes speak plaintext only): shuttle-health dials

@@ -96,6 +96,28 @@ AxisState Axis::state() const {
   return state_;
 }
 
+AxisEventCounts Axis::event_counts() const {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  return counts_;
+}
+
+Axis::CountChanges::CountChanges(Axis& axis)
+    : axis_(axis),
+      state_before_(axis.state_),
+      alerts_before_(axis.latched_alerts_ | axis.live_alerts_) {}
+
+Axis::CountChanges::~CountChanges() {
+  AxisEventCounts& counts = axis_.counts_;
+  if (axis_.state_ != state_before_) {
+    if (axis_.state_ == AxisState::kFaulted) ++counts.faults;
+    if (axis_.state_ == AxisState::kEStopped) ++counts.estops;
+  }
+  const uint32_t risen = (axis_.latched_alerts_ | axis_.live_alerts_) & ~alerts_before_;
+  for (int bit = 0; bit < AxisEventCounts::kAlertBits; ++bit) {
+    if ((risen & (1u << bit)) != 0) ++counts.alert_rises[bit];
+  }
+}
+
 absl::Status Axis::Enable() {
   std::lock_guard<std::mutex> command(command_mutex_);
   {
@@ -109,6 +131,7 @@ absl::Status Axis::Enable() {
   }
   SHUTTLE_RETURN_IF_ERROR(Contain("enable", [&] { return DoEnable(); }));
   std::lock_guard<std::mutex> lock(state_mutex_);
+  CountChanges changes(*this);
   if (state_ == AxisState::kDisabled) {
     state_ = AxisState::kReady;
     latched_alerts_ = kAlertNone;
@@ -128,6 +151,7 @@ absl::Status Axis::Disable() {
   }
   SHUTTLE_RETURN_IF_ERROR(Contain("disable", [&] { return DoDisable(); }));
   std::lock_guard<std::mutex> lock(state_mutex_);
+  CountChanges changes(*this);
   if (state_ == AxisState::kReady) state_ = AxisState::kDisabled;
   return absl::OkStatus();
 }
@@ -144,6 +168,7 @@ absl::Status Axis::StartMove(const VendorMove& move, std::optional<uint64_t> sto
   SHUTTLE_RETURN_IF_ERROR(ValidateVendorMove(described, move));
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
+    CountChanges changes(*this);
     SHUTTLE_RETURN_IF_ERROR(RefuseMotionIn(state_, fault_));
     state_ = AxisState::kMoving;
     latched_alerts_ = kAlertNone;
@@ -156,6 +181,7 @@ absl::Status Axis::StartMove(const VendorMove& move, std::optional<uint64_t> sto
   absl::Status started = Contain("start move", [&] { return DoStartMove(move); });
   if (!started.ok()) {
     std::lock_guard<std::mutex> lock(state_mutex_);
+    CountChanges changes(*this);
     motion_active_ = false;
     if (state_ == AxisState::kMoving) state_ = AxisState::kReady;
   }
@@ -174,6 +200,7 @@ absl::Status Axis::Stop(StopKind kind) {
   absl::Status stopped = Contain("stop", [&] { return DoStop(kind); });
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
+    CountChanges changes(*this);
     if (kind == StopKind::kEStop && !stopped.ok() && state_ == AxisState::kEStopped) {
       absl::StrAppend(&fault_, "; the drive did not confirm it: ", stopped.message());
     }
@@ -197,6 +224,7 @@ absl::Status Axis::Clear() {
   }
   SHUTTLE_RETURN_IF_ERROR(Contain("clear", [&] { return DoClear(); }));
   std::lock_guard<std::mutex> lock(state_mutex_);
+  CountChanges changes(*this);
   state_ = AxisState::kDisabled;
   latched_alerts_ = kAlertNone;
   live_alerts_ = kAlertNone;
@@ -258,6 +286,7 @@ void Axis::ReportSamples(const AxisSample* samples, size_t count) {
       }
       telemetry_.PushOverwrite(samples[i]);
     }
+    CountChanges changes(*this);  // after the waits: what changed during them counted itself
     last_ = samples[count - 1];
     live_alerts_ = last_.alerts;
   }
@@ -266,6 +295,7 @@ void Axis::ReportSamples(const AxisSample* samples, size_t count) {
 
 void Axis::ReportReading(const AxisSample& sample) {
   std::lock_guard<std::mutex> lock(state_mutex_);
+  CountChanges changes(*this);
   last_ = sample;
   live_alerts_ = sample.alerts;
 }
@@ -273,6 +303,7 @@ void Axis::ReportReading(const AxisSample& sample) {
 void Axis::ReportFault(const AxisFault& fault) {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
+    CountChanges changes(*this);
     latched_alerts_ |= fault.alerts;
     if (state_ == AxisState::kEStopped && fault.state != AxisState::kEStopped) return;
     if (state_ == fault.state) return;  // the first reason stays
@@ -285,6 +316,7 @@ void Axis::ReportFault(const AxisFault& fault) {
 bool Axis::ReportFaultIfIdle(const AxisFault& fault) {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
+    CountChanges changes(*this);
     if (motion_active_ || (state_ != AxisState::kReady && state_ != AxisState::kDisabled)) {
       return false;
     }
@@ -298,6 +330,7 @@ bool Axis::ReportFaultIfIdle(const AxisFault& fault) {
 
 void Axis::ReplaceFault(const AxisFault& fault) {
   std::lock_guard<std::mutex> lock(state_mutex_);
+  CountChanges changes(*this);
   state_ = fault.state;
   latched_alerts_ = fault.alerts;
   fault_ = fault.reason;
@@ -311,6 +344,7 @@ void Axis::ReportCompletedCycles(int completed) {
 void Axis::ReportMotionEnded() {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
+    CountChanges changes(*this);
     motion_active_ = false;
     live_alerts_ &= ~static_cast<uint32_t>(kAlertTorqueSaturated);
     if (state_ == AxisState::kMoving) state_ = AxisState::kReady;

@@ -257,6 +257,15 @@ absl::Status ParseKeepalive(const YAML::Node& node, KeepaliveConfig& k) {
   return r.CheckNoUnknownKeys();
 }
 
+absl::Status ParseMetrics(const YAML::Node& node, MetricsListenConfig& m) {
+  MapReader r(node, "metrics");
+  SHUTTLE_RETURN_IF_ERROR(r.CheckIsMap());
+  SHUTTLE_RETURN_IF_ERROR(r.Read("listen", m.listen));
+  if (!m.listen.empty()) SHUTTLE_RETURN_IF_ERROR(ValidateMetricsListen("metrics.listen", m.listen));
+  SHUTTLE_RETURN_IF_ERROR(ReadInRange(r, "timeout_ms", m.timeout_ms, 100, 600000));
+  return r.CheckNoUnknownKeys();
+}
+
 // A motor of the catalogue by name: a config's motor file (the last of that
 // name, as the server's catalogue keeps it) or an embedded motor.
 absl::StatusOr<planner::MotorModel> CatalogueMotor(const std::string& name,
@@ -518,6 +527,9 @@ absl::StatusOr<ServerConfig> ParseServerConfigOrThrow(const std::string& yaml_te
   if (const YAML::Node keepalive = r.Child("keepalive")) {
     SHUTTLE_RETURN_IF_ERROR(ParseKeepalive(keepalive, config.keepalive));
   }
+  if (const YAML::Node metrics = r.Child("metrics")) {
+    SHUTTLE_RETURN_IF_ERROR(ParseMetrics(metrics, config.metrics));
+  }
   std::string reflection = "auto";
   SHUTTLE_RETURN_IF_ERROR(r.Read("reflection", reflection));
   if (reflection == "auto") {
@@ -565,6 +577,21 @@ absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path) {
   SHUTTLE_ASSIGN_OR_RETURN(const std::string text,
                            base::ReadBoundedFile(path, kMaxConfigFileBytes, "config file"));
   return ParseServerConfig(text);
+}
+
+absl::Status ValidateMetricsListen(const std::string& key, const std::string& listen) {
+  const size_t colon = listen.rfind(':');
+  const std::string host = colon == std::string::npos ? "" : listen.substr(0, colon);
+  const std::string port = colon == std::string::npos ? "" : listen.substr(colon + 1);
+  const bool port_ok = !port.empty() && port.size() <= 5 &&
+                       port.find_first_not_of("0123456789") == std::string::npos &&
+                       std::stoi(port) <= 65535;
+  if (host.empty() || !port_ok) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        key, " = '", listen, "': give HOST:PORT with a port in [0, 65535] (0 picks one), e.g. ",
+        "127.0.0.1:9464"));
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace shuttle::server

@@ -32,6 +32,7 @@
 //            stream_buffer_bytes: 1048576, max_message_bytes: 2097152,
 //            record_queue_batches: 64, record_max_lag_ms: 2000}
 //   keepalive: {time_ms: 5000, timeout_ms: 5000, min_client_ping_interval_ms: 1000}
+//   metrics: {listen: 127.0.0.1:9464, timeout_ms: 10000}  # Prometheus exposition; off unless set
 #pragma once
 
 #include <memory>
@@ -103,6 +104,18 @@ struct KeepaliveConfig {
   int min_client_ping_interval_ms = 1000;  /// [ms] [100, 600000]
 };
 
+// The Prometheus exposition (metrics/metrics_endpoint.h): GET /metrics on
+// its own port. Unauthenticated and plaintext, like every Prometheus
+// target: bind it to loopback or a network only the monitoring reaches.
+struct MetricsListenConfig {
+  std::string listen;      // HOST:PORT (port 0: one is picked); empty: not served
+  int timeout_ms = 10000;  /// [ms] a scraper stalled this long is dropped [100, 600000]
+};
+
+// Checks a metrics address: HOST:PORT with a port in [0, 65535];
+// INVALID_ARGUMENT naming `key` and the value otherwise.
+absl::Status ValidateMetricsListen(const std::string& key, const std::string& listen);
+
 enum class ReflectionMode { kAuto, kOn, kOff };
 
 struct ServerConfig {
@@ -119,6 +132,7 @@ struct ServerConfig {
   std::vector<AxisConfig> axes;  // empty in a file: one virtual axis0 on the reference stage
   ServerLimits limits;
   KeepaliveConfig keepalive;
+  MetricsListenConfig metrics;
   // Server reflection lists the services to anyone who can connect: kAuto
   // serves it only when auth is off.
   ReflectionMode reflection = ReflectionMode::kAuto;

@@ -246,6 +246,7 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
   MotionTrace trace(motion.before.last.position_m,
                     planner::CountsToStroke(stage, request.settings.distance_counts), cycle_offset);
   trace.stream_alive = stream_alive;
+  AxisMetrics& axis_metrics = context.metrics->ForAxis(motion.lease->name);
   const int decimate = DecimationOf(request, motion.axis_hz);
   // The record keeps what its policy says of the decimated samples; the
   // stream carries them all.
@@ -365,6 +366,7 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
       if (std::optional<CycleCompleted> row = trace.cycles.Add(s); row.has_value()) {
         if (trace.stream_alive) trace.stream_alive = sink.Send(*row);
         rows.push_back(*row);
+        axis_metrics.CycleClosed(row->period_s, row->max_following_error_m, row->peak_torque_n_m);
         last_cycle_end_s = s.time_s;
         if (std::optional<LimitCrossed> crossed = limits.Check(*row)) stop_at_limit(*crossed);
       }
@@ -405,6 +407,7 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
     stream_stored();
     escalate_stop();
     trace.final_status = axis.ReadStatus();
+    axis_metrics.MotionCompleted(trace.final_status.completed_cycles);
     // Until the backend says the motion ended, not merely that the state
     // left kMoving: an e-stop or a fault latches while the stage still
     // brakes, and its last samples and cycles belong to the record.
@@ -417,6 +420,7 @@ MotionTrace StreamMotion(ServiceContext& context, const ExecutionRequest& reques
           trace.cycles.Finish(trace.final_status.completed_cycles)) {
     if (trace.stream_alive) trace.stream_alive = sink.Send(*last);
     rows.push_back(*last);
+    axis_metrics.CycleClosed(last->period_s, last->max_following_error_m, last->peak_torque_n_m);
   }
   trace.events = keeper.events();
   if (!kept.empty() || !rows.empty() || recorded_through < keeper.decided_through()) {
@@ -531,6 +535,8 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
     return absl::Status(created.code(), absl::StrCat("the run's record cannot be created, so "
                                                      "nothing moves: ", created.message()));
   }
+  AxisMetrics& axis_metrics = context.metrics->ForAxis(motion.lease->name);
+  axis_metrics.RunCreated();
   const std::shared_ptr<RecordWriter::Recording> recording =
       request.resume ? context.records->Begin(run_id, request.resume->telemetry_samples,
                                               request.resume->completed_cycles)
@@ -554,13 +560,17 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
         !closed.ok()) {
       spdlog::error("run {}: {}", run_id, std::string(closed.message()));
     }
+    axis_metrics.RunFinished(summary.stop_reason);
     return started;
   }
+  axis_metrics.MotionStarted(prediction.predicted_cycle_hz, summary.requested_cycles,
+                             request.resume ? request.resume->completed_cycles : 0);
 
   const bool stream_alive = sink.Send(AcceptedFrom(summary));
 
   MotionTrace trace =
       StreamMotion(context, request, motion, recording, sink, stop_cause, stream_alive);
+  axis_metrics.MotionEnded();
   const StopOutcome outcome =
       EndOfMotion(trace.stop, trace.final_status, request.cycles,
                   motion.lease->operator_stops.load() != motion.operator_stops_before,
@@ -571,6 +581,7 @@ absl::StatusOr<ExecutionSummary> RunExecution(ServiceContext& context,
   }
   const absl::Status closed =
       context.records->Close(recording, summary, absl::Seconds(kCloseWaitS));
+  axis_metrics.RunFinished(summary.stop_reason);
   // What is on disk, not what was read: the record is the truth.
   summary.telemetry_samples = recording->stored_samples();
   StreamStored(*recording, sink, trace);  // batches never stored are never streamed

@@ -47,6 +47,16 @@ inline constexpr int kMaxCycles = 1000000000;
 // [bytes] Free space the run database's disk must have for a run to start.
 inline constexpr uint64_t kMinFreeRecordBytes = 256 * 1024;
 
+// [h] `free_bytes` [bytes] of disk as recording time on an axis, what
+// DescribeStage and the metrics show: the default policy, kReferenceCycleHz
+// cycles at the axis's telemetry rate [Hz] (1 kHz when it has none), past
+// the reserve a run needs to start.
+inline double FreeRecordingHours(uint64_t free_bytes, double telemetry_hz) {
+  if (free_bytes <= kMinFreeRecordBytes) return 0.0;
+  return HoursOfRecording(RecordPolicy{}, static_cast<double>(free_bytes - kMinFreeRecordBytes),
+                          kReferenceCycleHz, telemetry_hz > 0 ? telemetry_hz : 1000.0);
+}
+
 // The request field a motion's settings came from.
 enum class SettingsOrigin {
   kVendorSettings,  // given: ExecuteRequest.vendor_settings

@@ -114,6 +114,7 @@ absl::Status RecordWriter::Append(const std::shared_ptr<Recording>& recording, i
     item.cycles = std::move(cycles);
     queue_.push_back(std::move(item));
     ++queued_batches_;
+    queued_batches_now_.store(static_cast<int64_t>(queued_batches_));
     batch_times_.push_back(now);
   }
   wake_.notify_one();
@@ -168,6 +169,7 @@ void RecordWriter::Write(Item& item) {
         if (!item.cycles.empty()) r.stored_cycles_ = item.cycles.back().cycle;
       }
     } else {
+      write_errors_.fetch_add(1);
       r.write_failed_ = true;
       if (r.error_.ok()) {
         spdlog::error("run {}: telemetry not recorded, the motion stops: {}", r.run_id(),
@@ -184,6 +186,7 @@ void RecordWriter::Write(Item& item) {
                                          r.stored_cycles());
   ++item.attempts;
   if (!closed.ok()) {
+    write_errors_.fetch_add(1);
     spdlog::error("run {}: closing the record failed (attempt {} of {}): {}", r.run_id(),
                   item.attempts, kMaxCloseAttempts, std::string(closed.message()));
     if (item.attempts < kMaxCloseAttempts) {
@@ -240,6 +243,7 @@ void RecordWriter::Work() {
       // Counted until written: a batch being written still holds the disk's attention.
       std::lock_guard<std::mutex> lock(mutex_);
       --queued_batches_;
+      queued_batches_now_.store(static_cast<int64_t>(queued_batches_));
       batch_times_.pop_front();
       room_.notify_all();
     }

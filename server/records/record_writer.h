@@ -4,6 +4,7 @@
 // a full queue or a failed write at its next Append, and then stops.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -102,6 +103,11 @@ class RecordWriter {
   absl::Status Close(const std::shared_ptr<Recording>& recording, ExecutionSummary summary,
                      absl::Duration wait);
 
+  // Telemetry batches queued or being written, now (no lock: for metrics).
+  int64_t queued_batches() const { return queued_batches_now_.load(); }
+  // Writes that failed so far: telemetry parts and closes (each attempt).
+  uint64_t write_errors() const { return write_errors_.load(); }
+
  private:
   struct Item {
     std::shared_ptr<Recording> recording;
@@ -133,6 +139,8 @@ class RecordWriter {
   std::deque<std::chrono::steady_clock::time_point> batch_times_;
   std::deque<Item> retries_;  // closes that failed, retried once a second (at most 64 wait)
   bool stopping_ = false;
+  std::atomic<int64_t> queued_batches_now_{0};  // queued_batches_, readable without mutex_
+  std::atomic<uint64_t> write_errors_{0};
   std::thread worker_;
 };
 

@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <sys/random.h>
+#include <sys/stat.h>
 #include <sys/statvfs.h>
 
 #include <algorithm>
@@ -28,6 +29,19 @@
 
 namespace shuttle::server {
 namespace {
+
+// [bytes] The database's page size.
+int64_t PageSize(sqlite3* db) {
+  static constexpr int64_t kDefault = 4096;
+  sqlite3_stmt* statement = nullptr;
+  if (sqlite3_prepare_v2(db, "PRAGMA page_size", -1, &statement, nullptr) != SQLITE_OK) {
+    return kDefault;
+  }
+  const int64_t size =
+      sqlite3_step(statement) == SQLITE_ROW ? sqlite3_column_int64(statement, 0) : kDefault;
+  sqlite3_finalize(statement);
+  return size > 0 ? size : kDefault;
+}
 
 // A prepared statement that finalizes itself.
 class Statement {
@@ -249,6 +263,7 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
   std::unique_ptr<RunStore> store(new RunStore(db));
   const size_t slash = path.rfind('/');
   store->directory_ = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+  store->path_ = path;
   sqlite3_busy_timeout(db, 5000);
   // WAL: a committed transaction survives a killed process.
   for (const char* sql : {
@@ -339,6 +354,19 @@ absl::StatusOr<uint64_t> RunStore::FreeBytes() const {
   }
   const uint64_t free_bytes = static_cast<uint64_t>(fs.f_bavail) * fs.f_frsize;
   last_free_bytes_.store(free_bytes);
+  // The file and its WAL; what the writing connection has written.
+  uint64_t file_bytes = 0;
+  for (const std::string& file : {path_, path_ + "-wal"}) {
+    struct stat st {};
+    if (stat(file.c_str(), &st) == 0) file_bytes += static_cast<uint64_t>(st.st_size);
+  }
+  last_file_bytes_.store(file_bytes);
+  int pages_written = 0, highwater = 0;
+  if (sqlite3_db_status(db_, SQLITE_DBSTATUS_CACHE_WRITE, &pages_written, &highwater, 0) ==
+      SQLITE_OK) {
+    written_bytes_.store(static_cast<uint64_t>(pages_written) *
+                         static_cast<uint64_t>(PageSize(db_)));
+  }
   return free_bytes;
 }
 

@@ -142,6 +142,12 @@ class RunStore {
   // [bytes] The figure FreeBytes last read, with no call to the disk (the
   // writer's thread reads it again every second or so).
   uint64_t LastFreeBytes() const { return last_free_bytes_.load(); }
+  // [bytes] The database file and its WAL, as FreeBytes last read them.
+  uint64_t LastFileBytes() const { return last_file_bytes_.load(); }
+  // [bytes] Pages the writing connection has written (SQLite's cache
+  // writes, WAL frames included, times the page size), as FreeBytes last
+  // read them.
+  uint64_t WrittenBytes() const { return written_bytes_.load(); }
 
  private:
   explicit RunStore(sqlite3* db) : db_(db) {}
@@ -163,7 +169,10 @@ class RunStore {
   std::string open_warning_;
   int interrupted_at_open_ = 0;
   std::string directory_;
+  std::string path_;
   mutable std::atomic<uint64_t> last_free_bytes_{0};
+  mutable std::atomic<uint64_t> last_file_bytes_{0};
+  mutable std::atomic<uint64_t> written_bytes_{0};
   // Runs this process created and has not finished: a "running" record not
   // among them was left by an earlier process.
   std::mutex active_mutex_;

@@ -279,12 +279,7 @@ absl::Status MotionService::DescribeStageNow(const v1::DescribeStageRequest& req
   // axis's telemetry rate (no disk call: the writer keeps the figure).
   const uint64_t free_bytes = context_.runs->LastFreeBytes();
   response.set_record_free_bytes(free_bytes);
-  response.set_record_free_hours(
-      free_bytes > kMinFreeRecordBytes
-          ? HoursOfRecording(RecordPolicy{}, static_cast<double>(free_bytes - kMinFreeRecordBytes),
-                             kReferenceCycleHz,
-                             axis.default_telemetry_hz > 0 ? axis.default_telemetry_hz : 1000.0)
-          : 0.0);
+  response.set_record_free_hours(FreeRecordingHours(free_bytes, axis.default_telemetry_hz));
   for (const std::string& name : context_.axes.Names()) response.add_axes(name);
   for (const std::string& name : context_.catalog.MotorNames()) response.add_motors(name);
   for (const std::string& name : context_.catalog.StageNames()) response.add_stages(name);

@@ -262,6 +262,40 @@ TEST(AxisStateMachine, AnEStopIsNeverOverriddenByAPlainFault) {
   EXPECT_NE(status.alerts & kAlertLinkLost, 0u);
 }
 
+// What the metrics read: entries into faulted and e-stopped, and each
+// alert's rising edges in what ReadStatus shows, counted once per edge
+// however many reports repeat it, and never by a read.
+TEST(AxisStateMachine, CountsFaultsEStopsAndEachAlertsRises) {
+  ScriptedAxis axis;
+  ASSERT_TRUE(axis.Enable().ok());
+  ASSERT_TRUE(axis.StartMove(AMove()).ok());
+  AxisSample saturated = At(0.1);
+  saturated.alerts = kAlertTorqueSaturated;
+  axis.ReportSample(saturated);
+  axis.ReportSample(saturated);  // still saturated: no new rise
+  axis.ReportSample(At(0.2));    // falls
+  axis.ReportSample(saturated);  // rises again
+  axis.ReportFault({AxisState::kFaulted, kAlertTrackingError, "tracking"});
+  axis.ReportFault({AxisState::kFaulted, kAlertTrackingError, "tracking again"});
+  axis.ReportMotionEnded();
+  (void)axis.ReadStatus();
+  AxisEventCounts counts = axis.event_counts();
+  EXPECT_EQ(counts.faults, 1);
+  EXPECT_EQ(counts.estops, 0);
+  EXPECT_EQ(counts.alert_rises[4], 2);  // kAlertTorqueSaturated
+  EXPECT_EQ(counts.alert_rises[0], 1);  // kAlertTrackingError
+  ASSERT_TRUE(axis.Clear().ok());
+  ASSERT_TRUE(axis.Stop(StopKind::kEStop).ok());
+  ASSERT_TRUE(axis.Clear().ok());
+  axis.ReportFault({AxisState::kFaulted, kAlertHostWatchdog, "watchdog"});
+  counts = axis.event_counts();
+  EXPECT_EQ(counts.faults, 2);
+  EXPECT_EQ(counts.estops, 1);
+  EXPECT_EQ(counts.alert_rises[3], 1);  // kAlertEStop
+  EXPECT_EQ(counts.alert_rises[5], 1);  // kAlertHostWatchdog
+  EXPECT_EQ(axis.state(), AxisState::kFaulted);
+}
+
 TEST(AxisStateMachine, AnEStopIsLatchedBeforeTheBackendStops) {
   ScriptedAxis axis;
   ASSERT_TRUE(axis.Enable().ok());

@@ -63,3 +63,10 @@ shuttle_add_gtest(integration_detached_run_test integration SOURCES detached_run
   LIBS shuttle_server_process absl::strings GTest::gtest_main)
 target_compile_definitions(integration_detached_run_test PRIVATE SHUTTLECTL_PATH="$<TARGET_FILE:shuttlectl>")
 add_dependencies(integration_detached_run_test shuttlectl)
+
+# The metrics scraped by a real Prometheus (Debian's, on loopback), the
+# server driven through shuttlectl; bad metrics addresses and a hung scraper.
+add_test(NAME integration_prometheus
+  COMMAND ${SHUTTLE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/prometheus_test.py
+          $<TARGET_FILE:shuttled> $<TARGET_FILE:shuttlectl> -v)
+set_tests_properties(integration_prometheus PROPERTIES LABELS integration TIMEOUT 180)

@@ -37,6 +37,9 @@ done
 allowed_rooms() {
   case "$1" in
     service) echo "wire plan motion records config" ;;
+    # beside service/: what Prometheus reads of the core (the core counts
+    # through service_context.h, as it writes through RunStore)
+    metrics) echo "motion records config" ;;
     wire) echo "plan motion records config" ;;
     plan) echo "motion records config wire/wire_paths.h service/request_pool.h" ;;
     motion) echo "records config wire/wire_paths.h" ;;
@@ -45,7 +48,7 @@ allowed_rooms() {
     config) echo "wire/wire_paths.h" ;;
   esac
 }
-for room in service wire plan motion records config; do
+for room in service metrics wire plan motion records config; do
   allowed="$(allowed_rooms "$room")"
   while IFS= read -r line; do
     file="${line%%:*}"
@@ -69,7 +72,7 @@ fi
 
 for f in "$server"/*; do
   case "$(basename "$f")" in
-    CMakeLists.txt | main.cc | service_context.h | config | motion | plan | records | service | wire) ;;
+    CMakeLists.txt | main.cc | service_context.h | config | metrics | motion | plan | records | service | wire) ;;
     *) breach "server/$(basename "$f") is in no room" ;;
   esac
 done

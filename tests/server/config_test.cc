@@ -145,6 +145,29 @@ TEST(Config, ErrorsNameTheKey) {
          "axes[0].stage: 't' is not a configured stage (known: reference, s)");
 }
 
+// The metrics exposition is off unless an address is given; a bad address
+// or timeout names its key and value.
+TEST(Config, MetricsAreOffUnlessAnAddressIsGiven) {
+  auto plain = ParseServerConfig("listen: 127.0.0.1:6000\n");
+  ASSERT_TRUE(plain.ok()) << plain.status();
+  EXPECT_EQ(plain->metrics.listen, "");
+  auto on = ParseServerConfig("metrics: {listen: '0.0.0.0:9464', timeout_ms: 500}\n");
+  ASSERT_TRUE(on.ok()) << on.status();
+  EXPECT_EQ(on->metrics.listen, "0.0.0.0:9464");
+  EXPECT_EQ(on->metrics.timeout_ms, 500);
+  for (const auto& [yaml, why] : std::vector<std::pair<std::string, std::string>>{
+           {"metrics: {listen: '9464'}\n", "metrics.listen = '9464': give HOST:PORT"},
+           {"metrics: {listen: 'h:65536'}\n", "metrics.listen = 'h:65536': give HOST:PORT"},
+           {"metrics: {listen: ':9464'}\n", "metrics.listen = ':9464'"},
+           {"metrics: {listen: 'h:94x4'}\n", "metrics.listen = 'h:94x4'"},
+           {"metrics: {timeout_ms: 50}\n", "metrics.timeout_ms"}}) {
+    const auto config = ParseServerConfig(yaml);
+    ASSERT_FALSE(config.ok()) << yaml;
+    EXPECT_EQ(config.status().code(), absl::StatusCode::kInvalidArgument) << yaml;
+    EXPECT_THAT(std::string(config.status().message()), ::testing::HasSubstr(why)) << yaml;
+  }
+}
+
 // A misspelt key's message says where it is and lists the keys valid there,
 // so the config can be fixed without reading config.cc.
 TEST(Config, UnknownKeysListTheValidOnes) {
@@ -156,7 +179,10 @@ TEST(Config, UnknownKeysListTheValidOnes) {
   };
   EXPECT_EQ(message("listne: 127.0.0.1:6000\n"),
             "config: top level: unknown key 'listne'; valid keys: listen, run_db, motor_files, "
-            "allow_insecure_remote, tls, auth, limits, keepalive, reflection, stages, axes");
+            "allow_insecure_remote, tls, auth, limits, keepalive, metrics, reflection, stages, "
+            "axes");
+  EXPECT_EQ(message("metrics: {listn: 127.0.0.1:9464}\n"),
+            "config: metrics: unknown key 'listn'; valid keys: listen, timeout_ms");
   EXPECT_EQ(message("stages:\n  mystage:\n    leed_m: 0.01\n"),
             "config: stages.mystage: unknown key 'leed_m'; valid keys: motor, screw, "
             "platform_mass_kg, load_kg, coupling_inertia_kg_m2, rail_friction_coefficient, "

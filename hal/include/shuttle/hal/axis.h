@@ -116,6 +116,18 @@ struct AxisFault {
   std::string reason;                     // for AxisStatus::fault
 };
 
+// What an axis has been through since it was made, counted by the state
+// machine (monotonic: for metrics).
+struct AxisEventCounts {
+  int64_t faults = 0;          // entries into kFaulted
+  int64_t estops = 0;          // entries into kEStopped
+  // Rising edges of each alert bit (bit i of AxisAlert at index i) in the
+  // alerts ReadStatus shows (latched | live); kAlertHostWatchdog's are the
+  // host-watchdog trips.
+  static constexpr int kAlertBits = 6;
+  int64_t alert_rises[kAlertBits] = {};
+};
+
 struct AxisStatus {
   AxisState state = AxisState::kDisabled;
   uint32_t alerts = 0;
@@ -161,6 +173,10 @@ class Axis {
   absl::Status Stop(StopKind kind);
   // Stop() calls so far, of any kind.
   uint64_t stop_count() const { return stops_.load(); }
+  // The state as the machine holds it, and what it has counted: neither
+  // calls the backend (what a metrics scrape reads).
+  AxisState state() const;
+  AxisEventCounts event_counts() const;
   // kFaulted / kEStopped -> kDisabled; OK (nothing done) otherwise.
   absl::Status Clear();
   // The state, the latched fault and the latest reading. While no motion
@@ -229,10 +245,23 @@ class Axis {
   // Ends any backpressure wait until the next StartMove (a stop the backend
   // starts on its own, its destruction).
   void ReleaseTelemetryWaits();
-  // The state as the machine holds it.
-  AxisState state() const;
 
  private:
+  // Counts what changed between its construction and its destruction, both
+  // with state_mutex_ held (every change of state_ or the alerts makes one).
+  class CountChanges {
+   public:
+    explicit CountChanges(Axis& axis);
+    ~CountChanges();
+    CountChanges(const CountChanges&) = delete;
+    CountChanges& operator=(const CountChanges&) = delete;
+
+   private:
+    Axis& axis_;
+    const AxisState state_before_;
+    const uint32_t alerts_before_;
+  };
+
   // Serialises the state-changing calls (enable, start, stop, clear).
   std::mutex command_mutex_;
   std::atomic<int64_t> host_contact_ns_;  // [ns] steady clock of the last host contact
@@ -250,6 +279,7 @@ class Axis {
   int completed_cycles_ = 0;
   bool motion_active_ = false;   // from StartMove until ReportMotionEnded
   bool waits_released_ = false;  // no backpressure until the next StartMove
+  AxisEventCounts counts_;
   TelemetryChannel telemetry_;
 };
 

@@ -1,0 +1,106 @@
+#include "shuttle/server/metrics/rpc_metrics.h"
+
+#include <chrono>
+#include <utility>
+
+#include "google/protobuf/descriptor.h"
+#include "shuttle/v1/motion.pb.h"
+
+namespace shuttle::server {
+namespace {
+
+using grpc::experimental::InterceptionHookPoints;
+
+// The status code's canonical name.
+const char* StatusCodeName(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK: return "OK";
+    case grpc::StatusCode::CANCELLED: return "CANCELLED";
+    case grpc::StatusCode::UNKNOWN: return "UNKNOWN";
+    case grpc::StatusCode::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
+    case grpc::StatusCode::DEADLINE_EXCEEDED: return "DEADLINE_EXCEEDED";
+    case grpc::StatusCode::NOT_FOUND: return "NOT_FOUND";
+    case grpc::StatusCode::ALREADY_EXISTS: return "ALREADY_EXISTS";
+    case grpc::StatusCode::PERMISSION_DENIED: return "PERMISSION_DENIED";
+    case grpc::StatusCode::UNAUTHENTICATED: return "UNAUTHENTICATED";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
+    case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
+    case grpc::StatusCode::ABORTED: return "ABORTED";
+    case grpc::StatusCode::OUT_OF_RANGE: return "OUT_OF_RANGE";
+    case grpc::StatusCode::UNIMPLEMENTED: return "UNIMPLEMENTED";
+    case grpc::StatusCode::INTERNAL: return "INTERNAL";
+    case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
+    case grpc::StatusCode::DATA_LOSS: return "DATA_LOSS";
+    default: return "UNKNOWN";
+  }
+}
+
+class RpcMetricsInterceptor : public grpc::experimental::Interceptor {
+ public:
+  RpcMetricsInterceptor(ServerMetrics& metrics, std::string method)
+      : metrics_(metrics), method_(std::move(method)), start_(std::chrono::steady_clock::now()) {}
+  // A call that ends without a status sent (its client gone) counts as cancelled.
+  ~RpcMetricsInterceptor() override {
+    if (!counted_) Count(grpc::StatusCode::CANCELLED);
+  }
+
+  void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS) &&
+        !counted_) {
+      Count(methods->GetSendStatus().error_code());
+    }
+    methods->Proceed();
+  }
+
+ private:
+  void Count(grpc::StatusCode code) {
+    counted_ = true;
+    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start_;
+    metrics_.RpcHandled(method_, StatusCodeName(code), elapsed.count());
+  }
+
+  ServerMetrics& metrics_;
+  const std::string method_;
+  const std::chrono::steady_clock::time_point start_;
+  bool counted_ = false;
+};
+
+class RpcMetricsFactory : public grpc::experimental::ServerInterceptorFactoryInterface {
+ public:
+  RpcMetricsFactory(std::shared_ptr<ServerMetrics> metrics, std::set<std::string> known)
+      : metrics_(std::move(metrics)), known_(std::move(known)) {}
+
+  grpc::experimental::Interceptor* CreateServerInterceptor(
+      grpc::experimental::ServerRpcInfo* info) override {
+    const char* method = info->method();
+    const bool known = method != nullptr && known_.count(method) > 0;
+    return new RpcMetricsInterceptor(*metrics_, known ? std::string(method) : "other");
+  }
+
+ private:
+  const std::shared_ptr<ServerMetrics> metrics_;
+  const std::set<std::string> known_;
+};
+
+}  // namespace
+
+std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeRpcMetricsInterceptor(
+    std::shared_ptr<ServerMetrics> metrics, std::set<std::string> known_methods) {
+  return std::make_unique<RpcMetricsFactory>(std::move(metrics), std::move(known_methods));
+}
+
+std::set<std::string> ServedMethodNames() {
+  std::set<std::string> names;
+  const google::protobuf::ServiceDescriptor* motion =
+      google::protobuf::DescriptorPool::generated_pool()->FindServiceByName("shuttle.v1.Motion");
+  for (int i = 0; motion != nullptr && i < motion->method_count(); ++i) {
+    names.insert("/" + motion->full_name() + "/" + motion->method(i)->name());
+  }
+  for (const char* method : {"/grpc.health.v1.Health/Check", "/grpc.health.v1.Health/Watch",
+                             "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo"}) {
+    names.insert(method);
+  }
+  return names;
+}
+
+}  // namespace shuttle::server
