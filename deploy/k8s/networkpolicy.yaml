@@ -1,7 +1,8 @@
 # Only orchestrator pods (label shuttle.example/client: "true", in this
 # namespace) reach the stages' gRPC port; only Prometheus pods (label
-# app.kubernetes.io/name: prometheus, any namespace) the metrics port. Kubelet probes come from the node
-# and are not subject to it on common CNIs.
+# app.kubernetes.io/name: prometheus, any namespace) reach the metrics
+# port. Kubelet probes come from the node and are not subject to it on
+# common CNIs.
 apiVersion: networking.k8s.io/v1
 kind: NetworkPolicy
 metadata:
