@@ -8,6 +8,14 @@ target_link_libraries(planner_bench PRIVATE shuttle::planner shuttle_reference_i
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(shuttle-load load_generator.cc)
 target_link_libraries(shuttle-load PRIVATE shuttle::proto gRPC::grpc++ CLI11::CLI11)
+# Its scrape comparison's fast part: a short round against a shuttled with
+# metrics (the figures come from full runs: README "Metrics").
+add_test(NAME load_scrape_smoke
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/with_server.sh $<TARGET_FILE:shuttled>
+          --metrics-listen 127.0.0.1:0 --
+          sh -c "exec \"$0\" --target \"$SHUTTLE_TARGET\" --scrape \"$SHUTTLE_METRICS_URL\" --callers 4 --seconds 0.5 --rounds 1"
+          $<TARGET_FILE:shuttle-load>)
+set_tests_properties(load_scrape_smoke PROPERTIES LABELS integration TIMEOUT 120)
 
 # The plan's reports, and a Plan with and without them.
 add_executable(plan_reports_bench plan_reports_bench.cc)

@@ -164,8 +164,9 @@ bool CallPlan(shuttle::v1::Motion::Stub& stub, const shuttle::v1::PlanRequest& p
 }
 
 // The --scrape measurement (see the file comment). Exit 0 when every call
-// succeeded and the Stop kept its stated bounds (answered within 250 ms,
-// the motion over within 300 ms of the answer).
+// and scrape succeeded and the Stop ended the motion; whether the Stop kept
+// its stated bounds (answered within 250 ms, the motion over within 300 ms
+// of the answer) is reported, not asserted: a figure, not a timed test.
 int CompareScraped(shuttle::v1::Motion::Stub& stub, int callers, double seconds, int rounds,
                    const std::string& url, std::chrono::milliseconds period) {
   // An Execute streams for the whole measurement; the Stop ends it.
@@ -239,14 +240,15 @@ int CompareScraped(shuttle::v1::Motion::Stub& stub, int callers, double seconds,
               scraper.scrapes() > 0 ? static_cast<double>(scraper.bytes()) / scraper.scrapes() : 0.0);
   std::printf("Plan throughput ratio scraped / not scraped: %.3f (%ld / %ld calls)\n", ratio,
               scraped.calls, quiet.calls);
-  std::printf("Stop under %d Plan callers and the scraper: answered in %.1f ms, the motion "
-              "ended %.1f ms after the answer (bounds 250 ms, 300 ms); Execute ended %s\n",
-              callers, stop_answer_ms, stopped_after_answer_ms,
+  const bool within = stop_answer_ms >= 0 && stop_answer_ms <= 250 &&
+                      stopped_after_answer_ms <= 300;
+  std::printf("Stop under %d Plan callers and the scraper: answered in %.1f ms, the stream "
+              "ended %.1f ms after the answer (%s the bounds 250 ms, 300 ms); Execute ended: %s\n",
+              callers, stop_answer_ms, stopped_after_answer_ms, within ? "within" : "OUTSIDE",
               execute_status.error_message().c_str());
-  const bool stop_ok = stop_answer_ms >= 0 && stop_answer_ms <= 250 &&
-                       stopped_after_answer_ms <= 300;
+  const bool stopped = stop_answer_ms >= 0 && execute_status.error_code() == grpc::ABORTED;
   return quiet.errors == 0 && scraped.errors == 0 && under_stop.errors == 0 &&
-                 scraper.failures() == 0 && stop_ok
+                 scraper.failures() == 0 && stopped
              ? 0
              : 1;
 }

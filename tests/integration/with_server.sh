@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs a command against a fresh shuttled on a free loopback port:
 #   with_server.sh SHUTTLED [shuttled args...] -- COMMAND [args...]
-# The command sees the address in $SHUTTLE_TARGET; the server is stopped
+# The command sees the address in $SHUTTLE_TARGET (and, when the server
+# serves metrics, their URL in $SHUTTLE_METRICS_URL); the server is stopped
 # with SIGTERM afterwards (and must exit 0). Exit code: the command's, or
 # the server's if the command passed and the server did not stop cleanly.
 set -euo pipefail
@@ -22,6 +23,12 @@ done
 SHUTTLE_TARGET="$(sed -n 's/^shuttled listening on //p' "$workdir/stdout" | head -n1)"
 if [[ -z "$SHUTTLE_TARGET" ]]; then echo "shuttled did not start" >&2; kill "$server_pid"; exit 1; fi
 export SHUTTLE_TARGET
+for _ in $(seq 1 20); do  # the metrics line follows the first at once, when there is one
+  SHUTTLE_METRICS_URL="$(sed -n 's/^shuttled metrics on //p' "$workdir/stdout" | head -n1)"
+  [[ -n "$SHUTTLE_METRICS_URL" || ! " ${server_args[*]} " =~ " --metrics-listen " ]] && break
+  sleep 0.05
+done
+export SHUTTLE_METRICS_URL
 set +e
 "$@"
 rc=$?
