@@ -34,6 +34,7 @@ packages="crossbuild-essential-arm64 cmake ninja-build pkg-config qemu-user
   libabsl-dev:arm64 libprotobuf-dev:arm64 libgrpc++-dev:arm64 libgrpc-dev:arm64
   libgtest-dev:arm64 libgmock-dev:arm64 libsqlite3-dev:arm64 libyaml-cpp-dev:arm64
   libspdlog-dev:arm64 libfmt-dev:arm64 libssl-dev:arm64 zlib1g-dev:arm64
+  prometheus-cpp-dev:arm64
   python3 python3-grpcio python3-protobuf python3-matplotlib python3-numpy"
 # (the Python packages only because configuring tests/client requires them)
 key=$(echo $packages | sha256sum | cut -c1-12)
