@@ -12,6 +12,11 @@
 # tls, auth); shuttled refuses a non-loopback address without it.
 listen: 127.0.0.1:50051
 
+# Prometheus metrics for the lab's monitoring (README "Metrics"): plain
+# HTTP, no credentials, so loopback or a network only the monitoring
+# reaches (e.g. 0.0.0.0:9464 behind the Pi's firewall).
+metrics: {listen: 127.0.0.1:9464}
+
 # The unit passes --run-db /var/lib/shuttle/runs.db (its StateDirectory),
 # which overrides this.
 run_db: /var/lib/shuttle/runs.db
