@@ -91,8 +91,9 @@ std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeRpcMe
 
 std::set<std::string> ServedMethodNames() {
   std::set<std::string> names;
+  // Through a message of motion.proto, so that its descriptor is linked in.
   const google::protobuf::ServiceDescriptor* motion =
-      google::protobuf::DescriptorPool::generated_pool()->FindServiceByName("shuttle.v1.Motion");
+      v1::StopRequest::descriptor()->file()->FindServiceByName("Motion");
   for (int i = 0; motion != nullptr && i < motion->method_count(); ++i) {
     names.insert("/" + motion->full_name() + "/" + motion->method(i)->name());
   }

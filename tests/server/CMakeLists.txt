@@ -7,6 +7,7 @@ shuttle_add_gtest(server_unit_test unit
   SOURCES config_test.cc conversion_test.cc ordered_chunks_test.cc wire_enums_test.cc
           motor_files_test.cc grpc_status_test.cc run_store_test.cc execution_test.cc auth_test.cc
           request_bytes_test.cc cycle_reducer_test.cc record_policy_test.cc stop_conditions_test.cc
+          metrics_test.cc
   LIBS shuttle_server_core shuttle::hal_virtual shuttle::hal_clearpath GTest::gtest_main)
 target_compile_definitions(server_unit_test PRIVATE SHUTTLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(server_unit_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/support/include)

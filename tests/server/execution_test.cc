@@ -13,6 +13,9 @@
 #include "shuttle/server/motion/execution_steps.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "prometheus/registry.h"
+#include "prometheus/text_serializer.h"
+#include "shuttle/server/metrics/live_collector.h"
 #include "shuttle/hal/virtual/virtual_axis.h"
 #include "shuttle/planner/reference_stage.h"
 #include "shuttle/planner/servo_planner.h"
@@ -208,6 +211,29 @@ TEST_F(ExecutionTest, AStopCauseSetBeforeTheLoopEndsItWithThatReason) {
 }
 
 // EndOfMotion, branch by branch, in its order of precedence.
+// The metrics count the cycles the axis counted and the run's stop reason,
+// and the live figures read the axis's state and the record's disk.
+TEST_F(ExecutionTest, CountsTheAxisCyclesAndTheStopReasonInTheMetrics) {
+  RecordingSink sink;
+  std::atomic<int> no_stop{0};
+  const absl::StatusOr<ExecutionSummary> summary =
+      RunExecution(context_, Request(7), sink, no_stop);
+  ASSERT_TRUE(summary.ok()) << summary.status();
+  ASSERT_EQ(summary->completed_cycles, 7);
+  const std::string counted =
+      prometheus::TextSerializer().Serialize(context_.metrics->registry()->Collect());
+  EXPECT_THAT(counted, HasSubstr("shuttle_axis_cycles_total{axis=\"axis0\"} 7\n"));
+  EXPECT_THAT(counted,
+              HasSubstr("shuttle_runs_finished_total{axis=\"axis0\",reason=\"completed\"} 1\n"));
+  EXPECT_THAT(counted, HasSubstr("shuttle_runs_running{axis=\"axis0\"} 0\n"));
+  const std::string live = prometheus::TextSerializer().Serialize(LiveCollector(context_).Collect());
+  EXPECT_THAT(live, HasSubstr("shuttle_axis_state{axis=\"axis0\",state=\"ready\"} 1\n"));
+  EXPECT_THAT(live, HasSubstr("shuttle_axis_state{axis=\"axis0\",state=\"moving\"} 0\n"));
+  EXPECT_THAT(live, HasSubstr("shuttle_axis_busy{axis=\"axis0\"} 0\n"));
+  EXPECT_THAT(live, HasSubstr("shuttle_axis_faults_total{axis=\"axis0\"} 0\n"));
+  EXPECT_THAT(live, HasSubstr("shuttle_record_queue_batches 0\n"));
+}
+
 TEST(EndOfMotion, TakesTheLoopsReasonThenTheAxisThenTheCycles) {
   hal::AxisStatus status;
   status.state = hal::AxisState::kFaulted;
