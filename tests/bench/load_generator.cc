@@ -156,6 +156,17 @@ bool IsLoopback(const std::string& target) {
          target.rfind("[::1]:", 0) == 0;
 }
 
+// The reference stage's max-rate settings at 4 cm, `cycles` times.
+shuttle::v1::ExecuteRequest ReferenceExecute(int cycles) {
+  shuttle::v1::ExecuteRequest request;
+  request.mutable_vendor_settings()->set_distance_counts(51200);
+  request.mutable_vendor_settings()->set_vel_limit_rpm(3000);
+  request.mutable_vendor_settings()->set_acc_limit_rpm_s(299880);
+  request.mutable_vendor_settings()->set_dwell_ms(1);
+  request.set_cycles(cycles);
+  return request;
+}
+
 bool CallPlan(shuttle::v1::Motion::Stub& stub, const shuttle::v1::PlanRequest& plan) {
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
@@ -175,13 +186,7 @@ int CompareScraped(shuttle::v1::Motion::Stub& stub, int callers, double seconds,
   grpc::Status execute_status;
   grpc::ClientContext execute_ctx;
   std::thread execute([&] {
-    shuttle::v1::ExecuteRequest request;
-    request.mutable_vendor_settings()->set_distance_counts(51200);
-    request.mutable_vendor_settings()->set_vel_limit_rpm(3000);
-    request.mutable_vendor_settings()->set_acc_limit_rpm_s(299880);
-    request.mutable_vendor_settings()->set_dwell_ms(1);
-    request.set_cycles(1000000);
-    auto reader = stub.Execute(&execute_ctx, request);
+    auto reader = stub.Execute(&execute_ctx, ReferenceExecute(1000000));
     shuttle::v1::ExecuteEvent e;
     while (reader->Read(&e)) {
       if (e.has_accepted()) accepted = true;
@@ -297,15 +302,10 @@ int main(int argc, char** argv) {
   grpc::Status execute_status;
   grpc::ClientContext execute_ctx;
   std::thread execute([&] {
-    shuttle::v1::ExecuteRequest request;
-    request.mutable_vendor_settings()->set_distance_counts(51200);
-    request.mutable_vendor_settings()->set_vel_limit_rpm(3000);
-    request.mutable_vendor_settings()->set_acc_limit_rpm_s(299880);
-    request.mutable_vendor_settings()->set_dwell_ms(1);
     // Long enough to span both phases (the 4 cm move runs ~2.8 cycles/s),
     // and finite, so its summary arrives.
-    request.set_cycles(static_cast<int>(3.0 * (2.0 * seconds + 1.0)) + 1);
-    auto reader = stub->Execute(&execute_ctx, request);
+    auto reader = stub->Execute(
+        &execute_ctx, ReferenceExecute(static_cast<int>(3.0 * (2.0 * seconds + 1.0)) + 1));
     shuttle::v1::ExecuteEvent e;
     while (reader->Read(&e)) {
       if (e.has_telemetry()) {

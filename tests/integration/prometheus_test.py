@@ -58,6 +58,16 @@ def wait_for(what, predicate, timeout_s=30.0, period_s=0.1):
     raise AssertionError(f"timed out after {timeout_s} s waiting for {what} (last: {last!r})")
 
 
+def terminate(proc):
+    """SIGTERM, then SIGKILL if it has not exited within 20 s."""
+    proc.terminate()
+    try:
+        proc.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
 class Shuttled:
     """A shuttled process; its gRPC target and metrics port from its first lines."""
 
@@ -81,12 +91,7 @@ class Shuttled:
         self.metrics_port = int(urllib.parse.urlparse(self.metrics_url).port)
 
     def stop(self):
-        self.proc.terminate()
-        try:
-            self.proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.proc.wait()
+        terminate(self.proc)
         self.proc.stdout.close()
         self.log.close()
 
@@ -142,12 +147,7 @@ scrape_configs:
         return next(iter(result.values())) if result else None
 
     def stop(self):
-        self.proc.terminate()
-        try:
-            self.proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.proc.wait()
+        terminate(self.proc)
         self.log.close()
 
 
