@@ -75,4 +75,5 @@ target_compile_options(shuttled PRIVATE ${SHUTTLE_WARNINGS})
 # initializer, whatever the config says.
 target_link_libraries(shuttled PRIVATE shuttle_server_core CLI11::CLI11 spdlog::spdlog ${CMAKE_DL_LIBS})
 target_compile_definitions(shuttled PRIVATE
-  SHUTTLE_GRPC_REFLECTION_LIBRARY="$<TARGET_SONAME_FILE_NAME:gRPC::grpc++_reflection>")
+  SHUTTLE_GRPC_REFLECTION_LIBRARY="$<TARGET_SONAME_FILE_NAME:gRPC::grpc++_reflection>"
+  SHUTTLE_VERSION="${PROJECT_VERSION}")

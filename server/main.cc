@@ -264,6 +264,7 @@ int main(int argc, char** argv) {
   if (server == nullptr || port == 0) {
     return Fail(absl::UnavailableError("cannot listen on " + config->listen));
   }
+  context.metrics->SetServerInfo(port, SHUTTLE_VERSION);
   std::printf("shuttled listening on %s:%d\n", host.c_str(), port);
   if (metrics != nullptr) {
     const std::string& listen = config->metrics.listen;

@@ -27,6 +27,10 @@ tests:
 
   - interval: 15s
     input_series:
+      # rig1 serves gRPC on 50052 (its shuttle_server_info says so): the
+      # descriptions give the address shuttlectl needs, not the metrics port.
+      - series: 'shuttle_server_info{instance="rig1:9464", job="shuttle", grpc_port="50052", version="0.1.0"}'
+        values: '1+0x10'
       - series: 'shuttle_axis_state{instance="rig1:9464", job="shuttle", axis="axis0", state="faulted"}'
         values: '0 0 1 1 1 0'
       - series: 'shuttle_axis_state{instance="rig1:9464", job="shuttle", axis="axis1", state="faulted"}'
@@ -44,9 +48,9 @@ tests:
             exp_annotations:
               summary: "axis axis0 on rig1:9464 is faulted"
               description: >-
-                The axis refuses motion until cleared. `shuttlectl --target rig1:9464 describe
-                --axis axis0` says why; `shuttlectl stop --clear --axis axis0` clears it once
-                the cause is fixed.
+                The axis refuses motion until cleared. `shuttlectl --target rig1:50052 describe
+                --axis axis0` says why; `shuttlectl --target rig1:50052 stop --clear --axis
+                axis0` clears it once the cause is fixed.
       - eval_time: 75s
         alertname: ShuttleAxisFaulted
         exp_alerts:
@@ -54,12 +58,14 @@ tests:
             exp_annotations:
               summary: "axis axis1 on rig1:9464 is estopped"
               description: >-
-                The axis refuses motion until cleared. `shuttlectl --target rig1:9464 describe
-                --axis axis1` says why; `shuttlectl stop --clear --axis axis1` clears it once
-                the cause is fixed.
+                The axis refuses motion until cleared. `shuttlectl --target rig1:50052 describe
+                --axis axis1` says why; `shuttlectl --target rig1:50052 stop --clear --axis
+                axis1` clears it once the cause is fixed.
 
   - interval: 1m
     input_series:
+      # The server starts every reason's series at 0, so the first limit
+      # stop after a start is an increase.
       - series: 'shuttle_runs_finished_total{instance="rig1:9464", axis="axis0", reason="limit"}'
         values: '0 0 0 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1'
       - series: 'shuttle_runs_finished_total{instance="rig1:9464", axis="axis0", reason="completed"}'
@@ -76,8 +82,8 @@ tests:
               summary: "a run on axis axis0 (rig1:9464) was stopped by a limit"
               description: >-
                 A stop condition (rate drift, following error, torque, RMS over rated,
-                duration) ended a run. `shuttlectl runs list --state limit` names it; its
-                summary says which limit and at which cycle.
+                duration) ended a run. `shuttlectl --target rig1:50051 runs list --state
+                limit` names it; its summary says which limit and at which cycle.
       - eval_time: 16m
         alertname: ShuttleRunStoppedByLimit
         exp_alerts: []

@@ -23,11 +23,15 @@ groups:
           severity: page
         annotations:
           summary: "axis {{ $labels.axis }} on {{ $labels.instance }} is {{ $labels.state }}"
+          # The rig's gRPC address: the target's host and the port its
+          # shuttle_server_info names (the target is the metrics port).
           description: >-
-            The axis refuses motion until cleared. `shuttlectl --target
-            {{ $labels.instance }} describe --axis {{ $labels.axis }}` says why;
-            `shuttlectl stop --clear --axis {{ $labels.axis }}` clears it once the
-            cause is fixed.
+            {{ $port := "50051" }}{{ with query (printf `shuttle_server_info{instance="%s"}`
+            $labels.instance) }}{{ $port = (index . 0).Labels.grpc_port }}{{ end }}{{ $rig :=
+            printf "%s:%s" (reReplaceAll ":[0-9]+$" "" $labels.instance) $port }}The axis
+            refuses motion until cleared. `shuttlectl --target {{ $rig }} describe --axis
+            {{ $labels.axis }}` says why; `shuttlectl --target {{ $rig }} stop --clear --axis
+            {{ $labels.axis }}` clears it once the cause is fixed.
 
       - alert: ShuttleRunStoppedByLimit
         expr: increase(shuttle_runs_finished_total{reason="limit"}[10m]) > 0
@@ -36,9 +40,12 @@ groups:
         annotations:
           summary: "a run on axis {{ $labels.axis }} ({{ $labels.instance }}) was stopped by a limit"
           description: >-
-            A stop condition (rate drift, following error, torque, RMS over
-            rated, duration) ended a run. `shuttlectl runs list --state limit`
-            names it; its summary says which limit and at which cycle.
+            {{ $port := "50051" }}{{ with query (printf `shuttle_server_info{instance="%s"}`
+            $labels.instance) }}{{ $port = (index . 0).Labels.grpc_port }}{{ end }}A stop
+            condition (rate drift, following error, torque, RMS over rated, duration) ended a
+            run. `shuttlectl --target {{ reReplaceAll ":[0-9]+$" "" $labels.instance }}:{{ $port
+            }} runs list --state limit` names it; its summary says which limit and at which
+            cycle.
 
       - alert: ShuttleRateDrifting
         # The ratio first: its value is the alert's $value.

@@ -1,6 +1,7 @@
 #include "shuttle/server/metrics/server_metrics.h"
 
 #include <algorithm>
+#include <chrono>
 #include <string_view>
 
 #include "prometheus/counter.h"
@@ -61,7 +62,16 @@ AxisMetrics::AxisMetrics(prometheus::Registry& registry, const std::string& axis
                          .Name("shuttle_runs_finished_total")
                          .Help("Runs whose record was closed, by stop reason")
                          .Register(registry)),
-      axis_(axis) {}
+      axis_(axis) {
+  // Every reason's series from the start, at 0: increase() sees the first
+  // run that ends with it (a series born at 1 shows no increase).
+  for (StopReason reason :
+       {StopReason::kCompleted, StopReason::kCancelled, StopReason::kDeadline,
+        StopReason::kStopped, StopReason::kFault, StopReason::kEStop, StopReason::kShutdown,
+        StopReason::kStorage, StopReason::kError, StopReason::kLimit}) {
+    runs_finished_.Add({{"axis", axis_}, {"reason", StopReasonLabel(reason)}});
+  }
+}
 
 void AxisMetrics::RunCreated() {
   runs_started_.Increment();
@@ -130,7 +140,23 @@ ServerMetrics::ServerMetrics()
                        .Name("shuttle_rpc_refused_total")
                        .Help("RPCs refused with RESOURCE_EXHAUSTED (full stream slots or "
                              "request queue), by method")
-                       .Register(*registry_)) {}
+                       .Register(*registry_)),
+      server_info_(prometheus::BuildGauge()
+                       .Name("shuttle_server_info")
+                       .Help("1, labelled with the server's gRPC port and version")
+                       .Register(*registry_)) {
+  prometheus::BuildGauge()
+      .Name("shuttle_server_start_time_seconds")
+      .Help("When the server started [s since the Unix epoch]")
+      .Register(*registry_)
+      .Add({})
+      .Set(std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+               .count());
+}
+
+void ServerMetrics::SetServerInfo(int grpc_port, const std::string& version) {
+  server_info_.Add({{"grpc_port", std::to_string(grpc_port)}, {"version", version}}).Set(1);
+}
 
 ServerMetrics::~ServerMetrics() = default;
 

@@ -83,6 +83,9 @@ class ServerMetrics {
   const std::shared_ptr<prometheus::Registry>& registry() const { return registry_; }
   // The series of `axis` (a configured axis's name: label values stay bounded).
   AxisMetrics& ForAxis(const std::string& axis);
+  // The server listens for gRPC on `grpc_port`: shuttle_server_info's label,
+  // so an alert on a metrics target can name the address shuttlectl needs.
+  void SetServerInfo(int grpc_port, const std::string& version);
   // An RPC ended with status `code` (its canonical name, "OK",
   // "RESOURCE_EXHAUSTED", ...) after `seconds`; `method` is a known method's
   // full name or "other" (metrics/rpc_metrics.h counts and bounds them).
@@ -93,6 +96,7 @@ class ServerMetrics {
   prometheus::Family<prometheus::Counter>& rpc_handled_;
   prometheus::Family<prometheus::Histogram>& rpc_seconds_;
   prometheus::Family<prometheus::Counter>& rpc_refused_;
+  prometheus::Family<prometheus::Gauge>& server_info_;
   std::mutex mutex_;
   std::map<std::string, std::unique_ptr<AxisMetrics>> axes_;
 };

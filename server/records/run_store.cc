@@ -3,13 +3,17 @@
 
 #include <sqlite3.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/random.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 
 #include <set>
 
@@ -252,15 +256,57 @@ std::string NewRunId() {
   return id;
 }
 
+namespace {
+
+// Takes `path`.lock for this process (flock, released when it exits,
+// however it exits) and writes its pid there; the fd, or why not: another
+// live process holds it (FAILED_PRECONDITION, naming its pid), or the file
+// cannot be made.
+absl::StatusOr<int> LockForThisProcess(const std::string& path) {
+  const std::string lock_path = path + ".lock";
+  const int fd = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    return absl::UnavailableError(absl::StrCat("run store '", path, "': its lock file '",
+                                               lock_path, "' cannot be opened: ",
+                                               std::strerror(errno)));
+  }
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int why = errno;
+    close(fd);
+    std::string holder;
+    std::getline(std::ifstream(lock_path), holder);
+    if (why == EWOULDBLOCK) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "run store '", path, "' is in use by another shuttled",
+          holder.empty() ? "" : absl::StrCat(" (pid ", holder, ")"),
+          ": each server needs its own --run-db (a second one would take the first's moving "
+          "runs for interrupted ones)"));
+    }
+    return absl::UnavailableError(absl::StrCat("run store '", path, "': locking '", lock_path,
+                                               "': ", std::strerror(why)));
+  }
+  // The pid is for the message above only: the lock holds without it.
+  const std::string pid = std::to_string(getpid()) + "\n";
+  if (ftruncate(fd, 0) == 0) (void)!pwrite(fd, pid.data(), pid.size(), 0);
+  return fd;
+}
+
+}  // namespace
+
 absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path) {
+  // One server per database: a second would mark the first's moving runs
+  // interrupted at its open.
+  SHUTTLE_ASSIGN_OR_RETURN(const int lock_fd, LockForThisProcess(path));
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
                       nullptr) != SQLITE_OK) {
     const std::string why = db ? sqlite3_errmsg(db) : "out of memory";
     sqlite3_close(db);
+    close(lock_fd);
     return absl::UnavailableError(absl::StrCat("run store '", path, "': ", why));
   }
   std::unique_ptr<RunStore> store(new RunStore(db));
+  store->lock_fd_ = lock_fd;
   const size_t slash = path.rfind('/');
   store->directory_ = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
   store->path_ = path;
@@ -344,6 +390,7 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
 RunStore::~RunStore() {
   sqlite3_close(read_db_);
   sqlite3_close(db_);
+  if (lock_fd_ >= 0) close(lock_fd_);
 }
 
 absl::StatusOr<uint64_t> RunStore::FreeBytes() const {

@@ -170,6 +170,7 @@ class RunStore {
   int interrupted_at_open_ = 0;
   std::string directory_;
   std::string path_;
+  int lock_fd_ = -1;  // path_.lock, flocked while the store is open
   mutable std::atomic<uint64_t> last_free_bytes_{0};
   mutable std::atomic<uint64_t> last_file_bytes_{0};
   mutable std::atomic<uint64_t> written_bytes_{0};

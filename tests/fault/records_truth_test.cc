@@ -67,6 +67,38 @@ TEST(RecordsTruth, AReplayAfterKill9ReturnsTheInterruptedRun) {
   EXPECT_EQ(AxisState(*stub), v1::AXIS_STATE_DISABLED) << "nothing moved again";
 }
 
+// A second server started on the database of one that runs a motion (two
+// rigs started from one directory, both on the default shuttle-runs.db):
+// refused at start-up naming the first's pid, and the first's run goes on,
+// still running in its record, and stops when asked.
+TEST(RecordsTruth, ASecondServerOnTheSameDatabaseIsRefusedAndTheFirstsRunGoesOn) {
+  ServerProcess first({"--clock", "realtime"});
+  ASSERT_TRUE(first.started());
+  auto stub = first.Stub();
+  BackgroundExecute execute(*stub, ReferenceSettingsMove(1000));
+  ASSERT_TRUE(execute.WaitAccepted(10.0));
+  int exit_code = 0;
+  const std::string second = RunCommand(
+      "timeout 10 " + ShuttledPath() + " --listen 127.0.0.1:0 --run-db " + first.run_db() + " 2>&1",
+      &exit_code);
+  std::printf("a second shuttled on the same database: exit %d, %s", exit_code, second.c_str());
+  EXPECT_NE(exit_code, 0);
+  EXPECT_NE(second.find("is in use by another shuttled (pid " + std::to_string(first.pid()) + ")"),
+            std::string::npos);
+  EXPECT_EQ(second.find("listening on"), std::string::npos);
+  v1::ListRunsRequest list;
+  v1::ListRunsResponse runs;
+  grpc::ClientContext ctx;
+  ASSERT_TRUE(stub->ListRuns(&ctx, list, &runs).ok());
+  ASSERT_EQ(runs.runs_size(), 1);
+  EXPECT_EQ(runs.runs(0).state(), v1::RUN_STATE_RUNNING);
+  EXPECT_EQ(AxisState(*stub), v1::AXIS_STATE_MOVING);
+  grpc::ClientContext stop_ctx;
+  v1::StopResponse stopped;
+  ASSERT_TRUE(stub->Stop(&stop_ctx, v1::StopRequest(), &stopped).ok());
+  EXPECT_EQ(execute.Join().summary.stop_reason(), v1::STOP_REASON_STOPPED);
+}
+
 // The run database on a 2 MB disk. A run whose record would not fit is
 // refused before it moves, naming both sizes; a run that fits but whose
 // disk then fills (another writer takes the rest) stops when a write

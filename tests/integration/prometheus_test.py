@@ -174,6 +174,13 @@ class RealPrometheusTest(unittest.TestCase):
         before = wait_for("the first scrape", lambda: prom.value(cycles) is not None)
         before = prom.value(cycles)
         self.assertEqual(prom.value('up{job="shuttle"}'), 1.0)
+        # Every stop reason's series is there from the start, at 0, so the
+        # first run that ends with one is an increase (the limit alert).
+        self.assertEqual(
+            prom.value('shuttle_runs_finished_total{axis="axis0",reason="limit"}'), 0.0)
+        # The gRPC port the alerts' descriptions name, beside the metrics port.
+        grpc_port = self.server.target.rsplit(":", 1)[1]
+        self.assertEqual(prom.value(f'shuttle_server_info{{grpc_port="{grpc_port}"}}'), 1.0)
         for _ in range(PLANS):
             shuttlectl(self.server.target, "plan", "--stroke", "4cm")
         done = shuttlectl(self.server.target, "execute", "--stroke", "4cm",

@@ -3,6 +3,8 @@
 // running by a process that died read back as interrupted.
 #include "shuttle/server/records/run_store.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -10,10 +12,13 @@
 
 #include <sqlite3.h>
 
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 namespace shuttle::server {
 namespace {
+
+using ::testing::HasSubstr;
 
 class RunStoreTest : public ::testing::Test {
  protected:
@@ -33,7 +38,7 @@ class RunStoreTest : public ::testing::Test {
     return store.ok() ? *std::move(store) : nullptr;
   }
   void Remove() {
-    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
+    for (const char* suffix : {"", "-wal", "-shm", "-journal", ".lock"}) {
       std::remove((path_ + suffix).c_str());
     }
   }
@@ -121,6 +126,23 @@ TEST_F(RunStoreTest, ASummaryOfAnEarlierVersionKeepsHowItsRunEnded) {
   EXPECT_EQ(run->summary().completed_cycles(), 3);
 }
 
+// One server per database: a second open while the first holds it is
+// refused naming the holder, so it cannot take the first's moving runs for
+// interrupted ones; once the first has closed (or died), it opens.
+TEST_F(RunStoreTest, ASecondOpenWhileTheFirstHoldsItIsRefused) {
+  ASSERT_TRUE(store_->CreateRun("moving", "axis0", "{}", "").ok());
+  absl::StatusOr<std::unique_ptr<RunStore>> second = RunStore::Open(path_);
+  ASSERT_FALSE(second.ok());
+  EXPECT_EQ(second.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(second.status().message()),
+              HasSubstr("is in use by another shuttled (pid " + std::to_string(getpid()) + ")"));
+  EXPECT_EQ(store_->GetRun("moving")->state(), v1::RUN_STATE_RUNNING);  // untouched
+  store_.reset();
+  store_ = Open();
+  ASSERT_NE(store_, nullptr);
+  EXPECT_EQ(store_->GetRun("moving")->state(), v1::RUN_STATE_INTERRUPTED);
+}
+
 TEST_F(RunStoreTest, ARunLeftRunningReadsAsInterruptedAfterARestart) {
   ASSERT_TRUE(store_->CreateRun("r1", "axis0", "{}", "").ok());
   ASSERT_TRUE(store_->CreateRun("r2", "axis0", "{}", "").ok());
@@ -201,6 +223,7 @@ TEST_F(RunStoreTest, ADatabaseFromBeforeTheCycleRowsOpensWithItsRunsKept) {
                          nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(db);
+  store_.reset();
   store_ = Open();
   ASSERT_NE(store_, nullptr);
   absl::StatusOr<v1::Run> run = store_->GetRun("old");
@@ -210,6 +233,7 @@ TEST_F(RunStoreTest, ADatabaseFromBeforeTheCycleRowsOpensWithItsRunsKept) {
   // And it takes rows now; a second open finds the columns there.
   ASSERT_TRUE(store_->CreateRun("new", "axis0", "{}", "").ok());
   ASSERT_TRUE(store_->AppendTelemetry("new", 0, {}, {Row(1, 0.5)}).ok());
+  store_.reset();
   store_ = Open();
   ASSERT_NE(store_, nullptr);
   EXPECT_EQ(store_->GetRun("new")->progress().completed_cycles(), 1);
