@@ -47,7 +47,8 @@ echo "smoke-host: without a certificate the entrypoint binds $address only"
 
 # 3.
 "$here/../k8s/make-secrets.sh" "$tmp/secrets" > /dev/null
-start tls SHUTTLE_LISTEN=127.0.0.1:0 SHUTTLE_TLS_DIR="$tmp/secrets" SHUTTLE_TOKENS_DIR="$tmp/secrets"
+start tls SHUTTLE_LISTEN=127.0.0.1:0 SHUTTLE_TLS_DIR="$tmp/secrets" SHUTTLE_TOKENS_DIR="$tmp/secrets" \
+  SHUTTLE_METRICS_LISTEN=127.0.0.1:0
 SHUTTLE_TLS_DIR="$tmp/secrets" SHUTTLE_LISTEN="$address" "$PY" "$here/health.py"
 SHUTTLE_SMOKE_CA="$tmp/secrets/ca.crt" SHUTTLE_SMOKE_TOKEN_FILE="$tmp/secrets/operate" \
   "$PY" "$here/smoke.py" "$address" > "$tmp/smoke-tls"
@@ -57,6 +58,15 @@ fi
 if SHUTTLE_SMOKE_CA="$tmp/secrets/ca.crt" "$PY" "$here/smoke.py" "$address" > /dev/null 2>&1; then
   echo "smoke-host: FAILED: a call without a token was served" >&2; exit 1
 fi
+# SHUTTLE_METRICS_LISTEN: the metrics, counting the smoke's Execute.
+metrics_url=$(sed -n 's/^shuttled metrics on //p' "$tmp/out")
+[[ -n $metrics_url ]] || { echo "smoke-host: FAILED: SHUTTLE_METRICS_LISTEN served no metrics" >&2; exit 1; }
+"$PY" -c '
+import sys, urllib.request
+text = urllib.request.urlopen(sys.argv[1], timeout=5).read().decode()
+line = next(l for l in text.splitlines() if l.startswith("shuttle_axis_cycles_total{axis=\"axis0\"}"))
+assert float(line.split()[-1]) > 0, line
+print("smoke-host: metrics at " + sys.argv[1] + ": " + line)' "$metrics_url"
 stop
 echo "smoke-host: TLS with tokens from make-secrets.sh: health, smoke with the operate token; plaintext and no token refused"
 echo "container smoke (host-built shuttled): PASS"

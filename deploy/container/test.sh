@@ -144,8 +144,10 @@ cleanup() {
 }
 trap cleanup EXIT
 
-port=$("$PY" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+free_port() { "$PY" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
+port=$(free_port)
 listen=127.0.0.1:$port
+metrics=127.0.0.1:$(free_port)
 chown 10001:10001 "$runs"   # the image's shuttle user owns its run records
 # TLS and tokens as a deployment gets them (deploy/k8s/make-secrets.sh),
 # readable by the shuttle user.
@@ -162,7 +164,8 @@ ctr=$("${B[@]}" from --pull=never --name "shuttle-test-$$" "$image")
 # so), so the server's loopback port is the host's.
 "${B[@]}" run --isolation chroot --network host -v "$runs:/var/lib/shuttle" \
   -v "$stubs/secrets:/etc/shuttle/tls:ro" -v "$stubs/secrets:/etc/shuttle/tokens:ro" \
-  -e SHUTTLE_LISTEN="$listen" "$ctr" -- /usr/local/bin/shuttled-entrypoint > "$log" 2>&1 &
+  -e SHUTTLE_LISTEN="$listen" -e SHUTTLE_METRICS_LISTEN="$metrics" "$ctr" -- \
+  /usr/local/bin/shuttled-entrypoint > "$log" 2>&1 &
 server_pid=$!
 for _ in $(seq 150); do
   grep -q "shuttled listening on" "$log" && break
@@ -196,6 +199,17 @@ SHUTTLE_PY_STUBS=$stubs SHUTTLE_SMOKE_CA="$stubs/secrets/ca.crt" \
 if SHUTTLE_PY_STUBS=$stubs "$PY" deploy/container/smoke.py "$listen" > /dev/null 2>&1; then
   die "plaintext reached the TLS server"
 fi
+
+# The metrics the entrypoint serves from SHUTTLE_METRICS_LISTEN count the
+# smoke test's Execute.
+cycles=$("$PY" -c '
+import sys, urllib.request
+text = urllib.request.urlopen("http://" + sys.argv[1] + "/metrics", timeout=5).read().decode()
+print(next(l.split()[-1] for l in text.splitlines()
+           if l.startswith("shuttle_axis_cycles_total{axis=\"axis0\"}")))' "$metrics") ||
+  die "no shuttle_axis_cycles_total at http://$metrics/metrics"
+[[ ${cycles%.*} -gt 0 ]] || die "the metrics counted no cycles of the smoke test's Execute ($cycles)"
+step "metrics at http://$metrics/metrics: shuttle_axis_cycles_total{axis=\"axis0\"} $cycles"
 
 [[ -s $runs/runs.db ]] || die "no run records in the volume ($runs/runs.db): $(ls -la "$runs");" \
   "the server has open: $(ls -l /proc/"$shuttled_pid"/fd 2> /dev/null | grep -o '/[^ ]*runs[^ ]*' | tr '\n' ' ')"
