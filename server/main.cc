@@ -33,6 +33,9 @@ namespace {
 
 using shuttle::server::ServiceContext;
 
+// The service's name as grpc.health.v1 clients ask for it.
+constexpr char kMotionService[] = "shuttle.v1.Motion";
+
 // Stops every axis with a ramp and waits (bounded) until none moves.
 void StopAllMotion(ServiceContext& context) {
   context.shutting_down.store(true);
@@ -101,6 +104,11 @@ int main(int argc, char** argv) {
                  "PEM CA of client certificates: mutual TLS (overrides tls.client_ca_file)");
   app.add_option("--token-file", token_files,
                  "ROLE=FILE: a bearer token for observe or operate, first line of FILE (repeatable)");
+  double drain_s = 5.0;
+  app.add_option("--drain-s", drain_s,
+                 "on SIGTERM, after health turns NOT_SERVING and motion has stopped: seconds "
+                 "in-flight calls get to finish before they are cancelled")
+      ->check(CLI::Range(0.0, 600.0));
   std::string metrics_listen;
   app.add_option("--metrics-listen", metrics_listen,
                  "HOST:PORT to serve Prometheus metrics on (overrides metrics.listen; off unless "
@@ -272,13 +280,22 @@ int main(int argc, char** argv) {
                 listen.substr(0, listen.rfind(':')).c_str(), metrics->port());
   }
   std::fflush(stdout);
+  // Health per service as probes ask it ("" is the server's): the Motion
+  // service too, so a probe that names it gets an answer.
+  grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
+  if (health != nullptr) health->SetServingStatus(kMotionService, true);
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);
-  spdlog::info("signal {}: stopping motion, then the server", signal_number);
+  // NOT_SERVING first, for every service: watchers and load balancers stop
+  // sending new work while motion stops and calls drain.
+  if (health != nullptr) health->SetServingStatus(false);
+  spdlog::info("signal {}: NOT_SERVING; stopping motion, then draining calls for up to {} s",
+               signal_number, drain_s);
   StopAllMotion(context);
   context.detached->JoinAll();  // their motions stopped above: their records close
-  server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  server->Shutdown(std::chrono::system_clock::now() +
+                   std::chrono::microseconds(static_cast<int64_t>(drain_s * 1e6)));
   metrics.reset();  // before the context it reads
   spdlog::info("shuttled stopped");
   return 0;

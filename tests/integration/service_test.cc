@@ -1,7 +1,11 @@
 // Every RPC end to end against a real shuttled on a free port (accelerated
 // virtual clock): plans, errors with field names, execute, busy axis,
 // cancellation, e-stop latch, idempotency, runs, sweeps, health.
+#include <signal.h>
+
 #include <chrono>
+#include <cstdio>
+#include <utility>
 #include <thread>
 
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -397,6 +401,47 @@ TEST_F(ServiceTest, HealthIsServing) {
   Deadline(ctx);
   ASSERT_TRUE(health->Check(&ctx, request, &response).ok());
   EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+}
+
+// Health as probes ask it (issue 26, item 6): the Motion service has its own
+// status beside the server's (""), an unknown service is NOT_FOUND, and on
+// SIGTERM a Watch of the service reports NOT_SERVING before the server
+// drains and exits. The figure: SIGTERM to NOT_SERVING at the watcher.
+TEST(Health, TheMotionServiceHasItsOwnStatusAndTurnsNotServingOnSigterm) {
+  ServerProcess server({"--clock", "accelerated", "--drain-s", "2"});
+  ASSERT_TRUE(server.started());
+  auto health = grpc::health::v1::Health::NewStub(server.Channel());
+  const auto check = [&](const std::string& service) {
+    grpc::health::v1::HealthCheckRequest request;
+    request.set_service(service);
+    grpc::health::v1::HealthCheckResponse response;
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    const grpc::Status status = health->Check(&ctx, request, &response);
+    return std::make_pair(status.error_code(), response.status());
+  };
+  EXPECT_EQ(check(""), std::make_pair(grpc::OK, grpc::health::v1::HealthCheckResponse::SERVING));
+  EXPECT_EQ(check("shuttle.v1.Motion"),
+            std::make_pair(grpc::OK, grpc::health::v1::HealthCheckResponse::SERVING));
+  EXPECT_EQ(check("shuttle.v1.Nope").first, grpc::NOT_FOUND);
+
+  grpc::health::v1::HealthCheckRequest watch;
+  watch.set_service("shuttle.v1.Motion");
+  grpc::ClientContext watch_ctx;
+  auto reader = health->Watch(&watch_ctx, watch);
+  grpc::health::v1::HealthCheckResponse seen;
+  ASSERT_TRUE(reader->Read(&seen));
+  EXPECT_EQ(seen.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  const auto sent = std::chrono::steady_clock::now();
+  server.Signal(SIGTERM);
+  ASSERT_TRUE(reader->Read(&seen)) << "the watch ended without reporting NOT_SERVING";
+  const double after_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count();
+  std::printf("SIGTERM to NOT_SERVING at a Watch of shuttle.v1.Motion: %.1f ms\n", after_ms);
+  EXPECT_EQ(seen.status(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  watch_ctx.TryCancel();
+  reader->Finish().IgnoreError();
+  EXPECT_EQ(server.Wait(), 0);
 }
 
 TEST_F(ServiceTest, DescribeStageShowsTheReferenceStageAndCatalogue) {
