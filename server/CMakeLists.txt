@@ -38,6 +38,7 @@ add_library(shuttle_server_core STATIC
   plan/execution_policy.cc
   plan/identify.cc
   plan/plan.cc
+  plan/plan_on_axis.cc
   plan/plan_reports.cc
   plan/rate_out_of_reach.cc
   plan/recommendation.cc

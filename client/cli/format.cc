@@ -98,6 +98,18 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
     add("recommended_thermal_time_allowed_s",
         r.thermal_continuous() ? Cell() : Cell(r.thermal_time_allowed_s()));
     add("recommended_binding", EnumLabel(r.binding().limit()));
+    add("recommended_per_move_overhead_ms", r.per_move_overhead_ms());
+    if (plan.has_axis()) {
+      // What a plan for an axis took from it.
+      const v1::PlanAxis& a = plan.axis();
+      add("axis", a.name());
+      add("axis_stage", a.stage());
+      add("axis_drive_timing", a.drive_timing_source());
+      add("axis_calibration", a.calibrated()
+                                  ? Cell(absl::StrCat(a.calibration_source(), " (",
+                                                      a.calibration_created_at(), ")"))
+                                  : Cell("none"));
+    }
     add("why", r.why());
     if (!details) {
       add("warnings", absl::StrJoin(plan.warnings(), "; "));

@@ -227,6 +227,7 @@ absl::StatusOr<v1::PlanRequest> BuildPlanRequest(const PlanFlags& flags) {
   if (absl::Status s = ApplyStage(flags.stage, request.mutable_stage()); !s.ok()) return s;
   if (absl::Status s = ApplyOptions(flags.options, request.mutable_options()); !s.ok()) return s;
   request.set_omit_trajectory(flags.omit_trajectory);
+  request.set_axis(flags.axis);
   const GoalFlags& goal = flags.goal;
 
   if (goal.predict) {

@@ -65,6 +65,7 @@ struct PlanFlags {
   PlanOptionFlags options;
   GoalFlags goal;
   bool omit_trajectory = false;
+  std::string axis;  // plan's --axis: plan for that axis (not execute's, which has its own)
 };
 
 struct ExecuteFlags {

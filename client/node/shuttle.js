@@ -300,6 +300,21 @@ class ShuttleClient {
     return this._unary('Plan', request, timeoutMs);
   }
 
+  /** Motion.Calibrate: a CalibrateRequest object (vendor_settings,
+   * measured_cycle_hz, axis, save: true keeps it for the axis's later
+   * predictions and Plans that name the axis); resolves to the
+   * CalibrateResponse. */
+  calibrate(request, { timeoutMs } = {}) {
+    return this._unary('Calibrate', request, timeoutMs);
+  }
+
+  /** Motion.ListCalibrations: the saved calibrations of `axis` (every axis
+   * when empty), newest first. */
+  async calibrations(axis = '', { timeoutMs } = {}) {
+    const response = await this._unary('ListCalibrations', { axis }, timeoutMs);
+    return response.calibrations;
+  }
+
   /** Motion.Sweep: yields the SweepEvents ({points, point, done, total}). */
   sweepEvents(request, { timeoutMs } = {}) {
     return this._stream('Sweep', request, timeoutMs);

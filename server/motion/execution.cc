@@ -160,10 +160,8 @@ absl::Status AtSettingsField(const absl::Status& status, SettingsOrigin origin) 
 
 }  // namespace
 
-planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
-                                       const hal::AxisDescription& axis,
-                                       std::optional<double> correction_ms) {
-  planner::VendorSettings out = settings;
+planner::DriveTimingSettings AxisTiming(const hal::AxisDescription& axis,
+                                        std::optional<double> correction_ms) {
   planner::DriveTimingSettings known;
   known.overhead_correction_ms = correction_ms;
   const hal::DriveTiming& t = axis.drive_timing;
@@ -172,7 +170,14 @@ planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
     known.move_done_verify_ms = t.move_done_verify_ms;
     known.in_range_window_counts = t.in_range_window_counts;
   }
-  out.timing = settings.timing.Or(known);
+  return known;
+}
+
+planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
+                                       const hal::AxisDescription& axis,
+                                       std::optional<double> correction_ms) {
+  planner::VendorSettings out = settings;
+  out.timing = settings.timing.Or(AxisTiming(axis, correction_ms));
   return out;
 }
 

@@ -99,6 +99,13 @@ struct ExecutionRequest {
 // axis (read from its drive or configured) and, when given, the axis's
 // calibration correction [ms] (Calibration.overhead_correction_ms), as
 // every prediction for a motion on that axis uses them.
+// The drive timing an axis gives (read from its drive or configured; none
+// when its backend does not say) with its calibration correction [ms]:
+// what fills the timing a request leaves unset, for a motion on the axis or
+// a Plan that names it.
+planner::DriveTimingSettings AxisTiming(const hal::AxisDescription& axis,
+                                        std::optional<double> correction_ms);
+
 planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
                                        const hal::AxisDescription& axis,
                                        std::optional<double> correction_ms = std::nullopt);

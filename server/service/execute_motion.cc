@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "google/protobuf/util/json_util.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
@@ -24,6 +25,12 @@ absl::StatusOr<MotionSpec> MotionOf(ServiceContext& context, const v1::ExecuteRe
                                   "not set; give fixed_rate, max_rate, stroke_for_rate or predict");
       }
       SHUTTLE_ASSIGN_OR_RETURN(const AxisEntry* axis, context.axes.Find(request.axis()));
+      // The Execute's axis plans it: a plan.axis may only name that one.
+      if (!plan.axis().empty() && plan.axis() != axis->name) {
+        return base::InvalidField("plan.axis", absl::StrCat("'", plan.axis(), "'"),
+                                  absl::StrCat("the Execute runs on axis '", axis->name,
+                                               "', which plans it; leave plan.axis empty"));
+      }
       // Over the axis's own stage (its configured load included).
       absl::StatusOr<planner::StageModel> stage =
           ResolveStageOver(plan.stage(), context.catalog, axis->stage);

@@ -8,6 +8,7 @@
 #include "shuttle/server/plan/calibrate.h"
 #include "shuttle/server/wire/calibrate_wire.h"
 #include "shuttle/server/plan/plan.h"
+#include "shuttle/server/plan/plan_on_axis.h"
 #include "shuttle/server/wire/conversion.h"
 #include "shuttle/server/wire/plan_wire.h"
 #include "shuttle/server/motion/execution.h"
@@ -134,15 +135,24 @@ MotionService::Unary* MotionService::Plan(Call* call, const Bytes* request, Byte
   return Serve<v1::PlanRequest, v1::PlanResponse>(
       call, request, response, Role::kObserve, Lane::kCompute, kPlanBound,
       [this](const v1::PlanRequest& plan, v1::PlanResponse& out) -> absl::Status {
+        SHUTTLE_ASSIGN_OR_RETURN(const std::string axis_name, PlanAxisOf(plan));
+        std::optional<PlanAxis> axis;
+        if (!axis_name.empty()) {
+          SHUTTLE_ASSIGN_OR_RETURN(axis, FindPlanAxis(context_, axis_name));
+        }
         SHUTTLE_ASSIGN_OR_RETURN(
             const planner::StageModel stage,
-            ResolveStage(plan.stage(), context_.catalog, DefaultStageName(context_)));
-        SHUTTLE_ASSIGN_OR_RETURN(const PlanOptions options,
+            axis.has_value()
+                ? absl::StatusOr<planner::StageModel>(axis->entry->stage)
+                : ResolveStage(plan.stage(), context_.catalog, DefaultStageName(context_)));
+        SHUTTLE_ASSIGN_OR_RETURN(PlanOptions options,
                                  PlanOptionsFromWire(plan.options(), stage.motor));
+        if (axis.has_value()) SHUTTLE_RETURN_IF_ERROR(ApplyPlanAxis(*axis, options));
         SHUTTLE_ASSIGN_OR_RETURN(
             const PlanResult result,
             RunPlan(stage, PreparePlan(stage, options), FromWire(plan, PlanDetail::kFull)));
         ToWire(result, out);
+        if (axis.has_value()) ToWire(*axis, *out.mutable_axis());
         return absl::OkStatus();
       });
 }

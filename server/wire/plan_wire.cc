@@ -136,6 +136,34 @@ void FillReports(const PlanReports& r, v1::PlanResponse& out) {
 
 }  // namespace
 
+absl::StatusOr<std::string> PlanAxisOf(const v1::PlanRequest& request) {
+  // An empty stage message is no stage (the clients send one unset).
+  if (!request.axis().empty() && request.has_stage() && request.stage().ByteSizeLong() > 0) {
+    return base::InvalidField("stage",
+                              "give no stage with an axis; the axis's own stage (load and motor "
+                              "included) plans for it");
+  }
+  return request.axis();
+}
+
+void ToWire(const PlanAxis& axis, v1::PlanAxis& out) {
+  out.set_name(axis.entry->name);
+  out.set_stage(axis.entry->stage.name);
+  out.set_load_kg(axis.entry->stage.load_mass_kg);
+  out.set_drive_timing_source(axis.description.drive_timing.source.empty()
+                                  ? "the defaults (the axis does not say)"
+                                  : axis.description.drive_timing.source);
+  if (axis.tracking_limit_from_axis) {
+    out.set_tracking_limit_counts(axis.description.tracking_limit_counts);
+  }
+  if (axis.calibration.has_value()) {
+    out.set_calibrated(true);
+    out.set_overhead_correction_ms(axis.calibration->overhead_correction_ms);
+    out.set_calibration_source(axis.calibration->source);
+    out.set_calibration_created_at(axis.calibration->created_at);
+  }
+}
+
 PlanCall FromWire(const v1::PlanRequest& request, PlanDetail detail) {
   PlanCall call;
   call.detail = detail;
@@ -198,6 +226,7 @@ void ToWire(const Recommendation& r, v1::Recommendation& out) {
   out.set_predicted_cycle_hz(r.prediction.predicted_cycle_hz);
   out.set_predicted_cycle_hz_low(r.prediction.predicted_cycle_hz_low);
   out.set_predicted_cycle_hz_high(r.prediction.predicted_cycle_hz_high);
+  out.set_per_move_overhead_ms(r.prediction.per_move_overhead_ms);
   out.set_stroke_m(r.stroke_m);
   out.set_followable(r.followable);
   out.set_kind(KindToWire(r.kind));

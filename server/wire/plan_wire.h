@@ -7,6 +7,7 @@
 #include "absl/status/statusor.h"
 #include "google/rpc/error_details.pb.h"
 #include "shuttle/planner/motor.h"
+#include "shuttle/server/plan/plan_on_axis.h"
 #include "shuttle/server/plan/plan_types.h"
 #include "shuttle/v1/plan.pb.h"
 
@@ -29,6 +30,13 @@ absl::StatusOr<ReportOptions> ToReportOptions(const v1::PlanOptions& wire,
 // leaves unset come from `motor`'s facts (the plan's stage's motor).
 absl::StatusOr<PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& options,
                                                 const planner::MotorModel& motor);
+
+// The axis the request plans for ("" for none); INVALID_ARGUMENT `stage`
+// when it also gives a stage (the axis's own stage plans it).
+absl::StatusOr<std::string> PlanAxisOf(const v1::PlanRequest& request);
+
+// What a plan for an axis took from it, into PlanResponse.axis.
+void ToWire(const PlanAxis& axis, v1::PlanAxis& out);
 
 // Puts `result` in `out` (cleared by the caller; it may live on an arena).
 void ToWire(const PlanResult& result, v1::PlanResponse& out);

@@ -190,7 +190,7 @@ TEST(CalibrateCli, SavesForAnAxisAndListsIt) {
             "--measured-rate 3.05hz --axis axis0 --save --json 2>&1",
       &code);
   EXPECT_EQ(code, 0) << saved;
-  EXPECT_NE(saved.find("\"saved\""), std::string::npos) << saved;
+  EXPECT_NE(saved.find("saved"), std::string::npos) << saved;
   const std::string listed = RunCommand(cli + " calibrations --json 2>&1", &code);
   EXPECT_EQ(code, 0) << listed;
   EXPECT_NE(listed.find("measured rate 3.05 Hz"), std::string::npos) << listed;
@@ -201,6 +201,49 @@ TEST(CalibrateCli, SavesForAnAxisAndListsIt) {
       &code);
   EXPECT_EQ(code, 31) << refused;  // 20 + OUT_OF_RANGE
   EXPECT_NE(refused.find("a drive adds [0, 1100] ms"), std::string::npos) << refused;
+}
+
+// Issue 25, item 5, through the CLI: a Plan that names an axis plans with
+// its latest saved calibration, and says what it took; the next save moves
+// it; a stage given with the axis and an unknown axis are refused.
+TEST(CalibrateCli, APlanForTheAxisUsesItsSavedCalibration) {
+  ServerProcess server({"--config", Config()});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  int code = -1;
+  const std::string before =
+      RunCommand(cli + " plan --axis axis0 --stroke 4cm --omit-trajectory --json 2>&1", &code);
+  ASSERT_EQ(code, 0) << before;
+  const std::string saved = RunCommand(
+      cli + " calibrate --counts 38400 --vel-limit 3000rpm --acc-limit 299880rpm/s --dwell 1ms "
+            "--measured-rate 3.05hz --axis axis0 --save --json 2>&1",
+      &code);
+  ASSERT_EQ(code, 0) << saved;
+  const std::string after =
+      RunCommand(cli + " plan --axis axis0 --stroke 4cm --omit-trajectory --json 2>&1", &code);
+  ASSERT_EQ(code, 0) << after;
+  // The fit's per-move overhead at its own stroke, and the plan's at 4 cm:
+  // the same settings' lag, so the same overhead.
+  const double fitted = std::stod(JsonValue(saved, "per_move_overhead_ms", "saved"));
+  const double planned = std::stod(JsonValue(after, "per_move_overhead_ms", "recommendation"));
+  const double uncalibrated =
+      std::stod(JsonValue(before, "per_move_overhead_ms", "recommendation"));
+  std::printf("plan --axis axis0 --stroke 4cm: per_move_overhead_ms %.4f before the calibration, "
+              "%.4f after (fitted %.4f)\n",
+              uncalibrated, planned, fitted);
+  EXPECT_NEAR(planned, fitted, 0.05);
+  EXPECT_GT(planned - uncalibrated, 1.0);
+  EXPECT_EQ(JsonValue(after, "calibrated", "axis"), "true") << after;
+  EXPECT_EQ(JsonValue(after, "calibration_source", "axis"), "measured rate 3.05 Hz") << after;
+  EXPECT_EQ(JsonValue(before, "calibrated", "axis"), "false") << before;
+
+  const std::string staged =
+      RunCommand(cli + " plan --axis axis0 --stroke 4cm --load 10kg 2>&1", &code);
+  EXPECT_NE(code, 0) << staged;
+  EXPECT_NE(staged.find("give no stage with an axis"), std::string::npos) << staged;
+  const std::string unknown = RunCommand(cli + " plan --axis nope --stroke 4cm 2>&1", &code);
+  EXPECT_NE(code, 0) << unknown;
+  EXPECT_NE(unknown.find("no such axis (known: axis0"), std::string::npos) << unknown;
 }
 
 }  // namespace

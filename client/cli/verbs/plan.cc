@@ -30,6 +30,9 @@ class PlanVerb final : public Verb {
                        "the plan (JSON always has them)");
     command_->add_flag("--omit-trajectory", flags_.omit_trajectory,
                        "leave the sampled trajectories out of the response");
+    command_->add_option("--axis", flags_.axis,
+                         "plan for this axis: its stage and load, drive timing, tracking limit "
+                         "and latest saved calibration (give no stage flags with it)");
   }
   bool Chosen() const override { return command_->parsed(); }
 

@@ -61,6 +61,26 @@ describe('shuttle client against a real shuttled', () => {
     assert.equal(plan.trajectory, null); // omit_trajectory: an unset message
   });
 
+  it('calibrate for axis0 and save it: a plan for the axis uses it', async () => {
+    const settings = { distance_counts: 38400, vel_limit_rpm: 3000, acc_limit_rpm_s: 299880, dwell_ms: 1 };
+    // The model's own rate for these settings: saving it later puts the axis back.
+    const probe = await client.calibrate({ vendor_settings: settings, measured_cycle_hz: 3.05, axis: 'axis0' });
+    const modelled = probe.modelled_cycle_hz;
+    try {
+      const saved = await client.calibrate({
+        vendor_settings: settings, measured_cycle_hz: 3.05, axis: 'axis0', save: true });
+      const listed = await client.calibrations('axis0');
+      assert.equal(listed[0].source, 'measured rate 3.05 Hz');
+      const plan = await client.plan({ axis: 'axis0', max_rate: { stroke_m: 0.04 }, omit_trajectory: true });
+      assert.equal(plan.axis.name, 'axis0');
+      assert.equal(plan.axis.calibrated, true);
+      assert.ok(Math.abs(plan.recommendation.per_move_overhead_ms - saved.per_move_overhead_ms) < 0.05,
+        `${plan.recommendation.per_move_overhead_ms} against ${saved.per_move_overhead_ms}`);
+    } finally {
+      await client.calibrate({ vendor_settings: settings, measured_cycle_hz: modelled, axis: 'axis0', save: true });
+    }
+  });
+
   it('plan: enums by name, trajectories included', async () => {
     const plan = await client.plan({
       fixed_rate: { stroke_m: 0.04, cycle_hz: 2, profile: 'PROFILE_SHAPE_TRAPEZOIDAL' },

@@ -213,7 +213,8 @@ def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.
                  motor_constant_n_m_per_sqrt_w=None, regen_efficiency=None,
                  omit_trajectory=False, ras_delay_ms=None, move_done_verify_ms=None,
                  in_range_window_counts=None, per_move_overhead_ms=None,
-                 tracking_limit_counts=None, allow_shorter_stroke=False, duty=None):
+                 tracking_limit_counts=None, allow_shorter_stroke=False, duty=None,
+                 axis=None):
     """Builds a PlanRequest; the goal follows from the arguments, as in shuttlectl:
     vendor_settings -> predict; stroke_m and cycle_hz -> fixed rate; stroke_m ->
     max rate; cycle_hz -> stroke for rate.
@@ -233,14 +234,19 @@ def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.
     response's stroke_shortfall_m says by how much). Max rate only: `duty`
     ("continuous", a run's length [s], or a Duty; see make_duty) asks for the
     highest rate the motor holds that long. ValueError for either with
-    another goal."""
+    another goal.
+
+    axis: plan for that axis (DescribeStage's axes): its stage and load, drive
+    timing, tracking limit and latest saved calibration, where the options
+    give none (the response's `axis` says what was taken); give no stage
+    arguments with it."""
     request = plan_pb2.PlanRequest(
         stage=_stage(stage, motor, load_kg, effective_inertia_kg_m2, coulomb_torque_n_m),
         options=_options(mode, torque_level, friction, nodes, dwell_ms, move_done_delay_ms,
                          thermal_time_constant_s, motor_constant_n_m_per_sqrt_w,
                          regen_efficiency, ras_delay_ms, move_done_verify_ms,
                          in_range_window_counts, per_move_overhead_ms, tracking_limit_counts),
-        omit_trajectory=omit_trajectory)
+        omit_trajectory=omit_trajectory, axis=axis or "")
     if vendor_settings is not None:
         request.predict.vendor_settings.CopyFrom(vendor_settings)
     elif stroke_m is not None and cycle_hz is not None:

@@ -352,6 +352,26 @@ class DriveTimingTest(unittest.TestCase):
         self.assertAlmostEqual(overridden.per_move_overhead_ms, 5.0, places=12)
         self.assertTrue(overridden.drive_overhead.overhead_given)
 
+    def test_a_plan_for_the_axis_uses_its_saved_calibration(self):
+        before = CLIENT.plan_max_rate(0.04, axis="axis0", omit_trajectory=True)
+        self.assertEqual(before.axis.name, "axis0")
+        # The model's own rate for these settings: saving it puts the axis back.
+        modelled_hz = CLIENT.calibrate(38400, 3000, 299880, measured_cycle_hz=3.05,
+                                       axis="axis0").modelled_cycle_hz
+        try:
+            saved = CLIENT.calibrate(38400, 3000, 299880, measured_cycle_hz=3.05, axis="axis0",
+                                     save=True)
+            after = CLIENT.plan_max_rate(0.04, axis="axis0", omit_trajectory=True)
+            self.assertTrue(after.axis.calibrated)
+            self.assertEqual(after.axis.calibration_source, "measured rate 3.05 Hz")
+            self.assertAlmostEqual(after.recommendation.per_move_overhead_ms,
+                                   saved.per_move_overhead_ms, delta=0.05)
+            self.assertGreater(after.recommendation.per_move_overhead_ms,
+                               before.recommendation.per_move_overhead_ms + 1.0)
+        finally:
+            CLIENT.calibrate(38400, 3000, 299880, measured_cycle_hz=modelled_hz, axis="axis0",
+                             save=True)
+
     def test_calibrate_refits_and_refuses_the_impossible(self):
         fit = CLIENT.calibrate(51200, 3000, 299880, measured_cycle_hz=2.5, strokes_m=[0.02, 0.05])
         self.assertGreater(fit.per_move_overhead_ms, fit.modelled_overhead_ms)
