@@ -112,7 +112,7 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
     }
     add("why", r.why());
     if (!details) {
-      add("warnings", absl::StrJoin(plan.warnings(), "; "));
+      add("warnings", absl::StrJoin(plan.warnings(), " "));  // each a sentence
       table.AddRow(std::move(row));
       return table;
     }
@@ -203,7 +203,7 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
     add("mean_electrical_power_w", e.mean_electrical_power_w());
   }
   add("branch_reason", plan.branch_reason());
-  add("warnings", absl::StrJoin(plan.warnings(), "; "));
+  add("warnings", absl::StrJoin(plan.warnings(), " "));  // each a sentence
   table.AddRow(std::move(row));
   return table;
 }

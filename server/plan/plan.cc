@@ -196,6 +196,25 @@ absl::Status PlanFixedRateGoal(const planner::StageModel& stage, const PreparedP
   return absl::OkStatus();
 }
 
+// Ends `text` as a sentence: a full stop unless it has one (or ! or ?).
+void EndSentence(std::string& text) {
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  if (!text.empty() && text.back() != '.' && text.back() != '!' && text.back() != '?') {
+    text.push_back('.');
+  }
+}
+
+// Every reason a Plan gives people is a whole sentence (issue 25, item 3).
+void EndSentences(PlanResult& out) {
+  EndSentence(out.branch_reason);
+  EndSentence(out.binding.detail);
+  for (std::string& warning : out.warnings) EndSentence(warning);
+  if (out.recommendation.has_value()) {
+    EndSentence(out.recommendation->why);
+    EndSentence(out.recommendation->binding.detail);
+  }
+}
+
 }  // namespace
 
 const char* TimingSource(const planner::DriveTimingSettings& t) {
@@ -232,6 +251,7 @@ absl::StatusOr<PlanResult> RunPlan(const planner::StageModel& stage, const Prepa
         "goal", "not set; give one of fixed_rate, max_rate, stroke_for_rate, predict");
   }
   SHUTTLE_RETURN_IF_ERROR(planned);
+  EndSentences(out);
   return out;
 }
 

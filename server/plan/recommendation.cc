@@ -81,7 +81,8 @@ Recommendation MakeRecommendation(const AnswerContext& c, const planner::VendorS
                             out.thermal_time_allowed_s);
       if (c.reports.thermal_placeholder) {
         absl::StrAppend(&sentence, " with a placeholder thermal time constant (",
-                        c.reports.thermal.time_constant_s, " s): set the motor's");
+                        c.reports.thermal.time_constant_s,
+                        " s): set the motor's thermal_time_constant_s for a real figure");
       }
     }
   } else {
@@ -277,7 +278,7 @@ absl::Status AnswerDuty(const AnswerContext& a, const Duty& duty, const planner:
                 "the max rate",
                 duty_text, held->thermal.rms_torque_n_m, held->thermal.rated_torque_n_m,
                 held->thermal.time_constant_s,
-                a.reports.thermal_placeholder ? " (a placeholder: set the motor's)" : "",
+                a.reports.thermal_placeholder ? " (a placeholder: set the motor's thermal_time_constant_s)" : "",
                 100.0 * (1.0 - held->settings.prediction.predicted_cycle_hz /
                                    plan.prediction.predicted_cycle_hz));
   out.branch_reason = why;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "google/rpc/error_details.pb.h"
 #include "gtest/gtest.h"
@@ -206,6 +207,62 @@ TEST_F(RecommendationTest, EveryGoalLeadsWithARecommendation) {
 
   max_rate.mutable_options()->set_tracking_limit_counts(-1);
   EXPECT_EQ(BadRequestField(Plan(max_rate, &plan)), "options.tracking_limit_counts");
+}
+
+// Every reason a Plan gives is a whole sentence (issue 25, item 3): for every
+// goal over strokes, rates, a duty, a tight tracking limit and the paper's
+// shorter stroke, each why, branch reason, binding and warning ends with a
+// full stop and is not cut after a possessive or a colon (the thermal
+// placeholder's sentence ended "set the motor's").
+TEST_F(RecommendationTest, EveryReasonIsAWholeSentence) {
+  std::vector<v1::PlanRequest> requests;
+  for (double stroke_m : {0.015, 0.04, 0.1}) {
+    v1::PlanRequest max_rate;
+    max_rate.mutable_max_rate()->set_stroke_m(stroke_m);
+    requests.push_back(max_rate);
+    max_rate.mutable_options()->set_tracking_limit_counts(1500);
+    requests.push_back(max_rate);
+    max_rate.mutable_options()->clear_tracking_limit_counts();
+    max_rate.mutable_max_rate()->mutable_duty()->set_continuous(true);
+    requests.push_back(max_rate);
+    for (double cycle_hz : {0.5, stroke_m < 0.05 ? 2.0 : 0.9}) {
+      requests.push_back(FixedRate(stroke_m, cycle_hz));
+    }
+  }
+  requests.push_back(FixedRate(0.08, 2.0, /*allow_shorter=*/true));
+  for (double cycle_hz : {1.0, 3.0, 6.0}) {
+    v1::PlanRequest stroke_for_rate;
+    stroke_for_rate.mutable_stroke_for_rate()->set_cycle_hz(cycle_hz);
+    requests.push_back(stroke_for_rate);
+  }
+  v1::PlanRequest predict;
+  *predict.mutable_predict()->mutable_vendor_settings() =
+      ReferenceSettingsMove(1).vendor_settings();
+  requests.push_back(predict);
+  int checked = 0;
+  const auto whole = [&](const std::string& what, const std::string& text,
+                         const v1::PlanRequest& request) {
+    if (text.empty()) return;
+    ++checked;
+    EXPECT_EQ(text.back(), '.') << what << " of " << request.ShortDebugString() << ": " << text;
+    for (const char* cut : {"'s.", ":.", ";.", ",."}) {
+      EXPECT_EQ(text.find(cut), std::string::npos)
+          << what << " cut off (" << cut << ") in " << request.ShortDebugString() << ": " << text;
+    }
+  };
+  for (v1::PlanRequest& request : requests) {
+    request.set_omit_trajectory(true);
+    v1::PlanResponse plan;
+    const grpc::Status status = Plan(request, &plan);
+    ASSERT_TRUE(status.ok()) << request.ShortDebugString() << ": " << status.error_message();
+    whole("recommendation.why", plan.recommendation().why(), request);
+    whole("recommendation.binding.detail", plan.recommendation().binding().detail(), request);
+    whole("branch_reason", plan.branch_reason(), request);
+    whole("binding.detail", plan.binding().detail(), request);
+    for (const std::string& warning : plan.warnings()) whole("warning", warning, request);
+  }
+  std::printf("%d reasons of %zu plans checked whole\n", checked, requests.size());
+  EXPECT_GT(checked, 3 * static_cast<int>(requests.size()));
 }
 
 TEST_F(RecommendationTest, AContinuousDutyHoldsAndAFasterRateDoesNot) {
