@@ -397,6 +397,11 @@ absl::Status ValidateVendorMove(const AxisDescription& axis, const VendorMove& m
   if (!(std::isfinite(move.dwell_ms) && move.dwell_ms >= 0.0 && move.dwell_ms <= 60000.0)) {
     return base::InvalidField("dwell_ms", move.dwell_ms, "must be in [0, 60000] ms");
   }
+  if (!(std::isfinite(move.move_done_delay_ms) && move.move_done_delay_ms >= 0.0 &&
+        move.move_done_delay_ms <= 60000.0)) {
+    return base::InvalidField("move_done_delay_ms", move.move_done_delay_ms,
+                              "must be in [0, 60000] ms");
+  }
   if (move.cycles < 1 || move.cycles > 1000000000) {
     return base::InvalidField("cycles", move.cycles, "must be in [1, 1000000000]");
   }

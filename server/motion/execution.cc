@@ -200,9 +200,11 @@ absl::StatusOr<PreparedMotion> PrepareMotion(ServiceContext& context,
   // the request field they came from.
   SHUTTLE_RETURN_IF_ERROR(AtSettingsField(
       planner::VendorSettings(request.settings).Validate(stage.motor), request.settings_from));
-  m.move =
-      hal::VendorMove{request.settings.distance_counts, request.settings.vel_limit_rpm,
-                      request.settings.acc_limit_rpm_s, request.settings.dwell_ms, request.cycles};
+  // Every setting the prediction counts is commanded, the extra per-move
+  // delay included.
+  m.move = hal::VendorMove{request.settings.distance_counts, request.settings.vel_limit_rpm,
+                           request.settings.acc_limit_rpm_s, request.settings.dwell_ms,
+                           request.cycles, request.settings.move_done_delay_ms};
   SHUTTLE_RETURN_IF_ERROR(
       AtSettingsField(hal::ValidateVendorMove(axis.Describe(), m.move), request.settings_from));
   m.before = axis.ReadStatus();

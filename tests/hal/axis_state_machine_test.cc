@@ -4,6 +4,7 @@
 // the telemetry channel's two full-channel policies, completed cycles, and
 // backend exceptions turned into statuses.
 #include <atomic>
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -260,6 +261,25 @@ TEST(AxisStateMachine, AnEStopIsNeverOverriddenByAPlainFault) {
   EXPECT_EQ(status.state, AxisState::kEStopped);
   EXPECT_EQ(status.fault, "e-stop input");
   EXPECT_NE(status.alerts & kAlertLinkLost, 0u);
+}
+
+// The move's extra per-move delay is checked like its dwell: a bad one is
+// refused naming it, and nothing moves.
+TEST(AxisStateMachine, ABadExtraPerMoveDelayIsRefusedBeforeTheBackend) {
+  ScriptedAxis axis;
+  ASSERT_TRUE(axis.Enable().ok());
+  for (double delay_ms : {-1.0, 60001.0, std::nan("")}) {
+    VendorMove move = AMove();
+    move.move_done_delay_ms = delay_ms;
+    const absl::Status refused = axis.StartMove(move);
+    EXPECT_TRUE(absl::IsInvalidArgument(refused)) << refused;
+    EXPECT_THAT(std::string(refused.message()), HasSubstr("move_done_delay_ms")) << refused;
+  }
+  EXPECT_EQ(axis.starts, 0);
+  VendorMove move = AMove();
+  move.move_done_delay_ms = 50.0;
+  EXPECT_TRUE(axis.StartMove(move).ok());
+  EXPECT_EQ(axis.starts, 1);
 }
 
 // What the metrics read: entries into faulted and e-stopped, and each

@@ -29,7 +29,8 @@ add_dependencies(integration_fleet_test shuttlectl)
 shuttle_add_gtest(integration_recommendation_test integration SOURCES recommendation_test.cc
   LIBS shuttle_server_process GTest::gtest_main)
 target_compile_definitions(integration_recommendation_test PRIVATE
-  SHUTTLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  SHUTTLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SHUTTLECTL_PATH="$<TARGET_FILE:shuttlectl>")
+add_dependencies(integration_recommendation_test shuttlectl)
 
 shuttle_add_gtest(integration_identify_test integration SOURCES identify_test.cc
   LIBS shuttle_server_process GTest::gtest_main)

@@ -265,6 +265,33 @@ TEST_F(RecommendationTest, EveryReasonIsAWholeSentence) {
   EXPECT_GT(checked, 3 * static_cast<int>(requests.size()));
 }
 
+// Every setting the prediction counts is commanded (issue 25, item 8): the
+// request's extra per-move delay reaches the axis. Through the CLI, the
+// reference settings with --move-done-delay 50ms run 100 ms a cycle longer
+// (two moves of 50 ms) than without, on the virtual stage's own clock, and
+// measure what they were predicted to.
+TEST(MoveDoneDelay, TheRequestsDelayIsWhatTheAxisRuns) {
+  ServerProcess server({"--clock", "accelerated"});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target() +
+                          " --json execute --counts 51200 --vel-limit 3000rpm "
+                          "--acc-limit 299880rpm/s --dwell 1ms --cycles 30";
+  int code = -1;
+  const std::string plain = RunCommand(cli + " 2>&1", &code);
+  ASSERT_EQ(code, 0) << plain;
+  const std::string delayed = RunCommand(cli + " --move-done-delay 50ms 2>&1", &code);
+  ASSERT_EQ(code, 0) << delayed;
+  const double plain_hz = std::stod(JsonValue(plain, "measured_cycle_hz"));
+  const double delayed_hz = std::stod(JsonValue(delayed, "measured_cycle_hz"));
+  const double predicted_hz = std::stod(JsonValue(delayed, "predicted_cycle_hz"));
+  const double longer_ms = 1e3 * (1.0 / delayed_hz - 1.0 / plain_hz);
+  std::printf("--move-done-delay 50ms: measured %.4f Hz (predicted %.4f Hz) against %.4f Hz "
+              "without: each cycle %.2f ms longer (2 moves x 50 ms = 100 ms)\n",
+              delayed_hz, predicted_hz, plain_hz, longer_ms);
+  EXPECT_NEAR(longer_ms, 100.0, 2.0);
+  EXPECT_NEAR(delayed_hz / predicted_hz, 1.0, 0.01);
+}
+
 TEST_F(RecommendationTest, AContinuousDutyHoldsAndAFasterRateDoesNot) {
   v1::PlanRequest duty;
   duty.mutable_max_rate()->set_stroke_m(0.04);

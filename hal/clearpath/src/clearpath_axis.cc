@@ -201,7 +201,8 @@ absl::Status ClearPathAxis::DoDisable() {
 absl::Status ClearPathAxis::DoStartMove(const VendorMove& move) {
   SHUTTLE_RETURN_IF_ERROR(ValidateForDrive(move));
   JoinWorker();
-  const uint32_t dwell_ms = DriveDwellMs(move.dwell_ms);
+  // The move's extra per-move delay is dwelt by the drive, with its dwell.
+  const uint32_t dwell_ms = DriveDwellMs(move);
   const double stroke_m = units_.CountsToMetres(static_cast<double>(move.distance_counts));
   const auto counts = static_cast<int32_t>(move.distance_counts);
   MotionPlan plan;

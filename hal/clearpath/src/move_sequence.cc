@@ -24,7 +24,7 @@ PlannedMove PlannedMoveAt(const VendorMove& move, int64_t index) {
   planned.index = index;
   const auto distance = static_cast<int32_t>(move.distance_counts);
   planned.counts = index % 2 == 0 ? distance : -distance;
-  planned.dwell = move.dwell_ms > 0.0;
+  planned.dwell = DriveDwellMs(move) > 0;
   planned.cycle = static_cast<int>(index / 2);
   planned.ends_cycle = index % 2 == 1;
   return planned;
@@ -42,6 +42,10 @@ absl::Status ValidateForDrive(const VendorMove& move) {
 
 uint32_t DriveDwellMs(double dwell_ms) {
   return static_cast<uint32_t>(std::llround(NonNegative(dwell_ms)));
+}
+
+uint32_t DriveDwellMs(const VendorMove& move) {
+  return DriveDwellMs(NonNegative(move.dwell_ms) + NonNegative(move.move_done_delay_ms));
 }
 
 absl::Duration MoveDoneTimeout(double duration_ms, double dwell_ms, double extra_delay_ms,

@@ -204,7 +204,9 @@ absl::Status StageSimulator::StartSequence(const VendorMove& move) {
   s.vel_rad_s = std::min(planner::RpmToRadPerS(move.vel_limit_rpm), envelope_.speed_cap_rad_s());
   s.acc_rad_s2 = planner::RpmPerSToRadPerS2(move.acc_limit_rpm_s);
   s.dwell_s = 1e-3 * move.dwell_ms;
-  s.move_done_delay_s = 1e-3 * config_.move_done_delay_ms;
+  // The drive's own delay (configured: the planner does not know it) and
+  // the one the move asks for.
+  s.move_done_delay_s = 1e-3 * (config_.move_done_delay_ms + move.move_done_delay_ms);
   s.ras_delay_s = 1e-3 * config_.ras_delay_ms;
   s.move_done_verify_s = 1e-3 * config_.move_done_verify_ms;
   s.cycles = move.cycles;

@@ -66,6 +66,19 @@ TEST(MoveSequenceTest, DriveDwellIsWholeMilliseconds) {
   EXPECT_EQ(DriveDwellMs(std::nan("")), 0u);
 }
 
+// The move's extra per-move delay is commanded as dwell: the drive waits
+// both after each move, so a move with only a delay still dwells.
+TEST(MoveSequenceTest, TheExtraPerMoveDelayIsDweltWithTheDwell) {
+  VendorMove move = Move(10, 1, 1.0);
+  move.move_done_delay_ms = 50.0;
+  EXPECT_EQ(DriveDwellMs(move), 51u);
+  move.dwell_ms = 0.0;
+  EXPECT_EQ(DriveDwellMs(move), 50u);
+  EXPECT_TRUE(PlannedMoveAt(move, 0).dwell);
+  move.move_done_delay_ms = 0.0;
+  EXPECT_FALSE(PlannedMoveAt(move, 0).dwell);
+}
+
 TEST(MoveSequenceTest, MoveDoneTimeoutIsFactorTimesExpectedPlusMargin) {
   // 1.5 * (duration 100 + dwell 10 + extra delay 5) + 200 = 372.5 ms; the
   // duration is MovePosnDurationMsec's, which holds the drive's own delays.

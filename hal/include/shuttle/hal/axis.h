@@ -106,6 +106,10 @@ struct VendorMove {
   double acc_limit_rpm_s = 0.0; // [rpm/s] > 0
   double dwell_ms = 0.0;        // [ms] >= 0, after each move
   int cycles = 1;               // out-and-back repetitions, >= 1
+  // [ms] >= 0: an extra wait after each move, beside the dwell (the
+  // request's move_done_delay_ms, which its prediction counts); a backend
+  // adds it to whatever delay the drive has of its own.
+  double move_done_delay_ms = 0.0;
 };
 
 // A condition that takes the axis out of normal operation, as a backend

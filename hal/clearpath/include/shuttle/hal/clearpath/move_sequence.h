@@ -24,7 +24,8 @@ struct PlannedMove {
 int64_t MoveCount(const VendorMove& move);
 
 // Returns move `index` of `move`: +distance_counts on even indices,
-// -distance_counts on odd ones, with the dwell flag set when dwell_ms > 0.
+// -distance_counts on odd ones, with the dwell flag set when the drive
+// dwells (DriveDwellMs(move) > 0).
 // `move.distance_counts` must fit in int32 (see ValidateForDrive).
 PlannedMove PlannedMoveAt(const VendorMove& move, int64_t index);
 
@@ -35,6 +36,9 @@ absl::Status ValidateForDrive(const VendorMove& move);
 // Returns the dwell [ms] as the drive takes it (Motion.DwellMs is whole
 // milliseconds): `dwell_ms` [ms] rounded to the nearest millisecond.
 uint32_t DriveDwellMs(double dwell_ms);
+// The dwell the drive is programmed with for `move`: its dwell and its
+// extra per-move delay (the drive waits both after each move), rounded so.
+uint32_t DriveDwellMs(const VendorMove& move);
 
 // Returns how long to wait for one move to report done: `factor` * (the
 // expected move time `duration_ms` + `dwell_ms` + `extra_delay_ms`) +
