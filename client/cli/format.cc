@@ -292,16 +292,18 @@ SweepColumns SweepColumnsFor(const v1::SweepRequest& request) {
   columns.executed = request.execute();
   columns.time_optimal = full && !fixed_rate;
   columns.periodic = full && fixed_rate;
+  columns.fixed_rate = fixed_rate;
   columns.checks = full;
   return columns;
 }
 
 std::vector<std::string> SweepHeader(const SweepColumns& layout) {
-  std::vector<std::string> columns = {"index",   "motor",    "profile",           "stroke_m",
-                                      "load_kg", "cycle_hz", "predicted_cycle_hz"};
+  std::vector<std::string> columns = {"index", "motor", "profile", "stroke_m"};
   const auto add = [&](std::initializer_list<const char*> names) {
     for (const char* name : names) columns.push_back(name);
   };
+  if (layout.fixed_rate) add({"requested_stroke_m", "stroke_shortfall_m"});
+  add({"load_kg", "cycle_hz", "predicted_cycle_hz"});
   if (layout.executed) add({"measured_cycle_hz", "executed", "run_id"});
   add({"predicted_cycle_hz_low", "predicted_cycle_hz_high", "per_move_overhead_ms"});
   add({"distance_counts", "vel_limit_rpm", "acc_limit_rpm_s", "dwell_ms", "binding"});

@@ -42,6 +42,7 @@ struct SweepColumns {
   bool executed = false;      // measured_cycle_hz, executed, run_id
   bool time_optimal = false;  // max-rate points with every report
   bool periodic = false;      // fixed-rate points with every report
+  bool fixed_rate = false;    // requested_stroke_m, stroke_shortfall_m
   bool checks = false;        // thermal and energy (every report)
 };
 SweepColumns SweepColumnsFor(const v1::SweepRequest& request);
@@ -85,6 +86,10 @@ void VisitSweepRow(const v1::SweepPoint& point, const SweepColumns& layout, Visi
   cell(absl::string_view(point.motor()));
   cell(absl::string_view(point.profile()));
   cell(point.stroke_m());
+  if (layout.fixed_rate) {
+    cell(point.requested_stroke_m());
+    cell(point.stroke_shortfall_m());
+  }
   cell(point.load_kg());
   cell(point.cycle_hz());
   cell(point.predicted_cycle_hz());

@@ -439,6 +439,10 @@ absl::StatusOr<v1::SweepRequest> BuildSweepRequest(const SweepFlags& flags) {
     fixed_rate = !rate->max;
     if (fixed_rate) request.set_cycle_hz(rate->cycle_hz);
   }
+  if (flags.allow_shorter_stroke && !fixed_rate) {
+    return FlagError("--allow-shorter-stroke", "fixed-rate sweeps only: add --rate HZ");
+  }
+  request.set_allow_shorter_stroke(flags.allow_shorter_stroke);
   for (absl::string_view name : absl::StrSplit(flags.profiles, ',', absl::SkipWhitespace())) {
     if (!fixed_rate) {
       return FlagError("--profiles", "fixed-rate sweeps only: add --rate HZ");

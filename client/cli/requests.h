@@ -95,6 +95,7 @@ struct SweepFlags {
   std::string motors;    // --motors: comma-separated catalogue names
   std::string profiles;  // --profiles: comma-separated, with --rate
   std::string rate;      // --rate: fixed-rate sweep at this cycle rate
+  bool allow_shorter_stroke = false;  // --allow-shorter-stroke, with --rate
   bool execute = false;  // --execute
   int cycles = 0;        // --cycles per executed point
   std::string axis;      // --axis

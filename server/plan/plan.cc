@@ -186,8 +186,13 @@ absl::Status PlanFixedRateGoal(const planner::StageModel& stage, const PreparedP
     out.desired = plan->desired;
   }
   const AnswerContext answer{stage, *prepared.envelope, prepared.options, prepared.reports};
-  if (call.detail != PlanDetail::kPaperOnly) {
+  // Paper columns only, a profile that cannot keep the stroke is still
+  // refused unless the stroke may shrink (a sweep's points as a Plan).
+  const bool gives_up = plan->branch == planner::Branch::kMaxToReal;
+  if (call.detail != PlanDetail::kPaperOnly || (gives_up && !goal.allow_shorter_stroke)) {
     SHUTTLE_RETURN_IF_ERROR(AnswerFixedRate(answer, goal, r, *plan, out));
+  } else if (gives_up) {
+    out.stroke_shortfall_m = std::max(0.0, goal.stroke_m - plan->achieved_stroke_m);
   }
   if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports) {
     AddFixedRateReports(stage, *prepared.envelope, r, prepared.reports, plan->real,

@@ -67,7 +67,10 @@ class CellCursor {
 // `recommended`, what an Execute of the plan runs instead), the stroke a
 // fixed rate achieved, and the reports' rates and checks.
 void FillFromPlan(const PlanResult& r, bool fixed_rate, bool recommended, SweepPoint& point) {
-  if (fixed_rate) point.stroke_m = r.stroke_m;
+  if (fixed_rate) {
+    point.stroke_m = r.stroke_m;
+    point.stroke_shortfall_m = r.stroke_shortfall_m;
+  }
   point.cycle_hz = r.cycle_hz;
   if (r.settings.has_value()) {
     CopyPredictedRate(r.settings->prediction, point);
@@ -118,6 +121,7 @@ SweepPoint PlanPoint(SweepCell& cell, double stroke_m, uint64_t index, bool fixe
   point.index = index;
   if (auto* g = std::get_if<FixedRateGoal>(&call.goal)) {
     g->stroke_m = stroke_m;
+    point.requested_stroke_m = stroke_m;
     point.profile = planner::ProfileShapeName(cell.profile);
   } else if (auto* g = std::get_if<MaxRateGoal>(&call.goal)) {
     g->stroke_m = stroke_m;
@@ -216,8 +220,10 @@ absl::Status RunSweep(ServiceContext& context, const SweepCall& call,
       FixedRateGoal goal;
       goal.shape = cell.profile;
       goal.cycle_hz = call.cycle_hz;
-      // A fixed-rate sweep is the paper's "keep the time, give up stroke" curve.
-      goal.allow_shorter_stroke = true;
+      // As Plan: a rate the motor cannot keep at a stroke is refused there,
+      // unless the request asks for the paper's "keep the time, give up
+      // stroke" curve.
+      goal.allow_shorter_stroke = call.allow_shorter_stroke;
       cell.call.goal = goal;
     } else {
       cell.call.goal = MaxRateGoal{};

@@ -47,6 +47,9 @@ struct SweepCall {
   std::optional<double> stage_load_kg;      // [kg] the request's stage's own, if it says
   std::vector<planner::ProfileShape> profiles;  // fixed-rate sweeps; one otherwise
   double cycle_hz = 0.0;                    // [Hz] 0: max-rate points
+  // Fixed-rate points keep the rate on a shorter stroke rather than be
+  // refused as Plan refuses them.
+  bool allow_shorter_stroke = false;
   int cycles_per_point = 3;                 // executed points
   bool execute = false;
   std::string axis;                         // executed points run here
@@ -70,6 +73,8 @@ struct SweepPoint {
   double load_kg = 0.0;                  // [kg]
   std::string profile;
   double stroke_m = 0.0;                 // [m] requested (max rate) or achieved (fixed rate)
+  double requested_stroke_m = 0.0;       // [m] fixed rate: asked for
+  double stroke_shortfall_m = 0.0;       // [m] fixed rate, allow_shorter_stroke: short of it
   double cycle_hz = 0.0;                 // [Hz] planned
   double predicted_cycle_hz = 0.0;       // [Hz]
   double predicted_cycle_hz_low = 0.0;   // [Hz]

@@ -80,6 +80,11 @@ absl::StatusOr<SweepCall> SweepCallFromWire(const v1::SweepRequest& request,
                               "must be 0 (max-rate points) or a rate > 0 Hz");
   }
   call.cycle_hz = request.cycle_hz();
+  if (request.allow_shorter_stroke() && !call.fixed_rate()) {
+    return base::InvalidField("allow_shorter_stroke", "true",
+                              "is for fixed-rate sweeps: give cycle_hz > 0");
+  }
+  call.allow_shorter_stroke = request.allow_shorter_stroke();
   // 0 = the default of 3 cycles per executed point.
   if (request.cycles() < 0 || request.cycles() > 1000000) {
     return base::InvalidField("cycles", request.cycles(),
@@ -157,6 +162,8 @@ void ToWire(SweepPoint&& p, v1::SweepPoint& out) {
   out.set_profile(std::move(p.profile));
   out.set_stroke_m(p.stroke_m);
   out.set_cycle_hz(p.cycle_hz);
+  out.set_requested_stroke_m(p.requested_stroke_m);
+  out.set_stroke_shortfall_m(p.stroke_shortfall_m);
   out.set_predicted_cycle_hz(p.predicted_cycle_hz);
   out.set_predicted_cycle_hz_low(p.predicted_cycle_hz_low);
   out.set_predicted_cycle_hz_high(p.predicted_cycle_hz_high);

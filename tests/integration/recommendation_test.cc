@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -290,6 +291,49 @@ TEST(MoveDoneDelay, TheRequestsDelayIsWhatTheAxisRuns) {
               delayed_hz, predicted_hz, plain_hz, longer_ms);
   EXPECT_NEAR(longer_ms, 100.0, 2.0);
   EXPECT_NEAR(delayed_hz / predicted_hz, 1.0, 0.01);
+}
+
+// A fixed-rate Sweep agrees with Plan (issue 25, item 7), through the CLI: at
+// 2 Hz the 8 cm point is refused with Plan's own refusal of 2 Hz at 8 cm
+// (paper columns or all), unless --allow-shorter-stroke, which keeps the
+// rate on a shorter stroke and says the stroke asked for and the shortfall.
+TEST(SweepAgreesWithPlan, AFixedRatePointIsRefusedAsPlanRefusesIt) {
+  ServerProcess server({"--clock", "accelerated"});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  int code = -1;
+  const std::string plan = RunCommand(cli + " plan --stroke 8cm --rate 2hz 2>&1", &code);
+  ASSERT_NE(code, 0) << plan;
+  const std::string refusal = "the motor cannot keep 2 Hz at a stroke of 0.08 m";
+  ASSERT_NE(plan.find(refusal), std::string::npos) << plan;
+  const std::string at_most = plan.substr(plan.find("at most"), 30);
+  const auto row = [](const std::string& csv, int index) {
+    std::istringstream lines(csv);
+    std::string line;
+    while (std::getline(lines, line)) {
+      if (line.rfind(std::to_string(index) + ",", 0) == 0) return line;
+    }
+    return std::string();
+  };
+  for (const std::string columns : {" --paper-columns-only", ""}) {
+    const std::string sweep = RunCommand(
+        cli + " sweep --strokes 4cm,8cm --rate 2hz --csv" + columns + " 2>/dev/null", &code);
+    EXPECT_EQ(code, 5) << sweep;  // finished, some points failed
+    EXPECT_EQ(row(sweep, 0).find("cannot keep"), std::string::npos) << sweep;
+    EXPECT_NE(row(sweep, 1).find(refusal), std::string::npos) << columns << ": " << sweep;
+    EXPECT_NE(row(sweep, 1).find(at_most), std::string::npos) << at_most << " in " << sweep;
+  }
+  const std::string kept = RunCommand(
+      cli + " --json sweep --strokes 4cm,8cm --rate 2hz --allow-shorter-stroke 2>&1", &code);
+  EXPECT_EQ(code, 0) << kept;
+  const std::string second = kept.substr(kept.find("{\"index\":\"1\""));
+  EXPECT_EQ(JsonValue(second, "requested_stroke_m"), "0.08") << second;
+  const double shortfall_m = std::stod(JsonValue(second, "stroke_shortfall_m"));
+  std::printf("2 Hz at 8 cm: refused as Plan refuses it (\"%s\"); with "
+              "--allow-shorter-stroke, %.4f m short of it\n",
+              at_most.c_str(), shortfall_m);
+  EXPECT_GT(shortfall_m, 0.01);
+  EXPECT_LT(shortfall_m, 0.08);
 }
 
 TEST_F(RecommendationTest, AContinuousDutyHoldsAndAFasterRateDoesNot) {

@@ -26,6 +26,10 @@ class SweepVerb final : public Verb {
                          UnitHelp("a,b,c or start:stop:step, e.g. 0,40lb,80lb", Quantity::kMass));
     command_->add_option("--motors", flags_.motors, "comma-separated catalogue motors");
     command_->add_option("--profiles", flags_.profiles, "comma-separated profiles (with --rate)");
+    command_->add_flag("--allow-shorter-stroke", flags_.allow_shorter_stroke,
+                       "with --rate: keep the rate on a shorter stroke where the motor cannot "
+                       "keep it (the paper's curve; requested_stroke_m and stroke_shortfall_m "
+                       "say by how much) instead of refusing the point as plan does");
     command_->add_option("--rate", flags_.rate,
                          UnitHelp("fixed-rate sweep at this cycle rate", Quantity::kRate));
     command_->add_flag("--execute", flags_.execute, "run each point on the axis");

@@ -521,7 +521,7 @@ class ShuttleClient:
                      profiles=(), cycle_hz=0.0, execute=False, cycles=0, axis="", timeout=None,
                      paper_columns_only=False, per_point_events=False, batch_bytes=0,
                      stage=None, motor=None, load_kg=None, effective_inertia_kg_m2=None,
-                     coulomb_torque_n_m=None, **options):
+                     coulomb_torque_n_m=None, allow_shorter_stroke=False, **options):
         """Yields the SweepEvents of a sweep over strokes [m] (a list, or
         stroke_range=(start, stop, step)), loads [kg], motors and profiles.
         Each point carries the paper-compatible rate and, unless
@@ -529,7 +529,10 @@ class ShuttleClient:
         columns: time-optimal, symmetric, paper and feasible-settings rates
         [Hz], thermal and energy figures. Points come in batches (event.points,
         about batch_bytes each, 64 kB by default) unless per_point_events
-        (one per event.point)."""
+        (one per event.point). At a fixed cycle_hz, a point whose rate the
+        motor cannot keep at its stroke carries Plan's refusal in its error,
+        unless allow_shorter_stroke (the paper's curve: the rate kept on a
+        shorter stroke, with requested_stroke_m and stroke_shortfall_m)."""
         request = sweep_pb2.SweepRequest(
             stage=_stage(stage, motor, load_kg, effective_inertia_kg_m2, coulomb_torque_n_m),
             options=_options(**options), strokes_m=list(strokes_m or ()),
@@ -537,7 +540,8 @@ class ShuttleClient:
             profiles=[_choice(_PROFILES, p, "profile") for p in profiles], cycle_hz=float(cycle_hz),
             execute=bool(execute), cycles=int(cycles), axis=axis,
             paper_columns_only=bool(paper_columns_only),
-            per_point_events=bool(per_point_events), batch_bytes=int(batch_bytes))
+            per_point_events=bool(per_point_events), batch_bytes=int(batch_bytes),
+            allow_shorter_stroke=bool(allow_shorter_stroke))
         if stroke_range is not None:
             start, stop, step = stroke_range
             request.stroke_range.start = float(start)
