@@ -5,7 +5,8 @@ target_link_libraries(shuttle_planner_test_support PUBLIC shuttle::planner shutt
   GTest::gtest absl::strings
   absl::str_format)
 target_compile_definitions(shuttle_planner_test_support PUBLIC
-  SHUTTLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  SHUTTLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SHUTTLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # README figures read back (readme_figures.h)
 
 foreach(test_name
     motor_test stage_test envelope_test closed_form_test profile_test full_planner_test

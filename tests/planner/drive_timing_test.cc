@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "gtest/gtest.h"
+#include "shuttle/testing/readme_figures.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/planner/reference_stage.h"
 #include "shuttle/planner/time_optimal.h"
@@ -80,6 +83,21 @@ TEST(DriveTiming, BandHoldsThePointAndNarrowsToWhatIsGiven) {
     const VendorSettings open = Settings(counts, 3000, 299880);
     const auto p = PredictVendorCycle(stage, EnvelopeOptions{}, open);
     ASSERT_TRUE(p.ok());
+    // The README's band table prints these (3 decimals, the width whole
+    // percent): a figure that drifts fails here.
+    const char* const row = counts == 19200 ? "1.5 cm" : counts == 51200 ? "4 cm" : "10 cm";
+    const std::vector<double> printed = shuttle::testing::ReadmeTableRow(
+        std::string(SHUTTLE_SOURCE_DIR) + "/README.md", "**Band width on the reference stage**",
+        row);
+    ASSERT_EQ(printed.size(), 4u) << "README band row " << row;
+    EXPECT_NEAR(printed[0], p->predicted_cycle_hz_low, 0.0005 + 1e-9) << row;
+    EXPECT_NEAR(printed[1], p->predicted_cycle_hz, 0.0005 + 1e-9) << row;
+    EXPECT_NEAR(printed[2], p->predicted_cycle_hz_high, 0.0005 + 1e-9) << row;
+    EXPECT_NEAR(printed[3],
+                100.0 * (p->predicted_cycle_hz_high - p->predicted_cycle_hz_low) /
+                    p->predicted_cycle_hz,
+                0.5 + 1e-9)
+        << row;
     EXPECT_LT(p->predicted_cycle_hz_low, p->predicted_cycle_hz);
     EXPECT_GT(p->predicted_cycle_hz_high, p->predicted_cycle_hz);
     // Even the band's fast end stays below the stroke's time-optimal rate

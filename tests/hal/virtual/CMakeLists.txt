@@ -10,6 +10,9 @@ target_link_libraries(shuttle_virtual_test_support PUBLIC shuttle::hal_virtual G
 shuttle_add_gtest(hal_virtual_rate_test unit
   SOURCES virtual_axis_rate_test.cc
   LIBS shuttle_virtual_test_support GTest::gtest_main)
+# Its figures are the README's: it reads them back.
+target_compile_definitions(hal_virtual_rate_test PRIVATE SHUTTLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_include_directories(hal_virtual_rate_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/support/include)
 
 shuttle_add_gtest(hal_virtual_logic_test unit
   SOURCES move_generator_test.cc plant_test.cc servo_test.cc

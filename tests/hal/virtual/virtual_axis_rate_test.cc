@@ -4,9 +4,12 @@
 // does not (METHOD.md §4, "Predicting what the motor really does").
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "shuttle/testing/readme_figures.h"
 #include "shuttle/hal/cycle_meter.h"
 #include "shuttle/hal/virtual/virtual_axis.h"
 #include "shuttle/planner/reference_stage.h"
@@ -60,6 +63,7 @@ TEST(VirtualAxisRate, FollowsTheCommandWhereTheEnvelopeEasilyCan) {
 
 TEST(VirtualAxisRate, ReferenceSettingsAgreeWithThePrediction) {
   const planner::StageModel stage = planner::ReferenceStage();
+  std::vector<double> measured_hz, predicted_hz, error_percent;
   for (const double stroke_cm : {1.5, 2.0, 3.0, 4.0, 5.0, 7.5, 10.0}) {
     VirtualAxisConfig config = AcceleratedConfig();
     auto axis = MakeEnabledAxis(config);
@@ -93,9 +97,26 @@ TEST(VirtualAxisRate, ReferenceSettingsAgreeWithThePrediction) {
         "(peak lag %.0f counts)\n",
         stroke_cm, m.mean_rate_hz, predicted->predicted_cycle_hz, 100.0 * error,
         peak_lag / stage.screw.lead_m * stage.motor.encoder_counts_per_rev);
-    // Reached: -0.05 % to +0.76 %; the drive's own timing is 3 to 12 % of
+    // Reached: -0.77 % to -0.06 %; the drive's own timing is 3 to 12 % of
     // the period over these strokes, so a prediction without it fails here.
     EXPECT_NEAR(error, 0.0, 0.01);
+    measured_hz.push_back(m.mean_rate_hz);
+    predicted_hz.push_back(predicted->predicted_cycle_hz);
+    error_percent.push_back(100.0 * error);
+  }
+  // The README's table ("Virtual stage against the prediction") is these
+  // figures, as printed (3 decimals, the error 2): a figure that drifts fails.
+  const std::string readme = std::string(SHUTTLE_SOURCE_DIR) + "/README.md";
+  const std::string marker = "**Virtual stage against the prediction.**";
+  for (const auto& [label, figures, rounding] :
+       {std::tuple{"measured", &measured_hz, 0.0005}, std::tuple{"predicted", &predicted_hz, 0.0005},
+        std::tuple{"error", &error_percent, 0.005}}) {
+    const std::vector<double> printed = shuttle::testing::ReadmeTableRow(readme, marker, label);
+    ASSERT_EQ(printed.size(), figures->size()) << "README row '" << label << "' after " << marker;
+    for (size_t i = 0; i < printed.size(); ++i) {
+      EXPECT_NEAR(printed[i], (*figures)[i], rounding + 1e-9)
+          << "README.md's " << label << " figure " << i << " has drifted from the code";
+    }
   }
 }
 
