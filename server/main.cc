@@ -273,6 +273,11 @@ int main(int argc, char** argv) {
     return Fail(absl::UnavailableError("cannot listen on " + config->listen));
   }
   context.metrics->SetServerInfo(port, SHUTTLE_VERSION);
+  // Health per service as probes ask it ("" is the server's): the Motion
+  // service too, so a probe that names it gets an answer, from the moment
+  // the address is printed.
+  grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
+  if (health != nullptr) health->SetServingStatus(kMotionService, true);
   std::printf("shuttled listening on %s:%d\n", host.c_str(), port);
   if (metrics != nullptr) {
     const std::string& listen = config->metrics.listen;
@@ -280,10 +285,6 @@ int main(int argc, char** argv) {
                 listen.substr(0, listen.rfind(':')).c_str(), metrics->port());
   }
   std::fflush(stdout);
-  // Health per service as probes ask it ("" is the server's): the Motion
-  // service too, so a probe that names it gets an answer.
-  grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
-  if (health != nullptr) health->SetServingStatus(kMotionService, true);
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);
