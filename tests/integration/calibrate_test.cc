@@ -237,6 +237,17 @@ TEST(CalibrateCli, APlanForTheAxisUsesItsSavedCalibration) {
   EXPECT_EQ(JsonValue(after, "calibration_source", "axis"), "measured rate 3.05 Hz") << after;
   EXPECT_EQ(JsonValue(before, "calibrated", "axis"), "false") << before;
 
+  // An Execute of a rate on the calibrated axis plans with the calibration
+  // it is predicted with: settings that keep 2 Hz are predicted at 2 Hz.
+  const std::string executed = RunCommand(
+      cli + " --json execute --stroke 4cm --rate 2hz --cycles 3 --telemetry-rate 10hz 2>/dev/null",
+      &code);
+  ASSERT_EQ(code, 0) << executed;
+  const double executed_hz = std::stod(JsonValue(executed, "predicted_cycle_hz"));
+  std::printf("execute --stroke 4cm --rate 2hz on the calibrated axis: predicted %.4f Hz\n",
+              executed_hz);
+  EXPECT_NEAR(executed_hz, 2.0, 0.01);
+
   const std::string staged =
       RunCommand(cli + " plan --axis axis0 --stroke 4cm --load 10kg 2>&1", &code);
   EXPECT_NE(code, 0) << staged;
