@@ -213,9 +213,9 @@ void RecordWriter::Write(Item& item) {
 void RecordWriter::Work() {
   auto free_read_at = std::chrono::steady_clock::time_point{};
   while (true) {
-    // The disk's free space, for whoever asks without touching the disk.
+    // The disk's figures, for whoever asks without touching the disk.
     if (const auto now = std::chrono::steady_clock::now(); now - free_read_at >= kCloseRetryPeriod) {
-      store_.FreeBytes().IgnoreError();
+      store_.RefreshDiskFigures();
       free_read_at = now;
     }
     Item item;

@@ -383,7 +383,8 @@ absl::StatusOr<std::unique_ptr<RunStore>> RunStore::Open(const std::string& path
         absl::StrCat("run store '", path, "': read connection: ", sqlite3_errmsg(store->read_db_)));
   }
   sqlite3_busy_timeout(store->read_db_, 5000);
-  store->FreeBytes().IgnoreError();  // the first figure DescribeStage shows
+  store->page_size_bytes_ = PageSize(db);  // fixed once the database exists
+  store->RefreshDiskFigures();  // the first figures DescribeStage and the metrics show
   return store;
 }
 
@@ -401,6 +402,11 @@ absl::StatusOr<uint64_t> RunStore::FreeBytes() const {
   }
   const uint64_t free_bytes = static_cast<uint64_t>(fs.f_bavail) * fs.f_frsize;
   last_free_bytes_.store(free_bytes);
+  return free_bytes;
+}
+
+void RunStore::RefreshDiskFigures() const {
+  FreeBytes().IgnoreError();
   // The file and its WAL; what the writing connection has written.
   uint64_t file_bytes = 0;
   for (const std::string& file : {path_, path_ + "-wal"}) {
@@ -412,9 +418,8 @@ absl::StatusOr<uint64_t> RunStore::FreeBytes() const {
   if (sqlite3_db_status(db_, SQLITE_DBSTATUS_CACHE_WRITE, &pages_written, &highwater, 0) ==
       SQLITE_OK) {
     written_bytes_.store(static_cast<uint64_t>(pages_written) *
-                         static_cast<uint64_t>(PageSize(db_)));
+                         static_cast<uint64_t>(page_size_bytes_));
   }
-  return free_bytes;
 }
 
 std::set<std::string> RunStore::Active() {

@@ -139,14 +139,17 @@ class RunStore {
   // [bytes] Free to an unprivileged writer on that disk (and kept as the
   // last known figure).
   absl::StatusOr<uint64_t> FreeBytes() const;
-  // [bytes] The figure FreeBytes last read, with no call to the disk (the
-  // writer's thread reads it again every second or so).
+  // Reads the disk figures below again: FreeBytes, the file sizes and the
+  // pages written. The writer's thread calls it every second or so (it
+  // asks the writing connection, which that thread uses anyway).
+  void RefreshDiskFigures() const;
+  // [bytes] The figure FreeBytes last read, with no call to the disk.
   uint64_t LastFreeBytes() const { return last_free_bytes_.load(); }
-  // [bytes] The database file and its WAL, as FreeBytes last read them.
+  // [bytes] The database file and its WAL, as RefreshDiskFigures last read them.
   uint64_t LastFileBytes() const { return last_file_bytes_.load(); }
   // [bytes] Pages the writing connection has written (SQLite's cache
-  // writes, WAL frames included, times the page size), as FreeBytes last
-  // read them.
+  // writes, WAL frames included, times the page size), as
+  // RefreshDiskFigures last read them.
   uint64_t WrittenBytes() const { return written_bytes_.load(); }
 
  private:
@@ -171,6 +174,7 @@ class RunStore {
   std::string directory_;
   std::string path_;
   int lock_fd_ = -1;  // path_.lock, flocked while the store is open
+  int64_t page_size_bytes_ = 4096;  // [bytes] read at Open
   mutable std::atomic<uint64_t> last_free_bytes_{0};
   mutable std::atomic<uint64_t> last_file_bytes_{0};
   mutable std::atomic<uint64_t> written_bytes_{0};
