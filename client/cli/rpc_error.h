@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "shuttle/v1/plan.pb.h"
+#include "shuttle/wire/status_code_name.h"
 
 namespace shuttle::cli {
 
@@ -25,8 +26,9 @@ struct RpcError {
   std::optional<v1::RateOutOfReach> out_of_reach;
 };
 
-// Returns the canonical name of `code` ("INVALID_ARGUMENT").
-const char* StatusCodeName(grpc::StatusCode code);
+// The canonical name of a code ("INVALID_ARGUMENT"): the wire library's,
+// which the server's metrics use too.
+using wire::StatusCodeName;
 
 // Decodes `status`, unpacking every google.rpc.BadRequest in its details; a
 // details blob that does not parse is ignored (the code and message remain).

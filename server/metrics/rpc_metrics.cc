@@ -5,35 +5,12 @@
 
 #include "google/protobuf/descriptor.h"
 #include "shuttle/v1/motion.pb.h"
+#include "shuttle/wire/status_code_name.h"
 
 namespace shuttle::server {
 namespace {
 
 using grpc::experimental::InterceptionHookPoints;
-
-// The status code's canonical name.
-const char* StatusCodeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK: return "OK";
-    case grpc::StatusCode::CANCELLED: return "CANCELLED";
-    case grpc::StatusCode::UNKNOWN: return "UNKNOWN";
-    case grpc::StatusCode::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
-    case grpc::StatusCode::DEADLINE_EXCEEDED: return "DEADLINE_EXCEEDED";
-    case grpc::StatusCode::NOT_FOUND: return "NOT_FOUND";
-    case grpc::StatusCode::ALREADY_EXISTS: return "ALREADY_EXISTS";
-    case grpc::StatusCode::PERMISSION_DENIED: return "PERMISSION_DENIED";
-    case grpc::StatusCode::UNAUTHENTICATED: return "UNAUTHENTICATED";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
-    case grpc::StatusCode::ABORTED: return "ABORTED";
-    case grpc::StatusCode::OUT_OF_RANGE: return "OUT_OF_RANGE";
-    case grpc::StatusCode::UNIMPLEMENTED: return "UNIMPLEMENTED";
-    case grpc::StatusCode::INTERNAL: return "INTERNAL";
-    case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
-    case grpc::StatusCode::DATA_LOSS: return "DATA_LOSS";
-    default: return "UNKNOWN";
-  }
-}
 
 class RpcMetricsInterceptor : public grpc::experimental::Interceptor {
  public:
@@ -56,7 +33,7 @@ class RpcMetricsInterceptor : public grpc::experimental::Interceptor {
   void Count(grpc::StatusCode code) {
     counted_ = true;
     const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start_;
-    metrics_.RpcHandled(method_, StatusCodeName(code), elapsed.count());
+    metrics_.RpcHandled(method_, wire::StatusCodeName(code), elapsed.count());
   }
 
   ServerMetrics& metrics_;
