@@ -95,10 +95,6 @@ struct ExecutionRequest {
   std::optional<Resume> resume;
 };
 
-// Returns `settings` with the drive timing they leave unset taken from the
-// axis (read from its drive or configured) and, when given, the axis's
-// calibration correction [ms] (Calibration.overhead_correction_ms), as
-// every prediction for a motion on that axis uses them.
 // The drive timing an axis gives (read from its drive or configured; none
 // when its backend does not say) with its calibration correction [ms]:
 // what fills the timing a request leaves unset, for a motion on the axis or
@@ -106,6 +102,10 @@ struct ExecutionRequest {
 planner::DriveTimingSettings AxisTiming(const hal::AxisDescription& axis,
                                         std::optional<double> correction_ms);
 
+// Returns `settings` with the drive timing they leave unset taken from the
+// axis (read from its drive or configured) and, when given, the axis's
+// calibration correction [ms] (Calibration.overhead_correction_ms), as
+// every prediction for a motion on that axis uses them.
 planner::VendorSettings WithAxisTiming(const planner::VendorSettings& settings,
                                        const hal::AxisDescription& axis,
                                        std::optional<double> correction_ms = std::nullopt);

@@ -8,9 +8,8 @@
 #include "google/protobuf/util/json_util.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
-#include "shuttle/server/motion/axis_calibration.h"
-#include "shuttle/server/motion/execution.h"
 #include "shuttle/server/plan/plan.h"
+#include "shuttle/server/plan/plan_on_axis.h"
 #include "shuttle/server/wire/conversion.h"
 #include "shuttle/server/wire/plan_wire.h"
 
@@ -39,13 +38,15 @@ absl::StatusOr<MotionSpec> MotionOf(ServiceContext& context, const v1::ExecuteRe
       absl::StatusOr<PlanOptions> options =
           stage.ok() ? PlanOptionsFromWire(plan.options(), stage->motor)
                      : absl::StatusOr<PlanOptions>(stage.status());
-      // Planned with the timing the motion is predicted with: the axis's,
-      // and its saved calibration, where the options give none (as a Plan
-      // that names the axis), so that settings "that keep 2 Hz" are
-      // predicted at 2 Hz on a calibrated axis too.
+      // Planned as a Plan that names the axis is (plan_on_axis.h): with the
+      // timing and calibration the motion is predicted with, so that
+      // settings "that keep 2 Hz" are predicted at 2 Hz on a calibrated
+      // axis too.
       if (options.ok()) {
-        options->servo.timing = options->servo.timing.Or(
-            AxisTiming(axis->axis->Describe(), CalibrationCorrectionMs(context, axis->name)));
+        absl::StatusOr<PlanAxis> on_axis = FindPlanAxis(context, axis->name);
+        const absl::Status applied =
+            on_axis.ok() ? ApplyPlanAxis(*on_axis, *options) : on_axis.status();
+        if (!applied.ok()) options = applied;
       }
       absl::StatusOr<MotionSpec> motion =
           options.ok() ? PlannedMotion(*axis, *stage, PreparePlan(*stage, *options),
