@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -19,8 +21,10 @@ namespace {
 // The most a gentlest command may ask, as a multiple of the drive's
 // acceleration at standstill: past it the axis only lags the command more.
 constexpr double kMaxAccelerationOverDrive = 50.0;
+// [rpm/s] Below this, whole rpm/s are coarser than the rate tolerance.
+constexpr double kSlowAccelerationRpmS = 1000.0;
 // Velocity limits tried below the triangle's peak before the refinement.
-constexpr int kFollowScanPoints = 48;
+constexpr int kFollowScanPoints = 128;
 
 // A commanded trapezoid [rad/s], [rad/s^2] and why it was chosen.
 struct Command {
@@ -60,10 +64,22 @@ Command GentlestCommand(const TorqueEnvelope& env, double angle, double t) {
   }
   // Lower limits need more acceleration, and the envelope gives more at low
   // speed: the highest followable limit is the gentlest followable command.
+  // The followable limits need not be one interval (a(v) falls with v, and
+  // so may the envelope's acceleration): scan, the envelope's knots
+  // included, from the top down.
   const double v_floor = angle / t;  // the limit at which a would be infinite
-  double failing = c.speed_rad_s;
+  std::vector<double> limits;
   for (int i = 1; i < kFollowScanPoints; ++i) {
-    const double v = c.speed_rad_s - (c.speed_rad_s - v_floor) * i / kFollowScanPoints;
+    limits.push_back(c.speed_rad_s - (c.speed_rad_s - v_floor) * i / kFollowScanPoints);
+  }
+  for (const AffineSegment& s : env.drive_acceleration()) {
+    for (const double w : {s.speed_lo, s.speed_hi}) {
+      if (w > v_floor && w < c.speed_rad_s) limits.push_back(w);
+    }
+  }
+  std::sort(limits.begin(), limits.end(), std::greater<double>());
+  double failing = c.speed_rad_s;
+  for (const double v : limits) {
     if (!Follows(env, v, AccelerationFor(angle, t, v))) {
       failing = v;
       continue;
@@ -120,6 +136,37 @@ absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
 
   const auto settings_for = [&](double t, Command* command) {
     *command = GentlestCommand(envelope, angle, t);
+    // The drive takes whole rpm: round the velocity limit first and give
+    // the acceleration that keeps the move time at it, so a slow move's
+    // time does not jump with its rpm (followability kept).
+    const double whole_rad_s =
+        RpmToRadPerS(std::floor(RadPerSToRpm(command->speed_rad_s) * (1.0 + 1e-12)));
+    if (whole_rad_s < command->speed_rad_s && whole_rad_s > angle / t * (1.0 + 1e-9)) {
+      const double accel = AccelerationFor(angle, t, whole_rad_s);
+      if (!command->followable || Follows(envelope, whole_rad_s, accel)) {
+        command->speed_rad_s = whole_rad_s;
+        command->accel_rad_s2 = accel;
+      }
+    }
+    // A slow move's acceleration is a few whole rpm/s, and rounding it down
+    // would slow the move by far more than the tolerance: round it up
+    // instead, and take the (whole, rounded up) velocity limit that keeps
+    // the move time at it, so the move is at most a whole rpm early and the
+    // dwell takes up the rest (below).
+    const double accel_rpm_s = RadPerS2ToRpmPerS(command->accel_rad_s2);
+    if (accel_rpm_s < kSlowAccelerationRpmS) {
+      const double a = RpmPerSToRadPerS2(std::ceil(accel_rpm_s * (1.0 - 1e-12)));
+      // The cruising root of t = angle / v + v / a.
+      const double disc = a * a * t * t - 4.0 * a * angle;
+      if (disc >= 0.0) {
+        const double v = RpmToRadPerS(
+            std::ceil(RadPerSToRpm(0.5 * (a * t - std::sqrt(disc))) * (1.0 - 1e-12)));
+        if (v <= cap && (!command->followable || Follows(envelope, v, a))) {
+          command->speed_rad_s = v;
+          command->accel_rad_s2 = a;
+        }
+      }
+    }
     VendorSettings s;
     s.distance_counts = counts;
     s.vel_limit_rpm = RadPerSToRpm(command->speed_rad_s);
@@ -145,8 +192,28 @@ absl::StatusOr<RateSettings> PlanSettingsForRate(const StageModel& stage,
   }
 
   // The prediction falls as the commanded move time grows: bisect on it.
+  // Followable commands exist from some move time t_f on (a command
+  // followed at t is followed, with less acceleration, at any longer
+  // time), and there the prediction falls strictly; below t_f the axis
+  // lags and the prediction need not be monotone. So the followable range
+  // is searched alone whenever it reaches the rate.
   Command command;
   double lo = t_min, hi = t_max;
+  settings_for(t_max, &command);
+  if (command.followable) {
+    double t_lagging = t_min, t_followed = t_max;
+    if (settings_for(t_min, &command), command.followable) t_followed = t_min;
+    for (int i = 0; i < 60 && t_followed - t_lagging > 1e-12 * t_followed; ++i) {
+      const double mid = 0.5 * (t_lagging + t_followed);
+      settings_for(mid, &command);
+      (command.followable ? t_followed : t_lagging) = mid;
+    }
+    if (rate_of(settings_for(t_followed, &command)) >= request.cycle_hz * (1.0 - kRateTolerance)) {
+      lo = t_followed;
+    } else {
+      hi = t_followed;
+    }
+  }
   VendorSettings best = settings_for(lo, &command);
   double best_hz = rate_of(best);
   if (best_hz < request.cycle_hz * (1.0 - kRateTolerance)) return too_fast(best_hz);

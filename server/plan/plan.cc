@@ -63,9 +63,8 @@ absl::Status PlanMaxRateGoal(const planner::StageModel& stage, const PreparedPla
   TakeServoPlan(*plan, out);
   SampleMaxTrajectory(stage, *prepared.envelope, options, call, plan->cycle_hz, out);
   const AnswerContext answer{stage, *prepared.envelope, options, prepared.reports};
-  planner::SampledTrajectory duty_cycle;  // the duty's, as the axis runs it
   if (goal.duty.has_value()) {
-    SHUTTLE_RETURN_IF_ERROR(AnswerDuty(answer, *goal.duty, *plan, out, duty_cycle));
+    SHUTTLE_RETURN_IF_ERROR(AnswerDuty(answer, *goal.duty, *plan, out));
   } else if (recommend) {
     out.recommendation = RecommendServoPlan(answer, *plan);
   }
@@ -79,10 +78,8 @@ absl::Status PlanMaxRateGoal(const planner::StageModel& stage, const PreparedPla
         options.planner.nodes == planner::TimeOptimalRequest().paper_nodes) {
       known.paper_hz = plan->cycle_hz;
     }
-    // With a duty, the result is the duty's settings: their cycle is what heats.
-    AddServoReports(stage, *prepared.envelope, known, options, prepared.reports, plan->stroke_m,
-                    plan->cycle_hz, out.settings->settings, out,
-                    goal.duty.has_value() ? &duty_cycle : nullptr);
+    AddServoReports(stage, *prepared.envelope, known, options, plan->stroke_m,
+                    out.settings->settings, out);
   }
   return absl::OkStatus();
 }
@@ -104,8 +101,8 @@ absl::Status PlanStrokeForRateGoal(const planner::StageModel& stage, const Prepa
         RecommendServoPlan({stage, *prepared.envelope, options, prepared.reports}, *plan);
   }
   if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports) {
-    AddServoReports(stage, *prepared.envelope, {}, options, prepared.reports, plan->stroke_m,
-                    plan->cycle_hz, plan->vendor_settings, out);
+    AddServoReports(stage, *prepared.envelope, {}, options, plan->stroke_m,
+                    plan->vendor_settings, out);
   }
   return absl::OkStatus();
 }
@@ -175,7 +172,14 @@ absl::Status PlanFixedRateGoal(const planner::StageModel& stage, const PreparedP
   out.cycle_hz = goal.cycle_hz;
   out.peak_rpm = plan->peak_rpm;
   out.binding = plan->binding;
-  for (const std::string& w : plan->warnings) out.warnings.push_back(w);
+  // The profile's own warnings concern its trajectory: they are the
+  // answer's only when the request asked for the profile.
+  if (goal.profile_given) {
+    for (const std::string& w : plan->warnings) {
+      out.warnings.push_back(absl::StrCat("the ", planner::ProfileShapeName(goal.shape),
+                                          " profile's trajectory: ", w));
+    }
+  }
   out.leans_on_torque_floor = plan->leans_on_torque_floor;
   out.fixed_rate = FixedRateFigures{plan->desired_peak_rpm,        plan->max_trajectory_peak_rpm,
                                     plan->max_trajectory_stroke_m, plan->end_position_drift_m,
@@ -195,8 +199,7 @@ absl::Status PlanFixedRateGoal(const planner::StageModel& stage, const PreparedP
     out.stroke_shortfall_m = std::max(0.0, goal.stroke_m - plan->achieved_stroke_m);
   }
   if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports) {
-    AddFixedRateReports(stage, *prepared.envelope, r, prepared.reports, plan->real,
-                        !call.omit_trajectory, out);
+    AddFixedRateReports(stage, *prepared.envelope, r, !call.omit_trajectory, out);
   }
   return absl::OkStatus();
 }
@@ -256,6 +259,15 @@ absl::StatusOr<PlanResult> RunPlan(const planner::StageModel& stage, const Prepa
         "goal", "not set; give one of fixed_rate, max_rate, stroke_for_rate, predict");
   }
   SHUTTLE_RETURN_IF_ERROR(planned);
+  // Every thermal and energy figure is of the cycle the settings to
+  // program run, the recommendation's own check included.
+  if ((call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports) &&
+      prepared.envelope.ok()) {
+    if (std::optional<SettingsToProgram> program = ToProgram(out)) {
+      AddProgrammedCycleChecks(stage, *prepared.envelope, prepared.reports, program->settings,
+                               program->prediction, out);
+    }
+  }
   EndSentences(out);
   return out;
 }

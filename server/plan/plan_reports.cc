@@ -5,6 +5,7 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/envelope.h"
@@ -17,8 +18,8 @@
 namespace shuttle::server {
 namespace {
 
-// Nodes of the sampled cycle the thermal and energy checks of a max-rate plan read.
-constexpr int kReportNodes = 400;
+// Samples of the programmed cycle the thermal and energy checks read.
+constexpr int kProgrammedCycleSamples = 400;
 
 void Warn(PlanResult& out, const char* report, const absl::Status& status) {
   out.warnings.push_back(absl::StrCat(report, " not reported: ", status.message()));
@@ -33,10 +34,10 @@ void AddCycleChecks(const planner::StageModel& stage, const ReportOptions& repor
     out.reports.thermal = *thermal;
     out.reports.thermal_source = reports.thermal_source;
     if (!thermal->continuous) {
-      out.warnings.push_back(absl::StrCat("thermal: RMS torque ", thermal->rms_torque_n_m,
-                                          " N m is above the rated ", thermal->rated_torque_n_m,
-                                          " N m; the cycle can be held about ",
-                                          thermal->time_allowed_s, " s from cold"));
+      out.warnings.push_back(absl::StrFormat(
+          "thermal: the settings' RMS torque of %.3g N m is above the rated %.3g N m; their "
+          "cycle can be held about %.0f s from cold",
+          thermal->rms_torque_n_m, thermal->rated_torque_n_m, thermal->time_allowed_s));
     }
   } else {
     Warn(out, "thermal", thermal.status());
@@ -94,23 +95,30 @@ void AddFollowability(const planner::StageModel& stage, const planner::TorqueEnv
 
 }  // namespace
 
+planner::SampledTrajectory ProgrammedCycle(const planner::StageModel& stage,
+                                           const planner::TorqueEnvelope& envelope,
+                                           const planner::VendorSettings& settings,
+                                           const planner::VendorPrediction& prediction) {
+  const double angle_rad =
+      planner::CountsToStroke(stage, settings.distance_counts) / stage.MetresPerRadian();
+  return planner::SampleVendorCycle(envelope, stage.MetresPerRadian(), angle_rad, settings,
+                                    prediction, kProgrammedCycleSamples);
+}
+
+void AddProgrammedCycleChecks(const planner::StageModel& stage,
+                              const planner::TorqueEnvelope& envelope,
+                              const ReportOptions& reports,
+                              const planner::VendorSettings& settings,
+                              const planner::VendorPrediction& prediction, PlanResult& out) {
+  AddCycleChecks(stage, reports, ProgrammedCycle(stage, envelope, settings, prediction), out);
+}
+
 void AddServoReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
                      const planner::KnownMaxRates& known, const planner::ServoOptions& options,
-                     const ReportOptions& reports, double stroke_m, double cycle_hz,
-                     const planner::VendorSettings& settings, PlanResult& out,
-                     const planner::SampledTrajectory* result_cycle) {
+                     double stroke_m, const planner::VendorSettings& settings, PlanResult& out) {
   AddStrokeReports(stage, envelope, known, options, stroke_m, options.dwell_ms,
                    options.move_done_delay_ms, options.timing, out);
   AddFollowability(stage, envelope, settings, out);
-  if (result_cycle != nullptr) {
-    AddCycleChecks(stage, reports, *result_cycle, out);
-    return;
-  }
-  planner::PlannerOptions sampling = options.planner;
-  sampling.nodes = kReportNodes;
-  planner::SampledTrajectory cycle;
-  planner::SampleMaxTrajectory(envelope, stage.MetresPerRadian(), cycle_hz, sampling, cycle);
-  AddCycleChecks(stage, reports, cycle, out);
 }
 
 void AddPredictReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
@@ -124,8 +132,7 @@ void AddPredictReports(const planner::StageModel& stage, const planner::TorqueEn
 }
 
 void AddFixedRateReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
-                         const planner::FixedRateRequest& request, const ReportOptions& reports,
-                         const planner::SampledTrajectory& real, bool include_trajectory,
+                         const planner::FixedRateRequest& request, bool include_trajectory,
                          PlanResult& out) {
   planner::PeriodicPlanRequest p;
   p.profile = request.profile;
@@ -139,7 +146,6 @@ void AddFixedRateReports(const planner::StageModel& stage, const planner::Torque
   } else {
     Warn(out, "periodic", periodic.status());
   }
-  AddCycleChecks(stage, reports, real, out);
 }
 
 }  // namespace shuttle::server

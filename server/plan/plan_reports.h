@@ -20,31 +20,40 @@
 
 namespace shuttle::server {
 
+// The cycle the axis runs with `settings` (predicted as `prediction`): what
+// every thermal and energy figure of a Plan reads, the recommendation's and
+// the reports' alike, so each quantity has one value (issue 25).
+planner::SampledTrajectory ProgrammedCycle(const planner::StageModel& stage,
+                                           const planner::TorqueEnvelope& envelope,
+                                           const planner::VendorSettings& settings,
+                                           const planner::VendorPrediction& prediction);
+
+// Adds the thermal and energy checks of the cycle the settings to program
+// (`settings`, `prediction`) run.
+void AddProgrammedCycleChecks(const planner::StageModel& stage,
+                              const planner::TorqueEnvelope& envelope,
+                              const ReportOptions& reports,
+                              const planner::VendorSettings& settings,
+                              const planner::VendorPrediction& prediction, PlanResult& out);
+
 // Adds the reports beside a max-rate or stroke-for-rate plan of `stroke_m`
-// [m] whose max trajectory runs at `cycle_hz` [Hz] with `settings`, on the
-// plan's own `envelope` (built for `stage` with options.planner); `known`
-// holds the max rates of the stroke the plan already solved.
-// With `result_cycle` the thermal and energy checks read that cycle (a
-// duty's settings as the axis runs them) instead of the max trajectory.
+// [m] with `settings`, on the plan's own `envelope` (built for `stage` with
+// options.planner); `known` holds the max rates of the stroke the plan
+// already solved.
 void AddServoReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
                      const planner::KnownMaxRates& known, const planner::ServoOptions& options,
-                     const ReportOptions& reports, double stroke_m, double cycle_hz,
-                     const planner::VendorSettings& settings, PlanResult& out,
-                     const planner::SampledTrajectory* result_cycle = nullptr);
+                     double stroke_m, const planner::VendorSettings& settings, PlanResult& out);
 
 // Adds the reports beside a prediction of given `settings`: the time-optimal
 // and feasible-settings rates for their stroke, and whether the motor can
-// follow them. No thermal or energy check: the planner has no sampled
-// vendor cycle.
+// follow them.
 void AddPredictReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
                        const planner::ServoOptions& options,
                        const planner::VendorSettings& settings, PlanResult& out);
 
-// Adds the periodic alternative and the thermal and energy checks of the
-// fixed-rate result `real` beside a fixed-rate plan.
+// Adds the periodic alternative beside a fixed-rate plan.
 void AddFixedRateReports(const planner::StageModel& stage, const planner::TorqueEnvelope& envelope,
-                         const planner::FixedRateRequest& request, const ReportOptions& reports,
-                         const planner::SampledTrajectory& real, bool include_trajectory,
+                         const planner::FixedRateRequest& request, bool include_trajectory,
                          PlanResult& out);
 
 }  // namespace shuttle::server

@@ -49,6 +49,11 @@ struct FixedRateGoal {
   double stroke_m = 0.0;       // [m]
   double cycle_hz = 0.0;       // [Hz]
   bool allow_shorter_stroke = false;
+  // The request asked for the profile (its shape or ramp): it then shapes
+  // the settings (a stroke it cannot keep is refused, or shortened). Else
+  // the settings are the servo's own move, and the profile's trajectory is
+  // only reported beside them.
+  bool profile_given = false;
 };
 using PlanGoal =
     std::variant<std::monostate, FixedRateGoal, MaxRateGoal, StrokeForRateGoal, PredictGoal>;

@@ -9,7 +9,12 @@
 //    highest acceleration limit between the followable (feasible) one and
 //    the plan's whose lag does (kind "tracking");
 //  - max rate with a duty: the highest rate that holds it (planner/duty.h);
-//  - fixed rate: the gentlest settings that keep the rate (rate_settings.h);
+//  - fixed rate: the gentlest settings that keep the rate (rate_settings.h)
+//    and lag within kTrackingLimitShare of the tracking limit; where those
+//    lag past it, the fastest settings that stay within it (as for a max
+//    rate) slowed to the rate by their dwell. Refused only when neither
+//    exists, with the highest rate and longest stroke such settings reach;
+//    a profile shapes the settings only when the request asks for one;
 //  - predict: the settings given.
 // Each with its prediction and band, followability, and the thermal check
 // of the cycle the axis runs with them (planner/vendor_cycle.h).
@@ -64,9 +69,7 @@ absl::Status AnswerFixedRate(const AnswerContext& context, const FixedRateGoal& 
 
 // A max-rate goal with a duty: the highest rate that holds it replaces the
 // max-rate plan `plan`'s settings, as the result's and its recommendation.
-// `cycle` gets that rate's cycle as the axis runs it (for the reports).
 absl::Status AnswerDuty(const AnswerContext& context, const Duty& duty,
-                        const planner::ServoPlan& plan, PlanResult& out,
-                        planner::SampledTrajectory& cycle);
+                        const planner::ServoPlan& plan, PlanResult& out);
 
 }  // namespace shuttle::server

@@ -68,7 +68,9 @@ class CellCursor {
 // fixed rate achieved, and the reports' rates and checks.
 void FillFromPlan(const PlanResult& r, bool fixed_rate, bool recommended, SweepPoint& point) {
   if (fixed_rate) {
-    point.stroke_m = r.stroke_m;
+    // The stroke of the settings when there are any, else (paper columns)
+    // the profile's.
+    point.stroke_m = r.recommendation.has_value() ? r.recommendation->stroke_m : r.stroke_m;
     point.stroke_shortfall_m = r.stroke_shortfall_m;
   }
   point.cycle_hz = r.cycle_hz;
@@ -122,7 +124,11 @@ SweepPoint PlanPoint(SweepCell& cell, double stroke_m, uint64_t index, bool fixe
   if (auto* g = std::get_if<FixedRateGoal>(&call.goal)) {
     g->stroke_m = stroke_m;
     point.requested_stroke_m = stroke_m;
-    point.profile = planner::ProfileShapeName(cell.profile);
+    // The profile shapes the point when asked for, and is the paper's
+    // columns; else the settings are the servo's own move.
+    point.profile = g->profile_given || detail == PlanDetail::kPaperOnly
+                        ? planner::ProfileShapeName(cell.profile)
+                        : "vendor_trapezoid";
   } else if (auto* g = std::get_if<MaxRateGoal>(&call.goal)) {
     g->stroke_m = stroke_m;
     point.profile = "vendor_trapezoid";
@@ -224,6 +230,7 @@ absl::Status RunSweep(ServiceContext& context, const SweepCall& call,
       // unless the request asks for the paper's "keep the time, give up
       // stroke" curve.
       goal.allow_shorter_stroke = call.allow_shorter_stroke;
+      goal.profile_given = call.profiles_given;
       cell.call.goal = goal;
     } else {
       cell.call.goal = MaxRateGoal{};

@@ -46,6 +46,9 @@ struct SweepCall {
   std::vector<double> loads_kg;             // [kg]; empty: the stage's load
   std::optional<double> stage_load_kg;      // [kg] the request's stage's own, if it says
   std::vector<planner::ProfileShape> profiles;  // fixed-rate sweeps; one otherwise
+  // The request listed its profiles: they shape each point's settings, as
+  // a Plan's profile does (FixedRateGoal::profile_given).
+  bool profiles_given = false;
   double cycle_hz = 0.0;                    // [Hz] 0: max-rate points
   // Fixed-rate points keep the rate on a shorter stroke rather than be
   // refused as Plan refuses them.

@@ -187,8 +187,10 @@ PlanCall FromWire(const v1::PlanRequest& request, PlanDetail detail) {
       break;
     case v1::PlanRequest::kFixedRate: {
       const v1::FixedRateGoal& g = request.fixed_rate();
-      call.goal = FixedRateGoal{ToShape(g.profile()), g.ramp_fraction(), g.stroke_m(),
-                                g.cycle_hz(), g.allow_shorter_stroke()};
+      call.goal = FixedRateGoal{
+          ToShape(g.profile()), g.ramp_fraction(),         g.stroke_m(),
+          g.cycle_hz(),         g.allow_shorter_stroke(),
+          g.profile() != v1::PROFILE_SHAPE_UNSPECIFIED || g.ramp_fraction() != 0.0};
       break;
     }
     case v1::PlanRequest::GOAL_NOT_SET:

@@ -94,6 +94,7 @@ absl::StatusOr<SweepCall> SweepCallFromWire(const v1::SweepRequest& request,
   for (int shape : request.profiles()) {
     call.profiles.push_back(ToShape(static_cast<v1::ProfileShape>(shape)));
   }
+  call.profiles_given = !call.profiles.empty();
   if (call.profiles.empty() || !call.fixed_rate()) {
     call.profiles.assign(1, ToShape(v1::PROFILE_SHAPE_TRAPEZOIDAL));
   }

@@ -11,3 +11,9 @@ shuttle_add_gtest(server_unit_test unit
   LIBS shuttle_server_core shuttle::hal_virtual shuttle::hal_clearpath GTest::gtest_main)
 target_compile_definitions(server_unit_test PRIVATE SHUTTLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(server_unit_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/support/include)
+
+# Settings for every reachable rate, as a seeded property through the Plan
+# use case: 200 cases here, --cases=N --seed=S by hand (property_main.cc).
+shuttle_add_gtest(server_rate_settings_property_test unit
+  SOURCES rate_settings_property_test.cc ${CMAKE_SOURCE_DIR}/tests/planner/property_main.cc
+  LIBS shuttle_server_core shuttle_planner_test_support)

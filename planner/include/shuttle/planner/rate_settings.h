@@ -9,11 +9,14 @@
 // a = v^2 / (v T - theta). Lowest acceleration is also lowest peak inertial
 // torque. When the envelope cannot follow that command at its top speed, a
 // lower velocity limit with the higher acceleration that keeps T is taken,
-// the highest such limit the envelope follows everywhere (feasible_settings.h);
-// when none is followable the gentlest command stands and the prediction
-// includes the lag. T is then solved so the prediction of the settings as
-// the drive takes them (RoundForDrive) equals the target within
-// kRateTolerance.
+// the highest such limit the envelope follows everywhere (feasible_settings.h,
+// scanned with the envelope's knots, since the followable limits need not be
+// one interval); when none is followable the gentlest command stands and the
+// prediction includes the lag. T is then solved so the prediction of the
+// settings as the drive takes them (RoundForDrive) equals the target within
+// kRateTolerance: over the followable move times alone whenever they reach
+// the rate (a command followed at T is followed at any longer T, where the
+// prediction falls strictly), else over the lagging ones.
 #pragma once
 
 #include <string>
