@@ -40,6 +40,7 @@ add_library(shuttle_server_core STATIC
   plan/plan.cc
   plan/plan_on_axis.cc
   plan/plan_reports.cc
+  plan/assumptions.cc
   plan/rate_out_of_reach.cc
   plan/recommendation.cc
   plan/sweep.cc

@@ -111,6 +111,13 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
                                   : Cell("none"));
     }
     add("why", r.why());
+    // What the answer rests on that nobody gave (issue 25, item 4).
+    std::vector<std::string> assumed;
+    for (const v1::Assumption& a : plan.assumptions()) {
+      assumed.push_back(absl::StrCat(a.name(), " = ", absl::StrFormat("%g", a.value()), " ", a.unit(),
+                                     " (", a.source(), ")"));
+    }
+    if (!assumed.empty()) add("assumed", absl::StrJoin(assumed, "; "));
     if (!details) {
       add("warnings", absl::StrJoin(plan.warnings(), " "));  // each a sentence
       table.AddRow(std::move(row));
@@ -118,17 +125,20 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
     }
   }
   const v1::VendorSettings& vendor = plan.vendor_settings();
+  // Beside the recommendation: the plan's trajectory, named, and each
+  // other rate under a name that says whose it is.
+  add("trajectory", plan.trajectory_name());
   add("branch", EnumLabel(plan.branch()));
   add("mode", EnumLabel(plan.mode()));
-  add("stroke_m", plan.stroke_m());
-  add("cycle_hz", plan.cycle_hz());
-  add("predicted_cycle_hz", plan.predicted_cycle_hz());
+  add("trajectory_stroke_m", plan.stroke_m());
+  add("trajectory_cycle_hz", plan.cycle_hz());
+  add("trajectory_settings_predicted_cycle_hz", plan.predicted_cycle_hz());
   if (plan.has_drive_overhead()) {
     add("predicted_cycle_hz_low", plan.predicted_cycle_hz_low());
     add("predicted_cycle_hz_high", plan.predicted_cycle_hz_high());
     add("per_move_overhead_ms", plan.per_move_overhead_ms());
   }
-  add("peak_rpm", plan.peak_rpm());
+  add("trajectory_peak_rpm", plan.peak_rpm());
   add("distance_counts", vendor.distance_counts());
   add("vel_limit_rpm", vendor.vel_limit_rpm());
   add("acc_limit_rpm_s", vendor.acc_limit_rpm_s());

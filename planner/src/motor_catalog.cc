@@ -39,6 +39,22 @@ absl::Status SetFact(MotorModel& motor, absl::string_view name, int line, absl::
   const std::vector<absl::string_view> kv = absl::StrSplit(body, absl::MaxSplits('=', 1));
   if (kv.size() != 2) return LineError(name, line, "a fact needs 'key = value'");
   const absl::string_view key = absl::StripAsciiWhitespace(kv[0]);
+  if (key == "peak_curve" || key == "rated_curve") {
+    const absl::string_view text = absl::StripAsciiWhitespace(kv[1]);
+    CurveSource source;
+    if (text == "measured") {
+      source = CurveSource::kMeasured;
+    } else if (text == "datasheet") {
+      source = CurveSource::kDatasheet;
+    } else if (text == "estimate") {
+      source = CurveSource::kEstimate;
+    } else {
+      return LineError(name, line,
+                       absl::StrCat(key, " = '", text, "': give measured, datasheet or estimate"));
+    }
+    (key == "peak_curve" ? motor.peak_source : motor.rated_source) = source;
+    return absl::OkStatus();
+  }
   SHUTTLE_ASSIGN_OR_RETURN(const double value, ParseNumber(name, line, kv[1]));
   if (key == "rotor_inertia_kg_m2") {
     motor.rotor_inertia_kg_m2 = value;

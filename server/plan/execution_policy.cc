@@ -3,6 +3,7 @@
 
 #include <utility>
 
+#include "absl/strings/str_cat.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/server/plan/plan.h"
@@ -22,6 +23,7 @@ absl::Status KeepClearOfAxisLimit(const AxisEntry& axis, ReportOptions& reports)
                               "must be in (0, 1e9]");
   }
   reports.tracking_limit_counts = limit_counts;
+  reports.tracking_limit_source = absl::StrCat("axis '", axis.name, "'");
   return absl::OkStatus();
 }
 

@@ -5,10 +5,12 @@
 #include <variant>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "shuttle/base/field_error.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/planner/max_trajectory.h"
 #include "shuttle/planner/units.h"
+#include "shuttle/server/plan/assumptions.h"
 #include "shuttle/server/plan/plan_reports.h"
 #include "shuttle/server/plan/recommendation.h"
 #include "shuttle/server/wire/wire_paths.h"
@@ -29,6 +31,11 @@ void SampleMaxTrajectory(const planner::StageModel& stage, const planner::Torque
 
 void TakeServoPlan(const planner::ServoPlan& plan, PlanResult& out) {
   out.branch = PlanBranch::kMaxTrajectory;
+  out.trajectory_name = absl::StrFormat(
+      "the max trajectory at %.4g m and %.4g Hz (the paper's method, without the drive's "
+      "per-move overhead); vendor_settings are its settings, the recommendation what is "
+      "programmed",
+      plan.stroke_m, plan.cycle_hz);
   out.branch_reason = plan.reaches_speed_cap
                           ? "the max trajectory reaches the motor's speed limit"
                           : "the max trajectory accelerates on the envelope for a quarter period";
@@ -97,8 +104,8 @@ absl::Status PlanStrokeForRateGoal(const planner::StageModel& stage, const Prepa
   TakeServoPlan(*plan, out);
   SampleMaxTrajectory(stage, *prepared.envelope, options, call, plan->cycle_hz, out);
   if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kAnswer) {
-    out.recommendation =
-        RecommendServoPlan({stage, *prepared.envelope, options, prepared.reports}, *plan);
+    out.recommendation = RecommendStrokeForRate(
+        {stage, *prepared.envelope, options, prepared.reports}, *plan, goal.cycle_hz);
   }
   if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports) {
     AddServoReports(stage, *prepared.envelope, {}, options, plan->stroke_m,
@@ -124,6 +131,7 @@ absl::Status PlanPredictGoal(const planner::StageModel& stage, const PreparedPla
   }
   out.branch = PlanBranch::kVendorPrediction;
   out.branch_reason = p->binding.detail;
+  out.trajectory_name = "the settings given, as the motor runs them";
   out.stroke_m = planner::CountsToStroke(stage, vs.distance_counts);
   out.cycle_hz = p->predicted_cycle_hz;
   out.peak_rpm = p->peak_speed_rpm;
@@ -168,6 +176,11 @@ absl::Status PlanFixedRateGoal(const planner::StageModel& stage, const PreparedP
   out.branch = plan->branch == planner::Branch::kRealTorque ? PlanBranch::kRealTorque
                                                             : PlanBranch::kMaxToReal;
   out.branch_reason = plan->branch_reason;
+  out.trajectory_name = absl::StrFormat(
+      "the %s profile at %g Hz (the paper's method)%s", planner::ProfileShapeName(goal.shape),
+      goal.cycle_hz,
+      goal.profile_given ? ", which shapes the settings"
+                         : ", reported beside the settings, not what is programmed");
   out.stroke_m = plan->achieved_stroke_m;
   out.cycle_hz = goal.cycle_hz;
   out.peak_rpm = plan->peak_rpm;
@@ -268,6 +281,7 @@ absl::StatusOr<PlanResult> RunPlan(const planner::StageModel& stage, const Prepa
                                program->prediction, out);
     }
   }
+  out.assumptions = PlanAssumptions(stage, prepared.options, prepared.reports);
   EndSentences(out);
   return out;
 }
@@ -302,6 +316,7 @@ absl::StatusOr<ReportOptions> ReportOptionsFor(const ReportRequest& request,
   if (request.tracking_limit_counts.has_value()) {
     r.tracking_limit_counts = *request.tracking_limit_counts;
     r.tracking_limit_from_request = true;
+    r.tracking_limit_source = "request";
     if (!(r.tracking_limit_counts > 0.0 && r.tracking_limit_counts <= kMaxTrackingLimitCounts)) {
       return base::InvalidField("options.tracking_limit_counts", r.tracking_limit_counts,
                                 "must be in (0, 1e9]");

@@ -67,6 +67,9 @@ struct ReportOptions {
   // lag within (recommendation.h), > 0.
   double tracking_limit_counts = planner::kDefaultTrackingLimitCounts;
   bool tracking_limit_from_request = false;  // else an axis may set its own
+  // Where tracking_limit_counts came from: "request", "axis 'NAME'", or
+  // empty for the planner's default (then a Plan lists it as assumed).
+  std::string tracking_limit_source;
   // Where the thermal time constant and the motor constant came from:
   // "request", "motor catalogue (<motor>)", or a placeholder said as such.
   std::string thermal_source;
@@ -128,6 +131,15 @@ struct PredictedSettings {
   std::string timing_source;  // "request", "request (per_move_overhead_ms)", "defaults"
 };
 
+// A value a Plan rests on that neither the request nor the stage it named
+// gave (issue 25, item 4): a placeholder, a default, an estimate.
+struct Assumption {
+  std::string name;    // the field it stands for, e.g. "stage.viscous_damping_n_m_s_per_rad"
+  double value = 0.0;  // in `unit`
+  std::string unit;
+  std::string source;  // where the value came from, and what to set to replace it
+};
+
 // The one answer a Plan leads with: what to program.
 struct Recommendation {
   planner::VendorSettings settings;     // rounded as the drive takes them
@@ -172,6 +184,10 @@ struct FixedRateFigures {
 struct PlanResult {
   PlanBranch branch = PlanBranch::kMaxTrajectory;
   std::string branch_reason;
+  // What stroke_m, cycle_hz, peak_rpm, binding and the trajectory describe
+  // (the recommendation is what is programmed).
+  std::string trajectory_name;
+  std::vector<Assumption> assumptions;  // in the order they matter most
   planner::PlannerMode mode = planner::PlannerMode::kPaper;
   double effective_inertia_kg_m2 = 0.0;  // [kg m^2]
   double stroke_m = 0.0;                 // [m] achieved (fixed rate) or planned

@@ -233,6 +233,27 @@ Recommendation RecommendServoPlan(const AnswerContext& c, const planner::ServoPl
   return MakeRecommendation(c, r.settings, r.prediction, r.kind, r.binding, r.why);
 }
 
+Recommendation RecommendStrokeForRate(const AnswerContext& c, const planner::ServoPlan& plan,
+                                      double cycle_hz) {
+  const double longest_m = ReachableMaxStrokeM(c, cycle_hz);
+  if (longest_m > 0.0) {
+    absl::StatusOr<ReachableSettings> fastest = ReachableMaxAt(c, longest_m);
+    if (fastest.ok()) {
+      if (std::optional<planner::RateSettings> kept = SlowedToRate(c, *fastest, cycle_hz)) {
+        return MakeRecommendation(
+            c, kept->settings, kept->prediction, RecommendationKind::kTargetRate, fastest->binding,
+            absl::StrFormat("the longest stroke whose settings keep %g Hz: %.4g m, against the "
+                            "max trajectory's %.4g m, which leaves no time for the drive's "
+                            "per-move overhead and the dwell; %s",
+                            cycle_hz,
+                            planner::CountsToStroke(c.stage, kept->settings.distance_counts),
+                            plan.stroke_m, fastest->why));
+      }
+    }
+  }
+  return RecommendServoPlan(c, plan);
+}
+
 // A fixed rate: refused when no settings worth programming keep it at the
 // stroke (or, when the request asks for a profile, the profile cannot keep
 // it, unless the stroke may shrink), else the gentlest settings that keep it.

@@ -8,6 +8,7 @@
 //    kTrackingLimitShare of the axis's tracking limit; otherwise the
 //    highest acceleration limit between the followable (feasible) one and
 //    the plan's whose lag does (kind "tracking");
+//  - stroke for rate: the longest stroke whose settings keep the rate;
 //  - max rate with a duty: the highest rate that holds it (planner/duty.h);
 //  - fixed rate: the gentlest settings that keep the rate (rate_settings.h)
 //    and lag within kTrackingLimitShare of the tracking limit; where those
@@ -58,6 +59,14 @@ Recommendation MakeRecommendation(const AnswerContext& context,
 // The recommendation beside a max-rate or stroke-for-rate plan whose
 // settings are `plan.vendor_settings` (see the header comment).
 Recommendation RecommendServoPlan(const AnswerContext& context, const planner::ServoPlan& plan);
+
+// The recommendation beside a stroke-for-rate plan `plan` at `cycle_hz`
+// [Hz]: the longest stroke whose settings worth programming keep the rate
+// (the max trajectory's stroke is longer: it has no per-move overhead),
+// those settings slowed to the rate by their dwell; the max trajectory's
+// recommendation when none does.
+Recommendation RecommendStrokeForRate(const AnswerContext& context, const planner::ServoPlan& plan,
+                                      double cycle_hz);
 
 // A fixed-rate goal's answer on `request`'s plan `plan`: refused with
 // RateOutOfReachError when the motor cannot keep the rate at the stroke and

@@ -149,8 +149,14 @@ MotionService::Unary* MotionService::Plan(Call* call, const Bytes* request, Byte
                                  PlanOptionsFromWire(plan.options(), stage.motor));
         if (axis.has_value()) SHUTTLE_RETURN_IF_ERROR(ApplyPlanAxis(*axis, options));
         SHUTTLE_ASSIGN_OR_RETURN(
-            const PlanResult result,
+            PlanResult result,
             RunPlan(stage, PreparePlan(stage, options), FromWire(plan, PlanDetail::kFull)));
+        if (!axis.has_value()) {
+          // A custom stage's unstated values first: they shape every figure.
+          std::vector<Assumption> assumed = CustomStageAssumptions(plan.stage(), stage);
+          assumed.insert(assumed.end(), result.assumptions.begin(), result.assumptions.end());
+          result.assumptions = std::move(assumed);
+        }
         ToWire(result, out);
         if (axis.has_value()) ToWire(*axis, *out.mutable_axis());
         return absl::OkStatus();

@@ -107,6 +107,8 @@ absl::StatusOr<planner::StageModel> ResolveStageOver(const v1::StageModel& wire,
   if (!m.peak().empty() || !m.rated().empty()) stage.motor.name = "inline";
   CopyCurve(m.peak(), stage.motor.peak);
   CopyCurve(m.rated(), stage.motor.rated);
+  if (!m.peak().empty()) stage.motor.peak_source = planner::CurveSource::kRequest;
+  if (!m.rated().empty()) stage.motor.rated_source = planner::CurveSource::kRequest;
   if (m.has_rotor_inertia_kg_m2()) stage.motor.rotor_inertia_kg_m2 = m.rotor_inertia_kg_m2();
   if (m.has_max_speed_rpm()) stage.motor.max_speed_rpm = m.max_speed_rpm();
   if (m.has_encoder_counts_per_rev()) stage.motor.encoder_counts_per_rev = m.encoder_counts_per_rev();
@@ -135,6 +137,45 @@ absl::StatusOr<planner::StageModel> ResolveStageOver(const v1::StageModel& wire,
   if (wire.has_coulomb_torque_n_m()) stage.measured_coulomb_n_m = wire.coulomb_torque_n_m();
   SHUTTLE_RETURN_IF_ERROR(FromRequest(stage.Validate(), {{"", "stage"}}));
   return stage;
+}
+
+std::vector<Assumption> CustomStageAssumptions(const v1::StageModel& wire,
+                                               const planner::StageModel& stage) {
+  const v1::Motor& m = wire.motor();
+  const v1::BallScrew& screw = wire.screw();
+  const bool custom =
+      !m.catalog_name().empty() || !m.peak().empty() || !m.rated().empty() ||
+      m.has_rotor_inertia_kg_m2() || m.has_max_speed_rpm() || m.has_encoder_counts_per_rev() ||
+      screw.has_diameter_m() || screw.has_length_m() || screw.has_density_kg_m3() ||
+      screw.has_inertia_kg_m2() || screw.has_lead_m() || screw.has_efficiency() ||
+      wire.has_coupling_inertia_kg_m2() || wire.has_platform_mass_kg() || wire.has_load_kg() ||
+      wire.has_rail_friction_coefficient() || wire.has_viscous_damping_n_m_s_per_rad() ||
+      wire.has_gravity_m_s2() || wire.has_torque_floor_n_m() || wire.has_travel_m() ||
+      wire.has_effective_inertia_kg_m2() || wire.has_coulomb_torque_n_m();
+  std::vector<Assumption> out;
+  if (!custom) return out;
+  const std::string source =
+      absl::StrCat("stage '", stage.name, "' default: the request's stage did not give it");
+  const auto unless_given = [&](bool given, const char* name, double value, const char* unit) {
+    if (!given) out.push_back({name, value, unit, source});
+  };
+  unless_given(wire.has_viscous_damping_n_m_s_per_rad(), "stage.viscous_damping_n_m_s_per_rad",
+               stage.viscous_damping_n_m_s_per_rad, "N m s/rad");
+  unless_given(screw.has_efficiency(), "stage.screw.efficiency", stage.screw.efficiency,
+               "fraction");
+  // A measured coulomb torque replaces the rail friction model.
+  unless_given(wire.has_rail_friction_coefficient() || wire.has_coulomb_torque_n_m(),
+               "stage.rail_friction_coefficient", stage.rail_friction_coefficient, "fraction");
+  unless_given(wire.has_torque_floor_n_m(), "stage.torque_floor_n_m", stage.torque_floor_n_m,
+               "N m");
+  // A measured effective inertia replaces the geometry's.
+  if (!wire.has_effective_inertia_kg_m2()) {
+    unless_given(wire.has_coupling_inertia_kg_m2(), "stage.coupling_inertia_kg_m2",
+                 stage.coupling_inertia_kg_m2, "kg m^2");
+    unless_given(wire.has_platform_mass_kg(), "stage.platform_mass_kg", stage.platform_mass_kg,
+                 "kg");
+  }
+  return out;
 }
 
 absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire) {
@@ -167,6 +208,8 @@ v1::StageModel ToWire(const planner::StageModel& stage) {
   m->set_max_speed_rpm(stage.motor.max_speed_rpm);
   m->set_encoder_counts_per_rev(stage.motor.encoder_counts_per_rev);
   m->set_notes(stage.motor.notes);
+  m->set_peak_curve_source(ToWire(stage.motor.peak_source));
+  m->set_rated_curve_source(ToWire(stage.motor.rated_source));
   v1::BallScrew* s = w.mutable_screw();
   s->set_diameter_m(stage.screw.diameter_m);
   s->set_length_m(stage.screw.length_m);
@@ -242,6 +285,22 @@ v1::Branch ToWire(planner::Branch branch) {
       return v1::BRANCH_MAX_TO_REAL;
   }
   return v1::BRANCH_UNSPECIFIED;
+}
+
+v1::CurveSource ToWire(planner::CurveSource source) {
+  switch (source) {
+    case planner::CurveSource::kUnstated:
+      return v1::CURVE_SOURCE_UNSPECIFIED;
+    case planner::CurveSource::kMeasured:
+      return v1::CURVE_SOURCE_MEASURED;
+    case planner::CurveSource::kDatasheet:
+      return v1::CURVE_SOURCE_DATASHEET;
+    case planner::CurveSource::kEstimate:
+      return v1::CURVE_SOURCE_ESTIMATE;
+    case planner::CurveSource::kRequest:
+      return v1::CURVE_SOURCE_REQUEST;
+  }
+  return v1::CURVE_SOURCE_UNSPECIFIED;
 }
 
 v1::PlannerMode ToWire(planner::PlannerMode mode) {

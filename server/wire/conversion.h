@@ -15,6 +15,7 @@
 #include "shuttle/server/motion/execution_types.h"
 #include "shuttle/server/motion/record_policy.h"
 #include "shuttle/server/motion/stop_conditions.h"
+#include "shuttle/server/plan/plan_types.h"
 #include "shuttle/hal/axis.h"
 #include "shuttle/planner/binding.h"
 #include "shuttle/planner/full_planner.h"
@@ -40,6 +41,13 @@ absl::StatusOr<planner::StageModel> ResolveStageOver(const v1::StageModel& wire,
                                                      const Catalog& catalog,
                                                      const planner::StageModel& base);
 
+// The values a request's custom stage (one that sets any field over its
+// base) leaves to its base stage `stage.name` among those the answers are
+// sensitive to: damping, screw efficiency, rail friction, torque floor,
+// coupling inertia, platform mass. Empty for a stage the request only names.
+std::vector<Assumption> CustomStageAssumptions(const v1::StageModel& wire,
+                                               const planner::StageModel& stage);
+
 // The planner options of a request; validated.
 absl::StatusOr<planner::ServoOptions> ToServoOptions(const v1::PlanOptions& wire);
 
@@ -51,6 +59,7 @@ v1::VendorSettings ToWire(const planner::VendorSettings& settings);
 v1::Limit ToWire(planner::Limit limit);
 v1::Branch ToWire(planner::Branch branch);
 v1::PlannerMode ToWire(planner::PlannerMode mode);
+v1::CurveSource ToWire(planner::CurveSource source);
 v1::AxisState ToWire(hal::AxisState state);
 // A telemetry sample; its alert bits are the wire's AlertBit values.
 v1::TelemetrySample ToWire(const hal::AxisSample& sample);

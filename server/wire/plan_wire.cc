@@ -245,6 +245,14 @@ void ToWire(const PlanResult& r, v1::PlanResponse& out) {
   out.set_effective_inertia_kg_m2(r.effective_inertia_kg_m2);
   out.set_branch(BranchToWire(r.branch));
   out.set_branch_reason(r.branch_reason);
+  out.set_trajectory_name(r.trajectory_name);
+  for (const Assumption& a : r.assumptions) {
+    v1::Assumption* w = out.add_assumptions();
+    w->set_name(a.name);
+    w->set_value(a.value);
+    w->set_unit(a.unit);
+    w->set_source(a.source);
+  }
   out.set_stroke_m(r.stroke_m);
   out.set_cycle_hz(r.cycle_hz);
   out.set_peak_rpm(r.peak_rpm);

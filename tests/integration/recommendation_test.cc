@@ -4,6 +4,7 @@
 // motor cannot reach refused OUT_OF_RANGE with what it can reach; the
 // paper's shorter stroke only when asked; a recommendation on every plan;
 // a continuous duty.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_format.h"
+#include "google/protobuf/util/json_util.h"
 #include "google/rpc/error_details.pb.h"
 #include "gtest/gtest.h"
 #include "server_process.h"
@@ -334,6 +337,166 @@ TEST(SweepAgreesWithPlan, AFixedRatePointIsRefusedAsPlanRefusesIt) {
               at_most.c_str(), shortfall_m);
   EXPECT_GT(shortfall_m, 0.01);
   EXPECT_LT(shortfall_m, 0.08);
+}
+
+// The CLI's --json plan as the response it prints (a real JSON parse, the
+// proto's own), failing the test when it is not one.
+v1::PlanResponse ParsePlanJson(const std::string& json) {
+  v1::PlanResponse plan;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  const auto status = google::protobuf::util::JsonStringToMessage(json, &plan, options);
+  EXPECT_TRUE(status.ok()) << status.ToString() << " in " << json;
+  return plan;
+}
+
+// Settings for every reachable rate (issue 25, item 1), through the CLI: the
+// reference stage's 2.6 Hz at 4 cm (refused before: "the trapezoidal profile
+// peaks at 3328 rpm") gets settings, and the virtual stage (its own drive
+// and servo) runs them within 3 % of 2.6 Hz. Past the max-rate answer, the
+// refusal states that answer's rate as its one max at the stroke.
+TEST(AnswersAgree, AReachableRateGetsSettingsThatRunAtIt) {
+  ServerProcess server({"--clock", "accelerated"});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  int code = -1;
+  const std::string json = RunCommand(cli + " plan --stroke 4cm --rate 2.6hz --json", &code);
+  ASSERT_EQ(code, 0) << json;
+  const v1::PlanResponse plan = ParsePlanJson(json);
+  const v1::Recommendation& r = plan.recommendation();
+  EXPECT_NEAR(r.predicted_cycle_hz() / 2.6, 1.0, 0.005);
+  EXPECT_EQ(r.vendor_settings().distance_counts(), 51200);
+  const std::string run = RunCommand(
+      cli + " --json execute --stroke 4cm --rate 2.6hz --cycles 30 2>&1", &code);
+  ASSERT_EQ(code, 0) << run;
+  const double measured_hz = std::stod(JsonValue(run, "measured_cycle_hz"));
+  std::printf("2.6 Hz at 4 cm: %g rpm, %g rpm/s, %g ms dwell, predicted %.4f Hz, measured %.4f "
+              "Hz on the virtual stage\n",
+              r.vendor_settings().vel_limit_rpm(), r.vendor_settings().acc_limit_rpm_s(),
+              r.vendor_settings().dwell_ms(), r.predicted_cycle_hz(), measured_hz);
+  EXPECT_NEAR(measured_hz / 2.6, 1.0, 0.03);
+
+  const v1::PlanResponse max =
+      ParsePlanJson(RunCommand(cli + " plan --stroke 4cm --json", &code));
+  ASSERT_EQ(code, 0);
+  const std::string refusal = RunCommand(cli + " plan --stroke 4cm --rate 2.7hz 2>&1", &code);
+  EXPECT_NE(code, 0) << refusal;
+  const std::string at_most =
+      absl::StrFormat("at most %.4g Hz at that stroke", max.recommendation().predicted_cycle_hz());
+  EXPECT_NE(refusal.find(at_most), std::string::npos) << at_most << " in " << refusal;
+}
+
+// One number per quantity (issue 25, items 2 and 3), through the CLI's
+// --json for every goal: the thermal report is the recommendation's own
+// figures (the cycle the recommended settings run), the sentences quote
+// those same figures, every why and warning ends with a full stop, the
+// top-level trajectory is named, and a profile nobody asked for warns of
+// nothing.
+TEST(AnswersAgree, EveryGoalsJsonGivesOneValuePerQuantity) {
+  ServerProcess server({"--clock", "accelerated"});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  const std::vector<std::string> goals = {
+      "plan --stroke 4cm",
+      "plan --stroke 4cm --tracking-limit 1500",
+      "plan --stroke 4cm --duty continuous",
+      "plan --stroke 4cm --rate 2hz",
+      "plan --stroke 4cm --rate 2.6hz",
+      "plan --stroke 8cm --rate 2hz --allow-shorter-stroke",
+      "plan --stroke 4cm --rate 2hz --profile trapezoidal",
+      "plan --rate 6hz",
+      "plan --predict --counts 51200 --vel-limit 3000rpm --acc-limit 299880rpm/s --dwell 1ms",
+  };
+  for (const std::string& goal : goals) {
+    SCOPED_TRACE(goal);
+    int code = -1;
+    const std::string json = RunCommand(cli + " " + goal + " --json --omit-trajectory", &code);
+    ASSERT_EQ(code, 0) << json;
+    const v1::PlanResponse plan = ParsePlanJson(json);
+    ASSERT_TRUE(plan.has_recommendation());
+    const v1::Recommendation& r = plan.recommendation();
+    EXPECT_FALSE(plan.trajectory_name().empty());
+    EXPECT_EQ(r.why().back(), '.') << r.why();
+    for (const std::string& w : plan.warnings()) EXPECT_EQ(w.back(), '.') << w;
+    ASSERT_TRUE(plan.has_thermal());
+    EXPECT_EQ(plan.thermal().continuous(), r.thermal_continuous());
+    if (!r.thermal_continuous()) {
+      EXPECT_DOUBLE_EQ(plan.thermal().time_allowed_s(), r.thermal_time_allowed_s());
+      const std::string seconds =
+          absl::StrFormat("about %.0f s from cold", r.thermal_time_allowed_s());
+      EXPECT_NE(r.why().find(seconds), std::string::npos) << seconds << " in " << r.why();
+      for (const std::string& w : plan.warnings()) {
+        if (w.rfind("thermal:", 0) == 0) {
+          EXPECT_NE(w.find(absl::StrFormat("about %.0f s from cold", r.thermal_time_allowed_s())),
+                    std::string::npos)
+              << w;
+        }
+      }
+    }
+    if (goal.find("--profile") == std::string::npos) {
+      for (const std::string& w : plan.warnings()) {
+        EXPECT_EQ(w.find("periodic"), std::string::npos) << "a profile nobody asked for: " << w;
+      }
+    }
+    // What is programmed is the recommendation: the predicted rate beside
+    // the settings at the top is theirs, or the trajectory says whose.
+    if (r.vendor_settings().SerializeAsString() != plan.vendor_settings().SerializeAsString()) {
+      const std::string& name = plan.trajectory_name();
+      EXPECT_TRUE(name.find("not what is programmed") != std::string::npos ||
+                  name.find("the recommendation what is programmed") != std::string::npos)
+          << name;
+    }
+  }
+}
+
+// Assumptions in sight (issue 25, item 4), through the CLI: the reference
+// plan lists the motor's estimated curves, the thermal placeholder, the
+// default tracking limit and drive timing; a custom stage (--lead 10mm)
+// lists the mechanical values it inherits; a plan for the axis takes the
+// axis's tracking limit and timing, so those are not assumed. The text
+// output prints them under the recommendation.
+TEST(AnswersAgree, EveryPlanListsWhatItAssumed) {
+  ServerProcess server({"--clock", "accelerated"});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  const auto assumed = [&](const std::string& args) {
+    int code = -1;
+    const std::string json = RunCommand(cli + " " + args + " --json --omit-trajectory", &code);
+    EXPECT_EQ(code, 0) << json;
+    std::vector<std::string> names;
+    const v1::PlanResponse plan = ParsePlanJson(json);
+    for (const v1::Assumption& a : plan.assumptions()) {
+      EXPECT_FALSE(a.source().empty()) << a.name();
+      names.push_back(a.name());
+    }
+    return names;
+  };
+  const auto has = [](const std::vector<std::string>& names, const std::string& name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+  };
+  const std::vector<std::string> reference = assumed("plan --stroke 4cm --rate 2hz");
+  for (const char* name : {"stage.motor.peak", "stage.motor.rated",
+                           "options.thermal_time_constant_s", "options.tracking_limit_counts",
+                           "options.ras_delay_ms"}) {
+    EXPECT_TRUE(has(reference, name)) << name;
+  }
+  EXPECT_FALSE(has(reference, "stage.viscous_damping_n_m_s_per_rad"));
+  const std::vector<std::string> custom = assumed("plan --stroke 4cm --rate 2hz --lead 10mm");
+  EXPECT_TRUE(has(custom, "stage.viscous_damping_n_m_s_per_rad"));
+  EXPECT_TRUE(has(custom, "stage.screw.efficiency"));
+  const std::vector<std::string> axis = assumed("plan --axis axis0 --stroke 4cm --rate 2hz");
+  EXPECT_FALSE(has(axis, "options.tracking_limit_counts"));
+  EXPECT_FALSE(has(axis, "options.ras_delay_ms"));
+  int code = -1;
+  const std::string text = RunCommand(cli + " plan --stroke 4cm --rate 2hz --lead 10mm", &code);
+  ASSERT_EQ(code, 0) << text;
+  EXPECT_NE(text.find("stage.viscous_damping_n_m_s_per_rad = 0.01 N m s/rad (stage 'reference' "
+                      "default"),
+            std::string::npos)
+      << text;
+  std::printf("assumed by a plan on the reference stage: %zu values; on a custom stage: %zu; "
+              "for the axis: %zu\n",
+              reference.size(), custom.size(), axis.size());
 }
 
 TEST_F(RecommendationTest, AContinuousDutyHoldsAndAFasterRateDoesNot) {

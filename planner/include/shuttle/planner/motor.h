@@ -44,8 +44,14 @@ struct TorqueSpeedCurve {
   absl::Status Validate(const std::string& field) const;
 };
 
+// Where a curve comes from: a motor file's '#@ peak_curve = ...' and
+// '#@ rated_curve = ...' facts (measured, datasheet, estimate), or a request.
+enum class CurveSource { kUnstated, kMeasured, kDatasheet, kEstimate, kRequest };
+
 struct MotorModel {
   std::string name;                      // catalogue name, e.g. "teknic-clearpath-schp-3426"
+  CurveSource peak_source = CurveSource::kUnstated;
+  CurveSource rated_source = CurveSource::kUnstated;
   std::string notes;                     // provenance and caveats, kept with the data
   TorqueSpeedCurve peak;                 // required
   TorqueSpeedCurve rated;                // optional: empty when the maker gives none
