@@ -96,3 +96,18 @@ if(SHUTTLE_NODE_TESTS)
     WORKING_DIRECTORY ${shuttle_node_dir})
   set_tests_properties(client_node_real_server_test PROPERTIES LABELS node TIMEOUT 300)
 endif()
+
+# Clients agree (issue 25, item 6): one shared table of Plan cases
+# (tests/cases/plan_cases.json), run by the CLI, the Python client and the
+# Node client (when there is a host node) against one shuttled.
+set(shuttle_agree_node "")
+if(SHUTTLE_NODE_TESTS)
+  set(shuttle_agree_node ${SHUTTLE_NODE})
+endif()
+add_test(NAME clients_agree
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/with_server.sh $<TARGET_FILE:shuttled>
+          --clock accelerated -- ${SHUTTLE_PYTHON} ${CMAKE_SOURCE_DIR}/tests/integration/clients_agree.py
+          --cli $<TARGET_FILE:shuttlectl> --node "${shuttle_agree_node}"
+          ${CMAKE_SOURCE_DIR}/tests/cases/plan_cases.json)
+set_tests_properties(clients_agree PROPERTIES LABELS python TIMEOUT 300
+  ENVIRONMENT "SHUTTLE_PY_STUBS=${SHUTTLE_PY_STUBS_DIR}")

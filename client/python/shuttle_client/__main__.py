@@ -125,7 +125,9 @@ def _parser():
         _add_common(kind)
         kind.add_argument("--stroke", required=True, help="one-way stroke, e.g. 4cm or 0.04m")
         kind.add_argument("--rate", default="max", help="cycle rate, e.g. 2hz, or max")
-        kind.add_argument("--profile", default="trapezoidal", help="fixed-rate profile")
+        kind.add_argument("--profile", default=None,
+                          help="fixed-rate profile the settings follow (default: the servo's own "
+                               "move, with the trapezoidal profile drawn beside it)")
         kind.add_argument("--allow-shorter-stroke", action="store_true",
                           help="a fixed --rate the motor cannot reach at --stroke: keep the "
                                "rate on a shorter stroke (the shortfall is printed) instead "

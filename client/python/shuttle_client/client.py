@@ -252,7 +252,8 @@ def plan_request(*, stroke_m=None, cycle_hz=None, profile=None, ramp_fraction=0.
     elif stroke_m is not None and cycle_hz is not None:
         request.fixed_rate.stroke_m = float(stroke_m)
         request.fixed_rate.cycle_hz = float(cycle_hz)
-        request.fixed_rate.profile = _choice(_PROFILES, profile or "trapezoidal", "profile")
+        if profile is not None:  # else the servo's own move, as shuttlectl plans it
+            request.fixed_rate.profile = _choice(_PROFILES, profile, "profile")
         request.fixed_rate.ramp_fraction = float(ramp_fraction)
         request.fixed_rate.allow_shorter_stroke = bool(allow_shorter_stroke)
     elif stroke_m is not None:
@@ -365,9 +366,12 @@ class ShuttleClient:
         trajectory unless omit_trajectory."""
         return self.plan(plan_request(stroke_m=stroke_m, duty=duty, **options))
 
-    def plan_fixed_rate(self, stroke_m, cycle_hz, profile="trapezoidal",
+    def plan_fixed_rate(self, stroke_m, cycle_hz, profile=None,
                         allow_shorter_stroke=False, **options):
-        """The full planner at a fixed cycle rate [Hz] and desired stroke [m].
+        """Settings that keep a fixed cycle rate [Hz] at a stroke [m]: the
+        servo's own move, as shuttlectl plans it; `profile` ("trapezoidal",
+        ...) only when the settings should follow that profile (a stroke it
+        cannot keep at the rate is then refused too).
         A rate the motor cannot reach at that stroke raises ShuttleError
         (OUT_OF_RANGE, its `out_of_reach` the limits), unless
         allow_shorter_stroke: then the rate is kept on a shorter stroke and

@@ -181,8 +181,10 @@ class RecommendationTest(unittest.TestCase):
         max_rate_kinds = (plan_pb2.RECOMMENDATION_KIND_MAX_RATE,
                           plan_pb2.RECOMMENDATION_KIND_TRACKING)
         self.assert_recommends(CLIENT.plan_max_rate(0.04, omit_trajectory=True), max_rate_kinds)
-        self.assert_recommends(CLIENT.plan_stroke_for_rate(2.0, omit_trajectory=True),
-                               max_rate_kinds)
+        # The longest stroke whose settings keep the rate: they keep it.
+        longest = self.assert_recommends(CLIENT.plan_stroke_for_rate(2.0, omit_trajectory=True),
+                                         plan_pb2.RECOMMENDATION_KIND_TARGET_RATE)
+        self.assertAlmostEqual(longest.predicted_cycle_hz / 2.0, 1.0, delta=0.005)
         fixed = CLIENT.plan_fixed_rate(0.04, 2.0, omit_trajectory=True)
         r = self.assert_recommends(fixed, plan_pb2.RECOMMENDATION_KIND_TARGET_RATE)
         self.assertAlmostEqual(r.predicted_cycle_hz / 2.0, 1.0, delta=0.005)
