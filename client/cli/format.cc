@@ -154,8 +154,8 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
     add("max_trajectory_stroke_m", plan.max_trajectory_stroke_m());
     add("end_position_drift_m", plan.end_position_drift_m());
     add("end_velocity_drift_m_s", plan.end_velocity_drift_m_s());
-    add("peak_motor_torque_n_m", plan.peak_motor_torque_n_m());
-    add("rms_motor_torque_n_m", plan.rms_motor_torque_n_m());
+    add("trajectory_peak_motor_torque_n_m", plan.peak_motor_torque_n_m());
+    add("trajectory_rms_motor_torque_n_m", plan.rms_motor_torque_n_m());
     add("capped_nodes", plan.capped_nodes());
   }
   if (plan.branch() == v1::BRANCH_VENDOR_PREDICTION || plan.move_time_s() != 0.0) {
@@ -198,7 +198,8 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
   }
   if (plan.has_thermal()) {
     const v1::Thermal& t = plan.thermal();
-    add("rms_torque_n_m", t.rms_torque_n_m());
+    // Of the cycle the recommended settings run (the recommendation's own).
+    add("settings_rms_torque_n_m", t.rms_torque_n_m());
     add("rated_torque_n_m", t.rated_torque_n_m());
     add("thermal_load", t.thermal_load());
     add("thermal_continuous", t.continuous());

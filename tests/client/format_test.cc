@@ -117,13 +117,14 @@ TEST(JsonString, Escapes) { EXPECT_EQ(JsonString("a\"b\\c\nd\x01"), "\"a\\\"b\\\
 
 TEST(PlanTable, FieldsPerBranch) {
   Table table = PlanTable(MaxRatePlan());
-  EXPECT_GE(table.ColumnIndex("cycle_hz"), 0);
+  EXPECT_GE(table.ColumnIndex("trajectory"), 0);  // what the trajectory_* columns describe
+  EXPECT_GE(table.ColumnIndex("trajectory_cycle_hz"), 0);
   EXPECT_GE(table.ColumnIndex("distance_counts"), 0);
-  EXPECT_LT(table.ColumnIndex("rms_motor_torque_n_m"), 0);  // fixed rate only
+  EXPECT_LT(table.ColumnIndex("trajectory_rms_motor_torque_n_m"), 0);  // fixed rate only
   v1::PlanResponse fixed = MaxRatePlan();
   fixed.set_branch(v1::BRANCH_MAX_TO_REAL);
   table = PlanTable(fixed);
-  EXPECT_GE(table.ColumnIndex("rms_motor_torque_n_m"), 0);
+  EXPECT_GE(table.ColumnIndex("trajectory_rms_motor_torque_n_m"), 0);
   EXPECT_GE(table.ColumnIndex("end_position_drift_m"), 0);
 }
 

@@ -17,6 +17,7 @@
 #include "google/rpc/error_details.pb.h"
 #include "gtest/gtest.h"
 #include "server_process.h"
+#include "shuttle/testing/readme_figures.h"
 #include "shared_server_test.h"
 
 namespace shuttle::testing {
@@ -447,6 +448,51 @@ TEST(AnswersAgree, EveryGoalsJsonGivesOneValuePerQuantity) {
           << name;
     }
   }
+}
+
+// The README's answers (its "What to program" table) are the server's, at
+// the precision printed (issue 25, item 9): a figure that drifts fails here.
+TEST(AnswersAgree, TheReadmesAnswersAreTheServers) {
+  ServerProcess server({"--clock", "accelerated"});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  const std::string readme = std::string(SHUTTLE_SOURCE_DIR) + "/README.md";
+  const std::string marker = "The answers of this section, as `shuttlectl --json` gives them";
+  // Within half a unit of the last digit printed.
+  const auto printed = [](double figure, double value, double unit) {
+    return std::fabs(figure - value) <= 0.5 * unit + 1e-12;
+  };
+  int rows = 0;
+  for (const std::string command :
+       {"plan --stroke 4cm", "plan --stroke 4cm --rate 2hz", "plan --stroke 4cm --rate 2.6hz",
+        "plan --rate 6hz", "plan --stroke 8cm --rate 2hz --allow-shorter-stroke",
+        "plan --stroke 4cm --duty continuous"}) {
+    SCOPED_TRACE(command);
+    const std::vector<double> row = ReadmeTableRow(readme, marker, "`" + command + "`");
+    ASSERT_EQ(row.size(), 4u) << "README row of " << command;
+    int code = -1;
+    const std::string json = RunCommand(cli + " " + command + " --json --omit-trajectory", &code);
+    ASSERT_EQ(code, 0) << json;
+    const v1::Recommendation r = ParsePlanJson(json).recommendation();
+    EXPECT_TRUE(printed(row[0], r.predicted_cycle_hz(), 1e-3)) << row[0] << " Hz in the README, "
+                                                               << r.predicted_cycle_hz();
+    EXPECT_TRUE(printed(row[1], r.stroke_m(), row[1] == 0.04 || row[1] == 0.08 ? 1e-6 : 1e-5))
+        << row[1] << " m in the README, " << r.stroke_m();
+    EXPECT_EQ(row[2], r.vendor_settings().vel_limit_rpm());
+    EXPECT_EQ(row[3], r.vendor_settings().acc_limit_rpm_s());
+    ++rows;
+  }
+  const std::vector<double> run = ReadmeTableRow(
+      readme, marker, "`execute --stroke 4cm --rate 2.6hz --cycles 30`");
+  ASSERT_EQ(run.size(), 1u);
+  int code = -1;
+  const std::string executed = RunCommand(
+      cli + " --json execute --stroke 4cm --rate 2.6hz --cycles 30 2>&1", &code);
+  ASSERT_EQ(code, 0) << executed;
+  const double measured_hz = std::stod(JsonValue(executed, "measured_cycle_hz"));
+  EXPECT_TRUE(printed(run[0], measured_hz, 1e-3)) << run[0] << " Hz in the README, measured "
+                                                  << measured_hz;
+  std::printf("%d README answers and one measured rate read back\n", rows);
 }
 
 // Assumptions in sight (issue 25, item 4), through the CLI: the reference

@@ -449,6 +449,11 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
                        response.stroke_shortfall_m)
         elif goal == "max_rate" and request.max_rate.HasField("duty"):
             _answer_duty(context, request, response)
+        elif goal == "stroke_for_rate":
+            # As shuttled: the longest stroke whose settings keep the rate.
+            _recommend(response.recommendation, response.vendor_settings,
+                       response.cycle_hz, stroke, plan_pb2.RECOMMENDATION_KIND_TARGET_RATE,
+                       "the longest stroke whose settings keep the rate", response.thermal)
         else:
             _recommend(response.recommendation, response.vendor_settings,
                        response.predicted_cycle_hz, stroke, plan_pb2.RECOMMENDATION_KIND_MAX_RATE,
