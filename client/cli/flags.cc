@@ -50,6 +50,22 @@ void AddStageFlags(CLI::App* command, StageFlags* flags) {
                       "rail friction coefficient [-], e.g. 0.01");
   command->add_option("--encoder-counts", flags->encoder_counts,
                       "encoder counts per motor revolution [counts/rev], e.g. 6400");
+  // What a custom stage otherwise inherits from its base (listed as assumed).
+  command->add_option("--viscous-damping", flags->viscous_damping,
+                      "viscous damping at the motor shaft [N m s/rad], e.g. 0.001");
+  command
+      ->add_option("--screw-efficiency", flags->screw_efficiency,
+                   UnitHelp("ball-screw efficiency, e.g. 90%", Quantity::kFraction))
+      ->type_name("FRACTION");
+  command
+      ->add_option("--torque-floor", flags->torque_floor,
+                   UnitHelp("the torque the motor keeps at any speed, e.g. 0.1Nm",
+                            Quantity::kTorque))
+      ->type_name("TORQUE");
+  command->add_option("--coupling-inertia", flags->coupling_inertia,
+                      "coupling inertia [kg m^2], e.g. 1e-5");
+  command->add_option("--rotor-inertia", flags->rotor_inertia,
+                      "the motor's rotor inertia [kg m^2], e.g. 1.5e-4");
 }
 
 void AddOptionFlags(CLI::App* command, PlanOptionFlags* flags) {

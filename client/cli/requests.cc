@@ -74,6 +74,16 @@ absl::Status ApplyStage(const StageFlags& flags, v1::StageModel* stage) {
        [](v1::StageModel* s, double v) { s->set_rail_friction_coefficient(v); }},
       {"--encoder-counts", flags.encoder_counts, std::nullopt,
        [](v1::StageModel* s, double v) { s->mutable_motor()->set_encoder_counts_per_rev(v); }},
+      {"--viscous-damping", flags.viscous_damping, std::nullopt,
+       [](v1::StageModel* s, double v) { s->set_viscous_damping_n_m_s_per_rad(v); }},
+      {"--screw-efficiency", flags.screw_efficiency, Quantity::kFraction,
+       [](v1::StageModel* s, double v) { s->mutable_screw()->set_efficiency(v); }},
+      {"--torque-floor", flags.torque_floor, Quantity::kTorque,
+       [](v1::StageModel* s, double v) { s->set_torque_floor_n_m(v); }},
+      {"--coupling-inertia", flags.coupling_inertia, std::nullopt,
+       [](v1::StageModel* s, double v) { s->set_coupling_inertia_kg_m2(v); }},
+      {"--rotor-inertia", flags.rotor_inertia, std::nullopt,
+       [](v1::StageModel* s, double v) { s->mutable_motor()->set_rotor_inertia_kg_m2(v); }},
   };
   for (const Override& o : overrides) {
     if (o.text.empty()) continue;

@@ -26,6 +26,13 @@ struct StageFlags {
   std::string max_speed;       // --max-speed: the motor's speed cap, e.g. 4000rpm
   std::string rail_friction;   // --rail-friction: coefficient [-]
   std::string encoder_counts;  // --encoder-counts: per revolution [counts/rev]
+  // The mechanical values a custom stage otherwise inherits (a Plan lists
+  // each it inherits among its assumptions):
+  std::string viscous_damping;   // --viscous-damping [N m s/rad]
+  std::string screw_efficiency;  // --screw-efficiency: a fraction or %, e.g. 90%
+  std::string torque_floor;      // --torque-floor, e.g. 0.1Nm
+  std::string coupling_inertia;  // --coupling-inertia [kg m^2]
+  std::string rotor_inertia;     // --rotor-inertia [kg m^2]
 };
 
 // PlanOptions; every field optional (empty / 0: the server's default).

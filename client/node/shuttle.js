@@ -41,6 +41,21 @@ const BAD_REQUEST_TYPE = 'type.googleapis.com/google.rpc.BadRequest';
 const RATE_OUT_OF_REACH_TYPE = 'type.googleapis.com/shuttle.v1.RateOutOfReach';
 const CODE_NAMES = Object.fromEntries(Object.entries(grpc.status).map(([name, code]) => [code, name]));
 
+// proto3 `optional` fields are synthetic oneofs to the loader, which then
+// adds a key such as `_ras_delay_ms` naming the set field: internal, not the
+// schema's. Real oneofs (`goal`, `event`) stay.
+function withoutSyntheticOneofs(value) {
+  if (Array.isArray(value)) return value.map(withoutSyntheticOneofs);
+  if (value === null || typeof value !== 'object' || Buffer.isBuffer(value)) return value;
+  const out = {};
+  for (const [key, field] of Object.entries(value)) {
+    if (key.startsWith('_') && typeof field === 'string' && field === key.slice(1)) continue;
+    if (key.startsWith('_') && field === undefined) continue;
+    out[key] = withoutSyntheticOneofs(field);
+  }
+  return out;
+}
+
 let packageDefinition = null;
 let motionService = null;
 
@@ -277,7 +292,7 @@ class ShuttleClient {
     return new Promise((resolve, reject) => {
       this._stub[method](request, this._metadata, { deadline }, (error, response) => {
         if (error) reject(ShuttleError.fromServiceError(error, this.target));
-        else resolve(response);
+        else resolve(withoutSyntheticOneofs(response));
       });
     });
   }
@@ -287,7 +302,7 @@ class ShuttleClient {
     const options = timeoutMs ? { deadline: Date.now() + timeoutMs } : {};
     const call = this._stub[method](request, this._metadata, options);
     try {
-      for await (const message of call) yield message;
+      for await (const message of call) yield withoutSyntheticOneofs(message);
     } catch (error) {
       throw ShuttleError.fromServiceError(error, this.target);
     } finally {

@@ -2,8 +2,10 @@
 // recommendation, into a PlanResult.
 #include "shuttle/server/plan/plan.h"
 
+#include <algorithm>
 #include <variant>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "shuttle/base/field_error.h"
@@ -32,8 +34,8 @@ void SampleMaxTrajectory(const planner::StageModel& stage, const planner::Torque
 void TakeServoPlan(const planner::ServoPlan& plan, PlanResult& out) {
   out.branch = PlanBranch::kMaxTrajectory;
   out.trajectory_name = absl::StrFormat(
-      "the max trajectory at %.4g m and %.4g Hz (the paper's method, without the drive's "
-      "per-move overhead); vendor_settings are its settings, the recommendation what is "
+      "the max trajectory at %.4g m and %.4g Hz (the paper's method, without the dwell and the "
+      "drive's per-move overhead); vendor_settings are its settings, the recommendation what is "
       "programmed",
       plan.stroke_m, plan.cycle_hz);
   out.branch_reason = plan.reaches_speed_cap
@@ -48,7 +50,7 @@ void TakeServoPlan(const planner::ServoPlan& plan, PlanResult& out) {
   out.reaches_speed_cap = plan.reaches_speed_cap;
   out.leans_on_torque_floor = plan.leans_on_torque_floor;
   if (plan.leans_on_torque_floor) {
-    out.warnings.push_back("the result leans on the model's torque floor at speed");
+    out.warnings.push_back("the max trajectory leans on the model's torque floor at speed");
   }
 }
 
@@ -72,6 +74,18 @@ absl::Status PlanMaxRateGoal(const planner::StageModel& stage, const PreparedPla
   const AnswerContext answer{stage, *prepared.envelope, options, prepared.reports};
   if (goal.duty.has_value()) {
     SHUTTLE_RETURN_IF_ERROR(AnswerDuty(answer, *goal.duty, *plan, out));
+    // The duty's settings replace the max trajectory's: its warnings about
+    // the max trajectory concern nothing that is programmed.
+    out.trajectory_name = absl::StrFormat(
+        "the max trajectory at %.4g m and %.4g Hz (the paper's method, without the dwell and "
+        "the drive's per-move overhead); vendor_settings are the duty's, which the "
+        "recommendation programs",
+        plan->stroke_m, plan->cycle_hz);
+    out.warnings.erase(std::remove_if(out.warnings.begin(), out.warnings.end(),
+                                      [](const std::string& w) {
+                                        return absl::StartsWith(w, "the max trajectory");
+                                      }),
+                       out.warnings.end());
   } else if (recommend) {
     out.recommendation = RecommendServoPlan(answer, *plan);
   }
@@ -176,11 +190,18 @@ absl::Status PlanFixedRateGoal(const planner::StageModel& stage, const PreparedP
   out.branch = plan->branch == planner::Branch::kRealTorque ? PlanBranch::kRealTorque
                                                             : PlanBranch::kMaxToReal;
   out.branch_reason = plan->branch_reason;
-  out.trajectory_name = absl::StrFormat(
-      "the %s profile at %g Hz (the paper's method)%s", planner::ProfileShapeName(goal.shape),
-      goal.cycle_hz,
-      goal.profile_given ? ", which shapes the settings"
-                         : ", reported beside the settings, not what is programmed");
+  const std::string shape = planner::ProfileShapeName(goal.shape);
+  const char* role = goal.profile_given
+                         ? ", which shapes the settings"
+                         : ", reported beside the settings, not what is programmed";
+  out.trajectory_name =
+      plan->branch == planner::Branch::kMaxToReal
+          ? absl::StrFormat("the max trajectory at %g Hz and %.4g m: the %s profile cannot keep "
+                            "%.4g m at that rate (the paper's give-up-stroke branch)%s",
+                            goal.cycle_hz, plan->achieved_stroke_m, shape, goal.stroke_m, role)
+          : absl::StrFormat("the %s profile at %g Hz and %.4g m (the paper's method)%s", shape,
+                            goal.cycle_hz, plan->achieved_stroke_m, role);
+  out.reaches_speed_cap = plan->binding.limit == planner::Limit::kSpeedCap;
   out.stroke_m = plan->achieved_stroke_m;
   out.cycle_hz = goal.cycle_hz;
   out.peak_rpm = plan->peak_rpm;

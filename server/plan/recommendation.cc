@@ -186,6 +186,48 @@ std::optional<planner::RateSettings> SlowedToRate(const AnswerContext& c,
   return out;
 }
 
+// The gentlest settings that keep `rate_hz` [Hz] at `stroke_m` [m] within
+// the tracking limit; where the gentlest lag past it, the fastest settings
+// within it (the reachable max) slowed to the rate by their dwell. The one
+// search of every answer that keeps a rate (fixed rate, stroke for rate).
+absl::StatusOr<planner::RateSettings> SettingsForRate(const AnswerContext& a, double stroke_m,
+                                                      double rate_hz) {
+  planner::RateSettingsRequest r;
+  r.stroke_m = stroke_m;
+  r.cycle_hz = rate_hz;
+  r.options = a.options;
+  const double lag_limit = kTrackingLimitShare * a.reports.tracking_limit_counts;
+  const auto lag_of = [&](const planner::RateSettings& s) {
+    return LagCounts(a, s.settings, s.prediction);
+  };
+  absl::StatusOr<ReachableSettings> fastest = ReachableMaxAt(a, r.stroke_m);
+  if (fastest.ok() &&
+      rate_hz > fastest->prediction.predicted_cycle_hz * (1.0 + planner::kRateTolerance)) {
+    return base::FieldOutOfRange(
+        "cycle_hz", absl::StrFormat("%g", rate_hz),
+        absl::StrFormat("no settings worth programming reach it: the fastest, which lag "
+                        "within %.0f%% of the tracking limit of %.0f counts, predict %.4g Hz at "
+                        "%.4g m with the drive's per-move overhead and the dwell",
+                        100.0 * kTrackingLimitShare, a.reports.tracking_limit_counts,
+                        fastest->prediction.predicted_cycle_hz, r.stroke_m));
+  }
+  absl::StatusOr<planner::RateSettings> gentlest =
+      planner::PlanSettingsForRate(a.stage, a.envelope, r);
+  if (gentlest.ok() && lag_of(*gentlest) <= lag_limit) return gentlest;
+  if (fastest.ok()) {
+    if (std::optional<planner::RateSettings> slowed = SlowedToRate(a, *fastest, rate_hz)) {
+      if (lag_of(*slowed) <= lag_limit) return *slowed;
+    }
+  }
+  if (!gentlest.ok()) return gentlest;
+  return base::FieldOutOfRange(
+      "cycle_hz", absl::StrFormat("%g", rate_hz),
+      absl::StrFormat("the settings that keep it lag the command by up to %.0f counts, past "
+                      "%.0f%% of the tracking limit of %.0f counts",
+                      lag_of(*gentlest), 100.0 * kTrackingLimitShare,
+                      a.reports.tracking_limit_counts));
+}
+
 }  // namespace
 
 Recommendation MakeRecommendation(const AnswerContext& c, const planner::VendorSettings& settings,
@@ -237,18 +279,16 @@ Recommendation RecommendStrokeForRate(const AnswerContext& c, const planner::Ser
                                       double cycle_hz) {
   const double longest_m = ReachableMaxStrokeM(c, cycle_hz);
   if (longest_m > 0.0) {
-    absl::StatusOr<ReachableSettings> fastest = ReachableMaxAt(c, longest_m);
-    if (fastest.ok()) {
-      if (std::optional<planner::RateSettings> kept = SlowedToRate(c, *fastest, cycle_hz)) {
-        return MakeRecommendation(
-            c, kept->settings, kept->prediction, RecommendationKind::kTargetRate, fastest->binding,
-            absl::StrFormat("the longest stroke whose settings keep %g Hz: %.4g m, against the "
-                            "max trajectory's %.4g m, which leaves no time for the drive's "
-                            "per-move overhead and the dwell; %s",
-                            cycle_hz,
-                            planner::CountsToStroke(c.stage, kept->settings.distance_counts),
-                            plan.stroke_m, fastest->why));
-      }
+    // As a fixed rate at that stroke would answer it.
+    absl::StatusOr<planner::RateSettings> kept = SettingsForRate(c, longest_m, cycle_hz);
+    if (kept.ok()) {
+      return MakeRecommendation(
+          c, kept->settings, kept->prediction, RecommendationKind::kTargetRate, kept->binding,
+          absl::StrFormat("the longest stroke whose settings keep %g Hz: %.4g m, against the "
+                          "max trajectory's %.4g m, which leaves no time for the dwell and the "
+                          "drive's per-move overhead; %s",
+                          cycle_hz, planner::CountsToStroke(c.stage, kept->settings.distance_counts),
+                          plan.stroke_m, kept->binding.detail));
     }
   }
   return RecommendServoPlan(c, plan);
@@ -284,45 +324,9 @@ absl::Status AnswerFixedRate(const AnswerContext& a, const FixedRateGoal& goal,
         "rate; without a profile the servo's own move is planned",
         profile, plan.desired_peak_rpm, plan.max_trajectory_peak_rpm));
   }
-  planner::RateSettingsRequest r;
-  r.stroke_m = profile_gives_up ? std::min(requested_m, plan.achieved_stroke_m) : requested_m;
-  r.cycle_hz = rate_hz;
-  r.options = a.options;
-  const double lag_limit = kTrackingLimitShare * a.reports.tracking_limit_counts;
-  const auto lag_of = [&](const planner::RateSettings& s) {
-    return LagCounts(a, s.settings, s.prediction);
-  };
-  // The gentlest settings that keep the rate within the tracking limit;
-  // where the gentlest lag past it, the fastest settings within it (the
-  // reachable max) slowed to the rate by their dwell.
-  const auto settings_for = [&]() -> absl::StatusOr<planner::RateSettings> {
-    absl::StatusOr<ReachableSettings> fastest = ReachableMaxAt(a, r.stroke_m);
-    if (fastest.ok() &&
-        rate_hz > fastest->prediction.predicted_cycle_hz * (1.0 + planner::kRateTolerance)) {
-      return base::FieldOutOfRange(
-          "cycle_hz", absl::StrFormat("%g", rate_hz),
-          absl::StrFormat("no settings worth programming reach it: the fastest, which lag "
-                          "within %.0f%% of the tracking limit of %.0f counts, predict %.4g Hz at "
-                          "%.4g m with the drive's per-move overhead and the dwell",
-                          100.0 * kTrackingLimitShare, a.reports.tracking_limit_counts,
-                          fastest->prediction.predicted_cycle_hz, r.stroke_m));
-    }
-    absl::StatusOr<planner::RateSettings> gentlest =
-        planner::PlanSettingsForRate(a.stage, a.envelope, r);
-    if (gentlest.ok() && lag_of(*gentlest) <= lag_limit) return gentlest;
-    if (fastest.ok()) {
-      if (std::optional<planner::RateSettings> slowed = SlowedToRate(a, *fastest, rate_hz)) {
-        if (lag_of(*slowed) <= lag_limit) return *slowed;
-      }
-    }
-    if (!gentlest.ok()) return gentlest;
-    return base::FieldOutOfRange(
-        "cycle_hz", absl::StrFormat("%g", rate_hz),
-        absl::StrFormat("the settings that keep it lag the command by up to %.0f counts, past "
-                        "%.0f%% of the tracking limit of %.0f counts",
-                        lag_of(*gentlest), 100.0 * kTrackingLimitShare,
-                        a.reports.tracking_limit_counts));
-  };
+  // [m] The stroke the settings are planned for.
+  double stroke_m = profile_gives_up ? std::min(requested_m, plan.achieved_stroke_m) : requested_m;
+  const auto settings_for = [&]() { return SettingsForRate(a, stroke_m, rate_hz); };
   // The planner's reason: the rule its field error breaks.
   const auto reason_of = [](const absl::Status& status) {
     const std::optional<base::FieldError> field = base::FieldErrorOf(status);
@@ -332,7 +336,7 @@ absl::Status AnswerFixedRate(const AnswerContext& a, const FixedRateGoal& goal,
   // Slower than the drive can command (whole rpm and rpm/s, the longest
   // dwell) is no rate out of reach: the planner's error stands.
   const bool too_slow = !settings.ok() && [&] {
-    absl::StatusOr<double> max_hz = ReachableMaxRateHz(a, r.stroke_m);
+    absl::StatusOr<double> max_hz = ReachableMaxRateHz(a, stroke_m);
     return max_hz.ok() && rate_hz < *max_hz * (1.0 - planner::kRateTolerance);
   }();
   if (!settings.ok() && settings.status().code() == absl::StatusCode::kOutOfRange && !too_slow) {
@@ -340,7 +344,7 @@ absl::Status AnswerFixedRate(const AnswerContext& a, const FixedRateGoal& goal,
     if (!goal.allow_shorter_stroke) return refuse(why_not);
     const double longest = ReachableMaxStrokeM(a, rate_hz);
     if (longest <= 0.0) return refuse(why_not);
-    r.stroke_m = std::min(r.stroke_m, longest);
+    stroke_m = std::min(stroke_m, longest);
     settings = settings_for();
     if (!settings.ok() && settings.status().code() == absl::StatusCode::kOutOfRange) {
       return refuse(reason_of(settings.status()));
@@ -356,12 +360,12 @@ absl::Status AnswerFixedRate(const AnswerContext& a, const FixedRateGoal& goal,
                                            {"stage", "stage"}});
   }
   TakeSettings(settings->settings, settings->prediction, out);
-  const double settings_stroke_m = planner::CountsToStroke(a.stage, settings->settings.distance_counts);
-  const double shortfall_m =
-      std::max(0.0, requested_m - std::max(r.stroke_m, settings_stroke_m));
+  const double settings_stroke_m =
+      planner::CountsToStroke(a.stage, settings->settings.distance_counts);
+  const double shortfall_m = std::max(0.0, requested_m - std::max(stroke_m, settings_stroke_m));
   out.stroke_shortfall_m = shortfall_m;
   std::string why = absl::StrFormat("the gentlest settings that keep %g Hz at %.4g m: %s", rate_hz,
-                                    r.stroke_m, settings->binding.detail);
+                                    stroke_m, settings->binding.detail);
   if (shortfall_m > 0.0) {
     why = absl::StrFormat(
               "stroke shortfall: %.4g m, %.1f%% short of the %.4g m requested "

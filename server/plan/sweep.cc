@@ -78,7 +78,10 @@ void FillFromPlan(const PlanResult& r, bool fixed_rate, bool recommended, SweepP
     CopyPredictedRate(r.settings->prediction, point);
     point.vendor_settings = r.settings->settings;
   }
-  point.binding = r.binding;
+  // What shaped the point's settings: a fixed rate's recommendation (its
+  // settings are the point's), else the plan's own.
+  point.binding = fixed_rate && r.recommendation.has_value() ? r.recommendation->binding
+                                                              : r.binding;
   if (recommended) {
     if (std::optional<SettingsToProgram> program = ToProgram(r)) {
       CopyPredictedRate(program->prediction, point);

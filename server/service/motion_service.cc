@@ -158,7 +158,7 @@ MotionService::Unary* MotionService::Plan(Call* call, const Bytes* request, Byte
           result.assumptions = std::move(assumed);
         }
         ToWire(result, out);
-        if (axis.has_value()) ToWire(*axis, *out.mutable_axis());
+        if (axis.has_value()) ToWire(*axis, plan.options(), out);
         return absl::OkStatus();
       });
 }

@@ -174,6 +174,29 @@ std::vector<Assumption> CustomStageAssumptions(const v1::StageModel& wire,
                  stage.coupling_inertia_kg_m2, "kg m^2");
     unless_given(wire.has_platform_mass_kg(), "stage.platform_mass_kg", stage.platform_mass_kg,
                  "kg");
+    if (!screw.has_inertia_kg_m2()) {
+      unless_given(screw.has_diameter_m(), "stage.screw.diameter_m", stage.screw.diameter_m, "m");
+      unless_given(screw.has_length_m(), "stage.screw.length_m", stage.screw.length_m, "m");
+    }
+  }
+  unless_given(wire.has_travel_m(), "stage.travel_m", stage.travel_m, "m (0: not limited)");
+  // The base stage's own motor, unless the request names a catalogue motor
+  // (whose facts are the catalogue's): its facts are inherited too.
+  if (m.catalog_name().empty()) {
+    const std::string motor_source =
+        absl::StrCat("stage '", stage.name, "''s motor (", stage.motor.name,
+                     "): the request's stage did not give it");
+    const auto motor_fact = [&](bool given, const char* name, double value, const char* unit) {
+      if (!given) out.push_back({name, value, unit, motor_source});
+    };
+    motor_fact(m.has_encoder_counts_per_rev(), "stage.motor.encoder_counts_per_rev",
+               stage.motor.encoder_counts_per_rev, "counts/rev");
+    motor_fact(m.has_max_speed_rpm(), "stage.motor.max_speed_rpm", stage.motor.max_speed_rpm,
+               "rpm");
+    if (!wire.has_effective_inertia_kg_m2()) {
+      motor_fact(m.has_rotor_inertia_kg_m2(), "stage.motor.rotor_inertia_kg_m2",
+                 stage.motor.rotor_inertia_kg_m2, "kg m^2");
+    }
   }
   return out;
 }

@@ -164,6 +164,19 @@ void ToWire(const PlanAxis& axis, v1::PlanAxis& out) {
   }
 }
 
+void ToWire(const PlanAxis& axis, const v1::PlanOptions& options, v1::PlanResponse& out) {
+  ToWire(axis, *out.mutable_axis());
+  const bool timing_given = options.has_per_move_overhead_ms() || options.has_ras_delay_ms() ||
+                            options.has_move_done_verify_ms() ||
+                            options.has_in_range_window_counts();
+  if (timing_given || !out.has_drive_overhead()) return;
+  const v1::PlanAxis& a = out.axis();
+  out.mutable_drive_overhead()->set_source(absl::StrCat(
+      "axis '", a.name(), "': ", a.drive_timing_source(),
+      a.calibrated() ? absl::StrCat(", calibrated (", a.calibration_source(), ")")
+                     : std::string()));
+}
+
 PlanCall FromWire(const v1::PlanRequest& request, PlanDetail detail) {
   PlanCall call;
   call.detail = detail;
@@ -235,7 +248,7 @@ void ToWire(const Recommendation& r, v1::Recommendation& out) {
   FillBinding(r.binding, out.mutable_binding());
   out.set_thermal_time_constant_source(r.thermal_time_constant_source);
   out.set_thermal_continuous(r.thermal_continuous);
-  out.set_thermal_time_allowed_s(r.thermal_time_allowed_s);
+  if (!r.thermal_continuous) out.set_thermal_time_allowed_s(r.thermal_time_allowed_s);
   out.set_why(r.why);
   out.set_stroke_shortfall_m(r.stroke_shortfall_m);
 }

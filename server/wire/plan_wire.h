@@ -37,6 +37,9 @@ absl::StatusOr<std::string> PlanAxisOf(const v1::PlanRequest& request);
 
 // What a plan for an axis took from it, into PlanResponse.axis.
 void ToWire(const PlanAxis& axis, v1::PlanAxis& out);
+// The same into `out.axis`, and `out.drive_overhead.source` naming the axis
+// (and its calibration) where `options` gave no drive timing.
+void ToWire(const PlanAxis& axis, const v1::PlanOptions& options, v1::PlanResponse& out);
 
 // Puts `result` in `out` (cleared by the caller; it may live on an arena).
 void ToWire(const PlanResult& result, v1::PlanResponse& out);

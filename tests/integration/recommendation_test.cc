@@ -434,6 +434,23 @@ TEST(AnswersAgree, EveryGoalsJsonGivesOneValuePerQuantity) {
         }
       }
     }
+    // Nothing printed for what does not apply: a profile's figures beside
+    // a plan that has none, a time allowed beside a continuous duty.
+    const bool fixed_rate = plan.branch() == v1::BRANCH_REAL_TORQUE ||
+                            plan.branch() == v1::BRANCH_MAX_TO_REAL;
+    EXPECT_EQ(plan.has_rms_motor_torque_n_m(), fixed_rate);
+    if (r.thermal_continuous()) {
+      EXPECT_FALSE(r.has_thermal_time_allowed_s());
+    }
+    if (plan.binding().limit() == v1::LIMIT_SPEED_CAP) {
+      EXPECT_TRUE(plan.reaches_speed_cap());
+    }
+    if (r.kind() == v1::RECOMMENDATION_KIND_DUTY) {
+      for (const std::string& w : plan.warnings()) {
+        EXPECT_EQ(w.rfind("the max trajectory", 0), std::string::npos)
+            << "a warning about what the duty does not program: " << w;
+      }
+    }
     if (goal.find("--profile") == std::string::npos) {
       for (const std::string& w : plan.warnings()) {
         EXPECT_EQ(w.find("periodic"), std::string::npos) << "a profile nobody asked for: " << w;
@@ -530,9 +547,26 @@ TEST(AnswersAgree, EveryPlanListsWhatItAssumed) {
   const std::vector<std::string> custom = assumed("plan --stroke 4cm --rate 2hz --lead 10mm");
   EXPECT_TRUE(has(custom, "stage.viscous_damping_n_m_s_per_rad"));
   EXPECT_TRUE(has(custom, "stage.screw.efficiency"));
+  EXPECT_TRUE(has(custom, "stage.motor.encoder_counts_per_rev"));
+  // Given, they are no longer assumed.
+  const std::vector<std::string> given = assumed(
+      "plan --stroke 4cm --rate 2hz --lead 10mm --viscous-damping 0.0005 --screw-efficiency 90% "
+      "--torque-floor 0.05Nm --coupling-inertia 1e-5 --encoder-counts 6400");
+  for (const char* name : {"stage.viscous_damping_n_m_s_per_rad", "stage.screw.efficiency",
+                           "stage.torque_floor_n_m", "stage.coupling_inertia_kg_m2",
+                           "stage.motor.encoder_counts_per_rev"}) {
+    EXPECT_FALSE(has(given, name)) << name;
+  }
+  EXPECT_TRUE(has(given, "stage.platform_mass_kg"));
   const std::vector<std::string> axis = assumed("plan --axis axis0 --stroke 4cm --rate 2hz");
   EXPECT_FALSE(has(axis, "options.tracking_limit_counts"));
   EXPECT_FALSE(has(axis, "options.ras_delay_ms"));
+  // The axis's drive timing is said to be the axis's.
+  int axis_code = -1;
+  const v1::PlanResponse on_axis = ParsePlanJson(RunCommand(
+      cli + " plan --axis axis0 --stroke 4cm --rate 2hz --json --omit-trajectory", &axis_code));
+  EXPECT_EQ(on_axis.drive_overhead().source().rfind("axis 'axis0': ", 0), 0u)
+      << on_axis.drive_overhead().source();
   int code = -1;
   const std::string text = RunCommand(cli + " plan --stroke 4cm --rate 2hz --lead 10mm", &code);
   ASSERT_EQ(code, 0) << text;

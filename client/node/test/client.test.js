@@ -61,6 +61,23 @@ describe('shuttle client against a real shuttled', () => {
     assert.equal(plan.trajectory, null); // omit_trajectory: an unset message
   });
 
+  it('plan: no internal keys (proto3 optional fields as `_name` oneofs), assumptions listed', async () => {
+    const plan = await client.plan({ fixed_rate: { stroke_m: 0.04, cycle_hz: 2 }, omit_trajectory: true });
+    const internal = [];
+    const walk = (value, where) => {
+      if (value === null || typeof value !== 'object') return;
+      for (const [key, field] of Object.entries(value)) {
+        if (key.startsWith('_')) internal.push(`${where}${key}`);
+        walk(field, `${where}${key}.`);
+      }
+    };
+    walk(plan, '');
+    assert.deepEqual(internal, []);
+    assert.ok(plan.assumptions.some((a) => a.name === 'options.thermal_time_constant_s'),
+      JSON.stringify(plan.assumptions));
+    assert.ok(plan.trajectory_name.length > 0);
+  });
+
   it('calibrate for axis0 and save it: a plan for the axis uses it', async () => {
     const settings = { distance_counts: 38400, vel_limit_rpm: 3000, acc_limit_rpm_s: 299880, dwell_ms: 1 };
     // The model's own rate for these settings: saving it later puts the axis back.
