@@ -66,6 +66,8 @@ void AddStageFlags(CLI::App* command, StageFlags* flags) {
                       "coupling inertia [kg m^2], e.g. 1e-5");
   command->add_option("--rotor-inertia", flags->rotor_inertia,
                       "the motor's rotor inertia [kg m^2], e.g. 1.5e-4");
+  command->add_option("--screw-density", flags->screw_density,
+                      "ball-screw material density [kg/m^3] (its inertia), e.g. 7850");
 }
 
 void AddOptionFlags(CLI::App* command, PlanOptionFlags* flags) {

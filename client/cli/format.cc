@@ -132,7 +132,9 @@ Table PlanTable(const v1::PlanResponse& plan, bool details) {
   add("mode", EnumLabel(plan.mode()));
   add("trajectory_stroke_m", plan.stroke_m());
   add("trajectory_cycle_hz", plan.cycle_hz());
-  add("trajectory_settings_predicted_cycle_hz", plan.predicted_cycle_hz());
+  // vendor_settings: the goal's own settings (the max trajectory's, the
+  // gentlest that keep a rate, the duty's, the given ones).
+  add("goal_settings_predicted_cycle_hz", plan.predicted_cycle_hz());
   if (plan.has_drive_overhead()) {
     add("predicted_cycle_hz_low", plan.predicted_cycle_hz_low());
     add("predicted_cycle_hz_high", plan.predicted_cycle_hz_high());

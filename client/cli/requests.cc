@@ -84,6 +84,8 @@ absl::Status ApplyStage(const StageFlags& flags, v1::StageModel* stage) {
        [](v1::StageModel* s, double v) { s->set_coupling_inertia_kg_m2(v); }},
       {"--rotor-inertia", flags.rotor_inertia, std::nullopt,
        [](v1::StageModel* s, double v) { s->mutable_motor()->set_rotor_inertia_kg_m2(v); }},
+      {"--screw-density", flags.screw_density, std::nullopt,
+       [](v1::StageModel* s, double v) { s->mutable_screw()->set_density_kg_m3(v); }},
   };
   for (const Override& o : overrides) {
     if (o.text.empty()) continue;

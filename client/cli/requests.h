@@ -33,6 +33,7 @@ struct StageFlags {
   std::string torque_floor;      // --torque-floor, e.g. 0.1Nm
   std::string coupling_inertia;  // --coupling-inertia [kg m^2]
   std::string rotor_inertia;     // --rotor-inertia [kg m^2]
+  std::string screw_density;     // --screw-density [kg/m^3]
 };
 
 // PlanOptions; every field optional (empty / 0: the server's default).

@@ -120,6 +120,15 @@ absl::Status PlanStrokeForRateGoal(const planner::StageModel& stage, const Prepa
   if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kAnswer) {
     out.recommendation = RecommendStrokeForRate(
         {stage, *prepared.envelope, options, prepared.reports}, *plan, goal.cycle_hz);
+    // Settings at a shorter stroke than the max trajectory's: its warnings
+    // concern nothing that is programmed.
+    if (out.recommendation->kind == RecommendationKind::kTargetRate) {
+      out.warnings.erase(std::remove_if(out.warnings.begin(), out.warnings.end(),
+                                        [](const std::string& w) {
+                                          return absl::StartsWith(w, "the max trajectory");
+                                        }),
+                         out.warnings.end());
+    }
   }
   if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports) {
     AddServoReports(stage, *prepared.envelope, {}, options, plan->stroke_m,
@@ -149,6 +158,7 @@ absl::Status PlanPredictGoal(const planner::StageModel& stage, const PreparedPla
   out.stroke_m = planner::CountsToStroke(stage, vs.distance_counts);
   out.cycle_hz = p->predicted_cycle_hz;
   out.peak_rpm = p->peak_speed_rpm;
+  out.reaches_speed_cap = p->peak_speed_rpm >= stage.motor.max_speed_rpm * (1.0 - 1e-9);
   out.settings = PredictedSettings{vs, *p, TimingSource(vs.timing)};
   out.binding = p->binding;
   if (p->envelope_limits_acceleration) {
@@ -196,8 +206,9 @@ absl::Status PlanFixedRateGoal(const planner::StageModel& stage, const PreparedP
                          : ", reported beside the settings, not what is programmed";
   out.trajectory_name =
       plan->branch == planner::Branch::kMaxToReal
-          ? absl::StrFormat("the max trajectory at %g Hz and %.4g m: the %s profile cannot keep "
-                            "%.4g m at that rate (the paper's give-up-stroke branch)%s",
+          ? absl::StrFormat("the max trajectory at %g Hz and %.4g m: the %s profile's shape "
+                            "over %.4g m at that rate peaks past the motor's speed, so the "
+                            "paper's method takes the max trajectory instead%s",
                             goal.cycle_hz, plan->achieved_stroke_m, shape, goal.stroke_m, role)
           : absl::StrFormat("the %s profile at %g Hz and %.4g m (the paper's method)%s", shape,
                             goal.cycle_hz, plan->achieved_stroke_m, role);

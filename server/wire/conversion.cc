@@ -148,7 +148,7 @@ std::vector<Assumption> CustomStageAssumptions(const v1::StageModel& wire,
       m.has_rotor_inertia_kg_m2() || m.has_max_speed_rpm() || m.has_encoder_counts_per_rev() ||
       screw.has_diameter_m() || screw.has_length_m() || screw.has_density_kg_m3() ||
       screw.has_inertia_kg_m2() || screw.has_lead_m() || screw.has_efficiency() ||
-      wire.has_coupling_inertia_kg_m2() || wire.has_platform_mass_kg() || wire.has_load_kg() ||
+      wire.has_coupling_inertia_kg_m2() || wire.has_platform_mass_kg() ||
       wire.has_rail_friction_coefficient() || wire.has_viscous_damping_n_m_s_per_rad() ||
       wire.has_gravity_m_s2() || wire.has_torque_floor_n_m() || wire.has_travel_m() ||
       wire.has_effective_inertia_kg_m2() || wire.has_coulomb_torque_n_m();
@@ -177,14 +177,17 @@ std::vector<Assumption> CustomStageAssumptions(const v1::StageModel& wire,
     if (!screw.has_inertia_kg_m2()) {
       unless_given(screw.has_diameter_m(), "stage.screw.diameter_m", stage.screw.diameter_m, "m");
       unless_given(screw.has_length_m(), "stage.screw.length_m", stage.screw.length_m, "m");
+      unless_given(screw.has_density_kg_m3(), "stage.screw.density_kg_m3",
+                   stage.screw.density_kg_m3, "kg/m^3");
     }
   }
-  unless_given(wire.has_travel_m(), "stage.travel_m", stage.travel_m, "m (0: not limited)");
+  unless_given(wire.has_gravity_m_s2(), "stage.gravity_m_s2", stage.gravity_m_s2, "m/s^2");
+  unless_given(wire.has_travel_m(), "stage.travel_m", stage.travel_m, "m");
   // The base stage's own motor, unless the request names a catalogue motor
   // (whose facts are the catalogue's): its facts are inherited too.
   if (m.catalog_name().empty()) {
     const std::string motor_source =
-        absl::StrCat("stage '", stage.name, "''s motor (", stage.motor.name,
+        absl::StrCat("the motor of stage '", stage.name, "' (", stage.motor.name,
                      "): the request's stage did not give it");
     const auto motor_fact = [&](bool given, const char* name, double value, const char* unit) {
       if (!given) out.push_back({name, value, unit, motor_source});

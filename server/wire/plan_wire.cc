@@ -70,10 +70,12 @@ void FillFeasible(const planner::FeasibleSettings& f, v1::FeasibleSettings* out)
 void FillFollowability(const planner::Followability& f, v1::Followability* out) {
   out->set_followable(f.followable);
   out->set_acceleration_margin_rpm_s(f.acceleration_margin_rpm_s);
-  out->set_first_failing_speed_rpm(f.first_failing_speed_rpm);
-  out->set_failing_until_rpm(f.failing_until_rpm);
+  if (!f.followable) {
+    out->set_first_failing_speed_rpm(f.first_failing_speed_rpm);
+    out->set_failing_until_rpm(f.failing_until_rpm);
+  }
   out->set_braking_fails(f.braking_fails);
-  out->set_first_braking_failure_rpm(f.first_braking_failure_rpm);
+  if (f.braking_fails) out->set_first_braking_failure_rpm(f.first_braking_failure_rpm);
   FillBinding(f.binding, out->mutable_binding());
 }
 
@@ -87,7 +89,9 @@ void FillThermal(const planner::ThermalCheck& t, v1::Thermal* out) {
   out->set_thermal_load(std::isfinite(t.thermal_load) ? t.thermal_load : 0.0);
   out->set_continuous(t.continuous);
   // +inf (continuous) is not a number a client should have to handle: 0.
-  out->set_time_allowed_s(std::isfinite(t.time_allowed_s) ? t.time_allowed_s : 0.0);
+  if (!t.continuous) {
+    out->set_time_allowed_s(std::isfinite(t.time_allowed_s) ? t.time_allowed_s : 0.0);
+  }
   out->set_time_constant_s(t.time_constant_s);
   FillBinding(t.binding, out->mutable_binding());
 }

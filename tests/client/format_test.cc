@@ -92,7 +92,9 @@ TEST(MessageJson, UsesProtoFieldNamesAndPrintsDefaults) {
   EXPECT_THAT(json, HasSubstr("\"vel_limit_rpm\": 3000"));
   EXPECT_THAT(json, HasSubstr("\"acc_limit_rpm_s\": 299880"));
   EXPECT_THAT(json, HasSubstr("\"distance_counts\": \"25600\""));  // int64 as proto3 JSON
-  EXPECT_THAT(json, HasSubstr("\"capped_nodes\": 0"));  // a default, printed all the same
+  EXPECT_THAT(json, HasSubstr("\"stroke_shortfall_m\": 0"));  // a default, printed all the same
+  // A field with presence that does not apply (a fixed rate's) is left out.
+  EXPECT_THAT(json, Not(HasSubstr("capped_nodes")));
   EXPECT_THAT(json, Not(HasSubstr("cycleHz")));
   EXPECT_THAT(json, StartsWith("{"));
   EXPECT_NE(json.back(), '\n');

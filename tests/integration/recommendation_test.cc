@@ -441,6 +441,16 @@ TEST(AnswersAgree, EveryGoalsJsonGivesOneValuePerQuantity) {
     EXPECT_EQ(plan.has_rms_motor_torque_n_m(), fixed_rate);
     if (r.thermal_continuous()) {
       EXPECT_FALSE(r.has_thermal_time_allowed_s());
+      EXPECT_FALSE(plan.thermal().has_time_allowed_s());
+    }
+    if (plan.has_followability() && plan.followability().followable()) {
+      EXPECT_FALSE(plan.followability().has_first_failing_speed_rpm());
+    }
+    if (r.kind() == v1::RECOMMENDATION_KIND_TARGET_RATE) {
+      for (const std::string& w : plan.warnings()) {
+        EXPECT_EQ(w.rfind("the max trajectory", 0), std::string::npos)
+            << "a warning about the max trajectory, which is not programmed: " << w;
+      }
     }
     if (plan.binding().limit() == v1::LIMIT_SPEED_CAP) {
       EXPECT_TRUE(plan.reaches_speed_cap());
@@ -558,6 +568,10 @@ TEST(AnswersAgree, EveryPlanListsWhatItAssumed) {
     EXPECT_FALSE(has(given, name)) << name;
   }
   EXPECT_TRUE(has(given, "stage.platform_mass_kg"));
+  // A named stage with a load is that stage: nothing of it is assumed.
+  const std::vector<std::string> loaded = assumed("plan --stage reference --load 40lb --stroke 4cm");
+  EXPECT_FALSE(has(loaded, "stage.viscous_damping_n_m_s_per_rad"));
+  EXPECT_TRUE(has(custom, "stage.screw.density_kg_m3"));
   const std::vector<std::string> axis = assumed("plan --axis axis0 --stroke 4cm --rate 2hz");
   EXPECT_FALSE(has(axis, "options.tracking_limit_counts"));
   EXPECT_FALSE(has(axis, "options.ras_delay_ms"));

@@ -18,7 +18,9 @@ class PlanVerb final : public Verb {
     AddMotionFlags(command_, &flags_.goal);
     command_->add_option(
         "--profile", flags_.goal.profile,
-        "fixed rate: trapezoidal (default), triangular, quintic, sinusoidal, cycloidal");
+        "fixed rate: a profile the settings follow (trapezoidal, triangular, quintic, sinusoidal, "
+        "cycloidal); without it the servo's own move is planned and the trapezoidal profile "
+        "reported beside it");
     command_->add_option("--ramp-fraction", flags_.goal.ramp_fraction,
                          "fixed rate, trapezoidal: (0, 0.25]; default 0.125");
     command_->add_flag(
