@@ -59,6 +59,8 @@ add_library(shuttle_server_core STATIC
   wire/conversion_execution.cc
   wire/identify_wire.cc
   wire/plan_wire.cc
+  wire/page_token.cc
+  wire/runs_wire.cc
   wire/sweep_wire.cc
   wire/wire_paths.cc)
 add_library(shuttle::server_core ALIAS shuttle_server_core)

@@ -326,8 +326,14 @@ class ShuttleClient {
   /** Motion.ListCalibrations: the saved calibrations of `axis` (every axis
    * when empty), newest first. */
   async calibrations(axis = '', { timeoutMs } = {}) {
-    const response = await this._unary('ListCalibrations', { axis }, timeoutMs);
-    return response.calibrations;
+    const calibrations = [];
+    let page_token = '';
+    do { // every page
+      const response = await this._unary('ListCalibrations', { axis, page_token }, timeoutMs);
+      calibrations.push(...response.calibrations);
+      page_token = response.next_page_token;
+    } while (page_token);
+    return calibrations;
   }
 
   /** Motion.Sweep: yields the SweepEvents ({points, point, done, total}). */
@@ -415,9 +421,11 @@ class ShuttleClient {
    * those in state only when given (a shuttle.v1.RunState name such as
    * 'RUN_STATE_COMPLETED', or its number; RUN_STATE_UNSPECIFIED or '': all).
    * Any other state rejects with a TypeError: the wire would drop it and
-   * list every run.
+   * list every run. axis: only that axis's runs. all: every run, following
+   * the server's pages (of pageSize, default 1000).
    */
-  async listRuns({limit = 0, state = 'RUN_STATE_UNSPECIFIED', timeoutMs} = {}) {
+  async listRuns({limit = 0, state = 'RUN_STATE_UNSPECIFIED', axis = '', all = false,
+                  pageSize = 0, timeoutMs} = {}) {
     const known = loadEnumValues().get(state);
     if (state === '') {
       state = 'RUN_STATE_UNSPECIFIED';
@@ -426,8 +434,20 @@ class ShuttleClient {
           `listRuns: state ${JSON.stringify(state)} is not a shuttle.v1.RunState ` +
           'name (e.g. \'RUN_STATE_COMPLETED\') or number');
     }
-    const response = await this._unary('ListRuns', { limit, state }, timeoutMs);
-    return response.runs;
+    if (!all) {
+      const response = await this._unary('ListRuns', { limit, state, axis }, timeoutMs);
+      return response.runs;
+    }
+    // every run: the server's pages, newest first
+    const runs = [];
+    let page_token = '';
+    do {
+      const response = await this._unary(
+          'ListRuns', { state, axis, page_size: pageSize || 1000, page_token }, timeoutMs);
+      runs.push(...response.runs);
+      page_token = response.next_page_token;
+    } while (page_token);
+    return runs;
   }
 
   /** Motion.DescribeStage: the axis, its resolved stage model and its state. */

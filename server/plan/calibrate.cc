@@ -19,8 +19,6 @@ namespace {
 
 // [m] The paper's reference strokes: the default re-predictions.
 constexpr double kReferenceStrokesM[] = {0.015, 0.02, 0.03, 0.04, 0.05, 0.075, 0.10};
-// The most calibrations listed.
-constexpr int kMaxListed = 1000;
 
 // The settings' fields as the request holds them (VendorSettings holds the
 // drive timing flat).
@@ -148,10 +146,11 @@ absl::StatusOr<CalibrateResult> RunCalibrate(ServiceContext& context, const Cali
   return out;
 }
 
-absl::StatusOr<std::vector<CalibrationRecord>> RunListCalibrations(ServiceContext& context,
-                                                                   const std::string& axis) {
+absl::StatusOr<ListPage<CalibrationRecord>> RunListCalibrationPage(
+    ServiceContext& context, const std::string& axis, int page_size,
+    const std::optional<ListCursor>& after) {
   if (!axis.empty()) SHUTTLE_RETURN_IF_ERROR(context.axes.Find(axis).status());
-  return context.runs->ListCalibrationRecords(axis, kMaxListed);
+  return context.runs->ListCalibrationPage(axis, page_size, after);
 }
 
 }  // namespace shuttle::server

@@ -11,6 +11,7 @@
 #include "absl/status/statusor.h"
 #include "shuttle/server/motion/axis_calibration.h"
 #include "shuttle/server/plan/calibrate_types.h"
+#include "shuttle/server/records/run_store.h"
 #include "shuttle/server/service_context.h"
 
 namespace shuttle::server {
@@ -25,8 +26,9 @@ inline constexpr int kMaxSavedCalibrations = 100;
 // Saving needs `axis`; the caller checks the operate role for it.
 absl::StatusOr<CalibrateResult> RunCalibrate(ServiceContext& context, const CalibrateCall& call);
 
-// The saved calibrations of `axis` (empty: every axis), newest first.
-absl::StatusOr<std::vector<CalibrationRecord>> RunListCalibrations(ServiceContext& context,
-                                                                   const std::string& axis);
+// A page of the saved calibrations of `axis` (empty: every axis), newest first, resuming after `after` (unset: the first).
+absl::StatusOr<ListPage<CalibrationRecord>> RunListCalibrationPage(
+    ServiceContext& context, const std::string& axis, int page_size,
+    const std::optional<ListCursor>& after);
 
 }  // namespace shuttle::server

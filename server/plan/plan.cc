@@ -78,8 +78,8 @@ absl::Status PlanMaxRateGoal(const planner::StageModel& stage, const PreparedPla
     // the max trajectory concern nothing that is programmed.
     out.trajectory_name = absl::StrFormat(
         "the max trajectory at %.4g m and %.4g Hz (the paper's method, without the dwell and "
-        "the drive's per-move overhead); vendor_settings are the duty's, which the "
-        "recommendation programs",
+        "the drive's per-move overhead) gives stroke_m, cycle_hz and peak_rpm; vendor_settings, "
+        "their prediction and binding are the duty's, which the recommendation programs",
         plan->stroke_m, plan->cycle_hz);
     out.warnings.erase(std::remove_if(out.warnings.begin(), out.warnings.end(),
                                       [](const std::string& w) {

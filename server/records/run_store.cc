@@ -748,24 +748,48 @@ absl::StatusOr<v1::Run> RunStore::GetRun(const std::string& run_id,
 }
 
 absl::StatusOr<std::vector<v1::Run>> RunStore::ListRuns(int limit, v1::RunState state) {
+  RunQuery query;
+  query.page_size = limit;
+  query.state = state;
+  SHUTTLE_ASSIGN_OR_RETURN(ListPage<v1::Run> page, ListRunPage(query));
+  return std::move(page.rows);
+}
+
+absl::StatusOr<ListPage<v1::Run>> RunStore::ListRunPage(const RunQuery& query) {
   std::lock_guard<std::mutex> lock(read_mutex_);
-  Statement s(read_db_, absl::StrCat("SELECT ", kRunColumns,
-                                " FROM runs WHERE (? = '' OR state = ?) ORDER BY created_at "
-                                "DESC, rowid DESC LIMIT ?")
-                       .c_str());
+  // One row past the page says whether another follows.
+  Statement s(read_db_,
+              absl::StrCat("SELECT ", kRunColumns,
+                           " FROM runs WHERE (?1 = '' OR state = ?1) AND (?2 = '' OR axis = ?2) "
+                           "AND (?3 = '' OR created_at >= ?3) AND (?4 = '' OR created_at < ?4) "
+                           "AND (?5 = 0 OR created_at < ?6 OR (created_at = ?6 AND rowid < ?7)) "
+                           "ORDER BY created_at DESC, rowid DESC LIMIT ?8")
+                  .c_str());
   if (!s.ok()) return SqlError(read_db_, "prepare list");
-  const std::string text = RunStateText(state);
-  s.Text(1, text);
-  s.Text(2, text);
-  sqlite3_bind_int(s.get(), 3, limit);
-  std::vector<v1::Run> runs;
+  s.Text(1, RunStateText(query.state));
+  s.Text(2, query.axis);
+  s.Text(3, query.created_after);
+  s.Text(4, query.created_before);
+  sqlite3_bind_int(s.get(), 5, query.after.has_value() ? 1 : 0);
+  s.Text(6, query.after.has_value() ? query.after->created_at : std::string());
+  sqlite3_bind_int64(s.get(), 7, query.after.has_value() ? query.after->row : 0);
+  sqlite3_bind_int(s.get(), 8, query.page_size + 1);
+  ListPage<v1::Run> page;
   const std::set<std::string> active = Active();
-  while (sqlite3_step(s.get()) == SQLITE_ROW) {
-    runs.push_back(ReadRun(s, active));
-    FillProgress(sqlite3_column_int64(s.get(), 11), runs.back());
-    FillSegments(sqlite3_column_int64(s.get(), 11), runs.back());
+  int64_t last_rowid = 0;
+  int rc;
+  while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) {
+    if (static_cast<int>(page.rows.size()) == query.page_size) {
+      page.next = ListCursor{page.rows.back().created_at(), last_rowid};
+      break;
+    }
+    page.rows.push_back(ReadRun(s, active));
+    last_rowid = sqlite3_column_int64(s.get(), 11);
+    FillProgress(last_rowid, page.rows.back());
+    FillSegments(last_rowid, page.rows.back());
   }
-  return runs;
+  if (rc != SQLITE_ROW && rc != SQLITE_DONE) return SqlError(read_db_, "list runs");
+  return page;
 }
 
 void RunStore::FillSegments(int64_t run_rowid, v1::Run& run) {
@@ -894,6 +918,35 @@ absl::StatusOr<std::vector<v1::Calibration>> RunStore::ListCalibrations(const st
   }
   if (rc != SQLITE_DONE) return SqlError(read_db_, "list calibrations");
   return out;
+}
+
+absl::StatusOr<ListPage<CalibrationRecord>> RunStore::ListCalibrationPage(
+    const std::string& axis, int page_size, const std::optional<ListCursor>& after) {
+  std::lock_guard<std::mutex> lock(read_mutex_);
+  Statement s(read_db_,
+              "SELECT calibration, id FROM calibrations WHERE (?1 = '' OR axis = ?1) AND "
+              "(?2 = 0 OR id < ?2) ORDER BY id DESC LIMIT ?3");
+  if (!s.ok()) return SqlError(read_db_, "prepare calibration list");
+  s.Text(1, axis);
+  sqlite3_bind_int64(s.get(), 2, after.has_value() ? after->row : 0);
+  sqlite3_bind_int(s.get(), 3, page_size + 1);
+  ListPage<CalibrationRecord> page;
+  int64_t last_id = 0;
+  int rc;
+  while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) {
+    if (static_cast<int>(page.rows.size()) == page_size) {
+      page.next = ListCursor{"", last_id};
+      break;
+    }
+    v1::Calibration c;
+    if (!c.ParseFromString(s.ColumnBlob(0))) {
+      return absl::DataLossError("run store: a stored calibration does not parse");
+    }
+    page.rows.push_back(FromWire(c));
+    last_id = sqlite3_column_int64(s.get(), 1);
+  }
+  if (rc != SQLITE_ROW && rc != SQLITE_DONE) return SqlError(read_db_, "list calibrations");
+  return page;
 }
 
 absl::StatusOr<planner::Telemetry> RunStore::ReadFitTelemetry(

@@ -55,6 +55,29 @@ struct TelemetryPage {
   int size = kMaxTelemetryPage;
 };
 
+// Where a page of a list resumes: after the row with this key (newest
+// first), from a page token the wire layer made (page_token.h).
+struct ListCursor {
+  std::string created_at;  // RFC 3339 as stored (runs only)
+  int64_t row = 0;         // the row's rowid (runs) or id (calibrations)
+};
+
+// ListRuns' filters and page: newest first (created_at, then insertion).
+struct RunQuery {
+  int page_size = 50;             // in [1, 1000]
+  v1::RunState state = v1::RUN_STATE_UNSPECIFIED;  // UNSPECIFIED: every state
+  std::string axis;               // empty: every axis
+  std::string created_after;      // RFC 3339 as stored, inclusive; empty: no bound
+  std::string created_before;     // exclusive; empty: no bound
+  std::optional<ListCursor> after;  // unset: the first page
+};
+
+template <typename Row>
+struct ListPage {
+  std::vector<Row> rows;
+  std::optional<ListCursor> next;  // set when more rows follow
+};
+
 class RunStore {
  public:
   // Opens (creating if needed) the database at `path` and marks every run
@@ -109,6 +132,13 @@ class RunStore {
   absl::StatusOr<RecordedRun> GetRecordedRun(const std::string& run_id);
   // Newest first; `state` UNSPECIFIED lists every state.
   absl::StatusOr<std::vector<v1::Run>> ListRuns(int limit, v1::RunState state);
+  // A page of the runs `query` filters, newest first. Keyset paging: a run
+  // recorded after the first page was read never shifts a later page (no
+  // run twice, none skipped).
+  absl::StatusOr<ListPage<v1::Run>> ListRunPage(const RunQuery& query);
+  // A page of the calibrations of `axis` (empty: every axis), newest first.
+  absl::StatusOr<ListPage<CalibrationRecord>> ListCalibrationPage(
+      const std::string& axis, int page_size, const std::optional<ListCursor>& after);
   // The run's telemetry as the fit needs it (time, torque, velocity: 24
   // bytes a sample, not a message each), at most `max_samples`; CANCELLED
   // as soon as `cancelled()` says so (asked every few thousand rows).

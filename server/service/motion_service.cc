@@ -10,7 +10,9 @@
 #include "shuttle/server/plan/plan.h"
 #include "shuttle/server/plan/plan_on_axis.h"
 #include "shuttle/server/wire/conversion.h"
+#include "shuttle/server/wire/page_token.h"
 #include "shuttle/server/wire/plan_wire.h"
+#include "shuttle/server/wire/runs_wire.h"
 #include "shuttle/server/motion/execution.h"
 #include "shuttle/server/service/execute_motion.h"
 #include "google/protobuf/util/json_util.h"
@@ -365,13 +367,10 @@ MotionService::Unary* MotionService::ListRuns(Call* call, const Bytes* request, 
   return Serve<v1::ListRunsRequest, v1::ListRunsResponse>(
       call, request, response, Role::kObserve, Lane::kRecords, kListRunsBound,
       [this](const v1::ListRunsRequest& r, v1::ListRunsResponse& out) -> absl::Status {
-        if (r.limit() < 0 || r.limit() > 1000) {
-          return base::InvalidField("limit", r.limit(), "must be in [0, 1000]");
-        }
-        SHUTTLE_RETURN_IF_ERROR(ValidateRunStateFilter(r.state()));
-        SHUTTLE_ASSIGN_OR_RETURN(std::vector<v1::Run> runs,
-                                 context_.runs->ListRuns(r.limit() == 0 ? 50 : r.limit(), r.state()));
-        for (v1::Run& run : runs) *out.add_runs() = std::move(run);
+        SHUTTLE_ASSIGN_OR_RETURN(const ListRunsCall call, ListRunsCallFromWire(r));
+        SHUTTLE_ASSIGN_OR_RETURN(ListPage<v1::Run> page, context_.runs->ListRunPage(call.query));
+        for (v1::Run& run : page.rows) *out.add_runs() = std::move(run);
+        if (page.next.has_value()) out.set_next_page_token(PageToken(*page.next, call.filters));
         return absl::OkStatus();
       });
 }
@@ -453,9 +452,18 @@ MotionService::Unary* MotionService::ListCalibrations(Call* call, const Bytes* r
       call, request, response, Role::kObserve, Lane::kRecords, kListCalibrationsBound,
       [this](const v1::ListCalibrationsRequest& r,
              v1::ListCalibrationsResponse& out) -> absl::Status {
-        SHUTTLE_ASSIGN_OR_RETURN(const std::vector<CalibrationRecord> listed,
-                                 RunListCalibrations(context_, r.axis()));
-        for (const CalibrationRecord& c : listed) *out.add_calibrations() = ToWire(c);
+        if (r.page_size() < 0 || r.page_size() > 1000) {
+          return base::InvalidField("page_size", r.page_size(), "must be in [0, 1000] (0: 1000)");
+        }
+        const std::string filters = absl::StrCat("axis=", r.axis());
+        SHUTTLE_ASSIGN_OR_RETURN(const std::optional<ListCursor> after,
+                                 CursorOfPageToken(r.page_token(), filters, "page_token"));
+        SHUTTLE_ASSIGN_OR_RETURN(
+            const ListPage<CalibrationRecord> page,
+            RunListCalibrationPage(context_, r.axis(), r.page_size() == 0 ? 1000 : r.page_size(),
+                                   after));
+        for (const CalibrationRecord& c : page.rows) *out.add_calibrations() = ToWire(c);
+        if (page.next.has_value()) out.set_next_page_token(PageToken(*page.next, filters));
         return absl::OkStatus();
       });
 }

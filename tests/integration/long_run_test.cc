@@ -11,11 +11,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "absl/strings/numbers.h"
+#include "google/protobuf/util/json_util.h"
 #include "absl/strings/str_split.h"
 #include "gtest/gtest.h"
 #include "server_process.h"
@@ -40,6 +42,48 @@ double Sql(const std::string& db, const std::string& query) {
   EXPECT_EQ(code, 0) << out;
   EXPECT_TRUE(absl::SimpleAtod(absl::StripAsciiWhitespace(out), &value)) << query << ": " << out;
   return value;
+}
+
+// Paged run lists (issue 26, item 4), through the CLI: 23 runs listed with
+// `runs list --all --page-size 5` (5 pages) come back each exactly once,
+// newest first; one page says where the next begins; a filter by axis and a
+// bad --since are handled.
+TEST(RunList, RunsListAllFollowsThePages) {
+  ServerProcess server({"--clock", "accelerated"});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  constexpr int kRuns = 23;
+  int code = -1;
+  for (int i = 0; i < kRuns; ++i) {
+    const std::string out = RunCommand(
+        cli + " execute --counts 6400 --vel-limit 3000rpm --acc-limit 299880rpm/s --cycles 1 "
+              "2>&1",
+        &code);
+    ASSERT_EQ(code, 0) << out;
+  }
+  const std::string json =
+      RunCommand(cli + " --json runs list --all --page-size 5 2>&1", &code);
+  ASSERT_EQ(code, 0) << json;
+  v1::ListRunsResponse all;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &all).ok()) << json;
+  std::set<std::string> ids;
+  for (const v1::Run& run : all.runs()) EXPECT_TRUE(ids.insert(run.run_id()).second) << run.run_id();
+  EXPECT_EQ(ids.size(), static_cast<size_t>(kRuns));
+  EXPECT_TRUE(all.next_page_token().empty());
+  for (int i = 1; i < all.runs_size(); ++i) {
+    EXPECT_LE(all.runs(i).created_at(), all.runs(i - 1).created_at());
+  }
+  // One page: the hint to the next.
+  const std::string page = RunCommand(cli + " runs list --page-size 5 2>&1", &code);
+  ASSERT_EQ(code, 0) << page;
+  EXPECT_NE(page.find("more runs: --page-token "), std::string::npos) << page;
+  const std::string other_axis = RunCommand(cli + " --json runs list --axis nowhere 2>&1", &code);
+  EXPECT_EQ(code, 0) << other_axis;
+  EXPECT_EQ(other_axis.find("run_id"), std::string::npos) << other_axis;
+  const std::string bad = RunCommand(cli + " runs list --since yesterday 2>&1", &code);
+  EXPECT_NE(code, 0);
+  EXPECT_NE(bad.find("--since 'yesterday': not an RFC 3339 time"), std::string::npos) << bad;
+  std::printf("runs list --all --page-size 5: %d runs, each once\n", all.runs_size());
 }
 
 TEST(LongRun, TheRecordAtTheDefaultPolicyIsRowsAndSparseSamples) {

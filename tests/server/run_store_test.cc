@@ -2,16 +2,21 @@
 // idempotency key, the state filter, telemetry in order, and a run left
 // running by a process that died read back as interrupted.
 #include "shuttle/server/records/run_store.h"
+#include "shuttle/server/wire/page_token.h"
+#include "shuttle/server/wire/runs_wire.h"
 
 #include <unistd.h>
 
 #include <cstdio>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
 #include <sqlite3.h>
 
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -99,6 +104,81 @@ TEST_F(RunStoreTest, ListRunsFiltersByStateNewestFirst) {
   absl::StatusOr<std::vector<v1::Run>> one = store_->ListRuns(1, v1::RUN_STATE_UNSPECIFIED);
   ASSERT_TRUE(one.ok());
   EXPECT_EQ(one->size(), 1u);
+}
+
+// ListRuns paging (issue 26, item 4) through the wire's request and tokens:
+// 2,500 runs in pages of 100 give each run exactly once, newest first, while
+// a run is recorded between every two pages (none of those appear: they are
+// newer than the listing's first page); a token is bound to its filters.
+TEST_F(RunStoreTest, PagesOf100Over2500RunsGiveEachOnceWhileRunsAreAdded) {
+  constexpr int kRuns = 2500;
+  for (int i = 0; i < kRuns; ++i) {
+    ASSERT_TRUE(store_->CreateRun(absl::StrFormat("run%04d", i), i % 2 == 0 ? "axis0" : "axis1",
+                                  "{}", "")
+                    .ok());
+  }
+  v1::ListRunsRequest request;
+  request.set_page_size(100);
+  std::set<std::string> seen;
+  std::string previous_created_at = "~";
+  int pages = 0;
+  while (true) {
+    absl::StatusOr<ListRunsCall> call = ListRunsCallFromWire(request);
+    ASSERT_TRUE(call.ok()) << call.status();
+    absl::StatusOr<ListPage<v1::Run>> page = store_->ListRunPage(call->query);
+    ASSERT_TRUE(page.ok()) << page.status();
+    ++pages;
+    for (const v1::Run& run : page->rows) {
+      EXPECT_TRUE(seen.insert(run.run_id()).second) << run.run_id() << " listed twice";
+      EXPECT_LE(run.created_at(), previous_created_at) << "not newest first";
+      previous_created_at = run.created_at();
+    }
+    ASSERT_TRUE(store_->CreateRun(absl::StrCat("added", pages), "axis0", "{}", "").ok());
+    if (!page->next.has_value()) break;
+    request.set_page_token(PageToken(*page->next, call->filters));
+  }
+  EXPECT_EQ(pages, kRuns / 100);
+  EXPECT_EQ(seen.size(), static_cast<size_t>(kRuns));
+  EXPECT_EQ(seen.count("run0000"), 1u);
+  EXPECT_EQ(seen.count("added1"), 0u);
+
+  // The axis filter, in pages of 1000: the 1,250 runs on axis1.
+  v1::ListRunsRequest by_axis;
+  by_axis.set_axis("axis1");
+  by_axis.set_page_size(1000);
+  size_t on_axis1 = 0;
+  std::string token;
+  do {
+    by_axis.set_page_token(token);
+    absl::StatusOr<ListRunsCall> call = ListRunsCallFromWire(by_axis);
+    ASSERT_TRUE(call.ok()) << call.status();
+    absl::StatusOr<ListPage<v1::Run>> page = store_->ListRunPage(call->query);
+    ASSERT_TRUE(page.ok()) << page.status();
+    for (const v1::Run& run : page->rows) {
+      EXPECT_EQ(run.axis(), "axis1");
+      ++on_axis1;
+    }
+    token = page->next.has_value() ? PageToken(*page->next, call->filters) : "";
+  } while (!token.empty());
+  EXPECT_EQ(on_axis1, static_cast<size_t>(kRuns / 2));
+
+  // A token is refused with other filters, and a made-up one.
+  v1::ListRunsRequest first;
+  first.set_page_size(10);
+  absl::StatusOr<ListRunsCall> call = ListRunsCallFromWire(first);
+  ASSERT_TRUE(call.ok());
+  absl::StatusOr<ListPage<v1::Run>> page = store_->ListRunPage(call->query);
+  ASSERT_TRUE(page.ok() && page->next.has_value());
+  v1::ListRunsRequest other = first;
+  other.set_page_token(PageToken(*page->next, call->filters));
+  other.set_axis("axis0");
+  absl::StatusOr<ListRunsCall> refused = ListRunsCallFromWire(other);
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(refused.status().message(), HasSubstr("page_token"));
+  other.set_page_token("not a token");
+  EXPECT_EQ(ListRunsCallFromWire(other).status().code(), absl::StatusCode::kInvalidArgument);
+  first.set_page_size(1001);
+  EXPECT_THAT(ListRunsCallFromWire(first).status().message(), HasSubstr("page_size"));
 }
 
 // A summary as versions before the output enums wrote it: stop_reason and

@@ -20,7 +20,18 @@ class CalibrationsVerb final : public Verb {
       return UnaryResult<v1::ListCalibrationsResponse>(
           context.options, context.Output(slot, Label(slot, context.targets)), false,
           [&](v1::ListCalibrationsResponse* r) {
-            return CallListCalibrations(stub, request, context.options, r);
+            // Every page, into one response.
+            v1::ListCalibrationsRequest page = request;
+            while (true) {
+              v1::ListCalibrationsResponse one;
+              const grpc::Status status = CallListCalibrations(stub, page, context.options, &one);
+              if (!status.ok()) return status;
+              for (v1::Calibration& c : *one.mutable_calibrations()) {
+                *r->add_calibrations() = std::move(c);
+              }
+              if (one.next_page_token().empty()) return status;
+              page.set_page_token(one.next_page_token());
+            }
           },
           [](const v1::ListCalibrationsResponse& r) { return CalibrationsTable(r); });
     });

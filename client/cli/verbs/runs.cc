@@ -6,6 +6,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/time/time.h"
+#include "google/protobuf/timestamp.pb.h"
 #include "cli/app.h"
 #include "cli/exit_codes.h"
 #include "cli/format.h"
@@ -101,6 +103,13 @@ class RunsVerb final : public Verb {
     runs->require_subcommand(1);
     list_ = runs->add_subcommand("list", "runs, newest first");
     list_->add_option("--limit", limit_, "at most this many (0: 50)");
+    list_->add_flag("--all", all_, "every run: follow the server's pages (of --page-size)");
+    list_->add_option("--page-size", page_size_, "runs per page, at most 1000 (0: --limit)");
+    list_->add_option("--page-token", page_token_,
+                      "resume at this page: a previous page's next_page_token (same filters)");
+    list_->add_option("--axis", axis_, "only runs on this axis");
+    list_->add_option("--since", since_, "only runs created at or after this time (RFC 3339)");
+    list_->add_option("--until", until_, "only runs created before this time (RFC 3339)");
     list_->add_option("--state", state_,
                       absl::StrCat("one of ", wire::EnumLabels(v1::RunState_descriptor())));
     get_ = runs->add_subcommand("get", "one run; --telemetry for its samples");
@@ -191,6 +200,33 @@ class RunsVerb final : public Verb {
     }
     v1::ListRunsRequest request;
     request.set_limit(limit_);
+    request.set_page_size(all_ && page_size_ == 0 ? 1000 : page_size_);
+    request.set_page_token(page_token_);
+    request.set_axis(axis_);
+    const auto timestamp = [](const char* flag, const std::string& text,
+                              google::protobuf::Timestamp* out) -> absl::Status {
+      absl::Time time;
+      std::string error;
+      if (!absl::ParseTime(absl::RFC3339_full, text, &time, &error)) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            flag, " '", text, "': not an RFC 3339 time (e.g. 2026-12-22T08:00:00Z): ", error));
+      }
+      const int64_t seconds = absl::ToUnixSeconds(time);
+      out->set_seconds(seconds);
+      out->set_nanos(static_cast<int32_t>(
+          absl::ToInt64Nanoseconds(time - absl::FromUnixSeconds(seconds))));
+      return absl::OkStatus();
+    };
+    if (!since_.empty()) {
+      if (absl::Status s = timestamp("--since", since_, request.mutable_created_after()); !s.ok()) {
+        return s;
+      }
+    }
+    if (!until_.empty()) {
+      if (absl::Status s = timestamp("--until", until_, request.mutable_created_before()); !s.ok()) {
+        return s;
+      }
+    }
     if (!state_.empty()) {
       const google::protobuf::EnumValueDescriptor* state =
           wire::EnumValueOfLabel(v1::RunState_descriptor(), state_);
@@ -204,7 +240,25 @@ class RunsVerb final : public Verb {
     return TargetCall([this, &context, request](v1::Motion::StubInterface* stub, size_t slot) {
       return UnaryResult<v1::ListRunsResponse>(
           context.options, context.Output(slot, Label(slot, context.targets)), false,
-          [&](v1::ListRunsResponse* r) { return CallListRuns(stub, request, context.options, r); },
+          [&](v1::ListRunsResponse* r) {
+            // One page, or with --all every page into one response.
+            v1::ListRunsRequest page = request;
+            while (true) {
+              v1::ListRunsResponse one;
+              const grpc::Status status = CallListRuns(stub, page, context.options, &one);
+              if (!status.ok()) return status;
+              for (v1::Run& run : *one.mutable_runs()) *r->add_runs() = std::move(run);
+              if (!all_ || one.next_page_token().empty()) {
+                r->set_next_page_token(one.next_page_token());
+                if (!one.next_page_token().empty() && !context.global.json) {
+                  std::fprintf(stderr, "more runs: --page-token %s (or --all)\n",
+                               one.next_page_token().c_str());
+                }
+                return status;
+              }
+              page.set_page_token(one.next_page_token());
+            }
+          },
           [](const v1::ListRunsResponse& r) {
             return RunsTable(std::vector<v1::Run>(r.runs().begin(), r.runs().end()));
           });
@@ -221,6 +275,12 @@ class RunsVerb final : public Verb {
   bool detach_ = false;
   int64_t from_cycle_ = 1;
   int limit_ = 0;
+  bool all_ = false;
+  int page_size_ = 0;
+  std::string page_token_;
+  std::string axis_;
+  std::string since_;
+  std::string until_;
   std::string state_;
   std::string run_id_;
   bool telemetry_ = false;

@@ -292,6 +292,11 @@ describe('shuttle client against a real shuttled', () => {
     const completed = await client.listRuns({limit: 1, state: 'RUN_STATE_COMPLETED'});
     assert.equal(completed.length, 1);
     assert.equal(completed[0].state, 'RUN_STATE_COMPLETED');
+    // Every run, in pages of 2: each once, as one page of 1000 lists them.
+    const every = await client.listRuns({ all: true, pageSize: 2 });
+    assert.deepEqual(every.map((r) => r.run_id),
+      (await client.listRuns({ limit: 1000 })).map((r) => r.run_id));
+    assert.equal(new Set(every.map((r) => r.run_id)).size, every.length);
     // A state that is no RunState name (the wire would drop it: no filter) is refused.
     await assert.rejects(client.listRuns({limit: 1, state: 'completed'}), TypeError);
   });

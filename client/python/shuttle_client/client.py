@@ -630,19 +630,36 @@ class ShuttleClient:
 
     def calibrations(self, axis=""):
         """The saved calibrations (of `axis`, or every axis), newest first."""
-        response = self._unary(self._stub.ListCalibrations,
-                               calibrate_pb2.ListCalibrationsRequest(axis=axis))
-        return list(response.calibrations)
+        calibrations, token = [], ""
+        while True:  # every page
+            response = self._unary(self._stub.ListCalibrations,
+                                   calibrate_pb2.ListCalibrationsRequest(axis=axis,
+                                                                         page_token=token))
+            calibrations.extend(response.calibrations)
+            token = response.next_page_token
+            if not token:
+                return calibrations
 
-    def runs(self, limit=0, state=None):
-        """Run records, newest first (at most `limit`; 0: the server's 50).
-        `state` filters them: a run state's label ("completed", "failed",
-        ...; labels.labels(runs_pb2.RunState) lists them) or a
-        runs_pb2.RunState value; None, "" or RUN_STATE_UNSPECIFIED: every
-        run. ValueError (nothing sent) for an unknown state, naming the
-        valid ones."""
-        request = runs_pb2.ListRunsRequest(limit=int(limit), state=run_state(state))
-        return list(self._unary(self._stub.ListRuns, request).runs)
+    def runs(self, limit=0, state=None, axis="", all=False, page_size=0):
+        """Run records, newest first (at most `limit`; 0: the server's 50),
+        or with all=True every one, following the server's pages of
+        `page_size` (0: 1000). `state` filters them: a run state's label
+        ("completed", "failed", ...; labels.labels(runs_pb2.RunState) lists
+        them) or a runs_pb2.RunState value; None, "" or
+        RUN_STATE_UNSPECIFIED: every run. `axis` filters by axis. ValueError
+        (nothing sent) for an unknown state, naming the valid ones."""
+        request = runs_pb2.ListRunsRequest(limit=int(limit), state=run_state(state), axis=axis)
+        if not all:
+            return list(self._unary(self._stub.ListRuns, request).runs)
+        request.limit = 0
+        request.page_size = int(page_size) or 1000
+        runs = []
+        while True:
+            response = self._unary(self._stub.ListRuns, request)
+            runs.extend(response.runs)
+            if not response.next_page_token:
+                return runs
+            request.page_token = response.next_page_token
 
     def get_run(self, run_id, include_telemetry=False):
         """One run record, with its telemetry when asked (every sample: the

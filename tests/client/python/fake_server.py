@@ -525,8 +525,15 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
         """As shuttled: newest first, at most `limit` (0: 50), of request.state
         only unless RUN_STATE_UNSPECIFIED."""
         runs = [run for run in reversed(self.runs.values())
-                if request.state in (runs_pb2.RUN_STATE_UNSPECIFIED, run.state)]
-        return runs_pb2.ListRunsResponse(runs=runs[:request.limit or 50])
+                if request.state in (runs_pb2.RUN_STATE_UNSPECIFIED, run.state)
+                and request.axis in ("", run.axis)]
+        # Pages by position (the fake's runs do not change while listed).
+        start = int(request.page_token or 0)
+        size = request.page_size or request.limit or 50
+        page = runs[start:start + size]
+        more = start + size < len(runs)
+        return runs_pb2.ListRunsResponse(runs=page,
+                                         next_page_token=str(start + size) if more else "")
 
     def Identify(self, request, context):
         """A made-up fit near the fake's model, with the real server's errors:

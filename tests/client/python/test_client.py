@@ -618,6 +618,13 @@ class RunsTest(unittest.TestCase):
         self.assertEqual(labels.label(execute_pb2.AxisState, summary.axis_state), "ready")
         self.assertEqual(summary.completed_cycles, 2)
 
+    def test_every_run_follows_the_pages(self):
+        every = [r.run_id for r in CLIENT.runs(all=True, page_size=2)]
+        self.assertIn(self.summary.run_id, every)
+        self.assertEqual(len(every), len(set(every)))
+        self.assertEqual(every, [r.run_id for r in CLIENT.runs(limit=1000)])
+        self.assertTrue(all(r.axis == "axis0" for r in CLIENT.runs(all=True, axis="axis0")))
+
     def test_the_run_record_and_the_state_filter(self):
         run_id = self.summary.run_id
         run = CLIENT.get_run(run_id)
