@@ -61,6 +61,7 @@ add_library(shuttle_server_core STATIC
   wire/plan_wire.cc
   wire/page_token.cc
   wire/runs_wire.cc
+  wire/rich_status.cc
   wire/sweep_wire.cc
   wire/wire_paths.cc)
 add_library(shuttle::server_core ALIAS shuttle_server_core)

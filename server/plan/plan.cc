@@ -54,6 +54,16 @@ void TakeServoPlan(const planner::ServoPlan& plan, PlanResult& out) {
   }
 }
 
+// Drops the warnings about the max trajectory where what is programmed is
+// not its settings (a duty's, a shorter stroke's).
+void DropMaxTrajectoryWarnings(PlanResult& out) {
+  out.warnings.erase(std::remove_if(out.warnings.begin(), out.warnings.end(),
+                                    [](const std::string& w) {
+                                      return absl::StartsWith(w, "the max trajectory");
+                                    }),
+                     out.warnings.end());
+}
+
 absl::Status PlanMaxRateGoal(const planner::StageModel& stage, const PreparedPlan& prepared,
                              const PlanCall& call, const MaxRateGoal& goal, PlanResult& out) {
   const planner::ServoOptions& options = prepared.options;
@@ -81,11 +91,7 @@ absl::Status PlanMaxRateGoal(const planner::StageModel& stage, const PreparedPla
         "the drive's per-move overhead) gives stroke_m, cycle_hz and peak_rpm; vendor_settings, "
         "their prediction and binding are the duty's, which the recommendation programs",
         plan->stroke_m, plan->cycle_hz);
-    out.warnings.erase(std::remove_if(out.warnings.begin(), out.warnings.end(),
-                                      [](const std::string& w) {
-                                        return absl::StartsWith(w, "the max trajectory");
-                                      }),
-                       out.warnings.end());
+    DropMaxTrajectoryWarnings(out);
   } else if (recommend) {
     out.recommendation = RecommendServoPlan(answer, *plan);
   }
@@ -123,11 +129,7 @@ absl::Status PlanStrokeForRateGoal(const planner::StageModel& stage, const Prepa
     // Settings at a shorter stroke than the max trajectory's: its warnings
     // concern nothing that is programmed.
     if (out.recommendation->kind == RecommendationKind::kTargetRate) {
-      out.warnings.erase(std::remove_if(out.warnings.begin(), out.warnings.end(),
-                                        [](const std::string& w) {
-                                          return absl::StartsWith(w, "the max trajectory");
-                                        }),
-                         out.warnings.end());
+      DropMaxTrajectoryWarnings(out);
     }
   }
   if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports) {

@@ -7,12 +7,14 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "shuttle/base/field_error.h"
 #include "shuttle/base/quote.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/server/motion/execution.h"
 #include "shuttle/server/plan/execution_policy.h"
 #include "shuttle/server/plan/ordered_chunks.h"
 #include "shuttle/server/plan/plan.h"
+#include "shuttle/server/wire/wire_paths.h"
 
 namespace shuttle::server {
 namespace {
@@ -112,6 +114,32 @@ void FillFromPlan(const PlanResult& r, bool fixed_rate, bool recommended, SweepP
   }
 }
 
+// A failed point: `status` in the Sweep request's terms (issue 26, item 3):
+// the Plan goal's fields become the Sweep's own (strokes_m[k] or
+// stroke_range, cycle_hz, loads_kg[j], motors[m]), and its message the
+// point's error column.
+void FailPoint(const absl::Status& status, const SweepCall& call, SweepPoint& point) {
+  const uint64_t strokes = call.strokes_m.size();
+  const uint64_t profiles = call.profiles.size();
+  const uint64_t loads = call.loads_kg.empty() ? 1 : call.loads_kg.size();
+  const uint64_t k = point.index % strokes;
+  const uint64_t j = (point.index / (strokes * profiles)) % loads;
+  const uint64_t m = point.index / (strokes * profiles * loads);
+  const std::string stroke =
+      call.strokes_from_range ? std::string("stroke_range") : absl::StrCat("strokes_m[", k, "]");
+  const std::string load =
+      call.loads_kg.empty() ? std::string("stage.load_kg") : absl::StrCat("loads_kg[", j, "]");
+  const std::string motor = m < call.motors.size() && !call.motors[m].empty()
+                                ? absl::StrCat("motors[", m, "]")
+                                : std::string("stage.motor");
+  const FieldOrigin origins[] = {{"max_rate.stroke_m", stroke}, {"fixed_rate.stroke_m", stroke},
+                                 {"fixed_rate.cycle_hz", "cycle_hz"}, {"stage.load_kg", load},
+                                 {"stage.motor", motor}};
+  point.status = FromRequest(status, origins);
+  const std::optional<base::FieldError> field = base::FieldErrorOf(point.status);
+  point.error = field ? field->Message() : std::string(point.status.message());
+}
+
 // Plans one point of `cell` at `stroke_m` (set in the cell's call); the
 // plan's result too when `result` is given (executed points run it).
 //
@@ -147,7 +175,7 @@ SweepPoint PlanPoint(SweepCell& cell, double stroke_m, uint64_t index, bool fixe
       : !cell.prepared.ok() ? absl::StatusOr<PlanResult>(cell.prepared.status())
                             : RunPlan(*cell.stage, *cell.prepared, call);
   if (!result.ok()) {
-    point.error = std::string(result.status().message());
+    point.status = result.status();
     return point;
   }
   FillFromPlan(*result, fixed_rate, recommended, point);
@@ -268,8 +296,11 @@ absl::Status RunSweep(ServiceContext& context, const SweepCall& call,
           /*recommended=*/true, &plan);
       std::optional<SettingsToProgram> program =
           plan.has_value() ? ToProgram(*plan) : std::nullopt;
-      if (!point.error.empty() || !program.has_value()) {
-        if (point.error.empty()) point.error = "the plan gave no settings to run";
+      if (!point.status.ok() || !program.has_value()) {
+        FailPoint(point.status.ok() ? absl::FailedPreconditionError(
+                                          "the plan gave no settings to run")
+                                    : point.status,
+                  call, point);
         if (!sink.Add(std::move(point))) return Cancelled();
         continue;
       }
@@ -285,7 +316,7 @@ absl::Status RunSweep(ServiceContext& context, const SweepCall& call,
       absl::StatusOr<ExecutionSummary> summary = RunExecution(context, run, events, stop_cause);
       point.executed = summary.ok();
       if (!summary.ok()) {
-        point.error = std::string(summary.status().message());
+        FailPoint(summary.status(), call, point);
         if (!sink.Add(std::move(point))) return Cancelled();
         continue;
       }
@@ -295,8 +326,10 @@ absl::Status RunSweep(ServiceContext& context, const SweepCall& call,
       point.measured_cycle_hz = summary->measured_cycle_hz;
       point.run_id = summary->run_id;
       if (summary->stop_reason != StopReason::kCompleted) {
-        point.error = absl::StrCat("execution ended: ", StopReasonLabel(summary->stop_reason),
-                                   " ", summary->detail);
+        FailPoint(absl::AbortedError(absl::StrCat("execution ended: ",
+                                                  StopReasonLabel(summary->stop_reason), " ",
+                                                  summary->detail)),
+                  call, point);
         // A point that did not complete (an operator's Stop, a fault, an
         // e-stop, the disk) ends the sweep: the next point must not move
         // the axis again.
@@ -329,6 +362,8 @@ absl::Status RunSweep(ServiceContext& context, const SweepCall& call,
           if (stop_cause.load() != 0) break;  // the consumer ends the sweep
           points.push_back(PlanPoint(cells.For(index), call.strokes_m[index % strokes_per_cell],
                                      index, fixed_rate, detail));
+          SweepPoint& planned = points.back();
+          if (!planned.status.ok()) FailPoint(planned.status, call, planned);
         }
         return points;
       },

@@ -42,6 +42,7 @@ using PointRecord = std::function<std::string(const std::string& axis, const std
 
 struct SweepCall {
   std::vector<double> strokes_m;            // [m] each point's, innermost
+  bool strokes_from_range = false;          // the request gave stroke_range, not strokes_m
   std::vector<std::string> motors;          // catalogue names; "" = the stage's motor
   std::vector<double> loads_kg;             // [kg]; empty: the stage's load
   std::optional<double> stage_load_kg;      // [kg] the request's stage's own, if it says
@@ -88,7 +89,10 @@ struct SweepPoint {
   std::string run_id;
   std::optional<planner::VendorSettings> vendor_settings;
   std::optional<planner::BindingConstraint> binding;  // set once the point is planned
-  std::string error;                     // a point that failed: why
+  std::string error;                     // a point that failed: why (status's message)
+  // A point that failed: its status, fields in the Sweep request's terms
+  // (strokes_m[k], cycle_hz, loads_kg[j], motors[m]).
+  absl::Status status;
   double time_optimal_cycle_hz = 0.0;    // [Hz]
   double symmetric_cycle_hz = 0.0;       // [Hz]
   double paper_method_cycle_hz = 0.0;    // [Hz]

@@ -6,6 +6,7 @@
 
 #include "absl/status/status.h"
 #include "grpcpp/support/status.h"
+#include "shuttle/server/wire/rich_status.h"
 
 namespace shuttle::server {
 
@@ -18,6 +19,6 @@ namespace shuttle::server {
 grpc::Status ToGrpcStatus(const absl::Status& status);
 
 // [bytes] The longest status message sent; a longer one is cut.
-inline constexpr size_t kMaxStatusMessageBytes = 2048;
+inline constexpr size_t kMaxStatusMessageBytes = kMaxRichStatusMessageBytes;
 
 }  // namespace shuttle::server

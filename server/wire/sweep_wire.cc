@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/util/json_util.h"
 #include "shuttle/base/field_error.h"
+#include "shuttle/server/wire/rich_status.h"
 #include "shuttle/base/status_macros.h"
 #include "shuttle/server/wire/conversion.h"
 #include "shuttle/server/wire/plan_wire.h"
@@ -62,6 +63,7 @@ absl::StatusOr<SweepCall> SweepCallFromWire(const v1::SweepRequest& request,
                                             const std::string& default_stage) {
   SweepCall call;
   SHUTTLE_ASSIGN_OR_RETURN(call.strokes_m, Strokes(request));
+  call.strokes_from_range = request.strokes_m().empty();
   call.motors.assign(request.motors().begin(), request.motors().end());
   for (size_t i = 0; i < call.motors.size(); ++i) {
     if (call.motors[i].size() > kMaxNameBytes) {
@@ -180,6 +182,7 @@ void ToWire(SweepPoint&& p, v1::SweepPoint& out) {
     binding.set_detail(std::move(p.binding->detail));
   }
   out.set_error(std::move(p.error));
+  if (!p.status.ok()) *out.mutable_status() = RichStatus(p.status);
   out.set_time_optimal_cycle_hz(p.time_optimal_cycle_hz);
   out.set_symmetric_cycle_hz(p.symmetric_cycle_hz);
   out.set_paper_method_cycle_hz(p.paper_method_cycle_hz);

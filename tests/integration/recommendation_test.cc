@@ -593,6 +593,64 @@ TEST(AnswersAgree, EveryPlanListsWhatItAssumed) {
               reference.size(), custom.size(), axis.size());
 }
 
+// Typed sweep errors (issue 26, item 3), through the CLI's --json: a failed
+// point carries a google.rpc.Status whose BadRequest names the Sweep
+// request's own field (strokes_m[1], cycle_hz), a rate out of reach its
+// RateOutOfReach beside it, and the error column the same message.
+TEST(SweepAgreesWithPlan, AFailedPointCarriesItsStatusInTheSweepsTerms) {
+  ServerProcess server({"--clock", "accelerated"});
+  ASSERT_TRUE(server.started());
+  const std::string cli = std::string(SHUTTLECTL_PATH) + " --target " + server.target();
+  const auto point_of = [](const std::string& out, int index) {
+    const std::string start = "{\"index\":\"" + std::to_string(index) + "\"";
+    const size_t at = out.find(start);
+    EXPECT_NE(at, std::string::npos) << out;
+    v1::SweepPoint point;
+    if (at == std::string::npos) return point;
+    const std::string line = out.substr(at, out.find('\n', at) - at);
+    const auto status = google::protobuf::util::JsonStringToMessage(line, &point);
+    EXPECT_TRUE(status.ok()) << status.ToString() << " in " << line;
+    return point;
+  };
+  const auto violation_of = [](const v1::SweepPoint& point) {
+    for (const google::protobuf::Any& any : point.status().details()) {
+      google::rpc::BadRequest bad;
+      if (any.UnpackTo(&bad) && bad.field_violations_size() > 0) {
+        return bad.field_violations(0).field();
+      }
+    }
+    return std::string("(none)");
+  };
+  int code = -1;
+  const std::string travel =
+      RunCommand(cli + " --json sweep --strokes 4cm,40cm 2>/dev/null", &code);
+  EXPECT_EQ(code, 5) << travel;
+  const v1::SweepPoint past = point_of(travel, 1);
+  EXPECT_EQ(past.status().code(), static_cast<int>(grpc::StatusCode::OUT_OF_RANGE));
+  EXPECT_EQ(violation_of(past), "strokes_m[1]");
+  EXPECT_EQ(past.error(), past.status().message());
+  EXPECT_EQ(past.error().rfind("strokes_m[1] = 0.4", 0), 0u) << past.error();
+  EXPECT_FALSE(point_of(travel, 0).has_status());
+
+  const std::string rate =
+      RunCommand(cli + " --json sweep --strokes 4cm,8cm --rate 2hz 2>/dev/null", &code);
+  EXPECT_EQ(code, 5) << rate;
+  const v1::SweepPoint refused = point_of(rate, 1);
+  EXPECT_EQ(refused.status().code(), static_cast<int>(grpc::StatusCode::OUT_OF_RANGE));
+  EXPECT_EQ(violation_of(refused), "cycle_hz");
+  bool reach = false;
+  for (const google::protobuf::Any& any : refused.status().details()) {
+    v1::RateOutOfReach r;
+    if (any.UnpackTo(&r)) reach = r.max_cycle_hz_at_stroke() > 1.0;
+  }
+  EXPECT_TRUE(reach) << refused.status().ShortDebugString();
+  const std::string csv =
+      RunCommand(cli + " sweep --strokes 4cm,40cm --csv 2>/dev/null", &code);
+  EXPECT_NE(csv.find("strokes_m[1] = 0.4"), std::string::npos) << csv;
+  std::printf("a failed point: %s (%s)\n", past.error().substr(0, 60).c_str(),
+              violation_of(past).c_str());
+}
+
 TEST_F(RecommendationTest, AContinuousDutyHoldsAndAFasterRateDoesNot) {
   v1::PlanRequest duty;
   duty.mutable_max_rate()->set_stroke_m(0.04);

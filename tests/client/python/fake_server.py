@@ -275,13 +275,16 @@ def _vendor(stroke_m):
                                    vel_limit_rpm=3000.0, acc_limit_rpm_s=299880.0, dwell_ms=1.0)
 
 
-def _sweep_point(request, index, stroke_m, load_kg):
+def _sweep_point(request, index, stroke_m, load_kg, field="strokes_m[0]"):
     """One SweepPoint of a max-rate sweep; a stroke shuttled refuses fails
-    the point with its error string (the sweep goes on)."""
+    the point with its error string and status, naming the Sweep request's
+    field (the sweep goes on)."""
     point = sweep_pb2.SweepPoint(index=index, load_kg=load_kg, stroke_m=stroke_m)
-    refused = _stroke_error(stroke_m, "max_rate.stroke_m")
+    refused = _stroke_error(stroke_m, field)
     if refused:
         point.error = refused[1]
+        point.status.code = refused[0].value[0]
+        point.status.message = refused[1]
         return point
     point.cycle_hz = _rate(stroke_m, load_kg)
     point.vendor_settings.CopyFrom(_vendor(stroke_m))
@@ -472,8 +475,9 @@ class FakeMotion(motion_pb2_grpc.MotionServicer):
         index = 0
         batch = []  # like shuttled: batches (here of up to 3 points) unless per_point_events
         for load in loads:
-            for stroke in strokes:
-                point = _sweep_point(request, index, stroke, load)
+            for k, stroke in enumerate(strokes):
+                field = "stroke_range" if not request.strokes_m else f"strokes_m[{k}]"
+                point = _sweep_point(request, index, stroke, load, field)
                 index += 1
                 if request.per_point_events:
                     yield sweep_pb2.SweepEvent(point=point, done=index, total=total)

@@ -913,7 +913,8 @@ class PlotTest(unittest.TestCase):
         self.assertIn("every point failed (4 of 4)", stderr)
         self.assertIn("no file written", stderr)
         self.assertEqual(stderr.count(PAST_TRAVEL), 4, stderr)  # each point's error
-        self.assertIn("max_rate.stroke_m = 2", stderr)
+        # In the Sweep request's terms: the stroke's own field.
+        self.assertIn("strokes_m[1] = 2", stderr)
 
     def test_rate_vs_stroke_plots_the_points_that_succeed_and_warns(self):
         out = pathlib.Path(self.directory.name) / "partial.png"
