@@ -424,18 +424,28 @@ class ShuttleClient {
    * list every run. axis: only that axis's runs. all: every run, following
    * the server's pages (of pageSize, default 1000).
    */
-  async listRuns({limit = 0, state = 'RUN_STATE_UNSPECIFIED', axis = '', all = false,
-                  pageSize = 0, timeoutMs} = {}) {
-    const known = loadEnumValues().get(state);
+  async listRuns(options = {}) {
+    const known = new Set(['limit', 'state', 'axis', 'all', 'pageSize', 'timeoutMs']);
+    for (const key of Object.keys(options)) {
+      if (!known.has(key)) {
+        throw new TypeError(`listRuns: unknown option ${JSON.stringify(key)}; ` +
+                            `known: ${[...known].join(', ')}`);
+      }
+    }
+    let {limit = 0, state = 'RUN_STATE_UNSPECIFIED', axis = '', all = false, pageSize = 0,
+         timeoutMs} = options;
+    const stateValue = loadEnumValues().get(state);
     if (state === '') {
       state = 'RUN_STATE_UNSPECIFIED';
-    } else if (!(Number.isInteger(state) || (known && known.type === 'shuttle.v1.RunState'))) {
+    } else if (!(Number.isInteger(state) ||
+                 (stateValue && stateValue.type === 'shuttle.v1.RunState'))) {
       throw new TypeError(
           `listRuns: state ${JSON.stringify(state)} is not a shuttle.v1.RunState ` +
           'name (e.g. \'RUN_STATE_COMPLETED\') or number');
     }
-    if (!all) {
-      const response = await this._unary('ListRuns', { limit, state, axis }, timeoutMs);
+    if (!all) { // one page: of pageSize, else limit
+      const response =
+          await this._unary('ListRuns', { limit, state, axis, page_size: pageSize }, timeoutMs);
       return response.runs;
     }
     // every run: the server's pages, newest first

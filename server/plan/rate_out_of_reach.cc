@@ -25,6 +25,11 @@ absl::Status RateOutOfReachError(const RateOutOfReach& reach) {
                       "that stroke, or at most %.4g m at that rate",
                       reach.requested_cycle_hz, reach.stroke_m, reach.reason,
                       reach.max_cycle_hz_at_stroke, reach.max_stroke_m_at_rate));
+  SetRateOutOfReach(reach, status);
+  return status;
+}
+
+void SetRateOutOfReach(const RateOutOfReach& reach, absl::Status& status) {
   std::string payload;
   base::AppendLengthPrefixed(payload, reach.field);
   for (double v : {reach.requested_cycle_hz, reach.stroke_m, reach.max_cycle_hz_at_stroke,
@@ -33,7 +38,6 @@ absl::Status RateOutOfReachError(const RateOutOfReach& reach) {
   }
   base::AppendLengthPrefixed(payload, reach.reason);
   status.SetPayload(kPayloadUrl, absl::Cord(payload));
-  return status;
 }
 
 std::optional<RateOutOfReach> RateOutOfReachOf(const absl::Status& status) {

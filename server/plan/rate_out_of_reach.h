@@ -26,4 +26,8 @@ absl::Status RateOutOfReachError(const RateOutOfReach& reach);
 // The payload RateOutOfReachError attached, if `status` has one.
 std::optional<RateOutOfReach> RateOutOfReachOf(const absl::Status& status);
 
+// Replaces (or adds) `status`'s RateOutOfReach payload with `reach`, its
+// message left as it is (e.g. the field re-rooted at another request).
+void SetRateOutOfReach(const RateOutOfReach& reach, absl::Status& status);
+
 }  // namespace shuttle::server

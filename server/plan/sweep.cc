@@ -14,6 +14,7 @@
 #include "shuttle/server/plan/execution_policy.h"
 #include "shuttle/server/plan/ordered_chunks.h"
 #include "shuttle/server/plan/plan.h"
+#include "shuttle/server/plan/rate_out_of_reach.h"
 #include "shuttle/server/wire/wire_paths.h"
 
 namespace shuttle::server {
@@ -126,7 +127,7 @@ void FailPoint(const absl::Status& status, const SweepCall& call, SweepPoint& po
   const uint64_t j = (point.index / (strokes * profiles)) % loads;
   const uint64_t m = point.index / (strokes * profiles * loads);
   const std::string stroke =
-      call.strokes_from_range ? std::string("stroke_range") : absl::StrCat("strokes_m[", k, "]");
+      k < call.listed_strokes ? absl::StrCat("strokes_m[", k, "]") : std::string("stroke_range");
   const std::string load =
       call.loads_kg.empty() ? std::string("stage.load_kg") : absl::StrCat("loads_kg[", j, "]");
   const std::string motor = m < call.motors.size() && !call.motors[m].empty()
@@ -136,6 +137,11 @@ void FailPoint(const absl::Status& status, const SweepCall& call, SweepPoint& po
                                  {"fixed_rate.cycle_hz", "cycle_hz"}, {"stage.load_kg", load},
                                  {"stage.motor", motor}};
   point.status = FromRequest(status, origins);
+  // The refusal's own detail names the Sweep's field too.
+  if (std::optional<RateOutOfReach> reach = RateOutOfReachOf(point.status)) {
+    reach->field = "cycle_hz";
+    SetRateOutOfReach(*reach, point.status);
+  }
   const std::optional<base::FieldError> field = base::FieldErrorOf(point.status);
   point.error = field ? field->Message() : std::string(point.status.message());
 }

@@ -42,7 +42,7 @@ using PointRecord = std::function<std::string(const std::string& axis, const std
 
 struct SweepCall {
   std::vector<double> strokes_m;            // [m] each point's, innermost
-  bool strokes_from_range = false;          // the request gave stroke_range, not strokes_m
+  size_t listed_strokes = 0;                // of strokes_m, from strokes_m (the rest: stroke_range)
   std::vector<std::string> motors;          // catalogue names; "" = the stage's motor
   std::vector<double> loads_kg;             // [kg]; empty: the stage's load
   std::optional<double> stage_load_kg;      // [kg] the request's stage's own, if it says

@@ -1,6 +1,7 @@
 // The Sweep request's grid and a point's columns, wire <-> core.
 #include "shuttle/server/wire/sweep_wire.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -34,7 +35,10 @@ absl::StatusOr<std::vector<double>> Strokes(const v1::SweepRequest& r) {
           absl::StrCat(count, " strokes, more than the bound of ", kMaxSweepAxisValues));
     }
     for (int i = 0; i < static_cast<int>(count); ++i) {
-      strokes.push_back(range.start() + i * range.step());
+      // To the picometre, and never past stop: 0.1 + 2 x 0.1 is 0.3 m, not
+      // 0.30000000000000004 (past a 0.3 m travel).
+      const double stroke = std::round((range.start() + i * range.step()) * 1e12) / 1e12;
+      strokes.push_back(std::min(stroke, range.stop()));
     }
   }
   if (strokes.empty()) {
@@ -63,7 +67,7 @@ absl::StatusOr<SweepCall> SweepCallFromWire(const v1::SweepRequest& request,
                                             const std::string& default_stage) {
   SweepCall call;
   SHUTTLE_ASSIGN_OR_RETURN(call.strokes_m, Strokes(request));
-  call.strokes_from_range = request.strokes_m().empty();
+  call.listed_strokes = static_cast<size_t>(request.strokes_m_size());
   call.motors.assign(request.motors().begin(), request.motors().end());
   for (size_t i = 0; i < call.motors.size(); ++i) {
     if (call.motors[i].size() > kMaxNameBytes) {

@@ -641,9 +641,17 @@ TEST(SweepAgreesWithPlan, AFailedPointCarriesItsStatusInTheSweepsTerms) {
   bool reach = false;
   for (const google::protobuf::Any& any : refused.status().details()) {
     v1::RateOutOfReach r;
-    if (any.UnpackTo(&r)) reach = r.max_cycle_hz_at_stroke() > 1.0;
+    if (any.UnpackTo(&r)) reach = r.max_cycle_hz_at_stroke() > 1.0 && r.field() == "cycle_hz";
   }
   EXPECT_TRUE(reach) << refused.status().ShortDebugString();
+  // A range's end point is its stop, not a rounding past it (0.1 + 2 x 0.1
+  // past a 0.3 m travel), and a failure in it names the range.
+  const std::string range =
+      RunCommand(cli + " --json sweep --strokes 10cm:30cm:10cm 2>&1", &code);
+  EXPECT_EQ(code, 0) << range;
+  const std::string past_range =
+      RunCommand(cli + " --json sweep --strokes 20cm:40cm:10cm 2>/dev/null", &code);
+  EXPECT_EQ(violation_of(point_of(past_range, 2)), "stroke_range");
   const std::string csv =
       RunCommand(cli + " sweep --strokes 4cm,40cm --csv 2>/dev/null", &code);
   EXPECT_NE(csv.find("strokes_m[1] = 0.4"), std::string::npos) << csv;

@@ -641,15 +641,16 @@ class ShuttleClient:
                 return calibrations
 
     def runs(self, limit=0, state=None, axis="", all=False, page_size=0):
-        """Run records, newest first (at most `limit`; 0: the server's 50),
-        or with all=True every one, following the server's pages of
-        `page_size` (0: 1000). `state` filters them: a run state's label
+        """Run records, newest first: one page of `page_size` (0: `limit`;
+        both 0: the server's 50), or with all=True every one, following the
+        server's pages of `page_size` (0: 1000; `limit` is then ignored). `state` filters them: a run state's label
         ("completed", "failed", ...; labels.labels(runs_pb2.RunState) lists
         them) or a runs_pb2.RunState value; None, "" or
         RUN_STATE_UNSPECIFIED: every run. `axis` filters by axis. ValueError
         (nothing sent) for an unknown state, naming the valid ones."""
-        request = runs_pb2.ListRunsRequest(limit=int(limit), state=run_state(state), axis=axis)
-        if not all:
+        request = runs_pb2.ListRunsRequest(limit=int(limit), state=run_state(state), axis=axis,
+                                           page_size=int(page_size))
+        if not all:  # one page: of page_size, else limit
             return list(self._unary(self._stub.ListRuns, request).runs)
         request.limit = 0
         request.page_size = int(page_size) or 1000
