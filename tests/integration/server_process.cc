@@ -9,9 +9,11 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <random>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "gtest/gtest.h"
 #include "shuttle/testing/process_memory.h"
@@ -19,12 +21,43 @@
 #include "google/rpc/error_details.pb.h"
 
 namespace shuttle::testing {
+namespace {
+
+// The run databases a ServerProcess named itself, removed (with their WAL,
+// shared memory and lock) when the test program exits: a test may start a
+// second server on the first's database, so not at each destructor. Before
+// this, every full test run left some 5 GB of them in the temp dir.
+class GeneratedRunDbs {
+ public:
+  static GeneratedRunDbs& Get() {
+    static GeneratedRunDbs instance;
+    return instance;
+  }
+  void Add(const std::string& path) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    paths_.push_back(path);
+  }
+  ~GeneratedRunDbs() {
+    for (const std::string& path : paths_) {
+      for (const char* suffix : {"", "-wal", "-shm", ".lock"}) {
+        std::remove((path + suffix).c_str());
+      }
+    }
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::string> paths_;
+};
+
+}  // namespace
 
 ServerProcess::ServerProcess(std::vector<std::string> args, std::string run_db,
                              std::vector<std::string> launcher, std::string log_path) {
   if (run_db.empty()) {
     std::random_device rd;
     run_db = ::testing::TempDir() + "shuttle-test-" + std::to_string(rd()) + ".db";
+    GeneratedRunDbs::Get().Add(run_db);
   }
   run_db_ = run_db;
   int out[2];
