@@ -44,11 +44,18 @@ absl::StatusOr<double> MaxProgrammableStrokeM(const StageModel& stage,
     if (!hz.ok()) return hz.status().code() == absl::StatusCode::kInvalidArgument;
     return *hz >= cycle_hz;
   };
-  if (reaches(hi)) return hi;
+  return LongestStrokeReaching(stage, hi, reaches, 1e-6, 60);
+}
+
+double LongestStrokeReaching(const StageModel& stage, double hi_m,
+                             const std::function<bool(double)>& reaches, double rel_tol,
+                             int max_steps) {
+  if (reaches(hi_m)) return hi_m;
   // Two encoder counts: the shortest stroke worth a plan.
   double lo = std::max(kMinStrokeM, 2.0 * CountsToStroke(stage, 1));
+  double hi = hi_m;
   if (lo >= hi || !reaches(lo)) return 0.0;
-  for (int i = 0; i < 60 && hi - lo > 1e-6 * hi; ++i) {
+  for (int i = 0; i < max_steps && hi - lo > rel_tol * hi; ++i) {
     const double mid = 0.5 * (lo + hi);
     (reaches(mid) ? lo : hi) = mid;
   }

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <variant>
 
-#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "shuttle/base/field_error.h"
@@ -49,19 +48,14 @@ void TakeServoPlan(const planner::ServoPlan& plan, PlanResult& out) {
   out.binding = plan.binding;
   out.reaches_speed_cap = plan.reaches_speed_cap;
   out.leans_on_torque_floor = plan.leans_on_torque_floor;
+}
+
+// The max trajectory's own warning, where its settings are what is
+// programmed (not a duty's, nor a shorter stroke's).
+void WarnOfTheMaxTrajectory(const planner::ServoPlan& plan, PlanResult& out) {
   if (plan.leans_on_torque_floor) {
     out.warnings.push_back("the max trajectory leans on the model's torque floor at speed");
   }
-}
-
-// Drops the warnings about the max trajectory where what is programmed is
-// not its settings (a duty's, a shorter stroke's).
-void DropMaxTrajectoryWarnings(PlanResult& out) {
-  out.warnings.erase(std::remove_if(out.warnings.begin(), out.warnings.end(),
-                                    [](const std::string& w) {
-                                      return absl::StartsWith(w, "the max trajectory");
-                                    }),
-                     out.warnings.end());
 }
 
 absl::Status PlanMaxRateGoal(const planner::StageModel& stage, const PreparedPlan& prepared,
@@ -84,16 +78,15 @@ absl::Status PlanMaxRateGoal(const planner::StageModel& stage, const PreparedPla
   const AnswerContext answer{stage, *prepared.envelope, options, prepared.reports};
   if (goal.duty.has_value()) {
     SHUTTLE_RETURN_IF_ERROR(AnswerDuty(answer, *goal.duty, *plan, out));
-    // The duty's settings replace the max trajectory's: its warnings about
-    // the max trajectory concern nothing that is programmed.
+    // The duty's settings replace the max trajectory's.
     out.trajectory_name = absl::StrFormat(
         "the max trajectory at %.4g m and %.4g Hz (the paper's method, without the dwell and "
         "the drive's per-move overhead) gives stroke_m, cycle_hz and peak_rpm; vendor_settings, "
         "their prediction and binding are the duty's, which the recommendation programs",
         plan->stroke_m, plan->cycle_hz);
-    DropMaxTrajectoryWarnings(out);
-  } else if (recommend) {
-    out.recommendation = RecommendServoPlan(answer, *plan);
+  } else {
+    WarnOfTheMaxTrajectory(*plan, out);
+    if (recommend) out.recommendation = RecommendServoPlan(answer, *plan);
   }
   if (full) {
     // The plan's own rates, so the time-optimal report does not solve
@@ -126,11 +119,11 @@ absl::Status PlanStrokeForRateGoal(const planner::StageModel& stage, const Prepa
   if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kAnswer) {
     out.recommendation = RecommendStrokeForRate(
         {stage, *prepared.envelope, options, prepared.reports}, *plan, goal.cycle_hz);
-    // Settings at a shorter stroke than the max trajectory's: its warnings
-    // concern nothing that is programmed.
-    if (out.recommendation->kind == RecommendationKind::kTargetRate) {
-      DropMaxTrajectoryWarnings(out);
-    }
+  }
+  // Settings at a shorter stroke than the max trajectory's are not its.
+  if (!out.recommendation.has_value() ||
+      out.recommendation->kind != RecommendationKind::kTargetRate) {
+    WarnOfTheMaxTrajectory(*plan, out);
   }
   if (call.detail == PlanDetail::kFull || call.detail == PlanDetail::kReports) {
     AddServoReports(stage, *prepared.envelope, {}, options, plan->stroke_m,

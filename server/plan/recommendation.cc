@@ -118,21 +118,14 @@ absl::StatusOr<double> ReachableMaxRateHz(const AnswerContext& c, double stroke_
 // [Hz], to 1e-5 relative; 0 when none is.
 double ReachableMaxStrokeM(const AnswerContext& c, double cycle_hz) {
   // The reachable max is never above the max-rate plan's: its stroke bounds.
-  double hi = MaxStrokeM(c, cycle_hz).value_or(0.0);
+  const double hi = MaxStrokeM(c, cycle_hz).value_or(0.0);
   if (hi <= 0.0) return 0.0;
   const auto reaches = [&](double stroke_m) {
     absl::StatusOr<double> hz = ReachableMaxRateHz(c, stroke_m);
     if (!hz.ok()) return hz.status().code() == absl::StatusCode::kInvalidArgument;
     return *hz >= cycle_hz;
   };
-  if (reaches(hi)) return hi;
-  double lo = std::max(planner::kMinStrokeM, 2.0 * planner::CountsToStroke(c.stage, 1));
-  if (lo >= hi || !reaches(lo)) return 0.0;
-  for (int i = 0; i < 40 && hi - lo > 1e-5 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (reaches(mid) ? lo : hi) = mid;
-  }
-  return lo;
+  return planner::LongestStrokeReaching(c.stage, hi, reaches, 1e-5, 40);
 }
 
 // `fast`, slowed to `cycle_hz` [Hz]: its dwell lengthened by the whole ms it

@@ -897,29 +897,6 @@ absl::StatusOr<v1::Calibration> RunStore::SaveCalibration(v1::Calibration calibr
   return calibration;
 }
 
-absl::StatusOr<std::vector<v1::Calibration>> RunStore::ListCalibrations(const std::string& axis,
-                                                                        int limit) {
-  std::lock_guard<std::mutex> lock(read_mutex_);
-  Statement s(read_db_,
-              "SELECT calibration FROM calibrations WHERE (? = '' OR axis = ?) ORDER BY id DESC "
-              "LIMIT ?");
-  if (!s.ok()) return SqlError(read_db_, "prepare calibration list");
-  s.Text(1, axis);
-  s.Text(2, axis);
-  sqlite3_bind_int(s.get(), 3, limit);
-  std::vector<v1::Calibration> out;
-  int rc;
-  while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) {
-    v1::Calibration c;
-    if (!c.ParseFromString(s.ColumnBlob(0))) {
-      return absl::DataLossError("run store: a stored calibration does not parse");
-    }
-    out.push_back(std::move(c));
-  }
-  if (rc != SQLITE_DONE) return SqlError(read_db_, "list calibrations");
-  return out;
-}
-
 absl::StatusOr<ListPage<CalibrationRecord>> RunStore::ListCalibrationPage(
     const std::string& axis, int page_size, const std::optional<ListCursor>& after) {
   std::lock_guard<std::mutex> lock(read_mutex_);
@@ -989,12 +966,9 @@ absl::StatusOr<CalibrationRecord> RunStore::SaveCalibrationRecord(
 
 absl::StatusOr<std::vector<CalibrationRecord>> RunStore::ListCalibrationRecords(
     const std::string& axis, int limit) {
-  SHUTTLE_ASSIGN_OR_RETURN(const std::vector<v1::Calibration> listed,
-                           ListCalibrations(axis, limit));
-  std::vector<CalibrationRecord> records;
-  records.reserve(listed.size());
-  for (const v1::Calibration& c : listed) records.push_back(FromWire(c));
-  return records;
+  SHUTTLE_ASSIGN_OR_RETURN(ListPage<CalibrationRecord> page,
+                           ListCalibrationPage(axis, limit, std::nullopt));
+  return std::move(page.rows);
 }
 
 }  // namespace shuttle::server

@@ -149,11 +149,11 @@ class RunStore {
   // axis keeps its newest `keep_per_axis`, the older ones are removed.
   absl::StatusOr<v1::Calibration> SaveCalibration(v1::Calibration calibration,
                                                   int keep_per_axis = 100);
-  // The calibrations of `axis` (empty: every axis), newest first, at most `limit`.
-  absl::StatusOr<std::vector<v1::Calibration>> ListCalibrations(const std::string& axis, int limit);
-  // The same two in core types, stored in their wire form.
+  // The same in core types, stored in its wire form.
   absl::StatusOr<CalibrationRecord> SaveCalibrationRecord(const CalibrationRecord& calibration,
                                                           int keep_per_axis = 100);
+  // The calibrations of `axis` (empty: every axis), newest first, at most
+  // `limit`: the first page of ListCalibrationPage.
   absl::StatusOr<std::vector<CalibrationRecord>> ListCalibrationRecords(const std::string& axis,
                                                                         int limit);
   // PRAGMA integrity_check: "ok" when the file is sound.

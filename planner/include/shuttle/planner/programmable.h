@@ -6,6 +6,8 @@
 // the planner's own plans and predictions, on one envelope.
 #pragma once
 
+#include <functional>
+
 #include "absl/status/statusor.h"
 #include "shuttle/planner/envelope.h"
 #include "shuttle/planner/full_planner.h"
@@ -27,6 +29,15 @@ absl::StatusOr<double> MaxProgrammableRateHz(const StageModel& stage,
 absl::StatusOr<double> MaxProgrammableStrokeM(const StageModel& stage,
                                               const TorqueEnvelope& envelope,
                                               const ServoOptions& options, double cycle_hz);
+
+// [m] The longest stroke in [two encoder counts, `hi_m`] where `reaches`
+// holds, for a `reaches` that holds below any stroke where it holds: `hi_m`
+// when it holds there, 0 when it holds at neither end, else a bisection to
+// `rel_tol` of the stroke in at most `max_steps` steps. The search of
+// MaxProgrammableStrokeM, and of the server's reachable max stroke.
+double LongestStrokeReaching(const StageModel& stage, double hi_m,
+                             const std::function<bool(double)>& reaches, double rel_tol,
+                             int max_steps);
 
 // [Hz] The highest rate at which the fixed-rate profile of `request` keeps
 // its stroke (the full planner's real-torque branch), to 1e-4 relative,
